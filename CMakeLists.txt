@@ -19,7 +19,6 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(tinyobjloader REQUIRED)
 find_package(assimp REQUIRED)  # -> assimp::assimp (Debian 12: 5.2.5)
 # OpenImageIO's Debian CMake config names a non-existent OpenCV include path; its pkg-config file is right.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

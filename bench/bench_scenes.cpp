@@ -1,6 +1,6 @@
 #include "bench_scenes.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -8,7 +8,7 @@
 //   box12      the default bus, a 1 x 1 x 1.5 m box, 12 triangles (lit fraction 11/15);
 //   sphereN    a UV sphere of radius 0.5 m with about N triangles (1k, 10k, 100k), closed and convex.
 
-#include "umbra/core/spacecraft.hpp"
+#include "umbra/model/spacecraft.hpp"
 
 #include <cstdint>
 #include <string>

@@ -4,7 +4,7 @@
 #include "bench_registry.hpp"
 #include "bench_scenes.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 
 #include <embree3/rtcore.h>

@@ -5,14 +5,14 @@
 // which bench/run_benchmarks.sh times separately with the peak memory of the process.
 #include "bench_registry.hpp"
 
-#include "umbra/core/scenario.hpp"
-#include "umbra/core/simulation.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 
 #include <tbb/global_control.h>
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <filesystem>
 #include <fstream>

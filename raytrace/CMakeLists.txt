@@ -2,7 +2,7 @@
 umbra_add_library(NAME raytrace
   SRCS src/embree_shadow_solver.cpp src/internal/embree_handles.cpp src/internal/spacecraft_geometry.cpp
        src/scene_renderer.cpp
-  DEPS umbra::core
+  DEPS umbra::model
   PRIVATE_DEPS embree TBB::tbb)
 # A cell's rays must be bit-identical whichever kernel builds them (full or adaptive mode, packet
 # or single rays): forbid the compiler to fuse a multiply and an add in one place and not another.

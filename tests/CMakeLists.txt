@@ -1,11 +1,11 @@
 # One test program per module, plus cross-validation suites. Each helper call is one line.
-umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::core)
-umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::core)
-umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::core nlohmann_json::nlohmann_json)
+umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
+umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
+umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")
 add_dependencies(cli_test umbra)
-umbra_add_test(NAME attitude SRCS attitude_test.cpp DEPS umbra::core)
+umbra_add_test(NAME attitude SRCS attitude_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME raytrace SRCS raytrace_test.cpp DEPS umbra::raytrace TBB::tbb)
 # The raytrace module's private Embree wrappers, tested from inside its wall (hence its src/ dir).
 umbra_add_test(NAME embree_handles SRCS embree_handles_test.cpp DEPS umbra::raytrace embree)
@@ -14,22 +14,22 @@ umbra_add_test(NAME clip SRCS clip_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME silhouette SRCS silhouette_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME cell_coverage SRCS cell_coverage_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME projection SRCS projection_test.cpp DEPS umbra::projection)
-umbra_add_test(NAME time SRCS time_test.cpp DEPS umbra::core PkgConfig::ERFA)
-umbra_add_test(NAME sun SRCS sun_test.cpp DEPS umbra::core PkgConfig::ERFA)
-umbra_add_test(NAME orbit SRCS orbit_test.cpp DEPS umbra::core)
-umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::raytrace umbra::projection TBB::tbb)
-umbra_add_test(NAME eclipse SRCS eclipse_test.cpp DEPS umbra::core)
+umbra_add_test(NAME time SRCS time_test.cpp DEPS umbra::flight PkgConfig::ERFA)
+umbra_add_test(NAME sun SRCS sun_test.cpp DEPS umbra::flight PkgConfig::ERFA)
+umbra_add_test(NAME orbit SRCS orbit_test.cpp DEPS umbra::flight)
+umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection TBB::tbb)
+umbra_add_test(NAME eclipse SRCS eclipse_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra::projection)
 umbra_add_test(NAME raytrace_adaptive SRCS raytrace_adaptive_test.cpp DEPS umbra::raytrace TBB::tbb)
 umbra_add_test(NAME run_resume SRCS run_resume_test.cpp DEPS umbra::tools nlohmann_json::nlohmann_json)
 target_compile_definitions(run_resume_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>" UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(run_resume_test umbra)
-umbra_add_test(NAME oem SRCS oem_test.cpp DEPS umbra::core)
-umbra_add_test(NAME aem SRCS aem_test.cpp DEPS umbra::core)
-umbra_add_test(NAME tle SRCS tle_test.cpp DEPS umbra::core)
-umbra_add_test(NAME sgp4 SRCS sgp4_test.cpp DEPS umbra::core PkgConfig::ERFA)
-umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::core)
-umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::raytrace umbra::projection)
+umbra_add_test(NAME oem SRCS oem_test.cpp DEPS umbra::scenario)
+umbra_add_test(NAME aem SRCS aem_test.cpp DEPS umbra::flight)
+umbra_add_test(NAME tle SRCS tle_test.cpp DEPS umbra::scenario)
+umbra_add_test(NAME sgp4 SRCS sgp4_test.cpp DEPS umbra::flight PkgConfig::ERFA)
+umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario)
+umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection)
 # Pictures (issue 8): the renderer against known pictures and the exact solver; the report in a browser.
 umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection PkgConfig::OIIO TBB::tbb)
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
@@ -37,15 +37,11 @@ add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test
 set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Robustness (issue 7): numerical edge cases and limits through both solvers; the fuzzers' past
 # crash inputs and seed corpora replayed through the fuzz targets' own entry points.
-umbra_add_test(NAME edge_cases SRCS edge_cases_test.cpp DEPS umbra::raytrace umbra::projection)
+umbra_add_test(NAME edge_cases SRCS edge_cases_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection)
 # The finite solar disk (issue 9): penumbrae through both solvers, the quadrature, the scenario keys.
 umbra_add_test(NAME sun_disk SRCS sun_disk_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection nlohmann_json::nlohmann_json)
-include(fuzz/readers.cmake)
-list(TRANSFORM UMBRA_FUZZ_CORE_READERS REPLACE "(.+)" "fuzz/fuzz_\\1.cpp" OUTPUT_VARIABLE umbra_fuzz_reader_sources)
 umbra_add_test(NAME fuzz_regressions
-  SRCS fuzz_regressions_test.cpp fuzz/fuzz_scenario.cpp fuzz/fuzz_obj.cpp fuzz/fuzz_clip.cpp ${umbra_fuzz_reader_sources}
-  DEPS umbra::projection)
-list(TRANSFORM UMBRA_FUZZ_CORE_READERS TOUPPER OUTPUT_VARIABLE umbra_fuzz_reader_defs)
-list(TRANSFORM umbra_fuzz_reader_defs REPLACE "(.+)" "UMBRA_FUZZ_HAVE_\\1=1")
-target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 ${umbra_fuzz_reader_defs}
-                           UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+  SRCS fuzz_regressions_test.cpp fuzz/fuzz_scenario.cpp fuzz/fuzz_mesh.cpp fuzz/fuzz_clip.cpp fuzz/fuzz_tle.cpp
+       fuzz/fuzz_oem.cpp fuzz/fuzz_aem.cpp
+  DEPS umbra::scenario umbra::projection)
+target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")

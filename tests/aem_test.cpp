@@ -1,6 +1,6 @@
 // CCSDS AEM (504.0-B-1) reader, writer, quaternion conventions and slerp.
-#include "umbra/core/aem.hpp"
-#include "umbra/core/error.hpp"
+#include "umbra/flight/aem.hpp"
+#include "umbra/model/error.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "umbra/core/attitude.hpp"
+#include "umbra/flight/attitude.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-#include "umbra/core/illumination.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/model/illumination.hpp"
+#include "umbra/scenario/scenario.hpp"
 #include "umbra/tools/cli.hpp"
 
 #include <OpenImageIO/imageio.h>

@@ -1,7 +1,7 @@
-#include "umbra/core/eclipse.hpp"
+#include "umbra/flight/eclipse.hpp"
 
-#include "umbra/core/orbit.hpp"
-#include "umbra/core/sun.hpp"
+#include "umbra/flight/orbit.hpp"
+#include "umbra/flight/sun.hpp"
 
 #include <gtest/gtest.h>
 

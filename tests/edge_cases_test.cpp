@@ -9,9 +9,9 @@
 //
 // The standard scene: a 2 m x 2 m panel in the plane z = 0, corner (-1, -1, 0), u = x, v = y (lit
 // side +z), and an axis-aligned box above it; everything scales with `s` for the scale cases.
-#include "umbra/core/error.hpp"
-#include "umbra/core/illumination.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/model/illumination.hpp"
+#include "umbra/scenario/scenario.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 
@@ -247,11 +247,11 @@ TEST(EdgeCases, OneCellPanel) {
 }
 
 TEST(EdgeCases, LargestPanel4096x4096Cells) {
-  // The limit (ScenarioLimits::kMaxCellsPerPanel): 16.8 M cells. Kept cheap: the projection's
+  // The limit (Limits::kMaxCellsPerPanel): 16.8 M cells. Kept cheap: the projection's
   // totals only (no cells: its cost does not depend on M N), and one ray step at k = 1 with cells
   // (16.8 M rays; the culling skips the tiles outside the body's footprint).
   const int m = 4096;
-  ASSERT_EQ(static_cast<long long>(m) * m, ScenarioLimits::kMaxCellsPerPanel);
+  ASSERT_EQ(static_cast<long long>(m) * m, Limits::kMaxCellsPerPanel);
   const Spacecraft sc = scene(TriangleMesh::box(Vec3(1, 1, 1), Vec3(0, 0, 1)), floor_panel(1.0, m, m));
   BodyFrameState state;
   state.sun_body = Vec3(0.3, 0.2, 1).normalized();

@@ -3,7 +3,7 @@
 
 #include "internal/embree_handles.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <gtest/gtest.h>
 

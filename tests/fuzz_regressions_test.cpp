@@ -46,17 +46,11 @@ void replay(const std::string& target, void (*entry)(const uint8_t*, size_t)) {
 }
 
 TEST(FuzzRegressions, Scenario) { replay("scenario", &scenario); }
-TEST(FuzzRegressions, Obj) { replay("obj", &obj); }
+TEST(FuzzRegressions, Mesh) { replay("mesh", &mesh); }
 TEST(FuzzRegressions, Clip) { replay("clip", &clip); }
-#ifdef UMBRA_FUZZ_HAVE_TLE
 TEST(FuzzRegressions, Tle) { replay("tle", &tle); }
-#endif
-#ifdef UMBRA_FUZZ_HAVE_OEM
 TEST(FuzzRegressions, Oem) { replay("oem", &oem); }
-#endif
-#ifdef UMBRA_FUZZ_HAVE_AEM
 TEST(FuzzRegressions, Aem) { replay("aem", &aem); }
-#endif
 
 }  // namespace
 }  // namespace umbra::fuzz

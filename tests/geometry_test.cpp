@@ -1,4 +1,4 @@
-#include "umbra/core/geometry.hpp"
+#include "umbra/model/geometry.hpp"
 
 #include <gtest/gtest.h>
 

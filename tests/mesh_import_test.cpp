@@ -2,9 +2,10 @@
 // node names and transforms survive; "panels_from_mesh" fits rectangles and warns; an open mesh
 // goes through the projection's face union and agrees with the ray tracer. The files come from
 // tests/reference/make_gltf.py.
-#include "umbra/core/error.hpp"
-#include "umbra/core/mesh.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/model/mesh.hpp"
+#include "umbra/scenario/mesh_import.hpp"
+#include "umbra/scenario/scenario.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 
@@ -12,6 +13,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -222,6 +224,53 @@ TEST(PanelsFromMesh, TheGltfExampleScenarioReads) {
     EXPECT_LT((p.normal() - Vec3(0, 0, -1)).norm(), 1e-6);
   }
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+}
+
+class MeshFileErrors : public ::testing::Test {
+ protected:
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("umbra_meshfile_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  void SetUp() override { std::filesystem::create_directories(dir); }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  std::filesystem::path write(const std::string& name, const std::string& text) {
+    const auto p = dir / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+};
+
+TEST_F(MeshFileErrors, QuadsAreTriangulatedAndScaled) {
+  const auto p = write("quad.obj", "# a unit quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+  const TriangleMesh m = load_mesh(p, 2.0);
+  EXPECT_EQ(m.faces().size(), 2u);
+  double area = 0;
+  for (double a : m.face_areas()) area += a;
+  EXPECT_NEAR(area, 4.0, 1e-12);
+}
+
+TEST_F(MeshFileErrors, BadFilesAreInputErrors) {
+  EXPECT_THROW(load_mesh(dir / "missing.obj"), InputError);
+  EXPECT_THROW(load_mesh(write("empty.obj", "")), InputError);
+  EXPECT_THROW(load_mesh(write("text.obj", "this is not a mesh\n")), InputError);
+  EXPECT_THROW(load_mesh(dir), InputError);  // a folder
+  EXPECT_THROW(load_mesh(write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")), InputError);
+}
+
+TEST(MeshFromMemory, ReadsTheSameMeshAsTheFile) {
+  const std::filesystem::path file = std::filesystem::path(UMBRA_TEST_DATA_DIR) / "meshes" / "box.glb";
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto from_file = load_mesh_parts(file);
+  const auto from_memory = load_mesh_parts_from_memory(bytes, "glb", "inline");
+  ASSERT_EQ(from_file.size(), from_memory.size());
+  for (size_t i = 0; i < from_file.size(); ++i) {
+    EXPECT_EQ(from_file[i].name, from_memory[i].name);
+    EXPECT_EQ(from_file[i].mesh.vertices(), from_memory[i].mesh.vertices());
+    EXPECT_EQ(from_file[i].mesh.faces(), from_memory[i].mesh.faces());
+  }
+  EXPECT_THROW(load_mesh_parts_from_memory("", "glb", "inline"), InputError);
+  EXPECT_THROW(load_mesh_parts_from_memory("solid nothing\n", "stl", "inline"), InputError);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
-#include "umbra/core/error.hpp"
-#include "umbra/core/mesh.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/model/mesh.hpp"
 
 #include <gtest/gtest.h>
 
@@ -320,37 +320,6 @@ TEST(TriangleMesh, LocalConvexityAgreesWithTheBruteForceTest) {
   EXPECT_EQ(convex, 300);
   EXPECT_GT(dented, 300);  // the family is not all convex
   EXPECT_GT(cases, 1400);
-}
-
-class ObjImport : public ::testing::Test {
- protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("umbra_obj_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  void SetUp() override { std::filesystem::create_directories(dir); }
-  void TearDown() override { std::filesystem::remove_all(dir); }
-  std::filesystem::path write(const std::string& name, const std::string& text) {
-    const auto p = dir / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-};
-
-TEST_F(ObjImport, QuadsAreTriangulatedAndScaled) {
-  const auto p = write("quad.obj", "# a unit quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
-  const TriangleMesh m = load_obj(p, 2.0);
-  EXPECT_EQ(m.faces().size(), 2u);
-  double area = 0;
-  for (double a : m.face_areas()) area += a;
-  EXPECT_NEAR(area, 4.0, 1e-12);
-}
-
-TEST_F(ObjImport, BadFilesAreInputErrors) {
-  EXPECT_THROW(load_obj(dir / "missing.obj"), InputError);
-  EXPECT_THROW(load_obj(write("empty.obj", "")), InputError);
-  EXPECT_THROW(load_obj(write("text.obj", "this is not a mesh\n")), InputError);
-  EXPECT_THROW(load_obj(write("binary.obj", std::string("v 0 0 0\0\x01\x02", 10))), InputError);
-  EXPECT_THROW(load_obj(write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")), InputError);
 }
 
 }  // namespace

@@ -1,12 +1,12 @@
 // CCSDS OEM (502.0-B-2) reader, writer and interpolation; also the generator of the checked-in
 // example ephemeris and attitude files (examples/data): run with UMBRA_REGENERATE_EXAMPLES=1 to
 // rewrite them, otherwise the test checks that the files match what the generator makes.
-#include "umbra/core/aem.hpp"
-#include "umbra/core/attitude.hpp"
-#include "umbra/core/error.hpp"
-#include "umbra/core/oem.hpp"
-#include "umbra/core/orbit.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/flight/aem.hpp"
+#include "umbra/flight/attitude.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/flight/oem.hpp"
+#include "umbra/flight/orbit.hpp"
+#include "umbra/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
 

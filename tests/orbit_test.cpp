@@ -1,4 +1,4 @@
-#include "umbra/core/orbit.hpp"
+#include "umbra/flight/orbit.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-#include "umbra/core/power.hpp"
+#include "umbra/flight/power.hpp"
 
-#include "umbra/core/error.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
 

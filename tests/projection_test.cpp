@@ -4,7 +4,7 @@
 // steady state allocation-free; a step's cost.
 #include "umbra/projection/contour_projection_solver.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 #include "umbra/projection/clip.hpp"
 
 #include <gtest/gtest.h>

@@ -9,7 +9,7 @@
 
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

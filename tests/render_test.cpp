@@ -2,9 +2,9 @@
 // picture, the sun view against the exact projection solver within a derived pixel bound, and
 // bit-identical output for any thread count.
 
-#include "umbra/core/error.hpp"
-#include "umbra/core/scenario.hpp"
-#include "umbra/core/simulation.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
 #include "umbra/tools/cli.hpp"

@@ -1,5 +1,5 @@
-#include "umbra/core/error.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

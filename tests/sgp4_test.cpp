@@ -1,6 +1,6 @@
-#include "umbra/core/sgp4.hpp"
+#include "umbra/flight/sgp4.hpp"
 
-#include "umbra/core/tle.hpp"
+#include "umbra/flight/tle.hpp"
 
 #include <erfa.h>
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-#include "umbra/core/scenario.hpp"
-#include "umbra/core/simulation.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/projection/shadow_region.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"

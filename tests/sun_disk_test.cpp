@@ -1,11 +1,11 @@
 // The finite solar disk (issue 9, item 2): the quadrature's directions, the decorator's forwarding
 // of a point Sun, the penumbra behind a straight edge through both solvers against the analytic
 // profile of a uniform disk cut by a straight line, the scenario keys.
-#include "umbra/core/error.hpp"
-#include "umbra/core/scenario.hpp"
-#include "umbra/core/simulation.hpp"
-#include "umbra/core/sun.hpp"
-#include "umbra/core/sun_disk.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
+#include "umbra/flight/sun.hpp"
+#include "umbra/model/sun_disk.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 #include "umbra/tools/solver_factory.hpp"

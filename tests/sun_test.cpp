@@ -1,4 +1,4 @@
-#include "umbra/core/sun.hpp"
+#include "umbra/flight/sun.hpp"
 
 #include <erfa.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "umbra/core/time.hpp"
+#include "umbra/flight/time.hpp"
 
 #include <erfa.h>
 #include <gtest/gtest.h>

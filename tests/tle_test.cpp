@@ -1,10 +1,10 @@
-#include "umbra/core/tle.hpp"
+#include "umbra/flight/tle.hpp"
 
-#include "umbra/core/eclipse.hpp"
-#include "umbra/core/scenario.hpp"
-#include "umbra/core/sgp4.hpp"
-#include "umbra/core/simulation.hpp"
-#include "umbra/core/sun.hpp"
+#include "umbra/flight/eclipse.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/flight/sgp4.hpp"
+#include "umbra/scenario/simulation.hpp"
+#include "umbra/flight/sun.hpp"
 
 #include <gtest/gtest.h>
 
@@ -344,7 +344,7 @@ TEST(TleScenario, ErrorsNameTheKey) {
 
   e = scenario_error(R"({"type": "tle", "file": "nothing_here.tle", "name": "X"})");
   EXPECT_EQ(e.location(), "orbit.file");
-  EXPECT_NE(e.message().find("not found"), std::string::npos) << e.what();
+  EXPECT_NE(e.message().find("no such TLE file"), std::string::npos) << e.what();
 
   e = scenario_error(R"({"type": "tle", "line1": "x", "line2": "y", "lines": 2})");
   EXPECT_EQ(e.location(), "orbit.lines");  // stray key, with the closest allowed one suggested

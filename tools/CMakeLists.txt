@@ -3,7 +3,7 @@
 umbra_add_library(NAME tools
   SRCS src/cli.cpp src/solver_factory.cpp src/result_json.cpp src/mask_writer.cpp src/run_outputs.cpp src/compare.cpp
        src/render_command.cpp src/report.cpp
-  DEPS umbra::core
+  DEPS umbra::scenario
   PRIVATE_DEPS umbra::raytrace umbra::projection CLI11::CLI11 nlohmann_json::nlohmann_json
                PkgConfig::OIIO TBB::tbb)
 

@@ -15,7 +15,7 @@ packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libeigen3-dev libopenimageio-dev
   libgtest-dev libgmock-dev libbenchmark-dev liberfa-dev libcli11-dev nlohmann-json3-dev
-  libpolyclipping-dev libtinyobjloader-dev libassimp-dev
+  libpolyclipping-dev libassimp-dev
   python3-matplotlib python3-sgp4
 )
 # The test mode also opens the HTML report in a real headless browser (tests/report_test.sh), and

@@ -1,6 +1,6 @@
 #include "umbra/projection/cell_coverage.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <algorithm>
 #include <cmath>

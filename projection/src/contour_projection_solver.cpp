@@ -1,6 +1,6 @@
 #include "umbra/projection/contour_projection_solver.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 #include "umbra/projection/cell_coverage.hpp"
 #include "umbra/projection/clip.hpp"
 #include "umbra/projection/polygon_union.hpp"

@@ -1,6 +1,6 @@
 #include "umbra/projection/polygon_union.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <polyclipping/clipper.hpp>
 

@@ -2,7 +2,7 @@
 
 #include "internal/embree_handles.hpp"
 #include "internal/spacecraft_geometry.hpp"
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <embree3/rtcore.h>
 #if defined(__SSE2__)
@@ -57,7 +57,7 @@ constexpr int lane_j(int lane) { return lane / kTileSide; }
 constexpr double kOriginOffsetRel = 1e-5;
 
 // Largest k the kernel accepts: a tile's 16 k^2 sample counts must fit an int with room to spare.
-// The scenario parser enforces the user-facing limit (ScenarioLimits::kMaxSamplesPerCell, 16); this
+// The scenario parser enforces the user-facing limit (Limits::kMaxSamplesPerCell, 16); this
 // one only guards the arithmetic, and keeps the raytrace module free of the scenario header.
 constexpr int kMaxSamplesPerCell = 256;
 // Adaptive lattice pitch limits [cells]; the pitch is a multiple of the tile side so that a block

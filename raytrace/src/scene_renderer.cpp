@@ -2,7 +2,7 @@
 
 #include "internal/embree_handles.hpp"
 #include "internal/spacecraft_geometry.hpp"
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>

@@ -2,8 +2,8 @@
 // what it accepts must survive its own writer: parse_aem(write_aem(x)) is accepted too.
 #include "fuzz_entry_points.hpp"
 
-#include "umbra/core/error.hpp"
-#include "umbra/core/aem.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/flight/aem.hpp"
 
 #include <stdexcept>
 #include <string>

@@ -13,8 +13,8 @@ namespace umbra::fuzz {
 
 /// umbra::parse_scenario on the bytes as JSON text; relative mesh paths resolve in an empty folder.
 void scenario(const uint8_t* data, size_t size);
-/// umbra::load_obj on the bytes written to a temporary file.
-void obj(const uint8_t* data, size_t size);
+/// umbra::load_mesh_parts_from_memory (Assimp) on the bytes; the first byte picks the format.
+void mesh(const uint8_t* data, size_t size);
 /// Random polygons from the bytes through the 2D clipping core, checked against Clipper 6.
 /// Throws std::logic_error when a property fails (so both harnesses report it).
 void clip(const uint8_t* data, size_t size);

@@ -2,8 +2,8 @@
 // what it accepts must survive its own writer: parse_oem(write_oem(x)) is accepted too.
 #include "fuzz_entry_points.hpp"
 
-#include "umbra/core/error.hpp"
-#include "umbra/core/oem.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/flight/oem.hpp"
 
 #include <stdexcept>
 #include <string>

@@ -1,8 +1,8 @@
 // libFuzzer target: the scenario parser on arbitrary bytes must only ever throw InputError.
 #include "fuzz_entry_points.hpp"
 
-#include "umbra/core/error.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/scenario/scenario.hpp"
 
 #include <filesystem>
 #include <string_view>

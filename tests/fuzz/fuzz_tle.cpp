@@ -2,8 +2,8 @@
 // is one); with and without checksum verification, so mutations get past the checksum.
 #include "fuzz_entry_points.hpp"
 
-#include "umbra/core/error.hpp"
-#include "umbra/core/tle.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/flight/tle.hpp"
 
 #include <string_view>
 

@@ -1,14 +1,14 @@
 #include "umbra/tools/cli.hpp"
 
-#include "umbra/core/error.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/scenario/scenario.hpp"
 #include "umbra/tools/compare.hpp"
 #include "umbra/tools/mask_writer.hpp"
 #include "umbra/tools/render_command.hpp"
 #include "umbra/tools/report.hpp"
 #include "umbra/tools/result_json.hpp"
 #include "umbra/tools/run_outputs.hpp"
-#include "umbra/core/simulation.hpp"
+#include "umbra/scenario/simulation.hpp"
 #include "umbra/tools/solver_factory.hpp"
 
 #include <CLI/CLI.hpp>

@@ -1,6 +1,6 @@
 #include "umbra/tools/render_command.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/tools/mask_writer.hpp"
 #include "umbra/tools/solver_factory.hpp"

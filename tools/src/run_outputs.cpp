@@ -1,7 +1,7 @@
 #include "umbra/tools/run_outputs.hpp"
 
-#include "umbra/core/error.hpp"
-#include "umbra/core/orbit.hpp"
+#include "umbra/model/error.hpp"
+#include "umbra/flight/orbit.hpp"
 #include "umbra/tools/mask_writer.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 #include "umbra/tools/solver_factory.hpp"
 
-#include "umbra/core/sun_disk.hpp"
+#include "umbra/model/sun_disk.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 

@@ -1,6 +1,6 @@
 #include "internal/embree_handles.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 namespace umbra::raytrace_internal {
 

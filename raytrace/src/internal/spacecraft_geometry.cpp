@@ -1,6 +1,6 @@
 #include "internal/spacecraft_geometry.hpp"
 
-#include "umbra/core/error.hpp"
+#include "umbra/model/error.hpp"
 
 #include <algorithm>
 #include <array>

@@ -6,7 +6,7 @@
 // spacecraft's size however far from the origin the model was built.
 
 #include "internal/embree_handles.hpp"
-#include "umbra/core/spacecraft.hpp"
+#include "umbra/model/spacecraft.hpp"
 
 namespace umbra::raytrace_internal {
 

@@ -3,7 +3,7 @@
 // that a shadow region covers, at a cost that grows with the cells the shadow's boundary crosses
 // (about M + N for a compact shadow) plus one pass over the grid, not with M x N polygon clips.
 
-#include "umbra/core/geometry.hpp"
+#include "umbra/model/geometry.hpp"
 
 #include <span>
 #include <vector>

@@ -17,7 +17,7 @@
 // solver's steady state does not allocate. Coordinates are any consistent 2D frame; the solver
 // uses the panel's (s, t) in metres.
 
-#include "umbra/core/geometry.hpp"
+#include "umbra/model/geometry.hpp"
 
 #include <span>
 #include <vector>

@@ -9,8 +9,8 @@
 // Dependencies stay behind this wall: the header includes no Clipper or Boost header and
 // umbra_projection links them PRIVATE.
 
-#include "umbra/core/illumination.hpp"
-#include "umbra/core/spacecraft.hpp"
+#include "umbra/model/illumination.hpp"
+#include "umbra/model/spacecraft.hpp"
 #include "umbra/projection/shadow_region.hpp"
 
 #include <iosfwd>

@@ -3,8 +3,8 @@
 // output of the contour projection that the per-cell rasteriser, the CLI's raster-error bound and
 // the renderer's outline all read.
 
-#include "umbra/core/geometry.hpp"
-#include "umbra/core/spacecraft.hpp"
+#include "umbra/model/geometry.hpp"
+#include "umbra/model/spacecraft.hpp"
 
 #include <array>
 #include <iosfwd>

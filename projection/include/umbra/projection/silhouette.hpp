@@ -2,8 +2,8 @@
 // Paper step 3: the silhouette ("maximum outer contour edges", ContEdge) of a mesh seen from the Sun,
 // as closed, oriented loops of mesh vertices.
 
-#include "umbra/core/geometry.hpp"
-#include "umbra/core/mesh.hpp"
+#include "umbra/model/geometry.hpp"
+#include "umbra/model/mesh.hpp"
 
 #include <iosfwd>
 #include <span>

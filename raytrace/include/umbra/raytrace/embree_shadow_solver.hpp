@@ -4,8 +4,8 @@
 // ray escapes. Embree stays behind this module's wall: this header does not include
 // <embree3/rtcore.h> (the Embree objects live behind a pimpl) and umbra_raytrace links it PRIVATE.
 
-#include "umbra/core/illumination.hpp"
-#include "umbra/core/spacecraft.hpp"
+#include "umbra/model/illumination.hpp"
+#include "umbra/model/spacecraft.hpp"
 
 #include <iosfwd>
 #include <memory>
@@ -17,7 +17,7 @@ namespace umbra {
 struct RaytraceOptions {
   /// k: each cell is sampled by k x k rays at the centres of a k x k sub-grid (stratified), and its
   /// lit fraction is (unblocked rays) / k^2. At least 1; scenario files allow up to
-  /// ScenarioLimits::kMaxSamplesPerCell, the solver itself up to 256.
+  /// Limits::kMaxSamplesPerCell, the solver itself up to 256.
   int samples_per_cell = 1;
   /// Trace 16-ray packets with rtcOccluded16 (fast). false traces exactly the same rays one at a
   /// time with rtcOccluded1, as a reference for tests.

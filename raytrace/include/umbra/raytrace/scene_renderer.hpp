@@ -5,8 +5,8 @@
 // solver), and each panel's lit face coloured by its cells' lit fractions from a solver result.
 // Embree stays behind the module's wall: this header includes no Embree header.
 
-#include "umbra/core/illumination.hpp"
-#include "umbra/core/spacecraft.hpp"
+#include "umbra/model/illumination.hpp"
+#include "umbra/model/spacecraft.hpp"
 
 #include <cstdint>
 #include <iosfwd>

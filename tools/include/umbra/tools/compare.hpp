@@ -3,8 +3,8 @@
 // solver is exact; the ray tracer samples cells, so the two may differ by at most the raster bound
 // of the ray grid (core's raster_lit_fraction_bound, from the exact shadow boundary).
 
-#include "umbra/core/illumination.hpp"
-#include "umbra/core/spacecraft.hpp"
+#include "umbra/model/illumination.hpp"
+#include "umbra/model/spacecraft.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 

@@ -2,7 +2,7 @@
 // Shadow-mask images through OpenImageIO: one PNG (8-bit, white = lit) and one EXR (float lit
 // fraction) per panel, M pixels wide and N high, pixel (i, j) = cell (i, j), j = 0 the top row.
 
-#include "umbra/core/illumination.hpp"
+#include "umbra/model/illumination.hpp"
 
 #include <filesystem>
 #include <stdexcept>

@@ -4,8 +4,8 @@
 // outputs reuse: image writing, a built-in 5 x 7 bitmap font (no font library, no font files, so a
 // picture's text is the same on every machine), and the render of one step for the run report.
 
-#include "umbra/core/scenario.hpp"
-#include "umbra/core/simulation.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
 
 #include <array>

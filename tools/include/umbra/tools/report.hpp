@@ -4,7 +4,7 @@
 // fraction, and the render and shadow masks at the worst-shadowed step. Every image is embedded as
 // a base64 data URI and nothing is fetched, so the page reads the same offline and when mailed.
 
-#include "umbra/core/scenario.hpp"
+#include "umbra/scenario/scenario.hpp"
 #include "umbra/tools/run_outputs.hpp"
 
 #include <nlohmann/json_fwd.hpp>

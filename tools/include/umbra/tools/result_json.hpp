@@ -1,7 +1,7 @@
 #pragma once
 // The JSON form of a solver step, as printed by `umbra snapshot`.
 
-#include "umbra/core/illumination.hpp"
+#include "umbra/model/illumination.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 

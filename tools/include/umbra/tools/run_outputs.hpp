@@ -8,8 +8,8 @@
 // text is parsed back), so a resumed run rebuilds them from the partial file bit for bit and its
 // summary.json equals an uninterrupted run's.
 
-#include "umbra/core/scenario.hpp"
-#include "umbra/core/simulation.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 

@@ -1,8 +1,8 @@
 #pragma once
 // The one place that knows every ShadowSolver implementation; callers pick one by method name.
 
-#include "umbra/core/illumination.hpp"
-#include "umbra/core/scenario.hpp"
+#include "umbra/model/illumination.hpp"
+#include "umbra/scenario/scenario.hpp"
 
 #include <memory>
 #include <string_view>

@@ -1,0 +1,92 @@
+#pragma once
+// Body attitude laws and panel steering laws. Attitude turns inertial (GCRF) vectors into the body
+// frame; steering then sets each panel's hinge angle(s) from the body-frame Sun direction, and
+// moves the panel rigidly before a solver sees it (the body's BVH and adjacency stay as built).
+
+#include "umbra/model/geometry.hpp"
+#include "umbra/model/spacecraft.hpp"
+#include "umbra/flight/time.hpp"
+
+#include <iosfwd>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace umbra {
+
+/// Quaternion from scalar-first components [w, x, y, z] (the scenario's convention), normalised.
+Eigen::Quaterniond quaternion_from_wxyz(double w, double x, double y, double z);
+
+/// An attitude given as a table over time (a CCSDS AEM file, ...): q_body_gcrf at any instant of
+/// its span, interpolated by the implementation.
+class AttitudeHistory {
+ public:
+  virtual ~AttitudeHistory() = default;
+  virtual Eigen::Quaterniond q_body_gcrf(const Epoch& t) const = 0;
+  virtual TimeSpan valid_span() const = 0;
+};
+
+/// How the body is oriented. q_body_gcrf rotates GCRF components into body components:
+/// v_body = q_body_gcrf * v_gcrf (a passive frame change, written as Eigen's active rotation).
+struct AttitudeLaw {
+  enum class Type { inertial, nadir, sun, history };
+  Type type = Type::inertial;
+  Eigen::Quaterniond q_body_gcrf = Eigen::Quaterniond::Identity();  ///< inertial only
+  /// sun: the body axis that points at the Sun, and a second body axis brought as close as
+  /// possible to `secondary_target_gcrf` (default: the orbit normal when an orbit is known, else
+  /// GCRF +Z).
+  Vec3 sun_axis_body = Vec3::UnitX();
+  Vec3 secondary_axis_body = Vec3::UnitZ();
+  enum class Secondary { orbit_normal, north };
+  Secondary secondary = Secondary::orbit_normal;
+  std::shared_ptr<const AttitudeHistory> history;  ///< history only
+
+  /// The rotation GCRF -> body at one instant, from the spacecraft state and the unit Sun vector.
+  /// nadir (LVLH): +Z toward the Earth's centre, +Y against the orbit angular momentum, +X = Y x Z
+  /// (along the velocity for a circular orbit).
+  Eigen::Quaterniond q_body_gcrf_at(const Epoch& t, const Vec3& r_m, const Vec3& v_mps, const Vec3& sun_gcrf_unit) const;
+};
+
+/// Rotation that takes body axis `a` onto `target` and brings body axis `b` as close as possible to
+/// `target2` (the classic two-vector "triad" construction). a and b must not be parallel; if target
+/// and target2 are parallel, any perpendicular is used for the second.
+Mat3 align_two_axes(const Vec3& a, const Vec3& target, const Vec3& b, const Vec3& target2);
+
+/// A panel's steering law. Angles are radians about right-handed axes.
+struct Steering {
+  enum class Type { fixed, single_axis, two_axis };
+  Type type = Type::fixed;
+  Vec3 axis_body = Vec3::UnitY();    ///< hinge axis (single_axis) / outer axis (two_axis), unit
+  Vec3 hinge_m = Vec3::Zero();       ///< a point on the hinge axis, body frame [m]
+  Vec3 axis2_panel = Vec3::UnitX();  ///< two_axis: inner axis at zero outer angle, unit, _|_ axis
+  double min_rad = -std::numbers::pi;  ///< angle limits; [-pi, pi] means free
+  double max_rad = std::numbers::pi;
+  double min2_rad = -std::numbers::pi;
+  double max2_rad = std::numbers::pi;
+  /// Largest angle change per second [rad/s]; infinity means none. With a limit the angle at a
+  /// step depends on the previous one, so a run steers sequentially before it solves in parallel.
+  double max_rate_rad_s = std::numeric_limits<double>::infinity();
+
+  bool free() const;
+  bool rate_limited() const { return std::isfinite(max_rate_rad_s); }
+};
+
+/// Hinge angles of one panel at one step (the second only for two_axis).
+struct HingeAngles {
+  double angle_rad = 0;
+  double angle2_rad = 0;
+};
+
+/// The angles that maximise dot(n, sun) for the panel's steering law within its limits, starting
+/// from `previous` and moving at most `max_step_rad` (infinity for none). fixed: zeros.
+HingeAngles steer(const Panel& panel, const Steering& steering, const Vec3& sun_body, const HingeAngles& previous,
+                  double max_step_rad = std::numeric_limits<double>::infinity());
+
+/// The rigid pose that turns the scenario panel to the given hinge angles.
+Eigen::Isometry3d steering_pose(const Steering& steering, const HingeAngles& angles);
+
+std::ostream& operator<<(std::ostream& os, const Steering& steering);
+
+}  // namespace umbra

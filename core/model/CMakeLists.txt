@@ -1,0 +1,6 @@
+# umbra::model: what a spacecraft is and what lights it. Eigen only, so the solvers that build on
+# it (raytrace, projection) link nothing else of ours.
+umbra_add_library(NAME model
+  SRCS src/geometry.cpp src/error.cpp src/mesh.cpp src/spacecraft.cpp src/illumination.cpp src/sun_disk.cpp
+       src/text_file.cpp
+  DEPS Eigen3::Eigen)

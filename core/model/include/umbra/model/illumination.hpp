@@ -1,0 +1,91 @@
+#pragma once
+// Result types and the ShadowSolver interface that both algorithms implement, so every caller
+// (CLI, tests, benchmarks, image export) can switch algorithms and compare them on identical input.
+
+#include "umbra/model/geometry.hpp"
+#include "umbra/model/spacecraft.hpp"
+
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace umbra {
+
+/// Everything that changes from one time step to the next, expressed in the body frame.
+struct BodyFrameState {
+  Vec3 sun_body = Vec3::UnitZ();  ///< unit vector from the spacecraft toward the Sun, body frame
+  double sunlit_fraction = 1.0;   ///< fraction of the solar disk not hidden by the Earth, [0, 1]
+  /// Angular radius of the solar disk [rad]. 0 is the paper's point Sun (parallel rays), which
+  /// every solver assumes; SunDiskSolver (sun_disk.hpp) turns a positive value into a penumbra.
+  double sun_angular_radius_rad = 0.0;
+  /// Current pose of each panel relative to its scenario pose (steering). Empty: all identity.
+  std::vector<Eigen::Isometry3d> panel_poses;
+};
+
+/// The paper's panel outputs, eq. (5)-(7), plus incidence and per-cell detail.
+struct PanelIllumination {
+  std::string name;
+  double area_m2 = 0;         ///< P_a: panel area [m^2]
+  double shadow_area_m2 = 0;  ///< S_a: area not reached by sunlight [m^2]
+  double lit_area_m2 = 0;     ///< I_a = P_a - S_a [m^2]
+  double lit_fraction = 0;    ///< I_r = I_a / P_a, in [0, 1]
+  double incidence_rad = 0;   ///< angle between the Sun and the lit-face normal, [0, pi]
+  int cells_u = 0;            ///< M
+  int cells_v = 0;            ///< N
+  /// Lit fraction of each cell in [0, 1], index j*M + i; empty when per-cell detail was not asked.
+  std::vector<double> cell_lit_fraction;
+};
+
+/// One solver step's result: every panel of the spacecraft, in scenario order.
+struct Illumination {
+  Vec3 sun_body = Vec3::UnitZ();
+  double sunlit_fraction = 1.0;
+  std::vector<PanelIllumination> panels;
+};
+
+struct SolveOptions {
+  bool cells = true;  ///< fill cell_lit_fraction
+};
+
+/// A shadow algorithm bound to one spacecraft. Implementations build their acceleration data
+/// (BVH, edge adjacency) once in the constructor; solve() is then called once per time step and
+/// must not rebuild it. solve() parallelises internally and may update per-step state (panel poses
+/// in a BVH), so one solver is not called from several threads at once; use one solver per thread.
+class ShadowSolver {
+ public:
+  virtual ~ShadowSolver() = default;
+  /// Short method name as used in scenario files and on the command line (`raytrace`, ...).
+  virtual std::string_view method() const = 0;
+  /// Solves one step into `out` (its buffers are reused across calls to avoid reallocation).
+  virtual void solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) = 0;
+
+  Illumination solve(const BodyFrameState& state, const SolveOptions& options = {}) {
+    Illumination out;
+    solve(state, options, out);
+    return out;
+  }
+};
+
+/// Fills the fields common to every solver for a panel (area, incidence, grid size) and decides
+/// the trivial case: returns false when the Sun is behind the panel or in its plane (or the
+/// spacecraft is fully eclipsed), in which case the panel is set entirely dark and the solver has
+/// nothing more to do.
+bool prepare_panel_result(const Panel& panel, const BodyFrameState& state, const SolveOptions& options,
+                          PanelIllumination& out);
+
+/// Sets the totals from the shadow area, clamped into [0, P_a] so rounding never leaks outside.
+void finish_panel_result(double shadow_area_m2, PanelIllumination& out);
+
+/// Upper bound on |lit_fraction(raster) - lit_fraction(exact)| for a panel sampled at the centres
+/// of a (k*M) x (k*N) grid, given the exact shadow boundary inside the panel as 2D segments in
+/// panel coordinates [m]. A sample can be wrong only in a sub-cell the boundary passes through, and
+/// a straight segment of extent (du, dv) passes through at most du/hu + dv/hv + 3 sub-cells of a
+/// grid of pitch (hu, hv); the bound sums that over the boundary, times the sub-cell area. It
+/// shrinks like 1/M as the grid is refined.
+double raster_lit_fraction_bound(const Panel& panel, int samples_per_cell,
+                                 const std::vector<std::array<Vec2, 2>>& boundary_segments);
+
+std::ostream& operator<<(std::ostream& os, const PanelIllumination& result);
+
+}  // namespace umbra

@@ -1,0 +1,62 @@
+#pragma once
+// The spacecraft in its body frame: rigid body parts (meshes) and flat rectangular solar panels.
+
+#include "umbra/model/geometry.hpp"
+#include "umbra/model/mesh.hpp"
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace umbra {
+
+/// A rectangular solar panel in the body frame, divided into an M x N grid of cells.
+///
+/// The panel spans origin + s*u + t*v for s in [0, length_m], t in [0, width_m]. Its lit face is
+/// the side its normal n = u x v points to. Cell (i, j) covers s in [i, i+1] * length_m / M and
+/// t in [j, j+1] * width_m / N; results store cell (i, j) at index j*M + i.
+struct Panel {
+  std::string name;
+  Vec3 origin_m = Vec3::Zero();  ///< corner at (s, t) = (0, 0) [m], body frame
+  Vec3 u = Vec3::UnitX();        ///< unit edge direction along the length
+  Vec3 v = Vec3::UnitY();        ///< unit edge direction along the width, orthogonal to u
+  double length_m = 1.0;         ///< extent along u [m]
+  double width_m = 1.0;          ///< extent along v [m]
+  int cells_u = 1;               ///< M: cells along u
+  int cells_v = 1;               ///< N: cells along v
+
+  Vec3 normal() const { return u.cross(v); }
+  double area_m2() const { return length_m * width_m; }
+  int cell_count() const { return cells_u * cells_v; }
+  double cell_length_m() const { return length_m / cells_u; }
+  double cell_width_m() const { return width_m / cells_v; }
+  /// The body-frame point at panel coordinates (s, t) [m].
+  Vec3 point(double s, double t) const { return origin_m + s * u + t * v; }
+  /// Panel coordinates (s, t) of a body-frame point projected orthogonally onto the panel plane.
+  Vec2 coordinates(const Vec3& p) const { return {(p - origin_m).dot(u), (p - origin_m).dot(v)}; }
+  /// The four corners, counter-clockwise seen from the lit side.
+  std::array<Vec3, 4> corners() const;
+  /// The same panel moved rigidly (for steering): pose maps the scenario pose to the current one.
+  Panel transformed(const Eigen::Isometry3d& pose) const;
+};
+
+/// One rigid part of the body (a box, inline triangles or a mesh file), kept apart so that
+/// per-part properties (convexity, closedness) can be decided once.
+struct BodyPart {
+  std::string label;  ///< the part's `name` in the scenario, or `part<i>`
+  TriangleMesh mesh;
+};
+
+struct Spacecraft {
+  std::vector<BodyPart> parts;
+  std::vector<Panel> panels;
+
+  /// All parts merged into one mesh (the occluder set).
+  TriangleMesh merged_body() const;
+  /// Bounding box of the body parts and the panels together.
+  Eigen::AlignedBox3d bounds() const;
+};
+
+std::ostream& operator<<(std::ostream& os, const Panel& panel);
+
+}  // namespace umbra

@@ -1,0 +1,59 @@
+#include "umbra/model/illumination.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+namespace umbra {
+
+bool prepare_panel_result(const Panel& panel, const BodyFrameState& state, const SolveOptions& options,
+                          PanelIllumination& out) {
+  out.name = panel.name;
+  out.area_m2 = panel.area_m2();
+  out.cells_u = panel.cells_u;
+  out.cells_v = panel.cells_v;
+  out.incidence_rad = angle_between(panel.normal(), state.sun_body);
+  if (options.cells) {
+    out.cell_lit_fraction.resize(static_cast<size_t>(panel.cell_count()));
+  } else {
+    out.cell_lit_fraction.clear();
+  }
+  // The paper's I_a = P_a - S_a: with the Sun behind the panel or exactly in its plane no light
+  // reaches the lit face, so the whole panel counts as shadow. Likewise in full Earth eclipse.
+  const bool sun_in_front = panel.normal().dot(state.sun_body) > 0.0;
+  if (!sun_in_front || !(state.sunlit_fraction > 0.0)) {
+    std::fill(out.cell_lit_fraction.begin(), out.cell_lit_fraction.end(), 0.0);
+    finish_panel_result(out.area_m2, out);
+    return false;
+  }
+  return true;
+}
+
+void finish_panel_result(double shadow_area_m2, PanelIllumination& out) {
+  out.shadow_area_m2 = std::clamp(shadow_area_m2, 0.0, out.area_m2);
+  out.lit_area_m2 = out.area_m2 - out.shadow_area_m2;
+  out.lit_fraction = out.area_m2 > 0 ? std::clamp(out.lit_area_m2 / out.area_m2, 0.0, 1.0) : 0.0;
+}
+
+double raster_lit_fraction_bound(const Panel& panel, int samples_per_cell,
+                                 const std::vector<std::array<Vec2, 2>>& boundary_segments) {
+  const double hu = panel.cell_length_m() / samples_per_cell;
+  const double hv = panel.cell_width_m() / samples_per_cell;
+  double subcells = 0.0;
+  for (const auto& seg : boundary_segments) {
+    const Vec2 d = (seg[1] - seg[0]).cwiseAbs();
+    // A segment meets at most du/hu + 1 vertical and dv/hv + 1 horizontal grid lines, so it visits
+    // at most du/hu + dv/hv + 3 sub-cells.
+    subcells += d.x() / hu + d.y() / hv + 3.0;
+  }
+  const double total = static_cast<double>(panel.cell_count()) * samples_per_cell * samples_per_cell;
+  return std::min(1.0, subcells / total);
+}
+
+std::ostream& operator<<(std::ostream& os, const PanelIllumination& r) {
+  return os << "PanelIllumination{" << r.name << ", P_a=" << r.area_m2 << ", S_a=" << r.shadow_area_m2
+            << ", I_a=" << r.lit_area_m2 << ", I_r=" << r.lit_fraction << ", incidence=" << r.incidence_rad * kRadToDeg
+            << " deg, cells " << r.cells_u << " x " << r.cells_v << "}";
+}
+
+}  // namespace umbra

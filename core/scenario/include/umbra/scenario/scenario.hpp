@@ -1,0 +1,99 @@
+#pragma once
+// The scenario file: JSON, SI units, angles in degrees. parse_scenario() validates every key where
+// it enters and throws InputError naming the file and the key path (`panels[0].cells[1]`), so
+// nothing downstream has to re-check user input.
+
+#include "umbra/flight/attitude.hpp"
+#include "umbra/flight/eclipse.hpp"
+#include "umbra/model/geometry.hpp"
+#include "umbra/model/limits.hpp"
+#include "umbra/flight/orbit.hpp"
+#include "umbra/flight/power.hpp"
+#include "umbra/model/spacecraft.hpp"
+#include "umbra/flight/time.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace umbra {
+
+
+struct SunConfig {
+  /// `fixed`: the Sun is given in the body frame and nothing moves (no epoch or orbit needed);
+  /// `paper` / `precise`: a SunModel (sun.hpp) evaluated at each step's epoch.
+  std::string model = "fixed";
+  Vec3 direction_body = Vec3::UnitZ();  ///< fixed only: unit vector toward the Sun, body frame
+};
+
+struct SolverConfig {
+  std::string method = "raytrace";  ///< `raytrace` or `projection`
+  int samples_per_cell = 1;         ///< k: k x k stratified ray samples per cell (ray tracing)
+  bool adaptive = false;            ///< ray tracing: coarse lattice first, refine where it disagrees
+  int adaptive_spacing = 8;         ///< lattice pitch [cells], a multiple of 4
+  /// The Sun as a disk of its true angular radius (SunDiskSolver, sun_disk.hpp) instead of the
+  /// paper's parallel rays: penumbrae, at sun_disk_samples solves per step.
+  bool sun_disk = false;
+  int sun_disk_samples = 64;        ///< D directions over the disk, 1 ... kMaxSunDiskSamples
+  std::uint64_t sun_disk_seed = 0;  ///< jitter of the directions
+};
+
+/// One spacecraft of the scenario: its rigid body and panels, how it flies and how it points.
+struct SpacecraftConfig {
+  std::string name;
+  Spacecraft spacecraft;
+  std::vector<Steering> steering;             ///< one per panel, in panel order
+  std::optional<KeplerianElements> orbit;     ///< a `keplerian` orbit's elements at the epoch
+  bool j2 = false;                            ///< J2 secular drift of the Keplerian orbit
+  /// The trajectory, built once when the scenario is read (Keplerian, TLE, ephemeris file);
+  /// required unless the Sun is `fixed`. Shared and immutable: every worker thread reads it.
+  std::shared_ptr<const Propagator> propagator;
+  AttitudeLaw attitude;                       ///< default nadir (LVLH)
+  std::vector<std::string> steering_keys;     ///< key path of each panel (for messages)
+  /// Electrical layout of panel i (its "electrical" key) at index i; shorter than the panels, or
+  /// an empty entry, when a panel has none (then no power is computed for it). Use electrical_of().
+  std::vector<std::optional<PanelElectrical>> electrical;
+  const PanelElectrical* electrical_of(size_t panel) const {
+    return panel < electrical.size() && electrical[panel] ? &*electrical[panel] : nullptr;
+  }
+  std::string key_path;                       ///< "" (top level) or "spacecraft[i]", for messages
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;  ///< file the scenario came from, or `<default scenario>`
+  std::optional<Epoch> epoch;  ///< start of the run; required unless the Sun is `fixed`
+  double duration_s = 0.0;     ///< span of the run [s]; 0 is a single step
+  double step_s = 60.0;        ///< time step [s]
+  SunConfig sun;
+  EclipseOptions eclipse;
+  SolverConfig solver;
+  std::vector<SpacecraftConfig> spacecraft;  ///< at least one
+  std::vector<std::string> warnings;         ///< non-fatal findings (dropped degenerate triangles, ...)
+
+  /// Number of time steps: floor(duration / step) + 1.
+  long long step_count() const;
+  /// Index of the spacecraft called `name`; throws InputError naming the scenario if none is.
+  size_t spacecraft_index(const std::string& name) const;
+};
+
+/// Parses and validates scenario JSON. `source` names the input in error messages; relative mesh
+/// paths resolve against `base_dir`.
+Scenario parse_scenario(std::string_view json_text, const std::string& source,
+                        const std::filesystem::path& base_dir);
+
+/// Reads a scenario file (size-limited) and parses it.
+Scenario load_scenario(const std::filesystem::path& file);
+
+/// The embedded default scenario as JSON text: a nadir-pointing box bus with two Sun-tracking
+/// wings in a sun-synchronous orbit, over one orbit, where the bus shadows the root of one wing.
+std::string_view default_scenario_json();
+
+/// The default scenario, parsed.
+Scenario default_scenario();
+
+}  // namespace umbra

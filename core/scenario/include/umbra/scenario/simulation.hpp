@@ -1,0 +1,116 @@
+#pragma once
+// The time loop: epoch -> Sun (SunModel) and spacecraft state (Propagator) -> Earth eclipse ->
+// attitude -> Sun in the body frame -> panel steering -> ShadowSolver -> rows. Steps are
+// independent (unless a panel's slew rate is limited, which only makes the cheap steering pass
+// sequential), so they are solved in parallel batches and handed to the sink in time order.
+
+#include "umbra/model/illumination.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/flight/sun.hpp"
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace umbra {
+
+/// Everything about one spacecraft at one step except the solver's result.
+struct StepState {
+  long long index = 0;
+  Epoch t;
+  double t_s = 0;                          ///< seconds since the scenario epoch
+  Vec3 sun_gcrf = Vec3::UnitX();           ///< unit vector Earth centre -> Sun, GCRF (fixed Sun: NaN-free zero)
+  double sun_distance_m = kAstronomicalUnit_m;  ///< spacecraft -> Sun distance [m]
+  StateVector sc_gcrf;                     ///< spacecraft position and velocity, GCRF (zero for a fixed Sun)
+  Eigen::Quaterniond q_body_gcrf = Eigen::Quaterniond::Identity();
+  std::vector<HingeAngles> hinges;         ///< per panel
+  BodyFrameState body;                     ///< what the solver sees: sun_body, sunlit fraction, poses
+  /// Per panel, filled by run_simulation after the solve for panels with an electrical layout
+  /// (empty optional otherwise): the power at the operating point and with the lit area spread
+  /// evenly (PanelPowerModel::evaluate / evaluate_ideal).
+  std::vector<std::optional<PanelPower>> power;
+  std::vector<std::optional<PanelPower>> power_ideal;
+};
+
+/// Irradiance on a plane facing the Sun at the state's Sun distance, before any shadow or
+/// eclipse [W/m^2]: kSolarFluxAt1Au_W_m2 scaled by the inverse square of the distance in au.
+double solar_flux_w_m2(const StepState& state);
+
+/// The geometry of one spacecraft over the run: builds its SunModel and Propagator once.
+class SpacecraftTimeline {
+ public:
+  SpacecraftTimeline(const Scenario& scenario, size_t spacecraft_index);
+
+  long long step_count() const { return steps_; }
+  /// True when some panel's slew rate is limited, so step k needs step k-1's hinge angles.
+  bool sequential_steering() const { return sequential_; }
+  /// The state at step k; `previous` holds step k-1's hinge angles (empty for the first step or
+  /// when steering is not rate-limited).
+  StepState state(long long k, const std::vector<HingeAngles>& previous) const;
+  /// The state at any instant (for snapshots); index is -1.
+  StepState state_at(const Epoch& t, const std::vector<HingeAngles>& previous = {}) const;
+  /// The scenario epoch, or J2000 for a fixed-Sun scenario that has none.
+  Epoch start() const;
+
+ private:
+  const Scenario* scenario_;
+  const SpacecraftConfig* config_;
+  StepState evaluate(const Epoch& t, double t_s, const std::vector<HingeAngles>& previous) const;
+  std::unique_ptr<SunModel> sun_;
+  std::shared_ptr<const Propagator> propagator_;
+  long long steps_ = 1;
+  bool sequential_ = false;
+};
+
+/// The penumbra rule: the lit area (and every cell's lit fraction) scales by the fraction of the
+/// solar disk that the Earth leaves visible. Full eclipse is already dark from the solver.
+void apply_sunlit_fraction(double sunlit_fraction, Illumination& result);
+
+/// Receives the results in time order, spacecraft by spacecraft within a step.
+class StepSink {
+ public:
+  virtual ~StepSink() = default;
+  virtual void write(size_t spacecraft_index, const StepState& state, const Illumination& result) = 0;
+};
+
+using SolverFactory = std::function<std::unique_ptr<ShadowSolver>(const Spacecraft&)>;
+
+struct RunOptions {
+  SolveOptions solve{false};  ///< per-cell results only when asked (a year of masks is large)
+  int batch_steps = 256;      ///< steps solved in parallel before they are written
+  long long first_step = 0;   ///< resume: steps before this were written by an earlier run
+  /// Checked between batches: when it becomes true the run stops after the batch in hand
+  /// (Ctrl-C). May be null.
+  const std::atomic<bool>* cancel = nullptr;
+  /// Called after each batch with (steps done, steps in all); may be empty.
+  std::function<void(long long, long long)> progress;
+  /// Electrical power of the panels with a layout: evaluated on the worker threads right after
+  /// each solve, into StepState::power (needs solve.cells for exact mismatch; without cells the
+  /// panel's lit fraction is spread evenly). `power_strings` adds every string's operating point.
+  bool power = true;
+  bool power_strings = false;
+};
+
+/// Runs every spacecraft of the scenario over its span and returns the number of steps written
+/// (fewer than step_count() only when cancelled). Memory: one batch of results plus one solver per
+/// spacecraft per worker thread, independent of the run's length.
+long long run_simulation(const Scenario& scenario, const SolverFactory& make_solver, StepSink& sink,
+                    const RunOptions& options = {});
+
+/// Faces of one body part that share a plane orientation, reported together (the paper's
+/// "sun-body incidence": the angle between the Sun and a body surface).
+struct FaceGroup {
+  std::string name;   ///< `<part>:+x` for axis-aligned groups, `<part>:n<k>` otherwise
+  Vec3 normal_body;   ///< unit normal, body frame (as wound in the mesh)
+  double area_m2 = 0;
+};
+
+/// Groups each part's faces by normal (to 1e-6); parts with more than `max_groups_per_part`
+/// distinct normals (curved CAD surfaces) are left out and named in `skipped`.
+std::vector<FaceGroup> face_groups(const Spacecraft& spacecraft, int max_groups_per_part,
+                                   std::vector<std::string>* skipped = nullptr);
+
+}  // namespace umbra

@@ -1,0 +1,126 @@
+// Mesh files through Assimp (Debian's libassimp-dev): one well-kept reader for STL, glTF 2.0, OBJ,
+// PLY and the rest, instead of one hand-written parser per format. Linked PRIVATE into scenario: no
+// Assimp type appears in a public header.
+#include "umbra/model/error.hpp"
+#include "umbra/model/limits.hpp"
+#include "umbra/scenario/mesh_import.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <cctype>
+#include <cmath>
+
+namespace umbra {
+
+namespace {
+
+// Walks the node tree depth first, accumulating node transforms (parent * child: Assimp matrices
+// act on column vectors, like Eigen's), and emits one part per node that holds meshes.
+void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, double scale,
+             const std::string& file, std::vector<NamedPart>& out) {
+  const aiMatrix4x4 world = parent * node.mTransformation;
+  if (node.mNumMeshes > 0) {
+    std::vector<Vec3> vertices;
+    std::vector<TriangleMesh::Face> faces;
+    std::string name = node.mName.C_Str();
+    for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+      const aiMesh& m = *scene.mMeshes[node.mMeshes[k]];
+      if (name.empty()) name = m.mName.C_Str();
+      const int base = static_cast<int>(vertices.size());
+      for (unsigned i = 0; i < m.mNumVertices; ++i) {
+        const aiVector3D p = world * m.mVertices[i];
+        const Vec3 q = scale * Vec3(p.x, p.y, p.z);
+        if (!q.allFinite()) throw InputError(file, "node '" + name + "'", "vertex coordinates must be finite numbers");
+        vertices.push_back(q);
+      }
+      for (unsigned f = 0; f < m.mNumFaces; ++f) {
+        const aiFace& face = m.mFaces[f];
+        if (face.mNumIndices != 3) continue;  // points and lines (kept if SortByPType could not split them)
+        TriangleMesh::Face tri{};
+        for (int j = 0; j < 3; ++j) {
+          if (face.mIndices[j] >= m.mNumVertices) throw InputError(file, "node '" + name + "'", "face refers to a vertex that does not exist");
+          tri[j] = base + static_cast<int>(face.mIndices[j]);
+        }
+        faces.push_back(tri);
+      }
+    }
+    if (!faces.empty()) out.push_back({name, TriangleMesh::from_triangles(std::move(vertices), faces)});
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) collect(scene, *node.mChildren[c], world, scale, file, out);
+}
+
+// "OBJ", "STL", "GLTF", ...: the format as the user named it, for messages ("unreadable OBJ: ...").
+std::string format_of(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  for (char& c : ext) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return ext.empty() ? std::string("mesh") : ext;
+}
+
+// The scene's parts, or an InputError naming the input: shared by the file and memory readers.
+std::vector<NamedPart> parts_of(const aiScene* scene, const Assimp::Importer& importer, const std::string& name,
+                                const std::string& unreadable, double scale) {
+  if (scene == nullptr) {
+    std::string why = importer.GetErrorString();
+    if (why.empty()) why = "unknown format";
+    throw InputError(name, "", unreadable + why);
+  }
+  if (scene->mRootNode == nullptr || scene->mNumMeshes == 0) throw InputError(name, "", unreadable + "the file holds no mesh");
+  std::vector<NamedPart> parts;
+  collect(*scene, *scene->mRootNode, aiMatrix4x4(), scale, name, parts);
+  if (parts.empty()) throw InputError(name, "", unreadable + "the file holds no triangles");
+  return parts;
+}
+
+constexpr unsigned kImportFlags =
+    aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+
+void check_scale(const std::string& name, double scale) {
+  if (!(scale > 0) || !std::isfinite(scale)) throw InputError(name, "", "scale must be a positive number");
+}
+
+void configure(Assimp::Importer& importer) {
+  // Drop points and lines entirely: they have no area and cast no shadow.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+}
+
+}  // namespace
+
+std::vector<NamedPart> load_mesh_parts(const std::filesystem::path& file, double scale) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(name, "", "is a folder, not a mesh file");
+  if (!std::filesystem::is_regular_file(file, ec)) throw InputError(name, "", "no such mesh file");
+  check_scale(name, scale);
+  // The stated file-size limit, for every caller (Assimp reads the whole file into memory).
+  const auto bytes = std::filesystem::file_size(file, ec);
+  if (ec) throw InputError(name, "", "cannot read mesh file");
+  if (bytes > Limits::kMaxFileBytes) throw InputError(name, "", "mesh file is larger than the limit of 1 GiB");
+  Assimp::Importer importer;
+  configure(importer);
+  const aiScene* scene = importer.ReadFile(name, kImportFlags);
+  return parts_of(scene, importer, name, "unreadable " + format_of(file) + ": ", scale);
+}
+
+std::vector<NamedPart> load_mesh_parts_from_memory(std::string_view bytes, std::string_view format, const std::string& name,
+                                                   double scale) {
+  check_scale(name, scale);
+  if (bytes.empty()) throw InputError(name, "", "the mesh data is empty");
+  if (bytes.size() > Limits::kMaxFileBytes) throw InputError(name, "", "mesh data is larger than the limit of 1 GiB");
+  const std::string hint(format);
+  Assimp::Importer importer;
+  configure(importer);
+  const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, hint.c_str());
+  return parts_of(scene, importer, name, "unreadable " + format_of(std::filesystem::path("x." + hint)) + ": ", scale);
+}
+
+TriangleMesh load_mesh(const std::filesystem::path& file, double scale) {
+  std::vector<NamedPart> parts = load_mesh_parts(file, scale);
+  TriangleMesh merged = std::move(parts.front().mesh);
+  for (size_t i = 1; i < parts.size(); ++i) merged.append(parts[i].mesh);
+  return merged;
+}
+
+}  // namespace umbra

@@ -1,0 +1,254 @@
+#include "umbra/scenario/simulation.hpp"
+
+#include "umbra/model/error.hpp"
+#include "umbra/model/sun_disk.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace umbra {
+
+SpacecraftTimeline::SpacecraftTimeline(const Scenario& scenario, size_t spacecraft_index)
+    : scenario_(&scenario), config_(&scenario.spacecraft.at(spacecraft_index)), steps_(scenario.step_count()) {
+  if (scenario.sun.model != "fixed") {
+    UMBRA_CHECK(scenario.epoch.has_value());
+    UMBRA_CHECK(config_->propagator != nullptr);
+    sun_ = make_sun_model(scenario.sun.model);
+    // A run with many steps per ephemeris node reads the Sun from nodes (InterpolatedSun, within
+    // a metre of the model): ERFA's ephemeris was most of a long run's time.
+    const double nodes = scenario.duration_s / InterpolatedSun::kDefaultNodeSpacing_s + 2.0;
+    if (static_cast<double>(steps_) > 3.0 * nodes) {
+      sun_ = std::make_unique<InterpolatedSun>(std::move(sun_), *scenario.epoch, scenario.duration_s);
+    }
+    propagator_ = config_->propagator;
+  }
+  // ERFA fills its leap-second table on first use, which is not thread-safe: touch it here, before
+  // any step runs on a worker thread.
+  (void)start().utc();
+  sequential_ = std::any_of(config_->steering.begin(), config_->steering.end(),
+                            [](const Steering& s) { return s.type != Steering::Type::fixed && s.rate_limited(); });
+}
+
+Epoch SpacecraftTimeline::start() const { return scenario_->epoch.value_or(Epoch::from_utc(2000, 1, 1, 12, 0, 0.0)); }
+
+StepState SpacecraftTimeline::state(long long k, const std::vector<HingeAngles>& previous) const {
+  const double t_s = static_cast<double>(k) * scenario_->step_s;
+  StepState st = evaluate(start() + t_s, t_s, previous);
+  st.index = k;
+  return st;
+}
+
+StepState SpacecraftTimeline::state_at(const Epoch& t, const std::vector<HingeAngles>& previous) const {
+  StepState st = evaluate(t, t - start(), previous);
+  st.index = -1;
+  return st;
+}
+
+StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::vector<HingeAngles>& previous) const {
+  StepState st;
+  st.t_s = t_s;
+  st.t = t;
+
+  Vec3 sun_from_sc_gcrf = Vec3::Zero();
+  if (sun_) {
+    const Vec3 r_sun = sun_->position_gcrf_m(st.t);
+    st.sun_gcrf = r_sun.normalized();
+    st.sc_gcrf = propagator_->state_gcrf(st.t);
+    const Vec3 to_sun = r_sun - st.sc_gcrf.r_m;
+    st.sun_distance_m = to_sun.norm();
+    sun_from_sc_gcrf = to_sun / st.sun_distance_m;
+    st.body.sunlit_fraction = sunlit_fraction(st.sc_gcrf.r_m, r_sun, scenario_->eclipse);
+    st.q_body_gcrf = config_->attitude.q_body_gcrf_at(st.t, st.sc_gcrf.r_m, st.sc_gcrf.v_mps, sun_from_sc_gcrf);
+    st.body.sun_body = (st.q_body_gcrf * sun_from_sc_gcrf).normalized();
+  } else {
+    // A Sun fixed in the body frame: no orbit, no eclipse, the same geometry at every step.
+    st.sun_gcrf = Vec3::Zero();
+    st.body.sunlit_fraction = 1.0;
+    st.body.sun_body = scenario_->sun.direction_body;
+  }
+  // The finite solar disk: its angular radius at this step's distance (1 au for a fixed Sun).
+  if (scenario_->solver.sun_disk) st.body.sun_angular_radius_rad = sun_angular_radius(st.sun_distance_m);
+
+  const auto& panels = config_->spacecraft.panels;
+  st.hinges.resize(panels.size());
+  bool moved = false;
+  for (size_t i = 0; i < panels.size(); ++i) {
+    const Steering& steering = config_->steering[i];
+    if (steering.type == Steering::Type::fixed) continue;
+    // The first step (or any step without a rate limit) turns straight to the best angle.
+    const bool limited = steering.rate_limited() && i < previous.size();
+    const HingeAngles start = limited ? previous[i] : HingeAngles{};
+    const double max_step = limited ? steering.max_rate_rad_s * scenario_->step_s : std::numeric_limits<double>::infinity();
+    st.hinges[i] = steer(panels[i], steering, st.body.sun_body, start, max_step);
+    moved = true;
+  }
+  if (moved) {
+    st.body.panel_poses.resize(panels.size());
+    for (size_t i = 0; i < panels.size(); ++i) st.body.panel_poses[i] = steering_pose(config_->steering[i], st.hinges[i]);
+  }
+  return st;
+}
+
+void apply_sunlit_fraction(double sunlit_fraction, Illumination& result) {
+  result.sunlit_fraction = sunlit_fraction;
+  if (!(sunlit_fraction < 1.0)) return;
+  const double f = std::clamp(sunlit_fraction, 0.0, 1.0);
+  for (PanelIllumination& p : result.panels) {
+    for (double& c : p.cell_lit_fraction) c *= f;
+    finish_panel_result(p.area_m2 - p.lit_area_m2 * f, p);
+  }
+}
+
+double solar_flux_w_m2(const StepState& state) {
+  const double au = kAstronomicalUnit_m / state.sun_distance_m;
+  return kSolarFluxAt1Au_W_m2 * au * au;
+}
+
+namespace {
+
+void evaluate_power(const std::vector<std::unique_ptr<const PanelPowerModel>>& models, bool per_string,
+                    StepState& state, const Illumination& result) {
+  state.power.assign(result.panels.size(), std::nullopt);
+  state.power_ideal.assign(result.panels.size(), std::nullopt);
+  const double flux = solar_flux_w_m2(state);
+  for (size_t i = 0; i < result.panels.size() && i < models.size(); ++i) {
+    const PanelPowerModel* model = models[i].get();
+    if (!model) continue;
+    // The cells' lit fractions already carry the Earth's sunlit fraction: the model gets the
+    // plane irradiance before any shadow, flux * cos(incidence).
+    const PanelIllumination& p = result.panels[i];
+    const double plane = flux * std::max(0.0, std::cos(p.incidence_rad));
+    state.power[i] = model->evaluate(p, plane, per_string);
+    state.power_ideal[i] = model->evaluate_ideal(p, plane);
+  }
+}
+
+}  // namespace
+
+long long run_simulation(const Scenario& scenario, const SolverFactory& make_solver, StepSink& sink,
+                         const RunOptions& options) {
+  const size_t n_sc = scenario.spacecraft.size();
+  std::vector<SpacecraftTimeline> timelines;
+  timelines.reserve(n_sc);
+  for (size_t i = 0; i < n_sc; ++i) timelines.emplace_back(scenario, i);
+
+  const long long total = scenario.step_count();
+  long long batch = std::max(1, options.batch_steps);
+  // A batch holds every one of its steps' results; with per-cell detail that is 8 bytes per cell
+  // per step, so a 4096 x 4096 panel would need 34 GiB for 256 steps. Cap the batch so its cells
+  // stay within kMaxBatchCellBytes (one step always fits: the limits bound a step's cells).
+  if (options.solve.cells) {
+    constexpr long long kMaxBatchCellBytes = 256LL << 20;
+    long long cells_per_step = 0;
+    for (const SpacecraftConfig& sc : scenario.spacecraft) {
+      for (const Panel& p : sc.spacecraft.panels) cells_per_step += p.cell_count();
+    }
+    const long long bytes_per_step = std::max(1LL, cells_per_step) * static_cast<long long>(sizeof(double));
+    batch = std::clamp(kMaxBatchCellBytes / bytes_per_step, 1LL, batch);
+  }
+  // The electrical models, built once (the cell fit, the strings) and shared read-only by the
+  // workers: evaluating them is as costly as a projection step, so it runs in the parallel batch.
+  std::vector<std::vector<std::unique_ptr<const PanelPowerModel>>> power_models(n_sc);
+  for (size_t sc = 0; sc < n_sc && options.power; ++sc) {
+    const SpacecraftConfig& cfg = scenario.spacecraft[sc];
+    for (size_t i = 0; i < cfg.spacecraft.panels.size(); ++i) {
+      const PanelElectrical* e = cfg.electrical_of(i);
+      power_models[sc].push_back(e ? std::make_unique<const PanelPowerModel>(*e, cfg.spacecraft.panels[i]) : nullptr);
+    }
+  }
+  // One solver per spacecraft per worker thread: ShadowSolver::solve is not re-entrant.
+  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<ShadowSolver>>> solvers(
+      [n_sc] { return std::vector<std::unique_ptr<ShadowSolver>>(n_sc); });
+
+  std::vector<std::vector<StepState>> states(n_sc);
+  std::vector<std::vector<Illumination>> results(n_sc);
+  std::vector<std::vector<HingeAngles>> last_hinges(n_sc);
+  const long long first = std::clamp(options.first_step, 0LL, total);
+  // A resumed run replays the (cheap, solver-free) steering pass of the steps already written, so
+  // rate-limited hinges continue exactly where an uninterrupted run would have them.
+  for (size_t sc = 0; sc < n_sc; ++sc) {
+    if (!timelines[sc].sequential_steering()) continue;
+    for (long long k = 0; k < first; ++k) last_hinges[sc] = timelines[sc].state(k, last_hinges[sc]).hinges;
+  }
+
+  for (long long start = first; start < total; start += batch) {
+    if (options.cancel && options.cancel->load()) return start;
+    const long long count = std::min(batch, total - start);
+    for (size_t sc = 0; sc < n_sc; ++sc) {
+      states[sc].resize(static_cast<size_t>(count));
+      results[sc].resize(static_cast<size_t>(count));
+      const SpacecraftTimeline& tl = timelines[sc];
+      if (tl.sequential_steering()) {
+        for (long long k = 0; k < count; ++k) {
+          states[sc][static_cast<size_t>(k)] = tl.state(start + k, last_hinges[sc]);
+          last_hinges[sc] = states[sc][static_cast<size_t>(k)].hinges;
+        }
+      } else {
+        tbb::parallel_for(0LL, count, [&](long long k) { states[sc][static_cast<size_t>(k)] = tl.state(start + k, {}); });
+      }
+    }
+    tbb::parallel_for(0LL, count * static_cast<long long>(n_sc), [&](long long job) {
+      const size_t sc = static_cast<size_t>(job % static_cast<long long>(n_sc));
+      const size_t k = static_cast<size_t>(job / static_cast<long long>(n_sc));
+      auto& mine = solvers.local();
+      if (!mine[sc]) mine[sc] = make_solver(scenario.spacecraft[sc].spacecraft);
+      // Isolation keeps this thread from picking up another outer step (and re-entering its own
+      // solver) while it waits inside the solver's nested parallel loop.
+      tbb::this_task_arena::isolate([&] {
+        mine[sc]->solve(states[sc][k].body, options.solve, results[sc][k]);
+      });
+      results[sc][k].sun_body = states[sc][k].body.sun_body;
+      apply_sunlit_fraction(states[sc][k].body.sunlit_fraction, results[sc][k]);
+      evaluate_power(power_models[sc], options.power_strings, states[sc][k], results[sc][k]);
+    });
+    for (long long k = 0; k < count; ++k) {
+      for (size_t sc = 0; sc < n_sc; ++sc) sink.write(sc, states[sc][static_cast<size_t>(k)], results[sc][static_cast<size_t>(k)]);
+    }
+    if (options.progress) options.progress(start + count, total);
+  }
+  return total;
+}
+
+std::vector<FaceGroup> face_groups(const Spacecraft& spacecraft, int max_groups_per_part, std::vector<std::string>* skipped) {
+  std::vector<FaceGroup> all;
+  static const char* axis_names[3][2] = {{"+x", "-x"}, {"+y", "-y"}, {"+z", "-z"}};
+  for (const BodyPart& part : spacecraft.parts) {
+    std::vector<FaceGroup> groups;
+    bool too_many = false;
+    const auto& normals = part.mesh.face_normals();
+    for (size_t f = 0; f < normals.size() && !too_many; ++f) {
+      auto it = std::find_if(groups.begin(), groups.end(),
+                             [&](const FaceGroup& g) { return (g.normal_body - normals[f]).norm() < 1e-6; });
+      if (it == groups.end()) {
+        if (static_cast<int>(groups.size()) >= max_groups_per_part) {
+          too_many = true;
+          break;
+        }
+        groups.push_back(FaceGroup{"", normals[f], 0.0});
+        it = groups.end() - 1;
+      }
+      it->area_m2 += part.mesh.face_areas()[f];
+    }
+    if (too_many) {
+      if (skipped) skipped->push_back(part.label);
+      continue;
+    }
+    int other = 0;
+    for (FaceGroup& g : groups) {
+      std::string suffix;
+      for (int a = 0; a < 3; ++a) {
+        if (std::fabs(std::fabs(g.normal_body[a]) - 1.0) < 1e-9) suffix = axis_names[a][g.normal_body[a] > 0 ? 0 : 1];
+      }
+      if (suffix.empty()) suffix = std::string("n").append(std::to_string(other++));  // not "n" + string: GCC 12 -Wrestrict false positive
+      g.name = part.label + ":" + suffix;
+      all.push_back(std::move(g));
+    }
+  }
+  return all;
+}
+
+}  // namespace umbra
