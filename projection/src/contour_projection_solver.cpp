@@ -116,7 +116,7 @@ std::ostream& operator<<(std::ostream& os, OccluderPath path) {
 struct ContourProjectionSolver::Impl {
   Spacecraft spacecraft;
   std::vector<PartState> parts;
-  std::vector<Panel> posed;  // panels at the current step's pose
+  const std::vector<Panel>* posed = nullptr;  // panels at the current step's pose (ShadowSolver's)
   std::vector<ShadowRegion> shadows;
   double sun_side_tol = 0.0;
   Vec3 sun = Vec3::UnitZ();
@@ -181,7 +181,6 @@ ContourProjectionSolver::Impl::Impl(const Spacecraft& sc) : spacecraft(sc) {
   }
   local.resize(max_vertices);
   stamp.assign(max_vertices, 0u);
-  posed = spacecraft.panels;
   shadows.resize(spacecraft.panels.size());
 }
 
@@ -567,8 +566,8 @@ void ContourProjectionSolver::Impl::solve_panel(int k, const PanelFrame& frame, 
       add_union_body(part, frame);
     }
   }
-  for (size_t j = 0; j < posed.size(); ++j) {
-    if (static_cast<int>(j) != k) add_panel_occluder(posed[j], frame);
+  for (size_t j = 0; j < posed->size(); ++j) {
+    if (static_cast<int>(j) != k) add_panel_occluder((*posed)[j], frame);
   }
   // One convex piece is the whole shadow (the paper's case, no library). Several pieces, or any
   // non-convex occluder, overlap in ways only a union settles.
@@ -582,7 +581,7 @@ void ContourProjectionSolver::Impl::solve_panel(int k, const PanelFrame& frame, 
 }
 
 ContourProjectionSolver::ContourProjectionSolver(const Spacecraft& spacecraft)
-    : impl_(std::make_unique<Impl>(spacecraft)) {}
+    : ShadowSolver(spacecraft), impl_(std::make_unique<Impl>(spacecraft)) {}
 ContourProjectionSolver::~ContourProjectionSolver() = default;
 ContourProjectionSolver::ContourProjectionSolver(ContourProjectionSolver&&) noexcept = default;
 ContourProjectionSolver& ContourProjectionSolver::operator=(ContourProjectionSolver&&) noexcept = default;
@@ -594,38 +593,18 @@ OccluderPath ContourProjectionSolver::occluder_path(int part) const {
   return impl_->parts[part].path;
 }
 
-void ContourProjectionSolver::solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) {
+void ContourProjectionSolver::solve_lit_panels(const SolveStep& step, Illumination& out) {
   Impl& m = *impl_;
-  const size_t panel_count = m.spacecraft.panels.size();
-  UMBRA_CHECK(state.panel_poses.empty() || state.panel_poses.size() == panel_count);
-  const double sun_norm = state.sun_body.norm();
-  m.sun = sun_norm > 0.0 ? Vec3(state.sun_body / sun_norm) : state.sun_body;
-  out.sun_body = state.sun_body;
-  out.sunlit_fraction = state.sunlit_fraction;
-  out.panels.resize(panel_count);
-  for (size_t k = 0; k < panel_count; ++k) {
-    // Panel::transformed() field by field, without copying the name (which could allocate).
-    const Panel& base = m.spacecraft.panels[k];
-    Panel& p = m.posed[k];
-    if (state.panel_poses.empty()) {
-      p.origin_m = base.origin_m;
-      p.u = base.u;
-      p.v = base.v;
-    } else {
-      const Eigen::Isometry3d& pose = state.panel_poses[k];
-      p.origin_m = pose * base.origin_m;
-      p.u = pose.linear() * base.u;
-      p.v = pose.linear() * base.v;
-    }
-  }
+  m.sun = step.sun;
+  m.posed = &step.panels;
   for (PartState& part : m.parts) part.loops_current = part.classified_current = part.traced_current = false;
 
-  for (size_t k = 0; k < panel_count; ++k) {
-    const Panel& panel = m.posed[k];
+  for (size_t k = 0; k < step.panels.size(); ++k) {
+    const Panel& panel = step.panels[k];
     PanelIllumination& result = out.panels[k];
     ShadowRegion& region = m.shadows[k];
     region.clear();
-    if (!prepare_panel_result(panel, state, options, result)) {
+    if (!step.lit[k]) {
       const std::array<Vec2, 4> whole = {Vec2(0.0, 0.0), Vec2(panel.length_m, 0.0),
                                          Vec2(panel.length_m, panel.width_m), Vec2(0.0, panel.width_m)};
       region.add_ring(whole);
@@ -633,8 +612,8 @@ void ContourProjectionSolver::solve(const BodyFrameState& state, const SolveOpti
     }
     const PanelFrame frame(panel, m.sun, m.sun_side_tol);
     m.solve_panel(static_cast<int>(k), frame, region);
-    finish_panel_result(region.area_m2(), result);
-    if (!options.cells) continue;
+    result.shadow_area_m2 = region.area_m2();
+    if (!step.options.cells) continue;
     std::vector<double>& lit = result.cell_lit_fraction;
     if (region.empty()) {
       std::fill(lit.begin(), lit.end(), 1.0);

@@ -658,7 +658,7 @@ long long EmbreeShadowSolver::Impl::trace_adaptive(const TraceSetup& setup, Pane
 }
 
 EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const RaytraceOptions& options)
-    : impl_(std::make_unique<Impl>()) {
+    : ShadowSolver(spacecraft), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   UMBRA_CHECK_OP(options.samples_per_cell, >=, 1);
   UMBRA_CHECK_OP(options.samples_per_cell, <=, kMaxSamplesPerCell);
@@ -737,16 +737,10 @@ const RaytraceOptions& EmbreeShadowSolver::options() const { return impl_->optio
 
 long long EmbreeShadowSolver::last_ray_count() const { return impl_->last_rays; }
 
-void EmbreeShadowSolver::solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) {
+void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& out) {
   Impl& m = *impl_;
-  m.apply_poses(state.panel_poses);
-
-  out.sun_body = state.sun_body;
-  out.sunlit_fraction = state.sunlit_fraction;
-  out.panels.resize(m.current.size());
-
-  const double sun_norm = state.sun_body.norm();
-  const Vec3 sun = sun_norm > 0 ? Vec3(state.sun_body / sun_norm) : Vec3::Zero();
+  m.apply_poses(step.state.panel_poses);
+  const Vec3& sun = step.sun;
   const int k = m.options.samples_per_cell;
 
   TraceSetup setup;
@@ -761,8 +755,8 @@ void EmbreeShadowSolver::solve(const BodyFrameState& state, const SolveOptions& 
   for (size_t p = 0; p < m.current.size(); ++p) {
     const Panel& panel = m.current[p];
     PanelIllumination& result = out.panels[p];
-    // The common fields, and the dark case (Sun behind the panel, in its plane, or eclipsed).
-    if (!prepare_panel_result(panel, state, options, result)) continue;
+    // ShadowSolver::solve has set the dark panels (Sun behind, in the plane, or eclipsed).
+    if (!step.lit[p]) continue;
     PanelJob job;
     job.panel = static_cast<int>(p);
     job.cells_u = panel.cells_u;
@@ -798,7 +792,7 @@ void EmbreeShadowSolver::solve(const BodyFrameState& state, const SolveOptions& 
                                        : everything;
     }
     // Cell fractions are always computed (the totals need them) but kept only when asked for.
-    job.cell_out = options.cells ? result.cell_lit_fraction.data() : nullptr;
+    job.cell_out = step.options.cells ? result.cell_lit_fraction.data() : nullptr;
     tile_total += job.tile_count;
     m.jobs.push_back(job);
   }
@@ -826,7 +820,7 @@ void EmbreeShadowSolver::solve(const BodyFrameState& state, const SolveOptions& 
   for (const PanelJob& job : m.jobs) {
     PanelIllumination& result = out.panels[static_cast<size_t>(job.panel)];
     const double samples = static_cast<double>(job.cells_u) * job.cells_v * k * k;
-    finish_panel_result(result.area_m2 * (samples - static_cast<double>(job.unblocked)) / samples, result);
+    result.shadow_area_m2 = result.area_m2 * (samples - static_cast<double>(job.unblocked)) / samples;
   }
 }
 

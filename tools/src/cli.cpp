@@ -76,7 +76,6 @@ int snapshot(const CommonOptions& o, const std::string& at, const std::string& c
   auto solver = make_solver(method_for(o, s), s, s.spacecraft[index].spacecraft);
   const bool need_cells = cells || !masks_dir.empty();
   Illumination result = solver->solve(st.body, SolveOptions{need_cells});
-  apply_sunlit_fraction(st.body.sunlit_fraction, result);
   if (!masks_dir.empty()) write_masks(result, masks_dir);
   nlohmann::json j = illumination_to_json(result, cells);
   j["scenario"] = s.name;
@@ -233,7 +232,6 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
     }
     auto solver = make_solver(method, s, s.spacecraft[worst.spacecraft].spacecraft);
     Illumination result = solver->solve(st.body, SolveOptions{true});
-    apply_sunlit_fraction(st.body.sunlit_fraction, result);
     mask_count = write_masks(result, dir / "masks").size();
     std::ofstream f(dir / "masks" / "step.json");
     f << nlohmann::json{{"step", worst.step}, {"time_utc", st.t.iso8601_utc(3)},

@@ -323,7 +323,6 @@ StepRender StepRenderer::render(const StepState& state, const std::string& view,
   const Spacecraft& sc = s.spacecraft[m.index].spacecraft;
   StepRender out;
   m.solver->solve(state.body, SolveOptions{true}, out.result);
-  apply_sunlit_fraction(state.body.sunlit_fraction, out.result);
 
   out.camera = m.fixed_camera ? *m.fixed_camera : view_camera(view, sc, state.body, width, height);
   RenderOptions options;

@@ -1,10 +1,67 @@
 #include "umbra/model/illumination.hpp"
 
+#include "umbra/model/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <ostream>
 
 namespace umbra {
+
+ShadowSolver::ShadowSolver(const Spacecraft& spacecraft)
+    : panels_(spacecraft.panels), posed_(spacecraft.panels), lit_(spacecraft.panels.size(), 0) {}
+
+Illumination ShadowSolver::solve(const BodyFrameState& state, const SolveOptions& options) {
+  Illumination out;
+  solve(state, options, out);
+  return out;
+}
+
+void ShadowSolver::solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) {
+  const size_t n = panels_.size();
+  UMBRA_CHECK(state.panel_poses.empty() || state.panel_poses.size() == n);
+  // One rule for every algorithm: a unit vector, or zero (no light at all) when the input has no
+  // direction. prepare_panel_result sees the input itself, so a zero or NaN Sun darkens every panel.
+  const double norm = state.sun_body.norm();
+  const bool no_sun = !(norm > 0.0 && std::isfinite(norm));
+  const Vec3 sun = no_sun ? Vec3::Zero() : Vec3(state.sun_body / norm);
+  out.panels.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    // Panel::transformed() field by field, without copying the name (no allocation per step).
+    const Panel& base = panels_[k];
+    Panel& p = posed_[k];
+    if (state.panel_poses.empty()) {
+      p.origin_m = base.origin_m;
+      p.u = base.u;
+      p.v = base.v;
+    } else {
+      const Eigen::Isometry3d& pose = state.panel_poses[k];
+      p.origin_m = pose * base.origin_m;
+      p.u = pose.linear() * base.u;
+      p.v = pose.linear() * base.v;
+    }
+    const bool reached = prepare_panel_result(p, state, options, out.panels[k]);
+    lit_[k] = static_cast<char>(reached && !no_sun);
+    // A Sun without a direction has no angle to the panel either: say "in its plane", not NaN.
+    if (no_sun && !std::isfinite(out.panels[k].incidence_rad)) out.panels[k].incidence_rad = 0.5 * std::acos(-1.0);
+  }
+  solve_lit_panels(SolveStep{state, sun, options, posed_, lit_}, out);
+  for (size_t k = 0; k < n; ++k) {
+    if (lit_[k]) finish_panel_result(out.panels[k].shadow_area_m2, out.panels[k]);
+  }
+  out.sun_body = state.sun_body;
+  apply_sunlit_fraction(state.sunlit_fraction, out);
+}
+
+void apply_sunlit_fraction(double sunlit_fraction, Illumination& result) {
+  result.sunlit_fraction = sunlit_fraction;
+  if (!(sunlit_fraction < 1.0)) return;
+  const double f = std::clamp(sunlit_fraction, 0.0, 1.0);
+  for (PanelIllumination& p : result.panels) {
+    for (double& c : p.cell_lit_fraction) c *= f;
+    finish_panel_result(p.area_m2 - p.lit_area_m2 * f, p);
+  }
+}
 
 bool prepare_panel_result(const Panel& panel, const BodyFrameState& state, const SolveOptions& options,
                           PanelIllumination& out) {

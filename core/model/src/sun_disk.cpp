@@ -85,33 +85,40 @@ void sun_disk_directions(const std::vector<Vec2>& pattern, const Vec3& centre, d
 }
 
 SunDiskSolver::SunDiskSolver(std::unique_ptr<ShadowSolver> inner, const Spacecraft& spacecraft, const SunDiskOptions& options)
-    : inner_(std::move(inner)), options_(options), pattern_(sun_disk_pattern(options)) {
+    : ShadowSolver(spacecraft), inner_(std::move(inner)), options_(options), pattern_(sun_disk_pattern(options)) {
   if (!inner_) throw std::invalid_argument("SunDiskSolver needs a solver to wrap");
   panel_normals_.reserve(spacecraft.panels.size());
   for (const Panel& p : spacecraft.panels) panel_normals_.push_back(p.normal());
   directions_.reserve(pattern_.size());
 }
 
-void SunDiskSolver::solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) {
-  // A point Sun, or full Earth eclipse (every direction dark): nothing to average.
-  if (!(state.sun_angular_radius_rad > 0.0) || !(state.sunlit_fraction > 0.0)) {
+void SunDiskSolver::solve_lit_panels(const SolveStep& step, Illumination& out) {
+  const BodyFrameState& state = step.state;
+  // Full Earth eclipse: every direction is dark, and ShadowSolver::solve has set every panel so.
+  if (!(state.sunlit_fraction > 0.0)) {
     directions_.clear();
-    inner_->solve(state, options, out);
+    return;
+  }
+  // The inner solver solves for the full Sun: ShadowSolver::solve applies the Earth's penumbra to
+  // the average, once. Copy-assigning the poses reuses capacity.
+  direction_state_.sunlit_fraction = 1.0;
+  direction_state_.panel_poses = state.panel_poses;
+  direction_state_.sun_angular_radius_rad = 0.0;
+  // A point Sun: nothing to average.
+  if (!(state.sun_angular_radius_rad > 0.0)) {
+    directions_.clear();
+    direction_state_.sun_body = state.sun_body;
+    inner_->solve(direction_state_, step.options, out);
     return;
   }
   sun_disk_directions(pattern_, state.sun_body, state.sun_angular_radius_rad, directions_);
-  // The inner solver sees a point Sun in each direction; copy-assigning the poses reuses capacity.
-  direction_state_.sunlit_fraction = state.sunlit_fraction;
-  direction_state_.panel_poses = state.panel_poses;
-  direction_state_.sun_angular_radius_rad = 0.0;
-
   for (size_t d = 0; d < directions_.size(); ++d) {
     direction_state_.sun_body = directions_[d];
     if (d == 0) {
-      inner_->solve(direction_state_, options, out);
+      inner_->solve(direction_state_, step.options, out);
       continue;
     }
-    inner_->solve(direction_state_, options, scratch_);
+    inner_->solve(direction_state_, step.options, scratch_);
     for (size_t p = 0; p < out.panels.size(); ++p) {
       PanelIllumination& sum = out.panels[p];
       const PanelIllumination& one = scratch_.panels[p];
@@ -120,6 +127,7 @@ void SunDiskSolver::solve(const BodyFrameState& state, const SolveOptions& optio
     }
   }
 
+  // Every panel, not only those the disk's centre reaches: an edge-on panel sees part of the disk.
   const double weight = 1.0 / static_cast<double>(directions_.size());
   for (size_t p = 0; p < out.panels.size(); ++p) {
     PanelIllumination& result = out.panels[p];
@@ -130,8 +138,6 @@ void SunDiskSolver::solve(const BodyFrameState& state, const SolveOptions& optio
     if (!state.panel_poses.empty()) normal = state.panel_poses[p].linear() * normal;
     result.incidence_rad = angle_between(normal, state.sun_body);
   }
-  out.sun_body = state.sun_body;
-  out.sunlit_fraction = state.sunlit_fraction;
 }
 
 }  // namespace umbra

@@ -93,16 +93,6 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
   return st;
 }
 
-void apply_sunlit_fraction(double sunlit_fraction, Illumination& result) {
-  result.sunlit_fraction = sunlit_fraction;
-  if (!(sunlit_fraction < 1.0)) return;
-  const double f = std::clamp(sunlit_fraction, 0.0, 1.0);
-  for (PanelIllumination& p : result.panels) {
-    for (double& c : p.cell_lit_fraction) c *= f;
-    finish_panel_result(p.area_m2 - p.lit_area_m2 * f, p);
-  }
-}
-
 double solar_flux_w_m2(const StepState& state) {
   const double au = kAstronomicalUnit_m / state.sun_distance_m;
   return kSolarFluxAt1Au_W_m2 * au * au;
@@ -201,8 +191,6 @@ long long run_simulation(const Scenario& scenario, const SolverFactory& make_sol
       tbb::this_task_arena::isolate([&] {
         mine[sc]->solve(states[sc][k].body, options.solve, results[sc][k]);
       });
-      results[sc][k].sun_body = states[sc][k].body.sun_body;
-      apply_sunlit_fraction(states[sc][k].body.sunlit_fraction, results[sc][k]);
       evaluate_power(power_models[sc], options.power_strings, states[sc][k], results[sc][k]);
     });
     for (long long k = 0; k < count; ++k) {

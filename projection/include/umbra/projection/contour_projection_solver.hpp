@@ -57,11 +57,6 @@ class ContourProjectionSolver final : public ShadowSolver {
 
   std::string_view method() const override { return "projection"; }
 
-  using ShadowSolver::solve;  // keep the convenience overload visible
-  /// One step: applies state.panel_poses (empty: scenario poses; otherwise one pose per panel, as
-  /// Panel::transformed), then computes the exact shadow of every panel.
-  void solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) override;
-
   /// The exact shadow of each panel from the last solve(), in scenario panel order, in that panel's
   /// (s, t) frame [m]. A panel the Sun does not reach (Sun behind it, in its plane, or full
   /// eclipse) holds the whole panel rectangle, matching its shadow_area_m2. Empty before solve().
@@ -71,6 +66,9 @@ class ContourProjectionSolver final : public ShadowSolver {
   OccluderPath occluder_path(int part) const;
 
  private:
+  /// The exact shadow of every panel the Sun reaches, against the panels at the step's pose.
+  void solve_lit_panels(const SolveStep& step, Illumination& out) override;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

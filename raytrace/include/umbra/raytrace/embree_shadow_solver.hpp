@@ -81,12 +81,12 @@ class EmbreeShadowSolver final : public ShadowSolver {
   /// diagnostic: the adaptive mode's saving.
   long long last_ray_count() const;
 
-  using ShadowSolver::solve;  // keep the convenience overload visible
-  /// One step: applies state.panel_poses (empty: every panel at its scenario pose; otherwise one
-  /// pose per panel), then traces every panel. Panel poses equal to the previous call's cost nothing.
-  void solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) override;
-
  private:
+  /// Applies the step's panel poses to the panel scene (poses equal to the previous call's cost
+  /// nothing), then traces every panel the Sun reaches.
+  void solve_lit_panels(const SolveStep& step, Illumination& out) override;
+
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

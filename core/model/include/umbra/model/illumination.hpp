@@ -48,23 +48,64 @@ struct SolveOptions {
   bool cells = true;  ///< fill cell_lit_fraction
 };
 
+/// What ShadowSolver::solve hands an algorithm for one step, after the checks every solver shares.
+struct SolveStep {
+  const BodyFrameState& state;  ///< as the caller gave it (sun_body possibly not unit)
+  /// The Sun direction every algorithm uses: sun_body / |sun_body|, or zero when sun_body is zero
+  /// or not finite (then every panel is dark and `lit` is all false).
+  Vec3 sun;
+  const SolveOptions& options;
+  /// The panels at this step's pose (BodyFrameState::panel_poses applied), scenario order.
+  const std::vector<Panel>& panels;
+  /// Per panel: the Sun is in front of it and the spacecraft not fully eclipsed, so the algorithm
+  /// must set its shadow_area_m2 (and, with options.cells, its cell_lit_fraction). The other panels
+  /// are already complete (entirely dark) and must be left as they are.
+  const std::vector<char>& lit;
+};
+
 /// A shadow algorithm bound to one spacecraft. Implementations build their acceleration data
 /// (BVH, edge adjacency) once in the constructor; solve() is then called once per time step and
-/// must not rebuild it. solve() parallelises internally and may update per-step state (panel poses
-/// in a BVH), so one solver is not called from several threads at once; use one solver per thread.
+/// must not rebuild it.
+///
+/// solve() is the one entry point and it is not virtual, so no caller and no algorithm can skip a
+/// step of the contract: it checks the panel poses, normalises the Sun (the same rule for every
+/// algorithm), poses the panels and fills the fields every solver shares (area, incidence, grid,
+/// the dark panels), calls the algorithm (solve_lit_panels) for the panels the Sun can reach,
+/// finishes their totals from their shadow areas (clamped into [0, P_a]) and applies the Earth's
+/// penumbra (apply_sunlit_fraction). The result is complete: lit areas, lit fractions and cells
+/// already carry the sunlit fraction.
+///
+/// solve() parallelises internally and may update per-step state (panel poses in a BVH), so one
+/// solver is not called from several threads at once; use one solver per thread.
 class ShadowSolver {
  public:
   virtual ~ShadowSolver() = default;
   /// Short method name as used in scenario files and on the command line (`raytrace`, ...).
   virtual std::string_view method() const = 0;
-  /// Solves one step into `out` (its buffers are reused across calls to avoid reallocation).
-  virtual void solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) = 0;
 
-  Illumination solve(const BodyFrameState& state, const SolveOptions& options = {}) {
-    Illumination out;
-    solve(state, options, out);
-    return out;
-  }
+  /// Solves one step into `out` (its buffers are reused across calls to avoid reallocation).
+  /// Throws InternalError when state.panel_poses is neither empty nor one pose per panel.
+  void solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out);
+  Illumination solve(const BodyFrameState& state, const SolveOptions& options = {});
+
+  /// The panels at their scenario pose, as the solver was built with them.
+  const std::vector<Panel>& panels() const { return panels_; }
+
+ protected:
+  explicit ShadowSolver(const Spacecraft& spacecraft);
+  ShadowSolver(const ShadowSolver&) = default;
+  ShadowSolver& operator=(const ShadowSolver&) = default;
+  ShadowSolver(ShadowSolver&&) noexcept = default;
+  ShadowSolver& operator=(ShadowSolver&&) noexcept = default;
+
+ private:
+  /// The algorithm: for every panel k with step.lit[k], set out.panels[k].shadow_area_m2 (and the
+  /// cells when asked); out.panels is already sized and prepared.
+  virtual void solve_lit_panels(const SolveStep& step, Illumination& out) = 0;
+
+  std::vector<Panel> panels_;
+  std::vector<Panel> posed_;
+  std::vector<char> lit_;
 };
 
 /// Fills the fields common to every solver for a panel (area, incidence, grid size) and decides
@@ -76,6 +117,11 @@ bool prepare_panel_result(const Panel& panel, const BodyFrameState& state, const
 
 /// Sets the totals from the shadow area, clamped into [0, P_a] so rounding never leaks outside.
 void finish_panel_result(double shadow_area_m2, PanelIllumination& out);
+
+/// The penumbra rule: the lit area (and every cell's lit fraction) scales by the fraction of the
+/// solar disk that the Earth leaves visible. Full eclipse is already dark (prepare_panel_result).
+/// ShadowSolver::solve applies it; no other caller should.
+void apply_sunlit_fraction(double sunlit_fraction, Illumination& result);
 
 /// Upper bound on |lit_fraction(raster) - lit_fraction(exact)| for a panel sampled at the centres
 /// of a (k*M) x (k*N) grid, given the exact shadow boundary inside the panel as 2D segments in

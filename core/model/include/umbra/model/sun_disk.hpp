@@ -82,14 +82,15 @@ class SunDiskSolver final : public ShadowSolver {
   SunDiskSolver(std::unique_ptr<ShadowSolver> inner, const Spacecraft& spacecraft, const SunDiskOptions& options = {});
 
   std::string_view method() const override { return inner_->method(); }
-  using ShadowSolver::solve;  // keep the convenience overload visible
-  void solve(const BodyFrameState& state, const SolveOptions& options, Illumination& out) override;
 
   const SunDiskOptions& options() const { return options_; }
   /// The directions the last solve() used (empty when it forwarded a point Sun).
   const std::vector<Vec3>& last_directions() const { return directions_; }
 
  private:
+  /// Solves every panel (not only those the disk's centre reaches) as the average over the disk.
+  void solve_lit_panels(const SolveStep& step, Illumination& out) override;
+
   std::unique_ptr<ShadowSolver> inner_;
   SunDiskOptions options_;
   std::vector<Vec3> panel_normals_;  ///< at the scenario pose

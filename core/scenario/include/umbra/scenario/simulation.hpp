@@ -65,10 +65,6 @@ class SpacecraftTimeline {
   bool sequential_ = false;
 };
 
-/// The penumbra rule: the lit area (and every cell's lit fraction) scales by the fraction of the
-/// solar disk that the Earth leaves visible. Full eclipse is already dark from the solver.
-void apply_sunlit_fraction(double sunlit_fraction, Illumination& result);
-
 /// Receives the results in time order, spacecraft by spacecraft within a step.
 class StepSink {
  public:
