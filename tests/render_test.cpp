@@ -94,7 +94,7 @@ TEST(SceneRenderer, FaceAwayFromTheSunIsAmbientOnly) {
 // |L - A_lit| <= B_border + B_shadow (the lit part is bounded by the rectangle and the shadow's
 // boundary). Then |L/T - f| = |(L - A_lit) - f (T - A)| / T <= ((1 + f) B_border + B_shadow) / T.
 void expect_sun_view_matches(const Scenario& s, const StepState& st, const std::string& label) {
-  StepRenderer renderer(s, 0, "projection");
+  StepRenderer renderer(s, 0, SolverMethod::projection);
   const StepRender r = renderer.render(st, "sun", 800, 600, 1, false);
   const Spacecraft& sc = s.spacecraft[0].spacecraft;
   ASSERT_EQ(r.sun_view_lit_fraction.size(), sc.panels.size());
@@ -151,7 +151,7 @@ TEST(SceneRenderer, SameBytesWithOneAndTwoThreads) {
   const StepState st = SpacecraftTimeline(s, 0).state(0, {});
   auto render = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
-    StepRenderer renderer(s, 0, "raytrace");
+    StepRenderer renderer(s, 0, SolverMethod::raytrace);
     const StepRender r = renderer.render(st, "iso", 320, 240, 2);
     const auto file = std::filesystem::path(::testing::TempDir()) / ("render_" + std::to_string(threads) + ".png");
     write_image(r.image, file);

@@ -44,7 +44,7 @@ TEST(Scenario, ParsesTheIssueExample) {
   EXPECT_EQ(p.cells_v, 100);
   EXPECT_TRUE(p.normal().isApprox(Vec3(0, -1, 0)));  // n = u x v
   EXPECT_DOUBLE_EQ(p.area_m2(), 2.0);
-  EXPECT_EQ(s.solver.method, "raytrace");
+  EXPECT_EQ(s.solver.method, SolverMethod::raytrace);
   EXPECT_TRUE(s.warnings.empty());
   EXPECT_EQ(s.step_count(), 1);
   EXPECT_EQ(s.spacecraft[0].steering[0].type, Steering::Type::fixed);

@@ -8,7 +8,7 @@
 #include "umbra/model/sun_disk.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
-#include "umbra/tools/solver_factory.hpp"
+#include "umbra/scenario/solver_factory.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -497,19 +497,19 @@ TEST(SunDiskScenario, TimelineAndFactory) {
   json j = fixed_sun_scenario();
   const Scenario off = parse(j);
   EXPECT_EQ(SpacecraftTimeline(off, 0).state(0, {}).body.sun_angular_radius_rad, 0.0);
-  EXPECT_EQ(dynamic_cast<SunDiskSolver*>(make_solver("projection", off, off.spacecraft[0].spacecraft).get()), nullptr);
+  EXPECT_EQ(dynamic_cast<SunDiskSolver*>(make_solver(SolverMethod::projection, off, off.spacecraft[0].spacecraft).get()), nullptr);
 
   j["solver"]["sun_disk"] = true;
   j["solver"]["sun_disk_samples"] = 16;
   const Scenario on = parse(j);
   // A fixed Sun is at 1 au.
   EXPECT_EQ(SpacecraftTimeline(on, 0).state(0, {}).body.sun_angular_radius_rad, sun_angular_radius(kAstronomicalUnit_m));
-  for (const char* method : {"raytrace", "projection"}) {
+  for (const SolverMethod method : {SolverMethod::raytrace, SolverMethod::projection}) {
     auto solver = make_solver(method, on, on.spacecraft[0].spacecraft);
     const auto* disk = dynamic_cast<SunDiskSolver*>(solver.get());
-    ASSERT_NE(disk, nullptr) << method;
+    ASSERT_NE(disk, nullptr) << to_string(method);
     EXPECT_EQ(disk->options().samples, 16);
-    EXPECT_EQ(solver->method(), method);
+    EXPECT_EQ(solver->method(), to_string(method));
   }
 
   // An orbiting spacecraft: the radius follows the distance to the Sun (0.2666 deg +- 1.7 %).

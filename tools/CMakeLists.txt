@@ -1,11 +1,11 @@
-# umbra_tools: the command line and its output writers (JSON, images via OpenImageIO). The program
-# itself (umbra.cpp) only forwards argv, so the CLI is testable in-process.
+# umbra_tools: the command line and its output formats (JSON, images via OpenImageIO), a thin client
+# of the run API in umbra::scenario. The program itself (umbra.cpp) only forwards argv, so the CLI
+# is testable in-process. Its headers show nlohmann::json and the renderer's types, so those two are
+# public dependencies; everything else stays private.
 umbra_add_library(NAME tools
-  SRCS src/cli.cpp src/solver_factory.cpp src/result_json.cpp src/mask_writer.cpp src/run_outputs.cpp src/compare.cpp
-       src/render_command.cpp src/report.cpp
-  DEPS umbra::scenario
-  PRIVATE_DEPS umbra::raytrace umbra::projection CLI11::CLI11 nlohmann_json::nlohmann_json
-               PkgConfig::OIIO TBB::tbb)
+  SRCS src/cli.cpp src/result_json.cpp src/mask_writer.cpp src/compare_json.cpp src/render_command.cpp src/report.cpp
+  DEPS umbra::scenario umbra::raytrace nlohmann_json::nlohmann_json
+  PRIVATE_DEPS umbra::projection CLI11::CLI11 PkgConfig::OIIO TBB::tbb)
 
 add_executable(umbra umbra.cpp)
 target_link_libraries(umbra PRIVATE umbra::tools umbra_warnings)

@@ -1,7 +1,9 @@
 # umbra::scenario: the scenario file and its readers, the time loop and the run API that every front
-# end (CLI, service, Python) calls. JSON, Assimp and oneTBB stay private.
+# end (CLI, service, Python) calls. It is the one target that knows both solvers (solver_factory);
+# JSON, Assimp, oneTBB and the solvers' own dependencies stay private.
 umbra_add_library(NAME scenario
   SRCS src/scenario.cpp src/default_scenario.cpp src/json_reader.cpp src/electrical_reader.cpp src/panel_fit.cpp
-       src/mesh_import.cpp src/simulation.cpp
+       src/mesh_import.cpp src/simulation.cpp src/solver_factory.cpp src/compare.cpp src/run_summary.cpp
+       src/run_files.cpp src/run.cpp
   DEPS umbra::flight
-  PRIVATE_DEPS nlohmann_json::nlohmann_json assimp::assimp TBB::tbb)
+  PRIVATE_DEPS umbra::raytrace umbra::projection nlohmann_json::nlohmann_json assimp::assimp TBB::tbb)

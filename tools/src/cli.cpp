@@ -1,15 +1,13 @@
 #include "umbra/tools/cli.hpp"
 
 #include "umbra/model/error.hpp"
+#include "umbra/scenario/run.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/tools/compare.hpp"
 #include "umbra/tools/mask_writer.hpp"
 #include "umbra/tools/render_command.hpp"
 #include "umbra/tools/report.hpp"
 #include "umbra/tools/result_json.hpp"
-#include "umbra/tools/run_outputs.hpp"
-#include "umbra/scenario/simulation.hpp"
-#include "umbra/tools/solver_factory.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -45,7 +43,9 @@ Scenario load(const CommonOptions& o, std::ostream& err) {
   return s;
 }
 
-std::string method_for(const CommonOptions& o, const Scenario& s) { return o.method.empty() ? s.solver.method : o.method; }
+SolverMethod method_for(const CommonOptions& o, const Scenario& s) {
+  return o.method.empty() ? s.solver.method : *parse_solver_method(o.method);
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -57,31 +57,31 @@ void add_common(CLI::App& cmd, CommonOptions& o) {
       ->check(CLI::IsMember({"raytrace", "projection"}));
 }
 
-Epoch parse_at(const std::string& at, const Scenario& s, const SpacecraftTimeline& timeline) {
-  if (at.empty()) return timeline.start();
+std::optional<Epoch> parse_at(const std::string& at) {
+  if (at.empty()) return std::nullopt;
   try {
     return Epoch::from_iso8601(at);
   } catch (const std::invalid_argument& e) {
     throw InputError("--at", "", e.what());
   }
-  (void)s;
 }
 
 int snapshot(const CommonOptions& o, const std::string& at, const std::string& craft, bool cells,
              const std::string& masks_dir, std::ostream& out, std::ostream& err) {
   const Scenario s = load(o, err);
-  const size_t index = craft.empty() ? 0 : s.spacecraft_index(craft);
-  const SpacecraftTimeline timeline(s, index);
-  const StepState st = timeline.state_at(parse_at(at, s, timeline));
-  auto solver = make_solver(method_for(o, s), s, s.spacecraft[index].spacecraft);
-  const bool need_cells = cells || !masks_dir.empty();
-  Illumination result = solver->solve(st.body, SolveOptions{need_cells});
-  if (!masks_dir.empty()) write_masks(result, masks_dir);
-  nlohmann::json j = illumination_to_json(result, cells);
+  InstantRequest request;
+  request.spacecraft = craft.empty() ? 0 : s.spacecraft_index(craft);
+  request.at = parse_at(at);
+  request.method = method_for(o, s);
+  request.cells = cells || !masks_dir.empty();
+  const Instant instant = solve_instant(s, request);
+  const StepState& st = instant.state;
+  if (!masks_dir.empty()) write_masks(instant.illumination, masks_dir);
+  nlohmann::json j = illumination_to_json(instant.illumination, cells);
   j["scenario"] = s.name;
-  j["spacecraft"] = s.spacecraft[index].name;
-  j["method"] = solver->method();
-  if (s.sun.model != "fixed") {
+  j["spacecraft"] = s.spacecraft[request.spacecraft].name;
+  j["method"] = to_string(instant.method);
+  if (!s.sun.fixed()) {
     j["time_utc"] = st.t.iso8601_utc(3);
     j["sun_gcrf"] = {st.sun_gcrf.x(), st.sun_gcrf.y(), st.sun_gcrf.z()};
     j["sc_gcrf_m"] = {st.sc_gcrf.r_m.x(), st.sc_gcrf.r_m.y(), st.sc_gcrf.r_m.z()};
@@ -149,47 +149,54 @@ class StopSignals {
   struct sigaction old_term_ {};
 };
 
-// Identifies a run's inputs, so --resume refuses to continue another scenario's partial files:
-// FNV-1a over the scenario text and the settings that change the rows.
-std::string run_fingerprint(const CommonOptions& o, const Scenario& s, const std::string& method) {
-  std::string text;
-  if (o.scenario_file.empty()) {
-    text = std::string(default_scenario_json());
-  } else {
-    std::ifstream in(o.scenario_file, std::ios::binary);
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    text = buffer.str();
+// The scenario's own text, which the run's fingerprint covers (so --resume refuses to continue
+// another scenario's partial files).
+std::string scenario_text(const CommonOptions& o) {
+  if (o.scenario_file.empty()) return std::string(default_scenario_json());
+  std::ifstream in(o.scenario_file, std::ios::binary);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+// The run's table on stdout: one line per panel, from the run's summary.
+void print_run_table(const Scenario& s, const RunResult& r, std::ostream& out) {
+  out << "umbra run: scenario '" << s.name << "' (" << s.source << "), method " << to_string(r.method) << ", "
+      << s.step_count() << " steps of " << s.step_s << " s\n\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-14s %-12s %10s %10s %10s %12s %14s\n", "spacecraft", "panel", "mean_lit", "min_lit",
+                "lit_time_h", "energy_Wh", "energy_lit_frac");
+  out << line;
+  for (const SpacecraftSummary& sc : r.summary) {
+    for (const PanelSummary& p : sc.panels) {
+      std::snprintf(line, sizeof line, "%-14s %-12s %10.4f %10.4f %10.3f %12.2f %14.4f\n", sc.name.c_str(), p.name.c_str(),
+                    p.mean_lit_fraction, p.min_lit_fraction, p.lit_time_s / 3600.0, p.incident_energy_Wh,
+                    p.energy_weighted_lit_fraction);
+      out << line;
+    }
+    out << "  " << sc.name << ": " << sc.eclipse_intervals.size() << " eclipse interval(s)\n";
   }
-  text += "\nmethod=" + method + "\nk=" + std::to_string(s.solver.samples_per_cell);
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
+  const long long solved = r.steps_total - r.first_step;
+  std::snprintf(line, sizeof line, "\nsolved %lld steps in %.3f s (%.1f steps/s)\n", solved, r.solve_seconds,
+                static_cast<double>(solved) / std::max(r.solve_seconds, 1e-9));
+  out << line;
 }
 
 int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool resume, bool report, bool strings,
             std::ostream& out, std::ostream& err) {
   const auto t0 = std::chrono::steady_clock::now();
   const Scenario s = load(o, err);
-  const std::string method = method_for(o, s);
   const std::filesystem::path dir(out_dir);
-  RunWriter writer(s, dir, run_fingerprint(o, s, method), resume);
-  if (strings) writer.write_strings_csv();
-
-  RunOptions options;
-  // The power model needs every cell's lit fraction: ask the solvers for them when any panel has
-  // an electrical layout.
-  for (const SpacecraftConfig& sc : s.spacecraft) {
-    for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) options.solve.cells = options.solve.cells || sc.electrical_of(i);
-  }
-  options.power_strings = strings;
-  options.first_step = writer.resume_step();
-  options.cancel = &g_cancel;
+  RunRequest request;
+  request.method = method_for(o, s);
+  request.out_dir = dir;
+  request.fingerprint = run_fingerprint(scenario_text(o), *request.method, s.solver.samples_per_cell);
+  request.resume = resume;
+  request.strings = strings;
+  request.cancel = &g_cancel;
   auto last_report = std::chrono::steady_clock::now();
   bool reported = false;
-  options.progress = [&](long long done, long long total) {
+  request.progress = [&](long long done, long long total) {
     // A progress line only for runs long enough to wonder about (after 2 s), at most twice a second.
     const auto now = std::chrono::steady_clock::now();
     if (quiet || seconds_since(t0) < 2.0 || std::chrono::duration<double>(now - last_report).count() < 0.5) return;
@@ -199,69 +206,39 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
     std::snprintf(line, sizeof line, "\rstep %lld / %lld (%.0f%%), %.1f s", done, total, 100.0 * done / total, seconds_since(t0));
     err << line << std::flush;
   };
-  const auto t_solve = std::chrono::steady_clock::now();
-  long long done = 0;
+  RunResult result;
   {
     StopSignals signals;
-    done = run_simulation(s, [&](const Spacecraft& sc) { return make_solver(method, s, sc); }, writer, options);
+    result = run_to_files(s, request);
   }
   if (reported) err << "\n";
-  if (done < s.step_count()) {
-    writer.flush();
-    err << "umbra run: interrupted after step " << done << " of " << s.step_count() << "; the rows so far are in "
-        << (dir / "timeseries.csv.partial").string() << "; continue with the same command and --resume\n";
+  if (!result.complete()) {
+    err << "umbra run: interrupted after step " << result.steps_done << " of " << result.steps_total
+        << "; the rows so far are in " << (dir / "timeseries.csv.partial").string()
+        << "; continue with the same command and --resume\n";
     return kExitInterrupted;
   }
-  const double solve_s = seconds_since(t_solve);
   if (reported) err << "\n";
 
-  nlohmann::json extra = {{"method", method}, {"source", s.source}, {"run_seconds", solve_s}};
-  const nlohmann::json summary = writer.finish(extra);
-
   // The shadow masks at the worst-shadowed sunlit step, re-solved with per-cell detail.
-  const RunWriter::Worst& worst = writer.worst();
+  const WorstStep& worst = result.worst;
   size_t mask_count = 0;
   if (worst.step >= 0) {
-    const SpacecraftTimeline timeline(s, worst.spacecraft);
-    // Rate-limited steering needs the history: replay the cheap steering pass up to that step.
-    std::vector<HingeAngles> prev;
-    StepState st;
-    for (long long k = timeline.sequential_steering() ? 0 : worst.step; k <= worst.step; ++k) {
-      st = timeline.state(k, prev);
-      prev = st.hinges;
-    }
-    auto solver = make_solver(method, s, s.spacecraft[worst.spacecraft].spacecraft);
-    Illumination result = solver->solve(st.body, SolveOptions{true});
-    mask_count = write_masks(result, dir / "masks").size();
+    InstantRequest at_worst;
+    at_worst.spacecraft = worst.spacecraft;
+    at_worst.step = worst.step;
+    at_worst.method = result.method;
+    const Instant instant = solve_instant(s, at_worst);
+    mask_count = write_masks(instant.illumination, dir / "masks").size();
     std::ofstream f(dir / "masks" / "step.json");
-    f << nlohmann::json{{"step", worst.step}, {"time_utc", st.t.iso8601_utc(3)},
+    f << nlohmann::json{{"step", worst.step}, {"time_utc", instant.state.t.iso8601_utc(3)},
                         {"spacecraft", s.spacecraft[worst.spacecraft].name}}.dump(2) << "\n";
   }
   const bool curves = plot_curves(dir, err);
   // After the masks and curves: the report embeds them.
-  if (report) write_report(s, method, summary, worst, dir);
+  if (report) write_report(s, result.method, nlohmann::json::parse(result.summary_json), worst, dir);
 
-  out << "umbra run: scenario '" << s.name << "' (" << s.source << "), method " << method << ", "
-      << s.step_count() << " steps of " << s.step_s << " s\n\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-14s %-12s %10s %10s %10s %12s %14s\n", "spacecraft", "panel", "mean_lit", "min_lit",
-                "lit_time_h", "energy_Wh", "energy_lit_frac");
-  out << line;
-  for (const auto& sc : summary["spacecraft"]) {
-    for (const auto& p : sc["panels"]) {
-      std::snprintf(line, sizeof line, "%-14s %-12s %10.4f %10.4f %10.3f %12.2f %14.4f\n",
-                    sc["name"].get<std::string>().c_str(), p["name"].get<std::string>().c_str(),
-                    p["mean_lit_fraction"].get<double>(), p["min_lit_fraction"].get<double>(),
-                    p["lit_time_s"].get<double>() / 3600.0, p["incident_energy_Wh"].get<double>(),
-                    p["energy_weighted_lit_fraction"].get<double>());
-      out << line;
-    }
-    out << "  " << sc["name"].get<std::string>() << ": " << sc["eclipse_intervals"].size() << " eclipse interval(s)\n";
-  }
-  const long long solved = s.step_count() - writer.resume_step();
-  std::snprintf(line, sizeof line, "\nsolved %lld steps in %.3f s (%.1f steps/s)\n", solved, solve_s,
-                static_cast<double>(solved) / std::max(solve_s, 1e-9));
-  out << line;
+  print_run_table(s, result, out);
   out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv, summary.json";
   if (mask_count) out << ", masks/ (worst-shadowed step)";
   if (curves) out << ", curves/*.png";
@@ -274,20 +251,20 @@ int compare(const CommonOptions& o, const std::string& at, const std::string& cr
             std::ostream& out, std::ostream& err) {
   const Scenario s = load(o, err);
   const size_t index = craft.empty() ? 0 : s.spacecraft_index(craft);
-  const SpacecraftTimeline timeline(s, index);
-  const StepState st = timeline.state_at(parse_at(at, s, timeline));
-  const int k = samples > 0 ? samples : s.solver.samples_per_cell;
-  const Comparison c = compare_solvers(s.spacecraft[index].spacecraft, st.body, k);
+  const InstantComparison ic = compare_instant(s, index, parse_at(at), samples);
+  const StepState& st = ic.state;
+  const Comparison& c = ic.comparison;
+  const int k = ic.samples_per_cell;
   if (as_json) {
     nlohmann::json j = comparison_to_json(c);
     j["scenario"] = s.name;
     j["spacecraft"] = s.spacecraft[index].name;
     j["samples_per_cell"] = k;
-    if (s.sun.model != "fixed") j["time_utc"] = st.t.iso8601_utc(3);
+    if (!s.sun.fixed()) j["time_utc"] = st.t.iso8601_utc(3);
     out << j.dump(2) << "\n";
   } else {
     out << "umbra compare: scenario '" << s.name << "', spacecraft '" << s.spacecraft[index].name << "'";
-    if (s.sun.model != "fixed") out << " at " << st.t.iso8601_utc(3);
+    if (!s.sun.fixed()) out << " at " << st.t.iso8601_utc(3);
     out << ", " << k << "x" << k << " rays per cell\n\n";
     char line[256];
     std::snprintf(line, sizeof line, "%-16s %12s %12s %12s %11s %10s %9s  %s\n", "panel", "lit_raytrace", "lit_exact",

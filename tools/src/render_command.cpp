@@ -3,7 +3,7 @@
 #include "umbra/model/error.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/tools/mask_writer.hpp"
-#include "umbra/tools/solver_factory.hpp"
+#include "umbra/scenario/solver_factory.hpp"
 
 #include <OpenImageIO/imageio.h>
 
@@ -295,14 +295,14 @@ std::vector<double> panel_pixel_lit_fraction(const Camera& camera, const std::ve
 struct StepRenderer::Impl {
   const Scenario* scenario = nullptr;
   size_t index = 0;
-  std::string method;
+  SolverMethod method = SolverMethod::raytrace;
   std::unique_ptr<ShadowSolver> solver;
   std::unique_ptr<ContourProjectionSolver> projection;  // the sun view's outline
   std::unique_ptr<SceneRenderer> renderer;
   std::optional<Camera> fixed_camera;
 };
 
-StepRenderer::StepRenderer(const Scenario& scenario, size_t spacecraft_index, const std::string& method)
+StepRenderer::StepRenderer(const Scenario& scenario, size_t spacecraft_index, SolverMethod method)
     : impl_(std::make_unique<Impl>()) {
   impl_->scenario = &scenario;
   impl_->index = spacecraft_index;
@@ -360,12 +360,12 @@ StepRender StepRenderer::render(const StepState& state, const std::string& view,
     std::string title = s.name;
     if (s.spacecraft.size() > 1) title += " / " + s.spacecraft[m.index].name;
     lines.push_back(title);
-    if (s.sun.model == "fixed") {
+    if (s.sun.fixed()) {
       lines.push_back("fixed sun");
     } else {
       lines.push_back(state.t.iso8601_utc(0) + "  t+" + format("%.0f s", state.t_s));
     }
-    lines.push_back("view " + view + "  method " + m.method + "  sunlit " + format("%.3f", state.body.sunlit_fraction));
+    lines.push_back("view " + view + "  method " + std::string(to_string(m.method)) + "  sunlit " + format("%.3f", state.body.sunlit_fraction));
     for (size_t p = 0; p < out.result.panels.size(); ++p) {
       const PanelIllumination& pr = out.result.panels[p];
       std::string line = pr.name + "  inc " + format("%5.1f deg", pr.incidence_rad * kRadToDeg) + "  lit " +
@@ -392,12 +392,12 @@ int render_command(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     throw InputError("--view", "", "'" + a.view + "': unknown view (one of: " + names + ")");
   }
   if (!a.video.empty() && a.frames_dir.empty()) throw InputError("--video", "", "needs --frames DIR for its frames");
-  const std::string method = a.method.empty() ? s.solver.method : a.method;
+  const SolverMethod method = a.method.empty() ? s.solver.method : *parse_solver_method(a.method);
   const SpacecraftTimeline timeline(s, index);
   StepRenderer renderer(s, index, method);
 
   if (a.frames_dir.empty()) {
-    const StepState st = timeline.state_at(parse_instant(a.at, timeline));
+    const StepState st = timeline.replayed_state_at(parse_instant(a.at, timeline));
     const auto t0 = std::chrono::steady_clock::now();
     const StepRender r = renderer.render(st, a.view, size[0], size[1], a.samples);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -88,8 +88,8 @@ std::string base64_encode(const std::vector<unsigned char>& bytes) {
   return out;
 }
 
-std::filesystem::path write_report(const Scenario& s, const std::string& method, const nlohmann::json& summary,
-                                   const RunWriter::Worst& worst, const std::filesystem::path& dir) {
+std::filesystem::path write_report(const Scenario& s, SolverMethod method, const nlohmann::json& summary,
+                                   const WorstStep& worst, const std::filesystem::path& dir) {
   std::ostringstream h;
   h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
     << "<title>Umbra report: " << escape(s.name) << "</title>\n"
@@ -166,15 +166,8 @@ std::filesystem::path write_report(const Scenario& s, const std::string& method,
     h << "<p>No panel is shadowed at any sunlit step.</p>\n";
   } else {
     const SpacecraftConfig& cfg = s.spacecraft[worst.spacecraft];
-    const SpacecraftTimeline timeline(s, worst.spacecraft);
-    // Rate-limited steering needs the history: replay the cheap steering pass up to that step.
-    std::vector<HingeAngles> prev;
-    StepState st;
-    for (long long k = timeline.sequential_steering() ? 0 : worst.step; k <= worst.step; ++k) {
-      st = timeline.state(k, prev);
-      prev = st.hinges;
-    }
-    h << "<p>Step " << worst.step << " (" << escape(s.sun.model == "fixed" ? std::string("fixed Sun") : st.t.iso8601_utc(3))
+    const StepState st = SpacecraftTimeline(s, worst.spacecraft).replayed_state(worst.step);
+    h << "<p>Step " << worst.step << " (" << escape(s.sun.fixed() ? std::string("fixed Sun") : st.t.iso8601_utc(3))
       << "), spacecraft " << escape(cfg.name) << ", panel " << escape(cfg.spacecraft.panels[worst.panel].name)
       << ": shadow fraction " << num(worst.shadow_fraction) << ".</p>\n";
     StepRenderer renderer(s, worst.spacecraft, method);

@@ -38,6 +38,24 @@ Mat3 parse_rotation(const JsonNode& node) {
 
 std::string display_path(const std::filesystem::path& p) { return p.lexically_normal().string(); }
 
+// A `"file"` key through the caller's resolver; a refusal is reported at the key.
+ResolvedFile resolve(const JsonNode& file, const FileResolver& files, std::string_view kind) {
+  try {
+    ResolvedFile r = files(file.as_string(), kind);
+    if (r.display.empty()) r.display = r.bytes ? file.as_string() : display_path(r.path);
+    return r;
+  } catch (const InputError& e) {
+    file.fail(e.message());
+  }
+}
+
+std::string mesh_format(const ResolvedFile& r) {
+  if (!r.format.empty()) return r.format;
+  std::string ext = std::filesystem::path(r.display).extension().string();
+  if (!ext.empty() && ext[0] == '.') ext.erase(0, 1);
+  return ext;
+}
+
 TriangleMesh parse_triangles(const JsonNode& node) {
   const JsonNode verts = node.at("vertices_m");
   verts.expect_array();
@@ -120,7 +138,7 @@ void set_mesh_panel_cells(const JsonNode& pfm, Panel& p) {
   }
 }
 
-MeshFileParts parse_mesh_file(const JsonNode& node, const std::filesystem::path& base_dir, std::vector<std::string>& warnings) {
+MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, std::vector<std::string>& warnings) {
   const double scale = node.has("scale") ? node.at("scale").as_positive() : 1.0;
   const Vec3 offset = node.has("offset_m") ? node.at("offset_m").as_vec3() : Vec3::Zero();
   // Scale, then rotate about the file's origin, then move: p_body = R (scale p_file) + offset.
@@ -128,24 +146,33 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const std::filesystem::path&
   const JsonNode file = node.at("file");
   const std::string name = file.as_string();
   if (name.empty()) file.fail("must name a mesh file");
-  std::filesystem::path path(name);
-  if (path.is_relative()) path = base_dir / path;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) file.fail("mesh file '" + display_path(path) + "' not found");
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (ec) file.fail("cannot read mesh file '" + display_path(path) + "'");
-  if (bytes > Limits::kMaxFileBytes) {
-    file.fail("mesh file '" + display_path(path) + "' is larger than the limit of " +
-              std::to_string(Limits::kMaxFileBytes >> 20) + " MiB");
-  }
+  const ResolvedFile resolved = resolve(file, files, "mesh");
+  const std::filesystem::path path = resolved.bytes ? std::filesystem::path(resolved.display) : resolved.path;
   std::vector<NamedPart> parts;
-  try {
-    parts = load_mesh_parts(path, scale);  // Assimp: STL, glTF, OBJ, PLY, ...
-  } catch (const InputError& e) {
-    // Keep the scenario's key path first so the user sees which entry pulled the file in.
-    std::string detail = display_path(path);
-    if (!e.location().empty()) detail += ": " + e.location();
-    file.fail(detail + ": " + e.message());
+  if (resolved.bytes) {
+    try {
+      parts = load_mesh_parts_from_memory(*resolved.bytes, mesh_format(resolved), resolved.display, scale);
+    } catch (const InputError& e) {
+      file.fail(resolved.display + ": " + e.message());
+    }
+  } else {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) file.fail("'" + display_path(path) + "' is a folder, not a mesh file");
+    if (!std::filesystem::is_regular_file(path, ec)) file.fail("mesh file '" + display_path(path) + "' not found");
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (ec) file.fail("cannot read mesh file '" + display_path(path) + "'");
+    if (bytes > Limits::kMaxFileBytes) {
+      file.fail("mesh file '" + display_path(path) + "' is larger than the limit of " +
+                std::to_string(Limits::kMaxFileBytes >> 20) + " MiB");
+    }
+    try {
+      parts = load_mesh_parts(path, scale);  // Assimp: STL, glTF, OBJ, PLY, ...
+    } catch (const InputError& e) {
+      // Keep the scenario's key path first so the user sees which entry pulled the file in.
+      std::string detail = display_path(path);
+      if (!e.location().empty()) detail += ": " + e.location();
+      file.fail(detail + ": " + e.message());
+    }
   }
   long long faces = 0;
   for (const NamedPart& part : parts) faces += static_cast<long long>(part.mesh.faces().size());
@@ -208,7 +235,7 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const std::filesystem::path&
   return out;
 }
 
-BodyPart parse_body_part(const JsonNode& node, size_t index, const std::filesystem::path& base_dir,
+BodyPart parse_body_part(const JsonNode& node, size_t index, const FileResolver& files,
                          std::vector<std::string>& warnings, std::vector<Panel>& mesh_panels) {
   if (!node.json().is_object()) node.fail("must be an object with a \"type\"");
   const std::string type = node.at("type").as_choice({"box", "triangles", "mesh"});
@@ -225,7 +252,7 @@ BodyPart parse_body_part(const JsonNode& node, size_t index, const std::filesyst
     part.mesh = parse_triangles(node);
   } else {
     node.expect_object({"type", "name", "file", "scale", "offset_m", "rotation", "panels_from_mesh"});
-    MeshFileParts file = parse_mesh_file(node, base_dir, warnings);
+    MeshFileParts file = parse_mesh_file(node, files, warnings);
     part.mesh = std::move(file.body);
     // A file of panels only leaves no body: the caller then drops the empty part.
     if (part.mesh.empty() && !file.panels.empty()) {
@@ -334,7 +361,7 @@ Steering parse_steering(const JsonNode& node, const Panel& panel) {
 // pick by "name" or "catalog". TLE errors keep the key path ("orbit.line2: checksum is 7, expected 3
 // (column 69)"). SGP4 degrades by km per day away from the element set's epoch, so a run that
 // starts far from it gets a warning.
-std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const std::filesystem::path& base_dir,
+std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const FileResolver& files,
                                                   const Epoch& epoch, std::vector<std::string>& warnings) {
   node.expect_object({"type", "line1", "line2", "file", "name", "catalog"});
   TleElements tle;
@@ -343,12 +370,19 @@ std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const st
       if (node.has(key)) node.at(key).fail("give either \"line1\" and \"line2\" or \"file\", not both");
     }
     const JsonNode file = node.at("file");
-    std::filesystem::path path(file.as_string());
-    if (path.empty()) file.fail("must name a TLE file");
-    if (path.is_relative()) path = base_dir / path;
+    if (file.as_string().empty()) file.fail("must name a TLE file");
+    const ResolvedFile resolved = resolve(file, files, "TLE");
+    const std::filesystem::path path = resolved.bytes ? std::filesystem::path(resolved.display) : resolved.path;
     std::vector<TleElements> sets;
     try {
-      sets = load_tle_file(path);
+      if (resolved.bytes) {
+        TleParseOptions options;
+        options.source = resolved.display;
+        sets = parse_tle_text(*resolved.bytes, options);
+        if (sets.empty()) throw InputError(resolved.display, "", "no element sets in the file");
+      } else {
+        sets = load_tle_file(path);
+      }
     } catch (const InputError& e) {
       file.fail(display_path(path) + (e.location().empty() ? "" : ": " + e.location()) + ": " + e.message());
     }
@@ -396,30 +430,33 @@ std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const st
   return propagator;
 }
 
-// `"type": "oem"` / `"type": "aem"`: a CCSDS ephemeris file, relative to the scenario's folder.
-std::filesystem::path parse_ccsds_file(const JsonNode& node, const std::filesystem::path& base_dir, const char* kind) {
+// `"type": "oem"` / `"type": "aem"`: a CCSDS ephemeris file, through the scenario's resolver.
+ResolvedFile parse_ccsds_file(const JsonNode& node, const FileResolver& files, const char* kind) {
   node.expect_object({"type", "file"});
   const JsonNode file = node.at("file");
   const std::string name = file.as_string();
   if (name.empty()) file.fail(std::string("must name an ") + kind + " file");
-  std::filesystem::path path(name);
-  if (path.is_relative()) path = base_dir / path;
+  ResolvedFile resolved = resolve(file, files, kind);
+  if (resolved.bytes) return resolved;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) file.fail(std::string(kind) + " file '" + display_path(path) + "' not found");
-  return path;
+  if (!std::filesystem::is_regular_file(resolved.path, ec)) {
+    file.fail(std::string(kind) + " file '" + display_path(resolved.path) + "' not found");
+  }
+  return resolved;
 }
 
 // Errors inside the file keep the scenario's key path first, then the file and its line (as meshes).
-[[noreturn]] void fail_in_file(const JsonNode& file, const std::filesystem::path& path, const InputError& e) {
-  file.fail(display_path(path) + (e.location().empty() ? "" : ": " + e.location()) + ": " + e.message());
+[[noreturn]] void fail_in_file(const JsonNode& file, const std::string& display, const InputError& e) {
+  file.fail(display + (e.location().empty() ? "" : ": " + e.location()) + ": " + e.message());
 }
 
-std::shared_ptr<const Propagator> parse_oem_orbit(const JsonNode& node, const std::filesystem::path& base_dir) {
-  const std::filesystem::path path = parse_ccsds_file(node, base_dir, "OEM");
+std::shared_ptr<const Propagator> parse_oem_orbit(const JsonNode& node, const FileResolver& files) {
+  const ResolvedFile file = parse_ccsds_file(node, files, "OEM");
   try {
-    return std::make_shared<OemPropagator>(read_oem(path), display_path(path));
+    return std::make_shared<OemPropagator>(file.bytes ? parse_oem(*file.bytes, file.display) : read_oem(file.path),
+                                           file.display);
   } catch (const InputError& e) {
-    fail_in_file(node.at("file"), path, e);
+    fail_in_file(node.at("file"), file.display, e);
   }
 }
 
@@ -448,17 +485,18 @@ KeplerianElements parse_orbit(const JsonNode& node, bool& j2) {
   return el;
 }
 
-AttitudeLaw parse_attitude(const JsonNode& node, const std::filesystem::path& base_dir) {
+AttitudeLaw parse_attitude(const JsonNode& node, const FileResolver& files) {
   if (!node.json().is_object()) node.fail("must be an object with a \"type\"");
   AttitudeLaw law;
   const std::string type = node.at("type").as_choice({"inertial", "nadir", "sun", "aem"});
   if (type == "aem") {
-    const std::filesystem::path path = parse_ccsds_file(node, base_dir, "AEM");
+    const ResolvedFile file = parse_ccsds_file(node, files, "AEM");
     law.type = AttitudeLaw::Type::history;
     try {
-      law.history = std::make_shared<AemAttitude>(read_aem(path), display_path(path));
+      law.history = std::make_shared<AemAttitude>(file.bytes ? parse_aem(*file.bytes, file.display) : read_aem(file.path),
+                                                  file.display);
     } catch (const InputError& e) {
-      fail_in_file(node.at("file"), path, e);
+      fail_in_file(node.at("file"), file.display, e);
     }
   } else if (type == "nadir") {
     node.expect_object({"type"});
@@ -489,7 +527,7 @@ AttitudeLaw parse_attitude(const JsonNode& node, const std::filesystem::path& ba
 }
 
 // One spacecraft: `node` is either the document root (single spacecraft) or spacecraft[i].
-SpacecraftConfig parse_spacecraft(const JsonNode& node, const std::filesystem::path& base_dir,
+SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& files,
                                   const std::optional<Epoch>& epoch, std::vector<std::string>& warnings,
                                   long long& triangles) {
   const bool fixed_sun = !epoch.has_value();
@@ -501,7 +539,7 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const std::filesystem::p
   std::vector<Panel> mesh_panels;             // from "panels_from_mesh", after the "panels" list
   std::vector<std::string> mesh_panel_keys;   // the body entry each came from
   for (size_t i = 0; i < body.size(); ++i) {
-    BodyPart part = parse_body_part(body[i], i, base_dir, warnings, mesh_panels);
+    BodyPart part = parse_body_part(body[i], i, files, warnings, mesh_panels);
     mesh_panel_keys.resize(mesh_panels.size(), body[i].path() + ".panels_from_mesh");
     triangles += static_cast<long long>(part.mesh.faces().size());
     if (!part.mesh.empty()) sc.spacecraft.parts.push_back(std::move(part));
@@ -544,9 +582,9 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const std::filesystem::p
   if (auto orbit = node.find("orbit")) {
     if (fixed_sun) orbit->fail("an orbit needs a moving Sun: set sun.model to \"precise\" or \"paper\" with an epoch");
     if (orbit->has("type") && orbit->at("type").json() == "tle") {
-      sc.propagator = parse_tle_orbit(*orbit, base_dir, *epoch, warnings);  // `orbit` stays empty
+      sc.propagator = parse_tle_orbit(*orbit, files, *epoch, warnings);  // `orbit` stays empty
     } else if (orbit->has("type") && orbit->at("type").json() == "oem") {
-      sc.propagator = parse_oem_orbit(*orbit, base_dir);  // `orbit` stays empty
+      sc.propagator = parse_oem_orbit(*orbit, files);  // `orbit` stays empty
     } else {
       sc.orbit = parse_orbit(*orbit, sc.j2);
       sc.propagator = std::make_shared<KeplerianPropagator>(*sc.orbit, *epoch, sc.j2);
@@ -557,12 +595,29 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const std::filesystem::p
   sc.attitude.type = AttitudeLaw::Type::nadir;
   if (auto att = node.find("attitude")) {
     if (fixed_sun) att->fail("with sun.model \"fixed\" the Sun is given in the body frame; an attitude has no effect");
-    sc.attitude = parse_attitude(*att, base_dir);
+    sc.attitude = parse_attitude(*att, files);
   }
   return sc;
 }
 
 }  // namespace
+
+std::string_view to_string(SunModelKind kind) {
+  switch (kind) {
+    case SunModelKind::fixed: return "fixed";
+    case SunModelKind::paper: return "paper";
+    case SunModelKind::precise: return "precise";
+  }
+  return "fixed";
+}
+
+std::string_view to_string(SolverMethod method) { return method == SolverMethod::projection ? "projection" : "raytrace"; }
+
+std::optional<SolverMethod> parse_solver_method(std::string_view name) {
+  if (name == "raytrace") return SolverMethod::raytrace;
+  if (name == "projection") return SolverMethod::projection;
+  return std::nullopt;
+}
 
 long long Scenario::step_count() const { return static_cast<long long>(std::floor(duration_s / step_s + 1e-9)) + 1; }
 
@@ -575,7 +630,19 @@ size_t Scenario::spacecraft_index(const std::string& wanted) const {
   throw InputError(source, "spacecraft", "no spacecraft named '" + wanted + "' (have: " + known + ")");
 }
 
+FileResolver directory_resolver(std::filesystem::path base_dir) {
+  return [base = std::move(base_dir)](const std::string& reference, std::string_view) {
+    std::filesystem::path path(reference);
+    if (path.is_relative()) path = base / path;
+    return ResolvedFile{path, std::nullopt, display_path(path), ""};
+  };
+}
+
 Scenario parse_scenario(std::string_view json_text, const std::string& source, const std::filesystem::path& base_dir) {
+  return parse_scenario(json_text, source, directory_resolver(base_dir));
+}
+
+Scenario parse_scenario(std::string_view json_text, const std::string& source, const FileResolver& files) {
   const nlohmann::json doc = internal::parse_json_text(json_text, source);
   const JsonNode root(doc, "", source);
   root.expect_object({"name", "epoch", "duration_s", "step_s", "sun", "eclipse", "solver", "spacecraft", "body",
@@ -587,8 +654,9 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
 
   const JsonNode sun = root.at("sun");
   if (!sun.json().is_object()) sun.fail("must be an object with a \"model\"");
-  s.sun.model = sun.at("model").as_choice({"fixed", "paper", "precise"});
-  const bool fixed_sun = s.sun.model == "fixed";
+  const std::string model = sun.at("model").as_choice({"fixed", "paper", "precise"});
+  s.sun.model = model == "fixed" ? SunModelKind::fixed : model == "paper" ? SunModelKind::paper : SunModelKind::precise;
+  const bool fixed_sun = s.sun.fixed();
   if (fixed_sun) {
     sun.expect_object({"model", "direction_body"});
     s.sun.direction_body = sun.at("direction_body").as_nonzero_vec3().normalized();
@@ -649,10 +717,10 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
       const JsonNode name = entry.at("name");
       if (!is_safe_name(name.as_string())) name.fail("must be 1-64 characters of letters, digits, '_', '-' or '.'");
       if (!names.insert(name.as_string()).second) name.fail("duplicate spacecraft name '" + name.as_string() + "'");
-      s.spacecraft.push_back(parse_spacecraft(entry, base_dir, moving_sun_epoch, s.warnings, triangles));
+      s.spacecraft.push_back(parse_spacecraft(entry, files, moving_sun_epoch, s.warnings, triangles));
     }
   } else {
-    SpacecraftConfig sc = parse_spacecraft(root, base_dir, moving_sun_epoch, s.warnings, triangles);
+    SpacecraftConfig sc = parse_spacecraft(root, files, moving_sun_epoch, s.warnings, triangles);
     sc.name = s.name;
     s.spacecraft.push_back(std::move(sc));
   }
@@ -677,7 +745,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   if (auto solver = root.find("solver")) {
     solver->expect_object(
         {"method", "samples_per_cell", "adaptive", "adaptive_spacing", "sun_disk", "sun_disk_samples", "sun_disk_seed"});
-    if (solver->has("method")) s.solver.method = solver->at("method").as_choice({"raytrace", "projection"});
+    if (solver->has("method")) s.solver.method = *parse_solver_method(solver->at("method").as_choice({"raytrace", "projection"}));
     if (auto adaptive = solver->find("adaptive")) {
       if (!adaptive->json().is_boolean()) adaptive->fail("must be true or false");
       s.solver.adaptive = adaptive->json().get<bool>();

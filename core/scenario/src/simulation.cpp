@@ -14,10 +14,10 @@ namespace umbra {
 
 SpacecraftTimeline::SpacecraftTimeline(const Scenario& scenario, size_t spacecraft_index)
     : scenario_(&scenario), config_(&scenario.spacecraft.at(spacecraft_index)), steps_(scenario.step_count()) {
-  if (scenario.sun.model != "fixed") {
+  if (!scenario.sun.fixed()) {
     UMBRA_CHECK(scenario.epoch.has_value());
     UMBRA_CHECK(config_->propagator != nullptr);
-    sun_ = make_sun_model(scenario.sun.model);
+    sun_ = make_sun_model(to_string(scenario.sun.model));
     // A run with many steps per ephemeris node reads the Sun from nodes (InterpolatedSun, within
     // a metre of the model): ERFA's ephemeris was most of a long run's time.
     const double nodes = scenario.duration_s / InterpolatedSun::kDefaultNodeSpacing_s + 2.0;
@@ -46,6 +46,23 @@ StepState SpacecraftTimeline::state_at(const Epoch& t, const std::vector<HingeAn
   StepState st = evaluate(t, t - start(), previous);
   st.index = -1;
   return st;
+}
+
+StepState SpacecraftTimeline::replayed_state(long long k) const {
+  std::vector<HingeAngles> previous;
+  for (long long j = sequential_ ? 0 : k; j < k; ++j) previous = state(j, previous).hinges;
+  return state(k, previous);
+}
+
+StepState SpacecraftTimeline::replayed_state_at(const Epoch& t) const {
+  std::vector<HingeAngles> previous;
+  if (sequential_) {
+    // The last step of the run at or before t; an instant before the run starts has no history.
+    const double since = t - start();
+    const long long last = std::min(steps_ - 1, static_cast<long long>(std::floor(since / scenario_->step_s)));
+    for (long long j = 0; j <= last; ++j) previous = state(j, previous).hinges;
+  }
+  return state_at(t, previous);
 }
 
 StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::vector<HingeAngles>& previous) const {
@@ -119,55 +136,63 @@ void evaluate_power(const std::vector<std::unique_ptr<const PanelPowerModel>>& m
 
 }  // namespace
 
-long long run_simulation(const Scenario& scenario, const SolverFactory& make_solver, StepSink& sink,
-                         const RunOptions& options) {
-  const size_t n_sc = scenario.spacecraft.size();
+struct StepRunner::Impl {
+  const Scenario& scenario;
+  SolverFactory make_solver;
+  RunOptions options;
+  size_t n_sc = 0;
+  long long total = 0;
+  long long batch = 1;
+  long long next = 0;
   std::vector<SpacecraftTimeline> timelines;
-  timelines.reserve(n_sc);
-  for (size_t i = 0; i < n_sc; ++i) timelines.emplace_back(scenario, i);
-
-  const long long total = scenario.step_count();
-  long long batch = std::max(1, options.batch_steps);
-  // A batch holds every one of its steps' results; with per-cell detail that is 8 bytes per cell
-  // per step, so a 4096 x 4096 panel would need 34 GiB for 256 steps. Cap the batch so its cells
-  // stay within kMaxBatchCellBytes (one step always fits: the limits bound a step's cells).
-  if (options.solve.cells) {
-    constexpr long long kMaxBatchCellBytes = 256LL << 20;
-    long long cells_per_step = 0;
-    for (const SpacecraftConfig& sc : scenario.spacecraft) {
-      for (const Panel& p : sc.spacecraft.panels) cells_per_step += p.cell_count();
-    }
-    const long long bytes_per_step = std::max(1LL, cells_per_step) * static_cast<long long>(sizeof(double));
-    batch = std::clamp(kMaxBatchCellBytes / bytes_per_step, 1LL, batch);
-  }
-  // The electrical models, built once (the cell fit, the strings) and shared read-only by the
-  // workers: evaluating them is as costly as a projection step, so it runs in the parallel batch.
-  std::vector<std::vector<std::unique_ptr<const PanelPowerModel>>> power_models(n_sc);
-  for (size_t sc = 0; sc < n_sc && options.power; ++sc) {
-    const SpacecraftConfig& cfg = scenario.spacecraft[sc];
-    for (size_t i = 0; i < cfg.spacecraft.panels.size(); ++i) {
-      const PanelElectrical* e = cfg.electrical_of(i);
-      power_models[sc].push_back(e ? std::make_unique<const PanelPowerModel>(*e, cfg.spacecraft.panels[i]) : nullptr);
-    }
-  }
+  std::vector<std::vector<std::unique_ptr<const PanelPowerModel>>> power_models;
   // One solver per spacecraft per worker thread: ShadowSolver::solve is not re-entrant.
-  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<ShadowSolver>>> solvers(
-      [n_sc] { return std::vector<std::unique_ptr<ShadowSolver>>(n_sc); });
+  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<ShadowSolver>>> solvers;
+  std::vector<std::vector<StepState>> states;
+  std::vector<std::vector<Illumination>> results;
+  std::vector<std::vector<HingeAngles>> last_hinges;
 
-  std::vector<std::vector<StepState>> states(n_sc);
-  std::vector<std::vector<Illumination>> results(n_sc);
-  std::vector<std::vector<HingeAngles>> last_hinges(n_sc);
-  const long long first = std::clamp(options.first_step, 0LL, total);
-  // A resumed run replays the (cheap, solver-free) steering pass of the steps already written, so
-  // rate-limited hinges continue exactly where an uninterrupted run would have them.
-  for (size_t sc = 0; sc < n_sc; ++sc) {
-    if (!timelines[sc].sequential_steering()) continue;
-    for (long long k = 0; k < first; ++k) last_hinges[sc] = timelines[sc].state(k, last_hinges[sc]).hinges;
+  Impl(const Scenario& s, SolverFactory factory, const RunOptions& o)
+      : scenario(s), make_solver(std::move(factory)), options(o), n_sc(s.spacecraft.size()), total(s.step_count()),
+        solvers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<ShadowSolver>>(n); }) {
+    timelines.reserve(n_sc);
+    for (size_t i = 0; i < n_sc; ++i) timelines.emplace_back(scenario, i);
+    batch = std::max(1, options.batch_steps);
+    // A batch holds every one of its steps' results; with per-cell detail that is 8 bytes per cell
+    // per step, so a 4096 x 4096 panel would need 34 GiB for 256 steps. Cap the batch so its cells
+    // stay within kMaxBatchCellBytes (one step always fits: the limits bound a step's cells).
+    if (options.solve.cells) {
+      constexpr long long kMaxBatchCellBytes = 256LL << 20;
+      long long cells_per_step = 0;
+      for (const SpacecraftConfig& sc : scenario.spacecraft) {
+        for (const Panel& p : sc.spacecraft.panels) cells_per_step += p.cell_count();
+      }
+      const long long bytes_per_step = std::max(1LL, cells_per_step) * static_cast<long long>(sizeof(double));
+      batch = std::clamp(kMaxBatchCellBytes / bytes_per_step, 1LL, batch);
+    }
+    // The electrical models, built once (the cell fit, the strings) and shared read-only by the
+    // workers: evaluating them is as costly as a projection step, so it runs in the parallel batch.
+    power_models.resize(n_sc);
+    for (size_t sc = 0; sc < n_sc && options.power; ++sc) {
+      const SpacecraftConfig& cfg = scenario.spacecraft[sc];
+      for (size_t i = 0; i < cfg.spacecraft.panels.size(); ++i) {
+        const PanelElectrical* e = cfg.electrical_of(i);
+        power_models[sc].push_back(e ? std::make_unique<const PanelPowerModel>(*e, cfg.spacecraft.panels[i]) : nullptr);
+      }
+    }
+    states.resize(n_sc);
+    results.resize(n_sc);
+    last_hinges.resize(n_sc);
+    next = std::clamp(options.first_step, 0LL, total);
+    // A resumed run replays the (cheap, solver-free) steering pass of the steps already written, so
+    // rate-limited hinges continue exactly where an uninterrupted run would have them.
+    for (size_t sc = 0; sc < n_sc; ++sc) {
+      if (!timelines[sc].sequential_steering()) continue;
+      for (long long k = 0; k < next; ++k) last_hinges[sc] = timelines[sc].state(k, last_hinges[sc]).hinges;
+    }
   }
 
-  for (long long start = first; start < total; start += batch) {
-    if (options.cancel && options.cancel->load()) return start;
-    const long long count = std::min(batch, total - start);
+  void solve_batch(long long start, long long count) {
     for (size_t sc = 0; sc < n_sc; ++sc) {
       states[sc].resize(static_cast<size_t>(count));
       results[sc].resize(static_cast<size_t>(count));
@@ -188,17 +213,40 @@ long long run_simulation(const Scenario& scenario, const SolverFactory& make_sol
       if (!mine[sc]) mine[sc] = make_solver(scenario.spacecraft[sc].spacecraft);
       // Isolation keeps this thread from picking up another outer step (and re-entering its own
       // solver) while it waits inside the solver's nested parallel loop.
-      tbb::this_task_arena::isolate([&] {
-        mine[sc]->solve(states[sc][k].body, options.solve, results[sc][k]);
-      });
+      tbb::this_task_arena::isolate([&] { mine[sc]->solve(states[sc][k].body, options.solve, results[sc][k]); });
       evaluate_power(power_models[sc], options.power_strings, states[sc][k], results[sc][k]);
     });
-    for (long long k = 0; k < count; ++k) {
-      for (size_t sc = 0; sc < n_sc; ++sc) sink.write(sc, states[sc][static_cast<size_t>(k)], results[sc][static_cast<size_t>(k)]);
-    }
-    if (options.progress) options.progress(start + count, total);
   }
-  return total;
+};
+
+StepRunner::StepRunner(const Scenario& scenario, SolverFactory make_solver, const RunOptions& options)
+    : impl_(std::make_unique<Impl>(scenario, std::move(make_solver), options)) {}
+StepRunner::~StepRunner() = default;
+
+long long StepRunner::total_steps() const { return impl_->total; }
+long long StepRunner::done() const { return impl_->next; }
+
+bool StepRunner::next_batch(StepSink& sink) {
+  Impl& m = *impl_;
+  if (m.next >= m.total) return false;
+  if (m.options.cancel && m.options.cancel->load()) return false;
+  const long long start = m.next;
+  const long long count = std::min(m.batch, m.total - start);
+  m.solve_batch(start, count);
+  for (long long k = 0; k < count; ++k) {
+    for (size_t sc = 0; sc < m.n_sc; ++sc) sink.write(sc, m.states[sc][static_cast<size_t>(k)], m.results[sc][static_cast<size_t>(k)]);
+  }
+  m.next = start + count;
+  if (m.options.progress) m.options.progress(m.next, m.total);
+  return true;
+}
+
+long long run_simulation(const Scenario& scenario, const SolverFactory& make_solver, StepSink& sink,
+                         const RunOptions& options) {
+  StepRunner runner(scenario, make_solver, options);
+  while (runner.next_batch(sink)) {
+  }
+  return runner.done();
 }
 
 std::vector<FaceGroup> face_groups(const Spacecraft& spacecraft, int max_groups_per_part, std::vector<std::string>* skipped) {

@@ -2,6 +2,7 @@
 // Shadow-mask images through OpenImageIO: one PNG (8-bit, white = lit) and one EXR (float lit
 // fraction) per panel, M pixels wide and N high, pixel (i, j) = cell (i, j), j = 0 the top row.
 
+#include "umbra/model/error.hpp"
 #include "umbra/model/illumination.hpp"
 
 #include <filesystem>
@@ -9,12 +10,6 @@
 #include <vector>
 
 namespace umbra {
-
-/// A result could not be written (unwritable folder, full disk): the user's environment, not a bug.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// Writes `<dir>/<panel>.png` and `<dir>/<panel>.exr` for every panel; creates `dir`. Requires
 /// per-cell results. Returns the files written. Throws OutputError with OpenImageIO's message.

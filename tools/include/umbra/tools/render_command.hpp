@@ -76,7 +76,7 @@ struct StepRender {
 /// the legend. Builds the solvers and the renderer once, for every step it is given.
 class StepRenderer {
  public:
-  StepRenderer(const Scenario& scenario, size_t spacecraft_index, const std::string& method);
+  StepRenderer(const Scenario& scenario, size_t spacecraft_index, SolverMethod method);
   ~StepRenderer();
   StepRenderer(const StepRenderer&) = delete;
   StepRenderer& operator=(const StepRenderer&) = delete;

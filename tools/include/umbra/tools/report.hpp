@@ -5,7 +5,7 @@
 // a base64 data URI and nothing is fetched, so the page reads the same offline and when mailed.
 
 #include "umbra/scenario/scenario.hpp"
-#include "umbra/tools/run_outputs.hpp"
+#include "umbra/scenario/run_summary.hpp"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -21,9 +21,9 @@ std::string base64_encode(const std::vector<unsigned char>& bytes);
 
 /// Writes `dir`/report.html from the run's outputs already in `dir` (summary.json's content as
 /// `summary`, curves/*.png, masks/*.png) and renders the worst-shadowed step (`worst`, from
-/// RunWriter::worst()) with `method`, also saved as `dir`/render_worst.png. Missing curves (no
+/// RunSummary::worst()) with `method`, also saved as `dir`/render_worst.png. Missing curves (no
 /// matplotlib) are noted in the page, not fatal. Returns the page's path; throws OutputError.
-std::filesystem::path write_report(const Scenario& scenario, const std::string& method, const nlohmann::json& summary,
-                                   const RunWriter::Worst& worst, const std::filesystem::path& dir);
+std::filesystem::path write_report(const Scenario& scenario, SolverMethod method, const nlohmann::json& summary,
+                                   const WorstStep& worst, const std::filesystem::path& dir);
 
 }  // namespace umbra

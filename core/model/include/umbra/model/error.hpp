@@ -26,6 +26,12 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
+/// A result could not be written (unwritable folder, full disk): the user's environment, not a bug.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A broken internal invariant: a bug in Umbra, never the user's input.
 class InternalError : public std::logic_error {
  public:

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -23,15 +24,26 @@
 namespace umbra {
 
 
+/// Where the Sun is: `fixed` in the body frame (nothing moves, no epoch or orbit needed), or a
+/// SunModel (sun.hpp) evaluated at each step's epoch: the paper's mean/true Sun or ERFA's.
+enum class SunModelKind { fixed, paper, precise };
+/// The shadow algorithm: Algorithm 1 (EmbreeShadowSolver) or Algorithm 2 (ContourProjectionSolver).
+enum class SolverMethod { raytrace, projection };
+
+/// The names used in scenario files, on the command line and in outputs.
+std::string_view to_string(SunModelKind kind);
+std::string_view to_string(SolverMethod method);
+/// "raytrace" | "projection"; nullopt for anything else.
+std::optional<SolverMethod> parse_solver_method(std::string_view name);
+
 struct SunConfig {
-  /// `fixed`: the Sun is given in the body frame and nothing moves (no epoch or orbit needed);
-  /// `paper` / `precise`: a SunModel (sun.hpp) evaluated at each step's epoch.
-  std::string model = "fixed";
+  SunModelKind model = SunModelKind::fixed;
   Vec3 direction_body = Vec3::UnitZ();  ///< fixed only: unit vector toward the Sun, body frame
+  bool fixed() const { return model == SunModelKind::fixed; }
 };
 
 struct SolverConfig {
-  std::string method = "raytrace";  ///< `raytrace` or `projection`
+  SolverMethod method = SolverMethod::raytrace;
   int samples_per_cell = 1;         ///< k: k x k stratified ray samples per cell (ray tracing)
   bool adaptive = false;            ///< ray tracing: coarse lattice first, refine where it disagrees
   int adaptive_spacing = 8;         ///< lattice pitch [cells], a multiple of 4
@@ -81,12 +93,33 @@ struct Scenario {
   size_t spacecraft_index(const std::string& name) const;
 };
 
-/// Parses and validates scenario JSON. `source` names the input in error messages; relative mesh
-/// paths resolve against `base_dir`.
+/// A file that a scenario names (a `"file"` key: mesh, TLE, OEM or AEM), as its resolver found it:
+/// on disk, or bytes the caller holds (an upload to the service, a buffer in Python).
+struct ResolvedFile {
+  std::filesystem::path path;        ///< the file on disk; empty when `bytes` is set
+  std::optional<std::string> bytes;  ///< the content itself
+  std::string display;               ///< how messages name it (for bytes: e.g. "upload:3f2a")
+  /// For mesh bytes: the format Assimp should assume ("glb", "stl", ...); empty: the extension
+  /// of `display`.
+  std::string format;
+};
+
+/// What a `"file"` key refers to. Called with the key's text and the kind of file ("mesh", "TLE",
+/// "OEM", "AEM"); throws InputError (its message is put after the key path) to refuse a reference,
+/// as a service does for paths on the server.
+using FileResolver = std::function<ResolvedFile(const std::string& reference, std::string_view kind)>;
+
+/// Today's rule for files: relative references resolve against `base_dir`, absolute ones as given.
+FileResolver directory_resolver(std::filesystem::path base_dir);
+
+/// Parses and validates scenario JSON. `source` names the input in error messages; every `"file"`
+/// key goes through `files`.
+Scenario parse_scenario(std::string_view json_text, const std::string& source, const FileResolver& files);
+/// The same with directory_resolver(base_dir).
 Scenario parse_scenario(std::string_view json_text, const std::string& source,
                         const std::filesystem::path& base_dir);
 
-/// Reads a scenario file (size-limited) and parses it.
+/// Reads a scenario file (size-limited) and parses it; its files resolve against its folder.
 Scenario load_scenario(const std::filesystem::path& file);
 
 /// The embedded default scenario as JSON text: a nadir-pointing box bus with two Sun-tracking

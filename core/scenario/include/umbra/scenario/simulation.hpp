@@ -52,6 +52,11 @@ class SpacecraftTimeline {
   StepState state(long long k, const std::vector<HingeAngles>& previous) const;
   /// The state at any instant (for snapshots); index is -1.
   StepState state_at(const Epoch& t, const std::vector<HingeAngles>& previous = {}) const;
+  /// The state at step k as a run from step 0 reaches it: rate-limited steering is replayed over
+  /// the steps before (cheap, no solver), so the hinges are where the run has them.
+  StepState replayed_state(long long k) const;
+  /// The same at any instant: steering replayed over the run's steps before t (index -1).
+  StepState replayed_state_at(const Epoch& t) const;
   /// The scenario epoch, or J2000 for a fixed-Sun scenario that has none.
   Epoch start() const;
 
@@ -90,11 +95,35 @@ struct RunOptions {
   bool power_strings = false;
 };
 
-/// Runs every spacecraft of the scenario over its span and returns the number of steps written
-/// (fewer than step_count() only when cancelled). Memory: one batch of results plus one solver per
-/// spacecraft per worker thread, independent of the run's length.
+/// The time loop as a stream: each call to next_batch() solves the next batch of steps of every
+/// spacecraft in parallel and hands them to the sink in time order, so a caller can pull a run
+/// batch by batch (Python's iterator, a service job between progress reports) in bounded memory.
+/// Memory: one batch of results plus one solver per spacecraft per worker thread, independent of
+/// the run's length.
+class StepRunner {
+ public:
+  StepRunner(const Scenario& scenario, SolverFactory make_solver, const RunOptions& options = {});
+  ~StepRunner();
+  StepRunner(const StepRunner&) = delete;
+  StepRunner& operator=(const StepRunner&) = delete;
+
+  long long total_steps() const;
+  /// Steps written so far (including those before options.first_step).
+  long long done() const;
+  bool finished() const { return done() >= total_steps(); }
+  /// Solves and writes the next batch; false when the run was already complete or is cancelled
+  /// (options.cancel), in which case nothing is written.
+  bool next_batch(StepSink& sink);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs every spacecraft of the scenario over its span (StepRunner to the end) and returns the
+/// number of steps written (fewer than step_count() only when cancelled).
 long long run_simulation(const Scenario& scenario, const SolverFactory& make_solver, StepSink& sink,
-                    const RunOptions& options = {});
+                         const RunOptions& options = {});
 
 /// Faces of one body part that share a plane orientation, reported together (the paper's
 /// "sun-body incidence": the angle between the Sun and a body surface).

@@ -1,9 +1,7 @@
-#include "umbra/tools/compare.hpp"
+#include "umbra/scenario/compare.hpp"
 
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -69,26 +67,6 @@ Comparison compare_solvers(const Spacecraft& spacecraft, const BodyFrameState& s
     c.panels.push_back(pc);
   }
   return c;
-}
-
-nlohmann::json comparison_to_json(const Comparison& c) {
-  nlohmann::json panels = nlohmann::json::array();
-  for (const PanelComparison& p : c.panels) {
-    panels.push_back({{"name", p.name},
-                      {"lit_fraction_raytrace", p.lit_raytrace},
-                      {"lit_fraction_projection", p.lit_projection},
-                      {"difference", p.difference},
-                      {"bound", p.bound},
-                      {"max_cell_difference", p.max_cell_difference},
-                      {"interior_cell_mismatches", p.interior_mismatches},
-                      {"within_bound", p.within()}});
-  }
-  return {{"panels", std::move(panels)},
-          {"raytrace_ms", c.raytrace_ms},
-          {"projection_ms", c.projection_ms},
-          {"raytrace_setup_ms", c.raytrace_setup_ms},
-          {"projection_setup_ms", c.projection_setup_ms},
-          {"within_bound", c.within()}};
 }
 
 }  // namespace umbra

@@ -1,32 +1,29 @@
-#include "umbra/tools/solver_factory.hpp"
+#include "umbra/scenario/solver_factory.hpp"
 
 #include "umbra/model/sun_disk.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 
-#include <stdexcept>
-#include <string>
 
 namespace umbra {
 
 namespace {
 
-std::unique_ptr<ShadowSolver> make_point_sun_solver(std::string_view method, const Scenario& scenario,
+std::unique_ptr<ShadowSolver> make_point_sun_solver(SolverMethod method, const Scenario& scenario,
                                                     const Spacecraft& spacecraft) {
-  if (method == "raytrace") {
+  if (method == SolverMethod::raytrace) {
     RaytraceOptions options;
     options.samples_per_cell = scenario.solver.samples_per_cell;
     options.adaptive = scenario.solver.adaptive;
     options.adaptive_spacing = scenario.solver.adaptive_spacing;
     return std::make_unique<EmbreeShadowSolver>(spacecraft, options);
   }
-  if (method == "projection") return std::make_unique<ContourProjectionSolver>(spacecraft);
-  throw std::invalid_argument("unknown solver method '" + std::string(method) + "'");
+  return std::make_unique<ContourProjectionSolver>(spacecraft);
 }
 
 }  // namespace
 
-std::unique_ptr<ShadowSolver> make_solver(std::string_view method, const Scenario& scenario, const Spacecraft& spacecraft) {
+std::unique_ptr<ShadowSolver> make_solver(SolverMethod method, const Scenario& scenario, const Spacecraft& spacecraft) {
   auto solver = make_point_sun_solver(method, scenario, spacecraft);
   if (!scenario.solver.sun_disk) return solver;
   SunDiskOptions disk;

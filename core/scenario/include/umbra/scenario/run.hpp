@@ -1,0 +1,83 @@
+#pragma once
+// The run API: what every front end (the CLI, `umbra serve`, the Python module, an MPI rank) calls,
+// so none of them re-implements a step of it. Load a scenario (scenario.hpp), then
+//   - solve_instant: one instant of one spacecraft (snapshot, render, the run's worst step);
+//   - compare_instant: both algorithms at one instant, checked against each other;
+//   - StepRunner (simulation.hpp): the steps of a run as a stream of StepStates, cancellable,
+//     with progress, in bounded memory; RunSummary (run_summary.hpp) accumulates its statistics;
+//   - run_to_files: a whole run into the files `umbra run` writes (RunFiles), resumable.
+
+#include "umbra/scenario/compare.hpp"
+#include "umbra/scenario/run_files.hpp"
+#include "umbra/scenario/run_summary.hpp"
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace umbra {
+
+/// The solver factory run_simulation / StepRunner take, for `method` and the scenario's settings.
+SolverFactory solver_factory(const Scenario& scenario, SolverMethod method);
+
+/// One instant of one spacecraft, solved.
+struct Instant {
+  StepState state;           ///< where everything is (steering replayed as a run has it)
+  Illumination illumination;  ///< complete: the Earth's penumbra applied
+  SolverMethod method = SolverMethod::raytrace;
+};
+
+struct InstantRequest {
+  size_t spacecraft = 0;
+  std::optional<Epoch> at;            ///< none: the scenario's start
+  std::optional<long long> step;      ///< instead of `at`: step k of the run
+  std::optional<SolverMethod> method; ///< none: the scenario's solver.method
+  bool cells = true;                  ///< per-cell lit fractions
+};
+
+/// Solves one instant. Throws InputError for a spacecraft index or step out of range.
+Instant solve_instant(const Scenario& scenario, const InstantRequest& request);
+
+/// Both algorithms at one instant with k x k rays per cell (0: the scenario's samples_per_cell).
+struct InstantComparison {
+  StepState state;
+  Comparison comparison;
+  int samples_per_cell = 1;
+};
+InstantComparison compare_instant(const Scenario& scenario, size_t spacecraft, const std::optional<Epoch>& at,
+                                  int samples_per_cell = 0);
+
+/// A whole run into `out_dir`, as `umbra run` makes it.
+struct RunRequest {
+  std::optional<SolverMethod> method;  ///< none: the scenario's solver.method
+  std::filesystem::path out_dir;
+  std::string fingerprint;             ///< run_fingerprint() of the scenario text and settings
+  bool resume = false;                 ///< continue the partial files in out_dir
+  bool strings = false;                ///< also strings.csv
+  const std::atomic<bool>* cancel = nullptr;  ///< checked between batches
+  std::function<void(long long done, long long total)> progress;
+};
+
+struct RunResult {
+  SolverMethod method = SolverMethod::raytrace;
+  long long first_step = 0;  ///< where this run started (resume)
+  long long steps_done = 0;  ///< == steps_total unless cancelled
+  long long steps_total = 0;
+  double solve_seconds = 0;
+  bool complete() const { return steps_done >= steps_total; }
+  /// Complete runs only: summary.json's text, its figures, and the worst-shadowed step.
+  std::string summary_json;
+  std::vector<SpacecraftSummary> summary;
+  WorstStep worst;
+};
+
+/// Runs the scenario into the files of RunFiles. An interrupted run (cancel) leaves the partial
+/// files flushed for a later resume and returns with complete() false. Throws InputError /
+/// OutputError as RunFiles does.
+RunResult run_to_files(const Scenario& scenario, const RunRequest& request);
+
+}  // namespace umbra

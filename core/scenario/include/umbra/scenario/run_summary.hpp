@@ -1,0 +1,119 @@
+#pragma once
+// The statistics of a run, accumulated step by step in bounded memory: per spacecraft the sunlit
+// time and the Earth's eclipse intervals, per panel the mean and minimum lit fraction, the lit
+// time, incident and unshadowed energy and their ratio, electrical energy and mismatch loss, and
+// the worst-shadowed step. Every front end (CLI, service, Python, MPI ranks) gets the same numbers
+// from here.
+//
+// The figures are built from the time series as it is written (timeseries.csv's values, at their
+// printed precision), not from the solver's doubles: summary.json then agrees with
+// timeseries.csv to the last digit, and a resumed run rebuilds its totals from the partial file
+// bit for bit, so its summary equals an uninterrupted run's.
+
+#include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace umbra {
+
+/// One row of timeseries.csv as printed (the fields the statistics need).
+struct TimeseriesRow {
+  long long step = 0;
+  size_t spacecraft = 0;
+  size_t panel = 0;
+  std::string time_utc;
+  double t_s = 0;
+  double sunlit_fraction = 0;
+  double incidence_deg = 0;
+  double lit_area_m2 = 0;
+  double lit_fraction = 0;
+  double irradiance_w_m2 = 0;
+  bool has_power = false;  ///< the panel has an electrical layout (power fields not empty)
+  double power_w = 0;
+  double power_ideal_w = 0;
+};
+
+struct EclipseInterval {
+  std::string entry_utc;                ///< first step with any of the solar disk hidden
+  std::optional<std::string> exit_utc;  ///< first step after it with the whole disk back; none if the run ends in shadow
+  double duration_s = 0;
+  bool umbra = false;                   ///< the disk was hidden entirely at some step
+  double min_sunlit_fraction = 1;
+};
+
+struct PanelPowerSummary {
+  double energy_Wh = 0;        ///< delivered at the operating point
+  double ideal_energy_Wh = 0;  ///< the same with the lit area spread evenly (no mismatch)
+  double mismatch_loss_fraction = 0;
+  std::optional<double> mean_power_w;         ///< none for a run of one instant
+  std::optional<double> energy_per_day_Wh;
+  std::optional<double> orbit_period_s;       ///< Keplerian orbits only
+  std::optional<double> energy_per_orbit_Wh;
+};
+
+struct PanelSummary {
+  std::string name;
+  double mean_lit_fraction = 0;   ///< over all steps
+  double min_lit_fraction = 1;
+  double lit_time_s = 0;          ///< time with some light on the panel
+  double incident_energy_Wh = 0;  ///< sunlight reaching the lit area
+  double unshadowed_energy_Wh = 0;  ///< what the whole panel would get without self-shadow
+  /// incident / unshadowed: the share of the light reaching the panel's plane that self-shadow
+  /// lets through to the cells.
+  double energy_weighted_lit_fraction = 0;
+  std::optional<PanelPowerSummary> power;  ///< panels with an electrical layout
+};
+
+struct SpacecraftSummary {
+  std::string name;
+  long long steps = 0;
+  double sunlit_time_s = 0;
+  std::vector<EclipseInterval> eclipse_intervals;
+  std::vector<PanelSummary> panels;
+};
+
+/// The worst-shadowed sunlit step: largest shadow fraction with the whole Sun up and in front of
+/// the panel (for the masks and the report); step -1 when no panel is ever shadowed so.
+struct WorstStep {
+  long long step = -1;
+  size_t spacecraft = 0;
+  size_t panel = 0;
+  double shadow_fraction = 0;
+};
+
+/// What summary.json says about how the run was made.
+struct RunInfo {
+  SolverMethod method = SolverMethod::raytrace;
+  std::string source;      ///< the scenario's source
+  double run_seconds = 0;  ///< the solve's wall time
+};
+
+class RunSummary {
+ public:
+  explicit RunSummary(const Scenario& scenario);
+  ~RunSummary();
+  RunSummary(RunSummary&&) noexcept;
+  RunSummary& operator=(RunSummary&&) noexcept;
+
+  /// Adds one step of one spacecraft (rows in step order, spacecraft by spacecraft). The rows are
+  /// the values timeseries.csv prints for them, so the result equals RunFiles' summary.
+  void add_step(size_t spacecraft, const StepState& state, const Illumination& result);
+  /// Adds one row as printed (RunFiles and resume feed these).
+  void add(const TimeseriesRow& row);
+
+  const WorstStep& worst() const;
+  /// The figures so far; an eclipse still open is closed at the last step added.
+  std::vector<SpacecraftSummary> spacecraft() const;
+  /// summary.json's text (two-space indent, keys sorted, newline at the end).
+  std::string json(const RunInfo& info) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace umbra

@@ -1,0 +1,320 @@
+#include "umbra/scenario/run_summary.hpp"
+
+#include "internal/timeseries_csv.hpp"
+#include "umbra/flight/orbit.hpp"
+#include "umbra/model/error.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+
+namespace umbra {
+
+namespace internal {
+
+CsvLine& CsvLine::integer(size_t v) {
+  separator();
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  text_.append(buf, r.ptr);
+  return *this;
+}
+
+void CsvLine::write_to(std::FILE* file) {
+  text_.push_back('\n');
+  std::fwrite(text_.data(), 1, text_.size(), file);
+  text_.pop_back();
+}
+
+CsvLine& CsvLine::number(double v, std::chars_format format, int precision) {
+  separator();
+  char buf[352];  // %.12f of the largest double is 309 digits + 13
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, format, precision);
+  UMBRA_CHECK(r.ec == std::errc());
+  text_.append(buf, r.ptr);
+  return *this;
+}
+
+namespace {
+
+double deg(double rad) { return rad * kRadToDeg; }
+
+// Splits a CSV line (no quoting: names are restricted to [A-Za-z0-9_.-]) into its fields.
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t start = 0;
+  for (size_t i = 0; i <= line.size(); ++i) {
+    if (i == line.size() || line[i] == ',') {
+      out.push_back(line.substr(start, i - start));
+      start = i + 1;
+    }
+  }
+  return out;
+}
+
+double number(std::string_view field) {
+  // strtod, not from_chars: it reads the same text printf wrote, including "inf" if it ever did.
+  const std::string text(field);
+  return std::strtod(text.c_str(), nullptr);
+}
+
+}  // namespace
+
+void format_series_row(CsvLine& line, const std::string& utc, const StepState& st, const std::string& spacecraft,
+                       size_t i, const PanelIllumination& p) {
+  const Vec3& sb = st.body.sun_body;
+  const double irradiance = solar_flux_w_m2(st) * std::max(0.0, std::cos(p.incidence_rad)) * st.body.sunlit_fraction;
+  line.clear();
+  line.text(utc).fixed(st.t_s, 3).text(spacecraft).text(p.name).general(st.body.sunlit_fraction, 9);
+  for (int k = 0; k < 3; ++k) line.general(st.sun_gcrf[k], 12);
+  for (int k = 0; k < 3; ++k) line.fixed(st.sc_gcrf.r_m[k], 6);
+  for (int k = 0; k < 3; ++k) line.general(sb[k], 12);
+  line.general(deg(p.incidence_rad), 9).general(deg(st.hinges[i].angle_rad), 9).general(deg(st.hinges[i].angle2_rad), 9);
+  line.general(p.shadow_area_m2, 9).general(p.lit_area_m2, 9).general(p.lit_fraction, 9).general(irradiance, 9);
+  const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
+  if (has_power) {
+    line.general(st.power[i]->power_w, 9).general(st.power_ideal[i]->power_w, 9);
+  } else {
+    line.text("").text("");  // a panel without an electrical layout: empty power fields
+  }
+}
+
+TimeseriesRow parse_series_row(std::string_view line, size_t sc, size_t panel, double step_s) {
+  const auto f = split(line);
+  UMBRA_CHECK_OP(f.size(), ==, size_t{23});
+  TimeseriesRow r;
+  r.spacecraft = sc;
+  r.panel = panel;
+  r.time_utc = std::string(f[0]);
+  r.t_s = number(f[1]);
+  r.step = std::llround(r.t_s / step_s);
+  r.sunlit_fraction = number(f[4]);
+  r.incidence_deg = number(f[14]);
+  r.lit_area_m2 = number(f[18]);
+  r.lit_fraction = number(f[19]);
+  r.irradiance_w_m2 = number(f[20]);
+  r.has_power = !f[21].empty();
+  if (r.has_power) {
+    r.power_w = number(f[21]);
+    r.power_ideal_w = number(f[22]);
+  }
+  return r;
+}
+
+}  // namespace internal
+
+namespace {
+
+struct PanelTotals {
+  double lit_fraction_sum = 0;     // over all steps
+  double min_lit_fraction = 1;
+  double lit_time_s = 0;           // time with some light on the panel
+  double energy_J = 0;             // incident on the lit area
+  double unshadowed_energy_J = 0;  // what the whole panel would get without self-shadow
+  bool has_power = false;
+  double electrical_energy_J = 0;        // delivered at the operating point (power.hpp)
+  double ideal_electrical_energy_J = 0;  // the same with the lit area spread evenly (no mismatch)
+};
+
+struct SpacecraftTotals {
+  std::vector<PanelTotals> panels;
+  double sunlit_time_s = 0;
+  long long steps = 0;
+  std::vector<EclipseInterval> eclipses;
+  bool in_eclipse = false;
+  std::string entry_utc;
+  double entry_t_s = 0;
+  double min_sunlit = 1;
+  double last_t_s = 0;
+};
+
+void close_eclipse(SpacecraftTotals& tot, const std::optional<std::string>& exit_utc, double exit_t_s) {
+  tot.in_eclipse = false;
+  tot.eclipses.push_back({tot.entry_utc, exit_utc, exit_t_s - tot.entry_t_s, tot.min_sunlit <= 0.0, tot.min_sunlit});
+}
+
+nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+struct RunSummary::State {
+  const Scenario* scenario = nullptr;
+  std::vector<SpacecraftTotals> totals;
+  WorstStep worst;
+  internal::CsvLine line;
+
+  PanelPowerSummary power_summary(const PanelTotals& pt, const SpacecraftConfig& cfg) const {
+    // Energy per day and per orbit: the run's energy scaled to those spans (the run's mean power
+    // times the span), so a run of a few orbits or days reads directly.
+    const double span_s = scenario->duration_s;
+    const double wh = pt.electrical_energy_J / 3600.0, ideal_wh = pt.ideal_electrical_energy_J / 3600.0;
+    const double period_s = cfg.orbit ? 2.0 * std::acos(-1.0) * std::sqrt(std::pow(cfg.orbit->a_m, 3) / kEarthMu_m3s2) : 0.0;
+    PanelPowerSummary s;
+    s.energy_Wh = wh;
+    s.ideal_energy_Wh = ideal_wh;
+    s.mismatch_loss_fraction = ideal_wh > 0 ? 1.0 - wh / ideal_wh : 0.0;
+    if (span_s > 0) {
+      s.mean_power_w = pt.electrical_energy_J / span_s;
+      s.energy_per_day_Wh = wh * 86400.0 / span_s;
+    }
+    if (period_s > 0) s.orbit_period_s = period_s;
+    if (span_s > 0 && period_s > 0) s.energy_per_orbit_Wh = wh * period_s / span_s;
+    return s;
+  }
+};
+
+RunSummary::RunSummary(const Scenario& scenario) : state_(std::make_unique<State>()) {
+  state_->scenario = &scenario;
+  for (const SpacecraftConfig& sc : scenario.spacecraft) {
+    SpacecraftTotals t;
+    t.panels.resize(sc.spacecraft.panels.size());
+    state_->totals.push_back(std::move(t));
+  }
+}
+
+RunSummary::~RunSummary() = default;
+RunSummary::RunSummary(RunSummary&&) noexcept = default;
+RunSummary& RunSummary::operator=(RunSummary&&) noexcept = default;
+
+const WorstStep& RunSummary::worst() const { return state_->worst; }
+
+void RunSummary::add_step(size_t sc, const StepState& state, const Illumination& result) {
+  const Scenario& s = *state_->scenario;
+  const std::string utc = state.t.iso8601_utc(3);
+  for (size_t i = 0; i < result.panels.size(); ++i) {
+    internal::format_series_row(state_->line, utc, state, s.spacecraft[sc].name, i, result.panels[i]);
+    add(internal::parse_series_row(state_->line.fields(), sc, i, s.step_s));
+  }
+}
+
+void RunSummary::add(const TimeseriesRow& r) {
+  State& m = *state_;
+  const Scenario& s = *m.scenario;
+  // Trapezoid weights: the run's ends stand for half a step each.
+  const long long last = s.step_count() - 1;
+  const double dt = last == 0 ? 0.0 : (r.step == 0 || r.step == last ? 0.5 : 1.0) * s.step_s;
+  SpacecraftTotals& tot = m.totals[r.spacecraft];
+  const double area = s.spacecraft[r.spacecraft].spacecraft.panels[r.panel].area_m2();
+  // irradiance = flux * cos(incidence) * sunlit fraction, so flux * cos = irradiance / sunlit.
+  const double flux_cos = r.sunlit_fraction > 0 ? r.irradiance_w_m2 / r.sunlit_fraction : 0.0;
+
+  PanelTotals& pt = tot.panels[r.panel];
+  pt.lit_fraction_sum += r.lit_fraction;
+  pt.min_lit_fraction = std::min(pt.min_lit_fraction, r.lit_fraction);
+  if (r.lit_area_m2 > 0) pt.lit_time_s += dt;
+  pt.energy_J += flux_cos * r.lit_area_m2 * dt;
+  pt.unshadowed_energy_J += r.irradiance_w_m2 * area * dt;
+  if (r.has_power) {
+    pt.has_power = true;
+    pt.electrical_energy_J += r.power_w * dt;
+    pt.ideal_electrical_energy_J += r.power_ideal_w * dt;
+  }
+  const double shadow = 1.0 - r.lit_fraction;
+  if (r.sunlit_fraction >= 1.0 && r.incidence_deg < 90.0 && shadow > m.worst.shadow_fraction) {
+    m.worst = {r.step, r.spacecraft, r.panel, shadow};
+  }
+  if (r.panel != 0) return;
+
+  // Per spacecraft, once a step. Eclipse intervals, to the step: an interval runs from the first
+  // step with any of the solar disk hidden to the first step after it with the whole disk back.
+  ++tot.steps;
+  tot.sunlit_time_s += dt * r.sunlit_fraction;
+  const bool eclipsed = r.sunlit_fraction < 1.0;
+  if (eclipsed && !tot.in_eclipse) {
+    tot.in_eclipse = true;
+    tot.entry_utc = r.time_utc;
+    tot.entry_t_s = r.t_s;
+    tot.min_sunlit = 1;
+  }
+  if (eclipsed) tot.min_sunlit = std::min(tot.min_sunlit, r.sunlit_fraction);
+  if (!eclipsed && tot.in_eclipse) close_eclipse(tot, r.time_utc, r.t_s);
+  tot.last_t_s = r.t_s;
+}
+
+std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
+  const State& m = *state_;
+  std::vector<SpacecraftSummary> out;
+  for (size_t s = 0; s < m.totals.size(); ++s) {
+    SpacecraftTotals tot = m.totals[s];
+    // Still in shadow when the run ends: the interval has an entry but no exit.
+    if (tot.in_eclipse) close_eclipse(tot, std::nullopt, tot.last_t_s);
+    const SpacecraftConfig& cfg = m.scenario->spacecraft[s];
+    SpacecraftSummary sc{cfg.name, tot.steps, tot.sunlit_time_s, tot.eclipses, {}};
+    for (size_t i = 0; i < tot.panels.size(); ++i) {
+      const PanelTotals& pt = tot.panels[i];
+      PanelSummary p;
+      p.name = cfg.spacecraft.panels[i].name;
+      p.mean_lit_fraction = tot.steps ? pt.lit_fraction_sum / static_cast<double>(tot.steps) : 0.0;
+      p.min_lit_fraction = pt.min_lit_fraction;
+      p.lit_time_s = pt.lit_time_s;
+      p.incident_energy_Wh = pt.energy_J / 3600.0;
+      p.unshadowed_energy_Wh = pt.unshadowed_energy_J / 3600.0;
+      p.energy_weighted_lit_fraction = pt.unshadowed_energy_J > 0 ? pt.energy_J / pt.unshadowed_energy_J : 0.0;
+      if (pt.has_power) p.power = m.power_summary(pt, cfg);
+      sc.panels.push_back(std::move(p));
+    }
+    out.push_back(std::move(sc));
+  }
+  return out;
+}
+
+std::string RunSummary::json(const RunInfo& info) const {
+  const Scenario& s = *state_->scenario;
+  nlohmann::json spacecraft = nlohmann::json::array();
+  for (const SpacecraftSummary& sc : this->spacecraft()) {
+    nlohmann::json eclipses = nlohmann::json::array();
+    for (const EclipseInterval& e : sc.eclipse_intervals) {
+      eclipses.push_back({{"entry_utc", e.entry_utc},
+                          {"exit_utc", e.exit_utc ? nlohmann::json(*e.exit_utc) : nlohmann::json(nullptr)},
+                          {"duration_s", e.duration_s},
+                          {"umbra", e.umbra},
+                          {"min_sunlit_fraction", e.min_sunlit_fraction}});
+    }
+    nlohmann::json panels = nlohmann::json::array();
+    for (const PanelSummary& p : sc.panels) {
+      panels.push_back({
+          {"name", p.name},
+          {"mean_lit_fraction", p.mean_lit_fraction},
+          {"min_lit_fraction", p.min_lit_fraction},
+          {"lit_time_s", p.lit_time_s},
+          {"incident_energy_Wh", p.incident_energy_Wh},
+          {"unshadowed_energy_Wh", p.unshadowed_energy_Wh},
+          {"energy_weighted_lit_fraction", p.energy_weighted_lit_fraction},
+      });
+      if (p.power) {
+        const PanelPowerSummary& w = *p.power;
+        panels.back()["power"] = {
+            {"energy_Wh", w.energy_Wh},
+            {"ideal_energy_Wh", w.ideal_energy_Wh},
+            {"mismatch_loss_fraction", w.mismatch_loss_fraction},
+            {"mean_power_w", optional_number(w.mean_power_w)},
+            {"energy_per_day_Wh", optional_number(w.energy_per_day_Wh)},
+            {"orbit_period_s", optional_number(w.orbit_period_s)},
+            {"energy_per_orbit_Wh", optional_number(w.energy_per_orbit_Wh)},
+        };
+      }
+    }
+    spacecraft.push_back({{"name", sc.name},
+                          {"steps", sc.steps},
+                          {"sunlit_time_s", sc.sunlit_time_s},
+                          {"eclipse_intervals", std::move(eclipses)},
+                          {"panels", std::move(panels)}});
+  }
+  nlohmann::json summary = {
+      {"scenario", s.name},
+      {"epoch_utc", s.epoch ? nlohmann::json(s.epoch->iso8601_utc(3)) : nlohmann::json(nullptr)},
+      {"duration_s", s.duration_s},
+      {"step_s", s.step_s},
+      {"steps", s.step_count()},
+      {"sun_model", std::string(to_string(s.sun.model))},
+      {"solar_flux_1au_W_m2", kSolarFluxAt1Au_W_m2},
+      {"spacecraft", std::move(spacecraft)},
+      {"method", std::string(to_string(info.method))},
+      {"source", info.source},
+      {"run_seconds", info.run_seconds},
+  };
+  return summary.dump(2) + "\n";
+}
+
+}  // namespace umbra
