@@ -100,8 +100,9 @@ void expect_sun_view_matches(const Scenario& s, const StepState& st, const std::
   ASSERT_EQ(r.sun_view_lit_fraction.size(), sc.panels.size());
   for (size_t p = 0; p < sc.panels.size(); ++p) {
     const Panel panel = st.body.panel_poses.empty() ? sc.panels[p] : sc.panels[p].transformed(st.body.panel_poses[p]);
+    // The picture is geometry; the solver's fraction carries the Earth's penumbra on top.
+    const double rendered = r.sun_view_lit_fraction[p] < 0 ? -1.0 : r.sun_view_lit_fraction[p] * st.body.sunlit_fraction;
     const double exact = r.result.panels[p].lit_fraction;
-    const double rendered = r.sun_view_lit_fraction[p];
     auto to_px = [&](const Vec2& q) -> Vec2 { return r.camera.project(panel.point(q.x(), q.y()))->head<2>(); };
     double border = 0;
     const std::array<Vec3, 4> c = panel.corners();

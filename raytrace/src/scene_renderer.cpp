@@ -363,7 +363,7 @@ Sample shade(const ShadeContext& c, const Vec3& origin, const Vec3& dir) {
       base = kCellColour;
       if (result != nullptr) {
         // The solver's answer, cell by cell: a half-shadowed cell is drawn half as bright. The
-        // cell fraction already carries the Earth's share (apply_sunlit_fraction).
+        // cell fraction already carries the Earth's share (ShadowSolver::solve applies it).
         const int i = std::clamp(static_cast<int>(std::floor(st.x() / panel.cell_length_m())), 0, panel.cells_u - 1);
         const int j = std::clamp(static_cast<int>(std::floor(st.y() / panel.cell_width_m())), 0, panel.cells_v - 1);
         light = cos_sun * result->cell_lit_fraction[static_cast<size_t>(j) * panel.cells_u + i];

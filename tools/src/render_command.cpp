@@ -347,12 +347,9 @@ StepRender StepRenderer::render(const StepState& state, const std::string& view,
         if (a && b) draw_line(out.image, a->head<2>(), b->head<2>(), kOutlineColour, radius);
       }
     }
+    // Geometry only: the picture knows nothing of the Earth's penumbra, which the solvers'
+    // lit fractions carry (ShadowSolver::solve applies it).
     out.sun_view_lit_fraction = panel_pixel_lit_fraction(out.camera, panels, out.tags);
-    // The solvers' lit fractions carry the Earth's share of the solar disk (penumbra, eclipse);
-    // the picture is geometry only, so scale it the same way to keep the two comparable.
-    for (double& f : out.sun_view_lit_fraction) {
-      if (f >= 0) f *= state.body.sunlit_fraction;
-    }
   }
 
   if (legend) {
@@ -406,7 +403,7 @@ int render_command(const RenderArgs& a, std::ostream& out, std::ostream& err) {
         << " ms)\n";
     for (size_t p = 0; p < r.sun_view_lit_fraction.size(); ++p) {
       out << "  " << r.result.panels[p].name << ": lit " << format("%.6f", r.result.panels[p].lit_fraction)
-          << ", sun-view pixels " << format("%.6f", r.sun_view_lit_fraction[p]) << "\n";
+          << ", sun-view pixels (before the Earth's penumbra) " << format("%.6f", r.sun_view_lit_fraction[p]) << "\n";
     }
     return 0;
   }

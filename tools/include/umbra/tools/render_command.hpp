@@ -64,8 +64,8 @@ struct StepRender {
   Illumination result;
   std::vector<PixelTag> tags;
   /// `sun` view only, per panel: the pixels where the panel is seen (its lit face first hit) over
-  /// the pixels whose centre ray crosses the panel's rectangle at all, times the step's sunlit
-  /// fraction (as the solvers' lit fractions are); -1 where no centre ray crosses the panel.
+  /// the pixels whose centre ray crosses the panel's rectangle at all: geometry only, before the
+  /// Earth's penumbra that the solvers' lit fractions carry; -1 where no centre ray crosses it.
   std::vector<double> sun_view_lit_fraction;
   /// `sun` view only, per panel: the projection solver's exact shadow boundary [m, panel (s, t)].
   std::vector<std::vector<std::array<Vec2, 2>>> shadow_segments;
