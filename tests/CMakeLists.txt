@@ -45,3 +45,6 @@ umbra_add_test(NAME fuzz_regressions
        fuzz/fuzz_oem.cpp fuzz/fuzz_aem.cpp
   DEPS umbra::scenario umbra::projection)
 target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+# The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
+umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario)
+target_compile_definitions(run_api_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

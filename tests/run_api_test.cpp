@@ -1,0 +1,218 @@
+// The run API in umbra::scenario, as a front end other than the CLI uses it: file references
+// through a resolver, instants, the step stream with cancellation, the summary from step states
+// against the one RunFiles writes, and the solver contract's penumbra applied exactly once.
+#include "umbra/model/error.hpp"
+#include "umbra/scenario/run.hpp"
+#include "umbra/scenario/solver_factory.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+namespace umbra {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("umbra_run_api_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+const std::string kMeshScenario = R"({
+  "name": "mesh", "sun": {"model": "fixed", "direction_body": [0.3, 0.2, 1]},
+  "body": [{"type": "mesh", "file": "box.glb"}],
+  "panels": [{"name": "p", "origin_m": [-2, -2, -1], "u": [1, 0, 0], "v": [0, 1, 0],
+              "length_m": 4, "width_m": 4, "cells": [8, 8]}]
+})";
+
+TEST(FileResolver, BytesFromTheCallerGiveTheSameScenarioAsTheFile) {
+  const fs::path meshes = fs::path(UMBRA_TEST_DATA_DIR) / "meshes";
+  const Scenario from_disk = parse_scenario(kMeshScenario, "mesh.json", meshes);
+  const std::string bytes = slurp(meshes / "box.glb");
+  int calls = 0;
+  const FileResolver in_memory = [&](const std::string& reference, std::string_view kind) {
+    ++calls;
+    EXPECT_EQ(reference, "box.glb");
+    EXPECT_EQ(kind, "mesh");
+    return ResolvedFile{{}, bytes, "upload:box.glb", ""};
+  };
+  const Scenario from_bytes = parse_scenario(kMeshScenario, "mesh.json", in_memory);
+  EXPECT_EQ(calls, 1);
+  const TriangleMesh& a = from_disk.spacecraft[0].spacecraft.parts[0].mesh;
+  const TriangleMesh& b = from_bytes.spacecraft[0].spacecraft.parts[0].mesh;
+  EXPECT_EQ(a.vertices(), b.vertices());
+  EXPECT_EQ(a.faces(), b.faces());
+}
+
+TEST(FileResolver, ARefusalIsAnInputErrorAtTheKey) {
+  const FileResolver refuse = [](const std::string&, std::string_view) -> ResolvedFile {
+    throw InputError("", "", "server paths are not allowed; upload the file");
+  };
+  try {
+    (void)parse_scenario(kMeshScenario, "request", refuse);
+    FAIL() << "accepted a refused file";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location(), "body[0].file");
+    EXPECT_NE(e.message().find("server paths are not allowed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FileResolver, TleAndEphemerisTextFromTheCaller) {
+  const fs::path data = fs::path(UMBRA_SOURCE_DIR) / "examples";
+  const Scenario on_disk = load_scenario(data / "oem_orbit.json");
+  const FileResolver bytes = [&](const std::string& reference, std::string_view) {
+    return ResolvedFile{{}, slurp(data / reference), "upload:" + reference, ""};
+  };
+  const Scenario in_memory = parse_scenario(slurp(data / "oem_orbit.json"), "oem_orbit.json", bytes);
+  const Epoch t = *on_disk.epoch + 600.0;
+  const StateVector a = on_disk.spacecraft[0].propagator->state_gcrf(t);
+  const StateVector b = in_memory.spacecraft[0].propagator->state_gcrf(t);
+  EXPECT_EQ(a.r_m, b.r_m);
+  EXPECT_EQ(a.v_mps, b.v_mps);
+}
+
+// An instant in the Earth's penumbra must come out scaled once: the lit area equals the
+// full-Sun lit area times the sunlit fraction (the default scenario's shadowed first step, with
+// 40 % of the Sun left, as a step entering the Earth's shadow would have it).
+TEST(SolverContract, PenumbraIsAppliedOnceForEveryMethod) {
+  const Scenario s = default_scenario();
+  StepState st = SpacecraftTimeline(s, 0).state(0, {});
+  ASSERT_EQ(st.body.sunlit_fraction, 1.0);
+  st.body.sunlit_fraction = 0.4;
+  for (const SolverMethod method : {SolverMethod::raytrace, SolverMethod::projection}) {
+    auto solver = make_solver(method, s, s.spacecraft[0].spacecraft);
+    const Illumination partial = solver->solve(st.body, SolveOptions{true});
+    BodyFrameState full = st.body;
+    full.sunlit_fraction = 1.0;
+    const Illumination whole = solver->solve(full, SolveOptions{true});
+    for (size_t p = 0; p < partial.panels.size(); ++p) {
+      EXPECT_NEAR(partial.panels[p].lit_area_m2, whole.panels[p].lit_area_m2 * st.body.sunlit_fraction, 1e-12)
+          << to_string(method) << " " << partial.panels[p].name;
+      EXPECT_GT(whole.panels[p].lit_area_m2, 0.0);
+      EXPECT_NEAR(partial.panels[p].cell_lit_fraction[0], whole.panels[p].cell_lit_fraction[0] * st.body.sunlit_fraction,
+                  1e-15);
+    }
+    EXPECT_EQ(partial.sunlit_fraction, st.body.sunlit_fraction);
+  }
+}
+
+TEST(SolverContract, ASunWithoutDirectionDarkensEveryPanelWithoutNaN) {
+  const Scenario s = default_scenario();
+  for (const SolverMethod method : {SolverMethod::raytrace, SolverMethod::projection}) {
+    auto solver = make_solver(method, s, s.spacecraft[0].spacecraft);
+    for (const Vec3& sun : {Vec3(Vec3::Zero()), Vec3(std::nan(""), 0.0, 1.0)}) {
+      BodyFrameState state;
+      state.sun_body = sun;
+      const Illumination r = solver->solve(state, SolveOptions{true});
+      for (const PanelIllumination& p : r.panels) {
+        EXPECT_EQ(p.lit_area_m2, 0.0);
+        EXPECT_TRUE(std::isfinite(p.incidence_rad)) << to_string(method);
+      }
+    }
+  }
+}
+
+TEST(SolverContract, WrongPoseCountIsAnInternalError) {
+  const Scenario s = default_scenario();
+  auto solver = make_solver(SolverMethod::projection, s, s.spacecraft[0].spacecraft);
+  BodyFrameState state;
+  state.panel_poses.resize(s.spacecraft[0].spacecraft.panels.size() + 1, Eigen::Isometry3d::Identity());
+  EXPECT_THROW((void)solver->solve(state), InternalError);
+}
+
+// Collects what a sink is handed.
+struct Collect final : StepSink {
+  std::vector<long long> steps;
+  RunSummary* summary = nullptr;
+  void write(size_t sc, const StepState& st, const Illumination& r) override {
+    steps.push_back(st.index);
+    if (summary) summary->add_step(sc, st, r);
+  }
+};
+
+TEST(StepRunner, PullsBatchesInOrderAndStopsWhenCancelled) {
+  const Scenario s = default_scenario();
+  std::atomic<bool> cancel{false};
+  RunOptions options;
+  options.batch_steps = 16;
+  options.cancel = &cancel;
+  StepRunner runner(s, solver_factory(s, SolverMethod::projection), options);
+  Collect sink;
+  ASSERT_TRUE(runner.next_batch(sink));
+  ASSERT_TRUE(runner.next_batch(sink));
+  EXPECT_EQ(runner.done(), 32);
+  cancel = true;
+  EXPECT_FALSE(runner.next_batch(sink));
+  EXPECT_EQ(runner.done(), 32);
+  ASSERT_EQ(sink.steps.size(), 32u);
+  for (size_t k = 0; k < sink.steps.size(); ++k) EXPECT_EQ(sink.steps[k], static_cast<long long>(k));
+  cancel = false;
+  while (runner.next_batch(sink)) {
+  }
+  EXPECT_TRUE(runner.finished());
+  EXPECT_EQ(static_cast<long long>(sink.steps.size()), s.step_count());
+}
+
+// A front end that keeps no files gets the summary RunFiles writes, to the byte.
+TEST(RunSummary, FromStepStatesEqualsTheFilesSummary) {
+  // The paper's power example over its first two hours (an eclipse, shadowed steps, power).
+  const fs::path examples = fs::path(UMBRA_SOURCE_DIR) / "examples";
+  std::string text = slurp(examples / "paper_single_axis_power.json");
+  const size_t at = text.find("\"duration_s\": 86400");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 19, "\"duration_s\": 7200");
+  const Scenario s = parse_scenario(text, "paper_single_axis_power.json", examples);
+  const fs::path dir = scratch("summary");
+  RunRequest request;
+  request.method = SolverMethod::projection;
+  request.out_dir = dir;
+  request.fingerprint = "test";
+  const RunResult files = run_to_files(s, request);
+  ASSERT_TRUE(files.complete());
+
+  RunSummary summary(s);
+  Collect sink;
+  sink.summary = &summary;
+  RunOptions options;
+  options.solve.cells = true;  // the power model wants cells, as run_to_files asks for them
+  run_simulation(s, solver_factory(s, SolverMethod::projection), sink, options);
+  const RunInfo info{SolverMethod::projection, s.source, files.solve_seconds};
+  EXPECT_EQ(summary.json(info), files.summary_json);
+  EXPECT_EQ(summary.json(info), slurp(dir / "summary.json"));
+  EXPECT_EQ(summary.worst().step, files.worst.step);
+  const std::vector<SpacecraftSummary> figures = summary.spacecraft();
+  ASSERT_EQ(figures.size(), 1u);
+  ASSERT_TRUE(figures[0].panels[0].power.has_value());
+  EXPECT_GT(figures[0].panels[0].power->energy_Wh, 0.0);
+  EXPECT_FALSE(figures[0].eclipse_intervals.empty());
+  fs::remove_all(dir);
+}
+
+TEST(SolveInstant, ReplaysSteeringAndRefusesStepsOutsideTheRun) {
+  const Scenario s = default_scenario();
+  InstantRequest request;
+  request.step = 10;
+  request.method = SolverMethod::projection;
+  const Instant at_step = solve_instant(s, request);
+  EXPECT_EQ(at_step.state.index, 10);
+  request.step = s.step_count();
+  EXPECT_THROW((void)solve_instant(s, request), InputError);
+  request.step.reset();
+  request.spacecraft = 7;
+  EXPECT_THROW((void)solve_instant(s, request), InputError);
+}
+
+}  // namespace
+}  // namespace umbra
