@@ -149,16 +149,6 @@ class StopSignals {
   struct sigaction old_term_ {};
 };
 
-// The scenario's own text, which the run's fingerprint covers (so --resume refuses to continue
-// another scenario's partial files).
-std::string scenario_text(const CommonOptions& o) {
-  if (o.scenario_file.empty()) return std::string(default_scenario_json());
-  std::ifstream in(o.scenario_file, std::ios::binary);
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 // The run's table on stdout: one line per panel, from the run's summary.
 void print_run_table(const Scenario& s, const RunResult& r, std::ostream& out) {
   out << "umbra run: scenario '" << s.name << "' (" << s.source << "), method " << to_string(r.method) << ", "
@@ -190,7 +180,7 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
   RunRequest request;
   request.method = method_for(o, s);
   request.out_dir = dir;
-  request.fingerprint = run_fingerprint(scenario_text(o), *request.method, s.solver.samples_per_cell);
+  request.fingerprint = run_fingerprint(s, *request.method);
   request.resume = resume;
   request.strings = strings;
   request.cancel = &g_cancel;

@@ -414,13 +414,10 @@ int render_command(const RenderArgs& a, std::ostream& out, std::ostream& err) {
   std::vector<Image> thumbs;
   // Thumbnails about 256 pixels wide, whatever the frame size.
   const int factor = std::max(1, size[0] / 256);
-  std::vector<HingeAngles> prev;
+  TimelineWalk walk(timeline);
   int frame = 0;
-  for (long long k = 0; k < timeline.step_count(); ++k) {
-    if (!timeline.sequential_steering() && k % every != 0) continue;
-    const StepState st = timeline.state(k, prev);
-    prev = st.hinges;
-    if (k % every != 0) continue;
+  for (long long k = 0; k < timeline.step_count(); k += every) {
+    const StepState st = walk.at(k);
     const StepRender r = renderer.render(st, a.view, size[0], size[1], a.samples);
     // The first frame's camera for all (except from the Sun, whose view moves with it by design).
     if (frame == 0 && a.view != "sun") renderer.fix_camera(r.camera);

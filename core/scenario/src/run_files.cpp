@@ -212,11 +212,11 @@ std::string RunFiles::finish(const RunInfo& info) {
 
 namespace umbra {
 
-std::string run_fingerprint(std::string_view scenario_text, SolverMethod method, int samples_per_cell) {
-  std::string text(scenario_text);
-  text += "\nmethod=" + std::string(to_string(method)) + "\nk=" + std::to_string(samples_per_cell);
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+std::string run_fingerprint(const Scenario& scenario, SolverMethod method) {
+  const std::string settings =
+      "\nmethod=" + std::string(to_string(method)) + "\nk=" + std::to_string(scenario.solver.samples_per_cell);
+  uint64_t h = scenario.text_hash;  // FNV-1a is a stream: the text's state, continued with the settings
+  for (unsigned char c : settings) h = (h ^ c) * 1099511628211ULL;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;

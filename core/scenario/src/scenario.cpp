@@ -600,6 +600,161 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
   return sc;
 }
 
+// `sun`: the model, and for a fixed Sun its direction in the body frame.
+void parse_sun(const JsonNode& root, Scenario& s) {
+  const JsonNode sun = root.at("sun");
+  if (!sun.json().is_object()) sun.fail("must be an object with a \"model\"");
+  const std::string model = sun.at("model").as_choice({"fixed", "paper", "precise"});
+  s.sun.model = model == "fixed" ? SunModelKind::fixed : model == "paper" ? SunModelKind::paper : SunModelKind::precise;
+  if (s.sun.fixed()) {
+    sun.expect_object({"model", "direction_body"});
+    s.sun.direction_body = sun.at("direction_body").as_nonzero_vec3().normalized();
+  } else {
+    sun.expect_object({"model"});
+  }
+
+}
+
+// `epoch`, `duration_s`, `step_s` and the step-count limit.
+void parse_timing(const JsonNode& root, Scenario& s) {
+  const bool fixed_sun = s.sun.fixed();
+  if (auto epoch = root.find("epoch")) {
+    try {
+      s.epoch = Epoch::from_iso8601(epoch->as_string());
+    } catch (const std::invalid_argument& e) {
+      epoch->fail(e.what());
+    }
+  } else if (!fixed_sun) {
+    root.at("epoch");  // throws: missing required key
+  }
+  if (auto d = root.find("duration_s")) {
+    s.duration_s = d->as_number();
+    if (s.duration_s < 0) d->fail("must not be negative");
+  }
+  if (auto st = root.find("step_s")) s.step_s = st->as_positive();
+  if (static_cast<double>(s.duration_s) / s.step_s > static_cast<double>(Limits::kMaxSteps)) {
+    (root.has("step_s") ? root.at("step_s") : root.at("duration_s"))
+        .fail("the run would have more than " + std::to_string(Limits::kMaxSteps) + " steps");
+  }
+
+}
+
+// `eclipse`: the Earth's shadow model.
+void parse_eclipse(const JsonNode& root, Scenario& s) {
+  if (auto ecl = root.find("eclipse")) {
+    ecl->expect_object({"model", "atmosphere_m", "earth"});
+    if (ecl->has("model")) {
+      const JsonNode m = ecl->at("model");
+      s.eclipse.model = parse_eclipse_model(m.as_choice({"none", "cylindrical", "conical"}));
+    }
+    if (auto atm = ecl->find("atmosphere_m")) {
+      s.eclipse.atmosphere_m = atm->as_number();
+      if (s.eclipse.atmosphere_m < 0 || s.eclipse.atmosphere_m > 1e6) atm->fail("must be in [0, 1e6] m");
+    }
+    if (auto earth = ecl->find("earth")) {
+      s.eclipse.earth = earth->as_choice({"sphere", "wgs84"}) == "wgs84" ? EarthShape::wgs84 : EarthShape::sphere;
+    }
+  }
+
+}
+
+// `spacecraft` (a list) or the single spacecraft's keys at the top level.
+void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scenario& s) {
+  const bool fixed_sun = s.sun.fixed();
+  // The epoch that orbits start from, set only when the Sun moves (a fixed Sun has no orbit).
+  const std::optional<Epoch> moving_sun_epoch = fixed_sun ? std::nullopt : s.epoch;
+  long long triangles = 0;
+  if (auto list = root.find("spacecraft")) {
+    for (const char* key : {"body", "panels", "orbit", "attitude"}) {
+      if (root.has(key)) root.at(key).fail("belongs inside each entry of \"spacecraft\" when that list is given");
+    }
+    list->expect_array();
+    if (list->size() == 0) list->fail("needs at least one spacecraft");
+    if (list->size() > static_cast<size_t>(Limits::kMaxSpacecraft)) {
+      list->fail("more than " + std::to_string(Limits::kMaxSpacecraft) + " spacecraft");
+    }
+    std::set<std::string> names;
+    for (size_t i = 0; i < list->size(); ++i) {
+      const JsonNode entry = (*list)[i];
+      entry.expect_object({"name", "body", "panels", "orbit", "attitude"});
+      const JsonNode name = entry.at("name");
+      if (!is_safe_name(name.as_string())) name.fail("must be 1-64 characters of letters, digits, '_', '-' or '.'");
+      if (!names.insert(name.as_string()).second) name.fail("duplicate spacecraft name '" + name.as_string() + "'");
+      s.spacecraft.push_back(parse_spacecraft(entry, files, moving_sun_epoch, s.warnings, triangles));
+    }
+  } else {
+    SpacecraftConfig sc = parse_spacecraft(root, files, moving_sun_epoch, s.warnings, triangles);
+    sc.name = s.name;
+    s.spacecraft.push_back(std::move(sc));
+  }
+
+}
+
+// Ephemeris files and attitude tables cover a finite span: the whole run must lie inside it.
+void check_spans(Scenario& s) {
+  const bool fixed_sun = s.sun.fixed();
+  if (s.epoch && !fixed_sun) {
+    const TimeSpan run{*s.epoch, *s.epoch + s.duration_s};
+    for (const SpacecraftConfig& sc : s.spacecraft) {
+      const std::string prefix = sc.key_path.empty() ? "" : sc.key_path + ".";
+      auto check = [&](const std::optional<TimeSpan>& span, const char* key) {
+        if (span && !(span->contains(run.begin) && span->contains(run.end))) {
+          throw InputError(s.source, prefix + key,
+                           "covers " + span->begin.iso8601_utc(3) + " to " + span->end.iso8601_utc(3) +
+                               ", not the whole run " + run.begin.iso8601_utc(3) + " to " + run.end.iso8601_utc(3));
+        }
+      };
+      if (sc.propagator) check(sc.propagator->valid_span(), "orbit");
+      if (sc.attitude.history) check(sc.attitude.history->valid_span(), "attitude");
+    }
+  }
+
+}
+
+// `solver`: the method and its settings (after the panels, whose ray counts it bounds).
+void parse_solver(const JsonNode& root, Scenario& s) {
+  if (auto solver = root.find("solver")) {
+    solver->expect_object(
+        {"method", "samples_per_cell", "adaptive", "adaptive_spacing", "sun_disk", "sun_disk_samples", "sun_disk_seed"});
+    if (solver->has("method")) s.solver.method = *parse_solver_method(solver->at("method").as_choice({"raytrace", "projection"}));
+    if (auto adaptive = solver->find("adaptive")) {
+      if (!adaptive->json().is_boolean()) adaptive->fail("must be true or false");
+      s.solver.adaptive = adaptive->json().get<bool>();
+    }
+    if (auto spacing = solver->find("adaptive_spacing")) {
+      s.solver.adaptive_spacing = spacing->as_positive_int(1024);
+      // Blocks are whole 4 x 4 ray packets, so the lattice pitch is a multiple of 4.
+      if (s.solver.adaptive_spacing % 4 != 0) spacing->fail("must be a multiple of 4");
+    }
+    if (auto disk = solver->find("sun_disk")) {
+      if (!disk->json().is_boolean()) disk->fail("must be true or false");
+      s.solver.sun_disk = disk->json().get<bool>();
+    }
+    if (auto samples = solver->find("sun_disk_samples")) {
+      s.solver.sun_disk_samples = samples->as_positive_int(Limits::kMaxSunDiskSamples);
+    }
+    if (auto seed = solver->find("sun_disk_seed")) {
+      // Any 64-bit seed; JSON keeps integers up to 2^64 - 1 exactly (a double would round them).
+      if (!seed->json().is_number_unsigned()) seed->fail("must be a non-negative integer");
+      s.solver.sun_disk_seed = seed->json().get<std::uint64_t>();
+    }
+    if (solver->has("samples_per_cell")) {
+      const JsonNode k = solver->at("samples_per_cell");
+      s.solver.samples_per_cell = k.as_positive_int(Limits::kMaxSamplesPerCell);
+      for (const SpacecraftConfig& sc : s.spacecraft) {
+        for (const Panel& p : sc.spacecraft.panels) {
+          const long long samples =
+              static_cast<long long>(p.cell_count()) * s.solver.samples_per_cell * s.solver.samples_per_cell;
+          if (samples > Limits::kMaxSamplesPerPanel) {
+            k.fail("panel '" + p.name + "' would need " + std::to_string(samples) + " rays, more than the limit of " +
+                   std::to_string(Limits::kMaxSamplesPerPanel));
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string_view to_string(SunModelKind kind) {
@@ -650,138 +805,15 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
 
   Scenario s;
   s.source = source;
+  s.text_hash = 1469598103934665603ULL;
+  for (unsigned char c : json_text) s.text_hash = (s.text_hash ^ c) * 1099511628211ULL;
   s.name = root.has("name") ? root.at("name").as_string() : std::string("unnamed");
-
-  const JsonNode sun = root.at("sun");
-  if (!sun.json().is_object()) sun.fail("must be an object with a \"model\"");
-  const std::string model = sun.at("model").as_choice({"fixed", "paper", "precise"});
-  s.sun.model = model == "fixed" ? SunModelKind::fixed : model == "paper" ? SunModelKind::paper : SunModelKind::precise;
-  const bool fixed_sun = s.sun.fixed();
-  if (fixed_sun) {
-    sun.expect_object({"model", "direction_body"});
-    s.sun.direction_body = sun.at("direction_body").as_nonzero_vec3().normalized();
-  } else {
-    sun.expect_object({"model"});
-  }
-
-  if (auto epoch = root.find("epoch")) {
-    try {
-      s.epoch = Epoch::from_iso8601(epoch->as_string());
-    } catch (const std::invalid_argument& e) {
-      epoch->fail(e.what());
-    }
-  } else if (!fixed_sun) {
-    root.at("epoch");  // throws: missing required key
-  }
-  if (auto d = root.find("duration_s")) {
-    s.duration_s = d->as_number();
-    if (s.duration_s < 0) d->fail("must not be negative");
-  }
-  if (auto st = root.find("step_s")) s.step_s = st->as_positive();
-  if (static_cast<double>(s.duration_s) / s.step_s > static_cast<double>(Limits::kMaxSteps)) {
-    (root.has("step_s") ? root.at("step_s") : root.at("duration_s"))
-        .fail("the run would have more than " + std::to_string(Limits::kMaxSteps) + " steps");
-  }
-
-  if (auto ecl = root.find("eclipse")) {
-    ecl->expect_object({"model", "atmosphere_m", "earth"});
-    if (ecl->has("model")) {
-      const JsonNode m = ecl->at("model");
-      s.eclipse.model = parse_eclipse_model(m.as_choice({"none", "cylindrical", "conical"}));
-    }
-    if (auto atm = ecl->find("atmosphere_m")) {
-      s.eclipse.atmosphere_m = atm->as_number();
-      if (s.eclipse.atmosphere_m < 0 || s.eclipse.atmosphere_m > 1e6) atm->fail("must be in [0, 1e6] m");
-    }
-    if (auto earth = ecl->find("earth")) {
-      s.eclipse.earth = earth->as_choice({"sphere", "wgs84"}) == "wgs84" ? EarthShape::wgs84 : EarthShape::sphere;
-    }
-  }
-
-  // The epoch that orbits start from, set only when the Sun moves (a fixed Sun has no orbit).
-  const std::optional<Epoch> moving_sun_epoch = fixed_sun ? std::nullopt : s.epoch;
-  long long triangles = 0;
-  if (auto list = root.find("spacecraft")) {
-    for (const char* key : {"body", "panels", "orbit", "attitude"}) {
-      if (root.has(key)) root.at(key).fail("belongs inside each entry of \"spacecraft\" when that list is given");
-    }
-    list->expect_array();
-    if (list->size() == 0) list->fail("needs at least one spacecraft");
-    if (list->size() > static_cast<size_t>(Limits::kMaxSpacecraft)) {
-      list->fail("more than " + std::to_string(Limits::kMaxSpacecraft) + " spacecraft");
-    }
-    std::set<std::string> names;
-    for (size_t i = 0; i < list->size(); ++i) {
-      const JsonNode entry = (*list)[i];
-      entry.expect_object({"name", "body", "panels", "orbit", "attitude"});
-      const JsonNode name = entry.at("name");
-      if (!is_safe_name(name.as_string())) name.fail("must be 1-64 characters of letters, digits, '_', '-' or '.'");
-      if (!names.insert(name.as_string()).second) name.fail("duplicate spacecraft name '" + name.as_string() + "'");
-      s.spacecraft.push_back(parse_spacecraft(entry, files, moving_sun_epoch, s.warnings, triangles));
-    }
-  } else {
-    SpacecraftConfig sc = parse_spacecraft(root, files, moving_sun_epoch, s.warnings, triangles);
-    sc.name = s.name;
-    s.spacecraft.push_back(std::move(sc));
-  }
-
-  // Ephemeris files and attitude tables cover a finite span: the whole run must lie inside it.
-  if (s.epoch && !fixed_sun) {
-    const TimeSpan run{*s.epoch, *s.epoch + s.duration_s};
-    for (const SpacecraftConfig& sc : s.spacecraft) {
-      const std::string prefix = sc.key_path.empty() ? "" : sc.key_path + ".";
-      auto check = [&](const std::optional<TimeSpan>& span, const char* key) {
-        if (span && !(span->contains(run.begin) && span->contains(run.end))) {
-          throw InputError(s.source, prefix + key,
-                           "covers " + span->begin.iso8601_utc(3) + " to " + span->end.iso8601_utc(3) +
-                               ", not the whole run " + run.begin.iso8601_utc(3) + " to " + run.end.iso8601_utc(3));
-        }
-      };
-      if (sc.propagator) check(sc.propagator->valid_span(), "orbit");
-      if (sc.attitude.history) check(sc.attitude.history->valid_span(), "attitude");
-    }
-  }
-
-  if (auto solver = root.find("solver")) {
-    solver->expect_object(
-        {"method", "samples_per_cell", "adaptive", "adaptive_spacing", "sun_disk", "sun_disk_samples", "sun_disk_seed"});
-    if (solver->has("method")) s.solver.method = *parse_solver_method(solver->at("method").as_choice({"raytrace", "projection"}));
-    if (auto adaptive = solver->find("adaptive")) {
-      if (!adaptive->json().is_boolean()) adaptive->fail("must be true or false");
-      s.solver.adaptive = adaptive->json().get<bool>();
-    }
-    if (auto spacing = solver->find("adaptive_spacing")) {
-      s.solver.adaptive_spacing = spacing->as_positive_int(1024);
-      // Blocks are whole 4 x 4 ray packets, so the lattice pitch is a multiple of 4.
-      if (s.solver.adaptive_spacing % 4 != 0) spacing->fail("must be a multiple of 4");
-    }
-    if (auto disk = solver->find("sun_disk")) {
-      if (!disk->json().is_boolean()) disk->fail("must be true or false");
-      s.solver.sun_disk = disk->json().get<bool>();
-    }
-    if (auto samples = solver->find("sun_disk_samples")) {
-      s.solver.sun_disk_samples = samples->as_positive_int(Limits::kMaxSunDiskSamples);
-    }
-    if (auto seed = solver->find("sun_disk_seed")) {
-      // Any 64-bit seed; JSON keeps integers up to 2^64 - 1 exactly (a double would round them).
-      if (!seed->json().is_number_unsigned()) seed->fail("must be a non-negative integer");
-      s.solver.sun_disk_seed = seed->json().get<std::uint64_t>();
-    }
-    if (solver->has("samples_per_cell")) {
-      const JsonNode k = solver->at("samples_per_cell");
-      s.solver.samples_per_cell = k.as_positive_int(Limits::kMaxSamplesPerCell);
-      for (const SpacecraftConfig& sc : s.spacecraft) {
-        for (const Panel& p : sc.spacecraft.panels) {
-          const long long samples =
-              static_cast<long long>(p.cell_count()) * s.solver.samples_per_cell * s.solver.samples_per_cell;
-          if (samples > Limits::kMaxSamplesPerPanel) {
-            k.fail("panel '" + p.name + "' would need " + std::to_string(samples) + " rays, more than the limit of " +
-                   std::to_string(Limits::kMaxSamplesPerPanel));
-          }
-        }
-      }
-    }
-  }
+  parse_sun(root, s);
+  parse_timing(root, s);
+  parse_eclipse(root, s);
+  parse_all_spacecraft(root, files, s);
+  check_spans(s);
+  parse_solver(root, s);
   return s;
 }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace umbra {
 
@@ -48,10 +49,19 @@ StepState SpacecraftTimeline::state_at(const Epoch& t, const std::vector<HingeAn
   return st;
 }
 
-StepState SpacecraftTimeline::replayed_state(long long k) const {
-  std::vector<HingeAngles> previous;
-  for (long long j = sequential_ ? 0 : k; j < k; ++j) previous = state(j, previous).hinges;
-  return state(k, previous);
+StepState SpacecraftTimeline::replayed_state(long long k) const { return TimelineWalk(*this).at(k); }
+
+StepState TimelineWalk::at(long long k) {
+  if (k < next_) throw std::invalid_argument("TimelineWalk: each step must come after the last one");
+  if (!timeline_->sequential_steering()) {
+    next_ = k + 1;
+    return timeline_->state(k, {});
+  }
+  for (; next_ < k; ++next_) hinges_ = timeline_->state(next_, hinges_).hinges;
+  StepState st = timeline_->state(k, hinges_);
+  hinges_ = st.hinges;
+  next_ = k + 1;
+  return st;
 }
 
 StepState SpacecraftTimeline::replayed_state_at(const Epoch& t) const {

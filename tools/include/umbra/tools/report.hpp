@@ -21,7 +21,8 @@ std::string base64_encode(const std::vector<unsigned char>& bytes);
 
 /// Writes `dir`/report.html from the run's outputs already in `dir` (summary.json's content as
 /// `summary`, curves/*.png, masks/*.png) and renders the worst-shadowed step (`worst`, from
-/// RunSummary::worst()) with `method`, also saved as `dir`/render_worst.png. Missing curves (no
+/// RunSummary::worst()) with `method`, also saved as `dir`/render_worst_iso.png and
+/// render_worst_sun.png. Missing curves (no
 /// matplotlib) are noted in the page, not fatal. Returns the page's path; throws OutputError.
 std::filesystem::path write_report(const Scenario& scenario, SolverMethod method, const nlohmann::json& summary,
                                    const WorstStep& worst, const std::filesystem::path& dir);

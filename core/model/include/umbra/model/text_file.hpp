@@ -1,7 +1,8 @@
 #pragma once
-// The one bounded file read behind every reader (scenario, TLE, CCSDS, meshes): the size limit
-// holds for every caller, the read stops at the limit even when a file grows while it is read or
-// reports no size (/proc), and every failure is an InputError naming the file.
+// The one bounded file read behind the text readers (scenario, TLE, CCSDS; the mesh importer
+// checks the same limit before Assimp reads the file): the size limit holds for every caller, the
+// read stops at the limit even when a file grows while it is read or reports no size (/proc), and
+// every failure is an InputError naming the file.
 
 #include <cstdint>
 #include <filesystem>

@@ -69,6 +69,6 @@ class RunFiles final : public StepSink {
 
 /// The run's fingerprint for resume: FNV-1a over the scenario's text and the settings that change
 /// the rows, as 16 hex digits. A resumed run refuses another scenario's partial files.
-std::string run_fingerprint(std::string_view scenario_text, SolverMethod method, int samples_per_cell);
+std::string run_fingerprint(const Scenario& scenario, SolverMethod method);
 
 }  // namespace umbra

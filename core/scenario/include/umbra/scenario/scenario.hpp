@@ -86,6 +86,8 @@ struct Scenario {
   SolverConfig solver;
   std::vector<SpacecraftConfig> spacecraft;  ///< at least one
   std::vector<std::string> warnings;         ///< non-fatal findings (dropped degenerate triangles, ...)
+  /// FNV-1a state over the JSON text the scenario was parsed from (run_fingerprint continues it).
+  std::uint64_t text_hash = 0;
 
   /// Number of time steps: floor(duration / step) + 1.
   long long step_count() const;

@@ -70,6 +70,21 @@ class SpacecraftTimeline {
   bool sequential_ = false;
 };
 
+/// The states of one timeline at increasing steps, as a run from step 0 reaches them: rate-limited
+/// steering is carried (and replayed over skipped steps) from one call to the next, so walking a
+/// run every k-th step (render --frames) costs one cheap steering pass, not one per frame.
+class TimelineWalk {
+ public:
+  explicit TimelineWalk(const SpacecraftTimeline& timeline) : timeline_(&timeline) {}
+  /// The state at step k; k must come after the previous call's. Throws std::invalid_argument.
+  StepState at(long long k);
+
+ private:
+  const SpacecraftTimeline* timeline_;
+  long long next_ = 0;                ///< first step whose hinges are not yet in `hinges_`
+  std::vector<HingeAngles> hinges_;   ///< step next_ - 1's hinges
+};
+
 /// Receives the results in time order, spacecraft by spacecraft within a step.
 class StepSink {
  public:
