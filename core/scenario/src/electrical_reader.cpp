@@ -1,5 +1,7 @@
 #include "internal/electrical_reader.hpp"
 
+#include <array>
+#include <iterator>
 #include <stdexcept>
 
 namespace umbra::internal {
@@ -14,22 +16,30 @@ double number_or(const JsonNode& node, const char* key, double fallback) {
   return node.has(key) ? node.at(key).as_number() : fallback;
 }
 
+// The datasheet's keys: each optional, defaulting to the reference cell's value; the currents,
+// voltages, area, irradiance and shunt must be positive, the temperature and its slopes any number.
+struct CellKey {
+  const char* key;
+  double CellDatasheet::*value;
+  bool positive;
+};
+constexpr CellKey kCellKeys[] = {
+    {"isc_a", &CellDatasheet::isc_a, true},           {"voc_v", &CellDatasheet::voc_v, true},
+    {"imp_a", &CellDatasheet::imp_a, true},           {"vmp_v", &CellDatasheet::vmp_v, true},
+    {"area_m2", &CellDatasheet::area_m2, true},       {"irradiance_w_m2", &CellDatasheet::irradiance_w_m2, true},
+    {"temperature_c", &CellDatasheet::temperature_c, false}, {"disc_dt_a_k", &CellDatasheet::disc_dt_a_k, false},
+    {"dvoc_dt_v_k", &CellDatasheet::dvoc_dt_v_k, false}, {"dimp_dt_a_k", &CellDatasheet::dimp_dt_a_k, false},
+    {"dvmp_dt_v_k", &CellDatasheet::dvmp_dt_v_k, false}, {"shunt_ohm", &CellDatasheet::shunt_ohm, true},
+};
+
 CellDatasheet parse_cell(const JsonNode& node) {
-  node.expect_object({"isc_a", "voc_v", "imp_a", "vmp_v", "area_m2", "irradiance_w_m2", "temperature_c", "disc_dt_a_k",
-                      "dvoc_dt_v_k", "dimp_dt_a_k", "dvmp_dt_v_k", "shunt_ohm"});
+  std::array<const char*, std::size(kCellKeys)> keys{};
+  for (size_t i = 0; i < keys.size(); ++i) keys[i] = kCellKeys[i].key;
+  node.expect_object(keys);
   CellDatasheet c;
-  c.isc_a = positive_or(node, "isc_a", c.isc_a);
-  c.voc_v = positive_or(node, "voc_v", c.voc_v);
-  c.imp_a = positive_or(node, "imp_a", c.imp_a);
-  c.vmp_v = positive_or(node, "vmp_v", c.vmp_v);
-  c.area_m2 = positive_or(node, "area_m2", c.area_m2);
-  c.irradiance_w_m2 = positive_or(node, "irradiance_w_m2", c.irradiance_w_m2);
-  c.temperature_c = number_or(node, "temperature_c", c.temperature_c);
-  c.disc_dt_a_k = number_or(node, "disc_dt_a_k", c.disc_dt_a_k);
-  c.dvoc_dt_v_k = number_or(node, "dvoc_dt_v_k", c.dvoc_dt_v_k);
-  c.dimp_dt_a_k = number_or(node, "dimp_dt_a_k", c.dimp_dt_a_k);
-  c.dvmp_dt_v_k = number_or(node, "dvmp_dt_v_k", c.dvmp_dt_v_k);
-  c.shunt_ohm = positive_or(node, "shunt_ohm", c.shunt_ohm);
+  for (const CellKey& k : kCellKeys) {
+    c.*k.value = k.positive ? positive_or(node, k.key, c.*k.value) : number_or(node, k.key, c.*k.value);
+  }
   return c;
 }
 

@@ -38,6 +38,10 @@ std::string join_path(const std::string& base, const std::string& key) { return 
 }  // namespace
 
 void JsonNode::expect_object(std::initializer_list<const char*> allowed) const {
+  expect_object(std::span<const char* const>(allowed.begin(), allowed.size()));
+}
+
+void JsonNode::expect_object(std::span<const char* const> allowed) const {
   if (!value_->is_object()) fail(std::string("must be an object, not ") + type_name(*value_));
   for (const auto& item : value_->items()) {
     const std::string& key = item.key();

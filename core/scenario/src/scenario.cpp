@@ -758,12 +758,8 @@ void parse_solver(const JsonNode& root, Scenario& s) {
 }  // namespace
 
 std::string_view to_string(SunModelKind kind) {
-  switch (kind) {
-    case SunModelKind::fixed: return "fixed";
-    case SunModelKind::paper: return "paper";
-    case SunModelKind::precise: return "precise";
-  }
-  return "fixed";
+  static constexpr std::string_view kNames[] = {"fixed", "paper", "precise"};  // in enum order
+  return kNames[static_cast<int>(kind)];
 }
 
 std::string_view to_string(SolverMethod method) { return method == SolverMethod::projection ? "projection" : "raytrace"; }

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <span>
+
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -29,6 +31,7 @@ class JsonNode {
   /// Requires an object whose keys are all among `allowed`; a stray key is an error that suggests
   /// the closest allowed key, because a misspelt optional key would otherwise be silently ignored.
   void expect_object(std::initializer_list<const char*> allowed) const;
+  void expect_object(std::span<const char* const> allowed) const;
   void expect_array() const;
 
   bool has(const char* key) const { return value_->is_object() && value_->contains(key); }
