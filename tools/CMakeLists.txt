@@ -9,4 +9,5 @@ umbra_add_library(NAME tools
 
 add_executable(umbra umbra.cpp)
 target_link_libraries(umbra PRIVATE umbra::tools umbra_warnings)
-target_compile_definitions(umbra_tools PRIVATE UMBRA_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/curves.py")
+target_compile_definitions(umbra_tools PRIVATE UMBRA_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/curves.py"
+                                           UMBRA_VERSION="${PROJECT_VERSION}")

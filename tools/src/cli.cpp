@@ -10,6 +10,9 @@
 #include "umbra/tools/result_json.hpp"
 
 #include <CLI/CLI.hpp>
+#include <OpenImageIO/oiioversion.h>
+#include <embree3/rtcore_config.h>
+#include <oneapi/tbb/version.h>
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -57,21 +60,12 @@ void add_common(CLI::App& cmd, CommonOptions& o) {
       ->check(CLI::IsMember({"raytrace", "projection"}));
 }
 
-std::optional<Epoch> parse_at(const std::string& at) {
-  if (at.empty()) return std::nullopt;
-  try {
-    return Epoch::from_iso8601(at);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("--at", "", e.what());
-  }
-}
-
 int snapshot(const CommonOptions& o, const std::string& at, const std::string& craft, bool cells,
              const std::string& masks_dir, std::ostream& out, std::ostream& err) {
   const Scenario s = load(o, err);
   InstantRequest request;
   request.spacecraft = craft.empty() ? 0 : s.spacecraft_index(craft);
-  request.at = parse_at(at);
+  request.at = parse_instant(at, s);
   request.method = method_for(o, s);
   request.cells = cells || !masks_dir.empty();
   const Instant instant = solve_instant(s, request);
@@ -149,20 +143,42 @@ class StopSignals {
   struct sigaction old_term_ {};
 };
 
-// The run's table on stdout: one line per panel, from the run's summary.
-void print_run_table(const Scenario& s, const RunResult& r, std::ostream& out) {
-  out << "umbra run: scenario '" << s.name << "' (" << s.source << "), method " << to_string(r.method) << ", "
-      << s.step_count() << " steps of " << s.step_s << " s\n\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-14s %-12s %10s %10s %10s %12s %14s\n", "spacecraft", "panel", "mean_lit", "min_lit",
-                "lit_time_h", "energy_Wh", "energy_lit_frac");
+// The run's table on stdout: one line per panel, from the run's summary. The name columns are as
+// wide as the longest name; the electrical columns appear when some panel has an electrical model.
+void print_run_table(const RunResult& r, std::ostream& out) {
+  size_t sc_width = std::string_view("spacecraft").size(), panel_width = std::string_view("panel").size();
+  bool power = false;
+  for (const SpacecraftSummary& sc : r.summary) {
+    sc_width = std::max(sc_width, sc.name.size());
+    for (const PanelSummary& p : sc.panels) {
+      panel_width = std::max(panel_width, p.name.size());
+      power = power || p.power.has_value();
+    }
+  }
+  const int w1 = static_cast<int>(sc_width), w2 = static_cast<int>(panel_width);
+  char line[512];
+  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %10s %12s %15s", w1, "spacecraft", w2, "panel", "mean_lit", "min_lit",
+                "lit_time_h", "incident_Wh", "energy_lit_frac");
   out << line;
+  if (power) {
+    std::snprintf(line, sizeof line, " %13s %9s", "electrical_Wh", "mismatch");
+    out << line;
+  }
+  out << "\n";
   for (const SpacecraftSummary& sc : r.summary) {
     for (const PanelSummary& p : sc.panels) {
-      std::snprintf(line, sizeof line, "%-14s %-12s %10.4f %10.4f %10.3f %12.2f %14.4f\n", sc.name.c_str(), p.name.c_str(),
+      std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %10.3f %12.2f %15.4f", w1, sc.name.c_str(), w2, p.name.c_str(),
                     p.mean_lit_fraction, p.min_lit_fraction, p.lit_time_s / 3600.0, p.incident_energy_Wh,
                     p.energy_weighted_lit_fraction);
       out << line;
+      if (p.power) {
+        std::snprintf(line, sizeof line, " %13.2f %9.4f", p.power->energy_Wh, p.power->mismatch_loss_fraction);
+        out << line;
+      } else if (power) {
+        std::snprintf(line, sizeof line, " %13s %9s", "-", "-");
+        out << line;
+      }
+      out << "\n";
     }
     out << "  " << sc.name << ": " << sc.eclipse_intervals.size() << " eclipse interval(s)\n";
   }
@@ -196,6 +212,11 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
     std::snprintf(line, sizeof line, "\rstep %lld / %lld (%.0f%%), %.1f s", done, total, 100.0 * done / total, seconds_since(t0));
     err << line << std::flush;
   };
+  // The header first, flushed: an interrupted run (or one piped into another program) shows it.
+  out << "umbra run: scenario '" << s.name << "' (" << s.source << "), method " << to_string(*request.method) << ", "
+      << s.step_count() << (s.step_count() == 1 ? " step" : " steps");
+  if (s.step_count() > 1) out << " of " << s.step_s << " s";
+  out << "\n\n" << std::flush;
   RunResult result;
   {
     StopSignals signals;
@@ -228,7 +249,7 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
   // After the masks and curves: the report embeds them.
   if (report) write_report(s, result.method, nlohmann::json::parse(result.summary_json), worst, dir);
 
-  print_run_table(s, result, out);
+  print_run_table(result, out);
   out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv, summary.json";
   if (mask_count) out << ", masks/ (worst-shadowed step)";
   if (curves) out << ", curves/*.png";
@@ -241,7 +262,7 @@ int compare(const CommonOptions& o, const std::string& at, const std::string& cr
             std::ostream& out, std::ostream& err) {
   const Scenario s = load(o, err);
   const size_t index = craft.empty() ? 0 : s.spacecraft_index(craft);
-  const InstantComparison ic = compare_instant(s, index, parse_at(at), samples);
+  const InstantComparison ic = compare_instant(s, index, parse_instant(at, s), samples);
   const StepState& st = ic.state;
   const Comparison& c = ic.comparison;
   const int k = ic.samples_per_cell;
@@ -273,9 +294,57 @@ int compare(const CommonOptions& o, const std::string& at, const std::string& cr
   return c.within() ? kExitOk : kExitDisagree;
 }
 
+constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario"};
+
+// `umbra --version`: ours, and the versions of the libraries whose behaviour the results depend on.
+std::string version_text() {
+  return std::string("umbra ") + UMBRA_VERSION + " (Embree " + RTC_VERSION_STRING + ", oneTBB " + TBB_runtime_version() +
+         ", OpenImageIO " + OIIO_VERSION_STRING + ")\n";
+}
+
+// The first word that is not an option (nor the value of --threads): the subcommand the user meant.
+// CLI11 only says "A subcommand is required" for a word it does not know; name it instead.
+std::optional<std::string> unknown_subcommand(int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == "--threads") {
+      ++i;
+      continue;
+    }
+    if (word.empty() || word[0] == '-') continue;
+    for (const char* known : kSubcommands) {
+      if (word == known) return std::nullopt;
+    }
+    return word;
+  }
+  return std::nullopt;
+}
+
+// Flags that only mean something together: say so instead of ignoring one.
+void check_render_flags(const CLI::App& rnd, const RenderArgs& a) {
+  if (a.frames_dir.empty()) {
+    if (rnd.count("--every") > 0) throw InputError("--every", "", "only applies with --frames DIR (one frame per k-th step)");
+    return;
+  }
+  if (rnd.count("--at") > 0) throw InputError("--at", "", "--frames renders every step of the run; --at picks one instant, for a single image");
+  if (rnd.count("--out") > 0) throw InputError("--out", "", "--frames writes frame_NNNNN.png into its folder; --out names a single image");
+}
+
 }  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--version") {
+      out << version_text();
+      return kExitOk;
+    }
+  }
+  if (const auto word = unknown_subcommand(argc, argv)) {
+    err << "umbra: unknown subcommand '" << *word << "'; the subcommands are:";
+    for (const char* known : kSubcommands) err << " " << known;
+    err << " (umbra --help says what each does)\n";
+    return kExitBadInput;
+  }
   CLI::App app{"umbra: sunlight and self-shadow on spacecraft solar panels"};
   app.require_subcommand(1);
   int threads = 0;
@@ -289,7 +358,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_common(*snap, snap_opts);
   snap->add_flag("--cells", cells, "Include the per-cell lit fractions (index j*M + i)");
   snap->add_option("--masks", masks_dir, "Write <panel>.png and <panel>.exr shadow masks into this folder");
-  snap->add_option("--at", at, "Instant (ISO-8601 UTC, e.g. 2026-03-20T06:00:00Z); default: the scenario epoch");
+  snap->add_option("--at", at, "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   snap->add_option("--spacecraft", craft, "Which spacecraft of the scenario (default: the first)");
 
   CommonOptions run_opts;
@@ -314,7 +383,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App* cmp = app.add_subcommand("compare", "Run both solvers on the same input and check them against each other");
   cmp->fallthrough();
   cmp->add_option("scenario", cmp_opts.scenario_file, "Scenario JSON file (default: the embedded default scenario)");
-  cmp->add_option("--at", cmp_at, "Instant (ISO-8601 UTC); default: the scenario epoch");
+  cmp->add_option("--at", cmp_at, "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   cmp->add_option("--spacecraft", cmp_craft, "Which spacecraft of the scenario (default: the first)");
   cmp->add_option("--samples", cmp_samples, "k x k rays per cell (default: the scenario's samples_per_cell)")
       ->check(CLI::Range(1, 64));
@@ -326,7 +395,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   rnd->add_option("scenario", render_args.scenario_file, "Scenario JSON file (default: the embedded default scenario)");
   rnd->add_option("--method", render_args.method, "Solver whose cell lit fractions colour the panels")
       ->check(CLI::IsMember({"raytrace", "projection"}));
-  rnd->add_option("--at", render_args.at, "Instant (ISO-8601 UTC, or seconds since the start); default: the start");
+  rnd->add_option("--at", render_args.at, "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   rnd->add_option("--spacecraft", render_args.spacecraft, "Which spacecraft of the scenario (default: the first)");
   rnd->add_option("--out", render_args.out, "Image file (.png, .exr)")->capture_default_str();
   rnd->add_option("--size", render_args.size, "Image size WxH")->capture_default_str();
@@ -345,6 +414,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   pd->excludes(ck);
   scen->require_option(1);
 
+  // In every subcommand's --help too (the top-level option also works before the subcommand).
+  for (CLI::App* sub : {snap, run, cmp, rnd, scen}) {
+    sub->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -358,7 +432,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
     if (*snap) return snapshot(snap_opts, at, craft, cells, masks_dir, out, err);
     if (*run) return run_job(run_opts, out_dir, quiet, resume, report, strings_csv, out, err);
-    if (*rnd) return render_command(render_args, out, err);
+    if (*rnd) {
+      check_render_flags(*rnd, render_args);
+      return render_command(render_args, out, err);
+    }
     if (*cmp) return compare(cmp_opts, cmp_at, cmp_craft, cmp_samples, cmp_json, out, err);
     if (*scen) {
       if (print_default) {
@@ -373,6 +450,16 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         for (const BodyPart& p : sc.spacecraft.parts) triangles += p.mesh.faces().size();
         out << "  " << sc.name << ": " << sc.spacecraft.parts.size() << " body part(s), " << triangles
             << " triangles, " << sc.spacecraft.panels.size() << " panel(s)\n";
+        // What panels_from_mesh found, and how each panel is gridded and steered.
+        for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) {
+          const Panel& p = sc.spacecraft.panels[i];
+          char line[256];
+          std::snprintf(line, sizeof line, "    panel %s: %.4g x %.4g m, %d x %d cells of %.4g x %.4g mm, steering %s, %s\n",
+                        p.name.c_str(), p.length_m, p.width_m, p.cells_u, p.cells_v, 1e3 * p.cell_length_m(),
+                        1e3 * p.cell_width_m(), std::string(to_string(sc.steering[i].type)).c_str(),
+                        sc.electrical_of(i) ? "electrical model" : "no electrical model");
+          out << line;
+        }
       }
       return kExitOk;
     }

@@ -3,6 +3,7 @@
 #include "umbra/model/error.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/tools/mask_writer.hpp"
+#include "umbra/scenario/run.hpp"
 #include "umbra/scenario/solver_factory.hpp"
 
 #include <OpenImageIO/imageio.h>
@@ -110,19 +111,6 @@ Scenario load(const RenderArgs& a, std::ostream& err) {
   Scenario s = a.scenario_file.empty() ? default_scenario() : load_scenario(a.scenario_file);
   for (const std::string& w : s.warnings) err << "warning: " << s.source << ": " << w << "\n";
   return s;
-}
-
-Epoch parse_instant(const std::string& at, const SpacecraftTimeline& timeline) {
-  if (at.empty()) return timeline.start();
-  // A plain number is seconds since the start, handier than a full timestamp for a look at one step.
-  char* end = nullptr;
-  const double seconds = std::strtod(at.c_str(), &end);
-  if (end != at.c_str() && *end == '\0' && std::isfinite(seconds)) return timeline.start() + seconds;
-  try {
-    return Epoch::from_iso8601(at);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("--at", "", e.what());
-  }
 }
 
 std::string format(const char* fmt, double a) {
@@ -394,7 +382,7 @@ int render_command(const RenderArgs& a, std::ostream& out, std::ostream& err) {
   StepRenderer renderer(s, index, method);
 
   if (a.frames_dir.empty()) {
-    const StepState st = timeline.replayed_state_at(parse_instant(a.at, timeline));
+    const StepState st = timeline.replayed_state_at(parse_instant(a.at, s).value_or(timeline.start()));
     const auto t0 = std::chrono::steady_clock::now();
     const StepRender r = renderer.render(st, a.view, size[0], size[1], a.samples);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -4,6 +4,8 @@
 #include "umbra/scenario/solver_factory.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 
 namespace umbra {
 
@@ -22,6 +24,36 @@ void check_spacecraft(const Scenario& scenario, size_t index) {
 }
 
 }  // namespace
+
+std::optional<Epoch> parse_instant(std::string_view text, const Scenario& scenario, const std::string& what) {
+  if (text.empty()) return std::nullopt;
+  if (scenario.sun.fixed() || !scenario.epoch) {
+    throw InputError(what, "", "the scenario's Sun is fixed (sun.model \"fixed\"): it has no time, so there is no instant to pick");
+  }
+  const Epoch start = *scenario.epoch;
+  Epoch t;
+  std::string number(text);
+  if (!number.empty() && number.back() == 's') number.pop_back();
+  char* end = nullptr;
+  const double seconds = std::strtod(number.c_str(), &end);
+  if (!number.empty() && end == number.c_str() + number.size() && std::isfinite(seconds)) {
+    t = start + seconds;
+  } else {
+    try {
+      t = Epoch::from_iso8601(std::string(text));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(what, "", std::string(e.what()) + " (give an ISO-8601 UTC time or seconds since the epoch, e.g. 600)");
+    }
+  }
+  const double since = t - start;
+  // A millisecond of slack: an ISO time printed to the millisecond names the run's last step.
+  if (!(since >= -1e-3 && since <= scenario.duration_s + 1e-3)) {
+    throw InputError(what, "", "'" + std::string(text) + "' is outside the run, which spans " + start.iso8601_utc(3) +
+                                   " to " + (start + scenario.duration_s).iso8601_utc(3) + " (0 to " +
+                                   std::to_string(static_cast<long long>(scenario.duration_s)) + " s)");
+  }
+  return t;
+}
 
 SolverFactory solver_factory(const Scenario& scenario, SolverMethod method) {
   return [&scenario, method](const Spacecraft& sc) { return make_solver(method, scenario, sc); };

@@ -21,6 +21,13 @@
 
 namespace umbra {
 
+/// An instant of the run as a user writes it: ISO-8601 UTC ("2026-03-20T06:00:00Z") or seconds
+/// since the scenario's epoch ("600", "600s", "90.5"). Empty: none (the run's start). `what`
+/// names the input in errors ("--at", "inputs.at"). Throws InputError for text that is neither,
+/// for an instant outside the run's span (naming the span), and for any instant at all when the
+/// Sun is fixed (such a scenario has no time).
+std::optional<Epoch> parse_instant(std::string_view text, const Scenario& scenario, const std::string& what = "--at");
+
 /// The solver factory run_simulation / StepRunner take, for `method` and the scenario's settings.
 SolverFactory solver_factory(const Scenario& scenario, SolverMethod method);
 
