@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 namespace umbra {
@@ -17,11 +16,11 @@ namespace {
 
 using internal::KvnLine;
 using internal::KvnSource;
+using internal::MetaValue;
 
 const internal::KvnMessageKind kAemKind{"AEM", "1.0", "1.0", "attitude"};
 bool accepts_aem_version(const std::string& v) { return v == "1.0"; }
 
-constexpr double kEpochSlack_s = 1e-6;  // as in oem.cpp: writers round epochs
 /// A data quaternion must have unit norm to this tolerance (it is then normalised): files carry 9+
 /// significant digits, so a larger error is a wrong column or a corrupted line, not rounding.
 constexpr double kUnitNormTolerance = 1e-6;
@@ -32,6 +31,8 @@ const char* const kMetadataKeys[] = {"OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", 
                                      "EULER_ROT_SEQ", "RATE_FRAME", "INTERPOLATION_METHOD", "INTERPOLATION_DEGREE"};
 const char* const kRequiredMetadata[] = {"OBJECT_NAME", "OBJECT_ID", "REF_FRAME_A", "REF_FRAME_B", "ATTITUDE_DIR",
                                          "TIME_SYSTEM", "START_TIME", "STOP_TIME", "ATTITUDE_TYPE", "QUATERNION_TYPE"};
+const char* const kDelimiters[] = {"META_START", "DATA_START"};
+const internal::MetadataKeys kAemMetadata{kMetadataKeys, kRequiredMetadata, kDelimiters};
 // Frames that are neither accepted inertial frames nor a spacecraft body: rotating or of-date
 // frames (504.0-B-1 annex A lists them) would need an Earth model per step.
 const char* const kOtherFrames[] = {"ITRF", "ITRF93", "ITRF97", "ITRF2000", "ITRF2005", "ITRF2008", "ITRF2014", "ITRF2020",
@@ -43,69 +44,33 @@ bool is_other_frame(const std::string& f) {
          std::end(kOtherFrames);
 }
 
-struct MetaValue {
-  std::string value;
-  KvnLine line;
-};
-
+// Reads one metadata block (sec. 4.2.3, table 4-3) starting at lines[i] == META_START; leaves i on
+// the first line after META_STOP, whose line number goes to stop_line.
 AemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& src, int& stop_line) {
   AemSegment seg;
-  const KvnLine& start = lines[i];
-  seg.meta_start_line = start.number;
-  std::map<std::string, MetaValue> meta;
-  stop_line = 0;
-  for (++i; i < lines.size(); ++i) {
-    const KvnLine& line = lines[i];
-    const auto kw = internal::parse_keyword(line.text);
-    if (!kw) {
-      const bool data_like = line.text[0] >= '0' && line.text[0] <= '9';
-      src.fail(line.number, "expected a metadata keyword line (KEY = value), found \"" + line.text + "\"" +
-                                (data_like ? " (META_STOP missing?)" : ""));
-    }
-    if (kw->key == "META_STOP") {
-      stop_line = line.number;
-      ++i;
-      break;
-    }
-    if (kw->key == "COMMENT") {
-      seg.comments.push_back(kw->value);
-      continue;
-    }
-    if (kw->key == "META_START" || kw->key == "DATA_START") {
-      src.fail(line.number, kw->key + " inside a metadata block (META_STOP missing?)");
-    }
-    if (std::find_if(std::begin(kMetadataKeys), std::end(kMetadataKeys),
-                     [&](const char* k) { return kw->key == k; }) == std::end(kMetadataKeys)) {
-      src.fail(line.number, "unknown AEM metadata keyword " + kw->key);
-    }
-    if (kw->value.empty()) src.fail(line.number, kw->key + " has no value");
-    if (!meta.emplace(kw->key, MetaValue{kw->value, line}).second) {
-      src.fail(line.number, kw->key + " is given twice (first on line " + std::to_string(meta[kw->key].line.number) + ")");
-    }
-  }
-  if (stop_line == 0) src.fail(start.number, "META_START without a matching META_STOP");
-  for (const char* key : kRequiredMetadata) {
-    if (!meta.count(key)) src.fail(stop_line, std::string("the metadata block lacks the required ") + key);
-  }
-  seg.object_name = meta["OBJECT_NAME"].value;
-  seg.object_id = meta["OBJECT_ID"].value;
-  if (meta.count("CENTER_NAME")) seg.center_name = meta["CENTER_NAME"].value;
+  const internal::MetadataBlock meta = internal::read_metadata_block(lines, i, src, kAemKind, kAemMetadata);
+  seg.meta_start_line = meta.start_line;
+  seg.comments = meta.comments;
+  stop_line = meta.stop_line;
+  seg.object_name = meta.at("OBJECT_NAME").value;
+  seg.object_id = meta.at("OBJECT_ID").value;
+  if (meta.has("CENTER_NAME")) seg.center_name = meta.at("CENTER_NAME").value;
 
-  const MetaValue& type = meta["ATTITUDE_TYPE"];
+  const MetaValue& type = meta.at("ATTITUDE_TYPE");
   if (type.value != "QUATERNION") {
     src.fail(type.line.number, "ATTITUDE_TYPE " + type.value + " is not supported (only QUATERNION)");
   }
-  const MetaValue& qtype = meta["QUATERNION_TYPE"];
+  const MetaValue& qtype = meta.at("QUATERNION_TYPE");
   if (qtype.value == "FIRST") seg.scalar_first = true;
   else if (qtype.value == "LAST") seg.scalar_first = false;
   else src.fail(qtype.line.number, "QUATERNION_TYPE must be FIRST or LAST, not " + qtype.value);
-  const MetaValue& dir = meta["ATTITUDE_DIR"];
+  const MetaValue& dir = meta.at("ATTITUDE_DIR");
   if (dir.value == "A2B") seg.a2b = true;
   else if (dir.value == "B2A") seg.a2b = false;
   else src.fail(dir.line.number, "ATTITUDE_DIR must be A2B or B2A, not " + dir.value);
 
-  const MetaValue& fa = meta["REF_FRAME_A"];
-  const MetaValue& fb = meta["REF_FRAME_B"];
+  const MetaValue& fa = meta.at("REF_FRAME_A");
+  const MetaValue& fb = meta.at("REF_FRAME_B");
   for (const MetaValue* f : {&fa, &fb}) {
     if (is_other_frame(f->value)) {
       src.fail(f->line.number, "frame " + f->value + " is not supported: one of REF_FRAME_A/B must be EME2000, GCRF or "
@@ -121,30 +86,18 @@ AemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
   seg.ref_frame_a = fa.value;
   seg.ref_frame_b = fb.value;
 
-  const MetaValue& ts = meta["TIME_SYSTEM"];
-  seg.time_system = internal::parse_time_system(src, ts.line, ts.value);
-  const auto epoch = [&](const char* key) {
-    const MetaValue& mv = meta[key];
-    return internal::parse_epoch_at(src, mv.line, mv.value, seg.time_system);
-  };
-  seg.start_time = epoch("START_TIME");
-  seg.stop_time = epoch("STOP_TIME");
-  if (seg.stop_time < seg.start_time) src.fail(meta["STOP_TIME"].line.number, "STOP_TIME is before START_TIME");
-  for (const char* key : {"USEABLE_START_TIME", "USEABLE_STOP_TIME"}) {
-    if (!meta.count(key)) continue;
-    const Epoch t = epoch(key);
-    if (t < seg.start_time || t > seg.stop_time) src.fail(meta[key].line.number, std::string(key) + " is outside START_TIME..STOP_TIME");
-    (std::string(key) == "USEABLE_START_TIME" ? seg.useable_start_time : seg.useable_stop_time) = t;
-  }
-  if (seg.useable_start_time && seg.useable_stop_time && *seg.useable_stop_time < *seg.useable_start_time) {
-    src.fail(meta["USEABLE_STOP_TIME"].line.number, "USEABLE_STOP_TIME is before USEABLE_START_TIME");
-  }
-  if (meta.count("INTERPOLATION_METHOD")) seg.interpolation_method = meta["INTERPOLATION_METHOD"].value;
-  if (meta.count("INTERPOLATION_DEGREE")) {
-    const MetaValue& d = meta["INTERPOLATION_DEGREE"];
-    const auto n = internal::parse_number(d.value);
-    if (!n || *n != std::floor(*n) || *n < 1 || *n > 99) src.fail(d.line.number, "INTERPOLATION_DEGREE must be a positive integer");
-    seg.interpolation_degree = static_cast<int>(*n);
+  const internal::SegmentTimes times = internal::read_segment_times(meta, src);
+  seg.time_system = times.time_system;
+  seg.start_time = times.start;
+  seg.stop_time = times.stop;
+  seg.useable_start_time = times.useable_start;
+  seg.useable_stop_time = times.useable_stop;
+  if (meta.has("INTERPOLATION_METHOD")) seg.interpolation_method = meta.at("INTERPOLATION_METHOD").value;
+  if (meta.has("INTERPOLATION_DEGREE")) {
+    const MetaValue& d = meta.at("INTERPOLATION_DEGREE");
+    const auto n = internal::parse_integer(d.value, 1, 99);
+    if (!n) src.fail(d.line.number, "INTERPOLATION_DEGREE must be a positive integer");
+    seg.interpolation_degree = *n;
   }
   return seg;
 }
@@ -184,24 +137,15 @@ void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& s
     AemQuaternion node;
     node.t = internal::parse_epoch_at(src, line, fields[0], seg.time_system);
     double v[4] = {};
-    for (size_t k = 1; k < 5; ++k) {
-      const auto n = internal::parse_number(fields[k]);
-      if (!n) src.fail(line.number, "field " + std::to_string(k + 1) + " (\"" + std::string(fields[k]) + "\") is not a number");
-      v[k - 1] = *n;
-    }
+    internal::parse_data_numbers(src, line, fields, v);
     node.q = seg.scalar_first ? Eigen::Quaterniond(v[0], v[1], v[2], v[3]) : Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
     const double norm = node.q.norm();
     if (std::fabs(norm - 1.0) > kUnitNormTolerance) {
       src.fail(line.number, "the quaternion is not a unit quaternion (norm " + std::to_string(norm) + ")");
     }
     node.q.normalize();
-    if (!seg.quaternions.empty() && !(seg.quaternions.back().t < node.t)) {
-      src.fail(line.number, "epoch " + std::string(fields[0]) + " is not after the previous data line's (line " +
-                                std::to_string(previous_line) + ")");
-    }
-    if (node.t - seg.start_time < -kEpochSlack_s || node.t - seg.stop_time > kEpochSlack_s) {
-      src.fail(line.number, "epoch " + std::string(fields[0]) + " is outside the segment's START_TIME..STOP_TIME");
-    }
+    internal::check_data_epoch(src, line, fields[0], node.t, seg.quaternions.empty() ? nullptr : &seg.quaternions.back().t,
+                               previous_line, seg.start_time, seg.stop_time);
     seg.quaternions.push_back(node);
     previous_line = line.number;
   }
@@ -259,19 +203,13 @@ std::string write_aem(const AemFile& aem) {
   internal::write_kvn_header(os, kAemKind, {aem.version, aem.creation_date, aem.originator, aem.comments});
   for (const AemSegment& seg : aem.segments) {
     const auto epoch = [&](const Epoch& t) { return format_ccsds_epoch(t, seg.time_system, 6); };
-    os << "\nMETA_START\n";
-    for (const auto& c : seg.comments) os << "COMMENT " << c << "\n";
-    os << "OBJECT_NAME = " << seg.object_name << "\n";
-    os << "OBJECT_ID = " << seg.object_id << "\n";
+    internal::write_metadata_start(os, seg.comments, seg.object_name, seg.object_id);
     if (seg.center_name) os << "CENTER_NAME = " << *seg.center_name << "\n";
     os << "REF_FRAME_A = " << seg.ref_frame_a << "\n";
     os << "REF_FRAME_B = " << seg.ref_frame_b << "\n";
     os << "ATTITUDE_DIR = " << (seg.a2b ? "A2B" : "B2A") << "\n";
-    os << "TIME_SYSTEM = " << to_string(seg.time_system) << "\n";
-    os << "START_TIME = " << epoch(seg.start_time) << "\n";
-    if (seg.useable_start_time) os << "USEABLE_START_TIME = " << epoch(*seg.useable_start_time) << "\n";
-    if (seg.useable_stop_time) os << "USEABLE_STOP_TIME = " << epoch(*seg.useable_stop_time) << "\n";
-    os << "STOP_TIME = " << epoch(seg.stop_time) << "\n";
+    internal::write_segment_times(os, seg.time_system, seg.start_time, seg.useable_start_time, seg.useable_stop_time,
+                                  seg.stop_time);
     os << "ATTITUDE_TYPE = QUATERNION\n";
     os << "QUATERNION_TYPE = " << (seg.scalar_first ? "FIRST" : "LAST") << "\n";
     if (seg.interpolation_method) os << "INTERPOLATION_METHOD = " << *seg.interpolation_method << "\n";
@@ -298,25 +236,16 @@ void write_aem_file(const std::filesystem::path& file, const AemFile& aem) {
 }
 
 AemAttitude::AemAttitude(const AemFile& aem, std::string source) : aem_(aem), source_(std::move(source)) {
-  if (aem_.segments.empty()) throw InputError(source_, "", "the AEM has no attitude segment");
-  for (const AemSegment& in : aem_.segments) {
-    if (in.quaternions.empty()) throw InputError(source_, "line " + std::to_string(in.meta_start_line), "segment has no data");
-    Segment seg;
-    seg.span = in.usable_span();
-    seg.t0 = in.quaternions.front().t;
-    seg.line = in.meta_start_line;
-    for (const AemQuaternion& n : in.quaternions) {
-      Eigen::Quaterniond q = in.to_q_body_gcrf(n.q);
-      // Continuous signs: each node on the same hemisphere as the previous one, so every slerp
-      // below takes the shorter arc.
-      if (!seg.q.empty() && seg.q.back().dot(q) < 0.0) q.coeffs() = -q.coeffs();
-      seg.t_s.push_back(n.t - seg.t0);
-      seg.q.push_back(q);
-    }
-    if (segments_.empty() || seg.span.begin < span_.begin) span_.begin = seg.span.begin;
-    if (segments_.empty() || span_.end < seg.span.end) span_.end = seg.span.end;
-    segments_.push_back(std::move(seg));
-  }
+  segments_ = internal::interpolation_segments<Segment>(
+      aem_.segments, &AemSegment::quaternions, source_, kAemKind, span_, [](const AemSegment& in, Segment& seg) {
+        for (const AemQuaternion& n : in.quaternions) {
+          Eigen::Quaterniond q = in.to_q_body_gcrf(n.q);
+          // Continuous signs: each node on the same hemisphere as the previous one, so every slerp
+          // below takes the shorter arc.
+          if (!seg.q.empty() && seg.q.back().dot(q) < 0.0) q.coeffs() = -q.coeffs();
+          seg.q.push_back(q);
+        }
+      });
 }
 
 AemAttitude AemAttitude::from_file(const std::filesystem::path& file) { return AemAttitude(read_aem(file), file.string()); }

@@ -209,6 +209,12 @@ std::optional<double> parse_number(std::string_view field) {
   return v;
 }
 
+std::optional<int> parse_integer(std::string_view field, int lo, int hi) {
+  const auto n = parse_number(field);
+  if (!n || *n != std::floor(*n) || *n < lo || *n > hi) return std::nullopt;
+  return static_cast<int>(*n);
+}
+
 void KvnSource::fail(int line, const std::string& message) const {
   throw InputError(name, "line " + std::to_string(line), message);
 }
@@ -295,6 +301,109 @@ void write_message_file(const std::filesystem::path& file, const std::string& te
   out << text;
   out.close();
   if (!out) throw InputError(file.string(), "", std::string("cannot write the ") + kind.name + " file");
+}
+
+MetadataBlock read_metadata_block(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& src,
+                                  const KvnMessageKind& kind, const MetadataKeys& keys) {
+  const auto listed = [](std::span<const char* const> list, const std::string& key) {
+    return std::find_if(list.begin(), list.end(), [&](const char* k) { return key == k; }) != list.end();
+  };
+  MetadataBlock meta;
+  const KvnLine& start = lines[i];
+  meta.start_line = start.number;
+  for (++i; i < lines.size(); ++i) {
+    const KvnLine& line = lines[i];
+    const auto kw = parse_keyword(line.text);
+    if (!kw) {
+      const bool data_like = line.text[0] >= '0' && line.text[0] <= '9';
+      src.fail(line.number, "expected a metadata keyword line (KEY = value), found \"" + line.text + "\"" +
+                                (data_like ? " (META_STOP missing?)" : ""));
+    }
+    if (kw->key == "META_STOP") {
+      meta.stop_line = line.number;
+      ++i;
+      break;
+    }
+    if (kw->key == "COMMENT") {
+      meta.comments.push_back(kw->value);
+      continue;
+    }
+    if (listed(keys.delimiters, kw->key)) src.fail(line.number, kw->key + " inside a metadata block (META_STOP missing?)");
+    if (!listed(keys.allowed, kw->key)) src.fail(line.number, std::string("unknown ") + kind.name + " metadata keyword " + kw->key);
+    if (kw->value.empty()) src.fail(line.number, kw->key + " has no value");
+    const auto [it, inserted] = meta.values.emplace(kw->key, MetaValue{kw->value, line});
+    if (!inserted) {
+      src.fail(line.number, kw->key + " is given twice (first on line " + std::to_string(it->second.line.number) + ")");
+    }
+  }
+  if (meta.stop_line == 0) src.fail(start.number, "META_START without a matching META_STOP");
+  for (const char* key : keys.required) {
+    if (!meta.has(key)) src.fail(meta.stop_line, std::string("the metadata block lacks the required ") + key);
+  }
+  return meta;
+}
+
+SegmentTimes read_segment_times(const MetadataBlock& meta, const KvnSource& src) {
+  SegmentTimes times;
+  const MetaValue& ts = meta.at("TIME_SYSTEM");
+  times.time_system = parse_time_system(src, ts.line, ts.value);
+  const auto epoch = [&](const char* key) {
+    const MetaValue& mv = meta.at(key);
+    return parse_epoch_at(src, mv.line, mv.value, times.time_system);
+  };
+  times.start = epoch("START_TIME");
+  times.stop = epoch("STOP_TIME");
+  if (times.stop < times.start) src.fail(meta.at("STOP_TIME").line.number, "STOP_TIME is before START_TIME");
+  for (const char* key : {"USEABLE_START_TIME", "USEABLE_STOP_TIME"}) {
+    if (!meta.has(key)) continue;
+    const Epoch t = epoch(key);
+    if (t < times.start || t > times.stop) {
+      src.fail(meta.at(key).line.number, std::string(key) + " is outside START_TIME..STOP_TIME");
+    }
+    (std::string(key) == "USEABLE_START_TIME" ? times.useable_start : times.useable_stop) = t;
+  }
+  if (times.useable_start && times.useable_stop && *times.useable_stop < *times.useable_start) {
+    src.fail(meta.at("USEABLE_STOP_TIME").line.number, "USEABLE_STOP_TIME is before USEABLE_START_TIME");
+  }
+  return times;
+}
+
+void parse_data_numbers(const KvnSource& src, const KvnLine& line, const std::vector<std::string_view>& fields,
+                        double* out) {
+  for (size_t k = 1; k < fields.size(); ++k) {
+    const auto n = parse_number(fields[k]);
+    if (!n) src.fail(line.number, "field " + std::to_string(k + 1) + " (\"" + std::string(fields[k]) + "\") is not a number");
+    out[k - 1] = *n;
+  }
+}
+
+void check_data_epoch(const KvnSource& src, const KvnLine& line, std::string_view text, const Epoch& t,
+                      const Epoch* previous, int previous_line, const Epoch& start, const Epoch& stop) {
+  if (previous && !(*previous < t)) {
+    src.fail(line.number, "epoch " + std::string(text) + " is not after the previous data line's (line " +
+                              std::to_string(previous_line) + ")");
+  }
+  if (t - start < -kEpochSlack_s || t - stop > kEpochSlack_s) {
+    src.fail(line.number, "epoch " + std::string(text) + " is outside the segment's START_TIME..STOP_TIME");
+  }
+}
+
+void write_metadata_start(std::ostream& os, const std::vector<std::string>& comments, const std::string& object_name,
+                          const std::string& object_id) {
+  os << "\nMETA_START\n";
+  for (const auto& c : comments) os << "COMMENT " << c << "\n";
+  os << "OBJECT_NAME = " << object_name << "\n";
+  os << "OBJECT_ID = " << object_id << "\n";
+}
+
+void write_segment_times(std::ostream& os, CcsdsTimeSystem ts, const Epoch& start, const std::optional<Epoch>& useable_start,
+                         const std::optional<Epoch>& useable_stop, const Epoch& stop) {
+  const auto epoch = [&](const Epoch& t) { return format_ccsds_epoch(t, ts, 6); };
+  os << "TIME_SYSTEM = " << to_string(ts) << "\n";
+  os << "START_TIME = " << epoch(start) << "\n";
+  if (useable_start) os << "USEABLE_START_TIME = " << epoch(*useable_start) << "\n";
+  if (useable_stop) os << "USEABLE_STOP_TIME = " << epoch(*useable_stop) << "\n";
+  os << "STOP_TIME = " << epoch(stop) << "\n";
 }
 
 TimeSpan usable_span(const Epoch& start, const Epoch& stop, const std::optional<Epoch>& useable_start,

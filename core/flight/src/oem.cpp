@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <map>
 #include <ostream>
 #include <sstream>
 
@@ -17,13 +16,11 @@ namespace {
 
 using internal::KvnLine;
 using internal::KvnSource;
+using internal::MetaValue;
 
 const internal::KvnMessageKind kOemKind{"OEM", "1.0 or 2.0", "2.0", "ephemeris"};
 bool accepts_oem_version(const std::string& v) { return v == "1.0" || v == "2.0"; }
 
-/// Data epochs may sit this far outside START_TIME/STOP_TIME: writers round epochs to the
-/// microsecond or coarser, so an exact comparison would reject their own files.
-constexpr double kEpochSlack_s = 1e-6;
 /// INTERPOLATION_DEGREE above this would make a polynomial that oscillates between nodes (Runge)
 /// and is far beyond anything exporters write (GMAT, STK and Orekit use 5..9).
 constexpr int kMaxInterpolationDegree = 31;
@@ -34,6 +31,8 @@ const char* const kMetadataKeys[] = {"OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", 
                                      "STOP_TIME", "INTERPOLATION", "INTERPOLATION_DEGREE"};
 const char* const kRequiredMetadata[] = {"OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME",
                                          "TIME_SYSTEM", "START_TIME", "STOP_TIME"};
+const char* const kDelimiters[] = {"META_START"};
+const internal::MetadataKeys kOemMetadata{kMetadataKeys, kRequiredMetadata, kDelimiters};
 
 std::string interpolation_name(OemInterpolation m) {
   switch (m) {
@@ -44,107 +43,48 @@ std::string interpolation_name(OemInterpolation m) {
   return "?";
 }
 
-struct MetaValue {
-  std::string value;
-  KvnLine line;
-};
-
 // Reads one metadata block (sec. 5.2.3, table 5-3) starting at lines[i] == META_START; leaves i on
 // the first line after META_STOP.
 OemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& src) {
   OemSegment seg;
-  const KvnLine& start = lines[i];
-  seg.meta_start_line = start.number;
-  std::map<std::string, MetaValue> meta;
-  ++i;
-  int stop_line = 0;
-  for (; i < lines.size(); ++i) {
-    const KvnLine& line = lines[i];
-    const auto kw = internal::parse_keyword(line.text);
-    if (!kw) {
-      const bool data_like = line.text[0] >= '0' && line.text[0] <= '9';
-      src.fail(line.number, "expected a metadata keyword line (KEY = value), found \"" + line.text + "\"" +
-                                (data_like ? " (META_STOP missing?)" : ""));
-    }
-    if (kw->key == "META_STOP") {
-      stop_line = line.number;
-      ++i;
-      break;
-    }
-    if (kw->key == "COMMENT") {
-      seg.comments.push_back(kw->value);
-      continue;
-    }
-    if (kw->key == "META_START") src.fail(line.number, "META_START inside a metadata block (META_STOP missing?)");
-    if (std::find_if(std::begin(kMetadataKeys), std::end(kMetadataKeys),
-                     [&](const char* k) { return kw->key == k; }) == std::end(kMetadataKeys)) {
-      src.fail(line.number, "unknown OEM metadata keyword " + kw->key);
-    }
-    if (kw->value.empty()) src.fail(line.number, kw->key + " has no value");
-    if (!meta.emplace(kw->key, MetaValue{kw->value, line}).second) {
-      src.fail(line.number, kw->key + " is given twice (first on line " + std::to_string(meta[kw->key].line.number) + ")");
-    }
-  }
-  if (stop_line == 0) src.fail(start.number, "META_START without a matching META_STOP");
-  for (const char* key : kRequiredMetadata) {
-    if (!meta.count(key)) src.fail(stop_line, std::string("the metadata block lacks the required ") + key);
-  }
-
-  seg.object_name = meta["OBJECT_NAME"].value;
-  seg.object_id = meta["OBJECT_ID"].value;
-  const MetaValue& center = meta["CENTER_NAME"];
+  const internal::MetadataBlock meta = internal::read_metadata_block(lines, i, src, kOemKind, kOemMetadata);
+  seg.meta_start_line = meta.start_line;
+  seg.comments = meta.comments;
+  seg.object_name = meta.at("OBJECT_NAME").value;
+  seg.object_id = meta.at("OBJECT_ID").value;
+  const MetaValue& center = meta.at("CENTER_NAME");
   // Umbra's orbits, eclipses and nadir pointing are geocentric; another centre would need its
   // ephemeris to move the states, which is out of scope.
   if (center.value != "EARTH") src.fail(center.line.number, "CENTER_NAME " + center.value + " is not supported (only EARTH)");
   seg.center_name = center.value;
-  const MetaValue& frame = meta["REF_FRAME"];
+  const MetaValue& frame = meta.at("REF_FRAME");
   if (!internal::is_inertial_frame(frame.value)) {
     src.fail(frame.line.number, "REF_FRAME " + frame.value + " is not supported (use EME2000, GCRF or ICRF)");
   }
   seg.ref_frame = frame.value;
-  const MetaValue& ts = meta["TIME_SYSTEM"];
-  seg.time_system = internal::parse_time_system(src, ts.line, ts.value);
-  const auto epoch = [&](const char* key) {
-    const MetaValue& mv = meta[key];
-    return internal::parse_epoch_at(src, mv.line, mv.value, seg.time_system);
-  };
-  seg.start_time = epoch("START_TIME");
-  seg.stop_time = epoch("STOP_TIME");
-  if (seg.stop_time < seg.start_time) src.fail(meta["STOP_TIME"].line.number, "STOP_TIME is before START_TIME");
-  if (meta.count("USEABLE_START_TIME")) {
-    seg.useable_start_time = epoch("USEABLE_START_TIME");
-    if (*seg.useable_start_time < seg.start_time || *seg.useable_start_time > seg.stop_time) {
-      src.fail(meta["USEABLE_START_TIME"].line.number, "USEABLE_START_TIME is outside START_TIME..STOP_TIME");
-    }
-  }
-  if (meta.count("USEABLE_STOP_TIME")) {
-    seg.useable_stop_time = epoch("USEABLE_STOP_TIME");
-    if (*seg.useable_stop_time < seg.start_time || *seg.useable_stop_time > seg.stop_time) {
-      src.fail(meta["USEABLE_STOP_TIME"].line.number, "USEABLE_STOP_TIME is outside START_TIME..STOP_TIME");
-    }
-    if (seg.useable_start_time && *seg.useable_stop_time < *seg.useable_start_time) {
-      src.fail(meta["USEABLE_STOP_TIME"].line.number, "USEABLE_STOP_TIME is before USEABLE_START_TIME");
-    }
-  }
-  if (meta.count("INTERPOLATION")) {
-    const MetaValue& m = meta["INTERPOLATION"];
+  const internal::SegmentTimes times = internal::read_segment_times(meta, src);
+  seg.time_system = times.time_system;
+  seg.start_time = times.start;
+  seg.stop_time = times.stop;
+  seg.useable_start_time = times.useable_start;
+  seg.useable_stop_time = times.useable_stop;
+  if (meta.has("INTERPOLATION")) {
+    const MetaValue& m = meta.at("INTERPOLATION");
     if (m.value == "LAGRANGE") seg.interpolation = OemInterpolation::lagrange;
     else if (m.value == "HERMITE") seg.interpolation = OemInterpolation::hermite;
     else if (m.value == "LINEAR") seg.interpolation = OemInterpolation::linear;
     else src.fail(m.line.number, "INTERPOLATION " + m.value + " is not supported (use LAGRANGE, HERMITE or LINEAR)");
     // Table 5-3: the degree "shall be included" with INTERPOLATION (LINEAR implies 1).
-    if (!meta.count("INTERPOLATION_DEGREE") && *seg.interpolation != OemInterpolation::linear) {
+    if (!meta.has("INTERPOLATION_DEGREE") && *seg.interpolation != OemInterpolation::linear) {
       src.fail(m.line.number, "INTERPOLATION needs an INTERPOLATION_DEGREE");
     }
     if (*seg.interpolation == OemInterpolation::linear) seg.interpolation_degree = 1;
   }
-  if (meta.count("INTERPOLATION_DEGREE")) {
-    const MetaValue& d = meta["INTERPOLATION_DEGREE"];
-    const auto n = internal::parse_number(d.value);
-    if (!n || *n != std::floor(*n) || *n < 1 || *n > kMaxInterpolationDegree) {
-      src.fail(d.line.number, "INTERPOLATION_DEGREE must be an integer in 1.." + std::to_string(kMaxInterpolationDegree));
-    }
-    seg.interpolation_degree = static_cast<int>(*n);
+  if (meta.has("INTERPOLATION_DEGREE")) {
+    const MetaValue& d = meta.at("INTERPOLATION_DEGREE");
+    const auto n = internal::parse_integer(d.value, 1, kMaxInterpolationDegree);
+    if (!n) src.fail(d.line.number, "INTERPOLATION_DEGREE must be an integer in 1.." + std::to_string(kMaxInterpolationDegree));
+    seg.interpolation_degree = *n;
   }
   return seg;
 }
@@ -188,11 +128,7 @@ void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& s
     OemState s;
     s.t = internal::parse_epoch_at(src, line, fields[0], seg.time_system);
     double v[9] = {};
-    for (size_t k = 1; k < fields.size(); ++k) {
-      const auto n = internal::parse_number(fields[k]);
-      if (!n) src.fail(line.number, "field " + std::to_string(k + 1) + " (\"" + std::string(fields[k]) + "\") is not a number");
-      v[k - 1] = *n;
-    }
+    internal::parse_data_numbers(src, line, fields, v);
     s.r_m = Vec3(v[0], v[1], v[2]) * kKm;
     s.v_mps = Vec3(v[3], v[4], v[5]) * kKm;
     if (fields.size() == 10) s.a_mps2 = Vec3(v[6], v[7], v[8]) * kKm;
@@ -200,13 +136,8 @@ void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& s
     if (!s.r_m.allFinite() || !s.v_mps.allFinite() || (s.a_mps2 && !s.a_mps2->allFinite())) {
       src.fail(line.number, "a number is too large to be a state in km and km/s");
     }
-    if (!seg.states.empty() && !(seg.states.back().t < s.t)) {
-      src.fail(line.number, "epoch " + std::string(fields[0]) + " is not after the previous data line's (line " +
-                                std::to_string(previous_line) + ")");
-    }
-    if (s.t - seg.start_time < -kEpochSlack_s || s.t - seg.stop_time > kEpochSlack_s) {
-      src.fail(line.number, "epoch " + std::string(fields[0]) + " is outside the segment's START_TIME..STOP_TIME");
-    }
+    internal::check_data_epoch(src, line, fields[0], s.t, seg.states.empty() ? nullptr : &seg.states.back().t,
+                               previous_line, seg.start_time, seg.stop_time);
     seg.states.push_back(s);
     previous_line = line.number;
   }
@@ -248,17 +179,11 @@ std::string write_oem(const OemFile& oem) {
   internal::write_kvn_header(os, kOemKind, {oem.version, oem.creation_date, oem.originator, oem.comments});
   for (const OemSegment& seg : oem.segments) {
     const auto epoch = [&](const Epoch& t) { return format_ccsds_epoch(t, seg.time_system, 6); };
-    os << "\nMETA_START\n";
-    for (const auto& c : seg.comments) os << "COMMENT " << c << "\n";
-    os << "OBJECT_NAME = " << seg.object_name << "\n";
-    os << "OBJECT_ID = " << seg.object_id << "\n";
+    internal::write_metadata_start(os, seg.comments, seg.object_name, seg.object_id);
     os << "CENTER_NAME = " << seg.center_name << "\n";
     os << "REF_FRAME = " << seg.ref_frame << "\n";
-    os << "TIME_SYSTEM = " << to_string(seg.time_system) << "\n";
-    os << "START_TIME = " << epoch(seg.start_time) << "\n";
-    if (seg.useable_start_time) os << "USEABLE_START_TIME = " << epoch(*seg.useable_start_time) << "\n";
-    if (seg.useable_stop_time) os << "USEABLE_STOP_TIME = " << epoch(*seg.useable_stop_time) << "\n";
-    os << "STOP_TIME = " << epoch(seg.stop_time) << "\n";
+    internal::write_segment_times(os, seg.time_system, seg.start_time, seg.useable_start_time, seg.useable_stop_time,
+                                  seg.stop_time);
     if (seg.interpolation) {
       os << "INTERPOLATION = " << interpolation_name(*seg.interpolation) << "\n";
       os << "INTERPOLATION_DEGREE = " << seg.interpolation_degree << "\n";
@@ -283,27 +208,18 @@ void write_oem_file(const std::filesystem::path& file, const OemFile& oem) {
 }
 
 OemPropagator::OemPropagator(const OemFile& oem, std::string source) : oem_(oem), source_(std::move(source)) {
-  if (oem_.segments.empty()) throw InputError(source_, "", "the OEM has no ephemeris segment");
-  for (const OemSegment& in : oem_.segments) {
-    if (in.states.empty()) throw InputError(source_, "line " + std::to_string(in.meta_start_line), "segment has no data");
-    Segment seg;
-    seg.span = in.usable_span();
-    seg.t0 = in.states.front().t;
-    seg.line = in.meta_start_line;
-    const Mat3 to_gcrf = internal::frame_to_gcrf(in.ref_frame);
-    for (const OemState& s : in.states) {
-      seg.t_s.push_back(s.t - seg.t0);
-      seg.r_m.push_back(to_gcrf * s.r_m);
-      seg.v_mps.push_back(to_gcrf * s.v_mps);
-    }
-    seg.method = in.interpolation.value_or(OemInterpolation::lagrange);
-    const int degree = seg.method == OemInterpolation::linear ? 1 : in.interpolation_degree;
-    seg.window = seg.method == OemInterpolation::hermite ? std::max(2, (degree + 2) / 2) : degree + 1;
-    seg.window = std::min<int>(seg.window, static_cast<int>(seg.t_s.size()));
-    if (segments_.empty() || seg.span.begin < span_.begin) span_.begin = seg.span.begin;
-    if (segments_.empty() || span_.end < seg.span.end) span_.end = seg.span.end;
-    segments_.push_back(std::move(seg));
-  }
+  segments_ = internal::interpolation_segments<Segment>(
+      oem_.segments, &OemSegment::states, source_, kOemKind, span_, [](const OemSegment& in, Segment& seg) {
+        const Mat3 to_gcrf = internal::frame_to_gcrf(in.ref_frame);
+        for (const OemState& s : in.states) {
+          seg.r_m.push_back(to_gcrf * s.r_m);
+          seg.v_mps.push_back(to_gcrf * s.v_mps);
+        }
+        seg.method = in.interpolation.value_or(OemInterpolation::lagrange);
+        const int degree = seg.method == OemInterpolation::linear ? 1 : in.interpolation_degree;
+        seg.window = seg.method == OemInterpolation::hermite ? std::max(2, (degree + 2) / 2) : degree + 1;
+        seg.window = std::min<int>(seg.window, static_cast<int>(seg.t_s.size()));
+      });
 }
 
 OemPropagator OemPropagator::from_file(const std::filesystem::path& file) {
