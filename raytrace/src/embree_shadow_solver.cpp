@@ -27,7 +27,7 @@ using raytrace_internal::GeometryHandle;
 using raytrace_internal::SceneHandle;
 using raytrace_internal::make_body_geometry;
 using raytrace_internal::make_panel_geometry;
-using raytrace_internal::write_panel_vertices;
+using raytrace_internal::apply_panel_poses;
 
 namespace {
 
@@ -434,19 +434,7 @@ struct EmbreeShadowSolver::Impl {
 };
 
 void EmbreeShadowSolver::Impl::apply_poses(const std::vector<Eigen::Isometry3d>& poses) {
-  if (!poses.empty()) UMBRA_CHECK_OP(poses.size(), ==, panels.size());
-  static const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
-  bool changed = false;
-  for (size_t p = 0; p < panels.size(); ++p) {
-    const Eigen::Isometry3d& pose = poses.empty() ? kIdentity : poses[p];
-    // Bit-exact comparison on purpose: an unchanged pose must give an unchanged scene.
-    if (pose.matrix() == applied_poses[p].matrix()) continue;
-    applied_poses[p] = pose;
-    current[p] = panels[p].transformed(pose);
-    write_panel_vertices(panel_geometry[p].get(), current[p], centre);
-    changed = true;
-  }
-  if (changed) {
+  if (apply_panel_poses(poses, panels, panel_geometry, centre, applied_poses, current)) {
     // Only the panel scene (two triangles per panel) is rebuilt; the body's scene is untouched.
     rtcCommitScene(panel_scene.get());
     device->check("rtcCommitScene (panel poses)");

@@ -8,6 +8,10 @@
 #include "internal/embree_handles.hpp"
 #include "umbra/model/spacecraft.hpp"
 
+#include <Eigen/Geometry>
+
+#include <vector>
+
 namespace umbra::raytrace_internal {
 
 /// Every body part's triangles in one committed geometry, at `quality`; an empty handle when the
@@ -21,5 +25,13 @@ GeometryHandle make_panel_geometry(EmbreeDevice& device, const Panel& panel, con
 
 /// Rewrites a panel geometry's four vertices for the panel's current pose and recommits it.
 void write_panel_vertices(RTCGeometry geometry, const Panel& panel, const Vec3& centre);
+
+/// Moves the panels to `poses` (one per panel, or none for the scenario poses): each panel p whose
+/// pose differs from applied_poses[p] (bit-exact comparison on purpose: an unchanged pose must give
+/// an unchanged scene) becomes current[p] = panels[p] moved by it, and its geometry's vertices are
+/// rewritten. Returns whether any panel moved: the caller then recommits the scene that holds them.
+bool apply_panel_poses(const std::vector<Eigen::Isometry3d>& poses, const std::vector<Panel>& panels,
+                       const std::vector<GeometryHandle>& geometry, const Vec3& centre,
+                       std::vector<Eigen::Isometry3d>& applied_poses, std::vector<Panel>& current);
 
 }  // namespace umbra::raytrace_internal
