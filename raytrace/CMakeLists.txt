@@ -1,7 +1,7 @@
 # Embree stays behind this module's wall: linked PRIVATE, not included by public headers.
 umbra_add_library(NAME raytrace
-  SRCS src/embree_shadow_solver.cpp src/internal/embree_handles.cpp src/internal/spacecraft_geometry.cpp
-       src/scene_renderer.cpp
+  SRCS src/embree_shadow_solver.cpp src/internal/adaptive_trace.cpp src/internal/embree_handles.cpp
+       src/internal/spacecraft_geometry.cpp src/internal/tile_kernel.cpp src/scene_renderer.cpp
   DEPS umbra::model
   PRIVATE_DEPS embree TBB::tbb)
 # A cell's rays must be bit-identical whichever kernel builds them (full or adaptive mode, packet
