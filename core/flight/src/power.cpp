@@ -209,6 +209,260 @@ Curve build_curve(const std::vector<int>& cells, const std::vector<double>& leve
   return c;
 }
 
+// A cell's lit fraction in one step, clamped to [0, 1]: from the per-cell fractions, or the
+// uniform one when there are none.
+struct CellFractions {
+  const std::vector<double>& fractions;
+  bool use_cells;
+  double uniform;
+  double operator()(int c) const {
+    return use_cells ? std::clamp(fractions[static_cast<size_t>(c)], 0.0, 1.0) : uniform;
+  }
+};
+
+// Groups identical strings: strings whose cells all have one lit fraction share a curve per (cell
+// count, fraction); the others share one per multiset of (bypass group, sorted fractions). Each
+// curve gets its representative string and how many strings it stands for; type_of[s] is string
+// s's curve.
+std::vector<Curve> group_strings(const PanelElectrical& el, const CellFractions& frac, std::vector<int>& type_of) {
+  const size_t ns = el.strings.size();
+  type_of.assign(ns, -1);
+  std::vector<Curve> curves;
+  struct UniformKey {
+    size_t n;
+    double f;
+    int type;
+  };
+  std::vector<UniformKey> uniform_keys;
+  std::map<std::vector<double>, int> mixed_keys;
+  std::vector<std::vector<double>> groups;
+  std::vector<double> key;
+  const int chunk = el.cells_per_diode;
+  for (size_t s = 0; s < ns; ++s) {
+    const auto& cells = el.strings[s];
+    const double f0 = frac(cells[0]);
+    bool uniform_string = true;
+    for (int c : cells) {
+      if (frac(c) != f0) {
+        uniform_string = false;
+        break;
+      }
+    }
+    int type = -1;
+    if (uniform_string) {
+      for (const UniformKey& k : uniform_keys) {
+        if (k.n == cells.size() && k.f == f0) type = k.type;
+      }
+      if (type < 0) {
+        type = static_cast<int>(curves.size());
+        uniform_keys.push_back({cells.size(), f0, type});
+        curves.emplace_back().representative = static_cast<int>(s);
+      }
+    } else {
+      const size_t g = chunk > 0 ? static_cast<size_t>(chunk) : cells.size();
+      groups.clear();
+      for (size_t start = 0; start < cells.size(); start += g) {
+        std::vector<double> grp;
+        for (size_t q = start; q < std::min(cells.size(), start + g); ++q) grp.push_back(frac(cells[q]));
+        std::sort(grp.begin(), grp.end());
+        grp.insert(grp.begin(), static_cast<double>(grp.size()));
+        groups.push_back(std::move(grp));
+      }
+      std::sort(groups.begin(), groups.end());
+      key.clear();
+      for (const auto& grp : groups) key.insert(key.end(), grp.begin(), grp.end());
+      auto [it, inserted] = mixed_keys.try_emplace(key, static_cast<int>(curves.size()));
+      if (inserted) curves.emplace_back().representative = static_cast<int>(s);
+      type = it->second;
+    }
+    type_of[s] = type;
+    ++curves[static_cast<size_t>(type)].strings;
+  }
+  return curves;
+}
+
+// Each curve's photocurrent levels and bypass groups, from its representative string's cells.
+void build_curves(std::vector<Curve>& curves, const PanelElectrical& el, const CellFractions& frac, double iph_full,
+                  int cell_count) {
+  // Photocurrent of every cell that a representative string uses.
+  std::vector<double> level(static_cast<size_t>(cell_count), 0.0);
+  for (Curve& c : curves) {
+    const auto& cells = el.strings[static_cast<size_t>(c.representative)];
+    for (int q : cells) level[static_cast<size_t>(q)] = iph_full * frac(q);
+    const int strings = c.strings, rep = c.representative;
+    c = build_curve(cells, level, el.cells_per_diode);
+    c.strings = strings;
+    c.representative = rep;
+  }
+}
+
+// Samples a curve's V(I) from I_lo (V >= v_max + vb, or 0 behind a blocking diode: no reverse
+// current) to its largest photocurrent (where V <= 0), on kCurrentGrid uniform points and the
+// points clustered below each photocurrent level (kKneeOffsets).
+void sample_curve(Curve& c, const Context& ctx, double v_max, double iph_full, bool blocking) {
+  double i_lo = 0;
+  if (!blocking) {
+    double step = 1e-3 * std::max(iph_full, 1e-12);
+    for (int k = 0; k < 300 && ctx.voltage(c, i_lo, nullptr) < v_max; ++k) i_lo -= (step *= 2);
+  }
+  const double i_hi = c.max_level;
+  std::vector<double>& is = c.i_samples;
+  is.clear();
+  for (int k = 0; k <= kCurrentGrid; ++k) is.push_back(i_lo + (i_hi - i_lo) * k / kCurrentGrid);
+  for (double l : c.levels) {
+    if (!(l > 0)) continue;
+    for (double off : kKneeOffsets) {
+      const double i = l * (1.0 - off);
+      if (i > i_lo && i < i_hi) is.push_back(i);
+    }
+  }
+  std::sort(is.begin(), is.end());
+  is.erase(std::unique(is.begin(), is.end()), is.end());
+  c.v_samples.resize(is.size());
+  for (size_t k = 0; k < is.size(); ++k) c.v_samples[k] = ctx.voltage(c, is[k], nullptr);
+}
+
+// The exact panel current at a panel voltage: a root solve per distinct string, its current and
+// slope kept per curve (type_current, type_slope) for the per-string results.
+struct PanelCurrents {
+  const Context& ctx;
+  const std::vector<Curve>& curves;
+  double vb;  // blocking diode drop [V], 0 without one
+  std::vector<double> type_current, type_slope;
+
+  PanelCurrents(const Context& context, const std::vector<Curve>& c, double v_blocking)
+      : ctx(context), curves(c), vb(v_blocking), type_current(c.size()), type_slope(c.size()) {}
+
+  void solve_currents(double v) {
+    for_each_curve(curves.size(), [&](size_t t) { type_current[t] = ctx.current(curves[t], v + vb, &type_slope[t]); });
+  }
+  double panel_current(double v) {
+    solve_currents(v);
+    double total = 0;
+    for (size_t t = 0; t < curves.size(); ++t) total += curves[t].strings * type_current[t];
+    return total;
+  }
+  // dP/dV = I + V dI/dV.
+  double dp(double v) {
+    solve_currents(v);
+    double i = 0, di = 0;
+    for (size_t t = 0; t < curves.size(); ++t) {
+      i += curves[t].strings * type_current[t];
+      di += curves[t].strings * type_slope[t];
+    }
+    return i + v * di;
+  }
+};
+
+// The global search on the sampled curves: the panel current at each point j v_max / kVoltageGrid
+// of the voltage grid, each string's I(V) by linear interpolation of its samples, walked once
+// along the ascending grid.
+std::vector<double> sampled_panel_current(const std::vector<Curve>& curves, double v_max, double vb) {
+  std::vector<double> total(kVoltageGrid + 1, 0.0);
+  for (const Curve& c : curves) {
+    const auto& is = c.i_samples;
+    const auto& vs = c.v_samples;
+    size_t k = vs.size() - 1;  // vs[k] <= u, moving toward lower currents as u grows
+    for (int j = 0; j <= kVoltageGrid; ++j) {
+      const double u = v_max * j / kVoltageGrid + vb;
+      while (k > 0 && vs[k] < u) --k;
+      double i;
+      if (vs[k] < u) {
+        i = is[k];  // u above the sampled range (behind a blocking diode): no current
+      } else if (k + 1 < vs.size() && vs[k] != vs[k + 1]) {
+        const double t = (vs[k] - u) / (vs[k] - vs[k + 1]);
+        i = is[k] + t * (is[k + 1] - is[k]);
+      } else {
+        i = is[k];
+      }
+      total[static_cast<size_t>(j)] += c.strings * i;
+    }
+  }
+  return total;
+}
+
+// The grid point of the largest sampled power (the first of equals).
+int best_grid_point(const std::vector<double>& total, double v_max) {
+  int best = 0;
+  for (int j = 1; j <= kVoltageGrid; ++j) {
+    if (v_max * j / kVoltageGrid * total[static_cast<size_t>(j)] >
+        v_max * best / kVoltageGrid * total[static_cast<size_t>(best)]) {
+      best = j;
+    }
+  }
+  return best;
+}
+
+// The refinement of the best grid point on the exact curves, to 1e-6 of the voltage range.
+// Where the sampled P rises then falls across the window (one peak), the peak is the root of
+// dP/dV = I + V dI/dV, which regula falsi (Illinois) finds in a handful of exact evaluations.
+// Otherwise (several peaks in the window, or the window at the end of the range) a golden-section
+// search does it.
+double refine_maximum_power(PanelCurrents& currents, const std::vector<double>& total, int best, double v_max) {
+  double v_op = 0;
+  auto p = [&](double v) { return v * currents.panel_current(v); };
+  const double h = v_max / kVoltageGrid;
+  double centre = h * best;
+  double a = 0, b = 0;
+  const int j0 = std::max(0, best - kRefineHalfWidth), j1 = std::min(kVoltageGrid, best + kRefineHalfWidth);
+  auto grid_p = [&](int j) { return v_max * j / kVoltageGrid * total[static_cast<size_t>(j)]; };
+  bool unimodal = j0 > 0 && j1 < kVoltageGrid;
+  for (int j = j0; j < j1 && unimodal; ++j) unimodal = (j < best) ? grid_p(j) < grid_p(j + 1) : grid_p(j) > grid_p(j + 1);
+  bool done = false;
+  if (unimodal) {
+    auto dp = [&](double v) { return currents.dp(v); };
+    a = h * j0;
+    b = h * j1;
+    double fa = dp(a), fb = dp(b);
+    if (fa > 0 && fb < 0) {
+      int side = 0;
+      double v = 0.5 * (a + b);
+      for (int it = 0; it < 60 && b - a > 1e-6 * v_max; ++it) {
+        v = (a * fb - b * fa) / (fb - fa);
+        if (!(v > a && v < b)) v = 0.5 * (a + b);
+        const double fv = dp(v);
+        if (fv == 0) break;
+        if (fv > 0) {
+          a = v;
+          fa = fv;
+          if (side == 1) fb *= 0.5;
+          side = 1;
+        } else {
+          b = v;
+          fb = fv;
+          if (side == -1) fa *= 0.5;
+          side = -1;
+        }
+        if (std::fabs(fv) * v_max < 1e-10 * (std::fabs(a * fa) + 1e-300)) break;
+      }
+      v_op = v;
+      done = true;
+    }
+  }
+  // Golden-section refinement on the exact curve around the best grid point; if the maximum
+  // sits at an inner edge of the bracket, the bracket moves there and the search repeats.
+  for (int round = 0; round < 8 && !done; ++round) {
+    a = std::max(0.0, centre - kRefineHalfWidth * h);
+    b = std::min(v_max, centre + kRefineHalfWidth * h);
+    const double a0 = a, b0 = b;
+    double c1 = b - kGolden * (b - a), d1 = a + kGolden * (b - a);
+    double pc = p(c1), pd = p(d1);
+    while (b - a > 1e-6 * v_max) {
+      if (pc > pd) {
+        b = d1; d1 = c1; pd = pc; c1 = b - kGolden * (b - a); pc = p(c1);
+      } else {
+        a = c1; c1 = d1; pc = pd; d1 = a + kGolden * (b - a); pd = p(d1);
+      }
+    }
+    centre = 0.5 * (a + b);
+    const bool at_low = a0 > 0 && centre - a0 < 1e-4 * v_max;
+    const bool at_high = b0 < v_max && b0 - centre < 1e-4 * v_max;
+    if (!at_low && !at_high) break;
+  }
+  if (!done) v_op = 0.5 * (a + b);
+  return v_op;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -446,75 +700,13 @@ PanelPower PanelPowerModel::solve(const std::vector<double>& fractions, double i
   const bool use_cells = !fractions.empty();
   UMBRA_CHECK(!use_cells || static_cast<int>(fractions.size()) == cells_);
   const double iph_full = cell_.photocurrent(irradiance);
-  const double f_uniform = std::clamp(uniform, 0.0, 1.0);
-  auto frac = [&](int c) { return use_cells ? std::clamp(fractions[static_cast<size_t>(c)], 0.0, 1.0) : f_uniform; };
+  const CellFractions frac{fractions, use_cells, std::clamp(uniform, 0.0, 1.0)};
 
-  // Group identical strings.
-  std::vector<int> type_of(ns, -1);
-  std::vector<Curve> curves;
-  struct UniformKey {
-    size_t n;
-    double f;
-    int type;
-  };
-  std::vector<UniformKey> uniform_keys;
-  std::map<std::vector<double>, int> mixed_keys;
-  std::vector<std::vector<double>> groups;
-  std::vector<double> key;
-  const int chunk = el.cells_per_diode;
-  for (size_t s = 0; s < ns; ++s) {
-    const auto& cells = el.strings[s];
-    const double f0 = frac(cells[0]);
-    bool uniform_string = true;
-    for (int c : cells) {
-      if (frac(c) != f0) {
-        uniform_string = false;
-        break;
-      }
-    }
-    int type = -1;
-    if (uniform_string) {
-      for (const UniformKey& k : uniform_keys) {
-        if (k.n == cells.size() && k.f == f0) type = k.type;
-      }
-      if (type < 0) {
-        type = static_cast<int>(curves.size());
-        uniform_keys.push_back({cells.size(), f0, type});
-        curves.emplace_back().representative = static_cast<int>(s);
-      }
-    } else {
-      const size_t g = chunk > 0 ? static_cast<size_t>(chunk) : cells.size();
-      groups.clear();
-      for (size_t start = 0; start < cells.size(); start += g) {
-        std::vector<double> grp;
-        for (size_t q = start; q < std::min(cells.size(), start + g); ++q) grp.push_back(frac(cells[q]));
-        std::sort(grp.begin(), grp.end());
-        grp.insert(grp.begin(), static_cast<double>(grp.size()));
-        groups.push_back(std::move(grp));
-      }
-      std::sort(groups.begin(), groups.end());
-      key.clear();
-      for (const auto& grp : groups) key.insert(key.end(), grp.begin(), grp.end());
-      auto [it, inserted] = mixed_keys.try_emplace(key, static_cast<int>(curves.size()));
-      if (inserted) curves.emplace_back().representative = static_cast<int>(s);
-      type = it->second;
-    }
-    type_of[s] = type;
-    ++curves[static_cast<size_t>(type)].strings;
-  }
+  std::vector<int> type_of;
+  std::vector<Curve> curves = group_strings(el, frac, type_of);
+  build_curves(curves, el, frac, iph_full, cells_);
 
-  // Photocurrent of every cell that a representative string uses.
-  std::vector<double> level(static_cast<size_t>(cells_), 0.0);
-  for (Curve& c : curves) {
-    const auto& cells = el.strings[static_cast<size_t>(c.representative)];
-    for (int q : cells) level[static_cast<size_t>(q)] = iph_full * frac(q);
-    const int strings = c.strings, rep = c.representative;
-    c = build_curve(cells, level, chunk);
-    c.strings = strings;
-    c.representative = rep;
-  }
-
-  const Context ctx{cell_, chunk > 0, el.bypass_v_forward};
+  const Context ctx{cell_, el.cells_per_diode > 0, el.bypass_v_forward};
   const double vb = el.blocking ? el.blocking_v_forward : 0.0;
   double v_max = 0;
   bool any_light = false;
@@ -525,159 +717,25 @@ PanelPower PanelPowerModel::solve(const std::vector<double>& fractions, double i
   out.distinct_strings = static_cast<int>(curves.size());
   if (!any_light || !(v_max > 0)) return out;
 
-  // Sample each curve's V(I) from I_lo (V >= v_max + vb, or 0 behind a blocking diode: no reverse
-  // current) to its largest photocurrent (where V <= 0).
-  for_each_curve(curves.size(), [&](size_t t) {
-    Curve& c = curves[t];
-    double i_lo = 0;
-    if (!el.blocking) {
-      double step = 1e-3 * std::max(iph_full, 1e-12);
-      for (int k = 0; k < 300 && ctx.voltage(c, i_lo, nullptr) < v_max; ++k) i_lo -= (step *= 2);
-    }
-    const double i_hi = c.max_level;
-    std::vector<double>& is = c.i_samples;
-    is.clear();
-    for (int k = 0; k <= kCurrentGrid; ++k) is.push_back(i_lo + (i_hi - i_lo) * k / kCurrentGrid);
-    for (double l : c.levels) {
-      if (!(l > 0)) continue;
-      for (double off : kKneeOffsets) {
-        const double i = l * (1.0 - off);
-        if (i > i_lo && i < i_hi) is.push_back(i);
-      }
-    }
-    std::sort(is.begin(), is.end());
-    is.erase(std::unique(is.begin(), is.end()), is.end());
-    c.v_samples.resize(is.size());
-    for (size_t k = 0; k < is.size(); ++k) c.v_samples[k] = ctx.voltage(c, is[k], nullptr);
-  });
+  for_each_curve(curves.size(), [&](size_t t) { sample_curve(curves[t], ctx, v_max, iph_full, el.blocking); });
 
-  // Panel current at panel voltage v: exact (root solve per distinct string).
-  std::vector<double> type_current(curves.size()), type_slope(curves.size());
-  auto solve_currents = [&](double v) {
-    for_each_curve(curves.size(), [&](size_t t) { type_current[t] = ctx.current(curves[t], v + vb, &type_slope[t]); });
-  };
-  auto panel_current = [&](double v) {
-    solve_currents(v);
-    double total = 0;
-    for (size_t t = 0; t < curves.size(); ++t) total += curves[t].strings * type_current[t];
-    return total;
-  };
-
+  PanelCurrents currents(ctx, curves, vb);
   double v_op = 0;
   if (fixed_v) {
     v_op = *fixed_v;
   } else {
-    // Global search on the sampled curves: each string's I(V) by linear interpolation of its
-    // samples, walked once along the ascending voltage grid.
-    std::vector<double> total(kVoltageGrid + 1, 0.0);
-    for (const Curve& c : curves) {
-      const auto& is = c.i_samples;
-      const auto& vs = c.v_samples;
-      size_t k = vs.size() - 1;  // vs[k] <= u, moving toward lower currents as u grows
-      for (int j = 0; j <= kVoltageGrid; ++j) {
-        const double u = v_max * j / kVoltageGrid + vb;
-        while (k > 0 && vs[k] < u) --k;
-        double i;
-        if (vs[k] < u) {
-          i = is[k];  // u above the sampled range (behind a blocking diode): no current
-        } else if (k + 1 < vs.size() && vs[k] != vs[k + 1]) {
-          const double t = (vs[k] - u) / (vs[k] - vs[k + 1]);
-          i = is[k] + t * (is[k + 1] - is[k]);
-        } else {
-          i = is[k];
-        }
-        total[static_cast<size_t>(j)] += c.strings * i;
-      }
-    }
-    int best = 0;
-    for (int j = 1; j <= kVoltageGrid; ++j) {
-      if (v_max * j / kVoltageGrid * total[static_cast<size_t>(j)] >
-          v_max * best / kVoltageGrid * total[static_cast<size_t>(best)]) {
-        best = j;
-      }
-    }
-    auto p = [&](double v) { return v * panel_current(v); };
-    const double h = v_max / kVoltageGrid;
-    double centre = h * best;
-    double a = 0, b = 0;
-    // Where the sampled P rises then falls across the window (one peak), the peak is the root of
-    // dP/dV = I + V dI/dV, which regula falsi (Illinois) finds in a handful of exact evaluations.
-    // Otherwise (several peaks in the window, or the window at the end of the range) the
-    // golden-section search below does it.
-    const int j0 = std::max(0, best - kRefineHalfWidth), j1 = std::min(kVoltageGrid, best + kRefineHalfWidth);
-    auto grid_p = [&](int j) { return v_max * j / kVoltageGrid * total[static_cast<size_t>(j)]; };
-    bool unimodal = j0 > 0 && j1 < kVoltageGrid;
-    for (int j = j0; j < j1 && unimodal; ++j) unimodal = (j < best) ? grid_p(j) < grid_p(j + 1) : grid_p(j) > grid_p(j + 1);
-    bool done = false;
-    if (unimodal) {
-      auto dp = [&](double v) {
-        solve_currents(v);
-        double i = 0, di = 0;
-        for (size_t t = 0; t < curves.size(); ++t) {
-          i += curves[t].strings * type_current[t];
-          di += curves[t].strings * type_slope[t];
-        }
-        return i + v * di;
-      };
-      a = h * j0;
-      b = h * j1;
-      double fa = dp(a), fb = dp(b);
-      if (fa > 0 && fb < 0) {
-        int side = 0;
-        double v = 0.5 * (a + b);
-        for (int it = 0; it < 60 && b - a > 1e-6 * v_max; ++it) {
-          v = (a * fb - b * fa) / (fb - fa);
-          if (!(v > a && v < b)) v = 0.5 * (a + b);
-          const double fv = dp(v);
-          if (fv == 0) break;
-          if (fv > 0) {
-            a = v;
-            fa = fv;
-            if (side == 1) fb *= 0.5;
-            side = 1;
-          } else {
-            b = v;
-            fb = fv;
-            if (side == -1) fa *= 0.5;
-            side = -1;
-          }
-          if (std::fabs(fv) * v_max < 1e-10 * (std::fabs(a * fa) + 1e-300)) break;
-        }
-        v_op = v;
-        done = true;
-      }
-    }
-    // Golden-section refinement on the exact curve around the best grid point; if the maximum
-    // sits at an inner edge of the bracket, the bracket moves there and the search repeats.
-    for (int round = 0; round < 8 && !done; ++round) {
-      a = std::max(0.0, centre - kRefineHalfWidth * h);
-      b = std::min(v_max, centre + kRefineHalfWidth * h);
-      const double a0 = a, b0 = b;
-      double c1 = b - kGolden * (b - a), d1 = a + kGolden * (b - a);
-      double pc = p(c1), pd = p(d1);
-      while (b - a > 1e-6 * v_max) {
-        if (pc > pd) {
-          b = d1; d1 = c1; pd = pc; c1 = b - kGolden * (b - a); pc = p(c1);
-        } else {
-          a = c1; c1 = d1; pc = pd; d1 = a + kGolden * (b - a); pd = p(d1);
-        }
-      }
-      centre = 0.5 * (a + b);
-      const bool at_low = a0 > 0 && centre - a0 < 1e-4 * v_max;
-      const bool at_high = b0 < v_max && b0 - centre < 1e-4 * v_max;
-      if (!at_low && !at_high) break;
-    }
-    if (!done) v_op = 0.5 * (a + b);
+    const std::vector<double> total = sampled_panel_current(curves, v_max, vb);
+    v_op = refine_maximum_power(currents, total, best_grid_point(total, v_max), v_max);
   }
 
   out.voltage_v = v_op;
   out.current_a = 0;
-  solve_currents(v_op);
-  for (size_t t = 0; t < curves.size(); ++t) out.current_a += curves[t].strings * type_current[t];
+  currents.solve_currents(v_op);
+  for (size_t t = 0; t < curves.size(); ++t) out.current_a += curves[t].strings * currents.type_current[t];
   out.power_w = out.voltage_v * out.current_a;
   if (per_string) {
     for (size_t s = 0; s < ns; ++s) {
-      const double i = type_current[static_cast<size_t>(type_of[s])];
+      const double i = currents.type_current[static_cast<size_t>(type_of[s])];
       out.strings[s] = {v_op, i, v_op * i};
     }
   }
