@@ -50,21 +50,34 @@ SilhouetteExtractor::SilhouetteExtractor(const TriangleMesh& mesh, int outward_s
 }
 
 bool SilhouetteExtractor::trace_convex(const Vec3& sun_body, ContourLoops& out) {
+  if (mesh_->face_normals().empty()) return false;
+  const int u = climb_to_rim(sun_body);
+  if (u < 0) return false;
+  hint_vertex_ = u;
+  const int h0 = boundary_half_edge_at(u, sun_body);
+  if (h0 < 0) return false;
+  if (!walk_loop(h0, sun_body, out)) return false;
+  if (outward_sign_ < 0) {
+    // Reversed, loop edge i (vertex i to i + 1) is the twin of stored half-edge n - 2 - i.
+    std::reverse(out.vertices.begin(), out.vertices.end());
+    std::reverse(loop_half_edges_.begin(), loop_half_edges_.end());
+    std::rotate(loop_half_edges_.begin(), loop_half_edges_.begin() + 1, loop_half_edges_.end());
+  }
+  if (!loop_certifies(sun_body, out)) return false;
+  out.loop_offsets = {0, static_cast<int>(out.vertices.size())};
+  out.closed = true;
+  return true;
+}
+
+// One boundary half-edge: in a lit face, with its twin's face not lit. The vertex farthest along
+// a direction w across the Sun lies on the rim (its supporting plane contains the Sun direction),
+// so lit and unlit faces meet around it. On a convex surface a vertex with no neighbour farther
+// along w is the farthest (the body lies in the cone of its edges), so a climb from the last
+// call's vertex finds it without plateaus, which a descent over coplanar face pairs would meet.
+int SilhouetteExtractor::climb_to_rim(const Vec3& sun_body) const {
   const TriangleMesh& mesh = *mesh_;
-  const std::vector<Vec3>& normals = mesh.face_normals();
-  const int nf = static_cast<int>(normals.size());
-  if (nf == 0) return false;
-  const double sign = outward_sign_;
-  auto cosine = [&](int f) { return sign * normals[f].dot(sun_body); };
-  auto next = [](int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; };
   const auto& faces = mesh.faces();
   const auto& welded = mesh.welded_index();
-
-  // One boundary half-edge: in a lit face, with its twin's face not lit. The vertex farthest along
-  // a direction w across the Sun lies on the rim (its supporting plane contains the Sun direction),
-  // so lit and unlit faces meet around it. On a convex surface a vertex with no neighbour farther
-  // along w is the farthest (the body lies in the cone of its edges), so a climb from the last
-  // call's vertex finds it without plateaus, which a descent over coplanar face pairs would meet.
   auto prev = [](int h) { return 3 * (h / 3) + (h % 3 + 2) % 3; };
   auto to = [&](int h) { return welded[faces[h / 3][(h % 3 + 1) % 3]]; };
   const std::vector<Vec3>& vertices = mesh.vertices();
@@ -73,7 +86,7 @@ bool SilhouetteExtractor::trace_convex(const Vec3& sun_body, ContourLoops& out) 
   if (u < 0 || u >= static_cast<int>(out_half_edge_.size()) || out_half_edge_[u] < 0) u = welded[faces[0][0]];
   double wu = w.dot(vertices[u]);
   for (size_t steps = 0;; ++steps) {
-    if (steps > out_half_edge_.size()) return false;
+    if (steps > out_half_edge_.size()) return -1;
     const int first = out_half_edge_[u];
     int best = -1;
     double best_w = wu;
@@ -85,28 +98,44 @@ bool SilhouetteExtractor::trace_convex(const Vec3& sun_body, ContourLoops& out) 
         best_w = ww;
       }
       h = twins_[prev(h)];
-      if (h < 0) return false;
+      if (h < 0) return -1;
     } while (h != first);
     if (best < 0) break;
     u = best;
     wu = best_w;
   }
-  hint_vertex_ = u;
-  int h0 = -1;
-  {
-    const int first = out_half_edge_[u];
-    int h = first;
-    do {
-      const int next_out = twins_[prev(h)];
-      const bool lit_here = cosine(h / 3) > kEdgeOnCos;
-      const bool lit_next = cosine(next_out / 3) > kEdgeOnCos;
-      if (lit_here && !lit_next) h0 = prev(h);
-      if (!lit_here && lit_next) h0 = next_out;
-      h = next_out;
-    } while (h != first && h0 < 0);
-  }
-  if (h0 < 0) return false;
+  return u;
+}
 
+// Around rim vertex u, the half-edge where the lit faces end: a lit face's edge whose twin's face
+// is not lit. -1 when the faces around u are all lit or all unlit.
+int SilhouetteExtractor::boundary_half_edge_at(int u, const Vec3& sun_body) const {
+  auto prev = [](int h) { return 3 * (h / 3) + (h % 3 + 2) % 3; };
+  auto cosine = [&](int f) { return lit_cosine(f, sun_body); };
+  int h0 = -1;
+  const int first = out_half_edge_[u];
+  int h = first;
+  do {
+    const int next_out = twins_[prev(h)];
+    const bool lit_here = cosine(h / 3) > kEdgeOnCos;
+    const bool lit_next = cosine(next_out / 3) > kEdgeOnCos;
+    if (lit_here && !lit_next) h0 = prev(h);
+    if (!lit_here && lit_next) h0 = next_out;
+    h = next_out;
+  } while (h != first && h0 < 0);
+  return h0;
+}
+
+// The loop from boundary half-edge h0 into out.vertices and loop_half_edges_ (as stored, before any
+// reversal): each next boundary half-edge leaves the current one's end, found by rotating through
+// the lit faces around it. False when a walk fails or a face across the loop is edge-on.
+bool SilhouetteExtractor::walk_loop(int h0, const Vec3& sun_body, ContourLoops& out) {
+  const TriangleMesh& mesh = *mesh_;
+  const auto& faces = mesh.faces();
+  const auto& welded = mesh.welded_index();
+  auto next = [](int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; };
+  auto cosine = [&](int f) { return lit_cosine(f, sun_body); };
+  const int nf = static_cast<int>(mesh.face_normals().size());
   out.clear();
   loop_half_edges_.clear();
   int h = h0;
@@ -129,15 +158,13 @@ bool SilhouetteExtractor::trace_convex(const Vec3& sun_body, ContourLoops& out) 
     }
     h = g;
   } while (h != h0);
-  if (outward_sign_ < 0) {
-    // Reversed, loop edge i (vertex i to i + 1) is the twin of stored half-edge n - 2 - i.
-    std::reverse(out.vertices.begin(), out.vertices.end());
-    std::reverse(loop_half_edges_.begin(), loop_half_edges_.end());
-    std::rotate(loop_half_edges_.begin(), loop_half_edges_.begin() + 1, loop_half_edges_.end());
-  }
+  return true;
+}
 
-  // Certificate: the loop, projected onto a plane across the Sun, turns left (within rounding) at
-  // every vertex and winds once around its centroid.
+// Certificate: the loop, projected onto a plane across the Sun, turns left (within rounding) at
+// every vertex and winds once around its centroid.
+bool SilhouetteExtractor::loop_certifies(const Vec3& sun_body, const ContourLoops& out) {
+  const std::vector<Vec3>& vertices = mesh_->vertices();
   const Vec3 e1 = sun_body.unitOrthogonal();
   const Vec3 e2 = sun_body.normalized().cross(e1);
   const size_t n = out.vertices.size();
@@ -166,10 +193,7 @@ bool SilhouetteExtractor::trace_convex(const Vec3& sun_body, ContourLoops& out) 
     last = cur;
     cur = nxt;
   }
-  if (winding != 1) return false;
-  out.loop_offsets = {0, static_cast<int>(n)};
-  out.closed = true;
-  return true;
+  return winding == 1;
 }
 
 void SilhouetteExtractor::classify(const Vec3& sun_body) {

@@ -100,6 +100,11 @@ class SilhouetteExtractor {
 
  private:
   int pop_outgoing(int vertex);
+  // The parts of trace_convex(), in order (silhouette.cpp).
+  int climb_to_rim(const Vec3& sun_body) const;
+  int boundary_half_edge_at(int u, const Vec3& sun_body) const;
+  bool walk_loop(int h0, const Vec3& sun_body, ContourLoops& out);
+  bool loop_certifies(const Vec3& sun_body, const ContourLoops& out);
 
   const TriangleMesh* mesh_;
   int outward_sign_;
