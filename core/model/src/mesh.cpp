@@ -194,80 +194,86 @@ std::vector<int> TriangleMesh::half_edge_twins() const {
   return twin;
 }
 
-// Why a local test decides convexity. The theorem of Hadamard, in van Heijenoort's form (1952): a
-// closed, connected surface that is locally convex at every point (each point has a neighbourhood
-// lying on the boundary of a convex set) is the boundary of a convex body; it holds for immersed
-// surfaces too, so self-intersection needs no separate test. A triangle mesh is locally convex
-// inside its faces; at an edge when the dihedral angle is convex (the far vertex of each adjacent
-// face on the inner side of the other face's plane); at a vertex when, in addition, its star is the
-// graph of a function over some plane, i.e. the ring of neighbours winds exactly once around an
-// axis that every incident face sees from outside. The edge test alone is not enough: a star wrapped
-// twice around its vertex has only convex edges. Each test is O(degree), O(faces) in all, where
-// testing every vertex against every face plane was O(faces x vertices) (minutes at 1e5 faces).
-//
-// The tolerance (coplanar faces allowed) is applied per edge, as the old global test applied it per
-// vertex and face plane: a dent shallower than 1e-9 of the mesh size reads as flat.
-bool TriangleMesh::is_convex() const {
-  if (!is_consistently_wound()) return false;
-  const size_t nf = faces_.size();
-  const std::vector<int> twin = half_edge_twins();
-  auto vertex_of = [&](int h) { return welded_[faces_[h / 3][h % 3]]; };  // start of half-edge h
-  auto pos = [&](int h) -> const Vec3& { return vertices_[welded_[faces_[h / 3][h % 3]]]; };
-  auto next = [](int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; };
-  auto prev = [](int h) { return 3 * (h / 3) + (h % 3 + 2) % 3; };
+namespace {
 
-  // One shell: two convex boxes in one mesh pass every local test.
-  {
-    std::vector<char> seen(nf, 0);
-    std::vector<int> stack = {0};
-    seen[0] = 1;
-    size_t reached = 1;
-    while (!stack.empty()) {
-      const int f = stack.back();
-      stack.pop_back();
-      for (int k = 0; k < 3; ++k) {
-        const int g = twin[3 * f + k] / 3;
-        if (!seen[g]) {
-          seen[g] = 1;
-          ++reached;
-          stack.push_back(g);
-        }
+// The parts of TriangleMesh::is_convex(); half-edge h is edge h % 3 of face h / 3.
+int next_half_edge(int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; }
+int prev_half_edge(int h) { return 3 * (h / 3) + (h % 3 + 2) % 3; }
+
+// One shell: every face reached from face 0 across its edges. Two convex boxes in one mesh pass
+// every local test.
+bool is_one_shell(size_t face_count, const std::vector<int>& twin) {
+  std::vector<char> seen(face_count, 0);
+  std::vector<int> stack = {0};
+  seen[0] = 1;
+  size_t reached = 1;
+  while (!stack.empty()) {
+    const int f = stack.back();
+    stack.pop_back();
+    for (int k = 0; k < 3; ++k) {
+      const int g = twin[3 * f + k] / 3;
+      if (!seen[g]) {
+        seen[g] = 1;
+        ++reached;
+        stack.push_back(g);
       }
     }
-    if (reached != nf) return false;
   }
+  return reached == face_count;
+}
 
-  // A flat body (every vertex in the plane of the largest face) is not a convex body, as before.
-  const double tol = 1e-9 * scale();
-  {
-    const size_t big = static_cast<size_t>(std::max_element(areas_.begin(), areas_.end()) - areas_.begin());
-    const Vec3& p0 = vertices_[faces_[big][0]];
-    bool flat = true;
-    for (const Face& f : faces_) {
-      for (int i : f) flat = flat && std::abs(normals_[big].dot(vertices_[i] - p0)) <= tol;
-    }
-    if (flat) return false;
+// Every vertex within tol of the plane of the largest face.
+bool is_flat(const TriangleMesh& mesh, double tol) {
+  const std::vector<double>& areas = mesh.face_areas();
+  const size_t big = static_cast<size_t>(std::max_element(areas.begin(), areas.end()) - areas.begin());
+  const Vec3& p0 = mesh.vertices()[mesh.faces()[big][0]];
+  bool flat = true;
+  for (const TriangleMesh::Face& f : mesh.faces()) {
+    for (int i : f) flat = flat && std::abs(mesh.face_normals()[big].dot(mesh.vertices()[i] - p0)) <= tol;
   }
+  return flat;
+}
 
-  // Outward orientation from the enclosed volume's sign (divergence theorem), about the box centre.
-  const Vec3 c = bounds().center();
+// +1 when the stored normals point outward, -1 inward: the sign of the enclosed volume
+// (divergence theorem), about the box centre.
+double outward_orientation(const TriangleMesh& mesh) {
+  const std::vector<Vec3>& vertices = mesh.vertices();
+  const Vec3 c = mesh.bounds().center();
   double six_volume = 0.0;
-  for (const Face& f : faces_) {
-    six_volume += (vertices_[f[0]] - c).dot((vertices_[f[1]] - c).cross(vertices_[f[2]] - c));
+  for (const TriangleMesh::Face& f : mesh.faces()) {
+    six_volume += (vertices[f[0]] - c).dot((vertices[f[1]] - c).cross(vertices[f[2]] - c));
   }
-  const double out = six_volume >= 0.0 ? 1.0 : -1.0;
+  return six_volume >= 0.0 ? 1.0 : -1.0;
+}
 
-  // Edges: the far vertex of the neighbour across each half-edge on the inner side of this face.
-  for (size_t h = 0; h < 3 * nf; ++h) {
+// Edges: the far vertex of the neighbour across each half-edge on the inner side of this face
+// (within tol).
+bool edges_are_convex(const TriangleMesh& mesh, const std::vector<int>& twin, double out, double tol) {
+  const auto& faces = mesh.faces();
+  const auto& welded = mesh.welded_index();
+  const auto& vertices = mesh.vertices();
+  auto pos = [&](int h) -> const Vec3& { return vertices[welded[faces[h / 3][h % 3]]]; };
+  for (size_t h = 0; h < 3 * faces.size(); ++h) {
     const int f = static_cast<int>(h / 3);
-    const Vec3& far = pos(prev(twin[h]));
-    if (out * normals_[f].dot(far - pos(static_cast<int>(h))) > tol) return false;
+    const Vec3& far = pos(prev_half_edge(twin[h]));
+    if (out * mesh.face_normals()[f].dot(far - pos(static_cast<int>(h))) > tol) return false;
   }
+  return true;
+}
 
-  // Vertices: walk each vertex's fan (twin of the previous half-edge is the next one out of the
-  // vertex); a fan that does not use every incident face is a non-manifold vertex.
-  std::vector<int> first_out(vertices_.size(), -1);
-  std::vector<int> degree(vertices_.size(), 0);
+// Vertices: walk each vertex's fan (twin of the previous half-edge is the next one out of the
+// vertex); a fan that does not use every incident face is a non-manifold vertex. The ring of
+// neighbours must wind once around an axis that every incident face sees from outside.
+bool vertices_are_convex(const TriangleMesh& mesh, const std::vector<int>& twin, double out) {
+  const auto& faces = mesh.faces();
+  const auto& welded = mesh.welded_index();
+  const auto& vertices = mesh.vertices();
+  const auto& normals = mesh.face_normals();
+  const size_t nf = faces.size();
+  auto vertex_of = [&](int h) { return welded[faces[h / 3][h % 3]]; };  // start of half-edge h
+  auto pos = [&](int h) -> const Vec3& { return vertices[welded[faces[h / 3][h % 3]]]; };
+  std::vector<int> first_out(vertices.size(), -1);
+  std::vector<int> degree(vertices.size(), 0);
   for (size_t h = 0; h < 3 * nf; ++h) {
     const int v = vertex_of(static_cast<int>(h));
     if (first_out[v] == -1) first_out[v] = static_cast<int>(h);
@@ -275,22 +281,22 @@ bool TriangleMesh::is_convex() const {
   }
   std::vector<Vec3> ring, normal;
   std::vector<Vec2> flat_ring;
-  for (size_t v = 0; v < vertices_.size(); ++v) {
+  for (size_t v = 0; v < vertices.size(); ++v) {
     if (first_out[v] == -1) continue;
-    const Vec3& p = vertices_[v];
+    const Vec3& p = vertices[v];
     ring.clear();
     normal.clear();
     Vec3 spread = Vec3::Zero();  // sum of unit directions to the neighbours: inside the tangent cone
     Vec3 mean_normal = Vec3::Zero();  // angle-weighted outward normal
     int h = first_out[v];
     do {
-      const Vec3 d = pos(next(h)) - p;
+      const Vec3 d = pos(next_half_edge(h)) - p;
       ring.push_back(d);
-      normal.push_back(out * normals_[h / 3]);
+      normal.push_back(out * normals[h / 3]);
       spread += d.normalized();
-      const Vec3 d2 = pos(prev(h)) - p;
+      const Vec3 d2 = pos(prev_half_edge(h)) - p;
       mean_normal += std::acos(std::clamp(d.normalized().dot(d2.normalized()), -1.0, 1.0)) * normal.back();
-      h = twin[prev(h)];
+      h = twin[prev_half_edge(h)];
     } while (h != first_out[v] && static_cast<int>(ring.size()) <= degree[v]);
     if (static_cast<int>(ring.size()) != degree[v]) return false;
 
@@ -325,6 +331,32 @@ bool TriangleMesh::is_convex() const {
     if (!winds_once(spread) && !winds_once(-mean_normal)) return false;
   }
   return true;
+}
+
+}  // namespace
+
+// Why a local test decides convexity. The theorem of Hadamard, in van Heijenoort's form (1952): a
+// closed, connected surface that is locally convex at every point (each point has a neighbourhood
+// lying on the boundary of a convex set) is the boundary of a convex body; it holds for immersed
+// surfaces too, so self-intersection needs no separate test. A triangle mesh is locally convex
+// inside its faces; at an edge when the dihedral angle is convex (the far vertex of each adjacent
+// face on the inner side of the other face's plane); at a vertex when, in addition, its star is the
+// graph of a function over some plane, i.e. the ring of neighbours winds exactly once around an
+// axis that every incident face sees from outside. The edge test alone is not enough: a star wrapped
+// twice around its vertex has only convex edges. Each test is O(degree), O(faces) in all, where
+// testing every vertex against every face plane was O(faces x vertices) (minutes at 1e5 faces).
+//
+// The tolerance (coplanar faces allowed) is applied per edge, as the old global test applied it per
+// vertex and face plane: a dent shallower than 1e-9 of the mesh size reads as flat.
+bool TriangleMesh::is_convex() const {
+  if (!is_consistently_wound()) return false;
+  const std::vector<int> twin = half_edge_twins();
+  if (!is_one_shell(faces_.size(), twin)) return false;
+  // A flat body (every vertex in the plane of the largest face) is not a convex body, as before.
+  const double tol = 1e-9 * scale();
+  if (is_flat(*this, tol)) return false;
+  const double out = outward_orientation(*this);
+  return edges_are_convex(*this, twin, out, tol) && vertices_are_convex(*this, twin, out);
 }
 
 Eigen::AlignedBox3d TriangleMesh::bounds() const {
