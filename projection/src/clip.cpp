@@ -336,7 +336,8 @@ void intersect_convex_with_box(std::span<const Vec2> convex, const Box2& window,
 double ring_signed_area(std::span<const Vec2> ring) {
   const size_t n = ring.size();
   if (n < 3) return 0.0;
-  // Shoelace about the first vertex, as core's signed_area(): small products for far-off rings.
+  // Shoelace about the first vertex, as signed_area() (umbra/model/geometry.hpp): small products
+  // for far-off rings.
   const Vec2& o = ring[0];
   double twice = 0.0;
   for (size_t i = 1; i + 1 < n; ++i) twice += cross(o, ring[i], ring[i + 1]);

@@ -49,8 +49,9 @@ namespace {
 constexpr double kOriginOffsetRel = 1e-5;
 
 // Largest k the kernel accepts: a tile's 16 k^2 sample counts must fit an int with room to spare.
-// The scenario parser enforces the user-facing limit (Limits::kMaxSamplesPerCell, 16); this
-// one only guards the arithmetic, and keeps the raytrace module free of the scenario header.
+// The scenario reader enforces the user-facing limit (Limits::kMaxSamplesPerCell, 16, in
+// umbra/model/limits.hpp); this one only guards the kernel's arithmetic, for callers that build
+// RaytraceOptions themselves.
 constexpr int kMaxSamplesPerCell = 256;
 // Adaptive lattice pitch limits [cells]; the pitch is a multiple of the tile side so that a block
 // is made of whole tiles and is traced by the very kernel of the full mode.
@@ -209,8 +210,9 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
   // level joins a per-geometry BVH of the body and of each panel), that top level cost 20% of the
   // rays' time on a 12-triangle body (bench/: ray.raw16dyn against ray.raw16, BENCHMARKS.md). The
   // panels' scene is tiny (two triangles each) and is rebuilt whole when a panel moves, and a
-  // panel's rays enter it only when may_shade() says another panel can be in their way, which
-  // most configurations (wings on opposite sides of the bus) never need.
+  // panel's rays enter it only from the cells that another panel's footprint along the Sun covers
+  // (cull_range(), PanelJob::panel_cells), which most configurations (wings on opposite sides of
+  // the bus) never have.
   // ROBUST makes the triangle test watertight, so rays through shared edges and edge-on triangles
   // are not lost. Embree 3 does not cull back faces unless built to (Debian's is not), so
   // triangles block light from either side.

@@ -6,8 +6,8 @@
 // body gives one convex polygon (its silhouette loop), intersected with the paper's method; anything
 // else goes through a polygon union (Clipper 6). The per-cell fractions are exact areas.
 //
-// Dependencies stay behind this wall: the header includes no Clipper or Boost header and
-// umbra_projection links them PRIVATE.
+// Dependencies stay behind this wall: the header includes no Clipper header and umbra_projection
+// links Clipper 6 (libpolyclipping) PRIVATE.
 
 #include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"

@@ -38,8 +38,8 @@ struct ShadowRegion {
   std::vector<Polygon2> polygons() const;
   /// The shadow's boundary inside the panel as 2D segments [m], leaving out ring edges that run
   /// along the panel's own border (within 1e-9 of the panel's size): light and shadow do not meet
-  /// there, so a raster of the panel cannot be wrong because of them. This is the input of core's
-  /// raster_lit_fraction_bound() and the outline a renderer draws.
+  /// there, so a raster of the panel cannot be wrong because of them. This is the input of
+  /// raster_lit_fraction_bound() (umbra/model/illumination.hpp) and the outline a renderer draws.
   std::vector<std::array<Vec2, 2>> boundary_segments(const Panel& panel) const;
 };
 

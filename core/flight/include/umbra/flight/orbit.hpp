@@ -30,7 +30,8 @@ struct StateVector {
 
 std::ostream& operator<<(std::ostream& os, const StateVector& s);
 
-/// Spacecraft trajectory. TLE/SGP4 and OEM ephemerides will implement this later.
+/// Spacecraft trajectory: KeplerianPropagator (below), TlePropagator (SGP4, sgp4.hpp) and
+/// OemPropagator (an interpolated CCSDS OEM, oem.hpp) implement it.
 class Propagator {
  public:
   virtual ~Propagator() = default;
