@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 
 namespace umbra {
 
@@ -184,9 +186,43 @@ Eigen::Isometry3d steering_pose(const Steering& steering, const HingeAngles& ang
   return pose;
 }
 
+AttitudeLaw::Secondary parse_attitude_secondary(std::string_view name) {
+  if (name == "orbit_normal") return AttitudeLaw::Secondary::orbit_normal;
+  if (name == "north") return AttitudeLaw::Secondary::north;
+  throw std::invalid_argument("unknown secondary target \"" + std::string(name) +
+                              "\" (expected \"orbit_normal\" or \"north\")");
+}
+
+Steering::Type parse_steering_type(std::string_view name) {
+  if (name == "fixed") return Steering::Type::fixed;
+  if (name == "single_axis") return Steering::Type::single_axis;
+  if (name == "two_axis") return Steering::Type::two_axis;
+  throw std::invalid_argument("unknown steering type \"" + std::string(name) +
+                              "\" (expected \"fixed\", \"single_axis\" or \"two_axis\")");
+}
+
+std::string_view to_string(AttitudeLaw::Secondary secondary) {
+  switch (secondary) {
+    case AttitudeLaw::Secondary::orbit_normal: return "orbit_normal";
+    case AttitudeLaw::Secondary::north: return "north";
+  }
+  return "?";
+}
+
+std::string_view to_string(Steering::Type type) {
+  switch (type) {
+    case Steering::Type::fixed: return "fixed";
+    case Steering::Type::single_axis: return "single_axis";
+    case Steering::Type::two_axis: return "two_axis";
+  }
+  return "?";
+}
+
+std::ostream& operator<<(std::ostream& os, AttitudeLaw::Secondary secondary) { return os << to_string(secondary); }
+std::ostream& operator<<(std::ostream& os, Steering::Type type) { return os << to_string(type); }
+
 std::ostream& operator<<(std::ostream& os, const Steering& s) {
-  static const char* names[] = {"fixed", "single_axis", "two_axis"};
-  return os << "Steering{" << names[static_cast<int>(s.type)] << ", axis=(" << s.axis_body.transpose() << "), hinge=("
+  return os << "Steering{" << to_string(s.type) << ", axis=(" << s.axis_body.transpose() << "), hinge=("
             << s.hinge_m.transpose() << ")}";
 }
 

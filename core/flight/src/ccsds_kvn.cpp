@@ -42,6 +42,14 @@ std::string_view to_string(CcsdsTimeSystem ts) {
   return "?";
 }
 
+CcsdsTimeSystem parse_ccsds_time_system(std::string_view name) {
+  if (name == "UTC") return CcsdsTimeSystem::utc;
+  if (name == "TAI") return CcsdsTimeSystem::tai;
+  if (name == "TT") return CcsdsTimeSystem::tt;
+  if (name == "GPS") return CcsdsTimeSystem::gps;
+  reject("TIME_SYSTEM " + std::string(name) + " is not supported (use UTC, TAI, TT or GPS)");
+}
+
 std::ostream& operator<<(std::ostream& os, CcsdsTimeSystem ts) { return os << to_string(ts); }
 
 Epoch parse_ccsds_epoch(std::string_view text, CcsdsTimeSystem ts) {
@@ -220,11 +228,11 @@ void KvnSource::fail(int line, const std::string& message) const {
 }
 
 CcsdsTimeSystem parse_time_system(const KvnSource& src, const KvnLine& line, const std::string& value) {
-  if (value == "UTC") return CcsdsTimeSystem::utc;
-  if (value == "TAI") return CcsdsTimeSystem::tai;
-  if (value == "TT") return CcsdsTimeSystem::tt;
-  if (value == "GPS") return CcsdsTimeSystem::gps;
-  src.fail(line.number, "TIME_SYSTEM " + value + " is not supported (use UTC, TAI, TT or GPS)");
+  try {
+    return parse_ccsds_time_system(value);
+  } catch (const std::invalid_argument& e) {
+    src.fail(line.number, e.what());
+  }
 }
 
 Epoch parse_epoch_at(const KvnSource& src, const KvnLine& line, std::string_view text, CcsdsTimeSystem ts) {

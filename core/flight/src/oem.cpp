@@ -9,6 +9,7 @@
 #include <fstream>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
 namespace umbra {
 
@@ -33,15 +34,6 @@ const char* const kRequiredMetadata[] = {"OBJECT_NAME", "OBJECT_ID", "CENTER_NAM
                                          "TIME_SYSTEM", "START_TIME", "STOP_TIME"};
 const char* const kDelimiters[] = {"META_START"};
 const internal::MetadataKeys kOemMetadata{kMetadataKeys, kRequiredMetadata, kDelimiters};
-
-std::string interpolation_name(OemInterpolation m) {
-  switch (m) {
-    case OemInterpolation::lagrange: return "LAGRANGE";
-    case OemInterpolation::hermite: return "HERMITE";
-    case OemInterpolation::linear: return "LINEAR";
-  }
-  return "?";
-}
 
 // Reads one metadata block (sec. 5.2.3, table 5-3) starting at lines[i] == META_START; leaves i on
 // the first line after META_STOP.
@@ -70,10 +62,11 @@ OemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
   seg.useable_stop_time = times.useable_stop;
   if (meta.has("INTERPOLATION")) {
     const MetaValue& m = meta.at("INTERPOLATION");
-    if (m.value == "LAGRANGE") seg.interpolation = OemInterpolation::lagrange;
-    else if (m.value == "HERMITE") seg.interpolation = OemInterpolation::hermite;
-    else if (m.value == "LINEAR") seg.interpolation = OemInterpolation::linear;
-    else src.fail(m.line.number, "INTERPOLATION " + m.value + " is not supported (use LAGRANGE, HERMITE or LINEAR)");
+    try {
+      seg.interpolation = parse_oem_interpolation(m.value);
+    } catch (const std::invalid_argument& e) {
+      src.fail(m.line.number, e.what());
+    }
     // Table 5-3: the degree "shall be included" with INTERPOLATION (LINEAR implies 1).
     if (!meta.has("INTERPOLATION_DEGREE") && *seg.interpolation != OemInterpolation::linear) {
       src.fail(m.line.number, "INTERPOLATION needs an INTERPOLATION_DEGREE");
@@ -185,7 +178,7 @@ std::string write_oem(const OemFile& oem) {
     internal::write_segment_times(os, seg.time_system, seg.start_time, seg.useable_start_time, seg.useable_stop_time,
                                   seg.stop_time);
     if (seg.interpolation) {
-      os << "INTERPOLATION = " << interpolation_name(*seg.interpolation) << "\n";
+      os << "INTERPOLATION = " << to_string(*seg.interpolation) << "\n";
       os << "INTERPOLATION_DEGREE = " << seg.interpolation_degree << "\n";
     }
     os << "META_STOP\n\n";
@@ -282,7 +275,23 @@ StateVector OemPropagator::interpolate(const Segment& seg, const Epoch& t) const
   return {p, dp};
 }
 
-std::ostream& operator<<(std::ostream& os, OemInterpolation m) { return os << interpolation_name(m); }
+std::string_view to_string(OemInterpolation method) {
+  switch (method) {
+    case OemInterpolation::lagrange: return "LAGRANGE";
+    case OemInterpolation::hermite: return "HERMITE";
+    case OemInterpolation::linear: return "LINEAR";
+  }
+  return "?";
+}
+
+OemInterpolation parse_oem_interpolation(std::string_view name) {
+  if (name == "LAGRANGE") return OemInterpolation::lagrange;
+  if (name == "HERMITE") return OemInterpolation::hermite;
+  if (name == "LINEAR") return OemInterpolation::linear;
+  throw std::invalid_argument("INTERPOLATION " + std::string(name) + " is not supported (use LAGRANGE, HERMITE or LINEAR)");
+}
+
+std::ostream& operator<<(std::ostream& os, OemInterpolation m) { return os << to_string(m); }
 
 std::ostream& operator<<(std::ostream& os, const OemState& s) {
   os << "OemState{t=" << s.t << ", r_m=(" << s.r_m.transpose() << "), v_mps=(" << s.v_mps.transpose() << ")";

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace umbra {
 
@@ -87,6 +88,15 @@ HingeAngles steer(const Panel& panel, const Steering& steering, const Vec3& sun_
 /// The rigid pose that turns the scenario panel to the given hinge angles.
 Eigen::Isometry3d steering_pose(const Steering& steering, const HingeAngles& angles);
 
+/// "orbit_normal" | "north"; throws std::invalid_argument otherwise.
+AttitudeLaw::Secondary parse_attitude_secondary(std::string_view name);
+/// "fixed" | "single_axis" | "two_axis"; throws std::invalid_argument otherwise.
+Steering::Type parse_steering_type(std::string_view name);
+
+std::string_view to_string(AttitudeLaw::Secondary secondary);
+std::string_view to_string(Steering::Type type);
+std::ostream& operator<<(std::ostream& os, AttitudeLaw::Secondary secondary);
+std::ostream& operator<<(std::ostream& os, Steering::Type type);
 std::ostream& operator<<(std::ostream& os, const Steering& steering);
 
 }  // namespace umbra

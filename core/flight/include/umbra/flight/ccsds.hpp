@@ -17,6 +17,8 @@ enum class CcsdsTimeSystem { utc, tai, tt, gps };
 
 /// "UTC", "TAI", "TT", "GPS".
 std::string_view to_string(CcsdsTimeSystem ts);
+/// The TIME_SYSTEM value: "UTC" | "TAI" | "TT" | "GPS"; throws std::invalid_argument otherwise.
+CcsdsTimeSystem parse_ccsds_time_system(std::string_view name);
 std::ostream& operator<<(std::ostream& os, CcsdsTimeSystem ts);
 
 /// Parses a CCSDS epoch as the ODMs/ADMs write them, the CCSDS ASCII time codes (301.0-B-4 sec.

@@ -30,6 +30,10 @@ struct OemState {
 };
 
 enum class OemInterpolation { lagrange, hermite, linear };
+/// The INTERPOLATION value: "LAGRANGE", "HERMITE", "LINEAR".
+std::string_view to_string(OemInterpolation method);
+/// "LAGRANGE" | "HERMITE" | "LINEAR"; throws std::invalid_argument otherwise.
+OemInterpolation parse_oem_interpolation(std::string_view name);
 
 /// One metadata block and the data lines after it (502.0-B-2 sec. 5.2.3-5.2.4).
 struct OemSegment {

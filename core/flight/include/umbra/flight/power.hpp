@@ -14,6 +14,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace umbra {
@@ -168,6 +169,11 @@ class PanelPowerModel {
 /// Convenience: builds the model and evaluates it once.
 PanelPower panel_power(const PanelElectrical& electrical, const Panel& panel, const PanelIllumination& result,
                        double irradiance_w_m2);
+
+/// "mpp" | "fixed_voltage"; throws std::invalid_argument otherwise.
+PanelElectrical::Mode parse_electrical_mode(std::string_view name);
+std::string_view to_string(PanelElectrical::Mode mode);
+std::ostream& operator<<(std::ostream& os, PanelElectrical::Mode mode);
 
 std::ostream& operator<<(std::ostream& os, const SingleDiodeCell& cell);
 std::ostream& operator<<(std::ostream& os, const OperatingPoint& op);
