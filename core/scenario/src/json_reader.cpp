@@ -1,5 +1,8 @@
 #include "internal/json_reader.hpp"
 
+#include <set>
+#include <vector>
+
 #include <algorithm>
 #include <cmath>
 
@@ -155,9 +158,82 @@ Vec3 JsonNode::as_positive_vec3() const {
   return {(*this)[0].as_positive(), (*this)[1].as_positive(), (*this)[2].as_positive()};
 }
 
+namespace {
+
+// Where the parser is, as a key path (`panels[0].cells[1]`), and the keys each open object has
+// had: nlohmann keeps the last of two equal keys silently, and reports a number too large for a
+// double without a position, so both are caught here with the path.
+class KeyPathTracker {
+ public:
+  explicit KeyPathTracker(const std::string& source) : source_(&source) {}
+
+  bool on_event(nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        count_element();
+        frames_.push_back(Frame{event == E::array_start, {}, -1, {}});
+        break;
+      case E::object_end:
+      case E::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        break;
+      case E::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.seen.insert(f.key).second) {
+          throw InputError(*source_, path(false),
+                           "duplicate key '" + f.key + "': a JSON object takes each key once (only the last would count)");
+        }
+        break;
+      }
+      case E::value:
+        count_element();
+        break;
+    }
+    return true;
+  }
+
+  /// The path of the element being read; `pending` when its value has not been reported yet (an
+  /// error inside the value), so an array's next index is meant.
+  std::string path(bool pending) const {
+    std::string out;
+    for (size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      if (f.array) {
+        const long index = pending && i + 1 == frames_.size() ? f.index + 1 : f.index;
+        out += "[" + std::to_string(std::max(0L, index)) + "]";
+      } else if (!f.key.empty()) {
+        out += (out.empty() ? "" : ".") + f.key;
+      }
+    }
+    return out;
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    std::string key;  // objects: the key whose value is being read
+    long index = -1;  // arrays: the element being read
+    std::set<std::string> seen;
+  };
+  void count_element() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  const std::string* source_;
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
 nlohmann::json parse_json_text(std::string_view text, const std::string& source) {
+  KeyPathTracker tracker(source);
   try {
-    return nlohmann::json::parse(text.begin(), text.end());
+    return nlohmann::json::parse(text.begin(), text.end(),
+                                 [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+                                   return tracker.on_event(event, parsed);
+                                 });
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the 1-based offset of the failing character; turn it into line and column.
     size_t line = 1, column = 1;
@@ -173,11 +249,11 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source)
     throw InputError(source, "line " + std::to_string(line) + ", column " + std::to_string(column),
                      "invalid JSON: " + detail);
   } catch (const nlohmann::json::exception& e) {
-    // Other reader errors (a number literal too large for a double, 406) carry no position, but
-    // their text quotes the offending literal.
+    // Other reader errors (a number literal too large for a double, 406) carry no position of
+    // their own; the tracker knows which key was being read, and their text quotes the literal.
     std::string what = e.what();
     const size_t bracket = what.find("] ");
-    throw InputError(source, "", "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
+    throw InputError(source, tracker.path(true), "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
 }
 

@@ -1,0 +1,179 @@
+// What a new user trips over (issue 13), each through the real command line in-process: the same
+// --at everywhere and refused outside the run, flags that only mean something together, the
+// version, unknown subcommands, the run table's columns, scenario --check's panel list.
+#include "umbra/tools/cli.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace umbra {
+namespace {
+
+struct CliResult {
+  int status;
+  std::string out;
+  std::string err;
+};
+
+CliResult cli(std::vector<std::string> args) {
+  args.insert(args.begin(), "umbra");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int status = run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {status, out.str(), err.str()};
+}
+
+const std::string kExamples = UMBRA_SOURCE_DIR "/examples/";
+
+// A scenario file written for one test, removed after it.
+std::string scenario_file(const std::string& name, const std::string& text) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / ("umbra_usability_" + name + ".json");
+  std::ofstream(file, std::ios::binary) << text;
+  return file.string();
+}
+
+std::string default_with(const std::string& from, const std::string& to) {
+  std::ostringstream out, err;
+  const char* argv[] = {"umbra", "scenario", "--print-default"};
+  run_cli(3, argv, out, err);
+  std::string text = out.str();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+
+TEST(CliAt, SecondsAndIsoNameTheSameInstantInEverySubcommand) {
+  // The default scenario starts at 2026-03-20T00:00:00Z (its epoch).
+  const CliResult iso = cli({"snapshot", "--at", "2026-03-20T00:10:00Z", "--method", "projection"});
+  const CliResult seconds = cli({"snapshot", "--at", "600", "--method", "projection"});
+  const CliResult suffixed = cli({"snapshot", "--at", "600s", "--method", "projection"});
+  ASSERT_EQ(iso.status, 0) << iso.err;
+  ASSERT_EQ(seconds.status, 0) << seconds.err;
+  EXPECT_EQ(iso.out, seconds.out);
+  EXPECT_EQ(iso.out, suffixed.out);
+  EXPECT_EQ(cli({"compare", "--at", "600"}).status, 0);
+}
+
+TEST(CliAt, InstantsOutsideTheRunAreRefusedNamingTheSpan) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"snapshot", "--at", "2025-03-21T00:00:00Z"}, {"compare", "--at", "-5"},
+        {"render", "--at", "1e9", "--out", "/nonexistent/x.png"}}) {
+    const CliResult r = cli(args);
+    EXPECT_EQ(r.status, kExitBadInput) << args[0];
+    EXPECT_NE(r.err.find("is outside the run, which spans 2026-03-20T00:00:00.000Z to 2026-03-20T01:35:00.000Z"), std::string::npos) << r.err;
+  }
+}
+
+TEST(CliAt, AFixedSunScenarioHasNoTime) {
+  const CliResult r = cli({"snapshot", kExamples + "fixed_sun_snapshot.json", "--at", "600"});
+  EXPECT_EQ(r.status, kExitBadInput);
+  EXPECT_NE(r.err.find("has no time"), std::string::npos) << r.err;
+}
+
+TEST(CliFlags, RenderFlagsThatNeedEachOtherAreErrors) {
+  const CliResult every = cli({"render", "--every", "5"});
+  EXPECT_EQ(every.status, kExitBadInput);
+  EXPECT_NE(every.err.find("--every"), std::string::npos) << every.err;
+  const CliResult at = cli({"render", "--frames", "/nonexistent/frames", "--at", "600"});
+  EXPECT_EQ(at.status, kExitBadInput);
+  EXPECT_NE(at.err.find("--at"), std::string::npos) << at.err;
+  const CliResult out = cli({"render", "--frames", "/nonexistent/frames", "--out", "foo.png"});
+  EXPECT_EQ(out.status, kExitBadInput);
+  EXPECT_NE(out.err.find("--out"), std::string::npos) << out.err;
+}
+
+TEST(CliFlags, ThreadsIsInEverySubcommandsHelp) {
+  for (const char* sub : {"run", "snapshot", "compare", "render", "scenario"}) {
+    const CliResult r = cli({sub, "--help"});
+    EXPECT_EQ(r.status, 0) << sub;
+    EXPECT_NE(r.out.find("--threads"), std::string::npos) << sub << ":\n" << r.out;
+  }
+}
+
+TEST(CliFlags, VersionNamesTheLibraries) {
+  const CliResult r = cli({"--version"});
+  EXPECT_EQ(r.status, 0);
+  for (const char* what : {"umbra ", "Embree ", "oneTBB ", "OpenImageIO "}) EXPECT_NE(r.out.find(what), std::string::npos) << r.out;
+}
+
+TEST(CliFlags, AnUnknownSubcommandIsNamed) {
+  const CliResult r = cli({"frobnicate"});
+  EXPECT_EQ(r.status, kExitBadInput);
+  EXPECT_NE(r.err.find("unknown subcommand 'frobnicate'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("run snapshot compare render scenario"), std::string::npos) << r.err;
+}
+
+TEST(CliRun, TheTableNamesIncidentAndElectricalEnergyAndFitsLongNames) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_usability_table";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  // The paper's power example over two hours, under a name longer than the old fixed column.
+  std::ifstream in(kExamples + "paper_single_axis_power.json");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("\"duration_s\": 86400"), 19, "\"duration_s\": 7200");
+  const std::string file = scenario_file("long-spacecraft-name-for-the-table", text);
+  const CliResult r = cli({"run", file, "--method", "projection", "--out", dir.string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.find("energy_Wh "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("incident_Wh"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("electrical_Wh"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mismatch"), std::string::npos) << r.out;
+  // Every row of the table has its columns where the header has them.
+  std::istringstream lines(r.out);
+  std::string line, header;
+  size_t rows = 0;
+  while (std::getline(lines, line)) {
+    if (line.rfind("spacecraft", 0) == 0) header = line;
+    else if (!header.empty() && !line.empty() && line[0] != ' ' && line.rfind("solved", 0) != 0 && line.rfind("wrote", 0) != 0) {
+      EXPECT_EQ(line.size(), header.size()) << header << "\n" << line;
+      ++rows;
+    }
+  }
+  EXPECT_GE(rows, 2u);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(file);
+}
+
+TEST(CliScenarioCheck, ListsThePanels) {
+  const CliResult r = cli({"scenario", "--check", kExamples + "gltf_spacecraft.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("    panel "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" cells of "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("steering "), std::string::npos) << r.out;
+}
+
+TEST(CliInput, DuplicateKeysAreErrorsNamingTheKeyPath) {
+  const std::string file = scenario_file("duplicate", default_with("\"duration_s\": 5700", "\"duration_s\": 5700, \"duration_s\": 60"));
+  const CliResult r = cli({"scenario", "--check", file});
+  EXPECT_EQ(r.status, kExitBadInput) << r.out;
+  EXPECT_NE(r.err.find(": duration_s: duplicate key 'duration_s'"), std::string::npos) << r.err;
+  std::filesystem::remove(file);
+}
+
+TEST(CliInput, ANumberTooLargeNamesItsKeyPath) {
+  const std::string file = scenario_file("overflow", default_with("\"a_m\": 6878137", "\"a_m\": 1e999"));
+  const CliResult r = cli({"scenario", "--check", file});
+  EXPECT_EQ(r.status, kExitBadInput) << r.out;
+  EXPECT_NE(r.err.find("orbit.a_m: invalid JSON: number overflow"), std::string::npos) << r.err;
+  std::filesystem::remove(file);
+}
+
+TEST(CliInput, AFolderIsNotAMeshFile) {
+  const std::string file = scenario_file("folder", default_with("{\"type\": \"box\"", "{\"type\": \"mesh\", \"file\": \".\"}, {\"type\": \"box\""));
+  const CliResult r = cli({"scenario", "--check", file});
+  EXPECT_EQ(r.status, kExitBadInput) << r.out;
+  EXPECT_NE(r.err.find("is a folder, not a mesh file"), std::string::npos) << r.err;
+  std::filesystem::remove(file);
+}
+
+}  // namespace
+}  // namespace umbra
