@@ -28,7 +28,7 @@ if(UMBRA_BUILD_FUZZ)
 endif()
 target_link_libraries(umbra_warnings INTERFACE umbra_sanitize)
 
-# umbra_add_library(NAME core SRCS a.cpp ... DEPS pub... PRIVATE_DEPS priv...)
+# umbra_add_library(NAME model SRCS a.cpp ... DEPS pub... PRIVATE_DEPS priv...)
 # Creates target umbra_<NAME> with alias umbra::<NAME>; public headers live in <folder>/include.
 function(umbra_add_library)
   cmake_parse_arguments(ARG "" "NAME" "SRCS;DEPS;PRIVATE_DEPS" ${ARGN})
@@ -41,7 +41,7 @@ function(umbra_add_library)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} umbra_warnings)
 endfunction()
 
-# umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::core)
+# umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
 function(umbra_add_test)
   cmake_parse_arguments(ARG "" "NAME" "SRCS;DEPS" ${ARGN})
   set(target ${ARG_NAME}_test)

@@ -175,5 +175,43 @@ TEST(CliInput, AFolderIsNotAMeshFile) {
   std::filesystem::remove(file);
 }
 
+std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(CliRun, AFixedSunRunInventsNoTimeAndNoZeroOverZero) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_usability_fixed";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const CliResult r = cli({"run", kExamples + "fixed_sun_snapshot.json", "--out", dir.string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find(", 1 step\n"), std::string::npos) << r.out;  // not "1 steps of 60 s"
+  const std::string series = slurp(dir / "timeseries.csv");
+  const std::string row = series.substr(series.find('\n') + 1);
+  EXPECT_EQ(row.rfind(",0.000,", 0), 0u) << row;         // time_utc empty, t_s 0
+  EXPECT_NE(row.find(",,,,,,"), std::string::npos) << row;  // no Sun or spacecraft position in GCRF
+  const std::string summary = slurp(dir / "summary.json");
+  // One instant: no energy reaches the plane over zero time, so the ratio does not exist.
+  EXPECT_NE(summary.find("\"energy_weighted_lit_fraction\": null"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("nan"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliRun, TheSelfShadowAloneIsReportedOverTheSunlitSteps) {
+  // The default scenario has an eclipse, so min_lit is 0; the +y wing's self-shadow alone is not.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_usability_sunlit";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const CliResult r = cli({"run", "--method", "projection", "--out", dir.string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string summary = slurp(dir / "summary.json");
+  for (const char* key : {"\"min_lit_fraction_sunlit\": 0.", "\"mean_lit_fraction_sunlit\": 0.", "\"min_lit_fraction\": 0.0,"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  EXPECT_NE(r.out.find("min_lit_sun"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace umbra

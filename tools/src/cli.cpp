@@ -157,8 +157,8 @@ void print_run_table(const RunResult& r, std::ostream& out) {
   }
   const int w1 = static_cast<int>(sc_width), w2 = static_cast<int>(panel_width);
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %10s %12s %15s", w1, "spacecraft", w2, "panel", "mean_lit", "min_lit",
-                "lit_time_h", "incident_Wh", "energy_lit_frac");
+  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %11s %10s %10s %12s %15s", w1, "spacecraft", w2, "panel", "mean_lit",
+                "min_lit", "min_lit_sun", "mean_lit_sun", "lit_time_h", "incident_Wh", "energy_lit_frac");
   out << line;
   if (power) {
     std::snprintf(line, sizeof line, " %13s %9s", "electrical_Wh", "mismatch");
@@ -167,9 +167,17 @@ void print_run_table(const RunResult& r, std::ostream& out) {
   out << "\n";
   for (const SpacecraftSummary& sc : r.summary) {
     for (const PanelSummary& p : sc.panels) {
-      std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %10.3f %12.2f %15.4f", w1, sc.name.c_str(), w2, p.name.c_str(),
-                    p.mean_lit_fraction, p.min_lit_fraction, p.lit_time_s / 3600.0, p.incident_energy_Wh,
-                    p.energy_weighted_lit_fraction);
+      // A quantity that does not exist (the Sun never up, 0 / 0) is '-', never a made-up 0.
+      const auto cell = [](const std::optional<double>& v, int width, const char* format) {
+        char buf[32];
+        if (v) std::snprintf(buf, sizeof buf, format, width, *v);
+        else std::snprintf(buf, sizeof buf, "%*s", width, "-");
+        return std::string(buf);
+      };
+      std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %s %s %10.3f %12.2f %s", w1, sc.name.c_str(), w2,
+                    p.name.c_str(), p.mean_lit_fraction, p.min_lit_fraction,
+                    cell(p.min_lit_fraction_sunlit, 11, "%*.4f").c_str(), cell(p.mean_lit_fraction_sunlit, 12, "%*.4f").c_str(),
+                    p.lit_time_s / 3600.0, p.incident_energy_Wh, cell(p.energy_weighted_lit_fraction, 15, "%*.4f").c_str());
       out << line;
       if (p.power) {
         std::snprintf(line, sizeof line, " %13.2f %9.4f", p.power->energy_Wh, p.power->mismatch_loss_fraction);
@@ -242,7 +250,8 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
     const Instant instant = solve_instant(s, at_worst);
     mask_count = write_masks(instant.illumination, dir / "masks").size();
     std::ofstream f(dir / "masks" / "step.json");
-    f << nlohmann::json{{"step", worst.step}, {"time_utc", instant.state.t.iso8601_utc(3)},
+    f << nlohmann::json{{"step", worst.step},
+                        {"time_utc", s.sun.fixed() ? nlohmann::json(nullptr) : nlohmann::json(instant.state.t.iso8601_utc(3))},
                         {"spacecraft", s.spacecraft[worst.spacecraft].name}}.dump(2) << "\n";
   }
   const bool curves = plot_curves(dir, err);

@@ -41,6 +41,9 @@ std::string num(double v, const char* fmt = "%.4f") {
   return buf;
 }
 
+// A summary figure that may not exist (null in summary.json): a dash, never a made-up 0.
+std::string optional_num(const nlohmann::json& v) { return v.is_number() ? num(v.get<double>()) : std::string("&ndash;"); }
+
 std::vector<unsigned char> read_bytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw OutputError(file.string() + ": cannot read");
@@ -118,15 +121,17 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
     h << "<h2>Spacecraft " << escape(sc["name"].get<std::string>()) << "</h2>\n";
     h << "<p>" << sc["steps"].get<long long>() << " steps, sunlit " << num(sc["sunlit_time_s"].get<double>() / 3600.0, "%.3f")
       << " h.</p>\n";
-    h << "<table><tr><th>panel</th><th>mean lit fraction</th><th>min lit fraction</th><th>lit time [h]</th>"
+    h << "<table><tr><th>panel</th><th>mean lit fraction</th><th>min lit fraction</th>"
+         "<th>mean lit fraction, Sun up (self-shadow alone)</th><th>min lit fraction, Sun up</th><th>lit time [h]</th>"
          "<th>incident energy [Wh]</th><th>unshadowed energy [Wh]</th><th>energy-weighted lit fraction</th></tr>\n";
     for (const auto& p : sc["panels"]) {
       h << "<tr><td>" << escape(p["name"].get<std::string>()) << "</td><td class=\"n\">"
         << num(p["mean_lit_fraction"].get<double>()) << "</td><td class=\"n\">" << num(p["min_lit_fraction"].get<double>())
-        << "</td><td class=\"n\">" << num(p["lit_time_s"].get<double>() / 3600.0, "%.3f") << "</td><td class=\"n\">"
+        << "</td><td class=\"n\">" << optional_num(p["mean_lit_fraction_sunlit"]) << "</td><td class=\"n\">"
+        << optional_num(p["min_lit_fraction_sunlit"]) << "</td><td class=\"n\">" << num(p["lit_time_s"].get<double>() / 3600.0, "%.3f") << "</td><td class=\"n\">"
         << num(p["incident_energy_Wh"].get<double>(), "%.2f") << "</td><td class=\"n\">"
         << num(p["unshadowed_energy_Wh"].get<double>(), "%.2f") << "</td><td class=\"n\">"
-        << num(p["energy_weighted_lit_fraction"].get<double>()) << "</td></tr>\n";
+        << optional_num(p["energy_weighted_lit_fraction"]) << "</td></tr>\n";
     }
     h << "</table>\n";
     const auto& ecl = sc["eclipse_intervals"];

@@ -133,7 +133,8 @@ RunFiles::~RunFiles() {
 
 void RunFiles::write(size_t sc_index, const StepState& st, const Illumination& result) {
   const SpacecraftConfig& sc = scenario_.spacecraft[sc_index];
-  const std::string utc = st.t.iso8601_utc(3);
+  // A fixed Sun has no time: time_utc stays empty rather than an invented J2000.
+  const std::string utc = scenario_.sun.fixed() ? std::string() : st.t.iso8601_utc(3);
   CsvLine line;
   for (size_t i = 0; i < result.panels.size(); ++i) {
     const PanelIllumination& p = result.panels[i];

@@ -67,8 +67,13 @@ void format_series_row(CsvLine& line, const std::string& utc, const StepState& s
   const double irradiance = solar_flux_w_m2(st) * std::max(0.0, std::cos(p.incidence_rad)) * st.body.sunlit_fraction;
   line.clear();
   line.text(utc).fixed(st.t_s, 3).text(spacecraft).text(p.name).general(st.body.sunlit_fraction, 9);
-  for (int k = 0; k < 3; ++k) line.general(st.sun_gcrf[k], 12);
-  for (int k = 0; k < 3; ++k) line.fixed(st.sc_gcrf.r_m[k], 6);
+  if (utc.empty()) {
+    // A fixed Sun has no time, no orbit and no inertial frame: those fields stay empty.
+    for (int k = 0; k < 6; ++k) line.text("");
+  } else {
+    for (int k = 0; k < 3; ++k) line.general(st.sun_gcrf[k], 12);
+    for (int k = 0; k < 3; ++k) line.fixed(st.sc_gcrf.r_m[k], 6);
+  }
   for (int k = 0; k < 3; ++k) line.general(sb[k], 12);
   line.general(deg(p.incidence_rad), 9).general(deg(st.hinges[i].angle_rad), 9).general(deg(st.hinges[i].angle2_rad), 9);
   line.general(p.shadow_area_m2, 9).general(p.lit_area_m2, 9).general(p.lit_fraction, 9).general(irradiance, 9);
@@ -109,6 +114,9 @@ namespace {
 struct PanelTotals {
   double lit_fraction_sum = 0;     // over all steps
   double min_lit_fraction = 1;
+  long long sunlit_steps = 0;      // steps with any Sun, and the self-shadow alone over them
+  double sunlit_lit_fraction_sum = 0;
+  double min_sunlit_lit_fraction = 1;
   double lit_time_s = 0;           // time with some light on the panel
   double energy_J = 0;             // incident on the lit area
   double unshadowed_energy_J = 0;  // what the whole panel would get without self-shadow
@@ -181,7 +189,7 @@ const WorstStep& RunSummary::worst() const { return state_->worst; }
 
 void RunSummary::add_step(size_t sc, const StepState& state, const Illumination& result) {
   const Scenario& s = *state_->scenario;
-  const std::string utc = state.t.iso8601_utc(3);
+  const std::string utc = s.sun.fixed() ? std::string() : state.t.iso8601_utc(3);
   for (size_t i = 0; i < result.panels.size(); ++i) {
     internal::format_series_row(state_->line, utc, state, s.spacecraft[sc].name, i, result.panels[i]);
     add(internal::parse_series_row(state_->line.fields(), sc, i, s.step_s));
@@ -202,6 +210,12 @@ void RunSummary::add(const TimeseriesRow& r) {
   PanelTotals& pt = tot.panels[r.panel];
   pt.lit_fraction_sum += r.lit_fraction;
   pt.min_lit_fraction = std::min(pt.min_lit_fraction, r.lit_fraction);
+  if (r.sunlit_fraction > 0) {
+    const double self = std::min(1.0, r.lit_fraction / r.sunlit_fraction);
+    ++pt.sunlit_steps;
+    pt.sunlit_lit_fraction_sum += self;
+    pt.min_sunlit_lit_fraction = std::min(pt.min_sunlit_lit_fraction, self);
+  }
   if (r.lit_area_m2 > 0) pt.lit_time_s += dt;
   pt.energy_J += flux_cos * r.lit_area_m2 * dt;
   pt.unshadowed_energy_J += r.irradiance_w_m2 * area * dt;
@@ -250,7 +264,11 @@ std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
       p.lit_time_s = pt.lit_time_s;
       p.incident_energy_Wh = pt.energy_J / 3600.0;
       p.unshadowed_energy_Wh = pt.unshadowed_energy_J / 3600.0;
-      p.energy_weighted_lit_fraction = pt.unshadowed_energy_J > 0 ? pt.energy_J / pt.unshadowed_energy_J : 0.0;
+      if (pt.unshadowed_energy_J > 0) p.energy_weighted_lit_fraction = pt.energy_J / pt.unshadowed_energy_J;
+      if (pt.sunlit_steps > 0) {
+        p.mean_lit_fraction_sunlit = pt.sunlit_lit_fraction_sum / static_cast<double>(pt.sunlit_steps);
+        p.min_lit_fraction_sunlit = pt.min_sunlit_lit_fraction;
+      }
       if (pt.has_power) p.power = m.power_summary(pt, cfg);
       sc.panels.push_back(std::move(p));
     }
@@ -280,7 +298,9 @@ std::string RunSummary::json(const RunInfo& info) const {
           {"lit_time_s", p.lit_time_s},
           {"incident_energy_Wh", p.incident_energy_Wh},
           {"unshadowed_energy_Wh", p.unshadowed_energy_Wh},
-          {"energy_weighted_lit_fraction", p.energy_weighted_lit_fraction},
+          {"energy_weighted_lit_fraction", optional_number(p.energy_weighted_lit_fraction)},
+          {"mean_lit_fraction_sunlit", optional_number(p.mean_lit_fraction_sunlit)},
+          {"min_lit_fraction_sunlit", optional_number(p.min_lit_fraction_sunlit)},
       });
       if (p.power) {
         const PanelPowerSummary& w = *p.power;

@@ -53,7 +53,8 @@ class CsvLine {
   bool first_ = true;
 };
 
-/// Prints panel `panel`'s row of one step into `line` (without the newline).
+/// Prints panel `panel`'s row of one step into `line` (without the newline). An empty `utc` is a
+/// fixed-Sun run's: no time, so the inertial-frame fields are left empty too.
 void format_series_row(CsvLine& line, const std::string& utc, const StepState& state, const std::string& spacecraft,
                        size_t panel, const PanelIllumination& result);
 

@@ -57,14 +57,19 @@ struct PanelPowerSummary {
 
 struct PanelSummary {
   std::string name;
-  double mean_lit_fraction = 0;   ///< over all steps
-  double min_lit_fraction = 1;
+  double mean_lit_fraction = 0;   ///< over all steps (eclipse steps count as 0)
+  double min_lit_fraction = 1;    ///< over all steps (0 whenever the run has an eclipse)
+  /// The self-shadow alone: over the steps with any Sun (sunlit fraction > 0), the lit fraction
+  /// divided by the sunlit fraction. None when the Sun is never up.
+  std::optional<double> mean_lit_fraction_sunlit;
+  std::optional<double> min_lit_fraction_sunlit;
   double lit_time_s = 0;          ///< time with some light on the panel
   double incident_energy_Wh = 0;  ///< sunlight reaching the lit area
   double unshadowed_energy_Wh = 0;  ///< what the whole panel would get without self-shadow
   /// incident / unshadowed: the share of the light reaching the panel's plane that self-shadow
-  /// lets through to the cells.
-  double energy_weighted_lit_fraction = 0;
+  /// lets through to the cells. None when no light reaches the plane (0 / 0: a run of one
+  /// instant, or one in eclipse throughout).
+  std::optional<double> energy_weighted_lit_fraction;
   std::optional<PanelPowerSummary> power;  ///< panels with an electrical layout
 };
 
