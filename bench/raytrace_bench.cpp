@@ -84,6 +84,20 @@ RTCScene build_raw_scene(const RaySet& rays, RawLayout layout) {
   return scene;
 }
 
+/// Lane i of the ray set as one Embree ray, unoccluded so far.
+RTCRay single_ray(const RaySet& rays, size_t i) {
+  RTCRay r{};
+  r.org_x = rays.org_x[i];
+  r.org_y = rays.org_y[i];
+  r.org_z = rays.org_z[i];
+  r.dir_x = rays.dir[0];
+  r.dir_y = rays.dir[1];
+  r.dir_z = rays.dir[2];
+  r.tfar = std::numeric_limits<float>::infinity();
+  r.mask = ~0u;
+  return r;
+}
+
 /// Everything the ray benchmarks of one scene share, built once (outside every timed loop) and kept
 /// while consecutive benchmarks use the same scene.
 struct RayFixture {
@@ -145,16 +159,7 @@ struct RayFixture {
     if (singles.empty()) {
       for (size_t i = 0; i < rays.valid.size(); ++i) {
         if (rays.valid[i] == 0) continue;
-        RTCRay r{};
-        r.org_x = rays.org_x[i];
-        r.org_y = rays.org_y[i];
-        r.org_z = rays.org_z[i];
-        r.dir_x = rays.dir[0];
-        r.dir_y = rays.dir[1];
-        r.dir_z = rays.dir[2];
-        r.tfar = std::numeric_limits<float>::infinity();
-        r.mask = ~0u;
-        singles.push_back(r);
+        singles.push_back(single_ray(rays, i));
       }
     }
     return singles;
@@ -262,12 +267,10 @@ void bm_raw1(benchmark::State& state, SceneConfig config, int threads) {
   set_common_counters(state, f, f.rays.ray_count(), blocked);
 }
 
-/// Umbra's whole ray step: rays generated, traced, per-cell mask (when `cells`) and areas written.
-/// With `cull` false every ray goes through Embree, as in the raw loops: the ratio to ray.raw16 is
-/// then the cost of Umbra's own work per ray (origins, masks, sums).
-void bm_umbra(benchmark::State& state, SceneConfig config, int threads, bool cells, bool cull) {
-  RayFixture& f = fixture(config);
-  EmbreeShadowSolver& solver = f.solver(cull);
+/// The timed loop of the solver benchmarks: one solve() of the fixture's step per iteration on
+/// `threads` threads, the mask kept when `cells`. Returns the last step's result.
+Illumination time_solver_steps(benchmark::State& state, const RayFixture& f, EmbreeShadowSolver& solver, int threads,
+                               bool cells) {
   BodyFrameState step;
   step.sun_body = f.sun;
   Illumination out;
@@ -277,6 +280,15 @@ void bm_umbra(benchmark::State& state, SceneConfig config, int threads, bool cel
     benchmark::DoNotOptimize(out.panels[0].lit_fraction);
     benchmark::ClobberMemory();
   }
+  return out;
+}
+
+/// Umbra's whole ray step: rays generated, traced, per-cell mask (when `cells`) and areas written.
+/// With `cull` false every ray goes through Embree, as in the raw loops: the ratio to ray.raw16 is
+/// then the cost of Umbra's own work per ray (origins, masks, sums).
+void bm_umbra(benchmark::State& state, SceneConfig config, int threads, bool cells, bool cull) {
+  RayFixture& f = fixture(config);
+  const Illumination out = time_solver_steps(state, f, f.solver(cull), threads, cells);
   const double rays = static_cast<double>(f.rays.ray_count());
   set_common_counters(state, f, f.rays.ray_count(), std::llround((1.0 - out.panels[0].lit_fraction) * rays));
 }
@@ -286,15 +298,7 @@ void bm_umbra(benchmark::State& state, SceneConfig config, int threads, bool cel
 void bm_adaptive(benchmark::State& state, SceneConfig config, int threads) {
   RayFixture& f = fixture(config);
   EmbreeShadowSolver& solver = f.adaptive_solver();
-  BodyFrameState step;
-  step.sun_body = f.sun;
-  Illumination out;
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
-  for (auto _ : state) {
-    solver.solve(step, SolveOptions{true}, out);
-    benchmark::DoNotOptimize(out.panels[0].lit_fraction);
-    benchmark::ClobberMemory();
-  }
+  const Illumination out = time_solver_steps(state, f, solver, threads, true);
   const double cells = static_cast<double>(f.rays.ray_count());
   set_common_counters(state, f, f.rays.ray_count(), std::llround((1.0 - out.panels[0].lit_fraction) * cells));
   state.counters["rays"] = static_cast<double>(solver.last_ray_count());
@@ -308,15 +312,7 @@ std::vector<std::uint8_t> embree_reference(const RaySet& rays, const std::vector
   rtcInitIntersectContext(&context);
   std::vector<std::uint8_t> blocked;
   for (size_t i : lanes) {
-    RTCRay r{};
-    r.org_x = rays.org_x[i];
-    r.org_y = rays.org_y[i];
-    r.org_z = rays.org_z[i];
-    r.dir_x = rays.dir[0];
-    r.dir_y = rays.dir[1];
-    r.dir_z = rays.dir[2];
-    r.tfar = std::numeric_limits<float>::infinity();
-    r.mask = ~0u;
+    RTCRay r = single_ray(rays, i);
     rtcOccluded1(scene, &context, &r);
     blocked.push_back(r.tfar < 0.0f ? 1 : 0);
   }
