@@ -24,9 +24,9 @@ using raytrace_internal::GeometryHandle;
 using raytrace_internal::kPacketSize;
 using raytrace_internal::kTileSide;
 using raytrace_internal::PanelJob;
+using raytrace_internal::PosedPanels;
 using raytrace_internal::SceneHandle;
 using raytrace_internal::TraceSetup;
-using raytrace_internal::apply_panel_poses;
 using raytrace_internal::lane_i;
 using raytrace_internal::lane_j;
 using raytrace_internal::make_body_geometry;
@@ -145,9 +145,6 @@ CellRange merge(const CellRange& a, const CellRange& b) {
 struct EmbreeShadowSolver::Impl {
   std::shared_ptr<EmbreeDevice> device;  // first member: destroyed last, after the scenes
   RaytraceOptions options;
-  std::vector<Panel> panels;                     // scenario poses
-  std::vector<Panel> current;                    // poses of the last solve()
-  std::vector<Eigen::Isometry3d> applied_poses;  // what moved `panels` to `current`
   Vec3 centre = Vec3::Zero();                    // spacecraft bounding-box centre, body frame [m]
   double origin_offset_m = 0;                    // see kOriginOffsetRel
   double extent_m = 0;                           // largest extent of the spacecraft's box [m]
@@ -156,7 +153,7 @@ struct EmbreeShadowSolver::Impl {
   SceneHandle panel_scene;
   bool has_body = false;
   GeometryHandle body;
-  std::vector<GeometryHandle> panel_geometry;
+  PosedPanels panels;  // current: the poses of the last solve()
   long long last_rays = 0;
   // Per-step scratch, reused so that a step allocates nothing once sizes have settled.
   std::vector<PanelJob> jobs;
@@ -166,7 +163,7 @@ struct EmbreeShadowSolver::Impl {
 };
 
 void EmbreeShadowSolver::Impl::apply_poses(const std::vector<Eigen::Isometry3d>& poses) {
-  if (apply_panel_poses(poses, panels, panel_geometry, centre, applied_poses, current)) {
+  if (panels.apply(poses, centre)) {
     // Only the panel scene (two triangles per panel) is rebuilt; the body's scene is untouched.
     rtcCommitScene(panel_scene.get());
     device->check("rtcCommitScene (panel poses)");
@@ -190,9 +187,7 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
   }
   m.options = options;
   m.device = EmbreeDevice::shared();
-  m.panels = spacecraft.panels;
-  m.current = spacecraft.panels;
-  m.applied_poses.assign(m.panels.size(), Eigen::Isometry3d::Identity());
+  m.panels = PosedPanels(spacecraft.panels);
 
   // Embree works in float. Centring on the bounding box makes the float error a fraction of the
   // spacecraft's size, wherever the body-frame origin happens to be.
@@ -235,12 +230,12 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
   m.device->check("rtcCommitScene (body)");
 
   // Each panel is its own geometry, so that steering rewrites only its four vertices.
-  m.panel_geometry.reserve(m.panels.size());
-  for (const Panel& panel : m.panels) {
+  m.panels.geometry.reserve(m.panels.scenario.size());
+  for (const Panel& panel : m.panels.scenario) {
     GeometryHandle geometry = make_panel_geometry(*m.device, panel, m.centre, RTC_BUILD_QUALITY_MEDIUM, "solver");
     rtcAttachGeometry(m.panel_scene.get(), geometry.get());
     m.device->check("panel geometry");
-    m.panel_geometry.push_back(std::move(geometry));
+    m.panels.geometry.push_back(std::move(geometry));
   }
   rtcCommitScene(m.panel_scene.get());
   m.device->check("rtcCommitScene (panels)");
@@ -269,8 +264,8 @@ void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& o
 
   m.jobs.clear();
   long long tile_total = 0;
-  for (size_t p = 0; p < m.current.size(); ++p) {
-    const Panel& panel = m.current[p];
+  for (size_t p = 0; p < m.panels.current.size(); ++p) {
+    const Panel& panel = m.panels.current[p];
     PanelIllumination& result = out.panels[p];
     // ShadowSolver::solve has set the dark panels (Sun behind, in the plane, or eclipsed).
     if (!step.lit[p]) continue;
@@ -301,9 +296,9 @@ void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& o
       job.body_cells = m.options.cull ? cull_range(panel, m.body_corners.data(), 8, false, sun, m.origin_offset_m, margin)
                                       : everything;
     }
-    for (size_t q = 0; q < m.current.size(); ++q) {
+    for (size_t q = 0; q < m.panels.current.size(); ++q) {
       if (q == p) continue;  // rays leave their own panel, never reach it again
-      const std::array<Vec3, 4> corners = m.current[q].corners();
+      const std::array<Vec3, 4> corners = m.panels.current[q].corners();
       job.panel_cells = m.options.cull ? merge(job.panel_cells, cull_range(panel, corners.data(), 4, true, sun,
                                                                           m.origin_offset_m, margin))
                                        : everything;

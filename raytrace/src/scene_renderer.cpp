@@ -22,7 +22,7 @@ using raytrace_internal::GeometryHandle;
 using raytrace_internal::SceneHandle;
 using raytrace_internal::make_body_geometry;
 using raytrace_internal::make_panel_geometry;
-using raytrace_internal::apply_panel_poses;
+using raytrace_internal::PosedPanels;
 
 namespace {
 
@@ -183,15 +183,12 @@ Camera view_camera(std::string_view view, const Spacecraft& spacecraft, const Bo
 
 struct SceneRenderer::Impl {
   std::shared_ptr<EmbreeDevice> device;  // first member: destroyed last, after the scene
-  std::vector<Panel> panels;   // scenario poses
-  std::vector<Panel> current;  // poses of the last render
-  std::vector<Eigen::Isometry3d> applied_poses;
   Vec3 centre = Vec3::Zero();
   double extent_m = 1.0;  // largest side of the bounding box [m]
   double radius_m = 1.0;  // half its diagonal [m]
   SceneHandle scene;
   GeometryHandle body;
-  std::vector<GeometryHandle> panel_geometry;
+  PosedPanels panels;  // current: the poses of the last render
   unsigned body_id = RTC_INVALID_GEOMETRY_ID;
   std::vector<int> geometry_panel;  // Embree geometry id -> panel index, -1 for the body
 
@@ -199,7 +196,7 @@ struct SceneRenderer::Impl {
 };
 
 void SceneRenderer::Impl::apply_poses(const std::vector<Eigen::Isometry3d>& poses) {
-  if (apply_panel_poses(poses, panels, panel_geometry, centre, applied_poses, current)) {
+  if (panels.apply(poses, centre)) {
     rtcCommitScene(scene.get());
     device->check("rtcCommitScene (renderer panel poses)");
   }
@@ -208,9 +205,7 @@ void SceneRenderer::Impl::apply_poses(const std::vector<Eigen::Isometry3d>& pose
 SceneRenderer::SceneRenderer(const Spacecraft& spacecraft) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.device = EmbreeDevice::shared();
-  m.panels = spacecraft.panels;
-  m.current = spacecraft.panels;
-  m.applied_poses.assign(m.panels.size(), Eigen::Isometry3d::Identity());
+  m.panels = PosedPanels(spacecraft.panels);
   const Eigen::AlignedBox3d box = spacecraft.bounds();
   if (!box.isEmpty()) {
     // Centred, as in the solver, so float error is a fraction of the spacecraft's size.
@@ -233,13 +228,14 @@ SceneRenderer::SceneRenderer(const Spacecraft& spacecraft) : impl_(std::make_uni
     m.device->check("renderer body geometry");
   }
 
-  for (size_t p = 0; p < m.panels.size(); ++p) {
-    GeometryHandle geometry = make_panel_geometry(*m.device, m.panels[p], m.centre, RTC_BUILD_QUALITY_REFIT, "renderer");
+  for (size_t p = 0; p < m.panels.scenario.size(); ++p) {
+    GeometryHandle geometry =
+        make_panel_geometry(*m.device, m.panels.scenario[p], m.centre, RTC_BUILD_QUALITY_REFIT, "renderer");
     const unsigned id = rtcAttachGeometry(m.scene.get(), geometry.get());
     m.device->check("renderer panel geometry");
     if (m.geometry_panel.size() <= id) m.geometry_panel.resize(id + 1, -1);
     m.geometry_panel[id] = static_cast<int>(p);
-    m.panel_geometry.push_back(std::move(geometry));
+    m.panels.geometry.push_back(std::move(geometry));
   }
   rtcCommitScene(m.scene.get());
   m.device->check("rtcCommitScene (renderer)");
@@ -249,7 +245,7 @@ SceneRenderer::~SceneRenderer() = default;
 SceneRenderer::SceneRenderer(SceneRenderer&&) noexcept = default;
 SceneRenderer& SceneRenderer::operator=(SceneRenderer&&) noexcept = default;
 
-const std::vector<Panel>& SceneRenderer::current_panels() const { return impl_->current; }
+const std::vector<Panel>& SceneRenderer::current_panels() const { return impl_->panels.current; }
 
 namespace {
 
@@ -414,7 +410,7 @@ RenderResult SceneRenderer::render(const BodyFrameState& state, const Camera& ca
   ShadeContext c;
   c.scene = m.scene.get();
   c.geometry_panel = &m.geometry_panel;
-  c.panels = &m.current;
+  c.panels = &m.panels.current;
   c.illumination = illumination;
   c.centre = m.centre;
   c.sun = unit_or(state.sun_body, Vec3::Zero());

@@ -81,17 +81,18 @@ void write_panel_vertices(RTCGeometry geometry, const Panel& panel, const Vec3& 
   rtcCommitGeometry(geometry);
 }
 
-bool apply_panel_poses(const std::vector<Eigen::Isometry3d>& poses, const std::vector<Panel>& panels,
-                       const std::vector<GeometryHandle>& geometry, const Vec3& centre,
-                       std::vector<Eigen::Isometry3d>& applied_poses, std::vector<Panel>& current) {
-  if (!poses.empty()) UMBRA_CHECK_OP(poses.size(), ==, panels.size());
+PosedPanels::PosedPanels(const std::vector<Panel>& panels)
+    : scenario(panels), current(panels), applied_poses(panels.size(), Eigen::Isometry3d::Identity()) {}
+
+bool PosedPanels::apply(const std::vector<Eigen::Isometry3d>& poses, const Vec3& centre) {
+  if (!poses.empty()) UMBRA_CHECK_OP(poses.size(), ==, scenario.size());
   static const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
   bool changed = false;
-  for (size_t p = 0; p < panels.size(); ++p) {
+  for (size_t p = 0; p < scenario.size(); ++p) {
     const Eigen::Isometry3d& pose = poses.empty() ? kIdentity : poses[p];
     if (pose.matrix() == applied_poses[p].matrix()) continue;
     applied_poses[p] = pose;
-    current[p] = panels[p].transformed(pose);
+    current[p] = scenario[p].transformed(pose);
     write_panel_vertices(geometry[p].get(), current[p], centre);
     changed = true;
   }

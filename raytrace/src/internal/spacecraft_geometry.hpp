@@ -26,12 +26,25 @@ GeometryHandle make_panel_geometry(EmbreeDevice& device, const Panel& panel, con
 /// Rewrites a panel geometry's four vertices for the panel's current pose and recommits it.
 void write_panel_vertices(RTCGeometry geometry, const Panel& panel, const Vec3& centre);
 
-/// Moves the panels to `poses` (one per panel, or none for the scenario poses): each panel p whose
-/// pose differs from applied_poses[p] (bit-exact comparison on purpose: an unchanged pose must give
-/// an unchanged scene) becomes current[p] = panels[p] moved by it, and its geometry's vertices are
-/// rewritten. Returns whether any panel moved: the caller then recommits the scene that holds them.
-bool apply_panel_poses(const std::vector<Eigen::Isometry3d>& poses, const std::vector<Panel>& panels,
-                       const std::vector<GeometryHandle>& geometry, const Vec3& centre,
-                       std::vector<Eigen::Isometry3d>& applied_poses, std::vector<Panel>& current);
+/// The panels of a traced scene and their poses: as the scenario gives them, as last posed, the
+/// poses that moved them there, and one Embree geometry each (made by the owner, which also owns
+/// the scene they are attached to).
+struct PosedPanels {
+  std::vector<Panel> scenario;                   ///< scenario poses
+  std::vector<Panel> current;                    ///< as last posed
+  std::vector<Eigen::Isometry3d> applied_poses;  ///< what moved `scenario` to `current`
+  std::vector<GeometryHandle> geometry;          ///< panel p's quad, scenario order
+
+  PosedPanels() = default;
+  /// At the scenario poses (identity poses applied); no geometry yet.
+  explicit PosedPanels(const std::vector<Panel>& panels);
+
+  /// Moves the panels to `poses` (one per panel, or none for the scenario poses): each panel p whose
+  /// pose differs from applied_poses[p] (bit-exact comparison on purpose: an unchanged pose must
+  /// give an unchanged scene) becomes current[p] = scenario[p] moved by it, and its geometry's
+  /// vertices are rewritten about `centre`. Returns whether any panel moved: the owner then
+  /// recommits its scene.
+  bool apply(const std::vector<Eigen::Isometry3d>& poses, const Vec3& centre);
+};
 
 }  // namespace umbra::raytrace_internal
