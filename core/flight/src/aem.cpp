@@ -86,12 +86,7 @@ AemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
   seg.ref_frame_a = fa.value;
   seg.ref_frame_b = fb.value;
 
-  const internal::SegmentTimes times = internal::read_segment_times(meta, src);
-  seg.time_system = times.time_system;
-  seg.start_time = times.start;
-  seg.stop_time = times.stop;
-  seg.useable_start_time = times.useable_start;
-  seg.useable_stop_time = times.useable_stop;
+  internal::assign_segment_times(seg, internal::read_segment_times(meta, src));
   if (meta.has("INTERPOLATION_METHOD")) seg.interpolation_method = meta.at("INTERPOLATION_METHOD").value;
   if (meta.has("INTERPOLATION_DEGREE")) {
     const MetaValue& d = meta.at("INTERPOLATION_DEGREE");
@@ -178,12 +173,8 @@ AemFile parse_aem(std::string_view text, const std::string& source) {
   const KvnSource src{source};
   const std::vector<KvnLine> lines = internal::kvn_lines(text);
   size_t i = 0;
-  internal::KvnHeader header = internal::parse_kvn_header(lines, src, kAemKind, accepts_aem_version, i);
   AemFile aem;
-  aem.version = std::move(header.version);
-  aem.creation_date = std::move(header.creation_date);
-  aem.originator = std::move(header.originator);
-  aem.comments = std::move(header.comments);
+  internal::take_kvn_header(aem, internal::parse_kvn_header(lines, src, kAemKind, accepts_aem_version, i));
   while (i < lines.size()) {
     const auto kw = internal::parse_keyword(lines[i].text);
     if (!kw || kw->key != "META_START") src.fail(lines[i].number, "expected META_START after DATA_STOP");

@@ -54,12 +54,7 @@ OemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
     src.fail(frame.line.number, "REF_FRAME " + frame.value + " is not supported (use EME2000, GCRF or ICRF)");
   }
   seg.ref_frame = frame.value;
-  const internal::SegmentTimes times = internal::read_segment_times(meta, src);
-  seg.time_system = times.time_system;
-  seg.start_time = times.start;
-  seg.stop_time = times.stop;
-  seg.useable_start_time = times.useable_start;
-  seg.useable_stop_time = times.useable_stop;
+  internal::assign_segment_times(seg, internal::read_segment_times(meta, src));
   if (meta.has("INTERPOLATION")) {
     const MetaValue& m = meta.at("INTERPOLATION");
     try {
@@ -148,12 +143,8 @@ OemFile parse_oem(std::string_view text, const std::string& source) {
   const KvnSource src{source};
   const std::vector<KvnLine> lines = internal::kvn_lines(text);
   size_t i = 0;
-  internal::KvnHeader header = internal::parse_kvn_header(lines, src, kOemKind, accepts_oem_version, i);
   OemFile oem;
-  oem.version = std::move(header.version);
-  oem.creation_date = std::move(header.creation_date);
-  oem.originator = std::move(header.originator);
-  oem.comments = std::move(header.comments);
+  internal::take_kvn_header(oem, internal::parse_kvn_header(lines, src, kOemKind, accepts_oem_version, i));
   while (i < lines.size()) {
     OemSegment seg = parse_metadata(lines, i, src);
     parse_data(lines, i, src, seg, i > 0 ? lines[i - 1].number : 0);

@@ -90,6 +90,15 @@ struct KvnHeader {
 /// first META_START. `accepts(version)` says which version values are supported.
 KvnHeader parse_kvn_header(const std::vector<KvnLine>& lines, const KvnSource& src, const KvnMessageKind& kind,
                            bool (*accepts)(const std::string& version), size_t& next);
+/// Moves a read header into a message (OemFile, AemFile: version, creation_date, originator,
+/// comments).
+template <class Message>
+void take_kvn_header(Message& message, KvnHeader&& header) {
+  message.version = std::move(header.version);
+  message.creation_date = std::move(header.creation_date);
+  message.originator = std::move(header.originator);
+  message.comments = std::move(header.comments);
+}
 /// The header lines, in the order parse_kvn_header() reads them.
 void write_kvn_header(std::ostream& os, const KvnMessageKind& kind, const KvnHeader& header);
 /// Writes a whole message to `file`; throws InputError naming it when that fails.
@@ -140,6 +149,16 @@ struct SegmentTimes {
 /// (optional) of `meta`, checked: STOP_TIME not before START_TIME, each usable time within
 /// START_TIME..STOP_TIME, and USEABLE_STOP_TIME not before USEABLE_START_TIME.
 SegmentTimes read_segment_times(const MetadataBlock& meta, const KvnSource& src);
+/// Copies `times` into a segment (OemSegment, AemSegment: time_system, start_time, stop_time,
+/// useable_start_time, useable_stop_time).
+template <class Segment>
+void assign_segment_times(Segment& seg, const SegmentTimes& times) {
+  seg.time_system = times.time_system;
+  seg.start_time = times.start;
+  seg.stop_time = times.stop;
+  seg.useable_start_time = times.useable_start;
+  seg.useable_stop_time = times.useable_stop;
+}
 
 /// Data epochs may sit this far outside START_TIME/STOP_TIME: writers round epochs to the
 /// microsecond or coarser, so an exact comparison would reject their own files.
