@@ -84,6 +84,20 @@ RTCScene build_raw_scene(const RaySet& rays, RawLayout layout) {
   return scene;
 }
 
+/// Lane i of the ray set as one Embree ray, unoccluded so far.
+RTCRay single_ray(const RaySet& rays, size_t i) {
+  RTCRay r{};
+  r.org_x = rays.org_x[i];
+  r.org_y = rays.org_y[i];
+  r.org_z = rays.org_z[i];
+  r.dir_x = rays.dir[0];
+  r.dir_y = rays.dir[1];
+  r.dir_z = rays.dir[2];
+  r.tfar = std::numeric_limits<float>::infinity();
+  r.mask = ~0u;
+  return r;
+}
+
 /// Everything the ray benchmarks of one scene share, built once (outside every timed loop) and kept
 /// while consecutive benchmarks use the same scene.
 struct RayFixture {
@@ -145,16 +159,7 @@ struct RayFixture {
     if (singles.empty()) {
       for (size_t i = 0; i < rays.valid.size(); ++i) {
         if (rays.valid[i] == 0) continue;
-        RTCRay r{};
-        r.org_x = rays.org_x[i];
-        r.org_y = rays.org_y[i];
-        r.org_z = rays.org_z[i];
-        r.dir_x = rays.dir[0];
-        r.dir_y = rays.dir[1];
-        r.dir_z = rays.dir[2];
-        r.tfar = std::numeric_limits<float>::infinity();
-        r.mask = ~0u;
-        singles.push_back(r);
+        singles.push_back(single_ray(rays, i));
       }
     }
     return singles;
@@ -307,15 +312,7 @@ std::vector<std::uint8_t> embree_reference(const RaySet& rays, const std::vector
   rtcInitIntersectContext(&context);
   std::vector<std::uint8_t> blocked;
   for (size_t i : lanes) {
-    RTCRay r{};
-    r.org_x = rays.org_x[i];
-    r.org_y = rays.org_y[i];
-    r.org_z = rays.org_z[i];
-    r.dir_x = rays.dir[0];
-    r.dir_y = rays.dir[1];
-    r.dir_z = rays.dir[2];
-    r.tfar = std::numeric_limits<float>::infinity();
-    r.mask = ~0u;
+    RTCRay r = single_ray(rays, i);
     rtcOccluded1(scene, &context, &r);
     blocked.push_back(r.tfar < 0.0f ? 1 : 0);
   }
