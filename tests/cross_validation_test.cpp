@@ -634,7 +634,7 @@ TEST(CrossValidation, FamilyCoversEveryKindPathAndSunClass) {
   EXPECT_GE(straddling, 20) << summary.str();
   EXPECT_GE(extra_k, 60) << summary.str();
   for (const char* name : {"normal", "oblique", "grazing", "behind"}) EXPECT_GE(sun_classes[name], 20) << name;
-  for (OccluderPath p : {OccluderPath::kConvex, OccluderPath::kSilhouetteUnion, OccluderPath::kFaceUnion}) {
+  for (OccluderPath p : {OccluderPath::convex, OccluderPath::silhouette_union, OccluderPath::face_union}) {
     EXPECT_GE(paths[p], 20) << p;
   }
   EXPECT_EQ(static_cast<int>(kinds.size()), kKindCount);

@@ -124,7 +124,7 @@ TEST(MeshImport, AnOpenMeshGoesThroughTheFaceUnionAndMatchesTheRayTracer) {
   const TriangleMesh open = load_mesh(kMeshes / "open_box.obj");
   ASSERT_FALSE(open.is_closed());
   ContourProjectionSolver projection(scene_with(open));
-  EXPECT_EQ(projection.occluder_path(0), OccluderPath::kFaceUnion);
+  EXPECT_EQ(projection.occluder_path(0), OccluderPath::face_union);
   const Illumination exact = projection.solve(oblique_sun());
   EmbreeShadowSolver raytrace(scene_with(open));
   const Illumination rays = raytrace.solve(oblique_sun());

@@ -172,7 +172,7 @@ TEST(ContourProjectionSolver, IsTheProjectionMethod) {
   const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));  // the two-argument overload
   ASSERT_EQ(out.panels.size(), 1u);
   EXPECT_EQ(out.panels[0].name, "panel");
-  EXPECT_EQ(solver.occluder_path(0), OccluderPath::kConvex);
+  EXPECT_EQ(solver.occluder_path(0), OccluderPath::convex);
 }
 
 TEST(ContourProjectionSolver, CubeFaceClippedByThePanelWithSunAlongTheNormal) {
@@ -241,7 +241,7 @@ TEST(ContourProjectionSolver, ObliqueSunThroughATiltedPlateCastsAParallelogram) 
   expect_shadow(out.panels[0], 0.9, cells);
 
   ContourProjectionSolver by_body(scene({TriangleMesh::from_triangles({a, b, c, d}, {{0, 1, 2}, {0, 2, 3}})}, {test_panel(8)}));
-  EXPECT_EQ(by_body.occluder_path(0), OccluderPath::kFaceUnion);
+  EXPECT_EQ(by_body.occluder_path(0), OccluderPath::face_union);
   expect_shadow(by_body.solve(sun).panels[0], 0.9, cells);
 }
 
@@ -297,12 +297,12 @@ TEST(ContourProjectionSolver, BodyStraddlingThePanelPlaneCastsOnlyItsSunSidePart
   const TriangleMesh notched = polycube(cubes, 0.5, Vec3(0.5, 0.5, -1));
   const BodyFrameState sun = sun_state(Vec3(std::sin(20 * kDegToRad), 0, std::cos(20 * kDegToRad)));
   const std::vector<std::pair<TriangleMesh, OccluderPath>> cases = {
-      {box, OccluderPath::kConvex},
-      {inside_out(box), OccluderPath::kConvex},
-      {scrambled(box), OccluderPath::kFaceUnion},
-      {notched, OccluderPath::kSilhouetteUnion},
-      {inside_out(notched), OccluderPath::kSilhouetteUnion},
-      {scrambled(notched), OccluderPath::kFaceUnion},
+      {box, OccluderPath::convex},
+      {inside_out(box), OccluderPath::convex},
+      {scrambled(box), OccluderPath::face_union},
+      {notched, OccluderPath::silhouette_union},
+      {inside_out(notched), OccluderPath::silhouette_union},
+      {scrambled(notched), OccluderPath::face_union},
   };
   for (const auto& [mesh, path] : cases) {
     ContourProjectionSolver solver(scene({mesh}));
@@ -334,7 +334,7 @@ TEST(ContourProjectionSolver, LShapedBodyCastsItsSweptOutline) {
     }
   }
   ContourProjectionSolver solver(scene({l}));
-  EXPECT_EQ(solver.occluder_path(0), OccluderPath::kSilhouetteUnion);
+  EXPECT_EQ(solver.occluder_path(0), OccluderPath::silhouette_union);
 }
 
 TEST(ContourProjectionSolver, UShapedBodyNotchOpensAndCloses) {
@@ -408,7 +408,7 @@ TEST(ContourProjectionSolver, DegenerateFacesAndRepeatedVerticesChangeNothing) {
   const TriangleMesh soup = TriangleMesh::from_triangles(v, f);
   EXPECT_EQ(soup.dropped_faces(), 2);
   ContourProjectionSolver solver(scene({soup}));
-  EXPECT_EQ(solver.occluder_path(0), OccluderPath::kConvex);
+  EXPECT_EQ(solver.occluder_path(0), OccluderPath::convex);
   const Illumination out = solver.solve(sun_state(Vec3(0.3, 0.2, 1)));
   EXPECT_NEAR(out.panels[0].shadow_area_m2, 0.154, kExact);
   EXPECT_NEAR(cell_sum_shadow(out.panels[0]), 0.154, kExact);
@@ -438,7 +438,7 @@ TEST(ContourProjectionSolver, LargeConvexMeshTakesTheConvexPathExactly) {
     f.push_back({k, n + k1, n + k});
   }
   ContourProjectionSolver solver(scene({TriangleMesh::from_triangles(v, f)}));
-  EXPECT_EQ(solver.occluder_path(0), OccluderPath::kConvex);
+  EXPECT_EQ(solver.occluder_path(0), OccluderPath::convex);
   const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
   EXPECT_NEAR(out.panels[0].shadow_area_m2, 0.5 * n * r * r * std::sin(2.0 * std::numbers::pi / n), kExact);
   EXPECT_NEAR(cell_sum_shadow(out.panels[0]), out.panels[0].shadow_area_m2, kExact);
@@ -492,8 +492,8 @@ TEST(ContourProjectionSolver, ConvexAndUnionPathsAgreeOnRandomScenes) {
     Vec3 sun(uni(rng), uni(rng), std::abs(uni(rng)) + 0.05);
     ContourProjectionSolver convex(scene({box}, {test_panel(7)}));
     ContourProjectionSolver faces(scene({scrambled(box)}, {test_panel(7)}));
-    ASSERT_EQ(convex.occluder_path(0), OccluderPath::kConvex);
-    ASSERT_EQ(faces.occluder_path(0), OccluderPath::kFaceUnion);
+    ASSERT_EQ(convex.occluder_path(0), OccluderPath::convex);
+    ASSERT_EQ(faces.occluder_path(0), OccluderPath::face_union);
     const Illumination a = convex.solve(sun_state(sun));
     const Illumination b = faces.solve(sun_state(sun));
     EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
@@ -541,9 +541,9 @@ TEST(ContourProjectionSolver, TracedConvexPathAgreesWithTheFaceUnion) {
     ContourProjectionSolver convex(scene({body}, {test_panel(9)}));
     ContourProjectionSolver inverted(scene({inside_out(body)}, {test_panel(9)}));
     ContourProjectionSolver faces(scene({scrambled(body)}, {test_panel(9)}));
-    ASSERT_EQ(convex.occluder_path(0), OccluderPath::kConvex);
-    ASSERT_EQ(inverted.occluder_path(0), OccluderPath::kConvex);
-    ASSERT_EQ(faces.occluder_path(0), OccluderPath::kFaceUnion);
+    ASSERT_EQ(convex.occluder_path(0), OccluderPath::convex);
+    ASSERT_EQ(inverted.occluder_path(0), OccluderPath::convex);
+    ASSERT_EQ(faces.occluder_path(0), OccluderPath::face_union);
     Vec3 sun(uni(rng), uni(rng), std::abs(uni(rng)) + 0.2);
     for (int step = 0; step < 6; ++step) {
       sun = (sun + 0.05 * Vec3(uni(rng), uni(rng), uni(rng))).normalized();
@@ -576,7 +576,7 @@ TEST(ContourProjectionSolver, SilhouetteAndFaceUnionsAgreeOnRandomScenes) {
     const Vec3 sun(0.7 * uni(rng), 0.7 * uni(rng), 1.0);
     ContourProjectionSolver loops(scene({body}, {test_panel(5)}));
     ContourProjectionSolver faces(scene({scrambled(body)}, {test_panel(5)}));
-    ASSERT_EQ(loops.occluder_path(0), OccluderPath::kSilhouetteUnion);
+    ASSERT_EQ(loops.occluder_path(0), OccluderPath::silhouette_union);
     const Illumination a = loops.solve(sun_state(sun));
     const Illumination b = faces.solve(sun_state(sun));
     EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);

@@ -53,8 +53,8 @@ TEST(SceneRenderer, UnitCubeLitAlongZSeenFromZIsAUniformSquare) {
   for (int y = 0; y < camera.height; ++y) {
     for (int x = 0; x < camera.width; ++x) {
       const PixelTag& tag = r.tags[static_cast<size_t>(y) * camera.width + x];
-      if (tag.kind != PixelTag::kBody) {
-        EXPECT_EQ(tag.kind, PixelTag::kBackground);
+      if (tag.kind != PixelTag::Kind::body) {
+        EXPECT_EQ(tag.kind, PixelTag::Kind::background);
         continue;
       }
       ++body;

@@ -85,7 +85,7 @@ std::vector<Vec2> projected_loop(const TriangleMesh& mesh, std::span<const int> 
 double lit_projected_area(const TriangleMesh& mesh, std::span<const FaceSide> sides, const Vec3& sun, int sign) {
   double a = 0.0;
   for (size_t f = 0; f < sides.size(); ++f) {
-    if (sides[f] == FaceSide::kLit) a += mesh.face_areas()[f] * sign * mesh.face_normals()[f].dot(sun);
+    if (sides[f] == FaceSide::lit) a += mesh.face_areas()[f] * sign * mesh.face_normals()[f].dot(sun);
   }
   return a;
 }
@@ -193,7 +193,7 @@ TEST(Silhouette, EdgeOnFacesDoNotBreakTheLoop) {
   EXPECT_EQ(loops.loop(0).size(), 4u);
   EXPECT_DOUBLE_EQ(ring_signed_area(projected_loop(cube, loops.loop(0), Vec3::UnitZ())), 1.0);
   int edge_on = 0;
-  for (FaceSide s : extractor.face_sides()) edge_on += s == FaceSide::kEdgeOn;
+  for (FaceSide s : extractor.face_sides()) edge_on += s == FaceSide::edge_on;
   EXPECT_EQ(edge_on, 8);
 }
 

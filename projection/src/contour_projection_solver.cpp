@@ -71,7 +71,7 @@ struct PanelFrame {
 };
 
 // Where a body part lies relative to one panel, from its bounding box first.
-enum class Extent { kBehind, kMisses, kFront, kStraddles };
+enum class Extent { behind, misses, front, straddles };
 
 // +1 when the stored normals of a closed, consistently wound mesh point outward (positive enclosed
 // volume by the divergence theorem, V = sum over faces of a.(b x c) / 6), -1 when inward. Taken about
@@ -90,7 +90,7 @@ int outward_sign(const TriangleMesh& mesh) {
 
 struct PartState {
   const TriangleMesh* mesh = nullptr;
-  OccluderPath path = OccluderPath::kFaceUnion;
+  OccluderPath path = OccluderPath::face_union;
   std::optional<SilhouetteExtractor> extractor;
   ContourLoops loops;
   std::vector<int> used_vertices;  // welded representatives referenced by faces
@@ -230,9 +230,9 @@ class ConvexCut {
 
 std::ostream& operator<<(std::ostream& os, OccluderPath path) {
   switch (path) {
-    case OccluderPath::kConvex: return os << "convex";
-    case OccluderPath::kSilhouetteUnion: return os << "silhouette-union";
-    case OccluderPath::kFaceUnion: return os << "face-union";
+    case OccluderPath::convex: return os << "convex";
+    case OccluderPath::silhouette_union: return os << "silhouette-union";
+    case OccluderPath::face_union: return os << "face-union";
   }
   return os << "?";
 }
@@ -286,8 +286,8 @@ ContourProjectionSolver::Impl::Impl(const Spacecraft& sc) : spacecraft(sc) {
     part.mesh = &mesh;
     const bool consistent = mesh.is_consistently_wound();
     const int sign = consistent ? outward_sign(mesh) : 1;
-    part.path = !consistent ? OccluderPath::kFaceUnion
-                            : (mesh.is_convex() ? OccluderPath::kConvex : OccluderPath::kSilhouetteUnion);
+    part.path = !consistent ? OccluderPath::face_union
+                            : (mesh.is_convex() ? OccluderPath::convex : OccluderPath::silhouette_union);
     part.extractor.emplace(mesh, sign);
     std::vector<char> seen(mesh.vertices().size(), 0);
     for (const auto& f : mesh.faces()) {
@@ -309,7 +309,7 @@ ContourProjectionSolver::Impl::Impl(const Spacecraft& sc) : spacecraft(sc) {
 }
 
 Extent ContourProjectionSolver::Impl::extent_of(const PartState& part, const PanelFrame& frame) {
-  if (part.mesh->empty()) return Extent::kBehind;
+  if (part.mesh->empty()) return Extent::behind;
   // The bounding box holds the part, so the box's heights bound the part's, and the box's shadow
   // (when all in front) holds the part's: a box corner test settles most parts in O(1).
   double h_min = std::numeric_limits<double>::infinity();
@@ -321,9 +321,9 @@ Extent ContourProjectionSolver::Impl::extent_of(const PartState& part, const Pan
     h_max = std::max(h_max, l.z());
     all_out &= outcode(frame.project(l), frame.window);
   }
-  if (h_max <= frame.eps) return Extent::kBehind;
-  if (h_min > frame.eps) return all_out != 0 ? Extent::kMisses : Extent::kFront;
-  return Extent::kStraddles;
+  if (h_max <= frame.eps) return Extent::behind;
+  if (h_min > frame.eps) return all_out != 0 ? Extent::misses : Extent::front;
+  return Extent::straddles;
 }
 
 void ContourProjectionSolver::Impl::compute_local(const PartState& part, const PanelFrame& frame) {
@@ -454,11 +454,11 @@ void ContourProjectionSolver::Impl::clip_to_sun_side(std::span<const Vec3> in, c
 
 void ContourProjectionSolver::Impl::add_convex_body(PartState& part, const PanelFrame& frame) {
   const Extent extent = extent_of(part, frame);
-  if (extent == Extent::kBehind || extent == Extent::kMisses) return;
+  if (extent == Extent::behind || extent == Extent::misses) return;
   const TriangleMesh& mesh = *part.mesh;
   points.clear();
   const ContourLoops* traced = traced_loop_of(part);
-  if (extent == Extent::kFront) {
+  if (extent == Extent::front) {
     // Steps 3 and 5: the silhouette loop of a convex body, projected, is the boundary of its shadow.
     const ContourLoops& loops = traced != nullptr ? *traced : loops_of(part);
     if (loops.closed && loops.loop_count() == 1) {
@@ -495,7 +495,7 @@ void ContourProjectionSolver::Impl::add_convex_body(PartState& part, const Panel
       const std::span<const FaceSide> sides = part.extractor->face_sides();
       const auto& faces = mesh.faces();
       for (size_t f = 0; f < faces.size(); ++f) {
-        if (sides[f] != FaceSide::kEdgeOn) continue;
+        if (sides[f] != FaceSide::edge_on) continue;
         for (int v : faces[f]) {
           if (local[v].z() > frame.eps) points.push_back(frame.project(local[v]));
         }
@@ -532,10 +532,10 @@ void ContourProjectionSolver::Impl::add_face(const TriangleMesh::Face& face, con
 
 void ContourProjectionSolver::Impl::add_union_body(PartState& part, const PanelFrame& frame) {
   const Extent extent = extent_of(part, frame);
-  if (extent == Extent::kBehind || extent == Extent::kMisses) return;
+  if (extent == Extent::behind || extent == Extent::misses) return;
   const TriangleMesh& mesh = *part.mesh;
   start_union(frame);
-  if (part.path == OccluderPath::kSilhouetteUnion && extent == Extent::kFront) {
+  if (part.path == OccluderPath::silhouette_union && extent == Extent::front) {
     // Closed and consistently wound: the projected loops wind once around every point for each lit
     // face above it (the loops are the lit surface's boundary, and each lit face projects
     // counter-clockwise), so the union's positive-winding rule gives the shadow from the silhouette
@@ -556,11 +556,11 @@ void ContourProjectionSolver::Impl::add_union_body(PartState& part, const PanelF
   // from a shadowed panel point leaves the body's Sun-side part through a lit face, which lies at
   // least as far on the Sun side as where the ray entered. Otherwise every face that is not edge-on
   // counts, lit or backlit: for an open or inconsistently wound mesh the sides mean nothing.
-  const bool lit_only = part.path == OccluderPath::kSilhouetteUnion;
+  const bool lit_only = part.path == OccluderPath::silhouette_union;
   const auto& faces = mesh.faces();
   for (size_t f = 0; f < faces.size(); ++f) {
     const FaceSide side = sides[f];
-    if (side == FaceSide::kEdgeOn || (lit_only && side != FaceSide::kLit)) continue;
+    if (side == FaceSide::edge_on || (lit_only && side != FaceSide::lit)) continue;
     add_face(faces[f], frame);
   }
 }
@@ -584,7 +584,7 @@ void ContourProjectionSolver::Impl::solve_panel(int k, const PanelFrame& frame, 
   convex_pieces.clear();
   union_active = false;
   for (PartState& part : parts) {
-    if (part.path == OccluderPath::kConvex) {
+    if (part.path == OccluderPath::convex) {
       add_convex_body(part, frame);
     } else {
       add_union_body(part, frame);

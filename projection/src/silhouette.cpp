@@ -9,9 +9,9 @@ namespace umbra {
 
 std::ostream& operator<<(std::ostream& os, FaceSide side) {
   switch (side) {
-    case FaceSide::kBacklit: return os << "backlit";
-    case FaceSide::kEdgeOn: return os << "edge-on";
-    case FaceSide::kLit: return os << "lit";
+    case FaceSide::backlit: return os << "backlit";
+    case FaceSide::edge_on: return os << "edge-on";
+    case FaceSide::lit: return os << "lit";
   }
   return os << "?";
 }
@@ -34,7 +34,7 @@ std::ostream& operator<<(std::ostream& os, const ContourLoops& loops) {
 SilhouetteExtractor::SilhouetteExtractor(const TriangleMesh& mesh, int outward_sign)
     : mesh_(&mesh), outward_sign_(outward_sign < 0 ? -1 : 1) {
   const size_t edges = mesh.edges().size();
-  sides_.resize(mesh.faces().size(), FaceSide::kEdgeOn);
+  sides_.resize(mesh.faces().size(), FaceSide::edge_on);
   directed_.reserve(edges);
   loop_half_edges_.reserve(edges);
   next_outgoing_.reserve(edges);
@@ -203,7 +203,7 @@ void SilhouetteExtractor::classify(const Vec3& sun_body) {
     // Step 3.2-3.3 with our sun vector pointing toward the Sun: a positive dot product with the
     // outward normal means the face sees the Sun.
     const double c = sign * normals[f].dot(sun_body);
-    sides_[f] = c > kEdgeOnCos ? FaceSide::kLit : (c < -kEdgeOnCos ? FaceSide::kBacklit : FaceSide::kEdgeOn);
+    sides_[f] = c > kEdgeOnCos ? FaceSide::lit : (c < -kEdgeOnCos ? FaceSide::backlit : FaceSide::edge_on);
   }
 }
 
@@ -231,11 +231,11 @@ void SilhouetteExtractor::extract(const Vec3& sun_body, ContourLoops& out) {
   // face is lit too; the adjacency gives that other face directly, so no edge list is sorted or
   // searched and the cost is three edge look-ups per lit face.
   for (size_t f = 0; f < faces.size(); ++f) {
-    if (sides_[f] != FaceSide::kLit) continue;
+    if (sides_[f] != FaceSide::lit) continue;
     for (int k = 0; k < 3; ++k) {
       const MeshEdge& e = edges[face_edges[f][k]];
       const int other = e.face0 == static_cast<int>(f) ? e.face1 : e.face0;
-      if (e.face_count == 2 && sides_[other] == FaceSide::kLit) continue;
+      if (e.face_count == 2 && sides_[other] == FaceSide::lit) continue;
       int a = welded[faces[f][k]];
       int b = welded[faces[f][(k + 1) % 3]];
       if (outward_sign_ < 0) std::swap(a, b);  // the outward winding is the reverse of the stored one

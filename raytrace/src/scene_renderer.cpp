@@ -331,13 +331,13 @@ Sample shade(const ShadeContext& c, const Vec3& origin, const Vec3& dir) {
   std::array<float, 3> base = kBodyColour;
   double light = 0;
   if (panel_index < 0) {
-    out.tag.kind = PixelTag::kBody;
+    out.tag.kind = PixelTag::Kind::body;
     light = direct();
   } else {
     const Panel& panel = (*c.panels)[static_cast<size_t>(panel_index)];
     out.tag.panel = static_cast<int16_t>(panel_index);
     const bool front = panel.normal().dot(dir) < 0;
-    out.tag.kind = front ? PixelTag::kPanelFront : PixelTag::kPanelBack;
+    out.tag.kind = front ? PixelTag::Kind::panel_front : PixelTag::Kind::panel_back;
     const Vec2 st = panel.coordinates(hit_c + c.centre);
     const PanelIllumination* result = nullptr;
     if (c.illumination != nullptr && static_cast<size_t>(panel_index) < c.illumination->panels.size()) {

@@ -269,7 +269,7 @@ std::vector<double> panel_pixel_lit_fraction(const Camera& camera, const std::ve
         const Vec2 st = panel.coordinates(origin + t * dir);
         if (st.x() < 0 || st.x() > panel.length_m || st.y() < 0 || st.y() > panel.width_m) continue;
         ++crossed[p];
-        if (tag.kind == PixelTag::kPanelFront && tag.panel == static_cast<int>(p)) ++seen[p];
+        if (tag.kind == PixelTag::Kind::panel_front && tag.panel == static_cast<int>(p)) ++seen[p];
       }
     }
   }

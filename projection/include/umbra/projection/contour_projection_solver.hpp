@@ -24,14 +24,14 @@ namespace umbra {
 enum class OccluderPath {
   /// Closed, consistently wound and convex: one silhouette loop, one convex polygon, the paper's
   /// convex intersection with the panel (steps 3, 5, 6); no polygon library, no allocation.
-  kConvex,
+  convex,
   /// Closed and consistently wound but not convex: the silhouette loops, projected, have a winding
   /// number that counts the lit faces above each point, so their union (Clipper) is the shadow.
-  kSilhouetteUnion,
+  silhouette_union,
   /// Open, non-manifold or inconsistently wound: every face that is not edge-on, projected and
   /// oriented counter-clockwise, into the union. A triangle blocks light from either side, so this
   /// needs no orientation and no closedness.
-  kFaceUnion,
+  face_union,
 };
 
 std::ostream& operator<<(std::ostream& os, OccluderPath path);

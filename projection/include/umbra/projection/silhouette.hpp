@@ -13,9 +13,9 @@ namespace umbra {
 
 /// How a face sees the Sun.
 enum class FaceSide : signed char {
-  kBacklit = -1,  ///< outward normal away from the Sun
-  kEdgeOn = 0,    ///< |cos| of the angle to the Sun below SilhouetteExtractor::kEdgeOnCos
-  kLit = 1,       ///< outward normal toward the Sun
+  backlit = -1,  ///< outward normal away from the Sun
+  edge_on = 0,   ///< |cos| of the angle to the Sun below SilhouetteExtractor::kEdgeOnCos
+  lit = 1,     ///< outward normal toward the Sun
 };
 
 std::ostream& operator<<(std::ostream& os, FaceSide side);

@@ -73,9 +73,9 @@ Camera view_camera(std::string_view view, const Spacecraft& spacecraft, const Bo
 
 /// What each pixel's centre ray saw first, for checks of the picture against the solvers.
 struct PixelTag {
-  enum Kind : uint8_t { kBackground = 0, kBody = 1, kPanelFront = 2, kPanelBack = 3 };
-  Kind kind = kBackground;
-  int16_t panel = -1;  ///< panel index for kPanelFront / kPanelBack
+  enum class Kind : uint8_t { background = 0, body = 1, panel_front = 2, panel_back = 3 };
+  Kind kind = Kind::background;
+  int16_t panel = -1;  ///< panel index for panel_front / panel_back
 };
 
 struct RenderOptions {
