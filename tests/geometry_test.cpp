@@ -1,8 +1,11 @@
 #include "umbra/model/geometry.hpp"
+#include "umbra/model/spacecraft.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 namespace umbra {
 namespace {
@@ -33,6 +36,38 @@ TEST(AngleBetween, AccurateNearZeroAndPi) {
   EXPECT_NEAR(angle_between(a, Vec3(1, tiny, 0)), tiny, 1e-20);
   EXPECT_NEAR(angle_between(a, Vec3(-1, tiny, 0)), std::numbers::pi - tiny, 1e-15);
   EXPECT_NEAR(angle_between(a, Vec3(0, 3, 0)), std::numbers::pi / 2, 1e-15);
+}
+
+TEST(Panel, FromCornerSetsEveryField) {
+  const Panel p = Panel::from_corner("wing", Vec3(0, 0.55, -0.5), Vec3::UnitY(), Vec3::UnitZ(), 2.0, 1.0, 8, 4);
+  EXPECT_EQ(p.name, "wing");
+  EXPECT_EQ(p.origin_m, Vec3(0, 0.55, -0.5));
+  EXPECT_EQ(p.u, Vec3::UnitY());
+  EXPECT_EQ(p.v, Vec3::UnitZ());
+  EXPECT_EQ(p.normal(), Vec3::UnitX());
+  EXPECT_EQ(p.length_m, 2.0);
+  EXPECT_EQ(p.width_m, 1.0);
+  EXPECT_EQ(p.cells_u, 8);
+  EXPECT_EQ(p.cells_v, 4);
+}
+
+TEST(Panel, FromCornerRefusesWhatIsNotAPanel) {
+  const Vec3 o = Vec3::Zero(), x = Vec3::UnitX(), y = Vec3::UnitY();
+  const double inf = std::numeric_limits<double>::infinity();
+  // A rotated frame is unit and orthogonal only to rounding, far inside the 1e-9 allowed.
+  const Mat3 r = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  EXPECT_NO_THROW(Panel::from_corner("p", o, r.col(0), r.col(1), 1, 1, 1, 1));
+  EXPECT_NO_THROW(Panel::from_corner("p", o, Vec3(1 + 5e-10, 0, 0), y, 1, 1, 1, 1));
+  EXPECT_THROW(Panel::from_corner("p", o, Vec3(1 + 2e-9, 0, 0), y, 1, 1, 1, 1), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", o, x, 2 * y, 1, 1, 1, 1), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", o, x, Vec3(0.6, 0.8, 0), 1, 1, 1, 1), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", o, x, x, 1, 1, 1, 1), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", o, x, y, 0, 1, 1, 1), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", o, x, y, 1, -1, 1, 1), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", o, x, y, inf, 1, 1, 1), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", o, x, y, 1, 1, 0, 1), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", o, x, y, 1, 1, 1, -3), std::invalid_argument);
+  EXPECT_THROW(Panel::from_corner("p", Vec3(std::nan(""), 0, 0), x, y, 1, 1, 1, 1), std::invalid_argument);
 }
 
 }  // namespace

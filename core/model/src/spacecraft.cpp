@@ -1,8 +1,40 @@
 #include "umbra/model/spacecraft.hpp"
 
+#include <cmath>
 #include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
 
 namespace umbra {
+
+Panel Panel::from_corner(std::string name, const Vec3& corner, const Vec3& u, const Vec3& v, double length_m,
+                         double width_m, int cells_u, int cells_v) {
+  constexpr double kTol = 1e-9;
+  const auto fail = [&](const char* what) {
+    std::ostringstream os;
+    os << "Panel::from_corner(" << name << "): " << what;
+    throw std::invalid_argument(os.str());
+  };
+  if (!corner.allFinite()) fail("the corner must be finite");
+  if (!(std::abs(u.norm() - 1.0) <= kTol)) fail("u must be a unit vector");
+  if (!(std::abs(v.norm() - 1.0) <= kTol)) fail("v must be a unit vector");
+  if (!(std::abs(u.dot(v)) <= kTol)) fail("u and v must be orthogonal");
+  if (!(length_m > 0 && std::isfinite(length_m)) || !(width_m > 0 && std::isfinite(width_m))) {
+    fail("length and width must be positive and finite");
+  }
+  if (cells_u < 1 || cells_v < 1) fail("there must be at least one cell along u and along v");
+  Panel p;
+  p.name = std::move(name);
+  p.origin_m = corner;
+  p.u = u;
+  p.v = v;
+  p.length_m = length_m;
+  p.width_m = width_m;
+  p.cells_u = cells_u;
+  p.cells_v = cells_v;
+  return p;
+}
 
 std::array<Vec3, 4> Panel::corners() const {
   return {point(0, 0), point(length_m, 0), point(length_m, width_m), point(0, width_m)};

@@ -25,6 +25,13 @@ struct Panel {
   int cells_u = 1;               ///< M: cells along u
   int cells_v = 1;               ///< N: cells along v
 
+  /// A panel with its corner (s, t) = (0, 0) at `corner`, checked: u and v unit and orthogonal
+  /// within 1e-9, sizes positive and finite, at least one cell each way. Throws
+  /// std::invalid_argument otherwise (it is for code and tests; the scenario reader reports bad
+  /// input itself, with the key path).
+  static Panel from_corner(std::string name, const Vec3& corner, const Vec3& u, const Vec3& v, double length_m,
+                           double width_m, int cells_u, int cells_v);
+
   Vec3 normal() const { return u.cross(v); }
   double area_m2() const { return length_m * width_m; }
   int cell_count() const { return cells_u * cells_v; }
