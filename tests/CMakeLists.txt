@@ -1,5 +1,7 @@
 # One test program per module, plus cross-validation suites. Each helper call is one line.
 umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
+# The shared fixtures of tests/support/ themselves.
+umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra::model)
 umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
 umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json)

@@ -2,15 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <random>
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
 
-Vec3 random_unit(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  return Vec3(g(rng), g(rng), g(rng)).normalized();
-}
+using test::Rng;
 
 // A wing along +y whose lit face starts facing +x (u = +y, v = +z, n = u x v = +x), hinged on y.
 Panel wing() {
@@ -43,15 +40,15 @@ TEST(Attitude, NadirIsLvlh) {
 }
 
 TEST(Attitude, SunPointingPutsTheAxisOnTheSun) {
-  std::mt19937 rng(7);
+  Rng rng(7);
   for (int k = 0; k < 100; ++k) {
     AttitudeLaw law;
     law.type = AttitudeLaw::Type::sun;
-    law.sun_axis_body = random_unit(rng);
-    law.secondary_axis_body = random_unit(rng);
-    const Vec3 sun = random_unit(rng);
-    const Vec3 r = 7e6 * random_unit(rng);
-    const Vec3 v = 7e3 * random_unit(rng);
+    law.sun_axis_body = rng.unit_vector();
+    law.secondary_axis_body = rng.unit_vector();
+    const Vec3 sun = rng.unit_vector();
+    const Vec3 r = 7e6 * rng.unit_vector();
+    const Vec3 v = 7e3 * rng.unit_vector();
     const Eigen::Quaterniond q = law.q_body_gcrf_at(Epoch(), r, v, sun);
     EXPECT_LT((q * sun - law.sun_axis_body).norm(), 1e-12) << "seed step " << k;
   }
@@ -65,11 +62,11 @@ TEST(Attitude, AlignTwoAxesIsARotation) {
 }
 
 TEST(Steering, SingleAxisNeverWorseThanAnyFixedAngle) {
-  std::mt19937 rng(11);
+  Rng rng(11);
   const Panel p = wing();
   const Steering s = single_axis();
   for (int k = 0; k < 500; ++k) {
-    const Vec3 sun = random_unit(rng);
+    const Vec3 sun = rng.unit_vector();
     const HingeAngles a = steer(p, s, sun, {});
     const double tracked = (steering_pose(s, a).linear() * p.normal()).dot(sun);
     for (int d = -180; d <= 180; d += 5) {
@@ -94,13 +91,13 @@ TEST(Steering, SingleAxisRespectsLimitsAndRate) {
 }
 
 TEST(Steering, TwoAxisPointsTheNormalAtTheSun) {
-  std::mt19937 rng(5);
+  Rng rng(5);
   const Panel p = wing();
   Steering s = single_axis();
   s.type = Steering::Type::two_axis;
   s.axis2_panel = Vec3::UnitZ();  // _|_ the hinge (y) and _|_ n0 (x)
   for (int k = 0; k < 500; ++k) {
-    const Vec3 sun = random_unit(rng);
+    const Vec3 sun = rng.unit_vector();
     const HingeAngles a = steer(p, s, sun, {});
     const Vec3 n = steering_pose(s, a).linear() * p.normal();
     EXPECT_LT(angle_between(n, sun), 1e-7) << "sun " << sun.transpose();

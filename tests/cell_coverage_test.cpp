@@ -10,7 +10,8 @@
 
 #include <cmath>
 #include <numbers>
-#include <random>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -106,13 +107,13 @@ TEST(CellCoverage, MatchesPerCellClippingOnRandomRegionsWithHoles) {
   const Box2 panel(Vec2(0, 0), Vec2(g.length, g.width));
   for (uint64_t seed = 0; seed < 200; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> x(-0.5, 2.5), y(-0.5, 1.5);
+    test::Rng rng(seed);
     // Union of random triangles: non-convex, several components, holes.
     PolygonUnion u;
     u.reset(panel);
     for (int k = 0; k < 8; ++k) {
-      std::vector<Vec2> tri = {{x(rng), y(rng)}, {x(rng), y(rng)}, {x(rng), y(rng)}};
+      std::vector<Vec2> tri(3);
+      for (Vec2& p : tri) p = rng.uniform_vec2(Vec2(-0.5, -0.5), Vec2(2.5, 1.5));
       if (ring_signed_area(tri) < 0) std::reverse(tri.begin(), tri.end());
       u.add(tri);
     }

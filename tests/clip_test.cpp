@@ -11,7 +11,8 @@
 
 #include <cmath>
 #include <numbers>
-#include <random>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -40,10 +41,19 @@ int winding_number(std::span<const Vec2> poly, const Vec2& p) {
   return w;
 }
 
-std::vector<Vec2> random_convex(std::mt19937_64& rng, double spread, const Vec2& centre) {
-  std::uniform_real_distribution<double> uni(-spread, spread);
-  std::vector<Vec2> pts(3 + rng() % 10);
-  for (Vec2& p : pts) p = centre + Vec2(uni(rng), uni(rng));
+using test::Rng;
+
+// min_count to max_count points, uniform in the box [lo, hi).
+std::vector<Vec2> random_points(Rng& rng, int min_count, int max_count, const Vec2& lo, const Vec2& hi) {
+  std::vector<Vec2> pts(static_cast<size_t>(rng.integer(min_count, max_count)));
+  for (Vec2& p : pts) p = rng.uniform_vec2(lo, hi);
+  return pts;
+}
+
+// The hull of 3 to 12 points within `spread` of the centre in x and y (fewer than 3 vertices if
+// they happen to be collinear).
+std::vector<Vec2> random_convex(Rng& rng, double spread, const Vec2& centre) {
+  std::vector<Vec2> pts = random_points(rng, 3, 12, centre - Vec2::Constant(spread), centre + Vec2::Constant(spread));
   std::vector<Vec2> hull;
   convex_hull(pts, hull);
   return hull;
@@ -165,11 +175,15 @@ TEST(ConvexHull, NearlyCollinearPointsGiveASegmentNotAZeroAreaTriangle) {
   EXPECT_EQ(hull[1], Vec2(3e-5, 1e-5));
   // Any hull of three or more vertices is strictly counter-clockwise, here over random nearly
   // collinear triples at many scales.
-  std::mt19937_64 rng(7);
-  std::uniform_int_distribution<int> grid(-30000, 30000);
+  Rng rng(7);
+  const auto grid = [&rng] { return rng.integer(-30000, 30000); };
   for (int i = 0; i < 20000; ++i) {
     const double unit = std::pow(10.0, i % 7 - 6);
-    const Vec2 a(grid(rng) * unit, grid(rng) * unit), d(grid(rng) % 7 * unit, grid(rng) % 7 * unit);
+    const double ax = grid() * unit;
+    const double ay = grid() * unit;
+    const double dx = grid() % 7 * unit;
+    const double dy = grid() % 7 * unit;
+    const Vec2 a(ax, ay), d(dx, dy);
     std::vector<Vec2> p = {a, a + d, a + 2.0 * d, a + 3.0 * d + Vec2(0, (i % 3 - 1) * unit * 1e-12)};
     convex_hull(p, hull);
     if (hull.size() >= 3) {
@@ -227,9 +241,9 @@ TEST(SectionSevenClipper, AgreesWithCohenSutherlandOnRectangles) {
   const std::vector<Vec2> rect = {{0.0, 0.0}, {2.0, 0.0}, {2.0, 1.0}, {0.0, 1.0}};
   for (uint64_t seed = 0; seed < 20000; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.5, 3.5);
-    const Vec2 a(uni(rng), uni(rng) - 1.0), b(uni(rng), uni(rng) - 1.0);
+    Rng rng(seed);
+    const Vec2 a = rng.uniform_vec2(Vec2(-1.5, -2.5), Vec2(3.5, 2.5));
+    const Vec2 b = rng.uniform_vec2(Vec2(-1.5, -2.5), Vec2(3.5, 2.5));
     Vec2 a1 = a, b1 = b, a2 = a, b2 = b;
     const bool cs = clip_segment_to_box(a1, b1, kWindow);
     const bool s7 = clip_segment_to_convex(a2, b2, rect);
@@ -251,10 +265,8 @@ TEST(SectionSevenClipper, AgreesWithCohenSutherlandOnRectangles) {
 TEST(ConvexHull, IsStrictlyConvexAndHoldsEveryPoint) {
   for (uint64_t seed = 0; seed < 500; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    std::vector<Vec2> pts(3 + rng() % 40);
-    for (Vec2& p : pts) p = Vec2(uni(rng), uni(rng));
+    Rng rng(seed);
+    std::vector<Vec2> pts = random_points(rng, 3, 42, Vec2(-1, -1), Vec2(1, 1));
     pts.push_back(pts[0]);  // a duplicate
     const std::vector<Vec2> original = pts;
     std::vector<Vec2> hull;
@@ -273,22 +285,23 @@ TEST(ConvexHull, IsStrictlyConvexAndHoldsEveryPoint) {
 TEST(ConvexHull, OrderedInputAndMergedPartsGiveTheSameHull) {
   // The O(n) paths (a convex polygon in order, two such polygons merged) must give the hull the
   // general sort gives, bit for bit, and fall back on anything else.
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  auto polygon = [&](int n, const Vec2& c, double r, bool clockwise) {
+  Rng rng(11);
+  // n points on an ellipse about a random centre, starting at a random one of them.
+  auto polygon = [&](int n, double r, bool clockwise) {
+    const Vec2 c = rng.uniform_vec2(-1, 1);
     std::vector<Vec2> p;
     for (int k = 0; k < n; ++k) {
-      const double a = 2 * std::numbers::pi * k / n + 0.3 * uni(rng) / n;
+      const double a = 2 * std::numbers::pi * k / n + 0.3 * rng.uniform(-1, 1) / n;
       p.push_back(c + r * Vec2(std::cos(a), 0.6 * std::sin(a)));
     }
     if (clockwise) std::reverse(p.begin(), p.end());
-    std::rotate(p.begin(), p.begin() + static_cast<int>((uni(rng) + 1.0) * n / 2.0) % n, p.end());
+    std::rotate(p.begin(), p.begin() + rng.integer(0, n - 1), p.end());
     return p;
   };
   for (int trial = 0; trial < 200; ++trial) {
     const int n = 3 + trial % 50;
-    std::vector<Vec2> a = polygon(n, Vec2(uni(rng), uni(rng)), 0.5 + std::abs(uni(rng)), trial % 2 == 0);
-    std::vector<Vec2> b = polygon(3 + trial % 7, Vec2(uni(rng), uni(rng)), 0.5, trial % 3 == 0);
+    std::vector<Vec2> a = polygon(n, 0.5 + std::abs(rng.uniform(-1, 1)), trial % 2 == 0);
+    std::vector<Vec2> b = polygon(3 + trial % 7, 0.5, trial % 3 == 0);
     if (trial % 5 == 0) std::swap(a[0], a[n / 2]);  // not in order: the sort must take over
     // The reference hull is built from input already sorted the plain way.
     const auto lex = [](const Vec2& p, const Vec2& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); };
@@ -324,15 +337,12 @@ TEST(SutherlandHodgman, KeepsTheWindingNumberInsideTheWindow) {
   // polygon winds exactly as the original does.
   for (uint64_t seed = 0; seed < 300; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 3.0);
-    std::vector<Vec2> poly(3 + rng() % 12);
-    for (Vec2& p : poly) p = Vec2(uni(rng), uni(rng) - 1.0);
+    Rng rng(seed);
+    const std::vector<Vec2> poly = random_points(rng, 3, 14, Vec2(-1, -2), Vec2(3, 2));
     std::vector<Vec2> out, scratch;
     clip_polygon_to_box(poly, kWindow, out, scratch);
-    std::uniform_real_distribution<double> sx(0.0, 2.0), sy(0.0, 1.0);
     for (int k = 0; k < 200; ++k) {
-      const Vec2 p(sx(rng), sy(rng));
+      const Vec2 p = rng.uniform_vec2(kWindow.min(), kWindow.max());
       EXPECT_EQ(winding_number(out, p), winding_number(poly, p));
     }
   }
@@ -350,11 +360,11 @@ TEST(SutherlandHodgman, AnalyticAreas) {
 TEST(ConvexIntersection, MatchesSutherlandHodgmanOnRandomPolygons) {
   for (uint64_t seed = 0; seed < 20000; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> c(-1.0, 3.0);
+    Rng rng(seed);
     // Every fourth polygon is huge, as a grazing Sun makes them.
     const double spread = seed % 4 == 0 ? 1e4 : 1.5;
-    const std::vector<Vec2> poly = random_convex(rng, spread, Vec2(c(rng), c(rng) - 1.0));
+    const Vec2 centre = rng.uniform_vec2(Vec2(-1, -2), Vec2(3, 2));
+    const std::vector<Vec2> poly = random_convex(rng, spread, centre);
     if (poly.size() < 3) continue;
     const double expected = sh_area(poly, kWindow);
     EXPECT_NEAR(convex_area(poly, kWindow), expected, 1e-12 * std::max(1.0, spread));

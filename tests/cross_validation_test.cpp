@@ -35,10 +35,11 @@
 #include <cstdlib>
 #include <map>
 #include <numbers>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -81,43 +82,9 @@ constexpr double kAreaExactRel = 1e-9;
 constexpr double kFloatReachUlps = 64.0;
 constexpr double kFloatUnitRoundoff = 0x1p-24;
 
-// ---------------------------------------------------------------------------------------------
-// Seeded randomness that is the same on every platform: std::mt19937_64's sequence is fixed by the
-// standard, the distributions are written out here (std::uniform_real_distribution's are not).
-
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : engine_(seed) {}
-  /// Uniform in [a, b).
-  double uniform(double a, double b) { return a + (b - a) * static_cast<double>(engine_() >> 11) * 0x1p-53; }
-  /// Uniform integer in [lo, hi].
-  int integer(int lo, int hi) { return lo + static_cast<int>(engine_() % static_cast<uint64_t>(hi - lo + 1)); }
-  /// Log-uniform integer in [lo, hi]: grids from coarse to fine equally often.
-  int log_integer(int lo, int hi) {
-    const double x = std::exp(uniform(std::log(lo - 0.5), std::log(hi + 0.5)));
-    return std::clamp(static_cast<int>(std::lround(x)), lo, hi);
-  }
-  bool chance(double p) { return uniform(0.0, 1.0) < p; }
-  /// Uniform rotation: a quaternion uniform in the unit 4-ball (rejection), normalised.
-  Mat3 rotation() {
-    for (;;) {
-      const Eigen::Vector4d q(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-      const double n = q.norm();
-      if (n > 0.1 && n < 1.0) return Eigen::Quaterniond(q.x(), q.y(), q.z(), q.w()).normalized().toRotationMatrix();
-    }
-  }
-  /// Rotation by an angle uniform in [0, max_angle] about a uniformly random axis.
-  Mat3 small_rotation(double max_angle) {
-    Vec3 axis;
-    do {
-      axis = Vec3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-    } while (axis.norm() < 0.1 || axis.norm() > 1.0);
-    return Eigen::AngleAxisd(uniform(0, max_angle), axis.normalized()).toRotationMatrix();
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+// Seeded randomness that is the same on every platform (tests/support/rng.hpp); a seed still names
+// the case it always has (as this file built them with GCC).
+using test::Rng;
 
 // ---------------------------------------------------------------------------------------------
 // Shapes, built around the origin in a local frame, then placed. Convex ones are wound outward by
@@ -155,7 +122,7 @@ Shape wound_outward(Shape s) {
 Shape tetrahedron(Rng& rng, double r) {
   for (;;) {
     Shape s;
-    for (int k = 0; k < 4; ++k) s.vertices.emplace_back(rng.uniform(-r, r), rng.uniform(-r, r), rng.uniform(-r, r));
+    for (int k = 0; k < 4; ++k) s.vertices.push_back(rng.uniform_vec3(-r, r));
     double longest = 0.0;
     for (int a = 0; a < 4; ++a) {
       for (int b = a + 1; b < 4; ++b) longest = std::max(longest, (s.vertices[a] - s.vertices[b]).norm());
@@ -235,11 +202,11 @@ Shape soup(Rng& rng, double r, int* n_out) {
   *n_out = n;
   Shape s;
   for (int k = 0; k < n; ++k) {
-    const Vec3 c(rng.uniform(-r, r), rng.uniform(-r, r), rng.uniform(-0.5 * r, 0.5 * r));
+    const Vec3 c = rng.uniform_vec3(Vec3(-r, -r, -0.5 * r), Vec3(r, r, 0.5 * r));
     const double size = rng.uniform(0.15, 0.6) * r;
     const int base = static_cast<int>(s.vertices.size());
     for (int v = 0; v < 3; ++v) {
-      s.vertices.push_back(c + size * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+      s.vertices.push_back(c + size * rng.uniform_vec3(-1, 1));
     }
     s.faces.push_back({base, base + 1, base + 2});
   }
@@ -297,7 +264,7 @@ Case make_case(uint64_t seed) {
 
   Frame frame;
   frame.r = rng.rotation();
-  frame.origin = Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+  frame.origin = rng.uniform_vec3(-2, 2);
   Panel panel;
   panel.name = "panel0";
   panel.origin_m = frame.origin;
@@ -344,13 +311,17 @@ Case make_case(uint64_t seed) {
     return rng.uniform(0.15, 1.0) * size;
   };
   auto target = [&]() {
-    return Vec3(rng.uniform(-0.2, 1.2) * panel.length_m, rng.uniform(-0.2, 1.2) * panel.width_m, 0.0);
+    const Vec2 st = rng.uniform_vec2(-0.2, 1.2);
+    return Vec3(st.x() * panel.length_m, st.y() * panel.width_m, 0.0);
   };
   auto place_at = [&](double h) {
     // Half of the grazing occluders rest on the panel (at most 0.01 panel sizes up, some crossing
     // its plane): their shadow starts at their foot, so its upsun end, a boundary across the Sun's
     // azimuth, lies on the panel. The others hover upsun and cast streaks along the azimuth.
-    if (grazing && rng.chance(0.5)) return Vec3(target() + Vec3(0, 0, rng.uniform(0.0, 0.01) * size));
+    if (grazing && rng.chance(0.5)) {
+      const double lift = rng.uniform(0.0, 0.01) * size;
+      return Vec3(target() + Vec3(0, 0, lift));
+    }
     const double reach = grazing ? std::min(h * tan_place, 2.0 * size) : h * tan_place;
     const double h_used = grazing ? reach / tan_place : h;
     return Vec3(target() + reach * upsun + Vec3(0, 0, h_used));
@@ -368,7 +339,7 @@ Case make_case(uint64_t seed) {
   };
   auto add_part = [&](const std::string& label, const Shape& s) { c.craft.parts.push_back({label, place(s)}); };
   auto random_box = [&]() {
-    return box_shape(Vec3(rng.uniform(0.1, 0.6), rng.uniform(0.1, 0.6), rng.uniform(0.1, 0.6)) * size);
+    return box_shape(rng.uniform_vec3(0.1, 0.6) * size);
   };
   const double r = rng.uniform(0.15, 0.4) * size;
 
@@ -443,16 +414,14 @@ Case make_case(uint64_t seed) {
       // lateral shift of the samples along the azimuth moves (see the grazing test below).
       c.kind = "slab across the azimuth";
       const Mat3 orient = Eigen::AngleAxisd(phi, Vec3::UnitZ()).toRotationMatrix() * rng.small_rotation(5 * kDegToRad);
-      const Shape slab = box_shape(Vec3(rng.uniform(0.1, 0.5), rng.uniform(1.5, 3.0), rng.uniform(0.02, 0.2)) * size);
+      const Shape slab = box_shape(rng.uniform_vec3(Vec3(0.1, 1.5, 0.02), Vec3(0.5, 3.0, 0.2)) * size);
       c.craft.parts.push_back({"slab", place(slab, &orient)});
       break;
     }
     default: {
       c.kind = "two boxes in one mesh";
-      Shape s = box_shape(Vec3(rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.4)) * size,
-                          Vec3(-0.3 * size, 0, 0));
-      s.append(box_shape(Vec3(rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.4)) * size,
-                         Vec3(0.3 * size, 0.1 * size, 0.05 * size)));
+      Shape s = box_shape(rng.uniform_vec3(0.1, 0.4) * size, Vec3(-0.3 * size, 0, 0));
+      s.append(box_shape(rng.uniform_vec3(0.1, 0.4) * size, Vec3(0.3 * size, 0.1 * size, 0.05 * size)));
       add_part("boxes", s);
       break;
     }
@@ -1009,7 +978,7 @@ TEST(CrossValidation, AnalyticCasesAreUnchangedByARigidMotionOfTheWholeScene) {
   for (uint64_t seed = 0; seed < 4; ++seed) {
     Rng rng(1000 + seed);
     const Mat3 r = rng.rotation();
-    const Vec3 t(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5));
+    const Vec3 t = rng.uniform_vec3(-5, 5);
     for (const Analytic& a : analytic_cases()) {
       // The Sun exactly in the plane is a set of measure zero: rounding in the rotation puts it on
       // either side, so that case does not survive a motion.

@@ -9,9 +9,10 @@
 #include <functional>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <sstream>
 #include <stdexcept>
+
+#include "support/rng.hpp"
 
 // Geometry used throughout: the Sun frozen at 1 au on +x (the Earth's orbital motion over one
 // eclipse, ~0.04 deg, would only blur the analytic values), spacecraft on circular orbits of radius
@@ -341,11 +342,11 @@ TEST(SunlitFraction, DegenerateInputsHaveDefinedValues) {
     EXPECT_EQ(sunlit_fraction(Vec3(-7e6, 0, 0), kSun, o), 0.0);
   }
   // Never NaN, always in [0, 1], for random geometry from just above the surface to beyond the Sun.
-  std::mt19937 rng(99);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), log_r(6.4, 11.5);
+  test::Rng rng(99);
   for (int i = 0; i < 100000; ++i) {
-    const Vec3 r = Vec3(unit(rng), unit(rng), unit(rng)).normalized() * std::pow(10.0, log_r(rng));
-    const Vec3 s = Vec3(unit(rng), unit(rng), unit(rng)).normalized() * kD;
+    const Vec3 r_direction = rng.unit_vector();
+    const Vec3 r = r_direction * std::pow(10.0, rng.uniform(6.4, 11.5));
+    const Vec3 s = rng.unit_vector() * kD;
     for (EarthShape shape : {EarthShape::sphere, EarthShape::wgs84}) {
       const double f = sunlit_fraction(r, s, {EclipseModel::conical, 100e3 * (i % 2), shape});
       ASSERT_TRUE(f >= 0.0 && f <= 1.0) << "seed 99, sample " << i << ": " << f;

@@ -9,7 +9,8 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <random>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -285,16 +286,14 @@ TEST(TriangleMesh, ReflexEdgesAreRejected) {
 }
 
 TEST(TriangleMesh, LocalConvexityAgreesWithTheBruteForceTest) {
-  std::mt19937 rng(20261212);
-  std::normal_distribution<double> gauss;
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  test::Rng rng(20261212);
   int convex = 0, dented = 0, cases = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int n = 6 + trial % 40;
     std::vector<Vec3> p;
-    for (int i = 0; i < n; ++i) p.push_back(Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized());
+    for (int i = 0; i < n; ++i) p.push_back(rng.unit_vector());
     // An anisotropic scale and an offset: the hull stays convex, the tolerances see other scales.
-    const Vec3 stretch(0.5 + 2 * uniform(rng), 0.5 + 2 * uniform(rng), 0.5 + 2 * uniform(rng));
+    const Vec3 stretch = rng.uniform_vec3(0.5, 2.5);
     for (Vec3& q : p) q = q.cwiseProduct(stretch) + Vec3(10, -3, 7);
     const std::vector<TriangleMesh::Face> faces = convex_hull_faces(p);
     const TriangleMesh hull = TriangleMesh::from_triangles(p, faces);
@@ -307,7 +306,7 @@ TEST(TriangleMesh, LocalConvexityAgreesWithTheBruteForceTest) {
     // ones make reflex edges; the two tests must agree either way.
     for (double amount : {-0.3, -0.05, 0.02, 0.3}) {
       std::vector<Vec3> q = p;
-      const int k = static_cast<int>(uniform(rng) * n) % n;
+      const int k = rng.integer(0, n - 1);
       q[k] = Vec3(10, -3, 7) + (q[k] - Vec3(10, -3, 7)) * (1.0 + amount);
       const TriangleMesh m = TriangleMesh::from_triangles(q, faces);
       if (m.dropped_faces() != 0) continue;

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <stdexcept>
 #include <vector>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -102,10 +103,15 @@ TEST(KeplerianElements, CircularOrbitPeriod) {
 }
 
 TEST(KeplerianElements, StateRoundTrip) {
-  std::mt19937 rng(1234);  // replay: seed 1234, sample index in the message
-  std::uniform_real_distribution<double> a(6.6e6, 4.3e7), e(1e-3, 0.9), inc(0.01, kPi - 0.01), angle(0.0, 2.0 * kPi);
+  test::Rng rng(1234);  // replay: seed 1234, sample index in the message
   for (int k = 0; k < 2000; ++k) {
-    const KeplerianElements el{a(rng), e(rng), inc(rng), angle(rng), angle(rng), angle(rng)};
+    KeplerianElements el;
+    el.a_m = rng.uniform(6.6e6, 4.3e7);
+    el.e = rng.uniform(1e-3, 0.9);
+    el.i_rad = rng.uniform(0.01, kPi - 0.01);
+    el.raan_rad = rng.uniform(0.0, 2.0 * kPi);
+    el.argp_rad = rng.uniform(0.0, 2.0 * kPi);
+    el.ta_rad = rng.uniform(0.0, 2.0 * kPi);
     const KeplerianElements back = state_to_elements(elements_to_state(el));
     EXPECT_NEAR(back.a_m, el.a_m, 1e-10 * el.a_m) << "sample " << k;
     EXPECT_NEAR(back.e, el.e, 1e-11) << "sample " << k;

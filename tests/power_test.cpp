@@ -8,7 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <random>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -77,17 +78,17 @@ TEST(CellFit, RejectsImpossibleFigures) {
 
 // The solver converges everywhere: random cells, currents far into reverse and forward bias.
 TEST(SingleDiode, ConvergesOnARandomisedSweep) {
-  std::mt19937_64 rng(20261212);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  test::Rng rng(20261212);
+  const auto u = [&rng] { return rng.uniform(0.0, 1.0); };
   for (int trial = 0; trial < 20000; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial) + " (seed 20261212)");
     SingleDiodeCell c;
-    c.a_v = 0.02 + 0.3 * u(rng);
-    c.i0_a = std::pow(10.0, -22 + 14 * u(rng));
-    c.rs_ohm = u(rng) < 0.1 ? 0.0 : std::pow(10.0, -4 + 4 * u(rng));
-    c.rsh_ohm = std::pow(10.0, 1 + 6 * u(rng));
-    const double iph = u(rng) < 0.1 ? 0.0 : 2.0 * u(rng);
-    const double i = (u(rng) * 4 - 2) * (iph + 0.1);
+    c.a_v = 0.02 + 0.3 * u();
+    c.i0_a = std::pow(10.0, -22 + 14 * u());
+    c.rs_ohm = u() < 0.1 ? 0.0 : std::pow(10.0, -4 + 4 * u());
+    c.rsh_ohm = std::pow(10.0, 1 + 6 * u());
+    const double iph = u() < 0.1 ? 0.0 : 2.0 * u();
+    const double i = (u() * 4 - 2) * (iph + 0.1);
     const double v = c.voltage(i, iph);
     ASSERT_TRUE(std::isfinite(v));
     // Residual of the implicit equation, relative to the currents involved.
@@ -213,13 +214,13 @@ TEST(PanelPower, GlobalSearchFindsTheGlobalMaximumOfAMultiPeakCurve) {
 TEST(PanelPower, GlobalSearchMatchesBruteForceOnRandomShadows) {
   const Panel panel = datasheet_panel(12, 3);  // 3 strings of 12, bypass per 2 cells
   PanelElectrical e = rows(panel, 12, 2);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  test::Rng rng(7);
+  const auto u = [&rng] { return rng.uniform(0.0, 1.0); };
   for (int trial = 0; trial < 4; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial) + " (seed 7)");
     e.blocking = trial % 2 == 1;
     std::vector<double> f(36);
-    for (double& x : f) x = u(rng) < 0.7 ? 1.0 : (u(rng) < 0.5 ? 0.0 : u(rng));
+    for (double& x : f) x = u() < 0.7 ? 1.0 : (u() < 0.5 ? 0.0 : u());
     const PanelPower p = PanelPowerModel(e, panel).evaluate(f, kG);
     const double brute = brute_force_max(e, panel, f, 12 * 2.75);
     EXPECT_GE(p.power_w, brute * (1 - 1e-9)) << p;

@@ -16,10 +16,10 @@
 #include <map>
 #include <new>
 #include <numbers>
-#include <random>
 #include <tuple>
 
 #include "support/allocation_counter.hpp"
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -29,6 +29,8 @@ constexpr double kPanelArea = 4.0;
 // few dozen rounded operations on unit-size numbers (~1e-15) on the convex path and a 2^-41 grid on
 // the union path (~1e-11 here), so 1e-9 has margin and still catches any real geometric error.
 constexpr double kExact = 1e-9 * kPanelArea;
+
+using test::Rng;
 
 Panel test_panel(int cells = 4) {
   Panel p;
@@ -478,18 +480,25 @@ TEST(ContourProjectionSolver, PanelPosesMoveTheReceiverAndTheOccluders) {
   EXPECT_EQ(c.panels[0].shadow_area_m2, d.panels[0].shadow_area_m2);
 }
 
+// A rigid motion for a random scene: any orientation, equally likely, then a translation uniform in
+// the box [lo, hi).
+Eigen::Isometry3d random_pose(Rng& rng, const Vec3& lo, const Vec3& hi) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = rng.rotation();
+  pose.translation() = rng.uniform_vec3(lo, hi);
+  return pose;
+}
+
 TEST(ContourProjectionSolver, ConvexAndUnionPathsAgreeOnRandomScenes) {
   // The same rotated box through the paper's convex intersection and through the Clipper union of
   // its (scrambled) faces; Sun directions and positions random, bodies often crossing the plane.
   for (uint64_t seed = 0; seed < 300; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const Mat3 r = Eigen::AngleAxisd(3.0 * uni(rng), Vec3(uni(rng), uni(rng), uni(rng)).normalized()).toRotationMatrix();
-    const Vec3 size(0.2 + std::abs(uni(rng)), 0.2 + std::abs(uni(rng)), 0.2 + std::abs(uni(rng)));
-    const Vec3 centre(1.0 + uni(rng), 1.0 + uni(rng), 0.6 * uni(rng) + 0.3);
-    const TriangleMesh box = TriangleMesh::box(size, centre, r);
-    Vec3 sun(uni(rng), uni(rng), std::abs(uni(rng)) + 0.05);
+    Rng rng(seed);
+    const Eigen::Isometry3d pose = random_pose(rng, Vec3(0.0, 0.0, -0.3), Vec3(2.0, 2.0, 0.9));
+    const Vec3 size = rng.uniform_vec3(0.2, 1.2);
+    const TriangleMesh box = TriangleMesh::box(size, pose.translation(), pose.linear());
+    const Vec3 sun = rng.uniform_vec3(Vec3(-1, -1, 0.05), Vec3(1, 1, 1.05));
     ContourProjectionSolver convex(scene({box}, {test_panel(7)}));
     ContourProjectionSolver faces(scene({scrambled(box)}, {test_panel(7)}));
     ASSERT_EQ(convex.occluder_path(0), OccluderPath::kConvex);
@@ -530,13 +539,11 @@ TEST(ContourProjectionSolver, TracedConvexPathAgreesWithTheFaceUnion) {
   }
   for (uint64_t seed = 0; seed < 40; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const Mat3 r = Eigen::AngleAxisd(3.0 * uni(rng), Vec3(uni(rng), uni(rng), uni(rng)).normalized()).toRotationMatrix();
-    const Vec3 radii(0.2 + 0.4 * std::abs(uni(rng)), 0.2 + 0.4 * std::abs(uni(rng)), 0.2 + 0.4 * std::abs(uni(rng)));
-    const Vec3 centre(1.0 + 0.8 * uni(rng), 0.5 + 0.4 * uni(rng), 0.4 * uni(rng) + 0.2);
+    Rng rng(seed);
+    const Eigen::Isometry3d pose = random_pose(rng, Vec3(0.2, 0.1, -0.2), Vec3(1.8, 0.9, 0.6));
+    const Vec3 radii = rng.uniform_vec3(0.2, 0.6);
     std::vector<Vec3> w = v;
-    for (Vec3& p : w) p = centre + r * p.cwiseProduct(radii);
+    for (Vec3& p : w) p = pose * p.cwiseProduct(radii);
     const TriangleMesh body = TriangleMesh::from_triangles(w, f);
     ContourProjectionSolver convex(scene({body}, {test_panel(9)}));
     ContourProjectionSolver inverted(scene({inside_out(body)}, {test_panel(9)}));
@@ -544,9 +551,9 @@ TEST(ContourProjectionSolver, TracedConvexPathAgreesWithTheFaceUnion) {
     ASSERT_EQ(convex.occluder_path(0), OccluderPath::kConvex);
     ASSERT_EQ(inverted.occluder_path(0), OccluderPath::kConvex);
     ASSERT_EQ(faces.occluder_path(0), OccluderPath::kFaceUnion);
-    Vec3 sun(uni(rng), uni(rng), std::abs(uni(rng)) + 0.2);
+    Vec3 sun = rng.uniform_vec3(Vec3(-1, -1, 0.2), Vec3(1, 1, 1.2));
     for (int step = 0; step < 6; ++step) {
-      sun = (sun + 0.05 * Vec3(uni(rng), uni(rng), uni(rng))).normalized();
+      sun = (sun + 0.05 * rng.uniform_vec3(-1, 1)).normalized();
       if (sun.z() < 0.05) sun.z() = 0.05;
       const Illumination a = convex.solve(sun_state(sun));
       const Illumination b = faces.solve(sun_state(sun));
@@ -566,14 +573,13 @@ TEST(ContourProjectionSolver, SilhouetteAndFaceUnionsAgreeOnRandomScenes) {
   const TriangleMesh u = polycube(kU, 0.4, Vec3(-0.6, -0.6, -0.2));
   for (uint64_t seed = 0; seed < 200; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const Mat3 r = Eigen::AngleAxisd(3.0 * uni(rng), Vec3(uni(rng), uni(rng), uni(rng)).normalized()).toRotationMatrix();
-    const Vec3 shift(1.0 + 0.5 * uni(rng), 1.0 + 0.5 * uni(rng), 0.5 + 0.5 * uni(rng));
+    Rng rng(seed);
+    const Eigen::Isometry3d pose = random_pose(rng, Vec3(0.5, 0.5, 0.0), Vec3(1.5, 1.5, 1.0));
     std::vector<Vec3> v = u.vertices();
-    for (Vec3& p : v) p = r * p + shift;
+    for (Vec3& p : v) p = pose * p;
     const TriangleMesh body = TriangleMesh::from_triangles(v, u.faces());
-    const Vec3 sun(0.7 * uni(rng), 0.7 * uni(rng), 1.0);
+    const Vec2 tilt = rng.uniform_vec2(-0.7, 0.7);
+    const Vec3 sun(tilt.x(), tilt.y(), 1.0);
     ContourProjectionSolver loops(scene({body}, {test_panel(5)}));
     ContourProjectionSolver faces(scene({scrambled(body)}, {test_panel(5)}));
     ASSERT_EQ(loops.occluder_path(0), OccluderPath::kSilhouetteUnion);

@@ -16,8 +16,9 @@
 
 #include <cmath>
 #include <queue>
-#include <random>
 #include <sstream>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -41,6 +42,8 @@ BodyFrameState sun_toward(const Vec3& sun) {
   state.sun_body = sun.normalized();
   return state;
 }
+
+using test::Rng;
 
 RaytraceOptions adaptive_options(int k, int spacing) {
   RaytraceOptions options;
@@ -90,14 +93,6 @@ std::vector<char> guaranteed_cells(const std::vector<double>& full, int m, int n
   return guaranteed;
 }
 
-/// A random rotation (uniform axis, uniform angle).
-Mat3 random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  std::uniform_real_distribution<double> angle(0, 2 * std::numbers::pi);
-  const Vec3 axis = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-  return Eigen::AngleAxisd(angle(rng), axis).toRotationMatrix();
-}
-
 /// One generated case: a panel in z = 0 (random size and grid), one to three random boxes above
 /// it, sometimes an open triangle and a second panel as occluders, and a random Sun in front.
 /// `fine`: grids of 8 to 12.5 mm cells, so that the lattice pitch (at most 8 cells, 10 cm) is well
@@ -112,43 +107,45 @@ struct Case {
 };
 
 Case generate(unsigned seed, bool fine = false) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> unit(0, 1);
-  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  Rng rng(seed);
   Case c;
-  const double length = uniform(1.0, 3.0);
-  const double width = uniform(0.5, 2.0);
-  const double pitch = uniform(0.008, 0.0125);
-  const int m = fine ? static_cast<int>(std::ceil(length / pitch)) : 16 + static_cast<int>(rng() % 140);
-  const int n = fine ? static_cast<int>(std::ceil(width / pitch)) : 16 + static_cast<int>(rng() % 140);
+  const double length = rng.uniform(1.0, 3.0);
+  const double width = rng.uniform(0.5, 2.0);
+  const double pitch = rng.uniform(0.008, 0.0125);
+  const int m = fine ? static_cast<int>(std::ceil(length / pitch)) : rng.integer(16, 155);
+  const int n = fine ? static_cast<int>(std::ceil(width / pitch)) : rng.integer(16, 155);
   c.craft.panels.push_back(make_panel("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), length, width, m, n));
-  const int boxes = 1 + static_cast<int>(rng() % 3);
+  const int boxes = rng.integer(1, 3);
   for (int b = 0; b < boxes; ++b) {
-    const Vec3 size(uniform(0.2, 0.8), uniform(0.2, 0.8), uniform(0.2, 0.8));
-    const Vec3 centre(uniform(-0.3, length + 0.3), uniform(-0.3, width + 0.3), uniform(0.6, 1.5));
-    c.craft.parts.push_back({"box", TriangleMesh::box(size, centre, random_rotation(rng))});
+    const Vec3 size = rng.uniform_vec3(0.2, 0.8);
+    const Vec3 centre = rng.uniform_vec3(Vec3(-0.3, -0.3, 0.6), Vec3(length + 0.3, width + 0.3, 1.5));
+    c.craft.parts.push_back({"box", TriangleMesh::box(size, centre, rng.rotation())});
   }
-  if (rng() % 3 == 0) {
-    const Vec3 a(uniform(0, length), uniform(0, width), uniform(0.3, 1.0));
-    const Vec3 b = a + Vec3(uniform(0.3, 0.8), uniform(-0.2, 0.2), uniform(-0.1, 0.1));
-    const Vec3 d = a + Vec3(uniform(-0.2, 0.2), uniform(0.3, 0.8), uniform(-0.1, 0.1));
+  if (rng.integer(0, 2) == 0) {
+    const Vec3 a = rng.uniform_vec3(Vec3(0, 0, 0.3), Vec3(length, width, 1.0));
+    const Vec3 b = a + rng.uniform_vec3(Vec3(0.3, -0.2, -0.1), Vec3(0.8, 0.2, 0.1));
+    const Vec3 d = a + rng.uniform_vec3(Vec3(-0.2, 0.3, -0.1), Vec3(0.2, 0.8, 0.1));
     c.craft.parts.push_back({"triangle", TriangleMesh::from_triangles({a, b, d}, {{0, 1, 2}})});
   }
-  if (rng() % 3 == 0) {
+  if (rng.integer(0, 2) == 0) {
     // A second panel, tilted, partly over the first: panel-on-panel shadowing.
-    const Mat3 r = Eigen::AngleAxisd(uniform(-0.5, 0.5), Vec3::UnitY()).toRotationMatrix();
-    c.craft.panels.push_back(make_panel("q", Vec3(uniform(0, length / 2), uniform(0, width / 2), uniform(0.2, 0.6)),
-                                        r * Vec3::UnitX(), Vec3::UnitY(), uniform(0.4, 1.0), uniform(0.3, 0.8),
-                                        8 + static_cast<int>(rng() % 40), 8 + static_cast<int>(rng() % 40)));
+    const Mat3 r = Eigen::AngleAxisd(rng.uniform(-0.5, 0.5), Vec3::UnitY()).toRotationMatrix();
+    const Vec3 corner = rng.uniform_vec3(Vec3(0, 0, 0.2), Vec3(length / 2, width / 2, 0.6));
+    const double q_length = rng.uniform(0.4, 1.0);
+    const double q_width = rng.uniform(0.3, 0.8);
+    const int q_m = rng.integer(8, 47);
+    const int q_n = rng.integer(8, 47);
+    c.craft.panels.push_back(
+        make_panel("q", corner, r * Vec3::UnitX(), Vec3::UnitY(), q_length, q_width, q_m, q_n));
   }
   // Sun in front of the panel, at least 12 degrees above its plane.
-  const double elevation = uniform(0.2, 1.0);
-  const double azimuth = uniform(0, 2 * std::numbers::pi);
+  const double elevation = rng.uniform(0.2, 1.0);
+  const double azimuth = rng.uniform(0, 2 * std::numbers::pi);
   const double horizontal = std::sqrt(1 - elevation * elevation);
   c.sun = Vec3(horizontal * std::cos(azimuth), horizontal * std::sin(azimuth), elevation);
-  c.k = rng() % 4 == 0 ? 2 : 1;
+  c.k = rng.integer(0, 3) == 0 ? 2 : 1;
   const int spacings[] = {4, 8, 8, 16};
-  c.spacing = spacings[rng() % (fine ? 3 : 4)];
+  c.spacing = spacings[rng.integer(0, fine ? 2 : 3)];
   std::ostringstream os;
   os << "seed " << seed << ": " << m << " x " << n << " cells, " << c.craft.parts.size() << " parts, "
      << c.craft.panels.size() << " panels, k " << c.k << ", spacing " << c.spacing << ", sun "

@@ -10,8 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <set>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -125,9 +126,8 @@ std::vector<Vec3> sun_directions() {
   // Axis and face-plane directions make faces exactly edge-on; the rest are random.
   std::vector<Vec3> d = {Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ(),
                          Vec3(1, 1, 0).normalized(), Vec3(1, 1, 1).normalized(), Vec3(1, 0, -1).normalized()};
-  std::mt19937_64 rng(42);
-  std::normal_distribution<double> g;
-  for (int k = 0; k < 300; ++k) d.push_back(Vec3(g(rng), g(rng), g(rng)).normalized());
+  test::Rng rng(42);
+  for (int k = 0; k < 300; ++k) d.push_back(rng.unit_vector());
   return d;
 }
 
@@ -253,8 +253,7 @@ TEST(Silhouette, TracedConvexLoopIsTheExtractedLoop) {
   const TriangleMesh inverted = TriangleMesh::from_triangles(body.vertices(), inward);
   ASSERT_TRUE(body.is_convex());
   ASSERT_TRUE(inverted.is_convex());
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> gauss;
+  test::Rng rng(7);
   for (const auto& [mesh, sign] : {std::pair{&body, 1}, std::pair{&inverted, -1}}) {
     SilhouetteExtractor traced(*mesh, sign);
     SilhouetteExtractor full(*mesh, sign);
@@ -262,7 +261,7 @@ TEST(Silhouette, TracedConvexLoopIsTheExtractedLoop) {
     int successes = 0;
     Vec3 sun(0.3, -0.4, 0.8);
     for (int step = 0; step < 400; ++step) {
-      sun = step % 50 == 0 ? Vec3(gauss(rng), gauss(rng), gauss(rng)) : Vec3(sun + 0.02 * Vec3(gauss(rng), gauss(rng), gauss(rng)));
+      sun = step % 50 == 0 ? rng.normal_vec3() : Vec3(sun + 0.02 * rng.normal_vec3());
       sun.normalize();
       full.extract(sun, b);
       ASSERT_EQ(b.loop_count(), 1);

@@ -5,11 +5,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "support/rng.hpp"
 
 // Truth values for UTC: the leap-second history of IERS Bulletin C (also USNO's tai-utc.dat):
 // TAI - UTC = 10 s on 1972-01-01, 32 s from 1999-01-01, 33 s from 2006-01-01, 34 s from 2009-01-01,
@@ -187,15 +188,29 @@ TEST(Epoch, FutureDatesBeyondTheLeapSecondTableAreAccepted) {
   EXPECT_EQ(utc("2031-01-01T00:00:00Z") - utc("2030-12-31T00:00:00Z"), 86400.0);
 }
 
+// A calendar date and time of day to the minute, in [first_year, last_year], drawn field by field
+// (one draw per statement: the order in which a call's arguments are evaluated is the compiler's).
+// Days stop at 28, so that every month has them.
+struct CalendarMinute {
+  int y, mo, d, h, mi;
+};
+CalendarMinute random_calendar_minute(test::Rng& rng, int first_year, int last_year) {
+  CalendarMinute c{};
+  c.y = rng.integer(first_year, last_year);
+  c.mo = rng.integer(1, 12);
+  c.d = rng.integer(1, 28);
+  c.h = rng.integer(0, 23);
+  c.mi = rng.integer(0, 59);
+  return c;
+}
+
 TEST(Epoch, MatchesErfaUtcToTai) {
   // Epoch builds TAI by exact integer arithmetic from 1972 on and by ERFA before; both must agree
   // with eraDtf2d + eraUtctai to the resolution of a JD day fraction in a double (1e-10 s scale).
-  std::mt19937 rng(20260320);  // fixed seed: replayable
-  std::uniform_int_distribution<int> year(1960, 2035), month(1, 12), day(1, 28), hour(0, 23), minute(0, 59);
-  std::uniform_real_distribution<double> second(0.0, 59.999);
+  test::Rng rng(20260320);  // fixed seed: replayable
   for (int k = 0; k < 2000; ++k) {
-    const int y = year(rng), mo = month(rng), d = day(rng), h = hour(rng), mi = minute(rng);
-    const double s = second(rng);
+    const auto [y, mo, d, h, mi] = random_calendar_minute(rng, 1960, 2035);
+    const double s = rng.uniform(0.0, 59.999);
     double u1 = 0, u2 = 0, a1 = 0, a2 = 0;
     ASSERT_GE(eraDtf2d("UTC", y, mo, d, h, mi, s, &u1, &u2), 0);
     ASSERT_GE(eraUtctai(u1, u2, &a1, &a2), 0);
@@ -207,11 +222,10 @@ TEST(Epoch, MatchesErfaUtcToTai) {
 
 TEST(Epoch, FormattingMatchesErfaD2dtf) {
   // iso8601_utc's exact path against ERFA's own formatter on its quasi-JD, for random instants.
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> offset_s(-8.0e8, 1.0e9);  // 1974 .. 2031 around 2000
+  test::Rng rng(42);
   const Epoch base = utc("2000-01-01T00:00:00Z");
   for (int k = 0; k < 2000; ++k) {
-    const Epoch t = base + offset_s(rng);
+    const Epoch t = base + rng.uniform(-8.0e8, 1.0e9);  // 1974 .. 2031 around 2000
     const JulianDate u = t.utc();
     int y = 0, mo = 0, d = 0, hmsf[4] = {0, 0, 0, 0};
     ASSERT_GE(eraD2dtf("UTC", 3, u.jd1, u.jd2, &y, &mo, &d, hmsf), 0);
@@ -223,13 +237,13 @@ TEST(Epoch, FormattingMatchesErfaD2dtf) {
 }
 
 TEST(Epoch, IsoTextRoundTrips) {
-  std::mt19937 rng(7);
-  std::uniform_int_distribution<int> year(1900, 2200), month(1, 12), day(1, 28), hour(0, 23), minute(0, 59),
-      second(0, 59), millis(0, 999);
+  test::Rng rng(7);
   for (int k = 0; k < 1000; ++k) {
+    const CalendarMinute c = random_calendar_minute(rng, 1900, 2200);
+    const int s = rng.integer(0, 59);
+    const int ms = rng.integer(0, 999);
     char text[64];
-    std::snprintf(text, sizeof text, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", year(rng), month(rng), day(rng),
-                  hour(rng), minute(rng), second(rng), millis(rng));
+    std::snprintf(text, sizeof text, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", c.y, c.mo, c.d, c.h, c.mi, s, ms);
     EXPECT_EQ(utc(text).iso8601_utc(3), text) << "seed 7, sample " << k;
   }
 }
