@@ -16,16 +16,7 @@ constexpr int kTileSide = 4;
 constexpr int kPacketSize = 16;
 
 Panel bench_panel(int cells) {
-  Panel p;
-  p.name = "wing";
-  p.origin_m = Vec3(0.0, 0.55, -0.5);
-  p.u = Vec3::UnitY();
-  p.v = Vec3::UnitZ();
-  p.length_m = 2.0;
-  p.width_m = 1.0;
-  p.cells_u = cells;
-  p.cells_v = cells;
-  return p;
+  return Panel::from_corner("wing", Vec3(0.0, 0.55, -0.5), Vec3::UnitY(), Vec3::UnitZ(), 2.0, 1.0, cells, cells);
 }
 
 /// Slices of a UV sphere with about `triangles` triangles: 2 s (s/2 - 1) = s^2 - 2 s.

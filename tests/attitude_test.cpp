@@ -10,16 +10,7 @@ namespace {
 using test::Rng;
 
 // A wing along +y whose lit face starts facing +x (u = +y, v = +z, n = u x v = +x), hinged on y.
-Panel wing() {
-  Panel p;
-  p.name = "wing";
-  p.origin_m = Vec3(0, 0.5, -0.5);
-  p.u = Vec3::UnitY();
-  p.v = Vec3::UnitZ();
-  p.length_m = 2;
-  p.width_m = 1;
-  return p;
-}
+Panel wing() { return Panel::from_corner("wing", Vec3(0, 0.5, -0.5), Vec3::UnitY(), Vec3::UnitZ(), 2, 1, 1, 1); }
 
 Steering single_axis() {
   Steering s;

@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "support/rng.hpp"
+#include "support/scenes.hpp"
 
 namespace umbra {
 namespace {
@@ -462,11 +463,7 @@ std::vector<uint64_t> family_seeds() {
   return seeds;
 }
 
-BodyFrameState sun_state(const Vec3& sun) {
-  BodyFrameState s;
-  s.sun_body = sun.normalized();
-  return s;
-}
+using test::sun_toward;
 
 /// Both solvers on one case: the exact result and shadow, the ray trace at k = 1 and at extra_k.
 struct Solved {
@@ -482,13 +479,13 @@ struct Solved {
 Solved solve_case(Case c) {
   Solved s;
   ContourProjectionSolver projection(c.craft);
-  s.exact = projection.solve(sun_state(c.sun));
+  s.exact = projection.solve(sun_toward(c.sun));
   s.shadow = projection.last_shadow();
   for (size_t p = 0; p < c.craft.panels.size(); ++p)
     s.boundary.push_back(s.shadow[p].boundary_segments(c.craft.panels[p]));
   for (size_t k = 0; k < c.craft.parts.size(); ++k) s.paths.push_back(projection.occluder_path(static_cast<int>(k)));
-  s.ray1 = EmbreeShadowSolver(c.craft, {1, true}).solve(sun_state(c.sun));
-  if (c.extra_k > 1) s.rayk = EmbreeShadowSolver(c.craft, {c.extra_k, true}).solve(sun_state(c.sun));
+  s.ray1 = EmbreeShadowSolver(c.craft, {1, true}).solve(sun_toward(c.sun));
+  if (c.extra_k > 1) s.rayk = EmbreeShadowSolver(c.craft, {c.extra_k, true}).solve(sun_toward(c.sun));
   s.c = std::move(c);
   return s;
 }
@@ -777,10 +774,10 @@ TEST(CrossValidation, ExactCellsAgreeWithA64By64SampleTraceWithinEachCellsBound)
     c.craft.panels[0].cells_v = 8;
     for (size_t p = 1; p < c.craft.panels.size(); ++p) c.craft.panels[p].cells_u = c.craft.panels[p].cells_v = 2;
     ContourProjectionSolver projection(c.craft);
-    const PanelIllumination exact = projection.solve(sun_state(c.sun)).panels[0];
+    const PanelIllumination exact = projection.solve(sun_toward(c.sun)).panels[0];
     if (!(exact.lit_fraction > 0.05 && exact.lit_fraction < 0.95)) continue;
     const Segments boundary = projection.last_shadow()[0].boundary_segments(c.craft.panels[0]);
-    const PanelIllumination ray = EmbreeShadowSolver(c.craft, {kSamples, true}).solve(sun_state(c.sun)).panels[0];
+    const PanelIllumination ray = EmbreeShadowSolver(c.craft, {kSamples, true}).solve(sun_toward(c.sun)).panels[0];
     int crossed = 0;
     double worst = 0.0, worst_bound = 0.0;
     for (int j = 0; j < 8; ++j) {
@@ -811,15 +808,7 @@ TEST(CrossValidation, ExactCellsAgreeWithA64By64SampleTraceWithinEachCellsBound)
 
 constexpr double kFloorArea = 4.0;
 
-Panel floor_panel(int m, int n) {
-  Panel p;
-  p.name = "floor";
-  p.length_m = 2.0;
-  p.width_m = 2.0;
-  p.cells_u = m;
-  p.cells_v = n;
-  return p;
-}
+using test::floor_panel;
 
 Segments loop_segments(const Polygon2& polygon) {
   Segments s;
@@ -891,15 +880,8 @@ std::vector<Analytic> analytic_cases() {
        {},
        oblique,
        parallelogram});
-  Panel plate;
-  plate.name = "plate";
-  plate.origin_m = Vec3(0.5, 1.5, 0.25);
-  plate.u = Vec3::UnitX();
-  plate.v = Vec3::UnitZ();  // n = x cross z = -y: the plate faces away from the Sun, still blocks it
-  plate.length_m = 0.8;
-  plate.width_m = 0.5;
-  plate.cells_u = 4;
-  plate.cells_v = 4;
+  // n = x cross z = -y: the plate faces away from the Sun, still blocks it.
+  const Panel plate = Panel::from_corner("plate", Vec3(0.5, 1.5, 0.25), Vec3::UnitX(), Vec3::UnitZ(), 0.8, 0.5, 4, 4);
   cases.push_back({"oblique parallelogram (panel)", {}, {plate}, oblique, parallelogram});
   {
     const TriangleMesh box = TriangleMesh::box(Vec3(0.4, 0.3, 0.2), Vec3(1, 1, 1));
@@ -922,10 +904,9 @@ TEST(CrossValidation, AnalyticCasesAreExactAndTheRayTracerIsWithinItsBound) {
   };
   for (const Analytic& a : cases) {
     for (const Grid& g : {Grid{16, 16, 1}, Grid{50, 30, 1}, Grid{7, 9, 3}, Grid{128, 128, 2}}) {
-      Spacecraft craft;
-      for (size_t k = 0; k < a.parts.size(); ++k) craft.parts.push_back({"part" + std::to_string(k), a.parts[k]});
-      craft.panels.push_back(floor_panel(g.m, g.n));
-      for (const Panel& p : a.extra_panels) craft.panels.push_back(p);
+      std::vector<Panel> panels = {floor_panel(g.m, g.n)};
+      panels.insert(panels.end(), a.extra_panels.begin(), a.extra_panels.end());
+      const Spacecraft craft = test::make_spacecraft(a.parts, panels);
       const Panel& floor = craft.panels[0];
       std::ostringstream label;
       label << a.name << ", " << g.m << " x " << g.n << " cells, k " << g.k;
@@ -933,7 +914,7 @@ TEST(CrossValidation, AnalyticCasesAreExactAndTheRayTracerIsWithinItsBound) {
       const double shadow_area = a.shadow.empty() ? 0.0 : std::abs(signed_area(a.shadow));
 
       ContourProjectionSolver projection(craft);
-      const PanelIllumination exact = projection.solve(sun_state(a.sun)).panels[0];
+      const PanelIllumination exact = projection.solve(sun_toward(a.sun)).panels[0];
       // Projection: totals and every cell exact to 1e-9 of the panel area.
       const double tol = kAreaExactRel * kFloorArea;
       EXPECT_NEAR(exact.shadow_area_m2, shadow_area, tol) << label.str();
@@ -953,7 +934,7 @@ TEST(CrossValidation, AnalyticCasesAreExactAndTheRayTracerIsWithinItsBound) {
                                (seg[0].y() == seg[1].y() && (seg[0].y() == 0.0 || seg[0].y() == 2.0));
         if (!on_border) boundary.push_back(seg);
       }
-      const PanelIllumination ray = EmbreeShadowSolver(craft, {g.k, true}).solve(sun_state(a.sun)).panels[0];
+      const PanelIllumination ray = EmbreeShadowSolver(craft, {g.k, true}).solve(sun_toward(a.sun)).panels[0];
       const double bound = raster_lit_fraction_bound(floor, g.k, boundary);
       EXPECT_LE(std::abs(ray.lit_fraction - (1.0 - shadow_area / kFloorArea)), bound + kLitSlack)
           << label.str() << ": ray " << ray.lit_fraction << " bound " << bound;
@@ -1001,9 +982,9 @@ TEST(CrossValidation, AnalyticCasesAreUnchangedByARigidMotionOfTheWholeScene) {
       label << "motion seed " << seed << ", " << a.name;
       const double shadow_area = a.shadow.empty() ? 0.0 : std::abs(signed_area(a.shadow));
       ContourProjectionSolver projection(craft);
-      const PanelIllumination exact = projection.solve(sun_state(sun)).panels[0];
+      const PanelIllumination exact = projection.solve(sun_toward(sun)).panels[0];
       EXPECT_NEAR(exact.shadow_area_m2, shadow_area, kAreaExactRel * kFloorArea) << label.str();
-      const PanelIllumination ray = EmbreeShadowSolver(craft).solve(sun_state(sun)).panels[0];
+      const PanelIllumination ray = EmbreeShadowSolver(craft).solve(sun_toward(sun)).panels[0];
       const double bound =
           raster_lit_fraction_bound(craft.panels[0], 1, projection.last_shadow()[0].boundary_segments(craft.panels[0]));
       EXPECT_LE(std::abs(ray.lit_fraction - exact.lit_fraction), bound + kLitSlack) << label.str();
@@ -1036,13 +1017,13 @@ TEST(CrossValidation, GrazingSunEdgeAcrossTheAzimuthStaysWithinTheBoundAtEveryGr
     craft.parts.push_back({"slab", TriangleMesh::box(Vec3(0.5, 4.0, 0.001), Vec3(2.75, 1.0, 0.0015))});
     craft.panels.push_back(floor_panel(m, m));
     ContourProjectionSolver projection(craft);
-    const PanelIllumination exact = projection.solve(sun_state(sun)).panels[0];
+    const PanelIllumination exact = projection.solve(sun_toward(sun)).panels[0];
     ASSERT_NEAR(exact.lit_fraction, exact_lit, kAreaExactRel);
     const Segments boundary = projection.last_shadow()[0].boundary_segments(craft.panels[0]);
     ASSERT_EQ(boundary.size(), 1u);
     const double bound = raster_lit_fraction_bound(craft.panels[0], 1, boundary);
     EXPECT_NEAR(bound, (m + 3.0) / (static_cast<double>(m) * m), 1e-12);
-    const PanelIllumination ray = EmbreeShadowSolver(craft).solve(sun_state(sun)).panels[0];
+    const PanelIllumination ray = EmbreeShadowSolver(craft).solve(sun_toward(sun)).panels[0];
     EXPECT_LE(std::abs(ray.lit_fraction - exact_lit), bound + kLitSlack)
         << "M = N = " << m << ": ray " << ray.lit_fraction << " exact " << exact_lit << " (ray - exact "
         << ray.lit_fraction - exact_lit << ") bound " << bound;

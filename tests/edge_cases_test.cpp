@@ -35,16 +35,7 @@ constexpr double kLitSlack = 1e-9;
 constexpr double kExactTol = 1e-9;
 
 Panel floor_panel(double s = 1.0, int cells_u = 8, int cells_v = 8) {
-  Panel p;
-  p.name = "floor";
-  p.origin_m = Vec3(-s, -s, 0);
-  p.u = Vec3::UnitX();
-  p.v = Vec3::UnitY();
-  p.length_m = 2 * s;
-  p.width_m = 2 * s;
-  p.cells_u = cells_u;
-  p.cells_v = cells_v;
-  return p;
+  return Panel::from_corner("floor", Vec3(-s, -s, 0), Vec3::UnitX(), Vec3::UnitY(), 2 * s, 2 * s, cells_u, cells_v);
 }
 
 Spacecraft scene(const TriangleMesh& body, const Panel& panel) {

@@ -27,12 +27,7 @@ const std::filesystem::path kExamples = std::filesystem::path(UMBRA_TEST_DATA_DI
 Spacecraft scene_with(const TriangleMesh& occluder) {
   Spacecraft sc;
   sc.parts.push_back({"box", occluder});
-  Panel p;
-  p.name = "deck";
-  p.origin_m = Vec3(-1, -1, 0);
-  p.length_m = p.width_m = 2.0;
-  p.cells_u = p.cells_v = 64;
-  sc.panels.push_back(p);
+  sc.panels.push_back(Panel::from_corner("deck", Vec3(-1, -1, 0), Vec3::UnitX(), Vec3::UnitY(), 2.0, 2.0, 64, 64));
   return sc;
 }
 

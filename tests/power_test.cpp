@@ -19,13 +19,7 @@ constexpr double kG = 1367.0;  // the datasheet's AM0 reference irradiance [W/m^
 // A panel whose grid cells have exactly the datasheet cell's area (30.18 cm^2), so the panel's
 // fitted cell is the datasheet cell itself.
 Panel datasheet_panel(int m, int n) {
-  Panel p;
-  p.name = "test";
-  p.cells_u = m;
-  p.cells_v = n;
-  p.length_m = 0.06 * m;
-  p.width_m = 30.18e-4 / 0.06 * n;
-  return p;
+  return Panel::from_corner("test", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 0.06 * m, 30.18e-4 / 0.06 * n, m, n);
 }
 
 PanelElectrical rows(const Panel& p, int per_string, int per_diode = 0) {
@@ -270,11 +264,7 @@ TEST(PanelPower, MismatchExceedsTheLitAreaLoss) {
 // The step cost stated in the README: a 200 x 100 panel in strings of 20 along rows with a bypass
 // diode per cell, a diagonal shadow edge across a third of it (every shaded string different).
 TEST(PanelPower, StepCostOfA200x100Panel) {
-  Panel panel;
-  panel.cells_u = 200;
-  panel.cells_v = 100;
-  panel.length_m = 4.0;
-  panel.width_m = 2.0;
+  const Panel panel = Panel::from_corner("", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 4.0, 2.0, 200, 100);
   const PanelPowerModel model(rows(panel, 20, 1), panel);
   std::vector<double> f(20000, 1.0);
   for (int j = 0; j < 100; ++j) {

@@ -20,6 +20,7 @@
 
 #include "support/allocation_counter.hpp"
 #include "support/rng.hpp"
+#include "support/scenes.hpp"
 
 namespace umbra {
 namespace {
@@ -30,26 +31,15 @@ constexpr double kPanelArea = 4.0;
 // the union path (~1e-11 here), so 1e-9 has margin and still catches any real geometric error.
 constexpr double kExact = 1e-9 * kPanelArea;
 
+using test::floor_panel;
 using test::Rng;
+using test::sun_toward;
 
-Panel test_panel(int cells = 4) {
-  Panel p;
-  p.name = "panel";
-  p.origin_m = Vec3::Zero();
-  p.u = Vec3::UnitX();
-  p.v = Vec3::UnitY();
-  p.length_m = 2.0;
-  p.width_m = 2.0;
-  p.cells_u = cells;
-  p.cells_v = cells;
-  return p;
-}
+// The floor in cells x cells (tests/support/scenes.hpp).
+Panel test_panel(int cells = 4) { return floor_panel(cells, cells); }
 
 Spacecraft scene(std::vector<TriangleMesh> meshes, std::vector<Panel> panels = {test_panel()}) {
-  Spacecraft sc;
-  for (size_t k = 0; k < meshes.size(); ++k) sc.parts.push_back({"part" + std::to_string(k), std::move(meshes[k])});
-  sc.panels = std::move(panels);
-  return sc;
+  return test::make_spacecraft(std::move(meshes), std::move(panels));
 }
 
 TriangleMesh box_between(const Vec3& lo, const Vec3& hi) { return TriangleMesh::box(hi - lo, 0.5 * (lo + hi)); }
@@ -141,12 +131,6 @@ std::vector<double> polygon_cells(const std::vector<Vec2>& poly, int cells = 4) 
   return f;
 }
 
-BodyFrameState sun_state(const Vec3& sun) {
-  BodyFrameState s;
-  s.sun_body = sun.normalized();
-  return s;
-}
-
 double cell_sum_shadow(const PanelIllumination& r) {
   double s = 0.0;
   for (double lit : r.cell_lit_fraction) s += 1.0 - lit;
@@ -171,9 +155,9 @@ void expect_shadow(const PanelIllumination& r, double shadow_area, const std::ve
 TEST(ContourProjectionSolver, IsTheProjectionMethod) {
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(1, 1, 2))}));
   EXPECT_EQ(solver.method(), "projection");
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));  // the two-argument overload
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));  // the two-argument overload
   ASSERT_EQ(out.panels.size(), 1u);
-  EXPECT_EQ(out.panels[0].name, "panel");
+  EXPECT_EQ(out.panels[0].name, "floor");
   EXPECT_EQ(solver.occluder_path(0), OccluderPath::kConvex);
 }
 
@@ -181,7 +165,7 @@ TEST(ContourProjectionSolver, CubeFaceClippedByThePanelWithSunAlongTheNormal) {
   // Unit cube centred at (1.7, 0.4, 2), Sun along +z: the shadow is the cube's bottom face
   // [1.2, 2.2] x [-0.1, 0.9] clipped by the panel [0, 2]^2, i.e. [1.2, 2] x [0, 0.9]: 0.72 m^2.
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(1.7, 0.4, 2))}));
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   expect_shadow(out.panels[0], 0.72, rect_cells({{1.2, 2.0, 0.0, 0.9}}));
   EXPECT_NEAR(out.panels[0].incidence_rad, 0.0, 1e-15);
   EXPECT_NEAR(solver.last_shadow()[0].area_m2(), 0.72, kExact);
@@ -197,7 +181,7 @@ TEST(ContourProjectionSolver, SunBehindThePanelIsDark) {
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(1, 1, 2))}));
   for (const Vec3& sun : {Vec3(0, 0, -1), Vec3(1, 0.2, -0.3), Vec3(1, 0, 0)}) {  // behind; behind; in plane
     SCOPED_TRACE(::testing::Message() << sun.transpose());
-    const Illumination out = solver.solve(sun_state(sun));
+    const Illumination out = solver.solve(sun_toward(sun));
     expect_shadow(out.panels[0], kPanelArea, std::vector<double>(16, 1.0));
     EXPECT_EQ(out.panels[0].lit_fraction, 0.0);
     EXPECT_NEAR(solver.last_shadow()[0].area_m2(), kPanelArea, 1e-15);
@@ -208,7 +192,7 @@ TEST(ContourProjectionSolver, BodyOutOfTheWayLeavesThePanelLit) {
   // Beside the panel's shadow volume, and behind the panel.
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(5, 5, 2)),
                                         TriangleMesh::box(Vec3(1, 1, 1), Vec3(1, 1, -2))}));
-  const Illumination out = solver.solve(sun_state(Vec3(0.1, 0.2, 1)));
+  const Illumination out = solver.solve(sun_toward(Vec3(0.1, 0.2, 1)));
   expect_shadow(out.panels[0], 0.0, std::vector<double>(16, 0.0));
   EXPECT_EQ(out.panels[0].lit_fraction, 1.0);
   EXPECT_TRUE(solver.last_shadow()[0].empty());
@@ -216,7 +200,7 @@ TEST(ContourProjectionSolver, BodyOutOfTheWayLeavesThePanelLit) {
 
 TEST(ContourProjectionSolver, BodyCoveringThePanelDarkensIt) {
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(4, 4, 1), Vec3(1, 1, 2))}));
-  const Illumination out = solver.solve(sun_state(Vec3(0.1, -0.1, 1)));
+  const Illumination out = solver.solve(sun_toward(Vec3(0.1, -0.1, 1)));
   expect_shadow(out.panels[0], kPanelArea, std::vector<double>(16, 1.0));
 }
 
@@ -229,20 +213,14 @@ TEST(ContourProjectionSolver, ObliqueSunThroughATiltedPlateCastsAParallelogram) 
   const Vec3 a(0.5, 0.5, 1), b(1.5, 0.5, 1), c(1.5, 1.5, 1.5), d(0.5, 1.5, 1.5);
   const std::vector<Vec2> parallelogram = {{0.2, 0.3}, {1.2, 0.3}, {1.05, 1.2}, {0.05, 1.2}};
   const std::vector<double> cells = polygon_cells(parallelogram, 8);
-  const BodyFrameState sun = sun_state(Vec3(0.3, 0.2, 1));
+  const BodyFrameState sun = sun_toward(Vec3(0.3, 0.2, 1));
 
-  Panel plate;
-  plate.name = "plate";
-  plate.origin_m = a;
-  plate.u = Vec3::UnitX();
-  plate.v = (d - a).normalized();
-  plate.length_m = 1.0;
-  plate.width_m = (d - a).norm();
+  const Panel plate = Panel::from_corner("plate", a, Vec3::UnitX(), (d - a).normalized(), 1.0, (d - a).norm(), 1, 1);
   ContourProjectionSolver by_panel(scene({}, {test_panel(8), plate}));
   const Illumination out = by_panel.solve(sun);
   expect_shadow(out.panels[0], 0.9, cells);
 
-  ContourProjectionSolver by_body(scene({TriangleMesh::from_triangles({a, b, c, d}, {{0, 1, 2}, {0, 2, 3}})}, {test_panel(8)}));
+  ContourProjectionSolver by_body(scene({test::quad(a, b, c, d)}, {test_panel(8)}));
   EXPECT_EQ(by_body.occluder_path(0), OccluderPath::kFaceUnion);
   expect_shadow(by_body.solve(sun).panels[0], 0.9, cells);
 }
@@ -258,7 +236,7 @@ TEST(ContourProjectionSolver, ObliqueSunBoxShadowIsTheSumOfItsLitFaces) {
   std::vector<Vec2> hexagon;
   convex_hull(pts, hexagon);
   const std::vector<double> cells = polygon_cells(hexagon, 16);
-  const BodyFrameState sun = sun_state(Vec3(0.3, 0.2, 1));
+  const BodyFrameState sun = sun_toward(Vec3(0.3, 0.2, 1));
   for (const TriangleMesh& mesh : {box, inside_out(box), scrambled(box)}) {
     ContourProjectionSolver solver(scene({mesh}, {test_panel(16)}));
     SCOPED_TRACE(::testing::Message() << solver.occluder_path(0));
@@ -274,7 +252,7 @@ TEST(ContourProjectionSolver, GrazingSunAt89point9Degrees) {
   const double theta = 89.9 * kDegToRad;
   const double x0 = 2.5 - 0.002 * std::tan(theta);
   ContourProjectionSolver solver(scene({box_between({2.5, -1, 0.001}, {3, 3, 0.002})}));
-  const Illumination out = solver.solve(sun_state(Vec3(std::sin(theta), 0, std::cos(theta))));
+  const Illumination out = solver.solve(sun_toward(Vec3(std::sin(theta), 0, std::cos(theta))));
   expect_shadow(out.panels[0], 2.0 * (2.0 - x0), rect_cells({{x0, 2.0, 0.0, 2.0}}));
   EXPECT_NEAR(out.panels[0].incidence_rad, theta, 1e-12);
 }
@@ -297,7 +275,7 @@ TEST(ContourProjectionSolver, BodyStraddlingThePanelPlaneCastsOnlyItsSunSidePart
     }
   }
   const TriangleMesh notched = polycube(cubes, 0.5, Vec3(0.5, 0.5, -1));
-  const BodyFrameState sun = sun_state(Vec3(std::sin(20 * kDegToRad), 0, std::cos(20 * kDegToRad)));
+  const BodyFrameState sun = sun_toward(Vec3(std::sin(20 * kDegToRad), 0, std::cos(20 * kDegToRad)));
   const std::vector<std::pair<TriangleMesh, OccluderPath>> cases = {
       {box, OccluderPath::kConvex},
       {inside_out(box), OccluderPath::kConvex},
@@ -332,7 +310,7 @@ TEST(ContourProjectionSolver, LShapedBodyCastsItsSweptOutline) {
     for (const TriangleMesh& mesh : {l, scrambled(l)}) {
       ContourProjectionSolver solver(scene({mesh}));
       SCOPED_TRACE(::testing::Message() << solver.occluder_path(0));
-      expect_shadow(solver.solve(sun_state(Vec3(t, 0, 1))).panels[0], 0.75 + 0.5 * t, rect_cells(shadow));
+      expect_shadow(solver.solve(sun_toward(Vec3(t, 0, 1))).panels[0], 0.75 + 0.5 * t, rect_cells(shadow));
     }
   }
   ContourProjectionSolver solver(scene({l}));
@@ -364,7 +342,7 @@ TEST(ContourProjectionSolver, UShapedBodyNotchOpensAndCloses) {
     for (const TriangleMesh& mesh : {u, scrambled(u)}) {
       ContourProjectionSolver solver(scene({mesh}));
       SCOPED_TRACE(::testing::Message() << solver.occluder_path(0));
-      expect_shadow(solver.solve(sun_state(Vec3(t, 0, 1))).panels[0], area, rect_cells(shadow));
+      expect_shadow(solver.solve(sun_toward(Vec3(t, 0, 1))).panels[0], area, rect_cells(shadow));
       EXPECT_EQ(solver.last_shadow()[0].ring_count(), 1);
     }
   }
@@ -375,7 +353,7 @@ TEST(ContourProjectionSolver, FrameShapedBodyCastsAShadowWithAHole) {
   // ring and one hole; the four cells around the centre are three quarters dark.
   const TriangleMesh frame = polycube(kFrame, 0.5, Vec3(0.25, 0.25, 1));
   ContourProjectionSolver solver(scene({frame}));
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   std::vector<double> cells = rect_cells({{0.25, 1.75, 0.25, 1.75}});
   const std::vector<double> hole = rect_cells({{0.75, 1.25, 0.75, 1.25}});
   for (size_t c = 0; c < cells.size(); ++c) cells[c] -= hole[c];
@@ -388,7 +366,7 @@ TEST(ContourProjectionSolver, OverlappingBodiesAreUnited) {
   // Sun along +z. [0.2, 1.2]^2 and [0.8, 1.8] x [0.6, 1.0] overlap in [0.8, 1.2] x [0.6, 1.0]:
   // 1 + 0.4 - 0.16 = 1.24 m^2. Disjoint pieces for the cells: A, and B minus the overlap.
   ContourProjectionSolver solver(scene({box_between({0.2, 0.2, 1}, {1.2, 1.2, 2}), box_between({0.8, 0.6, 0.5}, {1.8, 1.0, 0.7})}));
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   expect_shadow(out.panels[0], 1.24, rect_cells({{0.2, 1.2, 0.2, 1.2}, {1.2, 1.8, 0.6, 1.0}}));
 }
 
@@ -411,7 +389,7 @@ TEST(ContourProjectionSolver, DegenerateFacesAndRepeatedVerticesChangeNothing) {
   EXPECT_EQ(soup.dropped_faces(), 2);
   ContourProjectionSolver solver(scene({soup}));
   EXPECT_EQ(solver.occluder_path(0), OccluderPath::kConvex);
-  const Illumination out = solver.solve(sun_state(Vec3(0.3, 0.2, 1)));
+  const Illumination out = solver.solve(sun_toward(Vec3(0.3, 0.2, 1)));
   EXPECT_NEAR(out.panels[0].shadow_area_m2, 0.154, kExact);
   EXPECT_NEAR(cell_sum_shadow(out.panels[0]), 0.154, kExact);
 }
@@ -441,7 +419,7 @@ TEST(ContourProjectionSolver, LargeConvexMeshTakesTheConvexPathExactly) {
   }
   ContourProjectionSolver solver(scene({TriangleMesh::from_triangles(v, f)}));
   EXPECT_EQ(solver.occluder_path(0), OccluderPath::kConvex);
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   EXPECT_NEAR(out.panels[0].shadow_area_m2, 0.5 * n * r * r * std::sin(2.0 * std::numbers::pi / n), kExact);
   EXPECT_NEAR(cell_sum_shadow(out.panels[0]), out.panels[0].shadow_area_m2, kExact);
 }
@@ -459,12 +437,12 @@ TEST(ContourProjectionSolver, PanelPosesMoveTheReceiverAndTheOccluders) {
   Eigen::Isometry3d p1 = Eigen::Isometry3d::Identity();
   p1.translate(Vec3(0.2, 0.1, 0.5));
   const TriangleMesh body = TriangleMesh::box(Vec3(0.3, 0.3, 0.3), Vec3(1.5, 1.2, 1.5));
-  BodyFrameState state = sun_state(Vec3(0.2, -0.3, 1));
+  BodyFrameState state = sun_toward(Vec3(0.2, -0.3, 1));
   state.panel_poses = {p0, p1};
   ContourProjectionSolver posed(scene({body}, {wing, other}));
   const Illumination a = posed.solve(state);
   ContourProjectionSolver moved(scene({body}, {wing.transformed(p0), other.transformed(p1)}));
-  const Illumination b = moved.solve(sun_state(Vec3(0.2, -0.3, 1)));
+  const Illumination b = moved.solve(sun_toward(Vec3(0.2, -0.3, 1)));
   ASSERT_GT(a.panels[0].shadow_area_m2, 0.1);  // both occluders reach the wing
   for (int k = 0; k < 2; ++k) {
     EXPECT_NEAR(a.panels[k].shadow_area_m2, b.panels[k].shadow_area_m2, 1e-12);
@@ -475,8 +453,8 @@ TEST(ContourProjectionSolver, PanelPosesMoveTheReceiverAndTheOccluders) {
   }
   // Back to identity poses: the solver returns to the unposed result.
   ContourProjectionSolver plain(scene({body}, {wing, other}));
-  const Illumination c = plain.solve(sun_state(Vec3(0.2, -0.3, 1)));
-  const Illumination d = posed.solve(sun_state(Vec3(0.2, -0.3, 1)));
+  const Illumination c = plain.solve(sun_toward(Vec3(0.2, -0.3, 1)));
+  const Illumination d = posed.solve(sun_toward(Vec3(0.2, -0.3, 1)));
   EXPECT_EQ(c.panels[0].shadow_area_m2, d.panels[0].shadow_area_m2);
 }
 
@@ -503,8 +481,8 @@ TEST(ContourProjectionSolver, ConvexAndUnionPathsAgreeOnRandomScenes) {
     ContourProjectionSolver faces(scene({scrambled(box)}, {test_panel(7)}));
     ASSERT_EQ(convex.occluder_path(0), OccluderPath::kConvex);
     ASSERT_EQ(faces.occluder_path(0), OccluderPath::kFaceUnion);
-    const Illumination a = convex.solve(sun_state(sun));
-    const Illumination b = faces.solve(sun_state(sun));
+    const Illumination a = convex.solve(sun_toward(sun));
+    const Illumination b = faces.solve(sun_toward(sun));
     EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
     for (size_t c = 0; c < a.panels[0].cell_lit_fraction.size(); ++c) {
       EXPECT_NEAR(a.panels[0].cell_lit_fraction[c], b.panels[0].cell_lit_fraction[c], kExact / (4.0 / 49.0));
@@ -532,8 +510,8 @@ TEST(ContourProjectionSolver, TracedConvexPathAgreesWithTheFaceUnion) {
     const TriangleMesh body = TriangleMesh::from_triangles(w, f);
     ContourProjectionSolver convex(scene({body}, {test_panel(9)}));
     ContourProjectionSolver faces(scene({scrambled(body)}, {test_panel(9)}));
-    const Illumination a = convex.solve(sun_state(Vec3(0.1, 0.05, 1.0)));
-    const Illumination b = faces.solve(sun_state(Vec3(0.1, 0.05, 1.0)));
+    const Illumination a = convex.solve(sun_toward(Vec3(0.1, 0.05, 1.0)));
+    const Illumination b = faces.solve(sun_toward(Vec3(0.1, 0.05, 1.0)));
     EXPECT_GT(b.panels[0].shadow_area_m2, 0.1);
     EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
   }
@@ -555,9 +533,9 @@ TEST(ContourProjectionSolver, TracedConvexPathAgreesWithTheFaceUnion) {
     for (int step = 0; step < 6; ++step) {
       sun = (sun + 0.05 * rng.uniform_vec3(-1, 1)).normalized();
       if (sun.z() < 0.05) sun.z() = 0.05;
-      const Illumination a = convex.solve(sun_state(sun));
-      const Illumination b = faces.solve(sun_state(sun));
-      const Illumination c = inverted.solve(sun_state(sun));
+      const Illumination a = convex.solve(sun_toward(sun));
+      const Illumination b = faces.solve(sun_toward(sun));
+      const Illumination c = inverted.solve(sun_toward(sun));
       EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact) << "step " << step;
       EXPECT_NEAR(c.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact) << "step " << step;
       for (size_t q = 0; q < a.panels[0].cell_lit_fraction.size(); ++q) {
@@ -583,8 +561,8 @@ TEST(ContourProjectionSolver, SilhouetteAndFaceUnionsAgreeOnRandomScenes) {
     ContourProjectionSolver loops(scene({body}, {test_panel(5)}));
     ContourProjectionSolver faces(scene({scrambled(body)}, {test_panel(5)}));
     ASSERT_EQ(loops.occluder_path(0), OccluderPath::kSilhouetteUnion);
-    const Illumination a = loops.solve(sun_state(sun));
-    const Illumination b = faces.solve(sun_state(sun));
+    const Illumination a = loops.solve(sun_toward(sun));
+    const Illumination b = faces.solve(sun_toward(sun));
     EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
     for (size_t c = 0; c < a.panels[0].cell_lit_fraction.size(); ++c) {
       EXPECT_NEAR(a.panels[0].cell_lit_fraction[c], b.panels[0].cell_lit_fraction[c], kExact / (4.0 / 25.0));
@@ -592,25 +570,10 @@ TEST(ContourProjectionSolver, SilhouetteAndFaceUnionsAgreeOnRandomScenes) {
   }
 }
 
-// The default scenario's scene: a 1 x 1 x 1.5 m bus (12 triangles) shading the root of a 2 m x 1 m
-// wing, Sun (0.6, -0.7, 0.2).
-Spacecraft bus_and_wing(int cells) {
-  Panel wing;
-  wing.name = "wing_py";
-  wing.origin_m = Vec3(0.0, 0.55, -0.5);
-  wing.u = Vec3::UnitY();
-  wing.v = Vec3::UnitZ();
-  wing.length_m = 2.0;
-  wing.width_m = 1.0;
-  wing.cells_u = cells;
-  wing.cells_v = cells;
-  return scene({TriangleMesh::box(Vec3(1.0, 1.0, 1.5))}, {wing});
-}
-
 TEST(ContourProjectionSolver, ConvexStepsDoNotAllocate) {
-  ContourProjectionSolver solver(bus_and_wing(50));
+  ContourProjectionSolver solver(test::bus_and_wing(50));
   Illumination out;
-  BodyFrameState state = sun_state(Vec3(0.6, -0.7, 0.2));
+  BodyFrameState state = sun_toward(test::default_sun());
   solver.solve(state, SolveOptions{true}, out);  // warm-up sizes every buffer
   ASSERT_GT(out.panels[0].shadow_area_m2, 0.0);
   ASSERT_LT(out.panels[0].shadow_area_m2, 2.0);
@@ -628,9 +591,9 @@ TEST(ContourProjectionSolver, StepForA12TriangleBoxAndOnePanelTakesMicroseconds)
 #if !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "timing is meaningful in optimised, uninstrumented builds only";
 #endif
-  ContourProjectionSolver solver(bus_and_wing(1));
+  ContourProjectionSolver solver(test::bus_and_wing(1));
   Illumination out;
-  const BodyFrameState state = sun_state(Vec3(0.6, -0.7, 0.2));
+  const BodyFrameState state = sun_toward(test::default_sun());
   solver.solve(state, SolveOptions{false}, out);
   constexpr int kSteps = 2000;
   double best = 1e9;

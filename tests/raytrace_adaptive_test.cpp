@@ -19,31 +19,13 @@
 #include <sstream>
 
 #include "support/rng.hpp"
+#include "support/scenes.hpp"
 
 namespace umbra {
 namespace {
 
-Panel make_panel(const std::string& name, const Vec3& origin, const Vec3& u, const Vec3& v, double length,
-                 double width, int cells_u, int cells_v) {
-  Panel p;
-  p.name = name;
-  p.origin_m = origin;
-  p.u = u;
-  p.v = v;
-  p.length_m = length;
-  p.width_m = width;
-  p.cells_u = cells_u;
-  p.cells_v = cells_v;
-  return p;
-}
-
-BodyFrameState sun_toward(const Vec3& sun) {
-  BodyFrameState state;
-  state.sun_body = sun.normalized();
-  return state;
-}
-
 using test::Rng;
+using test::sun_toward;
 
 RaytraceOptions adaptive_options(int k, int spacing) {
   RaytraceOptions options;
@@ -114,7 +96,7 @@ Case generate(unsigned seed, bool fine = false) {
   const double pitch = rng.uniform(0.008, 0.0125);
   const int m = fine ? static_cast<int>(std::ceil(length / pitch)) : rng.integer(16, 155);
   const int n = fine ? static_cast<int>(std::ceil(width / pitch)) : rng.integer(16, 155);
-  c.craft.panels.push_back(make_panel("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), length, width, m, n));
+  c.craft.panels.push_back(Panel::from_corner("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), length, width, m, n));
   const int boxes = rng.integer(1, 3);
   for (int b = 0; b < boxes; ++b) {
     const Vec3 size = rng.uniform_vec3(0.2, 0.8);
@@ -136,7 +118,7 @@ Case generate(unsigned seed, bool fine = false) {
     const int q_m = rng.integer(8, 47);
     const int q_n = rng.integer(8, 47);
     c.craft.panels.push_back(
-        make_panel("q", corner, r * Vec3::UnitX(), Vec3::UnitY(), q_length, q_width, q_m, q_n));
+        Panel::from_corner("q", corner, r * Vec3::UnitX(), Vec3::UnitY(), q_length, q_width, q_m, q_n));
   }
   // Sun in front of the panel, at least 12 degrees above its plane.
   const double elevation = rng.uniform(0.2, 1.0);
@@ -234,10 +216,8 @@ TEST(AdaptiveRaytrace, KeepsItsGuaranteeOnCoarseGrids) {
 // at 1000 x 1000 cells: the same mask, cell for cell, from a tenth of the rays or fewer (the
 // shadow's straight edges cross about 1500 cells; the lattice at pitch 8 is 1/64 of the grid).
 TEST(AdaptiveRaytrace, DefaultSceneTracesAFractionOfTheRays) {
-  Spacecraft craft;
-  craft.parts.push_back({"bus", TriangleMesh::box({1.0, 1.0, 1.5})});
-  craft.panels.push_back(make_panel("wing_py", {0.0, 0.55, -0.5}, Vec3::UnitY(), Vec3::UnitZ(), 2.0, 1.0, 1000, 1000));
-  const BodyFrameState sun = sun_toward({0.6, -0.7, 0.2});
+  const Spacecraft craft = test::bus_and_wing(1000);
+  const BodyFrameState sun = sun_toward(test::default_sun());
   EmbreeShadowSolver full(craft);
   EmbreeShadowSolver adaptive(craft, adaptive_options(1, 8));
   const Illumination f = full.solve(sun);
@@ -261,7 +241,7 @@ TEST(AdaptiveRaytrace, DefaultSceneTracesAFractionOfTheRays) {
 TEST(AdaptiveRaytrace, MissesAFeatureBetweenLatticeCells) {
   Spacecraft craft;
   craft.parts.push_back({"rod", TriangleMesh::box({1.5, 0.02, 0.02}, {0.5, 0.04, 0.5})});
-  craft.panels.push_back(make_panel("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 1.0, 0.64, 100, 64));
+  craft.panels.push_back(Panel::from_corner("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 1.0, 0.64, 100, 64));
   const BodyFrameState sun = sun_toward(Vec3::UnitZ());
   const Illumination f = EmbreeShadowSolver(craft).solve(sun);
   const Illumination a8 = EmbreeShadowSolver(craft, adaptive_options(1, 8)).solve(sun);
@@ -278,7 +258,7 @@ TEST(AdaptiveRaytrace, OddGridSizes) {
   for (const auto& [m, n] : std::vector<std::pair<int, int>>{{1, 1}, {1, 37}, {37, 1}, {3, 5}, {9, 9}, {17, 33}, {64, 64}}) {
     Spacecraft craft;
     craft.parts.push_back({"box", TriangleMesh::box({1.2, 1.2, 0.5}, {0.4, 0.3, 1.0})});
-    craft.panels.push_back(make_panel("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 2.0, 2.0, m, n));
+    craft.panels.push_back(test::floor_panel(m, n));
     const BodyFrameState sun = sun_toward({0.3, 0.2, 1.0});
     const Illumination f = EmbreeShadowSolver(craft).solve(sun);
     RaytraceOptions singles = adaptive_options(1, 8);
@@ -319,7 +299,7 @@ TEST(AdaptiveRaytrace, ThreadCountDoesNotChangeTheResult) {
 
 TEST(AdaptiveRaytrace, RejectsBadSpacing) {
   Spacecraft craft;
-  craft.panels.push_back(make_panel("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 1, 1, 8, 8));
+  craft.panels.push_back(Panel::from_corner("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 1, 1, 8, 8));
   for (int spacing : {0, 2, 6, 2048}) {
     EXPECT_THROW(EmbreeShadowSolver(craft, adaptive_options(1, spacing)), InternalError) << spacing;
   }
@@ -352,7 +332,7 @@ TEST(RaytraceCulling, MatchesTracingEveryRay) {
 TEST(RaytraceCulling, GrazingSunKeepsLongShadows) {
   Spacecraft craft;
   craft.parts.push_back({"post", TriangleMesh::box({0.05, 0.05, 0.3}, {-0.05, 0.495, 0.15})});
-  craft.panels.push_back(make_panel("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 2.0, 1.0, 200, 100));
+  craft.panels.push_back(Panel::from_corner("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 2.0, 1.0, 200, 100));
   const double e = 0.5 * kDegToRad;
   const BodyFrameState sun = sun_toward({-std::cos(e), 0.0, std::sin(e)});
   RaytraceOptions everything;

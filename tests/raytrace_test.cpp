@@ -16,53 +16,24 @@
 #include <cmath>
 #include <type_traits>
 
+#include "support/scenes.hpp"
+
 namespace umbra {
 namespace {
 
 using Segments = std::vector<std::array<Vec2, 2>>;
 
-Panel make_panel(const std::string& name, const Vec3& origin, const Vec3& u, const Vec3& v, double length,
-                 double width, int cells_u, int cells_v) {
-  Panel p;
-  p.name = name;
-  p.origin_m = origin;
-  p.u = u;
-  p.v = v;
-  p.length_m = length;
-  p.width_m = width;
-  p.cells_u = cells_u;
-  p.cells_v = cells_v;
-  return p;
-}
-
-/// The standard panel under test: 2 m x 2 m in z = 0, M x N cells.
-Panel floor_panel(int cells_u, int cells_v) {
-  return make_panel("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 2.0, 2.0, cells_u, cells_v);
-}
-
-Spacecraft make_craft(const std::vector<TriangleMesh>& parts, const std::vector<Panel>& panels) {
-  Spacecraft craft;
-  for (size_t i = 0; i < parts.size(); ++i) craft.parts.push_back({"part " + std::to_string(i), parts[i]});
-  craft.panels = panels;
-  return craft;
-}
-
-BodyFrameState sun_toward(const Vec3& sun) {
-  BodyFrameState state;
-  state.sun_body = sun.normalized();
-  return state;
-}
+// The standard panel under test (the floor), the spacecraft and the Sun: tests/support/scenes.hpp.
+using test::floor_panel;
+using test::make_spacecraft;
+using test::quad;
+using test::sun_toward;
 
 /// The closed boundary of a polygon, as segments.
 Segments loop(const Polygon2& polygon) {
   Segments segments;
   for (size_t i = 0; i < polygon.size(); ++i) segments.push_back({polygon[i], polygon[(i + 1) % polygon.size()]});
   return segments;
-}
-
-/// A flat quad (two triangles) with corners a, b, c, d in order: an open mesh, 2 faces.
-TriangleMesh quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  return TriangleMesh::from_triangles({a, b, c, d}, {{0, 1, 2}, {0, 2, 3}});
 }
 
 /// Solves one panel and checks the lit fraction against the exact one within the raster bound.
@@ -136,7 +107,7 @@ TEST(EmbreeShadowSolver, InterfaceShape) {
   static_assert(!std::is_copy_constructible_v<EmbreeShadowSolver>);
   static_assert(std::is_nothrow_move_constructible_v<EmbreeShadowSolver>);
   static_assert(std::is_base_of_v<ShadowSolver, EmbreeShadowSolver>);
-  const Spacecraft craft = make_craft({}, {floor_panel(4, 4)});
+  const Spacecraft craft = make_spacecraft({}, {floor_panel(4, 4)});
   EmbreeShadowSolver solver(craft);
   EXPECT_EQ(solver.method(), "raytrace");
   EXPECT_EQ(solver.options().samples_per_cell, 1);
@@ -160,14 +131,14 @@ TEST(EmbreeShadowSolver, InterfaceShape) {
 }
 
 TEST(EmbreeShadowSolver, RejectsBadOptions) {
-  const Spacecraft craft = make_craft({}, {floor_panel(4, 4)});
+  const Spacecraft craft = make_spacecraft({}, {floor_panel(4, 4)});
   EXPECT_THROW(EmbreeShadowSolver(craft, {0, true}), InternalError);
   EXPECT_THROW(EmbreeShadowSolver(craft, {-2, true}), InternalError);
   EXPECT_THROW(EmbreeShadowSolver(craft, {100000, true}), InternalError);
 }
 
 TEST(EmbreeShadowSolver, NoPanelsNoWork) {
-  EmbreeShadowSolver solver(make_craft({TriangleMesh::box({1, 1, 1})}, {}));
+  EmbreeShadowSolver solver(make_spacecraft({TriangleMesh::box({1, 1, 1})}, {}));
   EXPECT_TRUE(solver.solve(sun_toward(Vec3::UnitZ())).panels.empty());
 }
 
@@ -179,7 +150,7 @@ TEST(EmbreeShadowSolver, NoPanelsNoWork) {
 // whose centre lies inside: s in {1.1875, ..., 1.9375} (7 columns) times t in {0.4375, ..., 1.3125}
 // (8 rows) = 56 cells, so the raster lit fraction is exactly 200 / 256.
 TEST(EmbreeShadowSolver, CubeAlongNormalIsItsClippedFace) {
-  const Spacecraft craft = make_craft({TriangleMesh::box({1, 1, 1}, {1.6, 0.9, 2.0})}, {floor_panel(16, 16)});
+  const Spacecraft craft = make_spacecraft({TriangleMesh::box({1, 1, 1}, {1.6, 0.9, 2.0})}, {floor_panel(16, 16)});
   const Segments boundary = {{Vec2(1.1, 0.4), Vec2(1.1, 1.4)},
                              {Vec2(1.1, 0.4), Vec2(2.0, 0.4)},
                              {Vec2(1.1, 1.4), Vec2(2.0, 1.4)}};
@@ -202,7 +173,7 @@ TEST(EmbreeShadowSolver, CubeAlongNormalIsItsClippedFace) {
 // (2) The Sun behind the panel, or exactly in its plane: no light reaches the lit face, so the
 // whole panel is shadow (S_a = P_a) whatever the body does, and every cell is dark.
 TEST(EmbreeShadowSolver, SunBehindOrInPlaneIsDark) {
-  const Spacecraft craft = make_craft({TriangleMesh::box({1, 1, 1}, {5, 5, 2})}, {floor_panel(8, 8)});
+  const Spacecraft craft = make_spacecraft({TriangleMesh::box({1, 1, 1}, {5, 5, 2})}, {floor_panel(8, 8)});
   EmbreeShadowSolver solver(craft);
   for (const Vec3& sun : {Vec3(0, 0, -1), Vec3(0.3, -0.2, -1), Vec3(1, 0, 0), Vec3(0, 1, 0)}) {
     const PanelIllumination r = solver.solve(sun_toward(sun)).panels[0];
@@ -218,7 +189,7 @@ TEST(EmbreeShadowSolver, SunBehindOrInPlaneIsDark) {
 
 // Earth eclipse (sunlit_fraction 0) darkens every panel even with nothing in the way.
 TEST(EmbreeShadowSolver, FullEclipseIsDark) {
-  EmbreeShadowSolver solver(make_craft({}, {floor_panel(8, 8)}));
+  EmbreeShadowSolver solver(make_spacecraft({}, {floor_panel(8, 8)}));
   BodyFrameState state = sun_toward(Vec3::UnitZ());
   state.sunlit_fraction = 0.0;
   const Illumination out = solver.solve(state);
@@ -229,7 +200,7 @@ TEST(EmbreeShadowSolver, FullEclipseIsDark) {
 // (3) A body entirely out of the way: beside the panel's sun-ward prism, or behind the panel (a
 // triangle blocks only rays that reach it, and the rays leave the panel toward the Sun). Lit 1.
 TEST(EmbreeShadowSolver, BodyOutOfTheWayIsLit) {
-  const Spacecraft craft = make_craft(
+  const Spacecraft craft = make_spacecraft(
       {TriangleMesh::box({1, 1, 1}, {5, 5, 2}), TriangleMesh::box({1, 1, 1}, {1, 1, -2})}, {floor_panel(16, 16)});
   EmbreeShadowSolver solver(craft);
   const PanelIllumination r = solver.solve(sun_toward(Vec3::UnitZ())).panels[0];
@@ -241,7 +212,7 @@ TEST(EmbreeShadowSolver, BodyOutOfTheWayIsLit) {
 // (4) A slab 3 m x 3 m centred over the panel ([-0.5, 2.5]^2 at z = 1.75..2.25), Sun along the
 // normal: it covers the whole panel, lit 0 (and, unlike the Sun-behind case, the incidence is 0).
 TEST(EmbreeShadowSolver, BodyCoveringThePanelIsDark) {
-  const Spacecraft craft = make_craft({TriangleMesh::box({3, 3, 0.5}, {1, 1, 2})}, {floor_panel(16, 16)});
+  const Spacecraft craft = make_spacecraft({TriangleMesh::box({3, 3, 0.5}, {1, 1, 2})}, {floor_panel(16, 16)});
   EmbreeShadowSolver solver(craft);
   const PanelIllumination r = solver.solve(sun_toward(Vec3::UnitZ())).panels[0];
   EXPECT_EQ(r.lit_fraction, 0.0);
@@ -252,7 +223,7 @@ TEST(EmbreeShadowSolver, BodyCoveringThePanelIsDark) {
 
 // (5) Oblique Sun: the parallelogram derived above.
 TEST(EmbreeShadowSolver, ObliqueSunCastsParallelogram) {
-  const Spacecraft craft = make_craft({parallelogram_plate()}, {floor_panel(32, 32)});
+  const Spacecraft craft = make_spacecraft({parallelogram_plate()}, {floor_panel(32, 32)});
   EXPECT_NEAR(std::abs(signed_area(parallelogram_shadow())), 0.4, 1e-12);
   const PanelIllumination r =
       expect_within_bound(craft, sun_toward(kObliqueSun), kParallelogramLit, loop(parallelogram_shadow()));
@@ -269,7 +240,7 @@ TEST(EmbreeShadowSolver, ObliqueSunCastsParallelogram) {
 
 // (6) The non-convex U body derived above.
 TEST(EmbreeShadowSolver, NonConvexBodyKeepsItsNotch) {
-  const Spacecraft craft = make_craft({u_body()}, {floor_panel(16, 16)});
+  const Spacecraft craft = make_spacecraft({u_body()}, {floor_panel(16, 16)});
   EXPECT_NEAR(std::abs(signed_area(u_shadow())), 1.52, 1e-12);
   const PanelIllumination r = expect_within_bound(craft, sun_toward(kUSun), kULit, loop(u_shadow()));
   // Cell centres: (i + 0.5) / 8. Cell (6, 8) = (0.8125, 1.0625) lies in the shadow's notch: lit.
@@ -287,9 +258,9 @@ TEST(EmbreeShadowSolver, NonConvexBodyKeepsItsNotch) {
 TEST(EmbreeShadowSolver, PanelShadesPanel) {
   const Segments square = loop({{0.5, 0.5}, {1.5, 0.5}, {1.5, 1.5}, {0.5, 1.5}});
   for (bool facing_up : {true, false}) {
-    const Panel top = facing_up ? make_panel("top", {0.5, 0.5, 1}, Vec3::UnitX(), Vec3::UnitY(), 1, 1, 4, 4)
-                                : make_panel("top", {0.5, 0.5, 1}, Vec3::UnitY(), Vec3::UnitX(), 1, 1, 4, 4);
-    const Spacecraft craft = make_craft({}, {floor_panel(24, 24), top});
+    const Panel top = facing_up ? Panel::from_corner("top", {0.5, 0.5, 1}, Vec3::UnitX(), Vec3::UnitY(), 1, 1, 4, 4)
+                                : Panel::from_corner("top", {0.5, 0.5, 1}, Vec3::UnitY(), Vec3::UnitX(), 1, 1, 4, 4);
+    const Spacecraft craft = make_spacecraft({}, {floor_panel(24, 24), top});
     EmbreeShadowSolver solver(craft);
     const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
     const double bound = raster_lit_fraction_bound(craft.panels[0], 1, square);
@@ -310,9 +281,9 @@ TEST(EmbreeShadowSolver, SingleTriangleBlocksWithEitherWinding) {
   ASSERT_LT(down.face_normals()[0].z(), 0.0);
   const Segments triangle = loop({{0.45, 0.45}, {1.45, 0.45}, {0.45, 1.45}});
   const PanelIllumination a =
-      expect_within_bound(make_craft({up}, {floor_panel(16, 16)}), sun_toward(Vec3::UnitZ()), 0.875, triangle);
+      expect_within_bound(make_spacecraft({up}, {floor_panel(16, 16)}), sun_toward(Vec3::UnitZ()), 0.875, triangle);
   const PanelIllumination b =
-      expect_within_bound(make_craft({down}, {floor_panel(16, 16)}), sun_toward(Vec3::UnitZ()), 0.875, triangle);
+      expect_within_bound(make_spacecraft({down}, {floor_panel(16, 16)}), sun_toward(Vec3::UnitZ()), 0.875, triangle);
   EXPECT_EQ(a.cell_lit_fraction, b.cell_lit_fraction);
   EXPECT_LT(a.lit_fraction, 1.0);
 }
@@ -325,7 +296,7 @@ TEST(EmbreeShadowSolver, ErrorShrinksLikeOneOverM) {
   double first_error = -1;
   double error = 0;
   for (int m : {16, 64, 256}) {
-    const Spacecraft craft = make_craft({parallelogram_plate()}, {floor_panel(m, m)});
+    const Spacecraft craft = make_spacecraft({parallelogram_plate()}, {floor_panel(m, m)});
     EmbreeShadowSolver solver(craft);
     const double lit = solver.solve(sun_toward(kObliqueSun), SolveOptions{false}).panels[0].lit_fraction;
     const double bound = raster_lit_fraction_bound(craft.panels[0], 1, loop(parallelogram_shadow()));
@@ -345,7 +316,7 @@ TEST(EmbreeShadowSolver, ErrorShrinksLikeOneOverM) {
 // k x k stratified samples per cell: each k stays within its (k-times tighter) bound, and on the
 // U body, whose straight edges line up with the sub-grid differently at each k, the error falls.
 TEST(EmbreeShadowSolver, SubSamplesTightenTheResult) {
-  const Spacecraft craft = make_craft({parallelogram_plate()}, {floor_panel(16, 16)});
+  const Spacecraft craft = make_spacecraft({parallelogram_plate()}, {floor_panel(16, 16)});
   double previous_bound = 2.0;
   for (int k : {1, 2, 4}) {
     const PanelIllumination r =
@@ -363,7 +334,7 @@ TEST(EmbreeShadowSolver, SubSamplesTightenTheResult) {
     }
     EXPECT_EQ(any_partial, k > 1);
   }
-  const Spacecraft u_craft = make_craft({u_body()}, {floor_panel(8, 8)});
+  const Spacecraft u_craft = make_spacecraft({u_body()}, {floor_panel(8, 8)});
   const double error_1 =
       std::abs(expect_within_bound(u_craft, sun_toward(kUSun), kULit, loop(u_shadow()), 1).lit_fraction - kULit);
   const double error_4 =
@@ -375,7 +346,7 @@ TEST(EmbreeShadowSolver, SubSamplesTightenTheResult) {
 // cell; a 30 x 18 grid leaves partly filled tiles on two edges, so masked lanes are exercised too.
 TEST(EmbreeShadowSolver, PacketsMatchSingleRays) {
   for (int k : {1, 3}) {
-    const Spacecraft craft = make_craft({u_body(), parallelogram_plate()}, {floor_panel(30, 18)});
+    const Spacecraft craft = make_spacecraft({u_body(), parallelogram_plate()}, {floor_panel(30, 18)});
     EmbreeShadowSolver packets(craft, {k, true});
     EmbreeShadowSolver singles(craft, {k, false});
     for (const Vec3& sun : {kUSun, kObliqueSun}) {
@@ -392,7 +363,7 @@ TEST(EmbreeShadowSolver, PacketsMatchSingleRays) {
 // The per-tile kernel depends on nothing but its tile, so 1 and 2 threads give identical masks.
 // 64 x 64 cells with 2 x 2 samples is 16384 rays, above the sequential threshold.
 TEST(EmbreeShadowSolver, ThreadCountDoesNotChangeTheResult) {
-  const Spacecraft craft = make_craft({u_body(), parallelogram_plate()}, {floor_panel(64, 64), floor_panel(33, 7)});
+  const Spacecraft craft = make_spacecraft({u_body(), parallelogram_plate()}, {floor_panel(64, 64), floor_panel(33, 7)});
   EmbreeShadowSolver solver(craft, {2, true});
   auto run = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
@@ -408,7 +379,7 @@ TEST(EmbreeShadowSolver, ThreadCountDoesNotChangeTheResult) {
 
 // Without per-cell detail the totals are the same and no cell buffer is filled.
 TEST(EmbreeShadowSolver, TotalsWithoutCells) {
-  EmbreeShadowSolver solver(make_craft({u_body()}, {floor_panel(16, 16)}));
+  EmbreeShadowSolver solver(make_spacecraft({u_body()}, {floor_panel(16, 16)}));
   const Illumination with = solver.solve(sun_toward(kUSun), SolveOptions{true});
   Illumination without = with;  // a reused output whose old cells must be dropped
   solver.solve(sun_toward(kUSun), SolveOptions{false}, without);
@@ -419,7 +390,7 @@ TEST(EmbreeShadowSolver, TotalsWithoutCells) {
 
 // Incidence is the angle between the Sun and the lit normal, for lit and shaded panels alike.
 TEST(EmbreeShadowSolver, IncidenceAngle) {
-  EmbreeShadowSolver solver(make_craft({TriangleMesh::box({3, 3, 0.5}, {1, 1, 2})}, {floor_panel(4, 4)}));
+  EmbreeShadowSolver solver(make_spacecraft({TriangleMesh::box({3, 3, 0.5}, {1, 1, 2})}, {floor_panel(4, 4)}));
   for (double deg : {0.0, 10.0, 45.0, 60.0, 89.0, 120.0, 180.0}) {
     const double a = deg * kDegToRad;
     const PanelIllumination r = solver.solve(sun_toward({std::sin(a), 0, std::cos(a)})).panels[0];
@@ -430,9 +401,9 @@ TEST(EmbreeShadowSolver, IncidenceAngle) {
 // A panel never shadows itself, even with the Sun grazing it (0.1 deg above its plane), and two
 // coplanar neighbours do not shadow each other: rays start off the plane and only climb from it.
 TEST(EmbreeShadowSolver, NoSelfShadowAtGrazingSun) {
-  const Panel left = make_panel("left", {0, 0, 0}, Vec3::UnitX(), Vec3::UnitY(), 2, 2, 16, 16);
-  const Panel right = make_panel("right", {2, 0, 0}, Vec3::UnitX(), Vec3::UnitY(), 2, 2, 16, 16);
-  EmbreeShadowSolver solver(make_craft({}, {left, right}));
+  const Panel left = Panel::from_corner("left", {0, 0, 0}, Vec3::UnitX(), Vec3::UnitY(), 2, 2, 16, 16);
+  const Panel right = Panel::from_corner("right", {2, 0, 0}, Vec3::UnitX(), Vec3::UnitY(), 2, 2, 16, 16);
+  EmbreeShadowSolver solver(make_spacecraft({}, {left, right}));
   const double a = 89.9 * kDegToRad;
   for (const Vec3& sun : {Vec3(std::sin(a), 0, std::cos(a)), Vec3(-std::sin(a), 0, std::cos(a)),
                           Vec3(0, std::sin(a), std::cos(a))}) {
@@ -447,7 +418,7 @@ TEST(EmbreeShadowSolver, NoSelfShadowAtGrazingSun) {
 // at 2e6 m has a 0.25 m ulp and the U's shadow would be unrecognisable.)
 TEST(EmbreeShadowSolver, PrecisionDoesNotDependOnTheOrigin) {
   const Vec3 far(1.0e6, -2.0e6, 3.0e5);
-  const Spacecraft here = make_craft({u_body()}, {floor_panel(32, 32)});
+  const Spacecraft here = make_spacecraft({u_body()}, {floor_panel(32, 32)});
   Spacecraft there = here;
   std::vector<Vec3> moved = u_body().vertices();
   for (Vec3& p : moved) p += far;
@@ -465,8 +436,8 @@ TEST(EmbreeShadowSolver, PrecisionDoesNotDependOnTheOrigin) {
 // place. Two tiny marker cubes at (+-4, +-4, +-4), far from every shadow, fix the bounding box (and
 // so the float centring) for both spacecraft, which makes the comparison bit-exact.
 TEST(EmbreeShadowSolver, PanelPoseMatchesPanelBuiltThere) {
-  const Panel wing = make_panel("wing", {1, -0.5, 0}, Vec3::UnitX(), Vec3::UnitY(), 2, 1, 32, 16);
-  const Panel fixed = make_panel("fixed", {-3, -0.5, 0}, Vec3::UnitX(), Vec3::UnitY(), 1, 1, 8, 8);
+  const Panel wing = Panel::from_corner("wing", {1, -0.5, 0}, Vec3::UnitX(), Vec3::UnitY(), 2, 1, 32, 16);
+  const Panel fixed = Panel::from_corner("fixed", {-3, -0.5, 0}, Vec3::UnitX(), Vec3::UnitY(), 1, 1, 8, 8);
   const std::vector<TriangleMesh> body = {TriangleMesh::box({0.6, 0.6, 0.6}, {2.0, 0.0, 1.5}),
                                           TriangleMesh::box({0.1, 0.1, 0.1}, {-4, -4, -4}),
                                           TriangleMesh::box({0.1, 0.1, 0.1}, {4, 4, 4})};
@@ -478,8 +449,8 @@ TEST(EmbreeShadowSolver, PanelPoseMatchesPanelBuiltThere) {
   const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
   const BodyFrameState base = sun_toward({0.3, 0.2, 1.0});
 
-  EmbreeShadowSolver steered(make_craft(body, {wing, fixed}));
-  EmbreeShadowSolver built(make_craft(body, {wing.transformed(pose), fixed}));
+  EmbreeShadowSolver steered(make_spacecraft(body, {wing, fixed}));
+  EmbreeShadowSolver built(make_spacecraft(body, {wing.transformed(pose), fixed}));
   const Illumination at_rest = steered.solve(base);
 
   BodyFrameState moved = base;
@@ -510,8 +481,8 @@ TEST(EmbreeShadowSolver, PanelPoseMatchesPanelBuiltThere) {
 // A moved panel also moves its shadow on the others: swing the small top panel of test (7) out of
 // the way (translate it by +3 m in x) and the floor becomes fully lit.
 TEST(EmbreeShadowSolver, MovedPanelMovesItsShadow) {
-  const Panel top = make_panel("top", {0.5, 0.5, 1}, Vec3::UnitX(), Vec3::UnitY(), 1, 1, 4, 4);
-  EmbreeShadowSolver solver(make_craft({}, {floor_panel(16, 16), top}));
+  const Panel top = Panel::from_corner("top", {0.5, 0.5, 1}, Vec3::UnitX(), Vec3::UnitY(), 1, 1, 4, 4);
+  EmbreeShadowSolver solver(make_spacecraft({}, {floor_panel(16, 16), top}));
   BodyFrameState state = sun_toward(Vec3::UnitZ());
   EXPECT_EQ(solver.solve(state).panels[0].lit_fraction, 0.75);  // pitch 1/8: the square's edges fall between centres
   state.panel_poses = {Eigen::Isometry3d::Identity(), Eigen::Isometry3d(Eigen::Translation3d(3, 0, 0))};

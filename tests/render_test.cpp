@@ -168,15 +168,7 @@ TEST(SceneRenderer, PanelCellsShowTheSolversLitFraction) {
   // A panel seen head-on from the Sun's side with a hand-made result: left half of the cells lit,
   // right half dark. The picture must be bright on the left and ambient on the right.
   Spacecraft sc;
-  Panel panel;
-  panel.name = "p";
-  panel.origin_m = Vec3(-1, -0.5, 0);
-  panel.u = Vec3::UnitX();
-  panel.v = Vec3::UnitY();
-  panel.length_m = 2;
-  panel.width_m = 1;
-  panel.cells_u = 4;
-  panel.cells_v = 1;
+  const Panel panel = Panel::from_corner("p", Vec3(-1, -0.5, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 1, 4, 1);
   sc.panels.push_back(panel);
   BodyFrameState state;
   state.sun_body = Vec3::UnitZ();

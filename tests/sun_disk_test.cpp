@@ -214,16 +214,7 @@ struct EdgeScene {
     // Two triangles, open: both solvers take a flat plate (the projection solver on its face-union path).
     sc.parts.push_back({"plate", TriangleMesh::from_triangles({Vec3(-1, -1, h), Vec3(0.5, -1, h), Vec3(0.5, 1, h), Vec3(-1, 1, h)},
                                                               {{0, 1, 2}, {0, 2, 3}})});
-    Panel p;
-    p.name = "panel";
-    p.origin_m = Vec3(x0, 0, 0);
-    p.u = Vec3::UnitX();
-    p.v = Vec3::UnitY();
-    p.length_m = length;
-    p.width_m = 0.001;
-    p.cells_u = cells;
-    p.cells_v = 1;
-    sc.panels.push_back(p);
+    sc.panels.push_back(Panel::from_corner("panel", Vec3(x0, 0, 0), Vec3::UnitX(), Vec3::UnitY(), length, 0.001, cells, 1));
     return sc;
   }
   double pitch() const { return length / cells; }
