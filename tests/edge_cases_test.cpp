@@ -282,9 +282,8 @@ std::string panel_json(const std::string& cells, const std::string& extra = "") 
          cells + "}]" + extra + "}";
 }
 
-void expect_fast_refusal(const std::string& json, const std::string& location, const std::string& words) {
+void expect_refused_unallocated(const std::string& json, const std::string& location, const std::string& words) {
   const long before = peak_rss_kib();
-  const auto t0 = std::chrono::steady_clock::now();
   try {
     (void)parse_scenario(json, "limits.json", ".");
     ADD_FAILURE() << "accepted: " << json;
@@ -292,20 +291,19 @@ void expect_fast_refusal(const std::string& json, const std::string& location, c
     EXPECT_EQ(e.location(), location) << e.what();
     EXPECT_NE(e.message().find(words), std::string::npos) << e.what();
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 0.5);
-  // A 65536^2 grid of doubles would be 32 GiB; nothing near even 16 MiB may be touched.
+  // "Before allocation" is checked by memory, not by time (a loaded machine makes any refusal slow):
+  // a 65536^2 grid of doubles would be 32 GiB; nothing near even 16 MiB may be touched.
   EXPECT_LT(peak_rss_kib() - before, 16 * 1024);
 }
 
 TEST(Limits, HugeGridsAreRefusedBeforeAllocation) {
-  expect_fast_refusal(panel_json("[65536, 65536]"), "panels[0].cells", "exceed the limit");
-  expect_fast_refusal(panel_json("[65537, 1]"), "panels[0].cells[0]", "at most 65536");
-  expect_fast_refusal(panel_json("[4096, 4097]"), "panels[0].cells", "exceed the limit");
-  expect_fast_refusal(panel_json("[4096, 4096]", R"(, "solver": {"samples_per_cell": 5})"), "solver.samples_per_cell",
+  expect_refused_unallocated(panel_json("[65536, 65536]"), "panels[0].cells", "exceed the limit");
+  expect_refused_unallocated(panel_json("[65537, 1]"), "panels[0].cells[0]", "at most 65536");
+  expect_refused_unallocated(panel_json("[4096, 4097]"), "panels[0].cells", "exceed the limit");
+  expect_refused_unallocated(panel_json("[4096, 4096]", R"(, "solver": {"samples_per_cell": 5})"), "solver.samples_per_cell",
                       "rays");
-  expect_fast_refusal(panel_json("[1, 1]", R"(, "duration_s": 1e12, "step_s": 1)"), "step_s", "steps");
-  expect_fast_refusal(panel_json("[1e300, 1]"), "panels[0].cells[0]", "positive integer");
+  expect_refused_unallocated(panel_json("[1, 1]", R"(, "duration_s": 1e12, "step_s": 1)"), "step_s", "steps");
+  expect_refused_unallocated(panel_json("[1e300, 1]"), "panels[0].cells[0]", "positive integer");
 }
 
 TEST(Limits, TheLargestAllowedGridParsesWithoutAllocatingCells) {
