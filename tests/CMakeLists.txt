@@ -1,14 +1,20 @@
+# The fixtures the tests share (tests/support/): the random numbers, scenes and allocation counter
+# are headers; the comparisons are compiled once, here.
+add_library(umbra_test_support STATIC support/compare.cpp)
+target_include_directories(umbra_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(umbra_test_support PUBLIC umbra::model GTest::gtest PRIVATE umbra_warnings)
+
 # One test program per module, plus cross-validation suites. Each helper call is one line.
 umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
 # The shared fixtures of tests/support/ themselves.
-umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra::model)
+umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra_test_support)
 umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
 umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
-umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json)
+umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")
 add_dependencies(cli_test umbra)
 umbra_add_test(NAME attitude SRCS attitude_test.cpp DEPS umbra::flight)
-umbra_add_test(NAME raytrace SRCS raytrace_test.cpp DEPS umbra::raytrace TBB::tbb)
+umbra_add_test(NAME raytrace SRCS raytrace_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 # The raytrace module's private Embree wrappers, tested from inside its wall (hence its src/ dir).
 umbra_add_test(NAME embree_handles SRCS embree_handles_test.cpp DEPS umbra::raytrace embree)
 target_include_directories(embree_handles_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
@@ -19,21 +25,21 @@ umbra_add_test(NAME projection SRCS projection_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME time SRCS time_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME sun SRCS sun_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME orbit SRCS orbit_test.cpp DEPS umbra::flight)
-umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection TBB::tbb)
+umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection TBB::tbb umbra_test_support)
 umbra_add_test(NAME eclipse SRCS eclipse_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra::projection)
-umbra_add_test(NAME raytrace_adaptive SRCS raytrace_adaptive_test.cpp DEPS umbra::raytrace TBB::tbb)
-umbra_add_test(NAME run_resume SRCS run_resume_test.cpp DEPS umbra::tools nlohmann_json::nlohmann_json)
+umbra_add_test(NAME raytrace_adaptive SRCS raytrace_adaptive_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
+umbra_add_test(NAME run_resume SRCS run_resume_test.cpp DEPS umbra::tools nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(run_resume_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>" UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(run_resume_test umbra)
-umbra_add_test(NAME oem SRCS oem_test.cpp DEPS umbra::scenario)
-umbra_add_test(NAME aem SRCS aem_test.cpp DEPS umbra::flight)
+umbra_add_test(NAME oem SRCS oem_test.cpp DEPS umbra::scenario umbra_test_support)
+umbra_add_test(NAME aem SRCS aem_test.cpp DEPS umbra::flight umbra_test_support)
 umbra_add_test(NAME tle SRCS tle_test.cpp DEPS umbra::scenario)
 umbra_add_test(NAME sgp4 SRCS sgp4_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario)
-umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection)
+umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)
 # Pictures (issue 8): the renderer against known pictures and the exact solver; the report in a browser.
-umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection PkgConfig::OIIO TBB::tbb)
+umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection PkgConfig::OIIO TBB::tbb umbra_test_support)
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
                                       ${CMAKE_CURRENT_BINARY_DIR}/report_test_out)
 set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
@@ -41,9 +47,9 @@ set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # crash inputs and seed corpora replayed through the fuzz targets' own entry points.
 umbra_add_test(NAME edge_cases SRCS edge_cases_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection)
 # The finite solar disk (issue 9): penumbrae through both solvers, the quadrature, the scenario keys.
-umbra_add_test(NAME sun_disk SRCS sun_disk_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection nlohmann_json::nlohmann_json)
+umbra_add_test(NAME sun_disk SRCS sun_disk_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection nlohmann_json::nlohmann_json umbra_test_support)
 umbra_add_test(NAME fuzz_regressions
   SRCS fuzz_regressions_test.cpp fuzz/fuzz_scenario.cpp fuzz/fuzz_mesh.cpp fuzz/fuzz_clip.cpp fuzz/fuzz_tle.cpp
        fuzz/fuzz_oem.cpp fuzz/fuzz_aem.cpp
-  DEPS umbra::scenario umbra::projection)
+  DEPS umbra::scenario umbra::projection umbra_test_support)
 target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "support/compare.hpp"
+
 namespace umbra {
 namespace {
 
@@ -60,7 +62,7 @@ TEST(Aem, RoundTripOfAGeneratedFile) {
   f.comments = {"header"};
   const std::string text = write_aem(f);
   const AemFile g = parse_aem(text, "rt.aem");
-  EXPECT_EQ(write_aem(g), text);
+  EXPECT_TRUE(test::same_text(write_aem(g), text));
   ASSERT_EQ(g.segments.size(), 2u);
   EXPECT_EQ(g.comments, f.comments);
   for (size_t k = 0; k < 2; ++k) {

@@ -14,6 +14,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/compare.hpp"
+
 namespace umbra {
 namespace {
 
@@ -152,7 +154,7 @@ TEST_F(Cli, ThreadCountDoesNotChangeTheResult) {
   const CliResult two = cli({"snapshot", kFixedSun, "--cells", "--threads", "2"});
   ASSERT_EQ(one.status, kExitOk) << one.err;
   ASSERT_EQ(two.status, kExitOk) << two.err;
-  EXPECT_EQ(one.out, two.out);
+  EXPECT_TRUE(test::same_text(one.out, two.out));
 }
 
 TEST_F(Cli, RunOfTheDefaultScenarioWritesSeriesSummaryMasksAndCurves) {

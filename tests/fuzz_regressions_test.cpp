@@ -8,10 +8,10 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
+
+#include "support/compare.hpp"
 
 namespace umbra::fuzz {
 namespace {
@@ -31,16 +31,11 @@ std::vector<fs::path> inputs(const std::string& target) {
   return files;
 }
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 void replay(const std::string& target, void (*entry)(const uint8_t*, size_t)) {
   const std::vector<fs::path> files = inputs(target);
   EXPECT_FALSE(files.empty()) << "no inputs for " << target;
   for (const fs::path& file : files) {
-    const std::string bytes = read(file);
+    const std::string bytes = test::read_file(file);
     EXPECT_NO_THROW(entry(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size())) << file;
   }
 }

@@ -13,9 +13,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
+
+#include "support/compare.hpp"
 
 namespace umbra {
 namespace {
@@ -254,15 +255,14 @@ TEST_F(MeshFileErrors, BadFilesAreInputErrors) {
 
 TEST(MeshFromMemory, ReadsTheSameMeshAsTheFile) {
   const std::filesystem::path file = std::filesystem::path(UMBRA_TEST_DATA_DIR) / "meshes" / "box.glb";
-  std::ifstream in(file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = test::read_file(file);
   const auto from_file = load_mesh_parts(file);
   const auto from_memory = load_mesh_parts_from_memory(bytes, "glb", "inline");
   ASSERT_EQ(from_file.size(), from_memory.size());
   for (size_t i = 0; i < from_file.size(); ++i) {
     EXPECT_EQ(from_file[i].name, from_memory[i].name);
-    EXPECT_EQ(from_file[i].mesh.vertices(), from_memory[i].mesh.vertices());
-    EXPECT_EQ(from_file[i].mesh.faces(), from_memory[i].mesh.faces());
+    EXPECT_TRUE(test::same_values(from_file[i].mesh.vertices(), from_memory[i].mesh.vertices()));
+    EXPECT_TRUE(test::same_values(from_file[i].mesh.faces(), from_memory[i].mesh.faces()));
   }
   EXPECT_THROW(load_mesh_parts_from_memory("", "glb", "inline"), InputError);
   EXPECT_THROW(load_mesh_parts_from_memory("solid nothing\n", "stl", "inline"), InputError);

@@ -13,8 +13,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "support/compare.hpp"
 
 namespace umbra {
 namespace {
@@ -81,7 +82,7 @@ TEST(Oem, RoundTripOfAGeneratedFile) {
 
   const std::string text = write_oem(f);
   const OemFile g = parse_oem(text, "roundtrip.oem");
-  EXPECT_EQ(write_oem(g), text);  // the printed resolutions are stable under a second pass
+  EXPECT_TRUE(test::same_text(write_oem(g), text));  // the printed resolutions are stable under a second pass
   ASSERT_EQ(g.segments.size(), 2u);
   EXPECT_EQ(g.comments, f.comments);
   EXPECT_EQ(g.creation_date, f.creation_date);
@@ -378,14 +379,10 @@ TEST(CcsdsExamples, CheckedInFilesMatchTheGenerator) {
     write_oem_file(oem_path, oem);
     write_aem_file(aem_path, aem);
   }
-  const auto slurp = [](const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  EXPECT_EQ(slurp(oem_path), oem_text) << "run with UMBRA_REGENERATE_EXAMPLES=1 to rewrite " << oem_path;
-  EXPECT_EQ(slurp(aem_path), aem_text) << "run with UMBRA_REGENERATE_EXAMPLES=1 to rewrite " << aem_path;
+  EXPECT_TRUE(test::same_text(test::read_file(oem_path), oem_text))
+      << "run with UMBRA_REGENERATE_EXAMPLES=1 to rewrite " << oem_path;
+  EXPECT_TRUE(test::same_text(test::read_file(aem_path), aem_text))
+      << "run with UMBRA_REGENERATE_EXAMPLES=1 to rewrite " << aem_path;
   // And the files read back as what was meant: the AEM reproduces the nadir law between nodes.
   const AemAttitude att = AemAttitude::from_file(aem_path);
   const OemPropagator orbit = OemPropagator::from_file(oem_path);

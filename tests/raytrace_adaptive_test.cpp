@@ -18,6 +18,7 @@
 #include <queue>
 #include <sstream>
 
+#include "support/compare.hpp"
 #include "support/rng.hpp"
 #include "support/scenes.hpp"
 
@@ -222,7 +223,7 @@ TEST(AdaptiveRaytrace, DefaultSceneTracesAFractionOfTheRays) {
   EmbreeShadowSolver adaptive(craft, adaptive_options(1, 8));
   const Illumination f = full.solve(sun);
   const Illumination a = adaptive.solve(sun);
-  EXPECT_EQ(a.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(a.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction));
   EXPECT_EQ(a.panels[0].lit_fraction, f.panels[0].lit_fraction);
   EXPECT_GT(f.panels[0].lit_fraction, 0.5);
   EXPECT_LT(f.panels[0].lit_fraction, 0.9);
@@ -249,7 +250,7 @@ TEST(AdaptiveRaytrace, MissesAFeatureBetweenLatticeCells) {
   EXPECT_NEAR(f.panels[0].lit_fraction, 1.0 - 2.0 / 64.0, 1e-12);  // rows 3 and 4, every column
   EXPECT_EQ(a8.panels[0].lit_fraction, 1.0);              // missed: no lattice cell is in it
   // At pitch 4, row 4 is a lattice row: found, and traced out to its whole extent.
-  EXPECT_EQ(a4.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(a4.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction));
 }
 
 // Grids smaller than one block, not multiples of the pitch, one cell wide: all exact here (every
@@ -292,7 +293,7 @@ TEST(AdaptiveRaytrace, ThreadCountDoesNotChangeTheResult) {
   const Illumination one = run(1);
   const Illumination two = run(2);
   for (size_t p = 0; p < one.panels.size(); ++p) {
-    EXPECT_EQ(one.panels[p].cell_lit_fraction, two.panels[p].cell_lit_fraction) << "panel " << p;
+    EXPECT_TRUE(test::same_values(one.panels[p].cell_lit_fraction, two.panels[p].cell_lit_fraction)) << "panel " << p;
     EXPECT_EQ(one.panels[p].lit_fraction, two.panels[p].lit_fraction);
   }
 }
@@ -321,7 +322,7 @@ TEST(RaytraceCulling, MatchesTracingEveryRay) {
     const Illumination a = EmbreeShadowSolver(c.craft, culled).solve(sun_toward(c.sun));
     const Illumination b = EmbreeShadowSolver(c.craft, everything).solve(sun_toward(c.sun));
     for (size_t p = 0; p < a.panels.size(); ++p) {
-      EXPECT_EQ(a.panels[p].cell_lit_fraction, b.panels[p].cell_lit_fraction) << c.describe << ", panel " << p;
+      EXPECT_TRUE(test::same_values(a.panels[p].cell_lit_fraction, b.panels[p].cell_lit_fraction)) << c.describe << ", panel " << p;
     }
   }
 }
@@ -339,7 +340,7 @@ TEST(RaytraceCulling, GrazingSunKeepsLongShadows) {
   everything.cull = false;
   const PanelIllumination a = EmbreeShadowSolver(craft).solve(sun).panels[0];
   const PanelIllumination b = EmbreeShadowSolver(craft, everything).solve(sun).panels[0];
-  EXPECT_EQ(a.cell_lit_fraction, b.cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(a.cell_lit_fraction, b.cell_lit_fraction));
   // The strip y in [0.47, 0.52] is dark along the whole length: rows 47 ... 51 (centres 0.475 ...
   // 0.515 m at pitch 1 cm).
   EXPECT_EQ(a.cell_lit_fraction[50 * 200 + 199], 0.0);

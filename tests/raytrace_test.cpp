@@ -16,6 +16,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "support/compare.hpp"
 #include "support/scenes.hpp"
 
 namespace umbra {
@@ -284,7 +285,7 @@ TEST(EmbreeShadowSolver, SingleTriangleBlocksWithEitherWinding) {
       expect_within_bound(make_spacecraft({up}, {floor_panel(16, 16)}), sun_toward(Vec3::UnitZ()), 0.875, triangle);
   const PanelIllumination b =
       expect_within_bound(make_spacecraft({down}, {floor_panel(16, 16)}), sun_toward(Vec3::UnitZ()), 0.875, triangle);
-  EXPECT_EQ(a.cell_lit_fraction, b.cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(a.cell_lit_fraction, b.cell_lit_fraction));
   EXPECT_LT(a.lit_fraction, 1.0);
 }
 
@@ -352,7 +353,7 @@ TEST(EmbreeShadowSolver, PacketsMatchSingleRays) {
     for (const Vec3& sun : {kUSun, kObliqueSun}) {
       const PanelIllumination a = packets.solve(sun_toward(sun)).panels[0];
       const PanelIllumination b = singles.solve(sun_toward(sun)).panels[0];
-      EXPECT_EQ(a.cell_lit_fraction, b.cell_lit_fraction) << "k = " << k;
+      EXPECT_TRUE(test::same_values(a.cell_lit_fraction, b.cell_lit_fraction)) << "k = " << k;
       EXPECT_EQ(a.lit_fraction, b.lit_fraction);
       EXPECT_GT(a.lit_fraction, 0.0);
       EXPECT_LT(a.lit_fraction, 1.0);
@@ -372,7 +373,7 @@ TEST(EmbreeShadowSolver, ThreadCountDoesNotChangeTheResult) {
   const Illumination one = run(1);
   const Illumination two = run(2);
   for (size_t p = 0; p < 2; ++p) {
-    EXPECT_EQ(one.panels[p].cell_lit_fraction, two.panels[p].cell_lit_fraction) << "panel " << p;
+    EXPECT_TRUE(test::same_values(one.panels[p].cell_lit_fraction, two.panels[p].cell_lit_fraction)) << "panel " << p;
     EXPECT_EQ(one.panels[p].lit_fraction, two.panels[p].lit_fraction);
   }
 }
@@ -428,7 +429,7 @@ TEST(EmbreeShadowSolver, PrecisionDoesNotDependOnTheOrigin) {
   EmbreeShadowSolver b(there);
   const PanelIllumination ra = a.solve(sun_toward(kUSun)).panels[0];
   const PanelIllumination rb = b.solve(sun_toward(kUSun)).panels[0];
-  EXPECT_EQ(ra.cell_lit_fraction, rb.cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(ra.cell_lit_fraction, rb.cell_lit_fraction));
   EXPECT_LE(std::abs(rb.lit_fraction - kULit), raster_lit_fraction_bound(there.panels[0], 1, loop(u_shadow())));
 }
 
@@ -458,7 +459,7 @@ TEST(EmbreeShadowSolver, PanelPoseMatchesPanelBuiltThere) {
   const Illumination a = steered.solve(moved);
   const Illumination b = built.solve(base);
   for (size_t p = 0; p < 2; ++p) {
-    EXPECT_EQ(a.panels[p].cell_lit_fraction, b.panels[p].cell_lit_fraction) << "panel " << p;
+    EXPECT_TRUE(test::same_values(a.panels[p].cell_lit_fraction, b.panels[p].cell_lit_fraction)) << "panel " << p;
     EXPECT_EQ(a.panels[p].lit_fraction, b.panels[p].lit_fraction);
     EXPECT_EQ(a.panels[p].incidence_rad, b.panels[p].incidence_rad);
   }
@@ -470,8 +471,8 @@ TEST(EmbreeShadowSolver, PanelPoseMatchesPanelBuiltThere) {
     EXPECT_LT(r->panels[0].lit_fraction, 1.0);
   }
   // The same poses again (nothing to update), then back to rest (empty = identity).
-  EXPECT_EQ(steered.solve(moved).panels[0].cell_lit_fraction, a.panels[0].cell_lit_fraction);
-  EXPECT_EQ(steered.solve(base).panels[0].cell_lit_fraction, at_rest.panels[0].cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(steered.solve(moved).panels[0].cell_lit_fraction, a.panels[0].cell_lit_fraction));
+  EXPECT_TRUE(test::same_values(steered.solve(base).panels[0].cell_lit_fraction, at_rest.panels[0].cell_lit_fraction));
 
   BodyFrameState wrong = base;
   wrong.panel_poses = {pose};  // one pose for two panels

@@ -18,8 +18,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
+
+#include "support/compare.hpp"
 
 namespace umbra {
 namespace {
@@ -155,13 +156,12 @@ TEST(SceneRenderer, SameBytesWithOneAndTwoThreads) {
     const StepRender r = renderer.render(st, "iso", 320, 240, 2);
     const auto file = std::filesystem::path(::testing::TempDir()) / ("render_" + std::to_string(threads) + ".png");
     write_image(r.image, file);
-    std::ifstream in(file, std::ios::binary);
-    return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    return test::read_file(file);
   };
-  const std::vector<char> one = render(1);
-  const std::vector<char> two = render(2);
+  const std::string one = render(1);
+  const std::string two = render(2);
   ASSERT_FALSE(one.empty());
-  EXPECT_TRUE(one == two);
+  EXPECT_TRUE(test::same_bytes(one, two));
 }
 
 TEST(SceneRenderer, PanelCellsShowTheSolversLitFraction) {

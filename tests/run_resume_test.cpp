@@ -12,19 +12,18 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <thread>
+
+#include "support/compare.hpp"
 
 namespace umbra {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+// Both runs' copies of one output file, compared as text (the first differing row is reported).
+::testing::AssertionResult same_file(const fs::path& dir, const std::string& file) {
+  return test::same_text(test::read_file(dir / "full" / file), test::read_file(dir / "cut" / file));
 }
 
 // Runs the real program (signals need a process of its own); returns the child's pid.
@@ -96,8 +95,8 @@ TEST_F(RunResume, SigintThenResumeGivesByteIdenticalFiles) {
   EXPECT_TRUE(fs::exists(dir / "cut" / "timeseries.csv.partial"));
   EXPECT_FALSE(fs::exists(dir / "cut" / "summary.json"));
   ASSERT_EQ(wait_for(spawn(run_args(dir / "cut", true))), kExitOk);
-  EXPECT_TRUE(slurp(dir / "full" / "timeseries.csv") == slurp(dir / "cut" / "timeseries.csv"));
-  EXPECT_TRUE(slurp(dir / "full" / "faces.csv") == slurp(dir / "cut" / "faces.csv"));
+  EXPECT_TRUE(same_file(dir, "timeseries.csv"));
+  EXPECT_TRUE(same_file(dir, "faces.csv"));
   auto summary = [&](const fs::path& p) {
     nlohmann::json j = nlohmann::json::parse(std::ifstream(p / "summary.json"));
     j.erase("run_seconds");
@@ -111,7 +110,7 @@ TEST_F(RunResume, SigkillMidRowThenResumeGivesByteIdenticalFiles) {
   int status = 0;
   if (!interrupt(dir / "cut", SIGKILL, status)) GTEST_SKIP() << "the run finished before it could be killed";
   ASSERT_EQ(wait_for(spawn(run_args(dir / "cut", true))), kExitOk);
-  EXPECT_TRUE(slurp(dir / "full" / "timeseries.csv") == slurp(dir / "cut" / "timeseries.csv"));
+  EXPECT_TRUE(same_file(dir, "timeseries.csv"));
 }
 
 TEST_F(RunResume, ResumeRefusesWhatItCannotContinue) {

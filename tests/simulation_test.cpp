@@ -9,6 +9,8 @@
 
 #include <sstream>
 
+#include "support/compare.hpp"
+
 namespace umbra {
 namespace {
 
@@ -63,7 +65,7 @@ TEST(Simulation, OneAndTwoThreadsGiveIdenticalRows) {
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
       run_simulation(s, factory, two);
     }
-    EXPECT_EQ(one.rows, two.rows);
+    EXPECT_TRUE(test::same_values(one.rows, two.rows));
   }
 }
 

@@ -23,6 +23,7 @@
 #include <numbers>
 
 #include "support/allocation_counter.hpp"
+#include "support/compare.hpp"
 
 namespace umbra {
 namespace {
@@ -372,7 +373,7 @@ TEST_P(EdgePenumbra, DiskOffForwardsBitIdentically) {
     EXPECT_EQ(a.panels[k].lit_area_m2, b.panels[k].lit_area_m2);
     EXPECT_EQ(a.panels[k].lit_fraction, b.panels[k].lit_fraction);
     EXPECT_EQ(a.panels[k].incidence_rad, b.panels[k].incidence_rad);
-    EXPECT_EQ(a.panels[k].cell_lit_fraction, b.panels[k].cell_lit_fraction);
+    EXPECT_TRUE(test::same_values(a.panels[k].cell_lit_fraction, b.panels[k].cell_lit_fraction));
   }
   EXPECT_TRUE(wrapped.last_directions().empty());
 }

@@ -1,10 +1,13 @@
 // The shared test fixtures in tests/support/ checked themselves: the seeded random numbers replay
-// a pinned sequence, so that a seed means the same case on every platform.
+// a pinned sequence (so a seed means the same case on every platform), and the comparison helpers
+// point at the first difference.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
+#include "support/compare.hpp"
 #include "support/rng.hpp"
 
 namespace umbra::test {
@@ -73,6 +76,40 @@ TEST(Rng, NormalHasZeroMeanAndUnitVariance) {
   // the bounds are 5 of them.
   EXPECT_NEAR(sum / kN, 0.0, 0.016);
   EXPECT_NEAR(sum2 / kN - (sum / kN) * (sum / kN), 1.0, 0.023);
+}
+
+TEST(SameText, NamesTheFirstDifferingLine) {
+  EXPECT_TRUE(same_text("a\nb\nc\n", "a\nb\nc\n"));
+  const ::testing::AssertionResult r = same_text("a\nb\nc\n", "a\nB\nc\n");
+  ASSERT_FALSE(r);
+  EXPECT_NE(std::string(r.message()).find("line 2 (of 3 and 3 lines)"), std::string::npos) << r.message();
+  EXPECT_NE(std::string(r.message()).find("\"b\\n\""), std::string::npos) << r.message();
+  EXPECT_NE(std::string(r.message()).find("\"B\\n\""), std::string::npos) << r.message();
+  // One text ends early: the other's next line is shown against the end.
+  const ::testing::AssertionResult shorter = same_text("a\n", "a\nmore\n");
+  EXPECT_NE(std::string(shorter.message()).find("line 2 (of 1 and 2 lines)"), std::string::npos) << shorter.message();
+  EXPECT_NE(std::string(shorter.message()).find("(end of text)"), std::string::npos) << shorter.message();
+  // A missing final newline or a stray carriage return shows in the quoted lines.
+  EXPECT_NE(std::string(same_text("x", "x\n").message()).find("\"x\\n\""), std::string::npos);
+  EXPECT_NE(std::string(same_text("x\r\n", "x\n").message()).find("\\r"), std::string::npos);
+}
+
+TEST(SameBytes, NamesTheFirstDifferingOffset) {
+  EXPECT_TRUE(same_bytes(std::string("\x00\x01", 2), std::string("\x00\x01", 2)));
+  const ::testing::AssertionResult r = same_bytes(std::string("\x00\x01\x02", 3), std::string("\x00\x01\xff", 3));
+  ASSERT_FALSE(r);
+  EXPECT_NE(std::string(r.message()).find("offset 2: 0x2 vs 0xff"), std::string::npos) << r.message();
+  EXPECT_NE(std::string(same_bytes("ab", "abc").message()).find("offset 2: (end) vs 0x63"), std::string::npos);
+}
+
+TEST(SameValues, CountsAndNamesTheFirstDifference) {
+  EXPECT_TRUE(same_values(std::vector<double>{1, 0.5, 0}, std::vector<double>{1, 0.5, 0}));
+  const ::testing::AssertionResult r = same_values(std::vector<double>{1, 0.5, 0, 1}, std::vector<double>{1, 0.25, 0, 0});
+  ASSERT_FALSE(r);
+  EXPECT_NE(std::string(r.message()).find("2 of 4 elements differ, the first at index 1: 0.5 vs 0.25"), std::string::npos)
+      << r.message();
+  EXPECT_NE(std::string(same_values(std::vector<int>{1}, std::vector<int>{1, 2}).message()).find("sizes differ: 1 and 2"),
+            std::string::npos);
 }
 
 }  // namespace
