@@ -175,9 +175,4 @@ void clip(const uint8_t* data, size_t size) {
 
 }  // namespace umbra::fuzz
 
-#ifndef UMBRA_FUZZ_NO_MAIN
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  umbra::fuzz::clip(data, size);
-  return 0;
-}
-#endif
+UMBRA_FUZZ_TARGET(umbra::fuzz::clip);

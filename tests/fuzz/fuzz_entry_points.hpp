@@ -6,8 +6,13 @@
 // Contract of every entry point: on any input it returns normally or throws umbra::InputError.
 // Anything else (another exception, a sanitizer report, a hang, a broken property) is a bug.
 
+#include "umbra/model/error.hpp"
+
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
 
 namespace umbra::fuzz {
 
@@ -24,4 +29,50 @@ void tle(const uint8_t* data, size_t size);
 void oem(const uint8_t* data, size_t size);
 void aem(const uint8_t* data, size_t size);
 
+/// Runs fn(), taking an InputError as the input's refusal, the one outcome the contract allows
+/// besides success. True if fn returned, false if it refused; anything else propagates.
+template <class Fn>
+bool swallow_input_errors(Fn&& fn) {
+  try {
+    fn();
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+/// The bytes as text.
+inline std::string_view as_text(const uint8_t* data, size_t size) {
+  return {reinterpret_cast<const char*>(data), size};
+}
+
+/// The writer's half of a reader's contract: what parse(text, name) accepts, write() writes as text
+/// that parse accepts again. `kind` ("oem", "aem") names the pair in the files and the message.
+template <class Parse, class Write>
+void check_rewrite_reparses(std::string_view text, const char* kind, Parse parse, Write write) {
+  const std::string ext = kind;
+  decltype(parse(text, std::string())) parsed;
+  if (!swallow_input_errors([&] { parsed = parse(text, "fuzz." + ext); })) return;
+  const std::string written = write(parsed);
+  try {
+    (void)parse(written, "rewritten." + ext);
+  } catch (const InputError& e) {
+    throw std::logic_error("write_" + ext + " wrote text parse_" + ext + " refuses: " + e.what() + "\n" + written);
+  }
+}
+
 }  // namespace umbra::fuzz
+
+// The libFuzzer entry point of a target, calling `entry` (one of the functions above). Left out
+// where UMBRA_FUZZ_NO_MAIN is defined: the regression test links all six targets into one program
+// and calls the entry points itself. Write it at namespace scope with a semicolon after it.
+#ifdef UMBRA_FUZZ_NO_MAIN
+#define UMBRA_FUZZ_TARGET(entry) static_assert(true, "")
+#else
+#define UMBRA_FUZZ_TARGET(entry)                                            \
+  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { \
+    entry(data, size);                                                      \
+    return 0;                                                               \
+  }                                                                         \
+  static_assert(true, "")
+#endif

@@ -3,7 +3,6 @@
 // Assimp is told to expect, so one corpus exercises every importer the scenario accepts.
 #include "fuzz_entry_points.hpp"
 
-#include "umbra/model/error.hpp"
 #include "umbra/scenario/mesh_import.hpp"
 
 #include <array>
@@ -15,18 +14,10 @@ void mesh(const uint8_t* data, size_t size) {
   static constexpr std::array<const char*, 5> kFormats = {"obj", "stl", "ply", "gltf", "glb"};
   if (size == 0) return;
   const char* format = kFormats[data[0] % kFormats.size()];
-  const std::string_view bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
-  try {
-    (void)load_mesh_parts_from_memory(bytes, format, "fuzz-input", 1.0);
-  } catch (const InputError&) {
-  }
+  const std::string_view bytes = as_text(data + 1, size - 1);
+  swallow_input_errors([&] { (void)load_mesh_parts_from_memory(bytes, format, "fuzz-input", 1.0); });
 }
 
 }  // namespace umbra::fuzz
 
-#ifndef UMBRA_FUZZ_NO_MAIN
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  umbra::fuzz::mesh(data, size);
-  return 0;
-}
-#endif
+UMBRA_FUZZ_TARGET(umbra::fuzz::mesh);

@@ -1,7 +1,6 @@
 // libFuzzer target: the scenario parser on arbitrary bytes must only ever throw InputError.
 #include "fuzz_entry_points.hpp"
 
-#include "umbra/model/error.hpp"
 #include "umbra/scenario/scenario.hpp"
 
 #include <filesystem>
@@ -17,17 +16,9 @@ void scenario(const uint8_t* data, size_t size) {
     std::filesystem::create_directories(p);
     return p;
   }();
-  try {
-    (void)parse_scenario(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.json", base);
-  } catch (const InputError&) {
-  }
+  swallow_input_errors([&] { (void)parse_scenario(as_text(data, size), "fuzz.json", base); });
 }
 
 }  // namespace umbra::fuzz
 
-#ifndef UMBRA_FUZZ_NO_MAIN
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  umbra::fuzz::scenario(data, size);
-  return 0;
-}
-#endif
+UMBRA_FUZZ_TARGET(umbra::fuzz::scenario);
