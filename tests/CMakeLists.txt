@@ -1,6 +1,6 @@
 # The fixtures the tests share (tests/support/): the random numbers, scenes and allocation counter
-# are headers; the comparisons are compiled once, here.
-add_library(umbra_test_support STATIC support/compare.cpp)
+# are headers; the comparisons and the refusal checks are compiled once, here.
+add_library(umbra_test_support STATIC support/compare.cpp support/input_error.cpp)
 target_include_directories(umbra_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(umbra_test_support PUBLIC umbra::model GTest::gtest PRIVATE umbra_warnings)
 
@@ -9,7 +9,7 @@ umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
 # The shared fixtures of tests/support/ themselves.
 umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra_test_support)
 umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
-umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
+umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")
 add_dependencies(cli_test umbra)
@@ -34,7 +34,7 @@ target_compile_definitions(run_resume_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbr
 add_dependencies(run_resume_test umbra)
 umbra_add_test(NAME oem SRCS oem_test.cpp DEPS umbra::scenario umbra_test_support)
 umbra_add_test(NAME aem SRCS aem_test.cpp DEPS umbra::flight umbra_test_support)
-umbra_add_test(NAME tle SRCS tle_test.cpp DEPS umbra::scenario)
+umbra_add_test(NAME tle SRCS tle_test.cpp DEPS umbra::scenario umbra_test_support)
 umbra_add_test(NAME sgp4 SRCS sgp4_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario)
 umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)
@@ -45,7 +45,7 @@ add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test
 set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Robustness (issue 7): numerical edge cases and limits through both solvers; the fuzzers' past
 # crash inputs and seed corpora replayed through the fuzz targets' own entry points.
-umbra_add_test(NAME edge_cases SRCS edge_cases_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection)
+umbra_add_test(NAME edge_cases SRCS edge_cases_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)
 # The finite solar disk (issue 9): penumbrae through both solvers, the quadrature, the scenario keys.
 umbra_add_test(NAME sun_disk SRCS sun_disk_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection nlohmann_json::nlohmann_json umbra_test_support)
 umbra_add_test(NAME fuzz_regressions

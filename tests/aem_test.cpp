@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "support/compare.hpp"
+#include "support/input_error.hpp"
 
 namespace umbra {
 namespace {
@@ -167,12 +168,8 @@ DATA_START
 DATA_STOP
 )";
 
-std::string edited(const std::string& from, const std::string& to) {
-  std::string s = kGoodAem;
-  const size_t at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return s.replace(at, from.size(), to);
-}
+/// kGoodAem with its first `from` replaced by `to`.
+std::string edited(const std::string& from, const std::string& to) { return test::edited(kGoodAem, from, to); }
 
 TEST(Aem, ReadsAHandWrittenFile) {
   const AemFile f = parse_aem(kGoodAem, "good.aem");
@@ -185,13 +182,7 @@ TEST(Aem, ReadsAHandWrittenFile) {
 }
 
 TEST(Aem, EveryMalformedInputNamesItsLine) {
-  struct BadCase {
-    const char* what;
-    std::string text;
-    int line;
-    const char* message;
-  };
-  const std::vector<BadCase> cases = {
+  const std::vector<test::BadText> cases = {
       {"empty", "", 1, "empty file"},
       {"not an AEM", "CCSDS_OEM_VERS = 2.0\n", 1, "first line must be CCSDS_AEM_VERS"},
       {"version", edited("= 1.0", "= 2.0"), 1, "not supported"},
@@ -214,16 +205,7 @@ TEST(Aem, EveryMalformedInputNamesItsLine) {
       {"keyword in data", edited("DATA_STOP", "FOO = 1\nDATA_STOP"), 20, "unexpected keyword FOO"},
       {"junk after data", std::string(kGoodAem) + "hello\n", 21, "expected META_START"},
   };
-  for (const BadCase& c : cases) {
-    try {
-      parse_aem(c.text, "bad.aem");
-      ADD_FAILURE() << c.what << ": no error";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), "bad.aem") << c.what;
-      EXPECT_EQ(e.location(), "line " + std::to_string(c.line)) << c.what << ": " << e.what();
-      EXPECT_NE(e.message().find(c.message), std::string::npos) << c.what << ": " << e.what();
-    }
-  }
+  test::expect_each_refused(cases, "bad.aem", parse_aem);
 }
 
 }  // namespace

@@ -25,6 +25,8 @@
 
 #include <sys/resource.h>
 
+#include "support/input_error.hpp"
+
 namespace umbra {
 namespace {
 
@@ -284,13 +286,9 @@ std::string panel_json(const std::string& cells, const std::string& extra = "") 
 
 void expect_refused_unallocated(const std::string& json, const std::string& location, const std::string& words) {
   const long before = peak_rss_kib();
-  try {
-    (void)parse_scenario(json, "limits.json", ".");
-    ADD_FAILURE() << "accepted: " << json;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.location(), location) << e.what();
-    EXPECT_NE(e.message().find(words), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::throws_input_error([&] { (void)parse_scenario(json, "limits.json", "."); },
+                                       {.location = location, .words = {words}}))
+      << json;
   // "Before allocation" is checked by memory, not by time (a loaded machine makes any refusal slow):
   // a 65536^2 grid of doubles would be 32 GiB; nothing near even 16 MiB may be touched.
   EXPECT_LT(peak_rss_kib() - before, 16 * 1024);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "support/compare.hpp"
+#include "support/input_error.hpp"
 
 namespace umbra {
 namespace {
@@ -103,13 +104,8 @@ TEST(MeshImport, BadFilesAreInputErrors) {
   std::ofstream(dir / "junk.stl") << "this is not a mesh\n";
   std::ofstream(dir / "junk.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [{}]}";
   EXPECT_THROW(load_mesh(dir / "missing.stl"), InputError);
-  EXPECT_THROW(load_mesh(dir / "junk.stl"), InputError);
+  EXPECT_TRUE(test::throws_input_error([&] { (void)load_mesh(dir / "junk.stl"); }, {.file = (dir / "junk.stl").string()}));
   EXPECT_THROW(load_mesh(dir / "junk.gltf"), InputError);
-  try {
-    load_mesh(dir / "junk.stl");
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), (dir / "junk.stl").string());
-  }
   std::filesystem::remove_all(dir);
 }
 

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "support/compare.hpp"
+#include "support/input_error.hpp"
 
 namespace umbra {
 namespace {
@@ -242,23 +243,11 @@ TEST(Oem, ReadsAHandWrittenFileAndSkipsCovariance) {
   EXPECT_EQ(p.state_gcrf(Epoch::from_iso8601("2026-03-20T00:01:00Z")).v_mps, Vec3(-30, 7490, 0));
 }
 
-/// Replaces the first occurrence of `from` in kGoodOem by `to`.
-std::string edited(const std::string& from, const std::string& to) {
-  std::string s = kGoodOem;
-  const size_t at = s.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return s.replace(at, from.size(), to);
-}
-
-struct BadCase {
-  const char* what;
-  std::string text;
-  int line;
-  const char* message;  ///< a substring of the message
-};
+/// kGoodOem with its first `from` replaced by `to`.
+std::string edited(const std::string& from, const std::string& to) { return test::edited(kGoodOem, from, to); }
 
 TEST(Oem, EveryMalformedInputNamesItsLine) {
-  const std::vector<BadCase> cases = {
+  const std::vector<test::BadText> cases = {
       {"empty", "", 1, "empty file"},
       {"not an OEM", "CCSDS_AEM_VERS = 1.0\n", 1, "first line must be CCSDS_OEM_VERS"},
       {"version", edited("VERS = 2.0", "VERS = 3.0"), 1, "not supported"},
@@ -288,16 +277,7 @@ TEST(Oem, EveryMalformedInputNamesItsLine) {
       {"no data", std::string(kGoodOem).substr(0, std::string(kGoodOem).find("META_STOP\n") + 10), 16, "no ephemeris data lines"},
       {"text in metadata", edited("OBJECT_ID", "hello world\nOBJECT_ID"), 8, "expected a metadata keyword line"},
   };
-  for (const BadCase& c : cases) {
-    try {
-      parse_oem(c.text, "bad.oem");
-      ADD_FAILURE() << c.what << ": no error";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), "bad.oem") << c.what;
-      EXPECT_EQ(e.location(), "line " + std::to_string(c.line)) << c.what << ": " << e.what();
-      EXPECT_NE(e.message().find(c.message), std::string::npos) << c.what << ": " << e.what();
-    }
-  }
+  test::expect_each_refused(cases, "bad.oem", parse_oem);
 }
 
 TEST(OemPropagator, OutsideTheSpanAndInAGapAreLineNumberedErrors) {
@@ -310,14 +290,9 @@ TEST(OemPropagator, OutsideTheSpanAndInAGapAreLineNumberedErrors) {
   EXPECT_EQ(p.valid_span()->end, t0() + 1800.0);
   EXPECT_NO_THROW(p.state_gcrf(t0() + 1500.0));
   const auto expect_error = [&](double t, int line, const char* text) {
-    try {
-      p.state_gcrf(t0() + t);
-      ADD_FAILURE() << "no error at " << t;
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), "gap.oem");
-      EXPECT_EQ(e.location(), "line " + std::to_string(line)) << e.what();
-      EXPECT_NE(e.message().find(text), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(test::throws_input_error([&] { (void)p.state_gcrf(t0() + t); },
+                                         {.file = "gap.oem", .location = "line " + std::to_string(line), .words = {text}}))
+        << "at " << t;
   };
   const int second_meta = g.segments[1].meta_start_line;
   EXPECT_GT(second_meta, g.segments[0].meta_start_line);
@@ -437,13 +412,8 @@ TEST(CcsdsScenario, ErrorsNameTheKeyTheFileAndTheLine) {
     "panels": [{"name": "p", "origin_m": [0, 0, 1], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 1, "width_m": 1, "cells": [1, 1]}],
     "orbit": {"type": "oem", "file": ")" + examples + R"(/leo_sso.oem"},
     "attitude": {"type": "aem", "file": ")" + examples + R"(/leo_sso_nadir.aem"}})";
-  try {
-    parse_scenario(longer, "s.json", dir);
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.location(), "orbit") << e.what();
-    EXPECT_NE(e.message().find("not the whole run"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::throws_input_error([&] { (void)parse_scenario(longer, "s.json", dir); },
+                                       {.location = "orbit", .words = {"not the whole run"}}));
   std::filesystem::remove_all(dir);
 }
 

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <functional>
 
+#include "support/input_error.hpp"
+
 namespace umbra {
 namespace {
 
@@ -140,22 +142,17 @@ struct BadCase {
 
 std::ostream& operator<<(std::ostream& os, const BadCase& c) { return os << c.what; }
 
+// The case's edit of a good scenario, refused with the file, the key path and the words, in a
+// message of one line.
+::testing::AssertionResult refused(json good, const BadCase& c) {
+  c.mutate(good);
+  return test::throws_input_error([&] { parse(good); },
+                                  {.file = "demo.json", .location = c.location, .words = {c.message}, .one_line = true});
+}
+
 class ScenarioBadInput : public ::testing::TestWithParam<BadCase> {};
 
-TEST_P(ScenarioBadInput, NamesTheKeyPath) {
-  const BadCase& c = GetParam();
-  json j = example();
-  c.mutate(j);
-  try {
-    parse(j);
-    FAIL() << "accepted bad input: " << c.what;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "demo.json");
-    EXPECT_EQ(e.location(), c.location) << e.what();
-    EXPECT_NE(e.message().find(c.message), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "message must be one line";
-  }
-}
+TEST_P(ScenarioBadInput, NamesTheKeyPath) { EXPECT_TRUE(refused(example(), GetParam())) << GetParam().what; }
 
 const double kInf = std::numeric_limits<double>::infinity();
 
@@ -203,18 +200,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 class OrbitBadInput : public ::testing::TestWithParam<BadCase> {};
 
-TEST_P(OrbitBadInput, NamesTheKeyPath) {
-  const BadCase& c = GetParam();
-  json j = orbiting();
-  c.mutate(j);
-  try {
-    parse(j);
-    FAIL() << "accepted bad input: " << c.what;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.location(), c.location) << e.what();
-    EXPECT_NE(e.message().find(c.message), std::string::npos) << e.what();
-  }
-}
+TEST_P(OrbitBadInput, NamesTheKeyPath) { EXPECT_TRUE(refused(orbiting(), GetParam())) << GetParam().what; }
 
 INSTANTIATE_TEST_SUITE_P(
     EveryClass, OrbitBadInput,
@@ -249,14 +235,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"body beside spacecraft", [](json& j) { j["spacecraft"] = json::array(); }, "body", "inside each entry"}));
 
 TEST(ScenarioBadInput, InvalidJsonNamesLineAndColumn) {
-  try {
-    parse_scenario("{\n  \"name\": \"x\",\n  \"sun\": {,}\n}", "bad.json", ".");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "bad.json");
-    EXPECT_EQ(e.location(), "line 3, column 11") << e.what();
-    EXPECT_NE(e.message().find("invalid JSON"), std::string::npos);
-  }
+  EXPECT_TRUE(test::throws_input_error([] { parse_scenario("{\n  \"name\": \"x\",\n  \"sun\": {,}\n}", "bad.json", "."); },
+                                       {.file = "bad.json", .location = "line 3, column 11", .words = {"invalid JSON"}}));
   EXPECT_THROW(parse_scenario("", "empty.json", "."), InputError);
   EXPECT_THROW(parse_scenario("{\"a\": NaN}", "nan.json", "."), InputError);
   EXPECT_THROW(parse_scenario("[1, 2", "cut.json", "."), InputError);
@@ -264,18 +244,8 @@ TEST(ScenarioBadInput, InvalidJsonNamesLineAndColumn) {
 }
 
 TEST(ScenarioBadInput, HugeNumberIsNotFinite) {
-  json j = example();
-  std::string text = j.dump();
-  const std::string key = "\"length_m\":2.0";
-  ASSERT_NE(text.find(key), std::string::npos);
-  text.replace(text.find(key), key.size(), "\"length_m\":1e999");
-  try {
-    parse_scenario(text, "demo.json", ".");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "demo.json");
-    EXPECT_NE(e.message().find("1e999"), std::string::npos) << e.what();
-  }
+  const std::string text = test::edited(example().dump(), "\"length_m\":2.0", "\"length_m\":1e999");
+  EXPECT_TRUE(test::throws_input_error([&] { parse_scenario(text, "demo.json", "."); }, {.file = "demo.json", .words = {"1e999"}}));
 }
 
 class ScenarioFiles : public ::testing::Test {
@@ -303,14 +273,8 @@ TEST_F(ScenarioFiles, UnreadableObjNamesTheKeyAndTheMeshFile) {
   json j = example();
   j["body"][1] = {{"type", "mesh"}, {"file", "meshes/junk.obj"}};
   std::ofstream(dir / "s.json") << j.dump();
-  try {
-    load_scenario(dir / "s.json");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.location(), "body[1].file");
-    EXPECT_NE(e.message().find("junk.obj"), std::string::npos) << e.what();
-    EXPECT_NE(e.message().find("unreadable OBJ"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::throws_input_error([&] { load_scenario(dir / "s.json"); },
+                                       {.location = "body[1].file", .words = {"junk.obj", "unreadable OBJ"}}));
 }
 
 TEST_F(ScenarioFiles, MissingScenarioFile) {

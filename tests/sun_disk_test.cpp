@@ -24,6 +24,7 @@
 
 #include "support/allocation_counter.hpp"
 #include "support/compare.hpp"
+#include "support/input_error.hpp"
 
 namespace umbra {
 namespace {
@@ -473,15 +474,9 @@ TEST(SunDiskScenario, BadValuesNameTheKey) {
   for (const Case& c : cases) {
     json j = fixed_sun_scenario();
     j["solver"][c.key] = c.value;
-    try {
-      parse(j);
-      ADD_FAILURE() << "accepted solver." << c.key << " = " << c.value;
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), "disk.json");
-      const std::string key_path = std::string("solver.").append(c.key);
-      EXPECT_EQ(e.location(), key_path) << e.what();
-      EXPECT_NE(e.message().find(c.message), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(test::throws_input_error([&] { parse(j); },
+                                         {.file = "disk.json", .location = std::string("solver.") + c.key, .words = {c.message}}))
+        << "solver." << c.key << " = " << c.value;
   }
 }
 

@@ -1,13 +1,15 @@
 // The shared test fixtures in tests/support/ checked themselves: the seeded random numbers replay
-// a pinned sequence (so a seed means the same case on every platform), and the comparison helpers
-// point at the first difference.
+// a pinned sequence (so a seed means the same case on every platform), the comparison helpers
+// point at the first difference, and the refusal check says what a refusal got wrong.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "support/compare.hpp"
+#include "support/input_error.hpp"
 #include "support/rng.hpp"
 
 namespace umbra::test {
@@ -110,6 +112,28 @@ TEST(SameValues, CountsAndNamesTheFirstDifference) {
       << r.message();
   EXPECT_NE(std::string(same_values(std::vector<int>{1}, std::vector<int>{1, 2}).message()).find("sizes differ: 1 and 2"),
             std::string::npos);
+}
+
+TEST(ThrowsInputError, ChecksWhatTheRefusalSays) {
+  const auto refuse = [] { throw InputError("bad.txt", "line 3", "field 2 is not a number"); };
+  EXPECT_TRUE(throws_input_error(refuse, {.file = "bad.txt", .location = "line 3", .words = {"not a number"}}));
+  EXPECT_TRUE(throws_input_error(refuse, {}));  // unset fields are not checked
+  const auto message = [](const ::testing::AssertionResult& r) { return std::string(r.message()); };
+  EXPECT_NE(message(throws_input_error(refuse, {.location = "line 4"})).find("location is 'line 3', expected 'line 4'"),
+            std::string::npos);
+  EXPECT_NE(message(throws_input_error(refuse, {.file = "other.txt"})).find("file is 'bad.txt'"), std::string::npos);
+  EXPECT_NE(message(throws_input_error(refuse, {.words = {"number", "negative"}})).find("lacks 'negative'"),
+            std::string::npos);
+  EXPECT_NE(message(throws_input_error([] {}, {})).find("accepted the input"), std::string::npos);
+  EXPECT_NE(message(throws_input_error([] { throw std::logic_error("bug"); }, {})).find("another exception"),
+            std::string::npos);
+  const auto two_lines = [] { throw InputError("f", "", "first\nsecond"); };
+  EXPECT_TRUE(throws_input_error(two_lines, {}));
+  EXPECT_FALSE(throws_input_error(two_lines, {.one_line = true}));
+}
+
+TEST(Edited, ReplacesTheFirstOccurrence) {
+  EXPECT_EQ(edited("A = 1\nB = 1\n", "= 1", "= 2"), "A = 2\nB = 1\n");
 }
 
 }  // namespace

@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/input_error.hpp"
+
 namespace umbra {
 namespace {
 
@@ -129,42 +131,35 @@ TEST(Tle, WrongLineNumbers) {
 
 TEST(Tle, MalformedFields) {
   // Short line.
-  TleError e = parse_error(kLine1.substr(0, 60), kLine2);
+  const TleError e = parse_error(kLine1.substr(0, 60), kLine2);
   EXPECT_EQ(e.tle_line(), 1);
   EXPECT_EQ(e.column(), 61);
   EXPECT_EQ(e.message(), "line has 60 characters, needs 69");
-  // Letters in a number, with the checksum fixed so the field check is what fails.
-  e = parse_error(kLine1, with(kLine2, 9, " 34.2x82"));
-  EXPECT_EQ(e.tle_line(), 2);
-  EXPECT_EQ(e.column(), 9);
-  EXPECT_NE(e.message().find("inclination ' 34.2x82' (columns 9-16) is not a decimal number"), std::string::npos) << e.message();
-  // Out-of-range angle.
-  e = parse_error(kLine1, with(kLine2, 9, "184.2682"));
-  EXPECT_EQ(e.column(), 9);
-  EXPECT_NE(e.message().find("must be in [0, 180] degrees"), std::string::npos) << e.message();
-  // A field shifted by one column lands on a separator.
-  e = parse_error(with(kLine1, 18, "000179.7849506"), kLine2);
-  EXPECT_EQ(e.tle_line(), 1);
-  EXPECT_EQ(e.column(), 18);
-  EXPECT_NE(e.message().find("must be blank"), std::string::npos) << e.message();
-  // Bad exponent field.
-  e = parse_error(with(kLine1, 54, " 28098x4"), kLine2);
-  EXPECT_EQ(e.column(), 54);
-  EXPECT_NE(e.message().find("B* drag term"), std::string::npos) << e.message();
-  // Eccentricity with a sign.
-  e = parse_error(kLine1, with(kLine2, 27, "-859667"));
-  EXPECT_EQ(e.column(), 27);
-  EXPECT_NE(e.message().find("eccentricity"), std::string::npos) << e.message();
-  // Day of year 366 in a common year.
-  e = parse_error(with(kLine1, 19, "01366.78495062"), kLine2);
-  EXPECT_EQ(e.column(), 21);
-  EXPECT_NE(e.message().find("epoch day"), std::string::npos) << e.message();
-  // Zero mean motion.
-  e = parse_error(kLine1, with(kLine2, 53, " 0.00000000"));
-  EXPECT_EQ(e.column(), 53);
-  // Classification.
-  e = parse_error(with(kLine1, 8, "X"), kLine2);
-  EXPECT_EQ(e.column(), 8);
+  // One bad field each, the checksum fixed so that the field check is what fails: the line and the
+  // column the error names, and what its message says (if anything is asked of it).
+  struct BadField {
+    const char* what;
+    std::string line1, line2;
+    int tle_line, column;
+    const char* words;
+  };
+  const std::vector<BadField> cases = {
+      {"letters in a number", kLine1, with(kLine2, 9, " 34.2x82"), 2, 9,
+       "inclination ' 34.2x82' (columns 9-16) is not a decimal number"},
+      {"out-of-range angle", kLine1, with(kLine2, 9, "184.2682"), 2, 9, "must be in [0, 180] degrees"},
+      {"a field shifted onto a separator", with(kLine1, 18, "000179.7849506"), kLine2, 1, 18, "must be blank"},
+      {"bad exponent field", with(kLine1, 54, " 28098x4"), kLine2, 1, 54, "B* drag term"},
+      {"eccentricity with a sign", kLine1, with(kLine2, 27, "-859667"), 2, 27, "eccentricity"},
+      {"day 366 in a common year", with(kLine1, 19, "01366.78495062"), kLine2, 1, 21, "epoch day"},
+      {"zero mean motion", kLine1, with(kLine2, 53, " 0.00000000"), 2, 53, ""},
+      {"classification", with(kLine1, 8, "X"), kLine2, 1, 8, ""},
+  };
+  for (const BadField& c : cases) {
+    const TleError bad = parse_error(c.line1, c.line2);
+    EXPECT_EQ(bad.tle_line(), c.tle_line) << c.what;
+    EXPECT_EQ(bad.column(), c.column) << c.what;
+    EXPECT_NE(bad.message().find(c.words), std::string::npos) << c.what << ": " << bad.message();
+  }
 }
 
 TEST(Tle, CatalogueNumbersMustMatch) {
@@ -190,14 +185,8 @@ TEST(TleFile, ThreeLineSetsPickedByNameOrCatalogue) {
   EXPECT_EQ(find_tle_by_name(sets, "SENTINEL-2B", "f").catalog_number, 42063);
   EXPECT_EQ(find_tle_by_name(sets, "  SENTINEL-2A ", "f").catalog_number, 40697);
   EXPECT_EQ(find_tle_by_catalog(sets, 42063, "f").name, "SENTINEL-2B");
-  try {
-    find_tle_by_name(sets, "SENTINEL-2C", "sats.tle");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "sats.tle");
-    EXPECT_NE(e.message().find("no element set named 'SENTINEL-2C'"), std::string::npos) << e.what();
-    EXPECT_NE(e.message().find("'SENTINEL-2A' 40697"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::throws_input_error([&] { (void)find_tle_by_name(sets, "SENTINEL-2C", "sats.tle"); },
+                                       {.file = "sats.tle", .words = {"no element set named 'SENTINEL-2C'", "'SENTINEL-2A' 40697"}}));
   EXPECT_THROW(find_tle_by_catalog(sets, 25544, "f"), InputError);
 }
 
