@@ -344,7 +344,13 @@ Case make_case(uint64_t seed) {
   };
   const double r = rng.uniform(0.15, 0.4) * size;
 
+  // A generator that also says how many sides or triangles it made (into n): kind `prism(7)`. The
+  // shape is built, and n set, before the body runs: arguments are evaluated before the call.
   int n = 0;
+  auto add_counted = [&](const std::string& label, const Shape& s) {
+    c.kind = label + "(" + std::to_string(n) + ")";
+    add_part(label, s);
+  };
   switch (seed % kKindCount) {
     case 0:
       c.kind = "box";
@@ -354,18 +360,12 @@ Case make_case(uint64_t seed) {
       c.kind = "tetrahedron";
       add_part("tetrahedron", tetrahedron(rng, r));
       break;
-    case 2: {
-      const Shape s = prism(rng, r, &n);
-      c.kind = "prism(" + std::to_string(n) + ")";
-      add_part("prism", s);
+    case 2:
+      add_counted("prism", prism(rng, r, &n));
       break;
-    }
-    case 3: {
-      const Shape s = bipyramid(rng, r, &n);
-      c.kind = "bipyramid(" + std::to_string(n) + ")";
-      add_part("bipyramid", s);
+    case 3:
+      add_counted("bipyramid", bipyramid(rng, r, &n));
       break;
-    }
     case 4:
       c.kind = "L of two boxes";
       add_part("L", l_or_u(rng, 2 * r, false));
@@ -374,12 +374,9 @@ Case make_case(uint64_t seed) {
       c.kind = "U of three boxes";
       add_part("U", l_or_u(rng, 2 * r, true));
       break;
-    case 6: {
-      const Shape s = soup(rng, r, &n);
-      c.kind = "soup(" + std::to_string(n) + ")";
-      add_part("soup", s);
+    case 6:
+      add_counted("soup", soup(rng, r, &n));
       break;
-    }
     case 7:
       c.kind = "two parts";
       add_part("box", random_box());

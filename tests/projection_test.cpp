@@ -457,6 +457,17 @@ TEST(ContourProjectionSolver, PanelPosesMoveTheReceiverAndTheOccluders) {
   EXPECT_EQ(c.panels[0].shadow_area_m2, d.panels[0].shadow_area_m2);
 }
 
+// Two solutions of one floor panel that must agree to the exactness: the shadow area to
+// kExact, and each cell to kExact of the panel area (kExact / cell area as a fraction of the cell).
+void expect_same_shadow(const PanelIllumination& a, const PanelIllumination& b) {
+  EXPECT_NEAR(a.shadow_area_m2, b.shadow_area_m2, kExact);
+  ASSERT_EQ(a.cell_lit_fraction.size(), b.cell_lit_fraction.size());
+  const double cell_area = kPanelArea / static_cast<double>(a.cell_lit_fraction.size());
+  for (size_t c = 0; c < a.cell_lit_fraction.size(); ++c) {
+    EXPECT_NEAR(a.cell_lit_fraction[c], b.cell_lit_fraction[c], kExact / cell_area) << "cell " << c;
+  }
+}
+
 // A rigid motion for a random scene: any orientation, equally likely, then a translation uniform in
 // the box [lo, hi).
 Eigen::Isometry3d random_pose(Rng& rng, const Vec3& lo, const Vec3& hi) {
@@ -482,10 +493,7 @@ TEST(ContourProjectionSolver, ConvexAndUnionPathsAgreeOnRandomScenes) {
     ASSERT_EQ(faces.occluder_path(0), OccluderPath::kFaceUnion);
     const Illumination a = convex.solve(sun_toward(sun));
     const Illumination b = faces.solve(sun_toward(sun));
-    EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
-    for (size_t c = 0; c < a.panels[0].cell_lit_fraction.size(); ++c) {
-      EXPECT_NEAR(a.panels[0].cell_lit_fraction[c], b.panels[0].cell_lit_fraction[c], kExact / (4.0 / 49.0));
-    }
+    expect_same_shadow(a.panels[0], b.panels[0]);
     EXPECT_NEAR(cell_sum_shadow(a.panels[0]), a.panels[0].shadow_area_m2, kExact);
   }
 }
@@ -535,11 +543,9 @@ TEST(ContourProjectionSolver, TracedConvexPathAgreesWithTheFaceUnion) {
       const Illumination a = convex.solve(sun_toward(sun));
       const Illumination b = faces.solve(sun_toward(sun));
       const Illumination c = inverted.solve(sun_toward(sun));
-      EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact) << "step " << step;
-      EXPECT_NEAR(c.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact) << "step " << step;
-      for (size_t q = 0; q < a.panels[0].cell_lit_fraction.size(); ++q) {
-        EXPECT_NEAR(a.panels[0].cell_lit_fraction[q], b.panels[0].cell_lit_fraction[q], kExact / (4.0 / 81.0));
-      }
+      SCOPED_TRACE("step " + std::to_string(step));
+      expect_same_shadow(a.panels[0], b.panels[0]);
+      EXPECT_NEAR(c.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
     }
   }
 }
@@ -562,10 +568,7 @@ TEST(ContourProjectionSolver, SilhouetteAndFaceUnionsAgreeOnRandomScenes) {
     ASSERT_EQ(loops.occluder_path(0), OccluderPath::kSilhouetteUnion);
     const Illumination a = loops.solve(sun_toward(sun));
     const Illumination b = faces.solve(sun_toward(sun));
-    EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
-    for (size_t c = 0; c < a.panels[0].cell_lit_fraction.size(); ++c) {
-      EXPECT_NEAR(a.panels[0].cell_lit_fraction[c], b.panels[0].cell_lit_fraction[c], kExact / (4.0 / 25.0));
-    }
+    expect_same_shadow(a.panels[0], b.panels[0]);
   }
 }
 
