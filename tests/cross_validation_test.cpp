@@ -35,10 +35,12 @@
 #include <cstdlib>
 #include <map>
 #include <numbers>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "support/rng.hpp"
+#include "support/scenes.hpp"
 
 namespace umbra {
 namespace {
@@ -81,43 +83,9 @@ constexpr double kAreaExactRel = 1e-9;
 constexpr double kFloatReachUlps = 64.0;
 constexpr double kFloatUnitRoundoff = 0x1p-24;
 
-// ---------------------------------------------------------------------------------------------
-// Seeded randomness that is the same on every platform: std::mt19937_64's sequence is fixed by the
-// standard, the distributions are written out here (std::uniform_real_distribution's are not).
-
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : engine_(seed) {}
-  /// Uniform in [a, b).
-  double uniform(double a, double b) { return a + (b - a) * static_cast<double>(engine_() >> 11) * 0x1p-53; }
-  /// Uniform integer in [lo, hi].
-  int integer(int lo, int hi) { return lo + static_cast<int>(engine_() % static_cast<uint64_t>(hi - lo + 1)); }
-  /// Log-uniform integer in [lo, hi]: grids from coarse to fine equally often.
-  int log_integer(int lo, int hi) {
-    const double x = std::exp(uniform(std::log(lo - 0.5), std::log(hi + 0.5)));
-    return std::clamp(static_cast<int>(std::lround(x)), lo, hi);
-  }
-  bool chance(double p) { return uniform(0.0, 1.0) < p; }
-  /// Uniform rotation: a quaternion uniform in the unit 4-ball (rejection), normalised.
-  Mat3 rotation() {
-    for (;;) {
-      const Eigen::Vector4d q(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-      const double n = q.norm();
-      if (n > 0.1 && n < 1.0) return Eigen::Quaterniond(q.x(), q.y(), q.z(), q.w()).normalized().toRotationMatrix();
-    }
-  }
-  /// Rotation by an angle uniform in [0, max_angle] about a uniformly random axis.
-  Mat3 small_rotation(double max_angle) {
-    Vec3 axis;
-    do {
-      axis = Vec3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-    } while (axis.norm() < 0.1 || axis.norm() > 1.0);
-    return Eigen::AngleAxisd(uniform(0, max_angle), axis.normalized()).toRotationMatrix();
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+// Seeded randomness that is the same on every platform (tests/support/rng.hpp); a seed still names
+// the case it always has (as this file built them with GCC).
+using test::Rng;
 
 // ---------------------------------------------------------------------------------------------
 // Shapes, built around the origin in a local frame, then placed. Convex ones are wound outward by
@@ -155,7 +123,7 @@ Shape wound_outward(Shape s) {
 Shape tetrahedron(Rng& rng, double r) {
   for (;;) {
     Shape s;
-    for (int k = 0; k < 4; ++k) s.vertices.emplace_back(rng.uniform(-r, r), rng.uniform(-r, r), rng.uniform(-r, r));
+    for (int k = 0; k < 4; ++k) s.vertices.push_back(rng.uniform_vec3(-r, r));
     double longest = 0.0;
     for (int a = 0; a < 4; ++a) {
       for (int b = a + 1; b < 4; ++b) longest = std::max(longest, (s.vertices[a] - s.vertices[b]).norm());
@@ -235,11 +203,11 @@ Shape soup(Rng& rng, double r, int* n_out) {
   *n_out = n;
   Shape s;
   for (int k = 0; k < n; ++k) {
-    const Vec3 c(rng.uniform(-r, r), rng.uniform(-r, r), rng.uniform(-0.5 * r, 0.5 * r));
+    const Vec3 c = rng.uniform_vec3(Vec3(-r, -r, -0.5 * r), Vec3(r, r, 0.5 * r));
     const double size = rng.uniform(0.15, 0.6) * r;
     const int base = static_cast<int>(s.vertices.size());
     for (int v = 0; v < 3; ++v) {
-      s.vertices.push_back(c + size * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)));
+      s.vertices.push_back(c + size * rng.uniform_vec3(-1, 1));
     }
     s.faces.push_back({base, base + 1, base + 2});
   }
@@ -297,7 +265,7 @@ Case make_case(uint64_t seed) {
 
   Frame frame;
   frame.r = rng.rotation();
-  frame.origin = Vec3(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+  frame.origin = rng.uniform_vec3(-2, 2);
   Panel panel;
   panel.name = "panel0";
   panel.origin_m = frame.origin;
@@ -344,13 +312,17 @@ Case make_case(uint64_t seed) {
     return rng.uniform(0.15, 1.0) * size;
   };
   auto target = [&]() {
-    return Vec3(rng.uniform(-0.2, 1.2) * panel.length_m, rng.uniform(-0.2, 1.2) * panel.width_m, 0.0);
+    const Vec2 st = rng.uniform_vec2(-0.2, 1.2);
+    return Vec3(st.x() * panel.length_m, st.y() * panel.width_m, 0.0);
   };
   auto place_at = [&](double h) {
     // Half of the grazing occluders rest on the panel (at most 0.01 panel sizes up, some crossing
     // its plane): their shadow starts at their foot, so its upsun end, a boundary across the Sun's
     // azimuth, lies on the panel. The others hover upsun and cast streaks along the azimuth.
-    if (grazing && rng.chance(0.5)) return Vec3(target() + Vec3(0, 0, rng.uniform(0.0, 0.01) * size));
+    if (grazing && rng.chance(0.5)) {
+      const double lift = rng.uniform(0.0, 0.01) * size;
+      return Vec3(target() + Vec3(0, 0, lift));
+    }
     const double reach = grazing ? std::min(h * tan_place, 2.0 * size) : h * tan_place;
     const double h_used = grazing ? reach / tan_place : h;
     return Vec3(target() + reach * upsun + Vec3(0, 0, h_used));
@@ -368,11 +340,17 @@ Case make_case(uint64_t seed) {
   };
   auto add_part = [&](const std::string& label, const Shape& s) { c.craft.parts.push_back({label, place(s)}); };
   auto random_box = [&]() {
-    return box_shape(Vec3(rng.uniform(0.1, 0.6), rng.uniform(0.1, 0.6), rng.uniform(0.1, 0.6)) * size);
+    return box_shape(rng.uniform_vec3(0.1, 0.6) * size);
   };
   const double r = rng.uniform(0.15, 0.4) * size;
 
+  // A generator that also says how many sides or triangles it made (into n): kind `prism(7)`. The
+  // shape is built, and n set, before the body runs: arguments are evaluated before the call.
   int n = 0;
+  auto add_counted = [&](const std::string& label, const Shape& s) {
+    c.kind = label + "(" + std::to_string(n) + ")";
+    add_part(label, s);
+  };
   switch (seed % kKindCount) {
     case 0:
       c.kind = "box";
@@ -382,18 +360,12 @@ Case make_case(uint64_t seed) {
       c.kind = "tetrahedron";
       add_part("tetrahedron", tetrahedron(rng, r));
       break;
-    case 2: {
-      const Shape s = prism(rng, r, &n);
-      c.kind = "prism(" + std::to_string(n) + ")";
-      add_part("prism", s);
+    case 2:
+      add_counted("prism", prism(rng, r, &n));
       break;
-    }
-    case 3: {
-      const Shape s = bipyramid(rng, r, &n);
-      c.kind = "bipyramid(" + std::to_string(n) + ")";
-      add_part("bipyramid", s);
+    case 3:
+      add_counted("bipyramid", bipyramid(rng, r, &n));
       break;
-    }
     case 4:
       c.kind = "L of two boxes";
       add_part("L", l_or_u(rng, 2 * r, false));
@@ -402,12 +374,9 @@ Case make_case(uint64_t seed) {
       c.kind = "U of three boxes";
       add_part("U", l_or_u(rng, 2 * r, true));
       break;
-    case 6: {
-      const Shape s = soup(rng, r, &n);
-      c.kind = "soup(" + std::to_string(n) + ")";
-      add_part("soup", s);
+    case 6:
+      add_counted("soup", soup(rng, r, &n));
       break;
-    }
     case 7:
       c.kind = "two parts";
       add_part("box", random_box());
@@ -443,16 +412,14 @@ Case make_case(uint64_t seed) {
       // lateral shift of the samples along the azimuth moves (see the grazing test below).
       c.kind = "slab across the azimuth";
       const Mat3 orient = Eigen::AngleAxisd(phi, Vec3::UnitZ()).toRotationMatrix() * rng.small_rotation(5 * kDegToRad);
-      const Shape slab = box_shape(Vec3(rng.uniform(0.1, 0.5), rng.uniform(1.5, 3.0), rng.uniform(0.02, 0.2)) * size);
+      const Shape slab = box_shape(rng.uniform_vec3(Vec3(0.1, 1.5, 0.02), Vec3(0.5, 3.0, 0.2)) * size);
       c.craft.parts.push_back({"slab", place(slab, &orient)});
       break;
     }
     default: {
       c.kind = "two boxes in one mesh";
-      Shape s = box_shape(Vec3(rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.4)) * size,
-                          Vec3(-0.3 * size, 0, 0));
-      s.append(box_shape(Vec3(rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.4), rng.uniform(0.1, 0.4)) * size,
-                         Vec3(0.3 * size, 0.1 * size, 0.05 * size)));
+      Shape s = box_shape(rng.uniform_vec3(0.1, 0.4) * size, Vec3(-0.3 * size, 0, 0));
+      s.append(box_shape(rng.uniform_vec3(0.1, 0.4) * size, Vec3(0.3 * size, 0.1 * size, 0.05 * size)));
       add_part("boxes", s);
       break;
     }
@@ -493,11 +460,7 @@ std::vector<uint64_t> family_seeds() {
   return seeds;
 }
 
-BodyFrameState sun_state(const Vec3& sun) {
-  BodyFrameState s;
-  s.sun_body = sun.normalized();
-  return s;
-}
+using test::sun_toward;
 
 /// Both solvers on one case: the exact result and shadow, the ray trace at k = 1 and at extra_k.
 struct Solved {
@@ -513,13 +476,13 @@ struct Solved {
 Solved solve_case(Case c) {
   Solved s;
   ContourProjectionSolver projection(c.craft);
-  s.exact = projection.solve(sun_state(c.sun));
+  s.exact = projection.solve(sun_toward(c.sun));
   s.shadow = projection.last_shadow();
   for (size_t p = 0; p < c.craft.panels.size(); ++p)
     s.boundary.push_back(s.shadow[p].boundary_segments(c.craft.panels[p]));
   for (size_t k = 0; k < c.craft.parts.size(); ++k) s.paths.push_back(projection.occluder_path(static_cast<int>(k)));
-  s.ray1 = EmbreeShadowSolver(c.craft, {1, true}).solve(sun_state(c.sun));
-  if (c.extra_k > 1) s.rayk = EmbreeShadowSolver(c.craft, {c.extra_k, true}).solve(sun_state(c.sun));
+  s.ray1 = EmbreeShadowSolver(c.craft, {1, true}).solve(sun_toward(c.sun));
+  if (c.extra_k > 1) s.rayk = EmbreeShadowSolver(c.craft, {c.extra_k, true}).solve(sun_toward(c.sun));
   s.c = std::move(c);
   return s;
 }
@@ -808,10 +771,10 @@ TEST(CrossValidation, ExactCellsAgreeWithA64By64SampleTraceWithinEachCellsBound)
     c.craft.panels[0].cells_v = 8;
     for (size_t p = 1; p < c.craft.panels.size(); ++p) c.craft.panels[p].cells_u = c.craft.panels[p].cells_v = 2;
     ContourProjectionSolver projection(c.craft);
-    const PanelIllumination exact = projection.solve(sun_state(c.sun)).panels[0];
+    const PanelIllumination exact = projection.solve(sun_toward(c.sun)).panels[0];
     if (!(exact.lit_fraction > 0.05 && exact.lit_fraction < 0.95)) continue;
     const Segments boundary = projection.last_shadow()[0].boundary_segments(c.craft.panels[0]);
-    const PanelIllumination ray = EmbreeShadowSolver(c.craft, {kSamples, true}).solve(sun_state(c.sun)).panels[0];
+    const PanelIllumination ray = EmbreeShadowSolver(c.craft, {kSamples, true}).solve(sun_toward(c.sun)).panels[0];
     int crossed = 0;
     double worst = 0.0, worst_bound = 0.0;
     for (int j = 0; j < 8; ++j) {
@@ -842,15 +805,7 @@ TEST(CrossValidation, ExactCellsAgreeWithA64By64SampleTraceWithinEachCellsBound)
 
 constexpr double kFloorArea = 4.0;
 
-Panel floor_panel(int m, int n) {
-  Panel p;
-  p.name = "floor";
-  p.length_m = 2.0;
-  p.width_m = 2.0;
-  p.cells_u = m;
-  p.cells_v = n;
-  return p;
-}
+using test::floor_panel;
 
 Segments loop_segments(const Polygon2& polygon) {
   Segments s;
@@ -922,15 +877,8 @@ std::vector<Analytic> analytic_cases() {
        {},
        oblique,
        parallelogram});
-  Panel plate;
-  plate.name = "plate";
-  plate.origin_m = Vec3(0.5, 1.5, 0.25);
-  plate.u = Vec3::UnitX();
-  plate.v = Vec3::UnitZ();  // n = x cross z = -y: the plate faces away from the Sun, still blocks it
-  plate.length_m = 0.8;
-  plate.width_m = 0.5;
-  plate.cells_u = 4;
-  plate.cells_v = 4;
+  // n = x cross z = -y: the plate faces away from the Sun, still blocks it.
+  const Panel plate = Panel::from_corner("plate", Vec3(0.5, 1.5, 0.25), Vec3::UnitX(), Vec3::UnitZ(), 0.8, 0.5, 4, 4);
   cases.push_back({"oblique parallelogram (panel)", {}, {plate}, oblique, parallelogram});
   {
     const TriangleMesh box = TriangleMesh::box(Vec3(0.4, 0.3, 0.2), Vec3(1, 1, 1));
@@ -953,10 +901,9 @@ TEST(CrossValidation, AnalyticCasesAreExactAndTheRayTracerIsWithinItsBound) {
   };
   for (const Analytic& a : cases) {
     for (const Grid& g : {Grid{16, 16, 1}, Grid{50, 30, 1}, Grid{7, 9, 3}, Grid{128, 128, 2}}) {
-      Spacecraft craft;
-      for (size_t k = 0; k < a.parts.size(); ++k) craft.parts.push_back({"part" + std::to_string(k), a.parts[k]});
-      craft.panels.push_back(floor_panel(g.m, g.n));
-      for (const Panel& p : a.extra_panels) craft.panels.push_back(p);
+      std::vector<Panel> panels = {floor_panel(g.m, g.n)};
+      panels.insert(panels.end(), a.extra_panels.begin(), a.extra_panels.end());
+      const Spacecraft craft = test::make_spacecraft(a.parts, panels);
       const Panel& floor = craft.panels[0];
       std::ostringstream label;
       label << a.name << ", " << g.m << " x " << g.n << " cells, k " << g.k;
@@ -964,7 +911,7 @@ TEST(CrossValidation, AnalyticCasesAreExactAndTheRayTracerIsWithinItsBound) {
       const double shadow_area = a.shadow.empty() ? 0.0 : std::abs(signed_area(a.shadow));
 
       ContourProjectionSolver projection(craft);
-      const PanelIllumination exact = projection.solve(sun_state(a.sun)).panels[0];
+      const PanelIllumination exact = projection.solve(sun_toward(a.sun)).panels[0];
       // Projection: totals and every cell exact to 1e-9 of the panel area.
       const double tol = kAreaExactRel * kFloorArea;
       EXPECT_NEAR(exact.shadow_area_m2, shadow_area, tol) << label.str();
@@ -984,7 +931,7 @@ TEST(CrossValidation, AnalyticCasesAreExactAndTheRayTracerIsWithinItsBound) {
                                (seg[0].y() == seg[1].y() && (seg[0].y() == 0.0 || seg[0].y() == 2.0));
         if (!on_border) boundary.push_back(seg);
       }
-      const PanelIllumination ray = EmbreeShadowSolver(craft, {g.k, true}).solve(sun_state(a.sun)).panels[0];
+      const PanelIllumination ray = EmbreeShadowSolver(craft, {g.k, true}).solve(sun_toward(a.sun)).panels[0];
       const double bound = raster_lit_fraction_bound(floor, g.k, boundary);
       EXPECT_LE(std::abs(ray.lit_fraction - (1.0 - shadow_area / kFloorArea)), bound + kLitSlack)
           << label.str() << ": ray " << ray.lit_fraction << " bound " << bound;
@@ -1009,7 +956,7 @@ TEST(CrossValidation, AnalyticCasesAreUnchangedByARigidMotionOfTheWholeScene) {
   for (uint64_t seed = 0; seed < 4; ++seed) {
     Rng rng(1000 + seed);
     const Mat3 r = rng.rotation();
-    const Vec3 t(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5));
+    const Vec3 t = rng.uniform_vec3(-5, 5);
     for (const Analytic& a : analytic_cases()) {
       // The Sun exactly in the plane is a set of measure zero: rounding in the rotation puts it on
       // either side, so that case does not survive a motion.
@@ -1032,9 +979,9 @@ TEST(CrossValidation, AnalyticCasesAreUnchangedByARigidMotionOfTheWholeScene) {
       label << "motion seed " << seed << ", " << a.name;
       const double shadow_area = a.shadow.empty() ? 0.0 : std::abs(signed_area(a.shadow));
       ContourProjectionSolver projection(craft);
-      const PanelIllumination exact = projection.solve(sun_state(sun)).panels[0];
+      const PanelIllumination exact = projection.solve(sun_toward(sun)).panels[0];
       EXPECT_NEAR(exact.shadow_area_m2, shadow_area, kAreaExactRel * kFloorArea) << label.str();
-      const PanelIllumination ray = EmbreeShadowSolver(craft).solve(sun_state(sun)).panels[0];
+      const PanelIllumination ray = EmbreeShadowSolver(craft).solve(sun_toward(sun)).panels[0];
       const double bound =
           raster_lit_fraction_bound(craft.panels[0], 1, projection.last_shadow()[0].boundary_segments(craft.panels[0]));
       EXPECT_LE(std::abs(ray.lit_fraction - exact.lit_fraction), bound + kLitSlack) << label.str();
@@ -1067,13 +1014,13 @@ TEST(CrossValidation, GrazingSunEdgeAcrossTheAzimuthStaysWithinTheBoundAtEveryGr
     craft.parts.push_back({"slab", TriangleMesh::box(Vec3(0.5, 4.0, 0.001), Vec3(2.75, 1.0, 0.0015))});
     craft.panels.push_back(floor_panel(m, m));
     ContourProjectionSolver projection(craft);
-    const PanelIllumination exact = projection.solve(sun_state(sun)).panels[0];
+    const PanelIllumination exact = projection.solve(sun_toward(sun)).panels[0];
     ASSERT_NEAR(exact.lit_fraction, exact_lit, kAreaExactRel);
     const Segments boundary = projection.last_shadow()[0].boundary_segments(craft.panels[0]);
     ASSERT_EQ(boundary.size(), 1u);
     const double bound = raster_lit_fraction_bound(craft.panels[0], 1, boundary);
     EXPECT_NEAR(bound, (m + 3.0) / (static_cast<double>(m) * m), 1e-12);
-    const PanelIllumination ray = EmbreeShadowSolver(craft).solve(sun_state(sun)).panels[0];
+    const PanelIllumination ray = EmbreeShadowSolver(craft).solve(sun_toward(sun)).panels[0];
     EXPECT_LE(std::abs(ray.lit_fraction - exact_lit), bound + kLitSlack)
         << "M = N = " << m << ": ray " << ray.lit_fraction << " exact " << exact_lit << " (ray - exact "
         << ray.lit_fraction - exact_lit << ") bound " << bound;

@@ -25,6 +25,8 @@
 
 #include <sys/resource.h>
 
+#include "support/input_error.hpp"
+
 namespace umbra {
 namespace {
 
@@ -35,16 +37,7 @@ constexpr double kLitSlack = 1e-9;
 constexpr double kExactTol = 1e-9;
 
 Panel floor_panel(double s = 1.0, int cells_u = 8, int cells_v = 8) {
-  Panel p;
-  p.name = "floor";
-  p.origin_m = Vec3(-s, -s, 0);
-  p.u = Vec3::UnitX();
-  p.v = Vec3::UnitY();
-  p.length_m = 2 * s;
-  p.width_m = 2 * s;
-  p.cells_u = cells_u;
-  p.cells_v = cells_v;
-  return p;
+  return Panel::from_corner("floor", Vec3(-s, -s, 0), Vec3::UnitX(), Vec3::UnitY(), 2 * s, 2 * s, cells_u, cells_v);
 }
 
 Spacecraft scene(const TriangleMesh& body, const Panel& panel) {
@@ -291,30 +284,24 @@ std::string panel_json(const std::string& cells, const std::string& extra = "") 
          cells + "}]" + extra + "}";
 }
 
-void expect_fast_refusal(const std::string& json, const std::string& location, const std::string& words) {
+void expect_refused_unallocated(const std::string& json, const std::string& location, const std::string& words) {
   const long before = peak_rss_kib();
-  const auto t0 = std::chrono::steady_clock::now();
-  try {
-    (void)parse_scenario(json, "limits.json", ".");
-    ADD_FAILURE() << "accepted: " << json;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.location(), location) << e.what();
-    EXPECT_NE(e.message().find(words), std::string::npos) << e.what();
-  }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 0.5);
-  // A 65536^2 grid of doubles would be 32 GiB; nothing near even 16 MiB may be touched.
+  EXPECT_TRUE(test::throws_input_error([&] { (void)parse_scenario(json, "limits.json", "."); },
+                                       {.location = location, .words = {words}}))
+      << json;
+  // "Before allocation" is checked by memory, not by time (a loaded machine makes any refusal slow):
+  // a 65536^2 grid of doubles would be 32 GiB; nothing near even 16 MiB may be touched.
   EXPECT_LT(peak_rss_kib() - before, 16 * 1024);
 }
 
 TEST(Limits, HugeGridsAreRefusedBeforeAllocation) {
-  expect_fast_refusal(panel_json("[65536, 65536]"), "panels[0].cells", "exceed the limit");
-  expect_fast_refusal(panel_json("[65537, 1]"), "panels[0].cells[0]", "at most 65536");
-  expect_fast_refusal(panel_json("[4096, 4097]"), "panels[0].cells", "exceed the limit");
-  expect_fast_refusal(panel_json("[4096, 4096]", R"(, "solver": {"samples_per_cell": 5})"), "solver.samples_per_cell",
+  expect_refused_unallocated(panel_json("[65536, 65536]"), "panels[0].cells", "exceed the limit");
+  expect_refused_unallocated(panel_json("[65537, 1]"), "panels[0].cells[0]", "at most 65536");
+  expect_refused_unallocated(panel_json("[4096, 4097]"), "panels[0].cells", "exceed the limit");
+  expect_refused_unallocated(panel_json("[4096, 4096]", R"(, "solver": {"samples_per_cell": 5})"), "solver.samples_per_cell",
                       "rays");
-  expect_fast_refusal(panel_json("[1, 1]", R"(, "duration_s": 1e12, "step_s": 1)"), "step_s", "steps");
-  expect_fast_refusal(panel_json("[1e300, 1]"), "panels[0].cells[0]", "positive integer");
+  expect_refused_unallocated(panel_json("[1, 1]", R"(, "duration_s": 1e12, "step_s": 1)"), "step_s", "steps");
+  expect_refused_unallocated(panel_json("[1e300, 1]"), "panels[0].cells[0]", "positive integer");
 }
 
 TEST(Limits, TheLargestAllowedGridParsesWithoutAllocatingCells) {

@@ -13,9 +13,11 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
+
+#include "support/compare.hpp"
+#include "support/input_error.hpp"
 
 namespace umbra {
 namespace {
@@ -27,12 +29,7 @@ const std::filesystem::path kExamples = std::filesystem::path(UMBRA_TEST_DATA_DI
 Spacecraft scene_with(const TriangleMesh& occluder) {
   Spacecraft sc;
   sc.parts.push_back({"box", occluder});
-  Panel p;
-  p.name = "deck";
-  p.origin_m = Vec3(-1, -1, 0);
-  p.length_m = p.width_m = 2.0;
-  p.cells_u = p.cells_v = 64;
-  sc.panels.push_back(p);
+  sc.panels.push_back(Panel::from_corner("deck", Vec3(-1, -1, 0), Vec3::UnitX(), Vec3::UnitY(), 2.0, 2.0, 64, 64));
   return sc;
 }
 
@@ -107,13 +104,8 @@ TEST(MeshImport, BadFilesAreInputErrors) {
   std::ofstream(dir / "junk.stl") << "this is not a mesh\n";
   std::ofstream(dir / "junk.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [{}]}";
   EXPECT_THROW(load_mesh(dir / "missing.stl"), InputError);
-  EXPECT_THROW(load_mesh(dir / "junk.stl"), InputError);
+  EXPECT_TRUE(test::throws_input_error([&] { (void)load_mesh(dir / "junk.stl"); }, {.file = (dir / "junk.stl").string()}));
   EXPECT_THROW(load_mesh(dir / "junk.gltf"), InputError);
-  try {
-    load_mesh(dir / "junk.stl");
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), (dir / "junk.stl").string());
-  }
   std::filesystem::remove_all(dir);
 }
 
@@ -259,15 +251,14 @@ TEST_F(MeshFileErrors, BadFilesAreInputErrors) {
 
 TEST(MeshFromMemory, ReadsTheSameMeshAsTheFile) {
   const std::filesystem::path file = std::filesystem::path(UMBRA_TEST_DATA_DIR) / "meshes" / "box.glb";
-  std::ifstream in(file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = test::read_file(file);
   const auto from_file = load_mesh_parts(file);
   const auto from_memory = load_mesh_parts_from_memory(bytes, "glb", "inline");
   ASSERT_EQ(from_file.size(), from_memory.size());
   for (size_t i = 0; i < from_file.size(); ++i) {
     EXPECT_EQ(from_file[i].name, from_memory[i].name);
-    EXPECT_EQ(from_file[i].mesh.vertices(), from_memory[i].mesh.vertices());
-    EXPECT_EQ(from_file[i].mesh.faces(), from_memory[i].mesh.faces());
+    EXPECT_TRUE(test::same_values(from_file[i].mesh.vertices(), from_memory[i].mesh.vertices()));
+    EXPECT_TRUE(test::same_values(from_file[i].mesh.faces(), from_memory[i].mesh.faces()));
   }
   EXPECT_THROW(load_mesh_parts_from_memory("", "glb", "inline"), InputError);
   EXPECT_THROW(load_mesh_parts_from_memory("solid nothing\n", "stl", "inline"), InputError);

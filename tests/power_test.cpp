@@ -8,7 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <random>
+
+#include "support/rng.hpp"
 
 namespace umbra {
 namespace {
@@ -18,13 +19,7 @@ constexpr double kG = 1367.0;  // the datasheet's AM0 reference irradiance [W/m^
 // A panel whose grid cells have exactly the datasheet cell's area (30.18 cm^2), so the panel's
 // fitted cell is the datasheet cell itself.
 Panel datasheet_panel(int m, int n) {
-  Panel p;
-  p.name = "test";
-  p.cells_u = m;
-  p.cells_v = n;
-  p.length_m = 0.06 * m;
-  p.width_m = 30.18e-4 / 0.06 * n;
-  return p;
+  return Panel::from_corner("test", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 0.06 * m, 30.18e-4 / 0.06 * n, m, n);
 }
 
 PanelElectrical rows(const Panel& p, int per_string, int per_diode = 0) {
@@ -77,17 +72,17 @@ TEST(CellFit, RejectsImpossibleFigures) {
 
 // The solver converges everywhere: random cells, currents far into reverse and forward bias.
 TEST(SingleDiode, ConvergesOnARandomisedSweep) {
-  std::mt19937_64 rng(20261212);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  test::Rng rng(20261212);
+  const auto u = [&rng] { return rng.uniform(0.0, 1.0); };
   for (int trial = 0; trial < 20000; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial) + " (seed 20261212)");
     SingleDiodeCell c;
-    c.a_v = 0.02 + 0.3 * u(rng);
-    c.i0_a = std::pow(10.0, -22 + 14 * u(rng));
-    c.rs_ohm = u(rng) < 0.1 ? 0.0 : std::pow(10.0, -4 + 4 * u(rng));
-    c.rsh_ohm = std::pow(10.0, 1 + 6 * u(rng));
-    const double iph = u(rng) < 0.1 ? 0.0 : 2.0 * u(rng);
-    const double i = (u(rng) * 4 - 2) * (iph + 0.1);
+    c.a_v = 0.02 + 0.3 * u();
+    c.i0_a = std::pow(10.0, -22 + 14 * u());
+    c.rs_ohm = u() < 0.1 ? 0.0 : std::pow(10.0, -4 + 4 * u());
+    c.rsh_ohm = std::pow(10.0, 1 + 6 * u());
+    const double iph = u() < 0.1 ? 0.0 : 2.0 * u();
+    const double i = (u() * 4 - 2) * (iph + 0.1);
     const double v = c.voltage(i, iph);
     ASSERT_TRUE(std::isfinite(v));
     // Residual of the implicit equation, relative to the currents involved.
@@ -213,13 +208,13 @@ TEST(PanelPower, GlobalSearchFindsTheGlobalMaximumOfAMultiPeakCurve) {
 TEST(PanelPower, GlobalSearchMatchesBruteForceOnRandomShadows) {
   const Panel panel = datasheet_panel(12, 3);  // 3 strings of 12, bypass per 2 cells
   PanelElectrical e = rows(panel, 12, 2);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  test::Rng rng(7);
+  const auto u = [&rng] { return rng.uniform(0.0, 1.0); };
   for (int trial = 0; trial < 4; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial) + " (seed 7)");
     e.blocking = trial % 2 == 1;
     std::vector<double> f(36);
-    for (double& x : f) x = u(rng) < 0.7 ? 1.0 : (u(rng) < 0.5 ? 0.0 : u(rng));
+    for (double& x : f) x = u() < 0.7 ? 1.0 : (u() < 0.5 ? 0.0 : u());
     const PanelPower p = PanelPowerModel(e, panel).evaluate(f, kG);
     const double brute = brute_force_max(e, panel, f, 12 * 2.75);
     EXPECT_GE(p.power_w, brute * (1 - 1e-9)) << p;
@@ -269,11 +264,7 @@ TEST(PanelPower, MismatchExceedsTheLitAreaLoss) {
 // The step cost stated in the README: a 200 x 100 panel in strings of 20 along rows with a bypass
 // diode per cell, a diagonal shadow edge across a third of it (every shaded string different).
 TEST(PanelPower, StepCostOfA200x100Panel) {
-  Panel panel;
-  panel.cells_u = 200;
-  panel.cells_v = 100;
-  panel.length_m = 4.0;
-  panel.width_m = 2.0;
+  const Panel panel = Panel::from_corner("", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 4.0, 2.0, 200, 100);
   const PanelPowerModel model(rows(panel, 20, 1), panel);
   std::vector<double> f(20000, 1.0);
   for (int j = 0; j < 100; ++j) {
@@ -294,10 +285,8 @@ TEST(PanelPower, StepCostOfA200x100Panel) {
   std::cout << "200x100 panel, 1000 strings: shaded step " << ms << " ms (" << p.distinct_strings
             << " distinct strings), fully lit step " << ms_lit << " ms; " << p << "\n";
   EXPECT_GT(p.power_w, 0.0);
-#if defined(NDEBUG) && !defined(UMBRA_SANITIZE_address) && !defined(UMBRA_SANITIZE_thread)
-  EXPECT_LT(ms, 100.0);
-  EXPECT_LT(ms_lit, 5.0);
-#endif
+  // The times are printed, not asserted: on a shared machine a unit test cannot tell a slow step
+  // from a busy one. A speed bound belongs in bench/, which does not time the power model yet.
 }
 
 

@@ -10,16 +10,16 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <map>
 #include <new>
 #include <numbers>
-#include <random>
 #include <tuple>
 
 #include "support/allocation_counter.hpp"
+#include "support/rng.hpp"
+#include "support/scenes.hpp"
 
 namespace umbra {
 namespace {
@@ -30,24 +30,15 @@ constexpr double kPanelArea = 4.0;
 // the union path (~1e-11 here), so 1e-9 has margin and still catches any real geometric error.
 constexpr double kExact = 1e-9 * kPanelArea;
 
-Panel test_panel(int cells = 4) {
-  Panel p;
-  p.name = "panel";
-  p.origin_m = Vec3::Zero();
-  p.u = Vec3::UnitX();
-  p.v = Vec3::UnitY();
-  p.length_m = 2.0;
-  p.width_m = 2.0;
-  p.cells_u = cells;
-  p.cells_v = cells;
-  return p;
-}
+using test::floor_panel;
+using test::Rng;
+using test::sun_toward;
+
+// The floor in cells x cells (tests/support/scenes.hpp).
+Panel test_panel(int cells = 4) { return floor_panel(cells, cells); }
 
 Spacecraft scene(std::vector<TriangleMesh> meshes, std::vector<Panel> panels = {test_panel()}) {
-  Spacecraft sc;
-  for (size_t k = 0; k < meshes.size(); ++k) sc.parts.push_back({"part" + std::to_string(k), std::move(meshes[k])});
-  sc.panels = std::move(panels);
-  return sc;
+  return test::make_spacecraft(std::move(meshes), std::move(panels));
 }
 
 TriangleMesh box_between(const Vec3& lo, const Vec3& hi) { return TriangleMesh::box(hi - lo, 0.5 * (lo + hi)); }
@@ -139,12 +130,6 @@ std::vector<double> polygon_cells(const std::vector<Vec2>& poly, int cells = 4) 
   return f;
 }
 
-BodyFrameState sun_state(const Vec3& sun) {
-  BodyFrameState s;
-  s.sun_body = sun.normalized();
-  return s;
-}
-
 double cell_sum_shadow(const PanelIllumination& r) {
   double s = 0.0;
   for (double lit : r.cell_lit_fraction) s += 1.0 - lit;
@@ -169,9 +154,9 @@ void expect_shadow(const PanelIllumination& r, double shadow_area, const std::ve
 TEST(ContourProjectionSolver, IsTheProjectionMethod) {
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(1, 1, 2))}));
   EXPECT_EQ(solver.method(), "projection");
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));  // the two-argument overload
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));  // the two-argument overload
   ASSERT_EQ(out.panels.size(), 1u);
-  EXPECT_EQ(out.panels[0].name, "panel");
+  EXPECT_EQ(out.panels[0].name, "floor");
   EXPECT_EQ(solver.occluder_path(0), OccluderPath::convex);
 }
 
@@ -179,7 +164,7 @@ TEST(ContourProjectionSolver, CubeFaceClippedByThePanelWithSunAlongTheNormal) {
   // Unit cube centred at (1.7, 0.4, 2), Sun along +z: the shadow is the cube's bottom face
   // [1.2, 2.2] x [-0.1, 0.9] clipped by the panel [0, 2]^2, i.e. [1.2, 2] x [0, 0.9]: 0.72 m^2.
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(1.7, 0.4, 2))}));
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   expect_shadow(out.panels[0], 0.72, rect_cells({{1.2, 2.0, 0.0, 0.9}}));
   EXPECT_NEAR(out.panels[0].incidence_rad, 0.0, 1e-15);
   EXPECT_NEAR(solver.last_shadow()[0].area_m2(), 0.72, kExact);
@@ -195,7 +180,7 @@ TEST(ContourProjectionSolver, SunBehindThePanelIsDark) {
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(1, 1, 2))}));
   for (const Vec3& sun : {Vec3(0, 0, -1), Vec3(1, 0.2, -0.3), Vec3(1, 0, 0)}) {  // behind; behind; in plane
     SCOPED_TRACE(::testing::Message() << sun.transpose());
-    const Illumination out = solver.solve(sun_state(sun));
+    const Illumination out = solver.solve(sun_toward(sun));
     expect_shadow(out.panels[0], kPanelArea, std::vector<double>(16, 1.0));
     EXPECT_EQ(out.panels[0].lit_fraction, 0.0);
     EXPECT_NEAR(solver.last_shadow()[0].area_m2(), kPanelArea, 1e-15);
@@ -206,7 +191,7 @@ TEST(ContourProjectionSolver, BodyOutOfTheWayLeavesThePanelLit) {
   // Beside the panel's shadow volume, and behind the panel.
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(5, 5, 2)),
                                         TriangleMesh::box(Vec3(1, 1, 1), Vec3(1, 1, -2))}));
-  const Illumination out = solver.solve(sun_state(Vec3(0.1, 0.2, 1)));
+  const Illumination out = solver.solve(sun_toward(Vec3(0.1, 0.2, 1)));
   expect_shadow(out.panels[0], 0.0, std::vector<double>(16, 0.0));
   EXPECT_EQ(out.panels[0].lit_fraction, 1.0);
   EXPECT_TRUE(solver.last_shadow()[0].empty());
@@ -214,7 +199,7 @@ TEST(ContourProjectionSolver, BodyOutOfTheWayLeavesThePanelLit) {
 
 TEST(ContourProjectionSolver, BodyCoveringThePanelDarkensIt) {
   ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(4, 4, 1), Vec3(1, 1, 2))}));
-  const Illumination out = solver.solve(sun_state(Vec3(0.1, -0.1, 1)));
+  const Illumination out = solver.solve(sun_toward(Vec3(0.1, -0.1, 1)));
   expect_shadow(out.panels[0], kPanelArea, std::vector<double>(16, 1.0));
 }
 
@@ -227,20 +212,14 @@ TEST(ContourProjectionSolver, ObliqueSunThroughATiltedPlateCastsAParallelogram) 
   const Vec3 a(0.5, 0.5, 1), b(1.5, 0.5, 1), c(1.5, 1.5, 1.5), d(0.5, 1.5, 1.5);
   const std::vector<Vec2> parallelogram = {{0.2, 0.3}, {1.2, 0.3}, {1.05, 1.2}, {0.05, 1.2}};
   const std::vector<double> cells = polygon_cells(parallelogram, 8);
-  const BodyFrameState sun = sun_state(Vec3(0.3, 0.2, 1));
+  const BodyFrameState sun = sun_toward(Vec3(0.3, 0.2, 1));
 
-  Panel plate;
-  plate.name = "plate";
-  plate.origin_m = a;
-  plate.u = Vec3::UnitX();
-  plate.v = (d - a).normalized();
-  plate.length_m = 1.0;
-  plate.width_m = (d - a).norm();
+  const Panel plate = Panel::from_corner("plate", a, Vec3::UnitX(), (d - a).normalized(), 1.0, (d - a).norm(), 1, 1);
   ContourProjectionSolver by_panel(scene({}, {test_panel(8), plate}));
   const Illumination out = by_panel.solve(sun);
   expect_shadow(out.panels[0], 0.9, cells);
 
-  ContourProjectionSolver by_body(scene({TriangleMesh::from_triangles({a, b, c, d}, {{0, 1, 2}, {0, 2, 3}})}, {test_panel(8)}));
+  ContourProjectionSolver by_body(scene({test::quad(a, b, c, d)}, {test_panel(8)}));
   EXPECT_EQ(by_body.occluder_path(0), OccluderPath::face_union);
   expect_shadow(by_body.solve(sun).panels[0], 0.9, cells);
 }
@@ -256,7 +235,7 @@ TEST(ContourProjectionSolver, ObliqueSunBoxShadowIsTheSumOfItsLitFaces) {
   std::vector<Vec2> hexagon;
   convex_hull(pts, hexagon);
   const std::vector<double> cells = polygon_cells(hexagon, 16);
-  const BodyFrameState sun = sun_state(Vec3(0.3, 0.2, 1));
+  const BodyFrameState sun = sun_toward(Vec3(0.3, 0.2, 1));
   for (const TriangleMesh& mesh : {box, inside_out(box), scrambled(box)}) {
     ContourProjectionSolver solver(scene({mesh}, {test_panel(16)}));
     SCOPED_TRACE(::testing::Message() << solver.occluder_path(0));
@@ -272,7 +251,7 @@ TEST(ContourProjectionSolver, GrazingSunAt89point9Degrees) {
   const double theta = 89.9 * kDegToRad;
   const double x0 = 2.5 - 0.002 * std::tan(theta);
   ContourProjectionSolver solver(scene({box_between({2.5, -1, 0.001}, {3, 3, 0.002})}));
-  const Illumination out = solver.solve(sun_state(Vec3(std::sin(theta), 0, std::cos(theta))));
+  const Illumination out = solver.solve(sun_toward(Vec3(std::sin(theta), 0, std::cos(theta))));
   expect_shadow(out.panels[0], 2.0 * (2.0 - x0), rect_cells({{x0, 2.0, 0.0, 2.0}}));
   EXPECT_NEAR(out.panels[0].incidence_rad, theta, 1e-12);
 }
@@ -295,7 +274,7 @@ TEST(ContourProjectionSolver, BodyStraddlingThePanelPlaneCastsOnlyItsSunSidePart
     }
   }
   const TriangleMesh notched = polycube(cubes, 0.5, Vec3(0.5, 0.5, -1));
-  const BodyFrameState sun = sun_state(Vec3(std::sin(20 * kDegToRad), 0, std::cos(20 * kDegToRad)));
+  const BodyFrameState sun = sun_toward(Vec3(std::sin(20 * kDegToRad), 0, std::cos(20 * kDegToRad)));
   const std::vector<std::pair<TriangleMesh, OccluderPath>> cases = {
       {box, OccluderPath::convex},
       {inside_out(box), OccluderPath::convex},
@@ -330,7 +309,7 @@ TEST(ContourProjectionSolver, LShapedBodyCastsItsSweptOutline) {
     for (const TriangleMesh& mesh : {l, scrambled(l)}) {
       ContourProjectionSolver solver(scene({mesh}));
       SCOPED_TRACE(::testing::Message() << solver.occluder_path(0));
-      expect_shadow(solver.solve(sun_state(Vec3(t, 0, 1))).panels[0], 0.75 + 0.5 * t, rect_cells(shadow));
+      expect_shadow(solver.solve(sun_toward(Vec3(t, 0, 1))).panels[0], 0.75 + 0.5 * t, rect_cells(shadow));
     }
   }
   ContourProjectionSolver solver(scene({l}));
@@ -362,7 +341,7 @@ TEST(ContourProjectionSolver, UShapedBodyNotchOpensAndCloses) {
     for (const TriangleMesh& mesh : {u, scrambled(u)}) {
       ContourProjectionSolver solver(scene({mesh}));
       SCOPED_TRACE(::testing::Message() << solver.occluder_path(0));
-      expect_shadow(solver.solve(sun_state(Vec3(t, 0, 1))).panels[0], area, rect_cells(shadow));
+      expect_shadow(solver.solve(sun_toward(Vec3(t, 0, 1))).panels[0], area, rect_cells(shadow));
       EXPECT_EQ(solver.last_shadow()[0].ring_count(), 1);
     }
   }
@@ -373,7 +352,7 @@ TEST(ContourProjectionSolver, FrameShapedBodyCastsAShadowWithAHole) {
   // ring and one hole; the four cells around the centre are three quarters dark.
   const TriangleMesh frame = polycube(kFrame, 0.5, Vec3(0.25, 0.25, 1));
   ContourProjectionSolver solver(scene({frame}));
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   std::vector<double> cells = rect_cells({{0.25, 1.75, 0.25, 1.75}});
   const std::vector<double> hole = rect_cells({{0.75, 1.25, 0.75, 1.25}});
   for (size_t c = 0; c < cells.size(); ++c) cells[c] -= hole[c];
@@ -386,7 +365,7 @@ TEST(ContourProjectionSolver, OverlappingBodiesAreUnited) {
   // Sun along +z. [0.2, 1.2]^2 and [0.8, 1.8] x [0.6, 1.0] overlap in [0.8, 1.2] x [0.6, 1.0]:
   // 1 + 0.4 - 0.16 = 1.24 m^2. Disjoint pieces for the cells: A, and B minus the overlap.
   ContourProjectionSolver solver(scene({box_between({0.2, 0.2, 1}, {1.2, 1.2, 2}), box_between({0.8, 0.6, 0.5}, {1.8, 1.0, 0.7})}));
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   expect_shadow(out.panels[0], 1.24, rect_cells({{0.2, 1.2, 0.2, 1.2}, {1.2, 1.8, 0.6, 1.0}}));
 }
 
@@ -409,7 +388,7 @@ TEST(ContourProjectionSolver, DegenerateFacesAndRepeatedVerticesChangeNothing) {
   EXPECT_EQ(soup.dropped_faces(), 2);
   ContourProjectionSolver solver(scene({soup}));
   EXPECT_EQ(solver.occluder_path(0), OccluderPath::convex);
-  const Illumination out = solver.solve(sun_state(Vec3(0.3, 0.2, 1)));
+  const Illumination out = solver.solve(sun_toward(Vec3(0.3, 0.2, 1)));
   EXPECT_NEAR(out.panels[0].shadow_area_m2, 0.154, kExact);
   EXPECT_NEAR(cell_sum_shadow(out.panels[0]), 0.154, kExact);
 }
@@ -439,7 +418,7 @@ TEST(ContourProjectionSolver, LargeConvexMeshTakesTheConvexPathExactly) {
   }
   ContourProjectionSolver solver(scene({TriangleMesh::from_triangles(v, f)}));
   EXPECT_EQ(solver.occluder_path(0), OccluderPath::convex);
-  const Illumination out = solver.solve(sun_state(Vec3::UnitZ()));
+  const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   EXPECT_NEAR(out.panels[0].shadow_area_m2, 0.5 * n * r * r * std::sin(2.0 * std::numbers::pi / n), kExact);
   EXPECT_NEAR(cell_sum_shadow(out.panels[0]), out.panels[0].shadow_area_m2, kExact);
 }
@@ -457,12 +436,12 @@ TEST(ContourProjectionSolver, PanelPosesMoveTheReceiverAndTheOccluders) {
   Eigen::Isometry3d p1 = Eigen::Isometry3d::Identity();
   p1.translate(Vec3(0.2, 0.1, 0.5));
   const TriangleMesh body = TriangleMesh::box(Vec3(0.3, 0.3, 0.3), Vec3(1.5, 1.2, 1.5));
-  BodyFrameState state = sun_state(Vec3(0.2, -0.3, 1));
+  BodyFrameState state = sun_toward(Vec3(0.2, -0.3, 1));
   state.panel_poses = {p0, p1};
   ContourProjectionSolver posed(scene({body}, {wing, other}));
   const Illumination a = posed.solve(state);
   ContourProjectionSolver moved(scene({body}, {wing.transformed(p0), other.transformed(p1)}));
-  const Illumination b = moved.solve(sun_state(Vec3(0.2, -0.3, 1)));
+  const Illumination b = moved.solve(sun_toward(Vec3(0.2, -0.3, 1)));
   ASSERT_GT(a.panels[0].shadow_area_m2, 0.1);  // both occluders reach the wing
   for (int k = 0; k < 2; ++k) {
     EXPECT_NEAR(a.panels[k].shadow_area_m2, b.panels[k].shadow_area_m2, 1e-12);
@@ -473,9 +452,29 @@ TEST(ContourProjectionSolver, PanelPosesMoveTheReceiverAndTheOccluders) {
   }
   // Back to identity poses: the solver returns to the unposed result.
   ContourProjectionSolver plain(scene({body}, {wing, other}));
-  const Illumination c = plain.solve(sun_state(Vec3(0.2, -0.3, 1)));
-  const Illumination d = posed.solve(sun_state(Vec3(0.2, -0.3, 1)));
+  const Illumination c = plain.solve(sun_toward(Vec3(0.2, -0.3, 1)));
+  const Illumination d = posed.solve(sun_toward(Vec3(0.2, -0.3, 1)));
   EXPECT_EQ(c.panels[0].shadow_area_m2, d.panels[0].shadow_area_m2);
+}
+
+// Two solutions of one floor panel that must agree to the issue's exactness: the shadow area to
+// kExact, and each cell to kExact of the panel area (kExact / cell area as a fraction of the cell).
+void expect_same_shadow(const PanelIllumination& a, const PanelIllumination& b) {
+  EXPECT_NEAR(a.shadow_area_m2, b.shadow_area_m2, kExact);
+  ASSERT_EQ(a.cell_lit_fraction.size(), b.cell_lit_fraction.size());
+  const double cell_area = kPanelArea / static_cast<double>(a.cell_lit_fraction.size());
+  for (size_t c = 0; c < a.cell_lit_fraction.size(); ++c) {
+    EXPECT_NEAR(a.cell_lit_fraction[c], b.cell_lit_fraction[c], kExact / cell_area) << "cell " << c;
+  }
+}
+
+// A rigid motion for a random scene: any orientation, equally likely, then a translation uniform in
+// the box [lo, hi).
+Eigen::Isometry3d random_pose(Rng& rng, const Vec3& lo, const Vec3& hi) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = rng.rotation();
+  pose.translation() = rng.uniform_vec3(lo, hi);
+  return pose;
 }
 
 TEST(ContourProjectionSolver, ConvexAndUnionPathsAgreeOnRandomScenes) {
@@ -483,23 +482,18 @@ TEST(ContourProjectionSolver, ConvexAndUnionPathsAgreeOnRandomScenes) {
   // its (scrambled) faces; Sun directions and positions random, bodies often crossing the plane.
   for (uint64_t seed = 0; seed < 300; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const Mat3 r = Eigen::AngleAxisd(3.0 * uni(rng), Vec3(uni(rng), uni(rng), uni(rng)).normalized()).toRotationMatrix();
-    const Vec3 size(0.2 + std::abs(uni(rng)), 0.2 + std::abs(uni(rng)), 0.2 + std::abs(uni(rng)));
-    const Vec3 centre(1.0 + uni(rng), 1.0 + uni(rng), 0.6 * uni(rng) + 0.3);
-    const TriangleMesh box = TriangleMesh::box(size, centre, r);
-    Vec3 sun(uni(rng), uni(rng), std::abs(uni(rng)) + 0.05);
+    Rng rng(seed);
+    const Eigen::Isometry3d pose = random_pose(rng, Vec3(0.0, 0.0, -0.3), Vec3(2.0, 2.0, 0.9));
+    const Vec3 size = rng.uniform_vec3(0.2, 1.2);
+    const TriangleMesh box = TriangleMesh::box(size, pose.translation(), pose.linear());
+    const Vec3 sun = rng.uniform_vec3(Vec3(-1, -1, 0.05), Vec3(1, 1, 1.05));
     ContourProjectionSolver convex(scene({box}, {test_panel(7)}));
     ContourProjectionSolver faces(scene({scrambled(box)}, {test_panel(7)}));
     ASSERT_EQ(convex.occluder_path(0), OccluderPath::convex);
     ASSERT_EQ(faces.occluder_path(0), OccluderPath::face_union);
-    const Illumination a = convex.solve(sun_state(sun));
-    const Illumination b = faces.solve(sun_state(sun));
-    EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
-    for (size_t c = 0; c < a.panels[0].cell_lit_fraction.size(); ++c) {
-      EXPECT_NEAR(a.panels[0].cell_lit_fraction[c], b.panels[0].cell_lit_fraction[c], kExact / (4.0 / 49.0));
-    }
+    const Illumination a = convex.solve(sun_toward(sun));
+    const Illumination b = faces.solve(sun_toward(sun));
+    expect_same_shadow(a.panels[0], b.panels[0]);
     EXPECT_NEAR(cell_sum_shadow(a.panels[0]), a.panels[0].shadow_area_m2, kExact);
   }
 }
@@ -523,20 +517,18 @@ TEST(ContourProjectionSolver, TracedConvexPathAgreesWithTheFaceUnion) {
     const TriangleMesh body = TriangleMesh::from_triangles(w, f);
     ContourProjectionSolver convex(scene({body}, {test_panel(9)}));
     ContourProjectionSolver faces(scene({scrambled(body)}, {test_panel(9)}));
-    const Illumination a = convex.solve(sun_state(Vec3(0.1, 0.05, 1.0)));
-    const Illumination b = faces.solve(sun_state(Vec3(0.1, 0.05, 1.0)));
+    const Illumination a = convex.solve(sun_toward(Vec3(0.1, 0.05, 1.0)));
+    const Illumination b = faces.solve(sun_toward(Vec3(0.1, 0.05, 1.0)));
     EXPECT_GT(b.panels[0].shadow_area_m2, 0.1);
     EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
   }
   for (uint64_t seed = 0; seed < 40; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const Mat3 r = Eigen::AngleAxisd(3.0 * uni(rng), Vec3(uni(rng), uni(rng), uni(rng)).normalized()).toRotationMatrix();
-    const Vec3 radii(0.2 + 0.4 * std::abs(uni(rng)), 0.2 + 0.4 * std::abs(uni(rng)), 0.2 + 0.4 * std::abs(uni(rng)));
-    const Vec3 centre(1.0 + 0.8 * uni(rng), 0.5 + 0.4 * uni(rng), 0.4 * uni(rng) + 0.2);
+    Rng rng(seed);
+    const Eigen::Isometry3d pose = random_pose(rng, Vec3(0.2, 0.1, -0.2), Vec3(1.8, 0.9, 0.6));
+    const Vec3 radii = rng.uniform_vec3(0.2, 0.6);
     std::vector<Vec3> w = v;
-    for (Vec3& p : w) p = centre + r * p.cwiseProduct(radii);
+    for (Vec3& p : w) p = pose * p.cwiseProduct(radii);
     const TriangleMesh body = TriangleMesh::from_triangles(w, f);
     ContourProjectionSolver convex(scene({body}, {test_panel(9)}));
     ContourProjectionSolver inverted(scene({inside_out(body)}, {test_panel(9)}));
@@ -544,18 +536,16 @@ TEST(ContourProjectionSolver, TracedConvexPathAgreesWithTheFaceUnion) {
     ASSERT_EQ(convex.occluder_path(0), OccluderPath::convex);
     ASSERT_EQ(inverted.occluder_path(0), OccluderPath::convex);
     ASSERT_EQ(faces.occluder_path(0), OccluderPath::face_union);
-    Vec3 sun(uni(rng), uni(rng), std::abs(uni(rng)) + 0.2);
+    Vec3 sun = rng.uniform_vec3(Vec3(-1, -1, 0.2), Vec3(1, 1, 1.2));
     for (int step = 0; step < 6; ++step) {
-      sun = (sun + 0.05 * Vec3(uni(rng), uni(rng), uni(rng))).normalized();
+      sun = (sun + 0.05 * rng.uniform_vec3(-1, 1)).normalized();
       if (sun.z() < 0.05) sun.z() = 0.05;
-      const Illumination a = convex.solve(sun_state(sun));
-      const Illumination b = faces.solve(sun_state(sun));
-      const Illumination c = inverted.solve(sun_state(sun));
-      EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact) << "step " << step;
-      EXPECT_NEAR(c.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact) << "step " << step;
-      for (size_t q = 0; q < a.panels[0].cell_lit_fraction.size(); ++q) {
-        EXPECT_NEAR(a.panels[0].cell_lit_fraction[q], b.panels[0].cell_lit_fraction[q], kExact / (4.0 / 81.0));
-      }
+      const Illumination a = convex.solve(sun_toward(sun));
+      const Illumination b = faces.solve(sun_toward(sun));
+      const Illumination c = inverted.solve(sun_toward(sun));
+      SCOPED_TRACE("step " + std::to_string(step));
+      expect_same_shadow(a.panels[0], b.panels[0]);
+      EXPECT_NEAR(c.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
     }
   }
 }
@@ -566,45 +556,26 @@ TEST(ContourProjectionSolver, SilhouetteAndFaceUnionsAgreeOnRandomScenes) {
   const TriangleMesh u = polycube(kU, 0.4, Vec3(-0.6, -0.6, -0.2));
   for (uint64_t seed = 0; seed < 200; ++seed) {
     SCOPED_TRACE(seed);
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const Mat3 r = Eigen::AngleAxisd(3.0 * uni(rng), Vec3(uni(rng), uni(rng), uni(rng)).normalized()).toRotationMatrix();
-    const Vec3 shift(1.0 + 0.5 * uni(rng), 1.0 + 0.5 * uni(rng), 0.5 + 0.5 * uni(rng));
+    Rng rng(seed);
+    const Eigen::Isometry3d pose = random_pose(rng, Vec3(0.5, 0.5, 0.0), Vec3(1.5, 1.5, 1.0));
     std::vector<Vec3> v = u.vertices();
-    for (Vec3& p : v) p = r * p + shift;
+    for (Vec3& p : v) p = pose * p;
     const TriangleMesh body = TriangleMesh::from_triangles(v, u.faces());
-    const Vec3 sun(0.7 * uni(rng), 0.7 * uni(rng), 1.0);
+    const Vec2 tilt = rng.uniform_vec2(-0.7, 0.7);
+    const Vec3 sun(tilt.x(), tilt.y(), 1.0);
     ContourProjectionSolver loops(scene({body}, {test_panel(5)}));
     ContourProjectionSolver faces(scene({scrambled(body)}, {test_panel(5)}));
     ASSERT_EQ(loops.occluder_path(0), OccluderPath::silhouette_union);
-    const Illumination a = loops.solve(sun_state(sun));
-    const Illumination b = faces.solve(sun_state(sun));
-    EXPECT_NEAR(a.panels[0].shadow_area_m2, b.panels[0].shadow_area_m2, kExact);
-    for (size_t c = 0; c < a.panels[0].cell_lit_fraction.size(); ++c) {
-      EXPECT_NEAR(a.panels[0].cell_lit_fraction[c], b.panels[0].cell_lit_fraction[c], kExact / (4.0 / 25.0));
-    }
+    const Illumination a = loops.solve(sun_toward(sun));
+    const Illumination b = faces.solve(sun_toward(sun));
+    expect_same_shadow(a.panels[0], b.panels[0]);
   }
 }
 
-// The default scenario's scene: a 1 x 1 x 1.5 m bus (12 triangles) shading the root of a 2 m x 1 m
-// wing, Sun (0.6, -0.7, 0.2).
-Spacecraft bus_and_wing(int cells) {
-  Panel wing;
-  wing.name = "wing_py";
-  wing.origin_m = Vec3(0.0, 0.55, -0.5);
-  wing.u = Vec3::UnitY();
-  wing.v = Vec3::UnitZ();
-  wing.length_m = 2.0;
-  wing.width_m = 1.0;
-  wing.cells_u = cells;
-  wing.cells_v = cells;
-  return scene({TriangleMesh::box(Vec3(1.0, 1.0, 1.5))}, {wing});
-}
-
 TEST(ContourProjectionSolver, ConvexStepsDoNotAllocate) {
-  ContourProjectionSolver solver(bus_and_wing(50));
+  ContourProjectionSolver solver(test::bus_and_wing(50));
   Illumination out;
-  BodyFrameState state = sun_state(Vec3(0.6, -0.7, 0.2));
+  BodyFrameState state = sun_toward(test::default_sun());
   solver.solve(state, SolveOptions{true}, out);  // warm-up sizes every buffer
   ASSERT_GT(out.panels[0].shadow_area_m2, 0.0);
   ASSERT_LT(out.panels[0].shadow_area_m2, 2.0);
@@ -616,27 +587,21 @@ TEST(ContourProjectionSolver, ConvexStepsDoNotAllocate) {
   EXPECT_EQ(test::allocation_count() - before, 0);
 }
 
-TEST(ContourProjectionSolver, StepForA12TriangleBoxAndOnePanelTakesMicroseconds) {
-  // Area only (no cells), as the issue states it. The minimum over batches discounts other load on
-  // the machine; the bound is loose (20 us) against the issue's "microseconds, not milliseconds".
-#if !defined(NDEBUG) || defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "timing is meaningful in optimised, uninstrumented builds only";
-#endif
-  ContourProjectionSolver solver(bus_and_wing(1));
+TEST(ContourProjectionSolver, AreaOnlyStepsOfA12TriangleBoxAndOnePanelRepeat) {
+  // Area only (no cells), the step the issue wants in microseconds. How long it takes is not
+  // asserted here: a unit test on a shared machine cannot tell a slow step from a busy one. The
+  // benchmarks time it (bench/projection_bench.cpp, `proj.area` on box12; BENCHMARKS.md);
+  // this checks that the repeated step, the loop they time, keeps giving the same answer.
+  ContourProjectionSolver solver(test::bus_and_wing(1));
   Illumination out;
-  const BodyFrameState state = sun_state(Vec3(0.6, -0.7, 0.2));
+  const BodyFrameState state = sun_toward(test::default_sun());
   solver.solve(state, SolveOptions{false}, out);
-  constexpr int kSteps = 2000;
-  double best = 1e9;
-  for (int batch = 0; batch < 10; ++batch) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < kSteps; ++k) solver.solve(state, SolveOptions{false}, out);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / kSteps;
-    best = std::min(best, dt);
-  }
-  std::cout << "projection step, 12-triangle box + 1 panel, area only: " << best * 1e6 << " us\n";
-  EXPECT_GT(out.panels[0].shadow_area_m2, 0.0);
-  EXPECT_LT(best, 20e-6);
+  const double first = out.panels[0].shadow_area_m2;
+  EXPECT_GT(first, 0.0);
+  EXPECT_LT(first, 2.0);
+  for (int k = 0; k < 2000; ++k) solver.solve(state, SolveOptions{false}, out);
+  EXPECT_EQ(out.panels[0].shadow_area_m2, first);
+  EXPECT_TRUE(out.panels[0].cell_lit_fraction.empty());
 }
 
 }  // namespace

@@ -16,31 +16,17 @@
 
 #include <cmath>
 #include <queue>
-#include <random>
 #include <sstream>
+
+#include "support/compare.hpp"
+#include "support/rng.hpp"
+#include "support/scenes.hpp"
 
 namespace umbra {
 namespace {
 
-Panel make_panel(const std::string& name, const Vec3& origin, const Vec3& u, const Vec3& v, double length,
-                 double width, int cells_u, int cells_v) {
-  Panel p;
-  p.name = name;
-  p.origin_m = origin;
-  p.u = u;
-  p.v = v;
-  p.length_m = length;
-  p.width_m = width;
-  p.cells_u = cells_u;
-  p.cells_v = cells_v;
-  return p;
-}
-
-BodyFrameState sun_toward(const Vec3& sun) {
-  BodyFrameState state;
-  state.sun_body = sun.normalized();
-  return state;
-}
+using test::Rng;
+using test::sun_toward;
 
 RaytraceOptions adaptive_options(int k, int spacing) {
   RaytraceOptions options;
@@ -90,14 +76,6 @@ std::vector<char> guaranteed_cells(const std::vector<double>& full, int m, int n
   return guaranteed;
 }
 
-/// A random rotation (uniform axis, uniform angle).
-Mat3 random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  std::uniform_real_distribution<double> angle(0, 2 * std::numbers::pi);
-  const Vec3 axis = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-  return Eigen::AngleAxisd(angle(rng), axis).toRotationMatrix();
-}
-
 /// One generated case: a panel in z = 0 (random size and grid), one to three random boxes above
 /// it, sometimes an open triangle and a second panel as occluders, and a random Sun in front.
 /// `fine`: grids of 8 to 12.5 mm cells, so that the lattice pitch (at most 8 cells, 10 cm) is well
@@ -112,43 +90,45 @@ struct Case {
 };
 
 Case generate(unsigned seed, bool fine = false) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> unit(0, 1);
-  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  Rng rng(seed);
   Case c;
-  const double length = uniform(1.0, 3.0);
-  const double width = uniform(0.5, 2.0);
-  const double pitch = uniform(0.008, 0.0125);
-  const int m = fine ? static_cast<int>(std::ceil(length / pitch)) : 16 + static_cast<int>(rng() % 140);
-  const int n = fine ? static_cast<int>(std::ceil(width / pitch)) : 16 + static_cast<int>(rng() % 140);
-  c.craft.panels.push_back(make_panel("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), length, width, m, n));
-  const int boxes = 1 + static_cast<int>(rng() % 3);
+  const double length = rng.uniform(1.0, 3.0);
+  const double width = rng.uniform(0.5, 2.0);
+  const double pitch = rng.uniform(0.008, 0.0125);
+  const int m = fine ? static_cast<int>(std::ceil(length / pitch)) : rng.integer(16, 155);
+  const int n = fine ? static_cast<int>(std::ceil(width / pitch)) : rng.integer(16, 155);
+  c.craft.panels.push_back(Panel::from_corner("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), length, width, m, n));
+  const int boxes = rng.integer(1, 3);
   for (int b = 0; b < boxes; ++b) {
-    const Vec3 size(uniform(0.2, 0.8), uniform(0.2, 0.8), uniform(0.2, 0.8));
-    const Vec3 centre(uniform(-0.3, length + 0.3), uniform(-0.3, width + 0.3), uniform(0.6, 1.5));
-    c.craft.parts.push_back({"box", TriangleMesh::box(size, centre, random_rotation(rng))});
+    const Vec3 size = rng.uniform_vec3(0.2, 0.8);
+    const Vec3 centre = rng.uniform_vec3(Vec3(-0.3, -0.3, 0.6), Vec3(length + 0.3, width + 0.3, 1.5));
+    c.craft.parts.push_back({"box", TriangleMesh::box(size, centre, rng.rotation())});
   }
-  if (rng() % 3 == 0) {
-    const Vec3 a(uniform(0, length), uniform(0, width), uniform(0.3, 1.0));
-    const Vec3 b = a + Vec3(uniform(0.3, 0.8), uniform(-0.2, 0.2), uniform(-0.1, 0.1));
-    const Vec3 d = a + Vec3(uniform(-0.2, 0.2), uniform(0.3, 0.8), uniform(-0.1, 0.1));
+  if (rng.integer(0, 2) == 0) {
+    const Vec3 a = rng.uniform_vec3(Vec3(0, 0, 0.3), Vec3(length, width, 1.0));
+    const Vec3 b = a + rng.uniform_vec3(Vec3(0.3, -0.2, -0.1), Vec3(0.8, 0.2, 0.1));
+    const Vec3 d = a + rng.uniform_vec3(Vec3(-0.2, 0.3, -0.1), Vec3(0.2, 0.8, 0.1));
     c.craft.parts.push_back({"triangle", TriangleMesh::from_triangles({a, b, d}, {{0, 1, 2}})});
   }
-  if (rng() % 3 == 0) {
+  if (rng.integer(0, 2) == 0) {
     // A second panel, tilted, partly over the first: panel-on-panel shadowing.
-    const Mat3 r = Eigen::AngleAxisd(uniform(-0.5, 0.5), Vec3::UnitY()).toRotationMatrix();
-    c.craft.panels.push_back(make_panel("q", Vec3(uniform(0, length / 2), uniform(0, width / 2), uniform(0.2, 0.6)),
-                                        r * Vec3::UnitX(), Vec3::UnitY(), uniform(0.4, 1.0), uniform(0.3, 0.8),
-                                        8 + static_cast<int>(rng() % 40), 8 + static_cast<int>(rng() % 40)));
+    const Mat3 r = Eigen::AngleAxisd(rng.uniform(-0.5, 0.5), Vec3::UnitY()).toRotationMatrix();
+    const Vec3 corner = rng.uniform_vec3(Vec3(0, 0, 0.2), Vec3(length / 2, width / 2, 0.6));
+    const double q_length = rng.uniform(0.4, 1.0);
+    const double q_width = rng.uniform(0.3, 0.8);
+    const int q_m = rng.integer(8, 47);
+    const int q_n = rng.integer(8, 47);
+    c.craft.panels.push_back(
+        Panel::from_corner("q", corner, r * Vec3::UnitX(), Vec3::UnitY(), q_length, q_width, q_m, q_n));
   }
   // Sun in front of the panel, at least 12 degrees above its plane.
-  const double elevation = uniform(0.2, 1.0);
-  const double azimuth = uniform(0, 2 * std::numbers::pi);
+  const double elevation = rng.uniform(0.2, 1.0);
+  const double azimuth = rng.uniform(0, 2 * std::numbers::pi);
   const double horizontal = std::sqrt(1 - elevation * elevation);
   c.sun = Vec3(horizontal * std::cos(azimuth), horizontal * std::sin(azimuth), elevation);
-  c.k = rng() % 4 == 0 ? 2 : 1;
+  c.k = rng.integer(0, 3) == 0 ? 2 : 1;
   const int spacings[] = {4, 8, 8, 16};
-  c.spacing = spacings[rng() % (fine ? 3 : 4)];
+  c.spacing = spacings[rng.integer(0, fine ? 2 : 3)];
   std::ostringstream os;
   os << "seed " << seed << ": " << m << " x " << n << " cells, " << c.craft.parts.size() << " parts, "
      << c.craft.panels.size() << " panels, k " << c.k << ", spacing " << c.spacing << ", sun "
@@ -237,15 +217,13 @@ TEST(AdaptiveRaytrace, KeepsItsGuaranteeOnCoarseGrids) {
 // at 1000 x 1000 cells: the same mask, cell for cell, from a tenth of the rays or fewer (the
 // shadow's straight edges cross about 1500 cells; the lattice at pitch 8 is 1/64 of the grid).
 TEST(AdaptiveRaytrace, DefaultSceneTracesAFractionOfTheRays) {
-  Spacecraft craft;
-  craft.parts.push_back({"bus", TriangleMesh::box({1.0, 1.0, 1.5})});
-  craft.panels.push_back(make_panel("wing_py", {0.0, 0.55, -0.5}, Vec3::UnitY(), Vec3::UnitZ(), 2.0, 1.0, 1000, 1000));
-  const BodyFrameState sun = sun_toward({0.6, -0.7, 0.2});
+  const Spacecraft craft = test::bus_and_wing(1000);
+  const BodyFrameState sun = sun_toward(test::default_sun());
   EmbreeShadowSolver full(craft);
   EmbreeShadowSolver adaptive(craft, adaptive_options(1, 8));
   const Illumination f = full.solve(sun);
   const Illumination a = adaptive.solve(sun);
-  EXPECT_EQ(a.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(a.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction));
   EXPECT_EQ(a.panels[0].lit_fraction, f.panels[0].lit_fraction);
   EXPECT_GT(f.panels[0].lit_fraction, 0.5);
   EXPECT_LT(f.panels[0].lit_fraction, 0.9);
@@ -264,7 +242,7 @@ TEST(AdaptiveRaytrace, DefaultSceneTracesAFractionOfTheRays) {
 TEST(AdaptiveRaytrace, MissesAFeatureBetweenLatticeCells) {
   Spacecraft craft;
   craft.parts.push_back({"rod", TriangleMesh::box({1.5, 0.02, 0.02}, {0.5, 0.04, 0.5})});
-  craft.panels.push_back(make_panel("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 1.0, 0.64, 100, 64));
+  craft.panels.push_back(Panel::from_corner("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 1.0, 0.64, 100, 64));
   const BodyFrameState sun = sun_toward(Vec3::UnitZ());
   const Illumination f = EmbreeShadowSolver(craft).solve(sun);
   const Illumination a8 = EmbreeShadowSolver(craft, adaptive_options(1, 8)).solve(sun);
@@ -272,7 +250,7 @@ TEST(AdaptiveRaytrace, MissesAFeatureBetweenLatticeCells) {
   EXPECT_NEAR(f.panels[0].lit_fraction, 1.0 - 2.0 / 64.0, 1e-12);  // rows 3 and 4, every column
   EXPECT_EQ(a8.panels[0].lit_fraction, 1.0);              // missed: no lattice cell is in it
   // At pitch 4, row 4 is a lattice row: found, and traced out to its whole extent.
-  EXPECT_EQ(a4.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(a4.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction));
 }
 
 // Grids smaller than one block, not multiples of the pitch, one cell wide: all exact here (every
@@ -281,7 +259,7 @@ TEST(AdaptiveRaytrace, OddGridSizes) {
   for (const auto& [m, n] : std::vector<std::pair<int, int>>{{1, 1}, {1, 37}, {37, 1}, {3, 5}, {9, 9}, {17, 33}, {64, 64}}) {
     Spacecraft craft;
     craft.parts.push_back({"box", TriangleMesh::box({1.2, 1.2, 0.5}, {0.4, 0.3, 1.0})});
-    craft.panels.push_back(make_panel("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 2.0, 2.0, m, n));
+    craft.panels.push_back(test::floor_panel(m, n));
     const BodyFrameState sun = sun_toward({0.3, 0.2, 1.0});
     const Illumination f = EmbreeShadowSolver(craft).solve(sun);
     RaytraceOptions singles = adaptive_options(1, 8);
@@ -315,14 +293,14 @@ TEST(AdaptiveRaytrace, ThreadCountDoesNotChangeTheResult) {
   const Illumination one = run(1);
   const Illumination two = run(2);
   for (size_t p = 0; p < one.panels.size(); ++p) {
-    EXPECT_EQ(one.panels[p].cell_lit_fraction, two.panels[p].cell_lit_fraction) << "panel " << p;
+    EXPECT_TRUE(test::same_values(one.panels[p].cell_lit_fraction, two.panels[p].cell_lit_fraction)) << "panel " << p;
     EXPECT_EQ(one.panels[p].lit_fraction, two.panels[p].lit_fraction);
   }
 }
 
 TEST(AdaptiveRaytrace, RejectsBadSpacing) {
   Spacecraft craft;
-  craft.panels.push_back(make_panel("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 1, 1, 8, 8));
+  craft.panels.push_back(Panel::from_corner("p", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 1, 1, 8, 8));
   for (int spacing : {0, 2, 6, 2048}) {
     EXPECT_THROW(EmbreeShadowSolver(craft, adaptive_options(1, spacing)), InternalError) << spacing;
   }
@@ -344,7 +322,7 @@ TEST(RaytraceCulling, MatchesTracingEveryRay) {
     const Illumination a = EmbreeShadowSolver(c.craft, culled).solve(sun_toward(c.sun));
     const Illumination b = EmbreeShadowSolver(c.craft, everything).solve(sun_toward(c.sun));
     for (size_t p = 0; p < a.panels.size(); ++p) {
-      EXPECT_EQ(a.panels[p].cell_lit_fraction, b.panels[p].cell_lit_fraction) << c.describe << ", panel " << p;
+      EXPECT_TRUE(test::same_values(a.panels[p].cell_lit_fraction, b.panels[p].cell_lit_fraction)) << c.describe << ", panel " << p;
     }
   }
 }
@@ -355,14 +333,14 @@ TEST(RaytraceCulling, MatchesTracingEveryRay) {
 TEST(RaytraceCulling, GrazingSunKeepsLongShadows) {
   Spacecraft craft;
   craft.parts.push_back({"post", TriangleMesh::box({0.05, 0.05, 0.3}, {-0.05, 0.495, 0.15})});
-  craft.panels.push_back(make_panel("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 2.0, 1.0, 200, 100));
+  craft.panels.push_back(Panel::from_corner("floor", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 2.0, 1.0, 200, 100));
   const double e = 0.5 * kDegToRad;
   const BodyFrameState sun = sun_toward({-std::cos(e), 0.0, std::sin(e)});
   RaytraceOptions everything;
   everything.cull = false;
   const PanelIllumination a = EmbreeShadowSolver(craft).solve(sun).panels[0];
   const PanelIllumination b = EmbreeShadowSolver(craft, everything).solve(sun).panels[0];
-  EXPECT_EQ(a.cell_lit_fraction, b.cell_lit_fraction);
+  EXPECT_TRUE(test::same_values(a.cell_lit_fraction, b.cell_lit_fraction));
   // The strip y in [0.47, 0.52] is dark along the whole length: rows 47 ... 51 (centres 0.475 ...
   // 0.515 m at pitch 1 cm).
   EXPECT_EQ(a.cell_lit_fraction[50 * 200 + 199], 0.0);

@@ -18,8 +18,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
+
+#include "support/compare.hpp"
 
 namespace umbra {
 namespace {
@@ -156,28 +157,19 @@ TEST(SceneRenderer, SameBytesWithOneAndTwoThreads) {
     const StepRender r = renderer.render(st, "iso", 320, 240, 2);
     const auto file = std::filesystem::path(::testing::TempDir()) / ("render_" + std::to_string(threads) + ".png");
     write_image(r.image, file);
-    std::ifstream in(file, std::ios::binary);
-    return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    return test::read_file(file);
   };
-  const std::vector<char> one = render(1);
-  const std::vector<char> two = render(2);
+  const std::string one = render(1);
+  const std::string two = render(2);
   ASSERT_FALSE(one.empty());
-  EXPECT_TRUE(one == two);
+  EXPECT_TRUE(test::same_bytes(one, two));
 }
 
 TEST(SceneRenderer, PanelCellsShowTheSolversLitFraction) {
   // A panel seen head-on from the Sun's side with a hand-made result: left half of the cells lit,
   // right half dark. The picture must be bright on the left and ambient on the right.
   Spacecraft sc;
-  Panel panel;
-  panel.name = "p";
-  panel.origin_m = Vec3(-1, -0.5, 0);
-  panel.u = Vec3::UnitX();
-  panel.v = Vec3::UnitY();
-  panel.length_m = 2;
-  panel.width_m = 1;
-  panel.cells_u = 4;
-  panel.cells_v = 1;
+  const Panel panel = Panel::from_corner("p", Vec3(-1, -0.5, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 1, 4, 1);
   sc.panels.push_back(panel);
   BodyFrameState state;
   state.sun_body = Vec3::UnitZ();

@@ -23,6 +23,8 @@
 #include <numbers>
 
 #include "support/allocation_counter.hpp"
+#include "support/compare.hpp"
+#include "support/input_error.hpp"
 
 namespace umbra {
 namespace {
@@ -214,16 +216,7 @@ struct EdgeScene {
     // Two triangles, open: both solvers take a flat plate (the projection solver on its face-union path).
     sc.parts.push_back({"plate", TriangleMesh::from_triangles({Vec3(-1, -1, h), Vec3(0.5, -1, h), Vec3(0.5, 1, h), Vec3(-1, 1, h)},
                                                               {{0, 1, 2}, {0, 2, 3}})});
-    Panel p;
-    p.name = "panel";
-    p.origin_m = Vec3(x0, 0, 0);
-    p.u = Vec3::UnitX();
-    p.v = Vec3::UnitY();
-    p.length_m = length;
-    p.width_m = 0.001;
-    p.cells_u = cells;
-    p.cells_v = 1;
-    sc.panels.push_back(p);
+    sc.panels.push_back(Panel::from_corner("panel", Vec3(x0, 0, 0), Vec3::UnitX(), Vec3::UnitY(), length, 0.001, cells, 1));
     return sc;
   }
   double pitch() const { return length / cells; }
@@ -381,7 +374,7 @@ TEST_P(EdgePenumbra, DiskOffForwardsBitIdentically) {
     EXPECT_EQ(a.panels[k].lit_area_m2, b.panels[k].lit_area_m2);
     EXPECT_EQ(a.panels[k].lit_fraction, b.panels[k].lit_fraction);
     EXPECT_EQ(a.panels[k].incidence_rad, b.panels[k].incidence_rad);
-    EXPECT_EQ(a.panels[k].cell_lit_fraction, b.panels[k].cell_lit_fraction);
+    EXPECT_TRUE(test::same_values(a.panels[k].cell_lit_fraction, b.panels[k].cell_lit_fraction));
   }
   EXPECT_TRUE(wrapped.last_directions().empty());
 }
@@ -481,15 +474,9 @@ TEST(SunDiskScenario, BadValuesNameTheKey) {
   for (const Case& c : cases) {
     json j = fixed_sun_scenario();
     j["solver"][c.key] = c.value;
-    try {
-      parse(j);
-      ADD_FAILURE() << "accepted solver." << c.key << " = " << c.value;
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.file(), "disk.json");
-      const std::string key_path = std::string("solver.").append(c.key);
-      EXPECT_EQ(e.location(), key_path) << e.what();
-      EXPECT_NE(e.message().find(c.message), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(test::throws_input_error([&] { parse(j); },
+                                         {.file = "disk.json", .location = std::string("solver.") + c.key, .words = {c.message}}))
+        << "solver." << c.key << " = " << c.value;
   }
 }
 
