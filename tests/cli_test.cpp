@@ -1,6 +1,7 @@
 #include "umbra/model/illumination.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/tools/cli.hpp"
+#include "support/cli_runner.hpp"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -21,20 +22,8 @@ namespace {
 
 using nlohmann::json;
 
-struct CliResult {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-CliResult cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "umbra");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int status = run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {status, out.str(), err.str()};
-}
+using test::cli;
+using test::CliResult;
 
 class Cli : public ::testing::Test {
  protected:

@@ -2,6 +2,7 @@
 // --at everywhere and refused outside the run, flags that only mean something together, the
 // version, unknown subcommands, the run table's columns, scenario --check's panel list.
 #include "umbra/tools/cli.hpp"
+#include "support/cli_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,20 +16,8 @@
 namespace umbra {
 namespace {
 
-struct CliResult {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-CliResult cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "umbra");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int status = run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {status, out.str(), err.str()};
-}
+using test::cli;
+using test::CliResult;
 
 const std::string kExamples = UMBRA_SOURCE_DIR "/examples/";
 
