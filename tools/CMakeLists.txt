@@ -10,3 +10,6 @@ umbra_add_library(NAME tools
 add_executable(umbra umbra.cpp)
 target_link_libraries(umbra PRIVATE umbra::tools umbra_warnings)
 target_compile_definitions(umbra_tools PRIVATE UMBRA_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/curves.py")
+
+# The Python module (`import umbra`), when pybind11 is there: tools/python.
+add_subdirectory(python)

@@ -1,0 +1,468 @@
+"""Umbra from Python: sunlight and self-shadow on spacecraft solar panels.
+
+The same engine as the `umbra` command line, in-process::
+
+    import umbra
+    scn = umbra.Scenario.default()              # or .from_file(path), .from_json(str | dict)
+    snap = scn.snapshot(at="2026-03-20T06:00:00Z")
+    snap.panels[0].lit_fraction, snap.panels[0].cells   # cells: numpy (N, M), no copy
+    run = scn.run()                             # the whole time series
+    run.timeseries                              # pandas.DataFrame of timeseries.csv
+    run.write("umbra-out")                      # the files `umbra run` writes, byte for byte
+
+Conventions (as in scenario files): SI units (m, m^2, s, W), angles in degrees, times in UTC.
+Vectors named `*_body` are in the spacecraft's body frame, `*_gcrf` in the Geocentric Celestial
+Reference Frame (Earth-centred inertial).
+
+Every solve and run releases the GIL, so Python threads solve in parallel; Ctrl-C stops a long run
+after the batch of steps in hand. Bad input raises `umbra.InputError` (a ValueError) whose text
+is the CLI's message, key path included.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json as _json
+import numbers as _numbers
+import os as _os
+import shutil as _shutil
+import tempfile as _tempfile
+import warnings as _warnings
+import weakref as _weakref
+
+from . import _umbra
+from ._progress import ProgressBar as _ProgressBar
+from ._umbra import (
+    Comparison,
+    InputError,
+    InternalError,
+    OutputError,
+    Panel,
+    PanelComparison,
+    Snapshot,
+    StepIterator,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Comparison",
+    "InputError",
+    "InternalError",
+    "OutputError",
+    "Panel",
+    "PanelComparison",
+    "Run",
+    "Scenario",
+    "Snapshot",
+    "StepIterator",
+    "UmbraWarning",
+    "default_scenario_json",
+]
+
+
+class UmbraWarning(UserWarning):
+    """A non-fatal finding about a scenario (the CLI's `warning:` lines), e.g. dropped degenerate triangles."""
+
+
+def default_scenario_json() -> str:
+    """The embedded default scenario as JSON text (what `umbra scenario --print-default` prints)."""
+    return _umbra.ScenarioCore.default().text
+
+
+def _instant(at, function):
+    """`at` as (ISO-8601 UTC text, seconds since the start): one of them, or neither."""
+    if at is None:
+        return None, None
+    if isinstance(at, str):
+        return at, None
+    if isinstance(at, _dt.datetime):
+        if at.tzinfo is None:
+            at = at.replace(tzinfo=_dt.timezone.utc)
+        at = at.astimezone(_dt.timezone.utc)
+        return at.strftime("%Y-%m-%dT%H:%M:%S.%fZ"), None
+    if isinstance(at, _dt.timedelta):
+        return None, at.total_seconds()
+    if isinstance(at, _numbers.Real) and not isinstance(at, bool):
+        return None, float(at)
+    try:
+        import numpy as np
+
+        if isinstance(at, np.datetime64):
+            return str(np.datetime_as_string(at.astype("datetime64[us]"), unit="us")) + "Z", None
+    except ImportError:  # pragma: no cover
+        pass
+    raise TypeError(
+        f"{function}(): at must be None, an ISO-8601 UTC string, a datetime, or seconds since the "
+        f"scenario's start, not {type(at).__name__}"
+    )
+
+
+class Scenario:
+    """A parsed and validated scenario: spacecraft (body and panels), orbit, attitude, Sun, span.
+
+    Build one with `Scenario.default()`, `Scenario.from_file(path)` or `Scenario.from_json(text or
+    dict)`; the scenario file format is the README's ("Scenario file"). A Scenario is immutable and
+    may be shared by threads: snapshot(), compare(), run() and steps() can run concurrently on it.
+
+    Non-fatal findings are issued as `UmbraWarning` when the scenario is read and kept in
+    `warnings`.
+    """
+
+    __slots__ = ("_core", "__weakref__")
+
+    def __init__(self, core):
+        """Use Scenario.default(), Scenario.from_file() or Scenario.from_json()."""
+        if not isinstance(core, _umbra.ScenarioCore):
+            raise TypeError("use Scenario.default(), Scenario.from_file(path) or Scenario.from_json(data)")
+        self._core = core
+        for w in core.warnings:
+            _warnings.warn(f"{core.source}: {w}", UmbraWarning, stacklevel=3)
+
+    # ----------------------------------------------------------------------------- construction
+
+    @classmethod
+    def default(cls) -> "Scenario":
+        """The embedded default scenario (the CLI's when no SCENARIO is given).
+
+        A 1 x 1 x 1.5 m box bus in a 500 km sun-synchronous orbit, nadir-pointing, with two
+        2 m x 1 m wings tracking the Sun about the body y axis, over one orbit.
+        """
+        return cls(_umbra.ScenarioCore.default())
+
+    @classmethod
+    def from_file(cls, path) -> "Scenario":
+        """Reads a scenario JSON file (str or os.PathLike).
+
+        Files the scenario names (meshes, TLEs, CCSDS ephemerides) resolve against the file's
+        folder, as with the CLI. The path as given is the scenario's `source` (in messages and in
+        summary.json). Raises InputError for a missing or invalid file.
+        """
+        return cls(_umbra.ScenarioCore.from_file(_os.fspath(path)))
+
+    @classmethod
+    def from_json(cls, data, *, base_dir=None, source=None) -> "Scenario":
+        """A scenario from JSON text (str or bytes) or from Python objects (a dict).
+
+        data:     JSON text, or a dict as json.load() would return it. In a dict, numpy arrays and
+                  scalars may stand for lists and numbers, e.g. a body part
+                  {"type": "triangles", "vertices_m": (V, 3) float array, "faces": (F, 3) int array};
+                  they are read from their buffers in C++ (no .tolist(), no json.dumps()).
+        base_dir: folder that relative "file" references resolve against (default: the current
+                  folder).
+        source:   how messages name this input (default "<json>" for text, "<dict>" for a dict).
+
+        Raises InputError (syntax errors with line and column, bad keys with their key path).
+        """
+        base = _os.fspath(base_dir) if base_dir is not None else "."
+        if isinstance(data, (bytes, bytearray)):
+            data = bytes(data).decode("utf-8")
+        if isinstance(data, str):
+            return cls(_umbra.ScenarioCore.from_text(data, source or "<json>", base))
+        if isinstance(data, dict):
+            return cls(_umbra.ScenarioCore.from_object(data, source or "<dict>", base))
+        raise TypeError(f"from_json(): data must be JSON text or a dict, not {type(data).__name__}")
+
+    # ------------------------------------------------------------------------------- properties
+
+    @property
+    def name(self) -> str:
+        """The scenario's name."""
+        return self._core.name
+
+    @property
+    def source(self) -> str:
+        """Where it came from: the file path as given, '<default scenario>', '<json>' or '<dict>'."""
+        return self._core.source
+
+    @property
+    def epoch(self):
+        """The start of the run as ISO-8601 UTC text; None for a fixed-Sun scenario without one."""
+        return self._core.epoch_utc
+
+    @property
+    def duration_s(self) -> float:
+        """Span of the run [s] (0: a single step)."""
+        return self._core.duration_s
+
+    @property
+    def step_s(self) -> float:
+        """Time step [s]."""
+        return self._core.step_s
+
+    @property
+    def step_count(self) -> int:
+        """Number of steps: floor(duration_s / step_s) + 1."""
+        return self._core.step_count
+
+    @property
+    def method(self) -> str:
+        """The scenario's shadow algorithm (solver.method): 'raytrace' or 'projection'."""
+        return self._core.method
+
+    @property
+    def sun_model(self) -> str:
+        """'fixed', 'paper' or 'precise'."""
+        return self._core.sun_model
+
+    @property
+    def spacecraft(self) -> list:
+        """The spacecraft's names, in scenario order."""
+        return self._core.spacecraft
+
+    def panels(self, spacecraft=None) -> list:
+        """The panels of one spacecraft (default the first) as dicts: name, area_m2, length_m,
+        width_m, cells_u (M, along u), cells_v (N, along v)."""
+        return self._core.panels(self._spacecraft(spacecraft, "panels"))
+
+    @property
+    def warnings(self) -> list:
+        """Non-fatal findings made while reading the scenario."""
+        return self._core.warnings
+
+    @property
+    def text(self) -> str:
+        """The scenario's JSON text (for a dict: as serialised for the parser)."""
+        return self._core.text
+
+    def to_dict(self) -> dict:
+        """The scenario's JSON as Python objects (json.loads(self.text))."""
+        return _json.loads(self._core.text)
+
+    def __repr__(self) -> str:
+        return (
+            f"<umbra.Scenario {self.name!r} from {self.source}: {len(self.spacecraft)} spacecraft, "
+            f"{self.step_count} step(s) of {self.step_s:g} s, {self.method}>"
+        )
+
+    def _spacecraft(self, spacecraft, function) -> int:
+        if spacecraft is None:
+            return 0
+        if isinstance(spacecraft, str):
+            return self._core.spacecraft_index(spacecraft)
+        if isinstance(spacecraft, _numbers.Integral) and not isinstance(spacecraft, bool):
+            return int(spacecraft)
+        raise TypeError(f"{function}(): spacecraft must be None, a name or an index, not {type(spacecraft).__name__}")
+
+    # ---------------------------------------------------------------------------------- solving
+
+    def snapshot(self, at=None, method=None, cells=True, threads=None, *, spacecraft=None, step=None) -> Snapshot:
+        """Solves one instant of one spacecraft (the CLI's `umbra snapshot`).
+
+        at:         the instant: None (the scenario's start), an ISO-8601 UTC string
+                    ("2026-03-20T06:00:00Z"), a datetime (naive ones are taken as UTC), or seconds
+                    (int/float, or a timedelta) since the scenario's start.
+        method:     'raytrace' or 'projection'; None: the scenario's solver.method.
+        cells:      also solve the per-cell lit fractions (Panel.cells, shape (N, M)).
+        threads:    limit the solve to this many threads (tbb::global_control for the call; with
+                    several calls at once the smallest limit applies to all); None: all cores.
+        spacecraft: name or index (default: the first).
+        step:       instead of `at`, step k of the run (0-based), with the steering the run has
+                    there (rate-limited hinges replayed from the start).
+
+        Panel steering is replayed from the start as a run has it. Returns a Snapshot; its panels'
+        numbers equal `umbra snapshot --cells` JSON's. The GIL is released while solving.
+        """
+        iso, seconds = _instant(at, "snapshot")
+        if step is not None:
+            if isinstance(step, bool) or not isinstance(step, _numbers.Integral):
+                raise TypeError(f"snapshot(): step must be an integer, not {type(step).__name__}")
+            step = int(step)
+        return self._core.snapshot(
+            self._spacecraft(spacecraft, "snapshot"), iso, seconds, step, method, bool(cells), threads
+        )
+
+    def compare(self, at=None, *, samples=None, spacecraft=None, threads=None) -> Comparison:
+        """Both shadow algorithms at one instant, each checking the other (`umbra compare`).
+
+        at:         as for snapshot().
+        samples:    k: the ray tracer's k x k rays per cell (None: the scenario's samples_per_cell).
+        spacecraft: name or index (default: the first).
+        threads:    as for snapshot().
+
+        Returns a Comparison: per panel both lit fractions, their difference, the raster bound on
+        it and the verdict ('ok' / 'EXCEEDS BOUND'). The GIL is released while solving.
+        """
+        iso, seconds = _instant(at, "compare")
+        return self._core.compare(
+            self._spacecraft(spacecraft, "compare"), iso, seconds, 0 if samples is None else int(samples), threads
+        )
+
+    def run(self, method=None, threads=None, progress=True, *, strings=False, out_dir=None) -> "Run":
+        """The whole time series over the scenario's span (the CLI's `umbra run`).
+
+        method:   'raytrace' or 'projection'; None: the scenario's solver.method.
+        threads:  as for snapshot(); None: all cores.
+        progress: True: a progress bar on stderr; False: none; or a callable(fraction) called after
+                  each batch of steps with the fraction done, in [0, 1] (an exception it raises
+                  stops the run and is re-raised).
+        strings:  also write strings.csv (every string's voltage, current and power per step).
+        out_dir:  run into this folder (kept); default: a temporary folder, removed with the Run.
+
+        The run is the library's run_to_files, writing timeseries.csv, faces.csv and summary.json
+        exactly as `umbra run` does (not the masks, curves or report); the Run reads them back with
+        pandas and json, and Run.write() copies them, so they are the CLI's bytes by construction.
+        The GIL is released while the steps are solved; Ctrl-C (KeyboardInterrupt) stops the run
+        after the batch of steps in hand (at most 256 steps) and is re-raised.
+        """
+        callback = None
+        bar = None
+        if progress is True:
+            bar = _ProgressBar(f"umbra run {self.name}")
+            callback = bar
+        elif callable(progress):
+            callback = progress
+        elif progress not in (False, None):
+            raise TypeError("run(): progress must be True, False or a callable(fraction)")
+        temporary = out_dir is None
+        directory = _tempfile.mkdtemp(prefix="umbra-run-") if temporary else _os.fspath(out_dir)
+        try:
+            info = self._core.run_to_dir(directory, method, threads, bool(strings), callback)
+        except BaseException:
+            if temporary:
+                _shutil.rmtree(directory, ignore_errors=True)
+            raise
+        finally:
+            if bar is not None:
+                bar.close()
+        return Run(self, directory, info, temporary)
+
+    def steps(self, method=None, threads=None, *, cells=False, batch_steps=256) -> StepIterator:
+        """The steps of the run as a stream, in bounded memory (for long runs).
+
+        Yields one Snapshot per spacecraft per step, in time order; Snapshot.step is the step's
+        index. Panels of an electrical layout carry power_w / power_ideal_w as in timeseries.csv.
+
+        method:      as for run().
+        threads:     as for snapshot(), while each batch is solved.
+        cells:       keep the per-cell lit fractions (Panel.cells) of every step.
+        batch_steps: steps solved in parallel at a time; memory holds one batch.
+
+        The GIL is released while a batch is solved; Ctrl-C arrives between items.
+        """
+        return self._core.steps(method, bool(cells), threads, int(batch_steps))
+
+
+class Run:
+    """The result of Scenario.run(): the files `umbra run` writes, read back.
+
+    Attributes: method ('raytrace' or 'projection'), steps (solved), solve_seconds (wall time of
+    the solve), worst (the worst-shadowed sunlit step as a dict: step, spacecraft, panel,
+    shadow_fraction, ...; None when no panel is shadowed so), directory (the folder holding the
+    files; a temporary one is removed when the Run is garbage-collected).
+
+    The tables are read lazily on first access: timeseries, faces, summary, strings.
+    """
+
+    #: What Run.write copies, when present: the files of `umbra run` (and its resume fingerprint).
+    FILES = ("timeseries.csv", "faces.csv", "summary.json", "strings.csv", ".umbra-run")
+
+    def __init__(self, scenario, directory, info, temporary):
+        self.scenario = scenario
+        self.directory = directory
+        self.method = info["method"]
+        self.steps = info["steps_done"]
+        self.solve_seconds = info["solve_seconds"]
+        self.worst = info["worst"]
+        self._cache = {}
+        self._cleanup = _weakref.finalize(self, _shutil.rmtree, directory, True) if temporary else None
+
+    def __repr__(self) -> str:
+        return f"<umbra.Run {self.scenario.name!r}: {self.steps} steps, {self.method}, {self.solve_seconds:.3f} s>"
+
+    def _path(self, name):
+        return _os.path.join(self.directory, name)
+
+    @property
+    def timeseries(self):
+        """pandas.DataFrame of timeseries.csv: exactly its columns, one row per (time, spacecraft,
+        panel). time_utc is parsed to UTC datetimes (datetime64[ns, UTC]); numbers are read at full
+        precision (float_precision='round_trip'); power_w / power_ideal_w are NaN for panels without
+        an electrical layout; spacecraft and panel names stay strings."""
+        if "timeseries" not in self._cache:
+            self._cache["timeseries"] = _read_csv(
+                self._path("timeseries.csv"), ("spacecraft", "panel"), ("power_w", "power_ideal_w")
+            )
+        return self._cache["timeseries"]
+
+    @property
+    def faces(self):
+        """pandas.DataFrame of faces.csv: the sun-body incidence per body face group and step
+        (time_utc, t_s, spacecraft, face, area_m2, sun_incidence_deg)."""
+        if "faces" not in self._cache:
+            self._cache["faces"] = _read_csv(self._path("faces.csv"), ("spacecraft", "face"), ())
+        return self._cache["faces"]
+
+    @property
+    def strings(self):
+        """pandas.DataFrame of strings.csv (time_utc, t_s, spacecraft, panel, string index,
+        voltage_v, current_a, power_w), or None when the run was made without strings=True."""
+        if not _os.path.exists(self._path("strings.csv")):
+            return None
+        if "strings" not in self._cache:
+            self._cache["strings"] = _read_csv(self._path("strings.csv"), ("spacecraft", "panel"), (), ("string",))
+        return self._cache["strings"]
+
+    @property
+    def summary(self) -> dict:
+        """summary.json's content as a dict (per spacecraft: eclipse intervals, sunlit time; per
+        panel: mean/min lit fraction, lit time, energies, power)."""
+        if "summary" not in self._cache:
+            with open(self._path("summary.json"), encoding="utf-8") as f:
+                self._cache["summary"] = _json.load(f)
+        return self._cache["summary"]
+
+    def write(self, out_dir) -> str:
+        """Copies the run's files into out_dir (created if needed) and returns its path.
+
+        The files are the ones the library wrote for this run, so timeseries.csv, faces.csv and
+        summary.json are byte-identical to `umbra run`'s for the same scenario and method (except
+        summary.json's run_seconds, the solve's wall time). masks/, curves/ and report.html, which
+        the CLI adds, are not written.
+        """
+        out = _os.fspath(out_dir)
+        _os.makedirs(out, exist_ok=True)
+        for name in self.FILES:
+            src = self._path(name)
+            if _os.path.exists(src) and _os.path.abspath(src) != _os.path.abspath(_os.path.join(out, name)):
+                _shutil.copyfile(src, _os.path.join(out, name))
+        return out
+
+
+def _read_csv(path, text_columns, optional_numbers, integer_columns=()):
+    """A run's CSV with pandas: names as str, integer_columns as int64, every other column but
+    time_utc as float64 (whatever its values look like), at full precision."""
+    import pandas as pd
+
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().rstrip("\n").split(",")
+    dtype = {}
+    for c in header:
+        if c in text_columns:
+            dtype[c] = str
+        elif c in integer_columns:
+            dtype[c] = "int64"
+        elif c != "time_utc":
+            dtype[c] = "float64"
+    df = pd.read_csv(
+        path,
+        dtype=dtype,
+        keep_default_na=False,
+        na_values={c: [""] for c in optional_numbers},
+        float_precision="round_trip",
+    )
+    if "time_utc" in df.columns:
+        df["time_utc"] = _utc_times(df["time_utc"])
+    return df
+
+
+def _utc_times(column):
+    import pandas as pd
+
+    fmt = "%Y-%m-%dT%H:%M:%S.%fZ"
+    try:
+        return pd.to_datetime(column, format=fmt, utc=True)
+    except ValueError:
+        # A leap second (23:59:60.x), which pandas cannot hold: shown as 23:59:59.999999999.
+        fixed = column.str.replace(r"T23:59:60\.\d+Z$", "T23:59:59.999999999Z", regex=True)
+        return pd.to_datetime(fixed, format=fmt, utc=True)
