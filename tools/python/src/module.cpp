@@ -641,7 +641,8 @@ PYBIND11_MODULE(_umbra, m) {
       "Geocentric Celestial Reference Frame (Earth-centred inertial).");
   snap.def_property_readonly("scenario", [](const Solved& s) { return s.scenario_name; }, "The scenario's name.");
   snap.def_property_readonly("spacecraft", [](const Solved& s) { return s.spacecraft_name; }, "The spacecraft's name.");
-  snap.def_property_readonly("spacecraft_index", [](const Solved& s) { return s.spacecraft; });
+  snap.def_property_readonly("spacecraft_index", [](const Solved& s) { return s.spacecraft; },
+                             "The spacecraft's index in the scenario.");
   snap.def_property_readonly("method", [](const Solved& s) { return std::string(to_string(s.method)); },
                              "The shadow algorithm that solved it: 'raytrace' or 'projection'.");
   snap.def_property_readonly(
@@ -708,7 +709,7 @@ PYBIND11_MODULE(_umbra, m) {
   // --- Comparison ---
   py::class_<PanelComparison> pc(m, "PanelComparison",
                                  "Both algorithms on one panel (Scenario.compare): lit fractions, their difference and its bound.");
-  pc.def_readonly("name", &PanelComparison::name);
+  pc.def_readonly("name", &PanelComparison::name, "The panel's name.");
   pc.def_readonly("lit_fraction_raytrace", &PanelComparison::lit_raytrace, "Ray tracing's lit fraction (k x k rays per cell).");
   pc.def_readonly("lit_fraction_projection", &PanelComparison::lit_projection, "The exact (projection) lit fraction.");
   pc.def_readonly("difference", &PanelComparison::difference, "lit_fraction_raytrace - lit_fraction_projection.");
@@ -725,8 +726,9 @@ PYBIND11_MODULE(_umbra, m) {
 
   py::class_<ComparisonResult> cmp(m, "Comparison",
                                    "Both shadow algorithms at one instant, each checking the other (Scenario.compare).");
-  cmp.def_property_readonly("scenario", [](const ComparisonResult& c) { return c.scenario_name; });
-  cmp.def_property_readonly("spacecraft", [](const ComparisonResult& c) { return c.spacecraft_name; });
+  cmp.def_property_readonly("scenario", [](const ComparisonResult& c) { return c.scenario_name; }, "The scenario's name.");
+  cmp.def_property_readonly("spacecraft", [](const ComparisonResult& c) { return c.spacecraft_name; },
+                            "The spacecraft's name.");
   cmp.def_property_readonly("time_utc", [](const ComparisonResult& c) -> std::optional<std::string> {
     if (c.fixed_sun) return std::nullopt;
     return c.result.state.t.iso8601_utc(3);
@@ -741,9 +743,11 @@ PYBIND11_MODULE(_umbra, m) {
                             "One ray-tracing solve [ms], after its set-up.");
   cmp.def_property_readonly("projection_ms", [](const ComparisonResult& c) { return c.result.comparison.projection_ms; },
                             "One projection solve [ms], after its set-up.");
-  cmp.def_property_readonly("raytrace_setup_ms", [](const ComparisonResult& c) { return c.result.comparison.raytrace_setup_ms; });
+  cmp.def_property_readonly("raytrace_setup_ms", [](const ComparisonResult& c) { return c.result.comparison.raytrace_setup_ms; },
+                            "Building the ray tracer (its BVH) [ms].");
   cmp.def_property_readonly("projection_setup_ms",
-                            [](const ComparisonResult& c) { return c.result.comparison.projection_setup_ms; });
+                            [](const ComparisonResult& c) { return c.result.comparison.projection_setup_ms; },
+                            "Building the projection solver (its edge adjacency) [ms].");
   cmp.def("__repr__", [](const ComparisonResult& c) {
     return "<umbra.Comparison '" + c.scenario_name + "' / '" + c.spacecraft_name + "' " +
            (c.result.comparison.within() ? "within bound" : "EXCEEDS BOUND") + ">";
