@@ -45,3 +45,23 @@ umbra_add_test(NAME fuzz_regressions
        fuzz/fuzz_oem.cpp fuzz/fuzz_aem.cpp
   DEPS umbra::scenario umbra::projection)
 target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+# The Python module (tools/python): pytest suites in tests/python, where the module is built and
+# pytest is installed for its interpreter. `python_timing` asserts on wall-clock time, so it runs
+# alone; `python_pip_install` installs the package into a fresh venv, offline, reusing this build.
+if(TARGET umbra_python)
+  execute_process(COMMAND ${UMBRA_PYTHON} -c "import pytest, pandas" RESULT_VARIABLE umbra_no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(umbra_no_pytest)
+    message(STATUS "Python tests: off (python3-pytest and python3-pandas are needed for ${UMBRA_PYTHON})")
+  else()
+    set(umbra_pytest ${UMBRA_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/python -q -p no:cacheprovider)
+    set(umbra_pytest_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "UMBRA_EXE=$<TARGET_FILE:umbra>" "PYTHONDONTWRITEBYTECODE=1")
+    add_test(NAME python COMMAND ${umbra_pytest} -m "not timing and not pip" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    add_test(NAME python_timing COMMAND ${umbra_pytest} -m timing WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    add_test(NAME python_pip_install COMMAND ${umbra_pytest} -m pip WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python python_timing PROPERTIES ENVIRONMENT "${umbra_pytest_env}")
+    set_tests_properties(python PROPERTIES TIMEOUT 600)
+    set_tests_properties(python_timing PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800
+      ENVIRONMENT "${umbra_pytest_env};UMBRA_PIP_CMAKE_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  endif()
+endif()

@@ -17,6 +17,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev liberfa-dev libcli11-dev nlohmann-json3-dev
   libpolyclipping-dev libassimp-dev
   python3-matplotlib python3-sgp4
+  # The Python module (tools/python) and its tests; `pip install .` offline into a venv.
+  pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest
+  python3-venv python3-setuptools python3-wheel
 )
 # The test mode also opens the HTML report in a real headless browser (tests/report_test.sh), and
 # .ci/run's robustness stage builds the libFuzzer targets with clang.

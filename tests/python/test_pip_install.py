@@ -1,0 +1,51 @@
+"""`pip install .` into a fresh venv, offline (--no-build-isolation, --no-index), then import it.
+
+Slow from scratch (a Release build of the libraries). UMBRA_PIP_CMAKE_BUILD_DIR, when set (ctest
+sets it to its own build folder), is handed to the build as UMBRA_CMAKE_BUILD_DIR so that an
+already-built tree is reused; unset, the build configures its own (build/pip-cmake).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+pytestmark = pytest.mark.pip
+
+
+def test_pip_install_into_a_fresh_venv(tmp_path):
+    try:
+        import ensurepip  # noqa: F401
+        import venv  # noqa: F401
+    except ImportError:
+        pytest.skip("python3-venv is not installed")
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "UMBRA_CMAKE_BUILD_DIR")}
+    if os.environ.get("UMBRA_PIP_CMAKE_BUILD_DIR"):
+        env["UMBRA_CMAKE_BUILD_DIR"] = os.environ["UMBRA_PIP_CMAKE_BUILD_DIR"]
+    venv_dir = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", venv_dir], check=True, env=env, timeout=300)
+    pip = subprocess.run(
+        [venv_dir / "bin" / "pip", "install", "--no-build-isolation", "--no-index", "--no-cache-dir", ROOT],
+        env=env, capture_output=True, text=True, timeout=3000,
+    )
+    assert pip.returncode == 0, pip.stdout[-4000:] + pip.stderr[-4000:]
+    assert "Successfully installed umbra-0.1.0" in pip.stdout
+    code = (
+        "import umbra, numpy as np\n"
+        "snap = umbra.Scenario.default().snapshot(at=60)\n"
+        "assert isinstance(snap.panels[0].cells, np.ndarray)\n"
+        "print(umbra.__file__)\n"
+        "print(snap.panels[0].lit_fraction)\n"
+    )
+    out = subprocess.run([venv_dir / "bin" / "python", "-c", code], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    installed, lit = out.stdout.split()
+    assert installed.startswith(str(venv_dir)), installed
+    assert 0 < float(lit) < 1
+    assert (venv_dir / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / "site-packages" / "umbra" / "__init__.pyi").exists()

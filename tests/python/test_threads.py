@@ -1,0 +1,98 @@
+"""The GIL is released while Umbra solves: Python threads run meanwhile and solve in parallel."""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import umbra
+from conftest import fixed_sun_dict, long_run_dict
+
+
+def cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover
+        return os.cpu_count() or 1
+
+
+def test_python_runs_while_umbra_solves():
+    # Not a timing test: with the GIL held through a solve, this thread could not run a single
+    # bytecode until the solve returns.
+    scn = umbra.Scenario.from_json(long_run_dict(3000, cells=(200, 100)))
+    done = threading.Event()
+    result = {}
+
+    def work():
+        try:
+            result["run"] = scn.run(progress=False, threads=1)
+        finally:
+            done.set()
+
+    t = threading.Thread(target=work)
+    ticks = 0
+    t.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    t.join()
+    assert result["run"].steps == 3001
+    assert ticks >= 20, f"the main thread ran only {ticks} times during a {result['run'].solve_seconds:.2f} s run"
+
+
+def test_threads_give_identical_results():
+    scn = umbra.Scenario.default()
+    ref = [scn.snapshot(at=60 * k, method="raytrace") for k in range(4)]
+    out = [None] * 8
+
+    def work(i):
+        out[i] = scn.snapshot(at=60 * (i % 4), method="raytrace", threads=1 + i % 2)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for i, snap in enumerate(out):
+        assert np.array_equal(snap.panels[0].cells, ref[i % 4].panels[0].cells)
+
+
+@pytest.mark.timing
+def test_two_threads_solve_in_parallel():
+    if cores() < 2:
+        pytest.skip("needs 2 cores")
+    scn = umbra.Scenario.from_json(fixed_sun_dict(cells=(400, 400)))
+    repeats = 4
+
+    def work():
+        for _ in range(repeats):
+            scn.snapshot(method="raytrace", threads=1)
+
+    work()  # warm up
+
+    def one():
+        t0 = time.perf_counter()
+        work()
+        return time.perf_counter() - t0
+
+    def two():
+        threads = [threading.Thread(target=work) for _ in range(2)]
+        t0 = time.perf_counter()
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        return time.perf_counter() - t0
+
+    # Best of three of each, so one slow moment on a shared machine does not decide.
+    ratios = []
+    for _ in range(3):
+        t1, t2 = one(), two()
+        ratios.append(t2 / t1)
+        if t2 < 1.8 * t1:
+            break
+    assert min(ratios) < 1.8, f"two threads took {min(ratios):.2f}x one thread's time for twice the work"
