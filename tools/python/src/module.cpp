@@ -26,6 +26,7 @@
 #include <tbb/global_control.h>
 
 #include <atomic>
+#include <chrono>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -480,6 +481,30 @@ PYBIND11_MODULE(_umbra, m) {
       PyErr_SetString(g_internal_error, e.what());
     }
   });
+  m.def(
+      "_bench_solve_instant",
+      [](const ScenarioCore& core, long long spacecraft, const std::optional<std::string>& method, bool cells,
+         int repeats, const std::optional<int>& threads) {
+        // The C++ path of snapshot() without Python: solve_instant `repeats` times, each timed.
+        InstantRequest request;
+        request.spacecraft = core.spacecraft_argument("_bench_solve_instant", spacecraft);
+        request.method = method_argument("_bench_solve_instant", method);
+        request.cells = cells;
+        check_threads("_bench_solve_instant", threads);
+        std::vector<double> seconds;
+        {
+          py::gil_scoped_release nogil;
+          ThreadLimit limit(threads);
+          for (int k = 0; k < repeats; ++k) {
+            const auto t0 = std::chrono::steady_clock::now();
+            const Instant instant = solve_instant(core.s(), request);
+            seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+          }
+        }
+        return seconds;
+      },
+      py::arg("core"), py::arg("spacecraft"), py::arg("method"), py::arg("cells"), py::arg("repeats"), py::arg("threads"),
+      "For bench/python_overhead.py: the seconds of `repeats` solve_instant calls made in C++.");
   m.def(
       "_raise_input_error",
       [](const std::string& file, const std::string& key_path, const std::string& message) {
