@@ -31,6 +31,8 @@ def test_input_error_is_a_value_error():
     assert issubclass(umbra.InputError, ValueError)
     assert issubclass(umbra.OutputError, OSError)
     assert issubclass(umbra.InternalError, RuntimeError)
+    e = umbra.InputError("raised from Python")
+    assert (e.file, e.key_path, e.message) == ("", "", "")
 
 
 def test_bad_json_syntax(umbra_exe, tmp_path):

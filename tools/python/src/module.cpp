@@ -464,6 +464,10 @@ PYBIND11_MODULE(_umbra, m) {
       "A subclass of ValueError. str(e) is the message the umbra CLI prints, \"file: key path: what is wrong\".\n"
       "Attributes: file (the scenario's source, or the function for a bad argument), key_path (e.g.\n"
       "'panels[0].cells[1]', or 'line 3, column 5' for JSON syntax; may be ''), message (what is wrong).";
+  // Class-level defaults, so an InputError raised from Python code has the attributes too.
+  input_error.attr("file") = "";
+  input_error.attr("key_path") = "";
+  input_error.attr("message") = "";
   output_error.doc() = "A result could not be written (unwritable folder, full disk). A subclass of OSError.";
   internal_error.doc() = "A broken internal invariant: a bug in Umbra, never the user's input. A subclass of RuntimeError.";
   py::register_exception_translator([](std::exception_ptr p) {
