@@ -354,8 +354,8 @@ class Run:
     The tables are read lazily on first access: timeseries, faces, summary, strings.
     """
 
-    #: What Run.write copies, when present: the files of `umbra run` (and its resume fingerprint).
-    FILES = ("timeseries.csv", "faces.csv", "summary.json", "strings.csv", ".umbra-run")
+    #: What Run.write copies, when present: the files of `umbra run`.
+    FILES = ("timeseries.csv", "faces.csv", "summary.json", "strings.csv")
 
     def __init__(self, scenario, directory, info, temporary):
         self.scenario = scenario
