@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import threading
 import time
@@ -63,36 +64,49 @@ def test_threads_give_identical_results():
 
 @pytest.mark.timing
 def test_two_threads_solve_in_parallel():
+    """Two threads do twice the work in well under twice one thread's time.
+
+    A shared machine may have no second core free at the moment, so each attempt is bracketed by
+    a control that certainly runs in parallel (hashlib releases the GIL on large buffers): an
+    attempt counts only when the control sped up before and after it, and the test is skipped
+    when none does."""
     if cores() < 2:
         pytest.skip("needs 2 cores")
-    scn = umbra.Scenario.from_json(fixed_sun_dict(cells=(400, 400)))
-    repeats = 4
+    d = fixed_sun_dict(cells=(200, 200))
+    d["solver"]["samples_per_cell"] = 8  # 2.6 M rays a solve: compute, not memory traffic
+    scn = umbra.Scenario.from_json(d)
+    data = os.urandom(32 << 20)
 
-    def work():
-        for _ in range(repeats):
-            scn.snapshot(method="raytrace", threads=1)
+    def solve():
+        for _ in range(8):
+            scn.snapshot(method="raytrace", threads=1, cells=False)
 
-    work()  # warm up
+    def control():
+        for _ in range(3):
+            hashlib.sha256(data).digest()
 
-    def one():
+    def ratio(work):
         t0 = time.perf_counter()
         work()
-        return time.perf_counter() - t0
-
-    def two():
+        one = time.perf_counter() - t0
         threads = [threading.Thread(target=work) for _ in range(2)]
         t0 = time.perf_counter()
         for t in threads:
             t.start()
         for t in threads:
             t.join()
-        return time.perf_counter() - t0
+        return (time.perf_counter() - t0) / one
 
-    # Best of three of each, so one slow moment on a shared machine does not decide.
-    ratios = []
-    for _ in range(3):
-        t1, t2 = one(), two()
-        ratios.append(t2 / t1)
-        if t2 < 1.8 * t1:
-            break
-    assert min(ratios) < 1.8, f"two threads took {min(ratios):.2f}x one thread's time for twice the work"
+    solve()  # warm up
+    counted = []
+    for _ in range(6):
+        if ratio(control) > 1.4:
+            continue  # no second core free right now
+        r = ratio(solve)
+        if r < 1.8:
+            return
+        if ratio(control) <= 1.4:  # the second core was still free after it: the attempt counts
+            counted.append(r)
+    if not counted:
+        pytest.skip("no second core was free on this machine during the test (the control did not speed up)")
+    pytest.fail(f"two threads took {min(counted):.2f}x one thread's time for twice the work (attempts: {counted})")

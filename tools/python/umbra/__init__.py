@@ -122,7 +122,7 @@ class Scenario:
     # ----------------------------------------------------------------------------- construction
 
     @classmethod
-    def default(cls) -> "Scenario":
+    def default(cls) -> Scenario:
         """The embedded default scenario (the CLI's when no SCENARIO is given).
 
         A 1 x 1 x 1.5 m box bus in a 500 km sun-synchronous orbit, nadir-pointing, with two
@@ -131,7 +131,7 @@ class Scenario:
         return cls(_umbra.ScenarioCore.default())
 
     @classmethod
-    def from_file(cls, path) -> "Scenario":
+    def from_file(cls, path) -> Scenario:
         """Reads a scenario JSON file (str or os.PathLike).
 
         Files the scenario names (meshes, TLEs, CCSDS ephemerides) resolve against the file's
@@ -141,7 +141,7 @@ class Scenario:
         return cls(_umbra.ScenarioCore.from_file(_os.fspath(path)))
 
     @classmethod
-    def from_json(cls, data, *, base_dir=None, source=None) -> "Scenario":
+    def from_json(cls, data, *, base_dir=None, source=None) -> Scenario:
         """A scenario from JSON text (str or bytes) or from Python objects (a dict).
 
         data:     JSON text, or a dict as json.load() would return it. In a dict, numpy arrays and
@@ -288,7 +288,7 @@ class Scenario:
             self._spacecraft(spacecraft, "compare"), iso, seconds, 0 if samples is None else int(samples), threads
         )
 
-    def run(self, method=None, threads=None, progress=True, *, strings=False, out_dir=None) -> "Run":
+    def run(self, method=None, threads=None, progress=True, *, strings=False, out_dir=None) -> Run:
         """The whole time series over the scenario's span (the CLI's `umbra run`).
 
         method:   'raytrace' or 'projection'; None: the scenario's solver.method.
