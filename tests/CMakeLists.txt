@@ -59,3 +59,23 @@ target_compile_definitions(run_api_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOUR
 # Usability (issue 13): what a new user trips over, through the command line in-process.
 umbra_add_test(NAME cli_usability SRCS cli_usability_test.cpp DEPS umbra::tools)
 target_compile_definitions(cli_usability_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The Python module (tools/python): pytest suites in tests/python, where the module is built and
+# pytest is installed for its interpreter; `python_pip_install` installs the package into a fresh
+# venv, offline, reusing this build. The tests marked `timing` (two threads against one) are a
+# measurement, not a gate: CI's shared 2 cores cannot promise a free second core, so they are run
+# by hand (`pytest tests/python -m timing`), and the GIL's release is asserted without a clock.
+if(TARGET umbra_python)
+  execute_process(COMMAND ${UMBRA_PYTHON} -c "import pytest, pandas" RESULT_VARIABLE umbra_no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(umbra_no_pytest)
+    message(STATUS "Python tests: off (python3-pytest and python3-pandas are needed for ${UMBRA_PYTHON})")
+  else()
+    set(umbra_pytest ${UMBRA_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/python -q -p no:cacheprovider)
+    set(umbra_pytest_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "UMBRA_EXE=$<TARGET_FILE:umbra>" "PYTHONDONTWRITEBYTECODE=1")
+    add_test(NAME python COMMAND ${umbra_pytest} -m "not timing and not pip" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    add_test(NAME python_pip_install COMMAND ${umbra_pytest} -m pip WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(python PROPERTIES ENVIRONMENT "${umbra_pytest_env}")
+    set_tests_properties(python PROPERTIES TIMEOUT 600)
+    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800
+      ENVIRONMENT "${umbra_pytest_env};UMBRA_PIP_CMAKE_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  endif()
+endif()

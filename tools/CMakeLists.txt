@@ -11,3 +11,6 @@ add_executable(umbra umbra.cpp)
 target_link_libraries(umbra PRIVATE umbra::tools umbra_warnings)
 target_compile_definitions(umbra_tools PRIVATE UMBRA_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/curves.py"
                                            UMBRA_VERSION="${PROJECT_VERSION}")
+
+# The Python module (`import umbra`), when pybind11 is there: tools/python.
+add_subdirectory(python)
