@@ -19,7 +19,6 @@ namespace umbra::bench {
 /// The bodies of the triangle sweep, smallest first.
 const std::vector<std::string>& body_names();
 
-
 /// The spacecraft of a named body (see the file comment) with a cells x cells panel.
 Spacecraft make_scene(const std::string& body, int cells);
 
@@ -35,7 +34,7 @@ struct RaySet {
   int cells_v = 0;
   long long tiles = 0;
   std::vector<float> org_x, org_y, org_z;  ///< 16 per tile
-  std::vector<std::int32_t> valid;          ///< 16 per tile: -1 traced, 0 masked off
+  std::vector<std::int32_t> valid;         ///< 16 per tile: -1 traced, 0 masked off
   float dir[3] = {0, 0, 0};
   /// The same scene's triangles, centred as the solver centres them (float, as Embree sees them).
   std::vector<float> vertices;       ///< x, y, z per vertex

@@ -46,8 +46,8 @@ RTCGeometry new_triangles(RTCDevice device, const RaySet& rays, size_t first_fac
   RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                         3 * sizeof(float), rays.vertices.size() / 3));
-  auto* f = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                           3 * sizeof(unsigned), face_count));
+  auto* f = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), face_count));
   std::copy(rays.vertices.begin(), rays.vertices.end(), v);
   std::copy_n(rays.faces.begin() + static_cast<std::ptrdiff_t>(3 * first_face), 3 * face_count, f);
   return geometry;
@@ -106,8 +106,8 @@ struct RayFixture {
   Vec3 sun;
   RaySet rays;
   RTCScene scenes[4] = {nullptr, nullptr, nullptr, nullptr};  // by RawLayout
-  std::vector<RTCRay16> packets;  // RTC_ALIGN(64) by declaration; C++17 new honours it
-  struct alignas(64) ValidMask {   // rtcOccluded16 requires its valid mask 64-byte aligned
+  std::vector<RTCRay16> packets;                              // RTC_ALIGN(64) by declaration; C++17 new honours it
+  struct alignas(64) ValidMask {                              // rtcOccluded16 requires its valid mask 64-byte aligned
     std::int32_t lanes[kPacketSize];
   };
   std::vector<ValidMask> valid;
@@ -198,8 +198,7 @@ RayFixture& fixture(const SceneConfig& config) {
   return *cached;
 }
 
-void set_common_counters(benchmark::State& state, const RayFixture& f, long long rays_per_step,
-                         long long blocked) {
+void set_common_counters(benchmark::State& state, const RayFixture& f, long long rays_per_step, long long blocked) {
   state.SetItemsProcessed(state.iterations() * rays_per_step);
   state.counters["rays"] = static_cast<double>(rays_per_step);
   state.counters["blocked"] = static_cast<double>(blocked);

@@ -40,9 +40,12 @@ enum class RunSolver { kProjection, kRaytrace, kAdaptive };
 
 const char* solver_name(RunSolver solver) {
   switch (solver) {
-    case RunSolver::kProjection: return "projection";
-    case RunSolver::kRaytrace: return "raytrace";
-    case RunSolver::kAdaptive: return "adaptive";
+    case RunSolver::kProjection:
+      return "projection";
+    case RunSolver::kRaytrace:
+      return "raytrace";
+    case RunSolver::kAdaptive:
+      return "adaptive";
   }
   return "?";
 }
@@ -106,8 +109,8 @@ void register_runs(bool quick) {
     bool year;
     int iterations;
   };
-  const std::vector<Run> runs = quick ? std::vector<Run>{{"day", false, 3}}
-                                      : std::vector<Run>{{"day", false, 3}, {"year", true, 1}};
+  const std::vector<Run> runs =
+      quick ? std::vector<Run>{{"day", false, 3}} : std::vector<Run>{{"day", false, 3}, {"year", true, 1}};
   for (const Run& run : runs) {
     for (RunSolver solver : {RunSolver::kProjection, RunSolver::kRaytrace, RunSolver::kAdaptive}) {
       // The setting: the file's grids (100 x 50) for projection, 100 x 100 for the rays.

@@ -97,10 +97,10 @@ TEST(AemAttitude, AllDirectionsAndOrdersGiveTheSameAttitude) {
     Eigen::Quaterniond q;  ///< what the file holds
   };
   const std::vector<Variant> variants = {
-      {true, true, frame_rotation},                // GCRF -> body
-      {false, false, frame_rotation},              // B2A with B = GCRF: also GCRF -> body
-      {true, false, frame_rotation.conjugate()},   // body -> GCRF
-      {false, true, frame_rotation.conjugate()},   // B2A with A = GCRF: body -> GCRF
+      {true, true, frame_rotation},               // GCRF -> body
+      {false, false, frame_rotation},             // B2A with B = GCRF: also GCRF -> body
+      {true, false, frame_rotation.conjugate()},  // body -> GCRF
+      {false, true, frame_rotation.conjugate()},  // B2A with A = GCRF: body -> GCRF
   };
   for (const Variant& v : variants) {
     for (bool scalar_first : {true, false}) {
@@ -117,8 +117,8 @@ TEST(AemAttitude, AllDirectionsAndOrdersGiveTheSameAttitude) {
       const AemAttitude att(f, "v.aem");
       const Eigen::Quaterniond q = att.q_body_gcrf(t0() + 5.0);
       const Vec3 v_body = q * Vec3::UnitY();
-      EXPECT_LT((v_body - Vec3::UnitX()).norm(), 1e-12)
-          << "a2b=" << v.a2b << " inertial_is_a=" << v.inertial_is_a << " first=" << scalar_first << ": " << v_body.transpose();
+      EXPECT_LT((v_body - Vec3::UnitX()).norm(), 1e-12) << "a2b=" << v.a2b << " inertial_is_a=" << v.inertial_is_a
+                                                        << " first=" << scalar_first << ": " << v_body.transpose();
     }
   }
 }
@@ -188,7 +188,8 @@ TEST(Aem, EveryMalformedInputNamesItsLine) {
       {"version", edited("= 1.0", "= 2.0"), 1, "not supported"},
       {"unknown key", edited("OBJECT_ID", "SPIN = 1\nOBJECT_ID"), 6, "unknown AEM metadata keyword SPIN"},
       {"missing key", edited("QUATERNION_TYPE = LAST\n", ""), 14, "lacks the required QUATERNION_TYPE"},
-      {"attitude type", edited("TYPE = QUATERNION\n", "TYPE = EULER_ANGLE\n"), 13, "ATTITUDE_TYPE EULER_ANGLE is not supported"},
+      {"attitude type", edited("TYPE = QUATERNION\n", "TYPE = EULER_ANGLE\n"), 13,
+       "ATTITUDE_TYPE EULER_ANGLE is not supported"},
       {"quaternion type", edited("= LAST", "= MIDDLE"), 14, "FIRST or LAST"},
       {"direction", edited("= A2B", "= B2B"), 9, "A2B or B2A"},
       {"frame", edited("REF_FRAME_A = EME2000", "REF_FRAME_A = ITRF2000"), 7, "ITRF2000 is not supported"},

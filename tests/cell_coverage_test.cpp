@@ -20,7 +20,9 @@ namespace {
 // ~1e-16 * (pieces + M). 1e-12 leaves a wide margin for the grids used here.
 constexpr double kTol = 1e-12;
 
-double overlap(double a0, double a1, double b0, double b1) { return std::max(0.0, std::min(a1, b1) - std::max(a0, b0)); }
+double overlap(double a0, double a1, double b0, double b1) {
+  return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+}
 
 struct Grid {
   int m, n;
@@ -31,12 +33,14 @@ struct Grid {
 
 // Fraction of cell (i, j) covered by the axis-aligned rectangle [x0, x1] x [y0, y1].
 double rect_fraction(const Grid& g, int i, int j, double x0, double x1, double y0, double y1) {
-  return overlap(i * g.hu(), (i + 1) * g.hu(), x0, x1) * overlap(j * g.hv(), (j + 1) * g.hv(), y0, y1) / (g.hu() * g.hv());
+  return overlap(i * g.hu(), (i + 1) * g.hu(), x0, x1) * overlap(j * g.hv(), (j + 1) * g.hv(), y0, y1) /
+         (g.hu() * g.hv());
 }
 
 std::vector<Vec2> rect(double x0, double x1, double y0, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
 
-std::vector<double> coverage_of(const Grid& g, const std::vector<std::vector<Vec2>>& rings, long long* pieces = nullptr) {
+std::vector<double> coverage_of(const Grid& g, const std::vector<std::vector<Vec2>>& rings,
+                                long long* pieces = nullptr) {
   CellCoverage c;
   c.reset(g.m, g.n, g.length, g.width);
   for (const auto& r : rings) c.add_ring(r);
@@ -66,7 +70,8 @@ TEST(CellCoverage, RectangleGivesExactOverlaps) {
   const Grid g{4, 3, 2.0, 1.5};
   const auto f = coverage_of(g, {rect(0.3, 1.7, 0.2, 1.1)});
   for (int j = 0; j < g.n; ++j) {
-    for (int i = 0; i < g.m; ++i) EXPECT_NEAR(f[j * g.m + i], rect_fraction(g, i, j, 0.3, 1.7, 0.2, 1.1), kTol) << i << "," << j;
+    for (int i = 0; i < g.m; ++i)
+      EXPECT_NEAR(f[j * g.m + i], rect_fraction(g, i, j, 0.3, 1.7, 0.2, 1.1), kTol) << i << "," << j;
   }
 }
 

@@ -27,8 +27,9 @@ using test::CliResult;
 
 class Cli : public ::testing::Test {
  protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("umbra_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("umbra_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   void SetUp() override {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
@@ -60,7 +61,8 @@ TEST_F(Cli, SnapshotOfTheFixedSunScenarioMatchesTheHandDerivedShadow) {
   EXPECT_EQ(py["name"], "wing_py");
   // The boundary is one straight segment across the width: bound from core's raster bound.
   const Scenario s = load_scenario(kFixedSun);
-  const double bound = raster_lit_fraction_bound(s.spacecraft[0].spacecraft.panels[0], 1, {{Vec2(0.53333, 0), Vec2(0.53333, 1)}});
+  const double bound =
+      raster_lit_fraction_bound(s.spacecraft[0].spacecraft.panels[0], 1, {{Vec2(0.53333, 0), Vec2(0.53333, 1)}});
   EXPECT_NEAR(py["lit_fraction"].get<double>(), kDefaultWingPyLit, bound);
   EXPECT_DOUBLE_EQ(py["area_m2"].get<double>(), 2.0);
   EXPECT_NEAR(py["lit_area_m2"].get<double>() + py["shadow_area_m2"].get<double>(), 2.0, 1e-12);
@@ -157,7 +159,9 @@ TEST_F(Cli, RunOfTheDefaultScenarioWritesSeriesSummaryMasksAndCurves) {
   std::ifstream csv(dir / "out" / "timeseries.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header.rfind("time_utc,t_s,spacecraft,panel,sunlit_fraction,sun_gcrf_x,sun_gcrf_y,sun_gcrf_z,sc_gcrf_x_m,", 0), 0u);
+  EXPECT_EQ(
+      header.rfind("time_utc,t_s,spacecraft,panel,sunlit_fraction,sun_gcrf_x,sun_gcrf_y,sun_gcrf_z,sc_gcrf_x_m,", 0),
+      0u);
   size_t rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
   const Scenario s = default_scenario();
@@ -197,7 +201,8 @@ TEST_F(Cli, BadInputExitsTwoWithOneLineNamingFileAndKey) {
   json missing = json::parse(good);
   missing["panels"][0].erase("cells");
   json bad_face = json::parse(good);
-  bad_face["body"].push_back({{"type", "triangles"}, {"vertices_m", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}, {"faces", {{0, 1, 3}}}});
+  bad_face["body"].push_back(
+      {{"type", "triangles"}, {"vertices_m", {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}}, {"faces", {{0, 1, 3}}}});
   json no_mesh = json::parse(good);
   no_mesh["body"][0] = {{"type", "mesh"}, {"file", "bus.obj"}};
   json zero_cells = json::parse(good);

@@ -39,7 +39,6 @@ std::string default_with(const std::string& from, const std::string& to) {
   return text;
 }
 
-
 TEST(CliAt, SecondsAndIsoNameTheSameInstantInEverySubcommand) {
   // The default scenario starts at 2026-03-20T00:00:00Z (its epoch).
   const CliResult iso = cli({"snapshot", "--at", "2026-03-20T00:10:00Z", "--method", "projection"});
@@ -53,12 +52,14 @@ TEST(CliAt, SecondsAndIsoNameTheSameInstantInEverySubcommand) {
 }
 
 TEST(CliAt, InstantsOutsideTheRunAreRefusedNamingTheSpan) {
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"snapshot", "--at", "2025-03-21T00:00:00Z"}, {"compare", "--at", "-5"},
-        {"render", "--at", "1e9", "--out", "/nonexistent/x.png"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"snapshot", "--at", "2025-03-21T00:00:00Z"},
+                                               {"compare", "--at", "-5"},
+                                               {"render", "--at", "1e9", "--out", "/nonexistent/x.png"}}) {
     const CliResult r = cli(args);
     EXPECT_EQ(r.status, kExitBadInput) << args[0];
-    EXPECT_NE(r.err.find("is outside the run, which spans 2026-03-20T00:00:00.000Z to 2026-03-20T01:35:00.000Z"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is outside the run, which spans 2026-03-20T00:00:00.000Z to 2026-03-20T01:35:00.000Z"),
+              std::string::npos)
+        << r.err;
   }
 }
 
@@ -91,7 +92,8 @@ TEST(CliFlags, ThreadsIsInEverySubcommandsHelp) {
 TEST(CliFlags, VersionNamesTheLibraries) {
   const CliResult r = cli({"--version"});
   EXPECT_EQ(r.status, 0);
-  for (const char* what : {"umbra ", "Embree ", "oneTBB ", "OpenImageIO "}) EXPECT_NE(r.out.find(what), std::string::npos) << r.out;
+  for (const char* what : {"umbra ", "Embree ", "oneTBB ", "OpenImageIO "})
+    EXPECT_NE(r.out.find(what), std::string::npos) << r.out;
 }
 
 TEST(CliFlags, AnUnknownSubcommandIsNamed) {
@@ -121,8 +123,10 @@ TEST(CliRun, TheTableNamesIncidentAndElectricalEnergyAndFitsLongNames) {
   std::string line, header;
   size_t rows = 0;
   while (std::getline(lines, line)) {
-    if (line.rfind("spacecraft", 0) == 0) header = line;
-    else if (!header.empty() && !line.empty() && line[0] != ' ' && line.rfind("solved", 0) != 0 && line.rfind("wrote", 0) != 0) {
+    if (line.rfind("spacecraft", 0) == 0)
+      header = line;
+    else if (!header.empty() && !line.empty() && line[0] != ' ' && line.rfind("solved", 0) != 0 &&
+             line.rfind("wrote", 0) != 0) {
       EXPECT_EQ(line.size(), header.size()) << header << "\n" << line;
       ++rows;
     }
@@ -141,7 +145,8 @@ TEST(CliScenarioCheck, ListsThePanels) {
 }
 
 TEST(CliInput, DuplicateKeysAreErrorsNamingTheKeyPath) {
-  const std::string file = scenario_file("duplicate", default_with("\"duration_s\": 5700", "\"duration_s\": 5700, \"duration_s\": 60"));
+  const std::string file =
+      scenario_file("duplicate", default_with("\"duration_s\": 5700", "\"duration_s\": 5700, \"duration_s\": 60"));
   const CliResult r = cli({"scenario", "--check", file});
   EXPECT_EQ(r.status, kExitBadInput) << r.out;
   EXPECT_NE(r.err.find(": duration_s: duplicate key 'duration_s'"), std::string::npos) << r.err;
@@ -157,7 +162,8 @@ TEST(CliInput, ANumberTooLargeNamesItsKeyPath) {
 }
 
 TEST(CliInput, AFolderIsNotAMeshFile) {
-  const std::string file = scenario_file("folder", default_with("{\"type\": \"box\"", "{\"type\": \"mesh\", \"file\": \".\"}, {\"type\": \"box\""));
+  const std::string file = scenario_file(
+      "folder", default_with("{\"type\": \"box\"", "{\"type\": \"mesh\", \"file\": \".\"}, {\"type\": \"box\""));
   const CliResult r = cli({"scenario", "--check", file});
   EXPECT_EQ(r.status, kExitBadInput) << r.out;
   EXPECT_NE(r.err.find("is a folder, not a mesh file"), std::string::npos) << r.err;
@@ -178,7 +184,7 @@ TEST(CliRun, AFixedSunRunInventsNoTimeAndNoZeroOverZero) {
   EXPECT_NE(r.out.find(", 1 step\n"), std::string::npos) << r.out;  // not "1 steps of 60 s"
   const std::string series = slurp(dir / "timeseries.csv");
   const std::string row = series.substr(series.find('\n') + 1);
-  EXPECT_EQ(row.rfind(",0.000,", 0), 0u) << row;         // time_utc empty, t_s 0
+  EXPECT_EQ(row.rfind(",0.000,", 0), 0u) << row;            // time_utc empty, t_s 0
   EXPECT_NE(row.find(",,,,,,"), std::string::npos) << row;  // no Sun or spacecraft position in GCRF
   const std::string summary = slurp(dir / "summary.json");
   // One instant: no energy reaches the plane over zero time, so the ratio does not exist.
@@ -195,7 +201,8 @@ TEST(CliRun, TheSelfShadowAloneIsReportedOverTheSunlitSteps) {
   const CliResult r = cli({"run", "--method", "projection", "--out", dir.string(), "--quiet"});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string summary = slurp(dir / "summary.json");
-  for (const char* key : {"\"min_lit_fraction_sunlit\": 0.", "\"mean_lit_fraction_sunlit\": 0.", "\"min_lit_fraction\": 0.0,"}) {
+  for (const char* key :
+       {"\"min_lit_fraction_sunlit\": 0.", "\"mean_lit_fraction_sunlit\": 0.", "\"min_lit_fraction\": 0.0,"}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
   }
   EXPECT_NE(r.out.find("min_lit_sun"), std::string::npos) << r.out;

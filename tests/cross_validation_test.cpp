@@ -339,9 +339,7 @@ Case make_case(uint64_t seed) {
     return TriangleMesh::from_triangles(v, s.faces);
   };
   auto add_part = [&](const std::string& label, const Shape& s) { c.craft.parts.push_back({label, place(s)}); };
-  auto random_box = [&]() {
-    return box_shape(rng.uniform_vec3(0.1, 0.6) * size);
-  };
+  auto random_box = [&]() { return box_shape(rng.uniform_vec3(0.1, 0.6) * size); };
   const double r = rng.uniform(0.15, 0.4) * size;
 
   // A generator that also says how many sides or triangles it made (into n): kind `prism(7)`. The

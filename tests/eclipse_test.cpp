@@ -122,7 +122,9 @@ TEST(ConicalShadow, PenumbraIsContinuousAndMonotonic) {
   const double theta_c = std::asin(kR / kOrbitRadius);
   const double from = theta_c + f_p + 1e-4, to = theta_c - f_u - 1e-4;
   const EclipseOptions options{EclipseModel::conical, 0.0, EarthShape::sphere};
-  const auto position = [](double theta) { return Vec3(-kOrbitRadius * std::cos(theta), kOrbitRadius * std::sin(theta), 0); };
+  const auto position = [](double theta) {
+    return Vec3(-kOrbitRadius * std::cos(theta), kOrbitRadius * std::sin(theta), 0);
+  };
   const double a = std::asin(kSunRadius_m / kD);
   const int steps = 20000;
   double previous = sunlit_fraction(position(from), kSun, options);
@@ -243,8 +245,11 @@ TEST(ConicalShadow, AtmosphereEnlargesTheShadow) {
   EXPECT_GT(thick.penumbra_exit, bare.penumbra_exit);
   // d theta_c / dR = 1 / sqrt(r^2 - R^2): 50 km widens the umbra by ~2 x 50e3 / 2.9e6 / n = 32 s.
   const double widening = (thick.umbra_exit - thick.umbra_entry) - (bare.umbra_exit - bare.umbra_entry);
-  EXPECT_NEAR(widening, 2.0 * (std::asin((kR + h) / kOrbitRadius) - std::asin(kR / kOrbitRadius) +
-                               std::asin((kSunRadius_m - kR) / kD) - std::asin((kSunRadius_m - kR - h) / kD)) / n,
+  EXPECT_NEAR(widening,
+              2.0 *
+                  (std::asin((kR + h) / kOrbitRadius) - std::asin(kR / kOrbitRadius) +
+                   std::asin((kSunRadius_m - kR) / kD) - std::asin((kSunRadius_m - kR - h) / kD)) /
+                  n,
               2 * kTimeTolerance_s);
   EXPECT_GT(widening, 30.0);
   // Cylindrical too.
@@ -287,8 +292,9 @@ TEST(EarthShape, Wgs84ShortensAPolarShadow) {
   double lo = 0, hi = 0.01;
   for (int i = 0; i < 200; ++i) {
     const double f = 0.5 * (lo + hi);
-    (-kD * std::sin(f) + kSunRadius_m * std::sqrt(std::sin(f) * std::sin(f) + k * k * std::cos(f) * std::cos(f)) < kR ? hi
-                                                                                                                    : lo) = f;
+    (-kD * std::sin(f) + kSunRadius_m * std::sqrt(std::sin(f) * std::sin(f) + k * k * std::cos(f) * std::cos(f)) < kR
+         ? hi
+         : lo) = f;
   }
   const double f_u = 0.5 * (lo + hi);
   lo = 0;

@@ -104,7 +104,8 @@ Both solve_both(const Spacecraft& sc, const Vec3& sun, int k = 1, bool cells = t
   expect_sane(b.ray, sc, cells, "raytrace");
   expect_sane(b.exact, sc, cells, "projection");
   for (size_t p = 0; p < sc.panels.size(); ++p) {
-    const double bound = raster_lit_fraction_bound(sc.panels[p], k, projection.last_shadow()[p].boundary_segments(sc.panels[p]));
+    const double bound =
+        raster_lit_fraction_bound(sc.panels[p], k, projection.last_shadow()[p].boundary_segments(sc.panels[p]));
     EXPECT_TRUE(std::isfinite(bound));
     EXPECT_GE(bound, 0.0);
     b.bound.push_back(bound);
@@ -178,8 +179,8 @@ TEST(EdgeCases, CoincidentVerticesAndDuplicateFaces) {
   // A unit square occluder at z = 1 made of two triangles whose shared corners are repeated
   // vertices (a triangle soup, as STL gives), plus the same triangles again (duplicate faces: edges
   // used four times), plus degenerate faces (a repeated index, three coincident points).
-  const std::vector<Vec3> v = {{-0.5, -0.5, 1}, {0.5, -0.5, 1}, {0.5, 0.5, 1},  {-0.5, -0.5, 1},
-                               {0.5, 0.5, 1},   {-0.5, 0.5, 1}, {0.5, 0.5, 1},  {0.5, 0.5, 1}};
+  const std::vector<Vec3> v = {{-0.5, -0.5, 1}, {0.5, -0.5, 1}, {0.5, 0.5, 1}, {-0.5, -0.5, 1},
+                               {0.5, 0.5, 1},   {-0.5, 0.5, 1}, {0.5, 0.5, 1}, {0.5, 0.5, 1}};
   const std::vector<TriangleMesh::Face> f = {{0, 1, 2}, {3, 4, 5}, {0, 1, 2}, {5, 3, 4}, {0, 0, 1}, {2, 6, 7}};
   const TriangleMesh mesh = TriangleMesh::from_triangles(v, f);
   EXPECT_EQ(mesh.dropped_faces(), 2);
@@ -262,7 +263,8 @@ TEST(EdgeCases, LargestPanel4096x4096Cells) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "4096 x 4096 ray step: " << seconds << " s\n";
   expect_sane(r, sc, true, "raytrace");
-  const double bound = raster_lit_fraction_bound(sc.panels[0], 1, projection.last_shadow()[0].boundary_segments(sc.panels[0]));
+  const double bound =
+      raster_lit_fraction_bound(sc.panels[0], 1, projection.last_shadow()[0].boundary_segments(sc.panels[0]));
   EXPECT_LE(std::abs(r.panels[0].lit_fraction - exact.panels[0].lit_fraction), bound + kLitSlack);
   EXPECT_LT(bound, 1e-3);  // 6 boundary segments of ~1 m over 4096 cells per 2 m
 }
@@ -298,8 +300,8 @@ TEST(Limits, HugeGridsAreRefusedBeforeAllocation) {
   expect_refused_unallocated(panel_json("[65536, 65536]"), "panels[0].cells", "exceed the limit");
   expect_refused_unallocated(panel_json("[65537, 1]"), "panels[0].cells[0]", "at most 65536");
   expect_refused_unallocated(panel_json("[4096, 4097]"), "panels[0].cells", "exceed the limit");
-  expect_refused_unallocated(panel_json("[4096, 4096]", R"(, "solver": {"samples_per_cell": 5})"), "solver.samples_per_cell",
-                      "rays");
+  expect_refused_unallocated(panel_json("[4096, 4096]", R"(, "solver": {"samples_per_cell": 5})"),
+                             "solver.samples_per_cell", "rays");
   expect_refused_unallocated(panel_json("[1, 1]", R"(, "duration_s": 1e12, "step_s": 1)"), "step_s", "steps");
   expect_refused_unallocated(panel_json("[1e300, 1]"), "panels[0].cells[0]", "positive integer");
 }

@@ -104,7 +104,8 @@ TEST(MeshImport, BadFilesAreInputErrors) {
   std::ofstream(dir / "junk.stl") << "this is not a mesh\n";
   std::ofstream(dir / "junk.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [{}]}";
   EXPECT_THROW(load_mesh(dir / "missing.stl"), InputError);
-  EXPECT_TRUE(test::throws_input_error([&] { (void)load_mesh(dir / "junk.stl"); }, {.file = (dir / "junk.stl").string()}));
+  EXPECT_TRUE(
+      test::throws_input_error([&] { (void)load_mesh(dir / "junk.stl"); }, {.file = (dir / "junk.stl").string()}));
   EXPECT_THROW(load_mesh(dir / "junk.gltf"), InputError);
   std::filesystem::remove_all(dir);
 }
@@ -197,7 +198,8 @@ TEST(PanelsFromMesh, CellsPerMetreRotationAndErrors) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(error(R"("panels_from_mesh": {"match": "wing*", "cells": [1, 1]})").find("matches no node"), std::string::npos);
+  EXPECT_NE(error(R"("panels_from_mesh": {"match": "wing*", "cells": [1, 1]})").find("matches no node"),
+            std::string::npos);
   EXPECT_NE(error(R"("panels_from_mesh": {"match": "panel_a"})").find("needs exactly one of"), std::string::npos);
   EXPECT_NE(error(R"("panels_from_mesh": {"match": "panel_a", "cells": [0, 1]})").find("panels_from_mesh.cells[0]"),
             std::string::npos);

@@ -24,8 +24,9 @@ TEST(TriangleMesh, BoxIsClosedConvexWithOutwardNormals) {
   double area = 0;
   for (size_t f = 0; f < box.faces().size(); ++f) {
     area += box.face_areas()[f];
-    const Vec3 centroid = (box.vertices()[box.faces()[f][0]] + box.vertices()[box.faces()[f][1]] +
-                           box.vertices()[box.faces()[f][2]]) / 3.0;
+    const Vec3 centroid =
+        (box.vertices()[box.faces()[f][0]] + box.vertices()[box.faces()[f][1]] + box.vertices()[box.faces()[f][2]]) /
+        3.0;
     EXPECT_GT(box.face_normals()[f].dot(centroid - Vec3(5, 0, 0)), 0) << "face " << f << " points inward";
   }
   EXPECT_NEAR(area, 2 * (1 * 2 + 2 * 3 + 1 * 3), 1e-12);
@@ -123,13 +124,13 @@ TriangleMesh uv_sphere(double radius, int slices, int stacks) {
 // Icosahedron subdivided `levels` times, vertices pushed onto the unit sphere: 20 * 4^levels faces.
 TriangleMesh geodesic_sphere(int levels) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Vec3> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                         {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (Vec3& p : v) p.normalize();
-  std::vector<TriangleMesh::Face> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8}, {3, 8, 9},
-                                       {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  std::vector<TriangleMesh::Face> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (int l = 0; l < levels; ++l) {
     std::map<std::pair<int, int>, int> mid;
     auto midpoint = [&](int a, int b) {
@@ -259,7 +260,7 @@ TEST(TriangleMesh, ReflexEdgesAreRejected) {
     lf.push_back({i, 6 + j, 6 + i});
   }
   for (int i : {4, 5, 0, 1}) {
-    lf.push_back({3, (i + 1) % 6, i});           // bottom, seen from below
+    lf.push_back({3, (i + 1) % 6, i});          // bottom, seen from below
     lf.push_back({9, 6 + i, 6 + (i + 1) % 6});  // top
   }
   const TriangleMesh prism = TriangleMesh::from_triangles(lv, lf);

@@ -101,7 +101,7 @@ TEST(Oem, RoundTripOfAGeneratedFile) {
     ASSERT_EQ(b.states.size(), a.states.size());
     for (size_t i = 0; i < a.states.size(); ++i) {
       EXPECT_NEAR(b.states[i].t - a.states[i].t, 0.0, 1e-6);
-      EXPECT_LT((b.states[i].r_m - a.states[i].r_m).norm(), 1e-6);     // written to 1 um
+      EXPECT_LT((b.states[i].r_m - a.states[i].r_m).norm(), 1e-6);      // written to 1 um
       EXPECT_LT((b.states[i].v_mps - a.states[i].v_mps).norm(), 1e-9);  // written to 1 nm/s
       EXPECT_EQ(b.states[i].a_mps2.has_value(), a.states[i].a_mps2.has_value());
     }
@@ -118,7 +118,8 @@ TEST(Oem, RoundTripOfAGeneratedFile) {
 TEST(OemPropagator, LagrangeDegree7At60sIsBelowOneMillimetre) {
   const KeplerianPropagator kep(leo_elements(), t0());
   const double period = kep.period_s();
-  const OemPropagator oem(one_segment_file(sampled_segment(kep, t0(), 60.0 * std::ceil(period / 60.0), 60.0)), "kep.oem");
+  const OemPropagator oem(one_segment_file(sampled_segment(kep, t0(), 60.0 * std::ceil(period / 60.0), 60.0)),
+                          "kep.oem");
   double worst_r = 0, worst_v = 0;
   for (double t = 0; t <= period; t += 7.3) {
     const StateVector a = oem.state_gcrf(t0() + t);
@@ -253,14 +254,16 @@ TEST(Oem, EveryMalformedInputNamesItsLine) {
       {"version", edited("VERS = 2.0", "VERS = 3.0"), 1, "not supported"},
       {"no originator", edited("ORIGINATOR = TEST\n", ""), 5, "lacks ORIGINATOR"},
       {"unknown header key", edited("ORIGINATOR", "ORIGINATORX = 1\nORIGINATOR"), 4, "unexpected keyword ORIGINATORX"},
-      {"unknown metadata key", edited("OBJECT_ID", "OBJECT_COLOUR = red\nOBJECT_ID"), 8, "unknown OEM metadata keyword"},
+      {"unknown metadata key", edited("OBJECT_ID", "OBJECT_COLOUR = red\nOBJECT_ID"), 8,
+       "unknown OEM metadata keyword"},
       {"duplicate key", edited("OBJECT_ID", "OBJECT_NAME = AGAIN\nOBJECT_ID"), 8, "given twice"},
       {"missing key", edited("REF_FRAME = GCRF\n", ""), 15, "lacks the required REF_FRAME"},
       {"centre", edited("CENTER_NAME = EARTH", "CENTER_NAME = MOON"), 9, "CENTER_NAME MOON is not supported"},
       {"frame", edited("REF_FRAME = GCRF", "REF_FRAME = ITRF2000"), 10, "REF_FRAME ITRF2000 is not supported"},
       {"time system", edited("TIME_SYSTEM = UTC", "TIME_SYSTEM = TDB"), 11, "TIME_SYSTEM TDB is not supported"},
       {"bad epoch", edited("START_TIME = 2026-03-20T00:00:00", "START_TIME = 2026-03-20 00:00"), 12, "invalid epoch"},
-      {"stop before start", edited("STOP_TIME = 2026-03-20T00:03:00", "STOP_TIME = 2026-03-19T00:00:00"), 13, "before START_TIME"},
+      {"stop before start", edited("STOP_TIME = 2026-03-20T00:03:00", "STOP_TIME = 2026-03-19T00:00:00"), 13,
+       "before START_TIME"},
       {"interpolation", edited("= LAGRANGE", "= SPLINE"), 14, "INTERPOLATION SPLINE is not supported"},
       {"degree", edited("DEGREE = 3", "DEGREE = 2.5"), 15, "INTERPOLATION_DEGREE must be an integer"},
       {"no META_STOP", edited("META_STOP\n", ""), 17, "META_STOP missing?"},
@@ -268,13 +271,20 @@ TEST(Oem, EveryMalformedInputNamesItsLine) {
       {"not a number", edited("6992.0 899.0", "6992.0 89x.0"), 20, "field 3 (\"89x.0\") is not a number"},
       {"overflow to infinity in metres", edited("7000.0 0.0 0.0 0.0 7.5", "1e306 0.0 0.0 0.0 7.5"), 18, "too large"},
       {"bad data epoch", edited("2026-03-20T00:02:00 ", "2026-03-20T00:02:0x "), 20, "invalid epoch"},
-      {"not increasing", edited("2026-03-20T00:02:00 ", "2026-03-20T00:01:00 "), 20, "is not after the previous data line's (line 19)"},
-      {"outside start/stop", edited("2026-03-20T00:03:00 6982", "2026-03-20T00:04:00 6982"), 21, "outside the segment's START_TIME..STOP_TIME"},
-      {"stray keyword in data", edited("COVARIANCE_START", "USER_DEFINED_X = 1\nCOVARIANCE_START"), 22, "unexpected keyword USER_DEFINED_X"},
+      {"not increasing", edited("2026-03-20T00:02:00 ", "2026-03-20T00:01:00 "), 20,
+       "is not after the previous data line's (line 19)"},
+      {"outside start/stop", edited("2026-03-20T00:03:00 6982", "2026-03-20T00:04:00 6982"), 21,
+       "outside the segment's START_TIME..STOP_TIME"},
+      {"stray keyword in data", edited("COVARIANCE_START", "USER_DEFINED_X = 1\nCOVARIANCE_START"), 22,
+       "unexpected keyword USER_DEFINED_X"},
       {"unterminated covariance", edited("COVARIANCE_STOP\n", ""), 22, "COVARIANCE_START without"},
-      {"data after covariance", std::string(kGoodOem) + "2026-03-20T00:03:00 1 2 3 4 5 6\n", 28, "after a covariance block"},
-      {"incomplete second segment", edited("COVARIANCE_START", "META_START\nOBJECT_NAME = X\nMETA_STOP\nCOVARIANCE_START"), 24, "lacks the required OBJECT_ID"},
-      {"no data", std::string(kGoodOem).substr(0, std::string(kGoodOem).find("META_STOP\n") + 10), 16, "no ephemeris data lines"},
+      {"data after covariance", std::string(kGoodOem) + "2026-03-20T00:03:00 1 2 3 4 5 6\n", 28,
+       "after a covariance block"},
+      {"incomplete second segment",
+       edited("COVARIANCE_START", "META_START\nOBJECT_NAME = X\nMETA_STOP\nCOVARIANCE_START"), 24,
+       "lacks the required OBJECT_ID"},
+      {"no data", std::string(kGoodOem).substr(0, std::string(kGoodOem).find("META_STOP\n") + 10), 16,
+       "no ephemeris data lines"},
       {"text in metadata", edited("OBJECT_ID", "hello world\nOBJECT_ID"), 8, "expected a metadata keyword line"},
   };
   test::expect_each_refused(cases, "bad.oem", parse_oem);
@@ -290,8 +300,9 @@ TEST(OemPropagator, OutsideTheSpanAndInAGapAreLineNumberedErrors) {
   EXPECT_EQ(p.valid_span()->end, t0() + 1800.0);
   EXPECT_NO_THROW(p.state_gcrf(t0() + 1500.0));
   const auto expect_error = [&](double t, int line, const char* text) {
-    EXPECT_TRUE(test::throws_input_error([&] { (void)p.state_gcrf(t0() + t); },
-                                         {.file = "gap.oem", .location = "line " + std::to_string(line), .words = {text}}))
+    EXPECT_TRUE(
+        test::throws_input_error([&] { (void)p.state_gcrf(t0() + t); },
+                                 {.file = "gap.oem", .location = "line " + std::to_string(line), .words = {text}}))
         << "at " << t;
   };
   const int second_meta = g.segments[1].meta_start_line;
@@ -385,10 +396,11 @@ TEST(CcsdsScenario, ExampleScenarioReadsTheOemAndAem) {
 TEST(CcsdsScenario, ErrorsNameTheKeyTheFileAndTheLine) {
   const auto dir = std::filesystem::temp_directory_path() / "umbra_oem_scenario_test";
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / "bad.oem") << "CCSDS_OEM_VERS = 2.0\nCREATION_DATE = 2026-01-01T00:00:00\nORIGINATOR = X\n"
-                                    "META_START\nOBJECT_NAME = A\nOBJECT_ID = B\nCENTER_NAME = MARS\nREF_FRAME = GCRF\n"
-                                    "TIME_SYSTEM = UTC\nSTART_TIME = 2026-03-20T00:00:00\nSTOP_TIME = 2026-03-20T01:00:00\n"
-                                    "META_STOP\n";
+  std::ofstream(dir / "bad.oem")
+      << "CCSDS_OEM_VERS = 2.0\nCREATION_DATE = 2026-01-01T00:00:00\nORIGINATOR = X\n"
+         "META_START\nOBJECT_NAME = A\nOBJECT_ID = B\nCENTER_NAME = MARS\nREF_FRAME = GCRF\n"
+         "TIME_SYSTEM = UTC\nSTART_TIME = 2026-03-20T00:00:00\nSTOP_TIME = 2026-03-20T01:00:00\n"
+         "META_STOP\n";
   const std::string head = R"({"epoch": "2026-03-20T00:00:00Z", "duration_s": 600, "sun": {"model": "precise"},
     "body": [{"type": "box", "size_m": [1, 1, 1]}],
     "panels": [{"name": "p", "origin_m": [0, 0, 1], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 1, "width_m": 1, "cells": [1, 1]}],)";
@@ -410,8 +422,10 @@ TEST(CcsdsScenario, ErrorsNameTheKeyTheFileAndTheLine) {
   const std::string longer = R"({"epoch": "2026-03-20T00:00:00Z", "duration_s": 7200, "sun": {"model": "precise"},
     "body": [{"type": "box", "size_m": [1, 1, 1]}],
     "panels": [{"name": "p", "origin_m": [0, 0, 1], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 1, "width_m": 1, "cells": [1, 1]}],
-    "orbit": {"type": "oem", "file": ")" + examples + R"(/leo_sso.oem"},
-    "attitude": {"type": "aem", "file": ")" + examples + R"(/leo_sso_nadir.aem"}})";
+    "orbit": {"type": "oem", "file": ")" +
+                             examples + R"(/leo_sso.oem"},
+    "attitude": {"type": "aem", "file": ")" +
+                             examples + R"(/leo_sso_nadir.aem"}})";
   EXPECT_TRUE(test::throws_input_error([&] { (void)parse_scenario(longer, "s.json", dir); },
                                        {.location = "orbit", .words = {"not the whole run"}}));
   std::filesystem::remove_all(dir);

@@ -289,7 +289,6 @@ TEST(PanelPower, StepCostOfA200x100Panel) {
   // from a busy one. A speed bound belongs in bench/, which does not time the power model yet.
 }
 
-
 // ---- the scenario's "electrical" key
 
 std::string scenario_with(const std::string& electrical) {
@@ -334,8 +333,9 @@ TEST(ElectricalKey, ParsesLayoutBypassAndMode) {
 }
 
 TEST(ElectricalKey, ErrorsNameTheKeyPath) {
-  EXPECT_EQ(error_of(R"({"strings": {"layout": "rows", "cells_per_string": 5}})"),
-            "t.json: panels[0].electrical.strings.cells_per_string: cells_per_string 5 must divide the panel's 48 cells");
+  EXPECT_EQ(
+      error_of(R"({"strings": {"layout": "rows", "cells_per_string": 5}})"),
+      "t.json: panels[0].electrical.strings.cells_per_string: cells_per_string 5 must divide the panel's 48 cells");
   EXPECT_EQ(error_of(R"({"strings": {"layout": "rows", "cells_per_string": 4}, "bus_voltage_v": 28})"),
             "t.json: panels[0].electrical.bus_voltage_v: applies only with \"mode\": \"fixed_voltage\"");
   EXPECT_NE(error_of(R"({"strings": {"layout": "list", "cells": [[0, 1], [1, 2]]}})")

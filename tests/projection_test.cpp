@@ -95,7 +95,9 @@ TriangleMesh polycube(const std::vector<std::array<int, 3>>& cells, double h, co
   return TriangleMesh::from_triangles(v, f);
 }
 
-double overlap(double a0, double a1, double b0, double b1) { return std::max(0.0, std::min(a1, b1) - std::max(a0, b0)); }
+double overlap(double a0, double a1, double b0, double b1) {
+  return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+}
 
 struct Rect {
   double x0, x1, y0, y1;
@@ -189,8 +191,8 @@ TEST(ContourProjectionSolver, SunBehindThePanelIsDark) {
 
 TEST(ContourProjectionSolver, BodyOutOfTheWayLeavesThePanelLit) {
   // Beside the panel's shadow volume, and behind the panel.
-  ContourProjectionSolver solver(scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(5, 5, 2)),
-                                        TriangleMesh::box(Vec3(1, 1, 1), Vec3(1, 1, -2))}));
+  ContourProjectionSolver solver(
+      scene({TriangleMesh::box(Vec3(1, 1, 1), Vec3(5, 5, 2)), TriangleMesh::box(Vec3(1, 1, 1), Vec3(1, 1, -2))}));
   const Illumination out = solver.solve(sun_toward(Vec3(0.1, 0.2, 1)));
   expect_shadow(out.panels[0], 0.0, std::vector<double>(16, 0.0));
   EXPECT_EQ(out.panels[0].lit_fraction, 1.0);
@@ -293,7 +295,8 @@ TEST(ContourProjectionSolver, BodyStraddlingThePanelPlaneCastsOnlyItsSunSidePart
 
 // Voxel shapes of 0.5 m cubes at offset (0.25, 0.25), one layer: z in [z0, z0 + 0.5].
 const std::vector<std::array<int, 3>> kL = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-const std::vector<std::array<int, 3>> kU = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2, 1, 0}, {0, 2, 0}, {2, 2, 0}};
+const std::vector<std::array<int, 3>> kU = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0},
+                                            {2, 1, 0}, {0, 2, 0}, {2, 2, 0}};
 const std::vector<std::array<int, 3>> kFrame = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0},
                                                 {2, 1, 0}, {0, 2, 0}, {1, 2, 0}, {2, 2, 0}};
 
@@ -364,7 +367,8 @@ TEST(ContourProjectionSolver, FrameShapedBodyCastsAShadowWithAHole) {
 TEST(ContourProjectionSolver, OverlappingBodiesAreUnited) {
   // Sun along +z. [0.2, 1.2]^2 and [0.8, 1.8] x [0.6, 1.0] overlap in [0.8, 1.2] x [0.6, 1.0]:
   // 1 + 0.4 - 0.16 = 1.24 m^2. Disjoint pieces for the cells: A, and B minus the overlap.
-  ContourProjectionSolver solver(scene({box_between({0.2, 0.2, 1}, {1.2, 1.2, 2}), box_between({0.8, 0.6, 0.5}, {1.8, 1.0, 0.7})}));
+  ContourProjectionSolver solver(
+      scene({box_between({0.2, 0.2, 1}, {1.2, 1.2, 2}), box_between({0.8, 0.6, 0.5}, {1.8, 1.0, 0.7})}));
   const Illumination out = solver.solve(sun_toward(Vec3::UnitZ()));
   expect_shadow(out.panels[0], 1.24, rect_cells({{0.2, 1.2, 0.2, 1.2}, {1.2, 1.8, 0.6, 1.0}}));
 }

@@ -131,8 +131,7 @@ Case generate(unsigned seed, bool fine = false) {
   c.spacing = spacings[rng.integer(0, fine ? 2 : 3)];
   std::ostringstream os;
   os << "seed " << seed << ": " << m << " x " << n << " cells, " << c.craft.parts.size() << " parts, "
-     << c.craft.panels.size() << " panels, k " << c.k << ", spacing " << c.spacing << ", sun "
-     << c.sun.transpose();
+     << c.craft.panels.size() << " panels, k " << c.k << ", spacing " << c.spacing << ", sun " << c.sun.transpose();
   c.describe = os.str();
   return c;
 }
@@ -248,7 +247,7 @@ TEST(AdaptiveRaytrace, MissesAFeatureBetweenLatticeCells) {
   const Illumination a8 = EmbreeShadowSolver(craft, adaptive_options(1, 8)).solve(sun);
   const Illumination a4 = EmbreeShadowSolver(craft, adaptive_options(1, 4)).solve(sun);
   EXPECT_NEAR(f.panels[0].lit_fraction, 1.0 - 2.0 / 64.0, 1e-12);  // rows 3 and 4, every column
-  EXPECT_EQ(a8.panels[0].lit_fraction, 1.0);              // missed: no lattice cell is in it
+  EXPECT_EQ(a8.panels[0].lit_fraction, 1.0);                       // missed: no lattice cell is in it
   // At pitch 4, row 4 is a lattice row: found, and traced out to its whole extent.
   EXPECT_TRUE(test::same_values(a4.panels[0].cell_lit_fraction, f.panels[0].cell_lit_fraction));
 }
@@ -256,7 +255,8 @@ TEST(AdaptiveRaytrace, MissesAFeatureBetweenLatticeCells) {
 // Grids smaller than one block, not multiples of the pitch, one cell wide: all exact here (every
 // region of these scenes holds a lattice cell), and the reference single-ray path agrees.
 TEST(AdaptiveRaytrace, OddGridSizes) {
-  for (const auto& [m, n] : std::vector<std::pair<int, int>>{{1, 1}, {1, 37}, {37, 1}, {3, 5}, {9, 9}, {17, 33}, {64, 64}}) {
+  for (const auto& [m, n] :
+       std::vector<std::pair<int, int>>{{1, 1}, {1, 37}, {37, 1}, {3, 5}, {9, 9}, {17, 33}, {64, 64}}) {
     Spacecraft craft;
     craft.parts.push_back({"box", TriangleMesh::box({1.2, 1.2, 0.5}, {0.4, 0.3, 1.0})});
     craft.panels.push_back(test::floor_panel(m, n));
@@ -273,7 +273,8 @@ TEST(AdaptiveRaytrace, OddGridSizes) {
           guaranteed_cells(ref.panels[0].cell_lit_fraction, m, n, options.adaptive_spacing);
       for (size_t c = 0; c < guaranteed.size(); ++c) {
         if (guaranteed[c] != 0) {
-          EXPECT_EQ(a.panels[0].cell_lit_fraction[c], ref.panels[0].cell_lit_fraction[c]) << m << " x " << n << " " << options;
+          EXPECT_EQ(a.panels[0].cell_lit_fraction[c], ref.panels[0].cell_lit_fraction[c])
+              << m << " x " << n << " " << options;
         }
       }
     }
@@ -322,7 +323,8 @@ TEST(RaytraceCulling, MatchesTracingEveryRay) {
     const Illumination a = EmbreeShadowSolver(c.craft, culled).solve(sun_toward(c.sun));
     const Illumination b = EmbreeShadowSolver(c.craft, everything).solve(sun_toward(c.sun));
     for (size_t p = 0; p < a.panels.size(); ++p) {
-      EXPECT_TRUE(test::same_values(a.panels[p].cell_lit_fraction, b.panels[p].cell_lit_fraction)) << c.describe << ", panel " << p;
+      EXPECT_TRUE(test::same_values(a.panels[p].cell_lit_fraction, b.panels[p].cell_lit_fraction))
+          << c.describe << ", panel " << p;
     }
   }
 }

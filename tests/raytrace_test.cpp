@@ -152,9 +152,8 @@ TEST(EmbreeShadowSolver, NoPanelsNoWork) {
 // (8 rows) = 56 cells, so the raster lit fraction is exactly 200 / 256.
 TEST(EmbreeShadowSolver, CubeAlongNormalIsItsClippedFace) {
   const Spacecraft craft = make_spacecraft({TriangleMesh::box({1, 1, 1}, {1.6, 0.9, 2.0})}, {floor_panel(16, 16)});
-  const Segments boundary = {{Vec2(1.1, 0.4), Vec2(1.1, 1.4)},
-                             {Vec2(1.1, 0.4), Vec2(2.0, 0.4)},
-                             {Vec2(1.1, 1.4), Vec2(2.0, 1.4)}};
+  const Segments boundary = {
+      {Vec2(1.1, 0.4), Vec2(1.1, 1.4)}, {Vec2(1.1, 0.4), Vec2(2.0, 0.4)}, {Vec2(1.1, 1.4), Vec2(2.0, 1.4)}};
   const PanelIllumination r = expect_within_bound(craft, sun_toward(Vec3::UnitZ()), 0.775, boundary);
   EXPECT_EQ(r.lit_fraction, 200.0 / 256.0);
   EXPECT_NEAR(r.shadow_area_m2, 4.0 * 56.0 / 256.0, 1e-12);
@@ -364,7 +363,8 @@ TEST(EmbreeShadowSolver, PacketsMatchSingleRays) {
 // The per-tile kernel depends on nothing but its tile, so 1 and 2 threads give identical masks.
 // 64 x 64 cells with 2 x 2 samples is 16384 rays, above the sequential threshold.
 TEST(EmbreeShadowSolver, ThreadCountDoesNotChangeTheResult) {
-  const Spacecraft craft = make_spacecraft({u_body(), parallelogram_plate()}, {floor_panel(64, 64), floor_panel(33, 7)});
+  const Spacecraft craft =
+      make_spacecraft({u_body(), parallelogram_plate()}, {floor_panel(64, 64), floor_panel(33, 7)});
   EmbreeShadowSolver solver(craft, {2, true});
   auto run = [&](int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
@@ -406,8 +406,8 @@ TEST(EmbreeShadowSolver, NoSelfShadowAtGrazingSun) {
   const Panel right = Panel::from_corner("right", {2, 0, 0}, Vec3::UnitX(), Vec3::UnitY(), 2, 2, 16, 16);
   EmbreeShadowSolver solver(make_spacecraft({}, {left, right}));
   const double a = 89.9 * kDegToRad;
-  for (const Vec3& sun : {Vec3(std::sin(a), 0, std::cos(a)), Vec3(-std::sin(a), 0, std::cos(a)),
-                          Vec3(0, std::sin(a), std::cos(a))}) {
+  for (const Vec3& sun :
+       {Vec3(std::sin(a), 0, std::cos(a)), Vec3(-std::sin(a), 0, std::cos(a)), Vec3(0, std::sin(a), std::cos(a))}) {
     const Illumination out = solver.solve(sun_toward(sun));
     EXPECT_EQ(out.panels[0].lit_fraction, 1.0) << sun.transpose();
     EXPECT_EQ(out.panels[1].lit_fraction, 1.0) << sun.transpose();
@@ -444,9 +444,8 @@ TEST(EmbreeShadowSolver, PanelPoseMatchesPanelBuiltThere) {
                                           TriangleMesh::box({0.1, 0.1, 0.1}, {4, 4, 4})};
   // Hinge: rotate the wing by -25 deg about the y axis through its corner (1, -0.5, 0).
   const Vec3 hinge(1, -0.5, 0);
-  const Eigen::Isometry3d pose = Eigen::Translation3d(hinge) *
-                                 Eigen::AngleAxisd(-25.0 * kDegToRad, Vec3::UnitY()) *
-                                 Eigen::Translation3d(-hinge);
+  const Eigen::Isometry3d pose =
+      Eigen::Translation3d(hinge) * Eigen::AngleAxisd(-25.0 * kDegToRad, Vec3::UnitY()) * Eigen::Translation3d(-hinge);
   const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
   const BodyFrameState base = sun_toward({0.3, 0.2, 1.0});
 

@@ -34,9 +34,7 @@ Spacecraft unit_cube() {
 // Pixels a straight segment from a to b [pixels] can pass through: at most |dx| + |dy| + 3 (the
 // argument of core's raster_lit_fraction_bound, on the pixel grid), so at most that many pixel
 // centres can be classified differently from the exact region on either side of it.
-double pixels_crossed(const Vec2& a, const Vec2& b) {
-  return std::abs(b.x() - a.x()) + std::abs(b.y() - a.y()) + 3.0;
-}
+double pixels_crossed(const Vec2& a, const Vec2& b) { return std::abs(b.x() - a.x()) + std::abs(b.y() - a.y()) + 3.0; }
 
 TEST(SceneRenderer, UnitCubeLitAlongZSeenFromZIsAUniformSquare) {
   const Spacecraft sc = unit_cube();
@@ -102,7 +100,8 @@ void expect_sun_view_matches(const Scenario& s, const StepState& st, const std::
   for (size_t p = 0; p < sc.panels.size(); ++p) {
     const Panel panel = st.body.panel_poses.empty() ? sc.panels[p] : sc.panels[p].transformed(st.body.panel_poses[p]);
     // The picture is geometry; the solver's fraction carries the Earth's penumbra on top.
-    const double rendered = r.sun_view_lit_fraction[p] < 0 ? -1.0 : r.sun_view_lit_fraction[p] * st.body.sunlit_fraction;
+    const double rendered =
+        r.sun_view_lit_fraction[p] < 0 ? -1.0 : r.sun_view_lit_fraction[p] * st.body.sunlit_fraction;
     const double exact = r.result.panels[p].lit_fraction;
     auto to_px = [&](const Vec2& q) -> Vec2 { return r.camera.project(panel.point(q.x(), q.y()))->head<2>(); };
     double border = 0;
@@ -245,11 +244,13 @@ TEST(RenderCommand, WritesTheViewFramesAndContactSheet) {
   std::filesystem::remove_all(dir);
   const std::string scenario = std::string(UMBRA_TEST_DATA_DIR) + "/fixed_sun_smallsat.json";
   std::string text;
-  ASSERT_EQ(cli({"render", scenario, "--out", (dir / "v.png").string(), "--size", "160x120", "--view", "sun"}, &text), 0)
+  ASSERT_EQ(cli({"render", scenario, "--out", (dir / "v.png").string(), "--size", "160x120", "--view", "sun"}, &text),
+            0)
       << text;
   EXPECT_EQ(image_size(dir / "v.png"), (std::array<int, 3>{160, 120, 3}));
   // The default scenario spans an orbit: every 24th of its 96 steps gives 4 frames.
-  ASSERT_EQ(cli({"render", "--frames", (dir / "frames").string(), "--every", "24", "--size", "64x48"}, &text), 0) << text;
+  ASSERT_EQ(cli({"render", "--frames", (dir / "frames").string(), "--every", "24", "--size", "64x48"}, &text), 0)
+      << text;
   for (int f = 0; f < 4; ++f) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", f);

@@ -101,8 +101,8 @@ TEST(SolverContract, PenumbraIsAppliedOnceForEveryMethod) {
       EXPECT_NEAR(partial.panels[p].lit_area_m2, whole.panels[p].lit_area_m2 * st.body.sunlit_fraction, 1e-12)
           << to_string(method) << " " << partial.panels[p].name;
       EXPECT_GT(whole.panels[p].lit_area_m2, 0.0);
-      EXPECT_NEAR(partial.panels[p].cell_lit_fraction[0], whole.panels[p].cell_lit_fraction[0] * st.body.sunlit_fraction,
-                  1e-15);
+      EXPECT_NEAR(partial.panels[p].cell_lit_fraction[0],
+                  whole.panels[p].cell_lit_fraction[0] * st.body.sunlit_fraction, 1e-15);
     }
     EXPECT_EQ(partial.sunlit_fraction, st.body.sunlit_fraction);
   }

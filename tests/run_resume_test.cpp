@@ -57,7 +57,8 @@ class RunResume : public ::testing::Test {
     fs::remove_all(dir);
     fs::create_directories(dir);
     // The paper's single-axis experiment over 25 days: long enough (~2 s) to be stopped mid-way.
-    nlohmann::json j = nlohmann::json::parse(std::ifstream(std::string(UMBRA_SOURCE_DIR) + "/examples/paper_single_axis_day.json"));
+    nlohmann::json j =
+        nlohmann::json::parse(std::ifstream(std::string(UMBRA_SOURCE_DIR) + "/examples/paper_single_axis_day.json"));
     j["duration_s"] = 25 * 86400;
     scenario = dir / "long.json";
     std::ofstream(scenario) << j.dump();

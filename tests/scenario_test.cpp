@@ -27,7 +27,9 @@ json example() {
     "solver": {"method": "raytrace", "samples_per_cell": 1} })");
 }
 
-Scenario parse(const json& j, const std::filesystem::path& base = ".") { return parse_scenario(j.dump(), "demo.json", base); }
+Scenario parse(const json& j, const std::filesystem::path& base = ".") {
+  return parse_scenario(j.dump(), "demo.json", base);
+}
 
 TEST(Scenario, ParsesTheIssueExample) {
   const Scenario s = parse(example());
@@ -60,11 +62,11 @@ json orbiting() {
   j["duration_s"] = 600;
   j["step_s"] = 60;
   j["eclipse"] = {{"model", "cylindrical"}, {"atmosphere_m", 23000}};
-  j["orbit"] = {{"type", "keplerian"}, {"a_m", 6878137}, {"e", 0.001}, {"i_deg", 97.4}, {"raan_deg", 10},
-                {"argp_deg", 0}, {"ta_deg", 0}, {"j2", true}};
+  j["orbit"] = {{"type", "keplerian"}, {"a_m", 6878137}, {"e", 0.001},  {"i_deg", 97.4},
+                {"raan_deg", 10},      {"argp_deg", 0},  {"ta_deg", 0}, {"j2", true}};
   j["attitude"] = {{"type", "nadir"}};
   j["panels"][0]["steering"] = {{"type", "single_axis"}, {"axis", {1, 0, 0}}, {"hinge_m", {0, 0.5, 0}},
-                                {"min_deg", -90}, {"max_deg", 90}, {"max_rate_deg_s", 1}};
+                                {"min_deg", -90},        {"max_deg", 90},     {"max_rate_deg_s", 1}};
   return j;
 }
 
@@ -146,8 +148,8 @@ std::ostream& operator<<(std::ostream& os, const BadCase& c) { return os << c.wh
 // message of one line.
 ::testing::AssertionResult refused(json good, const BadCase& c) {
   c.mutate(good);
-  return test::throws_input_error([&] { parse(good); },
-                                  {.file = "demo.json", .location = c.location, .words = {c.message}, .one_line = true});
+  return test::throws_input_error(
+      [&] { parse(good); }, {.file = "demo.json", .location = c.location, .words = {c.message}, .one_line = true});
 }
 
 class ScenarioBadInput : public ::testing::TestWithParam<BadCase> {};
@@ -159,40 +161,89 @@ const double kInf = std::numeric_limits<double>::infinity();
 INSTANTIATE_TEST_SUITE_P(
     EveryClass, ScenarioBadInput,
     ::testing::Values(
-        BadCase{"missing key", [](json& j) { j["panels"][0].erase("cells"); }, "panels[0].cells", "missing required key"},
+        BadCase{"missing key", [](json& j) { j["panels"][0].erase("cells"); }, "panels[0].cells",
+                "missing required key"},
         BadCase{"missing top-level key", [](json& j) { j.erase("sun"); }, "sun", "missing required key"},
         BadCase{"misspelled key", [](json& j) { j["panels"][0]["lenght_m"] = 1; }, "panels[0].lenght_m",
                 "did you mean 'length_m'"},
         BadCase{"unknown top-level key", [](json& j) { j["sunn"] = 1; }, "sunn", "did you mean 'sun'"},
-        BadCase{"wrong type", [](json& j) { j["panels"][0]["length_m"] = "2"; }, "panels[0].length_m", "must be a number"},
+        BadCase{"wrong type", [](json& j) { j["panels"][0]["length_m"] = "2"; }, "panels[0].length_m",
+                "must be a number"},
         BadCase{"wrong container", [](json& j) { j["panels"] = json::object(); }, "panels", "must be an array"},
-        BadCase{"infinite number", [](json& j) { j["panels"][0]["width_m"] = kInf; }, "panels[0].width_m", "must be a number"},
-        BadCase{"zero size", [](json& j) { j["body"][0]["size_m"][1] = 0; }, "body[0].size_m[1]", "must be a positive number"},
-        BadCase{"negative size", [](json& j) { j["panels"][0]["width_m"] = -1; }, "panels[0].width_m", "must be a positive number"},
-        BadCase{"zero cells", [](json& j) { j["panels"][0]["cells"][1] = 0; }, "panels[0].cells[1]", "must be a positive integer"},
-        BadCase{"fractional cells", [](json& j) { j["panels"][0]["cells"][0] = 2.5; }, "panels[0].cells[0]", "must be a positive integer"},
+        BadCase{"infinite number", [](json& j) { j["panels"][0]["width_m"] = kInf; }, "panels[0].width_m",
+                "must be a number"},
+        BadCase{"zero size", [](json& j) { j["body"][0]["size_m"][1] = 0; }, "body[0].size_m[1]",
+                "must be a positive number"},
+        BadCase{"negative size", [](json& j) { j["panels"][0]["width_m"] = -1; }, "panels[0].width_m",
+                "must be a positive number"},
+        BadCase{"zero cells", [](json& j) { j["panels"][0]["cells"][1] = 0; }, "panels[0].cells[1]",
+                "must be a positive integer"},
+        BadCase{"fractional cells", [](json& j) { j["panels"][0]["cells"][0] = 2.5; }, "panels[0].cells[0]",
+                "must be a positive integer"},
         BadCase{"cells not a pair", [](json& j) { j["panels"][0]["cells"] = {3}; }, "panels[0].cells", "[M, N]"},
-        BadCase{"too many cells", [](json& j) { j["panels"][0]["cells"] = {5000, 5000}; }, "panels[0].cells", "exceed the limit"},
-        BadCase{"too many rays", [](json& j) { j["panels"][0]["cells"] = {4096, 4096}; j["solver"]["samples_per_cell"] = 16; },
+        BadCase{"too many cells",
+                [](json& j) {
+                  j["panels"][0]["cells"] = {5000, 5000};
+                },
+                "panels[0].cells", "exceed the limit"},
+        BadCase{"too many rays",
+                [](json& j) {
+                  j["panels"][0]["cells"] = {4096, 4096};
+                  j["solver"]["samples_per_cell"] = 16;
+                },
                 "solver.samples_per_cell", "more than the limit"},
-        BadCase{"non-unit u", [](json& j) { j["panels"][0]["u"] = {2, 0, 0}; }, "panels[0].u", "must be a unit vector"},
-        BadCase{"parallel u and v", [](json& j) { j["panels"][0]["v"] = {1, 0, 0}; }, "panels[0].v", "must not be parallel"},
-        BadCase{"oblique u and v", [](json& j) { j["panels"][0]["v"] = {0.6, 0, 0.8}; }, "panels[0].v", "must be orthogonal"},
-        BadCase{"zero sun", [](json& j) { j["sun"]["direction_body"] = {0, 0, 0}; }, "sun.direction_body", "non-zero"},
+        BadCase{"non-unit u",
+                [](json& j) {
+                  j["panels"][0]["u"] = {2, 0, 0};
+                },
+                "panels[0].u", "must be a unit vector"},
+        BadCase{"parallel u and v",
+                [](json& j) {
+                  j["panels"][0]["v"] = {1, 0, 0};
+                },
+                "panels[0].v", "must not be parallel"},
+        BadCase{"oblique u and v",
+                [](json& j) {
+                  j["panels"][0]["v"] = {0.6, 0, 0.8};
+                },
+                "panels[0].v", "must be orthogonal"},
+        BadCase{"zero sun",
+                [](json& j) {
+                  j["sun"]["direction_body"] = {0, 0, 0};
+                },
+                "sun.direction_body", "non-zero"},
         BadCase{"unknown sun model", [](json& j) { j["sun"]["model"] = "moon"; }, "sun.model", "is not one of"},
         BadCase{"unknown method", [](json& j) { j["solver"]["method"] = "magic"; }, "solver.method", "is not one of"},
         BadCase{"unknown body type", [](json& j) { j["body"][0]["type"] = "sphere"; }, "body[0].type", "is not one of"},
-        BadCase{"face index out of range", [](json& j) { j["body"][1]["faces"][0][2] = 7; }, "body[1].faces[0][2]", "out of range"},
-        BadCase{"negative face index", [](json& j) { j["body"][1]["faces"][0][0] = -1; }, "body[1].faces[0][0]", "out of range"},
-        BadCase{"face with two indices", [](json& j) { j["body"][1]["faces"][0] = {0, 1}; }, "body[1].faces[0]", "three vertex"},
-        BadCase{"vertex with two numbers", [](json& j) { j["body"][1]["vertices_m"][1] = {1, 0}; }, "body[1].vertices_m[1]", "three numbers"},
-        BadCase{"only degenerate faces", [](json& j) { j["body"][1]["vertices_m"][2] = {2, 0, 0}; }, "body[1]", "no triangle"},
+        BadCase{"face index out of range", [](json& j) { j["body"][1]["faces"][0][2] = 7; }, "body[1].faces[0][2]",
+                "out of range"},
+        BadCase{"negative face index", [](json& j) { j["body"][1]["faces"][0][0] = -1; }, "body[1].faces[0][0]",
+                "out of range"},
+        BadCase{"face with two indices",
+                [](json& j) {
+                  j["body"][1]["faces"][0] = {0, 1};
+                },
+                "body[1].faces[0]", "three vertex"},
+        BadCase{"vertex with two numbers",
+                [](json& j) {
+                  j["body"][1]["vertices_m"][1] = {1, 0};
+                },
+                "body[1].vertices_m[1]", "three numbers"},
+        BadCase{"only degenerate faces",
+                [](json& j) {
+                  j["body"][1]["vertices_m"][2] = {2, 0, 0};
+                },
+                "body[1]", "no triangle"},
         BadCase{"no panels", [](json& j) { j["panels"] = json::array(); }, "panels", "at least one panel"},
-        BadCase{"duplicate panel name", [](json& j) { j["panels"].push_back(j["panels"][0]); }, "panels[1].name", "duplicate"},
+        BadCase{"duplicate panel name", [](json& j) { j["panels"].push_back(j["panels"][0]); }, "panels[1].name",
+                "duplicate"},
         BadCase{"unsafe panel name", [](json& j) { j["panels"][0]["name"] = "../x"; }, "panels[0].name", "letters"},
-        BadCase{"too many samples", [](json& j) { j["solver"]["samples_per_cell"] = 17; }, "solver.samples_per_cell", "at most 16"},
-        BadCase{"adaptive not a bool", [](json& j) { j["solver"]["adaptive"] = 1; }, "solver.adaptive", "true or false"},
-        BadCase{"adaptive spacing", [](json& j) { j["solver"]["adaptive_spacing"] = 6; }, "solver.adaptive_spacing", "multiple of 4"},
+        BadCase{"too many samples", [](json& j) { j["solver"]["samples_per_cell"] = 17; }, "solver.samples_per_cell",
+                "at most 16"},
+        BadCase{"adaptive not a bool", [](json& j) { j["solver"]["adaptive"] = 1; }, "solver.adaptive",
+                "true or false"},
+        BadCase{"adaptive spacing", [](json& j) { j["solver"]["adaptive_spacing"] = 6; }, "solver.adaptive_spacing",
+                "multiple of 4"},
         BadCase{"missing mesh file", [](json& j) { j["body"][0] = {{"type", "mesh"}, {"file", "nowhere/bus.obj"}}; },
                 "body[0].file", "not found"},
         BadCase{"bad mesh scale", [](json& j) { j["body"][0] = {{"type", "mesh"}, {"file", "x.obj"}, {"scale", 0}}; },
@@ -219,24 +270,50 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"orbit type", [](json& j) { j["orbit"]["type"] = "sgp8"; }, "orbit.type", "is not one of"},
         BadCase{"j2 not a bool", [](json& j) { j["orbit"]["j2"] = "yes"; }, "orbit.j2", "true or false"},
         BadCase{"eclipse model", [](json& j) { j["eclipse"]["model"] = "umbral"; }, "eclipse.model", "is not one of"},
-        BadCase{"negative atmosphere", [](json& j) { j["eclipse"]["atmosphere_m"] = -5; }, "eclipse.atmosphere_m", "[0, 1e6]"},
-        BadCase{"non-unit quaternion", [](json& j) { j["attitude"] = {{"type", "inertial"}, {"q_body_gcrf", {1, 1, 0, 0}}}; },
+        BadCase{"negative atmosphere", [](json& j) { j["eclipse"]["atmosphere_m"] = -5; }, "eclipse.atmosphere_m",
+                "[0, 1e6]"},
+        BadCase{"non-unit quaternion",
+                [](json& j) {
+                  j["attitude"] = {{"type", "inertial"}, {"q_body_gcrf", {1, 1, 0, 0}}};
+                },
                 "attitude.q_body_gcrf", "unit quaternion"},
-        BadCase{"sun axes parallel", [](json& j) { j["attitude"] = {{"type", "sun"}, {"axis", {1, 0, 0}}, {"secondary_axis", {2, 0, 0}}}; },
+        BadCase{"sun axes parallel",
+                [](json& j) {
+                  j["attitude"] = {{"type", "sun"}, {"axis", {1, 0, 0}}, {"secondary_axis", {2, 0, 0}}};
+                },
                 "attitude.secondary_axis", "parallel"},
-        BadCase{"steering type", [](json& j) { j["panels"][0]["steering"]["type"] = "three_axis"; }, "panels[0].steering.type", "is not one of"},
-        BadCase{"hinge along normal", [](json& j) { j["panels"][0]["steering"]["axis"] = {0, -1, 0}; }, "panels[0].steering.axis", "normal"},
-        BadCase{"limits reversed", [](json& j) { j["panels"][0]["steering"]["min_deg"] = 100; }, "panels[0].steering.max_deg", "min_deg"},
-        BadCase{"limit out of range", [](json& j) { j["panels"][0]["steering"]["max_deg"] = 270; }, "panels[0].steering.max_deg", "[-180, 180]"},
-        BadCase{"zero rate", [](json& j) { j["panels"][0]["steering"]["max_rate_deg_s"] = 0; }, "panels[0].steering.max_rate_deg_s", "positive"},
-        BadCase{"two-axis without axis2", [](json& j) { j["panels"][0]["steering"]["type"] = "two_axis"; }, "panels[0].steering.axis2", "missing"},
-        BadCase{"orbit with a fixed sun", [](json& j) { j["sun"] = {{"model", "fixed"}, {"direction_body", {1, 0, 0}}}; }, "orbit", "moving Sun"},
-        BadCase{"direction with a model", [](json& j) { j["sun"]["direction_body"] = {1, 0, 0}; }, "sun.direction_body", "unknown key"},
-        BadCase{"body beside spacecraft", [](json& j) { j["spacecraft"] = json::array(); }, "body", "inside each entry"}));
+        BadCase{"steering type", [](json& j) { j["panels"][0]["steering"]["type"] = "three_axis"; },
+                "panels[0].steering.type", "is not one of"},
+        BadCase{"hinge along normal",
+                [](json& j) {
+                  j["panels"][0]["steering"]["axis"] = {0, -1, 0};
+                },
+                "panels[0].steering.axis", "normal"},
+        BadCase{"limits reversed", [](json& j) { j["panels"][0]["steering"]["min_deg"] = 100; },
+                "panels[0].steering.max_deg", "min_deg"},
+        BadCase{"limit out of range", [](json& j) { j["panels"][0]["steering"]["max_deg"] = 270; },
+                "panels[0].steering.max_deg", "[-180, 180]"},
+        BadCase{"zero rate", [](json& j) { j["panels"][0]["steering"]["max_rate_deg_s"] = 0; },
+                "panels[0].steering.max_rate_deg_s", "positive"},
+        BadCase{"two-axis without axis2", [](json& j) { j["panels"][0]["steering"]["type"] = "two_axis"; },
+                "panels[0].steering.axis2", "missing"},
+        BadCase{"orbit with a fixed sun",
+                [](json& j) {
+                  j["sun"] = {{"model", "fixed"}, {"direction_body", {1, 0, 0}}};
+                },
+                "orbit", "moving Sun"},
+        BadCase{"direction with a model",
+                [](json& j) {
+                  j["sun"]["direction_body"] = {1, 0, 0};
+                },
+                "sun.direction_body", "unknown key"},
+        BadCase{"body beside spacecraft", [](json& j) { j["spacecraft"] = json::array(); }, "body",
+                "inside each entry"}));
 
 TEST(ScenarioBadInput, InvalidJsonNamesLineAndColumn) {
-  EXPECT_TRUE(test::throws_input_error([] { parse_scenario("{\n  \"name\": \"x\",\n  \"sun\": {,}\n}", "bad.json", "."); },
-                                       {.file = "bad.json", .location = "line 3, column 11", .words = {"invalid JSON"}}));
+  EXPECT_TRUE(
+      test::throws_input_error([] { parse_scenario("{\n  \"name\": \"x\",\n  \"sun\": {,}\n}", "bad.json", "."); },
+                               {.file = "bad.json", .location = "line 3, column 11", .words = {"invalid JSON"}}));
   EXPECT_THROW(parse_scenario("", "empty.json", "."), InputError);
   EXPECT_THROW(parse_scenario("{\"a\": NaN}", "nan.json", "."), InputError);
   EXPECT_THROW(parse_scenario("[1, 2", "cut.json", "."), InputError);
@@ -245,13 +322,15 @@ TEST(ScenarioBadInput, InvalidJsonNamesLineAndColumn) {
 
 TEST(ScenarioBadInput, HugeNumberIsNotFinite) {
   const std::string text = test::edited(example().dump(), "\"length_m\":2.0", "\"length_m\":1e999");
-  EXPECT_TRUE(test::throws_input_error([&] { parse_scenario(text, "demo.json", "."); }, {.file = "demo.json", .words = {"1e999"}}));
+  EXPECT_TRUE(test::throws_input_error([&] { parse_scenario(text, "demo.json", "."); },
+                                       {.file = "demo.json", .words = {"1e999"}}));
 }
 
 class ScenarioFiles : public ::testing::Test {
  protected:
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("umbra_scen_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("umbra_scen_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   void SetUp() override { std::filesystem::create_directories(dir / "meshes"); }
   void TearDown() override { std::filesystem::remove_all(dir); }
 };

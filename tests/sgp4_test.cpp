@@ -127,7 +127,8 @@ TEST(Sgp4, VerificationSetWithinOneMetre) {
     deep += model.deep_space();
     resonant12 += model.resonance() == Sgp4Resonance::half_day_12h;
     resonant24 += model.resonance() == Sgp4Resonance::synchronous_24h;
-    const bool expect_error = next_error < kExpectedErrors.size() && kExpectedErrors[next_error].catalog == c.tle.catalog_number &&
+    const bool expect_error = next_error < kExpectedErrors.size() &&
+                              kExpectedErrors[next_error].catalog == c.tle.catalog_number &&
                               (c.tle.catalog_number != 20413 || c.stop_min > 1e6);
     if (expect_error && kExpectedErrors[next_error].t_min == 0.0) {
       EXPECT_EQ(model.epoch_status(), kExpectedErrors[next_error].status) << c.tle;
@@ -164,16 +165,18 @@ TEST(Sgp4, VerificationSetWithinOneMetre) {
   EXPECT_GE(deep, 15);
   EXPECT_GE(resonant12, 3);
   EXPECT_GE(resonant24, 3);
-  std::printf("SGP4 verification: %d states of %zu cases (%d deep space, %d 12 h and %d 24 h resonant): "
-              "max |dr| = %.3g m, max |dv| = %.3g m/s\n",
-              compared, cases.size(), deep, resonant12, resonant24, max_dr_m, max_dv_mps);
+  std::printf(
+      "SGP4 verification: %d states of %zu cases (%d deep space, %d 12 h and %d 24 h resonant): "
+      "max |dr| = %.3g m, max |dv| = %.3g m/s\n",
+      compared, cases.size(), deep, resonant12, resonant24, max_dr_m, max_dv_mps);
 }
 
 TEST(Sgp4, ErrorsAreMessagesNotNaN) {
   // Catalogue number 28872 (SGP4-VER.TLE, perigee below 100 km) decays 55 min after epoch: the
   // GCRF query throws a message naming the satellite and the cause, the TEME query reports it.
   const std::vector<VerificationCase> cases = verification_cases();
-  const auto it = std::find_if(cases.begin(), cases.end(), [](const VerificationCase& c) { return c.tle.catalog_number == 28872; });
+  const auto it =
+      std::find_if(cases.begin(), cases.end(), [](const VerificationCase& c) { return c.tle.catalog_number == 28872; });
   ASSERT_NE(it, cases.end());
   const TlePropagator p(it->tle);
   EXPECT_NO_THROW(p.state_gcrf(it->tle.epoch + 50 * 60.0));
@@ -276,7 +279,8 @@ TEST(Sgp4, AgreesWithPythonSgp4) {
   // Real sets (Sentinel-2A/B, LEO) and verification cases of every kind: near Earth (00005,
   // 06251), 12 h resonant (08195), 24 h (23599, 28626), deep space low inclination (14128).
   for (size_t k = 0; k + 2 < lines.size(); k += 3) {
-    for (double minutes : {0.0, 97.3, 1440.0, 10080.0, -4321.5}) queries.push_back({lines[k + 1], lines[k + 2], minutes});
+    for (double minutes : {0.0, 97.3, 1440.0, 10080.0, -4321.5})
+      queries.push_back({lines[k + 1], lines[k + 2], minutes});
   }
   const std::vector<std::string> ver = read_lines(kTleDir + "/SGP4-VER.TLE");
   for (int wanted : {5, 6251, 8195, 23599, 28626, 14128}) {

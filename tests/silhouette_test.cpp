@@ -124,8 +124,14 @@ std::set<std::pair<int, int>> edge_set(const TriangleMesh& mesh) {
 
 std::vector<Vec3> sun_directions() {
   // Axis and face-plane directions make faces exactly edge-on; the rest are random.
-  std::vector<Vec3> d = {Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ(),
-                         Vec3(1, 1, 0).normalized(), Vec3(1, 1, 1).normalized(), Vec3(1, 0, -1).normalized()};
+  std::vector<Vec3> d = {Vec3::UnitX(),
+                         -Vec3::UnitX(),
+                         Vec3::UnitY(),
+                         Vec3::UnitZ(),
+                         -Vec3::UnitZ(),
+                         Vec3(1, 1, 0).normalized(),
+                         Vec3(1, 1, 1).normalized(),
+                         Vec3(1, 0, -1).normalized()};
   test::Rng rng(42);
   for (int k = 0; k < 300; ++k) d.push_back(rng.unit_vector());
   return d;
@@ -160,12 +166,15 @@ void check_convex_silhouettes(const TriangleMesh& mesh, int sign) {
     EXPECT_NEAR(ring_signed_area(poly), expected, 1e-13);
     // And, the body being convex, that is half the total projected area of all faces.
     double total = 0.0;
-    for (size_t f = 0; f < mesh.faces().size(); ++f) total += mesh.face_areas()[f] * std::abs(mesh.face_normals()[f].dot(sun));
+    for (size_t f = 0; f < mesh.faces().size(); ++f)
+      total += mesh.face_areas()[f] * std::abs(mesh.face_normals()[f].dot(sun));
     EXPECT_NEAR(expected, 0.5 * total, 1e-13);
   }
 }
 
-TEST(Silhouette, CubeLoopsAreClosedSimpleAndBoundTheLitFaces) { check_convex_silhouettes(TriangleMesh::box(Vec3(1, 1, 1)), 1); }
+TEST(Silhouette, CubeLoopsAreClosedSimpleAndBoundTheLitFaces) {
+  check_convex_silhouettes(TriangleMesh::box(Vec3(1, 1, 1)), 1);
+}
 
 TEST(Silhouette, TetrahedronLoopsAreClosedSimpleAndBoundTheLitFaces) { check_convex_silhouettes(tetrahedron(), 1); }
 
@@ -229,7 +238,9 @@ TEST(Silhouette, SteadyStateKeepsItsBuffers) {
 
 // A UV sphere stretched into an ellipsoid (an affine image of a convex polytope is convex), with
 // the poles' fans of `slices` thin triangles that CAD tessellations have.
-TriangleMesh ellipsoid(const Vec3& radii, int slices, int stacks) { return TriangleMesh::uv_ellipsoid(radii, slices, stacks); }
+TriangleMesh ellipsoid(const Vec3& radii, int slices, int stacks) {
+  return TriangleMesh::uv_ellipsoid(radii, slices, stacks);
+}
 
 // The same cyclic sequence of vertices, whatever vertex each starts at.
 bool same_cycle(std::span<const int> a, std::span<const int> b) {

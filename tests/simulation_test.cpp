@@ -139,7 +139,8 @@ TEST(Simulation, RateLimitedSteeringIsSequentialAndBounded) {
   RecordingSink sink;
   run_simulation(s, projection(), sink);
   for (size_t k = 1; k < sink.steps.size(); ++k) {
-    const double step = std::remainder(sink.steps[k].hinges[0].angle_rad - sink.steps[k - 1].hinges[0].angle_rad, 2 * std::numbers::pi);
+    const double step =
+        std::remainder(sink.steps[k].hinges[0].angle_rad - sink.steps[k - 1].hinges[0].angle_rad, 2 * std::numbers::pi);
     EXPECT_LE(std::abs(step), 3 * kDegToRad + 1e-12) << "step " << k;
   }
 }

@@ -40,11 +40,17 @@ constexpr double kPi = std::numbers::pi;
 double stated_discrepancy(int samples) {
   const double between_orientations = (2.0 / kPi) * (0.25 * kPi / 180.0);
   switch (samples) {
-    case 16: return 0.16 + between_orientations;
-    case 64: return 0.065 + between_orientations;
-    case 256: return 0.025 + between_orientations;
-    case 1024: return 0.01 + between_orientations;
-    default: ADD_FAILURE() << "no stated discrepancy for D = " << samples; return 0.0;
+    case 16:
+      return 0.16 + between_orientations;
+    case 64:
+      return 0.065 + between_orientations;
+    case 256:
+      return 0.025 + between_orientations;
+    case 1024:
+      return 0.01 + between_orientations;
+    default:
+      ADD_FAILURE() << "no stated discrepancy for D = " << samples;
+      return 0.0;
   }
 }
 
@@ -99,7 +105,8 @@ double flattening_shift(double alpha) { return (2.0 / kPi) * radial_shift(alpha)
 TEST(SunDisk, AngularRadiusAtOneAu) {
   // asin(695 700 km / 1 au) = 0.266 deg; the figure.
   EXPECT_NEAR(sun_angular_radius(kAstronomicalUnit_m) * kRadToDeg, 0.2665, 1e-4);
-  EXPECT_NEAR(std::sin(sun_angular_radius(2.0 * kAstronomicalUnit_m)), 0.5 * std::sin(sun_angular_radius(kAstronomicalUnit_m)), 1e-16);
+  EXPECT_NEAR(std::sin(sun_angular_radius(2.0 * kAstronomicalUnit_m)),
+              0.5 * std::sin(sun_angular_radius(kAstronomicalUnit_m)), 1e-16);
 }
 
 TEST(SunDisk, DirectionsAreUnitAndInsideTheDisk) {
@@ -214,9 +221,11 @@ struct EdgeScene {
     Spacecraft sc;
     const double h = height_m;
     // Two triangles, open: both solvers take a flat plate (the projection solver on its face-union path).
-    sc.parts.push_back({"plate", TriangleMesh::from_triangles({Vec3(-1, -1, h), Vec3(0.5, -1, h), Vec3(0.5, 1, h), Vec3(-1, 1, h)},
-                                                              {{0, 1, 2}, {0, 2, 3}})});
-    sc.panels.push_back(Panel::from_corner("panel", Vec3(x0, 0, 0), Vec3::UnitX(), Vec3::UnitY(), length, 0.001, cells, 1));
+    sc.parts.push_back(
+        {"plate", TriangleMesh::from_triangles({Vec3(-1, -1, h), Vec3(0.5, -1, h), Vec3(0.5, 1, h), Vec3(-1, 1, h)},
+                                               {{0, 1, 2}, {0, 2, 3}})});
+    sc.panels.push_back(
+        Panel::from_corner("panel", Vec3(x0, 0, 0), Vec3::UnitX(), Vec3::UnitY(), length, 0.001, cells, 1));
     return sc;
   }
   double pitch() const { return length / cells; }
@@ -252,7 +261,8 @@ Penumbra solve_edge(Method m, const EdgeScene& scene, double alpha, int samples,
 
 // The share of directions that light the point x: those whose edge shadow lies below x.
 double quadrature_lit(const Penumbra& p, double x) {
-  const double n = static_cast<double>(std::count_if(p.offsets.begin(), p.offsets.end(), [&](double o) { return 0.5 + o < x; }));
+  const double n =
+      static_cast<double>(std::count_if(p.offsets.begin(), p.offsets.end(), [&](double o) { return 0.5 + o < x; }));
   return n / static_cast<double>(p.offsets.size());
 }
 
@@ -286,8 +296,8 @@ void check_profile(Method m, const EdgeScene& scene, double alpha, int samples) 
     double flips = 0.0;
     if (m == Method::raytrace) {
       const double c = 0.5 * (lo + hi);
-      flips = static_cast<double>(std::count_if(p.offsets.begin(), p.offsets.end(),
-                                                [&](double o) { return std::fabs(0.5 + o - c) < 1e-5; }));
+      flips = static_cast<double>(
+          std::count_if(p.offsets.begin(), p.offsets.end(), [&](double o) { return std::fabs(0.5 + o - c) < 1e-5; }));
     }
     const double slack = m == Method::projection ? 1e-9 : flips / samples + 1e-12;
     EXPECT_NEAR(p.cells[i], exact, slack) << name_of(m) << " cell " << i;
@@ -295,8 +305,9 @@ void check_profile(Method m, const EdgeScene& scene, double alpha, int samples) 
     worst = std::max(worst, std::fabs(p.cells[i] - analytic));
     worst_exact = std::max(worst_exact, std::fabs(p.cells[i] - exact));
   }
-  std::printf("%s, alpha %.4f deg, D = %d: profile vs the uniform disk max %.4f (bound %.4f); vs its own quadrature %.2e\n",
-              name_of(m), alpha * kRadToDeg, samples, worst, quadrature, worst_exact);
+  std::printf(
+      "%s, alpha %.4f deg, D = %d: profile vs the uniform disk max %.4f (bound %.4f); vs its own quadrature %.2e\n",
+      name_of(m), alpha * kRadToDeg, samples, worst, quadrature, worst_exact);
 }
 
 TEST_P(EdgePenumbra, ProfileIsTheUniformDisksSegment) {
@@ -347,9 +358,11 @@ void check_width(Method m, const EdgeScene& scene, double alpha, int samples) {
   EXPECT_GE(support, kappa * width);
   EXPECT_LE(measured, width + 2.0 * scene.pitch()) << name_of(m);
   EXPECT_GE(measured, kappa * width - 2.0 * scene.pitch()) << name_of(m);
-  std::printf("%s, alpha %.4f deg, D = %d, h %.2f m: penumbra %.3f mm measured, 2 h tan(alpha) = %.3f mm (%.3f), bound [%.3f, %.3f]\n",
-              name_of(m), alpha * kRadToDeg, samples, scene.height_m, measured * 1e3, width * 1e3, measured / width,
-              (kappa * width - 2.0 * scene.pitch()) * 1e3, (width + 2.0 * scene.pitch()) * 1e3);
+  std::printf(
+      "%s, alpha %.4f deg, D = %d, h %.2f m: penumbra %.3f mm measured, 2 h tan(alpha) = %.3f mm (%.3f), bound [%.3f, "
+      "%.3f]\n",
+      name_of(m), alpha * kRadToDeg, samples, scene.height_m, measured * 1e3, width * 1e3, measured / width,
+      (kappa * width - 2.0 * scene.pitch()) * 1e3, (width + 2.0 * scene.pitch()) * 1e3);
 }
 
 TEST_P(EdgePenumbra, WidthIsTwoDTanAlpha) {
@@ -380,7 +393,9 @@ TEST_P(EdgePenumbra, DiskOffForwardsBitIdentically) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, EdgePenumbra, ::testing::Values(Method::raytrace, Method::projection),
-                         [](const ::testing::TestParamInfo<Method>& param_info) { return std::string(name_of(param_info.param)); });
+                         [](const ::testing::TestParamInfo<Method>& param_info) {
+                           return std::string(name_of(param_info.param));
+                         });
 
 TEST(SunDiskSolver, AveragesTotalsAndKeepsTheCentresIncidence) {
   const Spacecraft sc = EdgeScene{0.2, 0.48, 0.04, 400}.spacecraft();
@@ -462,20 +477,16 @@ TEST(SunDiskScenario, BadValuesNameTheKey) {
     const char* message;
   };
   const Case cases[] = {
-      {"sun_disk", 1, "must be true or false"},
-      {"sun_disk_samples", 2048, "at most 1024"},
-      {"sun_disk_samples", 0, "positive integer"},
-      {"sun_disk_samples", 6.5, "positive integer"},
-      {"sun_disk_seed", -1, "non-negative integer"},
-      {"sun_disk_seed", 1.5, "non-negative integer"},
-      {"sun_disk_seed", "7", "non-negative integer"},
-      {"sun_disc", true, "did you mean 'sun_disk'"},
+      {"sun_disk", 1, "must be true or false"},       {"sun_disk_samples", 2048, "at most 1024"},
+      {"sun_disk_samples", 0, "positive integer"},    {"sun_disk_samples", 6.5, "positive integer"},
+      {"sun_disk_seed", -1, "non-negative integer"},  {"sun_disk_seed", 1.5, "non-negative integer"},
+      {"sun_disk_seed", "7", "non-negative integer"}, {"sun_disc", true, "did you mean 'sun_disk'"},
   };
   for (const Case& c : cases) {
     json j = fixed_sun_scenario();
     j["solver"][c.key] = c.value;
-    EXPECT_TRUE(test::throws_input_error([&] { parse(j); },
-                                         {.file = "disk.json", .location = std::string("solver.") + c.key, .words = {c.message}}))
+    EXPECT_TRUE(test::throws_input_error(
+        [&] { parse(j); }, {.file = "disk.json", .location = std::string("solver.") + c.key, .words = {c.message}}))
         << "solver." << c.key << " = " << c.value;
   }
 }
@@ -484,13 +495,16 @@ TEST(SunDiskScenario, TimelineAndFactory) {
   json j = fixed_sun_scenario();
   const Scenario off = parse(j);
   EXPECT_EQ(SpacecraftTimeline(off, 0).state(0, {}).body.sun_angular_radius_rad, 0.0);
-  EXPECT_EQ(dynamic_cast<SunDiskSolver*>(make_solver(SolverMethod::projection, off, off.spacecraft[0].spacecraft).get()), nullptr);
+  EXPECT_EQ(
+      dynamic_cast<SunDiskSolver*>(make_solver(SolverMethod::projection, off, off.spacecraft[0].spacecraft).get()),
+      nullptr);
 
   j["solver"]["sun_disk"] = true;
   j["solver"]["sun_disk_samples"] = 16;
   const Scenario on = parse(j);
   // A fixed Sun is at 1 au.
-  EXPECT_EQ(SpacecraftTimeline(on, 0).state(0, {}).body.sun_angular_radius_rad, sun_angular_radius(kAstronomicalUnit_m));
+  EXPECT_EQ(SpacecraftTimeline(on, 0).state(0, {}).body.sun_angular_radius_rad,
+            sun_angular_radius(kAstronomicalUnit_m));
   for (const SolverMethod method : {SolverMethod::raytrace, SolverMethod::projection}) {
     auto solver = make_solver(method, on, on.spacecraft[0].spacecraft);
     const auto* disk = dynamic_cast<SunDiskSolver*>(solver.get());
@@ -502,7 +516,8 @@ TEST(SunDiskScenario, TimelineAndFactory) {
   // An orbiting spacecraft: the radius follows the distance to the Sun (0.2666 deg +- 1.7 %).
   j["sun"] = {{"model", "precise"}};
   j["epoch"] = "2026-01-03T00:00:00Z";  // near perihelion: 0.9833 au
-  j["orbit"] = {{"type", "keplerian"}, {"a_m", 7000e3}, {"e", 0.0}, {"i_deg", 98}, {"raan_deg", 0}, {"argp_deg", 0}, {"ta_deg", 0}};
+  j["orbit"] = {{"type", "keplerian"}, {"a_m", 7000e3}, {"e", 0.0},   {"i_deg", 98},
+                {"raan_deg", 0},       {"argp_deg", 0}, {"ta_deg", 0}};
   const Scenario orbiting = parse(j);
   const StepState st = SpacecraftTimeline(orbiting, 0).state(0, {});
   EXPECT_EQ(st.body.sun_angular_radius_rad, sun_angular_radius(st.sun_distance_m));

@@ -139,15 +139,15 @@ struct AstropySun {
 };
 // astropy 5.2.1, pyerfa 2.0.0.1: get_sun(Time(jd1, jd2, scale='tt')).cartesian [au]
 const AstropySun kAstropySun[] = {
-    {2448908.5, 0.0, -0.937431044827604, -0.313081702462668, -0.135741216982952},  // 1992-10-13T00:00:00.000 TT
-    {2451544.5, 0.5, 0.177037360461690, -0.887444937502175, -0.384750004927162},  // 2000-01-01T12:00:00.000 TT
-    {2455000.5, 0.25, 0.053025049624706, 0.930945890652155, 0.403593106595506},  // 2009-06-18T06:00:00.000 TT
-    {2457754.5, 0.75, 0.192400066467970, -0.884761664887896, -0.383551803862752},  // 2017-01-01T18:00:00.000 TT
+    {2448908.5, 0.0, -0.937431044827604, -0.313081702462668, -0.135741216982952},    // 1992-10-13T00:00:00.000 TT
+    {2451544.5, 0.5, 0.177037360461690, -0.887444937502175, -0.384750004927162},     // 2000-01-01T12:00:00.000 TT
+    {2455000.5, 0.25, 0.053025049624706, 0.930945890652155, 0.403593106595506},      // 2009-06-18T06:00:00.000 TT
+    {2457754.5, 0.75, 0.192400066467970, -0.884761664887896, -0.383551803862752},    // 2017-01-01T18:00:00.000 TT
     {2460754.5, 0.6154, 0.995955105852371, -0.001837739543844, -0.000806125022414},  // 2025-03-20T14:46:10.560 TT
-    {2461122.5, 0.35, 0.995836227207061, 0.037454156355722, 0.016232580842000},  // 2026-03-23T08:24:00.000 TT
-    {2461300.5, 0.125, -0.999499671034915, 0.098303922724093, 0.042616294275883},  // 2026-09-17T03:00:00.000 TT
-    {2462502.5, 0.9, 0.189233860341749, -0.885364679154490, -0.383782788896588},  // 2030-01-01T21:36:00.000 TT
-    {2469807.5, 0.5, 0.180116587453020, -0.886975620866039, -0.384431677665093},  // 2050-01-01T12:00:00.000 TT
+    {2461122.5, 0.35, 0.995836227207061, 0.037454156355722, 0.016232580842000},      // 2026-03-23T08:24:00.000 TT
+    {2461300.5, 0.125, -0.999499671034915, 0.098303922724093, 0.042616294275883},    // 2026-09-17T03:00:00.000 TT
+    {2462502.5, 0.9, 0.189233860341749, -0.885364679154490, -0.383782788896588},     // 2030-01-01T21:36:00.000 TT
+    {2469807.5, 0.5, 0.180116587453020, -0.886975620866039, -0.384431677665093},     // 2050-01-01T12:00:00.000 TT
 };
 
 TEST(PreciseSun, MatchesAstropyGcrs) {
@@ -182,7 +182,8 @@ TEST(PreciseSun, DistanceSpansPerihelionToAphelion) {
   const PreciseSun sun;
   double lo = 2, hi = 0;
   for (int day = 0; day < 365; ++day) {
-    const double r = sun.position_gcrf_m(Epoch::from_utc(2026, 1, 1, 0, 0, 0.0) + day * 86400.0).norm() / kAstronomicalUnit_m;
+    const double r =
+        sun.position_gcrf_m(Epoch::from_utc(2026, 1, 1, 0, 0, 0.0) + day * 86400.0).norm() / kAstronomicalUnit_m;
     lo = std::min(lo, r);
     hi = std::max(hi, r);
   }
@@ -242,7 +243,8 @@ TEST(PaperSun, EquationOfTimeExtremes) {
   const PaperSun sun;
   double lo = 1e9, hi = -1e9;
   for (int day = 0; day < 365; ++day) {
-    const double e_min = -sun.angles(Epoch::from_utc(2026, 1, 1, 12, 0, 0.0) + day * 86400.0).delta_omega * kRadToDeg * 4.0;
+    const double e_min =
+        -sun.angles(Epoch::from_utc(2026, 1, 1, 12, 0, 0.0) + day * 86400.0).delta_omega * kRadToDeg * 4.0;
     lo = std::min(lo, e_min);
     hi = std::max(hi, e_min);
   }
@@ -263,7 +265,8 @@ TEST(PaperSun, SubsolarLongitudeMatchesPreciseSun) {
     const double ra = ra_dec(gcrf_to_true_of_date(precise.position_gcrf_m(t), t)).ra;
     const double lon = std::remainder(ra - gast, 2 * std::numbers::pi);
     EXPECT_NEAR(std::remainder(a.lambda_t - lon, 2 * std::numbers::pi) * kRadToDeg, 0.0, 0.02) << t;
-    EXPECT_NEAR(a.phi_t * kRadToDeg, ra_dec(gcrf_to_true_of_date(precise.position_gcrf_m(t), t)).dec * kRadToDeg, 0.01) << t;
+    EXPECT_NEAR(a.phi_t * kRadToDeg, ra_dec(gcrf_to_true_of_date(precise.position_gcrf_m(t), t)).dec * kRadToDeg, 0.01)
+        << t;
   }
 }
 
@@ -286,9 +289,10 @@ TEST(PaperSun, ErrorOverAYear) {
     max_km = std::max(max_km, std::abs(p.norm() - q.norm()) / 1e3);
   }
   const double rms_deg = std::sqrt(sum_sq / n);
-  std::printf("PaperSun vs PreciseSun, 2026 hourly (%d samples): max %.5f deg (%.1f\"), RMS %.5f deg (%.1f\"), "
-              "distance max %.0f km\n",
-              n, max_deg, max_deg * 3600, rms_deg, rms_deg * 3600, max_km);
+  std::printf(
+      "PaperSun vs PreciseSun, 2026 hourly (%d samples): max %.5f deg (%.1f\"), RMS %.5f deg (%.1f\"), "
+      "distance max %.0f km\n",
+      n, max_deg, max_deg * 3600, rms_deg, rms_deg * 3600, max_km);
   RecordProperty("max_error_deg", std::to_string(max_deg));
   RecordProperty("rms_error_deg", std::to_string(rms_deg));
   EXPECT_LT(max_deg, 0.012);

@@ -106,12 +106,15 @@ TEST(SameBytes, NamesTheFirstDifferingOffset) {
 
 TEST(SameValues, CountsAndNamesTheFirstDifference) {
   EXPECT_TRUE(same_values(std::vector<double>{1, 0.5, 0}, std::vector<double>{1, 0.5, 0}));
-  const ::testing::AssertionResult r = same_values(std::vector<double>{1, 0.5, 0, 1}, std::vector<double>{1, 0.25, 0, 0});
+  const ::testing::AssertionResult r =
+      same_values(std::vector<double>{1, 0.5, 0, 1}, std::vector<double>{1, 0.25, 0, 0});
   ASSERT_FALSE(r);
-  EXPECT_NE(std::string(r.message()).find("2 of 4 elements differ, the first at index 1: 0.5 vs 0.25"), std::string::npos)
+  EXPECT_NE(std::string(r.message()).find("2 of 4 elements differ, the first at index 1: 0.5 vs 0.25"),
+            std::string::npos)
       << r.message();
-  EXPECT_NE(std::string(same_values(std::vector<int>{1}, std::vector<int>{1, 2}).message()).find("sizes differ: 1 and 2"),
-            std::string::npos);
+  EXPECT_NE(
+      std::string(same_values(std::vector<int>{1}, std::vector<int>{1, 2}).message()).find("sizes differ: 1 and 2"),
+      std::string::npos);
 }
 
 TEST(ThrowsInputError, ChecksWhatTheRefusalSays) {
@@ -132,9 +135,7 @@ TEST(ThrowsInputError, ChecksWhatTheRefusalSays) {
   EXPECT_FALSE(throws_input_error(two_lines, {.one_line = true}));
 }
 
-TEST(Edited, ReplacesTheFirstOccurrence) {
-  EXPECT_EQ(edited("A = 1\nB = 1\n", "= 1", "= 2"), "A = 2\nB = 1\n");
-}
+TEST(Edited, ReplacesTheFirstOccurrence) { EXPECT_EQ(edited("A = 1\nB = 1\n", "= 1", "= 2"), "A = 2\nB = 1\n"); }
 
 }  // namespace
 }  // namespace umbra::test

@@ -134,13 +134,13 @@ TEST(Epoch, MalformedOrImpossibleStringsAreRejected) {
       "",
       "2026-03-20",
       "2026-03-20T",
-      "2026-03-20T12:00Z",          // seconds required
-      "2026-03-20T12:00:00",        // zone required
-      "2026-3-20T12:00:00Z",        // zero padding required
+      "2026-03-20T12:00Z",    // seconds required
+      "2026-03-20T12:00:00",  // zone required
+      "2026-3-20T12:00:00Z",  // zero padding required
       "26-03-20T12:00:00Z",
       "2026/03/20T12:00:00Z",
       "2026-03-20X12:00:00Z",
-      "2026-03-20T12:00:00.Z",      // digits after the point
+      "2026-03-20T12:00:00.Z",  // digits after the point
       "2026-03-20T12:00:00,5Z",
       "2026-03-20T12:00:00ZZ",
       "2026-03-20T12:00:00Z ",
@@ -149,17 +149,17 @@ TEST(Epoch, MalformedOrImpossibleStringsAreRejected) {
       "2026-03-20T12:00:00-05:00",
       "2026-03-20T12:00:00-00:00",
       "2026-03-20T12:00:00+0000",
-      "2026-02-30T00:00:00Z",       // Feb 30
-      "2025-02-29T00:00:00Z",       // not a leap year
-      "1900-02-29T00:00:00Z",       // divisible by 100, not 400
+      "2026-02-30T00:00:00Z",  // Feb 30
+      "2025-02-29T00:00:00Z",  // not a leap year
+      "1900-02-29T00:00:00Z",  // divisible by 100, not 400
       "2026-04-31T00:00:00Z",
       "2026-13-01T00:00:00Z",
       "2026-00-10T00:00:00Z",
       "2026-03-00T00:00:00Z",
-      "2026-03-20T24:00:00Z",       // 24:00 is not accepted
+      "2026-03-20T24:00:00Z",  // 24:00 is not accepted
       "2026-03-20T23:60:00Z",
-      "2026-03-20T23:59:60Z",       // no leap second that day
-      "1899-12-31T23:59:59Z",       // outside 1900..2200
+      "2026-03-20T23:59:60Z",  // no leap second that day
+      "1899-12-31T23:59:59Z",  // outside 1900..2200
       "2201-01-01T00:00:00Z",
       "abcd-03-20T12:00:00Z",
       "2026-03-20T1a:00:00Z",
@@ -230,8 +230,8 @@ TEST(Epoch, FormattingMatchesErfaD2dtf) {
     int y = 0, mo = 0, d = 0, hmsf[4] = {0, 0, 0, 0};
     ASSERT_GE(eraD2dtf("UTC", 3, u.jd1, u.jd2, &y, &mo, &d, hmsf), 0);
     char expected[64];
-    std::snprintf(expected, sizeof expected, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", y, mo, d, hmsf[0], hmsf[1],
-                  hmsf[2], hmsf[3]);
+    std::snprintf(expected, sizeof expected, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", y, mo, d, hmsf[0], hmsf[1], hmsf[2],
+                  hmsf[3]);
     EXPECT_EQ(t.iso8601_utc(3), expected) << "seed 42, sample " << k;
   }
 }

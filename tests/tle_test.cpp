@@ -185,8 +185,9 @@ TEST(TleFile, ThreeLineSetsPickedByNameOrCatalogue) {
   EXPECT_EQ(find_tle_by_name(sets, "SENTINEL-2B", "f").catalog_number, 42063);
   EXPECT_EQ(find_tle_by_name(sets, "  SENTINEL-2A ", "f").catalog_number, 40697);
   EXPECT_EQ(find_tle_by_catalog(sets, 42063, "f").name, "SENTINEL-2B");
-  EXPECT_TRUE(test::throws_input_error([&] { (void)find_tle_by_name(sets, "SENTINEL-2C", "sats.tle"); },
-                                       {.file = "sats.tle", .words = {"no element set named 'SENTINEL-2C'", "'SENTINEL-2A' 40697"}}));
+  EXPECT_TRUE(test::throws_input_error(
+      [&] { (void)find_tle_by_name(sets, "SENTINEL-2C", "sats.tle"); },
+      {.file = "sats.tle", .words = {"no element set named 'SENTINEL-2C'", "'SENTINEL-2A' 40697"}}));
   EXPECT_THROW(find_tle_by_catalog(sets, 25544, "f"), InputError);
 }
 
@@ -253,7 +254,8 @@ const std::string kS2aLine2 = "2 40697  98.5684 261.2278 0001234  95.4779 264.65
 
 std::string scenario_with_orbit(const std::string& orbit_json, const std::string& epoch = "2024-07-05T06:00:00Z") {
   return R"({"epoch": ")" + epoch + R"(", "duration_s": 600, "step_s": 60, "sun": {"model": "precise"},
-    "orbit": )" + orbit_json + R"(,
+    "orbit": )" +
+         orbit_json + R"(,
     "body": [{"type": "box", "size_m": [1, 1, 1]}],
     "panels": [{"name": "p", "origin_m": [-0.5, -0.5, 0.6], "u": [1, 0, 0], "v": [0, 1, 0],
                 "length_m": 1, "width_m": 1, "cells": [2, 2]}]})";
@@ -274,7 +276,8 @@ InputError scenario_error(const std::string& orbit_json) {
 }
 
 TEST(TleScenario, InlineLinesGiveATlePropagator) {
-  const Scenario s = parse_with_orbit(R"({"type": "tle", "line1": ")" + kS2aLine1 + R"(", "line2": ")" + kS2aLine2 + R"("})");
+  const Scenario s =
+      parse_with_orbit(R"({"type": "tle", "line1": ")" + kS2aLine1 + R"(", "line2": ")" + kS2aLine2 + R"("})");
   ASSERT_EQ(s.spacecraft.size(), 1u);
   const SpacecraftConfig& sc = s.spacecraft[0];
   EXPECT_FALSE(sc.orbit.has_value()) << "the Keplerian elements stay empty for a TLE";
@@ -381,8 +384,8 @@ TEST(TleScenario, DecayDuringTheRunIsAnInputErrorNamingTheOrbit) {
 }
 
 TEST(TleScenario, OldElementSetWarns) {
-  const Scenario s = parse_with_orbit(R"({"type": "tle", "line1": ")" + kS2aLine1 + R"(", "line2": ")" + kS2aLine2 + R"("})",
-                                      "2024-09-05T00:00:00Z");
+  const Scenario s = parse_with_orbit(
+      R"({"type": "tle", "line1": ")" + kS2aLine1 + R"(", "line2": ")" + kS2aLine2 + R"("})", "2024-09-05T00:00:00Z");
   ASSERT_EQ(s.warnings.size(), 1u);
   EXPECT_NE(s.warnings[0].find("days from the TLE epoch"), std::string::npos) << s.warnings[0];
 }
@@ -492,9 +495,10 @@ TEST(TleScenario, EclipseTimesAgreeWithAnIndependentConicalShadow) {
   const double mean_umbra_min = total_umbra_s / 60.0 / umbra_intervals;
   EXPECT_GT(mean_umbra_min, 30.0);
   EXPECT_LT(mean_umbra_min, 35.2);
-  std::printf("Sentinel-2A over a day: %d eclipse entries, %d exits, mean umbra %.2f min, "
-              "max |engine - independent| contact time %.4f s\n",
-              entries, exits, mean_umbra_min, max_dt);
+  std::printf(
+      "Sentinel-2A over a day: %d eclipse entries, %d exits, mean umbra %.2f min, "
+      "max |engine - independent| contact time %.4f s\n",
+      entries, exits, mean_umbra_min, max_dt);
 }
 
 }  // namespace

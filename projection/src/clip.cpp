@@ -292,8 +292,8 @@ void convex_hull_of_parts(std::vector<Vec2>& points, size_t split, std::vector<V
   sort_points(all.first(split), scratch);
   sort_points(all.subspan(split), scratch);
   scratch.resize(points.size());
-  std::merge(points.begin(), points.begin() + static_cast<ptrdiff_t>(split), points.begin() + static_cast<ptrdiff_t>(split),
-             points.end(), scratch.begin(), lex_less);
+  std::merge(points.begin(), points.begin() + static_cast<ptrdiff_t>(split),
+             points.begin() + static_cast<ptrdiff_t>(split), points.end(), scratch.begin(), lex_less);
   points.swap(scratch);
   hull_of_sorted(points, hull);
 }

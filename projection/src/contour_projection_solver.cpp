@@ -56,7 +56,11 @@ struct PanelFrame {
   Box2 window;
 
   PanelFrame(const Panel& panel, const Vec3& sun, double sun_side_tol)
-      : origin(panel.origin_m), u(panel.u), v(panel.v), n(panel.normal()), eps(sun_side_tol),
+      : origin(panel.origin_m),
+        u(panel.u),
+        v(panel.v),
+        n(panel.normal()),
+        eps(sun_side_tol),
         window(Vec2(0.0, 0.0), Vec2(panel.length_m, panel.width_m)) {
     const double dn = std::max(sun.dot(n), kMinSunCos);
     ku = sun.dot(u) / dn;
@@ -110,8 +114,16 @@ class ConvexCut {
  public:
   ConvexCut(const TriangleMesh& mesh, const SilhouetteExtractor& extractor, const PanelFrame& frame, const Vec3& sun,
             std::vector<Vec3>& local, std::vector<unsigned>& stamp, unsigned stamp_now, std::vector<Vec2>& points)
-      : vertices_(mesh.vertices()), faces_(mesh.faces()), welded_(mesh.welded_index()), twins_(extractor.twins()),
-        extractor_(extractor), frame_(frame), sun_(sun), local_(local), stamp_(stamp), stamp_now_(stamp_now),
+      : vertices_(mesh.vertices()),
+        faces_(mesh.faces()),
+        welded_(mesh.welded_index()),
+        twins_(extractor.twins()),
+        extractor_(extractor),
+        frame_(frame),
+        sun_(sun),
+        local_(local),
+        stamp_(stamp),
+        stamp_now_(stamp_now),
         points_(points) {}
 
   int from(int h) const { return welded_[faces_[h / 3][h % 3]]; }
@@ -230,9 +242,12 @@ class ConvexCut {
 
 std::ostream& operator<<(std::ostream& os, OccluderPath path) {
   switch (path) {
-    case OccluderPath::convex: return os << "convex";
-    case OccluderPath::silhouette_union: return os << "silhouette-union";
-    case OccluderPath::face_union: return os << "face-union";
+    case OccluderPath::convex:
+      return os << "convex";
+    case OccluderPath::silhouette_union:
+      return os << "silhouette-union";
+    case OccluderPath::face_union:
+      return os << "face-union";
   }
   return os << "?";
 }
@@ -246,7 +261,7 @@ struct ContourProjectionSolver::Impl {
   Vec3 sun = Vec3::UnitZ();
 
   // Scratch, reused across panels and steps.
-  std::vector<Vec3> local;  // per vertex (a_u, a_v, h) for the current panel
+  std::vector<Vec3> local;      // per vertex (a_u, a_v, h) for the current panel
   std::vector<unsigned> stamp;  // add_cut_convex_traced(): local[v] is current when stamp[v] == stamp_now
   unsigned stamp_now = 0;
   size_t cut_split = 0;  // add_cut_convex_traced(): points before it are the loop's, after it the ring's
@@ -629,8 +644,8 @@ void ContourProjectionSolver::solve_lit_panels(const SolveStep& step, Illuminati
     ShadowRegion& region = m.shadows[k];
     region.clear();
     if (!step.lit[k]) {
-      const std::array<Vec2, 4> whole = {Vec2(0.0, 0.0), Vec2(panel.length_m, 0.0),
-                                         Vec2(panel.length_m, panel.width_m), Vec2(0.0, panel.width_m)};
+      const std::array<Vec2, 4> whole = {Vec2(0.0, 0.0), Vec2(panel.length_m, 0.0), Vec2(panel.length_m, panel.width_m),
+                                         Vec2(0.0, panel.width_m)};
       region.add_ring(whole);
       continue;
     }

@@ -23,16 +23,16 @@ using raytrace_internal::EmbreeDevice;
 using raytrace_internal::GeometryHandle;
 using raytrace_internal::kPacketSize;
 using raytrace_internal::kTileSide;
-using raytrace_internal::PanelJob;
-using raytrace_internal::PosedPanels;
-using raytrace_internal::SceneHandle;
-using raytrace_internal::TraceSetup;
 using raytrace_internal::lane_i;
 using raytrace_internal::lane_j;
 using raytrace_internal::make_body_geometry;
 using raytrace_internal::make_panel_geometry;
+using raytrace_internal::PanelJob;
+using raytrace_internal::PosedPanels;
+using raytrace_internal::SceneHandle;
 using raytrace_internal::trace_adaptive;
 using raytrace_internal::trace_tiles;
+using raytrace_internal::TraceSetup;
 
 namespace {
 
@@ -145,10 +145,10 @@ CellRange merge(const CellRange& a, const CellRange& b) {
 struct EmbreeShadowSolver::Impl {
   std::shared_ptr<EmbreeDevice> device;  // first member: destroyed last, after the scenes
   RaytraceOptions options;
-  Vec3 centre = Vec3::Zero();                    // spacecraft bounding-box centre, body frame [m]
-  double origin_offset_m = 0;                    // see kOriginOffsetRel
-  double extent_m = 0;                           // largest extent of the spacecraft's box [m]
-  std::array<Vec3, 8> body_corners{};            // the body's bounding box, body frame [m]
+  Vec3 centre = Vec3::Zero();          // spacecraft bounding-box centre, body frame [m]
+  double origin_offset_m = 0;          // see kOriginOffsetRel
+  double extent_m = 0;                 // largest extent of the spacecraft's box [m]
+  std::array<Vec3, 8> body_corners{};  // the body's bounding box, body frame [m]
   SceneHandle body_scene;
   SceneHandle panel_scene;
   bool has_body = false;
@@ -293,15 +293,17 @@ void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& o
     const double margin = kCullMarginRel * m.extent_m * (1.0 + 2.0 / panel.normal().dot(sun));
     const CellRange everything{0, panel.cells_u - 1, 0, panel.cells_v - 1};
     if (m.has_body) {
-      job.body_cells = m.options.cull ? cull_range(panel, m.body_corners.data(), 8, false, sun, m.origin_offset_m, margin)
-                                      : everything;
+      job.body_cells = m.options.cull
+                           ? cull_range(panel, m.body_corners.data(), 8, false, sun, m.origin_offset_m, margin)
+                           : everything;
     }
     for (size_t q = 0; q < m.panels.current.size(); ++q) {
       if (q == p) continue;  // rays leave their own panel, never reach it again
       const std::array<Vec3, 4> corners = m.panels.current[q].corners();
-      job.panel_cells = m.options.cull ? merge(job.panel_cells, cull_range(panel, corners.data(), 4, true, sun,
-                                                                          m.origin_offset_m, margin))
-                                       : everything;
+      job.panel_cells =
+          m.options.cull
+              ? merge(job.panel_cells, cull_range(panel, corners.data(), 4, true, sun, m.origin_offset_m, margin))
+              : everything;
     }
     // Cell fractions are always computed (the totals need them) but kept only when asked for.
     job.cell_out = step.options.cells ? result.cell_lit_fraction.data() : nullptr;
@@ -319,10 +321,9 @@ void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& o
       trace_tiles(setup, m.jobs, 0, tile_total);
     } else {
       const long long grain = std::max(1LL, kMinRaysPerTask / rays_per_tile);
-      tbb::parallel_for(tbb::blocked_range<long long>(0, tile_total, static_cast<size_t>(grain)),
-                        [&](const tbb::blocked_range<long long>& range) {
-                          trace_tiles(setup, m.jobs, range.begin(), range.end());
-                        });
+      tbb::parallel_for(
+          tbb::blocked_range<long long>(0, tile_total, static_cast<size_t>(grain)),
+          [&](const tbb::blocked_range<long long>& range) { trace_tiles(setup, m.jobs, range.begin(), range.end()); });
     }
   }
 
@@ -339,8 +340,7 @@ void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& o
 std::ostream& operator<<(std::ostream& os, const RaytraceOptions& options) {
   return os << "RaytraceOptions{samples_per_cell=" << options.samples_per_cell
             << ", use_packets=" << (options.use_packets ? "true" : "false")
-            << ", cull=" << (options.cull ? "true" : "false")
-            << ", adaptive=" << (options.adaptive ? "true" : "false")
+            << ", cull=" << (options.cull ? "true" : "false") << ", adaptive=" << (options.adaptive ? "true" : "false")
             << ", adaptive_spacing=" << options.adaptive_spacing << "}";
 }
 

@@ -19,10 +19,10 @@ namespace umbra {
 
 using raytrace_internal::EmbreeDevice;
 using raytrace_internal::GeometryHandle;
-using raytrace_internal::SceneHandle;
 using raytrace_internal::make_body_geometry;
 using raytrace_internal::make_panel_geometry;
 using raytrace_internal::PosedPanels;
+using raytrace_internal::SceneHandle;
 
 namespace {
 
@@ -263,9 +263,9 @@ struct ShadeContext {
   const std::vector<Panel>* panels = nullptr;
   const Illumination* illumination = nullptr;
   Vec3 centre;
-  Vec3 sun;               // unit, body frame
-  double sunlit = 1.0;    // fraction of the solar disk the Earth leaves
-  double offset_m = 0;    // shadow-ray lift
+  Vec3 sun;             // unit, body frame
+  double sunlit = 1.0;  // fraction of the solar disk the Earth leaves
+  double offset_m = 0;  // shadow-ray lift
   double ambient = 0.12;
   double footprint_rel = 0;  // metres per pixel per metre of depth (pinhole) ...
   double footprint_abs = 0;  // ... or metres per pixel (orthographic)

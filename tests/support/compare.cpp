@@ -27,7 +27,8 @@ std::string read_file(const std::filesystem::path& path) {
   const auto line_at = [start](std::string_view s) {
     if (start >= s.size()) return std::string("(end of text)");
     const size_t end = s.find('\n', start);
-    return ::testing::PrintToString(std::string(s.substr(start, end == std::string_view::npos ? end : end - start + 1)));
+    return ::testing::PrintToString(
+        std::string(s.substr(start, end == std::string_view::npos ? end : end - start + 1)));
   };
   return ::testing::AssertionFailure() << "texts differ first at line " << line << " (of " << line_count(a) << " and "
                                        << line_count(b) << " lines):\n  first:  " << line_at(a)
@@ -45,7 +46,8 @@ std::string read_file(const std::filesystem::path& path) {
     return os.str();
   };
   return ::testing::AssertionFailure() << "buffers of " << a.size() << " and " << b.size()
-                                       << " bytes differ first at offset " << at << ": " << byte(a) << " vs " << byte(b);
+                                       << " bytes differ first at offset " << at << ": " << byte(a) << " vs "
+                                       << byte(b);
 }
 
 }  // namespace umbra::test

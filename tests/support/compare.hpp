@@ -40,8 +40,8 @@ template <class T>
     if (count++ == 0) first = i;
   }
   if (count == 0) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << count << " of " << a.size() << " elements differ, the first at index " << first
-                                       << ": " << ::testing::PrintToString(a[first]) << " vs "
+  return ::testing::AssertionFailure() << count << " of " << a.size() << " elements differ, the first at index "
+                                       << first << ": " << ::testing::PrintToString(a[first]) << " vs "
                                        << ::testing::PrintToString(b[first]);
 }
 

@@ -33,7 +33,7 @@ struct Refusal {
 
 /// A malformed text for a line-oriented reader, and where and how the reader must refuse it.
 struct BadText {
-  const char* what;     ///< the defect, for the failure message
+  const char* what;  ///< the defect, for the failure message
   std::string text;
   int line;             ///< the line the error must name
   const char* message;  ///< a substring of the message

@@ -157,8 +157,8 @@ void print_run_table(const RunResult& r, std::ostream& out) {
   }
   const int w1 = static_cast<int>(sc_width), w2 = static_cast<int>(panel_width);
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %11s %10s %10s %12s %15s", w1, "spacecraft", w2, "panel", "mean_lit",
-                "min_lit", "min_lit_sun", "mean_lit_sun", "lit_time_h", "incident_Wh", "energy_lit_frac");
+  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %11s %10s %10s %12s %15s", w1, "spacecraft", w2, "panel",
+                "mean_lit", "min_lit", "min_lit_sun", "mean_lit_sun", "lit_time_h", "incident_Wh", "energy_lit_frac");
   out << line;
   if (power) {
     std::snprintf(line, sizeof line, " %13s %9s", "electrical_Wh", "mismatch");
@@ -170,14 +170,17 @@ void print_run_table(const RunResult& r, std::ostream& out) {
       // A quantity that does not exist (the Sun never up, 0 / 0) is '-', never a made-up 0.
       const auto cell = [](const std::optional<double>& v, int width, const char* format) {
         char buf[32];
-        if (v) std::snprintf(buf, sizeof buf, format, width, *v);
-        else std::snprintf(buf, sizeof buf, "%*s", width, "-");
+        if (v)
+          std::snprintf(buf, sizeof buf, format, width, *v);
+        else
+          std::snprintf(buf, sizeof buf, "%*s", width, "-");
         return std::string(buf);
       };
       std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %s %s %10.3f %12.2f %s", w1, sc.name.c_str(), w2,
                     p.name.c_str(), p.mean_lit_fraction, p.min_lit_fraction,
-                    cell(p.min_lit_fraction_sunlit, 11, "%*.4f").c_str(), cell(p.mean_lit_fraction_sunlit, 12, "%*.4f").c_str(),
-                    p.lit_time_s / 3600.0, p.incident_energy_Wh, cell(p.energy_weighted_lit_fraction, 15, "%*.4f").c_str());
+                    cell(p.min_lit_fraction_sunlit, 11, "%*.4f").c_str(),
+                    cell(p.mean_lit_fraction_sunlit, 12, "%*.4f").c_str(), p.lit_time_s / 3600.0, p.incident_energy_Wh,
+                    cell(p.energy_weighted_lit_fraction, 15, "%*.4f").c_str());
       out << line;
       if (p.power) {
         std::snprintf(line, sizeof line, " %13.2f %9.4f", p.power->energy_Wh, p.power->mismatch_loss_fraction);
@@ -217,7 +220,8 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
     last_report = now;
     reported = true;
     char line[128];
-    std::snprintf(line, sizeof line, "\rstep %lld / %lld (%.0f%%), %.1f s", done, total, 100.0 * done / total, seconds_since(t0));
+    std::snprintf(line, sizeof line, "\rstep %lld / %lld (%.0f%%), %.1f s", done, total, 100.0 * done / total,
+                  seconds_since(t0));
     err << line << std::flush;
   };
   // The header first, flushed: an interrupted run (or one piped into another program) shows it.
@@ -251,8 +255,11 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
     mask_count = write_masks(instant.illumination, dir / "masks").size();
     std::ofstream f(dir / "masks" / "step.json");
     f << nlohmann::json{{"step", worst.step},
-                        {"time_utc", s.sun.fixed() ? nlohmann::json(nullptr) : nlohmann::json(instant.state.t.iso8601_utc(3))},
-                        {"spacecraft", s.spacecraft[worst.spacecraft].name}}.dump(2) << "\n";
+                        {"time_utc",
+                         s.sun.fixed() ? nlohmann::json(nullptr) : nlohmann::json(instant.state.t.iso8601_utc(3))},
+                        {"spacecraft", s.spacecraft[worst.spacecraft].name}}
+             .dump(2)
+      << "\n";
   }
   const bool curves = plot_curves(dir, err);
   // After the masks and curves: the report embeds them.
@@ -292,8 +299,8 @@ int compare(const CommonOptions& o, const std::string& at, const std::string& cr
     out << line;
     for (const PanelComparison& p : c.panels) {
       std::snprintf(line, sizeof line, "%-16s %12.8f %12.8f %12.3e %11.3e %10.4f %9lld  %s\n", p.name.c_str(),
-                    p.lit_raytrace, p.lit_projection, p.difference, p.bound, p.max_cell_difference, p.interior_mismatches,
-                    p.within() ? "ok" : "EXCEEDS BOUND");
+                    p.lit_raytrace, p.lit_projection, p.difference, p.bound, p.max_cell_difference,
+                    p.interior_mismatches, p.within() ? "ok" : "EXCEEDS BOUND");
       out << line;
     }
     std::snprintf(line, sizeof line, "\nsolve: raytrace %.3f ms, projection %.3f ms (setup %.3f / %.3f ms)\n",
@@ -307,8 +314,8 @@ constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", 
 
 // `umbra --version`: ours, and the versions of the libraries whose behaviour the results depend on.
 std::string version_text() {
-  return std::string("umbra ") + UMBRA_VERSION + " (Embree " + RTC_VERSION_STRING + ", oneTBB " + TBB_runtime_version() +
-         ", OpenImageIO " + OIIO_VERSION_STRING + ")\n";
+  return std::string("umbra ") + UMBRA_VERSION + " (Embree " + RTC_VERSION_STRING + ", oneTBB " +
+         TBB_runtime_version() + ", OpenImageIO " + OIIO_VERSION_STRING + ")\n";
 }
 
 // The first word that is not an option (nor the value of --threads): the subcommand the user meant.
@@ -332,11 +339,14 @@ std::optional<std::string> unknown_subcommand(int argc, const char* const* argv)
 // Flags that only mean something together: say so instead of ignoring one.
 void check_render_flags(const CLI::App& rnd, const RenderArgs& a) {
   if (a.frames_dir.empty()) {
-    if (rnd.count("--every") > 0) throw InputError("--every", "", "only applies with --frames DIR (one frame per k-th step)");
+    if (rnd.count("--every") > 0)
+      throw InputError("--every", "", "only applies with --frames DIR (one frame per k-th step)");
     return;
   }
-  if (rnd.count("--at") > 0) throw InputError("--at", "", "--frames renders every step of the run; --at picks one instant, for a single image");
-  if (rnd.count("--out") > 0) throw InputError("--out", "", "--frames writes frame_NNNNN.png into its folder; --out names a single image");
+  if (rnd.count("--at") > 0)
+    throw InputError("--at", "", "--frames renders every step of the run; --at picks one instant, for a single image");
+  if (rnd.count("--out") > 0)
+    throw InputError("--out", "", "--frames writes frame_NNNNN.png into its folder; --out names a single image");
 }
 
 }  // namespace
@@ -367,7 +377,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_common(*snap, snap_opts);
   snap->add_flag("--cells", cells, "Include the per-cell lit fractions (index j*M + i)");
   snap->add_option("--masks", masks_dir, "Write <panel>.png and <panel>.exr shadow masks into this folder");
-  snap->add_option("--at", at, "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
+  snap->add_option("--at", at,
+                   "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   snap->add_option("--spacecraft", craft, "Which spacecraft of the scenario (default: the first)");
 
   CommonOptions run_opts;
@@ -392,27 +403,33 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App* cmp = app.add_subcommand("compare", "Run both solvers on the same input and check them against each other");
   cmp->fallthrough();
   cmp->add_option("scenario", cmp_opts.scenario_file, "Scenario JSON file (default: the embedded default scenario)");
-  cmp->add_option("--at", cmp_at, "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
+  cmp->add_option("--at", cmp_at,
+                  "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   cmp->add_option("--spacecraft", cmp_craft, "Which spacecraft of the scenario (default: the first)");
   cmp->add_option("--samples", cmp_samples, "k x k rays per cell (default: the scenario's samples_per_cell)")
       ->check(CLI::Range(1, 64));
   cmp->add_flag("--json", cmp_json, "Print the comparison as JSON");
 
   RenderArgs render_args;
-  CLI::App* rnd = app.add_subcommand("render", "Render the spacecraft in sunlight with its shadows (PNG, or EXR for .exr)");
+  CLI::App* rnd =
+      app.add_subcommand("render", "Render the spacecraft in sunlight with its shadows (PNG, or EXR for .exr)");
   rnd->fallthrough();
   rnd->add_option("scenario", render_args.scenario_file, "Scenario JSON file (default: the embedded default scenario)");
   rnd->add_option("--method", render_args.method, "Solver whose cell lit fractions colour the panels")
       ->check(CLI::IsMember({"raytrace", "projection"}));
-  rnd->add_option("--at", render_args.at, "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
+  rnd->add_option("--at", render_args.at,
+                  "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   rnd->add_option("--spacecraft", render_args.spacecraft, "Which spacecraft of the scenario (default: the first)");
   rnd->add_option("--out", render_args.out, "Image file (.png, .exr)")->capture_default_str();
   rnd->add_option("--size", render_args.size, "Image size WxH")->capture_default_str();
   rnd->add_option("--view", render_args.view, "iso, sun, +x, -x, +y, -y, +z, -z")->capture_default_str();
-  rnd->add_option("--samples", render_args.samples, "s x s samples per pixel")->check(CLI::Range(1, 8))->capture_default_str();
+  rnd->add_option("--samples", render_args.samples, "s x s samples per pixel")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
   rnd->add_option("--frames", render_args.frames_dir, "Write one frame per step into this folder, and a contact sheet");
   rnd->add_option("--every", render_args.every, "With --frames: every k-th step")->check(CLI::Range(1, 1000000));
-  rnd->add_option("--video", render_args.video, "With --frames: assemble an MP4 with ffmpeg (skipped if not installed)");
+  rnd->add_option("--video", render_args.video,
+                  "With --frames: assemble an MP4 with ffmpeg (skipped if not installed)");
 
   bool print_default = false;
   std::string check_file;
@@ -457,13 +474,14 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       for (const SpacecraftConfig& sc : s.spacecraft) {
         size_t triangles = 0;
         for (const BodyPart& p : sc.spacecraft.parts) triangles += p.mesh.faces().size();
-        out << "  " << sc.name << ": " << sc.spacecraft.parts.size() << " body part(s), " << triangles
-            << " triangles, " << sc.spacecraft.panels.size() << " panel(s)\n";
+        out << "  " << sc.name << ": " << sc.spacecraft.parts.size() << " body part(s), " << triangles << " triangles, "
+            << sc.spacecraft.panels.size() << " panel(s)\n";
         // What panels_from_mesh found, and how each panel is gridded and steered.
         for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) {
           const Panel& p = sc.spacecraft.panels[i];
           char line[256];
-          std::snprintf(line, sizeof line, "    panel %s: %.4g x %.4g m, %d x %d cells of %.4g x %.4g mm, steering %s, %s\n",
+          std::snprintf(line, sizeof line,
+                        "    panel %s: %.4g x %.4g m, %d x %d cells of %.4g x %.4g mm, steering %s, %s\n",
                         p.name.c_str(), p.length_m, p.width_m, p.cells_u, p.cells_v, 1e3 * p.cell_length_m(),
                         1e3 * p.cell_width_m(), std::string(to_string(sc.steering[i].type)).c_str(),
                         sc.electrical_of(i) ? "electrical model" : "no electrical model");

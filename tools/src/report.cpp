@@ -25,11 +25,20 @@ std::string escape(const std::string& s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -42,7 +51,9 @@ std::string num(double v, const char* fmt = "%.4f") {
 }
 
 // A summary figure that may not exist (null in summary.json): a dash, never a made-up 0.
-std::string optional_num(const nlohmann::json& v) { return v.is_number() ? num(v.get<double>()) : std::string("&ndash;"); }
+std::string optional_num(const nlohmann::json& v) {
+  return v.is_number() ? num(v.get<double>()) : std::string("&ndash;");
+}
 
 std::vector<unsigned char> read_bytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -111,24 +122,27 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
 
   h << "<h2>Scenario</h2>\n<table>\n";
   const std::pair<const char*, const char*> rows[] = {
-      {"source", "source"},     {"method", "method"},   {"epoch (UTC)", "epoch_utc"}, {"duration [s]", "duration_s"},
-      {"step [s]", "step_s"},   {"steps", "steps"},     {"Sun model", "sun_model"},   {"solve time [s]", "run_seconds"},
+      {"source", "source"},   {"method", "method"}, {"epoch (UTC)", "epoch_utc"}, {"duration [s]", "duration_s"},
+      {"step [s]", "step_s"}, {"steps", "steps"},   {"Sun model", "sun_model"},   {"solve time [s]", "run_seconds"},
   };
-  for (const auto& [label, key] : rows) h << "<tr><th>" << label << "</th><td>" << json_text(summary, key) << "</td></tr>\n";
+  for (const auto& [label, key] : rows)
+    h << "<tr><th>" << label << "</th><td>" << json_text(summary, key) << "</td></tr>\n";
   h << "</table>\n";
 
   for (const auto& sc : summary["spacecraft"]) {
     h << "<h2>Spacecraft " << escape(sc["name"].get<std::string>()) << "</h2>\n";
-    h << "<p>" << sc["steps"].get<long long>() << " steps, sunlit " << num(sc["sunlit_time_s"].get<double>() / 3600.0, "%.3f")
-      << " h.</p>\n";
+    h << "<p>" << sc["steps"].get<long long>() << " steps, sunlit "
+      << num(sc["sunlit_time_s"].get<double>() / 3600.0, "%.3f") << " h.</p>\n";
     h << "<table><tr><th>panel</th><th>mean lit fraction</th><th>min lit fraction</th>"
          "<th>mean lit fraction, Sun up (self-shadow alone)</th><th>min lit fraction, Sun up</th><th>lit time [h]</th>"
          "<th>incident energy [Wh]</th><th>unshadowed energy [Wh]</th><th>energy-weighted lit fraction</th></tr>\n";
     for (const auto& p : sc["panels"]) {
       h << "<tr><td>" << escape(p["name"].get<std::string>()) << "</td><td class=\"n\">"
-        << num(p["mean_lit_fraction"].get<double>()) << "</td><td class=\"n\">" << num(p["min_lit_fraction"].get<double>())
-        << "</td><td class=\"n\">" << optional_num(p["mean_lit_fraction_sunlit"]) << "</td><td class=\"n\">"
-        << optional_num(p["min_lit_fraction_sunlit"]) << "</td><td class=\"n\">" << num(p["lit_time_s"].get<double>() / 3600.0, "%.3f") << "</td><td class=\"n\">"
+        << num(p["mean_lit_fraction"].get<double>()) << "</td><td class=\"n\">"
+        << num(p["min_lit_fraction"].get<double>()) << "</td><td class=\"n\">"
+        << optional_num(p["mean_lit_fraction_sunlit"]) << "</td><td class=\"n\">"
+        << optional_num(p["min_lit_fraction_sunlit"]) << "</td><td class=\"n\">"
+        << num(p["lit_time_s"].get<double>() / 3600.0, "%.3f") << "</td><td class=\"n\">"
         << num(p["incident_energy_Wh"].get<double>(), "%.2f") << "</td><td class=\"n\">"
         << num(p["unshadowed_energy_Wh"].get<double>(), "%.2f") << "</td><td class=\"n\">"
         << optional_num(p["energy_weighted_lit_fraction"]) << "</td></tr>\n";
@@ -143,9 +157,10 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
            "<th>min sunlit fraction</th></tr>\n";
       for (const auto& e : ecl) {
         h << "<tr><td>" << json_text(e, "entry_utc") << "</td><td>"
-          << (e["exit_utc"].is_null() ? std::string("(after the run)") : json_text(e, "exit_utc")) << "</td><td class=\"n\">"
-          << num(e["duration_s"].get<double>() / 60.0, "%.1f") << "</td><td>" << (e["umbra"].get<bool>() ? "yes" : "penumbra only")
-          << "</td><td class=\"n\">" << num(e["min_sunlit_fraction"].get<double>()) << "</td></tr>\n";
+          << (e["exit_utc"].is_null() ? std::string("(after the run)") : json_text(e, "exit_utc"))
+          << "</td><td class=\"n\">" << num(e["duration_s"].get<double>() / 60.0, "%.1f") << "</td><td>"
+          << (e["umbra"].get<bool>() ? "yes" : "penumbra only") << "</td><td class=\"n\">"
+          << num(e["min_sunlit_fraction"].get<double>()) << "</td></tr>\n";
       }
       h << "</table>\n";
     }
@@ -153,16 +168,16 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
 
   h << "<h2>Curves</h2>\n";
   const std::pair<const char*, const char*> curves[] = {{"shadow_area", "shadow area on each panel"},
-                                                         {"lit_area", "illuminated area of each panel"},
-                                                         {"sun_body_incidence", "Sun incidence on the body faces"},
-                                                         {"sun_panel_incidence", "Sun incidence on the panels"}};
+                                                        {"lit_area", "illuminated area of each panel"},
+                                                        {"sun_body_incidence", "Sun incidence on the body faces"},
+                                                        {"sun_panel_incidence", "Sun incidence on the panels"}};
   int curve_count = 0;
   for (const auto& [file, caption] : curves) {
     const auto png = dir / "curves" / (std::string(file) + ".png");
     if (!std::filesystem::exists(png)) continue;
     ++curve_count;
-    h << "<figure class=\"curve\"><img src=\"" << data_uri_png(png) << "\" alt=\"" << caption << "\"><figcaption>" << caption
-      << "</figcaption></figure>\n";
+    h << "<figure class=\"curve\"><img src=\"" << data_uri_png(png) << "\" alt=\"" << caption << "\"><figcaption>"
+      << caption << "</figcaption></figure>\n";
   }
   if (curve_count == 0) h << "<p class=\"note\">No curves: plotting needs python3-matplotlib.</p>\n";
 
@@ -178,14 +193,15 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
     StepRenderer renderer(s, worst.spacecraft, method);
     const std::pair<const char*, const char*> views[] = {
         {"iso", "three-quarter view: cells drawn with their lit fraction, the yellow arrow points to the Sun"},
-        {"sun", "seen from the Sun: the visible part of each panel is its lit area; magenta: the projection "
-                "solver's exact shadow outline"}};
+        {"sun",
+         "seen from the Sun: the visible part of each panel is its lit area; magenta: the projection "
+         "solver's exact shadow outline"}};
     for (const auto& [view, caption] : views) {
       const StepRender r = renderer.render(st, view, kRenderWidth, kRenderHeight, kRenderSamples);
       const auto png = dir / (std::string("render_worst_") + view + ".png");
       write_image(r.image, png);
-      h << "<figure><img src=\"" << data_uri_png(png) << "\" alt=\"render, " << view << " view\" width=\"" << kRenderWidth / 2
-        << "\"><figcaption>" << caption << "</figcaption></figure>\n";
+      h << "<figure><img src=\"" << data_uri_png(png) << "\" alt=\"render, " << view << " view\" width=\""
+        << kRenderWidth / 2 << "\"><figcaption>" << caption << "</figcaption></figure>\n";
     }
     h << "<h3>Shadow masks at this step</h3>\n<p class=\"note\">One pixel per cell, white = lit, cell (0, 0) top "
          "left, u to the right.</p>\n";
@@ -193,7 +209,8 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
       const auto png = dir / "masks" / (p.name + ".png");
       if (!std::filesystem::exists(png)) continue;
       h << "<figure><img class=\"mask\" src=\"" << data_uri_png(png) << "\" alt=\"mask " << escape(p.name)
-        << "\"><figcaption>" << escape(p.name) << " (" << p.cells_u << " x " << p.cells_v << " cells)</figcaption></figure>\n";
+        << "\"><figcaption>" << escape(p.name) << " (" << p.cells_u << " x " << p.cells_v
+        << " cells)</figcaption></figure>\n";
     }
   }
 
@@ -201,7 +218,8 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
   h << "<script>\nwindow.addEventListener('load', function () {\n"
        "  var imgs = document.images, ok = 0;\n"
        "  for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) ok++;\n"
-       "  document.body.setAttribute('data-image-check', (ok === imgs.length ? 'ok ' : 'broken ') + ok + '/' + imgs.length);\n"
+       "  document.body.setAttribute('data-image-check', (ok === imgs.length ? 'ok ' : 'broken ') + ok + '/' + "
+       "imgs.length);\n"
        "});\n</script>\n";
   h << "</body></html>\n";
 

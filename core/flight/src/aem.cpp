@@ -25,19 +25,22 @@ bool accepts_aem_version(const std::string& v) { return v == "1.0"; }
 /// significant digits, so a larger error is a wrong column or a corrupted line, not rounding.
 constexpr double kUnitNormTolerance = 1e-6;
 
-const char* const kMetadataKeys[] = {"OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME_A", "REF_FRAME_B",
-                                     "ATTITUDE_DIR", "TIME_SYSTEM", "START_TIME", "USEABLE_START_TIME",
-                                     "USEABLE_STOP_TIME", "STOP_TIME", "ATTITUDE_TYPE", "QUATERNION_TYPE",
-                                     "EULER_ROT_SEQ", "RATE_FRAME", "INTERPOLATION_METHOD", "INTERPOLATION_DEGREE"};
-const char* const kRequiredMetadata[] = {"OBJECT_NAME", "OBJECT_ID", "REF_FRAME_A", "REF_FRAME_B", "ATTITUDE_DIR",
-                                         "TIME_SYSTEM", "START_TIME", "STOP_TIME", "ATTITUDE_TYPE", "QUATERNION_TYPE"};
+const char* const kMetadataKeys[] = {"OBJECT_NAME",         "OBJECT_ID",         "CENTER_NAME", "REF_FRAME_A",
+                                     "REF_FRAME_B",         "ATTITUDE_DIR",      "TIME_SYSTEM", "START_TIME",
+                                     "USEABLE_START_TIME",  "USEABLE_STOP_TIME", "STOP_TIME",   "ATTITUDE_TYPE",
+                                     "QUATERNION_TYPE",     "EULER_ROT_SEQ",     "RATE_FRAME",  "INTERPOLATION_METHOD",
+                                     "INTERPOLATION_DEGREE"};
+const char* const kRequiredMetadata[] = {"OBJECT_NAME",   "OBJECT_ID",      "REF_FRAME_A", "REF_FRAME_B",
+                                         "ATTITUDE_DIR",  "TIME_SYSTEM",    "START_TIME",  "STOP_TIME",
+                                         "ATTITUDE_TYPE", "QUATERNION_TYPE"};
 const char* const kDelimiters[] = {"META_START", "DATA_START"};
 const internal::MetadataKeys kAemMetadata{kMetadataKeys, kRequiredMetadata, kDelimiters};
 // Frames that are neither accepted inertial frames nor a spacecraft body: rotating or of-date
 // frames (504.0-B-1 annex A lists them) would need an Earth model per step.
-const char* const kOtherFrames[] = {"ITRF", "ITRF93", "ITRF97", "ITRF2000", "ITRF2005", "ITRF2008", "ITRF2014", "ITRF2020",
-                                    "ITRF-93", "ITRF-97", "TOD", "MOD", "TDR", "TEME", "GRC", "LVLH", "RTN", "RSW",
-                                    "QSW", "TNW", "NTW", "VVLH", "ICRF3", "MCI", "GTOD"};
+const char* const kOtherFrames[] = {"ITRF",     "ITRF93",  "ITRF97",  "ITRF2000", "ITRF2005", "ITRF2008", "ITRF2014",
+                                    "ITRF2020", "ITRF-93", "ITRF-97", "TOD",      "MOD",      "TDR",      "TEME",
+                                    "GRC",      "LVLH",    "RTN",     "RSW",      "QSW",      "TNW",      "NTW",
+                                    "VVLH",     "ICRF3",   "MCI",     "GTOD"};
 
 bool is_other_frame(const std::string& f) {
   return std::find_if(std::begin(kOtherFrames), std::end(kOtherFrames), [&](const char* k) { return f == k; }) !=
@@ -61,27 +64,35 @@ AemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
     src.fail(type.line.number, "ATTITUDE_TYPE " + type.value + " is not supported (only QUATERNION)");
   }
   const MetaValue& qtype = meta.at("QUATERNION_TYPE");
-  if (qtype.value == "FIRST") seg.scalar_first = true;
-  else if (qtype.value == "LAST") seg.scalar_first = false;
-  else src.fail(qtype.line.number, "QUATERNION_TYPE must be FIRST or LAST, not " + qtype.value);
+  if (qtype.value == "FIRST")
+    seg.scalar_first = true;
+  else if (qtype.value == "LAST")
+    seg.scalar_first = false;
+  else
+    src.fail(qtype.line.number, "QUATERNION_TYPE must be FIRST or LAST, not " + qtype.value);
   const MetaValue& dir = meta.at("ATTITUDE_DIR");
-  if (dir.value == "A2B") seg.a2b = true;
-  else if (dir.value == "B2A") seg.a2b = false;
-  else src.fail(dir.line.number, "ATTITUDE_DIR must be A2B or B2A, not " + dir.value);
+  if (dir.value == "A2B")
+    seg.a2b = true;
+  else if (dir.value == "B2A")
+    seg.a2b = false;
+  else
+    src.fail(dir.line.number, "ATTITUDE_DIR must be A2B or B2A, not " + dir.value);
 
   const MetaValue& fa = meta.at("REF_FRAME_A");
   const MetaValue& fb = meta.at("REF_FRAME_B");
   for (const MetaValue* f : {&fa, &fb}) {
     if (is_other_frame(f->value)) {
-      src.fail(f->line.number, "frame " + f->value + " is not supported: one of REF_FRAME_A/B must be EME2000, GCRF or "
-                                                     "ICRF and the other the spacecraft body");
+      src.fail(f->line.number, "frame " + f->value +
+                                   " is not supported: one of REF_FRAME_A/B must be EME2000, GCRF or "
+                                   "ICRF and the other the spacecraft body");
     }
   }
   const bool a_inertial = internal::is_inertial_frame(fa.value);
   const bool b_inertial = internal::is_inertial_frame(fb.value);
   if (a_inertial == b_inertial) {
-    src.fail(fb.line.number, std::string(a_inertial ? "both frames are inertial" : "neither frame is inertial") +
-                                 ": one of REF_FRAME_A/B must be EME2000, GCRF or ICRF and the other the spacecraft body");
+    src.fail(fb.line.number,
+             std::string(a_inertial ? "both frames are inertial" : "neither frame is inertial") +
+                 ": one of REF_FRAME_A/B must be EME2000, GCRF or ICRF and the other the spacecraft body");
   }
   seg.ref_frame_a = fa.value;
   seg.ref_frame_b = fb.value;
@@ -98,7 +109,8 @@ AemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
 }
 
 // Sec. 4.2.4: DATA_START, data lines (COMMENTs first), DATA_STOP.
-void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& src, AemSegment& seg, int meta_stop_line) {
+void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& src, AemSegment& seg,
+                int meta_stop_line) {
   if (i == lines.size()) src.fail(meta_stop_line, "expected DATA_START after META_STOP, found the end of the file");
   {
     const auto kw = internal::parse_keyword(lines[i].text);
@@ -126,8 +138,8 @@ void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& s
     const auto fields = internal::split_fields(line.text);
     if (fields.size() != 5) {
       src.fail(line.number, "expected an epoch and 4 quaternion components (QUATERNION_TYPE = " +
-                                std::string(seg.scalar_first ? "FIRST: QC Q1 Q2 Q3" : "LAST: Q1 Q2 Q3 QC") + "), found " +
-                                std::to_string(fields.size()) + " fields");
+                                std::string(seg.scalar_first ? "FIRST: QC Q1 Q2 Q3" : "LAST: Q1 Q2 Q3 QC") +
+                                "), found " + std::to_string(fields.size()) + " fields");
     }
     AemQuaternion node;
     node.t = internal::parse_epoch_at(src, line, fields[0], seg.time_system);
@@ -139,8 +151,9 @@ void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& s
       src.fail(line.number, "the quaternion is not a unit quaternion (norm " + std::to_string(norm) + ")");
     }
     node.q.normalize();
-    internal::check_data_epoch(src, line, fields[0], node.t, seg.quaternions.empty() ? nullptr : &seg.quaternions.back().t,
-                               previous_line, seg.start_time, seg.stop_time);
+    internal::check_data_epoch(src, line, fields[0], node.t,
+                               seg.quaternions.empty() ? nullptr : &seg.quaternions.back().t, previous_line,
+                               seg.start_time, seg.stop_time);
     seg.quaternions.push_back(node);
     previous_line = line.number;
   }
@@ -186,7 +199,9 @@ AemFile parse_aem(std::string_view text, const std::string& source) {
   return aem;
 }
 
-AemFile read_aem(const std::filesystem::path& file) { return parse_aem(internal::read_message_file(file, "AEM"), file.string()); }
+AemFile read_aem(const std::filesystem::path& file) {
+  return parse_aem(internal::read_message_file(file, "AEM"), file.string());
+}
 
 std::string write_aem(const AemFile& aem) {
   UMBRA_CHECK(!aem.creation_date.empty() && !aem.originator.empty());
@@ -227,19 +242,22 @@ void write_aem_file(const std::filesystem::path& file, const AemFile& aem) {
 }
 
 AemAttitude::AemAttitude(const AemFile& aem, std::string source) : aem_(aem), source_(std::move(source)) {
-  segments_ = internal::interpolation_segments<Segment>(
-      aem_.segments, &AemSegment::quaternions, source_, kAemKind, span_, [](const AemSegment& in, Segment& seg) {
-        for (const AemQuaternion& n : in.quaternions) {
-          Eigen::Quaterniond q = in.to_q_body_gcrf(n.q);
-          // Continuous signs: each node on the same hemisphere as the previous one, so every slerp
-          // below takes the shorter arc.
-          if (!seg.q.empty() && seg.q.back().dot(q) < 0.0) q.coeffs() = -q.coeffs();
-          seg.q.push_back(q);
-        }
-      });
+  segments_ = internal::interpolation_segments<Segment>(aem_.segments, &AemSegment::quaternions, source_, kAemKind,
+                                                        span_, [](const AemSegment& in, Segment& seg) {
+                                                          for (const AemQuaternion& n : in.quaternions) {
+                                                            Eigen::Quaterniond q = in.to_q_body_gcrf(n.q);
+                                                            // Continuous signs: each node on the same hemisphere as the
+                                                            // previous one, so every slerp below takes the shorter arc.
+                                                            if (!seg.q.empty() && seg.q.back().dot(q) < 0.0)
+                                                              q.coeffs() = -q.coeffs();
+                                                            seg.q.push_back(q);
+                                                          }
+                                                        });
 }
 
-AemAttitude AemAttitude::from_file(const std::filesystem::path& file) { return AemAttitude(read_aem(file), file.string()); }
+AemAttitude AemAttitude::from_file(const std::filesystem::path& file) {
+  return AemAttitude(read_aem(file), file.string());
+}
 
 Eigen::Quaterniond AemAttitude::q_body_gcrf(const Epoch& t) const {
   for (const Segment& seg : segments_) {
@@ -247,7 +265,8 @@ Eigen::Quaterniond AemAttitude::q_body_gcrf(const Epoch& t) const {
     const int n = static_cast<int>(seg.t_s.size());
     if (n == 1) return seg.q[0];
     const double x = t - seg.t0;
-    const int k = std::clamp(static_cast<int>(std::upper_bound(seg.t_s.begin(), seg.t_s.end(), x) - seg.t_s.begin()) - 1, 0, n - 2);
+    const int k = std::clamp(
+        static_cast<int>(std::upper_bound(seg.t_s.begin(), seg.t_s.end(), x) - seg.t_s.begin()) - 1, 0, n - 2);
     const double f = std::clamp((x - seg.t_s[k]) / (seg.t_s[k + 1] - seg.t_s[k]), 0.0, 1.0);
     return seg.q[k].slerp(f, seg.q[k + 1]).normalized();
   }

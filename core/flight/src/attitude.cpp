@@ -203,17 +203,22 @@ Steering::Type parse_steering_type(std::string_view name) {
 
 std::string_view to_string(AttitudeLaw::Secondary secondary) {
   switch (secondary) {
-    case AttitudeLaw::Secondary::orbit_normal: return "orbit_normal";
-    case AttitudeLaw::Secondary::north: return "north";
+    case AttitudeLaw::Secondary::orbit_normal:
+      return "orbit_normal";
+    case AttitudeLaw::Secondary::north:
+      return "north";
   }
   return "?";
 }
 
 std::string_view to_string(Steering::Type type) {
   switch (type) {
-    case Steering::Type::fixed: return "fixed";
-    case Steering::Type::single_axis: return "single_axis";
-    case Steering::Type::two_axis: return "two_axis";
+    case Steering::Type::fixed:
+      return "fixed";
+    case Steering::Type::single_axis:
+      return "single_axis";
+    case Steering::Type::two_axis:
+      return "two_axis";
   }
   return "?";
 }

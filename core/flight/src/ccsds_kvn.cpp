@@ -20,9 +20,12 @@ namespace {
 /// Offset of each CCSDS time scale from TAI [s]: scale = TAI + offset.
 double offset_from_tai_s(CcsdsTimeSystem ts) {
   switch (ts) {
-    case CcsdsTimeSystem::tt: return 32.184;  // TT = TAI + 32.184 s (IAU 1991 resolution A4)
-    case CcsdsTimeSystem::gps: return -19.0;  // GPS = TAI - 19 s (the 1980 origin's TAI - UTC)
-    default: return 0.0;
+    case CcsdsTimeSystem::tt:
+      return 32.184;  // TT = TAI + 32.184 s (IAU 1991 resolution A4)
+    case CcsdsTimeSystem::gps:
+      return -19.0;  // GPS = TAI - 19 s (the 1980 origin's TAI - UTC)
+    default:
+      return 0.0;
   }
 }
 
@@ -34,10 +37,14 @@ bool is_leap(int y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 
 std::string_view to_string(CcsdsTimeSystem ts) {
   switch (ts) {
-    case CcsdsTimeSystem::utc: return "UTC";
-    case CcsdsTimeSystem::tai: return "TAI";
-    case CcsdsTimeSystem::tt: return "TT";
-    case CcsdsTimeSystem::gps: return "GPS";
+    case CcsdsTimeSystem::utc:
+      return "UTC";
+    case CcsdsTimeSystem::tai:
+      return "TAI";
+    case CcsdsTimeSystem::tt:
+      return "TT";
+    case CcsdsTimeSystem::gps:
+      return "GPS";
   }
   return "?";
 }
@@ -53,7 +60,8 @@ CcsdsTimeSystem parse_ccsds_time_system(std::string_view name) {
 std::ostream& operator<<(std::ostream& os, CcsdsTimeSystem ts) { return os << to_string(ts); }
 
 Epoch parse_ccsds_epoch(std::string_view text, CcsdsTimeSystem ts) {
-  const std::string quoted = std::string("\"").append(text).append("\"");  // not "x" + string: GCC 12 -Wrestrict false positive
+  const std::string quoted =
+      std::string("\"").append(text).append("\"");  // not "x" + string: GCC 12 -Wrestrict false positive
   const auto fail = [&](const std::string& why) -> void {
     reject("invalid epoch " + quoted + ": " + why + " (expected YYYY-MM-DDThh:mm:ss[.fff] or YYYY-DDDThh:mm:ss[.fff])");
   };
@@ -61,7 +69,8 @@ Epoch parse_ccsds_epoch(std::string_view text, CcsdsTimeSystem ts) {
     int v = 0;
     if (pos + n > text.size()) fail(std::string("too short: missing the ") + field);
     for (size_t i = pos; i < pos + n; ++i) {
-      if (text[i] < '0' || text[i] > '9') fail(std::string("the ") + field + " must be " + std::to_string(n) + " digits");
+      if (text[i] < '0' || text[i] > '9')
+        fail(std::string("the ") + field + " must be " + std::to_string(n) + " digits");
       v = v * 10 + (text[i] - '0');
     }
     return v;
@@ -173,7 +182,6 @@ std::vector<KvnLine> kvn_lines(std::string_view text) {
 
 std::string read_message_file(const std::filesystem::path& file, const char* kind) {
   return read_input_file(file, kind);
-
 }
 
 std::optional<Keyword> parse_keyword(const std::string& line) {
@@ -183,7 +191,9 @@ std::optional<Keyword> parse_keyword(const std::string& line) {
     return Keyword{"COMMENT", rest};
   }
   size_t i = 0;
-  while (i < line.size() && ((line[i] >= 'A' && line[i] <= 'Z') || (line[i] >= '0' && line[i] <= '9') || line[i] == '_')) ++i;
+  while (i < line.size() &&
+         ((line[i] >= 'A' && line[i] <= 'Z') || (line[i] >= '0' && line[i] <= '9') || line[i] == '_'))
+    ++i;
   if (i == 0) return std::nullopt;
   size_t j = i;
   while (j < line.size() && (line[j] == ' ' || line[j] == '\t')) ++j;
@@ -284,15 +294,20 @@ KvnHeader parse_kvn_header(const std::vector<KvnLine>& lines, const KvnSource& s
     if (!kw) src.fail(lines[i].number, "expected a header keyword line (KEY = value), found \"" + lines[i].text + "\"");
     if (kw->key == "META_START") break;
     header_end = lines[i].number;
-    if (kw->key == "COMMENT") header.comments.push_back(kw->value);
-    else if (kw->key == "CREATION_DATE") header.creation_date = kw->value;
-    else if (kw->key == "ORIGINATOR") header.originator = kw->value;
-    else src.fail(lines[i].number, "unexpected keyword " + kw->key + " in the " + name + " header");
+    if (kw->key == "COMMENT")
+      header.comments.push_back(kw->value);
+    else if (kw->key == "CREATION_DATE")
+      header.creation_date = kw->value;
+    else if (kw->key == "ORIGINATOR")
+      header.originator = kw->value;
+    else
+      src.fail(lines[i].number, "unexpected keyword " + kw->key + " in the " + name + " header");
   }
   const int where = i < lines.size() ? lines[i].number : header_end;
   if (header.creation_date.empty()) src.fail(where, "the header lacks CREATION_DATE");
   if (header.originator.empty()) src.fail(where, "the header lacks ORIGINATOR");
-  if (i == lines.size()) src.fail(header_end, std::string("no META_START: the file has no ") + kind.segment + " segment");
+  if (i == lines.size())
+    src.fail(header_end, std::string("no META_START: the file has no ") + kind.segment + " segment");
   next = i;
   return header;
 }
@@ -336,8 +351,10 @@ MetadataBlock read_metadata_block(const std::vector<KvnLine>& lines, size_t& i, 
       meta.comments.push_back(kw->value);
       continue;
     }
-    if (listed(keys.delimiters, kw->key)) src.fail(line.number, kw->key + " inside a metadata block (META_STOP missing?)");
-    if (!listed(keys.allowed, kw->key)) src.fail(line.number, std::string("unknown ") + kind.name + " metadata keyword " + kw->key);
+    if (listed(keys.delimiters, kw->key))
+      src.fail(line.number, kw->key + " inside a metadata block (META_STOP missing?)");
+    if (!listed(keys.allowed, kw->key))
+      src.fail(line.number, std::string("unknown ") + kind.name + " metadata keyword " + kw->key);
     if (kw->value.empty()) src.fail(line.number, kw->key + " has no value");
     const auto [it, inserted] = meta.values.emplace(kw->key, MetaValue{kw->value, line});
     if (!inserted) {
@@ -380,7 +397,8 @@ void parse_data_numbers(const KvnSource& src, const KvnLine& line, const std::ve
                         double* out) {
   for (size_t k = 1; k < fields.size(); ++k) {
     const auto n = parse_number(fields[k]);
-    if (!n) src.fail(line.number, "field " + std::to_string(k + 1) + " (\"" + std::string(fields[k]) + "\") is not a number");
+    if (!n)
+      src.fail(line.number, "field " + std::to_string(k + 1) + " (\"" + std::string(fields[k]) + "\") is not a number");
     out[k - 1] = *n;
   }
 }
@@ -404,8 +422,9 @@ void write_metadata_start(std::ostream& os, const std::vector<std::string>& comm
   os << "OBJECT_ID = " << object_id << "\n";
 }
 
-void write_segment_times(std::ostream& os, CcsdsTimeSystem ts, const Epoch& start, const std::optional<Epoch>& useable_start,
-                         const std::optional<Epoch>& useable_stop, const Epoch& stop) {
+void write_segment_times(std::ostream& os, CcsdsTimeSystem ts, const Epoch& start,
+                         const std::optional<Epoch>& useable_start, const std::optional<Epoch>& useable_stop,
+                         const Epoch& stop) {
   const auto epoch = [&](const Epoch& t) { return format_ccsds_epoch(t, ts, 6); };
   os << "TIME_SYSTEM = " << to_string(ts) << "\n";
   os << "START_TIME = " << epoch(start) << "\n";

@@ -81,9 +81,8 @@ double sunlit_fraction(const Vec3& r_sc_gcrf_m, const Vec3& r_sun_gcrf_m, const 
   if (!r_sc_gcrf_m.allFinite() || !r_sun_gcrf_m.allFinite()) return 0.0;
   const double h = options.atmosphere_m > 0.0 ? options.atmosphere_m : 0.0;  // also maps NaN to 0
   const double radius = kEarthEquatorialRadius_m + h;
-  const double k = options.earth == EarthShape::wgs84
-                       ? radius / (kEarthEquatorialRadius_m * (1.0 - kEarthFlattening) + h)
-                       : 1.0;
+  const double k =
+      options.earth == EarthShape::wgs84 ? radius / (kEarthEquatorialRadius_m * (1.0 - kEarthFlattening) + h) : 1.0;
   const Vec3 r(r_sc_gcrf_m.x(), r_sc_gcrf_m.y(), k * r_sc_gcrf_m.z());
   const Vec3 s(r_sun_gcrf_m.x(), r_sun_gcrf_m.y(), k * r_sun_gcrf_m.z());
   const double rn = r.norm();
@@ -106,7 +105,9 @@ double sunlit_fraction(const Vec3& r_sc_gcrf_m, const Vec3& r_sun_gcrf_m, const 
     const Vec3 d_hat = to_sun / d;
     const Vec3 to_earth = -r / rn;
     const Vec3 across = to_earth - to_earth.dot(d_hat) * d_hat;
-    const auto stretch = [k](const Vec3& u) { return std::sqrt(u.x() * u.x() + u.y() * u.y() + k * k * u.z() * u.z()); };
+    const auto stretch = [k](const Vec3& u) {
+      return std::sqrt(u.x() * u.x() + u.y() * u.y() + k * k * u.z() * u.z());
+    };
     const double an = across.norm();
     if (an > 1e-9) {
       sun_half_width = kSunRadius_m * stretch(across / an);
@@ -139,17 +140,22 @@ EarthShape parse_earth_shape(std::string_view name) {
 
 std::string_view to_string(EclipseModel model) {
   switch (model) {
-    case EclipseModel::none: return "none";
-    case EclipseModel::cylindrical: return "cylindrical";
-    case EclipseModel::conical: return "conical";
+    case EclipseModel::none:
+      return "none";
+    case EclipseModel::cylindrical:
+      return "cylindrical";
+    case EclipseModel::conical:
+      return "conical";
   }
   return "?";
 }
 
 std::string_view to_string(EarthShape shape) {
   switch (shape) {
-    case EarthShape::sphere: return "sphere";
-    case EarthShape::wgs84: return "wgs84";
+    case EarthShape::sphere:
+      return "sphere";
+    case EarthShape::wgs84:
+      return "wgs84";
   }
   return "?";
 }

@@ -27,10 +27,10 @@ bool accepts_oem_version(const std::string& v) { return v == "1.0" || v == "2.0"
 constexpr int kMaxInterpolationDegree = 31;
 constexpr double kKm = 1000.0;
 
-const char* const kMetadataKeys[] = {"OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME", "REF_FRAME_EPOCH",
-                                     "TIME_SYSTEM", "START_TIME", "USEABLE_START_TIME", "USEABLE_STOP_TIME",
-                                     "STOP_TIME", "INTERPOLATION", "INTERPOLATION_DEGREE"};
-const char* const kRequiredMetadata[] = {"OBJECT_NAME", "OBJECT_ID", "CENTER_NAME", "REF_FRAME",
+const char* const kMetadataKeys[] = {"OBJECT_NAME",       "OBJECT_ID",   "CENTER_NAME",   "REF_FRAME",
+                                     "REF_FRAME_EPOCH",   "TIME_SYSTEM", "START_TIME",    "USEABLE_START_TIME",
+                                     "USEABLE_STOP_TIME", "STOP_TIME",   "INTERPOLATION", "INTERPOLATION_DEGREE"};
+const char* const kRequiredMetadata[] = {"OBJECT_NAME", "OBJECT_ID",  "CENTER_NAME", "REF_FRAME",
                                          "TIME_SYSTEM", "START_TIME", "STOP_TIME"};
 const char* const kDelimiters[] = {"META_START"};
 const internal::MetadataKeys kOemMetadata{kMetadataKeys, kRequiredMetadata, kDelimiters};
@@ -47,7 +47,8 @@ OemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
   const MetaValue& center = meta.at("CENTER_NAME");
   // Umbra's orbits, eclipses and nadir pointing are geocentric; another centre would need its
   // ephemeris to move the states, which is out of scope.
-  if (center.value != "EARTH") src.fail(center.line.number, "CENTER_NAME " + center.value + " is not supported (only EARTH)");
+  if (center.value != "EARTH")
+    src.fail(center.line.number, "CENTER_NAME " + center.value + " is not supported (only EARTH)");
   seg.center_name = center.value;
   const MetaValue& frame = meta.at("REF_FRAME");
   if (!internal::is_inertial_frame(frame.value)) {
@@ -71,7 +72,9 @@ OemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
   if (meta.has("INTERPOLATION_DEGREE")) {
     const MetaValue& d = meta.at("INTERPOLATION_DEGREE");
     const auto n = internal::parse_integer(d.value, 1, kMaxInterpolationDegree);
-    if (!n) src.fail(d.line.number, "INTERPOLATION_DEGREE must be an integer in 1.." + std::to_string(kMaxInterpolationDegree));
+    if (!n)
+      src.fail(d.line.number,
+               "INTERPOLATION_DEGREE must be an integer in 1.." + std::to_string(kMaxInterpolationDegree));
     seg.interpolation_degree = *n;
   }
   return seg;
@@ -110,8 +113,9 @@ void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& s
     }
     const auto fields = internal::split_fields(line.text);
     if (fields.size() != 7 && fields.size() != 10) {
-      src.fail(line.number, "expected an epoch and 6 numbers (x y z [km] vx vy vz [km/s]) or 9 with accelerations, found " +
-                                std::to_string(fields.size()) + " fields");
+      src.fail(line.number,
+               "expected an epoch and 6 numbers (x y z [km] vx vy vz [km/s]) or 9 with accelerations, found " +
+                   std::to_string(fields.size()) + " fields");
     }
     OemState s;
     s.t = internal::parse_epoch_at(src, line, fields[0], seg.time_system);
@@ -136,7 +140,8 @@ void parse_data(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& s
 
 TimeSpan OemSegment::usable_span() const {
   return internal::usable_span(start_time, stop_time, useable_start_time, useable_stop_time,
-                               states.empty() ? nullptr : &states.front().t, states.empty() ? nullptr : &states.back().t);
+                               states.empty() ? nullptr : &states.front().t,
+                               states.empty() ? nullptr : &states.back().t);
 }
 
 OemFile parse_oem(std::string_view text, const std::string& source) {
@@ -268,9 +273,12 @@ StateVector OemPropagator::interpolate(const Segment& seg, const Epoch& t) const
 
 std::string_view to_string(OemInterpolation method) {
   switch (method) {
-    case OemInterpolation::lagrange: return "LAGRANGE";
-    case OemInterpolation::hermite: return "HERMITE";
-    case OemInterpolation::linear: return "LINEAR";
+    case OemInterpolation::lagrange:
+      return "LAGRANGE";
+    case OemInterpolation::hermite:
+      return "HERMITE";
+    case OemInterpolation::linear:
+      return "LINEAR";
   }
   return "?";
 }
@@ -279,7 +287,8 @@ OemInterpolation parse_oem_interpolation(std::string_view name) {
   if (name == "LAGRANGE") return OemInterpolation::lagrange;
   if (name == "HERMITE") return OemInterpolation::hermite;
   if (name == "LINEAR") return OemInterpolation::linear;
-  throw std::invalid_argument("INTERPOLATION " + std::string(name) + " is not supported (use LAGRANGE, HERMITE or LINEAR)");
+  throw std::invalid_argument("INTERPOLATION " + std::string(name) +
+                              " is not supported (use LAGRANGE, HERMITE or LINEAR)");
 }
 
 std::ostream& operator<<(std::ostream& os, OemInterpolation m) { return os << to_string(m); }

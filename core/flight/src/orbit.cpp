@@ -29,9 +29,11 @@ void check_elements(const KeplerianElements& el, double mu) {
   const bool finite = std::isfinite(el.a_m) && std::isfinite(el.e) && std::isfinite(el.i_rad) &&
                       std::isfinite(el.raan_rad) && std::isfinite(el.argp_rad) && std::isfinite(el.ta_rad);
   if (!finite) throw std::invalid_argument("orbital elements must be finite numbers");
-  if (!(el.a_m > 0)) throw std::invalid_argument("semi-major axis must be positive (got " + std::to_string(el.a_m) + " m)");
+  if (!(el.a_m > 0))
+    throw std::invalid_argument("semi-major axis must be positive (got " + std::to_string(el.a_m) + " m)");
   if (!(el.e >= 0 && el.e < 1)) {
-    throw std::invalid_argument("eccentricity must be in [0, 1) for an elliptic orbit (got " + std::to_string(el.e) + ")");
+    throw std::invalid_argument("eccentricity must be in [0, 1) for an elliptic orbit (got " + std::to_string(el.e) +
+                                ")");
   }
   if (!(mu > 0) || !std::isfinite(mu)) throw std::invalid_argument("gravitational parameter must be positive");
 }
@@ -39,8 +41,8 @@ void check_elements(const KeplerianElements& el, double mu) {
 }  // namespace
 
 std::ostream& operator<<(std::ostream& os, const StateVector& s) {
-  return os << "StateVector{r_m=(" << s.r_m.x() << ", " << s.r_m.y() << ", " << s.r_m.z() << "), v_mps=("
-            << s.v_mps.x() << ", " << s.v_mps.y() << ", " << s.v_mps.z() << ")}";
+  return os << "StateVector{r_m=(" << s.r_m.x() << ", " << s.r_m.y() << ", " << s.r_m.z() << "), v_mps=(" << s.v_mps.x()
+            << ", " << s.v_mps.y() << ", " << s.v_mps.z() << ")}";
 }
 
 std::ostream& operator<<(std::ostream& os, const KeplerianElements& el) {
@@ -176,7 +178,8 @@ KeplerianPropagator::KeplerianPropagator(const KeplerianElements& elements, cons
   mean_anomaly_rate_rad_s_ = mean_motion_rad_s_;
   if (j2) {
     const double p = a * (1.0 - e * e);
-    const double k = 1.5 * mean_motion_rad_s_ * kEarthJ2 * (kEarthEquatorialRadius_m / p) * (kEarthEquatorialRadius_m / p);
+    const double k =
+        1.5 * mean_motion_rad_s_ * kEarthJ2 * (kEarthEquatorialRadius_m / p) * (kEarthEquatorialRadius_m / p);
     const double s2 = std::sin(elements.i_rad) * std::sin(elements.i_rad);
     raan_rate_rad_s_ = -k * std::cos(elements.i_rad);
     argp_rate_rad_s_ = 0.5 * k * (4.0 - 5.0 * s2);

@@ -27,8 +27,8 @@ constexpr int kCurrentGrid = 48;
 // Relative offsets below each photocurrent level where a cell's V(I) bends from its maximum-power
 // voltage to zero (Isc - Imp is 3 % of Isc for the 3G30C): points clustered there keep the sampled
 // curve within ~1e-4 of the exact one where it matters.
-constexpr double kKneeOffsets[] = {0.3,   0.2,   0.15,  0.12,  0.1,   0.08,  0.07,   0.06,   0.05,
-                                   0.045, 0.04,  0.035, 0.03,  0.026, 0.022, 0.019,  0.016,  0.013,
+constexpr double kKneeOffsets[] = {0.3,   0.2,   0.15,  0.12,  0.1,    0.08,   0.07,   0.06,  0.05,
+                                   0.045, 0.04,  0.035, 0.03,  0.026,  0.022,  0.019,  0.016, 0.013,
                                    0.01,  0.008, 0.006, 0.004, 0.0025, 0.0012, 0.0005, 0.0};
 // Half-width of the exact refinement around the best grid point, in grid steps: the sampled
 // curves are within ~1e-4 of the exact power, which can move the best grid point by a few steps
@@ -70,7 +70,10 @@ double junction(const SingleDiodeCell& c, double d, double* dxdd) {
     const double h = i0 * (e - 1.0) + x * g - d;
     dh = i0 / a * e + g;
     if (h == 0.0) break;
-    if (h > 0) hi = x; else lo = x;
+    if (h > 0)
+      hi = x;
+    else
+      lo = x;
     double xn = x - h / dh;
     if (!(xn >= lo && xn <= hi)) xn = 0.5 * (lo + hi);
     const double step = std::fabs(xn - x);
@@ -91,7 +94,10 @@ double solve_decreasing(const Eval& eval, double lo, double hi, double start) {
     double df = 0;
     const double f = eval(x, &df);
     if (f == 0.0) return x;
-    if (f > 0) lo = x; else hi = x;
+    if (f > 0)
+      lo = x;
+    else
+      hi = x;
     double xn = df < 0 ? x - f / df : 0.5 * (lo + hi);
     if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
     if (std::fabs(xn - x) <= tol) return xn;
@@ -110,8 +116,8 @@ struct Curve {
   };
   std::vector<Group> groups;
   double max_level = 0;
-  int strings = 0;         // physical strings sharing this curve
-  int representative = 0;  // one of them
+  int strings = 0;                // physical strings sharing this curve
+  int representative = 0;         // one of them
   std::vector<double> i_samples;  // ascending
   std::vector<double> v_samples;  // V(i), non-increasing
 };
@@ -171,7 +177,8 @@ struct Context {
     const size_t k = static_cast<size_t>(it - vs.begin());
     const double i0 = is[k - 1], i1 = is[k];
     const double t = vs[k - 1] == vs[k] ? 0.5 : (vs[k - 1] - u) / (vs[k - 1] - vs[k]);
-    const double i = solve_decreasing([&](double x, double* d) { return voltage(c, x, d) - u; }, i0, i1, i0 + t * (i1 - i0));
+    const double i =
+        solve_decreasing([&](double x, double* d) { return voltage(c, x, d) - u; }, i0, i1, i0 + t * (i1 - i0));
     if (didu) {
       double dvdi = 0;
       voltage(c, i, &dvdi);
@@ -194,8 +201,12 @@ Curve build_curve(const std::vector<int>& cells, const std::vector<double>& leve
       size_t k = 0;
       while (k < c.levels.size() && c.levels[k] != level) ++k;
       if (k == c.levels.size()) c.levels.push_back(level);
-      auto hit = std::find_if(counts.begin(), counts.end(), [&](const auto& p) { return p.first == static_cast<int>(k); });
-      if (hit == counts.end()) counts.emplace_back(static_cast<int>(k), 1); else ++hit->second;
+      auto hit =
+          std::find_if(counts.begin(), counts.end(), [&](const auto& p) { return p.first == static_cast<int>(k); });
+      if (hit == counts.end())
+        counts.emplace_back(static_cast<int>(k), 1);
+      else
+        ++hit->second;
     }
     std::sort(counts.begin(), counts.end());
     auto g = std::find_if(c.groups.begin(), c.groups.end(), [&](const Curve::Group& x) { return x.counts == counts; });
@@ -407,7 +418,8 @@ double refine_maximum_power(PanelCurrents& currents, const std::vector<double>& 
   const int j0 = std::max(0, best - kRefineHalfWidth), j1 = std::min(kVoltageGrid, best + kRefineHalfWidth);
   auto grid_p = [&](int j) { return v_max * j / kVoltageGrid * total[static_cast<size_t>(j)]; };
   bool unimodal = j0 > 0 && j1 < kVoltageGrid;
-  for (int j = j0; j < j1 && unimodal; ++j) unimodal = (j < best) ? grid_p(j) < grid_p(j + 1) : grid_p(j) > grid_p(j + 1);
+  for (int j = j0; j < j1 && unimodal; ++j)
+    unimodal = (j < best) ? grid_p(j) < grid_p(j + 1) : grid_p(j) > grid_p(j + 1);
   bool done = false;
   if (unimodal) {
     auto dp = [&](double v) { return currents.dp(v); };
@@ -449,9 +461,17 @@ double refine_maximum_power(PanelCurrents& currents, const std::vector<double>& 
     double pc = p(c1), pd = p(d1);
     while (b - a > 1e-6 * v_max) {
       if (pc > pd) {
-        b = d1; d1 = c1; pd = pc; c1 = b - kGolden * (b - a); pc = p(c1);
+        b = d1;
+        d1 = c1;
+        pd = pc;
+        c1 = b - kGolden * (b - a);
+        pc = p(c1);
       } else {
-        a = c1; c1 = d1; pc = pd; d1 = a + kGolden * (b - a); pd = p(d1);
+        a = c1;
+        c1 = d1;
+        pc = pd;
+        d1 = a + kGolden * (b - a);
+        pd = p(d1);
       }
     }
     centre = 0.5 * (a + b);
@@ -577,7 +597,8 @@ SingleDiodeCell fit_single_diode(const CellDatasheet& s) {
     prev_r = r;
     have_prev = true;
   }
-  if (!found) throw std::invalid_argument("no single-diode fit with Rs >= 0 matches these Isc, Voc, Imp, Vmp and shunt_ohm");
+  if (!found)
+    throw std::invalid_argument("no single-diode fit with Rs >= 0 matches these Isc, Voc, Imp, Vmp and shunt_ohm");
   bool ok = false;
   const double r_lo = dpdv(lo, rs_of(lo, ok));
   for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
@@ -591,7 +612,8 @@ SingleDiodeCell fit_single_diode(const CellDatasheet& s) {
   params(c.a_v, c.rs_ohm, c.i0_a, c.iph_a);
   c.rsh_ohm = rsh;
   c.reference_irradiance_w_m2 = s.irradiance_w_m2;
-  if (!(c.i0_a > 0 && c.iph_a > 0 && c.rs_ohm >= 0)) throw std::invalid_argument("single-diode fit gave non-physical parameters");
+  if (!(c.i0_a > 0 && c.iph_a > 0 && c.rs_ohm >= 0))
+    throw std::invalid_argument("single-diode fit gave non-physical parameters");
   return c;
 }
 
@@ -605,9 +627,17 @@ OperatingPoint cell_max_power(const SingleDiodeCell& cell, double iph) {
   double pc = p(c), pd = p(d);
   for (int k = 0; k < 200 && b - a > 1e-15 * iph; ++k) {
     if (pc > pd) {
-      b = d; d = c; pd = pc; c = b - kGolden * (b - a); pc = p(c);
+      b = d;
+      d = c;
+      pd = pc;
+      c = b - kGolden * (b - a);
+      pc = p(c);
     } else {
-      a = c; c = d; pc = pd; d = a + kGolden * (b - a); pd = p(d);
+      a = c;
+      c = d;
+      pc = pd;
+      d = a + kGolden * (b - a);
+      pd = p(d);
     }
   }
   const double i = 0.5 * (a + b);
@@ -641,11 +671,14 @@ std::vector<std::vector<int>> make_strings(const std::string& layout, int n, int
   std::vector<int> order;
   order.reserve(static_cast<size_t>(mu) * static_cast<size_t>(nv));
   if (layout == "rows") {
-    for (int j = 0; j < nv; ++j) for (int i = 0; i < mu; ++i) order.push_back(j * mu + i);
+    for (int j = 0; j < nv; ++j)
+      for (int i = 0; i < mu; ++i) order.push_back(j * mu + i);
   } else if (layout == "columns") {
-    for (int i = 0; i < mu; ++i) for (int j = 0; j < nv; ++j) order.push_back(j * mu + i);
+    for (int i = 0; i < mu; ++i)
+      for (int j = 0; j < nv; ++j) order.push_back(j * mu + i);
   } else if (layout == "serpentine") {
-    for (int j = 0; j < nv; ++j) for (int k = 0; k < mu; ++k) order.push_back(j * mu + (j % 2 == 0 ? k : mu - 1 - k));
+    for (int j = 0; j < nv; ++j)
+      for (int k = 0; k < mu; ++k) order.push_back(j * mu + (j % 2 == 0 ? k : mu - 1 - k));
   } else {
     throw std::invalid_argument("unknown layout '" + layout + "'");
   }
@@ -667,7 +700,8 @@ PanelPowerModel::PanelPowerModel(const PanelElectrical& electrical, const Panel&
   for (const auto& s : electrical_.strings) {
     if (s.empty()) throw std::invalid_argument("a string has no cells");
     for (int c : s) {
-      if (c < 0 || c >= cells_) throw std::invalid_argument("cell index " + std::to_string(c) + " is outside the panel");
+      if (c < 0 || c >= cells_)
+        throw std::invalid_argument("cell index " + std::to_string(c) + " is outside the panel");
     }
   }
   if (!(electrical_.active_fraction > 0 && electrical_.active_fraction <= 1)) {
@@ -681,8 +715,9 @@ PanelPowerModel::PanelPowerModel(const PanelElectrical& electrical, const Panel&
 PanelPower PanelPowerModel::evaluate(const std::vector<double>& fractions, double irradiance, double uniform,
                                      bool per_string) const {
   return solve(fractions, irradiance, uniform, per_string,
-               electrical_.mode == PanelElectrical::Mode::fixed_voltage ? std::optional<double>(electrical_.bus_voltage_v)
-                                                                        : std::nullopt);
+               electrical_.mode == PanelElectrical::Mode::fixed_voltage
+                   ? std::optional<double>(electrical_.bus_voltage_v)
+                   : std::nullopt);
 }
 
 PanelPower PanelPowerModel::evaluate_at(const std::vector<double>& fractions, double irradiance, double bus_voltage_v,
@@ -758,13 +793,16 @@ PanelPower panel_power(const PanelElectrical& electrical, const Panel& panel, co
 PanelElectrical::Mode parse_electrical_mode(std::string_view name) {
   if (name == "mpp") return PanelElectrical::Mode::mpp;
   if (name == "fixed_voltage") return PanelElectrical::Mode::fixed_voltage;
-  throw std::invalid_argument("unknown electrical mode \"" + std::string(name) + "\" (expected \"mpp\" or \"fixed_voltage\")");
+  throw std::invalid_argument("unknown electrical mode \"" + std::string(name) +
+                              "\" (expected \"mpp\" or \"fixed_voltage\")");
 }
 
 std::string_view to_string(PanelElectrical::Mode mode) {
   switch (mode) {
-    case PanelElectrical::Mode::mpp: return "mpp";
-    case PanelElectrical::Mode::fixed_voltage: return "fixed_voltage";
+    case PanelElectrical::Mode::mpp:
+      return "mpp";
+    case PanelElectrical::Mode::fixed_voltage:
+      return "fixed_voltage";
   }
   return "?";
 }

@@ -37,8 +37,8 @@ constexpr double kSmallDivisor = 1.5e-12;
 // from a UT1 Julian date (SGP4 takes UTC for UT1).
 double gstime(double jdut1) {
   const double tut1 = (jdut1 - 2451545.0) / 36525.0;
-  double temp = -6.2e-6 * tut1 * tut1 * tut1 + 0.093104 * tut1 * tut1 +
-                (876600.0 * 3600.0 + 8640184.812866) * tut1 + 67310.54841;  // seconds of time
+  double temp = -6.2e-6 * tut1 * tut1 * tut1 + 0.093104 * tut1 * tut1 + (876600.0 * 3600.0 + 8640184.812866) * tut1 +
+                67310.54841;                               // seconds of time
   temp = std::fmod(temp * (kPi / 180.0) / 240.0, kTwoPi);  // 240 s of time per degree
   return temp < 0.0 ? temp + kTwoPi : temp;
 }
@@ -137,11 +137,25 @@ DsCom dscom(double epoch, double ep, double argpp, double tc, double inclp, doub
     d.s7 = x2 * x4 - x1 * x3;
 
     if (pass == 1) {
-      d.ss1 = d.s1; d.ss2 = d.s2; d.ss3 = d.s3; d.ss4 = d.s4; d.ss5 = d.s5; d.ss6 = d.s6; d.ss7 = d.s7;
-      d.sz1 = d.z1; d.sz2 = d.z2; d.sz3 = d.z3;
-      d.sz11 = d.z11; d.sz12 = d.z12; d.sz13 = d.z13;
-      d.sz21 = d.z21; d.sz22 = d.z22; d.sz23 = d.z23;
-      d.sz31 = d.z31; d.sz32 = d.z32; d.sz33 = d.z33;
+      d.ss1 = d.s1;
+      d.ss2 = d.s2;
+      d.ss3 = d.s3;
+      d.ss4 = d.s4;
+      d.ss5 = d.s5;
+      d.ss6 = d.s6;
+      d.ss7 = d.s7;
+      d.sz1 = d.z1;
+      d.sz2 = d.z2;
+      d.sz3 = d.z3;
+      d.sz11 = d.z11;
+      d.sz12 = d.z12;
+      d.sz13 = d.z13;
+      d.sz21 = d.z21;
+      d.sz22 = d.z22;
+      d.sz23 = d.z23;
+      d.sz31 = d.z31;
+      d.sz32 = d.z32;
+      d.sz33 = d.z33;
       zcosg = zcosgl;
       zsing = zsingl;
       zcosi = zcosil;
@@ -187,12 +201,18 @@ DsCom dscom(double epoch, double ep, double argpp, double tc, double inclp, doub
 
 std::string describe(Sgp4Status status) {
   switch (status) {
-    case Sgp4Status::ok: return "ok";
-    case Sgp4Status::mean_eccentricity: return "mean eccentricity is outside [-0.001, 1) (error 1)";
-    case Sgp4Status::mean_motion: return "mean motion is not positive (error 2)";
-    case Sgp4Status::perturbed_eccentricity: return "perturbed eccentricity is outside [0, 1] (error 3)";
-    case Sgp4Status::semi_latus_rectum: return "semi-latus rectum is negative (error 4)";
-    case Sgp4Status::decayed: return "satellite has decayed: orbit radius below one Earth radius (error 6)";
+    case Sgp4Status::ok:
+      return "ok";
+    case Sgp4Status::mean_eccentricity:
+      return "mean eccentricity is outside [-0.001, 1) (error 1)";
+    case Sgp4Status::mean_motion:
+      return "mean motion is not positive (error 2)";
+    case Sgp4Status::perturbed_eccentricity:
+      return "perturbed eccentricity is outside [0, 1] (error 3)";
+    case Sgp4Status::semi_latus_rectum:
+      return "semi-latus rectum is negative (error 4)";
+    case Sgp4Status::decayed:
+      return "satellite has decayed: orbit radius below one Earth radius (error 6)";
   }
   return "unknown SGP4 status";
 }
@@ -283,7 +303,8 @@ Sgp4::Sgp4(const TleElements& tle, Sgp4Mode mode) : mode_(mode) {
   const double temp2 = 0.5 * temp1 * kJ2 * pinvsq;
   const double temp3 = -0.46875 * kJ4 * pinvsq * pinvsq * no_unkozai_;
   // Secular rates of M, argument of perigee and node from J2 (to second order) and J4.
-  mdot_ = no_unkozai_ + 0.5 * temp1 * rteosq * con41_ + 0.0625 * temp2 * rteosq * (13.0 - 78.0 * cosio2 + 137.0 * cosio4);
+  mdot_ =
+      no_unkozai_ + 0.5 * temp1 * rteosq * con41_ + 0.0625 * temp2 * rteosq * (13.0 - 78.0 * cosio2 + 137.0 * cosio4);
   argpdot_ = -0.5 * temp1 * con42 + 0.0625 * temp2 * (7.0 - 114.0 * cosio2 + 395.0 * cosio4) +
              temp3 * (3.0 - 36.0 * cosio2 + 49.0 * cosio4);
   const double xhdot1 = -temp1 * cosio;
@@ -325,10 +346,32 @@ Sgp4::Sgp4(const TleElements& tle, Sgp4Mode mode) : mode_(mode) {
 // The paper's dpper call at this point (init = 'y') changes no element, so it is not repeated.
 void Sgp4::init_deep_space(double epoch, double& ecco, double& inclo, double& nodeo, double& argpo, double& mo) {
   const DsCom d = dscom(epoch, ecco, argpo, 0.0, inclo, nodeo, no_unkozai_);
-  e3_ = d.e3; ee2_ = d.ee2; se2_ = d.se2; se3_ = d.se3; sgh2_ = d.sgh2; sgh3_ = d.sgh3; sgh4_ = d.sgh4;
-  sh2_ = d.sh2; sh3_ = d.sh3; si2_ = d.si2; si3_ = d.si3; sl2_ = d.sl2; sl3_ = d.sl3; sl4_ = d.sl4;
-  xgh2_ = d.xgh2; xgh3_ = d.xgh3; xgh4_ = d.xgh4; xh2_ = d.xh2; xh3_ = d.xh3; xi2_ = d.xi2; xi3_ = d.xi3;
-  xl2_ = d.xl2; xl3_ = d.xl3; xl4_ = d.xl4; zmol_ = d.zmol; zmos_ = d.zmos;
+  e3_ = d.e3;
+  ee2_ = d.ee2;
+  se2_ = d.se2;
+  se3_ = d.se3;
+  sgh2_ = d.sgh2;
+  sgh3_ = d.sgh3;
+  sgh4_ = d.sgh4;
+  sh2_ = d.sh2;
+  sh3_ = d.sh3;
+  si2_ = d.si2;
+  si3_ = d.si3;
+  sl2_ = d.sl2;
+  sl3_ = d.sl3;
+  sl4_ = d.sl4;
+  xgh2_ = d.xgh2;
+  xgh3_ = d.xgh3;
+  xgh4_ = d.xgh4;
+  xh2_ = d.xh2;
+  xh3_ = d.xh3;
+  xi2_ = d.xi2;
+  xi3_ = d.xi3;
+  xl2_ = d.xl2;
+  xl3_ = d.xl3;
+  xl4_ = d.xl4;
+  zmol_ = d.zmol;
+  zmos_ = d.zmos;
 
   // dsinit (2006; STR#3 sec. 12): resonance class from the mean motion [rad/min]:
   //  24 h (synchronous) for 0.0034906585 < n < 0.0052359877 (periods of ~20 to ~30 h);
@@ -499,7 +542,8 @@ void Sgp4::deep_space_secular(double t, Secular& s) const {
   double ft = 0.0, xndt = 0.0, xldot = 0.0, xnddt = 0.0;
   for (;;) {
     if (irez_ != Sgp4Resonance::half_day_12h) {
-      xndt = del1_ * std::sin(xli - fasx2) + del2_ * std::sin(2.0 * (xli - fasx4)) + del3_ * std::sin(3.0 * (xli - fasx6));
+      xndt =
+          del1_ * std::sin(xli - fasx2) + del2_ * std::sin(2.0 * (xli - fasx4)) + del3_ * std::sin(3.0 * (xli - fasx6));
       xldot = xni + xfact_;
       xnddt = del1_ * std::cos(xli - fasx2) + 2.0 * del2_ * std::cos(2.0 * (xli - fasx4)) +
               3.0 * del3_ * std::cos(3.0 * (xli - fasx6));
@@ -509,13 +553,14 @@ void Sgp4::deep_space_secular(double t, Secular& s) const {
       const double x2omi = xomi + xomi;
       const double x2li = xli + xli;
       xndt = d2201_ * std::sin(x2omi + xli - g22) + d2211_ * std::sin(xli - g22) + d3210_ * std::sin(xomi + xli - g32) +
-             d3222_ * std::sin(-xomi + xli - g32) + d4410_ * std::sin(x2omi + x2li - g44) + d4422_ * std::sin(x2li - g44) +
-             d5220_ * std::sin(xomi + xli - g52) + d5232_ * std::sin(-xomi + xli - g52) +
-             d5421_ * std::sin(xomi + x2li - g54) + d5433_ * std::sin(-xomi + x2li - g54);
+             d3222_ * std::sin(-xomi + xli - g32) + d4410_ * std::sin(x2omi + x2li - g44) +
+             d4422_ * std::sin(x2li - g44) + d5220_ * std::sin(xomi + xli - g52) +
+             d5232_ * std::sin(-xomi + xli - g52) + d5421_ * std::sin(xomi + x2li - g54) +
+             d5433_ * std::sin(-xomi + x2li - g54);
       xldot = xni + xfact_;
-      xnddt = d2201_ * std::cos(x2omi + xli - g22) + d2211_ * std::cos(xli - g22) + d3210_ * std::cos(xomi + xli - g32) +
-              d3222_ * std::cos(-xomi + xli - g32) + d5220_ * std::cos(xomi + xli - g52) +
-              d5232_ * std::cos(-xomi + xli - g52) +
+      xnddt = d2201_ * std::cos(x2omi + xli - g22) + d2211_ * std::cos(xli - g22) +
+              d3210_ * std::cos(xomi + xli - g32) + d3222_ * std::cos(-xomi + xli - g32) +
+              d5220_ * std::cos(xomi + xli - g52) + d5232_ * std::cos(-xomi + xli - g52) +
               2.0 * (d4410_ * std::cos(x2omi + x2li - g44) + d4422_ * std::cos(x2li - g44) +
                      d5421_ * std::cos(xomi + x2li - g54) + d5433_ * std::cos(-xomi + x2li - g54));
       xnddt = xnddt * xldot;
@@ -822,8 +867,9 @@ StateVector TlePropagator::state_gcrf(const Epoch& t) const {
   const TemeState s = state_teme(t);
   if (!s.ok()) {
     std::ostringstream os;
-    os << "SGP4 fails for catalogue number " << tle_.catalog_number << (tle_.name.empty() ? "" : " ('" + tle_.name + "')")
-       << " at " << t << " (" << minutes_since_epoch(t) / 1440.0 << " days from the TLE epoch): " << describe(s.status);
+    os << "SGP4 fails for catalogue number " << tle_.catalog_number
+       << (tle_.name.empty() ? "" : " ('" + tle_.name + "')") << " at " << t << " (" << minutes_since_epoch(t) / 1440.0
+       << " days from the TLE epoch): " << describe(s.status);
     throw Sgp4Error(s.status, file_, location_, os.str());
   }
   const Mat3 m = teme_to_gcrf(t);

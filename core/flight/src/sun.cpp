@@ -105,7 +105,7 @@ PaperSunAngles PaperSun::angles(const Epoch& t) const {
   PaperSunAngles a;
   a.beijing_hour = std::fmod(ut_h + 8.0, 24.0);
   const double th = a.beijing_hour;
-  a.lambda_m0 = wrap_pi((120.0 + 15.0 * (12.0 - th)) * kDegToRad);        // eq. (1)
+  a.lambda_m0 = wrap_pi((120.0 + 15.0 * (12.0 - th)) * kDegToRad);         // eq. (1)
   a.alpha_m0 = wrap_two_pi(a.lambda_m0 + 15.0 * (th - 20.0) * kDegToRad);  // eq. (2), = 0
   if (a.alpha_m0 > kPi) a.alpha_m0 -= kTwoPi;                              // -1e-15, not 2 pi
 
@@ -119,8 +119,8 @@ PaperSunAngles PaperSun::angles(const Epoch& t) const {
 
   a.mean_longitude = L;
   a.alpha_s = wrap_two_pi(a.alpha_m0 + L);
-  a.delta_omega = wrap_pi(alpha_true - a.alpha_s);  // -(equation of time), within +-4.5 deg
-  a.delta_delta = delta_true - 0.0;                 // delta_m0 = 0
+  a.delta_omega = wrap_pi(alpha_true - a.alpha_s);    // -(equation of time), within +-4.5 deg
+  a.delta_delta = delta_true - 0.0;                   // delta_m0 = 0
   a.lambda_t = wrap_pi(a.lambda_m0 + a.delta_omega);  // eq. (3)
   a.phi_t = a.delta_delta;
   a.alpha_t = wrap_two_pi(a.alpha_s + a.delta_omega);  // eq. (4)
@@ -176,7 +176,7 @@ Vec3 PreciseSun::position_gcrf_m(const Epoch& t) const {
   // step of a long run).
   const Vec3 sun_b = from_erfa(pvb[0]) - from_erfa(pvh[0]);  // Sun barycentric at t, au
   const Vec3 sun_v = from_erfa(pvb[1]) - from_erfa(pvh[1]);  // au/day
-  Vec3 r = sun_b - earth_b;  // geometric Sun - Earth, au
+  Vec3 r = sun_b - earth_b;                                  // geometric Sun - Earth, au
   for (int iteration = 0; iteration < 2; ++iteration) {
     const double tau_d = r.norm() / kSpeedOfLight_au_per_day;
     r = (sun_b - tau_d * sun_v) - earth_b;
@@ -213,8 +213,9 @@ InterpolatedSun::InterpolatedSun(std::unique_ptr<SunModel> exact, const Epoch& s
   for (size_t i = 0; i < nodes; ++i) {
     const Epoch t = start_ + static_cast<double>(i) * h_;
     position_m_[i] = exact_->position_gcrf_m(t);
-    velocity_mps_[i] = (exact_->position_gcrf_m(t + kDerivativeStep_s) - exact_->position_gcrf_m(t - kDerivativeStep_s)) /
-                       (2.0 * kDerivativeStep_s);
+    velocity_mps_[i] =
+        (exact_->position_gcrf_m(t + kDerivativeStep_s) - exact_->position_gcrf_m(t - kDerivativeStep_s)) /
+        (2.0 * kDerivativeStep_s);
   }
 }
 

@@ -135,14 +135,14 @@ Epoch Epoch::from_utc(int year, int month, int day, int hour, int minute, double
   const auto where = [&] { return " in " + ymd(year, month, day) + " " + two(hour) + ":" + two(minute); };
   if (!std::isfinite(second)) reject("second is not a finite number");
   if (year < kMinYear || year > kMaxYear) {
-    reject("year " + std::to_string(year) + " is outside the supported range " +
-           std::to_string(kMinYear) + ".." + std::to_string(kMaxYear));
+    reject("year " + std::to_string(year) + " is outside the supported range " + std::to_string(kMinYear) + ".." +
+           std::to_string(kMaxYear));
   }
   if (month < 1 || month > 12) reject("month " + std::to_string(month) + " is not in 1..12");
   const int dim = days_in_month(year, month);
   if (day < 1 || day > dim) {
-    reject("day " + std::to_string(day) + " does not exist in " + std::to_string(year) + "-" + two(month) +
-           " (" + std::to_string(dim) + " days)");
+    reject("day " + std::to_string(day) + " does not exist in " + std::to_string(year) + "-" + two(month) + " (" +
+           std::to_string(dim) + " days)");
   }
   if (hour < 0 || hour > 23) reject("hour " + std::to_string(hour) + " is not in 0..23");
   if (minute < 0 || minute > 59) reject("minute " + std::to_string(minute) + " is not in 0..59");
@@ -272,9 +272,7 @@ bool Epoch::operator<(const Epoch& other) const {
   return tai_s_ < other.tai_s_ || (tai_s_ == other.tai_s_ && tai_frac_s_ < other.tai_frac_s_);
 }
 
-bool Epoch::operator==(const Epoch& other) const {
-  return tai_s_ == other.tai_s_ && tai_frac_s_ == other.tai_frac_s_;
-}
+bool Epoch::operator==(const Epoch& other) const { return tai_s_ == other.tai_s_ && tai_frac_s_ == other.tai_frac_s_; }
 
 JulianDate Epoch::tai() const {
   const std::int64_t days = floor_div(tai_s_, kSecondsPerDay);
@@ -347,7 +345,7 @@ std::string Epoch::iso8601_utc(int decimals) const {
   }
   const CivilDate c = civil_from_days(d + kDay2000);
   int hour = 0, minute = 0;
-  std::int64_t sec_units = 0;  // seconds of the minute, in 10^-ndp s; >= 60 inside a leap second
+  std::int64_t sec_units = 0;                   // seconds of the minute, in 10^-ndp s; >= 60 inside a leap second
   if (units >= (kSecondsPerDay - 60) * unit) {  // the day's last minute, which may hold second 60
     hour = 23;
     minute = 59;
@@ -361,8 +359,8 @@ std::string Epoch::iso8601_utc(int decimals) const {
 
   char buf[64];
   const long long whole = static_cast<long long>(sec_units / unit);
-  int n = std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02lld", c.year, c.month, c.day, hour, minute,
-                        whole);
+  int n =
+      std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02lld", c.year, c.month, c.day, hour, minute, whole);
   if (ndp > 0) {
     n += std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), ".%0*lld", ndp,
                        static_cast<long long>(sec_units % unit));

@@ -89,7 +89,8 @@ class LineReader {
 
   void check_checksum() const {
     const char c = text_[kLineLength - 1];
-    if (!std::isdigit(static_cast<unsigned char>(c))) fail(kLineLength, "checksum must be a digit, not '" + std::string(1, c) + "'");
+    if (!std::isdigit(static_cast<unsigned char>(c)))
+      fail(kLineLength, "checksum must be a digit, not '" + std::string(1, c) + "'");
     const int expected = tle_checksum(text_);
     const int got = c - '0';
     if (options_.verify_checksum && got != expected) {
@@ -152,7 +153,8 @@ class LineReader {
     double m = 0.0, scale = 0.1;
     for (char c : mantissa) {
       if (c == ' ') c = '0';
-      if (!std::isdigit(static_cast<unsigned char>(c))) bad(f, "must be [sign]ddddd[sign]d (an assumed-decimal mantissa and exponent)");
+      if (!std::isdigit(static_cast<unsigned char>(c)))
+        bad(f, "must be [sign]ddddd[sign]d (an assumed-decimal mantissa and exponent)");
       m += (c - '0') * scale;
       scale *= 0.1;
     }
@@ -176,7 +178,8 @@ class LineReader {
     }
     for (char& c : digits) {
       if (c == ' ') c = '0';
-      if (!std::isdigit(static_cast<unsigned char>(c))) bad(kCatalog, "must be five digits (or Alpha-5: a letter and four digits)");
+      if (!std::isdigit(static_cast<unsigned char>(c)))
+        bad(kCatalog, "must be five digits (or Alpha-5: a letter and four digits)");
     }
     return lead * 10000 + std::stoi(digits);
   }
@@ -188,7 +191,8 @@ class LineReader {
 
   double angle(const Field& f, double max_deg) const {
     const double v = decimal(f);
-    if (!(v >= 0.0 && v <= max_deg)) bad(f, "must be in [0, " + std::to_string(static_cast<int>(max_deg)) + "] degrees");
+    if (!(v >= 0.0 && v <= max_deg))
+      bad(f, "must be in [0, " + std::to_string(static_cast<int>(max_deg)) + "] degrees");
     return v;
   }
 
@@ -249,7 +253,8 @@ TleElements parse_tle(std::string_view line1, std::string_view line2, const TleP
   t.epoch_day = l1.decimal(kEpochDay);
   const bool leap = (t.epoch_year % 4 == 0 && t.epoch_year % 100 != 0) || t.epoch_year % 400 == 0;
   if (!(t.epoch_day >= 1.0 && t.epoch_day < (leap ? 367.0 : 366.0))) {
-    l1.bad(kEpochDay, std::string("must be in [1, ") + (leap ? "367" : "366") + ") for " + std::to_string(t.epoch_year));
+    l1.bad(kEpochDay,
+           std::string("must be in [1, ") + (leap ? "367" : "366") + ") for " + std::to_string(t.epoch_year));
   }
   t.ndot_over_2_rev_day2 = l1.decimal(kNdot, true);
   t.nddot_over_6_rev_day3 = l1.exponent_field(kNddot);
@@ -263,7 +268,8 @@ TleElements parse_tle(std::string_view line1, std::string_view line2, const TleP
     std::string e = trim(l2.raw(kEccentricity));
     if (e.empty()) l2.bad(kEccentricity, "is blank");
     for (char c : e) {
-      if (!std::isdigit(static_cast<unsigned char>(c))) l2.bad(kEccentricity, "must be digits (an assumed leading decimal point)");
+      if (!std::isdigit(static_cast<unsigned char>(c)))
+        l2.bad(kEccentricity, "must be digits (an assumed leading decimal point)");
     }
     t.eccentricity = std::strtod(("0." + std::string(l2.raw(kEccentricity))).c_str(), nullptr);
   }
@@ -311,7 +317,9 @@ std::vector<TleElements> parse_tle_text(std::string_view text, const TleParseOpt
   }
   std::vector<TleElements> sets;
   size_t k = 0;
-  auto starts = [&](size_t i, char c) { return i < lines.size() && lines[i].second.size() >= 2 && lines[i].second[0] == c && lines[i].second[1] == ' '; };
+  auto starts = [&](size_t i, char c) {
+    return i < lines.size() && lines[i].second.size() >= 2 && lines[i].second[0] == c && lines[i].second[1] == ' ';
+  };
   while (k < lines.size()) {
     std::string name;
     if (!starts(k, '1')) {
@@ -325,7 +333,8 @@ std::vector<TleElements> parse_tle_text(std::string_view text, const TleParseOpt
                        "expected line 1 of the element set '" + name + "' (a line starting with \"1 \")");
       }
     }
-    if (k + 1 >= lines.size()) throw TleError(options.source, 2, lines[k].first + 1, 0, "line 2 of the element set is missing");
+    if (k + 1 >= lines.size())
+      throw TleError(options.source, 2, lines[k].first + 1, 0, "line 2 of the element set is missing");
     TleParseOptions o = options;
     o.first_file_line = lines[k].first;
     if (lines[k + 1].first != lines[k].first + 1) {
@@ -384,8 +393,9 @@ const TleElements& find_tle_by_catalog(const std::vector<TleElements>& sets, int
   if (const TleElements* t = latest(sets, [&](const TleElements& e) { return e.catalog_number == catalog_number; })) {
     return *t;
   }
-  throw InputError(source, "", "no element set with catalogue number " + std::to_string(catalog_number) +
-                                   " (have: " + listing(sets) + ")");
+  throw InputError(
+      source, "",
+      "no element set with catalogue number " + std::to_string(catalog_number) + " (have: " + listing(sets) + ")");
 }
 
 std::ostream& operator<<(std::ostream& os, const TleElements& t) {

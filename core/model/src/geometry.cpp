@@ -20,9 +20,7 @@ double signed_area(const Polygon2& polygon) {
   return 0.5 * twice;
 }
 
-double angle_between(const Vec3& a, const Vec3& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
+double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
 
 std::ostream& operator<<(std::ostream& os, const Polygon2& polygon) {
   os << "Polygon2[";

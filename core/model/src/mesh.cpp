@@ -286,7 +286,7 @@ bool vertices_are_convex(const TriangleMesh& mesh, const std::vector<int>& twin,
     const Vec3& p = vertices[v];
     ring.clear();
     normal.clear();
-    Vec3 spread = Vec3::Zero();  // sum of unit directions to the neighbours: inside the tangent cone
+    Vec3 spread = Vec3::Zero();       // sum of unit directions to the neighbours: inside the tangent cone
     Vec3 mean_normal = Vec3::Zero();  // angle-weighted outward normal
     int h = first_out[v];
     do {

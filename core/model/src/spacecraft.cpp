@@ -73,9 +73,9 @@ Eigen::AlignedBox3d Spacecraft::bounds() const {
 }
 
 std::ostream& operator<<(std::ostream& os, const Panel& p) {
-  return os << "Panel{" << p.name << ", origin=(" << p.origin_m.transpose() << "), u=(" << p.u.transpose()
-            << "), v=(" << p.v.transpose() << "), " << p.length_m << " x " << p.width_m << " m, cells "
-            << p.cells_u << " x " << p.cells_v << "}";
+  return os << "Panel{" << p.name << ", origin=(" << p.origin_m.transpose() << "), u=(" << p.u.transpose() << "), v=("
+            << p.v.transpose() << "), " << p.length_m << " x " << p.width_m << " m, cells " << p.cells_u << " x "
+            << p.cells_v << "}";
 }
 
 }  // namespace umbra

@@ -55,7 +55,8 @@ std::vector<Vec2> sun_disk_pattern(const SunDiskOptions& options) {
   return points;
 }
 
-void sun_disk_directions(const std::vector<Vec2>& pattern, const Vec3& centre, double alpha_rad, std::vector<Vec3>& out) {
+void sun_disk_directions(const std::vector<Vec2>& pattern, const Vec3& centre, double alpha_rad,
+                         std::vector<Vec3>& out) {
   const Vec3 c = centre.normalized();
   // Any basis of the plane normal to the centre would do; this one is a fixed function of the
   // centre (equal steps see equal directions) and a continuous one: it is built from one fixed
@@ -84,7 +85,8 @@ void sun_disk_directions(const std::vector<Vec2>& pattern, const Vec3& centre, d
   }
 }
 
-SunDiskSolver::SunDiskSolver(std::unique_ptr<ShadowSolver> inner, const Spacecraft& spacecraft, const SunDiskOptions& options)
+SunDiskSolver::SunDiskSolver(std::unique_ptr<ShadowSolver> inner, const Spacecraft& spacecraft,
+                             const SunDiskOptions& options)
     : ShadowSolver(spacecraft), inner_(std::move(inner)), options_(options), pattern_(sun_disk_pattern(options)) {
   if (!inner_) throw std::invalid_argument("SunDiskSolver needs a solver to wrap");
   panel_normals_.reserve(spacecraft.panels.size());

@@ -27,7 +27,8 @@ std::string read_input_file(const std::filesystem::path& file, std::string_view 
   text.resize(static_cast<size_t>(bytes));
   in.read(text.data(), static_cast<std::streamsize>(bytes));
   text.resize(static_cast<size_t>(in.gcount()));
-  if (in && in.peek() != std::ifstream::traits_type::eof()) throw InputError(name, "", what + " file changed size while it was read");
+  if (in && in.peek() != std::ifstream::traits_type::eof())
+    throw InputError(name, "", what + " file changed size while it was read");
   if (options.text && text.find('\0') != std::string::npos) {
     throw InputError(name, "", "not a " + what + " text file (binary data)");
   }

@@ -56,7 +56,8 @@ Comparison compare_solvers(const Spacecraft& spacecraft, const BodyFrameState& s
     pc.lit_raytrace = a.lit_fraction;
     pc.lit_projection = b.lit_fraction;
     pc.difference = a.lit_fraction - b.lit_fraction;
-    const Panel panel = state.panel_poses.empty() ? spacecraft.panels[p] : spacecraft.panels[p].transformed(state.panel_poses[p]);
+    const Panel panel =
+        state.panel_poses.empty() ? spacecraft.panels[p] : spacecraft.panels[p].transformed(state.panel_poses[p]);
     pc.bound = raster_lit_fraction_bound(panel, samples_per_cell, projection.last_shadow()[p].boundary_segments(panel));
     for (size_t k = 0; k < a.cell_lit_fraction.size(); ++k) {
       const double ex = b.cell_lit_fraction[k];

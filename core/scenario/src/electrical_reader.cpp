@@ -24,12 +24,18 @@ struct CellKey {
   bool positive;
 };
 constexpr CellKey kCellKeys[] = {
-    {"isc_a", &CellDatasheet::isc_a, true},           {"voc_v", &CellDatasheet::voc_v, true},
-    {"imp_a", &CellDatasheet::imp_a, true},           {"vmp_v", &CellDatasheet::vmp_v, true},
-    {"area_m2", &CellDatasheet::area_m2, true},       {"irradiance_w_m2", &CellDatasheet::irradiance_w_m2, true},
-    {"temperature_c", &CellDatasheet::temperature_c, false}, {"disc_dt_a_k", &CellDatasheet::disc_dt_a_k, false},
-    {"dvoc_dt_v_k", &CellDatasheet::dvoc_dt_v_k, false}, {"dimp_dt_a_k", &CellDatasheet::dimp_dt_a_k, false},
-    {"dvmp_dt_v_k", &CellDatasheet::dvmp_dt_v_k, false}, {"shunt_ohm", &CellDatasheet::shunt_ohm, true},
+    {"isc_a", &CellDatasheet::isc_a, true},
+    {"voc_v", &CellDatasheet::voc_v, true},
+    {"imp_a", &CellDatasheet::imp_a, true},
+    {"vmp_v", &CellDatasheet::vmp_v, true},
+    {"area_m2", &CellDatasheet::area_m2, true},
+    {"irradiance_w_m2", &CellDatasheet::irradiance_w_m2, true},
+    {"temperature_c", &CellDatasheet::temperature_c, false},
+    {"disc_dt_a_k", &CellDatasheet::disc_dt_a_k, false},
+    {"dvoc_dt_v_k", &CellDatasheet::dvoc_dt_v_k, false},
+    {"dimp_dt_a_k", &CellDatasheet::dimp_dt_a_k, false},
+    {"dvmp_dt_v_k", &CellDatasheet::dvmp_dt_v_k, false},
+    {"shunt_ohm", &CellDatasheet::shunt_ohm, true},
 };
 
 CellDatasheet parse_cell(const JsonNode& node) {
@@ -52,7 +58,8 @@ double forward_drop(const JsonNode& node) {
 }  // namespace
 
 PanelElectrical parse_panel_electrical(const JsonNode& node, const Panel& panel) {
-  node.expect_object({"strings", "bypass", "blocking", "mode", "bus_voltage_v", "cell", "temperature_c", "active_fraction"});
+  node.expect_object(
+      {"strings", "bypass", "blocking", "mode", "bus_voltage_v", "cell", "temperature_c", "active_fraction"});
   PanelElectrical e;
   const int m = panel.cells_u, n = panel.cells_v;
 

@@ -183,8 +183,9 @@ class KeyPathTracker {
         Frame& f = frames_.back();
         f.key = parsed.get<std::string>();
         if (!f.seen.insert(f.key).second) {
-          throw InputError(*source_, path(false),
-                           "duplicate key '" + f.key + "': a JSON object takes each key once (only the last would count)");
+          throw InputError(
+              *source_, path(false),
+              "duplicate key '" + f.key + "': a JSON object takes each key once (only the last would count)");
         }
         break;
       }
@@ -239,8 +240,10 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source)
     size_t line = 1, column = 1;
     const size_t end = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
     for (size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') ++line, column = 1;
-      else ++column;
+      if (text[i] == '\n')
+        ++line, column = 1;
+      else
+        ++column;
     }
     std::string what = e.what();
     // nlohmann's message is "[json.exception.parse_error.101] parse error at line L, column C: ..."
@@ -253,7 +256,8 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source)
     // their own; the tracker knows which key was being read, and their text quotes the literal.
     std::string what = e.what();
     const size_t bracket = what.find("] ");
-    throw InputError(source, tracker.path(true), "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
+    throw InputError(source, tracker.path(true),
+                     "invalid JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
 }
 

@@ -18,8 +18,8 @@ namespace {
 
 // Walks the node tree depth first, accumulating node transforms (parent * child: Assimp matrices
 // act on column vectors, like Eigen's), and emits one part per node that holds meshes.
-void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, double scale,
-             const std::string& file, std::vector<NamedPart>& out) {
+void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, double scale, const std::string& file,
+             std::vector<NamedPart>& out) {
   const aiMatrix4x4 world = parent * node.mTransformation;
   if (node.mNumMeshes > 0) {
     std::vector<Vec3> vertices;
@@ -40,7 +40,8 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
         if (face.mNumIndices != 3) continue;  // points and lines (kept if SortByPType could not split them)
         TriangleMesh::Face tri{};
         for (int j = 0; j < 3; ++j) {
-          if (face.mIndices[j] >= m.mNumVertices) throw InputError(file, "node '" + name + "'", "face refers to a vertex that does not exist");
+          if (face.mIndices[j] >= m.mNumVertices)
+            throw InputError(file, "node '" + name + "'", "face refers to a vertex that does not exist");
           tri[j] = base + static_cast<int>(face.mIndices[j]);
         }
         faces.push_back(tri);
@@ -67,7 +68,8 @@ std::vector<NamedPart> parts_of(const aiScene* scene, const Assimp::Importer& im
     if (why.empty()) why = "unknown format";
     throw InputError(name, "", unreadable + why);
   }
-  if (scene->mRootNode == nullptr || scene->mNumMeshes == 0) throw InputError(name, "", unreadable + "the file holds no mesh");
+  if (scene->mRootNode == nullptr || scene->mNumMeshes == 0)
+    throw InputError(name, "", unreadable + "the file holds no mesh");
   std::vector<NamedPart> parts;
   collect(*scene, *scene->mRootNode, aiMatrix4x4(), scale, name, parts);
   if (parts.empty()) throw InputError(name, "", unreadable + "the file holds no triangles");
@@ -104,8 +106,8 @@ std::vector<NamedPart> load_mesh_parts(const std::filesystem::path& file, double
   return parts_of(scene, importer, name, "unreadable " + format_of(file) + ": ", scale);
 }
 
-std::vector<NamedPart> load_mesh_parts_from_memory(std::string_view bytes, std::string_view format, const std::string& name,
-                                                   double scale) {
+std::vector<NamedPart> load_mesh_parts_from_memory(std::string_view bytes, std::string_view format,
+                                                   const std::string& name, double scale) {
   check_scale(name, scale);
   if (bytes.empty()) throw InputError(name, "", "the mesh data is empty");
   if (bytes.size() > Limits::kMaxFileBytes) throw InputError(name, "", "mesh data is larger than the limit of 1 GiB");

@@ -17,7 +17,8 @@ double cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
 
 // Andrew's monotone chain; counter-clockwise, no repeated end point.
 std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   p.erase(std::unique(p.begin(), p.end()), p.end());
   if (p.size() < 3) return p;
   std::vector<Vec2> h(2 * p.size());
@@ -123,7 +124,8 @@ PanelFit fit_panel_rectangle(const TriangleMesh& mesh) {
   p.cells_u = p.cells_v = 1;
 
   double projected = 0;
-  for (size_t f = 0; f < mesh.faces().size(); ++f) projected += mesh.face_areas()[f] * std::fabs(mesh.face_normals()[f].dot(n));
+  for (size_t f = 0; f < mesh.faces().size(); ++f)
+    projected += mesh.face_areas()[f] * std::fabs(mesh.face_normals()[f].dot(n));
   const double rect = p.length_m * p.width_m;
   fit.fill_ratio = rect > 0 ? projected / rect : 0.0;
   const double diagonal = std::hypot(p.length_m, p.width_m);

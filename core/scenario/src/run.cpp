@@ -28,7 +28,8 @@ void check_spacecraft(const Scenario& scenario, size_t index) {
 std::optional<Epoch> parse_instant(std::string_view text, const Scenario& scenario, const std::string& what) {
   if (text.empty()) return std::nullopt;
   if (scenario.sun.fixed() || !scenario.epoch) {
-    throw InputError(what, "", "the scenario's Sun is fixed (sun.model \"fixed\"): it has no time, so there is no instant to pick");
+    throw InputError(
+        what, "", "the scenario's Sun is fixed (sun.model \"fixed\"): it has no time, so there is no instant to pick");
   }
   const Epoch start = *scenario.epoch;
   Epoch t;
@@ -42,15 +43,17 @@ std::optional<Epoch> parse_instant(std::string_view text, const Scenario& scenar
     try {
       t = Epoch::from_iso8601(std::string(text));
     } catch (const std::invalid_argument& e) {
-      throw InputError(what, "", std::string(e.what()) + " (give an ISO-8601 UTC time or seconds since the epoch, e.g. 600)");
+      throw InputError(what, "",
+                       std::string(e.what()) + " (give an ISO-8601 UTC time or seconds since the epoch, e.g. 600)");
     }
   }
   const double since = t - start;
   // A millisecond of slack: an ISO time printed to the millisecond names the run's last step.
   if (!(since >= -1e-3 && since <= scenario.duration_s + 1e-3)) {
-    throw InputError(what, "", "'" + std::string(text) + "' is outside the run, which spans " + start.iso8601_utc(3) +
-                                   " to " + (start + scenario.duration_s).iso8601_utc(3) + " (0 to " +
-                                   std::to_string(static_cast<long long>(scenario.duration_s)) + " s)");
+    throw InputError(what, "",
+                     "'" + std::string(text) + "' is outside the run, which spans " + start.iso8601_utc(3) + " to " +
+                         (start + scenario.duration_s).iso8601_utc(3) + " (0 to " +
+                         std::to_string(static_cast<long long>(scenario.duration_s)) + " s)");
   }
   return t;
 }
@@ -101,7 +104,8 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   // The power model needs every cell's lit fraction: ask the solvers for them when any panel has
   // an electrical layout.
   for (const SpacecraftConfig& sc : scenario.spacecraft) {
-    for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) options.solve.cells = options.solve.cells || sc.electrical_of(i);
+    for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i)
+      options.solve.cells = options.solve.cells || sc.electrical_of(i);
   }
   options.power_strings = request.strings;
   options.first_step = files.resume_step();

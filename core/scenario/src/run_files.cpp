@@ -27,7 +27,8 @@ std::filesystem::path partial(const std::filesystem::path& file) { return file.s
 
 }  // namespace
 
-RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint, bool resume)
+RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint,
+                   bool resume)
     : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), summary_(scenario) {
   for (const SpacecraftConfig& sc : scenario.spacecraft) {
     groups_.push_back(face_groups(sc.spacecraft, kMaxFaceGroupsPerPart));
@@ -105,7 +106,8 @@ void RunFiles::resume_from_partial() {
         ++line;
         series_end += text.size() + 1;
         const TimeseriesRow row = internal::parse_series_row(text, sc, p, scenario_.step_s);
-        if (row.step != k) throw InputError(series_file.string(), "line " + std::to_string(line), "rows are not in step order");
+        if (row.step != k)
+          throw InputError(series_file.string(), "line " + std::to_string(line), "rows are not in step order");
         summary_.add(row);
       }
     }

@@ -75,7 +75,9 @@ void format_series_row(CsvLine& line, const std::string& utc, const StepState& s
     for (int k = 0; k < 3; ++k) line.fixed(st.sc_gcrf.r_m[k], 6);
   }
   for (int k = 0; k < 3; ++k) line.general(sb[k], 12);
-  line.general(deg(p.incidence_rad), 9).general(deg(st.hinges[i].angle_rad), 9).general(deg(st.hinges[i].angle2_rad), 9);
+  line.general(deg(p.incidence_rad), 9)
+      .general(deg(st.hinges[i].angle_rad), 9)
+      .general(deg(st.hinges[i].angle2_rad), 9);
   line.general(p.shadow_area_m2, 9).general(p.lit_area_m2, 9).general(p.lit_fraction, 9).general(irradiance, 9);
   const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
   if (has_power) {
@@ -112,9 +114,9 @@ TimeseriesRow parse_series_row(std::string_view line, size_t sc, size_t panel, d
 namespace {
 
 struct PanelTotals {
-  double lit_fraction_sum = 0;     // over all steps
+  double lit_fraction_sum = 0;  // over all steps
   double min_lit_fraction = 1;
-  long long sunlit_steps = 0;      // steps with any Sun, and the self-shadow alone over them
+  long long sunlit_steps = 0;  // steps with any Sun, and the self-shadow alone over them
   double sunlit_lit_fraction_sum = 0;
   double min_sunlit_lit_fraction = 1;
   double lit_time_s = 0;           // time with some light on the panel
@@ -142,7 +144,9 @@ void close_eclipse(SpacecraftTotals& tot, const std::optional<std::string>& exit
   tot.eclipses.push_back({tot.entry_utc, exit_utc, exit_t_s - tot.entry_t_s, tot.min_sunlit <= 0.0, tot.min_sunlit});
 }
 
-nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
@@ -157,7 +161,8 @@ struct RunSummary::State {
     // times the span), so a run of a few orbits or days reads directly.
     const double span_s = scenario->duration_s;
     const double wh = pt.electrical_energy_J / 3600.0, ideal_wh = pt.ideal_electrical_energy_J / 3600.0;
-    const double period_s = cfg.orbit ? 2.0 * std::acos(-1.0) * std::sqrt(std::pow(cfg.orbit->a_m, 3) / kEarthMu_m3s2) : 0.0;
+    const double period_s =
+        cfg.orbit ? 2.0 * std::acos(-1.0) * std::sqrt(std::pow(cfg.orbit->a_m, 3) / kEarthMu_m3s2) : 0.0;
     PanelPowerSummary s;
     s.energy_Wh = wh;
     s.ideal_energy_Wh = ideal_wh;

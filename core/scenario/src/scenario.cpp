@@ -105,7 +105,8 @@ struct MeshFileParts {
 std::string sanitized_panel_name(const std::string& raw, size_t index) {
   std::string out;
   for (char c : raw) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
     out.push_back(ok ? c : '_');
   }
   if (out.size() > 64) out.resize(64);
@@ -116,18 +117,22 @@ std::string sanitized_panel_name(const std::string& raw, size_t index) {
 // Cells of a mesh panel: "cells": [M, N] (M along u, the rectangle's longer side) or
 // "cells_per_m": [cu, cv] (M = round(length * cu), N = round(width * cv), at least 1 each).
 void set_mesh_panel_cells(const JsonNode& pfm, Panel& p) {
-  if (pfm.has("cells") == pfm.has("cells_per_m")) pfm.fail("needs exactly one of \"cells\": [M, N] or \"cells_per_m\": [cu, cv]");
+  if (pfm.has("cells") == pfm.has("cells_per_m"))
+    pfm.fail("needs exactly one of \"cells\": [M, N] or \"cells_per_m\": [cu, cv]");
   if (auto cells = pfm.find("cells")) {
-    if (!cells->json().is_array() || cells->size() != 2) cells->fail("must be an array [M, N] of two positive integers");
+    if (!cells->json().is_array() || cells->size() != 2)
+      cells->fail("must be an array [M, N] of two positive integers");
     p.cells_u = (*cells)[0].as_positive_int(Limits::kMaxCellsPerSide);
     p.cells_v = (*cells)[1].as_positive_int(Limits::kMaxCellsPerSide);
   } else {
     const JsonNode density = pfm.at("cells_per_m");
-    if (!density.json().is_array() || density.size() != 2) density.fail("must be an array [cu, cv] of two positive numbers [cells/m]");
+    if (!density.json().is_array() || density.size() != 2)
+      density.fail("must be an array [cu, cv] of two positive numbers [cells/m]");
     const double cu = density[0].as_positive(), cv = density[1].as_positive();
     const double m = std::max(1.0, std::round(p.length_m * cu)), n = std::max(1.0, std::round(p.width_m * cv));
     if (m > Limits::kMaxCellsPerSide || n > Limits::kMaxCellsPerSide) {
-      density.fail("gives more than " + std::to_string(Limits::kMaxCellsPerSide) + " cells along a side of panel '" + p.name + "'");
+      density.fail("gives more than " + std::to_string(Limits::kMaxCellsPerSide) + " cells along a side of panel '" +
+                   p.name + "'");
     }
     p.cells_u = static_cast<int>(m);
     p.cells_v = static_cast<int>(n);
@@ -211,27 +216,32 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, s
     std::string base = sanitized_panel_name(part.name, out.panels.size());
     p.name = base;
     for (int k = 2; !taken.insert(p.name).second; ++k) p.name = base + "_" + std::to_string(k);
-    if (p.name != part.name) warnings.push_back(pfm->path() + ": node '" + part.name + "' becomes panel '" + p.name + "'");
+    if (p.name != part.name)
+      warnings.push_back(pfm->path() + ": node '" + part.name + "' becomes panel '" + p.name + "'");
     const double size = std::max({p.length_m, p.width_m, p.origin_m.cwiseAbs().maxCoeff()});
-    if (p.length_m < 1e-9 * size || p.width_m < 1e-9 * size) pfm->fail("node '" + part.name + "' has no extent in two directions: not a panel");
+    if (p.length_m < 1e-9 * size || p.width_m < 1e-9 * size)
+      pfm->fail("node '" + part.name + "' has no extent in two directions: not a panel");
     set_mesh_panel_cells(*pfm, p);
     const auto mm = [](double m) { return std::to_string(std::lround(m * 1e6) / 1e3) + " mm"; };
     if (!fit.planar) {
-      warnings.push_back(pfm->path() + ": node '" + part.name + "' is not planar: vertices up to " + mm(fit.planarity_m) +
-                         " from its best-fit plane; the panel is that plane's rectangle");
+      warnings.push_back(pfm->path() + ": node '" + part.name + "' is not planar: vertices up to " +
+                         mm(fit.planarity_m) + " from its best-fit plane; the panel is that plane's rectangle");
     }
     if (!fit.rectangular) {
       warnings.push_back(pfm->path() + ": node '" + part.name + "' is not a rectangle: its triangles cover " +
                          std::to_string(std::lround(fit.fill_ratio * 100)) + " % of the best-fit " +
-                         std::to_string(p.length_m) + " x " + std::to_string(p.width_m) + " m rectangle that becomes the panel");
+                         std::to_string(p.length_m) + " x " + std::to_string(p.width_m) +
+                         " m rectangle that becomes the panel");
     }
     if (!fit.winding_decides) {
-      warnings.push_back(pfm->path() + ": node '" + part.name + "' faces both ways (closed or two-sided): lit side taken along +" +
+      warnings.push_back(pfm->path() + ": node '" + part.name +
+                         "' faces both ways (closed or two-sided): lit side taken along +" +
                          "normal with a positive largest component; give it one-sided faces to choose");
     }
     out.panels.push_back(std::move(p));
   }
-  if (pfm && out.panels.empty()) pfm->at("match").fail("matches no node of '" + display_path(path) + "' (it has " + all_names + ")");
+  if (pfm && out.panels.empty())
+    pfm->at("match").fail("matches no node of '" + display_path(path) + "' (it has " + all_names + ")");
   return out;
 }
 
@@ -274,8 +284,8 @@ BodyPart parse_body_part(const JsonNode& node, size_t index, const FileResolver&
 bool is_safe_name(const std::string& s) {
   if (s.empty() || s.size() > 64 || s == "." || s == "..") return false;
   for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                    c == '-' || c == '.';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
     if (!ok) return false;
   }
   return true;
@@ -293,10 +303,13 @@ Panel parse_panel(const JsonNode& node) {
   const JsonNode v = node.at("v");
   const Vec3 uu = u.as_nonzero_vec3();
   const Vec3 vv = v.as_nonzero_vec3();
-  if (std::fabs(uu.norm() - 1.0) > kDirectionTolerance) u.fail("must be a unit vector (length is " + std::to_string(uu.norm()) + ")");
-  if (std::fabs(vv.norm() - 1.0) > kDirectionTolerance) v.fail("must be a unit vector (length is " + std::to_string(vv.norm()) + ")");
+  if (std::fabs(uu.norm() - 1.0) > kDirectionTolerance)
+    u.fail("must be a unit vector (length is " + std::to_string(uu.norm()) + ")");
+  if (std::fabs(vv.norm() - 1.0) > kDirectionTolerance)
+    v.fail("must be a unit vector (length is " + std::to_string(vv.norm()) + ")");
   if (uu.cross(vv).norm() < 1e-9) v.fail("must not be parallel to u");
-  if (std::fabs(uu.dot(vv)) > kDirectionTolerance) v.fail("must be orthogonal to u (u.v = " + std::to_string(uu.dot(vv)) + ")");
+  if (std::fabs(uu.dot(vv)) > kDirectionTolerance)
+    v.fail("must be orthogonal to u (u.v = " + std::to_string(uu.dot(vv)) + ")");
   p.u = uu.normalized();
   p.v = (vv - p.u * p.u.dot(vv)).normalized();
   p.length_m = node.at("length_m").as_positive();
@@ -310,7 +323,8 @@ Panel parse_panel(const JsonNode& node) {
                std::to_string(Limits::kMaxCellsPerPanel) + " cells per panel");
   }
   const double scale = std::max({p.length_m, p.width_m, p.origin_m.cwiseAbs().maxCoeff()});
-  if (p.length_m < 1e-9 * scale || p.width_m < 1e-9 * scale) node.fail("panel is too small for its distance from the body origin");
+  if (p.length_m < 1e-9 * scale || p.width_m < 1e-9 * scale)
+    node.fail("panel is too small for its distance from the body origin");
   return p;
 }
 
@@ -335,7 +349,8 @@ Steering parse_steering(const JsonNode& node, const Panel& panel) {
     node.expect_object({"type", "axis", "hinge_m", "min_deg", "max_deg", "max_rate_deg_s"});
   } else {
     st.type = Steering::Type::two_axis;
-    node.expect_object({"type", "axis", "hinge_m", "min_deg", "max_deg", "max_rate_deg_s", "axis2", "min2_deg", "max2_deg"});
+    node.expect_object(
+        {"type", "axis", "hinge_m", "min_deg", "max_deg", "max_rate_deg_s", "axis2", "min2_deg", "max2_deg"});
   }
   st.axis_body = parse_unit_axis(node.at("axis"));
   st.hinge_m = node.has("hinge_m") ? node.at("hinge_m").as_vec3() : Vec3::Zero();
@@ -344,12 +359,14 @@ Steering parse_steering(const JsonNode& node, const Panel& panel) {
   if (st.min_rad > st.max_rad) node.at("max_deg").fail("must not be less than min_deg");
   if (node.has("max_rate_deg_s")) st.max_rate_rad_s = node.at("max_rate_deg_s").as_positive() * kDegToRad;
   // A hinge along the panel normal would spin the panel in its own plane: nothing to track.
-  if (std::fabs(st.axis_body.dot(panel.normal())) > 1.0 - 1e-9) node.at("axis").fail("must not be along the panel's normal");
+  if (std::fabs(st.axis_body.dot(panel.normal())) > 1.0 - 1e-9)
+    node.at("axis").fail("must not be along the panel's normal");
   if (st.type == Steering::Type::two_axis) {
     const JsonNode a2 = node.at("axis2");
     st.axis2_panel = parse_unit_axis(a2);
     if (std::fabs(st.axis2_panel.dot(st.axis_body)) > kDirectionTolerance) a2.fail("must be orthogonal to axis");
-    if (std::fabs(st.axis2_panel.dot(panel.normal())) > kDirectionTolerance) a2.fail("must lie in the panel's plane (orthogonal to u x v)");
+    if (std::fabs(st.axis2_panel.dot(panel.normal())) > kDirectionTolerance)
+      a2.fail("must lie in the panel's plane (orthogonal to u x v)");
     if (node.has("min2_deg")) st.min2_rad = parse_angle_limit(node.at("min2_deg"));
     if (node.has("max2_deg")) st.max2_rad = parse_angle_limit(node.at("max2_deg"));
     if (st.min2_rad > st.max2_rad) node.at("max2_deg").fail("must not be less than min2_deg");
@@ -361,8 +378,8 @@ Steering parse_steering(const JsonNode& node, const Panel& panel) {
 // pick by "name" or "catalog". TLE errors keep the key path ("orbit.line2: checksum is 7, expected 3
 // (column 69)"). SGP4 degrades by km per day away from the element set's epoch, so a run that
 // starts far from it gets a warning.
-std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const FileResolver& files,
-                                                  const Epoch& epoch, std::vector<std::string>& warnings) {
+std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const FileResolver& files, const Epoch& epoch,
+                                                  std::vector<std::string>& warnings) {
   node.expect_object({"type", "line1", "line2", "file", "name", "catalog"});
   TleElements tle;
   if (node.has("file")) {
@@ -386,7 +403,8 @@ std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const Fi
     } catch (const InputError& e) {
       file.fail(display_path(path) + (e.location().empty() ? "" : ": " + e.location()) + ": " + e.message());
     }
-    if (node.has("name") && node.has("catalog")) node.at("catalog").fail("give either \"name\" or \"catalog\", not both");
+    if (node.has("name") && node.has("catalog"))
+      node.at("catalog").fail("give either \"name\" or \"catalog\", not both");
     if (auto name = node.find("name")) {
       try {
         tle = find_tle_by_name(sets, name->as_string(), display_path(path));
@@ -493,8 +511,8 @@ AttitudeLaw parse_attitude(const JsonNode& node, const FileResolver& files) {
     const ResolvedFile file = parse_ccsds_file(node, files, "AEM");
     law.type = AttitudeLaw::Type::history;
     try {
-      law.history = std::make_shared<AemAttitude>(file.bytes ? parse_aem(*file.bytes, file.display) : read_aem(file.path),
-                                                  file.display);
+      law.history = std::make_shared<AemAttitude>(
+          file.bytes ? parse_aem(*file.bytes, file.display) : read_aem(file.path), file.display);
     } catch (const InputError& e) {
       fail_in_file(node.at("file"), file.display, e);
     }
@@ -519,25 +537,25 @@ AttitudeLaw parse_attitude(const JsonNode& node, const FileResolver& files) {
       (node.has("secondary_axis") ? node.at("secondary_axis") : node).fail("must not be parallel to the Sun axis");
     }
     if (node.has("secondary")) {
-      law.secondary = node.at("secondary").as_choice({"orbit_normal", "north"}) == "north" ? AttitudeLaw::Secondary::north
-                                                                                           : AttitudeLaw::Secondary::orbit_normal;
+      law.secondary = node.at("secondary").as_choice({"orbit_normal", "north"}) == "north"
+                          ? AttitudeLaw::Secondary::north
+                          : AttitudeLaw::Secondary::orbit_normal;
     }
   }
   return law;
 }
 
 // One spacecraft: `node` is either the document root (single spacecraft) or spacecraft[i].
-SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& files,
-                                  const std::optional<Epoch>& epoch, std::vector<std::string>& warnings,
-                                  long long& triangles) {
+SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& files, const std::optional<Epoch>& epoch,
+                                  std::vector<std::string>& warnings, long long& triangles) {
   const bool fixed_sun = !epoch.has_value();
   SpacecraftConfig sc;
   sc.key_path = node.path();
   sc.name = node.has("name") ? node.at("name").as_string() : std::string("spacecraft");
   const JsonNode body = node.at("body");
   body.expect_array();
-  std::vector<Panel> mesh_panels;             // from "panels_from_mesh", after the "panels" list
-  std::vector<std::string> mesh_panel_keys;   // the body entry each came from
+  std::vector<Panel> mesh_panels;            // from "panels_from_mesh", after the "panels" list
+  std::vector<std::string> mesh_panel_keys;  // the body entry each came from
   for (size_t i = 0; i < body.size(); ++i) {
     BodyPart part = parse_body_part(body[i], i, files, warnings, mesh_panels);
     mesh_panel_keys.resize(mesh_panels.size(), body[i].path() + ".panels_from_mesh");
@@ -550,9 +568,10 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
 
   // Panels from mesh files count too: with some, "panels" may be left out.
   const nlohmann::json no_panels = nlohmann::json::array();
-  const JsonNode panels = node.has("panels") || mesh_panels.empty()
-                              ? node.at("panels")
-                              : JsonNode(no_panels, node.path().empty() ? "panels" : node.path() + ".panels", node.source());
+  const JsonNode panels =
+      node.has("panels") || mesh_panels.empty()
+          ? node.at("panels")
+          : JsonNode(no_panels, node.path().empty() ? "panels" : node.path() + ".panels", node.source());
   panels.expect_array();
   if (panels.size() + mesh_panels.size() == 0) panels.fail("needs at least one panel");
   if (panels.size() + mesh_panels.size() > static_cast<size_t>(Limits::kMaxPanels)) {
@@ -572,7 +591,8 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
   }
   for (size_t i = 0; i < mesh_panels.size(); ++i) {
     if (!names.insert(mesh_panels[i].name).second) {
-      throw InputError(node.source(), mesh_panel_keys[i], "panel name '" + mesh_panels[i].name + "' from the mesh is taken already");
+      throw InputError(node.source(), mesh_panel_keys[i],
+                       "panel name '" + mesh_panels[i].name + "' from the mesh is taken already");
     }
     sc.steering.emplace_back();  // fixed: mesh panels are body-mounted
     sc.steering_keys.push_back(mesh_panel_keys[i]);
@@ -612,7 +632,6 @@ void parse_sun(const JsonNode& root, Scenario& s) {
   } else {
     sun.expect_object({"model"});
   }
-
 }
 
 // `epoch`, `duration_s`, `step_s` and the step-count limit.
@@ -636,7 +655,6 @@ void parse_timing(const JsonNode& root, Scenario& s) {
     (root.has("step_s") ? root.at("step_s") : root.at("duration_s"))
         .fail("the run would have more than " + std::to_string(Limits::kMaxSteps) + " steps");
   }
-
 }
 
 // `eclipse`: the Earth's shadow model.
@@ -655,7 +673,6 @@ void parse_eclipse(const JsonNode& root, Scenario& s) {
       s.eclipse.earth = earth->as_choice({"sphere", "wgs84"}) == "wgs84" ? EarthShape::wgs84 : EarthShape::sphere;
     }
   }
-
 }
 
 // `spacecraft` (a list) or the single spacecraft's keys at the top level.
@@ -687,7 +704,6 @@ void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scena
     sc.name = s.name;
     s.spacecraft.push_back(std::move(sc));
   }
-
 }
 
 // Ephemeris files and attitude tables cover a finite span: the whole run must lie inside it.
@@ -708,15 +724,15 @@ void check_spans(Scenario& s) {
       if (sc.attitude.history) check(sc.attitude.history->valid_span(), "attitude");
     }
   }
-
 }
 
 // `solver`: the method and its settings (after the panels, whose ray counts it bounds).
 void parse_solver(const JsonNode& root, Scenario& s) {
   if (auto solver = root.find("solver")) {
-    solver->expect_object(
-        {"method", "samples_per_cell", "adaptive", "adaptive_spacing", "sun_disk", "sun_disk_samples", "sun_disk_seed"});
-    if (solver->has("method")) s.solver.method = *parse_solver_method(solver->at("method").as_choice({"raytrace", "projection"}));
+    solver->expect_object({"method", "samples_per_cell", "adaptive", "adaptive_spacing", "sun_disk", "sun_disk_samples",
+                           "sun_disk_seed"});
+    if (solver->has("method"))
+      s.solver.method = *parse_solver_method(solver->at("method").as_choice({"raytrace", "projection"}));
     if (auto adaptive = solver->find("adaptive")) {
       if (!adaptive->json().is_boolean()) adaptive->fail("must be true or false");
       s.solver.adaptive = adaptive->json().get<bool>();
@@ -762,7 +778,9 @@ std::string_view to_string(SunModelKind kind) {
   return kNames[static_cast<int>(kind)];
 }
 
-std::string_view to_string(SolverMethod method) { return method == SolverMethod::projection ? "projection" : "raytrace"; }
+std::string_view to_string(SolverMethod method) {
+  return method == SolverMethod::projection ? "projection" : "raytrace";
+}
 
 std::optional<SolverMethod> parse_solver_method(std::string_view name) {
   if (name == "raytrace") return SolverMethod::raytrace;
@@ -815,7 +833,8 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
 
 Scenario load_scenario(const std::filesystem::path& file) {
   const std::string text = read_input_file(file, "scenario");
-  return parse_scenario(text, file.string(), file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path());
+  return parse_scenario(text, file.string(),
+                        file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path());
 }
 
 }  // namespace umbra

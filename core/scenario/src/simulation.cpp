@@ -109,13 +109,15 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
     // The first step (or any step without a rate limit) turns straight to the best angle.
     const bool limited = steering.rate_limited() && i < previous.size();
     const HingeAngles start = limited ? previous[i] : HingeAngles{};
-    const double max_step = limited ? steering.max_rate_rad_s * scenario_->step_s : std::numeric_limits<double>::infinity();
+    const double max_step =
+        limited ? steering.max_rate_rad_s * scenario_->step_s : std::numeric_limits<double>::infinity();
     st.hinges[i] = steer(panels[i], steering, st.body.sun_body, start, max_step);
     moved = true;
   }
   if (moved) {
     st.body.panel_poses.resize(panels.size());
-    for (size_t i = 0; i < panels.size(); ++i) st.body.panel_poses[i] = steering_pose(config_->steering[i], st.hinges[i]);
+    for (size_t i = 0; i < panels.size(); ++i)
+      st.body.panel_poses[i] = steering_pose(config_->steering[i], st.hinges[i]);
   }
   return st;
 }
@@ -163,7 +165,11 @@ struct StepRunner::Impl {
   std::vector<std::vector<HingeAngles>> last_hinges;
 
   Impl(const Scenario& s, SolverFactory factory, const RunOptions& o)
-      : scenario(s), make_solver(std::move(factory)), options(o), n_sc(s.spacecraft.size()), total(s.step_count()),
+      : scenario(s),
+        make_solver(std::move(factory)),
+        options(o),
+        n_sc(s.spacecraft.size()),
+        total(s.step_count()),
         solvers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<ShadowSolver>>(n); }) {
     timelines.reserve(n_sc);
     for (size_t i = 0; i < n_sc; ++i) timelines.emplace_back(scenario, i);
@@ -213,7 +219,8 @@ struct StepRunner::Impl {
           last_hinges[sc] = states[sc][static_cast<size_t>(k)].hinges;
         }
       } else {
-        tbb::parallel_for(0LL, count, [&](long long k) { states[sc][static_cast<size_t>(k)] = tl.state(start + k, {}); });
+        tbb::parallel_for(0LL, count,
+                          [&](long long k) { states[sc][static_cast<size_t>(k)] = tl.state(start + k, {}); });
       }
     }
     tbb::parallel_for(0LL, count * static_cast<long long>(n_sc), [&](long long job) {
@@ -244,7 +251,8 @@ bool StepRunner::next_batch(StepSink& sink) {
   const long long count = std::min(m.batch, m.total - start);
   m.solve_batch(start, count);
   for (long long k = 0; k < count; ++k) {
-    for (size_t sc = 0; sc < m.n_sc; ++sc) sink.write(sc, m.states[sc][static_cast<size_t>(k)], m.results[sc][static_cast<size_t>(k)]);
+    for (size_t sc = 0; sc < m.n_sc; ++sc)
+      sink.write(sc, m.states[sc][static_cast<size_t>(k)], m.results[sc][static_cast<size_t>(k)]);
   }
   m.next = start + count;
   if (m.options.progress) m.options.progress(m.next, m.total);
@@ -259,7 +267,8 @@ long long run_simulation(const Scenario& scenario, const SolverFactory& make_sol
   return runner.done();
 }
 
-std::vector<FaceGroup> face_groups(const Spacecraft& spacecraft, int max_groups_per_part, std::vector<std::string>* skipped) {
+std::vector<FaceGroup> face_groups(const Spacecraft& spacecraft, int max_groups_per_part,
+                                   std::vector<std::string>* skipped) {
   std::vector<FaceGroup> all;
   static const char* axis_names[3][2] = {{"+x", "-x"}, {"+y", "-y"}, {"+z", "-z"}};
   for (const BodyPart& part : spacecraft.parts) {
@@ -289,7 +298,9 @@ std::vector<FaceGroup> face_groups(const Spacecraft& spacecraft, int max_groups_
       for (int a = 0; a < 3; ++a) {
         if (std::fabs(std::fabs(g.normal_body[a]) - 1.0) < 1e-9) suffix = axis_names[a][g.normal_body[a] > 0 ? 0 : 1];
       }
-      if (suffix.empty()) suffix = std::string("n").append(std::to_string(other++));  // not "n" + string: GCC 12 -Wrestrict false positive
+      if (suffix.empty())
+        suffix =
+            std::string("n").append(std::to_string(other++));  // not "n" + string: GCC 12 -Wrestrict false positive
       g.name = part.label + ":" + suffix;
       all.push_back(std::move(g));
     }

@@ -4,7 +4,6 @@
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 
-
 namespace umbra {
 
 namespace {

@@ -31,8 +31,14 @@ struct BlockGrid {
   int lattice_v = 0;  ///< lattice rows, blocks_v + 1
 
   BlockGrid(int spacing_cells, int samples, int cells_u, int cells_v)
-      : spacing(spacing_cells), k(samples), m(cells_u), n(cells_v), blocks_u((m + spacing - 1) / spacing),
-        blocks_v((n + spacing - 1) / spacing), lattice_u(blocks_u + 1), lattice_v(blocks_v + 1) {}
+      : spacing(spacing_cells),
+        k(samples),
+        m(cells_u),
+        n(cells_v),
+        blocks_u((m + spacing - 1) / spacing),
+        blocks_v((n + spacing - 1) / spacing),
+        lattice_u(blocks_u + 1),
+        lattice_v(blocks_v + 1) {}
 
   /// The cell of lattice column c, and of lattice row r.
   int lattice_cell_u(int c) const { return std::min(c * spacing, m - 1); }
@@ -170,9 +176,11 @@ long long BlockGrid::trace_rounds(const TraceSetup& setup, PanelJob& job, Adapti
         const int value = assumed(s, nu, nv);
         bool differs = false;
         if (column) {
-          for (int j = j_begin; j < j_end && !differs; ++j) differs = s.counts[static_cast<size_t>(j) * m + fixed] != value;
+          for (int j = j_begin; j < j_end && !differs; ++j)
+            differs = s.counts[static_cast<size_t>(j) * m + fixed] != value;
         } else {
-          for (int i = i_begin; i < i_end && !differs; ++i) differs = s.counts[static_cast<size_t>(fixed) * m + i] != value;
+          for (int i = i_begin; i < i_end && !differs; ++i)
+            differs = s.counts[static_cast<size_t>(fixed) * m + i] != value;
         }
         if (differs) {
           flag = 1;
@@ -196,7 +204,8 @@ long long BlockGrid::assumed_unblocked(const AdaptiveScratch& s) const {
   for (int bv = 0; bv < blocks_v; ++bv) {
     for (int bu = 0; bu < blocks_u; ++bu) {
       if (s.traced[static_cast<size_t>(bv) * blocks_u + bu] != 0) continue;
-      const long long cells = static_cast<long long>(std::min(spacing, m - bu * spacing)) * std::min(spacing, n - bv * spacing);
+      const long long cells =
+          static_cast<long long>(std::min(spacing, m - bu * spacing)) * std::min(spacing, n - bv * spacing);
       total += cells * assumed(s, bu, bv);
     }
   }
@@ -221,7 +230,8 @@ void BlockGrid::write_cells(AdaptiveScratch& s, double* cell_out) const {
       const std::uint8_t* traced = s.traced.data() + static_cast<size_t>(bv) * blocks_u;
       for (int bu = 0; bu < blocks_u; ++bu) {
         const int i_begin = bu * spacing;
-        std::fill(row_template + i_begin, row_template + std::min(i_begin + spacing, m), assumed(s, bu, bv) * inv_samples);
+        std::fill(row_template + i_begin, row_template + std::min(i_begin + spacing, m),
+                  assumed(s, bu, bv) * inv_samples);
       }
       const int j_end = std::min((bv + 1) * spacing, n);
       for (int j = bv * spacing; j < j_end; ++j) {

@@ -13,12 +13,12 @@ namespace umbra::raytrace_internal {
 /// The adaptive mode's per-panel scratch, kept across steps so that a step allocates nothing once
 /// sizes have settled.
 struct AdaptiveScratch {
-  std::vector<int> counts;            ///< unblocked samples per cell; valid in traced blocks only
-  std::vector<int> lattice;           ///< unblocked samples per lattice cell, (blocks_u + 1) per row
-  std::vector<std::uint8_t> traced;   ///< per block: 1 once traced (or queued for it)
-  std::vector<int> queue;             ///< blocks to trace this round
-  std::vector<int> next;              ///< blocks found for the next round
-  std::vector<double> templates;      ///< per block row, the uniform blocks' values (M each)
+  std::vector<int> counts;           ///< unblocked samples per cell; valid in traced blocks only
+  std::vector<int> lattice;          ///< unblocked samples per lattice cell, (blocks_u + 1) per row
+  std::vector<std::uint8_t> traced;  ///< per block: 1 once traced (or queued for it)
+  std::vector<int> queue;            ///< blocks to trace this round
+  std::vector<int> next;             ///< blocks found for the next round
+  std::vector<double> templates;     ///< per block row, the uniform blocks' values (M each)
 };
 
 /// Traces one panel in the adaptive mode at lattice pitch `spacing` (a multiple of kTileSide):

@@ -26,8 +26,8 @@ GeometryHandle make_body_geometry(EmbreeDevice& device, const Spacecraft& spacec
   device.check(label.c_str());
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(body.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                3 * sizeof(float), vertex_count));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(body.get(), RTC_BUFFER_TYPE_INDEX, 0,
-                                                                 RTC_FORMAT_UINT3, 3 * sizeof(unsigned), face_count));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(body.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), face_count));
   device.check(label.c_str());
   UMBRA_CHECK(vertices != nullptr && indices != nullptr);
   size_t v_out = 0;

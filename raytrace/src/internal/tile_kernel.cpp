@@ -38,7 +38,7 @@ inline void store_fractions(double* out, const std::int32_t* counts, double scal
 }
 // Every lane of a tile inside the panel traces.
 alignas(64) constexpr std::int32_t kAllLanes[kPacketSize] = {-1, -1, -1, -1, -1, -1, -1, -1,
-                                                               -1, -1, -1, -1, -1, -1, -1, -1};
+                                                             -1, -1, -1, -1, -1, -1, -1, -1};
 
 }  // namespace
 

@@ -66,16 +66,19 @@ nlohmann::json from_numpy(py::handle value, const std::string& source, const std
     });
   }
   if (kind == 'i') {
-    return from_typed_array<std::int64_t>(a, [](std::int64_t v, const std::vector<py::ssize_t>&) { return nlohmann::json(v); });
+    return from_typed_array<std::int64_t>(
+        a, [](std::int64_t v, const std::vector<py::ssize_t>&) { return nlohmann::json(v); });
   }
   if (kind == 'u') {
-    return from_typed_array<std::uint64_t>(a, [](std::uint64_t v, const std::vector<py::ssize_t>&) { return nlohmann::json(v); });
+    return from_typed_array<std::uint64_t>(
+        a, [](std::uint64_t v, const std::vector<py::ssize_t>&) { return nlohmann::json(v); });
   }
   if (kind == 'b') {
     return from_typed_array<bool>(a, [](bool v, const std::vector<py::ssize_t>&) { return nlohmann::json(v); });
   }
-  throw InputError(source, path,
-                   "a numpy array of dtype " + std::string(py::str(a.dtype())) + " cannot be read (use a float or integer dtype)");
+  throw InputError(
+      source, path,
+      "a numpy array of dtype " + std::string(py::str(a.dtype())) + " cannot be read (use a float or integer dtype)");
 }
 
 nlohmann::json convert(py::handle value, const std::string& source, const std::string& path) {
@@ -93,8 +96,9 @@ nlohmann::json convert(py::handle value, const std::string& source, const std::s
     nlohmann::json out = nlohmann::json::object();
     for (auto item : py::reinterpret_borrow<py::dict>(value)) {
       if (!PyUnicode_Check(item.first.ptr())) {
-        throw InputError(source, path, "keys must be strings, not " + type_name(item.first) + " (" +
-                                           std::string(py::repr(item.first)) + ")");
+        throw InputError(
+            source, path,
+            "keys must be strings, not " + type_name(item.first) + " (" + std::string(py::repr(item.first)) + ")");
       }
       const std::string key = item.first.cast<std::string>();
       out[key] = convert(item.second, source, member_path(path, key));
@@ -116,8 +120,10 @@ nlohmann::json convert(py::handle value, const std::string& source, const std::s
   }
   const py::module_ os = py::module_::import("os");
   if (py::isinstance(value, os.attr("PathLike"))) return py::str(os.attr("fspath")(value)).cast<std::string>();
-  throw InputError(source, path, "a " + type_name(value) + " cannot be read (use dict, list, str, int, float, bool, None "
-                                     "or a numpy array)");
+  throw InputError(source, path,
+                   "a " + type_name(value) +
+                       " cannot be read (use dict, list, str, int, float, bool, None "
+                       "or a numpy array)");
 }
 
 }  // namespace

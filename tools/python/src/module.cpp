@@ -67,14 +67,17 @@ class ThreadLimit {
 
 void check_threads(const std::string& function, const std::optional<int>& threads) {
   if (threads && (*threads < 1 || *threads > 1024)) {
-    argument_error(function, "threads", "must be an integer in 1 ... 1024 (or None: all cores), not " + std::to_string(*threads));
+    argument_error(function, "threads",
+                   "must be an integer in 1 ... 1024 (or None: all cores), not " + std::to_string(*threads));
   }
 }
 
 std::optional<SolverMethod> method_argument(const std::string& function, const std::optional<std::string>& name) {
   if (!name) return std::nullopt;
   const auto m = parse_solver_method(*name);
-  if (!m) argument_error(function, "method", "must be \"raytrace\" or \"projection\" (or None: the scenario's), not \"" + *name + "\"");
+  if (!m)
+    argument_error(function, "method",
+                   "must be \"raytrace\" or \"projection\" (or None: the scenario's), not \"" + *name + "\"");
   return m;
 }
 
@@ -190,9 +193,10 @@ std::shared_ptr<Solved> solved_from(const ScenarioCore& core, size_t spacecraft,
   return out;
 }
 
-std::shared_ptr<Solved> snapshot(const ScenarioCore& core, long long spacecraft, const std::optional<std::string>& at_iso,
-                                 const std::optional<double>& at_seconds, const std::optional<long long>& step,
-                                 const std::optional<std::string>& method, bool cells, const std::optional<int>& threads) {
+std::shared_ptr<Solved> snapshot(const ScenarioCore& core, long long spacecraft,
+                                 const std::optional<std::string>& at_iso, const std::optional<double>& at_seconds,
+                                 const std::optional<long long>& step, const std::optional<std::string>& method,
+                                 bool cells, const std::optional<int>& threads) {
   const char* fn = "snapshot";
   check_threads(fn, threads);
   InstantRequest request;
@@ -229,7 +233,8 @@ ComparisonResult compare(const ScenarioCore& core, long long spacecraft, const s
                          const std::optional<double>& at_seconds, int samples, const std::optional<int>& threads) {
   const char* fn = "compare";
   check_threads(fn, threads);
-  if (samples < 0 || samples > 64) argument_error(fn, "samples", "must be in 1 ... 64 (or None: the scenario's samples_per_cell)");
+  if (samples < 0 || samples > 64)
+    argument_error(fn, "samples", "must be in 1 ... 64 (or None: the scenario's samples_per_cell)");
   ComparisonResult out;
   const size_t index = core.spacecraft_argument(fn, spacecraft);
   out.scenario_name = core.s().name;
@@ -297,7 +302,8 @@ py::dict run_to_dir(const ScenarioCore& core, const std::string& out_dir, const 
   RunRequest request;
   request.method = method_argument(fn, method);
   request.out_dir = out_dir;
-  request.fingerprint = run_fingerprint(core.text, request.method.value_or(core.s().solver.method), core.s().solver.samples_per_cell);
+  request.fingerprint =
+      run_fingerprint(core.text, request.method.value_or(core.s().solver.method), core.s().solver.samples_per_cell);
   request.strings = strings;
   RunMonitor monitor(std::move(progress));
   request.cancel = monitor.cancel();
@@ -388,7 +394,8 @@ class StepIterator {
     // As run_to_files: the power model needs every cell's lit fraction.
     options.solve.cells = cells;
     for (const SpacecraftConfig& sc : s.spacecraft) {
-      for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) options.solve.cells = options.solve.cells || sc.electrical_of(i);
+      for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i)
+        options.solve.cells = options.solve.cells || sc.electrical_of(i);
     }
     options.batch_steps = batch_steps;
     sink_ = std::make_unique<QueueSink>(*core_, method_, cells);
@@ -450,7 +457,8 @@ PYBIND11_MODULE(_umbra, m) {
   using namespace umbra;
   using namespace umbra::python;
 
-  m.doc() = "The compiled core of the umbra module; use `import umbra` (its classes and functions are documented there).";
+  m.doc() =
+      "The compiled core of the umbra module; use `import umbra` (its classes and functions are documented there).";
 
   // Exceptions. InputError: bad input, with the file and the key path; a ValueError.
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
@@ -469,7 +477,8 @@ PYBIND11_MODULE(_umbra, m) {
   input_error.attr("key_path") = "";
   input_error.attr("message") = "";
   output_error.doc() = "A result could not be written (unwritable folder, full disk). A subclass of OSError.";
-  internal_error.doc() = "A broken internal invariant: a bug in Umbra, never the user's input. A subclass of RuntimeError.";
+  internal_error.doc() =
+      "A broken internal invariant: a bug in Umbra, never the user's input. A subclass of RuntimeError.";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -507,8 +516,8 @@ PYBIND11_MODULE(_umbra, m) {
         }
         return seconds;
       },
-      py::arg("core"), py::arg("spacecraft"), py::arg("method"), py::arg("cells"), py::arg("repeats"), py::arg("threads"),
-      "For bench/python_overhead.py: the seconds of `repeats` solve_instant calls made in C++.");
+      py::arg("core"), py::arg("spacecraft"), py::arg("method"), py::arg("cells"), py::arg("repeats"),
+      py::arg("threads"), "For bench/python_overhead.py: the seconds of `repeats` solve_instant calls made in C++.");
   m.def(
       "_raise_input_error",
       [](const std::string& file, const std::string& key_path, const std::string& message) {
@@ -518,7 +527,7 @@ PYBIND11_MODULE(_umbra, m) {
 
   // --- ScenarioCore ---
   py::class_<ScenarioCore, std::shared_ptr<ScenarioCore>> core(m, "ScenarioCore",
-                                                                "A parsed, validated scenario (use umbra.Scenario).");
+                                                               "A parsed, validated scenario (use umbra.Scenario).");
   core.def_static(
       "default",
       [] {
@@ -539,8 +548,9 @@ PYBIND11_MODULE(_umbra, m) {
         }
         // As load_scenario(): the path as given names the source; files resolve against its folder.
         const std::filesystem::path file(path);
-        return make_core(std::move(text), path,
-                         directory_resolver(file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path()));
+        return make_core(
+            std::move(text), path,
+            directory_resolver(file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path()));
       },
       py::arg("path"), "Reads and parses a scenario file.");
   core.def_static(
@@ -567,9 +577,11 @@ PYBIND11_MODULE(_umbra, m) {
   core.def_property_readonly("duration_s", [](const ScenarioCore& c) { return c.s().duration_s; });
   core.def_property_readonly("step_s", [](const ScenarioCore& c) { return c.s().step_s; });
   core.def_property_readonly("step_count", [](const ScenarioCore& c) { return c.s().step_count(); });
-  core.def_property_readonly("method", [](const ScenarioCore& c) { return std::string(to_string(c.s().solver.method)); });
+  core.def_property_readonly("method",
+                             [](const ScenarioCore& c) { return std::string(to_string(c.s().solver.method)); });
   core.def_property_readonly("samples_per_cell", [](const ScenarioCore& c) { return c.s().solver.samples_per_cell; });
-  core.def_property_readonly("sun_model", [](const ScenarioCore& c) { return std::string(to_string(c.s().sun.model)); });
+  core.def_property_readonly("sun_model",
+                             [](const ScenarioCore& c) { return std::string(to_string(c.s().sun.model)); });
   core.def_property_readonly("warnings", [](const ScenarioCore& c) { return c.s().warnings; });
   core.def_property_readonly("spacecraft", [](const ScenarioCore& c) {
     std::vector<std::string> names;
@@ -593,8 +605,9 @@ PYBIND11_MODULE(_umbra, m) {
         return out;
       },
       py::arg("spacecraft"));
-  core.def("spacecraft_index", [](const ScenarioCore& c, const std::string& name) { return c.s().spacecraft_index(name); },
-           py::arg("name"));
+  core.def(
+      "spacecraft_index", [](const ScenarioCore& c, const std::string& name) { return c.s().spacecraft_index(name); },
+      py::arg("name"));
   core.def("snapshot", &snapshot, py::arg("spacecraft"), py::arg("at_iso"), py::arg("at_seconds"), py::arg("step"),
            py::arg("method"), py::arg("cells"), py::arg("threads"));
   core.def("compare", &compare, py::arg("spacecraft"), py::arg("at_iso"), py::arg("at_seconds"), py::arg("samples"),
@@ -604,9 +617,8 @@ PYBIND11_MODULE(_umbra, m) {
   core.def(
       "steps",
       [](std::shared_ptr<ScenarioCore> c, const std::optional<std::string>& method, bool cells,
-         const std::optional<int>& threads, int batch_steps) {
-        return std::make_unique<StepIterator>(std::move(c), method, cells, threads, batch_steps);
-      },
+         const std::optional<int>& threads,
+         int batch_steps) { return std::make_unique<StepIterator>(std::move(c), method, cells, threads, batch_steps); },
       py::arg("method"), py::arg("cells"), py::arg("threads"), py::arg("batch_steps"));
 
   // --- Snapshot / Panel ---
@@ -614,17 +626,22 @@ PYBIND11_MODULE(_umbra, m) {
                               "One panel of a solved instant (Snapshot.panels): the paper's outputs, eq. (5)-(7).\n\n"
                               "Areas in m^2, angles in degrees. The cell grid is M = cells_u cells along the panel's\n"
                               "u edge (its length) by N = cells_v cells along v (its width).");
-  panel.def_property_readonly("name", [](const PanelView& v) { return v.p().name; }, "The panel's name in the scenario.");
-  panel.def_property_readonly("index", [](const PanelView& v) { return v.index; }, "Its index in the spacecraft's panels.");
-  panel.def_property_readonly("area_m2", [](const PanelView& v) { return v.p().area_m2; }, "P_a: the panel's area [m^2].");
-  panel.def_property_readonly("shadow_area_m2", [](const PanelView& v) { return v.p().shadow_area_m2; },
-                              "S_a: the area sunlight does not reach [m^2] (the Earth's penumbra included).");
-  panel.def_property_readonly("lit_area_m2", [](const PanelView& v) { return v.p().lit_area_m2; },
-                              "I_a = P_a - S_a: the lit area [m^2].");
-  panel.def_property_readonly("lit_fraction", [](const PanelView& v) { return v.p().lit_fraction; },
-                              "I_r = I_a / P_a, in [0, 1].");
-  panel.def_property_readonly("incidence_deg", [](const PanelView& v) { return v.p().incidence_rad * kRadToDeg; },
-                              "Angle between the Sun and the panel's lit-face normal [deg], in [0, 180].");
+  panel.def_property_readonly(
+      "name", [](const PanelView& v) { return v.p().name; }, "The panel's name in the scenario.");
+  panel.def_property_readonly(
+      "index", [](const PanelView& v) { return v.index; }, "Its index in the spacecraft's panels.");
+  panel.def_property_readonly(
+      "area_m2", [](const PanelView& v) { return v.p().area_m2; }, "P_a: the panel's area [m^2].");
+  panel.def_property_readonly(
+      "shadow_area_m2", [](const PanelView& v) { return v.p().shadow_area_m2; },
+      "S_a: the area sunlight does not reach [m^2] (the Earth's penumbra included).");
+  panel.def_property_readonly(
+      "lit_area_m2", [](const PanelView& v) { return v.p().lit_area_m2; }, "I_a = P_a - S_a: the lit area [m^2].");
+  panel.def_property_readonly(
+      "lit_fraction", [](const PanelView& v) { return v.p().lit_fraction; }, "I_r = I_a / P_a, in [0, 1].");
+  panel.def_property_readonly(
+      "incidence_deg", [](const PanelView& v) { return v.p().incidence_rad * kRadToDeg; },
+      "Angle between the Sun and the panel's lit-face normal [deg], in [0, 180].");
   panel.def_property_readonly(
       "hinge_deg",
       [](const PanelView& v) -> double {
@@ -639,13 +656,16 @@ PYBIND11_MODULE(_umbra, m) {
         return v.index < h.size() ? h[v.index].angle2_rad * kRadToDeg : 0.0;
       },
       "The second hinge angle of two-axis steering [deg] (0 otherwise).");
-  panel.def_property_readonly("cells_u", [](const PanelView& v) { return v.p().cells_u; }, "M: cells along u.");
-  panel.def_property_readonly("cells_v", [](const PanelView& v) { return v.p().cells_v; }, "N: cells along v.");
-  panel.def_property_readonly("cells", &cells_view,
-                              "Per-cell lit fractions in [0, 1] as a read-only float64 numpy array of shape (N, M):\n"
-                              "cells[j, i] is cell i along u in row j along v, i.e. the CLI's cell_lit_fraction[j*M + i].\n"
-                              "A view on Umbra's own buffer (no copy), which it keeps alive. None when the instant was\n"
-                              "solved without per-cell detail (cells=False).");
+  panel.def_property_readonly(
+      "cells_u", [](const PanelView& v) { return v.p().cells_u; }, "M: cells along u.");
+  panel.def_property_readonly(
+      "cells_v", [](const PanelView& v) { return v.p().cells_v; }, "N: cells along v.");
+  panel.def_property_readonly(
+      "cells", &cells_view,
+      "Per-cell lit fractions in [0, 1] as a read-only float64 numpy array of shape (N, M):\n"
+      "cells[j, i] is cell i along u in row j along v, i.e. the CLI's cell_lit_fraction[j*M + i].\n"
+      "A view on Umbra's own buffer (no copy), which it keeps alive. None when the instant was\n"
+      "solved without per-cell detail (cells=False).");
   panel.def_property_readonly(
       "power_w",
       [](const PanelView& v) -> std::optional<double> {
@@ -668,19 +688,24 @@ PYBIND11_MODULE(_umbra, m) {
       "One solved instant of one spacecraft: Scenario.snapshot(), or one item of Scenario.steps().\n\n"
       "Vectors are numpy float64 arrays of 3. Frames: `body` is the spacecraft's body frame, `gcrf` the\n"
       "Geocentric Celestial Reference Frame (Earth-centred inertial).");
-  snap.def_property_readonly("scenario", [](const Solved& s) { return s.scenario_name; }, "The scenario's name.");
-  snap.def_property_readonly("spacecraft", [](const Solved& s) { return s.spacecraft_name; }, "The spacecraft's name.");
-  snap.def_property_readonly("spacecraft_index", [](const Solved& s) { return s.spacecraft; },
-                             "The spacecraft's index in the scenario.");
-  snap.def_property_readonly("method", [](const Solved& s) { return std::string(to_string(s.method)); },
-                             "The shadow algorithm that solved it: 'raytrace' or 'projection'.");
   snap.def_property_readonly(
-      "step", [](const Solved& s) -> std::optional<long long> {
+      "scenario", [](const Solved& s) { return s.scenario_name; }, "The scenario's name.");
+  snap.def_property_readonly(
+      "spacecraft", [](const Solved& s) { return s.spacecraft_name; }, "The spacecraft's name.");
+  snap.def_property_readonly(
+      "spacecraft_index", [](const Solved& s) { return s.spacecraft; }, "The spacecraft's index in the scenario.");
+  snap.def_property_readonly(
+      "method", [](const Solved& s) { return std::string(to_string(s.method)); },
+      "The shadow algorithm that solved it: 'raytrace' or 'projection'.");
+  snap.def_property_readonly(
+      "step",
+      [](const Solved& s) -> std::optional<long long> {
         if (s.state.index < 0) return std::nullopt;
         return s.state.index;
       },
       "The step of the run (0-based), or None for an instant given by time.");
-  snap.def_property_readonly("t_s", [](const Solved& s) { return s.state.t_s; }, "Seconds since the scenario's start.");
+  snap.def_property_readonly(
+      "t_s", [](const Solved& s) { return s.state.t_s; }, "Seconds since the scenario's start.");
   snap.def_property_readonly(
       "time_utc",
       [](const Solved& s) -> std::optional<std::string> {
@@ -695,21 +720,26 @@ PYBIND11_MODULE(_umbra, m) {
         return to_datetime(s.state.t);
       },
       "The instant as an aware datetime.datetime in UTC (microseconds); None for a fixed Sun.");
-  snap.def_property_readonly("sun_body", [](const Solved& s) { return vec3(s.illumination.sun_body); },
-                             "Unit vector from the spacecraft toward the Sun, body frame.");
-  snap.def_property_readonly("sunlit_fraction", [](const Solved& s) { return s.illumination.sunlit_fraction; },
-                             "Fraction of the solar disk the Earth leaves visible, in [0, 1] (1: no eclipse).");
-  snap.def_property_readonly("sun_gcrf", [](const Solved& s) { return optional_vec3(!s.fixed_sun, s.state.sun_gcrf); },
-                             "Unit vector Earth centre -> Sun, GCRF; None for a fixed Sun.");
-  snap.def_property_readonly("sc_gcrf_m", [](const Solved& s) { return optional_vec3(!s.fixed_sun, s.state.sc_gcrf.r_m); },
-                             "Spacecraft position, GCRF [m]; None for a fixed Sun.");
-  snap.def_property_readonly("sc_gcrf_v_mps",
-                             [](const Solved& s) { return optional_vec3(!s.fixed_sun, s.state.sc_gcrf.v_mps); },
-                             "Spacecraft velocity, GCRF [m/s]; None for a fixed Sun.");
-  snap.def_property_readonly("sun_distance_m", [](const Solved& s) { return s.state.sun_distance_m; },
-                             "Spacecraft -> Sun distance [m].");
-  snap.def_property_readonly("irradiance_w_m2", [](const Solved& s) { return solar_flux_w_m2(s.state); },
-                             "Solar irradiance on a plane facing the Sun at this distance, before shadow or eclipse [W/m^2].");
+  snap.def_property_readonly(
+      "sun_body", [](const Solved& s) { return vec3(s.illumination.sun_body); },
+      "Unit vector from the spacecraft toward the Sun, body frame.");
+  snap.def_property_readonly(
+      "sunlit_fraction", [](const Solved& s) { return s.illumination.sunlit_fraction; },
+      "Fraction of the solar disk the Earth leaves visible, in [0, 1] (1: no eclipse).");
+  snap.def_property_readonly(
+      "sun_gcrf", [](const Solved& s) { return optional_vec3(!s.fixed_sun, s.state.sun_gcrf); },
+      "Unit vector Earth centre -> Sun, GCRF; None for a fixed Sun.");
+  snap.def_property_readonly(
+      "sc_gcrf_m", [](const Solved& s) { return optional_vec3(!s.fixed_sun, s.state.sc_gcrf.r_m); },
+      "Spacecraft position, GCRF [m]; None for a fixed Sun.");
+  snap.def_property_readonly(
+      "sc_gcrf_v_mps", [](const Solved& s) { return optional_vec3(!s.fixed_sun, s.state.sc_gcrf.v_mps); },
+      "Spacecraft velocity, GCRF [m/s]; None for a fixed Sun.");
+  snap.def_property_readonly(
+      "sun_distance_m", [](const Solved& s) { return s.state.sun_distance_m; }, "Spacecraft -> Sun distance [m].");
+  snap.def_property_readonly(
+      "irradiance_w_m2", [](const Solved& s) { return solar_flux_w_m2(s.state); },
+      "Solar irradiance on a plane facing the Sun at this distance, before shadow or eclipse [W/m^2].");
   snap.def_property_readonly(
       "panels",
       [](const std::shared_ptr<Solved>& s) {
@@ -728,68 +758,84 @@ PYBIND11_MODULE(_umbra, m) {
       },
       py::arg("name"), "The panel called `name` (KeyError if none).");
   snap.def("__repr__", [](const Solved& s) {
-    std::string text = "<umbra.Snapshot '" + s.scenario_name + "' / '" + s.spacecraft_name + "' " +
-                       std::string(to_string(s.method));
+    std::string text =
+        "<umbra.Snapshot '" + s.scenario_name + "' / '" + s.spacecraft_name + "' " + std::string(to_string(s.method));
     if (!s.fixed_sun) text += " at " + s.state.t.iso8601_utc(3);
     if (s.state.index >= 0) text += " (step " + std::to_string(s.state.index) + ")";
     return text + ", " + std::to_string(s.illumination.panels.size()) + " panel(s)>";
   });
 
   // --- Comparison ---
-  py::class_<PanelComparison> pc(m, "PanelComparison",
-                                 "Both algorithms on one panel (Scenario.compare): lit fractions, their difference and its bound.");
+  py::class_<PanelComparison> pc(
+      m, "PanelComparison",
+      "Both algorithms on one panel (Scenario.compare): lit fractions, their difference and its bound.");
   pc.def_readonly("name", &PanelComparison::name, "The panel's name.");
-  pc.def_readonly("lit_fraction_raytrace", &PanelComparison::lit_raytrace, "Ray tracing's lit fraction (k x k rays per cell).");
+  pc.def_readonly("lit_fraction_raytrace", &PanelComparison::lit_raytrace,
+                  "Ray tracing's lit fraction (k x k rays per cell).");
   pc.def_readonly("lit_fraction_projection", &PanelComparison::lit_projection, "The exact (projection) lit fraction.");
   pc.def_readonly("difference", &PanelComparison::difference, "lit_fraction_raytrace - lit_fraction_projection.");
   pc.def_readonly("bound", &PanelComparison::bound, "The raster bound on |difference| from the exact shadow boundary.");
-  pc.def_readonly("max_cell_difference", &PanelComparison::max_cell_difference, "Largest per-cell |raytrace - projection|.");
+  pc.def_readonly("max_cell_difference", &PanelComparison::max_cell_difference,
+                  "Largest per-cell |raytrace - projection|.");
   pc.def_readonly("interior_cell_mismatches", &PanelComparison::interior_mismatches,
                   "Cells the shadow boundary does not reach where the ray tracer disagrees (a solver bug if > 0).");
   pc.def_property_readonly("within_bound", &PanelComparison::within, "|difference| <= bound and no interior mismatch.");
-  pc.def_property_readonly("verdict", [](const PanelComparison& p) { return p.within() ? "ok" : "EXCEEDS BOUND"; },
-                           "'ok' or 'EXCEEDS BOUND', as `umbra compare` prints it.");
+  pc.def_property_readonly(
+      "verdict", [](const PanelComparison& p) { return p.within() ? "ok" : "EXCEEDS BOUND"; },
+      "'ok' or 'EXCEEDS BOUND', as `umbra compare` prints it.");
   pc.def("__repr__", [](const PanelComparison& p) {
     return "<umbra.PanelComparison '" + p.name + "' " + (p.within() ? "ok" : "EXCEEDS BOUND") + ">";
   });
 
-  py::class_<ComparisonResult> cmp(m, "Comparison",
-                                   "Both shadow algorithms at one instant, each checking the other (Scenario.compare).");
-  cmp.def_property_readonly("scenario", [](const ComparisonResult& c) { return c.scenario_name; }, "The scenario's name.");
-  cmp.def_property_readonly("spacecraft", [](const ComparisonResult& c) { return c.spacecraft_name; },
-                            "The spacecraft's name.");
-  cmp.def_property_readonly("time_utc", [](const ComparisonResult& c) -> std::optional<std::string> {
-    if (c.fixed_sun) return std::nullopt;
-    return c.result.state.t.iso8601_utc(3);
-  }, "The instant, ISO-8601 UTC; None for a fixed Sun.");
-  cmp.def_property_readonly("samples_per_cell", [](const ComparisonResult& c) { return c.result.samples_per_cell; },
-                            "k: the ray tracer's k x k rays per cell.");
-  cmp.def_property_readonly("panels", [](const ComparisonResult& c) { return c.result.comparison.panels; },
-                            "Per panel (list of PanelComparison).");
-  cmp.def_property_readonly("within_bound", [](const ComparisonResult& c) { return c.result.comparison.within(); },
-                            "True when every panel is within its bound.");
-  cmp.def_property_readonly("raytrace_ms", [](const ComparisonResult& c) { return c.result.comparison.raytrace_ms; },
-                            "One ray-tracing solve [ms], after its set-up.");
-  cmp.def_property_readonly("projection_ms", [](const ComparisonResult& c) { return c.result.comparison.projection_ms; },
-                            "One projection solve [ms], after its set-up.");
-  cmp.def_property_readonly("raytrace_setup_ms", [](const ComparisonResult& c) { return c.result.comparison.raytrace_setup_ms; },
-                            "Building the ray tracer (its BVH) [ms].");
-  cmp.def_property_readonly("projection_setup_ms",
-                            [](const ComparisonResult& c) { return c.result.comparison.projection_setup_ms; },
-                            "Building the projection solver (its edge adjacency) [ms].");
+  py::class_<ComparisonResult> cmp(
+      m, "Comparison", "Both shadow algorithms at one instant, each checking the other (Scenario.compare).");
+  cmp.def_property_readonly(
+      "scenario", [](const ComparisonResult& c) { return c.scenario_name; }, "The scenario's name.");
+  cmp.def_property_readonly(
+      "spacecraft", [](const ComparisonResult& c) { return c.spacecraft_name; }, "The spacecraft's name.");
+  cmp.def_property_readonly(
+      "time_utc",
+      [](const ComparisonResult& c) -> std::optional<std::string> {
+        if (c.fixed_sun) return std::nullopt;
+        return c.result.state.t.iso8601_utc(3);
+      },
+      "The instant, ISO-8601 UTC; None for a fixed Sun.");
+  cmp.def_property_readonly(
+      "samples_per_cell", [](const ComparisonResult& c) { return c.result.samples_per_cell; },
+      "k: the ray tracer's k x k rays per cell.");
+  cmp.def_property_readonly(
+      "panels", [](const ComparisonResult& c) { return c.result.comparison.panels; },
+      "Per panel (list of PanelComparison).");
+  cmp.def_property_readonly(
+      "within_bound", [](const ComparisonResult& c) { return c.result.comparison.within(); },
+      "True when every panel is within its bound.");
+  cmp.def_property_readonly(
+      "raytrace_ms", [](const ComparisonResult& c) { return c.result.comparison.raytrace_ms; },
+      "One ray-tracing solve [ms], after its set-up.");
+  cmp.def_property_readonly(
+      "projection_ms", [](const ComparisonResult& c) { return c.result.comparison.projection_ms; },
+      "One projection solve [ms], after its set-up.");
+  cmp.def_property_readonly(
+      "raytrace_setup_ms", [](const ComparisonResult& c) { return c.result.comparison.raytrace_setup_ms; },
+      "Building the ray tracer (its BVH) [ms].");
+  cmp.def_property_readonly(
+      "projection_setup_ms", [](const ComparisonResult& c) { return c.result.comparison.projection_setup_ms; },
+      "Building the projection solver (its edge adjacency) [ms].");
   cmp.def("__repr__", [](const ComparisonResult& c) {
     return "<umbra.Comparison '" + c.scenario_name + "' / '" + c.spacecraft_name + "' " +
            (c.result.comparison.within() ? "within bound" : "EXCEEDS BOUND") + ">";
   });
 
   // --- Steps ---
-  py::class_<StepIterator>(m, "StepIterator",
-                           "The steps of a run as a stream (Scenario.steps): each item is a Snapshot of one spacecraft at\n"
-                           "one step, in time order (spacecraft by spacecraft within a step). Steps are solved in parallel\n"
-                           "batches of `batch_steps`; memory holds one batch, whatever the run's length.")
+  py::class_<StepIterator>(
+      m, "StepIterator",
+      "The steps of a run as a stream (Scenario.steps): each item is a Snapshot of one spacecraft at\n"
+      "one step, in time order (spacecraft by spacecraft within a step). Steps are solved in parallel\n"
+      "batches of `batch_steps`; memory holds one batch, whatever the run's length.")
       .def("__iter__", [](py::object self) { return self; })
       .def("__next__", &StepIterator::next)
       .def_property_readonly("total_steps", &StepIterator::total, "Steps in the run.")
-      .def_property_readonly("solved_steps", &StepIterator::solved, "Steps solved so far (a batch ahead of the items handed out).")
+      .def_property_readonly("solved_steps", &StepIterator::solved,
+                             "Steps solved so far (a batch ahead of the items handed out).")
       .def_property_readonly("method", &StepIterator::method, "The shadow algorithm used.");
 }

@@ -75,10 +75,10 @@ std::string fixed(double value, int decimals);
 /// What an OEM and an AEM have in common before their first segment (502.0-B-2 sec. 5.2.2,
 /// 504.0-B-1 sec. 4.2.2): the version line first, then COMMENT, CREATION_DATE and ORIGINATOR.
 struct KvnMessageKind {
-  const char* name;        ///< "OEM"
-  const char* versions;    ///< accepted CCSDS_<name>_VERS values, e.g. "1.0 or 2.0"
-  const char* latest;      ///< the version an empty or foreign file is told to start with
-  const char* segment;     ///< what a segment holds, for messages: "ephemeris"
+  const char* name;      ///< "OEM"
+  const char* versions;  ///< accepted CCSDS_<name>_VERS values, e.g. "1.0 or 2.0"
+  const char* latest;    ///< the version an empty or foreign file is told to start with
+  const char* segment;   ///< what a segment holds, for messages: "ephemeris"
 };
 struct KvnHeader {
   std::string version;
@@ -179,8 +179,9 @@ void write_metadata_start(std::ostream& os, const std::vector<std::string>& comm
                           const std::string& object_id);
 /// TIME_SYSTEM, START_TIME, USEABLE_START_TIME and USEABLE_STOP_TIME when set, and STOP_TIME, the
 /// epochs to 1 us on `ts`, in the order read_segment_times() reads them.
-void write_segment_times(std::ostream& os, CcsdsTimeSystem ts, const Epoch& start, const std::optional<Epoch>& useable_start,
-                         const std::optional<Epoch>& useable_stop, const Epoch& stop);
+void write_segment_times(std::ostream& os, CcsdsTimeSystem ts, const Epoch& start,
+                         const std::optional<Epoch>& useable_start, const std::optional<Epoch>& useable_stop,
+                         const Epoch& stop);
 
 /// START_TIME..STOP_TIME narrowed to USEABLE_START/STOP_TIME when given, and to the data's first
 /// and last epochs when there is data (sec. 5.2.3: data outside the usable span is for the

@@ -44,11 +44,11 @@ class JsonNode {
   std::string as_string() const;
   /// A string from a closed set of choices.
   std::string as_choice(std::initializer_list<const char*> choices) const;
-  double as_number() const;  ///< finite
+  double as_number() const;    ///< finite
   double as_positive() const;  ///< finite and > 0
   long long as_integer() const;
   int as_positive_int(long long max) const;  ///< 1 <= n <= max
-  Vec3 as_vec3() const;  ///< three finite numbers
+  Vec3 as_vec3() const;                      ///< three finite numbers
   Vec3 as_nonzero_vec3() const;
   Vec3 as_positive_vec3() const;
 

@@ -16,9 +16,9 @@ constexpr double kPanelPlanarityTolerance = 1e-3;
 constexpr double kPanelFillTolerance = 0.01;
 
 struct PanelFit {
-  Panel panel;              ///< name empty, 1 x 1 cells; u along the longer side, u x v the lit side
-  double planarity_m = 0;   ///< largest vertex distance from the plane [m]
-  double fill_ratio = 0;    ///< projected triangle area / rectangle area (2 for a closed slab)
+  Panel panel;             ///< name empty, 1 x 1 cells; u along the longer side, u x v the lit side
+  double planarity_m = 0;  ///< largest vertex distance from the plane [m]
+  double fill_ratio = 0;   ///< projected triangle area / rectangle area (2 for a closed slab)
   bool planar = true;
   bool rectangular = true;
   bool winding_decides = true;  ///< false: the faces' normals cancel (closed or two-sided), side is a guess

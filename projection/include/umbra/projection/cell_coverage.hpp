@@ -62,9 +62,9 @@ class CellCoverage {
   int n_ = 0;
   double cells_per_m_u_ = 1.0;
   double cells_per_m_v_ = 1.0;
-  std::vector<Piece> list_;      // in the order the edges were walked
-  std::vector<Piece> by_row_;    // bucketed by row (counting sort), then each row by column
-  std::vector<int> row_start_;   // N + 1 offsets into by_row_
+  std::vector<Piece> list_;     // in the order the edges were walked
+  std::vector<Piece> by_row_;   // bucketed by row (counting sort), then each row by column
+  std::vector<int> row_start_;  // N + 1 offsets into by_row_
   long long pieces_ = 0;
 };
 

@@ -72,8 +72,7 @@ void convex_hull(std::vector<Vec2>& points, std::vector<Vec2>& hull);
 /// each part is a convex polygon in order (either orientation): each is then sorted in O(n) and the
 /// two merged. `points` ends sorted (and may have swapped storage with `scratch`, which may be the
 /// same vector as `hull`).
-void convex_hull_of_parts(std::vector<Vec2>& points, size_t split, std::vector<Vec2>& hull,
-                          std::vector<Vec2>& scratch);
+void convex_hull_of_parts(std::vector<Vec2>& points, size_t split, std::vector<Vec2>& hull, std::vector<Vec2>& scratch);
 
 /// The paper's steps 6.3-6.5: intersection of a convex polygon with the window.
 /// Candidate vertices are collected from both sides: the visible parts of the polygon's edges in the

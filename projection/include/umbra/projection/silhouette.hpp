@@ -15,7 +15,7 @@ namespace umbra {
 enum class FaceSide : signed char {
   backlit = -1,  ///< outward normal away from the Sun
   edge_on = 0,   ///< |cos| of the angle to the Sun below SilhouetteExtractor::kEdgeOnCos
-  lit = 1,     ///< outward normal toward the Sun
+  lit = 1,       ///< outward normal toward the Sun
 };
 
 std::ostream& operator<<(std::ostream& os, FaceSide side);
@@ -73,8 +73,8 @@ class SilhouetteExtractor {
   /// classifying every face. A climb over vertices, from where the last call started, to the vertex
   /// farthest across the Sun finds one edge of the lit region's boundary and the loop is followed
   /// from there, rotating about each of its vertices through the lit faces: O(loop length x vertex
-  /// degree) instead of O(faces) when the Sun moves little between steps. Returns true only when the loop certifies itself: each of
-  /// its edges lies between a lit and a backlit face, so on a convex body the plane through it along
+  /// degree) instead of O(faces) when the Sun moves little between steps. Returns true only when the loop certifies
+  /// itself: each of its edges lies between a lit and a backlit face, so on a convex body the plane through it along
   /// the Sun supports the body, and the loop projected along the Sun is a convex polygon wound once,
   /// hence the boundary of the body's projection. Returns false (out unspecified) when the climb
   /// fails, the loop does not certify, or a face next to the loop is edge-on (a lit region touched

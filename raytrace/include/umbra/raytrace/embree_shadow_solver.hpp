@@ -86,7 +86,6 @@ class EmbreeShadowSolver final : public ShadowSolver {
   /// nothing), then traces every panel the Sun reaches.
   void solve_lit_panels(const SolveStep& step, Illumination& out) override;
 
-
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

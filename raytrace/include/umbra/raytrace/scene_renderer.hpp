@@ -42,7 +42,7 @@ struct Camera {
   bool orthographic = true;
   double half_width = 1.0;
   double half_height = 1.0;
-  int width = 640;   ///< image size [pixels]
+  int width = 640;  ///< image size [pixels]
   int height = 480;
 
   /// A camera at `eye` looking along `forward`, `up_hint` giving the image's up (need not be

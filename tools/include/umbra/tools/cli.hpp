@@ -6,7 +6,8 @@
 namespace umbra {
 
 /// Exit codes: 0 success, 2 bad input or usage (one line on `err` naming the file and key path),
-/// 1 internal error, 3 interrupted (Ctrl-C / SIGTERM; `umbra run --resume` continues), 4 `umbra compare` found the solvers further apart than the ray grid's bound.
+/// 1 internal error, 3 interrupted (Ctrl-C / SIGTERM; `umbra run --resume` continues), 4 `umbra compare` found the
+/// solvers further apart than the ray grid's bound.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;

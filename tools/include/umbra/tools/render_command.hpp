@@ -27,10 +27,10 @@ struct RenderArgs {
   std::string out = "view.png";
   std::string size = "1024x768";
   std::string view = "iso";
-  int samples = 2;            ///< s x s samples per pixel (anti-aliasing)
-  std::string frames_dir;     ///< non-empty: one frame per step (every `every`-th) and a contact sheet
+  int samples = 2;         ///< s x s samples per pixel (anti-aliasing)
+  std::string frames_dir;  ///< non-empty: one frame per step (every `every`-th) and a contact sheet
   int every = 1;
-  std::string video;          ///< with frames: assemble them into this file with ffmpeg, if installed
+  std::string video;  ///< with frames: assemble them into this file with ffmpeg, if installed
 };
 
 /// Runs `umbra render`; returns the exit code. Throws InputError for bad arguments, OutputError

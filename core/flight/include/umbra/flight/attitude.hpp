@@ -47,7 +47,8 @@ struct AttitudeLaw {
   /// The rotation GCRF -> body at one instant, from the spacecraft state and the unit Sun vector.
   /// nadir (LVLH): +Z toward the Earth's centre, +Y against the orbit angular momentum, +X = Y x Z
   /// (along the velocity for a circular orbit).
-  Eigen::Quaterniond q_body_gcrf_at(const Epoch& t, const Vec3& r_m, const Vec3& v_mps, const Vec3& sun_gcrf_unit) const;
+  Eigen::Quaterniond q_body_gcrf_at(const Epoch& t, const Vec3& r_m, const Vec3& v_mps,
+                                    const Vec3& sun_gcrf_unit) const;
 };
 
 /// Rotation that takes body axis `a` onto `target` and brings body axis `b` as close as possible to
@@ -59,9 +60,9 @@ Mat3 align_two_axes(const Vec3& a, const Vec3& target, const Vec3& b, const Vec3
 struct Steering {
   enum class Type { fixed, single_axis, two_axis };
   Type type = Type::fixed;
-  Vec3 axis_body = Vec3::UnitY();    ///< hinge axis (single_axis) / outer axis (two_axis), unit
-  Vec3 hinge_m = Vec3::Zero();       ///< a point on the hinge axis, body frame [m]
-  Vec3 axis2_panel = Vec3::UnitX();  ///< two_axis: inner axis at zero outer angle, unit, _|_ axis
+  Vec3 axis_body = Vec3::UnitY();      ///< hinge axis (single_axis) / outer axis (two_axis), unit
+  Vec3 hinge_m = Vec3::Zero();         ///< a point on the hinge axis, body frame [m]
+  Vec3 axis2_panel = Vec3::UnitX();    ///< two_axis: inner axis at zero outer angle, unit, _|_ axis
   double min_rad = -std::numbers::pi;  ///< angle limits; [-pi, pi] means free
   double max_rad = std::numbers::pi;
   double min2_rad = -std::numbers::pi;

@@ -24,8 +24,8 @@ namespace umbra {
 /// One ephemeris data line (502.0-B-2 sec. 5.2.4), converted to SI, in the segment's REF_FRAME.
 struct OemState {
   Epoch t;
-  Vec3 r_m = Vec3::Zero();    ///< position [m] (the file holds km)
-  Vec3 v_mps = Vec3::Zero();  ///< velocity [m/s] (the file holds km/s)
+  Vec3 r_m = Vec3::Zero();     ///< position [m] (the file holds km)
+  Vec3 v_mps = Vec3::Zero();   ///< velocity [m/s] (the file holds km/s)
   std::optional<Vec3> a_mps2;  ///< optional acceleration [m/s^2] (km/s^2 in the file); not used to interpolate
 };
 
@@ -111,12 +111,12 @@ class OemPropagator final : public Propagator {
  private:
   struct Segment {
     TimeSpan span;
-    Epoch t0;                     ///< epoch of the first node; node times are seconds from it
+    Epoch t0;  ///< epoch of the first node; node times are seconds from it
     std::vector<double> t_s;
-    std::vector<Vec3> r_m;        ///< GCRF
-    std::vector<Vec3> v_mps;      ///< GCRF
+    std::vector<Vec3> r_m;    ///< GCRF
+    std::vector<Vec3> v_mps;  ///< GCRF
     OemInterpolation method = OemInterpolation::lagrange;
-    int window = 8;               ///< nodes used per evaluation
+    int window = 8;  ///< nodes used per evaluation
     int line = 0;
   };
   StateVector interpolate(const Segment& seg, const Epoch& t) const;

@@ -24,17 +24,17 @@ namespace umbra {
 /// scaled by their own area. The defaults are the AZUR SPACE 3G30C-Advanced triple-junction
 /// (InGaP/InGaAs/Ge) cell, beginning of life, AM0 1367 W/m^2, 28 C: see azur_3g30c_advanced().
 struct CellDatasheet {
-  double isc_a = 0.5202;           ///< short-circuit current [A]
-  double voc_v = 2.700;            ///< open-circuit voltage [V]
-  double imp_a = 0.5044;           ///< current at maximum power [A]
-  double vmp_v = 2.411;            ///< voltage at maximum power [V]
-  double area_m2 = 30.18e-4;       ///< cell area the currents refer to [m^2]
-  double irradiance_w_m2 = 1367.0; ///< reference irradiance (AM0) [W/m^2]
-  double temperature_c = 28.0;     ///< reference temperature [C]
-  double disc_dt_a_k = 0.36e-3;    ///< dIsc/dT [A/K]
-  double dvoc_dt_v_k = -6.2e-3;    ///< dVoc/dT [V/K]
-  double dimp_dt_a_k = 0.24e-3;    ///< dImp/dT [A/K]
-  double dvmp_dt_v_k = -6.7e-3;    ///< dVmp/dT [V/K]
+  double isc_a = 0.5202;            ///< short-circuit current [A]
+  double voc_v = 2.700;             ///< open-circuit voltage [V]
+  double imp_a = 0.5044;            ///< current at maximum power [A]
+  double vmp_v = 2.411;             ///< voltage at maximum power [V]
+  double area_m2 = 30.18e-4;        ///< cell area the currents refer to [m^2]
+  double irradiance_w_m2 = 1367.0;  ///< reference irradiance (AM0) [W/m^2]
+  double temperature_c = 28.0;      ///< reference temperature [C]
+  double disc_dt_a_k = 0.36e-3;     ///< dIsc/dT [A/K]
+  double dvoc_dt_v_k = -6.2e-3;     ///< dVoc/dT [V/K]
+  double dimp_dt_a_k = 0.24e-3;     ///< dImp/dT [A/K]
+  double dvmp_dt_v_k = -6.7e-3;     ///< dVmp/dT [V/K]
   /// Shunt resistance of the datasheet cell [Ohm]. Datasheets do not give it; 1 kOhm for 30 cm^2
   /// (3e4 Ohm cm^2) is typical of III-V space cells and barely changes the fitted curve.
   double shunt_ohm = 1000.0;
@@ -49,11 +49,11 @@ struct CellDatasheet {
 ///   I = Iph - I0 (exp((V + I Rs) / a) - 1) - (V + I Rs) / Rsh,   Iph proportional to irradiance,
 /// where a = n k T / q is the modified ideality (n sums the three junctions' ideality factors).
 struct SingleDiodeCell {
-  double iph_a = 0;          ///< photocurrent at the reference irradiance [A]
-  double i0_a = 0;           ///< dark saturation current [A]
-  double a_v = 0;            ///< modified ideality n k T / q [V]
-  double rs_ohm = 0;         ///< series resistance [Ohm]
-  double rsh_ohm = 1e3;      ///< shunt resistance [Ohm]
+  double iph_a = 0;      ///< photocurrent at the reference irradiance [A]
+  double i0_a = 0;       ///< dark saturation current [A]
+  double a_v = 0;        ///< modified ideality n k T / q [V]
+  double rs_ohm = 0;     ///< series resistance [Ohm]
+  double rsh_ohm = 1e3;  ///< shunt resistance [Ohm]
   double reference_irradiance_w_m2 = 1367.0;
 
   /// Photocurrent at irradiance g [A].
@@ -63,7 +63,9 @@ struct SingleDiodeCell {
   /// on a convex function, kept inside a bracket; converges for every finite d.
   double junction_voltage(double net_current_a) const;
   /// Terminal voltage at current i under photocurrent iph [V] (strictly decreasing in i).
-  double voltage(double i_a, double photocurrent_a) const { return junction_voltage(photocurrent_a - i_a) - i_a * rs_ohm; }
+  double voltage(double i_a, double photocurrent_a) const {
+    return junction_voltage(photocurrent_a - i_a) - i_a * rs_ohm;
+  }
   /// Terminal current at voltage v under photocurrent iph [A] (strictly decreasing in v).
   double current(double v, double photocurrent_a) const;
   /// The same cell with area scaled by s (currents times s, resistances over s).
@@ -95,11 +97,11 @@ struct PanelElectrical {
   bool blocking = false;            ///< blocking diode in series with every string
   double blocking_v_forward = 0.7;  ///< blocking diode forward drop [V]
   enum class Mode { mpp, fixed_voltage };
-  Mode mode = Mode::mpp;            ///< maximum power point tracking, or a fixed bus voltage
-  double bus_voltage_v = 28.0;      ///< fixed_voltage only [V]
-  CellDatasheet cell;               ///< datasheet of one cell (currents scaled to the panel's cells)
-  double temperature_c = 28.0;      ///< cell temperature [C]
-  double active_fraction = 1.0;     ///< share of a grid cell's area that is active solar cell
+  Mode mode = Mode::mpp;         ///< maximum power point tracking, or a fixed bus voltage
+  double bus_voltage_v = 28.0;   ///< fixed_voltage only [V]
+  CellDatasheet cell;            ///< datasheet of one cell (currents scaled to the panel's cells)
+  double temperature_c = 28.0;   ///< cell temperature [C]
+  double active_fraction = 1.0;  ///< share of a grid cell's area that is active solar cell
 };
 
 /// Strings for the one-line layouts. `rows`: cells in row order (i fastest), `columns`: column
@@ -114,10 +116,10 @@ inline constexpr double kSolarFluxAt1Au_W_m2 = 1361.0;
 
 /// One step's electrical result for a panel.
 struct PanelPower {
-  double power_w = 0;       ///< delivered at the operating point [W]
-  double voltage_v = 0;     ///< panel (bus side) voltage [V]
-  double current_a = 0;     ///< panel current [A]
-  int distinct_strings = 0; ///< string curves actually computed (identical strings share one)
+  double power_w = 0;                   ///< delivered at the operating point [W]
+  double voltage_v = 0;                 ///< panel (bus side) voltage [V]
+  double current_a = 0;                 ///< panel current [A]
+  int distinct_strings = 0;             ///< string curves actually computed (identical strings share one)
   std::vector<OperatingPoint> strings;  ///< per string, in PanelElectrical::strings order (if asked)
 };
 

@@ -21,8 +21,8 @@ namespace umbra {
 /// WGS-72 constants of SGP4 (Vallado et al. 2006, sec. "Gravitational constants"; the TLEs are
 /// fitted with these, so they are not replaced by WGS 84).
 struct Wgs72 {
-  static constexpr double kMu_km3s2 = 398600.8;       ///< GM [km^3/s^2]
-  static constexpr double kRadius_km = 6378.135;      ///< equatorial radius [km]
+  static constexpr double kMu_km3s2 = 398600.8;   ///< GM [km^3/s^2]
+  static constexpr double kRadius_km = 6378.135;  ///< equatorial radius [km]
   static constexpr double kJ2 = 0.001082616;
   static constexpr double kJ3 = -0.00000253881;
   static constexpr double kJ4 = -0.00000165597;

@@ -19,7 +19,6 @@
 
 namespace umbra {
 
-
 /// A model of the Sun's geocentric position.
 class SunModel {
  public:
@@ -31,18 +30,18 @@ class SunModel {
 
 /// The intermediate quantities of the paper's eqs. (1)-(4), in radians, for tests and reports.
 struct PaperSunAngles {
-  double beijing_hour = 0;   ///< t_h: hour of the day in Beijing time, UTC+8 [h], in [0, 24)
-  double lambda_m0 = 0;      ///< eq. (1): geographic longitude of the mean sun [rad]
-  double alpha_m0 = 0;       ///< eq. (2): right ascension of the mean sun; identically 0, see sun.cpp
-  double mean_longitude = 0; ///< L: the mean sun's advance along the equator since the equinox [rad]
-  double alpha_s = 0;        ///< the mean sun's right ascension on the date, alpha_m0 + L [rad]
-  double delta_omega = 0;    ///< Delta-Omega: true minus mean sun in right ascension (-equation of time) [rad]
-  double delta_delta = 0;    ///< Delta-delta: true minus mean sun in declination [rad]
-  double lambda_t = 0;       ///< eq. (3): geographic longitude of the true sun (subsolar point) [rad]
-  double phi_t = 0;          ///< eq. (3): geographic latitude of the true sun [rad]
-  double alpha_t = 0;        ///< eq. (4): right ascension of the true sun, mean equinox of date [rad]
-  double delta_t = 0;        ///< eq. (4): declination of the true sun, mean equator of date [rad]
-  double distance_au = 0;    ///< Earth-Sun distance from the same low-precision formulae [au]
+  double beijing_hour = 0;    ///< t_h: hour of the day in Beijing time, UTC+8 [h], in [0, 24)
+  double lambda_m0 = 0;       ///< eq. (1): geographic longitude of the mean sun [rad]
+  double alpha_m0 = 0;        ///< eq. (2): right ascension of the mean sun; identically 0, see sun.cpp
+  double mean_longitude = 0;  ///< L: the mean sun's advance along the equator since the equinox [rad]
+  double alpha_s = 0;         ///< the mean sun's right ascension on the date, alpha_m0 + L [rad]
+  double delta_omega = 0;     ///< Delta-Omega: true minus mean sun in right ascension (-equation of time) [rad]
+  double delta_delta = 0;     ///< Delta-delta: true minus mean sun in declination [rad]
+  double lambda_t = 0;        ///< eq. (3): geographic longitude of the true sun (subsolar point) [rad]
+  double phi_t = 0;           ///< eq. (3): geographic latitude of the true sun [rad]
+  double alpha_t = 0;         ///< eq. (4): right ascension of the true sun, mean equinox of date [rad]
+  double delta_t = 0;         ///< eq. (4): declination of the true sun, mean equator of date [rad]
+  double distance_au = 0;     ///< Earth-Sun distance from the same low-precision formulae [au]
 };
 
 std::ostream& operator<<(std::ostream& os, const PaperSunAngles& a);

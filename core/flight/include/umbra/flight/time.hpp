@@ -53,7 +53,7 @@ class Epoch {
   /// From a two-part Julian Date on the TT scale (TT = TAI + 32.184 s exactly).
   static Epoch from_tt(const JulianDate& tt);
 
-  Epoch operator+(double seconds) const;       ///< later by `seconds` SI seconds
+  Epoch operator+(double seconds) const;  ///< later by `seconds` SI seconds
   Epoch operator-(double seconds) const { return *this + (-seconds); }
   Epoch& operator+=(double seconds) { return *this = *this + seconds; }
   double operator-(const Epoch& other) const;  ///< SI seconds from `other` to this

@@ -17,25 +17,25 @@ namespace umbra {
 
 /// One element set, as printed (degrees, revolutions per day), plus its epoch as an Epoch.
 struct TleElements {
-  std::string name;                    ///< title line of a 3-line set ("0 " stripped); may be empty
-  int catalog_number = 0;              ///< NORAD catalogue number (line 1 and line 2, columns 3-7)
-  char classification = 'U';           ///< U, C or S
+  std::string name;                      ///< title line of a 3-line set ("0 " stripped); may be empty
+  int catalog_number = 0;                ///< NORAD catalogue number (line 1 and line 2, columns 3-7)
+  char classification = 'U';             ///< U, C or S
   std::string international_designator;  ///< "98067A"; may be blank in old or analyst sets
-  int epoch_year = 2000;               ///< four digits (57..99 -> 19xx, 00..56 -> 20xx)
-  double epoch_day = 1.0;              ///< day of the year with fraction, 1.0 = Jan 1 00:00 UTC
-  Epoch epoch;                         ///< the same instant (UTC)
-  double ndot_over_2_rev_day2 = 0;     ///< first derivative of mean motion / 2 [rev/day^2]
-  double nddot_over_6_rev_day3 = 0;    ///< second derivative of mean motion / 6 [rev/day^3]
-  double bstar_per_er = 0;             ///< B* drag term [1 / Earth radii]
+  int epoch_year = 2000;                 ///< four digits (57..99 -> 19xx, 00..56 -> 20xx)
+  double epoch_day = 1.0;                ///< day of the year with fraction, 1.0 = Jan 1 00:00 UTC
+  Epoch epoch;                           ///< the same instant (UTC)
+  double ndot_over_2_rev_day2 = 0;       ///< first derivative of mean motion / 2 [rev/day^2]
+  double nddot_over_6_rev_day3 = 0;      ///< second derivative of mean motion / 6 [rev/day^3]
+  double bstar_per_er = 0;               ///< B* drag term [1 / Earth radii]
   int ephemeris_type = 0;
   int element_set_number = 0;
   double inclination_deg = 0;
-  double raan_deg = 0;                 ///< right ascension of the ascending node (TEME)
+  double raan_deg = 0;  ///< right ascension of the ascending node (TEME)
   double eccentricity = 0;
   double arg_perigee_deg = 0;
   double mean_anomaly_deg = 0;
-  double mean_motion_rev_day = 0;      ///< Kozai mean motion [rev/day]
-  int revolution_number = 0;           ///< revolution number at epoch
+  double mean_motion_rev_day = 0;  ///< Kozai mean motion [rev/day]
+  int revolution_number = 0;       ///< revolution number at epoch
   /// Days from 1949-12-31T00:00 UTC (JD 2433281.5) to the epoch, the time origin SGP4 uses for
   /// its sidereal time and lunar-solar arguments; computed from the calendar, not through Epoch.
   double epoch_days_since_1950 = 0;

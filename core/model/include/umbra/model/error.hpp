@@ -45,19 +45,19 @@ namespace detail {
 }  // namespace umbra
 
 /// Always-on invariant check; throws InternalError naming the expression and the source line.
-#define UMBRA_CHECK(cond)                                                     \
-  do {                                                                        \
+#define UMBRA_CHECK(cond)                                                      \
+  do {                                                                         \
     if (!(cond)) ::umbra::detail::check_failed(#cond, __FILE__, __LINE__, {}); \
   } while (false)
 
 /// Invariant check that prints both sides of a comparison on failure.
-#define UMBRA_CHECK_OP(a, op, b)                                                           \
-  do {                                                                                     \
-    const auto& umbra_check_a_ = (a);                                                      \
-    const auto& umbra_check_b_ = (b);                                                      \
-    if (!(umbra_check_a_ op umbra_check_b_)) {                                             \
-      std::ostringstream umbra_check_os_;                                                  \
-      umbra_check_os_ << umbra_check_a_ << " vs " << umbra_check_b_;                       \
+#define UMBRA_CHECK_OP(a, op, b)                                                                   \
+  do {                                                                                             \
+    const auto& umbra_check_a_ = (a);                                                              \
+    const auto& umbra_check_b_ = (b);                                                              \
+    if (!(umbra_check_a_ op umbra_check_b_)) {                                                     \
+      std::ostringstream umbra_check_os_;                                                          \
+      umbra_check_os_ << umbra_check_a_ << " vs " << umbra_check_b_;                               \
       ::umbra::detail::check_failed(#a " " #op " " #b, __FILE__, __LINE__, umbra_check_os_.str()); \
-    }                                                                                      \
+    }                                                                                              \
   } while (false)

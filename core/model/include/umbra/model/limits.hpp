@@ -11,14 +11,14 @@ struct Limits {
   static constexpr long long kMaxCellsPerPanel = 4096LL * 4096LL;  ///< 16.8 M cells (M x N)
   /// One side may be long (up to 65536) as long as M x N stays within kMaxCellsPerPanel.
   static constexpr int kMaxCellsPerSide = 65536;
-  static constexpr int kMaxSamplesPerCell = 16;                    ///< k: k x k samples
-  static constexpr long long kMaxSamplesPerPanel = 1LL << 28;      ///< cells * k^2
+  static constexpr int kMaxSamplesPerCell = 16;                ///< k: k x k samples
+  static constexpr long long kMaxSamplesPerPanel = 1LL << 28;  ///< cells * k^2
   static constexpr long long kMaxTriangles = 20'000'000;
   static constexpr int kMaxPanels = 256;
-  static constexpr std::uintmax_t kMaxFileBytes = 1ULL << 30;      ///< every input file
-  static constexpr long long kMaxSteps = 10'000'000;               ///< time steps of one run
+  static constexpr std::uintmax_t kMaxFileBytes = 1ULL << 30;  ///< every input file
+  static constexpr long long kMaxSteps = 10'000'000;           ///< time steps of one run
   static constexpr int kMaxSpacecraft = 64;
-  static constexpr int kMaxSunDiskSamples = 1024;                  ///< directions over the solar disk per step
+  static constexpr int kMaxSunDiskSamples = 1024;  ///< directions over the solar disk per step
 };
 
 }  // namespace umbra

@@ -14,10 +14,10 @@ namespace umbra {
 
 /// An undirected edge of the mesh and the faces that use it.
 struct MeshEdge {
-  int v0 = -1;  ///< smaller vertex index (after welding of coincident vertices)
-  int v1 = -1;  ///< larger vertex index
-  int face0 = -1;  ///< first face using the edge
-  int face1 = -1;  ///< second face using the edge, -1 on an open boundary
+  int v0 = -1;         ///< smaller vertex index (after welding of coincident vertices)
+  int v1 = -1;         ///< larger vertex index
+  int face0 = -1;      ///< first face using the edge
+  int face1 = -1;      ///< second face using the edge, -1 on an open boundary
   int face_count = 0;  ///< faces using the edge: 1 boundary, 2 manifold, >2 non-manifold
 };
 
@@ -34,8 +34,7 @@ class TriangleMesh {
 
   /// An axis-aligned box of the given edge lengths, rotated by `rotation` about its centre and then
   /// moved to `center`; 12 triangles, outward winding.
-  static TriangleMesh box(const Vec3& size, const Vec3& center = Vec3::Zero(),
-                          const Mat3& rotation = Mat3::Identity());
+  static TriangleMesh box(const Vec3& size, const Vec3& center = Vec3::Zero(), const Mat3& rotation = Mat3::Identity());
 
   /// A UV ellipsoid of semi-axes `radii` (x, y, z) about `center`: `slices` meridians around z,
   /// `stacks` bands from pole to pole, 2 slices (stacks - 1) triangles, outward winding, with the

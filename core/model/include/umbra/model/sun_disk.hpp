@@ -63,13 +63,14 @@ std::vector<Vec2> sun_disk_pattern(const SunDiskOptions& options);
 /// radius r goes to the angle theta from the centre with 1 - cos theta = r^2 (1 - cos alpha), so
 /// every direction is within alpha of the centre and equal areas of the disk stay equal solid
 /// angles). `out` is resized to the pattern's size; its capacity is reused.
-void sun_disk_directions(const std::vector<Vec2>& pattern, const Vec3& centre, double alpha_rad, std::vector<Vec3>& out);
+void sun_disk_directions(const std::vector<Vec2>& pattern, const Vec3& centre, double alpha_rad,
+                         std::vector<Vec3>& out);
 
 /// A ShadowSolver that sees the Sun as a disk. Wraps another solver; with
 /// state.sun_angular_radius_rad <= 0 it forwards the call unchanged (bit-identical to the inner
-/// solver: the paper's parallel rays), and in full Earth eclipse too (every direction is dark). Otherwise it solves once per direction of the quadrature,
-/// with sun_body replaced by that direction, and averages the shadow area, lit area, lit fraction
-/// and every cell's lit fraction; the incidence stays the disk centre's. The irradiance therefore
+/// solver: the paper's parallel rays), and in full Earth eclipse too (every direction is dark). Otherwise it solves
+/// once per direction of the quadrature, with sun_body replaced by that direction, and averages the shadow area, lit
+/// area, lit fraction and every cell's lit fraction; the incidence stays the disk centre's. The irradiance therefore
 /// uses the centre's cos(incidence) for the whole disk: the neglected covariance between the
 /// direction's cosine and its visibility is below alpha tan(incidence) of the penumbra's share of
 /// the light (0.8 % of it at 60 deg incidence for the real Sun).
@@ -96,8 +97,8 @@ class SunDiskSolver final : public ShadowSolver {
   std::vector<Vec3> panel_normals_;  ///< at the scenario pose
   std::vector<Vec2> pattern_;
   std::vector<Vec3> directions_;
-  BodyFrameState direction_state_;   ///< the step's state with one disk direction
-  Illumination scratch_;             ///< one direction's result
+  BodyFrameState direction_state_;  ///< the step's state with one disk direction
+  Illumination scratch_;            ///< one direction's result
 };
 
 }  // namespace umbra

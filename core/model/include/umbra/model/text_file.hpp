@@ -19,6 +19,7 @@ struct ReadFileOptions {
 /// Reads `file` whole. `kind` names the format in messages ("TLE", "scenario", "mesh", ...):
 /// "no such TLE file", "TLE file is larger than the limit of 1024 MiB", "not a TLE text file
 /// (binary data)". The file name in the error is `file` as given.
-std::string read_input_file(const std::filesystem::path& file, std::string_view kind, const ReadFileOptions& options = {});
+std::string read_input_file(const std::filesystem::path& file, std::string_view kind,
+                            const ReadFileOptions& options = {});
 
 }  // namespace umbra

@@ -28,7 +28,7 @@ struct PanelComparison {
 
 struct Comparison {
   std::vector<PanelComparison> panels;
-  double raytrace_ms = 0;    ///< one solve, after the solver was built
+  double raytrace_ms = 0;  ///< one solve, after the solver was built
   double projection_ms = 0;
   double raytrace_setup_ms = 0;
   double projection_setup_ms = 0;

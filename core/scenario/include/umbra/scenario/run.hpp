@@ -33,17 +33,17 @@ SolverFactory solver_factory(const Scenario& scenario, SolverMethod method);
 
 /// One instant of one spacecraft, solved.
 struct Instant {
-  StepState state;           ///< where everything is (steering replayed as a run has it)
+  StepState state;            ///< where everything is (steering replayed as a run has it)
   Illumination illumination;  ///< complete: the Earth's penumbra applied
   SolverMethod method = SolverMethod::raytrace;
 };
 
 struct InstantRequest {
   size_t spacecraft = 0;
-  std::optional<Epoch> at;            ///< none: the scenario's start
-  std::optional<long long> step;      ///< instead of `at`: step k of the run
-  std::optional<SolverMethod> method; ///< none: the scenario's solver.method
-  bool cells = true;                  ///< per-cell lit fractions
+  std::optional<Epoch> at;             ///< none: the scenario's start
+  std::optional<long long> step;       ///< instead of `at`: step k of the run
+  std::optional<SolverMethod> method;  ///< none: the scenario's solver.method
+  bool cells = true;                   ///< per-cell lit fractions
 };
 
 /// Solves one instant. Throws InputError for a spacecraft index or step out of range.
@@ -62,9 +62,9 @@ InstantComparison compare_instant(const Scenario& scenario, size_t spacecraft, c
 struct RunRequest {
   std::optional<SolverMethod> method;  ///< none: the scenario's solver.method
   std::filesystem::path out_dir;
-  std::string fingerprint;             ///< run_fingerprint() of the scenario text and settings
-  bool resume = false;                 ///< continue the partial files in out_dir
-  bool strings = false;                ///< also strings.csv
+  std::string fingerprint;                    ///< run_fingerprint() of the scenario text and settings
+  bool resume = false;                        ///< continue the partial files in out_dir
+  bool strings = false;                       ///< also strings.csv
   const std::atomic<bool>* cancel = nullptr;  ///< checked between batches
   std::function<void(long long done, long long total)> progress;
 };

@@ -38,10 +38,11 @@ struct TimeseriesRow {
 };
 
 struct EclipseInterval {
-  std::string entry_utc;                ///< first step with any of the solar disk hidden
-  std::optional<std::string> exit_utc;  ///< first step after it with the whole disk back; none if the run ends in shadow
+  std::string entry_utc;  ///< first step with any of the solar disk hidden
+  std::optional<std::string>
+      exit_utc;  ///< first step after it with the whole disk back; none if the run ends in shadow
   double duration_s = 0;
-  bool umbra = false;                   ///< the disk was hidden entirely at some step
+  bool umbra = false;  ///< the disk was hidden entirely at some step
   double min_sunlit_fraction = 1;
 };
 
@@ -49,22 +50,22 @@ struct PanelPowerSummary {
   double energy_Wh = 0;        ///< delivered at the operating point
   double ideal_energy_Wh = 0;  ///< the same with the lit area spread evenly (no mismatch)
   double mismatch_loss_fraction = 0;
-  std::optional<double> mean_power_w;         ///< none for a run of one instant
+  std::optional<double> mean_power_w;  ///< none for a run of one instant
   std::optional<double> energy_per_day_Wh;
-  std::optional<double> orbit_period_s;       ///< Keplerian orbits only
+  std::optional<double> orbit_period_s;  ///< Keplerian orbits only
   std::optional<double> energy_per_orbit_Wh;
 };
 
 struct PanelSummary {
   std::string name;
-  double mean_lit_fraction = 0;   ///< over all steps (eclipse steps count as 0)
-  double min_lit_fraction = 1;    ///< over all steps (0 whenever the run has an eclipse)
+  double mean_lit_fraction = 0;  ///< over all steps (eclipse steps count as 0)
+  double min_lit_fraction = 1;   ///< over all steps (0 whenever the run has an eclipse)
   /// The self-shadow alone: over the steps with any Sun (sunlit fraction > 0), the lit fraction
   /// divided by the sunlit fraction. None when the Sun is never up.
   std::optional<double> mean_lit_fraction_sunlit;
   std::optional<double> min_lit_fraction_sunlit;
-  double lit_time_s = 0;          ///< time with some light on the panel
-  double incident_energy_Wh = 0;  ///< sunlight reaching the lit area
+  double lit_time_s = 0;            ///< time with some light on the panel
+  double incident_energy_Wh = 0;    ///< sunlight reaching the lit area
   double unshadowed_energy_Wh = 0;  ///< what the whole panel would get without self-shadow
   /// incident / unshadowed: the share of the light reaching the panel's plane that self-shadow
   /// lets through to the cells. None when no light reaches the plane (0 / 0: a run of one

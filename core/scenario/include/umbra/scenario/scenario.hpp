@@ -23,7 +23,6 @@
 
 namespace umbra {
 
-
 /// Where the Sun is: `fixed` in the body frame (nothing moves, no epoch or orbit needed), or a
 /// SunModel (sun.hpp) evaluated at each step's epoch: the paper's mean/true Sun or ERFA's.
 enum class SunModelKind { fixed, paper, precise };
@@ -44,9 +43,9 @@ struct SunConfig {
 
 struct SolverConfig {
   SolverMethod method = SolverMethod::raytrace;
-  int samples_per_cell = 1;         ///< k: k x k stratified ray samples per cell (ray tracing)
-  bool adaptive = false;            ///< ray tracing: coarse lattice first, refine where it disagrees
-  int adaptive_spacing = 8;         ///< lattice pitch [cells], a multiple of 4
+  int samples_per_cell = 1;  ///< k: k x k stratified ray samples per cell (ray tracing)
+  bool adaptive = false;     ///< ray tracing: coarse lattice first, refine where it disagrees
+  int adaptive_spacing = 8;  ///< lattice pitch [cells], a multiple of 4
   /// The Sun as a disk of its true angular radius (SunDiskSolver, sun_disk.hpp) instead of the
   /// paper's parallel rays: penumbrae, at sun_disk_samples solves per step.
   bool sun_disk = false;
@@ -58,26 +57,26 @@ struct SolverConfig {
 struct SpacecraftConfig {
   std::string name;
   Spacecraft spacecraft;
-  std::vector<Steering> steering;             ///< one per panel, in panel order
-  std::optional<KeplerianElements> orbit;     ///< a `keplerian` orbit's elements at the epoch
-  bool j2 = false;                            ///< J2 secular drift of the Keplerian orbit
+  std::vector<Steering> steering;          ///< one per panel, in panel order
+  std::optional<KeplerianElements> orbit;  ///< a `keplerian` orbit's elements at the epoch
+  bool j2 = false;                         ///< J2 secular drift of the Keplerian orbit
   /// The trajectory, built once when the scenario is read (Keplerian, TLE, ephemeris file);
   /// required unless the Sun is `fixed`. Shared and immutable: every worker thread reads it.
   std::shared_ptr<const Propagator> propagator;
-  AttitudeLaw attitude;                       ///< default nadir (LVLH)
-  std::vector<std::string> steering_keys;     ///< key path of each panel (for messages)
+  AttitudeLaw attitude;                    ///< default nadir (LVLH)
+  std::vector<std::string> steering_keys;  ///< key path of each panel (for messages)
   /// Electrical layout of panel i (its "electrical" key) at index i; shorter than the panels, or
   /// an empty entry, when a panel has none (then no power is computed for it). Use electrical_of().
   std::vector<std::optional<PanelElectrical>> electrical;
   const PanelElectrical* electrical_of(size_t panel) const {
     return panel < electrical.size() && electrical[panel] ? &*electrical[panel] : nullptr;
   }
-  std::string key_path;                       ///< "" (top level) or "spacecraft[i]", for messages
+  std::string key_path;  ///< "" (top level) or "spacecraft[i]", for messages
 };
 
 struct Scenario {
   std::string name;
-  std::string source;  ///< file the scenario came from, or `<default scenario>`
+  std::string source;          ///< file the scenario came from, or `<default scenario>`
   std::optional<Epoch> epoch;  ///< start of the run; required unless the Sun is `fixed`
   double duration_s = 0.0;     ///< span of the run [s]; 0 is a single step
   double step_s = 60.0;        ///< time step [s]
@@ -118,8 +117,7 @@ FileResolver directory_resolver(std::filesystem::path base_dir);
 /// key goes through `files`.
 Scenario parse_scenario(std::string_view json_text, const std::string& source, const FileResolver& files);
 /// The same with directory_resolver(base_dir).
-Scenario parse_scenario(std::string_view json_text, const std::string& source,
-                        const std::filesystem::path& base_dir);
+Scenario parse_scenario(std::string_view json_text, const std::string& source, const std::filesystem::path& base_dir);
 
 /// Reads a scenario file (size-limited) and parses it; its files resolve against its folder.
 Scenario load_scenario(const std::filesystem::path& file);

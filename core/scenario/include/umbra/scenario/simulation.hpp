@@ -21,13 +21,13 @@ namespace umbra {
 struct StepState {
   long long index = 0;
   Epoch t;
-  double t_s = 0;                          ///< seconds since the scenario epoch
-  Vec3 sun_gcrf = Vec3::UnitX();           ///< unit vector Earth centre -> Sun, GCRF (fixed Sun: NaN-free zero)
+  double t_s = 0;                               ///< seconds since the scenario epoch
+  Vec3 sun_gcrf = Vec3::UnitX();                ///< unit vector Earth centre -> Sun, GCRF (fixed Sun: NaN-free zero)
   double sun_distance_m = kAstronomicalUnit_m;  ///< spacecraft -> Sun distance [m]
-  StateVector sc_gcrf;                     ///< spacecraft position and velocity, GCRF (zero for a fixed Sun)
+  StateVector sc_gcrf;                          ///< spacecraft position and velocity, GCRF (zero for a fixed Sun)
   Eigen::Quaterniond q_body_gcrf = Eigen::Quaterniond::Identity();
-  std::vector<HingeAngles> hinges;         ///< per panel
-  BodyFrameState body;                     ///< what the solver sees: sun_body, sunlit fraction, poses
+  std::vector<HingeAngles> hinges;  ///< per panel
+  BodyFrameState body;              ///< what the solver sees: sun_body, sunlit fraction, poses
   /// Per panel, filled by run_simulation after the solve for panels with an electrical layout
   /// (empty optional otherwise): the power at the operating point and with the lit area spread
   /// evenly (PanelPowerModel::evaluate / evaluate_ideal).
@@ -81,8 +81,8 @@ class TimelineWalk {
 
  private:
   const SpacecraftTimeline* timeline_;
-  long long next_ = 0;                ///< first step whose hinges are not yet in `hinges_`
-  std::vector<HingeAngles> hinges_;   ///< step next_ - 1's hinges
+  long long next_ = 0;               ///< first step whose hinges are not yet in `hinges_`
+  std::vector<HingeAngles> hinges_;  ///< step next_ - 1's hinges
 };
 
 /// Receives the results in time order, spacecraft by spacecraft within a step.
@@ -143,8 +143,8 @@ long long run_simulation(const Scenario& scenario, const SolverFactory& make_sol
 /// Faces of one body part that share a plane orientation, reported together (the paper's
 /// "sun-body incidence": the angle between the Sun and a body surface).
 struct FaceGroup {
-  std::string name;   ///< `<part>:+x` for axis-aligned groups, `<part>:n<k>` otherwise
-  Vec3 normal_body;   ///< unit normal, body frame (as wound in the mesh)
+  std::string name;  ///< `<part>:+x` for axis-aligned groups, `<part>:n<k>` otherwise
+  Vec3 normal_body;  ///< unit normal, body frame (as wound in the mesh)
   double area_m2 = 0;
 };
 
