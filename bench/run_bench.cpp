@@ -40,12 +40,9 @@ enum class RunSolver { kProjection, kRaytrace, kAdaptive };
 
 const char* solver_name(RunSolver solver) {
   switch (solver) {
-    case RunSolver::kProjection:
-      return "projection";
-    case RunSolver::kRaytrace:
-      return "raytrace";
-    case RunSolver::kAdaptive:
-      return "adaptive";
+    case RunSolver::kProjection: return "projection";
+    case RunSolver::kRaytrace: return "raytrace";
+    case RunSolver::kAdaptive: return "adaptive";
   }
   return "?";
 }

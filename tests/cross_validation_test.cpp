@@ -358,12 +358,8 @@ Case make_case(uint64_t seed) {
       c.kind = "tetrahedron";
       add_part("tetrahedron", tetrahedron(rng, r));
       break;
-    case 2:
-      add_counted("prism", prism(rng, r, &n));
-      break;
-    case 3:
-      add_counted("bipyramid", bipyramid(rng, r, &n));
-      break;
+    case 2: add_counted("prism", prism(rng, r, &n)); break;
+    case 3: add_counted("bipyramid", bipyramid(rng, r, &n)); break;
     case 4:
       c.kind = "L of two boxes";
       add_part("L", l_or_u(rng, 2 * r, false));
@@ -372,9 +368,7 @@ Case make_case(uint64_t seed) {
       c.kind = "U of three boxes";
       add_part("U", l_or_u(rng, 2 * r, true));
       break;
-    case 6:
-      add_counted("soup", soup(rng, r, &n));
-      break;
+    case 6: add_counted("soup", soup(rng, r, &n)); break;
     case 7:
       c.kind = "two parts";
       add_part("box", random_box());

@@ -40,17 +40,11 @@ constexpr double kPi = std::numbers::pi;
 double stated_discrepancy(int samples) {
   const double between_orientations = (2.0 / kPi) * (0.25 * kPi / 180.0);
   switch (samples) {
-    case 16:
-      return 0.16 + between_orientations;
-    case 64:
-      return 0.065 + between_orientations;
-    case 256:
-      return 0.025 + between_orientations;
-    case 1024:
-      return 0.01 + between_orientations;
-    default:
-      ADD_FAILURE() << "no stated discrepancy for D = " << samples;
-      return 0.0;
+    case 16: return 0.16 + between_orientations;
+    case 64: return 0.065 + between_orientations;
+    case 256: return 0.025 + between_orientations;
+    case 1024: return 0.01 + between_orientations;
+    default: ADD_FAILURE() << "no stated discrepancy for D = " << samples; return 0.0;
   }
 }
 

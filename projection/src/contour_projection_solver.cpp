@@ -242,12 +242,9 @@ class ConvexCut {
 
 std::ostream& operator<<(std::ostream& os, OccluderPath path) {
   switch (path) {
-    case OccluderPath::convex:
-      return os << "convex";
-    case OccluderPath::silhouette_union:
-      return os << "silhouette-union";
-    case OccluderPath::face_union:
-      return os << "face-union";
+    case OccluderPath::convex: return os << "convex";
+    case OccluderPath::silhouette_union: return os << "silhouette-union";
+    case OccluderPath::face_union: return os << "face-union";
   }
   return os << "?";
 }

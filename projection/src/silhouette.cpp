@@ -9,12 +9,9 @@ namespace umbra {
 
 std::ostream& operator<<(std::ostream& os, FaceSide side) {
   switch (side) {
-    case FaceSide::backlit:
-      return os << "backlit";
-    case FaceSide::edge_on:
-      return os << "edge-on";
-    case FaceSide::lit:
-      return os << "lit";
+    case FaceSide::backlit: return os << "backlit";
+    case FaceSide::edge_on: return os << "edge-on";
+    case FaceSide::lit: return os << "lit";
   }
   return os << "?";
 }

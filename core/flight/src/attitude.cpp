@@ -94,11 +94,8 @@ Mat3 align_two_axes(const Vec3& a, const Vec3& target, const Vec3& b, const Vec3
 Eigen::Quaterniond AttitudeLaw::q_body_gcrf_at(const Epoch& t, const Vec3& r_m, const Vec3& v_mps,
                                                const Vec3& sun_gcrf_unit) const {
   switch (type) {
-    case Type::history:
-      UMBRA_CHECK(history != nullptr);
-      return history->q_body_gcrf(t);
-    case Type::inertial:
-      return q_body_gcrf;
+    case Type::history: UMBRA_CHECK(history != nullptr); return history->q_body_gcrf(t);
+    case Type::inertial: return q_body_gcrf;
     case Type::nadir: {
       const Vec3 z = -r_m.normalized();
       const Vec3 y = -r_m.cross(v_mps).normalized();
@@ -127,8 +124,7 @@ HingeAngles steer(const Panel& panel, const Steering& steering, const Vec3& sun_
   const Vec3 s = sun_body.normalized();
   HingeAngles out = previous;
   switch (steering.type) {
-    case Steering::Type::fixed:
-      return {};
+    case Steering::Type::fixed: return {};
     case Steering::Type::single_axis: {
       const Sinusoid f = about_axis(steering.axis_body, n0, s);
       // With the Sun along the hinge the objective is flat: hold the angle rather than jitter.
@@ -170,11 +166,8 @@ HingeAngles steer(const Panel& panel, const Steering& steering, const Vec3& sun_
 Eigen::Isometry3d steering_pose(const Steering& steering, const HingeAngles& angles) {
   Mat3 r = Mat3::Identity();
   switch (steering.type) {
-    case Steering::Type::fixed:
-      return Eigen::Isometry3d::Identity();
-    case Steering::Type::single_axis:
-      r = rotation(steering.axis_body, angles.angle_rad);
-      break;
+    case Steering::Type::fixed: return Eigen::Isometry3d::Identity();
+    case Steering::Type::single_axis: r = rotation(steering.axis_body, angles.angle_rad); break;
     case Steering::Type::two_axis:
       // Both axes pass through the hinge point: a yoke whose inner gimbal sits on the outer axis.
       r = rotation(steering.axis_body, angles.angle_rad) * rotation(steering.axis2_panel, angles.angle2_rad);
@@ -203,22 +196,17 @@ Steering::Type parse_steering_type(std::string_view name) {
 
 std::string_view to_string(AttitudeLaw::Secondary secondary) {
   switch (secondary) {
-    case AttitudeLaw::Secondary::orbit_normal:
-      return "orbit_normal";
-    case AttitudeLaw::Secondary::north:
-      return "north";
+    case AttitudeLaw::Secondary::orbit_normal: return "orbit_normal";
+    case AttitudeLaw::Secondary::north: return "north";
   }
   return "?";
 }
 
 std::string_view to_string(Steering::Type type) {
   switch (type) {
-    case Steering::Type::fixed:
-      return "fixed";
-    case Steering::Type::single_axis:
-      return "single_axis";
-    case Steering::Type::two_axis:
-      return "two_axis";
+    case Steering::Type::fixed: return "fixed";
+    case Steering::Type::single_axis: return "single_axis";
+    case Steering::Type::two_axis: return "two_axis";
   }
   return "?";
 }

@@ -20,12 +20,9 @@ namespace {
 /// Offset of each CCSDS time scale from TAI [s]: scale = TAI + offset.
 double offset_from_tai_s(CcsdsTimeSystem ts) {
   switch (ts) {
-    case CcsdsTimeSystem::tt:
-      return 32.184;  // TT = TAI + 32.184 s (IAU 1991 resolution A4)
-    case CcsdsTimeSystem::gps:
-      return -19.0;  // GPS = TAI - 19 s (the 1980 origin's TAI - UTC)
-    default:
-      return 0.0;
+    case CcsdsTimeSystem::tt: return 32.184;  // TT = TAI + 32.184 s (IAU 1991 resolution A4)
+    case CcsdsTimeSystem::gps: return -19.0;  // GPS = TAI - 19 s (the 1980 origin's TAI - UTC)
+    default: return 0.0;
   }
 }
 
@@ -37,14 +34,10 @@ bool is_leap(int y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 
 std::string_view to_string(CcsdsTimeSystem ts) {
   switch (ts) {
-    case CcsdsTimeSystem::utc:
-      return "UTC";
-    case CcsdsTimeSystem::tai:
-      return "TAI";
-    case CcsdsTimeSystem::tt:
-      return "TT";
-    case CcsdsTimeSystem::gps:
-      return "GPS";
+    case CcsdsTimeSystem::utc: return "UTC";
+    case CcsdsTimeSystem::tai: return "TAI";
+    case CcsdsTimeSystem::tt: return "TT";
+    case CcsdsTimeSystem::gps: return "GPS";
   }
   return "?";
 }

@@ -140,22 +140,17 @@ EarthShape parse_earth_shape(std::string_view name) {
 
 std::string_view to_string(EclipseModel model) {
   switch (model) {
-    case EclipseModel::none:
-      return "none";
-    case EclipseModel::cylindrical:
-      return "cylindrical";
-    case EclipseModel::conical:
-      return "conical";
+    case EclipseModel::none: return "none";
+    case EclipseModel::cylindrical: return "cylindrical";
+    case EclipseModel::conical: return "conical";
   }
   return "?";
 }
 
 std::string_view to_string(EarthShape shape) {
   switch (shape) {
-    case EarthShape::sphere:
-      return "sphere";
-    case EarthShape::wgs84:
-      return "wgs84";
+    case EarthShape::sphere: return "sphere";
+    case EarthShape::wgs84: return "wgs84";
   }
   return "?";
 }

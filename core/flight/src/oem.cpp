@@ -273,12 +273,9 @@ StateVector OemPropagator::interpolate(const Segment& seg, const Epoch& t) const
 
 std::string_view to_string(OemInterpolation method) {
   switch (method) {
-    case OemInterpolation::lagrange:
-      return "LAGRANGE";
-    case OemInterpolation::hermite:
-      return "HERMITE";
-    case OemInterpolation::linear:
-      return "LINEAR";
+    case OemInterpolation::lagrange: return "LAGRANGE";
+    case OemInterpolation::hermite: return "HERMITE";
+    case OemInterpolation::linear: return "LINEAR";
   }
   return "?";
 }

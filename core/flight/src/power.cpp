@@ -799,10 +799,8 @@ PanelElectrical::Mode parse_electrical_mode(std::string_view name) {
 
 std::string_view to_string(PanelElectrical::Mode mode) {
   switch (mode) {
-    case PanelElectrical::Mode::mpp:
-      return "mpp";
-    case PanelElectrical::Mode::fixed_voltage:
-      return "fixed_voltage";
+    case PanelElectrical::Mode::mpp: return "mpp";
+    case PanelElectrical::Mode::fixed_voltage: return "fixed_voltage";
   }
   return "?";
 }

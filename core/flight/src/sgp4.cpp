@@ -201,18 +201,12 @@ DsCom dscom(double epoch, double ep, double argpp, double tc, double inclp, doub
 
 std::string describe(Sgp4Status status) {
   switch (status) {
-    case Sgp4Status::ok:
-      return "ok";
-    case Sgp4Status::mean_eccentricity:
-      return "mean eccentricity is outside [-0.001, 1) (error 1)";
-    case Sgp4Status::mean_motion:
-      return "mean motion is not positive (error 2)";
-    case Sgp4Status::perturbed_eccentricity:
-      return "perturbed eccentricity is outside [0, 1] (error 3)";
-    case Sgp4Status::semi_latus_rectum:
-      return "semi-latus rectum is negative (error 4)";
-    case Sgp4Status::decayed:
-      return "satellite has decayed: orbit radius below one Earth radius (error 6)";
+    case Sgp4Status::ok: return "ok";
+    case Sgp4Status::mean_eccentricity: return "mean eccentricity is outside [-0.001, 1) (error 1)";
+    case Sgp4Status::mean_motion: return "mean motion is not positive (error 2)";
+    case Sgp4Status::perturbed_eccentricity: return "perturbed eccentricity is outside [0, 1] (error 3)";
+    case Sgp4Status::semi_latus_rectum: return "semi-latus rectum is negative (error 4)";
+    case Sgp4Status::decayed: return "satellite has decayed: orbit radius below one Earth radius (error 6)";
   }
   return "unknown SGP4 status";
 }

@@ -23,20 +23,17 @@ struct CellKey {
   double CellDatasheet::*value;
   bool positive;
 };
+// A table reads best as one (two keys a line).
+// clang-format off
 constexpr CellKey kCellKeys[] = {
-    {"isc_a", &CellDatasheet::isc_a, true},
-    {"voc_v", &CellDatasheet::voc_v, true},
-    {"imp_a", &CellDatasheet::imp_a, true},
-    {"vmp_v", &CellDatasheet::vmp_v, true},
-    {"area_m2", &CellDatasheet::area_m2, true},
-    {"irradiance_w_m2", &CellDatasheet::irradiance_w_m2, true},
-    {"temperature_c", &CellDatasheet::temperature_c, false},
-    {"disc_dt_a_k", &CellDatasheet::disc_dt_a_k, false},
-    {"dvoc_dt_v_k", &CellDatasheet::dvoc_dt_v_k, false},
-    {"dimp_dt_a_k", &CellDatasheet::dimp_dt_a_k, false},
-    {"dvmp_dt_v_k", &CellDatasheet::dvmp_dt_v_k, false},
-    {"shunt_ohm", &CellDatasheet::shunt_ohm, true},
+    {"isc_a", &CellDatasheet::isc_a, true},                {"voc_v", &CellDatasheet::voc_v, true},
+    {"imp_a", &CellDatasheet::imp_a, true},                {"vmp_v", &CellDatasheet::vmp_v, true},
+    {"area_m2", &CellDatasheet::area_m2, true},            {"irradiance_w_m2", &CellDatasheet::irradiance_w_m2, true},
+    {"temperature_c", &CellDatasheet::temperature_c, false}, {"disc_dt_a_k", &CellDatasheet::disc_dt_a_k, false},
+    {"dvoc_dt_v_k", &CellDatasheet::dvoc_dt_v_k, false},   {"dimp_dt_a_k", &CellDatasheet::dimp_dt_a_k, false},
+    {"dvmp_dt_v_k", &CellDatasheet::dvmp_dt_v_k, false},   {"shunt_ohm", &CellDatasheet::shunt_ohm, true},
 };
+// clang-format on
 
 CellDatasheet parse_cell(const JsonNode& node) {
   std::array<const char*, std::size(kCellKeys)> keys{};

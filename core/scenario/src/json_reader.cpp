@@ -189,9 +189,7 @@ class KeyPathTracker {
         }
         break;
       }
-      case E::value:
-        count_element();
-        break;
+      case E::value: count_element(); break;
     }
     return true;
   }
