@@ -251,6 +251,17 @@ TEST_F(MeshFileErrors, BadFilesAreInputErrors) {
   EXPECT_THROW(load_mesh(write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")), InputError);
 }
 
+// Debian's Assimp loops on a PLY whose header never ends: the reader refuses it first.
+TEST(MeshFromMemory, APlyWithoutEndHeaderIsRefusedBeforeAssimp) {
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n0 0 0\n";
+  try {
+    (void)load_mesh_parts_from_memory(ply, "ply", "inline.ply");
+    FAIL() << "accepted a PLY without end_header";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.message().find("no end_header"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshFromMemory, ReadsTheSameMeshAsTheFile) {
   const std::filesystem::path file = std::filesystem::path(UMBRA_TEST_DATA_DIR) / "meshes" / "box.glb";
   const std::string bytes = test::read_file(file);

@@ -11,6 +11,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <fstream>
 
 namespace umbra {
 
@@ -83,6 +84,15 @@ void check_scale(const std::string& name, double scale) {
   if (!(scale > 0) || !std::isfinite(scale)) throw InputError(name, "", "scale must be a positive number");
 }
 
+// Debian's Assimp 5.2.5 loops without end on a PLY whose header never ends (fuzz_mesh found a
+// 254-byte one), so a PLY must show its end_header line before Assimp sees it.
+void check_ply_header(std::string_view bytes, const std::string& name) {
+  const std::string_view head = bytes.substr(0, 1 << 16);
+  if (head.find("\nend_header") == std::string_view::npos) {
+    throw InputError(name, "", "unreadable PLY: no end_header line in its first 64 KiB");
+  }
+}
+
 void configure(Assimp::Importer& importer) {
   // Drop points and lines entirely: they have no area and cast no shadow.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -100,6 +110,13 @@ std::vector<NamedPart> load_mesh_parts(const std::filesystem::path& file, double
   const auto bytes = std::filesystem::file_size(file, ec);
   if (ec) throw InputError(name, "", "cannot read mesh file");
   if (bytes > Limits::kMaxFileBytes) throw InputError(name, "", "mesh file is larger than the limit of 1 GiB");
+  if (format_of(file) == "PLY") {
+    std::ifstream in(file, std::ios::binary);
+    std::string head(1 << 16, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(in.gcount()));
+    check_ply_header(head, name);
+  }
   Assimp::Importer importer;
   configure(importer);
   const aiScene* scene = importer.ReadFile(name, kImportFlags);
@@ -112,6 +129,9 @@ std::vector<NamedPart> load_mesh_parts_from_memory(std::string_view bytes, std::
   if (bytes.empty()) throw InputError(name, "", "the mesh data is empty");
   if (bytes.size() > Limits::kMaxFileBytes) throw InputError(name, "", "mesh data is larger than the limit of 1 GiB");
   const std::string hint(format);
+  std::string lower = hint;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == "ply") check_ply_header(bytes, name);
   Assimp::Importer importer;
   configure(importer);
   const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, hint.c_str());
