@@ -9,6 +9,8 @@
 #include <optional>
 #include <ostream>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include <tbb/parallel_for.h>
 
@@ -18,6 +20,31 @@ namespace {
 
 // Golden-section ratio (sqrt(5) - 1) / 2.
 constexpr double kGolden = 0.6180339887498949;
+
+// Narrows [a, b] around the maximum of a unimodal f by golden section until it is no wider than
+// `width` (or after max_steps), and returns the last bracket: the one search behind the panel's
+// operating-point refinement and a cell's maximum-power point.
+template <class F>
+std::pair<double, double> golden_section_max(F&& f, double a, double b, double width, int max_steps) {
+  double c = b - kGolden * (b - a), d = a + kGolden * (b - a);
+  double fc = f(c), fd = f(d);
+  for (int k = 0; k < max_steps && b - a > width; ++k) {
+    if (fc > fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - kGolden * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + kGolden * (b - a);
+      fd = f(d);
+    }
+  }
+  return {a, b};
+}
 // Panel voltage grid of the global maximum-power search. The local maxima that bypass diodes
 // create are each a fraction of a string's open-circuit voltage wide, so 512 points over the
 // panel's voltage range cannot step over one.
@@ -457,23 +484,7 @@ double refine_maximum_power(PanelCurrents& currents, const std::vector<double>& 
     a = std::max(0.0, centre - kRefineHalfWidth * h);
     b = std::min(v_max, centre + kRefineHalfWidth * h);
     const double a0 = a, b0 = b;
-    double c1 = b - kGolden * (b - a), d1 = a + kGolden * (b - a);
-    double pc = p(c1), pd = p(d1);
-    while (b - a > 1e-6 * v_max) {
-      if (pc > pd) {
-        b = d1;
-        d1 = c1;
-        pd = pc;
-        c1 = b - kGolden * (b - a);
-        pc = p(c1);
-      } else {
-        a = c1;
-        c1 = d1;
-        pc = pd;
-        d1 = a + kGolden * (b - a);
-        pd = p(d1);
-      }
-    }
+    std::tie(a, b) = golden_section_max(p, a, b, 1e-6 * v_max, std::numeric_limits<int>::max());
     centre = 0.5 * (a + b);
     const bool at_low = a0 > 0 && centre - a0 < 1e-4 * v_max;
     const bool at_high = b0 < v_max && b0 - centre < 1e-4 * v_max;
@@ -622,24 +633,7 @@ OperatingPoint cell_max_power(const SingleDiodeCell& cell, double iph) {
   // P(I) = I V(I) is unimodal on [0, Iph] (V is decreasing and concave there); golden section in I
   // needs no inner solve.
   auto p = [&](double i) { return i * cell.voltage(i, iph); };
-  double a = 0, b = iph;
-  double c = b - kGolden * (b - a), d = a + kGolden * (b - a);
-  double pc = p(c), pd = p(d);
-  for (int k = 0; k < 200 && b - a > 1e-15 * iph; ++k) {
-    if (pc > pd) {
-      b = d;
-      d = c;
-      pd = pc;
-      c = b - kGolden * (b - a);
-      pc = p(c);
-    } else {
-      a = c;
-      c = d;
-      pc = pd;
-      d = a + kGolden * (b - a);
-      pd = p(d);
-    }
-  }
+  const auto [a, b] = golden_section_max(p, 0.0, iph, 1e-15 * iph, 200);
   const double i = 0.5 * (a + b);
   const double v = cell.voltage(i, iph);
   return {v, i, v * i};
