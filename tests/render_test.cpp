@@ -8,8 +8,8 @@
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
 #include "umbra/tools/cli.hpp"
-#include "umbra/tools/render_command.hpp"
-#include "umbra/tools/report.hpp"
+#include "umbra/output/render_command.hpp"
+#include "umbra/output/report.hpp"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>

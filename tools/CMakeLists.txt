@@ -1,16 +1,18 @@
-# umbra_tools: the command line and its output formats (JSON, images via OpenImageIO), a thin client
-# of the run API in umbra::scenario. The program itself (umbra.cpp) only forwards argv, so the CLI
-# is testable in-process. Its headers show nlohmann::json and the renderer's types, so those two are
-# public dependencies; everything else stays private.
+# The front ends, each a thin client of the run API in umbra::scenario:
+#   output/  the formats they share (JSON, images, curves, report);
+#   tools/   umbra_tools, the command line; the program itself (umbra.cpp) only forwards argv, so
+#            the CLI is testable in-process;
+#   python/  the Python module.
+add_subdirectory(output)
+
 umbra_add_library(NAME tools
-  SRCS src/cli.cpp src/result_json.cpp src/mask_writer.cpp src/compare_json.cpp src/render_command.cpp src/report.cpp
-  DEPS umbra::scenario umbra::raytrace nlohmann_json::nlohmann_json
+  SRCS src/cli.cpp
+  DEPS umbra::scenario umbra::output
   PRIVATE_DEPS umbra::projection CLI11::CLI11 PkgConfig::OIIO TBB::tbb)
 
 add_executable(umbra umbra.cpp)
 target_link_libraries(umbra PRIVATE umbra::tools umbra_warnings)
-target_compile_definitions(umbra_tools PRIVATE UMBRA_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot/curves.py"
-                                           UMBRA_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(umbra_tools PRIVATE UMBRA_VERSION="${PROJECT_VERSION}")
 
 # The Python module (`import umbra`), when pybind11 is there: tools/python.
 add_subdirectory(python)

@@ -3,11 +3,12 @@
 #include "umbra/model/error.hpp"
 #include "umbra/scenario/run.hpp"
 #include "umbra/scenario/scenario.hpp"
-#include "umbra/tools/compare.hpp"
-#include "umbra/tools/mask_writer.hpp"
-#include "umbra/tools/render_command.hpp"
-#include "umbra/tools/report.hpp"
-#include "umbra/tools/result_json.hpp"
+#include "umbra/output/compare.hpp"
+#include "umbra/output/mask_writer.hpp"
+#include "umbra/output/render_command.hpp"
+#include "umbra/output/report.hpp"
+#include "umbra/output/result_json.hpp"
+#include "umbra/output/run_outputs.hpp"
 
 #include <CLI/CLI.hpp>
 #include <OpenImageIO/oiioversion.h>
@@ -69,50 +70,9 @@ int snapshot(const CommonOptions& o, const std::string& at, const std::string& c
   request.method = method_for(o, s);
   request.cells = cells || !masks_dir.empty();
   const Instant instant = solve_instant(s, request);
-  const StepState& st = instant.state;
   if (!masks_dir.empty()) write_masks(instant.illumination, masks_dir);
-  nlohmann::json j = illumination_to_json(instant.illumination, cells);
-  j["scenario"] = s.name;
-  j["spacecraft"] = s.spacecraft[request.spacecraft].name;
-  j["method"] = to_string(instant.method);
-  if (!s.sun.fixed()) {
-    j["time_utc"] = st.t.iso8601_utc(3);
-    j["sun_gcrf"] = {st.sun_gcrf.x(), st.sun_gcrf.y(), st.sun_gcrf.z()};
-    j["sc_gcrf_m"] = {st.sc_gcrf.r_m.x(), st.sc_gcrf.r_m.y(), st.sc_gcrf.r_m.z()};
-  }
-  nlohmann::json hinges = nlohmann::json::array();
-  for (const HingeAngles& h : st.hinges) hinges.push_back(h.angle_rad * kRadToDeg);
-  for (size_t i = 0; i < j["panels"].size(); ++i) j["panels"][i]["hinge_deg"] = hinges[i];
-  out << j.dump(2) << "\n";
+  out << snapshot_to_json(s, request.spacecraft, instant, cells).dump(2) << "\n";
   return kExitOk;
-}
-
-// Runs `tools/plot/curves.py` on the output folder. The curves are a convenience on top of the
-// CSVs, so a machine without python3-matplotlib gets a warning, not a failed run.
-bool plot_curves(const std::filesystem::path& dir, std::ostream& err) {
-  const char* env = std::getenv("UMBRA_PLOT_SCRIPT");
-  const std::string script = env && *env ? env : UMBRA_PLOT_SCRIPT;
-  if (!std::filesystem::exists(script)) {
-    err << "warning: plot script " << script << " not found; curves not drawn\n";
-    return false;
-  }
-  // Debian's interpreter first: python3-matplotlib is installed for it, whatever else is on PATH.
-  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " '" + script + "' '" + dir.string() + "' 2>&1";
-  std::FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) {
-    err << "warning: cannot start python3; curves not drawn\n";
-    return false;
-  }
-  std::string text;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, pipe)) text += buf;
-  const int status = ::pclose(pipe);
-  if (status != 0) {
-    err << "warning: plotting failed (needs python3-matplotlib); curves not drawn\n" << text;
-    return false;
-  }
-  return true;
 }
 
 // Set from a signal handler (lock-free atomic stores are async-signal-safe); the run checks it
@@ -243,32 +203,12 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
   }
   if (reported) err << "\n";
 
-  // The shadow masks at the worst-shadowed sunlit step, re-solved with per-cell detail.
-  const WorstStep& worst = result.worst;
-  size_t mask_count = 0;
-  if (worst.step >= 0) {
-    InstantRequest at_worst;
-    at_worst.spacecraft = worst.spacecraft;
-    at_worst.step = worst.step;
-    at_worst.method = result.method;
-    const Instant instant = solve_instant(s, at_worst);
-    mask_count = write_masks(instant.illumination, dir / "masks").size();
-    std::ofstream f(dir / "masks" / "step.json");
-    f << nlohmann::json{{"step", worst.step},
-                        {"time_utc",
-                         s.sun.fixed() ? nlohmann::json(nullptr) : nlohmann::json(instant.state.t.iso8601_utc(3))},
-                        {"spacecraft", s.spacecraft[worst.spacecraft].name}}
-             .dump(2)
-      << "\n";
-  }
-  const bool curves = plot_curves(dir, err);
-  // After the masks and curves: the report embeds them.
-  if (report) write_report(s, result.method, nlohmann::json::parse(result.summary_json), worst, dir);
+  const RunOutputs extras = write_run_outputs(s, result, dir, report, err);
 
   print_run_table(result, out);
   out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv, summary.json";
-  if (mask_count) out << ", masks/ (worst-shadowed step)";
-  if (curves) out << ", curves/*.png";
+  if (extras.mask_count) out << ", masks/ (worst-shadowed step)";
+  if (extras.curves) out << ", curves/*.png";
   if (report) out << ", report.html";
   out << "\n";
   return kExitOk;
@@ -283,12 +223,7 @@ int compare(const CommonOptions& o, const std::string& at, const std::string& cr
   const Comparison& c = ic.comparison;
   const int k = ic.samples_per_cell;
   if (as_json) {
-    nlohmann::json j = comparison_to_json(c);
-    j["scenario"] = s.name;
-    j["spacecraft"] = s.spacecraft[index].name;
-    j["samples_per_cell"] = k;
-    if (!s.sun.fixed()) j["time_utc"] = st.t.iso8601_utc(3);
-    out << j.dump(2) << "\n";
+    out << instant_comparison_to_json(s, index, ic).dump(2) << "\n";
   } else {
     out << "umbra compare: scenario '" << s.name << "', spacecraft '" << s.spacecraft[index].name << "'";
     if (!s.sun.fixed()) out << " at " << st.t.iso8601_utc(3);

@@ -1,8 +1,8 @@
-#include "umbra/tools/render_command.hpp"
+#include "umbra/output/render_command.hpp"
 
 #include "umbra/model/error.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
-#include "umbra/tools/mask_writer.hpp"
+#include "umbra/output/mask_writer.hpp"
 #include "umbra/scenario/run.hpp"
 #include "umbra/scenario/solver_factory.hpp"
 

@@ -1,4 +1,4 @@
-#include "umbra/tools/compare.hpp"
+#include "umbra/output/compare.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +22,15 @@ nlohmann::json comparison_to_json(const Comparison& c) {
           {"raytrace_setup_ms", c.raytrace_setup_ms},
           {"projection_setup_ms", c.projection_setup_ms},
           {"within_bound", c.within()}};
+}
+
+nlohmann::json instant_comparison_to_json(const Scenario& scenario, size_t spacecraft, const InstantComparison& ic) {
+  nlohmann::json j = comparison_to_json(ic.comparison);
+  j["scenario"] = scenario.name;
+  j["spacecraft"] = scenario.spacecraft[spacecraft].name;
+  j["samples_per_cell"] = ic.samples_per_cell;
+  if (!scenario.sun.fixed()) j["time_utc"] = ic.state.t.iso8601_utc(3);
+  return j;
 }
 
 }  // namespace umbra

@@ -1,4 +1,4 @@
-#include "umbra/tools/mask_writer.hpp"
+#include "umbra/output/mask_writer.hpp"
 
 #include <OpenImageIO/imageio.h>
 

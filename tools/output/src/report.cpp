@@ -1,7 +1,7 @@
-#include "umbra/tools/report.hpp"
+#include "umbra/output/report.hpp"
 
-#include "umbra/tools/mask_writer.hpp"
-#include "umbra/tools/render_command.hpp"
+#include "umbra/output/mask_writer.hpp"
+#include "umbra/output/render_command.hpp"
 
 #include <nlohmann/json.hpp>
 

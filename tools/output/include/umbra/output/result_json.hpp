@@ -1,0 +1,20 @@
+#pragma once
+// The JSON form of a solver step, as printed by `umbra snapshot` and returned by the service.
+
+#include "umbra/model/illumination.hpp"
+#include "umbra/scenario/run.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace umbra {
+
+/// {"sun_body": [...], "sunlit_fraction": f, "panels": [{name, area_m2, shadow_area_m2, lit_area_m2,
+/// lit_fraction, incidence_deg, cells, [cell_lit_fraction]}]}; cell values only when `with_cells`.
+nlohmann::json illumination_to_json(const Illumination& result, bool with_cells);
+
+/// What `umbra snapshot` prints (and the service's snapshot process returns): illumination_to_json
+/// plus scenario, spacecraft, method, time_utc, sun_gcrf and sc_gcrf_m (not for a fixed Sun, which
+/// has no time), and each panel's hinge_deg.
+nlohmann::json snapshot_to_json(const Scenario& scenario, size_t spacecraft, const Instant& instant, bool with_cells);
+
+}  // namespace umbra

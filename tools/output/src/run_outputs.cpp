@@ -1,0 +1,78 @@
+#include "umbra/output/run_outputs.hpp"
+
+#include "umbra/output/mask_writer.hpp"
+#include "umbra/output/report.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <ostream>
+#include <string>
+
+namespace umbra {
+
+namespace {
+
+// Runs `tools/plot/curves.py` on the output folder. The curves are a convenience on top of the
+// CSVs, so a machine without python3-matplotlib gets a warning, not a failed run.
+bool plot_curves(const std::filesystem::path& dir, std::ostream& err) {
+  const char* env = std::getenv("UMBRA_PLOT_SCRIPT");
+  const std::string script = env && *env ? env : UMBRA_PLOT_SCRIPT;
+  if (!std::filesystem::exists(script)) {
+    err << "warning: plot script " << script << " not found; curves not drawn\n";
+    return false;
+  }
+  // Debian's interpreter first: python3-matplotlib is installed for it, whatever else is on PATH.
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = python + " '" + script + "' '" + dir.string() + "' 2>&1";
+  std::FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) {
+    err << "warning: cannot start python3; curves not drawn\n";
+    return false;
+  }
+  std::string text;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, pipe)) text += buf;
+  const int status = ::pclose(pipe);
+  if (status != 0) {
+    err << "warning: plotting failed (needs python3-matplotlib); curves not drawn\n" << text;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+RunOutputs write_run_outputs(const Scenario& s, const RunResult& result, const std::filesystem::path& dir, bool report,
+                             std::ostream& warnings) {
+  RunOutputs outputs;
+  // The shadow masks at the worst-shadowed sunlit step, re-solved with per-cell detail.
+  const WorstStep& worst = result.worst;
+  if (worst.step >= 0) {
+    InstantRequest at_worst;
+    at_worst.spacecraft = worst.spacecraft;
+    at_worst.step = worst.step;
+    at_worst.method = result.method;
+    const Instant instant = solve_instant(s, at_worst);
+    outputs.mask_count = write_masks(instant.illumination, dir / "masks").size();
+    std::ofstream f(dir / "masks" / "step.json");
+    f << nlohmann::json{{"step", worst.step},
+                        {"time_utc",
+                         s.sun.fixed() ? nlohmann::json(nullptr) : nlohmann::json(instant.state.t.iso8601_utc(3))},
+                        {"spacecraft", s.spacecraft[worst.spacecraft].name}}
+             .dump(2)
+      << "\n";
+    if (!f) throw OutputError("cannot write " + (dir / "masks" / "step.json").string());
+  }
+  outputs.curves = plot_curves(dir, warnings);
+  // After the masks and curves: the report embeds them.
+  if (report) {
+    write_report(s, result.method, nlohmann::json::parse(result.summary_json), worst, dir);
+    outputs.report = true;
+  }
+  return outputs;
+}
+
+}  // namespace umbra
