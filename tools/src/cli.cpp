@@ -3,6 +3,7 @@
 #include "umbra/model/error.hpp"
 #include "umbra/scenario/run.hpp"
 #include "umbra/scenario/scenario.hpp"
+#include "umbra/serve/serve.hpp"
 #include "umbra/output/compare.hpp"
 #include "umbra/output/mask_writer.hpp"
 #include "umbra/output/render_command.hpp"
@@ -245,7 +246,7 @@ int compare(const CommonOptions& o, const std::string& at, const std::string& cr
   return c.within() ? kExitOk : kExitDisagree;
 }
 
-constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario"};
+constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario", "serve"};
 
 // `umbra --version`: ours, and the versions of the libraries whose behaviour the results depend on.
 std::string version_text() {
@@ -375,8 +376,28 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   pd->excludes(ck);
   scen->require_option(1);
 
+  serve::ServeOptions serve_opts;
+  std::string listen = "127.0.0.1:8080", data_dir = "umbra-data", token_file;
+  double max_body_mb = 64;
+  CLI::App* srv = app.add_subcommand("serve", "Run the illumination service: HTTP/JSON (OGC API - Processes)");
+  srv->fallthrough();
+  srv->add_option("--listen", listen, "HOST:PORT to listen on (port 0: any free one)")->capture_default_str();
+  srv->add_option("--data", data_dir, "Folder for jobs and uploads (kept across restarts)")->capture_default_str();
+  srv->add_option("--workers", serve_opts.workers, "Solver threads (default: all cores)")->check(CLI::Range(1, 1024));
+  srv->add_option("--max-queue", serve_opts.max_queue, "Requests and jobs waiting or running before 503")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  srv->add_option("--max-body-mb", max_body_mb, "Largest request body [MiB]")
+      ->check(CLI::Range(0.001, 4096.0))
+      ->capture_default_str();
+  srv->add_option("--request-timeout-s", serve_opts.request_timeout_s, "Time to read one request [s]")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  srv->add_option("--token-file", token_file,
+                  "File holding a bearer token every request must carry (required off loopback)");
+
   // In every subcommand's --help too (the top-level option also works before the subcommand).
-  for (CLI::App* sub : {snap, run, cmp, rnd, scen}) {
+  for (CLI::App* sub : {snap, run, cmp, rnd, scen, srv}) {
     sub->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   }
 
@@ -396,6 +417,14 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (*rnd) {
       check_render_flags(*rnd, render_args);
       return render_command(render_args, out, err);
+    }
+    if (*srv) {
+      serve::parse_listen(listen, serve_opts);
+      serve_opts.data_dir = data_dir;
+      serve_opts.token_file = token_file;
+      serve_opts.max_body_bytes = static_cast<size_t>(max_body_mb * 1024 * 1024);
+      if (threads > 0 && serve_opts.workers == 0) serve_opts.workers = threads;
+      return serve::serve(serve_opts, out, err);
     }
     if (*cmp) return compare(cmp_opts, cmp_at, cmp_craft, cmp_samples, cmp_json, out, err);
     if (*scen) {

@@ -6,6 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <mutex>
+#include <utility>
+#include <vector>
 
 namespace umbra {
 
@@ -62,7 +66,10 @@ SolverFactory solver_factory(const Scenario& scenario, SolverMethod method) {
   return [&scenario, method](const Spacecraft& sc) { return make_solver(method, scenario, sc); };
 }
 
-Instant solve_instant(const Scenario& scenario, const InstantRequest& request) {
+namespace {
+
+// Where the instant is, as a run has it; the solve is left to the caller's solver.
+Instant place_instant(const Scenario& scenario, const InstantRequest& request) {
   check_spacecraft(scenario, request.spacecraft);
   const SpacecraftTimeline timeline(scenario, request.spacecraft);
   Instant out;
@@ -77,8 +84,46 @@ Instant solve_instant(const Scenario& scenario, const InstantRequest& request) {
   } else {
     out.state = timeline.replayed_state_at(request.at.value_or(timeline.start()));
   }
+  return out;
+}
+
+}  // namespace
+
+Instant solve_instant(const Scenario& scenario, const InstantRequest& request) {
+  Instant out = place_instant(scenario, request);
   auto solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
   solver->solve(out.state.body, SolveOptions{request.cells}, out.illumination);
+  return out;
+}
+
+struct InstantSolver::Pool {
+  std::mutex mutex;
+  // Idle solvers by (spacecraft, method).
+  std::map<std::pair<size_t, SolverMethod>, std::vector<std::unique_ptr<ShadowSolver>>> idle;
+};
+
+InstantSolver::InstantSolver(std::shared_ptr<const Scenario> scenario)
+    : scenario_(std::move(scenario)), pool_(std::make_unique<Pool>()) {}
+
+InstantSolver::~InstantSolver() = default;
+
+Instant InstantSolver::solve(const InstantRequest& request) const {
+  const Scenario& scenario = *scenario_;
+  Instant out = place_instant(scenario, request);
+  const auto key = std::make_pair(request.spacecraft, out.method);
+  std::unique_ptr<ShadowSolver> solver;
+  {
+    std::lock_guard lock(pool_->mutex);
+    auto& idle = pool_->idle[key];
+    if (!idle.empty()) {
+      solver = std::move(idle.back());
+      idle.pop_back();
+    }
+  }
+  if (!solver) solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
+  solver->solve(out.state.body, SolveOptions{request.cells}, out.illumination);
+  std::lock_guard lock(pool_->mutex);
+  pool_->idle[key].push_back(std::move(solver));
   return out;
 }
 

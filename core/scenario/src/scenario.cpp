@@ -49,6 +49,67 @@ ResolvedFile resolve(const JsonNode& file, const FileResolver& files, std::strin
   }
 }
 
+// RFC 4648 base64 (padding optional, no whitespace inside); nullopt for anything else.
+std::optional<std::string> base64_decode(std::string_view text) {
+  static constexpr std::string_view kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  while (!text.empty() && text.back() == '=') text.remove_suffix(1);
+  if (text.size() % 4 == 1) return std::nullopt;
+  std::string out;
+  out.reserve(text.size() * 3 / 4);
+  unsigned int buffer = 0;
+  int bits = 0;
+  for (const char c : text) {
+    const size_t v = kAlphabet.find(c);
+    if (v == std::string_view::npos) return std::nullopt;
+    buffer = (buffer << 6) | static_cast<unsigned int>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<char>((buffer >> bits) & 0xFFu));
+    }
+  }
+  return out;
+}
+
+// Where a file's content comes from: given in the scenario itself ("data_base64" with "format" for
+// a mesh, "text" for a TLE, OEM or AEM file: what the service and notebooks send, so no file of
+// the machine is read), or the "file" key through the caller's resolver. `key` is the node that
+// errors about the content are reported at.
+struct FileSource {
+  JsonNode key;
+  ResolvedFile file;
+};
+
+FileSource file_source(const JsonNode& node, const FileResolver& files, std::string_view kind) {
+  const bool mesh = kind == "mesh";
+  const char* inline_key = mesh ? "data_base64" : "text";
+  if (auto data = node.find(inline_key)) {
+    if (node.has("file")) data->fail(std::string("give either \"file\" or \"") + inline_key + "\", not both");
+    ResolvedFile r;
+    if (mesh) {
+      r.format = node.at("format").as_choice({"glb", "gltf", "stl", "obj", "ply"});
+      std::optional<std::string> bytes = base64_decode(data->as_string());
+      if (!bytes) data->fail("is not base64 (RFC 4648: A-Z a-z 0-9 + /, '=' padding)");
+      r.bytes = std::move(*bytes);
+      r.display = "inline " + r.format;
+    } else {
+      r.bytes = data->as_string();
+      r.display = "inline " + std::string(kind);
+    }
+    if (r.bytes->empty()) data->fail("is empty");
+    if (r.bytes->size() > Limits::kMaxFileBytes) {
+      data->fail("holds more than the limit of " + std::to_string(Limits::kMaxFileBytes >> 20) + " MiB");
+    }
+    return {*data, std::move(r)};
+  }
+  if (mesh && node.has("format")) {
+    node.at("format").fail("goes with \"data_base64\"; a mesh file's format is its extension");
+  }
+  const JsonNode file = node.at("file");
+  if (file.as_string().empty()) file.fail("must name " + std::string(mesh ? "a mesh" : "an " + std::string(kind)) + " file");
+  return {file, resolve(file, files, kind)};
+}
+
 std::string mesh_format(const ResolvedFile& r) {
   if (!r.format.empty()) return r.format;
   std::string ext = std::filesystem::path(r.display).extension().string();
@@ -148,10 +209,9 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, s
   const Vec3 offset = node.has("offset_m") ? node.at("offset_m").as_vec3() : Vec3::Zero();
   // Scale, then rotate about the file's origin, then move: p_body = R (scale p_file) + offset.
   const Mat3 rotation = node.has("rotation") ? parse_rotation(node.at("rotation")) : Mat3::Identity();
-  const JsonNode file = node.at("file");
-  const std::string name = file.as_string();
-  if (name.empty()) file.fail("must name a mesh file");
-  const ResolvedFile resolved = resolve(file, files, "mesh");
+  const FileSource source = file_source(node, files, "mesh");
+  const JsonNode& file = source.key;
+  const ResolvedFile& resolved = source.file;
   const std::filesystem::path path = resolved.bytes ? std::filesystem::path(resolved.display) : resolved.path;
   std::vector<NamedPart> parts;
   if (resolved.bytes) {
@@ -261,7 +321,8 @@ BodyPart parse_body_part(const JsonNode& node, size_t index, const FileResolver&
     node.expect_object({"type", "name", "vertices_m", "faces"});
     part.mesh = parse_triangles(node);
   } else {
-    node.expect_object({"type", "name", "file", "scale", "offset_m", "rotation", "panels_from_mesh"});
+    node.expect_object(
+        {"type", "name", "file", "data_base64", "format", "scale", "offset_m", "rotation", "panels_from_mesh"});
     MeshFileParts file = parse_mesh_file(node, files, warnings);
     part.mesh = std::move(file.body);
     // A file of panels only leaves no body: the caller then drops the empty part.
@@ -380,15 +441,15 @@ Steering parse_steering(const JsonNode& node, const Panel& panel) {
 // starts far from it gets a warning.
 std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const FileResolver& files, const Epoch& epoch,
                                                   std::vector<std::string>& warnings) {
-  node.expect_object({"type", "line1", "line2", "file", "name", "catalog"});
+  node.expect_object({"type", "line1", "line2", "file", "text", "name", "catalog"});
   TleElements tle;
-  if (node.has("file")) {
+  if (node.has("file") || node.has("text")) {
     for (const char* key : {"line1", "line2"}) {
-      if (node.has(key)) node.at(key).fail("give either \"line1\" and \"line2\" or \"file\", not both");
+      if (node.has(key)) node.at(key).fail("give either \"line1\" and \"line2\" or \"file\" / \"text\", not both");
     }
-    const JsonNode file = node.at("file");
-    if (file.as_string().empty()) file.fail("must name a TLE file");
-    const ResolvedFile resolved = resolve(file, files, "TLE");
+    const FileSource source = file_source(node, files, "TLE");
+    const JsonNode& file = source.key;
+    const ResolvedFile& resolved = source.file;
     const std::filesystem::path path = resolved.bytes ? std::filesystem::path(resolved.display) : resolved.path;
     std::vector<TleElements> sets;
     try {
@@ -449,18 +510,15 @@ std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const Fi
 }
 
 // `"type": "oem"` / `"type": "aem"`: a CCSDS ephemeris file, through the scenario's resolver.
-ResolvedFile parse_ccsds_file(const JsonNode& node, const FileResolver& files, const char* kind) {
-  node.expect_object({"type", "file"});
-  const JsonNode file = node.at("file");
-  const std::string name = file.as_string();
-  if (name.empty()) file.fail(std::string("must name an ") + kind + " file");
-  ResolvedFile resolved = resolve(file, files, kind);
-  if (resolved.bytes) return resolved;
+FileSource parse_ccsds_file(const JsonNode& node, const FileResolver& files, const char* kind) {
+  node.expect_object({"type", "file", "text"});
+  FileSource source = file_source(node, files, kind);
+  if (source.file.bytes) return source;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(resolved.path, ec)) {
-    file.fail(std::string(kind) + " file '" + display_path(resolved.path) + "' not found");
+  if (!std::filesystem::is_regular_file(source.file.path, ec)) {
+    source.key.fail(std::string(kind) + " file '" + display_path(source.file.path) + "' not found");
   }
-  return resolved;
+  return source;
 }
 
 // Errors inside the file keep the scenario's key path first, then the file and its line (as meshes).
@@ -469,12 +527,13 @@ ResolvedFile parse_ccsds_file(const JsonNode& node, const FileResolver& files, c
 }
 
 std::shared_ptr<const Propagator> parse_oem_orbit(const JsonNode& node, const FileResolver& files) {
-  const ResolvedFile file = parse_ccsds_file(node, files, "OEM");
+  const FileSource source = parse_ccsds_file(node, files, "OEM");
+  const ResolvedFile& file = source.file;
   try {
     return std::make_shared<OemPropagator>(file.bytes ? parse_oem(*file.bytes, file.display) : read_oem(file.path),
                                            file.display);
   } catch (const InputError& e) {
-    fail_in_file(node.at("file"), file.display, e);
+    fail_in_file(source.key, file.display, e);
   }
 }
 
@@ -508,13 +567,14 @@ AttitudeLaw parse_attitude(const JsonNode& node, const FileResolver& files) {
   AttitudeLaw law;
   const std::string type = node.at("type").as_choice({"inertial", "nadir", "sun", "aem"});
   if (type == "aem") {
-    const ResolvedFile file = parse_ccsds_file(node, files, "AEM");
+    const FileSource source = parse_ccsds_file(node, files, "AEM");
+    const ResolvedFile& file = source.file;
     law.type = AttitudeLaw::Type::history;
     try {
       law.history = std::make_shared<AemAttitude>(
           file.bytes ? parse_aem(*file.bytes, file.display) : read_aem(file.path), file.display);
     } catch (const InputError& e) {
-      fail_in_file(node.at("file"), file.display, e);
+      fail_in_file(source.key, file.display, e);
     }
   } else if (type == "nadir") {
     node.expect_object({"type"});

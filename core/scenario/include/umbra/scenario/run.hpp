@@ -16,6 +16,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -48,6 +49,26 @@ struct InstantRequest {
 
 /// Solves one instant. Throws InputError for a spacecraft index or step out of range.
 Instant solve_instant(const Scenario& scenario, const InstantRequest& request);
+
+/// solve_instant for many requests on one scenario (a client sweeping times through the service):
+/// the solvers (the BVH, the silhouette set-up) are built once per spacecraft and method and kept
+/// in a pool, so only the first request pays the set-up. Thread-safe: concurrent calls take
+/// separate solvers from the pool; results equal solve_instant's.
+class InstantSolver {
+ public:
+  explicit InstantSolver(std::shared_ptr<const Scenario> scenario);
+  ~InstantSolver();
+  InstantSolver(const InstantSolver&) = delete;
+  InstantSolver& operator=(const InstantSolver&) = delete;
+
+  const Scenario& scenario() const { return *scenario_; }
+  Instant solve(const InstantRequest& request) const;
+
+ private:
+  struct Pool;
+  std::shared_ptr<const Scenario> scenario_;
+  std::unique_ptr<Pool> pool_;
+};
 
 /// Both algorithms at one instant with k x k rays per cell (0: the scenario's samples_per_cell).
 struct InstantComparison {

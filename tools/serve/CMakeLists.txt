@@ -1,0 +1,10 @@
+# umbra_serve: `umbra serve`, the illumination service (HTTP/JSON in the shape of OGC API -
+# Processes), a thin client of the run API and of umbra::output like the CLI. Boost.Beast and Asio
+# from Debian's libboost-dev (1.74, headers only) stay private.
+find_package(Boost 1.74 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+umbra_add_library(NAME serve
+  SRCS src/serve.cpp src/service.cpp src/http_server.cpp src/execution.cpp src/job_store.cpp src/uploads.cpp
+       src/atomic_file.cpp
+  DEPS umbra::scenario
+  PRIVATE_DEPS umbra::output Boost::headers Threads::Threads TBB::tbb nlohmann_json::nlohmann_json)

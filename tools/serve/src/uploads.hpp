@@ -1,0 +1,36 @@
+#pragma once
+// Files a client sends ahead of a scenario (POST /files): DATA/files/{id} with DATA/files/{id}.json
+// naming the file ("bus.glb", whose extension gives a mesh its format). A scenario names one as
+// "file": "upload:ID"; the service's FileResolver turns exactly that into the bytes and refuses
+// every other reference, so no scenario can make the server read a file of its own.
+
+#include "umbra/scenario/scenario.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace umbra::serve {
+
+struct Upload {
+  std::string id;
+  std::string name;
+  std::size_t bytes = 0;
+};
+
+class UploadStore {
+ public:
+  /// Creates DATA/files. Throws OutputError.
+  explicit UploadStore(const std::filesystem::path& data_dir);
+
+  /// Stores `bytes` under a new id. `name` (may be empty) must be a plain file name.
+  Upload add(const std::string& bytes, const std::string& name);
+  std::optional<Upload> find(const std::string& id) const;
+  /// The resolver of scenarios that arrive over HTTP: "upload:ID" only.
+  FileResolver resolver() const;
+
+ private:
+  std::filesystem::path dir_;
+};
+
+}  // namespace umbra::serve
