@@ -79,3 +79,16 @@ if(TARGET umbra_python)
       ENVIRONMENT "${umbra_pytest_env};UMBRA_PIP_CMAKE_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endif()
 endif()
+
+# `umbra serve` end to end (tests/serve, Python standard library + pytest): each test starts the
+# build's umbra on 127.0.0.1:0 and reads the port back; the load test (2000 requests) and the
+# kill -9 / SIGTERM tests are bounded and stop by themselves. Also run in the ASan build.
+execute_process(COMMAND ${UMBRA_PYTHON} -c "import pytest" RESULT_VARIABLE umbra_serve_no_pytest OUTPUT_QUIET ERROR_QUIET)
+if(umbra_serve_no_pytest)
+  message(STATUS "serve tests: off (python3-pytest is needed for ${UMBRA_PYTHON})")
+else()
+  add_test(NAME serve COMMAND ${UMBRA_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/serve -q -p no:cacheprovider -s
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(serve PROPERTIES TIMEOUT 1500
+    ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
+endif()

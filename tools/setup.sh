@@ -16,6 +16,8 @@ packages=(
   libembree-dev libtbb-dev libeigen3-dev libopenimageio-dev
   libgtest-dev libgmock-dev libbenchmark-dev liberfa-dev libcli11-dev nlohmann-json3-dev
   libpolyclipping-dev libassimp-dev
+  # `umbra serve`: Boost.Beast and Asio (1.74; not libboost1.81-dev, which would remove scipy).
+  libboost-dev
   python3-matplotlib python3-sgp4
   # The Python module (tools/python) and its tests; `pip install .` offline into a venv.
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest
