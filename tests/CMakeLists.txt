@@ -48,10 +48,11 @@ set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 umbra_add_test(NAME edge_cases SRCS edge_cases_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)
 # The finite solar disk (issue 9): penumbrae through both solvers, the quadrature, the scenario keys.
 umbra_add_test(NAME sun_disk SRCS sun_disk_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection nlohmann_json::nlohmann_json umbra_test_support)
+find_package(Boost 1.74 CONFIG REQUIRED)
 umbra_add_test(NAME fuzz_regressions
   SRCS fuzz_regressions_test.cpp fuzz/fuzz_scenario.cpp fuzz/fuzz_mesh.cpp fuzz/fuzz_clip.cpp fuzz/fuzz_tle.cpp
-       fuzz/fuzz_oem.cpp fuzz/fuzz_aem.cpp
-  DEPS umbra::scenario umbra::projection umbra_test_support)
+       fuzz/fuzz_oem.cpp fuzz/fuzz_aem.cpp fuzz/fuzz_serve.cpp
+  DEPS umbra::scenario umbra::projection umbra::serve Boost::headers umbra_test_support)
 target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 # The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
 umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario)

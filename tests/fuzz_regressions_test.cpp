@@ -46,6 +46,7 @@ TEST(FuzzRegressions, Clip) { replay("clip", &clip); }
 TEST(FuzzRegressions, Tle) { replay("tle", &tle); }
 TEST(FuzzRegressions, Oem) { replay("oem", &oem); }
 TEST(FuzzRegressions, Aem) { replay("aem", &aem); }
+TEST(FuzzRegressions, Serve) { replay("serve", &serve_request); }
 
 }  // namespace
 }  // namespace umbra::fuzz

@@ -53,7 +53,7 @@ for stage in $stages; do
         # and loops on malformed input inside libassimp.so (tests/fuzz/regressions/README.md): its
         # findings are Assimp's, so it runs by hand (`tools/fuzz.sh 600 mesh`) and its corpus and
         # regressions are replayed by fuzz_regressions_test in every suite instead.
-        UMBRA_JOBS=$jobs UMBRA_FUZZ_SEED=${UMBRA_FUZZ_SEED:-1} tools/fuzz.sh "$fuzz_seconds" scenario clip tle oem aem
+        UMBRA_JOBS=$jobs UMBRA_FUZZ_SEED=${UMBRA_FUZZ_SEED:-1} tools/fuzz.sh "$fuzz_seconds" scenario clip tle oem aem serve
       fi
       ;;
     *) echo "tools/ci_robustness.sh: unknown stage '$stage' (asan, tsan, fuzz)" >&2; exit 2 ;;

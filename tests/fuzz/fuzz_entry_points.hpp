@@ -28,6 +28,9 @@ void tle(const uint8_t* data, size_t size);
 /// umbra::parse_oem / parse_aem on the bytes; what they accept must re-parse after write_oem/aem.
 void oem(const uint8_t* data, size_t size);
 void aem(const uint8_t* data, size_t size);
+/// An HTTP request to `umbra serve`: Beast's parser, then the execution body of the process its
+/// target names (umbra::serve::parse_execution), with every file reference refused.
+void serve_request(const uint8_t* data, size_t size);
 
 /// Runs fn(), taking an InputError as the input's refusal, the one outcome the contract allows
 /// besides success. True if fn returned, false if it refused; anything else propagates.
