@@ -55,7 +55,7 @@ umbra_add_test(NAME fuzz_regressions
   DEPS umbra::scenario umbra::projection umbra::serve Boost::headers umbra_test_support)
 target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 # The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
-umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario)
+umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
 target_compile_definitions(run_api_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Usability (issue 13): what a new user trips over, through the command line in-process.
 umbra_add_test(NAME cli_usability SRCS cli_usability_test.cpp DEPS umbra::tools)

@@ -6,6 +6,7 @@
 #include "umbra/scenario/solver_factory.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <filesystem>
@@ -212,6 +213,116 @@ TEST(SolveInstant, ReplaysSteeringAndRefusesStepsOutsideTheRun) {
   request.step.reset();
   request.spacecraft = 7;
   EXPECT_THROW((void)solve_instant(s, request), InputError);
+}
+
+// RFC 4648 base64, as a client encodes a file for an inline "data_base64".
+std::string base64(const std::string& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) out += kAlphabet[(v >> k) & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string with_inline_mesh(const std::string& data, const std::string& format) {
+  std::string text = kMeshScenario;
+  const std::string file = R"("file": "box.glb")";
+  return text.replace(text.find(file), file.size(), R"("data_base64": ")" + data + R"(", "format": ")" + format + "\"");
+}
+
+TEST(InlineFiles, ABase64MeshEqualsTheFileInEveryFormat) {
+  const fs::path meshes = fs::path(UMBRA_TEST_DATA_DIR) / "meshes";
+  const FileResolver none = [](const std::string&, std::string_view) -> ResolvedFile {
+    throw InputError("", "", "no files");
+  };
+  for (const char* name : {"box.glb", "box.gltf", "box.stl", "box_binary.stl", "box.obj", "box.ply"}) {
+    std::string text = kMeshScenario;
+    text.replace(text.find("box.glb"), 7, name);
+    const Scenario from_disk = parse_scenario(text, "mesh.json", meshes);
+    const std::string ext = fs::path(name).extension().string().substr(1);
+    const Scenario inline_mesh = parse_scenario(with_inline_mesh(base64(slurp(meshes / name)), ext), "mesh.json", none);
+    const TriangleMesh& a = from_disk.spacecraft[0].spacecraft.parts[0].mesh;
+    const TriangleMesh& b = inline_mesh.spacecraft[0].spacecraft.parts[0].mesh;
+    EXPECT_EQ(a.vertices(), b.vertices()) << name;
+    EXPECT_EQ(a.faces(), b.faces()) << name;
+  }
+}
+
+TEST(InlineFiles, BadBase64AndAStrayFormatAreErrorsAtTheirKeys) {
+  const auto error_of = [](const std::string& text) {
+    try {
+      (void)parse_scenario(text, "request", fs::temp_directory_path());
+    } catch (const InputError& e) {
+      return std::string(e.location()) + ": " + e.message();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(error_of(with_inline_mesh("not base64!", "glb")).rfind("body[0].data_base64: is not base64", 0), 0u);
+  EXPECT_EQ(error_of(with_inline_mesh("", "glb")), "body[0].data_base64: is empty");
+  EXPECT_EQ(error_of(with_inline_mesh("AAAA", "dwg")).rfind("body[0].format: ", 0), 0u) << error_of(with_inline_mesh("AAAA", "dwg"));
+  std::string both = kMeshScenario;
+  both.replace(both.find(R"("file")"), 6, R"("data_base64": "AAAA", "format": "glb", "file")");
+  EXPECT_NE(error_of(both).find("not both"), std::string::npos) << error_of(both);
+  std::string stray = kMeshScenario;
+  stray.replace(stray.find(R"("file")"), 6, R"("format": "glb", "file")");
+  EXPECT_EQ(error_of(stray).rfind("body[0].format: goes with \"data_base64\"", 0), 0u) << error_of(stray);
+}
+
+TEST(InlineFiles, TleAndEphemerisTextEqualTheFiles) {
+  const fs::path data = fs::path(UMBRA_SOURCE_DIR) / "examples";
+  const Scenario on_disk = load_scenario(data / "oem_orbit.json");
+  std::string text = slurp(data / "oem_orbit.json");
+  const auto inline_text = [&](const std::string& file) {
+    const std::string key = "\"file\": \"" + file + "\"";
+    const size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.replace(at, key.size(), "\"text\": " + nlohmann::json(slurp(data / file)).dump());
+  };
+  inline_text("data/leo_sso.oem");
+  inline_text("data/leo_sso_nadir.aem");
+  const Scenario in_memory = parse_scenario(text, "oem_orbit.json", fs::temp_directory_path());
+  const Epoch t = *on_disk.epoch + 600.0;
+  EXPECT_EQ(on_disk.spacecraft[0].propagator->state_gcrf(t).r_m, in_memory.spacecraft[0].propagator->state_gcrf(t).r_m);
+  InstantRequest request;
+  request.at = t;
+  const Instant a = solve_instant(on_disk, request);
+  const Instant b = solve_instant(in_memory, request);
+  EXPECT_EQ(a.state.body.sun_body, b.state.body.sun_body);  // the attitude from the AEM text
+  EXPECT_EQ(a.illumination.panels[0].lit_area_m2, b.illumination.panels[0].lit_area_m2);
+}
+
+TEST(InstantSolver, KeepsItsSolversAndAnswersAsSolveInstant) {
+  auto s = std::make_shared<const Scenario>(default_scenario());
+  const InstantSolver solver(s);
+  for (SolverMethod m : {SolverMethod::raytrace, SolverMethod::projection}) {
+    for (long long step : {0LL, 40LL, 10LL, 40LL}) {
+      InstantRequest request;
+      request.step = step;
+      request.method = m;
+      const Instant a = solve_instant(*s, request);
+      const Instant b = solver.solve(request);
+      ASSERT_EQ(a.illumination.panels.size(), b.illumination.panels.size());
+      for (size_t p = 0; p < a.illumination.panels.size(); ++p) {
+        EXPECT_EQ(a.illumination.panels[p].lit_area_m2, b.illumination.panels[p].lit_area_m2);
+        EXPECT_EQ(a.illumination.panels[p].cell_lit_fraction, b.illumination.panels[p].cell_lit_fraction);
+      }
+    }
+  }
+  InstantRequest outside;
+  outside.step = s->step_count();
+  EXPECT_THROW((void)solver.solve(outside), InputError);
 }
 
 }  // namespace
