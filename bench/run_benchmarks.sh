@@ -111,5 +111,12 @@ EOF
   done
 fi
 
+# The service (issue 14): snapshot requests per second through `umbra serve` (on 127.0.0.1:0)
+# against one `umbra snapshot` process per request.
+if [ -x /usr/bin/python3 ] && [ -x "$umbra" ]; then
+  /usr/bin/python3 "$here/serve_throughput.py" --umbra "$umbra" > "$out/serve.md"
+fi
+
 python3 "$here/report.py" "$out/solver_bench.json" --cli "$out/cli_runs.json" --machine "$out/machine.json" \
   --summary "$out/summary.json" | tee "$out/table.md"
+[ -f "$out/serve.md" ] && { echo; echo "### The service"; echo; cat "$out/serve.md"; } | tee -a "$out/table.md"
