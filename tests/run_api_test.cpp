@@ -303,6 +303,21 @@ TEST(InlineFiles, TleAndEphemerisTextEqualTheFiles) {
   EXPECT_EQ(a.illumination.panels[0].lit_area_m2, b.illumination.panels[0].lit_area_m2);
 }
 
+TEST(InlineFiles, TleTextPicksTheSetAsTheFileDoes) {
+  const fs::path tle = fs::path(UMBRA_TEST_DATA_DIR) / "tle" / "sentinel2.tle";
+  const std::string head = R"({"name": "t", "epoch": "2024-07-05T06:00:00Z", "duration_s": 600, "step_s": 60,
+    "sun": {"model": "precise"},
+    "body": [{"type": "box", "size_m": [1, 1, 1]}],
+    "panels": [{"name": "p", "origin_m": [-1, -1, 0.6], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 2, "width_m": 2,
+                "cells": [4, 4]}],
+    "orbit": {"type": "tle", "name": "SENTINEL-2A", )";
+  const Scenario from_file = parse_scenario(head + R"("file": "sentinel2.tle"}})", "t.json", tle.parent_path());
+  const Scenario from_text =
+      parse_scenario(head + "\"text\": " + nlohmann::json(slurp(tle)).dump() + "}}", "t.json", fs::temp_directory_path());
+  const Epoch t = *from_file.epoch + 300.0;
+  EXPECT_EQ(from_file.spacecraft[0].propagator->state_gcrf(t).r_m, from_text.spacecraft[0].propagator->state_gcrf(t).r_m);
+}
+
 TEST(InstantSolver, KeepsItsSolversAndAnswersAsSolveInstant) {
   auto s = std::make_shared<const Scenario>(default_scenario());
   const InstantSolver solver(s);
