@@ -7,69 +7,182 @@ reads OUT_DIR/timeseries.csv and OUT_DIR/faces.csv and writes OUT_DIR/curves/sha
 lit_area.png, sun_body_incidence.png and sun_panel_incidence.png (and power.png when some panel
 has an electrical layout): one line per (spacecraft, panel) or per body face group, against hours
 since the start of the run, with eclipse steps shaded grey. Runs longer than three days are drawn
-per day instead (daily mean and range against days), where the orbit-by-orbit detail would be a
-solid block.
+per day instead (daily mean and range against days, from every step of the day), where the
+orbit-by-orbit detail would be a solid block. A run of one step is drawn as bars: there is no time
+axis. Next to every PNG the plotted series are written as CSV (curves/shadow_area.csv, ...): the
+time axis and one column per plotted line, so they can be re-plotted elsewhere.
 """
 import csv
-import json
+import itertools
+import math
 import os
 import sys
-from collections import OrderedDict
 
 import matplotlib
 import numpy as np
+import pandas as pd
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
-
 # A curve needs few more points than a picture has pixels across (about 1000 here): longer runs (a
-# year at 60 s is 525,600 steps) are drawn from every STRIDE-th step, so memory and time stay bounded.
+# year at 60 s is 525,600 steps) are drawn from every k-th step, k doubling as the run grows, so the
+# points kept stay between MAX_POINTS and twice that whatever the length.
 MAX_POINTS = 5000
-STRIDE = 1
-STEP_S = 60.0
+# Rows parsed at a time: a year's timeseries.csv is ~100 MB and must not be held whole.
+CHUNK_ROWS = 100000
+# Runs longer than this are drawn per day: the daily mean as a line and the daily range as a band,
+# because 15 orbits a day would otherwise fill the plot with a solid block of colour.
+LONG_RUN_H = 72.0
+DAY_S = 86400.0
+
+
+class _UpToLastNewline:
+    """A text file read only up to its last newline: a torn last line of an interrupted run is
+    skipped rather than parsed as a short, wrong row."""
+
+    def __init__(self, f, limit):
+        self._f = f
+        self._left = limit
+
+    def read(self, n=-1):
+        if self._left <= 0:
+            return ""
+        n = self._left if n is None or n < 0 else min(n, self._left)
+        text = self._f.read(n)
+        self._left -= len(text)
+        return text
+
+    def __iter__(self):  # pandas checks for it to accept a file-like object
+        return self
+
+
+def _complete_length(path):
+    """Characters of `path` up to and including its last newline (the file is ASCII)."""
+    size = os.path.getsize(path)
+    with open(path, "rb") as f:
+        tail_start = max(0, size - 65536)
+        f.seek(tail_start)
+        tail = f.read()
+    cut = tail.rfind(b"\n")
+    return tail_start + cut + 1 if cut >= 0 else 0
+
+
+class Series:
+    """What one CSV gives the plots, gathered in one streaming pass: for each value field and key,
+    (1) the rows of every `stride`-th step (the lines of short runs) and (2) per day the count, sum,
+    minimum and maximum over every step of that day (the daily statistics of long runs)."""
+
+    def __init__(self, fields):
+        self.fields = fields
+        self.stride = 1
+        self.kept = []  # DataFrames: step, t_s, key, eclipse, fields (rows of the kept steps)
+        self.daily = []  # DataFrames: key, day, field_{n,sum,min,max} (per chunk, merged at the end)
+        self.labels = []  # key id -> "spacecraft / panel"
+        self.steps = 0
+        self.t_first = None
+        self.t_last = None
+
+    def add(self, chunk, step):
+        """`chunk`: rows with t_s, key, eclipse and the fields; `step`: each row's step index."""
+        chunk = chunk.assign(step=step)
+        if self.t_first is None:
+            self.t_first = float(chunk["t_s"].iloc[0])
+        self.t_last = float(chunk["t_s"].iloc[-1])
+        self.steps = int(step[-1]) + 1
+        self.kept.append(chunk[chunk["step"] % self.stride == 0])
+        while self.steps // self.stride > 2 * MAX_POINTS:
+            self.stride *= 2
+            self.kept = [k[k["step"] % self.stride == 0] for k in self.kept]
+        day = np.floor(chunk["t_s"].to_numpy() / DAY_S).astype(np.int64)
+        groups = chunk.assign(day=day).groupby(["key", "day"], sort=False)[list(self.fields)]
+        self.daily.append(groups.agg(["count", "sum", "min", "max"]))
+
+    def span_h(self):
+        return 0.0 if self.t_first is None else (self.t_last - self.t_first) / 3600.0
+
+    def lines(self, field):
+        """{key: (t_h, values)} at the kept steps, keys in first-seen order, empty values dropped."""
+        if not self.kept:
+            return {}
+        rows = pd.concat(self.kept, ignore_index=True)
+        out = {}
+        for key, g in rows.groupby("key", sort=True):
+            g = g[g[field].notna()]
+            if len(g):
+                out[self.labels[key]] = (g["t_s"].to_numpy() / 3600.0, g[field].to_numpy())
+        return out
+
+    def eclipse(self):
+        """{t_h: any spacecraft not fully sunlit} at the kept steps."""
+        if not self.kept:
+            return {}
+        rows = pd.concat(self.kept, ignore_index=True)
+        dark = rows.groupby("t_s", sort=True)["eclipse"].any()
+        return {t / 3600.0: bool(d) for t, d in dark.items()}
+
+    def per_day(self, field):
+        """{key: (day centres [d], min, mean, max, steps)} over every step of each day."""
+        if not self.daily:
+            return {}
+        stats = pd.concat(self.daily)[field]
+        merged = stats.groupby(level=[0, 1], sort=False).agg({"count": "sum", "sum": "sum", "min": "min", "max": "max"})
+        out = {}
+        for key in sorted(merged.index.get_level_values(0).unique()):
+            g = merged.loc[key].sort_index()
+            g = g[g["count"] > 0]
+            if len(g):
+                days = g.index.to_numpy()
+                out[self.labels[key]] = (days + 0.5, g["min"].to_numpy(), (g["sum"] / g["count"]).to_numpy(),
+                                         g["max"].to_numpy(), g["count"].to_numpy())
+        return out
 
 
 def read_series(path, key_fields, value_fields):
-    """One pass over a CSV: {value_field: {key: ([t_h], [value])}} and {t_h: in eclipse}.
-
-    The file is read once whatever the number of curves drawn from it (a year's timeseries.csv is a
-    quarter of a gigabyte). Rows off the stride are skipped from their t_s field alone (the second
-    column, after an ISO time without commas), so only the rows drawn are parsed as CSV.
-    """
-    out = {field: OrderedDict() for field in value_fields}
-    eclipse = {}
+    """One streaming pass over a CSV of rows in time order (several rows per time: one per key)."""
+    header = pd.read_csv(path, nrows=0).columns.tolist()
+    missing = [k for k in ("t_s",) + tuple(key_fields) if k not in header]
+    if missing:
+        raise ValueError(f"{path}: header lacks {', '.join(missing)}")
+    fields = tuple(f for f in value_fields if f in header)
+    sunlit = "sunlit_fraction" in header
+    usecols = ["t_s", *key_fields, *fields] + (["sunlit_fraction"] if sunlit else [])
+    series = Series(fields)
+    # The keys as categories (a handful of names repeated a million times), each (spacecraft, panel)
+    # pair an integer id in first-seen order, its label kept once in `series.labels`.
+    dtypes = {k: "category" for k in key_fields}
+    dtypes.update({c: np.float64 for c in usecols if c not in key_fields})
+    ids = {}
+    last_t = None
+    next_step = 0
     with open(path, newline="") as f:
-        header = next(csv.reader([f.readline()]), [])
-        col = {name: i for i, name in enumerate(header)}
-        missing = [k for k in ("t_s",) + tuple(key_fields) if k not in col]
-        if missing:
-            raise ValueError(f"{path}: header lacks {', '.join(missing)}")
-        quick_t = col["t_s"] == 1 and header[0] == "time_utc"
-        keys = [col[k] for k in key_fields]
-        values = [(field, col[field]) for field in value_fields if field in col]
-        sunlit = col.get("sunlit_fraction")
-        for line in f:
-            if STRIDE > 1:
-                t_text = line.split(",", 2)[1] if quick_t else next(csv.reader([line]))[col["t_s"]]
-                if round(float(t_text) / STEP_S) % STRIDE != 0:
-                    continue
-            row = next(csv.reader([line]))
-            if len(row) != len(header):
-                continue  # a torn last line of an interrupted run
-            t_h = float(row[col["t_s"]]) / 3600.0
-            key = " / ".join(row[k] for k in keys)
-            for field, i in values:
-                text = row[i]
-                if not text:
-                    continue  # an empty field: no value (power_w of a panel without an electrical layout)
-                series = out[field].setdefault(key, ([], []))
-                series[0].append(t_h)
-                series[1].append(float(text))
-            if sunlit is not None:
-                eclipse[t_h] = float(row[sunlit]) < 1.0
-    return out, eclipse
+        reader = pd.read_csv(_UpToLastNewline(f, _complete_length(path)), usecols=usecols, dtype=dtypes,
+                             chunksize=CHUNK_ROWS, keep_default_na=False, na_values=[""])
+        for chunk in reader:
+            chunk = chunk[chunk["t_s"].notna()]
+            if chunk.empty:
+                continue
+            t = chunk["t_s"].to_numpy()
+            new_time = np.empty(len(t), dtype=bool)
+            new_time[0] = last_t is None or t[0] != last_t
+            new_time[1:] = t[1:] != t[:-1]
+            step = next_step - 1 + np.cumsum(new_time)
+            last_t, next_step = t[-1], int(step[-1]) + 1
+            cats = [chunk[k].cat for k in key_fields]
+            combined = np.zeros(len(t), dtype=np.int64)
+            for c in cats:
+                combined = combined * (len(c.categories) + 1) + c.codes.to_numpy()
+            uniq, first, inverse = np.unique(combined, return_index=True, return_inverse=True)
+            lut = np.empty(len(uniq), dtype=np.int64)
+            for u in np.argsort(first):
+                label = " / ".join(str(c.categories[c.codes.iat[first[u]]]) for c in cats)
+                lut[u] = ids.setdefault(label, len(ids))
+            eclipse = (chunk["sunlit_fraction"] < 1.0).to_numpy() if sunlit else np.zeros(len(t), dtype=bool)
+            series.add(pd.DataFrame({"t_s": t, "key": lut[inverse], "eclipse": eclipse,
+                                     **{f: chunk[f].to_numpy() for f in fields}}), step)
+    series.labels = list(ids)
+    return series
 
 
 def shade_eclipses(ax, eclipse):
@@ -95,57 +208,147 @@ def shade_eclipses(ax, eclipse):
                                          edgecolor="none", zorder=0))
 
 
-# Runs longer than this are drawn per day: the daily mean as a line and the daily range as a band,
-# because 15 orbits a day would otherwise fill the plot with a solid block of colour.
-LONG_RUN_H = 72.0
+# Identical curves (two mirrored wings, every panel at 0 W in eclipse) would hide each other in one
+# style: each series gets its own line style and marker, markers staggered along the line, and a
+# colour of its own up to 20 series (a colour map beyond), so no two series look alike.
+LINE_STYLES = ("-", "--", "-.", (0, (1, 1)))
+MARKERS = ("o", "s", "^", "v", "D", "x", "+", "P", "*", "<", ">")
 
 
-def daily(t_h, y):
-    """Day centres [d], and per-day minimum, mean and maximum of the samples."""
-    t = np.asarray(t_h)
-    v = np.asarray(y)
-    day = np.floor(t / 24.0).astype(int)
-    days, index = np.unique(day, return_inverse=True)
-    count = np.bincount(index)
-    mean = np.bincount(index, weights=v) / count
-    lo = np.full(len(days), np.inf)
-    hi = np.full(len(days), -np.inf)
-    np.minimum.at(lo, index, v)
-    np.maximum.at(hi, index, v)
-    return days + 0.5, lo, mean, hi
-
-
-def plot(out_png, title, ylabel, series, eclipse, dashed=None, dashed_label=""):
-    """One line per key; `dashed` (same keys) adds a dashed companion line in the same colour."""
-    dashed = dashed or {}
-    span_h = max((t[-1] - t[0] for t, _ in series.values() if t), default=0.0)
-    long_run = span_h > LONG_RUN_H
-    fig, ax = plt.subplots(figsize=(9, 4), dpi=110)
-    if long_run:
-        title += " - per day: mean (line) and range (band)"
+def series_styles(n):
+    """n distinct (colour, line style, marker) triples."""
+    if n <= 10:
+        colours = plt.get_cmap("tab10").colors[:n]
+    elif n <= 20:
+        colours = plt.get_cmap("tab20").colors[:n]
     else:
-        shade_eclipses(ax, eclipse)
-        title += " (grey: Earth eclipse)"
-    for key, (t, y) in series.items():
-        if long_run:
-            d, lo, mean, hi = daily(t, y)
-            (line,) = ax.plot(d, mean, lw=1.2, label=key)
-            ax.fill_between(d, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
-        else:
-            (line,) = ax.plot(t, y, lw=1.4, label=key)
-        if key in dashed:
-            t2, y2 = dashed[key]
-            x2, v2 = (daily(t2, y2)[0], daily(t2, y2)[2]) if long_run else (t2, y2)
-            ax.plot(x2, v2, lw=1.0, ls="--", color=line.get_color(), label=key + dashed_label)
-    ax.set_title(title)
-    ax.set_xlabel("time since start [d]" if long_run else "time since start [h]")
+        colours = [plt.get_cmap("turbo")(x) for x in np.linspace(0.05, 0.95, n)]
+    styles = itertools.cycle(LINE_STYLES)
+    markers = itertools.cycle(MARKERS)
+    return [(c, next(styles), next(markers)) for c in colours]
+
+
+def legend_outside(ax, entries):
+    """The legend right of the axes, never over the data; more columns when the entries are many."""
+    if entries:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0,
+                  ncol=max(1, math.ceil(entries / 24)))
+
+
+def write_csv(path, header, columns):
+    """One column per entry of `columns` (equal lengths); NaN (no value) is written empty."""
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for row in zip(*columns):
+            w.writerow([cell(v) for v in row])
+
+
+def cell(v):
+    """Integers as they are, floats with every digit (repr), NaN as an empty field."""
+    if isinstance(v, (int, np.integer)):
+        return int(v)
+    return "" if math.isnan(v) else repr(float(v))
+
+
+def aligned(times, series):
+    """The values of each {key: (t, y)} series on the union time axis `times` (NaN where absent)."""
+    index = {t: i for i, t in enumerate(times)}
+    cols = []
+    for t, y in series:
+        col = np.full(len(times), np.nan)
+        col[[index[v] for v in t]] = y
+        cols.append(col)
+    return cols
+
+
+def plot(out_png, title, ylabel, data, field, eclipse, companion=None, companion_label=""):
+    """One line per key of `data.lines(field)` (or per-day statistics for long runs), `eclipse`
+    ({t_h: dark}) shaded; `companion` (another field, same keys) adds a dotted line in the same
+    colour. Writes the PNG and, next to it, its CSV."""
+    lines = data.lines(field)
+    extra = data.lines(companion) if companion else {}
+    out_csv = os.path.splitext(out_png)[0] + ".csv"
+    if not lines:
+        return
+    names = []  # (key, field, label)
+    for key in lines:
+        names.append((key, field, key))
+        if key in extra:
+            names.append((key, companion, key + companion_label))
+    styles = dict(zip(lines, series_styles(len(lines))))
+    steps = data.steps
+    fig, ax = plt.subplots(figsize=(10, 4), dpi=110)
+    if steps == 1:
+        draw_single_instant(ax, title, ylabel, names, {field: lines, companion: extra}, styles, out_csv)
+    elif data.span_h() > LONG_RUN_H:
+        draw_per_day(ax, title, ylabel, names, {field: data.per_day(field),
+                                                companion: data.per_day(companion) if companion else {}},
+                     styles, out_csv)
+    else:
+        draw_lines(ax, title, ylabel, names, {field: lines, companion: extra}, styles, eclipse, out_csv)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
-    if len(series) * (2 if dashed else 1) <= 12:
-        ax.legend(fontsize=8, loc="best")
-    fig.tight_layout()
-    fig.savefig(out_png)
+    legend_outside(ax, len(names) if steps > 1 else 0)
+    fig.savefig(out_png, bbox_inches="tight")
     plt.close(fig)
+
+
+def draw_lines(ax, title, ylabel, names, by_field, styles, eclipse, out_csv):
+    shade_eclipses(ax, eclipse)
+    n = len(styles)
+    for i, (key, field, label) in enumerate(names):
+        t, y = by_field[field][key]
+        colour, ls, marker = styles[key]
+        if field != names[0][1]:  # the companion: dotted, thinner, no marker
+            ax.plot(t, y, lw=1.0, ls=":", color=colour, label=label)
+        else:
+            idx = list(styles).index(key)
+            ax.plot(t, y, lw=1.3, ls=ls, color=colour, marker=marker, ms=4, markevery=(0.1 * idx / n, 0.1),
+                    label=label)
+    ax.set_title(title + " (grey: Earth eclipse)")
+    ax.set_xlabel("time since start [h]")
+    times = sorted({v for key, field, _ in names for v in by_field[field][key][0]})
+    cols = aligned(times, [by_field[field][key] for key, field, _ in names])
+    dark = [int(eclipse.get(t, False)) for t in times]
+    write_csv(out_csv, ["t_h", "eclipse"] + [label for _, _, label in names], [times, dark] + cols)
+
+
+def draw_per_day(ax, title, ylabel, names, by_field, styles, out_csv):
+    n = len(styles)
+    header, columns, days = [], [], sorted({d for key, field, _ in names for d in by_field[field][key][0]})
+    steps = np.zeros(len(days), dtype=np.int64)
+    for key, field, label in names:
+        d, lo, mean, hi, count = by_field[field][key]
+        colour, ls, marker = styles[key]
+        if field != names[0][1]:
+            ax.plot(d, mean, lw=1.0, ls=":", color=colour, label=label + " (daily mean)")
+        else:
+            idx = list(styles).index(key)
+            ax.plot(d, mean, lw=1.2, ls=ls, color=colour, marker=marker, ms=4, markevery=(0.1 * idx / n, 0.1),
+                    label=label)
+            ax.fill_between(d, lo, hi, color=colour, alpha=0.15, lw=0)
+        header += [label + " mean", label + " min", label + " max"]
+        columns += aligned(days, [(d, mean), (d, lo), (d, hi)])
+        steps = np.maximum(steps, np.nan_to_num(aligned(days, [(d, count)])[0]).astype(np.int64))
+    ax.set_title(title + " - per day, every step: mean (line) and range (band)")
+    ax.set_xlabel("time since start [d]")
+    # `steps`: the steps in each day, so a last day of a few steps is seen for what it is.
+    write_csv(out_csv, ["t_d", "steps"] + header, [days, steps] + columns)
+
+
+def draw_single_instant(ax, title, ylabel, names, by_field, styles, out_csv):
+    """A run of one step: one bar per series, no time axis to draw a line on."""
+    t_h = by_field[names[0][1]][names[0][0]][0][0]
+    values = [float(by_field[field][key][1][0]) for key, field, _ in names]
+    colours = [styles[key][0] for key, _, _ in names]
+    hatches = ["" if field == names[0][1] else "//" for _, field, _ in names]
+    x = np.arange(len(names))
+    ax.bar(x, values, color=colours, hatch=hatches, edgecolor="0.2")
+    ax.set_xticks(x, [label for _, _, label in names], rotation=30 if len(names) > 4 else 0, ha="right"
+                  if len(names) > 4 else "center", fontsize=8)
+    ax.set_title(f"{title} - single instant (t = {t_h:g} h)")
+    write_csv(out_csv, ["t_h"] + [label for _, _, label in names], [[t_h]] + [[v] for v in values])
 
 
 def main():
@@ -153,32 +356,24 @@ def main():
         print(__doc__.strip(), file=sys.stderr)
         return 2
     out = sys.argv[1]
-    global STRIDE, STEP_S
-    try:
-        with open(os.path.join(out, "summary.json")) as f:
-            summary = json.load(f)
-        STEP_S = float(summary["step_s"])
-        STRIDE = max(1, -(-int(summary["steps"]) // MAX_POINTS))
-    except (OSError, KeyError, ValueError):
-        pass
     curves = os.path.join(out, "curves")
     os.makedirs(curves, exist_ok=True)
-    ts = os.path.join(out, "timeseries.csv")
-    panel_key = ("spacecraft", "panel")
     panel_fields = ("shadow_area_m2", "lit_area_m2", "sun_panel_incidence_deg", "power_w", "power_ideal_w")
-    panels, eclipse = read_series(ts, panel_key, panel_fields)
-    shadow, lit, panel_inc = (panels[k] for k in panel_fields[:3])
-    face_series, _ = read_series(os.path.join(out, "faces.csv"), ("spacecraft", "face"), ("sun_incidence_deg",))
-    faces = face_series["sun_incidence_deg"]
-    plot(os.path.join(curves, "shadow_area.png"), "Shadow area", "shadow area [m$^2$]", shadow, eclipse)
-    plot(os.path.join(curves, "lit_area.png"), "Illuminated area", "lit area [m$^2$]", lit, eclipse)
-    plot(os.path.join(curves, "sun_body_incidence.png"), "Sun-body incidence", "incidence [deg]", faces, eclipse)
-    plot(os.path.join(curves, "sun_panel_incidence.png"), "Sun-panel incidence", "incidence [deg]", panel_inc, eclipse)
-    # Electrical power (panels with an "electrical" layout): solid at the operating point, dashed
+    panels = read_series(os.path.join(out, "timeseries.csv"), ("spacecraft", "panel"), panel_fields)
+    faces = read_series(os.path.join(out, "faces.csv"), ("spacecraft", "face"), ("sun_incidence_deg",))
+    # The face rows carry no eclipse flag: every plot is shaded from the panels' rows.
+    eclipse = panels.eclipse()
+    path = lambda name: os.path.join(curves, name + ".png")  # noqa: E731
+    plot(path("shadow_area"), "Shadow area", "shadow area [m$^2$]", panels, "shadow_area_m2", eclipse)
+    plot(path("lit_area"), "Illuminated area", "lit area [m$^2$]", panels, "lit_area_m2", eclipse)
+    plot(path("sun_body_incidence"), "Sun-body incidence", "incidence [deg]", faces, "sun_incidence_deg", eclipse)
+    plot(path("sun_panel_incidence"), "Sun-panel incidence", "incidence [deg]", panels, "sun_panel_incidence_deg",
+         eclipse)
+    # Electrical power (panels with an "electrical" layout): solid at the operating point, dotted
     # with the lit area spread evenly, so the gap is the mismatch loss that the lit area hides.
-    if panels["power_w"]:
-        plot(os.path.join(curves, "power.png"), "Electrical power (dashed: no mismatch)", "power [W]",
-             panels["power_w"], eclipse, dashed=panels["power_ideal_w"], dashed_label=" (lit area spread evenly)")
+    if "power_w" in panels.fields:  # plot() draws nothing when the column is empty throughout
+        plot(path("power"), "Electrical power (dotted: no mismatch)", "power [W]", panels, "power_w", eclipse,
+             companion="power_ideal_w", companion_label=" (lit area spread evenly)")
     return 0
 
 
