@@ -43,6 +43,21 @@ umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrac
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
                                       ${CMAKE_CURRENT_BINARY_DIR}/report_test_out)
 set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The curves (tools/plot/curves.py) and the report's electrical table (issue 13), with the interpreter
+# `umbra run` draws the curves with: Debian's, where python3-matplotlib is installed.
+find_program(UMBRA_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(UMBRA_PLOT_PYTHON)
+  execute_process(COMMAND ${UMBRA_PLOT_PYTHON} -c "import pytest, pandas, matplotlib" RESULT_VARIABLE umbra_no_plot_deps
+                  OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(NOT UMBRA_PLOT_PYTHON OR umbra_no_plot_deps)
+  message(STATUS "Curves tests: off (python3-pytest, python3-pandas and python3-matplotlib are needed)")
+else()
+  add_test(NAME curves COMMAND ${UMBRA_PLOT_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/plot -q -p no:cacheprovider
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(curves PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "UMBRA_EXE=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
+endif()
 # Robustness (issue 7): numerical edge cases and limits through both solvers; the fuzzers' past
 # crash inputs and seed corpora replayed through the fuzz targets' own entry points.
 umbra_add_test(NAME edge_cases SRCS edge_cases_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)

@@ -2,7 +2,8 @@
 # `umbra run --report` opened in a real headless browser (Debian's chromium): the page must load
 # without console errors, fetch nothing from the network, and decode every embedded image (the page
 # checks itself on load and writes the result into <body data-image-check="ok N/N">). The
-# screenshot and the browser's log stay in the output folder for a human to look at.
+# screenshot and the browser's log stay in the output folder for a human to look at. Two runs: the
+# default scenario, and examples/paper_single_axis_power.json for the electrical table and curve.
 #
 #   report_test.sh UMBRA_EXE OUT_DIR
 # Exit 77 (ctest: skipped) when chromium is not installed.
@@ -17,40 +18,59 @@ fi
 
 rm -rf "$out"
 mkdir -p "$out"
-"$umbra" run --out "$out/run" --report --quiet > "$out/umbra_run.log" 2>&1 || { cat "$out/umbra_run.log"; exit 1; }
-page="$out/run/report.html"
-[ -s "$page" ] || { echo "FAIL: $page not written"; exit 1; }
-
-# Self-contained: no src or href that reaches the network.
-if grep -Eq '(src|href)="(https?:)?//' "$page"; then
-  echo "FAIL: the report references the network:"; grep -Eo '(src|href)="(https?:)?//[^"]*' "$page"; exit 1
-fi
-
 profile=$(mktemp -d)
 trap 'rm -rf "$profile"' EXIT
-browse() {
-  # A fresh profile and no background traffic, so the run is the same on every machine.
-  timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
-    --disable-background-networking --disable-component-update --disable-sync --user-data-dir="$profile" \
-    --enable-logging=stderr --v=0 "$@" "file://$page"
+
+# check_page NAME MIN_IMAGES [SCENARIO]: `umbra run --report` into $out/NAME, opened in the browser.
+check_page() {
+  name=$1
+  min_images=$2
+  shift 2
+  "$umbra" run "$@" --out "$out/$name" --report --quiet > "$out/$name.log" 2>&1 || { cat "$out/$name.log"; exit 1; }
+  page="$out/$name/report.html"
+  [ -s "$page" ] || { echo "FAIL: $page not written"; exit 1; }
+
+  # Self-contained: no src or href that reaches the network.
+  if grep -Eq '(src|href)="(https?:)?//' "$page"; then
+    echo "FAIL: the report references the network:"; grep -Eo '(src|href)="(https?:)?//[^"]*' "$page"; exit 1
+  fi
+
+  browse() {
+    # A fresh profile and no background traffic, so the run is the same on every machine.
+    timeout 120 "$chromium" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+      --disable-background-networking --disable-component-update --disable-sync --user-data-dir="$profile" \
+      --enable-logging=stderr --v=0 "$@" "file://$page"
+  }
+  browse --dump-dom > "$out/${name}_dom.html" 2> "$out/${name}_chromium_dom.log"
+  browse --screenshot="$out/$name.png" --window-size=1200,2000 > /dev/null 2> "$out/${name}_chromium_screenshot.log"
+
+  check=$(grep -o 'data-image-check="[^"]*"' "$out/${name}_dom.html" || true)
+  echo "$name: image check: ${check:-none}"
+  case "$check" in
+    'data-image-check="ok '*) ;;
+    *) echo "FAIL: the page's image check did not pass (or its script did not run)"; exit 1 ;;
+  esac
+  n=$(echo "$check" | sed 's/.*ok \([0-9]*\)\/.*/\1/')
+  [ "$n" -ge "$min_images" ] || { echo "FAIL: only $n images"; exit 1; }
+
+  # Console errors from the page (uncaught exceptions, failed loads) are logged as CONSOLE lines.
+  if grep -E 'CONSOLE|Uncaught|Failed to load resource|net::ERR_' "$out/${name}_chromium_dom.log" \
+      "$out/${name}_chromium_screenshot.log"; then
+    echo "FAIL: console errors (above)"; exit 1
+  fi
+  [ -s "$out/$name.png" ] || { echo "FAIL: no screenshot"; exit 1; }
+  echo "ok: $page, screenshot $out/$name.png"
 }
-browse --dump-dom > "$out/report_dom.html" 2> "$out/chromium_dom.log"
-browse --screenshot="$out/report.png" --window-size=1200,2000 > /dev/null 2> "$out/chromium_screenshot.log"
 
-check=$(grep -o 'data-image-check="[^"]*"' "$out/report_dom.html" || true)
-echo "image check: ${check:-none}"
-case "$check" in
-  'data-image-check="ok '*) ;;
-  *) echo "FAIL: the page's image check did not pass (or its script did not run)"; exit 1 ;;
-esac
-# At least the two renders and one shadow mask per panel of the default scenario (curves too when
+# The default scenario: at least the two renders and one shadow mask per panel (curves too when
 # matplotlib is installed).
-n=$(echo "$check" | sed 's/.*ok \([0-9]*\)\/.*/\1/')
-[ "$n" -ge 4 ] || { echo "FAIL: only $n images"; exit 1; }
-
-# Console errors from the page (uncaught exceptions, failed loads) are logged as CONSOLE lines.
-if grep -E 'CONSOLE|Uncaught|Failed to load resource|net::ERR_' "$out/chromium_dom.log" "$out/chromium_screenshot.log"; then
-  echo "FAIL: console errors (above)"; exit 1
+check_page run 4
+# With an electrical model: the power table is in the page as the browser built it, and with
+# matplotlib its curve is one more image (2 renders, 2 masks, 5 curves).
+examples=$(dirname "$0")/../examples
+check_page power 4 "$examples/paper_single_axis_power.json" --method projection
+grep -q '<table class="power">' "$out/power_dom.html" || { echo "FAIL: no electrical table in the power report"; exit 1; }
+if [ -s "$out/power/curves/power.png" ]; then
+  n=$(grep -o 'data-image-check="ok [0-9]*' "$out/power_dom.html" | sed 's/.*ok //')
+  [ "$n" -ge 9 ] || { echo "FAIL: the power report has $n images, not the 9 with power.png"; exit 1; }
 fi
-[ -s "$out/report.png" ] || { echo "FAIL: no screenshot"; exit 1; }
-echo "ok: $page, screenshot $out/report.png"

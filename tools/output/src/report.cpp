@@ -64,6 +64,33 @@ std::string json_text(const nlohmann::json& j, const std::string& key) {
   return escape(j[key].dump());
 }
 
+// The electrical results of the panels that have an electrical layout (summary.json's
+// panels[].power), which the incident energy above does not show: what the strings deliver at their
+// operating point, what they would with the lit area spread evenly, and the mismatch loss between.
+void write_power_table(std::ostringstream& h, const nlohmann::json& panels) {
+  bool any = false;
+  for (const auto& p : panels) any = any || p.contains("power");
+  if (!any) return;
+  h << "<h3>Electrical power</h3>\n<table class=\"power\"><tr><th>panel</th><th>electrical energy [Wh]</th>"
+       "<th>energy without mismatch [Wh]</th><th>mismatch loss [%]</th><th>mean power [W]</th>"
+       "<th>energy per day [Wh]</th><th>orbit period [min]</th><th>energy per orbit [Wh]</th></tr>\n";
+  for (const auto& p : panels) {
+    if (!p.contains("power")) continue;
+    const auto& w = p["power"];
+    const auto scaled = [&w](const char* key, double factor) {
+      return w[key].is_number() ? num(w[key].get<double>() * factor, "%.2f") : std::string("&ndash;");
+    };
+    h << "<tr><td>" << escape(p["name"].get<std::string>()) << "</td><td class=\"n\">" << scaled("energy_Wh", 1.0)
+      << "</td><td class=\"n\">" << scaled("ideal_energy_Wh", 1.0) << "</td><td class=\"n\">"
+      << scaled("mismatch_loss_fraction", 100.0) << "</td><td class=\"n\">" << scaled("mean_power_w", 1.0)
+      << "</td><td class=\"n\">" << scaled("energy_per_day_Wh", 1.0) << "</td><td class=\"n\">"
+      << scaled("orbit_period_s", 1.0 / 60.0) << "</td><td class=\"n\">" << scaled("energy_per_orbit_Wh", 1.0)
+      << "</td></tr>\n";
+  }
+  h << "</table>\n<p class=\"note\">Energy per day and per orbit: the run's mean power over those spans. "
+       "The mismatch loss is 1 - electrical energy / energy without mismatch.</p>\n";
+}
+
 }  // namespace
 
 std::string base64_encode(const std::vector<unsigned char>& bytes) {
@@ -139,6 +166,7 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
         << optional_num(p["energy_weighted_lit_fraction"]) << "</td></tr>\n";
     }
     h << "</table>\n";
+    write_power_table(h, sc["panels"]);
     const auto& ecl = sc["eclipse_intervals"];
     h << "<h3>Eclipse intervals</h3>\n";
     if (ecl.empty()) {
@@ -158,10 +186,12 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
   }
 
   h << "<h2>Curves</h2>\n";
-  const std::pair<const char*, const char*> curves[] = {{"shadow_area", "shadow area on each panel"},
-                                                        {"lit_area", "illuminated area of each panel"},
-                                                        {"sun_body_incidence", "Sun incidence on the body faces"},
-                                                        {"sun_panel_incidence", "Sun incidence on the panels"}};
+  const std::pair<const char*, const char*> curves[] = {
+      {"shadow_area", "shadow area on each panel"},
+      {"lit_area", "illuminated area of each panel"},
+      {"sun_body_incidence", "Sun incidence on the body faces"},
+      {"sun_panel_incidence", "Sun incidence on the panels"},
+      {"power", "electrical power of each panel (dotted: no mismatch)"}};
   int curve_count = 0;
   for (const auto& [file, caption] : curves) {
     const auto png = dir / "curves" / (std::string(file) + ".png");

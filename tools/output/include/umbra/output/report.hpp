@@ -1,8 +1,10 @@
 #pragma once
 // `umbra run --report`: one self-contained HTML page (report.html) in the run's output folder:
-// the scenario summary, the four curves, the eclipse intervals, per-panel energy and mean lit
-// fraction, and the render and shadow masks at the worst-shadowed step. Every image is embedded as
-// a base64 data URI and nothing is fetched, so the page reads the same offline and when mailed.
+// the scenario summary, the curves (power too with an electrical model), the eclipse intervals,
+// per-panel energy and mean lit fraction, the electrical energy, energy per orbit and mismatch loss
+// of panels with an electrical layout, and the render and shadow masks at the worst-shadowed step.
+// Every image is embedded as a base64 data URI and nothing is fetched, so the page reads the same
+// offline and when mailed.
 
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/run_summary.hpp"
