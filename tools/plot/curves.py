@@ -228,6 +228,13 @@ def series_styles(n):
     return [(c, next(styles), next(markers)) for c in colours]
 
 
+def staggered(points, index, count, markers=12):
+    """markevery for series `index` of `count`: about `markers` markers evenly in time, each series
+    shifted so that the markers of coinciding lines sit side by side, not on top of each other."""
+    every = max(1, points // markers)
+    return (index * every // max(1, count), every)
+
+
 def legend_outside(ax, entries):
     """The legend right of the axes, never over the data; more columns when the entries are many."""
     if entries:
@@ -304,7 +311,7 @@ def draw_lines(ax, title, ylabel, names, by_field, styles, eclipse, out_csv):
             ax.plot(t, y, lw=1.0, ls=":", color=colour, label=label)
         else:
             idx = list(styles).index(key)
-            ax.plot(t, y, lw=1.3, ls=ls, color=colour, marker=marker, ms=4, markevery=(0.1 * idx / n, 0.1),
+            ax.plot(t, y, lw=1.3, ls=ls, color=colour, marker=marker, ms=4, markevery=staggered(len(t), idx, n),
                     label=label)
     ax.set_title(title + " (grey: Earth eclipse)")
     ax.set_xlabel("time since start [h]")
@@ -325,7 +332,7 @@ def draw_per_day(ax, title, ylabel, names, by_field, styles, out_csv):
             ax.plot(d, mean, lw=1.0, ls=":", color=colour, label=label + " (daily mean)")
         else:
             idx = list(styles).index(key)
-            ax.plot(d, mean, lw=1.2, ls=ls, color=colour, marker=marker, ms=4, markevery=(0.1 * idx / n, 0.1),
+            ax.plot(d, mean, lw=1.2, ls=ls, color=colour, marker=marker, ms=4, markevery=staggered(len(d), idx, n),
                     label=label)
             ax.fill_between(d, lo, hi, color=colour, alpha=0.15, lw=0)
         header += [label + " mean", label + " min", label + " max"]
