@@ -13,6 +13,7 @@ axis. Next to every PNG the plotted series are written as CSV (curves/shadow_are
 time axis and one column per plotted line, so they can be re-plotted elsewhere.
 """
 import csv
+import ctypes
 import itertools
 import math
 import os
@@ -31,11 +32,24 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 # points kept stay between MAX_POINTS and twice that whatever the length.
 MAX_POINTS = 5000
 # Rows parsed at a time: a year's timeseries.csv is ~100 MB and must not be held whole.
-CHUNK_ROWS = 100000
+CHUNK_ROWS = 50000
 # Runs longer than this are drawn per day: the daily mean as a line and the daily range as a band,
 # because 15 orbits a day would otherwise fill the plot with a solid block of colour.
 LONG_RUN_H = 72.0
 DAY_S = 86400.0
+
+
+def reuse_freed_memory():
+    """Asks glibc to keep freed blocks of up to 64 MB for reuse. Each chunk's columns (~1 MB) are
+    otherwise fresh mmap()ed pages, zeroed by the kernel and returned on free: for a year's CSVs
+    that doubled the CPU time (2.6 s of it in the kernel). Memory stays bounded by the chunk size."""
+    try:
+        libc = ctypes.CDLL("libc.so.6")
+    except OSError:
+        return  # not glibc: the defaults are slower, not wrong
+    m_trim_threshold, m_mmap_threshold = -1, -3  # malloc.h
+    libc.mallopt(m_mmap_threshold, 64 << 20)
+    libc.mallopt(m_trim_threshold, 128 << 20)
 
 
 class _UpToLastNewline:
@@ -285,7 +299,7 @@ def plot(out_png, title, ylabel, data, field, eclipse, companion=None, companion
             names.append((key, companion, key + companion_label))
     styles = dict(zip(lines, series_styles(len(lines))))
     steps = data.steps
-    fig, ax = plt.subplots(figsize=(10, 4), dpi=110)
+    fig, ax = plt.subplots(figsize=(10, 4), dpi=110, layout="constrained")
     if steps == 1:
         draw_single_instant(ax, title, ylabel, names, {field: lines, companion: extra}, styles, out_csv)
     elif data.span_h() > LONG_RUN_H:
@@ -297,7 +311,7 @@ def plot(out_png, title, ylabel, data, field, eclipse, companion=None, companion
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
     legend_outside(ax, len(names) if steps > 1 else 0)
-    fig.savefig(out_png, bbox_inches="tight")
+    fig.savefig(out_png)
     plt.close(fig)
 
 
@@ -363,6 +377,7 @@ def main():
         print(__doc__.strip(), file=sys.stderr)
         return 2
     out = sys.argv[1]
+    reuse_freed_memory()
     curves = os.path.join(out, "curves")
     os.makedirs(curves, exist_ok=True)
     panel_fields = ("shadow_area_m2", "lit_area_m2", "sun_panel_incidence_deg", "power_w", "power_ideal_w")
