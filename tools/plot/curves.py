@@ -31,7 +31,7 @@ from matplotlib.collections import PolyCollection  # noqa: E402
 # year at 60 s is 525,600 steps) are drawn from every k-th step, k doubling as the run grows, so the
 # points kept stay between MAX_POINTS and twice that whatever the length.
 MAX_POINTS = 5000
-# Rows parsed at a time: a year's timeseries.csv is ~100 MB and must not be held whole.
+# Rows parsed at a time: a year's timeseries.csv and faces.csv are ~0.5 GB and must not be held whole.
 CHUNK_ROWS = 50000
 # Runs longer than this are drawn per day: the daily mean as a line and the daily range as a band,
 # because 15 orbits a day would otherwise fill the plot with a solid block of colour.
