@@ -229,7 +229,7 @@ LINE_STYLES = ("-", "--", "-.", (0, (1, 1)))
 MARKERS = ("o", "s", "^", "v", "D", "x", "+", "P", "*", "<", ">")
 
 
-def series_styles(n):
+def series_styles(n, line_styles=LINE_STYLES):
     """n distinct (colour, line style, marker) triples."""
     if n <= 10:
         colours = plt.get_cmap("tab10").colors[:n]
@@ -237,7 +237,7 @@ def series_styles(n):
         colours = plt.get_cmap("tab20").colors[:n]
     else:
         colours = [plt.get_cmap("turbo")(x) for x in np.linspace(0.05, 0.95, n)]
-    styles = itertools.cycle(LINE_STYLES)
+    styles = itertools.cycle(line_styles)
     markers = itertools.cycle(MARKERS)
     return [(c, next(styles), next(markers)) for c in colours]
 
@@ -297,7 +297,8 @@ def plot(out_png, title, ylabel, data, field, eclipse, companion=None, companion
         names.append((key, field, key))
         if key in extra:
             names.append((key, companion, key + companion_label))
-    styles = dict(zip(lines, series_styles(len(lines))))
+    # A companion is dotted in its series' colour: the series themselves are not dotted then.
+    styles = dict(zip(lines, series_styles(len(lines), LINE_STYLES[:3] if extra else LINE_STYLES)))
     steps = data.steps
     fig, ax = plt.subplots(figsize=(10, 4), dpi=110, layout="constrained")
     if steps == 1:
