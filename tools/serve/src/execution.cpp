@@ -216,7 +216,8 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   const json inputs = request.value("inputs", json::object());
   if (!inputs.is_object()) throw InputError(kRequest, "inputs", "must be an object");
   const std::vector<InputSpec>& specs = input_specs(process);
-  for (const auto& [key, value] : inputs.items()) {
+  for (const auto& item : inputs.items()) {
+    const std::string& key = item.key();
     if (std::none_of(specs.begin(), specs.end(), [&](const InputSpec& s) { return key == s.name; })) {
       std::string known;
       for (const InputSpec& s : specs) known += (known.empty() ? "" : ", ") + std::string(s.name);
