@@ -361,5 +361,38 @@ TEST_F(ScenarioFiles, MissingScenarioFile) {
   EXPECT_THROW(load_scenario(dir), InputError);  // a folder, not a file
 }
 
+TEST_F(ScenarioFiles, MeshScaleTooLargeBlamesTheScale) {
+  // parts.gltf is in metres; "scale": 1000 (as if it were millimetres) makes a 1 m panel 1 km.
+  const std::filesystem::path meshes = std::filesystem::path(UMBRA_TEST_DATA_DIR) / "meshes";
+  json j = example();
+  j["body"][1] = {{"type", "mesh"},
+                  {"file", (meshes / "parts.gltf").string()},
+                  {"scale", 1000},
+                  {"panels_from_mesh", {{"match", "panel_a"}, {"cells_per_m", {50, 50}}}}};
+  EXPECT_TRUE(test::throws_input_error([&] { parse(j); },
+                                       {.location = "body[1].scale", .words = {"panel_a", "1000 x 1000 m", "scale"}}));
+  // Without a "scale", the density is blamed, and the hint says what "scale" is for.
+  j["body"][1].erase("scale");
+  j["body"][1]["panels_from_mesh"]["cells_per_m"] = {50000, 50000};
+  EXPECT_TRUE(test::throws_input_error(
+      [&] { parse(j); }, {.location = "body[1].panels_from_mesh.cells_per_m", .words = {"1 x 1 m", "\"scale\""}}));
+}
+
+TEST_F(ScenarioFiles, FolderIsSaidToBeAFolder) {
+  for (const char* type : {"mesh", "oem"}) {
+    json j = std::string(type) == "mesh" ? example() : orbiting();
+    if (std::string(type) == "mesh") {
+      j["body"][1] = {{"type", "mesh"}, {"file", "."}};
+    } else {
+      j["orbit"] = {{"type", "oem"}, {"file", "."}};
+    }
+    std::ofstream(dir / "s.json") << j.dump();
+    const std::string where = std::string(type) == "mesh" ? "body[1].file" : "orbit.file";
+    EXPECT_TRUE(
+        test::throws_input_error([&] { load_scenario(dir / "s.json"); }, {.location = where, .words = {"is a folder"}}))
+        << type;
+  }
+}
+
 }  // namespace
 }  // namespace umbra

@@ -304,6 +304,29 @@ TEST(TleScenario, FilePickedByNameOrCatalogue) {
   EXPECT_EQ(a->state_gcrf(*by_name.epoch).r_m, b->state_gcrf(*by_name.epoch).r_m);
 }
 
+TEST(TleScenario, NamesMatchIgnoringCase) {
+  // The file lists SENTINEL-2A and SENTINEL-2B in capitals, as catalogues print them.
+  for (const char* typed : {"sentinel-2b", "Sentinel-2B", " SENTINEL-2b "}) {
+    const Scenario s =
+        parse_with_orbit(std::string(R"({"type": "tle", "file": "sentinel2.tle", "name": ")") + typed + R"("})");
+    const auto* tle = dynamic_cast<const TlePropagator*>(s.spacecraft[0].propagator.get());
+    ASSERT_NE(tle, nullptr) << typed;
+    EXPECT_EQ(tle->elements().name, "SENTINEL-2B") << typed;
+    EXPECT_EQ(tle->elements().catalog_number, 42063) << typed;
+  }
+  // A name that is not there in any case is still refused, with the names that are.
+  const InputError e = scenario_error(R"({"type": "tle", "file": "sentinel2.tle", "name": "sentinel-2c"})");
+  EXPECT_EQ(e.location(), "orbit.name");
+  EXPECT_NE(e.message().find("SENTINEL-2A"), std::string::npos) << e.what();
+}
+
+TEST(TleScenario, FolderIsSaidToBeAFolder) {
+  const InputError e = scenario_error(R"({"type": "tle", "file": ".", "name": "X"})");
+  EXPECT_EQ(e.location(), "orbit.file");
+  EXPECT_NE(e.message().find("is a folder"), std::string::npos) << e.what();
+  EXPECT_EQ(e.message().find("not found"), std::string::npos) << e.what();
+}
+
 TEST(TleScenario, ErrorsNameTheKey) {
   std::string bad2 = kS2aLine2;
   bad2[68] = '0';  // expected 6

@@ -14,6 +14,7 @@
 #include <fnmatch.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -40,13 +41,19 @@ std::string display_path(const std::filesystem::path& p) { return p.lexically_no
 
 // A `"file"` key through the caller's resolver; a refusal is reported at the key.
 ResolvedFile resolve(const JsonNode& file, const FileResolver& files, std::string_view kind) {
+  ResolvedFile r;
   try {
-    ResolvedFile r = files(file.as_string(), kind);
+    r = files(file.as_string(), kind);
     if (r.display.empty()) r.display = r.bytes ? file.as_string() : display_path(r.path);
-    return r;
   } catch (const InputError& e) {
     file.fail(e.message());
   }
+  // Said here for every kind of file, before a reader would call a folder "not found".
+  std::error_code ec;
+  if (!r.bytes && std::filesystem::is_directory(r.path, ec)) {
+    file.fail("'" + r.display + "' is a folder: name the " + std::string(kind) + " file itself");
+  }
+  return r;
 }
 
 std::string mesh_format(const ResolvedFile& r) {
@@ -115,8 +122,11 @@ std::string sanitized_panel_name(const std::string& raw, size_t index) {
 }
 
 // Cells of a mesh panel: "cells": [M, N] (M along u, the rectangle's longer side) or
-// "cells_per_m": [cu, cv] (M = round(length * cu), N = round(width * cv), at least 1 each).
-void set_mesh_panel_cells(const JsonNode& pfm, Panel& p) {
+// "cells_per_m": [cu, cv] (M = round(length * cu), N = round(width * cv), at least 1 each). `mesh`
+// is the body entry: a density gives too many cells mostly because the panel is far larger than
+// meant (a file in millimetres read as metres, or a "scale" the wrong way up), so the error names
+// the panel's size and blames "scale" when there is one.
+void set_mesh_panel_cells(const JsonNode& mesh, const JsonNode& pfm, Panel& p) {
   if (pfm.has("cells") == pfm.has("cells_per_m"))
     pfm.fail("needs exactly one of \"cells\": [M, N] or \"cells_per_m\": [cu, cv]");
   if (auto cells = pfm.find("cells")) {
@@ -130,9 +140,21 @@ void set_mesh_panel_cells(const JsonNode& pfm, Panel& p) {
       density.fail("must be an array [cu, cv] of two positive numbers [cells/m]");
     const double cu = density[0].as_positive(), cv = density[1].as_positive();
     const double m = std::max(1.0, std::round(p.length_m * cu)), n = std::max(1.0, std::round(p.width_m * cv));
-    if (m > Limits::kMaxCellsPerSide || n > Limits::kMaxCellsPerSide) {
-      density.fail("gives more than " + std::to_string(Limits::kMaxCellsPerSide) + " cells along a side of panel '" +
-                   p.name + "'");
+    if (m > Limits::kMaxCellsPerSide || n > Limits::kMaxCellsPerSide || m * n > Limits::kMaxCellsPerPanel) {
+      const auto g = [](double x) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.4g", x);
+        return std::string(buf);
+      };
+      const std::string what = "panel '" + p.name + "' is " + g(p.length_m) + " x " + g(p.width_m) + " m, which at " +
+                               g(cu) + " x " + g(cv) + " cells/m is " + g(m) + " x " + g(n) +
+                               " cells, more than the limit of " + std::to_string(Limits::kMaxCellsPerSide) +
+                               " along a side and " + std::to_string(Limits::kMaxCellsPerPanel) + " in all";
+      if (auto scale = mesh.find("scale")) {
+        scale->fail("makes " + what + ": \"scale\" multiplies the file's coordinates into metres (0.001 for a file " +
+                    "in millimetres)");
+      }
+      density.fail(what + ": is the file in metres? If not, set the mesh's \"scale\" (0.001 for millimetres)");
     }
     p.cells_u = static_cast<int>(m);
     p.cells_v = static_cast<int>(n);
@@ -221,7 +243,7 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, s
     const double size = std::max({p.length_m, p.width_m, p.origin_m.cwiseAbs().maxCoeff()});
     if (p.length_m < 1e-9 * size || p.width_m < 1e-9 * size)
       pfm->fail("node '" + part.name + "' has no extent in two directions: not a panel");
-    set_mesh_panel_cells(*pfm, p);
+    set_mesh_panel_cells(node, *pfm, p);
     const auto mm = [](double m) { return std::to_string(std::lround(m * 1e6) / 1e3) + " mm"; };
     if (!fit.planar) {
       warnings.push_back(pfm->path() + ": node '" + part.name + "' is not planar: vertices up to " +
@@ -374,6 +396,27 @@ Steering parse_steering(const JsonNode& node, const Panel& panel) {
   return st;
 }
 
+// Catalogues print names in capitals ("SENTINEL-2A"); users type them as they like. A name is
+// matched ignoring ASCII case; an exact match wins over one that differs only in case.
+std::string tle_name_as_listed(const std::vector<TleElements>& sets, const std::string& wanted) {
+  const auto trimmed = [](std::string_view text) {
+    const size_t b = text.find_first_not_of(" \t\n\r\v\f"), e = text.find_last_not_of(" \t\n\r\v\f");
+    return std::string(b == std::string_view::npos ? std::string_view() : text.substr(b, e - b + 1));
+  };
+  const auto folded = [&](std::string_view text) {
+    std::string out = trimmed(text);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+  };
+  const std::string exact = trimmed(wanted), key = folded(wanted);
+  for (const TleElements& t : sets) {
+    if (trimmed(t.name) == exact) return exact;
+  }
+  for (const TleElements& t : sets) {
+    if (folded(t.name) == key) return t.name;
+  }
+  return wanted;
+}
 // `"type": "tle"`: the two lines inline, or a TLE file (relative to the scenario's folder) and a
 // pick by "name" or "catalog". TLE errors keep the key path ("orbit.line2: checksum is 7, expected 3
 // (column 69)"). SGP4 degrades by km per day away from the element set's epoch, so a run that
@@ -407,7 +450,7 @@ std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const Fi
       node.at("catalog").fail("give either \"name\" or \"catalog\", not both");
     if (auto name = node.find("name")) {
       try {
-        tle = find_tle_by_name(sets, name->as_string(), display_path(path));
+        tle = find_tle_by_name(sets, tle_name_as_listed(sets, name->as_string()), display_path(path));
       } catch (const InputError& e) {
         name->fail(display_path(path) + ": " + e.message());
       }
