@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -359,6 +360,53 @@ TEST_F(ScenarioFiles, UnreadableObjNamesTheKeyAndTheMeshFile) {
 TEST_F(ScenarioFiles, MissingScenarioFile) {
   EXPECT_THROW(load_scenario(dir / "nope.json"), InputError);
   EXPECT_THROW(load_scenario(dir), InputError);  // a folder, not a file
+}
+
+bool warned(const Scenario& s, const std::vector<std::string>& words) {
+  for (const std::string& w : s.warnings) {
+    if (std::all_of(words.begin(), words.end(), [&](const std::string& x) { return w.find(x) != std::string::npos; }))
+      return true;
+  }
+  return false;
+}
+
+json with_panel(json j, const std::string& name, const Vec3& origin, const Vec3& u, const Vec3& v) {
+  j["panels"].push_back({{"name", name},
+                         {"origin_m", {origin.x(), origin.y(), origin.z()}},
+                         {"u", {u.x(), u.y(), u.z()}},
+                         {"v", {v.x(), v.y(), v.z()}},
+                         {"length_m", 0.5},
+                         {"width_m", 0.5},
+                         {"cells", {2, 2}}});
+  return j;
+}
+
+TEST(ScenarioWarnings, PanelInsideTheBodyWarns) {
+  // The example's box spans [-0.5, 0.5] x [-0.5, 0.5] x [-0.75, 0.75]; its wing is outside.
+  const Scenario inside = parse(with_panel(example(), "buried", {-0.25, -0.25, 0}, Vec3::UnitX(), Vec3::UnitY()));
+  EXPECT_TRUE(warned(inside, {"'buried'", "inside body part 'part0'"}));
+  EXPECT_FALSE(warned(inside, {"'wing_py'"}));
+  // Flush on the top face: lit face out is meant (a body-mounted panel), lit face in is not.
+  const Scenario out = parse(with_panel(example(), "top", {-0.25, -0.25, 0.75}, Vec3::UnitX(), Vec3::UnitY()));
+  EXPECT_TRUE(out.warnings.empty()) << out.warnings.front();
+  const Scenario in = parse(with_panel(example(), "top", {-0.25, -0.25, 0.75}, Vec3::UnitY(), Vec3::UnitX()));
+  EXPECT_TRUE(warned(in, {"'top'", "inside body part"}));
+}
+
+TEST(ScenarioWarnings, CoincidentPanelsWarn) {
+  // A copy of the wing on top of it, and (allowed) one back to back with it.
+  json j = example();
+  j["panels"].push_back(j["panels"][0]);
+  j["panels"][1]["name"] = "wing_copy";
+  const Scenario twice = parse(j);
+  EXPECT_TRUE(warned(twice, {"'wing_py' and 'wing_copy'", "on top of each other"}));
+  j["panels"][1]["origin_m"] = {-1, 0.6, 0.5};
+  j["panels"][1]["v"] = {0, 0, -1};  // the same rectangle, lit face the other way
+  EXPECT_TRUE(parse(j).warnings.empty());
+  // Parallel but a millimetre apart is two panels, not one twice.
+  j["panels"][1]["origin_m"] = {-1, 0.601, -0.5};
+  j["panels"][1]["v"] = {0, 0, 1};
+  EXPECT_TRUE(parse(j).warnings.empty());
 }
 
 TEST_F(ScenarioFiles, MeshScaleTooLargeBlamesTheScale) {

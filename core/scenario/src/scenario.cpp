@@ -814,6 +814,82 @@ void parse_solver(const JsonNode& root, Scenario& s) {
   }
 }
 
+// Whether `p` lies inside the closed mesh: the parity of a ray's crossings of its triangles. The
+// ray's direction is skewed to no axis, so it passes through an edge or vertex of a modelled
+// (axis-aligned, symmetric) body only by accident.
+bool inside_closed_mesh(const TriangleMesh& mesh, const Vec3& p) {
+  const Vec3 dir = Vec3(0.5381, 0.6194, 0.5716).normalized();
+  int crossings = 0;
+  for (const TriangleMesh::Face& f : mesh.faces()) {
+    const Vec3& a = mesh.vertices()[f[0]];
+    const Vec3 e1 = mesh.vertices()[f[1]] - a, e2 = mesh.vertices()[f[2]] - a;
+    const Vec3 q = dir.cross(e2);
+    const double det = e1.dot(q);
+    if (std::abs(det) < 1e-300) continue;
+    const Vec3 s = p - a;
+    const double u = s.dot(q) / det;
+    if (u < 0 || u > 1) continue;
+    const Vec3 r = s.cross(e1);
+    const double v = dir.dot(r) / det;
+    if (v < 0 || u + v > 1) continue;
+    if (e2.dot(r) / det > 0) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
+// Panels the user probably did not mean, at their scenario poses: a lit face buried in a closed
+// body part (always lit fraction 0), or two panels on top of each other facing the same way (a
+// shadow ray leaves a panel's plane before it could meet the other, so both are lit: the area
+// counts twice). Both are accepted silently by the solvers; they may still be meant (a stowed
+// panel, a copy for a second electrical model), so they are warnings, not errors.
+void check_panel_placement(Scenario& s) {
+  for (const SpacecraftConfig& sc : s.spacecraft) {
+    const std::string where = sc.key_path.empty() ? "" : sc.key_path + ": ";
+    const std::vector<Panel>& panels = sc.spacecraft.panels;
+    double extent = 0;
+    for (const Panel& p : panels) extent = std::max({extent, p.length_m, p.width_m, p.origin_m.cwiseAbs().maxCoeff()});
+    for (const BodyPart& part : sc.spacecraft.parts) extent = std::max(extent, part.mesh.scale());
+    const double tol = 1e-6 * extent;
+    std::vector<bool> buried(panels.size(), false);
+    for (const BodyPart& part : sc.spacecraft.parts) {
+      const Eigen::AlignedBox3d bounds = part.mesh.bounds();
+      // Just in front of the centre: a panel mounted flush on a face (lit side out) is outside.
+      std::vector<size_t> candidates;
+      for (size_t i = 0; i < panels.size(); ++i) {
+        const Panel& p = panels[i];
+        if (!buried[i] && bounds.contains(p.point(0.5 * p.length_m, 0.5 * p.width_m) + tol * p.normal()))
+          candidates.push_back(i);
+      }
+      // A warning is not worth seconds of parsing: huge meshes with many candidates go unchecked.
+      if (candidates.empty() || static_cast<double>(candidates.size()) * part.mesh.faces().size() > 2e8) continue;
+      if (!part.mesh.is_closed()) continue;
+      for (size_t i : candidates) {
+        const Panel& p = panels[i];
+        if (!inside_closed_mesh(part.mesh, p.point(0.5 * p.length_m, 0.5 * p.width_m) + tol * p.normal())) continue;
+        buried[i] = true;
+        s.warnings.push_back(where + "the lit face of panel '" + p.name + "' is inside body part '" + part.label +
+                             "' at its centre: the body shades it, its lit fraction stays 0");
+      }
+    }
+    for (size_t i = 0; i < panels.size(); ++i) {
+      for (size_t j = i + 1; j < panels.size(); ++j) {
+        const Panel &a = panels[i], &b = panels[j];
+        if (a.normal().dot(b.normal()) < 1 - 1e-9) continue;  // back to back (two-sided) is fine
+        const Vec3 centre_b = b.point(0.5 * b.length_m, 0.5 * b.width_m);
+        if (std::abs((centre_b - a.origin_m).dot(a.normal())) > tol) continue;  // parallel planes
+        const Vec2 st = a.coordinates(centre_b);
+        const Vec2 ts = b.coordinates(a.point(0.5 * a.length_m, 0.5 * a.width_m));
+        const bool b_on_a = st.x() >= -tol && st.x() <= a.length_m + tol && st.y() >= -tol && st.y() <= a.width_m + tol;
+        const bool a_on_b = ts.x() >= -tol && ts.x() <= b.length_m + tol && ts.y() >= -tol && ts.y() <= b.width_m + tol;
+        if (!b_on_a && !a_on_b) continue;
+        s.warnings.push_back(where + "panels '" + a.name + "' and '" + b.name +
+                             "' lie on top of each other in the same plane, facing the same way: neither shades "
+                             "the other, so the same area and its power are counted twice");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string_view to_string(SunModelKind kind) {
@@ -870,6 +946,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   parse_eclipse(root, s);
   parse_all_spacecraft(root, files, s);
   check_spans(s);
+  check_panel_placement(s);
   parse_solver(root, s);
   return s;
 }
