@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -212,15 +214,163 @@ TEST(RenderCommand, ExrIsFloatRgbAndPngIs8Bit) {
   EXPECT_EQ(bytes[0], 137);
 }
 
-TEST(RenderCommand, FontDrawsGlyphsAndSizesParse) {
-  Image image(64, 16);
-  EXPECT_EQ(draw_text(image, 1, 1, "Ab9", 1, {1, 1, 1}), 18);
-  float ink = 0;
-  for (float v : image.rgb) ink += v;
-  EXPECT_GT(ink, 0);
+// Sum of the picture's values inside a rectangle.
+double ink(const Image& image, int x0, int y0, int x1, int y1) {
+  double sum = 0;
+  for (int y = std::max(0, y0); y < std::min(image.height, y1); ++y) {
+    for (int x = std::max(0, x0); x < std::min(image.width, x1); ++x) {
+      for (int d = 0; d < 3; ++d) sum += image.at(x, y)[d];
+    }
+  }
+  return sum;
+}
+
+TEST(RenderCommand, TextIsDejaVuSansInMixedCaseAndSizesParse) {
+  EXPECT_EQ(text_font_file().filename(), "DejaVuSans.ttf");
+  Image upper(120, 40), lower(120, 40);
+  const int w = draw_text(upper, 2, 2, "ABC", 20, {1, 1, 1});
+  draw_text(lower, 2, 2, "abc", 20, {1, 1, 1});
+  // The width DejaVu Sans gives "ABC" at 20 px (advances 1401 + 1405 + 1430 of 2048 units per em).
+  EXPECT_NEAR(w, 20.0 * (1401 + 1405 + 1430) / 2048, 2.0);
+  EXPECT_EQ(measure_text("ABC", 20).width, w);
+  EXPECT_GT(ink(upper, 0, 0, 120, 40), 0);
+  // Lower case stays lower case (the old bitmap font drew everything in capitals).
+  EXPECT_NE(upper.rgb, lower.rgb);
+  // Ink only in the line's box: from the top-left corner given, one line high, as wide as measured.
+  const int line = measure_text("", 20).line_height;
+  EXPECT_EQ(ink(upper, 0, 0, 120, 40), ink(upper, 0, 0, 2 + w + 2, 2 + line));
+  // Partly or wholly outside the picture: clipped, never a crash (OpenImageIO asserts on a text
+  // region that misses the picture), and nothing drawn when it misses.
+  for (int y = -40; y <= 60; y += 5) {
+    for (int x = -100; x <= 140; x += 20) {
+      Image small(64, 48);
+      draw_text(small, x, y, "gyA", 14, {1, 1, 1}, 1);
+      if (y >= 48 || x >= 64 || y <= -30) {
+        EXPECT_EQ(ink(small, 0, 0, 64, 48), 0.0) << x << "," << y;
+      }
+    }
+  }
   EXPECT_EQ(parse_size("1024x768"), (std::array<int, 2>{1024, 768}));
   EXPECT_THROW(parse_size("1024"), InputError);
   EXPECT_THROW(parse_size("8x8"), InputError);
+}
+
+TEST(RenderCommand, ColourScaleIsTheRenderersCellColour) {
+  // A panel seen head-on, lit head-on, its four cells at lit fractions 1, 0.25, 0.5, 0: each cell's
+  // pixels must be the colour scale's colour at that fraction.
+  Spacecraft sc;
+  const Panel panel = Panel::from_corner("p", Vec3(-1, -0.5, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 1, 4, 1);
+  sc.panels.push_back(panel);
+  BodyFrameState state;
+  state.sun_body = Vec3::UnitZ();
+  Illumination result;
+  result.panels.resize(1);
+  result.panels[0].cells_u = 4;
+  result.panels[0].cells_v = 1;
+  result.panels[0].cell_lit_fraction = {1.0, 0.25, 0.5, 0.0};
+  SceneRenderer renderer(sc);
+  const Camera camera = view_camera("+z", sc, state, 200, 100);
+  RenderOptions options;
+  options.sun_arrow = false;
+  const RenderResult r = renderer.render(state, camera, &result, options);
+  for (int cell = 0; cell < 4; ++cell) {
+    const Vec3 px = *camera.project(panel.point(0.5 * cell + 0.25, 0.5));
+    const float* p = r.image.at(static_cast<int>(px.x()), static_cast<int>(px.y()));
+    const std::array<float, 3> expected = cell_colour(result.panels[0].cell_lit_fraction[cell]);
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(p[d], expected[d], 1e-6) << "cell " << cell;
+  }
+  EXPECT_LT(cell_colour(0.0)[2], cell_colour(1.0)[2]);
+}
+
+TEST(RenderCommand, LegendPlaceAvoidsTheSpacecraft) {
+  // The spacecraft fills the top-left quarter of a 40 x 30 picture and one pixel at the top right.
+  std::vector<PixelTag> tags(40 * 30);
+  for (int y = 0; y < 15; ++y) {
+    for (int x = 0; x < 20; ++x) tags[y * 40 + x].kind = PixelTag::Kind::body;
+  }
+  tags[39].kind = PixelTag::Kind::panel_front;
+  const CoverageMap map(tags, 40, 30);
+  EXPECT_EQ(map.covered({0, 0, 40, 30}), 20 * 15 + 1);
+  EXPECT_EQ(map.covered({10, 10, 20, 20}), 10 * 5);
+  const Placement a = least_covering_place(map, 10, 8);
+  EXPECT_EQ(a.rect.x, 0);  // bottom-left: empty, and before bottom-right
+  EXPECT_EQ(a.rect.y, 22);
+  EXPECT_EQ(a.covered, 0);
+  const Placement b = least_covering_place(map, 10, 8, {a.rect});
+  EXPECT_EQ(b.rect.x, 30);
+  EXPECT_EQ(b.rect.y, 22);
+  // Full-height spacecraft everywhere but a 10-pixel gap 4 pixels from the left: no corner is free,
+  // the gap along the edges is.
+  std::vector<PixelTag> middle(40 * 30);
+  for (int y = 0; y < 30; ++y) {
+    for (int x = 0; x < 40; ++x) {
+      if (x < 4 || x >= 14) middle[y * 40 + x].kind = PixelTag::Kind::body;
+    }
+  }
+  const Placement gap = least_covering_place(CoverageMap(middle, 40, 30), 10, 30);
+  EXPECT_EQ(gap.covered, 0);
+  EXPECT_EQ(gap.rect.x, 4);
+  // No tags: the top-left corner.
+  EXPECT_EQ(least_covering_place(CoverageMap({}, 40, 30), 10, 8).rect.y, 0);
+}
+
+TEST(RenderCommand, BodyAxesPointAsTheCameraSeesThem) {
+  // Seen from +z (looking down -z, image right = +x, image up = +y): x to the right, y upward,
+  // z toward the viewer (no length across the picture).
+  const Spacecraft sc = unit_cube();
+  BodyFrameState state;
+  state.sun_body = Vec3::UnitZ();
+  const Camera camera = view_camera("+z", sc, state, 200, 200);
+  ASSERT_TRUE(camera.right.isApprox(Vec3::UnitX()));
+  ASSERT_TRUE(camera.up.isApprox(Vec3::UnitY()));
+  Image image(200, 200);
+  draw_body_axes(image, camera, PixelRect{0, 0, 200, 200}, 16);
+  const auto is = [&](int x, int y, int axis) {
+    const float* p = image.at(x, y);
+    return std::equal(p, p + 3, kAxisColours[axis].begin());
+  };
+  EXPECT_TRUE(is(100 + 40, 100, 0));  // red, right of the centre
+  EXPECT_TRUE(is(100, 100 - 40, 1));  // green, above it
+  EXPECT_FALSE(is(100 - 40, 100, 0));
+  EXPECT_FALSE(is(100, 100 + 40, 1));
+}
+
+TEST(RenderCommand, SunViewLegendLeavesTheSpacecraftVisible) {
+  // The legend goes to the corner where it covers no pixel of the spacecraft, and the picture
+  // shows the panel names: it differs from the bare render below each panel.
+  const Scenario s = load_scenario(std::filesystem::path(UMBRA_TEST_DATA_DIR) / "fixed_sun_smallsat.json");
+  const StepState st = SpacecraftTimeline(s, 0).state(0, {});
+  StepRenderer renderer(s, 0, SolverMethod::raytrace);
+  const StepRender with = renderer.render(st, "sun", 800, 600, 1, true);
+  const StepRender bare = renderer.render(st, "sun", 800, 600, 1, false);
+  ASSERT_GT(with.legend.width, 100);
+  ASSERT_GT(with.legend.height, 50);
+  long long covered = 0;
+  for (int y = with.legend.y; y < with.legend.y + with.legend.height; ++y) {
+    for (int x = with.legend.x; x < with.legend.x + with.legend.width; ++x) {
+      covered += with.tags[static_cast<size_t>(y) * 800 + x].kind != PixelTag::Kind::background;
+    }
+  }
+  EXPECT_EQ(covered, 0);
+  EXPECT_EQ(bare.legend.width, 0);
+  const int line = measure_text("", std::clamp(600 / 42, 10, 48)).line_height;
+  int named = 0;
+  for (const Panel& p : s.spacecraft[0].spacecraft.panels) {
+    double y_max = 0, cx = 0;
+    for (const Vec3& c : p.corners()) {
+      const Vec3 q = *with.camera.project(c);
+      y_max = std::max(y_max, q.y());
+      cx += q.x() / 4;
+    }
+    const int y0 = static_cast<int>(std::ceil(y_max)) + 2;
+    if (y0 + line > 600) continue;  // drawn above it instead
+    if (with.legend.overlaps(PixelRect{static_cast<int>(cx) - 20, y0, 40, line})) continue;
+    ++named;
+    EXPECT_NE(ink(with.image, static_cast<int>(cx) - 20, y0, static_cast<int>(cx) + 20, y0 + line),
+              ink(bare.image, static_cast<int>(cx) - 20, y0, static_cast<int>(cx) + 20, y0 + line))
+        << p.name;
+  }
+  EXPECT_GT(named, 0);
 }
 
 int cli(std::vector<std::string> args, std::string* out_text = nullptr) {
@@ -237,6 +387,15 @@ std::array<int, 3> image_size(const std::filesystem::path& file) {
   auto in = OIIO::ImageInput::open(file.string());
   if (!in) return {0, 0, 0};
   return {in->spec().width, in->spec().height, in->spec().nchannels};
+}
+
+std::vector<unsigned char> pixels(const std::filesystem::path& file) {
+  auto in = OIIO::ImageInput::open(file.string());
+  if (!in) return {};
+  const OIIO::ImageSpec& spec = in->spec();
+  std::vector<unsigned char> bytes(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, bytes.data())) return {};
+  return bytes;
 }
 
 TEST(RenderCommand, WritesTheViewFramesAndContactSheet) {
@@ -257,9 +416,60 @@ TEST(RenderCommand, WritesTheViewFramesAndContactSheet) {
     EXPECT_EQ(image_size(dir / "frames" / name), (std::array<int, 3>{64, 48, 3})) << name;
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "frames" / "frame_00004.png"));
-  EXPECT_GT(image_size(dir / "frames" / "contact_sheet.png")[0], 4 * 64);
+  // Four 64 x 48 thumbnails (full size: frames under 256 pixels wide are not scaled) in one row,
+  // 2-pixel gaps around them; streamed band by band, the same bytes as the frames.
+  EXPECT_EQ(image_size(dir / "frames" / "contact_sheet.png"), (std::array<int, 3>{4 * (64 + 2) + 2, 48 + 4, 3}));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frames" / "contact_sheet.png.partial"));
+  const std::vector<unsigned char> sheet = pixels(dir / "frames" / "contact_sheet.png");
+  const int sheet_w = 4 * (64 + 2) + 2;
+  for (int f = 0; f < 4; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", f);
+    const std::vector<unsigned char> frame = pixels(dir / "frames" / name);
+    long long differ = 0;
+    for (int y = 0; y < 48; ++y) {
+      for (int x = 0; x < 64 * 3; ++x) {
+        differ += frame[(y * 64) * 3 + x] != sheet[((2 + y) * sheet_w + 2 + f * 66) * 3 + x];
+      }
+    }
+    EXPECT_EQ(differ, 0) << name;
+  }
   EXPECT_EQ(cli({"render", "--view", "sideways"}), 2);
   EXPECT_EQ(cli({"render", "--size", "100"}), 2);
+}
+
+TEST(RenderCommand, FramesBeyondTheLimitAreRefusedWithAHint) {
+  // A year at 60 s steps: 525 601 frames. Refused before anything is written.
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "render_year";
+  std::filesystem::remove_all(dir);
+  const std::string year = std::string(UMBRA_TEST_DATA_DIR) + "/../../examples/year_run.json";
+  std::string text;
+  EXPECT_EQ(cli({"render", year, "--frames", dir.string(), "--size", "64x48"}, &text), 2);
+  EXPECT_NE(text.find("525601 frames"), std::string::npos) << text;
+  EXPECT_NE(text.find("limit of 10000"), std::string::npos) << text;
+  EXPECT_NE(text.find("--every 53"), std::string::npos) << text;  // ceil(525601 / 10000)
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  // Just over the limit with --every is refused too; the hint's --every passes the check (not run
+  // here: 9 918 frames take a while).
+  EXPECT_EQ(cli({"render", year, "--frames", dir.string(), "--every", "52", "--size", "64x48"}, &text), 2);
+  EXPECT_NE(text.find("10108 frames"), std::string::npos) << text;
+}
+
+TEST(RenderCommand, CancelledFramesStopWithExitThreeAndNoContactSheet) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "render_cancel";
+  std::filesystem::remove_all(dir);
+  const std::atomic<bool> stop{true};  // as if Ctrl-C came before the first frame
+  RenderArgs a;
+  a.frames_dir = dir.string();
+  a.every = 24;
+  a.size = "64x48";
+  a.cancel = &stop;
+  std::ostringstream out, err;
+  EXPECT_EQ(render_command(a, out, err), kRenderInterrupted);
+  EXPECT_NE(err.str().find("interrupted after frame 0 of 4"), std::string::npos) << err.str();
+  EXPECT_FALSE(std::filesystem::exists(dir / "contact_sheet.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "contact_sheet.png.partial"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frame_00000.png"));
 }
 
 TEST(Report, Base64MatchesRfc4648Vectors) {

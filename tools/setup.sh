@@ -14,6 +14,8 @@ jobs=${UMBRA_JOBS:-$(nproc)}
 packages=(
   build-essential cmake pkg-config
   libembree-dev libtbb-dev libeigen3-dev libopenimageio-dev
+  # DejaVu Sans: the one font file of the renders' text (tools/output/src/render_command.cpp).
+  fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev liberfa-dev libcli11-dev nlohmann-json3-dev
   libpolyclipping-dev libassimp-dev
   python3-matplotlib python3-sgp4

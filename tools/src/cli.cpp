@@ -395,6 +395,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (*run) return run_job(run_opts, out_dir, quiet, resume, report, strings_csv, out, err);
     if (*rnd) {
       check_render_flags(*rnd, render_args);
+      if (render_args.frames_dir.empty()) return render_command(render_args, out, err);
+      // Ctrl-C between frames stops the render with the frames so far, as it stops a run.
+      static_assert(kRenderInterrupted == kExitInterrupted);
+      StopSignals signals;
+      render_args.cancel = &g_cancel;
       return render_command(render_args, out, err);
     }
     if (*cmp) return compare(cmp_opts, cmp_at, cmp_craft, cmp_samples, cmp_json, out, err);
