@@ -51,7 +51,8 @@ ResolvedFile resolve(const JsonNode& file, const FileResolver& files, std::strin
   // Said here for every kind of file, before a reader would call a folder "not found".
   std::error_code ec;
   if (!r.bytes && std::filesystem::is_directory(r.path, ec)) {
-    file.fail("'" + r.display + "' is a folder: name the " + std::string(kind) + " file itself");
+    const bool vowel = !kind.empty() && std::string_view("aeiouAEIOU").find(kind[0]) != std::string_view::npos;
+    file.fail("'" + r.display + "' is a folder, not " + (vowel ? "an " : "a ") + std::string(kind) + " file");
   }
   return r;
 }
