@@ -14,6 +14,7 @@
 #include <fnmatch.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -40,13 +41,20 @@ std::string display_path(const std::filesystem::path& p) { return p.lexically_no
 
 // A `"file"` key through the caller's resolver; a refusal is reported at the key.
 ResolvedFile resolve(const JsonNode& file, const FileResolver& files, std::string_view kind) {
+  ResolvedFile r;
   try {
-    ResolvedFile r = files(file.as_string(), kind);
+    r = files(file.as_string(), kind);
     if (r.display.empty()) r.display = r.bytes ? file.as_string() : display_path(r.path);
-    return r;
   } catch (const InputError& e) {
     file.fail(e.message());
   }
+  // Said here for every kind of file, before a reader would call a folder "not found".
+  std::error_code ec;
+  if (!r.bytes && std::filesystem::is_directory(r.path, ec)) {
+    const bool vowel = !kind.empty() && std::string_view("aeiouAEIOU").find(kind[0]) != std::string_view::npos;
+    file.fail("'" + r.display + "' is a folder, not " + (vowel ? "an " : "a ") + std::string(kind) + " file");
+  }
+  return r;
 }
 
 // RFC 4648 base64 (padding optional, no whitespace inside); nullopt for anything else.
@@ -176,8 +184,11 @@ std::string sanitized_panel_name(const std::string& raw, size_t index) {
 }
 
 // Cells of a mesh panel: "cells": [M, N] (M along u, the rectangle's longer side) or
-// "cells_per_m": [cu, cv] (M = round(length * cu), N = round(width * cv), at least 1 each).
-void set_mesh_panel_cells(const JsonNode& pfm, Panel& p) {
+// "cells_per_m": [cu, cv] (M = round(length * cu), N = round(width * cv), at least 1 each). `mesh`
+// is the body entry: a density gives too many cells mostly because the panel is far larger than
+// meant (a file in millimetres read as metres, or a "scale" the wrong way up), so the error names
+// the panel's size and blames "scale" when there is one.
+void set_mesh_panel_cells(const JsonNode& mesh, const JsonNode& pfm, Panel& p) {
   if (pfm.has("cells") == pfm.has("cells_per_m"))
     pfm.fail("needs exactly one of \"cells\": [M, N] or \"cells_per_m\": [cu, cv]");
   if (auto cells = pfm.find("cells")) {
@@ -191,9 +202,21 @@ void set_mesh_panel_cells(const JsonNode& pfm, Panel& p) {
       density.fail("must be an array [cu, cv] of two positive numbers [cells/m]");
     const double cu = density[0].as_positive(), cv = density[1].as_positive();
     const double m = std::max(1.0, std::round(p.length_m * cu)), n = std::max(1.0, std::round(p.width_m * cv));
-    if (m > Limits::kMaxCellsPerSide || n > Limits::kMaxCellsPerSide) {
-      density.fail("gives more than " + std::to_string(Limits::kMaxCellsPerSide) + " cells along a side of panel '" +
-                   p.name + "'");
+    if (m > Limits::kMaxCellsPerSide || n > Limits::kMaxCellsPerSide || m * n > Limits::kMaxCellsPerPanel) {
+      const auto g = [](double x) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.4g", x);
+        return std::string(buf);
+      };
+      const std::string what = "panel '" + p.name + "' is " + g(p.length_m) + " x " + g(p.width_m) + " m, which at " +
+                               g(cu) + " x " + g(cv) + " cells/m is " + g(m) + " x " + g(n) +
+                               " cells, more than the limit of " + std::to_string(Limits::kMaxCellsPerSide) +
+                               " along a side and " + std::to_string(Limits::kMaxCellsPerPanel) + " in all";
+      if (auto scale = mesh.find("scale")) {
+        scale->fail("makes " + what + ": \"scale\" multiplies the file's coordinates into metres (0.001 for a file " +
+                    "in millimetres)");
+      }
+      density.fail(what + ": is the file in metres? If not, set the mesh's \"scale\" (0.001 for millimetres)");
     }
     p.cells_u = static_cast<int>(m);
     p.cells_v = static_cast<int>(n);
@@ -281,7 +304,7 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, s
     const double size = std::max({p.length_m, p.width_m, p.origin_m.cwiseAbs().maxCoeff()});
     if (p.length_m < 1e-9 * size || p.width_m < 1e-9 * size)
       pfm->fail("node '" + part.name + "' has no extent in two directions: not a panel");
-    set_mesh_panel_cells(*pfm, p);
+    set_mesh_panel_cells(node, *pfm, p);
     const auto mm = [](double m) { return std::to_string(std::lround(m * 1e6) / 1e3) + " mm"; };
     if (!fit.planar) {
       warnings.push_back(pfm->path() + ": node '" + part.name + "' is not planar: vertices up to " +
@@ -435,6 +458,27 @@ Steering parse_steering(const JsonNode& node, const Panel& panel) {
   return st;
 }
 
+// Catalogues print names in capitals ("SENTINEL-2A"); users type them as they like. A name is
+// matched ignoring ASCII case; an exact match wins over one that differs only in case.
+std::string tle_name_as_listed(const std::vector<TleElements>& sets, const std::string& wanted) {
+  const auto trimmed = [](std::string_view text) {
+    const size_t b = text.find_first_not_of(" \t\n\r\v\f"), e = text.find_last_not_of(" \t\n\r\v\f");
+    return std::string(b == std::string_view::npos ? std::string_view() : text.substr(b, e - b + 1));
+  };
+  const auto folded = [&](std::string_view text) {
+    std::string out = trimmed(text);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+  };
+  const std::string exact = trimmed(wanted), key = folded(wanted);
+  for (const TleElements& t : sets) {
+    if (trimmed(t.name) == exact) return exact;
+  }
+  for (const TleElements& t : sets) {
+    if (folded(t.name) == key) return t.name;
+  }
+  return wanted;
+}
 // `"type": "tle"`: the two lines inline, or a TLE file (relative to the scenario's folder) and a
 // pick by "name" or "catalog". TLE errors keep the key path ("orbit.line2: checksum is 7, expected 3
 // (column 69)"). SGP4 degrades by km per day away from the element set's epoch, so a run that
@@ -468,7 +512,7 @@ std::shared_ptr<const Propagator> parse_tle_orbit(const JsonNode& node, const Fi
       node.at("catalog").fail("give either \"name\" or \"catalog\", not both");
     if (auto name = node.find("name")) {
       try {
-        tle = find_tle_by_name(sets, name->as_string(), display_path(path));
+        tle = find_tle_by_name(sets, tle_name_as_listed(sets, name->as_string()), display_path(path));
       } catch (const InputError& e) {
         name->fail(display_path(path) + ": " + e.message());
       }
@@ -831,6 +875,82 @@ void parse_solver(const JsonNode& root, Scenario& s) {
   }
 }
 
+// Whether `p` lies inside the closed mesh: the parity of a ray's crossings of its triangles. The
+// ray's direction is skewed to no axis, so it passes through an edge or vertex of a modelled
+// (axis-aligned, symmetric) body only by accident.
+bool inside_closed_mesh(const TriangleMesh& mesh, const Vec3& p) {
+  const Vec3 dir = Vec3(0.5381, 0.6194, 0.5716).normalized();
+  int crossings = 0;
+  for (const TriangleMesh::Face& f : mesh.faces()) {
+    const Vec3& a = mesh.vertices()[f[0]];
+    const Vec3 e1 = mesh.vertices()[f[1]] - a, e2 = mesh.vertices()[f[2]] - a;
+    const Vec3 q = dir.cross(e2);
+    const double det = e1.dot(q);
+    if (std::abs(det) < 1e-300) continue;
+    const Vec3 s = p - a;
+    const double u = s.dot(q) / det;
+    if (u < 0 || u > 1) continue;
+    const Vec3 r = s.cross(e1);
+    const double v = dir.dot(r) / det;
+    if (v < 0 || u + v > 1) continue;
+    if (e2.dot(r) / det > 0) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
+// Panels the user probably did not mean, at their scenario poses: a lit face buried in a closed
+// body part (always lit fraction 0), or two panels on top of each other facing the same way (a
+// shadow ray leaves a panel's plane before it could meet the other, so both are lit: the area
+// counts twice). Both are accepted silently by the solvers; they may still be meant (a stowed
+// panel, a copy for a second electrical model), so they are warnings, not errors.
+void check_panel_placement(Scenario& s) {
+  for (const SpacecraftConfig& sc : s.spacecraft) {
+    const std::string where = sc.key_path.empty() ? "" : sc.key_path + ": ";
+    const std::vector<Panel>& panels = sc.spacecraft.panels;
+    double extent = 0;
+    for (const Panel& p : panels) extent = std::max({extent, p.length_m, p.width_m, p.origin_m.cwiseAbs().maxCoeff()});
+    for (const BodyPart& part : sc.spacecraft.parts) extent = std::max(extent, part.mesh.scale());
+    const double tol = 1e-6 * extent;
+    std::vector<bool> buried(panels.size(), false);
+    for (const BodyPart& part : sc.spacecraft.parts) {
+      const Eigen::AlignedBox3d bounds = part.mesh.bounds();
+      // Just in front of the centre: a panel mounted flush on a face (lit side out) is outside.
+      std::vector<size_t> candidates;
+      for (size_t i = 0; i < panels.size(); ++i) {
+        const Panel& p = panels[i];
+        if (!buried[i] && bounds.contains(p.point(0.5 * p.length_m, 0.5 * p.width_m) + tol * p.normal()))
+          candidates.push_back(i);
+      }
+      // A warning is not worth seconds of parsing: huge meshes with many candidates go unchecked.
+      if (candidates.empty() || static_cast<double>(candidates.size()) * part.mesh.faces().size() > 2e8) continue;
+      if (!part.mesh.is_closed()) continue;
+      for (size_t i : candidates) {
+        const Panel& p = panels[i];
+        if (!inside_closed_mesh(part.mesh, p.point(0.5 * p.length_m, 0.5 * p.width_m) + tol * p.normal())) continue;
+        buried[i] = true;
+        s.warnings.push_back(where + "the lit face of panel '" + p.name + "' is inside body part '" + part.label +
+                             "' at its centre: the body shades it, its lit fraction stays 0");
+      }
+    }
+    for (size_t i = 0; i < panels.size(); ++i) {
+      for (size_t j = i + 1; j < panels.size(); ++j) {
+        const Panel &a = panels[i], &b = panels[j];
+        if (a.normal().dot(b.normal()) < 1 - 1e-9) continue;  // back to back (two-sided) is fine
+        const Vec3 centre_b = b.point(0.5 * b.length_m, 0.5 * b.width_m);
+        if (std::abs((centre_b - a.origin_m).dot(a.normal())) > tol) continue;  // parallel planes
+        const Vec2 st = a.coordinates(centre_b);
+        const Vec2 ts = b.coordinates(a.point(0.5 * a.length_m, 0.5 * a.width_m));
+        const bool b_on_a = st.x() >= -tol && st.x() <= a.length_m + tol && st.y() >= -tol && st.y() <= a.width_m + tol;
+        const bool a_on_b = ts.x() >= -tol && ts.x() <= b.length_m + tol && ts.y() >= -tol && ts.y() <= b.width_m + tol;
+        if (!b_on_a && !a_on_b) continue;
+        s.warnings.push_back(where + "panels '" + a.name + "' and '" + b.name +
+                             "' lie on top of each other in the same plane, facing the same way: neither shades "
+                             "the other, so the same area and its power are counted twice");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string_view to_string(SunModelKind kind) {
@@ -887,6 +1007,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   parse_eclipse(root, s);
   parse_all_spacecraft(root, files, s);
   check_spans(s);
+  check_panel_placement(s);
   parse_solver(root, s);
   return s;
 }
