@@ -108,3 +108,18 @@ else()
   set_tests_properties(serve PROPERTIES TIMEOUT 1500
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# The documentation (tests/docs): every command and JSON snippet of README.md and docs/*.md is run
+# or checked against the build's umbra, so the pages cannot drift from the program. The curl lines
+# go to a server the test starts on 127.0.0.1:0; what cannot run here is listed in the test.
+# Debian's interpreter, which the pages' `python3` means and the Python module is built for.
+set(umbra_docs_python /usr/bin/python3)
+execute_process(COMMAND ${umbra_docs_python} -c "import pytest" RESULT_VARIABLE umbra_docs_no_pytest OUTPUT_QUIET ERROR_QUIET)
+if(umbra_docs_no_pytest)
+  message(STATUS "docs test: off (python3-pytest is needed for ${umbra_docs_python})")
+else()
+  add_test(NAME docs COMMAND ${umbra_docs_python} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/docs -q -rs -p no:cacheprovider
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs PROPERTIES TIMEOUT 600
+    ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;UMBRA_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()
