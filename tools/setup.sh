@@ -25,9 +25,10 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest
   python3-venv python3-setuptools python3-wheel
 )
-# The test mode also opens the HTML report in a real headless browser (tests/report_test.sh), and
-# .ci/run's robustness stage builds the libFuzzer targets with clang.
-if [ "$mode" = test ]; then packages+=(chromium clang libclang-rt-14-dev); fi
+# The test mode also opens the HTML report in a real headless browser (tests/report_test.sh),
+# runs the service's curl lines of docs/service.md (tests/docs), and .ci/run's robustness stage
+# builds the libFuzzer targets with clang.
+if [ "$mode" = test ]; then packages+=(chromium curl clang libclang-rt-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
