@@ -1,5 +1,5 @@
 #!/bin/sh
-# How much the finite solar disk changes the examples' results (README, "Finite solar disk"):
+# How much the finite solar disk changes the examples' results (docs/models.md, "Finite solar disk"):
 # runs each example as it is and with "solver": {"sun_disk": true}, then prints one table row
 # per panel (mean lit fraction, mean shadow area over the sunlit steps, incident energy).
 #   tools/sun_disk_effect.sh [UMBRA] [WORKDIR]     (default build/tools/umbra, a fresh temp dir)

@@ -102,7 +102,7 @@ class Scenario:
     """A parsed and validated scenario: spacecraft (body and panels), orbit, attitude, Sun, span.
 
     Build one with `Scenario.default()`, `Scenario.from_file(path)` or `Scenario.from_json(text or
-    dict)`; the scenario file format is the README's ("Scenario file"). A Scenario is immutable and
+    dict)`; docs/scenario.md describes the scenario file format. A Scenario is immutable and
     may be shared by threads: snapshot(), compare(), run() and steps() can run concurrently on it.
 
     Non-fatal findings are issued as `UmbraWarning` when the scenario is read and kept in
