@@ -216,7 +216,7 @@ def test_every_error_class_is_a_problem_with_its_status(server):
 
 def test_results_before_the_end_and_dismissal(server):
     scenario = example("paper_single_axis_day.json")
-    scenario["duration_s"] = 30 * 86400
+    scenario["duration_s"] = 365 * 86400
     job = submit(server, "run", {"scenario": scenario})
     server.wait_job(job, until=("running",))
     status, _, p = problem(server, "GET", "/jobs/%s/results" % job)
@@ -292,7 +292,7 @@ def test_body_limit_queue_limit_and_slow_clients(tmp_path):
         status, _, p = problem(s, "POST", "/processes/snapshot/execution", b"x" * 20000)
         assert status == 413
         long_run = example("paper_single_axis_day.json")
-        long_run["duration_s"] = 60 * 86400
+        long_run["duration_s"] = 365 * 86400
         job = submit(s, "run", {"scenario": long_run})
         status, hdrs, p = problem(s, "POST", "/processes/snapshot/execution", {"inputs": {}})
         assert status == 503 and int(hdrs["retry-after"]) > 0
@@ -376,8 +376,10 @@ def test_bounded_load_all_answered_identical_and_rss_flat(server):
 # --- nothing lost -----------------------------------------------------------------------------
 
 def multi_day_run():
+    """Long enough (28 800 ray-traced steps, seconds in Release) that a kill lands mid-solve."""
     s = example("paper_single_axis_day.json")
-    s["duration_s"] = 4 * 86400
+    s["duration_s"] = 20 * 86400
+    s["solver"]["method"] = "raytrace"
     return s
 
 
@@ -385,9 +387,9 @@ def test_kill_9_during_a_run_loses_nothing(tmp_path):
     scenario = multi_day_run()
     data = tmp_path / "d"
     s = Server(data, "--workers", "1")
-    job = submit(s, "run", {"scenario": scenario, "method": "projection"})
+    job = submit(s, "run", {"scenario": scenario})
     status = s.wait_job(job, progress=20)
-    assert status["status"] == "running", status
+    assert status["status"] == "running" and status["progress"] < 99, status
     s.proc.kill()  # kill -9: no checkpoint, no goodbye
     s.proc.wait()
     s.stop()
@@ -395,7 +397,7 @@ def test_kill_9_during_a_run_loses_nothing(tmp_path):
     try:
         final = restarted.wait_job(job)
         assert final["status"] == "successful", final
-        cli_out = run_cli_files(tmp_path, scenario, "--method", "projection")
+        cli_out = run_cli_files(tmp_path, scenario)
         assert_run_files_equal(restarted, job, cli_out, ["timeseries.csv", "faces.csv"])
     finally:
         assert restarted.stop() == 0
@@ -406,7 +408,7 @@ def test_sigterm_checkpoints_and_the_next_server_resumes(tmp_path):
     scenario = multi_day_run()
     data = tmp_path / "d"
     s = Server(data, "--workers", "1")
-    job = submit(s, "run", {"scenario": scenario, "method": "projection"})
+    job = submit(s, "run", {"scenario": scenario})
     s.wait_job(job, progress=10)
     t0 = time.monotonic()
     assert s.stop(signal.SIGTERM) == 0
@@ -416,7 +418,8 @@ def test_sigterm_checkpoints_and_the_next_server_resumes(tmp_path):
     restarted = Server(data)
     try:
         assert restarted.wait_job(job)["status"] == "successful"
-        cli_out = run_cli_files(tmp_path, scenario, "--method", "projection")
+        cli_out = run_cli_files(tmp_path, scenario)
         assert_run_files_equal(restarted, job, cli_out, ["timeseries.csv", "faces.csv"])
     finally:
         assert restarted.stop() == 0
+    assert "resuming" in restarted.stderr
