@@ -3,7 +3,7 @@
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET GLOBAL polyclipping)
 
 umbra_add_library(NAME projection
-  SRCS src/contour_projection_solver.cpp src/silhouette.cpp src/clip.cpp src/polygon_union.cpp
+  SRCS src/contour_projection_solver.cpp src/contour_shadow.cpp src/silhouette.cpp src/clip.cpp src/polygon_union.cpp
        src/cell_coverage.cpp src/shadow_region.cpp
   DEPS umbra::model
   PRIVATE_DEPS PkgConfig::POLYCLIPPING)

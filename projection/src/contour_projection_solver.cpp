@@ -3,6 +3,8 @@
 #include "umbra/model/error.hpp"
 #include "umbra/projection/cell_coverage.hpp"
 #include "umbra/projection/clip.hpp"
+#include "umbra/projection/contour_shadow.hpp"
+#include "umbra/projection/panel_frame.hpp"
 #include "umbra/projection/polygon_union.hpp"
 #include "umbra/projection/silhouette.hpp"
 
@@ -24,55 +26,6 @@ namespace {
 // onto the panel and shadow all of it. The price is a slab of this thickness ignored in front of the
 // panel, whose shadow is at most 1e-12 * tan(incidence) of the size wide: 6e-10 at 89.9 deg.
 constexpr double kSunSideTolRel = 1e-12;
-
-// Floor on dot(sun, n) in the projection. Only a Sun within 1e-100 rad of the panel's plane reaches
-// it; the shadow is then stretched by 1e100 instead of more, which changes nothing inside the panel,
-// and keeps projected coordinates (<= 1e100 * size) and their cross products (<= 1e200) finite.
-constexpr double kMinSunCos = 1e-100;
-
-// The panel's plane and the projection onto it along the Sun.
-//
-// Why the panel's own frame. The paper (step 6.1-6.2) projects the shadow polygon and the panel
-// onto whichever coordinate plane the panel faces most (YOZ, XOZ or XOY, with 80-deg thresholds),
-// intersects there, and divides the area by cos(m_Rad), the angle between the panel normal and that
-// axis, to undo the coordinate plane's foreshortening. The panel's orthonormal edge directions
-// (u, v) are an isometry of its plane onto R^2: areas measured in (s, t) are true panel areas, so
-// there is no plane to choose, no threshold, and no division at the end.
-//
-// The one cosine that remains is that of the projection itself. A body point X = o + a_u u + a_v v + h n
-// at height h above the plane reaches it along -d at P = X - d h / dot(d, n); dotting P - o with u
-// and v (u.n = v.n = 0) gives (s, t) = (a_u - h ku, a_v - h kv) with ku = dot(d,u)/dot(d,n),
-// kv = dot(d,v)/dot(d,n). dot(d, n) is the cosine of the Sun's incidence on the panel, positive here
-// because prepare_panel_result() has already set panels with the Sun behind or in-plane dark. Near
-// grazing it is small and (s, t) are large but finite; the clip window absorbs them.
-struct PanelFrame {
-  Vec3 origin = Vec3::Zero();
-  Vec3 u = Vec3::UnitX();
-  Vec3 v = Vec3::UnitY();
-  Vec3 n = Vec3::UnitZ();
-  double ku = 0.0;
-  double kv = 0.0;
-  double eps = 0.0;  // sun-side tolerance on the height [m]
-  Box2 window;
-
-  PanelFrame(const Panel& panel, const Vec3& sun, double sun_side_tol)
-      : origin(panel.origin_m),
-        u(panel.u),
-        v(panel.v),
-        n(panel.normal()),
-        eps(sun_side_tol),
-        window(Vec2(0.0, 0.0), Vec2(panel.length_m, panel.width_m)) {
-    const double dn = std::max(sun.dot(n), kMinSunCos);
-    ku = sun.dot(u) / dn;
-    kv = sun.dot(v) / dn;
-  }
-  /// (a_u, a_v, h): panel coordinates of the orthogonal foot and height above the plane.
-  Vec3 local(const Vec3& x) const {
-    const Vec3 r = x - origin;
-    return {r.dot(u), r.dot(v), r.dot(n)};
-  }
-  Vec2 project(const Vec3& l) const { return {l.x() - l.z() * ku, l.y() - l.z() * kv}; }
-};
 
 // Where a body part lies relative to one panel, from its bounding box first.
 enum class Extent { behind, misses, front, straddles };
@@ -96,6 +49,8 @@ struct PartState {
   const TriangleMesh* mesh = nullptr;
   OccluderPath path = OccluderPath::face_union;
   std::optional<SilhouetteExtractor> extractor;
+  std::optional<ContourShadow> contour;  // non-convex parts: the shadow from contour edges
+  bool contour_current = false;
   ContourLoops loops;
   std::vector<int> used_vertices;  // welded representatives referenced by faces
   std::array<Vec3, 8> box_corners;
@@ -264,6 +219,7 @@ struct ContourProjectionSolver::Impl {
   size_t cut_split = 0;  // add_cut_convex_traced(): points before it are the loop's, after it the ring's
   std::vector<Vec2> points, hull, candidates, piece, polygon;
   ShadowRegion convex_pieces;
+  ShadowRegion contour_loops;  // ContourShadow::loops() of one part
   PolygonUnion polygon_union;
   bool union_active = false;
   CellCoverage coverage;
@@ -278,6 +234,7 @@ struct ContourProjectionSolver::Impl {
   std::span<const FaceSide> sides_of(PartState& part);
   void add_convex_body(PartState& part, const PanelFrame& frame);
   void add_union_body(PartState& part, const PanelFrame& frame);
+  void add_faces_one_by_one(PartState& part, const PanelFrame& frame);
   void add_panel_occluder(const Panel& occluder, const PanelFrame& frame);
   void add_face(const TriangleMesh::Face& face, const PanelFrame& frame);
   void clip_to_sun_side(std::span<const Vec3> local_polygon, const PanelFrame& frame, std::vector<Vec2>& out) const;
@@ -301,6 +258,9 @@ ContourProjectionSolver::Impl::Impl(const Spacecraft& sc) : spacecraft(sc) {
     part.path = !consistent ? OccluderPath::face_union
                             : (mesh.is_convex() ? OccluderPath::convex : OccluderPath::silhouette_union);
     part.extractor.emplace(mesh, sign);
+    if (part.path != OccluderPath::convex) {
+      part.contour.emplace(mesh, consistent ? ContourShadow::Counted::lit_only : ContourShadow::Counted::all, sign);
+    }
     std::vector<char> seen(mesh.vertices().size(), 0);
     for (const auto& f : mesh.faces()) {
       for (int i : f) {
@@ -562,6 +522,23 @@ void ContourProjectionSolver::Impl::add_union_body(PartState& part, const PanelF
       return;
     }
   }
+  // Everything else (open, inconsistently wound, or cut by the plane): the loops of the contour
+  // edges and cut segments, whose positive winding is the union of the counted faces' projections.
+  if (!part.contour_current) {
+    part.contour->classify(sun);
+    part.contour_current = true;
+  }
+  contour_loops.clear();
+  if (part.contour->loops(frame, contour_loops)) {
+    for (int r = 0; r < contour_loops.ring_count(); ++r) polygon_union.add(contour_loops.ring(r));
+    return;
+  }
+  add_faces_one_by_one(part, frame);
+}
+
+// The fallback when the contour arcs do not chain (never expected): every counted face into the union.
+void ContourProjectionSolver::Impl::add_faces_one_by_one(PartState& part, const PanelFrame& frame) {
+  const TriangleMesh& mesh = *part.mesh;
   compute_local(part, frame);
   const std::span<const FaceSide> sides = sides_of(part);
   // Closed and consistently wound (here: crossing the plane): the lit faces suffice, because a ray
@@ -633,7 +610,9 @@ void ContourProjectionSolver::solve_lit_panels(const SolveStep& step, Illuminati
   Impl& m = *impl_;
   m.sun = step.sun;
   m.posed = &step.panels;
-  for (PartState& part : m.parts) part.loops_current = part.classified_current = part.traced_current = false;
+  for (PartState& part : m.parts) {
+    part.loops_current = part.classified_current = part.traced_current = part.contour_current = false;
+  }
 
   for (size_t k = 0; k < step.panels.size(); ++k) {
     const Panel& panel = step.panels[k];

@@ -1,0 +1,327 @@
+// ContourShadow, the general path of the contour projection: the loops of the contour edges and
+// plane cuts, filled with the positive rule, against a brute-force union of every counted face cut
+// at the panel's plane (seeded random open, non-convex, inconsistently wound and non-manifold
+// meshes); the hierarchy's plane cut against a count over all faces; analytic shadows through the
+// solver; triangle soups welded at load time.
+#include "umbra/projection/contour_shadow.hpp"
+
+#include "umbra/projection/contour_projection_solver.hpp"
+#include "umbra/projection/polygon_union.hpp"
+#include "umbra/scenario/mesh_import.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "support/rng.hpp"
+#include "support/scenes.hpp"
+
+namespace umbra {
+namespace {
+
+constexpr double kPanelArea = 4.0;
+constexpr double kExact = 1e-9 * kPanelArea;  // the projection's exactness, as projection_test
+
+using test::floor_panel;
+using test::Rng;
+using test::sun_toward;
+
+double eps_for(const TriangleMesh& mesh) { return 1e-12 * std::max(mesh.scale(), 1.0); }
+
+// The reference: every counted face, cut at h = eps by its own Sutherland-Hodgman, projected,
+// turned counter-clockwise and unioned one by one.
+double brute_force_area(const TriangleMesh& mesh, const PanelFrame& frame, const Vec3& sun, bool lit_only,
+                        int outward = 1) {
+  PolygonUnion all;
+  all.reset(frame.window);
+  std::vector<Vec2> poly;
+  for (size_t f = 0; f < mesh.faces().size(); ++f) {
+    const double c = mesh.face_normals()[f].dot(sun);
+    if (std::abs(c) <= ContourShadow::kEdgeOnCos) continue;
+    if (lit_only && outward * c <= 0.0) continue;
+    poly.clear();
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 a = frame.local(mesh.vertices()[mesh.faces()[f][k]]);
+      const Vec3 b = frame.local(mesh.vertices()[mesh.faces()[f][(k + 1) % 3]]);
+      const bool a_in = a.z() > frame.eps;
+      const bool b_in = b.z() > frame.eps;
+      if (a_in) poly.push_back(frame.project(a));
+      if (a_in != b_in) {
+        Vec3 x = a + (b - a) * ((a.z() - frame.eps) / (a.z() - b.z()));
+        x.z() = frame.eps;
+        poly.push_back(frame.project(x));
+      }
+    }
+    if (poly.size() < 3) continue;
+    if (ring_signed_area(poly) < 0.0) std::reverse(poly.begin(), poly.end());
+    all.add(poly);
+  }
+  ShadowRegion region;
+  all.compute(region);
+  return region.area_m2();
+}
+
+double contour_area(ContourShadow& shadow, const PanelFrame& frame, const Vec3& sun) {
+  shadow.classify(sun);
+  ShadowRegion loops;
+  EXPECT_TRUE(shadow.loops(frame, loops)) << "the arcs did not close";
+  PolygonUnion u;
+  u.reset(frame.window);
+  for (int r = 0; r < loops.ring_count(); ++r) u.add(loops.ring(r));
+  ShadowRegion region;
+  u.compute(region);
+  return region.area_m2();
+}
+
+// A random height field over [x0, x0 + 1.2] x [y0, y0 + 1.2]: open and non-convex, with heights on
+// both sides of the floor's plane; `flip` reverses some faces (inconsistent winding).
+TriangleMesh random_terrain(Rng& rng, bool flip) {
+  const int n = rng.integer(2, 10);
+  const double x0 = rng.uniform(0.0, 0.8);
+  const double y0 = rng.uniform(0.0, 0.8);
+  std::vector<Vec3> v;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) {
+      v.emplace_back(x0 + 1.2 * i / n + rng.uniform(-0.02, 0.02), y0 + 1.2 * j / n, rng.uniform(-0.4, 0.8));
+    }
+  }
+  std::vector<TriangleMesh::Face> f;
+  auto id = [&](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      TriangleMesh::Face a{id(i, j), id(i + 1, j), id(i + 1, j + 1)};
+      TriangleMesh::Face b{id(i, j), id(i + 1, j + 1), id(i, j + 1)};
+      if (flip && rng.chance(0.3)) std::swap(a[1], a[2]);
+      if (flip && rng.chance(0.3)) std::swap(b[1], b[2]);
+      f.push_back(a);
+      f.push_back(b);
+    }
+  }
+  return TriangleMesh::from_triangles(std::move(v), f);
+}
+
+// A closed, outward-wound star-shaped blob (a UV sphere with random radii), centred near the floor's
+// plane so that the plane cuts it: non-convex.
+TriangleMesh random_blob(Rng& rng) {
+  const int slices = rng.integer(5, 24);
+  const int stacks = rng.integer(3, 12);
+  TriangleMesh s = TriangleMesh::uv_ellipsoid(Vec3(0.5, 0.4, 0.45), slices, stacks, Vec3(1.0, 1.0, 0.0));
+  std::vector<Vec3> v = s.vertices();
+  const Vec3 c(1.0, 1.0, rng.uniform(-0.3, 0.3));
+  for (Vec3& p : v) p = c + (p - Vec3(1.0, 1.0, 0.0)) * rng.uniform(0.6, 1.2);
+  return TriangleMesh::from_triangles(std::move(v), s.faces());
+}
+
+Vec3 random_sun(Rng& rng) {
+  return Vec3(rng.uniform(-0.8, 0.8), rng.uniform(-0.8, 0.8), rng.uniform(0.25, 1.0)).normalized();
+}
+
+TEST(ContourShadow, RandomOpenMeshesCutByThePlaneMatchTheBruteForceUnion) {
+  for (uint64_t seed = 1; seed <= 60; ++seed) {
+    Rng rng(seed);
+    const TriangleMesh mesh = random_terrain(rng, seed % 2 == 0);
+    const Vec3 sun = random_sun(rng);
+    const PanelFrame frame(floor_panel(1, 1), sun, eps_for(mesh));
+    ContourShadow shadow(mesh, ContourShadow::Counted::all);
+    const double want = brute_force_area(mesh, frame, sun, false);
+    EXPECT_NEAR(contour_area(shadow, frame, sun), want, kExact) << "seed " << seed;
+    EXPECT_GT(want, 0.0) << "seed " << seed;
+  }
+}
+
+TEST(ContourShadow, RandomClosedNonConvexMeshesCutByThePlaneMatchTheBruteForceUnion) {
+  for (uint64_t seed = 1; seed <= 60; ++seed) {
+    Rng rng(seed);
+    const TriangleMesh mesh = random_blob(rng);
+    ASSERT_TRUE(mesh.is_consistently_wound());
+    const Vec3 sun = random_sun(rng);
+    const PanelFrame frame(floor_panel(1, 1), sun, eps_for(mesh));
+    // Lit faces only (closed and outward) and every face give the same shadow, as the reference does.
+    const double want = brute_force_area(mesh, frame, sun, false);
+    EXPECT_NEAR(brute_force_area(mesh, frame, sun, true), want, kExact) << "seed " << seed;
+    ContourShadow lit(mesh, ContourShadow::Counted::lit_only, 1);
+    ContourShadow all(mesh, ContourShadow::Counted::all);
+    EXPECT_NEAR(contour_area(lit, frame, sun), want, kExact) << "seed " << seed;
+    EXPECT_NEAR(contour_area(all, frame, sun), want, kExact) << "seed " << seed;
+    // Inside-out storage with the outward sign -1 is the same body.
+    std::vector<TriangleMesh::Face> reversed = mesh.faces();
+    for (auto& t : reversed) std::swap(t[1], t[2]);
+    const TriangleMesh inverted = TriangleMesh::from_triangles(mesh.vertices(), reversed);
+    ContourShadow lit_inverted(inverted, ContourShadow::Counted::lit_only, -1);
+    EXPECT_NEAR(contour_area(lit_inverted, frame, sun), want, kExact) << "seed " << seed;
+  }
+}
+
+TEST(ContourShadow, NonManifoldFinsAndLooseTrianglesMatchTheBruteForceUnion) {
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    Rng rng(seed);
+    // A terrain plus fins standing on some of its edges (three or more faces on one edge) and loose
+    // triangles sharing nothing.
+    TriangleMesh terrain = random_terrain(rng, true);
+    std::vector<Vec3> v = terrain.vertices();
+    std::vector<TriangleMesh::Face> f = terrain.faces();
+    for (int k = 0; k < 6; ++k) {
+      const auto& e = terrain.edges()[rng.integer(0, static_cast<int>(terrain.edges().size()) - 1)];
+      v.push_back(0.5 * (v[e.v0] + v[e.v1]) + Vec3(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), 0.5));
+      f.push_back({e.v0, e.v1, static_cast<int>(v.size()) - 1});
+    }
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 c(rng.uniform(0.2, 1.8), rng.uniform(0.2, 1.8), rng.uniform(-0.2, 0.6));
+      for (int i = 0; i < 3; ++i) v.push_back(c + Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)));
+      const int b = static_cast<int>(v.size()) - 3;
+      f.push_back({b, b + 1, b + 2});
+    }
+    const TriangleMesh mesh = TriangleMesh::from_triangles(std::move(v), f);
+    const Vec3 sun = random_sun(rng);
+    const PanelFrame frame(floor_panel(1, 1), sun, eps_for(mesh));
+    ContourShadow shadow(mesh, ContourShadow::Counted::all);
+    EXPECT_NEAR(contour_area(shadow, frame, sun), brute_force_area(mesh, frame, sun, false), kExact) << "seed " << seed;
+  }
+}
+
+TEST(ContourShadow, ContourIsTheLitBackBoundaryAndTheHierarchyCutsExactlyTheStraddlingFaces) {
+  // A 10k-triangle sphere cut through its centre by the floor's plane.
+  const TriangleMesh mesh = TriangleMesh::uv_ellipsoid(Vec3::Constant(0.5), 100, 50, Vec3(1.0, 1.0, 0.0));
+  const Vec3 sun = Vec3(0.3, 0.2, 1.0).normalized();
+  const PanelFrame frame(floor_panel(1, 1), sun, eps_for(mesh));
+  ContourShadow shadow(mesh, ContourShadow::Counted::lit_only, 1);
+  shadow.classify(sun);
+  size_t lit_back = 0;
+  size_t straddling_lit = 0;
+  for (const MeshEdge& e : mesh.edges()) {
+    const double c0 = mesh.face_normals()[e.face0].dot(sun);
+    const double c1 = mesh.face_normals()[e.face1].dot(sun);
+    if ((c0 > ContourShadow::kEdgeOnCos) != (c1 > ContourShadow::kEdgeOnCos)) ++lit_back;
+  }
+  for (size_t f = 0; f < mesh.faces().size(); ++f) {
+    if (!(mesh.face_normals()[f].dot(sun) > ContourShadow::kEdgeOnCos)) continue;
+    int above = 0;
+    for (int v : mesh.faces()[f]) above += frame.local(mesh.vertices()[v]).z() > frame.eps;
+    if (above == 1 || above == 2) ++straddling_lit;
+  }
+  EXPECT_EQ(shadow.contour_half_edges(), lit_back);
+  ShadowRegion loops;
+  ASSERT_TRUE(shadow.loops(frame, loops));
+  EXPECT_EQ(shadow.cut_faces(), straddling_lit);
+  EXPECT_GT(straddling_lit, 0u);
+  // The half sphere above the plane seen along the Sun: the half disk of radius 0.5 (its cut) on
+  // one side, half the whole sphere's shadow (an ellipse of semi-axes 0.5 and 0.5 / cos(zenith)) on
+  // the other, which the polygonal sphere approaches to 1e-3.
+  const double analytic = 0.5 * std::numbers::pi * 0.25 * (1.0 + 1.0 / sun.z());
+  EXPECT_NEAR(contour_area(shadow, frame, sun), analytic, 2e-3 * analytic);
+  // A plane far below the body: nothing straddles, the hierarchy cuts no face.
+  const Panel low = Panel::from_corner("low", Vec3(0, 0, -5), Vec3::UnitX(), Vec3::UnitY(), 2.0, 2.0, 1, 1);
+  const PanelFrame far(low, sun, eps_for(mesh));
+  loops.clear();
+  ASSERT_TRUE(shadow.loops(far, loops));
+  EXPECT_EQ(shadow.cut_faces(), 0u);
+}
+
+TEST(ContourShadow, SolverGivesTheAnalyticShadowOfAnOpenPlateThroughThePlane) {
+  // A 1 m x 1 m plate in the plane x = 1, y in [0.5, 1.5], z in [-0.5, 0.5], Sun along (-1, 0, 1):
+  // the part above the floor (z in (0, 0.5]) projects to x in (1, 1.5], y in [0.5, 1.5]: 0.5 m^2.
+  const TriangleMesh plate =
+      test::quad(Vec3(1, 0.5, -0.5), Vec3(1, 1.5, -0.5), Vec3(1, 1.5, 0.5), Vec3(1, 0.5, 0.5));
+  ContourProjectionSolver solver(test::make_spacecraft({plate}, {floor_panel(8, 8)}));
+  ASSERT_EQ(solver.occluder_path(0), OccluderPath::face_union);
+  const Illumination out = solver.solve(sun_toward(Vec3(-1, 0, 1)), SolveOptions{true});
+  EXPECT_NEAR(out.panels[0].shadow_area_m2, 0.5, kExact);
+  double covered = 0.0;
+  for (double lit : out.panels[0].cell_lit_fraction) covered += (1.0 - lit) * kPanelArea / 64.0;
+  EXPECT_NEAR(covered, 0.5, kExact);
+}
+
+TEST(ContourShadow, SolverOnRandomBodiesMatchesTheBruteForceUnionInTotalsAndCells) {
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    Rng rng(seed);
+    const TriangleMesh blob = random_blob(rng);
+    const TriangleMesh terrain = random_terrain(rng, true);
+    const Vec3 sun = random_sun(rng);
+    ContourProjectionSolver solver(test::make_spacecraft({blob, terrain}, {floor_panel(16, 16)}));
+    const Illumination out = solver.solve(sun_toward(sun), SolveOptions{true});
+    // The reference: both bodies' faces in one brute-force union.
+    TriangleMesh both = blob;
+    both.append(terrain);
+    const double scale = std::max(both.bounds().extend(Vec3::Zero()).extend(Vec3(2, 2, 0)).diagonal().norm(), 1e-300);
+    const PanelFrame frame(floor_panel(1, 1), sun.normalized(), 1e-12 * scale);
+    const double want = brute_force_area(both, frame, sun.normalized(), false);
+    EXPECT_NEAR(out.panels[0].shadow_area_m2, want, kExact) << "seed " << seed;
+    double covered = 0.0;
+    for (double lit : out.panels[0].cell_lit_fraction) covered += (1.0 - lit) * kPanelArea / 256.0;
+    EXPECT_NEAR(covered, want, kExact) << "seed " << seed;
+  }
+}
+
+// An L-shaped prism (non-convex, closed) written as an OBJ triangle soup, every triangle with its
+// own three vertices jittered by up to 1e-7 m, as CAD exporters leave them.
+std::filesystem::path write_soup(const std::string& name, double jitter) {
+  const std::vector<Vec3> outline = {{0.4, 0.4, 0}, {1.6, 0.4, 0}, {1.6, 0.9, 0}, {0.9, 0.9, 0}, {0.9, 1.6, 0}, {0.4, 1.6, 0}};
+  std::vector<Vec3> v;
+  std::vector<TriangleMesh::Face> f;
+  const double z0 = -0.3, z1 = 0.6;
+  const int n = static_cast<int>(outline.size());
+  for (int k = 0; k < n; ++k) {
+    v.push_back(outline[k] + Vec3(0, 0, z0));
+    v.push_back(outline[k] + Vec3(0, 0, z1));
+  }
+  for (int k = 0; k < n; ++k) {
+    const int a = 2 * k, b = 2 * ((k + 1) % n);
+    f.push_back({a, b, b + 1});
+    f.push_back({a, b + 1, a + 1});
+  }
+  // Caps: the L as four triangles, bottom reversed.
+  const std::vector<std::array<int, 3>> cap = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}};
+  for (const auto& t : cap) {
+    f.push_back({2 * t[0] + 1, 2 * t[1] + 1, 2 * t[2] + 1});
+    f.push_back({2 * t[0], 2 * t[2], 2 * t[1]});
+  }
+  Rng rng(7);
+  const auto path = std::filesystem::temp_directory_path() / (name + ".obj");
+  std::ofstream out(path);
+  out.precision(17);
+  for (const auto& t : f) {
+    for (int i : t) {
+      const Vec3 p = v[i] + jitter * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      out << "v " << p.x() << " " << p.y() << " " << p.z() << "\n";
+    }
+  }
+  for (size_t k = 0; k < f.size(); ++k) out << "f " << 3 * k + 1 << " " << 3 * k + 2 << " " << 3 * k + 3 << "\n";
+  return path;
+}
+
+TEST(ContourShadow, TriangleSoupsAreWeldedAtLoadSoTheirEdgesAreShared) {
+  const TriangleMesh exact = load_mesh(write_soup("umbra_contour_soup_exact", 0.0));
+  const TriangleMesh jittered = load_mesh(write_soup("umbra_contour_soup_jittered", 1e-7));
+  for (const TriangleMesh* m : {&exact, &jittered}) {
+    EXPECT_TRUE(m->is_closed());
+    EXPECT_TRUE(m->is_consistently_wound());
+    EXPECT_FALSE(m->is_convex());
+  }
+  // 12 distinct corners, whatever the jitter.
+  auto distinct = [](const TriangleMesh& m) {
+    std::vector<int> w = m.welded_index();
+    std::sort(w.begin(), w.end());
+    return std::unique(w.begin(), w.end()) - w.begin();
+  };
+  EXPECT_EQ(distinct(exact), 12);
+  EXPECT_EQ(distinct(jittered), 12);
+  const Vec3 sun = Vec3(0.4, -0.3, 1.0);
+  ContourProjectionSolver a(test::make_spacecraft({exact}, {floor_panel(4, 4)}));
+  ContourProjectionSolver b(test::make_spacecraft({jittered}, {floor_panel(4, 4)}));
+  EXPECT_EQ(b.occluder_path(0), OccluderPath::silhouette_union);
+  const double area_a = a.solve(sun_toward(sun)).panels[0].shadow_area_m2;
+  const double area_b = b.solve(sun_toward(sun)).panels[0].shadow_area_m2;
+  const Vec3 unit = sun.normalized();
+  const PanelFrame frame(floor_panel(1, 1), unit, 1e-12 * std::hypot(2.0, 2.0, 0.9));
+  EXPECT_NEAR(area_a, brute_force_area(exact, frame, unit, false), kExact);
+  EXPECT_GT(area_a, 0.95);  // the L's own area, swept
+  // The jitter moves the corners by at most 1e-7 * sqrt(3) m, the shadow by less than its perimeter
+  // times that over the Sun's cosine.
+  EXPECT_NEAR(area_b, area_a, 1e-6 * kPanelArea);
+}
+
+}  // namespace
+}  // namespace umbra
