@@ -9,13 +9,68 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <unordered_map>
 
 namespace umbra {
 
 namespace {
+
+// Vertices closer than this fraction of the part's bounding-box diagonal are one vertex. CAD exports
+// often write triangle soups (every triangle its own three vertices), and their per-face transforms
+// leave the copies of one corner a rounding apart, so that Assimp's exact join leaves no edge
+// shared and the projection solver cannot find contour edges. Assimp keeps 32-bit floats (6e-8 of
+// a coordinate); 1e-6 of the diagonal is well above that and far below any real feature (10 um on
+// a 10 m spacecraft).
+constexpr double kWeldTolRel = 1e-6;
+
+// Moves every vertex within the tolerance of an earlier one onto it, so that the exact welding of
+// TriangleMesh joins them (a face that collapses is then dropped as zero-area). Grid hashing with
+// cells of the tolerance: a neighbour within it lies in one of the 27 cells around.
+void weld_near_vertices(std::vector<Vec3>& vertices) {
+  if (vertices.size() < 2) return;
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : vertices) box.extend(p);
+  const double tol = kWeldTolRel * box.diagonal().norm();
+  if (!(tol > 0.0)) return;
+  auto cell_of = [&](const Vec3& p) {
+    return Eigen::Vector3<std::int64_t>(static_cast<std::int64_t>(std::floor((p.x() - box.min().x()) / tol)),
+                                        static_cast<std::int64_t>(std::floor((p.y() - box.min().y()) / tol)),
+                                        static_cast<std::int64_t>(std::floor((p.z() - box.min().z()) / tol)));
+  };
+  auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (static_cast<std::uint64_t>(x) * 73856093u) ^ (static_cast<std::uint64_t>(y) * 19349663u) ^
+           (static_cast<std::uint64_t>(z) * 83492791u);
+  };
+  std::unordered_multimap<std::uint64_t, int> representatives;
+  representatives.reserve(vertices.size());
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const Eigen::Vector3<std::int64_t> c = cell_of(vertices[i]);
+    int found = -1;
+    for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+      for (int dy = -1; dy <= 1 && found < 0; ++dy) {
+        for (int dx = -1; dx <= 1 && found < 0; ++dx) {
+          const auto range = representatives.equal_range(key(c.x() + dx, c.y() + dy, c.z() + dz));
+          for (auto it = range.first; it != range.second; ++it) {
+            if ((vertices[it->second] - vertices[i]).norm() <= tol) {
+              found = it->second;
+              break;
+            }
+          }
+        }
+      }
+    }
+    if (found >= 0) {
+      vertices[i] = vertices[found];
+    } else {
+      representatives.emplace(key(c.x(), c.y(), c.z()), static_cast<int>(i));
+    }
+  }
+}
 
 // Walks the node tree depth first, accumulating node transforms (parent * child: Assimp matrices
 // act on column vectors, like Eigen's), and emits one part per node that holds meshes.
@@ -48,6 +103,7 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
         faces.push_back(tri);
       }
     }
+    weld_near_vertices(vertices);
     if (!faces.empty()) out.push_back({name, TriangleMesh::from_triangles(std::move(vertices), faces)});
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) collect(scene, *node.mChildren[c], world, scale, file, out);
