@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -170,7 +171,8 @@ TEST(ContourShadow, NonManifoldFinsAndLooseTrianglesMatchTheBruteForceUnion) {
     }
     for (int k = 0; k < 4; ++k) {
       const Vec3 c(rng.uniform(0.2, 1.8), rng.uniform(0.2, 1.8), rng.uniform(-0.2, 0.6));
-      for (int i = 0; i < 3; ++i) v.push_back(c + Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)));
+      for (int i = 0; i < 3; ++i)
+        v.push_back(c + Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)));
       const int b = static_cast<int>(v.size()) - 3;
       f.push_back({b, b + 1, b + 2});
     }
@@ -220,11 +222,66 @@ TEST(ContourShadow, ContourIsTheLitBackBoundaryAndTheHierarchyCutsExactlyTheStra
   EXPECT_EQ(shadow.cut_faces(), 0u);
 }
 
+// The torus is the hierarchy's hard case: normals of every direction close together.
+TriangleMesh torus(int nu, int nv) {
+  std::vector<Vec3> v;
+  std::vector<TriangleMesh::Face> f;
+  for (int j = 0; j < nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      const double a = 2 * std::numbers::pi * i / nu, b = 2 * std::numbers::pi * j / nv;
+      v.emplace_back(1.0 + (0.45 + 0.15 * std::cos(b)) * std::cos(a), 1.0 + (0.45 + 0.15 * std::cos(b)) * std::sin(a),
+                     0.15 * std::sin(b));
+    }
+  }
+  auto id = [&](int i, int j) { return (j % nv) * nu + (i % nu); };
+  for (int j = 0; j < nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      f.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      f.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return TriangleMesh::from_triangles(std::move(v), f);
+}
+
+TEST(ContourShadow, TheNormalConeWalkFindsExactlyTheContourOfTheFaceByFacePass) {
+  auto sorted_contour = [](ContourShadow& shadow, const Vec3& sun, bool every_face) {
+    if (every_face) {
+      shadow.classify_every_face(sun);
+    } else {
+      shadow.classify(sun);
+    }
+    std::vector<int> c = shadow.contour();
+    std::sort(c.begin(), c.end());
+    return c;
+  };
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    Rng rng(seed);
+    std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes;
+    meshes.emplace_back(random_blob(rng), ContourShadow::Counted::lit_only);
+    meshes.emplace_back(random_blob(rng), ContourShadow::Counted::all);
+    meshes.emplace_back(random_terrain(rng, true), ContourShadow::Counted::all);
+    meshes.emplace_back(TriangleMesh::uv_ellipsoid(Vec3(0.5, 0.3, 0.4), rng.integer(20, 200), rng.integer(10, 100)),
+                        ContourShadow::Counted::lit_only);
+    meshes.emplace_back(torus(rng.integer(20, 150), rng.integer(10, 80)), ContourShadow::Counted::all);
+    for (const auto& [mesh, counted] : meshes) {
+      ContourShadow shadow(mesh, counted, 1);
+      for (int k = 0; k < 5; ++k) {
+        Vec3 sun = random_sun(rng);
+        if (k == 0) sun = Vec3::UnitZ();  // axis-aligned: many faces exactly edge-on
+        const std::vector<int> flat = sorted_contour(shadow, sun, true);
+        EXPECT_EQ(sorted_contour(shadow, sun, false), flat) << "seed " << seed << " sun " << sun.transpose();
+        // The loops from either classification close.
+        ShadowRegion loops;
+        EXPECT_TRUE(shadow.loops(PanelFrame(floor_panel(1, 1), sun, eps_for(mesh)), loops));
+      }
+    }
+  }
+}
+
 TEST(ContourShadow, SolverGivesTheAnalyticShadowOfAnOpenPlateThroughThePlane) {
   // A 1 m x 1 m plate in the plane x = 1, y in [0.5, 1.5], z in [-0.5, 0.5], Sun along (-1, 0, 1):
   // the part above the floor (z in (0, 0.5]) projects to x in (1, 1.5], y in [0.5, 1.5]: 0.5 m^2.
-  const TriangleMesh plate =
-      test::quad(Vec3(1, 0.5, -0.5), Vec3(1, 1.5, -0.5), Vec3(1, 1.5, 0.5), Vec3(1, 0.5, 0.5));
+  const TriangleMesh plate = test::quad(Vec3(1, 0.5, -0.5), Vec3(1, 1.5, -0.5), Vec3(1, 1.5, 0.5), Vec3(1, 0.5, 0.5));
   ContourProjectionSolver solver(test::make_spacecraft({plate}, {floor_panel(8, 8)}));
   ASSERT_EQ(solver.occluder_path(0), OccluderPath::face_union);
   const Illumination out = solver.solve(sun_toward(Vec3(-1, 0, 1)), SolveOptions{true});
@@ -258,7 +315,8 @@ TEST(ContourShadow, SolverOnRandomBodiesMatchesTheBruteForceUnionInTotalsAndCell
 // An L-shaped prism (non-convex, closed) written as an OBJ triangle soup, every triangle with its
 // own three vertices jittered by up to 1e-7 m, as CAD exporters leave them.
 std::filesystem::path write_soup(const std::string& name, double jitter) {
-  const std::vector<Vec3> outline = {{0.4, 0.4, 0}, {1.6, 0.4, 0}, {1.6, 0.9, 0}, {0.9, 0.9, 0}, {0.9, 1.6, 0}, {0.4, 1.6, 0}};
+  const std::vector<Vec3> outline = {{0.4, 0.4, 0}, {1.6, 0.4, 0}, {1.6, 0.9, 0},
+                                     {0.9, 0.9, 0}, {0.9, 1.6, 0}, {0.4, 1.6, 0}};
   std::vector<Vec3> v;
   std::vector<TriangleMesh::Face> f;
   const double z0 = -0.3, z1 = 0.6;

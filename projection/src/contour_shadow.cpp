@@ -10,6 +10,7 @@ namespace umbra {
 namespace {
 
 constexpr int kLeafFaces = 8;
+constexpr int kChunkEdges = 16;
 
 // Box heights are compared with a margin of this fraction of the distances involved, so that a box
 // said to lie wholly on one side of the plane never holds a vertex whose own computed height
@@ -19,11 +20,12 @@ constexpr double kBoxMarginRel = 1e-9;
 
 int next_half_edge(int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; }
 
-// A node's cone is taken as one orientation only when the Sun is at least this far [rad] from the
-// cone's edge: then every face's computed cosine to the Sun is beyond +-1e-7, far outside the
-// edge-on band and the rounding of the cone's own arithmetic (~1e-15), so the node's faces get the
-// orientation each would get alone.
+// A node's cone is taken as one orientation only when every direction in it has a cosine to the
+// Sun beyond +-kConeMargin: then every face's computed cosine is beyond +-1e-7 less the rounding
+// of the cone's own arithmetic (~1e-15), far outside the edge-on band, so the node's faces get the
+// orientation each would get alone. The cone's cosine is widened by kConeSlack for the same reason.
 constexpr double kConeMargin = 1e-7;
+constexpr double kConeSlack = 1e-12;
 
 }  // namespace
 
@@ -61,41 +63,117 @@ ContourShadow::ContourShadow(const TriangleMesh& mesh, Counted counted, int outw
   first_out_.resize(nodes);
   orientation_.assign(nf, 0);
   orientation_stamp_.assign(nf, 0u);
-  build_cones_and_seams();
+  build_cones_and_edge_lists();
 }
 
-// Per node: the cone about the mean normal through every face normal, and the seam. A face's
-// position in order_ says which nodes hold it (node ranges nest), so "twin outside the node" is a
-// range test.
-void ContourShadow::build_cones_and_seams() {
+// Per node: the cone about the mean normal through every face normal, the cross edges and the
+// specials. A face's position in order_ says which nodes hold it (node ranges nest).
+void ContourShadow::build_cones_and_edge_lists() {
   const std::vector<Vec3>& normals = mesh_->face_normals();
-  std::vector<int> position(order_.size());
-  for (size_t i = 0; i < order_.size(); ++i) position[order_[i]] = static_cast<int>(i);
+  position_.resize(order_.size());
+  for (size_t i = 0; i < order_.size(); ++i) position_[order_[i]] = static_cast<int>(i);
   for (Node& node : nodes_) {
     Vec3 sum = Vec3::Zero();
     for (int i = node.face_begin; i < node.face_end; ++i) sum += normals[order_[i]];
     const double norm = sum.norm();
-    node.cone_angle = 4.0;
+    node.cone_cos = -1.0;
+    node.cone_sin = 1.0;
     if (norm > 1e-6 * (node.face_end - node.face_begin)) {
       node.cone_axis = sum / norm;
-      double widest = 0.0;
+      double narrowest = 1.0;
       for (int i = node.face_begin; i < node.face_end; ++i) {
-        const double c = std::clamp(node.cone_axis.dot(normals[order_[i]]), -1.0, 1.0);
-        widest = std::max(widest, std::acos(c));
+        narrowest = std::min(narrowest, node.cone_axis.dot(normals[order_[i]]));
       }
-      node.cone_angle = widest;
+      node.cone_cos = std::clamp(narrowest - kConeSlack, -1.0, 1.0);
+      node.cone_sin = std::min(1.0, std::sqrt(std::max(0.0, 1.0 - node.cone_cos * node.cone_cos)) + kConeSlack);
     }
-    node.seam_begin = static_cast<int>(seam_.size());
-    for (int i = node.face_begin; i < node.face_end; ++i) {
-      const int f = order_[i];
-      for (int k = 0; k < 3; ++k) {
-        const int h = 3 * f + k;
-        const int t = twins_[h];
-        const bool inside = t >= 0 && position[t / 3] >= node.face_begin && position[t / 3] < node.face_end;
-        if (!inside || twin_same_direction_[h]) seam_.push_back(h);
+  }
+  // Specials in face order, so that every node's are one range.
+  std::vector<int> special_before(order_.size() + 1, 0);
+  for (size_t i = 0; i < order_.size(); ++i) {
+    special_before[i] = static_cast<int>(special_.size());
+    for (int k = 0; k < 3; ++k) {
+      const int h = 3 * order_[i] + k;
+      if (twins_[h] < 0 || twin_same_direction_[h]) special_.push_back(h);
+    }
+  }
+  special_before[order_.size()] = static_cast<int>(special_.size());
+  for (Node& node : nodes_) {
+    node.special_begin = special_before[node.face_begin];
+    node.special_end = special_before[node.face_end];
+  }
+  // Each opposite-direction pair at the lowest node holding both faces (none when that is a leaf).
+  std::vector<std::pair<int, int>> at_node;  // (node, half-edge of the face on the left)
+  for (size_t h = 0; h < twins_.size(); ++h) {
+    const int t = twins_[h];
+    if (t < 0 || twin_same_direction_[h]) continue;
+    int a = position_[h / 3];
+    int b = position_[t / 3];
+    if (a > b) continue;  // each pair once, from the face earlier in order_ (the left side)
+    int n = 0;
+    for (;;) {
+      const Node& node = nodes_[n];
+      if (node.count != 0) break;  // both in this leaf
+      const int mid = nodes_[node.right].face_begin;
+      if (b < mid) {
+        n = node.first;
+      } else if (a >= mid) {
+        n = node.right;
+      } else {
+        break;
       }
     }
-    node.seam_end = static_cast<int>(seam_.size());
+    at_node.emplace_back(n, static_cast<int>(h));
+  }
+  // By node, then in the hierarchy's face order, so that a run of consecutive cross edges is a
+  // compact stretch of the cut between the children.
+  std::sort(at_node.begin(), at_node.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first < b.first;
+    return position_[a.second / 3] < position_[b.second / 3] ||
+           (position_[a.second / 3] == position_[b.second / 3] && a.second < b.second);
+  });
+  std::vector<int> count(nodes_.size() + 1, 0);
+  for (const auto& [n, h] : at_node) ++count[n + 1];
+  for (size_t n = 0; n < nodes_.size(); ++n) count[n + 1] += count[n];
+  for (size_t n = 0; n < nodes_.size(); ++n) {
+    nodes_[n].cross_begin = count[n];
+    nodes_[n].cross_end = count[n + 1];
+  }
+  for (auto& column : cross_.normal) column.resize(at_node.size());
+  cross_.h.resize(at_node.size());
+  cross_.t.resize(at_node.size());
+  for (size_t i = 0; i < at_node.size(); ++i) {
+    const int h = at_node[i].second;
+    const int t = twins_[h];
+    cross_.h[i] = h;
+    cross_.t[i] = t;
+    for (int d = 0; d < 3; ++d) {
+      cross_.normal[d][i] = normals[h / 3][d];
+      cross_.normal[3 + d][i] = normals[t / 3][d];
+    }
+  }
+  for (Node& node : nodes_) {
+    node.chunk_begin = static_cast<int>(chunks_.size());
+    for (int b = node.cross_begin; b < node.cross_end; b += kChunkEdges) {
+      Chunk chunk;
+      chunk.begin = b;
+      chunk.end = std::min(node.cross_end, b + kChunkEdges);
+      Vec3 sum = Vec3::Zero();
+      for (int i = chunk.begin; i < chunk.end; ++i) sum += normals[cross_.h[i] / 3] + normals[cross_.t[i] / 3];
+      const double norm = sum.norm();
+      if (norm > 1e-6 * 2 * (chunk.end - chunk.begin)) {
+        chunk.cone_axis = sum / norm;
+        double narrowest = 1.0;
+        for (int i = chunk.begin; i < chunk.end; ++i) {
+          narrowest = std::min({narrowest, chunk.cone_axis.dot(normals[cross_.h[i] / 3]),
+                                chunk.cone_axis.dot(normals[cross_.t[i] / 3])});
+        }
+        chunk.cone_cos = std::clamp(narrowest - kConeSlack, -1.0, 1.0);
+        chunk.cone_sin = std::min(1.0, std::sqrt(std::max(0.0, 1.0 - chunk.cone_cos * chunk.cone_cos)) + kConeSlack);
+      }
+      chunks_.push_back(chunk);
+    }
+    node.chunk_end = static_cast<int>(chunks_.size());
   }
 }
 
@@ -133,12 +211,16 @@ int ContourShadow::build(int begin, int end, std::vector<Vec3>& centroids) {
   return index;
 }
 
+// The one place a face's orientation is computed, so that every path agrees bit for bit.
+int ContourShadow::orientation_of_normal(const Vec3& normal) const {
+  const double c = normal.x() * sun_.x() + normal.y() * sun_.y() + normal.z() * sun_.z();
+  const int o = c > kEdgeOnCos ? 1 : (c < -kEdgeOnCos ? -1 : 0);
+  return counted_ == Counted::lit_only && o != outward_sign_ ? 0 : o;
+}
+
 int ContourShadow::orientation(int f) {
   if (orientation_stamp_[f] != step_now_) {
-    const double c = mesh_->face_normals()[f].dot(sun_);
-    signed char o = c > kEdgeOnCos ? 1 : (c < -kEdgeOnCos ? -1 : 0);
-    if (counted_ == Counted::lit_only && o != outward_sign_) o = 0;
-    orientation_[f] = o;
+    orientation_[f] = static_cast<signed char>(orientation_of_normal(mesh_->face_normals()[f]));
     orientation_stamp_[f] = step_now_;
   }
   return orientation_[f];
@@ -170,6 +252,82 @@ void ContourShadow::classify_every_face(const Vec3& sun_body) {
   for (size_t f = 0; f < faces_.size(); ++f) add_contour_of_face(static_cast<int>(f));
 }
 
+// +1 (-1) when every face under the node has its stored normal toward (away from) the Sun, as
+// orientation() of each would say; 0 when mixed or unknown.
+// With d = cos(angle of the axis to the Sun), the cone's directions have cosines to the Sun between
+// cos(angle + half-angle) and cos(angle - half-angle), expanded without an arc cosine.
+int ContourShadow::uniform_orientation(const Vec3& axis, double cone_cos, double cone_sin) const {
+  if (!(cone_cos > 0.0)) return 0;
+  const double d = std::clamp(axis.dot(sun_), -1.0, 1.0);
+  const double across = std::sqrt(1.0 - d * d) * cone_sin;
+  if (d * cone_cos - across > kConeMargin) return 1;
+  if (d * cone_cos + across < -kConeMargin) return -1;
+  return 0;
+}
+
+int ContourShadow::uniform_orientation(const Node& node) const {
+  return uniform_orientation(node.cone_axis, node.cone_cos, node.cone_sin);
+}
+
+// Appends h when its face counts and its twin does not cancel it.
+void ContourShadow::add_if_contour(int h) {
+  const int o = orientation(h / 3);
+  if (o == 0) return;
+  const int t = twins_[h];
+  if (t >= 0) {
+    const int ot = orientation(t / 3);
+    if (ot != 0 && (twin_same_direction_[h] ? ot == -o : ot == o)) return;
+  }
+  contour_.push_back(h);
+}
+
+// An opposite-direction pair cancels when both faces count alike. The orientations are computed
+// as orientation_of_normal() computes them (the same products in the same order), in a loop the
+// compiler vectorises, then the few pairs that differ are emitted.
+void ContourShadow::check_cross_edges(const Node& node) {
+  // Runs whose cone has one orientation cancel whole; neighbouring runs that do not are checked
+  // together.
+  int pending = -1;
+  for (int c = node.chunk_begin; c < node.chunk_end; ++c) {
+    const Chunk& chunk = chunks_[c];
+    ++work_.cross_chunks;
+    if (uniform_orientation(chunk.cone_axis, chunk.cone_cos, chunk.cone_sin) != 0) {
+      if (pending >= 0) check_cross_range(pending, chunk.begin);
+      pending = -1;
+    } else if (pending < 0) {
+      pending = chunk.begin;
+    }
+  }
+  if (pending >= 0) check_cross_range(pending, node.cross_end);
+}
+
+void ContourShadow::check_cross_range(int begin, int end) {
+  const int n = end - begin;
+  work_.cross_edges += static_cast<size_t>(n);
+  if (cross_side_.size() < 2 * static_cast<size_t>(n)) cross_side_.resize(2 * static_cast<size_t>(n));
+  const double sx = sun_.x(), sy = sun_.y(), sz = sun_.z();
+  const bool lit_only = counted_ == Counted::lit_only;
+  const int outward = outward_sign_;
+  for (int side = 0; side < 2; ++side) {
+    const double* x = cross_.normal[3 * side].data() + begin;
+    const double* y = cross_.normal[3 * side + 1].data() + begin;
+    const double* z = cross_.normal[3 * side + 2].data() + begin;
+    signed char* out = cross_side_.data() + side * n;
+    for (int i = 0; i < n; ++i) {
+      const double c = x[i] * sx + y[i] * sy + z[i] * sz;
+      const int o = c > kEdgeOnCos ? 1 : (c < -kEdgeOnCos ? -1 : 0);
+      out[i] = static_cast<signed char>(lit_only && o != outward ? 0 : o);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const int a = cross_side_[i];
+    const int b = cross_side_[n + i];
+    if (a == b) continue;
+    if (a != 0) contour_.push_back(cross_.h[begin + i]);
+    if (b != 0) contour_.push_back(cross_.t[begin + i]);
+  }
+}
+
 void ContourShadow::classify(const Vec3& sun_body) {
   sun_ = sun_body;
   if (++step_now_ == 0) {
@@ -177,42 +335,50 @@ void ContourShadow::classify(const Vec3& sun_body) {
     step_now_ = 1;
   }
   contour_.clear();
+  work_ = Work{};
   if (nodes_.empty()) return;
-  const double quarter = 0.5 * std::numbers::pi;
-  stack_.clear();
-  stack_.push_back(0);
-  while (!stack_.empty()) {
-    const Node& node = nodes_[stack_.back()];
-    stack_.pop_back();
-    const double to_sun = std::acos(std::clamp(node.cone_axis.dot(sun_body), -1.0, 1.0));
-    int uniform = 0;  // +1 every face toward the Sun, -1 every face away, 0 mixed or unknown
-    if (node.cone_angle < quarter) {
-      if (to_sun + node.cone_angle < quarter - kConeMargin) uniform = 1;
-      if (to_sun - node.cone_angle > quarter + kConeMargin) uniform = -1;
-    }
+  auto counted = [&](int uniform) { return counted_ == Counted::lit_only && uniform != outward_sign_ ? 0 : uniform; };
+  walk_.clear();
+  walk_.push_back({0, uniform_orientation(nodes_[0])});
+  while (!walk_.empty()) {
+    const Node& node = nodes_[walk_.back()[0]];
+    const int uniform = walk_.back()[1];
+    walk_.pop_back();
+    ++work_.cone_nodes;
+    // Twins with no partner or running the same way never cancel by position; look at each.
+    auto add_specials = [&] {
+      work_.special_edges += static_cast<size_t>(node.special_end - node.special_begin);
+      for (int i = node.special_begin; i < node.special_end; ++i) add_if_contour(special_[i]);
+    };
     if (uniform != 0) {
-      // One orientation for every face here: only the seam can hold contour edges.
-      const int o = counted_ == Counted::lit_only && uniform != outward_sign_ ? 0 : uniform;
-      if (o == 0) continue;
-      for (int i = node.seam_begin; i < node.seam_end; ++i) {
-        const int h = seam_[i];
-        orientation_[h / 3] = static_cast<signed char>(o);
-        orientation_stamp_[h / 3] = step_now_;
-        const int t = twins_[h];
-        if (t >= 0) {
-          const int ot = orientation(t / 3);
-          if (ot != 0 && (twin_same_direction_[h] ? ot == -o : ot == o)) continue;
+      // One orientation for every face here: every opposite-direction edge inside cancels.
+      add_specials();
+      continue;
+    }
+    if (node.count != 0) {
+      // A mixed leaf: the pairs inside it (pairs leaving it are an ancestor's cross edges).
+      work_.leaf_faces += static_cast<size_t>(node.count);
+      check_cross_edges(node);
+      add_specials();
+      continue;
+    }
+    const int left_uniform = uniform_orientation(nodes_[node.first]);
+    const int right_uniform = uniform_orientation(nodes_[node.right]);
+    const int left = counted(left_uniform);
+    const int right = counted(right_uniform);
+    if (left_uniform != 0 && right_uniform != 0) {
+      // Opposite-direction pairs across: they cancel when both sides count alike.
+      if (left != right) {
+        for (int i = node.cross_begin; i < node.cross_end; ++i) {
+          if (left != 0) contour_.push_back(cross_.h[i]);
+          if (right != 0) contour_.push_back(cross_.t[i]);
         }
-        contour_.push_back(h);
       }
-      continue;
+    } else {
+      check_cross_edges(node);
     }
-    if (node.count == 0) {
-      stack_.push_back(node.first);
-      stack_.push_back(node.right);
-      continue;
-    }
-    for (int i = node.first; i < node.first + node.count; ++i) add_contour_of_face(order_[i]);
+    walk_.push_back({node.first, left_uniform});
+    walk_.push_back({node.right, right_uniform});
   }
 }
 
@@ -287,6 +453,7 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
   arcs_.clear();
   next_out_.clear();
   cut_faces_ = 0;
+  work_.box_nodes = 0;
   // The contour arcs, oriented as their face projects counter-clockwise, cut at the plane.
   for (int h : contour_) {
     const int f = h / 3;
@@ -315,6 +482,7 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
     while (!stack_.empty()) {
       const Node& node = nodes_[stack_.back()];
       stack_.pop_back();
+      ++work_.box_nodes;
       const double hc = frame.height(node.center);
       const double r = abs_n.dot(node.half);
       if (hc - r > frame.eps + margin || hc + r < frame.eps - margin) continue;
@@ -333,6 +501,7 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
 // (the arcs are a sum of closed boundaries with cancelled pairs removed), so a dead end means an
 // inconsistency and the caller falls back.
 bool ContourShadow::chain(const PanelFrame& frame, ShadowRegion& out) {
+  work_.arcs = arcs_.size();
   used_.assign(arcs_.size(), 0);
   auto pop_outgoing = [&](int node) {
     int e = first_out_[node];

@@ -28,12 +28,15 @@ namespace umbra {
 /// at shared vertices and crossing points, are the loops; no face is unioned one by one.
 ///
 /// Cost. One bounding-volume hierarchy of the faces, built once, carries for each node its box, a
-/// cone that holds its faces' normals, and its "seam": the half-edges whose twin lies outside the
-/// node (or has none, or runs the same way). classify() walks it from the root: a node whose cone
-/// lies wholly on one side of the plane across the Sun has one orientation for all its faces, so
-/// its inner edges cancel and only its seam is looked at; only nodes the contour passes through are
-/// opened down to their faces. loops() then touches the contour arcs and, through the boxes, only
-/// the faces whose boxes straddle the plane. Both follow the outline, not the face count.
+/// cone that holds its faces' normals, its "cross" edges (the edges between a face of its left
+/// child and one of its right child: each manifold edge is the cross edge of exactly one node, the
+/// lowest that holds both faces, or lies inside a leaf) and its "special" half-edges (no twin, or
+/// a twin that runs the same way). classify() walks it from the root: a node whose cone lies wholly
+/// on one side of the plane across the Sun has one orientation for all its faces, so every edge
+/// inside it cancels and only its specials are looked at; a node the contour passes through looks
+/// at its cross edges (none when both children are uniform alike) and opens its children. loops()
+/// then touches the contour arcs and, through the boxes, only the faces whose boxes straddle the
+/// plane. Both follow the outline, not the face count.
 class ContourShadow {
  public:
   /// Which faces count. `all`: every face not edge-on, for open or inconsistently wound meshes (a
@@ -65,25 +68,48 @@ class ContourShadow {
   size_t contour_half_edges() const { return contour_.size(); }
   size_t cut_faces() const { return cut_faces_; }
 
+  /// The work of the last classify() and loops(), for the benchmarks' account of where time goes.
+  struct Work {
+    size_t cone_nodes = 0;     ///< hierarchy nodes classify() visited
+    size_t cross_edges = 0;    ///< cross edges of mixed nodes it looked at one by one
+    size_t cross_chunks = 0;   ///< runs of cross edges whose cones it tested
+    size_t special_edges = 0;  ///< special half-edges it looked at
+    size_t leaf_faces = 0;     ///< faces of mixed leaves it classified one by one
+    size_t box_nodes = 0;      ///< hierarchy nodes loops() tested against the plane
+    size_t arcs = 0;           ///< arcs chained into loops
+  };
+  const Work& work() const { return work_; }
+
  private:
   struct Node {
     Vec3 center;
     Vec3 half;
-    int first = 0;  // leaf: faces order_[first, first + count); inner: the left child
-    int count = 0;  // 0 for an inner node
-    int right = -1;  // inner: the right child
+    int first = 0;       // leaf: faces order_[first, first + count); inner: the left child
+    int count = 0;       // 0 for an inner node
+    int right = -1;      // inner: the right child
     int face_begin = 0;  // faces order_[face_begin, face_end) under this node
     int face_end = 0;
     Vec3 cone_axis = Vec3::UnitZ();
-    double cone_angle = 4.0;  // half-angle [rad]; above pi the cone holds every direction
-    int seam_begin = 0;       // seam_[seam_begin, seam_end)
-    int seam_end = 0;
+    double cone_cos = -1.0;  // cosine and sine of the cone's half-angle; cone_cos <= 0: wider than a
+    double cone_sin = 1.0;   // half-space, never one orientation
+    int cross_begin = 0;     // cross_[cross_begin, cross_end): half-edges from the left child's side
+    int cross_end = 0;
+    int chunk_begin = 0;  // chunks_[chunk_begin, chunk_end) cover its cross edges
+    int chunk_end = 0;
+    int special_begin = 0;  // special_[special_begin, special_end)
+    int special_end = 0;
   };
   int build(int begin, int end, std::vector<Vec3>& centroids);
   int vertex_of(int h) const { return welded_[faces_[h / 3][h % 3]]; }
   int node_of_crossing(int edge) const { return vertex_count_ + edge; }
-  void build_cones_and_seams();
+  void build_cones_and_edge_lists();
+  int uniform_orientation(const Node& node) const;
+  int uniform_orientation(const Vec3& axis, double cone_cos, double cone_sin) const;
+  void check_cross_range(int begin, int end);
+  void add_if_contour(int h);
+  void check_cross_edges(const Node& node);
   int orientation(int f);
+  int orientation_of_normal(const Vec3& normal) const;
   void add_contour_of_face(int f);
   double height(int v, const PanelFrame& frame);
   Vec2 position(int node, const PanelFrame& frame);
@@ -104,7 +130,29 @@ class ContourShadow {
   Vec3 center_ = Vec3::Zero();
   double scale_ = 0.0;
 
-  std::vector<int> seam_;
+  std::vector<int> position_;  // per face: its index in order_
+  // Cross edges (a leaf's: the pairs inside it) with both faces' normals inline, as columns: a
+  // mixed node checks its cross edges in one vectorisable pass over contiguous memory instead of
+  // gathering faces scattered over the mesh's storage.
+  struct CrossEdges {
+    std::array<std::vector<double>, 6> normal;  // left x, y, z, right x, y, z
+    std::vector<int> h;                         // half-edge of the face on the left
+    std::vector<int> t;                         // its twin, the right face's
+  };
+  CrossEdges cross_;
+  // Runs of up to kChunkEdges cross edges of one node, in the hierarchy's (spatially coherent) face
+  // order, each with the cone of both sides' normals: a run whose cone has one orientation cancels
+  // whole, so a mixed node checks edge by edge only the runs the contour crosses.
+  struct Chunk {
+    Vec3 cone_axis = Vec3::UnitZ();
+    double cone_cos = -1.0;
+    double cone_sin = 1.0;
+    int begin = 0;  // cross edges [begin, end)
+    int end = 0;
+  };
+  std::vector<Chunk> chunks_;
+  std::vector<signed char> cross_side_;  // classify(): per cross edge of a node, scratch
+  std::vector<int> special_;
 
   // Per step.
   unsigned step_now_ = 0;
@@ -125,8 +173,10 @@ class ContourShadow {
   std::vector<int> next_out_;
   std::vector<char> used_;
   std::vector<int> stack_;
+  std::vector<std::array<int, 2>> walk_;  // classify(): (node, its uniform_orientation())
   std::vector<Vec2> ring_;
   size_t cut_faces_ = 0;
+  Work work_;
 };
 
 }  // namespace umbra
