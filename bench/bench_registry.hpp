@@ -27,6 +27,8 @@ benchmark::internal::Benchmark* timed(benchmark::internal::Benchmark* b);
 /// Each adds its benchmarks for one scene, at each thread count of `threads` where that matters.
 void register_raytrace(const SceneConfig& scene, const std::vector<int>& threads);
 void register_projection(const SceneConfig& scene);
+/// The ray step alone (raw rtcOccluded16, Umbra with the mask, Umbra with totals only), 1 thread.
+void register_raytrace_steps(const SceneConfig& scene);
 /// CGAL AABB tree and brute-force peers (1 thread, a subsample of the scene's rays).
 void register_peers(const SceneConfig& scene);
 /// Whole runs through the time loop: a day and (unless `quick`) a year at 60 s steps.

@@ -19,6 +19,17 @@ namespace umbra::bench {
 /// The bodies of the triangle sweep, smallest first.
 const std::vector<std::string>& body_names();
 
+/// The realistic scenes: the wing hinged on the bus and tracking the Sun about its y axis, so that
+/// its plane passes through the body, which is read from an OBJ file through the product's mesh
+/// reader (bench_scenes.cpp):
+///   cad_box12       the default bus;
+///   cad_sphereN     a UV sphere of radius 0.5 m, N = 10k, 100k triangles;
+///   cad_torusN      a torus (ring 0.45 m, tube 0.15 m), N = 10k, 100k triangles;
+///   cad_dish25k     the bus plus an open 1 m paraboloid dish on its +x face, 25 000 triangles;
+///   cad_soup200k    bus, tanks, dish and antenna boom, 200 000 triangles as an unwelded soup
+///                   (every triangle its own three vertices, each copy jittered by 1e-7 m).
+const std::vector<std::string>& tracking_body_names();
+
 /// The spacecraft of a named body (see the file comment) with a cells x cells panel.
 Spacecraft make_scene(const std::string& body, int cells);
 

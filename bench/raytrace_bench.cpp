@@ -338,4 +338,13 @@ void register_raytrace(const SceneConfig& scene, const std::vector<int>& threads
   }
 }
 
+void register_raytrace_steps(const SceneConfig& scene) {
+  auto add = [](const std::string& name, auto&&... args) {
+    timed(benchmark::RegisterBenchmark(name.c_str(), std::forward<decltype(args)>(args)...));
+  };
+  add(bench_name("ray.raw16", scene, 1), bm_raw16, scene, 1, RawLayout::kStaticRobust);
+  add(bench_name("ray.umbra", scene, 1), bm_umbra, scene, 1, true, true);
+  add(bench_name("ray.umbra.area", scene, 1), bm_umbra, scene, 1, false, true);
+}
+
 }  // namespace umbra::bench

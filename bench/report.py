@@ -92,7 +92,22 @@ class Report:
 
 
 def triangles_order(body):
-    return {"box12": 0, "sphere1k": 1, "sphere10k": 2, "sphere100k": 3}.get(body, 9)
+    order = {"box12": 0, "sphere1k": 1, "sphere10k": 2, "sphere100k": 3}
+    return order.get(body, 10 + TRACKING_BODIES.index(body) if body in TRACKING_BODIES else 99)
+
+
+# The realistic scenes of issue 16 (bench/bench_scenes.hpp): the wing's plane through the body.
+TRACKING_BODIES = ["cad_box12", "cad_sphere10k", "cad_sphere100k", "cad_torus10k", "cad_torus100k", "cad_dish25k",
+                   "cad_soup200k"]
+# The bodies the issue's ratio goals are about (the 10k ones are there for the cost growth).
+REALISTIC_BODIES = ["cad_box12", "cad_sphere100k", "cad_torus100k", "cad_dish25k", "cad_soup200k"]
+
+
+def ray_lit_fraction(rep, body):
+    """The ray step's lit fraction on a 1000^2 scene, from its blocked and traced counts."""
+    blocked = rep.counter("blocked", "ray.umbra", body, 1000, 1)
+    rays = rep.counter("rays", "ray.umbra", body, 1000, 1)
+    return 1.0 - blocked / rays if blocked is not None and rays else None
 
 
 def ratio(a, b):
@@ -103,6 +118,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("bench_json")
     ap.add_argument("--cli", help="JSON written by run_benchmarks.sh for the `umbra run` timings")
+    ap.add_argument("--cli-steps", help="JSON written by run_benchmarks.sh: `umbra run` step costs of the realistic scenes")
     ap.add_argument("--machine", help="JSON with the machine description")
     ap.add_argument("--summary", help="write headline ratios and goal checks here")
     args = ap.parse_args()
@@ -259,7 +275,7 @@ def main():
         summary["ratios"][f"umbra_2t_over_1t/{body}"] = v
         g.append(goal(f"Umbra ray step 2 threads / 1 thread, {body}, 1000^2", v, 1.8))
     for body, cells in rep.scenes():
-        if cells != 1000:
+        if cells != 1000 or body in TRACKING_BODIES:
             continue
         ray = rep.seconds("ray.umbra", body, 1000, 1)
         v = ratio(ray, rep.seconds("proj.area", body, 1000, 1))
@@ -296,6 +312,73 @@ def main():
     out.append("## Goals of issue 5\n")
     out.append(table(["goal", "measured", "target", ""], g))
     out.append("")
+
+    # Issue 16: the realistic scenes.
+    rows = []
+    area_ratios = []
+    g16 = []
+    for body in TRACKING_BODIES:
+        ray = rep.seconds("ray.umbra.area", body, 1000, 1) or rep.seconds("ray.umbra", body, 1000, 1)
+        area = rep.seconds("proj.area", body, 1000, 1)
+        cl = rep.seconds("proj.cells", body, 1000, 1)
+        if ray is None and area is None:
+            continue
+        rows.append([body, fmt(rep.counter("triangles", "proj.area", body, 1000, 1), 3),
+                     fmt(ray * 1e3 if ray else None), fmt(area * 1e3 if area else None), fmt(cl * 1e3 if cl else None),
+                     fmt(ratio(ray, area)), fmt(ratio(ray, cl)),
+                     fmt(rep.counter("lit_fraction", "proj.area", body, 1000, 1), 6),
+                     fmt(ray_lit_fraction(rep, body), 6)])
+        if body in REALISTIC_BODIES:
+            v = ratio(ray, area)
+            summary["ratios"][f"ray_over_projection_area/{body}"] = v
+            if v is not None:
+                area_ratios.append(v)
+            g16.append(goal(f"ray step / projection area step, {body}, 1000^2", v, 10))
+            v = ratio(ray, cl)
+            summary["ratios"][f"ray_over_projection_cells/{body}"] = v
+            g16.append(goal(f"ray step / projection exact cells step, {body}, 1000^2", v, 3))
+    if rows:
+        out.append("## Realistic scenes: the wing's plane through the body (1000^2 cells, 1 thread)\n")
+        out.append(table(["body", "triangles", "ray step ms", "projection area ms", "projection cells ms",
+                          "ray / proj area", "ray / proj cells", "lit fraction (proj)", "lit fraction (rays)"], rows))
+        out.append("")
+        if area_ratios:
+            srt = sorted(area_ratios)
+            median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
+            summary["ratios"]["ray_over_projection_area/median"] = median
+            g16.append(goal("ray step / projection area step, median of the realistic scenes", median, 30))
+        for shape in ("sphere", "torus"):
+            v = ratio(rep.seconds("proj.area", f"cad_{shape}100k", 1000, 1),
+                      rep.seconds("proj.area", f"cad_{shape}10k", 1000, 1))
+            summary["ratios"][f"projection_100k_over_10k/{shape}"] = v
+            g16.append(goal(f"projection area step at 100k / at 10k triangles, {shape}", v, 4, False))
+        if args.cli_steps:
+            with open(args.cli_steps) as f:
+                steps = json.load(f)
+            by = {(c["body"], c["method"]): c["step_seconds"] for c in steps}
+            crows = []
+            cli_ratios = []
+            for body in REALISTIC_BODIES:
+                ray, proj = by.get((body, "raytrace")), by.get((body, "projection"))
+                if ray is None and proj is None:
+                    continue
+                v = ratio(ray, proj)
+                crows.append([body, fmt(ray * 1e3 if ray else None), fmt(proj * 1e3 if proj else None), fmt(v)])
+                summary["ratios"][f"cli_ray_over_projection/{body}"] = v
+                g16.append(goal(f"`umbra run` step, ray / projection, {body}", v, 10))
+                if v is not None:
+                    cli_ratios.append(v)
+            if crows:
+                out.append("## Realistic scenes through `umbra run` (marginal step: 621 minus 21 steps, 1 thread)\n")
+                out.append(table(["body", "ray step ms", "projection step ms", "ray / projection"], crows))
+                out.append("")
+            if cli_ratios:
+                srt = sorted(cli_ratios)
+                median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
+                g16.append(goal("`umbra run` step, ray / projection, median", median, 30))
+        out.append("## Goals of issue 16\n")
+        out.append(table(["goal", "measured", "target", ""], g16))
+        out.append("")
 
     print("\n".join(out))
     if args.summary:

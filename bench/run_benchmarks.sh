@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Runs Umbra's benchmarks and prints the table with the ratio columns (BENCHMARKS.md).
 #
-#   bench/run_benchmarks.sh [--quick] [--build-dir DIR] [--out DIR] [--no-build]
+#   bench/run_benchmarks.sh [--quick | --realistic] [--build-dir DIR] [--out DIR] [--no-build]
 #
 #   --quick      1000^2 cells only, box and 100k-triangle sphere, the day runs (about a minute)
+#   --realistic  only the realistic scenes (the wing's plane through CAD-like bodies), in the bench
+#                and through `umbra run` (a few minutes)
 #   --build-dir  CMake build folder (default: build); configured Release and built if needed
 #   --out        where the results go (default: BUILD_DIR/bench-out)
 #
@@ -18,14 +20,16 @@ root="$(dirname "$here")"
 build="$root/build"
 out=""
 quick=0
+realistic=0
 do_build=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --quick) quick=1 ;;
+    --realistic) realistic=1 ;;
     --build-dir) build="$(realpath -m "$2")"; shift ;;
     --out) out="$(realpath -m "$2")"; shift ;;
     --no-build) do_build=0 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "run_benchmarks.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
@@ -69,12 +73,60 @@ echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) (the figures are only as go
 
 args=(--benchmark_out="$out/solver_bench.json" --benchmark_out_format=json)
 [[ $quick -eq 1 ]] && args+=(--quick)
-"$bench" "${args[@]}" | tee "$out/solver_bench.txt" >&2
+[[ $realistic -eq 1 ]] && args+=(--benchmark_filter=/cad_)
+# The realistic scenes write their OBJ files to TMPDIR/umbra_bench_meshes; the `umbra run` step
+# costs below read the same files.
+mkdir -p "$out/tmp"
+TMPDIR="$out/tmp" "$bench" "${args[@]}" | tee "$out/solver_bench.txt" >&2
+
+# The realistic scenes through `umbra run`, as a user runs them: the wing_py of the default
+# scenario, tracking the Sun about y with its hinge on the bus (its plane through the body), 1000^2
+# cells, one thread, the body from the OBJ file; the marginal cost of a step is the `solved N steps
+# in X s` time of 621 steps minus that of 21 (start-up not counted), for both solvers.
+echo "[]" > "$out/cli_steps.json"
+if [[ $quick -eq 0 ]]; then
+  for body in cad_box12 cad_sphere100k cad_torus100k cad_dish25k cad_soup200k; do
+    mesh="$out/tmp/umbra_bench_meshes/$body.obj"
+    for method in raytrace projection; do
+      for steps in 21 621; do
+        scenario="$out/cli_${body}_${method}_${steps}.json"
+        python3 - "$root/examples/paper_single_axis_day.json" "$scenario" "$method" "$steps" "$body" "$mesh" <<'EOF2'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["name"] = "cli-step-" + sys.argv[5]
+s["duration_s"] = (int(sys.argv[4]) - 1) * 60
+s["solver"] = {"method": sys.argv[3]}
+if sys.argv[5] != "cad_box12":
+    s["body"] = [{"type": "mesh", "name": "body", "file": sys.argv[6]}]
+s["panels"] = [p for p in s["panels"] if p["name"] == "wing_py"]
+s["panels"][0]["cells"] = [1000, 1000]
+json.dump(s, open(sys.argv[2], "w"), indent=1)
+EOF2
+        rm -rf "$out/cli_run"
+        UMBRA_PLOT_SCRIPT=/nonexistent "$umbra" run "$scenario" --threads 1 --out "$out/cli_run" \
+          > "$out/cli_${body}_${method}_${steps}.txt" 2>&1 || true
+      done
+      python3 - "$out/cli_steps.json" "$out/cli_${body}_${method}_21.txt" "$out/cli_${body}_${method}_621.txt" \
+        "$body" "$method" <<'EOF2'
+import json, re, sys
+def solved(path):
+    m = re.search(r"solved (\d+) steps in ([0-9.]+) s", open(path).read())
+    return (int(m.group(1)), float(m.group(2))) if m else None
+runs = json.load(open(sys.argv[1]))
+a, b = solved(sys.argv[2]), solved(sys.argv[3])
+step = (b[1] - a[1]) / (b[0] - a[0]) if a and b and b[0] > a[0] else None
+runs.append({"body": sys.argv[4], "method": sys.argv[5], "step_seconds": step})
+json.dump(runs, open(sys.argv[1], "w"), indent=1)
+EOF2
+    done
+  done
+  rm -rf "$out/cli_run"
+fi
 
 # `umbra run` of a year, as a user runs it: CSV rows streamed to disk. Wall time and the peak
 # resident memory of the process (GNU time), with each solver; the ray solver at 100 x 100 cells.
 echo "[]" > "$out/cli_runs.json"
-if [[ $quick -eq 0 && -x /usr/bin/time ]]; then
+if [[ $quick -eq 0 && $realistic -eq 0 && -x /usr/bin/time ]]; then
   for method in projection raytrace; do
     scenario="$out/year_$method.json"
     # The paper's single-axis day (examples/), over 365 days.
@@ -111,5 +163,5 @@ EOF
   done
 fi
 
-python3 "$here/report.py" "$out/solver_bench.json" --cli "$out/cli_runs.json" --machine "$out/machine.json" \
-  --summary "$out/summary.json" | tee "$out/table.md"
+python3 "$here/report.py" "$out/solver_bench.json" --cli "$out/cli_runs.json" --cli-steps "$out/cli_steps.json" \
+  --machine "$out/machine.json" --summary "$out/summary.json" | tee "$out/table.md"

@@ -40,6 +40,14 @@ void register_all(bool quick) {
 #endif
     if (scene.cells == 1000) register_peers(scene);
   }
+  // The realistic scenes (the wing's plane through the body): one thread, 1000^2 cells.
+  for (const std::string& body : tracking_body_names()) {
+    const SceneConfig scene{body, 1000};
+    register_raytrace_steps(scene);
+#if UMBRA_BENCH_HAVE_PROJECTION_SOLVER
+    register_projection(scene);
+#endif
+  }
   register_runs(quick);
 }
 
