@@ -505,25 +505,11 @@ void ContourProjectionSolver::Impl::add_face(const TriangleMesh::Face& face, con
 void ContourProjectionSolver::Impl::add_union_body(PartState& part, const PanelFrame& frame) {
   const Extent extent = extent_of(part, frame);
   if (extent == Extent::behind || extent == Extent::misses) return;
-  const TriangleMesh& mesh = *part.mesh;
   start_union(frame);
-  if (part.path == OccluderPath::silhouette_union && extent == Extent::front) {
-    // Closed and consistently wound: the projected loops wind once around every point for each lit
-    // face above it (the loops are the lit surface's boundary, and each lit face projects
-    // counter-clockwise), so the union's positive-winding rule gives the shadow from the silhouette
-    // edges alone, far fewer than the faces.
-    const ContourLoops& loops = loops_of(part);
-    if (loops.closed) {
-      for (int k = 0; k < loops.loop_count(); ++k) {
-        polygon.clear();
-        for (int v : loops.loop(k)) polygon.push_back(frame.project(frame.local(mesh.vertices()[v])));
-        polygon_union.add(polygon);
-      }
-      return;
-    }
-  }
-  // Everything else (open, inconsistently wound, or cut by the plane): the loops of the contour
-  // edges and cut segments, whose positive winding is the union of the counted faces' projections.
+  // The loops of the contour edges and cut segments, whose positive winding is the union of the
+  // counted faces' projections. For a closed, consistently wound part wholly in front of the panel
+  // these are the silhouette loops (the lit surface's boundary); the hierarchy finds them without
+  // a pass over every face.
   if (!part.contour_current) {
     part.contour->classify(sun);
     part.contour_current = true;

@@ -26,22 +26,25 @@ enum class OccluderPath {
   /// convex intersection with the panel (steps 3, 5, 6); no polygon library, no allocation.
   convex,
   /// Closed and consistently wound but not convex: the silhouette loops, projected, have a winding
-  /// number that counts the lit faces above each point, so their union (Clipper) is the shadow.
+  /// number that counts the lit faces above each point, so their union (Clipper) is the shadow; cut
+  /// by the panel's plane, the loops of the lit faces' contour and cut (ContourShadow, lit only).
   silhouette_union,
-  /// Open, non-manifold or inconsistently wound: every face that is not edge-on, projected and
-  /// oriented counter-clockwise, into the union. A triangle blocks light from either side, so this
-  /// needs no orientation and no closedness.
+  /// Open, non-manifold or inconsistently wound: every face that is not edge-on counts, oriented to
+  /// project counter-clockwise (a triangle blocks light from either side), through the loops of
+  /// the edges where those orientations do not cancel and of the plane cut (ContourShadow, all
+  /// faces); never face by face, except as the fallback if the loops do not close.
   face_union,
 };
 
 std::ostream& operator<<(std::ostream& os, OccluderPath path);
 
 /// The contour-projection solver bound to one spacecraft (copied in: the solver owns its data).
-/// The constructor decides each part's path and builds the silhouette extractors (edge adjacency
-/// comes from TriangleMesh, built when the mesh was made). solve() then costs, per panel and part,
-/// O(silhouette + cross-section) for a convex part whose traced silhouette certifies itself (the
-/// loop followed from the last step's start, SilhouetteExtractor::trace_convex) and O(faces +
-/// vertices) otherwise; with cells, O(boundary cells + N) plus one write of the M x N fractions.
+/// The constructor decides each part's path and builds the silhouette extractors and, for parts that
+/// are not convex, the ContourShadow hierarchy (edge adjacency comes from TriangleMesh, built when
+/// the mesh was made). solve() then costs, per panel and part, O(silhouette + cross-section) for a
+/// convex part whose traced silhouette certifies itself (the loop followed from the last step's
+/// start, SilhouetteExtractor::trace_convex), about O(contour x log faces) through the hierarchy
+/// for the others; with cells, O(boundary cells + N) plus one write of the M x N fractions.
 ///
 /// Not thread-safe (solve() reuses scratch buffers); use one solver per thread. A convex-only scene
 /// allocates nothing in the steady state; a step that needs the polygon union allocates inside Clipper.
