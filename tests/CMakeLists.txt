@@ -108,3 +108,4 @@ else()
   set_tests_properties(serve PROPERTIES TIMEOUT 1500
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra::projection umbra::scenario umbra_test_support)

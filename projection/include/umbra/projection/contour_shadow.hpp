@@ -1,0 +1,182 @@
+#pragma once
+// The shadow of any mesh (open, non-convex, inconsistently wound, cut by the panel's plane) as the
+// oriented loops of its contour edges, for the positive-winding union: the general path of
+// Algorithm 2, at a cost that follows the outline instead of the faces.
+
+#include "umbra/model/mesh.hpp"
+#include "umbra/projection/panel_frame.hpp"
+#include "umbra/projection/shadow_region.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace umbra {
+
+/// Builds, for one mesh and one panel, closed oriented loops in the panel's (s, t) frame whose
+/// winding number at every point counts the counted faces' parts above the panel's plane (h > eps)
+/// that project onto it. The set where it is positive is the union of those projections, which is
+/// the mesh's shadow: the caller fills the loops with the positive rule (PolygonUnion).
+///
+/// Why the loops are exact. Give each counted face the orientation that projects counter-clockwise
+/// (its stored winding when its normal faces the Sun, reversed otherwise) and cut it at h = eps: the
+/// sum of the cut faces' boundaries has the sum of their winding numbers. In that sum an edge
+/// shared by two counted faces that traverse it in opposite directions cancels, so what remains is:
+/// edges between faces of opposite orientation (the contour: lit against backlit, or a flip of the
+/// stored winding), edges next to an uncounted (edge-on) face, boundary and non-manifold edges, each
+/// cut at the plane, and the cut segments of the faces that straddle the plane. Those arcs, chained
+/// at shared vertices and crossing points, are the loops; no face is unioned one by one.
+///
+/// Cost. One bounding-volume hierarchy of the faces, built once, carries for each node its box, a
+/// cone that holds its faces' normals, its "cross" edges (the edges between a face of its left
+/// child and one of its right child: each manifold edge is the cross edge of exactly one node, the
+/// lowest that holds both faces, or lies inside a leaf) and its "special" half-edges (no twin, or
+/// a twin that runs the same way). classify() walks it from the root: a node whose cone lies wholly
+/// on one side of the plane across the Sun has one orientation for all its faces, so every edge
+/// inside it cancels and only its specials are looked at; a node the contour passes through looks
+/// at its cross edges (none when both children are uniform alike) and opens its children. loops()
+/// then touches the contour arcs and, through the boxes, only the faces whose boxes straddle the
+/// plane. Both follow the outline, not the face count.
+class ContourShadow {
+ public:
+  /// Which faces count. `all`: every face not edge-on, for open or inconsistently wound meshes (a
+  /// triangle blocks light from either side). `lit_only`: the faces whose outward normal faces the
+  /// Sun, for a closed, consistently wound mesh (`outward_sign` +1 when its stored normals point out,
+  /// -1 when in): a ray from the panel leaves the body's Sun-side part through a lit face.
+  enum class Counted { all, lit_only };
+
+  /// Faces with |cos| to the Sun at or below this are edge-on and not counted (as
+  /// SilhouetteExtractor::kEdgeOnCos).
+  static constexpr double kEdgeOnCos = 1e-12;
+
+  /// Bound to `mesh`, which must outlive it. Builds the twin table and the face hierarchy.
+  ContourShadow(const TriangleMesh& mesh, Counted counted, int outward_sign = 1);
+
+  /// Per step: the contour half-edges toward `sun_body` (unit), through the normal cones.
+  void classify(const Vec3& sun_body);
+  /// The same set by one pass over every face (the reference classify() is checked against).
+  void classify_every_face(const Vec3& sun_body);
+  /// The contour half-edges of the last classify(), in no particular order.
+  const std::vector<int>& contour() const { return contour_; }
+
+  /// Per panel, after classify(): appends the loops, projected to the panel's (s, t), to `out` (as
+  /// rings; they may overlap and wind several times). False when the arcs do not close into loops
+  /// (never expected; the caller then falls back to a face-by-face union).
+  bool loops(const PanelFrame& frame, ShadowRegion& out);
+
+  /// Contour half-edges of the last classify() and straddling faces of the last loops().
+  size_t contour_half_edges() const { return contour_.size(); }
+  size_t cut_faces() const { return cut_faces_; }
+
+  /// The work of the last classify() and loops(), for the benchmarks' account of where time goes.
+  struct Work {
+    size_t cone_nodes = 0;     ///< hierarchy nodes classify() visited
+    size_t cross_edges = 0;    ///< cross edges of mixed nodes it looked at one by one
+    size_t cross_chunks = 0;   ///< runs of cross edges whose cones it tested
+    size_t special_edges = 0;  ///< special half-edges it looked at
+    size_t leaf_faces = 0;     ///< faces of mixed leaves it classified one by one
+    size_t box_nodes = 0;      ///< hierarchy nodes loops() tested against the plane
+    size_t arcs = 0;           ///< arcs chained into loops
+  };
+  const Work& work() const { return work_; }
+
+ private:
+  struct Node {
+    Vec3 center;
+    Vec3 half;
+    int first = 0;       // leaf: faces order_[first, first + count); inner: the left child
+    int count = 0;       // 0 for an inner node
+    int right = -1;      // inner: the right child
+    int face_begin = 0;  // faces order_[face_begin, face_end) under this node
+    int face_end = 0;
+    Vec3 cone_axis = Vec3::UnitZ();
+    double cone_cos = -1.0;  // cosine and sine of the cone's half-angle; cone_cos <= 0: wider than a
+    double cone_sin = 1.0;   // half-space, never one orientation
+    int cross_begin = 0;     // cross_[cross_begin, cross_end): half-edges from the left child's side
+    int cross_end = 0;
+    int chunk_begin = 0;  // chunks_[chunk_begin, chunk_end) cover its cross edges
+    int chunk_end = 0;
+    int special_begin = 0;  // special_[special_begin, special_end)
+    int special_end = 0;
+  };
+  int build(int begin, int end, std::vector<Vec3>& centroids);
+  int vertex_of(int h) const { return welded_[faces_[h / 3][h % 3]]; }
+  int node_of_crossing(int edge) const { return vertex_count_ + edge; }
+  void build_cones_and_edge_lists();
+  int uniform_orientation(const Node& node) const;
+  int uniform_orientation(const Vec3& axis, double cone_cos, double cone_sin) const;
+  void check_cross_range(int begin, int end);
+  void add_if_contour(int h);
+  void check_cross_edges(const Node& node);
+  int orientation(int f);
+  int orientation_of_normal(const Vec3& normal) const;
+  void add_contour_of_face(int f);
+  double height(int v, const PanelFrame& frame);
+  Vec2 position(int node, const PanelFrame& frame);
+  void add_arc(int from, int to);
+  void add_face_cut(int f, const PanelFrame& frame);
+  bool chain(const PanelFrame& frame, ShadowRegion& out);
+
+  const TriangleMesh* mesh_;
+  const std::vector<TriangleMesh::Face>& faces_;
+  const std::vector<int>& welded_;
+  Counted counted_;
+  int outward_sign_;
+  int vertex_count_ = 0;
+  std::vector<int> twins_;
+  std::vector<std::uint8_t> twin_same_direction_;  // per half-edge: the twin runs the same way
+  std::vector<Node> nodes_;
+  std::vector<int> order_;  // faces in hierarchy order
+  Vec3 center_ = Vec3::Zero();
+  double scale_ = 0.0;
+
+  std::vector<int> position_;  // per face: its index in order_
+  // Cross edges (a leaf's: the pairs inside it) with both faces' normals inline, as columns: a
+  // mixed node checks its cross edges in one vectorisable pass over contiguous memory instead of
+  // gathering faces scattered over the mesh's storage.
+  struct CrossEdges {
+    std::array<std::vector<double>, 6> normal;  // left x, y, z, right x, y, z
+    std::vector<int> h;                         // half-edge of the face on the left
+    std::vector<int> t;                         // its twin, the right face's
+  };
+  CrossEdges cross_;
+  // Runs of up to kChunkEdges cross edges of one node, in the hierarchy's (spatially coherent) face
+  // order, each with the cone of both sides' normals: a run whose cone has one orientation cancels
+  // whole, so a mixed node checks edge by edge only the runs the contour crosses.
+  struct Chunk {
+    Vec3 cone_axis = Vec3::UnitZ();
+    double cone_cos = -1.0;
+    double cone_sin = 1.0;
+    int begin = 0;  // cross edges [begin, end)
+    int end = 0;
+  };
+  std::vector<Chunk> chunks_;
+  std::vector<signed char> cross_side_;  // classify(): per cross edge of a node, scratch
+  std::vector<int> special_;
+
+  // Per step.
+  unsigned step_now_ = 0;
+  std::vector<unsigned> orientation_stamp_;
+  Vec3 sun_ = Vec3::UnitZ();
+  std::vector<signed char> orientation_;  // per face: +1 stored winding, -1 reversed, 0 not counted
+  std::vector<int> contour_;              // contour half-edges
+
+  // Per panel; node arrays are indexed by vertex, then by V + edge (crossing points), valid when
+  // their stamp is current. A crossing point's position is computed from its edge each time it is
+  // needed, so both faces of the edge see the same point.
+  unsigned stamp_now_ = 0;
+  std::vector<unsigned> height_stamp_;
+  std::vector<double> height_;
+  std::vector<unsigned> node_stamp_;
+  std::vector<int> first_out_;
+  std::vector<std::array<int, 2>> arcs_;
+  std::vector<int> next_out_;
+  std::vector<char> used_;
+  std::vector<int> stack_;
+  std::vector<std::array<int, 2>> walk_;  // classify(): (node, its uniform_orientation())
+  std::vector<Vec2> ring_;
+  size_t cut_faces_ = 0;
+  Work work_;
+};
+
+}  // namespace umbra
