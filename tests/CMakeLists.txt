@@ -108,6 +108,7 @@ else()
   set_tests_properties(serve PROPERTIES TIMEOUT 1500
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra::projection umbra::scenario umbra_test_support)
 
 # The documentation (tests/docs): every command and JSON snippet of README.md and docs/*.md is run
 # or checked against the build's umbra, so the pages cannot drift from the program. The curl lines
