@@ -9,8 +9,9 @@ output must match what `umbra snapshot` prints to the digits shown, and any othe
 scenario (or a fragment of one, merged into `umbra scenario --print-default`) that must pass
 `umbra scenario --check`. The service's curl lines go to an `umbra serve` this test starts on
 127.0.0.1:0, with localhost:8080 replaced by its port and JOB by a real job id; no other host is
-ever contacted. Lines that cannot run here are in SKIPPED below, with the reason, and pytest
-reports each of them (-rs).
+ever contacted. ```python blocks run against the built module. Every relative link must name a
+file that exists and, with an anchor, one of its headings. Lines that cannot run here are in
+SKIPPED below, with the reason, and pytest reports each of them (-rs).
 
 Environment: UMBRA_BIN (the umbra program), UMBRA_BUILD_DIR (for build/python, optional).
 """
