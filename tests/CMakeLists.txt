@@ -13,6 +13,9 @@ umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohman
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")
 add_dependencies(cli_test umbra)
+# Constellations (issue 17): Walker delta and TLE-file constellations in the scenario.
+umbra_add_test(NAME constellation SRCS constellation_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
+target_compile_definitions(constellation_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_add_test(NAME attitude SRCS attitude_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME raytrace SRCS raytrace_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 # The raytrace module's private Embree wrappers, tested from inside its wall (hence its src/ dir).

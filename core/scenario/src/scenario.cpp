@@ -1,5 +1,6 @@
 #include "umbra/scenario/scenario.hpp"
 
+#include "internal/constellation.hpp"
 #include "internal/electrical_reader.hpp"
 #include "internal/json_reader.hpp"
 #include "internal/panel_fit.hpp"
@@ -735,12 +736,41 @@ void parse_eclipse(const JsonNode& root, Scenario& s) {
   }
 }
 
+// `constellation` (constellation.cpp): the template parsed once as a spacecraft, then copied into
+// every member with the member's name and orbit.
+void add_constellation(const JsonNode& node, const JsonNode& root, const FileResolver& files,
+                       const std::optional<Epoch>& epoch, Scenario& s, long long& triangles) {
+  for (const char* key : {"spacecraft", "body", "panels", "orbit", "attitude"}) {
+    if (root.has(key)) root.at(key).fail("cannot be given with \"constellation\" (its template holds the spacecraft)");
+  }
+  if (!epoch) node.fail("needs a moving Sun: set sun.model to \"precise\" or \"paper\" with an epoch");
+  const internal::Constellation c = internal::parse_constellation(node, s.name, files, *epoch, s.warnings);
+  const JsonNode tmpl(c.spacecraft_template, node.path() + ".template", node.source());
+  const SpacecraftConfig proto = parse_spacecraft(tmpl, files, epoch, s.warnings, triangles);
+  if (triangles * static_cast<long long>(c.members.size()) > Limits::kMaxTriangles) {
+    tmpl.fail("the constellation has more than " + std::to_string(Limits::kMaxTriangles) + " triangles in all");
+  }
+  for (const internal::ConstellationMember& m : c.members) {
+    SpacecraftConfig sc = proto;
+    sc.name = m.name;
+    sc.orbit = m.elements;
+    sc.j2 = m.j2;
+    sc.propagator = m.propagator;
+    sc.key_path = node.path();
+    s.spacecraft.push_back(std::move(sc));
+  }
+}
+
 // `spacecraft` (a list) or the single spacecraft's keys at the top level.
 void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scenario& s) {
   const bool fixed_sun = s.sun.fixed();
   // The epoch that orbits start from, set only when the Sun moves (a fixed Sun has no orbit).
   const std::optional<Epoch> moving_sun_epoch = fixed_sun ? std::nullopt : s.epoch;
   long long triangles = 0;
+  if (auto constellation = root.find("constellation")) {
+    add_constellation(*constellation, root, files, moving_sun_epoch, s, triangles);
+    return;
+  }
   if (auto list = root.find("spacecraft")) {
     for (const char* key : {"body", "panels", "orbit", "attitude"}) {
       if (root.has(key)) root.at(key).fail("belongs inside each entry of \"spacecraft\" when that list is given");
@@ -875,7 +905,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   const nlohmann::json doc = internal::parse_json_text(json_text, source);
   const JsonNode root(doc, "", source);
   root.expect_object({"name", "epoch", "duration_s", "step_s", "sun", "eclipse", "solver", "spacecraft", "body",
-                      "panels", "orbit", "attitude"});
+                      "panels", "orbit", "attitude", "constellation"});
 
   Scenario s;
   s.source = source;

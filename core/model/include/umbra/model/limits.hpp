@@ -18,6 +18,8 @@ struct Limits {
   static constexpr std::uintmax_t kMaxFileBytes = 1ULL << 30;  ///< every input file
   static constexpr long long kMaxSteps = 10'000'000;           ///< time steps of one run
   static constexpr int kMaxSpacecraft = 64;
+  /// A constellation's members: from one template, so the scenario stays small however many fly.
+  static constexpr int kMaxConstellationSpacecraft = 4096;
   static constexpr int kMaxSunDiskSamples = 1024;  ///< directions over the solar disk per step
 };
 
