@@ -27,13 +27,62 @@ std::filesystem::path partial(const std::filesystem::path& file) { return file.s
 
 }  // namespace
 
+void StepRows::clear() {
+  series.clear();
+  faces.clear();
+  strings.clear();
+  series_end.clear();
+  faces_end.clear();
+  strings_end.clear();
+}
+
+RowPrinter::RowPrinter(const Scenario& scenario, bool strings) : scenario_(scenario), strings_(strings) {
+  for (const SpacecraftConfig& sc : scenario.spacecraft)
+    groups_.push_back(face_groups(sc.spacecraft, kMaxFaceGroupsPerPart));
+}
+
+void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination& result) {
+  const SpacecraftConfig& sc = scenario_.spacecraft[sc_index];
+  // A fixed Sun has no time: time_utc stays empty rather than an invented J2000.
+  const std::string utc = scenario_.sun.fixed() ? std::string() : st.t.iso8601_utc(3);
+  CsvLine line;
+  const auto add = [&line](std::string& text) {
+    text.append(line.fields());
+    text.push_back('\n');
+  };
+  for (size_t i = 0; i < result.panels.size(); ++i) {
+    const PanelIllumination& p = result.panels[i];
+    internal::format_series_row(line, utc, st, sc.name, i, p);
+    add(rows_.series);
+    const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
+    if (has_power && strings_) {
+      const PanelPower& pw = *st.power[i];
+      for (size_t k = 0; k < pw.strings.size(); ++k) {
+        line.clear();
+        line.text(utc).fixed(st.t_s, 3).text(sc.name).text(p.name).integer(k);
+        line.general(pw.strings[k].voltage_v, 9).general(pw.strings[k].current_a, 9).general(pw.strings[k].power_w, 9);
+        add(rows_.strings);
+      }
+    }
+  }
+  const Vec3& sb = st.body.sun_body;
+  for (const FaceGroup& g : groups_[sc_index]) {
+    line.clear();
+    line.text(utc).fixed(st.t_s, 3).text(sc.name).text(g.name).general(g.area_m2, 9);
+    line.general(deg(angle_between(g.normal_body, sb)), 9);
+    add(rows_.faces);
+  }
+  rows_.series_end.push_back(rows_.series.size());
+  rows_.faces_end.push_back(rows_.faces.size());
+  rows_.strings_end.push_back(rows_.strings.size());
+}
+
 RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint,
                    bool resume)
-    : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), summary_(scenario) {
+    : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), printer_(scenario, false), summary_(scenario) {
   for (const SpacecraftConfig& sc : scenario.spacecraft) {
-    groups_.push_back(face_groups(sc.spacecraft, kMaxFaceGroupsPerPart));
     rows_per_step_ += sc.spacecraft.panels.size();
-    face_rows_per_step_ += groups_.back().size();
+    face_rows_per_step_ += face_groups(sc.spacecraft, kMaxFaceGroupsPerPart).size();
   }
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -134,33 +183,31 @@ RunFiles::~RunFiles() {
 }
 
 void RunFiles::write(size_t sc_index, const StepState& st, const Illumination& result) {
-  const SpacecraftConfig& sc = scenario_.spacecraft[sc_index];
-  // A fixed Sun has no time: time_utc stays empty rather than an invented J2000.
-  const std::string utc = scenario_.sun.fixed() ? std::string() : st.t.iso8601_utc(3);
-  CsvLine line;
-  for (size_t i = 0; i < result.panels.size(); ++i) {
-    const PanelIllumination& p = result.panels[i];
-    internal::format_series_row(line, utc, st, sc.name, i, p);
-    line.write_to(series_);
-    summary_.add(internal::parse_series_row(line.fields(), sc_index, i, scenario_.step_s));
-    const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
-    if (has_power && strings_) {
-      const PanelPower& pw = *st.power[i];
-      CsvLine row;
-      for (size_t k = 0; k < pw.strings.size(); ++k) {
-        row.clear();
-        row.text(utc).fixed(st.t_s, 3).text(sc.name).text(p.name).integer(k);
-        row.general(pw.strings[k].voltage_v, 9).general(pw.strings[k].current_a, 9).general(pw.strings[k].power_w, 9);
-        row.write_to(strings_);
-      }
-    }
+  StepRows& rows = printer_.rows();
+  rows.clear();
+  printer_.write(sc_index, st, result);
+  append(sc_index, rows, 0);
+}
+
+void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
+  const auto slice = [step](const std::string& text, const std::vector<size_t>& end) {
+    const size_t begin = step == 0 ? 0 : end[step - 1];
+    return std::string_view(text).substr(begin, end[step] - begin);
+  };
+  const std::string_view series = slice(rows.series, rows.series_end);
+  std::fwrite(series.data(), 1, series.size(), series_);
+  const std::string_view faces = slice(rows.faces, rows.faces_end);
+  std::fwrite(faces.data(), 1, faces.size(), faces_);
+  if (strings_) {
+    const std::string_view strings = slice(rows.strings, rows.strings_end);
+    std::fwrite(strings.data(), 1, strings.size(), strings_);
   }
-  const Vec3& sb = st.body.sun_body;
-  for (const FaceGroup& g : groups_[sc_index]) {
-    line.clear();
-    line.text(utc).fixed(st.t_s, 3).text(sc.name).text(g.name).general(g.area_m2, 9);
-    line.general(deg(angle_between(g.normal_body, sb)), 9);
-    line.write_to(faces_);
+  // The totals are read back from the lines as printed, as a resumed run reads them.
+  size_t panel = 0;
+  for (size_t begin = 0; begin < series.size(); ++panel) {
+    const size_t end = series.find('\n', begin);
+    summary_.add(internal::parse_series_row(series.substr(begin, end - begin), sc_index, panel, scenario_.step_s));
+    begin = end + 1;
   }
 }
 
@@ -168,6 +215,7 @@ void RunFiles::write_strings_csv() {
   const auto file = dir_ / "strings.csv";
   strings_ = std::fopen(file.string().c_str(), "w");
   if (!strings_) throw OutputError(file.string() + ": cannot create file");
+  printer_.print_strings(true);
   std::fputs("time_utc,t_s,spacecraft,panel,string,voltage_v,current_a,power_w\n", strings_);
 }
 

@@ -20,6 +20,33 @@
 
 namespace umbra {
 
+/// The lines RunFiles writes for one spacecraft over consecutive steps, as bytes: printed where
+/// the steps are solved (an MPI rank) and appended in step order by the one writer (RunFiles::append),
+/// so a distributed run writes what one process writes.
+struct StepRows {
+  std::string series, faces, strings;  ///< every step's lines of each file, one step after another
+  /// Per step: where its lines end in each text (step i spans [end[i-1], end[i])).
+  std::vector<size_t> series_end, faces_end, strings_end;
+  size_t steps() const { return series_end.size(); }
+  void clear();
+};
+
+/// Prints each step it receives into StepRows, as RunFiles would write it. `strings`: strings.csv's
+/// lines too.
+class RowPrinter final : public StepSink {
+ public:
+  RowPrinter(const Scenario& scenario, bool strings);
+  void write(size_t spacecraft_index, const StepState& state, const Illumination& result) override;
+  StepRows& rows() { return rows_; }
+  void print_strings(bool on) { strings_ = on; }
+
+ private:
+  const Scenario& scenario_;
+  std::vector<std::vector<FaceGroup>> groups_;
+  bool strings_;
+  StepRows rows_;
+};
+
 class RunFiles final : public StepSink {
  public:
   /// Opens `dir`/timeseries.csv.partial and faces.csv.partial (creating dir). `fingerprint`
@@ -36,6 +63,11 @@ class RunFiles final : public StepSink {
   long long resume_step() const { return resume_step_; }
 
   void write(size_t spacecraft_index, const StepState& state, const Illumination& result) override;
+
+  /// Writes step `step` of `rows` (printed by a RowPrinter for spacecraft `spacecraft_index` of this
+  /// run's scenario) and adds it to the totals: what write() does with a step printed elsewhere.
+  /// The caller keeps write()'s order: steps in time order, spacecraft in order within a step.
+  void append(size_t spacecraft_index, const StepRows& rows, size_t step);
 
   /// Also write `dir`/strings.csv: every string's voltage, current and power at every step, for
   /// panels with an electrical layout (not resumable: a resumed run's file holds the new steps).
@@ -60,7 +92,7 @@ class RunFiles final : public StepSink {
   std::FILE* series_ = nullptr;
   std::FILE* faces_ = nullptr;
   std::FILE* strings_ = nullptr;
-  std::vector<std::vector<FaceGroup>> groups_;
+  RowPrinter printer_;
   RunSummary summary_;
   long long resume_step_ = 0;
   size_t rows_per_step_ = 0;
