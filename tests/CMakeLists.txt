@@ -13,6 +13,13 @@ umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohman
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")
 add_dependencies(cli_test umbra)
+# `umbra run` under mpirun (issue 17): 2 and 3 ranks against one process, and a killed rank.
+if(UMBRA_MPI)
+  add_test(NAME mpi_run COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_run_test.sh $<TARGET_FILE:umbra>
+                                   ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_run_out)
+  set_tests_properties(mpi_run PROPERTIES TIMEOUT 180 PROCESSORS 2)
+endif()
+umbra_add_test(NAME cluster_partition SRCS cluster_partition_test.cpp DEPS umbra::cluster umbra::scenario)
 # Constellations (issue 17): Walker delta and TLE-file constellations in the scenario.
 umbra_add_test(NAME constellation SRCS constellation_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(constellation_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,14 +3,16 @@
 #   tools/   umbra_tools, the command line; the program itself (umbra.cpp) only forwards argv, so
 #            the CLI is testable in-process;
 #   serve/   `umbra serve`, the HTTP service;
+#   cluster/ `umbra run` over the ranks of an MPI job;
 #   python/  the Python module.
 add_subdirectory(output)
 add_subdirectory(serve)
+add_subdirectory(cluster)
 
 umbra_add_library(NAME tools
   SRCS src/cli.cpp
   DEPS umbra::scenario umbra::output
-  PRIVATE_DEPS umbra::serve umbra::projection CLI11::CLI11 PkgConfig::OIIO TBB::tbb)
+  PRIVATE_DEPS umbra::serve umbra::cluster umbra::projection CLI11::CLI11 PkgConfig::OIIO TBB::tbb)
 
 add_executable(umbra umbra.cpp)
 target_link_libraries(umbra PRIVATE umbra::tools umbra_warnings)

@@ -18,6 +18,8 @@ packages=(
   libpolyclipping-dev libassimp-dev
   # `umbra serve`: Boost.Beast and Asio (1.74; not libboost1.81-dev, which would remove scipy).
   libboost-dev
+  # `umbra run` under mpirun / srun (tools/cluster): Open MPI.
+  openmpi-bin libopenmpi-dev
   python3-matplotlib python3-sgp4
   # The Python module (tools/python) and its tests; `pip install .` offline into a venv.
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest

@@ -1,5 +1,6 @@
 #include "umbra/tools/cli.hpp"
 
+#include "umbra/cluster/cluster.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/scenario/run.hpp"
 #include "umbra/scenario/scenario.hpp"
@@ -185,16 +186,22 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
                   seconds_since(t0));
     err << line << std::flush;
   };
+  // Under mpirun / srun every rank runs this; rank 0 alone prints and writes (tools/cluster).
+  const cluster::World world = cluster::world();
   // The header first, flushed: an interrupted run (or one piped into another program) shows it.
-  out << "umbra run: scenario '" << s.name << "' (" << s.source << "), method " << to_string(*request.method) << ", "
-      << s.step_count() << (s.step_count() == 1 ? " step" : " steps");
-  if (s.step_count() > 1) out << " of " << s.step_s << " s";
-  out << "\n\n" << std::flush;
+  if (world.root()) {
+    out << "umbra run: scenario '" << s.name << "' (" << s.source << "), method " << to_string(*request.method)
+        << ", " << s.step_count() << (s.step_count() == 1 ? " step" : " steps");
+    if (s.step_count() > 1) out << " of " << s.step_s << " s";
+    if (world.size > 1) out << " on " << world.size << " MPI ranks";
+    out << "\n\n" << std::flush;
+  }
   RunResult result;
   {
     StopSignals signals;
-    result = run_to_files(s, request);
+    result = cluster::run_to_files(s, request);
   }
+  if (!world.root()) return kExitOk;
   if (reported) err << "\n";
   if (!result.complete()) {
     err << "umbra run: interrupted after step " << result.steps_done << " of " << result.steps_total

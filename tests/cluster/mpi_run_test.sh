@@ -1,0 +1,112 @@
+#!/bin/sh
+# `umbra run` under mpirun (issue 17): the files of 2 and 3 ranks (an uneven split) are the bytes
+# one process writes, for a Walker and a TLE-file constellation; a rank killed mid-run fails the
+# run within a bounded time naming the rank, and --resume under another rank count ends with the
+# uninterrupted run's bytes.
+#   mpi_run_test.sh UMBRA MPIEXEC SOURCE_DIR WORK_DIR
+set -u
+umbra=$1
+mpiexec=$2
+src=$3
+work=$4
+rm -rf "$work"
+mkdir -p "$work"
+# Containers: the shared-memory transport's single-copy mode needs ptrace.
+export OMPI_MCA_btl_vader_single_copy_mechanism=none
+# The curves (matplotlib) are not what is tested here, and would be most of the time.
+export UMBRA_PLOT_SCRIPT="$work/no-curves.py"
+mpirun() { "$mpiexec" --allow-run-as-root --oversubscribe -n "$@"; }
+status=0
+fail() {
+  echo "FAIL: $*"
+  status=1
+}
+
+# The same files, byte for byte; summary.json without its timing.
+same_files() {
+  for f in timeseries.csv faces.csv; do
+    cmp -s "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"
+  done
+  grep -v '"run_seconds"' "$1/summary.json" >"$work/a.json"
+  grep -v '"run_seconds"' "$2/summary.json" >"$work/b.json"
+  cmp -s "$work/a.json" "$work/b.json" || fail "$2/summary.json differs from $1/summary.json"
+  # The masks of the worst step (the EXR files carry their time of writing, so the PNGs and step.json).
+  for f in "$1"/masks/*.png "$1"/masks/step.json; do
+    [ -e "$f" ] || continue
+    cmp -s "$f" "$2/masks/$(basename "$f")" || fail "$2/masks/$(basename "$f") differs"
+  done
+}
+
+walker=$src/examples/constellation_walker.json
+"$umbra" run "$walker" --out "$work/w1" --threads 1 >"$work/w1.log" 2>&1 || fail "single-process Walker run: $(cat "$work/w1.log")"
+for n in 2 3; do
+  mpirun "$n" "$umbra" run "$walker" --out "$work/w$n" --threads 1 >"$work/w$n.log" 2>&1 ||
+    fail "mpirun -n $n Walker run: $(tail -5 "$work/w$n.log")"
+  grep -q "on $n MPI ranks" "$work/w$n.log" || fail "-n $n: no 'on $n MPI ranks' in the header"
+  same_files "$work/w1" "$work/w$n"
+done
+[ "$(grep -c ',walker-P[1-3]-S[1-8],' "$work/w1/timeseries.csv")" -eq $((24 * 1441 * 2)) ] ||
+  fail "timeseries.csv does not hold 24 satellites x 1441 steps x 2 panels"
+
+# A TLE-file constellation (more ranks than satellites: some ranks get blocks, not spacecraft).
+cat >"$work/tle.json" <<JSON
+{"name": "sentinels", "epoch": "2024-07-05T06:00:00Z", "duration_s": 21600, "step_s": 60,
+ "sun": {"model": "precise"}, "eclipse": {"model": "conical"},
+ "constellation": {"tle_file": "$src/tests/data/tle/sentinel2.tle", "names": "sentinel-2*",
+   "template": {"attitude": {"type": "nadir"},
+     "body": [{"type": "box", "name": "bus", "size_m": [3.4, 1.8, 2.35]}],
+     "panels": [{"name": "wing", "origin_m": [-1.5, -7.0, 0.0], "u": [1, 0, 0], "v": [0, 1, 0],
+                 "length_m": 3.0, "width_m": 6.0, "cells": [12, 24],
+                 "steering": {"type": "single_axis", "axis": [0, 1, 0], "hinge_m": [0, -1.0, 0]}}]}},
+ "solver": {"method": "projection"}}
+JSON
+"$umbra" run "$work/tle.json" --out "$work/t1" --threads 1 >"$work/t1.log" 2>&1 || fail "single-process TLE run: $(cat "$work/t1.log")"
+for n in 2 3; do
+  mpirun "$n" "$umbra" run "$work/tle.json" --out "$work/t$n" --threads 1 >"$work/t$n.log" 2>&1 ||
+    fail "mpirun -n $n TLE run: $(tail -5 "$work/t$n.log")"
+  same_files "$work/t1" "$work/t$n"
+done
+
+# Kill rank 1 mid-run: the run must fail, within a bounded time, naming rank 1; then --resume
+# under 3 ranks must end with the bytes of an uninterrupted single-process run.
+sed 's/"duration_s": 86400/"duration_s": 172800/; s/"cells": \[16, 8\]/"cells": [4, 2]/' "$walker" >"$work/long.json"
+"$umbra" run "$work/long.json" --out "$work/l1" --threads 1 >"$work/l1.log" 2>&1 || fail "single-process long run"
+mpirun 2 "$umbra" run "$work/long.json" --out "$work/k" --threads 1 >"$work/k.log" 2>&1 &
+launcher=$!
+victim=""
+for _ in $(seq 1 200); do
+  for p in $(pgrep -f "umbra run $work/long.json" || true); do
+    if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then victim=$p; fi
+  done
+  [ -n "$victim" ] && [ -s "$work/k/timeseries.csv.partial" ] && break
+  sleep 0.1
+done
+if [ -z "$victim" ]; then
+  fail "rank 1 of the long run never started"
+  kill "$launcher" 2>/dev/null
+else
+  sleep 0.5
+  kill -9 "$victim"
+  killed_at=$(date +%s)
+  waited=0
+  while kill -0 "$launcher" 2>/dev/null && [ $waited -lt 300 ]; do
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+  if kill -0 "$launcher" 2>/dev/null; then
+    fail "mpirun still running 30 s after rank 1 was killed"
+    kill "$launcher"
+  fi
+  wait "$launcher"
+  code=$?
+  echo "killed rank 1; mpirun exited $code after $(($(date +%s) - killed_at)) s"
+  [ "$code" -ne 0 ] || fail "a run with a killed rank exited 0"
+  grep -qi "rank 1" "$work/k.log" || fail "the message does not name rank 1: $(cat "$work/k.log")"
+  [ ! -e "$work/k/timeseries.csv" ] || fail "a failed run left a complete-looking timeseries.csv"
+  echo "kept $(($(wc -l <"$work/k/timeseries.csv.partial") - 1)) rows of $((24 * 2881 * 2)); resuming on 3 ranks"
+  mpirun 3 "$umbra" run "$work/long.json" --out "$work/k" --threads 1 --resume >"$work/r.log" 2>&1 ||
+    fail "mpirun -n 3 --resume: $(tail -5 "$work/r.log")"
+  same_files "$work/l1" "$work/k"
+fi
+
+exit $status

@@ -1,0 +1,74 @@
+// The static partition of a distributed run (tools/cluster): every (spacecraft, step) in exactly
+// one unit, units in the writer's order, and the estimated cost spread evenly over the ranks.
+#include "umbra/cluster/cluster.hpp"
+#include "umbra/scenario/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+namespace umbra {
+namespace {
+
+Scenario walker(long long duration_s) {
+  const std::string text = R"({"name": "w", "epoch": "2026-03-20T00:00:00Z", "duration_s": )" +
+                           std::to_string(duration_s) + R"(, "step_s": 60, "sun": {"model": "precise"},
+    "constellation": {"walker": {"total": 6, "planes": 2, "phasing": 1, "a_m": 7000000, "e": 0, "i_deg": 53},
+      "template": {"body": [{"type": "box", "size_m": [1, 1, 1]}],
+        "panels": [{"name": "p", "origin_m": [0, 0.6, -0.5], "u": [0, 1, 0], "v": [0, 0, 1],
+                    "length_m": 2, "width_m": 1, "cells": [10, 5]}]}}})";
+  return parse_scenario(text, "w.json", ".");
+}
+
+TEST(ClusterPartition, EveryStepOfEverySpacecraftOnceInWriterOrder) {
+  const Scenario s = walker(86400);
+  for (int ranks : {1, 2, 3, 7}) {
+    for (long long first : {0LL, 500LL}) {
+      const cluster::Partition p = cluster::partition_run(s, SolverMethod::raytrace, first, ranks, 100);
+      std::map<size_t, long long> next;  // per spacecraft: the next step it must cover
+      for (size_t sc = 0; sc < s.spacecraft.size(); ++sc) next[sc] = first;
+      long long block_start = -1;
+      for (const cluster::WorkUnit& u : p.units) {
+        ASSERT_GE(u.rank, 0);
+        ASSERT_LT(u.rank, ranks);
+        EXPECT_EQ(u.first_step, next[u.spacecraft]) << "spacecraft " << u.spacecraft;
+        EXPECT_GT(u.end_step, u.first_step);
+        EXPECT_LE(u.end_step - u.first_step, 100);
+        EXPECT_GE(u.first_step, block_start);  // blocks in time order
+        block_start = u.first_step;
+        next[u.spacecraft] = u.end_step;
+      }
+      for (const auto& [sc, step] : next) EXPECT_EQ(step, s.step_count()) << "spacecraft " << sc;
+    }
+  }
+}
+
+TEST(ClusterPartition, EqualUnitsSpreadEvenlyOverTheRanks) {
+  const Scenario s = walker(86400);
+  for (int ranks : {2, 3, 4}) {
+    const cluster::Partition p = cluster::partition_run(s, SolverMethod::raytrace, 0, ranks, 60);
+    const double total = std::accumulate(p.rank_cost.begin(), p.rank_cost.end(), 0.0);
+    const double largest_unit =
+        std::max_element(p.units.begin(), p.units.end(), [](auto& a, auto& b) { return a.cost < b.cost; })->cost;
+    for (double c : p.rank_cost) EXPECT_LE(std::abs(c - total / ranks), largest_unit) << ranks << " ranks";
+  }
+}
+
+TEST(ClusterPartition, AutomaticBlocksKeepTheWritersWindowBounded) {
+  const Scenario s = walker(86400 * 30);
+  const cluster::Partition p = cluster::partition_run(s, SolverMethod::raytrace, 0, 2);
+  EXPECT_GE(p.block_steps, 16);
+  EXPECT_LE(p.block_steps, 2048);
+  EXPECT_LT(p.block_steps, s.step_count());  // a month is not one block
+}
+
+TEST(ClusterPartition, OutsideAnMpiJobTheWorldIsOneProcess) {
+  const cluster::World w = cluster::world();
+  EXPECT_EQ(w.size, 1);
+  EXPECT_EQ(w.rank, 0);
+}
+
+}  // namespace
+}  // namespace umbra

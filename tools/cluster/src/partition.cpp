@@ -1,0 +1,72 @@
+#include "umbra/cluster/cluster.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace umbra::cluster {
+
+namespace {
+
+// Bytes of rows one spacecraft writes per step: timeseries lines of ~300 bytes per panel and
+// faces lines of ~100 bytes per face group (a box has 6).
+double row_bytes_per_step(const SpacecraftConfig& sc) {
+  return 300.0 * static_cast<double>(sc.spacecraft.panels.size()) +
+         100.0 * 6.0 * static_cast<double>(sc.spacecraft.parts.size());
+}
+
+// Relative cost of one step of one spacecraft: the ray tracer's work grows with rays (cells x k^2),
+// the projection solver's with the occluders' triangles per panel. A constant keeps the geometry
+// and the row printing of tiny panels from counting as free.
+double step_cost(const SpacecraftConfig& sc, SolverMethod method, int samples_per_cell) {
+  double triangles = 0;
+  for (const BodyPart& part : sc.spacecraft.parts) triangles += static_cast<double>(part.mesh.faces().size());
+  double cost = 1000.0;
+  for (const Panel& p : sc.spacecraft.panels) {
+    cost += method == SolverMethod::raytrace ? static_cast<double>(p.cell_count()) * samples_per_cell * samples_per_cell
+                                             : 100.0 * (1.0 + triangles);
+  }
+  return cost;
+}
+
+}  // namespace
+
+Partition partition_run(const Scenario& scenario, SolverMethod method, long long first_step, int ranks,
+                        long long block_steps) {
+  Partition out;
+  ranks = std::max(1, ranks);
+  const long long total = scenario.step_count();
+  if (block_steps <= 0) {
+    constexpr double kWindowBytes = 32.0 * (1 << 20);
+    double bytes_per_step = 0;
+    for (const SpacecraftConfig& sc : scenario.spacecraft) bytes_per_step += row_bytes_per_step(sc);
+    block_steps = std::clamp(static_cast<long long>(kWindowBytes / std::max(1.0, bytes_per_step)), 16LL, 2048LL);
+  }
+  out.block_steps = block_steps;
+  out.rank_cost.assign(static_cast<size_t>(ranks), 0.0);
+  std::vector<double> per_step;
+  for (const SpacecraftConfig& sc : scenario.spacecraft)
+    per_step.push_back(step_cost(sc, method, scenario.solver.samples_per_cell));
+
+  std::vector<size_t> order(scenario.spacecraft.size());
+  for (long long begin = std::clamp(first_step, 0LL, total); begin < total; begin += block_steps) {
+    const long long end = std::min(total, begin + block_steps);
+    const size_t base = out.units.size();
+    for (size_t sc = 0; sc < scenario.spacecraft.size(); ++sc) {
+      out.units.push_back({sc, begin, end, 0, per_step[sc] * static_cast<double>(end - begin)});
+    }
+    // Largest first onto the least loaded rank (ties: the lower index), so the assignment is the
+    // same on every rank.
+    std::iota(order.begin(), order.end(), size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return out.units[base + a].cost > out.units[base + b].cost; });
+    for (size_t i : order) {
+      WorkUnit& u = out.units[base + i];
+      const auto least = std::min_element(out.rank_cost.begin(), out.rank_cost.end());
+      u.rank = static_cast<int>(least - out.rank_cost.begin());
+      *least += u.cost;
+    }
+  }
+  return out;
+}
+
+}  // namespace umbra::cluster
