@@ -4,8 +4,7 @@
 // writer's order, solving its own and receiving the others', and appends a block at a time to
 // RunFiles, step by step and spacecraft by spacecraft, as one process writes them: the files are
 // the same bytes, and the totals are read back from the same lines. Memory on rank 0 is one block
-// of rows (Partition::block_steps) plus what MPI buffers; on a solver rank, one unit in hand and
-// at most two in flight.
+// of rows (Partition::block_steps) plus what MPI buffers; on a solver rank, the unit in hand.
 #include "umbra/cluster/cluster.hpp"
 
 #include "umbra/model/error.hpp"
@@ -14,6 +13,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -167,31 +167,40 @@ class UnitSolver {
   std::map<size_t, Scenario> singles_;  // node-based: the runners keep references
 };
 
+// A blocking send: Open MPI moves a large message only while both ends are inside MPI (no
+// progress thread), so a send left in flight while the next unit is solved would hold rank 0 in
+// its receive until then. Rank 0 receives in the order the ranks send, so the send returns as
+// soon as rank 0 reaches the unit.
 void solve_and_send(const World& w, const Partition& part, UnitSolver& solver) {
-  std::vector<char> buffers[2];
-  MPI_Request requests[2] = {MPI_REQUEST_NULL, MPI_REQUEST_NULL};
-  int slot = 0;
   for (const WorkUnit& unit : part.units) {
     if (unit.rank != w.rank) continue;
-    const StepRows rows = solver.solve(unit);
-    MPI_Wait(&requests[slot], MPI_STATUS_IGNORE);  // the send of two units ago
-    buffers[slot] = pack(rows);
-    MPI_Isend(buffers[slot].data(), static_cast<int>(buffers[slot].size()), MPI_BYTE, 0, kRowsTag, MPI_COMM_WORLD,
-              &requests[slot]);
-    slot ^= 1;
+    const std::vector<char> buffer = pack(solver.solve(unit));
+    MPI_Send(buffer.data(), static_cast<int>(buffer.size()), MPI_BYTE, 0, kRowsTag, MPI_COMM_WORLD);
   }
-  MPI_Waitall(2, requests, MPI_STATUSES_IGNORE);
+}
+
+// What rank 0's merge costs (UMBRA_MPI_STATS=1 prints it): the figures of the cluster model in
+// BENCHMARKS.md.
+struct MergeStats {
+  double solve_s = 0, wait_s = 0, append_s = 0;
+  long long rows = 0;
+};
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void gather_and_write(const Partition& part, UnitSolver& solver, RunFiles& files, const RunRequest& request,
-                      long long total) {
+                      long long total, MergeStats& stats) {
   for (size_t i = 0; i < part.units.size();) {
     size_t j = i;
     while (j < part.units.size() && part.units[j].first_step == part.units[i].first_step) ++j;
     std::vector<StepRows> block(j - i);
     for (size_t u = i; u < j; ++u) {
       const WorkUnit& unit = part.units[u];
+      const auto t0 = std::chrono::steady_clock::now();
       block[u - i] = unit.rank == 0 ? solver.solve(unit) : receive(unit.rank);
+      (unit.rank == 0 ? stats.solve_s : stats.wait_s) += since(t0);
       if (block[u - i].steps() != static_cast<size_t>(unit.end_step - unit.first_step)) {
         throw InternalError("rank " + std::to_string(unit.rank) + " returned " + std::to_string(block[u - i].steps()) +
                             " steps of spacecraft " + std::to_string(unit.spacecraft) + " for a block of " +
@@ -199,9 +208,15 @@ void gather_and_write(const Partition& part, UnitSolver& solver, RunFiles& files
       }
     }
     const long long steps = part.units[i].end_step - part.units[i].first_step;
+    const auto t0 = std::chrono::steady_clock::now();
     for (long long k = 0; k < steps; ++k) {
       for (size_t u = i; u < j; ++u) files.append(part.units[u].spacecraft, block[u - i], static_cast<size_t>(k));
     }
+    stats.append_s += since(t0);
+    for (size_t u = i; u < j; ++u)
+      stats.rows += static_cast<long long>(
+          block[u - i].series_end.empty() ? 0
+                                          : std::count(block[u - i].series.begin(), block[u - i].series.end(), '\n'));
     if (request.progress) request.progress(part.units[i].end_step, total);
     i = j;
   }
@@ -263,7 +278,15 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
       result.steps_done = result.steps_total;
       return result;
     }
-    gather_and_write(part, solver, *files, request, result.steps_total);
+    MergeStats stats;
+    gather_and_write(part, solver, *files, request, result.steps_total, stats);
+    if (const char* on = std::getenv("UMBRA_MPI_STATS"); on && *on == '1') {
+      std::fprintf(stderr,
+                   "umbra run: rank 0 solved its units in %.3f s, waited %.3f s for the other ranks' rows, appended "
+                   "%lld timeseries rows in %.3f s (%.2f us per row)\n",
+                   stats.solve_s, stats.wait_s, stats.rows, stats.append_s,
+                   1e6 * stats.append_s / std::max(1LL, stats.rows));
+    }
     result.steps_done = result.steps_total;
     result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.summary_json = files->finish(RunInfo{result.method, scenario.source, result.solve_seconds});
