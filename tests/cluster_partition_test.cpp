@@ -64,6 +64,17 @@ TEST(ClusterPartition, AutomaticBlocksKeepTheWritersWindowBounded) {
   EXPECT_LT(p.block_steps, s.step_count());  // a month is not one block
 }
 
+TEST(ClusterPartition, FewSpacecraftStillGiveEveryRankWork) {
+  Scenario s = walker(86400);
+  s.spacecraft.resize(1);
+  for (int ranks : {2, 3, 8}) {
+    const cluster::Partition p = cluster::partition_run(s, SolverMethod::raytrace, 0, ranks);
+    std::vector<int> units(static_cast<size_t>(ranks), 0);
+    for (const cluster::WorkUnit& u : p.units) ++units[static_cast<size_t>(u.rank)];
+    for (int r = 0; r < ranks; ++r) EXPECT_GE(units[static_cast<size_t>(r)], 3) << "rank " << r << " of " << ranks;
+  }
+}
+
 TEST(ClusterPartition, OutsideAnMpiJobTheWorldIsOneProcess) {
   const cluster::World w = cluster::world();
   EXPECT_EQ(w.size, 1);

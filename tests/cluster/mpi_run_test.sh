@@ -1,6 +1,7 @@
 #!/bin/sh
 # `umbra run` under mpirun (issue 17): the files of 2 and 3 ranks (an uneven split) are the bytes
-# one process writes, for a Walker and a TLE-file constellation; a rank killed mid-run fails the
+# one process writes, for a Walker and a TLE-file constellation and for one spacecraft with power
+# and strings.csv split into step blocks; a rank killed mid-run fails the
 # run within a bounded time naming the rank, and --resume under another rank count ends with the
 # uninterrupted run's bytes.
 #   mpi_run_test.sh UMBRA MPIEXEC SOURCE_DIR WORK_DIR
@@ -66,6 +67,15 @@ for n in 2 3; do
     fail "mpirun -n $n TLE run: $(tail -5 "$work/t$n.log")"
   same_files "$work/t1" "$work/t$n"
 done
+
+# One spacecraft with an electrical layout (per-cell results, the power model, strings.csv), split
+# into step blocks only.
+sed 's/"duration_s": 86400/"duration_s": 21600/' "$src/examples/paper_single_axis_power.json" >"$work/power.json"
+"$umbra" run "$work/power.json" --out "$work/p1" --threads 1 --strings >"$work/p1.log" 2>&1 || fail "single-process power run"
+mpirun 2 "$umbra" run "$work/power.json" --out "$work/p2" --threads 1 --strings >"$work/p2.log" 2>&1 ||
+  fail "mpirun -n 2 power run: $(tail -5 "$work/p2.log")"
+same_files "$work/p1" "$work/p2"
+cmp -s "$work/p1/strings.csv" "$work/p2/strings.csv" || fail "strings.csv differs under 2 ranks"
 
 # Kill rank 1 mid-run: the run must fail, within a bounded time, naming rank 1; then --resume
 # under 3 ranks must end with the bytes of an uninterrupted single-process run.

@@ -39,7 +39,12 @@ Partition partition_run(const Scenario& scenario, SolverMethod method, long long
     constexpr double kWindowBytes = 32.0 * (1 << 20);
     double bytes_per_step = 0;
     for (const SpacecraftConfig& sc : scenario.spacecraft) bytes_per_step += row_bytes_per_step(sc);
-    block_steps = std::clamp(static_cast<long long>(kWindowBytes / std::max(1.0, bytes_per_step)), 16LL, 2048LL);
+    const long long window = static_cast<long long>(kWindowBytes / std::max(1.0, bytes_per_step));
+    // Enough blocks that every rank gets about four units even when the spacecraft are few.
+    const long long n_sc = std::max<long long>(1, static_cast<long long>(scenario.spacecraft.size()));
+    const long long blocks = std::max(1LL, (4LL * ranks + n_sc - 1) / n_sc);
+    const long long even = (total - std::clamp(first_step, 0LL, total) + blocks - 1) / blocks;
+    block_steps = std::clamp(std::min(window, even), 16LL, 2048LL);
   }
   out.block_steps = block_steps;
   out.rank_cost.assign(static_cast<size_t>(ranks), 0.0);

@@ -40,7 +40,7 @@ struct Partition {
   std::vector<double> rank_cost;  ///< estimated cost of each rank's units
 };
 /// `block_steps` 0: blocks sized so that one block of rows of every spacecraft stays within a few
-/// tens of MiB on the writer.
+/// tens of MiB on the writer, and short enough that each rank gets about four units.
 Partition partition_run(const Scenario& scenario, SolverMethod method, long long first_step, int ranks,
                         long long block_steps = 0);
 
