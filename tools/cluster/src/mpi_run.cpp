@@ -213,6 +213,17 @@ void gather_and_write(const Partition& part, UnitSolver& solver, RunFiles& files
       for (size_t u = i; u < j; ++u) files.append(part.units[u].spacecraft, block[u - i], static_cast<size_t>(k));
     }
     stats.append_s += since(t0);
+    // Ctrl-C / SIGTERM (mpirun passes them on as SIGTERM): keep what is written for --resume and
+    // end every rank now, with the single process's status for an interrupted run.
+    if (request.cancel && request.cancel->load()) {
+      files.flush();
+      std::fprintf(stderr,
+                   "\numbra run: interrupted after step %lld of %lld; the rows so far are in %s; continue with the "
+                   "same command and --resume\n",
+                   part.units[i].end_step, total, (request.out_dir / "timeseries.csv.partial").string().c_str());
+      std::fflush(stderr);
+      MPI_Abort(MPI_COMM_WORLD, 3);
+    }
     for (size_t u = i; u < j; ++u)
       stats.rows += static_cast<long long>(
           block[u - i].series_end.empty() ? 0
