@@ -2,6 +2,7 @@
 // one unit, units in the writer's order, and the estimated cost spread evenly over the ranks.
 #include "umbra/cluster/cluster.hpp"
 #include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +15,8 @@ namespace {
 
 Scenario walker(long long duration_s) {
   const std::string text = R"({"name": "w", "epoch": "2026-03-20T00:00:00Z", "duration_s": )" +
-                           std::to_string(duration_s) + R"(, "step_s": 60, "sun": {"model": "precise"},
+                           std::to_string(duration_s) +
+                           R"(, "step_s": 60, "sun": {"model": "precise"}, "eclipse": {"model": "conical"},
     "constellation": {"walker": {"total": 6, "planes": 2, "phasing": 1, "a_m": 7000000, "e": 0, "i_deg": 53},
       "template": {"body": [{"type": "box", "size_m": [1, 1, 1]}],
         "panels": [{"name": "p", "origin_m": [0, 0.6, -0.5], "u": [0, 1, 0], "v": [0, 0, 1],
@@ -73,6 +75,25 @@ TEST(ClusterPartition, FewSpacecraftStillGiveEveryRankWork) {
     for (const cluster::WorkUnit& u : p.units) ++units[static_cast<size_t>(u.rank)];
     for (int r = 0; r < ranks; ++r) EXPECT_GE(units[static_cast<size_t>(r)], 3) << "rank " << r << " of " << ranks;
   }
+}
+
+TEST(ClusterPartition, BlocksInTheEarthsShadowCostLittle) {
+  Scenario s = walker(86400);
+  const cluster::Partition p = cluster::partition_run(s, SolverMethod::raytrace, 0, 2, 16);
+  const SpacecraftTimeline timeline(s, 0);
+  const double full =
+      std::max_element(p.units.begin(), p.units.end(), [](auto& a, auto& b) { return a.cost < b.cost; })->cost;
+  int dark = 0;
+  for (const cluster::WorkUnit& u : p.units) {
+    if (u.spacecraft != 0 || u.end_step - u.first_step != 16) continue;
+    bool all_dark = true;
+    for (long long k = u.first_step; k < u.end_step; ++k)
+      all_dark = all_dark && timeline.state(k, {}).body.sunlit_fraction == 0.0;
+    if (!all_dark) continue;
+    ++dark;
+    EXPECT_LT(u.cost, 0.1 * full) << "steps " << u.first_step << "..";
+  }
+  EXPECT_GT(dark, 0);  // a 7000 km orbit spends about 35 min of each 97 in the umbra
 }
 
 TEST(ClusterPartition, OutsideAnMpiJobTheWorldIsOneProcess) {

@@ -1,5 +1,7 @@
 #include "umbra/cluster/cluster.hpp"
 
+#include "umbra/scenario/simulation.hpp"
+
 #include <algorithm>
 #include <numeric>
 
@@ -28,6 +30,24 @@ double step_cost(const SpacecraftConfig& sc, SolverMethod method, int samples_pe
   return cost;
 }
 
+// The share of a block's steps in sunlight, from a few sampled steps (the geometry is cheap, the
+// solve is not): a step in the Earth's umbra is nearly free, as the solvers skip it.
+// At most 8 samples per unit and about 200k in all (a second or two of geometry on every rank, for
+// thousands of spacecraft over a year).
+constexpr long long kEclipseSamples = 8;
+constexpr long long kEclipseSamplesInAll = 200'000;
+constexpr double kEclipsedStepCost = 0.05;
+
+double lit_share(const SpacecraftTimeline& timeline, long long begin, long long end, long long samples) {
+  const long long n = std::min(samples, end - begin);
+  int lit = 0;
+  for (long long i = 0; i < n; ++i) {
+    const long long k = begin + (2 * i + 1) * (end - begin) / (2 * n);  // mid-points of n equal parts
+    lit += timeline.state(k, {}).body.sunlit_fraction > 0.0 ? 1 : 0;
+  }
+  return n > 0 ? static_cast<double>(lit) / static_cast<double>(n) : 1.0;
+}
+
 }  // namespace
 
 Partition partition_run(const Scenario& scenario, SolverMethod method, long long first_step, int ranks,
@@ -52,12 +72,21 @@ Partition partition_run(const Scenario& scenario, SolverMethod method, long long
   for (const SpacecraftConfig& sc : scenario.spacecraft)
     per_step.push_back(step_cost(sc, method, scenario.solver.samples_per_cell));
 
+  std::vector<SpacecraftTimeline> timelines;
+  if (!scenario.sun.fixed()) {
+    for (size_t sc = 0; sc < scenario.spacecraft.size(); ++sc) timelines.emplace_back(scenario, sc);
+  }
+  const long long n_units = static_cast<long long>(scenario.spacecraft.size()) *
+                            ((total - std::clamp(first_step, 0LL, total) + block_steps - 1) / block_steps);
+  const long long samples = std::clamp(kEclipseSamplesInAll / std::max(1LL, n_units), 1LL, kEclipseSamples);
   std::vector<size_t> order(scenario.spacecraft.size());
   for (long long begin = std::clamp(first_step, 0LL, total); begin < total; begin += block_steps) {
     const long long end = std::min(total, begin + block_steps);
     const size_t base = out.units.size();
     for (size_t sc = 0; sc < scenario.spacecraft.size(); ++sc) {
-      out.units.push_back({sc, begin, end, 0, per_step[sc] * static_cast<double>(end - begin)});
+      const double lit = timelines.empty() ? 1.0 : lit_share(timelines[sc], begin, end, samples);
+      const double share = lit + (1.0 - lit) * kEclipsedStepCost;
+      out.units.push_back({sc, begin, end, 0, per_step[sc] * static_cast<double>(end - begin) * share});
     }
     // Largest first onto the least loaded rank (ties: the lower index), so the assignment is the
     // same on every rank.

@@ -32,8 +32,9 @@ struct WorkUnit {
 
 /// The static assignment: units in the order the writer needs them (block by block, spacecraft by
 /// spacecraft within a block), each block's units spread over the ranks by estimated cost
-/// (cells x rays x steps; projection: triangles x panels x steps), largest first onto the least
-/// loaded rank, carrying the loads from block to block.
+/// (cells x rays x steps; projection: triangles x panels x steps; steps in the Earth's umbra,
+/// found from a few sampled steps of each unit, at 5 %), largest first onto the least loaded rank,
+/// carrying the loads from block to block.
 struct Partition {
   long long block_steps = 0;
   std::vector<WorkUnit> units;
