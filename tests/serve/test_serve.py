@@ -423,3 +423,9 @@ def test_sigterm_checkpoints_and_the_next_server_resumes(tmp_path):
     finally:
         assert restarted.stop() == 0
     assert "resuming" in restarted.stderr
+
+
+def test_sigterm_right_after_the_first_line_is_a_clean_stop(tmp_path):
+    # The first line is printed only once SIGTERM is handled: a client may stop the server at once.
+    for _ in range(3):
+        assert Server(tmp_path / "d").stop() == 0

@@ -80,12 +80,6 @@ int serve(const ServeOptions& options, std::ostream& out, std::ostream& err) {
                       service.handle(std::move(request), std::move(respond));
                     },
                     err);
-  const auto endpoint = server.local_endpoint();
-  const std::string host = address.is_v6() ? "[" + address.to_string() + "]" : address.to_string();
-  out << "listening on http://" << host << ":" << endpoint.port() << std::endl;
-  server.start();
-  service.recover_jobs();
-
   // io.run returns only once the service has stopped: the shutdown below lets jobs checkpoint
   // while connections are still served.
   auto work = net::make_work_guard(io);
@@ -102,6 +96,13 @@ int serve(const ServeOptions& options, std::ostream& out, std::ostream& err) {
       io.stop();
     });
   });
+
+  // The first line only once SIGTERM is handled: a client that reads it may stop us at once.
+  const auto endpoint = server.local_endpoint();
+  const std::string host = address.is_v6() ? "[" + address.to_string() + "]" : address.to_string();
+  out << "listening on http://" << host << ":" << endpoint.port() << std::endl;
+  server.start();
+  service.recover_jobs();
 
   // Two I/O threads: the solves run on the service's arena, so I/O needs little.
   std::thread second([&] { io.run(); });
