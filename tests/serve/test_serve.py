@@ -370,7 +370,10 @@ def test_bounded_load_all_answered_identical_and_rss_flat(server):
           "RSS %.1f -> %.1f MB" % (len(latencies), n_connections, wall, len(latencies) / wall, p50, p99,
                                    rss_before / 1024, rss_after / 1024))
     # Bounded: another 2000 requests must not hold memory (allowing the allocator its slack).
-    assert rss_after < rss_before * 1.25 + 20 * 1024, (rss_before, rss_after)
+    # Under AddressSanitizer freed memory is held in its quarantine (256 MB) on purpose, so RSS
+    # says nothing there; LeakSanitizer checks the same at the server's exit instead.
+    if "ASAN_OPTIONS" not in os.environ:
+        assert rss_after < rss_before * 1.25 + 20 * 1024, (rss_before, rss_after)
 
 
 # --- nothing lost -----------------------------------------------------------------------------
