@@ -77,9 +77,10 @@ mpirun 2 "$umbra" run "$work/power.json" --out "$work/p2" --threads 1 --strings 
 same_files "$work/p1" "$work/p2"
 cmp -s "$work/p1/strings.csv" "$work/p2/strings.csv" || fail "strings.csv differs under 2 ranks"
 
-# Kill rank 1 mid-run: the run must fail, within a bounded time, naming rank 1; then --resume
+# Kill rank 1 mid-run (ten days, killed as soon as rows arrive, so that the kill lands mid-run
+# even on a fast idle machine): the run must fail, within a bounded time, naming rank 1; then --resume
 # under 3 ranks must end with the bytes of an uninterrupted single-process run.
-sed 's/"duration_s": 86400/"duration_s": 172800/; s/"cells": \[16, 8\]/"cells": [4, 2]/' "$walker" >"$work/long.json"
+sed 's/"duration_s": 86400/"duration_s": 864000/; s/"cells": \[16, 8\]/"cells": [4, 2]/' "$walker" >"$work/long.json"
 "$umbra" run "$work/long.json" --out "$work/l1" --threads 1 >"$work/l1.log" 2>&1 || fail "single-process long run"
 mpirun 2 "$umbra" run "$work/long.json" --out "$work/k" --threads 1 >"$work/k.log" 2>&1 &
 launcher=$!
@@ -95,7 +96,6 @@ if [ -z "$victim" ]; then
   fail "rank 1 of the long run never started"
   kill "$launcher" 2>/dev/null
 else
-  sleep 0.5
   kill -9 "$victim"
   killed_at=$(date +%s)
   waited=0
@@ -113,7 +113,7 @@ else
   [ "$code" -ne 0 ] || fail "a run with a killed rank exited 0"
   grep -qi "rank 1" "$work/k.log" || fail "the message does not name rank 1: $(cat "$work/k.log")"
   [ ! -e "$work/k/timeseries.csv" ] || fail "a failed run left a complete-looking timeseries.csv"
-  echo "kept $(($(wc -l <"$work/k/timeseries.csv.partial") - 1)) rows of $((24 * 2881 * 2)); resuming on 3 ranks"
+  echo "kept $(($(wc -l <"$work/k/timeseries.csv.partial") - 1)) rows of $((24 * 14401 * 2)); resuming on 3 ranks"
   mpirun 3 "$umbra" run "$work/long.json" --out "$work/k" --threads 1 --resume >"$work/r.log" 2>&1 ||
     fail "mpirun -n 3 --resume: $(tail -5 "$work/r.log")"
   same_files "$work/l1" "$work/k"
