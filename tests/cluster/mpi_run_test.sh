@@ -14,6 +14,10 @@ rm -rf "$work"
 mkdir -p "$work"
 # Containers: the shared-memory transport's single-copy mode needs ptrace.
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
+# In the ASan stage: Open MPI never frees what MPI_Init allocates and unloads its plugins before
+# LeakSanitizer looks, so its leaks cannot be suppressed by library ("<unknown module>"). Leaks
+# are off for the MPI processes only; every other test, all of our code, keeps leak checking.
+if [ -n "${ASAN_OPTIONS:-}" ]; then export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"; fi
 # The curves (matplotlib) are not what is tested here, and would be most of the time.
 export UMBRA_PLOT_SCRIPT="$work/no-curves.py"
 mpirun() { "$mpiexec" --allow-run-as-root --oversubscribe -n "$@"; }
