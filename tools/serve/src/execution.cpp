@@ -201,7 +201,8 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   json request;
   try {
     request = json::parse(body);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error and out_of_range alike: '1e9999' is a number no double holds.
     throw InputError(kRequest, "", std::string("malformed JSON: ") + e.what());
   }
   if (!request.is_object()) throw InputError(kRequest, "", "must be a JSON object {\"inputs\": {...}}");
