@@ -386,6 +386,19 @@ def multi_day_run():
     return s
 
 
+def assert_restart_resumes(tmp_path, data, job, scenario, *args):
+    """A new server on the same DATA resumes the job, which ends with an uninterrupted run's bytes."""
+    restarted = Server(data, *args)
+    try:
+        final = restarted.wait_job(job)
+        assert final["status"] == "successful", final
+        cli_out = run_cli_files(tmp_path, scenario)
+        assert_run_files_equal(restarted, job, cli_out, ["timeseries.csv", "faces.csv"])
+    finally:
+        assert restarted.stop() == 0
+    assert "resuming" in restarted.stderr
+
+
 def test_kill_9_during_a_run_loses_nothing(tmp_path):
     scenario = multi_day_run()
     data = tmp_path / "d"
@@ -396,15 +409,7 @@ def test_kill_9_during_a_run_loses_nothing(tmp_path):
     s.proc.kill()  # kill -9: no checkpoint, no goodbye
     s.proc.wait()
     s.stop()
-    restarted = Server(data, "--workers", "2")
-    try:
-        final = restarted.wait_job(job)
-        assert final["status"] == "successful", final
-        cli_out = run_cli_files(tmp_path, scenario)
-        assert_run_files_equal(restarted, job, cli_out, ["timeseries.csv", "faces.csv"])
-    finally:
-        assert restarted.stop() == 0
-    assert "resuming" in restarted.stderr
+    assert_restart_resumes(tmp_path, data, job, scenario, "--workers", "2")
 
 
 def test_sigterm_checkpoints_and_the_next_server_resumes(tmp_path):
@@ -418,14 +423,7 @@ def test_sigterm_checkpoints_and_the_next_server_resumes(tmp_path):
     assert time.monotonic() - t0 < 10
     on_disk = json.loads((data / "jobs" / job / "status.json").read_text())
     assert on_disk["status"] == "running"
-    restarted = Server(data)
-    try:
-        assert restarted.wait_job(job)["status"] == "successful"
-        cli_out = run_cli_files(tmp_path, scenario)
-        assert_run_files_equal(restarted, job, cli_out, ["timeseries.csv", "faces.csv"])
-    finally:
-        assert restarted.stop() == 0
-    assert "resuming" in restarted.stderr
+    assert_restart_resumes(tmp_path, data, job, scenario)
 
 
 def test_sigterm_right_after_the_first_line_is_a_clean_stop(tmp_path):

@@ -349,7 +349,7 @@ void Service::execute(const std::string& id, const HttpRequest& request, std::st
 }
 
 void Service::execute_task(Process process, bool async, const std::string& body, Respond& respond) {
-    Execution e;
+  Execution e;
   try {
     e = parse_execution(process, body, cache_, uploads_.resolver());
   } catch (const InputError& err) {
