@@ -166,19 +166,29 @@ TEST(SceneRenderer, SameBytesWithOneAndTwoThreads) {
   EXPECT_TRUE(test::same_bytes(one, two));
 }
 
+// A 2 m x 1 m panel of 4 x 1 cells in the z = 0 plane, lit head-on, with a hand-made result.
+struct HeadOnStrip {
+  explicit HeadOnStrip(std::vector<double> cell_lit_fraction) {
+    sc.panels.push_back(Panel::from_corner("p", Vec3(-1, -0.5, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 1, 4, 1));
+    state.sun_body = Vec3::UnitZ();
+    result.panels.resize(1);
+    result.panels[0].cells_u = 4;
+    result.panels[0].cells_v = 1;
+    result.panels[0].cell_lit_fraction = std::move(cell_lit_fraction);
+  }
+  Spacecraft sc;
+  BodyFrameState state;
+  Illumination result;
+};
+
 TEST(SceneRenderer, PanelCellsShowTheSolversLitFraction) {
   // A panel seen head-on from the Sun's side with a hand-made result: left half of the cells lit,
   // right half dark. The picture must be bright on the left and ambient on the right.
-  Spacecraft sc;
-  const Panel panel = Panel::from_corner("p", Vec3(-1, -0.5, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 1, 4, 1);
-  sc.panels.push_back(panel);
-  BodyFrameState state;
-  state.sun_body = Vec3::UnitZ();
-  Illumination result;
-  result.panels.resize(1);
-  result.panels[0].cells_u = 4;
-  result.panels[0].cells_v = 1;
-  result.panels[0].cell_lit_fraction = {1.0, 1.0, 0.0, 0.5};
+  const HeadOnStrip strip({1.0, 1.0, 0.0, 0.5});
+  const Spacecraft& sc = strip.sc;
+  const Panel& panel = strip.sc.panels[0];
+  const BodyFrameState& state = strip.state;
+  const Illumination& result = strip.result;
   SceneRenderer renderer(sc);
   const Camera camera = view_camera("+z", sc, state, 200, 100);
   const RenderResult r = renderer.render(state, camera, &result);
@@ -258,16 +268,11 @@ TEST(RenderCommand, TextIsDejaVuSansInMixedCaseAndSizesParse) {
 TEST(RenderCommand, ColourScaleIsTheRenderersCellColour) {
   // A panel seen head-on, lit head-on, its four cells at lit fractions 1, 0.25, 0.5, 0: each cell's
   // pixels must be the colour scale's colour at that fraction.
-  Spacecraft sc;
-  const Panel panel = Panel::from_corner("p", Vec3(-1, -0.5, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 1, 4, 1);
-  sc.panels.push_back(panel);
-  BodyFrameState state;
-  state.sun_body = Vec3::UnitZ();
-  Illumination result;
-  result.panels.resize(1);
-  result.panels[0].cells_u = 4;
-  result.panels[0].cells_v = 1;
-  result.panels[0].cell_lit_fraction = {1.0, 0.25, 0.5, 0.0};
+  const HeadOnStrip strip({1.0, 0.25, 0.5, 0.0});
+  const Spacecraft& sc = strip.sc;
+  const Panel& panel = strip.sc.panels[0];
+  const BodyFrameState& state = strip.state;
+  const Illumination& result = strip.result;
   SceneRenderer renderer(sc);
   const Camera camera = view_camera("+z", sc, state, 200, 100);
   RenderOptions options;
