@@ -9,6 +9,8 @@ umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
 # The shared fixtures of tests/support/ themselves.
 umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra_test_support)
 umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
+umbra_add_test(NAME receiver SRCS receiver_test.cpp DEPS umbra::model)
+umbra_add_test(NAME srp SRCS srp_test.cpp DEPS umbra::model)
 umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")

@@ -9,7 +9,11 @@
 namespace umbra {
 
 ShadowSolver::ShadowSolver(const Spacecraft& spacecraft)
-    : panels_(spacecraft.panels), posed_(spacecraft.panels), lit_(spacecraft.panels.size(), 0) {}
+    : panels_(spacecraft.panels),
+      posed_(spacecraft.panels),
+      lit_(spacecraft.panels.size(), 0),
+      receivers_(make_receivers(spacecraft)),
+      face_lit_(receivers_.size(), 0) {}
 
 Illumination ShadowSolver::solve(const BodyFrameState& state, const SolveOptions& options) {
   Illumination out;
@@ -45,9 +49,32 @@ void ShadowSolver::solve(const BodyFrameState& state, const SolveOptions& option
     // A Sun without a direction has no angle to the panel either: say "in its plane", not NaN.
     if (no_sun && !std::isfinite(out.panels[k].incidence_rad)) out.panels[k].incidence_rad = 0.5 * std::acos(-1.0);
   }
-  solve_lit_panels(SolveStep{state, sun, options, posed_, lit_}, out);
+  static const std::vector<Receiver> no_receivers;
+  static const std::vector<char> no_flags;
+  if (options.faces) {
+    out.faces.resize(receivers_.size());
+    for (size_t r = 0; r < receivers_.size(); ++r) {
+      Vec3 normal;
+      receiver_geometry(receivers_[r], posed_, normal, triangles_);
+      const bool reached = prepare_face_result(receivers_[r], normal, triangles_, state, out.faces[r]);
+      face_lit_[r] = static_cast<char>(reached && !no_sun);
+      if (no_sun && !std::isfinite(out.faces[r].incidence_rad)) out.faces[r].incidence_rad = 0.5 * std::acos(-1.0);
+    }
+  } else {
+    out.faces.clear();
+  }
+  solve_lit_panels(SolveStep{state, sun, options, posed_, lit_, options.faces ? receivers_ : no_receivers,
+                             options.faces ? face_lit_ : no_flags},
+                   out);
   for (size_t k = 0; k < n; ++k) {
     if (lit_[k]) finish_panel_result(out.panels[k].shadow_area_m2, out.panels[k]);
+  }
+  for (size_t r = 0; r < out.faces.size(); ++r) {
+    FaceIllumination& f = out.faces[r];
+    if (!face_lit_[r]) continue;
+    if (!std::isfinite(f.lit_area_m2)) f.lit_area_m2 = 0.0;
+    f.lit_area_m2 = std::clamp(f.lit_area_m2, 0.0, f.area_m2);
+    f.lit_fraction = f.area_m2 > 0 ? std::clamp(f.lit_area_m2 / f.area_m2, 0.0, 1.0) : 0.0;
   }
   out.sun_body = state.sun_body;
   apply_sunlit_fraction(state.sunlit_fraction, out);
@@ -61,6 +88,22 @@ void apply_sunlit_fraction(double sunlit_fraction, Illumination& result) {
     for (double& c : p.cell_lit_fraction) c *= f;
     finish_panel_result(p.area_m2 - p.lit_area_m2 * f, p);
   }
+  for (FaceIllumination& face : result.faces) {
+    face.lit_area_m2 *= f;
+    face.lit_fraction *= f;
+  }
+}
+
+bool prepare_face_result(const Receiver& receiver, const Vec3& normal, std::span<const Triangle3> triangles,
+                         const BodyFrameState& state, FaceIllumination& out) {
+  out.name = receiver.name;
+  out.area_m2 = receiver.area_m2;
+  out.normal_body = normal;
+  out.incidence_rad = angle_between(normal, state.sun_body);
+  out.lit_centroid_m = triangles_centroid(triangles);
+  out.lit_area_m2 = 0.0;
+  out.lit_fraction = 0.0;
+  return normal.dot(state.sun_body) > 0.0 && state.sunlit_fraction > 0.0;
 }
 
 bool prepare_panel_result(const Panel& panel, const BodyFrameState& state, const SolveOptions& options,

@@ -114,11 +114,18 @@ void SunDiskSolver::solve_lit_panels(const SolveStep& step, Illumination& out) {
     return;
   }
   sun_disk_directions(pattern_, state.sun_body, state.sun_angular_radius_rad, directions_);
+  // ShadowSolver::solve has put each receiver's own centroid here: where an unlit receiver's stays.
+  face_centroids_.resize(out.faces.size());
+  for (size_t r = 0; r < out.faces.size(); ++r) face_centroids_[r] = out.faces[r].lit_centroid_m;
   for (size_t d = 0; d < directions_.size(); ++d) {
     direction_state_.sun_body = directions_[d];
     if (d == 0) {
       inner_->solve(direction_state_, step.options, out);
       continue;
+    }
+    if (d == 1) {
+      // The lit centroids average weighted by lit area: carry first moments until the end.
+      for (FaceIllumination& f : out.faces) f.lit_centroid_m *= f.lit_area_m2;
     }
     inner_->solve(direction_state_, step.options, scratch_);
     for (size_t p = 0; p < out.panels.size(); ++p) {
@@ -126,6 +133,12 @@ void SunDiskSolver::solve_lit_panels(const SolveStep& step, Illumination& out) {
       const PanelIllumination& one = scratch_.panels[p];
       sum.shadow_area_m2 += one.shadow_area_m2;
       for (size_t c = 0; c < sum.cell_lit_fraction.size(); ++c) sum.cell_lit_fraction[c] += one.cell_lit_fraction[c];
+    }
+    for (size_t r = 0; r < out.faces.size(); ++r) {
+      FaceIllumination& sum = out.faces[r];
+      const FaceIllumination& one = scratch_.faces[r];
+      sum.lit_centroid_m += one.lit_area_m2 * one.lit_centroid_m;
+      sum.lit_area_m2 += one.lit_area_m2;
     }
   }
 
@@ -139,6 +152,18 @@ void SunDiskSolver::solve_lit_panels(const SolveStep& step, Illumination& out) {
     Vec3 normal = panel_normals_[p];
     if (!state.panel_poses.empty()) normal = state.panel_poses[p].linear() * normal;
     result.incidence_rad = angle_between(normal, state.sun_body);
+  }
+  for (FaceIllumination& f : out.faces) {
+    if (directions_.size() > 1) {
+      if (f.lit_area_m2 > 0.0) {  // the sum of the directions' lit areas
+        f.lit_centroid_m /= f.lit_area_m2;
+      } else {
+        f.lit_centroid_m = face_centroids_[static_cast<size_t>(&f - out.faces.data())];
+      }
+    }
+    f.lit_area_m2 *= weight;
+    f.lit_fraction = f.area_m2 > 0 ? std::clamp(f.lit_area_m2 / f.area_m2, 0.0, 1.0) : 0.0;
+    f.incidence_rad = angle_between(f.normal_body, state.sun_body);
   }
 }
 

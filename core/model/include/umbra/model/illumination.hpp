@@ -3,9 +3,11 @@
 // (CLI, tests, benchmarks, image export) can switch algorithms and compare them on identical input.
 
 #include "umbra/model/geometry.hpp"
+#include "umbra/model/receiver.hpp"
 #include "umbra/model/spacecraft.hpp"
 
 #include <iosfwd>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,15 +39,29 @@ struct PanelIllumination {
   std::vector<double> cell_lit_fraction;
 };
 
+/// One receiver's light (receiver.hpp): a body face group or a panel side.
+struct FaceIllumination {
+  std::string name;
+  double area_m2 = 0;       ///< the receiver's area [m^2]
+  double lit_area_m2 = 0;   ///< sunlit area, the other parts' and panels' shadows taken off [m^2]
+  double lit_fraction = 0;  ///< lit_area_m2 / area_m2, in [0, 1]
+  double incidence_rad = 0; ///< angle between the Sun and the receiving side's normal, [0, pi]
+  Vec3 normal_body = Vec3::UnitZ();     ///< the receiving side's unit normal at this step, body frame
+  Vec3 lit_centroid_m = Vec3::Zero();   ///< centroid of the lit area, body frame; the receiver's centroid when none is lit
+};
+
 /// One solver step's result: every panel of the spacecraft, in scenario order.
 struct Illumination {
   Vec3 sun_body = Vec3::UnitZ();
   double sunlit_fraction = 1.0;
   std::vector<PanelIllumination> panels;
+  /// With SolveOptions::faces: every receiver (ShadowSolver::receivers()), in that order; else empty.
+  std::vector<FaceIllumination> faces;
 };
 
 struct SolveOptions {
-  bool cells = true;  ///< fill cell_lit_fraction
+  bool cells = true;   ///< fill cell_lit_fraction
+  bool faces = false;  ///< fill Illumination::faces: every receiver's lit area and centroid
 };
 
 /// What ShadowSolver::solve hands an algorithm for one step, after the checks every solver shares.
@@ -61,6 +77,11 @@ struct SolveStep {
   /// must set its shadow_area_m2 (and, with options.cells, its cell_lit_fraction). The other panels
   /// are already complete (entirely dark) and must be left as they are.
   const std::vector<char>& lit;
+  /// With options.faces: the receivers (ShadowSolver::receivers()) and, per receiver, whether the
+  /// Sun is in front of its receiving side (and the spacecraft not fully eclipsed): the algorithm
+  /// must then set its lit_area_m2 and lit_centroid_m (before the Earth's penumbra). Empty otherwise.
+  const std::vector<Receiver>& receivers;
+  const std::vector<char>& face_lit;
 };
 
 /// A shadow algorithm bound to one spacecraft. Implementations build their acceleration data
@@ -90,6 +111,8 @@ class ShadowSolver {
 
   /// The panels at their scenario pose, as the solver was built with them.
   const std::vector<Panel>& panels() const { return panels_; }
+  /// Every surface that receives light (make_receivers() of the spacecraft), in result order.
+  const std::vector<Receiver>& receivers() const { return receivers_; }
 
  protected:
   explicit ShadowSolver(const Spacecraft& spacecraft);
@@ -106,6 +129,9 @@ class ShadowSolver {
   std::vector<Panel> panels_;
   std::vector<Panel> posed_;
   std::vector<char> lit_;
+  std::vector<Receiver> receivers_;
+  std::vector<char> face_lit_;
+  std::vector<Triangle3> triangles_;  // scratch: one receiver's triangles at the step's pose
 };
 
 /// Fills the fields common to every solver for a panel (area, incidence, grid size) and decides
@@ -122,6 +148,11 @@ void finish_panel_result(double shadow_area_m2, PanelIllumination& out);
 /// solar disk that the Earth leaves visible. Full eclipse is already dark (prepare_panel_result).
 /// ShadowSolver::solve applies it; no other caller should.
 void apply_sunlit_fraction(double sunlit_fraction, Illumination& result);
+
+/// The same rule for a receiver: incidence, and dark (lit area 0 at its centroid) when the Sun is
+/// not in front of its receiving side or the spacecraft is fully eclipsed; returns whether lit.
+bool prepare_face_result(const Receiver& receiver, const Vec3& normal, std::span<const Triangle3> triangles,
+                         const BodyFrameState& state, FaceIllumination& out);
 
 /// Upper bound on |lit_fraction(raster) - lit_fraction(exact)| for a panel sampled at the centres
 /// of a (k*M) x (k*N) grid, given the exact shadow boundary inside the panel as 2D segments in

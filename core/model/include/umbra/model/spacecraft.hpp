@@ -5,10 +5,20 @@
 #include "umbra/model/mesh.hpp"
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace umbra {
+
+/// How a surface turns the light it receives into force (solar radiation pressure): the fractions
+/// reflected specularly and diffusely (Lambertian); the rest, 1 - specular - diffuse, is absorbed.
+/// Each in [0, 1] and their sum at most 1 (the scenario reader checks, with the key path).
+struct OpticalProperties {
+  double specular = 0.0;  ///< rs
+  double diffuse = 0.0;   ///< rd
+  double absorbed() const { return 1.0 - specular - diffuse; }
+};
 
 /// A rectangular solar panel in the body frame, divided into an M x N grid of cells.
 ///
@@ -24,6 +34,10 @@ struct Panel {
   double width_m = 1.0;          ///< extent along v [m]
   int cells_u = 1;               ///< M: cells along u
   int cells_v = 1;               ///< N: cells along v
+  /// The lit (front) face's and the back face's optical properties; none: the panel has no SRP
+  /// model (an invented default would be an invented force).
+  std::optional<OpticalProperties> optical;
+  std::optional<OpticalProperties> optical_back;
 
   /// A panel with its corner (s, t) = (0, 0) at `corner`, checked: u and v unit and orthogonal
   /// within 1e-9, sizes positive and finite, at least one cell each way. Throws
@@ -52,11 +66,23 @@ struct Panel {
 struct BodyPart {
   std::string label;  ///< the part's `name` in the scenario, or `part<i>`
   TriangleMesh mesh;
+  /// Its faces receive light on both sides (a sheet, an open dish); otherwise on the side their
+  /// winding's normal points to.
+  bool two_sided = false;
+  std::optional<OpticalProperties> optical;  ///< none: no SRP model for its faces
+};
+
+/// Where solar radiation pressure acts from: the torque is taken about the centre of mass.
+struct SrpConfig {
+  Vec3 center_of_mass_m = Vec3::Zero();  ///< body frame [m]
+  std::optional<double> mass_kg;         ///< with a mass, the acceleration too
 };
 
 struct Spacecraft {
   std::vector<BodyPart> parts;
   std::vector<Panel> panels;
+  /// With it, every receiver (receiver.hpp) has optical properties and a step's SRP is defined.
+  std::optional<SrpConfig> srp;
 
   /// All parts merged into one mesh (the occluder set).
   TriangleMesh merged_body() const;

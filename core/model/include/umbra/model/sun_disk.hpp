@@ -99,6 +99,7 @@ class SunDiskSolver final : public ShadowSolver {
   std::vector<Vec3> directions_;
   BodyFrameState direction_state_;  ///< the step's state with one disk direction
   Illumination scratch_;            ///< one direction's result
+  std::vector<Vec3> face_centroids_;  ///< each receiver's own centroid, for one left unlit by every direction
 };
 
 }  // namespace umbra
