@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -57,6 +58,17 @@ TEST(Receivers, ATwoSidedPlateReceivesOnBothSides) {
   for (const Triangle3& t : r[1].triangles) EXPECT_LT((t[1] - t[0]).cross(t[2] - t[0]).z(), 0.0);
   sc.parts[0].two_sided = false;
   EXPECT_EQ(make_receivers(sc).size(), 1u);
+}
+
+TEST(Receivers, BoxGroupsAreNamedByAxisAndTooManyNormalsSkipThePart) {
+  Spacecraft sc;
+  sc.parts.push_back(BodyPart{"bus", TriangleMesh::box(Vec3(1, 2, 3))});
+  const auto groups = make_receivers(sc, 64);
+  ASSERT_EQ(groups.size(), 6u);
+  EXPECT_TRUE(std::any_of(groups.begin(), groups.end(), [](const Receiver& g) { return g.name == "bus:-z"; }));
+  std::vector<std::string> skipped;
+  EXPECT_TRUE(make_receivers(sc, 3, &skipped).empty());
+  EXPECT_EQ(skipped, std::vector<std::string>{"bus"});
 }
 
 TEST(Receivers, CurvedPartsAreNotSplitIntoFacets) {

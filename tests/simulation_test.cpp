@@ -145,19 +145,5 @@ TEST(Simulation, RateLimitedSteeringIsSequentialAndBounded) {
   }
 }
 
-TEST(FaceGroups, BoxHasSixNamedGroups) {
-  Spacecraft sc;
-  sc.parts.push_back(BodyPart{"bus", TriangleMesh::box(Vec3(1, 2, 3))});
-  const auto groups = face_groups(sc, 64);
-  ASSERT_EQ(groups.size(), 6u);
-  double area = 0;
-  for (const FaceGroup& g : groups) area += g.area_m2;
-  EXPECT_NEAR(area, 22.0, 1e-12);
-  EXPECT_TRUE(std::any_of(groups.begin(), groups.end(), [](const FaceGroup& g) { return g.name == "bus:-z"; }));
-  std::vector<std::string> skipped;
-  EXPECT_TRUE(face_groups(sc, 3, &skipped).empty());
-  EXPECT_EQ(skipped, std::vector<std::string>{"bus"});
-}
-
 }  // namespace
 }  // namespace umbra

@@ -63,7 +63,7 @@ void add_common(CLI::App& cmd, CommonOptions& o) {
       ->check(CLI::IsMember({"raytrace", "projection"}));
 }
 
-int snapshot(const CommonOptions& o, const std::string& at, const std::string& craft, bool cells,
+int snapshot(const CommonOptions& o, const std::string& at, const std::string& craft, bool cells, bool faces,
              const std::string& masks_dir, std::ostream& out, std::ostream& err) {
   const Scenario s = load(o, err);
   InstantRequest request;
@@ -71,6 +71,7 @@ int snapshot(const CommonOptions& o, const std::string& at, const std::string& c
   request.at = parse_instant(at, s);
   request.method = method_for(o, s);
   request.cells = cells || !masks_dir.empty();
+  request.faces = faces;
   const Instant instant = solve_instant(s, request);
   if (!masks_dir.empty()) write_masks(instant.illumination, masks_dir);
   out << snapshot_to_json(s, request.spacecraft, instant, cells).dump(2) << "\n";
@@ -313,12 +314,14 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
 
   CommonOptions snap_opts;
-  bool cells = false;
+  bool cells = false, faces = false;
   std::string masks_dir, at, craft;
   CLI::App* snap = app.add_subcommand("snapshot", "Solve one instant and print the result as JSON");
   snap->fallthrough();
   add_common(*snap, snap_opts);
   snap->add_flag("--cells", cells, "Include the per-cell lit fractions (index j*M + i)");
+  snap->add_flag("--faces", faces,
+                 "Also every body face and panel side: lit area, absorbed flux, SRP force and torque (with \"srp\")");
   snap->add_option("--masks", masks_dir, "Write <panel>.png and <panel>.exr shadow masks into this folder");
   snap->add_option("--at", at,
                    "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
@@ -419,7 +422,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     std::optional<tbb::global_control> limit;
     if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
 
-    if (*snap) return snapshot(snap_opts, at, craft, cells, masks_dir, out, err);
+    if (*snap) return snapshot(snap_opts, at, craft, cells, faces, masks_dir, out, err);
     if (*run) return run_job(run_opts, out_dir, quiet, resume, report, strings_csv, out, err);
     if (*rnd) {
       check_render_flags(*rnd, render_args);

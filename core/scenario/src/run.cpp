@@ -92,7 +92,7 @@ Instant place_instant(const Scenario& scenario, const InstantRequest& request) {
 Instant solve_instant(const Scenario& scenario, const InstantRequest& request) {
   Instant out = place_instant(scenario, request);
   auto solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
-  solver->solve(out.state.body, SolveOptions{request.cells}, out.illumination);
+  solver->solve(out.state.body, SolveOptions{request.cells, request.faces}, out.illumination);
   return out;
 }
 
@@ -121,7 +121,7 @@ Instant InstantSolver::solve(const InstantRequest& request) const {
     }
   }
   if (!solver) solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
-  solver->solve(out.state.body, SolveOptions{request.cells}, out.illumination);
+  solver->solve(out.state.body, SolveOptions{request.cells, request.faces}, out.illumination);
   std::lock_guard lock(pool_->mutex);
   pool_->idle[key].push_back(std::move(solver));
   return out;
@@ -138,13 +138,7 @@ InstantComparison compare_instant(const Scenario& scenario, size_t spacecraft, c
   return out;
 }
 
-RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
-  RunResult result;
-  result.method = method_of(scenario, request.method);
-  result.steps_total = scenario.step_count();
-  RunFiles files(scenario, request.out_dir, request.fingerprint, request.resume);
-  if (request.strings) files.write_strings_csv();
-
+RunOptions run_options(const Scenario& scenario, bool strings) {
   RunOptions options;
   // The power model needs every cell's lit fraction: ask the solvers for them when any panel has
   // an electrical layout.
@@ -152,7 +146,19 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
     for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i)
       options.solve.cells = options.solve.cells || sc.electrical_of(i);
   }
-  options.power_strings = request.strings;
+  options.solve.faces = true;  // faces.csv and srp.csv
+  options.power_strings = strings;
+  return options;
+}
+
+RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
+  RunResult result;
+  result.method = method_of(scenario, request.method);
+  result.steps_total = scenario.step_count();
+  RunFiles files(scenario, request.out_dir, request.fingerprint, request.resume);
+  if (request.strings) files.write_strings_csv();
+
+  RunOptions options = run_options(scenario, request.strings);
   options.first_step = files.resume_step();
   options.cancel = request.cancel;
   options.progress = request.progress;

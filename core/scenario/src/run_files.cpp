@@ -15,13 +15,9 @@ namespace {
 using internal::CsvLine;
 using internal::kFacesHeader;
 using internal::kSeriesHeader;
+using internal::kSrpHeader;
 
-// Parts with more distinct face orientations than this (curved CAD surfaces) are left out of
-// faces.csv: a row per triangle per step would swamp the file and say little.
-constexpr int kMaxFaceGroupsPerPart = 64;
 constexpr const char* kFingerprintFile = ".umbra-run";
-
-double deg(double rad) { return rad * kRadToDeg; }
 
 std::filesystem::path partial(const std::filesystem::path& file) { return file.string() + ".partial"; }
 
@@ -30,19 +26,29 @@ std::filesystem::path partial(const std::filesystem::path& file) { return file.s
 void StepRows::clear() {
   series.clear();
   faces.clear();
+  srp.clear();
   strings.clear();
   series_end.clear();
   faces_end.clear();
+  srp_end.clear();
   strings_end.clear();
 }
 
+bool writes_srp(const Scenario& scenario) {
+  for (const SpacecraftConfig& sc : scenario.spacecraft) {
+    if (sc.spacecraft.srp) return true;
+  }
+  return false;
+}
+
 RowPrinter::RowPrinter(const Scenario& scenario, bool strings) : scenario_(scenario), strings_(strings) {
-  for (const SpacecraftConfig& sc : scenario.spacecraft)
-    groups_.push_back(face_groups(sc.spacecraft, kMaxFaceGroupsPerPart));
+  for (const SpacecraftConfig& sc : scenario.spacecraft) receivers_.push_back(make_receivers(sc.spacecraft));
 }
 
 void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination& result) {
   const SpacecraftConfig& sc = scenario_.spacecraft[sc_index];
+  const std::vector<Receiver>& receivers = receivers_[sc_index];
+  UMBRA_CHECK_OP(result.faces.size(), ==, receivers.size());
   // A fixed Sun has no time: time_utc stays empty rather than an invented J2000.
   const std::string utc = scenario_.sun.fixed() ? std::string() : st.t.iso8601_utc(3);
   CsvLine line;
@@ -65,24 +71,35 @@ void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination&
       }
     }
   }
-  const Vec3& sb = st.body.sun_body;
-  for (const FaceGroup& g : groups_[sc_index]) {
-    line.clear();
-    line.text(utc).fixed(st.t_s, 3).text(sc.name).text(g.name).general(g.area_m2, 9);
-    line.general(deg(angle_between(g.normal_body, sb)), 9);
+  // faces.csv: the body's receivers; the panels' sides are in timeseries.csv (front) and srp.csv.
+  for (size_t r = 0; r < receivers.size(); ++r) {
+    if (receivers[r].kind != ReceiverKind::body_face) continue;
+    internal::format_face_row(line, utc, st, sc.name, result.faces[r], receivers[r].optical);
     add(rows_.faces);
+  }
+  if (const auto srp = step_srp(scenario_, sc, receivers, st, result)) {
+    internal::format_srp_row(line, utc, st, sc.name, *srp);
+    add(rows_.srp);
   }
   rows_.series_end.push_back(rows_.series.size());
   rows_.faces_end.push_back(rows_.faces.size());
+  rows_.srp_end.push_back(rows_.srp.size());
   rows_.strings_end.push_back(rows_.strings.size());
 }
 
 RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint,
                    bool resume)
     : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), printer_(scenario, false), summary_(scenario) {
+  streams_.push_back({"timeseries.csv", kSeriesHeader});
+  streams_.push_back({"faces.csv", kFacesHeader});
+  if (writes_srp(scenario)) streams_.push_back({"srp.csv", kSrpHeader});
   for (const SpacecraftConfig& sc : scenario.spacecraft) {
-    rows_per_step_ += sc.spacecraft.panels.size();
-    face_rows_per_step_ += face_groups(sc.spacecraft, kMaxFaceGroupsPerPart).size();
+    size_t faces = 0;
+    for (const Receiver& r : make_receivers(sc.spacecraft)) faces += r.kind == ReceiverKind::body_face;
+    face_rows_.push_back(faces);
+    streams_[0].rows_per_step += sc.spacecraft.panels.size();
+    streams_[1].rows_per_step += faces;
+    if (streams_.size() > 2 && sc.spacecraft.srp) ++streams_[2].rows_per_step;
   }
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -97,21 +114,21 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
     f << fingerprint_ << "\n";
     if (!f) throw OutputError((dir / kFingerprintFile).string() + ": cannot write");
   }
-  series_ = std::fopen(partial(dir / "timeseries.csv").string().c_str(), "w");
-  faces_ = std::fopen(partial(dir / "faces.csv").string().c_str(), "w");
-  if (!series_ || !faces_) throw OutputError(dir.string() + ": cannot create the output files");
-  std::fputs(kSeriesHeader, series_);
-  std::fputs(kFacesHeader, faces_);
+  for (Stream& s : streams_) {
+    s.file = std::fopen(partial(dir / s.name).string().c_str(), "w");
+    if (!s.file) throw OutputError(dir.string() + ": cannot create the output files");
+    std::fputs(s.header, s.file);
+  }
 }
 
 void RunFiles::resume_from_partial() {
   const std::string where = dir_.string();
-  const auto series_file = partial(dir_ / "timeseries.csv");
-  const auto faces_file = partial(dir_ / "faces.csv");
-  if (!std::filesystem::exists(series_file) || !std::filesystem::exists(faces_file)) {
-    throw InputError(where, "--resume",
-                     std::filesystem::exists(dir_ / "timeseries.csv") ? "the run there is already complete"
-                                                                      : "no interrupted run to resume there");
+  for (const Stream& s : streams_) {
+    if (!std::filesystem::exists(partial(dir_ / s.name))) {
+      throw InputError(where, "--resume",
+                       std::filesystem::exists(dir_ / "timeseries.csv") ? "the run there is already complete"
+                                                                        : "no interrupted run to resume there");
+    }
   }
   std::ifstream fp(dir_ / kFingerprintFile);
   std::string stored;
@@ -120,7 +137,7 @@ void RunFiles::resume_from_partial() {
     throw InputError(where, "--resume", "the interrupted run there used another scenario or other settings");
   }
 
-  // Both files are streamed twice (count the complete rows, then re-read that many), so resuming
+  // Every file is streamed twice (count the complete rows, then re-read that many), so resuming
   // a year-long run holds one row at a time, not the file. A killed run may leave half a line:
   // only lines that end in a newline count.
   auto open_after_header = [](const std::filesystem::path& file, const char* header, std::ifstream& in) {
@@ -138,47 +155,64 @@ void RunFiles::resume_from_partial() {
     while (std::getline(in, line) && !in.eof()) ++n;
     return n;
   };
-  long long complete = static_cast<long long>(count_lines(series_file, kSeriesHeader) / rows_per_step_);
-  if (face_rows_per_step_ > 0) {
-    complete = std::min(complete, static_cast<long long>(count_lines(faces_file, kFacesHeader) / face_rows_per_step_));
+  long long complete = scenario_.step_count();
+  for (const Stream& s : streams_) {
+    if (s.rows_per_step == 0) continue;
+    complete = std::min(complete,
+                        static_cast<long long>(count_lines(partial(dir_ / s.name), s.header) / s.rows_per_step));
   }
-  complete = std::min(complete, scenario_.step_count());
 
-  std::ifstream series_in;
-  std::uintmax_t series_end = open_after_header(series_file, kSeriesHeader, series_in);
-  std::string text;
-  size_t line = 1;
-  for (long long k = 0; k < complete; ++k) {
-    for (size_t sc = 0; sc < scenario_.spacecraft.size(); ++sc) {
-      for (size_t p = 0; p < scenario_.spacecraft[sc].spacecraft.panels.size(); ++p) {
-        std::getline(series_in, text);
-        ++line;
-        series_end += text.size() + 1;
-        const TimeseriesRow row = internal::parse_series_row(text, sc, p, scenario_.step_s);
-        if (row.step != k)
-          throw InputError(series_file.string(), "line " + std::to_string(line), "rows are not in step order");
-        summary_.add(row);
+  // The totals are rebuilt from the rows kept, read back as RunFiles::append reads them; each file
+  // is then cut after its last complete step and reopened to append.
+  const size_t n_sc = scenario_.spacecraft.size();
+  for (size_t f = 0; f < streams_.size(); ++f) {
+    Stream& s = streams_[f];
+    const auto file = partial(dir_ / s.name);
+    std::ifstream in;
+    std::uintmax_t end = open_after_header(file, s.header, in);
+    std::string text;
+    size_t line = 1;
+    for (long long k = 0; k < complete; ++k) {
+      for (size_t sc = 0; sc < n_sc; ++sc) {
+        const Spacecraft& craft = scenario_.spacecraft[sc].spacecraft;
+        size_t rows = 0;
+        if (f == 0) rows = craft.panels.size();
+        if (f == 1) rows = face_rows_[sc];
+        if (f == 2) rows = craft.srp ? 1 : 0;
+        for (size_t i = 0; i < rows; ++i) {
+          std::getline(in, text);
+          ++line;
+          end += text.size() + 1;
+          long long step = 0;
+          if (f == 0) {
+            const TimeseriesRow row = internal::parse_series_row(text, sc, i, scenario_.step_s);
+            step = row.step;
+            summary_.add(row);
+          } else if (f == 1) {
+            const FaceRow row = internal::parse_face_row(text, sc, i, scenario_.step_s);
+            step = row.step;
+            summary_.add(row);
+          } else {
+            const SrpRow row = internal::parse_srp_row(text, sc, scenario_.step_s);
+            step = row.step;
+            summary_.add(row);
+          }
+          if (step != k) throw InputError(file.string(), "line " + std::to_string(line), "rows are not in step order");
+        }
       }
     }
+    in.close();
+    std::filesystem::resize_file(file, end);
+    s.file = std::fopen(file.string().c_str(), "a");
+    if (!s.file) throw OutputError(where + ": cannot reopen the partial files");
   }
-  std::ifstream faces_in;
-  std::uintmax_t faces_end = open_after_header(faces_file, kFacesHeader, faces_in);
-  for (size_t r = 0; r < static_cast<size_t>(complete) * face_rows_per_step_ && std::getline(faces_in, text); ++r) {
-    faces_end += text.size() + 1;
-  }
-  series_in.close();
-  faces_in.close();
-  std::filesystem::resize_file(series_file, series_end);
-  std::filesystem::resize_file(faces_file, faces_end);
-  series_ = std::fopen(series_file.string().c_str(), "a");
-  faces_ = std::fopen(faces_file.string().c_str(), "a");
-  if (!series_ || !faces_) throw OutputError(where + ": cannot reopen the partial files");
   resume_step_ = complete;
 }
 
 RunFiles::~RunFiles() {
-  if (series_) std::fclose(series_);
-  if (faces_) std::fclose(faces_);
+  for (Stream& s : streams_) {
+    if (s.file) std::fclose(s.file);
+  }
   if (strings_) std::fclose(strings_);
 }
 
@@ -195,20 +229,33 @@ void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
     return std::string_view(text).substr(begin, end[step] - begin);
   };
   const std::string_view series = slice(rows.series, rows.series_end);
-  std::fwrite(series.data(), 1, series.size(), series_);
   const std::string_view faces = slice(rows.faces, rows.faces_end);
-  std::fwrite(faces.data(), 1, faces.size(), faces_);
+  const std::string_view srp = slice(rows.srp, rows.srp_end);
+  std::fwrite(series.data(), 1, series.size(), streams_[0].file);
+  std::fwrite(faces.data(), 1, faces.size(), streams_[1].file);
+  if (streams_.size() > 2) std::fwrite(srp.data(), 1, srp.size(), streams_[2].file);
   if (strings_) {
     const std::string_view strings = slice(rows.strings, rows.strings_end);
     std::fwrite(strings.data(), 1, strings.size(), strings_);
   }
   // The totals are read back from the lines as printed, as a resumed run reads them.
-  size_t panel = 0;
-  for (size_t begin = 0; begin < series.size(); ++panel) {
-    const size_t end = series.find('\n', begin);
-    summary_.add(internal::parse_series_row(series.substr(begin, end - begin), sc_index, panel, scenario_.step_s));
-    begin = end + 1;
-  }
+  const auto each_line = [](std::string_view text, const auto& use) {
+    size_t index = 0;
+    for (size_t begin = 0; begin < text.size(); ++index) {
+      const size_t end = text.find('\n', begin);
+      use(text.substr(begin, end - begin), index);
+      begin = end + 1;
+    }
+  };
+  each_line(series, [&](std::string_view line, size_t i) {
+    summary_.add(internal::parse_series_row(line, sc_index, i, scenario_.step_s));
+  });
+  each_line(faces, [&](std::string_view line, size_t i) {
+    summary_.add(internal::parse_face_row(line, sc_index, i, scenario_.step_s));
+  });
+  each_line(srp, [&](std::string_view line, size_t) {
+    summary_.add(internal::parse_srp_row(line, sc_index, scenario_.step_s));
+  });
 }
 
 void RunFiles::write_strings_csv() {
@@ -221,15 +268,16 @@ void RunFiles::write_strings_csv() {
 
 void RunFiles::flush() {
   if (strings_) std::fflush(strings_);
-  if (series_) std::fflush(series_);
-  if (faces_) std::fflush(faces_);
+  for (Stream& s : streams_) {
+    if (s.file) std::fflush(s.file);
+  }
 }
 
 std::string RunFiles::finish(const RunInfo& info) {
-  for (std::FILE** f : {&series_, &faces_}) {
-    const bool failed = std::fflush(*f) != 0 || std::ferror(*f);
-    std::fclose(*f);
-    *f = nullptr;
+  for (Stream& s : streams_) {
+    const bool failed = std::fflush(s.file) != 0 || std::ferror(s.file);
+    std::fclose(s.file);
+    s.file = nullptr;
     if (failed) throw OutputError(dir_.string() + ": writing the time series failed (disk full?)");
   }
   if (strings_) {
@@ -238,10 +286,10 @@ std::string RunFiles::finish(const RunInfo& info) {
     strings_ = nullptr;
     if (failed) throw OutputError((dir_ / "strings.csv").string() + ": write failed (disk full?)");
   }
-  for (const char* name : {"timeseries.csv", "faces.csv"}) {
+  for (const Stream& s : streams_) {
     std::error_code ec;
-    std::filesystem::rename(partial(dir_ / name), dir_ / name, ec);
-    if (ec) throw OutputError((dir_ / name).string() + ": " + ec.message());
+    std::filesystem::rename(partial(dir_ / s.name), dir_ / s.name, ec);
+    if (ec) throw OutputError((dir_ / s.name).string() + ": " + ec.message());
   }
 
   const std::string text = summary_.json(info);
@@ -265,7 +313,8 @@ namespace umbra {
 
 std::string run_fingerprint(const Scenario& scenario, SolverMethod method) {
   const std::string settings =
-      "\nmethod=" + std::string(to_string(method)) + "\nk=" + std::to_string(scenario.solver.samples_per_cell);
+      "\nmethod=" + std::string(to_string(method)) + "\nk=" + std::to_string(scenario.solver.samples_per_cell) +
+      "\nface_samples_per_m2=" + std::to_string(scenario.solver.face_samples_per_m2);
   uint64_t h = scenario.text_hash;  // FNV-1a is a stream: the text's state, continued with the settings
   for (unsigned char c : settings) h = (h ^ c) * 1099511628211ULL;
   char hex[17];

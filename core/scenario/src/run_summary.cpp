@@ -3,6 +3,7 @@
 #include "internal/timeseries_csv.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/model/error.hpp"
+#include "umbra/scenario/spacecraft_srp.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -109,9 +110,88 @@ TimeseriesRow parse_series_row(std::string_view line, size_t sc, size_t panel, d
   return r;
 }
 
+void format_face_row(CsvLine& line, const std::string& utc, const StepState& st, const std::string& spacecraft,
+                     const FaceIllumination& face, const std::optional<OpticalProperties>& optical) {
+  line.clear();
+  line.text(utc).fixed(st.t_s, 3).text(spacecraft).text(face.name).general(face.area_m2, 9);
+  line.general(deg(face.incidence_rad), 9).general(face.lit_area_m2, 9).general(face.lit_fraction, 9);
+  if (optical) {
+    line.general(absorbed_flux_w_m2(face, *optical, solar_flux_w_m2(st)), 9);
+  } else {
+    line.text("");  // no optical properties: no absorbed flux (an invented absorptance would be an invented heat load)
+  }
+}
+
+FaceRow parse_face_row(std::string_view line, size_t sc, size_t face, double step_s) {
+  const auto f = split(line);
+  UMBRA_CHECK_OP(f.size(), ==, size_t{9});
+  FaceRow r;
+  r.spacecraft = sc;
+  r.face = face;
+  r.time_utc = std::string(f[0]);
+  r.t_s = number(f[1]);
+  r.step = std::llround(r.t_s / step_s);
+  r.lit_area_m2 = number(f[6]);
+  r.lit_fraction = number(f[7]);
+  if (!f[8].empty()) r.absorbed_flux_w_m2 = number(f[8]);
+  return r;
+}
+
+void format_srp_row(CsvLine& line, const std::string& utc, const StepState& st, const std::string& spacecraft,
+                    const StepSrp& srp) {
+  line.clear();
+  line.text(utc).fixed(st.t_s, 3).text(spacecraft);
+  for (int k = 0; k < 3; ++k) line.general(srp.body.total.force_N[k], 9);
+  for (int k = 0; k < 3; ++k) line.general(srp.body.total.torque_Nm[k], 9);
+  for (int k = 0; k < 3; ++k) srp.inertial ? line.general(srp.force_gcrf_N[k], 9) : line.text("");
+  for (int k = 0; k < 3; ++k) srp.inertial ? line.general(srp.torque_gcrf_Nm[k], 9) : line.text("");
+  for (int k = 0; k < 3; ++k) {
+    if (srp.inertial && srp.acceleration_gcrf_m_s2) {
+      line.general((*srp.acceleration_gcrf_m_s2)[k], 9);
+    } else {
+      line.text("");
+    }
+  }
+}
+
+SrpRow parse_srp_row(std::string_view line, size_t sc, double step_s) {
+  const auto f = split(line);
+  UMBRA_CHECK_OP(f.size(), ==, size_t{18});
+  SrpRow r;
+  r.spacecraft = sc;
+  r.time_utc = std::string(f[0]);
+  r.t_s = number(f[1]);
+  r.step = std::llround(r.t_s / step_s);
+  for (int k = 0; k < 3; ++k) r.torque_body_Nm[k] = number(f[6 + k]);
+  if (!f[12].empty()) {
+    Vec3 t;
+    for (int k = 0; k < 3; ++k) t[k] = number(f[12 + k]);
+    r.torque_gcrf_Nm = t;
+  }
+  return r;
+}
+
 }  // namespace internal
 
 namespace {
+
+struct FaceTotals {
+  double lit_fraction_sum = 0;
+  double lit_time_s = 0;
+  bool has_flux = false;
+  double absorbed_J_m2 = 0;  // time integral of the absorbed flux
+  double peak_absorbed_w_m2 = 0;
+};
+
+struct SrpTotals {
+  bool any = false;
+  double torque_Nms = 0;  // time integral of |torque|
+  double peak_Nm = -1;
+  std::string peak_utc;
+  double peak_t_s = 0;
+  bool inertial = true;
+  Vec3 momentum_gcrf_Nms = Vec3::Zero();
+};
 
 struct PanelTotals {
   double lit_fraction_sum = 0;  // over all steps
@@ -129,6 +209,11 @@ struct PanelTotals {
 
 struct SpacecraftTotals {
   std::vector<PanelTotals> panels;
+  std::vector<FaceTotals> faces;
+  SrpTotals srp;
+  std::vector<Receiver> receivers;  // add_step(): the solver's, to print faces and SRP as RunFiles does
+  std::vector<std::string> face_names;
+  std::vector<double> face_areas;
   double sunlit_time_s = 0;
   long long steps = 0;
   std::vector<EclipseInterval> eclipses;
@@ -182,6 +267,13 @@ RunSummary::RunSummary(const Scenario& scenario) : state_(std::make_unique<State
   for (const SpacecraftConfig& sc : scenario.spacecraft) {
     SpacecraftTotals t;
     t.panels.resize(sc.spacecraft.panels.size());
+    t.receivers = make_receivers(sc.spacecraft);
+    for (const Receiver& r : t.receivers) {
+      if (r.kind != ReceiverKind::body_face) continue;
+      t.face_names.push_back(r.name);
+      t.face_areas.push_back(r.area_m2);
+    }
+    t.faces.resize(t.face_names.size());
     state_->totals.push_back(std::move(t));
   }
 }
@@ -199,14 +291,68 @@ void RunSummary::add_step(size_t sc, const StepState& state, const Illumination&
     internal::format_series_row(state_->line, utc, state, s.spacecraft[sc].name, i, result.panels[i]);
     add(internal::parse_series_row(state_->line.fields(), sc, i, s.step_s));
   }
+  const SpacecraftTotals& tot = state_->totals[sc];
+  if (result.faces.size() == tot.receivers.size()) {
+    size_t face = 0;
+    for (size_t r = 0; r < tot.receivers.size(); ++r) {
+      if (tot.receivers[r].kind != ReceiverKind::body_face) continue;
+      internal::format_face_row(state_->line, utc, state, s.spacecraft[sc].name, result.faces[r],
+                                tot.receivers[r].optical);
+      add(internal::parse_face_row(state_->line.fields(), sc, face++, s.step_s));
+    }
+    if (const auto srp = step_srp(s, s.spacecraft[sc], tot.receivers, state, result)) {
+      internal::format_srp_row(state_->line, utc, state, s.spacecraft[sc].name, *srp);
+      add(internal::parse_srp_row(state_->line.fields(), sc, s.step_s));
+    }
+  }
+}
+
+namespace {
+
+// Trapezoid weights: the run's ends stand for half a step each.
+double step_weight_s(const Scenario& s, long long step) {
+  const long long last = s.step_count() - 1;
+  return last == 0 ? 0.0 : (step == 0 || step == last ? 0.5 : 1.0) * s.step_s;
+}
+
+}  // namespace
+
+void RunSummary::add(const FaceRow& r) {
+  const Scenario& s = *state_->scenario;
+  const double dt = step_weight_s(s, r.step);
+  FaceTotals& ft = state_->totals[r.spacecraft].faces[r.face];
+  ft.lit_fraction_sum += r.lit_fraction;
+  if (r.lit_area_m2 > 0) ft.lit_time_s += dt;
+  if (r.absorbed_flux_w_m2) {
+    ft.has_flux = true;
+    ft.absorbed_J_m2 += *r.absorbed_flux_w_m2 * dt;
+    ft.peak_absorbed_w_m2 = std::max(ft.peak_absorbed_w_m2, *r.absorbed_flux_w_m2);
+  }
+}
+
+void RunSummary::add(const SrpRow& r) {
+  const Scenario& s = *state_->scenario;
+  const double dt = step_weight_s(s, r.step);
+  SrpTotals& st = state_->totals[r.spacecraft].srp;
+  st.any = true;
+  const double magnitude = r.torque_body_Nm.norm();
+  st.torque_Nms += magnitude * dt;
+  if (magnitude > st.peak_Nm) {
+    st.peak_Nm = magnitude;
+    st.peak_utc = r.time_utc;
+    st.peak_t_s = r.t_s;
+  }
+  if (r.torque_gcrf_Nm) {
+    st.momentum_gcrf_Nms += *r.torque_gcrf_Nm * dt;
+  } else {
+    st.inertial = false;
+  }
 }
 
 void RunSummary::add(const TimeseriesRow& r) {
   State& m = *state_;
   const Scenario& s = *m.scenario;
-  // Trapezoid weights: the run's ends stand for half a step each.
-  const long long last = s.step_count() - 1;
-  const double dt = last == 0 ? 0.0 : (r.step == 0 || r.step == last ? 0.5 : 1.0) * s.step_s;
+  const double dt = step_weight_s(s, r.step);
   SpacecraftTotals& tot = m.totals[r.spacecraft];
   const double area = s.spacecraft[r.spacecraft].spacecraft.panels[r.panel].area_m2();
   // irradiance = flux * cos(incidence) * sunlit fraction, so flux * cos = irradiance / sunlit.
@@ -277,6 +423,30 @@ std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
       if (pt.has_power) p.power = m.power_summary(pt, cfg);
       sc.panels.push_back(std::move(p));
     }
+    const double span_s = m.scenario->duration_s;
+    for (size_t f = 0; f < tot.faces.size(); ++f) {
+      const FaceTotals& ft = tot.faces[f];
+      FaceSummary face;
+      face.name = tot.face_names[f];
+      face.area_m2 = tot.face_areas[f];
+      face.lit_time_s = ft.lit_time_s;
+      face.mean_lit_fraction = tot.steps ? ft.lit_fraction_sum / static_cast<double>(tot.steps) : 0.0;
+      if (ft.has_flux) {
+        // A run of one instant has no span to average over: its one value is the mean.
+        face.mean_absorbed_flux_w_m2 = span_s > 0 ? ft.absorbed_J_m2 / span_s : ft.peak_absorbed_w_m2;
+        face.peak_absorbed_flux_w_m2 = ft.peak_absorbed_w_m2;
+      }
+      sc.faces.push_back(std::move(face));
+    }
+    if (tot.srp.any) {
+      SrpSummary srp;
+      srp.mean_torque_Nm = span_s > 0 ? tot.srp.torque_Nms / span_s : tot.srp.peak_Nm;
+      srp.peak_torque_Nm = tot.srp.peak_Nm;
+      srp.peak_utc = tot.srp.peak_utc;
+      srp.peak_t_s = tot.srp.peak_t_s;
+      if (tot.srp.inertial) srp.momentum_gcrf_Nms = tot.srp.momentum_gcrf_Nms;
+      sc.srp = srp;
+    }
     out.push_back(std::move(sc));
   }
   return out;
@@ -320,11 +490,33 @@ std::string RunSummary::json(const RunInfo& info) const {
         };
       }
     }
+    nlohmann::json faces = nlohmann::json::array();
+    for (const FaceSummary& f : sc.faces) {
+      faces.push_back({{"name", f.name},
+                       {"area_m2", f.area_m2},
+                       {"lit_time_s", f.lit_time_s},
+                       {"mean_lit_fraction", f.mean_lit_fraction},
+                       {"mean_absorbed_flux_w_m2", optional_number(f.mean_absorbed_flux_w_m2)},
+                       {"peak_absorbed_flux_w_m2", optional_number(f.peak_absorbed_flux_w_m2)}});
+    }
     spacecraft.push_back({{"name", sc.name},
                           {"steps", sc.steps},
                           {"sunlit_time_s", sc.sunlit_time_s},
                           {"eclipse_intervals", std::move(eclipses)},
-                          {"panels", std::move(panels)}});
+                          {"panels", std::move(panels)},
+                          {"faces", std::move(faces)}});
+    if (sc.srp) {
+      nlohmann::json momentum = nullptr;
+      if (sc.srp->momentum_gcrf_Nms) {
+        const Vec3& h = *sc.srp->momentum_gcrf_Nms;
+        momentum = {{"gcrf_Nms", {h.x(), h.y(), h.z()}}, {"magnitude_Nms", h.norm()}};
+      }
+      spacecraft.back()["srp"] = {{"mean_torque_Nm", sc.srp->mean_torque_Nm},
+                                  {"peak_torque_Nm", sc.srp->peak_torque_Nm},
+                                  {"peak_torque_utc", sc.srp->peak_utc},
+                                  {"peak_torque_t_s", sc.srp->peak_t_s},
+                                  {"momentum", std::move(momentum)}};
+    }
   }
   nlohmann::json summary = {
       {"scenario", s.name},

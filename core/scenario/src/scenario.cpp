@@ -5,6 +5,7 @@
 #include "internal/json_reader.hpp"
 #include "internal/panel_fit.hpp"
 #include "umbra/model/error.hpp"
+#include "umbra/model/receiver.hpp"
 #include "umbra/model/text_file.hpp"
 #include "umbra/scenario/mesh_import.hpp"
 #include "umbra/flight/sgp4.hpp"
@@ -329,24 +330,44 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, s
   return out;
 }
 
+// "optical": {"specular": rs, "diffuse": rd}: the fractions of the light reflected each way; the
+// rest, 1 - rs - rd, is absorbed, so neither may be negative and they may not add up past 1.
+OpticalProperties parse_optical(const JsonNode& node) {
+  if (!node.json().is_object()) node.fail("must be an object {\"specular\": rs, \"diffuse\": rd}");
+  node.expect_object({"specular", "diffuse"});
+  OpticalProperties o;
+  for (const char* key : {"specular", "diffuse"}) {
+    const JsonNode k = node.at(key);
+    const double v = k.as_number();
+    if (v < 0.0 || v > 1.0) k.fail("must be within [0, 1] (a fraction of the incoming light)");
+    (std::string_view(key) == "specular" ? o.specular : o.diffuse) = v;
+  }
+  if (o.specular + o.diffuse > 1.0 + 1e-12) {
+    node.fail("specular + diffuse = " + std::to_string(o.specular + o.diffuse) +
+              " exceeds 1: more light would leave the surface than reaches it");
+  }
+  return o;
+}
+
 BodyPart parse_body_part(const JsonNode& node, size_t index, const FileResolver& files,
                          std::vector<std::string>& warnings, std::vector<Panel>& mesh_panels) {
   if (!node.json().is_object()) node.fail("must be an object with a \"type\"");
   const std::string type = node.at("type").as_choice({"box", "triangles", "mesh"});
   BodyPart part;
   if (type == "box") {
-    node.expect_object({"type", "name", "size_m", "center_m", "rotation"});
+    node.expect_object({"type", "name", "size_m", "center_m", "rotation", "two_sided", "optical"});
     const Vec3 size = node.at("size_m").as_positive_vec3();
     const Vec3 center = node.has("center_m") ? node.at("center_m").as_vec3() : Vec3::Zero();
     const Mat3 rotation = node.has("rotation") ? parse_rotation(node.at("rotation")) : Mat3::Identity();
     part.mesh = TriangleMesh::box(size, center, rotation);
     if (part.mesh.empty()) node.at("size_m").fail("box is too thin to have any area at double precision");
   } else if (type == "triangles") {
-    node.expect_object({"type", "name", "vertices_m", "faces"});
+    node.expect_object({"type", "name", "vertices_m", "faces", "two_sided", "optical"});
     part.mesh = parse_triangles(node);
   } else {
     node.expect_object(
-        {"type", "name", "file", "data_base64", "format", "scale", "offset_m", "rotation", "panels_from_mesh"});
+        {"type", "name", "file", "data_base64", "format", "scale", "offset_m", "rotation", "panels_from_mesh", "two_sided",
+         "optical"});
     MeshFileParts file = parse_mesh_file(node, files, warnings);
     part.mesh = std::move(file.body);
     // A file of panels only leaves no body: the caller then drops the empty part.
@@ -358,6 +379,11 @@ BodyPart parse_body_part(const JsonNode& node, size_t index, const FileResolver&
     for (Panel& p : file.panels) mesh_panels.push_back(std::move(p));
   }
   part.label = node.has("name") ? node.at("name").as_string() : "part" + std::to_string(index);
+  if (auto two = node.find("two_sided")) {
+    if (!two->json().is_boolean()) two->fail("must be true or false");
+    part.two_sided = two->json().get<bool>();
+  }
+  if (auto optical = node.find("optical")) part.optical = parse_optical(*optical);
   if (part.mesh.dropped_faces() > 0) {
     warnings.push_back(node.path() + ": dropped " + std::to_string(part.mesh.dropped_faces()) +
                        " zero-area triangle(s)");
@@ -377,8 +403,11 @@ bool is_safe_name(const std::string& s) {
 }
 
 Panel parse_panel(const JsonNode& node) {
-  node.expect_object({"name", "origin_m", "u", "v", "length_m", "width_m", "cells", "steering", "electrical"});
+  node.expect_object({"name", "origin_m", "u", "v", "length_m", "width_m", "cells", "steering", "electrical", "optical",
+                      "optical_back"});
   Panel p;
+  if (auto optical = node.find("optical")) p.optical = parse_optical(*optical);
+  if (auto optical = node.find("optical_back")) p.optical_back = parse_optical(*optical);
   const JsonNode name = node.at("name");
   p.name = name.as_string();
   // The name becomes a file name (masks/<name>.png), so it is restricted to portable characters.
@@ -650,6 +679,41 @@ AttitudeLaw parse_attitude(const JsonNode& node, const FileResolver& files) {
   return law;
 }
 
+// "srp": {"center_of_mass_m": [x, y, z], "mass_kg": m}. SRP is the sum over every surface that
+// receives light, so each of them needs its optical properties: a surface left without would add
+// an invented force (or none), and the total would be wrong without a word.
+SrpConfig parse_srp(const JsonNode& node, const std::string& prefix, const Spacecraft& spacecraft,
+                    std::vector<std::string>& warnings) {
+  if (!node.json().is_object()) node.fail("must be an object {\"center_of_mass_m\": [x, y, z], \"mass_kg\": m}");
+  node.expect_object({"center_of_mass_m", "mass_kg"});
+  SrpConfig srp;
+  srp.center_of_mass_m = node.at("center_of_mass_m").as_vec3();
+  if (auto mass = node.find("mass_kg")) srp.mass_kg = mass->as_positive();
+  const std::string body_key = prefix + "body";
+  const std::string panels_key = prefix + "panels";
+  for (size_t i = 0; i < spacecraft.parts.size(); ++i) {
+    if (!spacecraft.parts[i].optical) {
+      node.fail("needs \"optical\" on every surface that receives light; body part '" + spacecraft.parts[i].label +
+                "' (" + body_key + ") has none");
+    }
+  }
+  for (const Panel& p : spacecraft.panels) {
+    if (!p.optical || !p.optical_back) {
+      node.fail("needs \"optical\" and \"optical_back\" on every panel (both sides receive light); panel '" +
+                p.name + "' (" + panels_key + ") lacks " + (p.optical ? "optical_back" : "optical"));
+    }
+  }
+  std::vector<std::string> skipped;
+  make_receivers(spacecraft, kMaxFaceGroupsPerPart, &skipped);
+  for (const std::string& label : skipped) {
+    warnings.push_back(node.path() + ": body part '" + label + "' has more than " +
+                       std::to_string(kMaxFaceGroupsPerPart) +
+                       " face orientations (a curved surface): it casts shadows but is no receiver, so its own "
+                       "SRP is not counted");
+  }
+  return srp;
+}
+
 // One spacecraft: `node` is either the document root (single spacecraft) or spacecraft[i].
 SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& files, const std::optional<Epoch>& epoch,
                                   std::vector<std::string>& warnings, long long& triangles) {
@@ -717,6 +781,8 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
   } else if (!fixed_sun) {
     node.at("orbit");  // throws: missing required key
   }
+  if (auto srp = node.find("srp"))
+    sc.spacecraft.srp = parse_srp(*srp, node.path().empty() ? "" : node.path() + ".", sc.spacecraft, warnings);
   sc.attitude.type = AttitudeLaw::Type::nadir;
   if (auto att = node.find("attitude")) {
     if (fixed_sun) att->fail("with sun.model \"fixed\" the Sun is given in the body frame; an attitude has no effect");
@@ -784,7 +850,7 @@ void parse_eclipse(const JsonNode& root, Scenario& s) {
 // every member with the member's name and orbit.
 void add_constellation(const JsonNode& node, const JsonNode& root, const FileResolver& files,
                        const std::optional<Epoch>& epoch, Scenario& s, long long& triangles) {
-  for (const char* key : {"spacecraft", "body", "panels", "orbit", "attitude"}) {
+  for (const char* key : {"spacecraft", "body", "panels", "orbit", "attitude", "srp"}) {
     if (root.has(key)) root.at(key).fail("cannot be given with \"constellation\" (its template holds the spacecraft)");
   }
   if (!epoch) node.fail("needs a moving Sun: set sun.model to \"precise\" or \"paper\" with an epoch");
@@ -816,7 +882,7 @@ void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scena
     return;
   }
   if (auto list = root.find("spacecraft")) {
-    for (const char* key : {"body", "panels", "orbit", "attitude"}) {
+    for (const char* key : {"body", "panels", "orbit", "attitude", "srp"}) {
       if (root.has(key)) root.at(key).fail("belongs inside each entry of \"spacecraft\" when that list is given");
     }
     list->expect_array();
@@ -827,7 +893,7 @@ void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scena
     std::set<std::string> names;
     for (size_t i = 0; i < list->size(); ++i) {
       const JsonNode entry = (*list)[i];
-      entry.expect_object({"name", "body", "panels", "orbit", "attitude"});
+      entry.expect_object({"name", "body", "panels", "orbit", "attitude", "srp"});
       const JsonNode name = entry.at("name");
       if (!is_safe_name(name.as_string())) name.fail("must be 1-64 characters of letters, digits, '_', '-' or '.'");
       if (!names.insert(name.as_string()).second) name.fail("duplicate spacecraft name '" + name.as_string() + "'");
@@ -864,7 +930,14 @@ void check_spans(Scenario& s) {
 void parse_solver(const JsonNode& root, Scenario& s) {
   if (auto solver = root.find("solver")) {
     solver->expect_object({"method", "samples_per_cell", "adaptive", "adaptive_spacing", "sun_disk", "sun_disk_samples",
-                           "sun_disk_seed"});
+                           "sun_disk_seed", "face_samples_per_m2"});
+    if (auto density = solver->find("face_samples_per_m2")) {
+      s.solver.face_samples_per_m2 = density->as_positive();
+      if (s.solver.face_samples_per_m2 > Limits::kMaxFaceSamplesPerM2) {
+        density->fail("must not exceed " + std::to_string(static_cast<long long>(Limits::kMaxFaceSamplesPerM2)) +
+                      " (1 mm pitch)");
+      }
+    }
     if (solver->has("method"))
       s.solver.method = *parse_solver_method(solver->at("method").as_choice({"raytrace", "projection"}));
     if (auto adaptive = solver->find("adaptive")) {
@@ -1025,7 +1098,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   const nlohmann::json doc = internal::parse_json_text(json_text, source);
   const JsonNode root(doc, "", source);
   root.expect_object({"name", "epoch", "duration_s", "step_s", "sun", "eclipse", "solver", "spacecraft", "body",
-                      "panels", "orbit", "attitude", "constellation"});
+                      "panels", "orbit", "attitude", "srp", "constellation"});
 
   Scenario s;
   s.source = source;

@@ -267,45 +267,4 @@ long long run_simulation(const Scenario& scenario, const SolverFactory& make_sol
   return runner.done();
 }
 
-std::vector<FaceGroup> face_groups(const Spacecraft& spacecraft, int max_groups_per_part,
-                                   std::vector<std::string>* skipped) {
-  std::vector<FaceGroup> all;
-  static const char* axis_names[3][2] = {{"+x", "-x"}, {"+y", "-y"}, {"+z", "-z"}};
-  for (const BodyPart& part : spacecraft.parts) {
-    std::vector<FaceGroup> groups;
-    bool too_many = false;
-    const auto& normals = part.mesh.face_normals();
-    for (size_t f = 0; f < normals.size() && !too_many; ++f) {
-      auto it = std::find_if(groups.begin(), groups.end(),
-                             [&](const FaceGroup& g) { return (g.normal_body - normals[f]).norm() < 1e-6; });
-      if (it == groups.end()) {
-        if (static_cast<int>(groups.size()) >= max_groups_per_part) {
-          too_many = true;
-          break;
-        }
-        groups.push_back(FaceGroup{"", normals[f], 0.0});
-        it = groups.end() - 1;
-      }
-      it->area_m2 += part.mesh.face_areas()[f];
-    }
-    if (too_many) {
-      if (skipped) skipped->push_back(part.label);
-      continue;
-    }
-    int other = 0;
-    for (FaceGroup& g : groups) {
-      std::string suffix;
-      for (int a = 0; a < 3; ++a) {
-        if (std::fabs(std::fabs(g.normal_body[a]) - 1.0) < 1e-9) suffix = axis_names[a][g.normal_body[a] > 0 ? 0 : 1];
-      }
-      if (suffix.empty())
-        suffix =
-            std::string("n").append(std::to_string(other++));  // not "n" + string: GCC 12 -Wrestrict false positive
-      g.name = part.label + ":" + suffix;
-      all.push_back(std::move(g));
-    }
-  }
-  return all;
-}
-
 }  // namespace umbra

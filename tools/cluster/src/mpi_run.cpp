@@ -14,6 +14,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -44,51 +45,64 @@ bool launched_by_mpi() {
   std::_Exit(code);
 }
 
-// StepRows as one message: [steps, series, faces, strings lengths][3 x steps end offsets][texts].
+// StepRows as one message: [steps, then each text's length][one end offset per step and text][texts].
+constexpr size_t kTexts = 4;
+std::array<const std::string*, kTexts> texts(const StepRows& rows) {
+  return {&rows.series, &rows.faces, &rows.srp, &rows.strings};
+}
+std::array<std::string*, kTexts> texts(StepRows& rows) { return {&rows.series, &rows.faces, &rows.srp, &rows.strings}; }
+std::array<const std::vector<size_t>*, kTexts> ends(const StepRows& rows) {
+  return {&rows.series_end, &rows.faces_end, &rows.srp_end, &rows.strings_end};
+}
+std::array<std::vector<size_t>*, kTexts> ends(StepRows& rows) {
+  return {&rows.series_end, &rows.faces_end, &rows.srp_end, &rows.strings_end};
+}
+
 std::vector<char> pack(const StepRows& rows) {
-  const std::uint64_t head[4] = {rows.steps(), rows.series.size(), rows.faces.size(), rows.strings.size()};
-  std::vector<char> buf(sizeof head + 3 * rows.steps() * sizeof(std::uint64_t) + rows.series.size() +
-                        rows.faces.size() + rows.strings.size());
+  std::uint64_t head[1 + kTexts] = {rows.steps()};
+  size_t bytes = sizeof head + kTexts * rows.steps() * sizeof(std::uint64_t);
+  for (size_t t = 0; t < kTexts; ++t) {
+    head[1 + t] = texts(rows)[t]->size();
+    bytes += texts(rows)[t]->size();
+  }
+  std::vector<char> buf(bytes);
   char* p = buf.data();
-  const auto put = [&p](const void* data, size_t bytes) {
-    if (bytes) std::memcpy(p, data, bytes);
-    p += bytes;
+  const auto put = [&p](const void* data, size_t n) {
+    if (n) std::memcpy(p, data, n);
+    p += n;
   };
   put(head, sizeof head);
-  for (const std::vector<size_t>* ends : {&rows.series_end, &rows.faces_end, &rows.strings_end}) {
-    for (size_t e : *ends) {
-      const std::uint64_t v = e;
-      put(&v, sizeof v);
+  for (const std::vector<size_t>* e : ends(rows)) {
+    for (size_t v : *e) {
+      const std::uint64_t w = v;
+      put(&w, sizeof w);
     }
   }
-  put(rows.series.data(), rows.series.size());
-  put(rows.faces.data(), rows.faces.size());
-  put(rows.strings.data(), rows.strings.size());
+  for (const std::string* text : texts(rows)) put(text->data(), text->size());
   return buf;
 }
 
 StepRows unpack(const std::vector<char>& buf) {
   StepRows rows;
   const char* p = buf.data();
-  const auto get = [&p](void* data, size_t bytes) {
-    if (bytes) std::memcpy(data, p, bytes);
-    p += bytes;
+  const auto get = [&p](void* data, size_t n) {
+    if (n) std::memcpy(data, p, n);
+    p += n;
   };
-  std::uint64_t head[4];
+  std::uint64_t head[1 + kTexts];
   get(head, sizeof head);
-  for (std::vector<size_t>* ends : {&rows.series_end, &rows.faces_end, &rows.strings_end}) {
-    ends->resize(head[0]);
-    for (size_t& e : *ends) {
-      std::uint64_t v = 0;
-      get(&v, sizeof v);
-      e = v;
+  for (std::vector<size_t>* e : ends(rows)) {
+    e->resize(head[0]);
+    for (size_t& v : *e) {
+      std::uint64_t w = 0;
+      get(&w, sizeof w);
+      v = w;
     }
   }
-  rows.series.assign(p, head[1]);
-  p += head[1];
-  rows.faces.assign(p, head[2]);
-  p += head[2];
-  rows.strings.assign(p, head[3]);
+  for (size_t t = 0; t < kTexts; ++t) {
+    texts(rows)[t]->assign(p, head[1 + t]);
+    p += head[1 + t];
+  }
   return rows;
 }
 
@@ -121,12 +135,7 @@ class UnitSolver {
  public:
   UnitSolver(const Scenario& scenario, const RunRequest& request, SolverMethod method)
       : scenario_(scenario), method_(method), strings_(request.strings) {
-    // As run_to_files: per-cell results when a panel has an electrical layout (the power model).
-    for (const SpacecraftConfig& sc : scenario.spacecraft) {
-      for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i)
-        options_.solve.cells = options_.solve.cells || sc.electrical_of(i);
-    }
-    options_.power_strings = request.strings;
+    options_ = run_options(scenario, request.strings);
   }
 
   StepRows solve(const WorkUnit& unit) {

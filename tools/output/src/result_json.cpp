@@ -1,5 +1,7 @@
 #include "umbra/output/result_json.hpp"
 
+#include "umbra/scenario/spacecraft_srp.hpp"
+
 #include <nlohmann/json.hpp>
 
 namespace umbra {
@@ -26,6 +28,67 @@ nlohmann::json illumination_to_json(const Illumination& result, bool with_cells)
   };
 }
 
+namespace {
+
+nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+std::string_view kind_name(ReceiverKind kind) {
+  switch (kind) {
+    case ReceiverKind::body_face: return "body_face";
+    case ReceiverKind::panel_front: return "panel_front";
+    case ReceiverKind::panel_back: return "panel_back";
+  }
+  return "?";
+}
+
+}  // namespace
+
+nlohmann::json faces_to_json(const Scenario& scenario, size_t spacecraft, const Instant& instant, nlohmann::json& srp) {
+  const SpacecraftConfig& config = scenario.spacecraft[spacecraft];
+  const std::vector<Receiver> receivers = make_receivers(config.spacecraft);
+  const Illumination& ill = instant.illumination;
+  srp = nullptr;
+  nlohmann::json faces = nlohmann::json::array();
+  if (ill.faces.size() != receivers.size()) return faces;
+  const std::optional<StepSrp> step = step_srp(scenario, config, receivers, instant.state, ill);
+  const double flux = solar_flux_w_m2(instant.state);
+  for (size_t r = 0; r < receivers.size(); ++r) {
+    const FaceIllumination& f = ill.faces[r];
+    nlohmann::json j = {
+        {"name", f.name},
+        {"kind", kind_name(receivers[r].kind)},
+        {"area_m2", f.area_m2},
+        {"lit_area_m2", f.lit_area_m2},
+        {"lit_fraction", f.lit_fraction},
+        {"incidence_deg", f.incidence_rad * kRadToDeg},
+        {"normal_body", vec(f.normal_body)},
+        {"lit_centroid_body_m", vec(f.lit_centroid_m)},
+        {"absorbed_w_m2", receivers[r].optical ? nlohmann::json(absorbed_flux_w_m2(f, *receivers[r].optical, flux))
+                                               : nlohmann::json(nullptr)},
+        {"srp_force_body_N", nullptr},
+        {"srp_torque_body_Nm", nullptr},
+    };
+    if (step && step->body.receivers[r]) {
+      j["srp_force_body_N"] = vec(step->body.receivers[r]->force_N);
+      j["srp_torque_body_Nm"] = vec(step->body.receivers[r]->torque_Nm);
+    }
+    faces.push_back(std::move(j));
+  }
+  if (step) {
+    srp = {{"pressure_pa", step->pressure_pa},
+           {"force_body_N", vec(step->body.total.force_N)},
+           {"torque_body_Nm", vec(step->body.total.torque_Nm)},
+           {"center_of_mass_m", vec(config.spacecraft.srp->center_of_mass_m)}};
+    if (step->inertial) {
+      srp["force_gcrf_N"] = vec(step->force_gcrf_N);
+      srp["torque_gcrf_Nm"] = vec(step->torque_gcrf_Nm);
+      srp["acceleration_gcrf_m_s2"] =
+          step->acceleration_gcrf_m_s2 ? vec(*step->acceleration_gcrf_m_s2) : nlohmann::json(nullptr);
+    }
+  }
+  return faces;
+}
+
 nlohmann::json snapshot_to_json(const Scenario& scenario, size_t spacecraft, const Instant& instant, bool with_cells) {
   const StepState& st = instant.state;
   nlohmann::json j = illumination_to_json(instant.illumination, with_cells);
@@ -39,6 +102,11 @@ nlohmann::json snapshot_to_json(const Scenario& scenario, size_t spacecraft, con
   }
   nlohmann::json& panels = j["panels"];
   for (size_t i = 0; i < panels.size() && i < st.hinges.size(); ++i) panels[i]["hinge_deg"] = st.hinges[i].angle_rad * kRadToDeg;
+  if (!instant.illumination.faces.empty()) {
+    nlohmann::json srp;
+    j["faces"] = faces_to_json(scenario, spacecraft, instant, srp);
+    j["srp"] = std::move(srp);
+  }
   return j;
 }
 

@@ -389,13 +389,8 @@ class StepIterator {
     if (batch_steps < 1 || batch_steps > 1 << 20) argument_error(fn, "batch_steps", "must be in 1 ... 1048576");
     const Scenario& s = core_->s();
     method_ = method_argument(fn, method).value_or(s.solver.method);
-    RunOptions options;
-    // As run_to_files: the power model needs every cell's lit fraction.
-    options.solve.cells = cells;
-    for (const SpacecraftConfig& sc : s.spacecraft) {
-      for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i)
-        options.solve.cells = options.solve.cells || sc.electrical_of(i);
-    }
+    RunOptions options = run_options(s);  // as run_to_files: the power model's cells, the faces
+    options.solve.cells = options.solve.cells || cells;
     options.batch_steps = batch_steps;
     sink_ = std::make_unique<QueueSink>(*core_, method_, cells);
     py::gil_scoped_release nogil;

@@ -41,7 +41,8 @@ const std::vector<InputSpec>& input_specs(Process p) {
   static const InputSpec spacecraft{"spacecraft", "string", "Which spacecraft (default: the first)"};
   static const InputSpec method{"method", "string", "raytrace or projection (default: the scenario's solver.method)"};
   static const std::vector<InputSpec> snapshot = {
-      scenario, at, spacecraft, method, {"cells", "boolean", "Include the per-cell lit fractions"}};
+      scenario, at, spacecraft, method, {"cells", "boolean", "Include the per-cell lit fractions"},
+      {"faces", "boolean", "Include every body face and panel side: lit area, absorbed flux, SRP force and torque"}};
   static const std::vector<InputSpec> compare = {
       scenario, at, spacecraft, {"samples", "integer", "k x k rays per cell (default: the scenario's)"}};
   static const std::vector<InputSpec> render = {scenario,
@@ -250,6 +251,7 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
     if (!e.method) fail_input("method", "'" + m + "': must be raytrace or projection");
   }
   e.cells = boolean_input(inputs, "cells");
+  e.faces = boolean_input(inputs, "faces");
   e.strings = boolean_input(inputs, "strings");
   e.report = boolean_input(inputs, "report");
   if (process == Process::compare) e.samples = integer_input(inputs, "samples", 1, 64).value_or(0);
@@ -285,6 +287,7 @@ InstantOutput execute_instant(const Execution& e, const std::filesystem::path& s
       request.at = e.at;
       request.method = e.method;
       request.cells = e.cells;
+      request.faces = e.faces;
       const Instant instant = e.solver->solve(request);
       out = {"application/json", snapshot_to_json(s, e.spacecraft, instant, e.cells).dump(2) + "\n", "result.json"};
       break;

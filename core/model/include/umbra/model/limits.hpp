@@ -21,6 +21,8 @@ struct Limits {
   /// A constellation's members: from one template, so the scenario stays small however many fly.
   static constexpr int kMaxConstellationSpacecraft = 4096;
   static constexpr int kMaxSunDiskSamples = 1024;  ///< directions over the solar disk per step
+  /// Ray samples per m^2 of a receiver (solver.face_samples_per_m2): 1e6 is a 1 mm pitch.
+  static constexpr double kMaxFaceSamplesPerM2 = 1e6;
 };
 
 }  // namespace umbra

@@ -45,6 +45,7 @@ struct InstantRequest {
   std::optional<long long> step;       ///< instead of `at`: step k of the run
   std::optional<SolverMethod> method;  ///< none: the scenario's solver.method
   bool cells = true;                   ///< per-cell lit fractions
+  bool faces = false;                  ///< every receiver's lit area (Illumination::faces)
 };
 
 /// Solves one instant. Throws InputError for a spacecraft index or step out of range.
@@ -78,6 +79,11 @@ struct InstantComparison {
 };
 InstantComparison compare_instant(const Scenario& scenario, size_t spacecraft, const std::optional<Epoch>& at,
                                   int samples_per_cell = 0);
+
+/// What a run's files need from the solvers (every front end that prints a run's rows uses these):
+/// per-cell results where a panel has an electrical layout, every receiver's lit area (faces.csv,
+/// srp.csv), each string's operating point with `strings`.
+RunOptions run_options(const Scenario& scenario, bool strings = false);
 
 /// A whole run into `out_dir`, as `umbra run` makes it.
 struct RunRequest {

@@ -1,6 +1,7 @@
 #pragma once
-// What a run writes: timeseries.csv and faces.csv streamed row by row in time order (a long run
-// never holds its series in memory), strings.csv on request, and summary.json from the running
+// What a run writes: timeseries.csv, faces.csv and (for spacecraft with an `srp` block) srp.csv
+// streamed row by row in time order (a long run never holds its series in memory), strings.csv on
+// request, and summary.json from the running
 // totals (RunSummary). The CLI, the service and the Python module write through this one class,
 // so their files are the same bytes.
 //
@@ -24,15 +25,15 @@ namespace umbra {
 /// the steps are solved (an MPI rank) and appended in step order by the one writer (RunFiles::append),
 /// so a distributed run writes what one process writes.
 struct StepRows {
-  std::string series, faces, strings;  ///< every step's lines of each file, one step after another
+  std::string series, faces, srp, strings;  ///< every step's lines of each file, one step after another
   /// Per step: where its lines end in each text (step i spans [end[i-1], end[i])).
-  std::vector<size_t> series_end, faces_end, strings_end;
+  std::vector<size_t> series_end, faces_end, srp_end, strings_end;
   size_t steps() const { return series_end.size(); }
   void clear();
 };
 
 /// Prints each step it receives into StepRows, as RunFiles would write it. `strings`: strings.csv's
-/// lines too.
+/// lines too. The steps must be solved with run_options()'s SolveOptions (faces on).
 class RowPrinter final : public StepSink {
  public:
   RowPrinter(const Scenario& scenario, bool strings);
@@ -42,10 +43,13 @@ class RowPrinter final : public StepSink {
 
  private:
   const Scenario& scenario_;
-  std::vector<std::vector<FaceGroup>> groups_;
+  std::vector<std::vector<Receiver>> receivers_;  // per spacecraft, as its solver has them
   bool strings_;
   StepRows rows_;
 };
+
+/// Whether a run of `scenario` writes srp.csv: some spacecraft has an `srp` block.
+bool writes_srp(const Scenario& scenario);
 
 class RunFiles final : public StepSink {
  public:
@@ -89,14 +93,19 @@ class RunFiles final : public StepSink {
   const Scenario& scenario_;
   std::filesystem::path dir_;
   std::string fingerprint_;
-  std::FILE* series_ = nullptr;
-  std::FILE* faces_ = nullptr;
+  /// One of the files streamed in step order, resumable: its rows per step (over all spacecraft).
+  struct Stream {
+    const char* name;
+    const char* header;
+    size_t rows_per_step = 0;
+    std::FILE* file = nullptr;
+  };
+  std::vector<Stream> streams_;  // timeseries.csv, faces.csv, then srp.csv when writes_srp()
+  std::vector<size_t> face_rows_;  // per spacecraft: its rows of faces.csv per step
   std::FILE* strings_ = nullptr;
   RowPrinter printer_;
   RunSummary summary_;
   long long resume_step_ = 0;
-  size_t rows_per_step_ = 0;
-  size_t face_rows_per_step_ = 0;
 };
 
 /// The run's fingerprint for resume: FNV-1a over the scenario's text and the settings that change

@@ -37,6 +37,28 @@ struct TimeseriesRow {
   double power_ideal_w = 0;
 };
 
+/// One row of faces.csv as printed.
+struct FaceRow {
+  long long step = 0;
+  size_t spacecraft = 0;
+  size_t face = 0;  ///< index among the spacecraft's body-face receivers (faces.csv's order)
+  std::string time_utc;
+  double t_s = 0;
+  double lit_area_m2 = 0;
+  double lit_fraction = 0;
+  std::optional<double> absorbed_flux_w_m2;  ///< none without optical properties
+};
+
+/// One row of srp.csv as printed.
+struct SrpRow {
+  long long step = 0;
+  size_t spacecraft = 0;
+  std::string time_utc;
+  double t_s = 0;
+  Vec3 torque_body_Nm = Vec3::Zero();
+  std::optional<Vec3> torque_gcrf_Nm;  ///< none for a fixed Sun
+};
+
 struct EclipseInterval {
   std::string entry_utc;  ///< first step with any of the solar disk hidden
   std::optional<std::string>
@@ -74,12 +96,36 @@ struct PanelSummary {
   std::optional<PanelPowerSummary> power;  ///< panels with an electrical layout
 };
 
+/// Where sensors, radiators and cold equipment go (the paper's "subject to sun"): per body face
+/// receiver, over the run.
+struct FaceSummary {
+  std::string name;
+  double area_m2 = 0;
+  double lit_time_s = 0;         ///< time with some light on the face
+  double mean_lit_fraction = 0;  ///< over all steps (eclipse steps count as 0)
+  std::optional<double> mean_absorbed_flux_w_m2;  ///< with optical properties
+  std::optional<double> peak_absorbed_flux_w_m2;
+};
+
+/// SRP torque over the run (spacecraft with an `srp` block): what sizes the reaction wheels.
+struct SrpSummary {
+  double mean_torque_Nm = 0;  ///< time-weighted mean of |torque|
+  double peak_torque_Nm = 0;
+  std::string peak_utc;
+  double peak_t_s = 0;
+  /// Angular momentum the SRP torque accumulates over the run, the integral of torque in GCRF
+  /// (trapezoid rule, as the energies) [N m s]; none for a fixed Sun (no inertial frame).
+  std::optional<Vec3> momentum_gcrf_Nms;
+};
+
 struct SpacecraftSummary {
   std::string name;
   long long steps = 0;
   double sunlit_time_s = 0;
   std::vector<EclipseInterval> eclipse_intervals;
   std::vector<PanelSummary> panels;
+  std::vector<FaceSummary> faces;
+  std::optional<SrpSummary> srp;
 };
 
 /// The worst-shadowed sunlit step: largest shadow fraction with the whole Sun up and in front of
@@ -110,6 +156,8 @@ class RunSummary {
   void add_step(size_t spacecraft, const StepState& state, const Illumination& result);
   /// Adds one row as printed (RunFiles and resume feed these).
   void add(const TimeseriesRow& row);
+  void add(const FaceRow& row);
+  void add(const SrpRow& row);
 
   const WorstStep& worst() const;
   /// The figures so far; an eclipse still open is closed at the last step added.

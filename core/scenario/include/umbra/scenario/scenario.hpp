@@ -51,6 +51,9 @@ struct SolverConfig {
   bool sun_disk = false;
   int sun_disk_samples = 64;        ///< D directions over the disk, 1 ... kMaxSunDiskSamples
   std::uint64_t sun_disk_seed = 0;  ///< jitter of the directions
+  /// Ray tracing: stratified samples per m^2 of every receiver (body faces, panel sides) when faces
+  /// are solved; 2500 is a 2 cm pitch. The projection is exact and ignores it.
+  double face_samples_per_m2 = 2500.0;
 };
 
 /// One spacecraft of the scenario: its rigid body and panels, how it flies and how it points.

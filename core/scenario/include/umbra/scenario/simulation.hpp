@@ -140,17 +140,4 @@ class StepRunner {
 long long run_simulation(const Scenario& scenario, const SolverFactory& make_solver, StepSink& sink,
                          const RunOptions& options = {});
 
-/// Faces of one body part that share a plane orientation, reported together (the paper's
-/// "sun-body incidence": the angle between the Sun and a body surface).
-struct FaceGroup {
-  std::string name;  ///< `<part>:+x` for axis-aligned groups, `<part>:n<k>` otherwise
-  Vec3 normal_body;  ///< unit normal, body frame (as wound in the mesh)
-  double area_m2 = 0;
-};
-
-/// Groups each part's faces by normal (to 1e-6); parts with more than `max_groups_per_part`
-/// distinct normals (curved CAD surfaces) are left out and named in `skipped`.
-std::vector<FaceGroup> face_groups(const Spacecraft& spacecraft, int max_groups_per_part,
-                                   std::vector<std::string>* skipped = nullptr);
-
 }  // namespace umbra

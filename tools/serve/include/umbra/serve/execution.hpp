@@ -54,6 +54,7 @@ struct Execution {
   std::optional<Epoch> at;
   std::optional<SolverMethod> method;
   bool cells = false;              ///< snapshot
+  bool faces = false;              ///< snapshot: every receiver and the SRP
   int samples = 0;                 ///< compare: rays per cell (0: the scenario's); render: per pixel
   std::string view = "iso";        ///< render
   int width = 1024, height = 768;  ///< render
