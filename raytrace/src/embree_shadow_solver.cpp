@@ -2,6 +2,7 @@
 
 #include "internal/adaptive_trace.hpp"
 #include "internal/embree_handles.hpp"
+#include "internal/face_trace.hpp"
 #include "internal/spacecraft_geometry.hpp"
 #include "internal/tile_kernel.hpp"
 #include "umbra/model/error.hpp"
@@ -20,13 +21,18 @@ namespace umbra {
 using raytrace_internal::AdaptiveScratch;
 using raytrace_internal::CellRange;
 using raytrace_internal::EmbreeDevice;
+using raytrace_internal::FaceBatch;
+using raytrace_internal::FaceChunk;
+using raytrace_internal::FaceTriangle;
 using raytrace_internal::GeometryHandle;
+using raytrace_internal::kFaceChunkSamples;
 using raytrace_internal::kPacketSize;
 using raytrace_internal::kTileSide;
 using raytrace_internal::lane_i;
 using raytrace_internal::lane_j;
 using raytrace_internal::make_body_geometry;
 using raytrace_internal::make_panel_geometry;
+using raytrace_internal::Packet;
 using raytrace_internal::PanelJob;
 using raytrace_internal::PosedPanels;
 using raytrace_internal::SceneHandle;
@@ -65,6 +71,9 @@ constexpr double kCullMarginRel = 1e-5;
 constexpr long long kSequentialRays = 4096;
 // Fewest rays handed to one TBB task, so that scheduling stays a small fraction of the time.
 constexpr long long kMinRaysPerTask = 1024;
+// Receiver samples are traced in batches of at most this many (whole triangles; a larger triangle
+// is a batch of its own), so their scratch stays at ~24 MB however large the spacecraft.
+constexpr std::size_t kMaxFaceBatchSamples = std::size_t{1} << 20;
 
 /// Where a panel's rays start, relative to their cell centres: up the ray through the centre to
 /// the height `lift` above the panel (kOriginOffsetRel), so the ray is the one through the centre.
@@ -158,8 +167,21 @@ struct EmbreeShadowSolver::Impl {
   // Per-step scratch, reused so that a step allocates nothing once sizes have settled.
   std::vector<PanelJob> jobs;
   AdaptiveScratch adaptive;
+  // Receivers: the current batch's samples, triangles and chunks, and per receiver its running
+  // totals (shadowed area, sampled lit area and its moment) over the step's batches.
+  long long last_face_rays = 0;
+  std::vector<Triangle3> face_geometry;
+  std::vector<Vec3> face_points;
+  std::vector<FaceTriangle> face_triangles;
+  std::vector<FaceChunk> face_chunks;
+  std::vector<double> face_shadow_m2;
+  std::vector<double> face_lit_m2;
+  std::vector<Vec3> face_moment;
 
   void apply_poses(const std::vector<Eigen::Isometry3d>& poses);
+  void solve_faces(const SolveStep& step, const TraceSetup& setup, Illumination& out);
+  void add_face_triangle(int receiver, const Triangle3& tri, const Vec3& lift, const TraceSetup& setup);
+  void trace_face_batch(const TraceSetup& setup);
 };
 
 void EmbreeShadowSolver::Impl::apply_poses(const std::vector<Eigen::Isometry3d>& poses) {
@@ -168,6 +190,95 @@ void EmbreeShadowSolver::Impl::apply_poses(const std::vector<Eigen::Isometry3d>&
     rtcCommitScene(panel_scene.get());
     device->check("rtcCommitScene (panel poses)");
   }
+}
+
+void EmbreeShadowSolver::Impl::solve_faces(const SolveStep& step, const TraceSetup& setup, Illumination& out) {
+  const size_t count = step.receivers.size();
+  face_shadow_m2.assign(count, 0.0);
+  face_lit_m2.assign(count, 0.0);
+  face_moment.assign(count, Vec3::Zero());
+  last_face_rays = 0;
+  face_points.clear();
+  face_triangles.clear();
+  face_chunks.clear();
+  for (size_t r = 0; r < count; ++r) {
+    if (!step.face_lit[r]) continue;  // ShadowSolver::solve has set it dark
+    Vec3 normal;
+    receiver_geometry(step.receivers[r], step.panels, normal, face_geometry);
+    // The receiving side's own plane (and its coplanar neighbours) is left behind by the same
+    // climb off the surface as a cell's: the Sun is in front of it.
+    const Vec3 lift = start_offset(normal, step.sun, origin_offset_m, extent_m);
+    for (const Triangle3& tri : face_geometry) add_face_triangle(static_cast<int>(r), tri, lift, setup);
+  }
+  trace_face_batch(setup);
+  for (size_t r = 0; r < count; ++r) {
+    if (!step.face_lit[r]) continue;
+    FaceIllumination& face = out.faces[r];
+    // Nothing lit: lit area 0 at the receiver's centroid, as prepared. Otherwise the shadow is
+    // taken off the receiver's area, so a receiver nothing shades is lit over exactly its area.
+    if (!(face_lit_m2[r] > 0.0)) continue;
+    face.lit_area_m2 = step.receivers[r].area_m2 - face_shadow_m2[r];
+    face.lit_centroid_m = face_moment[r] / face_lit_m2[r];
+  }
+}
+
+void EmbreeShadowSolver::Impl::add_face_triangle(int receiver, const Triangle3& tri, const Vec3& lift,
+                                                 const TraceSetup& setup) {
+  const double area = 0.5 * (tri[1] - tri[0]).cross(tri[2] - tri[0]).norm();
+  if (!(area > 0.0)) return;
+  const int n = triangle_subdivisions(area, options.face_samples_per_m2);
+  const size_t samples = static_cast<size_t>(n) * static_cast<size_t>(n);
+  if (!face_points.empty() && face_points.size() + samples > kMaxFaceBatchSamples) trace_face_batch(setup);
+  FaceTriangle t;
+  t.receiver = receiver;
+  t.area_m2 = area;
+  t.n = n;
+  t.lift = lift;
+  t.first = face_points.size();
+  triangle_samples(tri, n, face_points);
+  raytrace_internal::add_face_chunks(static_cast<int>(face_triangles.size()), t.first, samples, face_chunks);
+  face_triangles.push_back(t);
+}
+
+void EmbreeShadowSolver::Impl::trace_face_batch(const TraceSetup& setup) {
+  if (face_chunks.empty()) return;
+  FaceBatch batch;
+  batch.points = &face_points;
+  batch.triangles = &face_triangles;
+  batch.centre = centre;
+  batch.through_body = has_body;
+  batch.through_panels = !panels.current.empty();
+  auto trace = [&](size_t begin, size_t end) {
+    Packet packet(setup.dir);
+    for (size_t c = begin; c < end; ++c) raytrace_internal::trace_face_chunk(setup, batch, face_chunks[c], packet);
+  };
+  const long long rays = static_cast<long long>(face_points.size());
+  if (rays < kSequentialRays) {
+    trace(0, face_chunks.size());
+  } else {
+    const size_t grain = std::max<size_t>(1, static_cast<size_t>(kMinRaysPerTask) / kFaceChunkSamples);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, face_chunks.size(), grain),
+                      [&](const tbb::blocked_range<size_t>& range) { trace(range.begin(), range.end()); });
+  }
+  // Summed in chunk order, then triangle order: the same additions for any thread count. Counts
+  // are integers per triangle, so a triangle's lit area is exactly area * lit / n^2.
+  for (const FaceChunk& chunk : face_chunks) {
+    FaceTriangle& t = face_triangles[static_cast<size_t>(chunk.triangle)];
+    t.lit += chunk.lit;
+    t.lit_sum += chunk.lit_sum;
+  }
+  for (const FaceTriangle& t : face_triangles) {
+    const auto r = static_cast<size_t>(t.receiver);
+    const double n2 = static_cast<double>(t.n) * t.n;
+    const double weight = t.area_m2 / n2;  // each sample's area
+    face_shadow_m2[r] += t.area_m2 * (n2 - static_cast<double>(t.lit)) / n2;
+    face_lit_m2[r] += t.area_m2 * static_cast<double>(t.lit) / n2;
+    face_moment[r] += weight * t.lit_sum;
+  }
+  last_face_rays += rays;
+  face_points.clear();
+  face_triangles.clear();
+  face_chunks.clear();
 }
 
 EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const RaytraceOptions& options)
@@ -180,6 +291,7 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
     UMBRA_CHECK_OP(options.adaptive_spacing, <=, kMaxAdaptiveSpacing);
     UMBRA_CHECK_OP(options.adaptive_spacing % kTileSide, ==, 0);
   }
+  UMBRA_CHECK(options.face_samples_per_m2 > 0.0 && std::isfinite(options.face_samples_per_m2));
   for (const Panel& panel : spacecraft.panels) {
     UMBRA_CHECK_OP(panel.cells_u, >=, 1);
     UMBRA_CHECK_OP(panel.cells_v, >=, 1);
@@ -248,6 +360,8 @@ EmbreeShadowSolver& EmbreeShadowSolver::operator=(EmbreeShadowSolver&&) noexcept
 const RaytraceOptions& EmbreeShadowSolver::options() const { return impl_->options; }
 
 long long EmbreeShadowSolver::last_ray_count() const { return impl_->last_rays; }
+
+long long EmbreeShadowSolver::last_face_ray_count() const { return impl_->last_face_rays; }
 
 void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& out) {
   Impl& m = *impl_;
@@ -335,13 +449,17 @@ void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& o
     const double samples = static_cast<double>(job.cells_u) * job.cells_v * k * k;
     result.shadow_area_m2 = result.area_m2 * (samples - static_cast<double>(job.unblocked)) / samples;
   }
+
+  m.last_face_rays = 0;
+  if (!step.receivers.empty()) m.solve_faces(step, setup, out);
 }
 
 std::ostream& operator<<(std::ostream& os, const RaytraceOptions& options) {
   return os << "RaytraceOptions{samples_per_cell=" << options.samples_per_cell
             << ", use_packets=" << (options.use_packets ? "true" : "false")
             << ", cull=" << (options.cull ? "true" : "false") << ", adaptive=" << (options.adaptive ? "true" : "false")
-            << ", adaptive_spacing=" << options.adaptive_spacing << "}";
+            << ", adaptive_spacing=" << options.adaptive_spacing
+            << ", face_samples_per_m2=" << options.face_samples_per_m2 << "}";
 }
 
 }  // namespace umbra

@@ -50,6 +50,11 @@ struct RaytraceOptions {
   /// packets), 4 ... 1024. 8 keeps features of 8 cells (8 mm at 1 mm cells) and decides 1/42 of
   /// the rays of the default scenario's wing at 1000 x 1000 cells (BENCHMARKS.md).
   int adaptive_spacing = 8;
+  /// Receivers (SolveOptions::faces): samples per square metre of a receiver's surface. Each of
+  /// its triangles is cut into n x n sub-triangles with n^2 >= area * density
+  /// (triangle_subdivisions(), receiver.hpp) and one ray from each sub-triangle's centroid decides
+  /// it. 10000 is a 1 cm pitch. Positive and finite.
+  double face_samples_per_m2 = 10000.0;
 };
 
 std::ostream& operator<<(std::ostream& os, const RaytraceOptions& options);
@@ -58,6 +63,9 @@ std::ostream& operator<<(std::ostream& os, const RaytraceOptions& options);
 /// once in the constructor and never touched again; the panels are a second, small scene, so a
 /// step that moves panels (BodyFrameState::panel_poses) rebuilds only that one. A panel's rays
 /// are traced through the panel scene only when another panel can stand between it and the Sun.
+/// With SolveOptions::faces every receiver the Sun is in front of is sampled too
+/// (face_samples_per_m2), each sample's ray traced through the body and all the panels, unculled;
+/// with faces off a step costs what it did before.
 ///
 /// Not thread-safe: solve() updates the panel geometry and reuses scratch buffers, so use one solver
 /// per thread (solve() itself runs on all cores through oneTBB). Results are bit-identical for any
@@ -80,6 +88,9 @@ class EmbreeShadowSolver final : public ShadowSolver {
   /// out of every occluder's reach; cells the adaptive mode takes as uniform are not counted. A
   /// diagnostic: the adaptive mode's saving.
   long long last_ray_count() const;
+  /// Rays the last solve() traced for the receivers (SolveOptions::faces): one per sample of every
+  /// receiver the Sun is in front of; 0 with faces off. Not part of last_ray_count().
+  long long last_face_ray_count() const;
 
  private:
   /// Applies the step's panel poses to the panel scene (poses equal to the previous call's cost
