@@ -27,6 +27,7 @@ umbra_add_test(NAME constellation SRCS constellation_test.cpp DEPS umbra::scenar
 target_compile_definitions(constellation_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_add_test(NAME attitude SRCS attitude_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME raytrace SRCS raytrace_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
+umbra_add_test(NAME raytrace_faces SRCS raytrace_faces_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 # The raytrace module's private Embree wrappers, tested from inside its wall (hence its src/ dir).
 umbra_add_test(NAME embree_handles SRCS embree_handles_test.cpp DEPS umbra::raytrace embree)
 target_include_directories(embree_handles_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
