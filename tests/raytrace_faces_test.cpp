@@ -294,6 +294,18 @@ TEST(RaytraceFaces, PanelFrontInSunShadesTheBody) {
   expect_fully_lit(result.faces[receiver_index(solver, "part0:+x")]);
 }
 
+TEST(RaytraceFaces, SteeredPanelIsSampledAtItsPose) {
+  // Lifted 5 m, the panel is out of the cube's reach: its back is in full sun where it now is.
+  EmbreeShadowSolver solver(make_spacecraft({unit_cube()}, {side_panel()}));
+  BodyFrameState state = sun_toward({-1.0, -1.0, 0.0});
+  state.panel_poses = {Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 5.0))};
+  const Illumination result = solver.solve(state, kFaces);
+  const FaceIllumination& back = result.faces[receiver_index(solver, "wing:back")];
+  expect_fully_lit(back);
+  EXPECT_LT((back.lit_centroid_m - Vec3(0.0, 1.55, 5.0)).norm(), 1e-12);
+  EXPECT_EQ(back.normal_body, -Vec3::UnitX());
+}
+
 TEST(RaytraceFaces, SameBitsForAnyThreadCountAndSingleRays) {
   const Spacecraft craft = make_spacecraft({unit_cube(), plate()}, {side_panel()});
   RaytraceOptions options;
