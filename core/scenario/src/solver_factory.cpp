@@ -15,6 +15,7 @@ std::unique_ptr<ShadowSolver> make_point_sun_solver(SolverMethod method, const S
     options.samples_per_cell = scenario.solver.samples_per_cell;
     options.adaptive = scenario.solver.adaptive;
     options.adaptive_spacing = scenario.solver.adaptive_spacing;
+    options.face_samples_per_m2 = scenario.solver.face_samples_per_m2;
     return std::make_unique<EmbreeShadowSolver>(spacecraft, options);
   }
   return std::make_unique<ContourProjectionSolver>(spacecraft);
