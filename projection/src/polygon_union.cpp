@@ -19,6 +19,16 @@ struct PolygonUnion::Impl {
   ClipperLib::Paths solution;
   std::vector<Vec2> clipped, scratch, ring;
   int count = 0;
+  int subtracted = 0;
+
+  /// Clips `polygon` to the window and puts it on the grid in `path`; false when nothing is left.
+  bool to_path(std::span<const Vec2> polygon) {
+    clip_polygon_to_box(polygon, window, clipped, scratch);
+    if (clipped.size() < 3) return false;
+    path.clear();
+    for (const Vec2& p : clipped) path.emplace_back(to_grid(p.x(), window.min().x()), to_grid(p.y(), window.min().y()));
+    return true;
+  }
 
   ClipperLib::cInt to_grid(double x, double lo) const {
     // Clipping leaves coordinates inside the window up to an ulp; the clamp keeps them on the grid.
@@ -41,19 +51,21 @@ void PolygonUnion::reset(const Box2& window) {
   m.max_unit = ClipperLib::cInt{1} << kResolutionBits;
   m.clipper.Clear();
   m.count = 0;
+  m.subtracted = 0;
 }
 
 void PolygonUnion::add(std::span<const Vec2> polygon) {
   Impl& m = *impl_;
-  clip_polygon_to_box(polygon, m.window, m.clipped, m.scratch);
-  if (m.clipped.size() < 3) return;
-  m.path.clear();
-  for (const Vec2& p : m.clipped) {
-    m.path.emplace_back(m.to_grid(p.x(), m.window.min().x()), m.to_grid(p.y(), m.window.min().y()));
-  }
+  if (!m.to_path(polygon)) return;
   // AddPath refuses paths that are degenerate on the grid (fewer than three distinct, non-collinear
   // points): they carry no area.
   if (m.clipper.AddPath(m.path, ClipperLib::ptSubject, true)) ++m.count;
+}
+
+void PolygonUnion::subtract(std::span<const Vec2> polygon) {
+  Impl& m = *impl_;
+  if (!m.to_path(polygon)) return;
+  if (m.clipper.AddPath(m.path, ClipperLib::ptClip, true)) ++m.subtracted;
 }
 
 int PolygonUnion::size() const { return impl_->count; }
@@ -61,9 +73,16 @@ int PolygonUnion::size() const { return impl_->count; }
 void PolygonUnion::compute(ShadowRegion& out) {
   Impl& m = *impl_;
   out.clear();
-  if (m.count == 0) return;
+  if (m.count == 0) {
+    if (m.subtracted > 0) m.clipper.Clear();  // nothing to take from
+    m.subtracted = 0;
+    return;
+  }
   m.solution.clear();
-  const bool ok = m.clipper.Execute(ClipperLib::ctUnion, m.solution, ClipperLib::pftPositive, ClipperLib::pftPositive);
+  // A plain union stays a union (not a difference with nothing), so shadows without subtract() are
+  // computed exactly as before it existed.
+  const ClipperLib::ClipType op = m.subtracted > 0 ? ClipperLib::ctDifference : ClipperLib::ctUnion;
+  const bool ok = m.clipper.Execute(op, m.solution, ClipperLib::pftPositive, ClipperLib::pftPositive);
   UMBRA_CHECK(ok);  // Clipper fails only on coordinates out of range, which the grid mapping rules out
   const double m_per_unit = 1.0 / m.units_per_m;
   for (const ClipperLib::Path& p : m.solution) {
@@ -76,6 +95,7 @@ void PolygonUnion::compute(ShadowRegion& out) {
   }
   m.clipper.Clear();
   m.count = 0;
+  m.subtracted = 0;
 }
 
 }  // namespace umbra

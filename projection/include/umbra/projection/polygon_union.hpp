@@ -41,9 +41,13 @@ class PolygonUnion {
   void reset(const Box2& window);
   /// Adds one closed polygon, kept with its orientation. Parts outside the window are clipped away.
   void add(std::span<const Vec2> polygon);
-  /// Polygons added since reset() that kept some part inside the window.
+  /// Adds one closed polygon to take away: compute() then gives the union of add()'s polygons minus
+  /// the set where subtract()'s polygons have a positive winding sum (a face minus its shadow).
+  void subtract(std::span<const Vec2> polygon);
+  /// Polygons added since reset() that kept some part inside the window (subtract()'s not counted).
   int size() const;
-  /// The union, as rings with outer boundaries counter-clockwise and holes clockwise.
+  /// The union (less what was subtracted), as rings with outer boundaries counter-clockwise and
+  /// holes clockwise.
   void compute(ShadowRegion& out);
 
  private:
