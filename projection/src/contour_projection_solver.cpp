@@ -225,7 +225,7 @@ struct ContourProjectionSolver::Impl {
   CellCoverage coverage;
 
   explicit Impl(const Spacecraft& sc);
-  void solve_panel(int k, const PanelFrame& frame, ShadowRegion& region);
+  void shadow_on(const PanelFrame& frame, int skip_panel, ShadowRegion& region);
   Extent extent_of(const PartState& part, const PanelFrame& frame);
   void compute_local(const PartState& part, const PanelFrame& frame);
   const ContourLoops& loops_of(PartState& part);
@@ -555,7 +555,10 @@ void ContourProjectionSolver::Impl::add_panel_occluder(const Panel& occluder, co
   add_convex_piece(frame);
 }
 
-void ContourProjectionSolver::Impl::solve_panel(int k, const PanelFrame& frame, ShadowRegion& region) {
+// The exact shadow inside frame's window from every body part and every panel but `skip_panel`
+// (the receiver itself, or -1), cut at the frame's plane: one pass for panels and for receivers,
+// whose frame is their plane's bounding rectangle.
+void ContourProjectionSolver::Impl::shadow_on(const PanelFrame& frame, int skip_panel, ShadowRegion& region) {
   convex_pieces.clear();
   union_active = false;
   for (PartState& part : parts) {
@@ -566,7 +569,7 @@ void ContourProjectionSolver::Impl::solve_panel(int k, const PanelFrame& frame, 
     }
   }
   for (size_t j = 0; j < posed->size(); ++j) {
-    if (static_cast<int>(j) != k) add_panel_occluder((*posed)[j], frame);
+    if (static_cast<int>(j) != skip_panel) add_panel_occluder((*posed)[j], frame);
   }
   // One convex piece is the whole shadow (the paper's case, no library). Several pieces, or any
   // non-convex occluder, overlap in ways only a union settles.
@@ -612,7 +615,7 @@ void ContourProjectionSolver::solve_lit_panels(const SolveStep& step, Illuminati
       continue;
     }
     const PanelFrame frame(panel, m.sun, m.sun_side_tol);
-    m.solve_panel(static_cast<int>(k), frame, region);
+    m.shadow_on(frame, static_cast<int>(k), region);
     result.shadow_area_m2 = region.area_m2();
     if (!step.options.cells) continue;
     std::vector<double>& lit = result.cell_lit_fraction;
