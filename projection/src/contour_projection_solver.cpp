@@ -6,6 +6,7 @@
 #include "umbra/projection/contour_shadow.hpp"
 #include "umbra/projection/panel_frame.hpp"
 #include "umbra/projection/polygon_union.hpp"
+#include "umbra/projection/receiver_plane.hpp"
 #include "umbra/projection/silhouette.hpp"
 
 #include <algorithm>
@@ -26,6 +27,11 @@ namespace {
 // onto the panel and shadow all of it. The price is a slab of this thickness ignored in front of the
 // panel, whose shadow is at most 1e-12 * tan(incidence) of the size wide: 6e-10 at 89.9 deg.
 constexpr double kSunSideTolRel = 1e-12;
+
+// Triangles of one face group whose heights along the normal overlap within this fraction of the
+// spacecraft's size lie in one plane. The group's normals agree to 1e-6 (make_receivers), so a
+// "flat" CAD face may be that far from flat; an L-shaped part's two faces are a step apart, far more.
+constexpr double kPlaneTolRel = 1e-6;
 
 // Where a body part lies relative to one panel, from its bounding box first.
 enum class Extent { behind, misses, front, straddles };
@@ -224,7 +230,19 @@ struct ContourProjectionSolver::Impl {
   bool union_active = false;
   CellCoverage coverage;
 
+  // Face receivers: per receiver its planes (body faces framed once here; a panel side's one plane
+  // at each step's pose), and the last step's boundary and lit rings, per receiver.
+  std::vector<std::vector<ReceiverPlane>> receiver_planes_of;
+  std::vector<std::vector<std::array<Vec3, 2>>> face_boundary;
+  std::vector<std::vector<std::vector<Vec3>>> face_lit_rings;
+  ShadowRegion face_shadow, face_lit;
+  PolygonUnion lit_union;
+
   explicit Impl(const Spacecraft& sc);
+  void frame_receivers(const std::vector<Receiver>& receivers);
+  void solve_face(const Receiver& receiver, int r, const ShadowRegion* known_shadow, FaceIllumination& out);
+  static void add_lit_rings(const ShadowRegion& lit, const Panel& rect, std::vector<std::vector<Vec3>>& rings,
+                            size_t& used);
   void shadow_on(const PanelFrame& frame, int skip_panel, ShadowRegion& region);
   Extent extent_of(const PartState& part, const PanelFrame& frame);
   void compute_local(const PartState& part, const PanelFrame& frame);
@@ -278,6 +296,77 @@ ContourProjectionSolver::Impl::Impl(const Spacecraft& sc) : spacecraft(sc) {
   local.resize(max_vertices);
   stamp.assign(max_vertices, 0u);
   shadows.resize(spacecraft.panels.size());
+}
+
+void ContourProjectionSolver::Impl::frame_receivers(const std::vector<Receiver>& receivers) {
+  const Eigen::AlignedBox3d bounds = spacecraft.bounds();
+  const double scale = bounds.isEmpty() ? 1.0 : bounds.diagonal().norm();
+  receiver_planes_of.resize(receivers.size());
+  for (size_t r = 0; r < receivers.size(); ++r) {
+    const Receiver& receiver = receivers[r];
+    if (receiver.kind == ReceiverKind::body_face) {
+      receiver_planes_of[r] = receiver_planes(receiver.normal, receiver.triangles, kPlaneTolRel * scale);
+    } else {
+      receiver_planes_of[r].resize(1);  // framed at each step's pose
+    }
+  }
+}
+
+// The lit rings in 3D, into `rings` from index `used` on, reusing the rings' storage across steps.
+void ContourProjectionSolver::Impl::add_lit_rings(const ShadowRegion& lit, const Panel& rect,
+                                                  std::vector<std::vector<Vec3>>& rings, size_t& used) {
+  for (int k = 0; k < lit.ring_count(); ++k, ++used) {
+    if (rings.size() <= used) rings.emplace_back();
+    std::vector<Vec3>& ring = rings[used];
+    ring.clear();
+    for (const Vec2& p : lit.ring(k)) ring.push_back(rect.point(p.x(), p.y()));
+  }
+}
+
+// One receiver the Sun faces: per plane, the shadow from the same occluder pass as a panel's, and
+// the lit set = the plane's triangles minus it. Area and centroid from the lit rings' moments.
+// `known_shadow`: the shadow in the receiver's one plane when the step has it already (a panel's
+// front is the panel, framed alike), else null.
+void ContourProjectionSolver::Impl::solve_face(const Receiver& receiver, int r, const ShadowRegion* known_shadow,
+                                               FaceIllumination& out) {
+  const int skip_panel = receiver.kind == ReceiverKind::body_face ? -1 : receiver.index;
+  if (receiver.kind != ReceiverKind::body_face) {
+    panel_side_plane((*posed)[static_cast<size_t>(receiver.index)], receiver.kind == ReceiverKind::panel_back,
+                     receiver_planes_of[r][0]);
+  }
+  std::vector<std::array<Vec3, 2>>& boundary = face_boundary[r];
+  std::vector<std::vector<Vec3>>& rings = face_lit_rings[r];
+  size_t rings_used = 0;
+  double area = 0.0;
+  Vec3 moment = Vec3::Zero();
+  for (const ReceiverPlane& plane : receiver_planes_of[r]) {
+    const PanelFrame frame(plane.rect, sun, sun_side_tol);
+    const ShadowRegion* shadow = known_shadow;
+    if (shadow == nullptr) {
+      face_shadow.clear();
+      shadow_on(frame, skip_panel, face_shadow);
+      shadow = &face_shadow;
+    }
+    // Most faces are unshadowed or wholly behind every occluder: their moments are the triangles'
+    // own, exact. Only a shadow needs Clipper.
+    const ShadowRegion* lit = &plane.area;
+    const ShadowRegion* lit_rings = &plane.surface;
+    if (!shadow->empty()) {
+      lit_union.reset(frame.window);
+      for (int k = 0; k < plane.surface.ring_count(); ++k) lit_union.add(plane.surface.ring(k));
+      for (int k = 0; k < shadow->ring_count(); ++k) lit_union.subtract(shadow->ring(k));
+      lit_union.compute(face_lit);
+      lit = lit_rings = &face_lit;
+      append_shadow_boundary(face_lit, plane, boundary);
+    }
+    const RingMoments m = ring_moments(*lit);
+    area += m.area;
+    moment += m.area * plane.rect.origin_m + m.first.x() * plane.rect.u + m.first.y() * plane.rect.v;
+    add_lit_rings(*lit_rings, plane.rect, rings, rings_used);
+  }
+  rings.resize(rings_used);
+  out.lit_area_m2 = area;
+  if (area > 0.0) out.lit_centroid_m = moment / area;
 }
 
 Extent ContourProjectionSolver::Impl::extent_of(const PartState& part, const PanelFrame& frame) {
@@ -583,12 +672,22 @@ void ContourProjectionSolver::Impl::shadow_on(const PanelFrame& frame, int skip_
 }
 
 ContourProjectionSolver::ContourProjectionSolver(const Spacecraft& spacecraft)
-    : ShadowSolver(spacecraft), impl_(std::make_unique<Impl>(spacecraft)) {}
+    : ShadowSolver(spacecraft), impl_(std::make_unique<Impl>(spacecraft)) {
+  impl_->frame_receivers(receivers());
+}
 ContourProjectionSolver::~ContourProjectionSolver() = default;
 ContourProjectionSolver::ContourProjectionSolver(ContourProjectionSolver&&) noexcept = default;
 ContourProjectionSolver& ContourProjectionSolver::operator=(ContourProjectionSolver&&) noexcept = default;
 
 const std::vector<ShadowRegion>& ContourProjectionSolver::last_shadow() const { return impl_->shadows; }
+
+const std::vector<std::vector<std::array<Vec3, 2>>>& ContourProjectionSolver::last_face_boundary() const {
+  return impl_->face_boundary;
+}
+
+const std::vector<std::vector<std::vector<Vec3>>>& ContourProjectionSolver::last_face_lit_polygons() const {
+  return impl_->face_lit_rings;
+}
 
 OccluderPath ContourProjectionSolver::occluder_path(int part) const {
   UMBRA_CHECK(part >= 0 && part < static_cast<int>(impl_->parts.size()));
@@ -626,6 +725,33 @@ void ContourProjectionSolver::solve_lit_panels(const SolveStep& step, Illuminati
     m.coverage.reset(panel.cells_u, panel.cells_v, panel.length_m, panel.width_m);
     for (int r = 0; r < region.ring_count(); ++r) m.coverage.add_ring(region.ring(r));
     m.coverage.write_lit(lit);
+  }
+  solve_lit_faces(step, out);
+}
+
+void ContourProjectionSolver::solve_lit_faces(const SolveStep& step, Illumination& out) {
+  Impl& m = *impl_;
+  if (step.receivers.empty()) {
+    // Faces off: nothing to do per step, and no stale faces from an earlier step to read.
+    if (!m.face_boundary.empty()) {
+      m.face_boundary.clear();
+      m.face_lit_rings.clear();
+    }
+    return;
+  }
+  m.face_boundary.resize(step.receivers.size());
+  m.face_lit_rings.resize(step.receivers.size());
+  for (size_t r = 0; r < step.receivers.size(); ++r) {
+    m.face_boundary[r].clear();
+    if (!step.face_lit[r]) {
+      m.face_lit_rings[r].clear();
+      continue;
+    }
+    const Receiver& receiver = step.receivers[r];
+    // A lit panel's front is lit on the same condition and its shadow is this step's panel shadow.
+    const auto panel = static_cast<size_t>(receiver.index);
+    const bool front_known = receiver.kind == ReceiverKind::panel_front && step.lit[panel];
+    m.solve_face(receiver, static_cast<int>(r), front_known ? &m.shadows[panel] : nullptr, out.faces[r]);
   }
 }
 

@@ -13,6 +13,7 @@
 #include "umbra/model/spacecraft.hpp"
 #include "umbra/projection/shadow_region.hpp"
 
+#include <array>
 #include <iosfwd>
 #include <memory>
 #include <string_view>
@@ -46,6 +47,11 @@ std::ostream& operator<<(std::ostream& os, OccluderPath path);
 /// start, SilhouetteExtractor::trace_convex), about O(contour x log faces) through the hierarchy
 /// for the others; with cells, O(boundary cells + N) plus one write of the M x N fractions.
 ///
+/// With SolveOptions::faces, each receiver the Sun faces (receiver.hpp) is shaded the same way, one
+/// plane of its triangles at a time: the plane's bounding rectangle stands in for the panel, and the
+/// lit set is the plane's triangles minus that shadow (Clipper), whose rings give the lit area and
+/// centroid exactly. A panel's front reuses the panel's shadow; faces off costs nothing.
+///
 /// Not thread-safe (solve() reuses scratch buffers); use one solver per thread. A convex-only scene
 /// allocates nothing in the steady state; a step that needs the polygon union allocates inside Clipper.
 class ContourProjectionSolver final : public ShadowSolver {
@@ -65,12 +71,26 @@ class ContourProjectionSolver final : public ShadowSolver {
   /// eclipse) holds the whole panel rectangle, matching its shadow_area_m2. Empty before solve().
   const std::vector<ShadowRegion>& last_shadow() const;
 
+  /// Per receiver (receivers() order), the exact light-shadow boundary inside it from the last
+  /// solve() with SolveOptions::faces, as body-frame segments: the lit set's edges that do not run
+  /// along the receiver's own outline. Empty for a receiver fully lit, fully shaded or facing away,
+  /// and as a whole after a solve() without faces. Each of the receiver's triangles takes it whole
+  /// in triangle_sample_area_bound() (receiver.hpp), the bound on a sampled lit area.
+  const std::vector<std::vector<std::array<Vec3, 2>>>& last_face_boundary() const;
+  /// Per receiver, the same solve()'s lit set as body-frame rings in the receiver's planes (outer
+  /// rings counter-clockwise seen from the receiving side, holes clockwise), for a renderer. Empty
+  /// where nothing is lit.
+  const std::vector<std::vector<std::vector<Vec3>>>& last_face_lit_polygons() const;
+
   /// The path chosen for body part `part` (index into Spacecraft::parts).
   OccluderPath occluder_path(int part) const;
 
  private:
   /// The exact shadow of every panel the Sun reaches, against the panels at the step's pose.
   void solve_lit_panels(const SolveStep& step, Illumination& out) override;
+  /// The lit area and centroid of every receiver the Sun faces (SolveStep::face_lit), each plane of
+  /// it shaded by the same occluder pass as a panel.
+  void solve_lit_faces(const SolveStep& step, Illumination& out);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
