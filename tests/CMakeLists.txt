@@ -34,6 +34,8 @@ umbra_add_test(NAME clip SRCS clip_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME silhouette SRCS silhouette_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME cell_coverage SRCS cell_coverage_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME projection SRCS projection_test.cpp DEPS umbra::projection)
+# Face receivers (issue 18), against a reference built on Clipper directly.
+umbra_add_test(NAME projection_faces SRCS projection_faces_test.cpp DEPS umbra::projection PkgConfig::POLYCLIPPING)
 umbra_add_test(NAME time SRCS time_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME sun SRCS sun_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME orbit SRCS orbit_test.cpp DEPS umbra::flight)
