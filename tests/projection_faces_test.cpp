@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <string>
@@ -603,8 +604,13 @@ TEST(ProjectionFaces, CostOfFacesOnTheDefaultScene) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / kSteps;
   };
   time_per_step(true);  // warm up
-  const double off = time_per_step(false);
-  const double on = time_per_step(true);
+  // The fastest of five runs: the least disturbed by whatever else the machine is doing.
+  double off = std::numeric_limits<double>::infinity();
+  double on = off;
+  for (int run = 0; run < 5; ++run) {
+    off = std::min(off, time_per_step(false));
+    on = std::min(on, time_per_step(true));
+  }
   std::printf("bus + wing (200 x 100 cells): %.4f ms per step faces off, %.4f ms faces on\n", off, on);
   EXPECT_GT(on, 0.0);
 }
