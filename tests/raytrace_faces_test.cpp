@@ -137,20 +137,44 @@ TEST(RaytraceFaces, OptionsAreCheckedAndPrinted) {
 }
 
 TEST(RaytraceFaces, CubeAloneIsLitExactlyOnTheFacesTowardTheSun) {
-  EmbreeShadowSolver solver(make_spacecraft({unit_cube()}, {}));
-  const Illumination result = solver.solve(sun_toward({0.3, -0.5, 0.8}), kFaces);
-  ASSERT_EQ(result.faces.size(), 6u);
-  for (size_t r = 0; r < result.faces.size(); ++r) {
-    const FaceIllumination& face = result.faces[r];
-    EXPECT_EQ(face.area_m2, 1.0) << face.name;
-    if (face.name == "part0:+x" || face.name == "part0:-y" || face.name == "part0:+z") {
-      expect_fully_lit(face);
-      EXPECT_LT((face.lit_centroid_m - 0.5 * face.normal_body).norm(), 1e-12) << face.name;
-    } else {
-      expect_dark(solver, result, r);
+  // Traced (cull off) and culled (nothing can reach a convex part's own faces): the same answer.
+  for (const bool cull : {false, true}) {
+    RaytraceOptions options;
+    options.cull = cull;
+    EmbreeShadowSolver solver(make_spacecraft({unit_cube()}, {}), options);
+    const Illumination result = solver.solve(sun_toward({0.3, -0.5, 0.8}), kFaces);
+    ASSERT_EQ(result.faces.size(), 6u);
+    for (size_t r = 0; r < result.faces.size(); ++r) {
+      const FaceIllumination& face = result.faces[r];
+      EXPECT_EQ(face.area_m2, 1.0) << face.name;
+      if (face.name == "part0:+x" || face.name == "part0:-y" || face.name == "part0:+z") {
+        expect_fully_lit(face);
+        EXPECT_LT((face.lit_centroid_m - 0.5 * face.normal_body).norm(), 1e-12) << face.name;
+      } else {
+        expect_dark(solver, result, r);
+      }
     }
+    // 0.5 m^2 triangles: n = ceil(sqrt(5000)) = 71; culled, none.
+    EXPECT_EQ(solver.last_face_ray_count(), cull ? 0 : 3 * 2 * 71 * 71) << "cull " << cull;
   }
-  EXPECT_EQ(solver.last_face_ray_count(), 3 * 2 * 71 * 71);  // 0.5 m^2 triangles: n = ceil(sqrt(5000)) = 71
+}
+
+TEST(RaytraceFaces, TheCullTracesOnlyReceiversAnOccluderCanReachAndChangesNoArea) {
+  // The plate over the cube's top (x in [0, 0.9]): the Sun from -x lights the -x face, which the plate
+  // cannot reach (it lies behind that face's plane): culled; the others are traced.
+  const Spacecraft craft = make_spacecraft({unit_cube(), plate()}, {});
+  const BodyFrameState sun = sun_toward({-0.3, 0.2, 1.0});
+  RaytraceOptions all;
+  all.cull = false;
+  EmbreeShadowSolver traced(craft, all), culled(craft);
+  const Illumination a = traced.solve(sun, kFaces), b = culled.solve(sun, kFaces);
+  ASSERT_EQ(a.faces.size(), b.faces.size());
+  for (size_t r = 0; r < a.faces.size(); ++r) {
+    EXPECT_EQ(a.faces[r].lit_area_m2, b.faces[r].lit_area_m2) << a.faces[r].name;
+    EXPECT_LT((a.faces[r].lit_centroid_m - b.faces[r].lit_centroid_m).norm(), 1e-12) << a.faces[r].name;
+  }
+  EXPECT_GT(culled.last_face_ray_count(), 0);
+  EXPECT_LT(culled.last_face_ray_count(), traced.last_face_ray_count());
 }
 
 TEST(RaytraceFaces, SunAlongZLightsTheTopFaceOnly) {

@@ -186,8 +186,7 @@ TEST(RunSummary, FromStepStatesEqualsTheFilesSummary) {
   RunSummary summary(s);
   Collect sink;
   sink.summary = &summary;
-  RunOptions options;
-  options.solve.cells = true;  // the power model wants cells, as run_to_files asks for them
+  const RunOptions options = run_options(s);  // cells for the power model, faces, as run_to_files asks
   run_simulation(s, solver_factory(s, SolverMethod::projection), sink, options);
   const RunInfo info{SolverMethod::projection, s.source, files.solve_seconds};
   EXPECT_EQ(summary.json(info), files.summary_json);

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <ostream>
 
 namespace umbra {
@@ -177,10 +178,17 @@ struct EmbreeShadowSolver::Impl {
   std::vector<double> face_shadow_m2;
   std::vector<double> face_lit_m2;
   std::vector<Vec3> face_moment;
+  std::vector<char> face_culled;  // per receiver: no occluder can reach it, no ray traced
+  // Per body part: its bounding box's corners and whether it is convex (a convex part cannot
+  // shade its own faces), for receiver_can_be_shaded().
+  std::vector<std::array<Vec3, 8>> part_corners;
+  std::vector<char> part_convex;
 
   void apply_poses(const std::vector<Eigen::Isometry3d>& poses);
   void solve_faces(const SolveStep& step, const TraceSetup& setup, Illumination& out);
   void add_face_triangle(int receiver, const Triangle3& tri, const Vec3& lift, const TraceSetup& setup);
+  bool receiver_can_be_shaded(const Receiver& receiver, const Vec3& normal, const std::vector<Triangle3>& triangles,
+                              const std::vector<Panel>& posed, const Vec3& sun) const;
   void trace_face_batch(const TraceSetup& setup);
 };
 
@@ -197,6 +205,7 @@ void EmbreeShadowSolver::Impl::solve_faces(const SolveStep& step, const TraceSet
   face_shadow_m2.assign(count, 0.0);
   face_lit_m2.assign(count, 0.0);
   face_moment.assign(count, Vec3::Zero());
+  face_culled.assign(count, 0);
   last_face_rays = 0;
   face_points.clear();
   face_triangles.clear();
@@ -207,6 +216,13 @@ void EmbreeShadowSolver::Impl::solve_faces(const SolveStep& step, const TraceSet
     receiver_geometry(step.receivers[r], step.panels, normal, face_geometry);
     // The receiving side's own plane (and its coplanar neighbours) is left behind by the same
     // climb off the surface as a cell's: the Sun is in front of it.
+    // Nothing can reach its rays: lit over its whole area at its own centroid (already there), as
+    // the rays would find it; none are traced.
+    if (options.cull && !receiver_can_be_shaded(step.receivers[r], normal, face_geometry, step.panels, step.sun)) {
+      face_lit_m2[r] = step.receivers[r].area_m2;
+      face_culled[r] = 1;
+      continue;
+    }
     const Vec3 lift = start_offset(normal, step.sun, origin_offset_m, extent_m);
     for (const Triangle3& tri : face_geometry) add_face_triangle(static_cast<int>(r), tri, lift, setup);
   }
@@ -218,8 +234,58 @@ void EmbreeShadowSolver::Impl::solve_faces(const SolveStep& step, const TraceSet
     // taken off the receiver's area, so a receiver nothing shades is lit over exactly its area.
     if (!(face_lit_m2[r] > 0.0)) continue;
     face.lit_area_m2 = step.receivers[r].area_m2 - face_shadow_m2[r];
-    face.lit_centroid_m = face_moment[r] / face_lit_m2[r];
+    if (!face_culled[r]) face.lit_centroid_m = face_moment[r] / face_lit_m2[r];
   }
+}
+
+// A ray from receiver point x toward the Sun s meets occluder point y only if y = x + t s with
+// t > 0. Moving every point along s onto one plane with the receiver's normal n (an affine map)
+// sends y and x to the same place, and y lies higher along n than x. So an occluder whose box has
+// no corner above the receiver's lowest point, or whose corners' images miss the box of the
+// receiver's images (grown by more than the rays' lift off the surface), shades none of it.
+bool EmbreeShadowSolver::Impl::receiver_can_be_shaded(const Receiver& receiver, const Vec3& normal,
+                                                      const std::vector<Triangle3>& triangles,
+                                                      const std::vector<Panel>& posed, const Vec3& sun) const {
+  const double n_sun = normal.dot(sun);
+  const Vec3 a = std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 u = normal.cross(a).normalized();
+  const Vec3 v = normal.cross(u);
+  const auto image = [&](const Vec3& x) {
+    const Vec3 p = x - (x.dot(normal) / n_sun) * sun;
+    return Vec2(p.dot(u), p.dot(v));
+  };
+  Eigen::AlignedBox2d target;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Triangle3& t : triangles) {
+    for (const Vec3& x : t) {
+      target.extend(image(x));
+      lowest = std::min(lowest, x.dot(normal));
+    }
+  }
+  const double margin = kCullMarginRel * extent_m / n_sun + 100.0 * origin_offset_m / n_sun;
+  target.min().array() -= margin;
+  target.max().array() += margin;
+  const auto may_shade = [&](const Vec3* corners, int count) {
+    Eigen::AlignedBox2d box;
+    bool above = false;
+    for (int c = 0; c < count; ++c) {
+      above = above || corners[c].dot(normal) > lowest - kCullMarginRel * extent_m;
+      box.extend(image(corners[c]));
+    }
+    return above && box.intersects(target);
+  };
+  const int own_part = receiver.kind == ReceiverKind::body_face ? receiver.index : -1;
+  const int own_panel = receiver.kind == ReceiverKind::body_face ? -1 : receiver.index;
+  for (size_t p = 0; p < part_corners.size(); ++p) {
+    if (static_cast<int>(p) == own_part && part_convex[p]) continue;
+    if (may_shade(part_corners[p].data(), 8)) return true;
+  }
+  for (size_t k = 0; k < posed.size(); ++k) {
+    if (static_cast<int>(k) == own_panel) continue;
+    const std::array<Vec3, 4> corners = posed[k].corners();
+    if (may_shade(corners.data(), 4)) return true;
+  }
+  return false;
 }
 
 void EmbreeShadowSolver::Impl::add_face_triangle(int receiver, const Triangle3& tri, const Vec3& lift,
@@ -333,7 +399,14 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
   if (m.body) {
     m.has_body = true;
     Eigen::AlignedBox3d body_box;
-    for (const BodyPart& part : spacecraft.parts) body_box.extend(part.mesh.bounds());
+    for (const BodyPart& part : spacecraft.parts) {
+      const Eigen::AlignedBox3d box = part.mesh.bounds();
+      body_box.extend(box);
+      std::array<Vec3, 8> corners;
+      for (int c = 0; c < 8; ++c) corners[c] = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+      m.part_corners.push_back(corners);
+      m.part_convex.push_back(static_cast<char>(part.mesh.is_convex()));
+    }
     for (int c = 0; c < 8; ++c) m.body_corners[c] = body_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
     rtcAttachGeometry(m.body_scene.get(), m.body.get());
     m.device->check("body geometry");

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 namespace umbra {
 
@@ -292,7 +293,10 @@ void RunSummary::add_step(size_t sc, const StepState& state, const Illumination&
     add(internal::parse_series_row(state_->line.fields(), sc, i, s.step_s));
   }
   const SpacecraftTotals& tot = state_->totals[sc];
-  if (result.faces.size() == tot.receivers.size()) {
+  // Faces not solved would read as faces never lit: refuse rather than sum zeros.
+  if (result.faces.size() != tot.receivers.size())
+    throw std::invalid_argument("RunSummary::add_step: the step was solved without faces (use run_options())");
+  {
     size_t face = 0;
     for (size_t r = 0; r < tot.receivers.size(); ++r) {
       if (tot.receivers[r].kind != ReceiverKind::body_face) continue;

@@ -355,7 +355,7 @@ class Run:
     """
 
     #: What Run.write copies, when present: the files of `umbra run`.
-    FILES = ("timeseries.csv", "faces.csv", "summary.json", "strings.csv")
+    FILES = ("timeseries.csv", "faces.csv", "srp.csv", "summary.json", "strings.csv")
 
     def __init__(self, scenario, directory, info, temporary):
         self.scenario = scenario
@@ -387,11 +387,26 @@ class Run:
 
     @property
     def faces(self):
-        """pandas.DataFrame of faces.csv: the sun-body incidence per body face group and step
-        (time_utc, t_s, spacecraft, face, area_m2, sun_incidence_deg)."""
+        """pandas.DataFrame of faces.csv: per body face group and step the sun-body incidence and
+        the light it receives (time_utc, t_s, spacecraft, face, area_m2, sun_incidence_deg,
+        lit_area_m2, lit_fraction, absorbed_flux_w_m2; the last NaN without optical properties)."""
         if "faces" not in self._cache:
-            self._cache["faces"] = _read_csv(self._path("faces.csv"), ("spacecraft", "face"), ())
+            self._cache["faces"] = _read_csv(self._path("faces.csv"), ("spacecraft", "face"), ("absorbed_flux_w_m2",))
         return self._cache["faces"]
+
+    @property
+    def srp(self):
+        """pandas.DataFrame of srp.csv (time_utc, t_s, spacecraft, SRP force and torque in body and
+        GCRF axes, acceleration with a mass), or None when no spacecraft has an "srp" block."""
+        if not _os.path.exists(self._path("srp.csv")):
+            return None
+        if "srp" not in self._cache:
+            self._cache["srp"] = _read_csv(
+                self._path("srp.csv"),
+                ("spacecraft",),
+                tuple(f"{q}_gcrf_{a}_{u}" for q, u in (("force", "N"), ("torque", "Nm"), ("accel", "m_s2")) for a in "xyz"),
+            )
+        return self._cache["srp"]
 
     @property
     def strings(self):

@@ -152,7 +152,9 @@ class RunSummary {
   RunSummary& operator=(RunSummary&&) noexcept;
 
   /// Adds one step of one spacecraft (rows in step order, spacecraft by spacecraft). The rows are
-  /// the values timeseries.csv prints for them, so the result equals RunFiles' summary.
+  /// the values timeseries.csv, faces.csv and srp.csv print for them, so the result equals
+  /// RunFiles' summary. The step must be solved with faces (run_options()); throws
+  /// std::invalid_argument otherwise.
   void add_step(size_t spacecraft, const StepState& state, const Illumination& result);
   /// Adds one row as printed (RunFiles and resume feed these).
   void add(const TimeseriesRow& row);

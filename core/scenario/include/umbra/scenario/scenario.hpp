@@ -52,8 +52,10 @@ struct SolverConfig {
   int sun_disk_samples = 64;        ///< D directions over the disk, 1 ... kMaxSunDiskSamples
   std::uint64_t sun_disk_seed = 0;  ///< jitter of the directions
   /// Ray tracing: stratified samples per m^2 of every receiver (body faces, panel sides) when faces
-  /// are solved; 2500 is a 2 cm pitch. The projection is exact and ignores it.
-  double face_samples_per_m2 = 2500.0;
+  /// are solved (every run: faces.csv, srp.csv). 400 is a 5 cm pitch, which keeps a run's face rays
+  /// near its panel rays for a small bus; the error bound (triangle_sample_area_bound) shrinks like
+  /// 1 / sqrt(density). The projection is exact and ignores it.
+  double face_samples_per_m2 = 400.0;
 };
 
 /// One spacecraft of the scenario: its rigid body and panels, how it flies and how it points.
