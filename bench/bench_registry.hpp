@@ -31,6 +31,10 @@ void register_projection(const SceneConfig& scene);
 void register_raytrace_steps(const SceneConfig& scene);
 /// CGAL AABB tree and brute-force peers (1 thread, a subsample of the scene's rays).
 void register_peers(const SceneConfig& scene);
+/// Receivers (body faces and panel sides) with the panels, both solvers, rays at several face
+/// densities with their error against the projection, 1 thread; `scenes` are "default",
+/// "dish_srp" (the example) or realistic scene names.
+void register_faces(const std::vector<std::string>& scenes);
 /// Whole runs through the time loop: a day and (unless `quick`) a year at 60 s steps.
 void register_runs(bool quick);
 

@@ -110,6 +110,10 @@ def ray_lit_fraction(rep, body):
     return 1.0 - blocked / rays if blocked is not None and rays else None
 
 
+def ms(seconds):
+    return None if seconds is None else 1e3 * seconds
+
+
 def ratio(a, b):
     return a / b if a is not None and b not in (None, 0) else None
 
@@ -234,6 +238,31 @@ def main():
         out.append("## Peers on the same rays (Mrays/s, 1 thread; the peers trace an even subsample)\n")
         out.append(table(["body", "cells", "Umbra", "raw16", "CGAL AABB", "brute force", "Umbra / CGAL",
                           "raw16 / CGAL", "Umbra / brute", "disagree CGAL / brute"], rows))
+        out.append("")
+
+    # Receivers (issue 18): faces + panels per step, both solvers, rays at several face densities.
+    rows = []
+    for body in sorted({b for (g, b, _, _) in runs if g == "faces.proj"}):
+        proj = rep.seconds("faces.proj", body, 0, 1)
+        proj_panels = rep.seconds("panels.proj", body, 0, 1)
+        ray_panels = rep.seconds("panels.ray", body, 0, 1)
+        receivers = rep.counter("receivers", "faces.proj", body, 0, 1)
+        rows.append([body, fmt(receivers, 3), "projection (exact)", fmt(ms(proj_panels)), fmt(ms(proj)), "", "0", "",
+                     ""])
+        for density in (400, 2500, 10000):
+            group = f"faces.ray{density}"
+            t = rep.seconds(group, body, 0, 1)
+            if t is None:
+                continue
+            face_rays = rep.counter("face_rays", group, body, 0, 1)
+            per_40k = (t - ray_panels) * 40000.0 / face_rays if face_rays and ray_panels is not None else None
+            rows.append([body, fmt(receivers, 3), f"rays, {density}/m^2", fmt(ms(ray_panels)), fmt(ms(t)),
+                         fmt(face_rays, 3), fmt(rep.counter("max_err_m2", group, body, 0, 1), 3),
+                         fmt(ratio(t, proj)), fmt(ms(per_40k))])
+    if rows:
+        out.append("## Receivers: every body face and panel side with the panels (ms per step, 1 thread)\n")
+        out.append(table(["scene", "receivers", "solver", "panels only", "faces + panels", "face rays",
+                          "max lit-area error m^2", "rays / projection", "ms per 40k face rays"], rows))
         out.append("")
 
     # 6. Whole runs.

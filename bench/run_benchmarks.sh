@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Runs Umbra's benchmarks and prints the table with the ratio columns (BENCHMARKS.md).
 #
-#   bench/run_benchmarks.sh [--quick | --realistic] [--build-dir DIR] [--out DIR] [--no-build]
+#   bench/run_benchmarks.sh [--quick | --realistic | --faces] [--build-dir DIR] [--out DIR] [--no-build]
 #
 #   --quick      1000^2 cells only, box and 100k-triangle sphere, the day runs (about a minute)
 #   --realistic  only the realistic scenes (the wing's plane through CAD-like bodies), in the bench
 #                and through `umbra run` (a few minutes)
+#   --faces      only the receivers (every body face and panel side) with both solvers (a minute)
 #   --build-dir  CMake build folder (default: build); configured Release and built if needed
 #   --out        where the results go (default: BUILD_DIR/bench-out)
 #
@@ -21,15 +22,17 @@ build="$root/build"
 out=""
 quick=0
 realistic=0
+faces=0
 do_build=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --quick) quick=1 ;;
     --realistic) realistic=1 ;;
+    --faces) faces=1 ;;
     --build-dir) build="$(realpath -m "$2")"; shift ;;
     --out) out="$(realpath -m "$2")"; shift ;;
     --no-build) do_build=0 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "run_benchmarks.sh: unknown argument $1" >&2; exit 2 ;;
   esac
   shift
@@ -74,6 +77,7 @@ echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) (the figures are only as go
 args=(--benchmark_out="$out/solver_bench.json" --benchmark_out_format=json)
 [[ $quick -eq 1 ]] && args+=(--quick)
 [[ $realistic -eq 1 ]] && args+=(--benchmark_filter=/cad_)
+[[ $faces -eq 1 ]] && args+=(--benchmark_filter='^(faces|panels)\.')
 # The realistic scenes write their OBJ files to TMPDIR/umbra_bench_meshes; the `umbra run` step
 # costs below read the same files.
 mkdir -p "$out/tmp"
@@ -84,7 +88,7 @@ TMPDIR="$out/tmp" "$bench" "${args[@]}" | tee "$out/solver_bench.txt" >&2
 # cells, one thread, the body from the OBJ file; the marginal cost of a step is the `solved N steps
 # in X s` time of 621 steps minus that of 21 (start-up not counted), for both solvers.
 echo "[]" > "$out/cli_steps.json"
-if [[ $quick -eq 0 ]]; then
+if [[ $quick -eq 0 && $faces -eq 0 ]]; then
   for body in cad_box12 cad_sphere100k cad_torus100k cad_dish25k cad_soup200k; do
     mesh="$out/tmp/umbra_bench_meshes/$body.obj"
     for method in raytrace projection; do
@@ -126,7 +130,7 @@ fi
 # `umbra run` of a year, as a user runs it: CSV rows streamed to disk. Wall time and the peak
 # resident memory of the process (GNU time), with each solver; the ray solver at 100 x 100 cells.
 echo "[]" > "$out/cli_runs.json"
-if [[ $quick -eq 0 && $realistic -eq 0 && -x /usr/bin/time ]]; then
+if [[ $quick -eq 0 && $realistic -eq 0 && $faces -eq 0 && -x /usr/bin/time ]]; then
   for method in projection raytrace; do
     scenario="$out/year_$method.json"
     # The paper's single-axis day (examples/), over 365 days.
@@ -165,7 +169,7 @@ fi
 
 # The service (issue 14): snapshot requests per second through `umbra serve` (on 127.0.0.1:0)
 # against one `umbra snapshot` process per request.
-if [ -x /usr/bin/python3 ] && [ -x "$umbra" ]; then
+if [ "$faces" -eq 0 ] && [ -x /usr/bin/python3 ] && [ -x "$umbra" ]; then
   /usr/bin/python3 "$here/serve_throughput.py" --umbra "$umbra" > "$out/serve.md"
 fi
 

@@ -48,6 +48,10 @@ void register_all(bool quick) {
     register_projection(scene);
 #endif
   }
+#if UMBRA_BENCH_HAVE_PROJECTION_SOLVER
+  register_faces(quick ? std::vector<std::string>{"default", "dish_srp"}
+                       : std::vector<std::string>{"default", "dish_srp", "cad_box12", "cad_dish25k", "cad_soup200k"});
+#endif
   register_runs(quick);
 }
 
