@@ -91,6 +91,63 @@ void write_power_table(std::ostringstream& h, const nlohmann::json& panels) {
        "The mismatch loss is 1 - electrical energy / energy without mismatch.</p>\n";
 }
 
+// The body faces' own light (summary.json's faces[]): where sensors, radiators and cold equipment
+// go. The absorbed-flux columns only when some face has optical properties.
+void write_faces_table(std::ostringstream& h, const nlohmann::json& sc) {
+  if (!sc.contains("faces") || sc["faces"].empty()) return;
+  const auto& faces = sc["faces"];
+  bool flux = false;
+  for (const auto& f : faces) flux = flux || f["mean_absorbed_flux_w_m2"].is_number();
+  h << "<h3>Body faces</h3>\n<table class=\"faces\"><tr><th>face</th><th>area [m&sup2;]</th><th>lit time [h]</th>"
+       "<th>mean lit fraction</th>";
+  if (flux) h << "<th>mean absorbed flux [W/m&sup2;]</th><th>peak absorbed flux [W/m&sup2;]</th>";
+  h << "</tr>\n";
+  const auto flux_cell = [](const nlohmann::json& v) {
+    return v.is_number() ? num(v.get<double>(), "%.2f") : std::string("&ndash;");
+  };
+  for (const auto& f : faces) {
+    h << "<tr><td>" << escape(f["name"].get<std::string>()) << "</td><td class=\"n\">"
+      << num(f["area_m2"].get<double>()) << "</td><td class=\"n\">"
+      << num(f["lit_time_s"].get<double>() / 3600.0, "%.3f") << "</td><td class=\"n\">"
+      << num(f["mean_lit_fraction"].get<double>()) << "</td>";
+    if (flux) {
+      h << "<td class=\"n\">" << flux_cell(f["mean_absorbed_flux_w_m2"]) << "</td><td class=\"n\">"
+        << flux_cell(f["peak_absorbed_flux_w_m2"]) << "</td>";
+    }
+    h << "</tr>\n";
+  }
+  h << "</table>\n<p class=\"note\">A face group is the faces of one part sharing a normal. Mean lit fraction "
+       "over all steps (eclipse steps count as 0); lit time: steps with any light on the face.</p>\n";
+}
+
+// The solar radiation pressure torque (summary.json's srp, spacecraft with an "srp" block): what
+// sizes the reaction wheels. In micro-newton metres, the scale of a small satellite's SRP torque.
+void write_srp_table(std::ostringstream& h, const nlohmann::json& sc) {
+  if (!sc.contains("srp") || !sc["srp"].is_object()) return;
+  const auto& srp = sc["srp"];
+  const auto micro = [](const nlohmann::json& v) {
+    return v.is_number() ? num(v.get<double>() * 1e6, "%.6g") : std::string("&ndash;");
+  };
+  const auto& momentum = srp["momentum"];
+  const bool has_momentum = momentum.is_object();
+  h << "<h3>SRP</h3>\n<table class=\"srp\"><tr><th>mean torque [&micro;N m]</th><th>peak torque [&micro;N m]</th>"
+       "<th>peak at (UTC)</th><th>peak at [s]</th><th>momentum |H| [&micro;N m s]</th>"
+       "<th>H<sub>x</sub> GCRF [&micro;N m s]</th><th>H<sub>y</sub> GCRF [&micro;N m s]</th>"
+       "<th>H<sub>z</sub> GCRF [&micro;N m s]</th></tr>\n<tr><td class=\"n\">"
+    << micro(srp["mean_torque_Nm"]) << "</td><td class=\"n\">" << micro(srp["peak_torque_Nm"]) << "</td><td>"
+    << (srp["peak_torque_utc"].is_string() && !srp["peak_torque_utc"].get<std::string>().empty()
+            ? json_text(srp, "peak_torque_utc")
+            : std::string("&ndash;"))
+    << "</td><td class=\"n\">" << json_text(srp, "peak_torque_t_s") << "</td><td class=\"n\">"
+    << (has_momentum ? micro(momentum["magnitude_Nms"]) : std::string("&ndash;"));
+  for (int i = 0; i < 3; ++i)
+    h << "</td><td class=\"n\">" << (has_momentum ? micro(momentum["gcrf_Nms"][i]) : std::string("&ndash;"));
+  h << "</td></tr>\n</table>\n<p class=\"note\">Torque magnitude about the centre of mass; the mean is "
+       "time-weighted. H: the angular momentum the torque accumulates over the run, the integral of the GCRF "
+       "torque (trapezoid rule)"
+    << (has_momentum ? "" : "; none for a fixed Sun, which has no inertial frame") << ".</p>\n";
+}
+
 }  // namespace
 
 std::string base64_encode(const std::vector<unsigned char>& bytes) {
@@ -167,6 +224,8 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
     }
     h << "</table>\n";
     write_power_table(h, sc["panels"]);
+    write_faces_table(h, sc);
+    write_srp_table(h, sc);
     const auto& ecl = sc["eclipse_intervals"];
     h << "<h3>Eclipse intervals</h3>\n";
     if (ecl.empty()) {
@@ -191,7 +250,11 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
       {"lit_area", "illuminated area of each panel"},
       {"sun_body_incidence", "Sun incidence on the body faces"},
       {"sun_panel_incidence", "Sun incidence on the panels"},
-      {"power", "electrical power of each panel (dotted: no mismatch)"}};
+      {"power", "electrical power of each panel (dotted: no mismatch)"},
+      {"face_lit_fraction", "lit fraction of each body face group"},
+      {"face_absorbed_flux", "solar flux absorbed by each body face group"},
+      {"srp_torque", "SRP torque in the body frame: x, y, z and magnitude"},
+      {"srp_momentum", "angular momentum accumulated by the SRP torque (GCRF)"}};
   int curve_count = 0;
   for (const auto& [file, caption] : curves) {
     const auto png = dir / "curves" / (std::string(file) + ".png");
