@@ -245,8 +245,8 @@ class _Momentum:
             if k in self.last:
                 t0, tau0, h0 = self.last[k]
                 tk_all, tau_all = np.concatenate(([t0], tk)), np.vstack((tau0, tau))
-            else:
-                h0 = np.zeros(3)
+            else:  # the first step: nothing accumulated yet, if there is a torque to accumulate
+                h0 = np.zeros(3) if np.isfinite(tau[0]).all() else np.full(3, np.nan)
                 tk_all, tau_all = tk, tau
             inc = (tau_all[1:] + tau_all[:-1]) / 2.0 * np.diff(tk_all)[:, None]
             h = h0 + np.cumsum(inc, axis=0)
