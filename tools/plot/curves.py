@@ -546,7 +546,7 @@ def main():
         torque, momentum = read_srp(srp_csv)
         plot(path("srp_torque"), "SRP torque, body frame (x, y, z and magnitude)", "torque", torque, "torque_Nm",
              eclipse, unit="N m")
-        plot(path("srp_momentum"), "Angular momentum accumulated by the SRP torque, |integral of T dt| in GCRF",
+        plot(path("srp_momentum"), "SRP momentum, |integral of T dt| in GCRF",
              "momentum", momentum, "momentum_Nms", eclipse, unit="N m s")
     return 0
 
