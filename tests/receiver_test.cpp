@@ -33,6 +33,19 @@ TEST(Receivers, ABoxHasSixFacesThenEachPanelHasTwoSides) {
     total += r[k].area_m2;
   }
   EXPECT_NEAR(total, 2 * (1 * 2 + 2 * 3 + 1 * 3), 1e-12);
+  // Each group names its triangles' faces in the mesh: together every face once.
+  const TriangleMesh mesh = box_and_panel().parts[0].mesh;
+  std::vector<int> seen(mesh.faces().size(), 0);
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_EQ(r[k].faces.size(), r[k].triangles.size());
+    for (size_t i = 0; i < r[k].faces.size(); ++i) {
+      const TriangleMesh::Face& f = mesh.faces()[static_cast<size_t>(r[k].faces[i])];
+      for (int v = 0; v < 3; ++v) EXPECT_EQ(r[k].triangles[i][v], mesh.vertices()[f[v]]);
+      ++seen[static_cast<size_t>(r[k].faces[i])];
+    }
+  }
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(seen.size()));
+  EXPECT_TRUE(r[6].faces.empty());
   EXPECT_EQ(r[6].name, "wing:front");
   EXPECT_EQ(r[7].name, "wing:back");
   EXPECT_FALSE(r[6].optical.has_value());
@@ -56,6 +69,7 @@ TEST(Receivers, ATwoSidedPlateReceivesOnBothSides) {
   EXPECT_EQ(r[1].name, "sheet:+z:back");
   EXPECT_EQ(r[1].normal, Vec3(0, 0, -1));
   for (const Triangle3& t : r[1].triangles) EXPECT_LT((t[1] - t[0]).cross(t[2] - t[0]).z(), 0.0);
+  EXPECT_EQ(r[1].faces, r[0].faces);  // the same triangles, seen from the other side
   sc.parts[0].two_sided = false;
   EXPECT_EQ(make_receivers(sc).size(), 1u);
 }

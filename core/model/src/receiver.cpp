@@ -11,6 +11,7 @@ namespace {
 struct Group {
   Vec3 normal;
   std::vector<Triangle3> triangles;
+  std::vector<int> faces;  // the triangles' indices in the part's mesh
   double area = 0.0;
 };
 
@@ -36,11 +37,12 @@ std::vector<Receiver> make_receivers(const Spacecraft& spacecraft, int max_group
           too_many = true;
           break;
         }
-        groups.push_back(Group{normals[f], {}, 0.0});
+        groups.push_back(Group{normals[f], {}, {}, 0.0});
         it = groups.end() - 1;
       }
       const auto& face = mesh.faces()[f];
       it->triangles.push_back({mesh.vertices()[face[0]], mesh.vertices()[face[1]], mesh.vertices()[face[2]]});
+      it->faces.push_back(static_cast<int>(f));
       it->area += mesh.face_areas()[f];
     }
     if (too_many) {
@@ -61,6 +63,7 @@ std::vector<Receiver> make_receivers(const Spacecraft& spacecraft, int max_group
       r.kind = ReceiverKind::body_face;
       r.index = static_cast<int>(p);
       r.normal = g.normal;
+      r.faces = std::move(g.faces);
       r.area_m2 = g.area;
       r.optical = part.optical;
       if (part.two_sided) {

@@ -28,6 +28,9 @@ struct Receiver {
   /// two +x faces). Panel sides: empty; receiver_geometry() gives them at the step's pose.
   Vec3 normal = Vec3::UnitZ();
   std::vector<Triangle3> triangles;
+  /// body_face: each triangle's index in its part's mesh (TriangleMesh::faces()), in `triangles`
+  /// order, so a picture can map a hit triangle back to its receiver. Panel sides: empty.
+  std::vector<int> faces;
   double area_m2 = 0.0;
   std::optional<OpticalProperties> optical;
 };
