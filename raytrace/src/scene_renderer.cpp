@@ -3,6 +3,7 @@
 #include "internal/embree_handles.hpp"
 #include "internal/spacecraft_geometry.hpp"
 #include "umbra/model/error.hpp"
+#include "umbra/model/receiver.hpp"
 
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range.h>
@@ -17,6 +18,7 @@
 
 namespace umbra {
 
+using raytrace_internal::body_part_first_face;
 using raytrace_internal::EmbreeDevice;
 using raytrace_internal::GeometryHandle;
 using raytrace_internal::make_body_geometry;
@@ -26,8 +28,10 @@ using raytrace_internal::SceneHandle;
 
 namespace {
 
-// Linear-light colours. Gold foil for the bus, dark blue cells, the white substrate on a panel's
-// back, a silver frame on its edge, near-black space; the Sun arrow is yellow.
+// Linear-light colours. Gold foil for the bus (the neutral colour of body parts without a solver's
+// face result), dark blue cells (and the lit-fraction scale of cells and body faces: cell_colour),
+// the white substrate on a panel's back, a silver frame on its edge, near-black space; the Sun
+// arrow is yellow.
 constexpr std::array<float, 3> kBodyColour = {0.80f, 0.55f, 0.18f};
 constexpr std::array<float, 3> kCellColour = {0.10f, 0.24f, 0.75f};
 constexpr std::array<float, 3> kPanelBackColour = {0.70f, 0.70f, 0.68f};
@@ -52,6 +56,12 @@ Vec3 unit_or(const Vec3& v, const Vec3& fallback) {
   return n > 0 ? Vec3(v / n) : fallback;
 }
 
+// A colour under light `light` (0: ambient only, 1: the Sun head-on, unshadowed).
+std::array<float, 3> shaded(const std::array<float, 3>& base, double light, double ambient) {
+  const double k = ambient + (1.0 - ambient) * light;
+  return {static_cast<float>(base[0] * k), static_cast<float>(base[1] * k), static_cast<float>(base[2] * k)};
+}
+
 Eigen::AlignedBox3d posed_bounds(const Spacecraft& spacecraft, const std::vector<Panel>& panels) {
   Eigen::AlignedBox3d box;
   for (const BodyPart& part : spacecraft.parts) box.extend(part.mesh.bounds());
@@ -71,6 +81,10 @@ std::vector<Panel> posed_panels(const Spacecraft& spacecraft, const BodyFrameSta
 }
 
 }  // namespace
+
+std::array<float, 3> cell_colour(double f, double ambient) {
+  return shaded(kCellColour, std::clamp(f, 0.0, 1.0), ambient);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Camera
@@ -191,6 +205,12 @@ struct SceneRenderer::Impl {
   PosedPanels panels;  // current: the poses of the last render
   unsigned body_id = RTC_INVALID_GEOMETRY_ID;
   std::vector<int> geometry_panel;  // Embree geometry id -> panel index, -1 for the body
+  // Body primitive ID -> the receiver (make_receivers order, = Illumination::faces) of the side its
+  // winding's normal faces, and of the other side (two-sided parts only); -1: none (a part with too
+  // many normals to be split into face receivers).
+  std::vector<int> face_front, face_back;
+  std::vector<Vec3> face_normal;  // per receiver: its receiving side's normal (body faces only)
+  size_t receiver_count = 0;
 
   void apply_poses(const std::vector<Eigen::Isometry3d>& poses);
 };
@@ -223,6 +243,26 @@ SceneRenderer::SceneRenderer(const Spacecraft& spacecraft) : impl_(std::make_uni
   rtcSetSceneBuildQuality(m.scene.get(), RTC_BUILD_QUALITY_LOW);
 
   m.body = make_body_geometry(*m.device, spacecraft, m.centre, RTC_BUILD_QUALITY_MEDIUM, "renderer");
+
+  // Which face receiver each body triangle belongs to, once: a hit's colour is then one lookup.
+  const std::vector<Receiver> receivers = make_receivers(spacecraft);
+  const std::vector<unsigned> first = body_part_first_face(spacecraft);
+  m.receiver_count = receivers.size();
+  m.face_front.assign(first.back(), -1);
+  m.face_back.assign(first.back(), -1);
+  m.face_normal.assign(receivers.size(), Vec3::Zero());
+  for (size_t r = 0; r < receivers.size(); ++r) {
+    const Receiver& receiver = receivers[r];
+    if (receiver.kind != ReceiverKind::body_face) continue;
+    m.face_normal[r] = receiver.normal;
+    const auto part = static_cast<size_t>(receiver.index);
+    const std::vector<Vec3>& winding_normals = spacecraft.parts[part].mesh.face_normals();
+    for (const int f : receiver.faces) {
+      // A two-sided part's `:back` receiver faces against its triangles' winding.
+      const bool back = winding_normals[static_cast<size_t>(f)].dot(receiver.normal) < 0;
+      (back ? m.face_back : m.face_front)[first[part] + static_cast<unsigned>(f)] = static_cast<int>(r);
+    }
+  }
   if (m.body) {
     m.body_id = rtcAttachGeometry(m.scene.get(), m.body.get());
     m.device->check("renderer body geometry");
@@ -262,6 +302,11 @@ struct ShadeContext {
   const std::vector<int>* geometry_panel = nullptr;
   const std::vector<Panel>* panels = nullptr;
   const Illumination* illumination = nullptr;
+  // The solver's face receivers, when the result has them for this spacecraft; else null.
+  const std::vector<FaceIllumination>* faces = nullptr;
+  const std::vector<int>* face_front = nullptr;
+  const std::vector<int>* face_back = nullptr;
+  const std::vector<Vec3>* face_normal = nullptr;
   Vec3 centre;
   Vec3 sun;             // unit, body frame
   double sunlit = 1.0;  // fraction of the solar disk the Earth leaves
@@ -333,6 +378,13 @@ Sample shade(const ShadeContext& c, const Vec3& origin, const Vec3& dir) {
   if (panel_index < 0) {
     out.tag.kind = PixelTag::Kind::body;
     light = direct();
+    if (c.faces != nullptr && rh.hit.primID < c.face_front->size()) {
+      // The face group's lit fraction from the solver, on the cells' scale, under the body's own
+      // shading: the side the camera sees (its receiving normal toward the viewer), or none.
+      int r = (*c.face_front)[rh.hit.primID];
+      if (r >= 0 && (*c.face_normal)[static_cast<size_t>(r)].dot(dir) >= 0) r = (*c.face_back)[rh.hit.primID];
+      if (r >= 0) base = cell_colour((*c.faces)[static_cast<size_t>(r)].lit_fraction, c.ambient);
+    }
   } else {
     const Panel& panel = (*c.panels)[static_cast<size_t>(panel_index)];
     out.tag.panel = static_cast<int16_t>(panel_index);
@@ -365,8 +417,7 @@ Sample shade(const ShadeContext& c, const Vec3& origin, const Vec3& dir) {
     const double edge = std::min({st.x(), panel.length_m - st.x(), st.y(), panel.width_m - st.y()});
     if (edge < 1.2 * footprint) base = kFrameColour;
   }
-  const double k = c.ambient + (1.0 - c.ambient) * light;
-  for (int d = 0; d < 3; ++d) out.rgb[d] = static_cast<float>(base[d] * k);
+  out.rgb = shaded(base, light, c.ambient);
   return out;
 }
 
@@ -412,6 +463,12 @@ RenderResult SceneRenderer::render(const BodyFrameState& state, const Camera& ca
   c.geometry_panel = &m.geometry_panel;
   c.panels = &m.panels.current;
   c.illumination = illumination;
+  if (illumination != nullptr && illumination->faces.size() == m.receiver_count && m.receiver_count > 0) {
+    c.faces = &illumination->faces;
+    c.face_front = &m.face_front;
+    c.face_back = &m.face_back;
+    c.face_normal = &m.face_normal;
+  }
   c.centre = m.centre;
   c.sun = unit_or(state.sun_body, Vec3::Zero());
   c.sunlit = state.sunlit_fraction;

@@ -50,6 +50,19 @@ GeometryHandle make_body_geometry(EmbreeDevice& device, const Spacecraft& spacec
   return body;
 }
 
+std::vector<unsigned> body_part_first_face(const Spacecraft& spacecraft) {
+  std::vector<unsigned> first;
+  first.reserve(spacecraft.parts.size() + 1);
+  size_t total = 0;
+  for (const BodyPart& part : spacecraft.parts) {
+    first.push_back(static_cast<unsigned>(total));
+    total += part.mesh.faces().size();
+  }
+  UMBRA_CHECK_OP(total, <, static_cast<size_t>(std::numeric_limits<unsigned>::max()));
+  first.push_back(static_cast<unsigned>(total));
+  return first;
+}
+
 GeometryHandle make_panel_geometry(EmbreeDevice& device, const Panel& panel, const Vec3& centre,
                                    RTCBuildQuality quality, const char* what) {
   const std::string label = std::string(what) + " panel";

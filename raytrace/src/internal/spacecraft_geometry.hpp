@@ -19,6 +19,11 @@ namespace umbra::raytrace_internal {
 GeometryHandle make_body_geometry(EmbreeDevice& device, const Spacecraft& spacecraft, const Vec3& centre,
                                   RTCBuildQuality quality, const char* what);
 
+/// Where each part's triangles start in make_body_geometry's one geometry: the parts are merged in
+/// order, each part's faces in its mesh's order, so part p's face f has primitive ID first[p] + f.
+/// One more entry at the end: the total.
+std::vector<unsigned> body_part_first_face(const Spacecraft& spacecraft);
+
 /// A panel's two triangles (corners() order, a convex quad), committed, at `quality`.
 GeometryHandle make_panel_geometry(EmbreeDevice& device, const Panel& panel, const Vec3& centre,
                                    RTCBuildQuality quality, const char* what);

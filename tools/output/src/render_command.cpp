@@ -217,31 +217,6 @@ Placement least_covering_place(const CoverageMap& map, int width, int height, co
   return best;
 }
 
-std::array<float, 3> cell_colour(double f) {
-  // Asked of the renderer itself (a one-cell panel lit head-on, seen head-on), so the scale cannot
-  // drift from the colours it draws.
-  static const std::array<float, 3> full = [] {
-    Spacecraft sc;
-    sc.panels.push_back(Panel::from_corner("p", Vec3(-1, -1, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 2, 1, 1));
-    BodyFrameState state;
-    state.sun_body = Vec3::UnitZ();
-    Illumination lit;
-    lit.panels.resize(1);
-    lit.panels[0].cells_u = 1;
-    lit.panels[0].cells_v = 1;
-    lit.panels[0].cell_lit_fraction = {1.0};
-    RenderOptions options;
-    options.sun_arrow = false;
-    SceneRenderer renderer(sc);
-    const RenderResult r = renderer.render(state, view_camera("+z", sc, state, 9, 9), &lit, options);
-    const float* p = r.image.at(4, 4);
-    return std::array<float, 3>{p[0], p[1], p[2]};
-  }();
-  const double ambient = RenderOptions{}.ambient;
-  const double k = ambient + (1.0 - ambient) * std::clamp(f, 0.0, 1.0);
-  return {static_cast<float>(full[0] * k), static_cast<float>(full[1] * k), static_cast<float>(full[2] * k)};
-}
-
 namespace {
 constexpr const char* kScaleCaption = "Cell colour: lit fraction, head-on";
 int legend_pad(int size_px) { return std::max(3, size_px / 2); }

@@ -2,12 +2,14 @@
 // A picture of the spacecraft as the solvers see it (the paper's Fig. 2): primary rays through an
 // Embree scene of the body and the panels at their current poses, Lambert shading by the Sun,
 // shadows from occlusion rays toward the Sun (a triangle blocks from either side, as in the
-// solver), and each panel's lit face coloured by its cells' lit fractions from a solver result.
+// solver), and each panel's lit face coloured by its cells' lit fractions from a solver result,
+// each body face group (receiver.hpp) by its lit fraction, on the same colour scale.
 // Embree stays behind the module's wall: this header includes no Embree header.
 
 #include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"
 
+#include <array>
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -86,6 +88,13 @@ struct RenderOptions {
   double ambient = 0.12;  ///< light reaching faces the Sun does not, so shadowed parts stay readable
 };
 
+/// The colour scale of lit fractions: the linear colour the renderer gives a panel cell, or a body
+/// face receiver, of lit fraction `f` (clamped to 0 ... 1) lit head-on and unshadowed, with
+/// `ambient` as in RenderOptions. A cell at incidence theta is drawn cell_colour(cos(theta) f);
+/// a body face's pixel is cell_colour(f) times the body's shading (ambient + (1 - ambient) times
+/// the direct light on the pixel), so one legend reads both.
+std::array<float, 3> cell_colour(double f, double ambient = RenderOptions{}.ambient);
+
 struct RenderResult {
   Image image;
   std::vector<PixelTag> tags;  ///< width * height, row-major like the image
@@ -107,7 +116,12 @@ class SceneRenderer {
   /// Renders `state` (Sun in the body frame, sunlit fraction, panel poses) through `camera`.
   /// `illumination` (optional) colours each panel's lit face by its cells' lit fractions, which is
   /// how a solver's result is shown; a panel without per-cell data (or with no result at all) is
-  /// shaded by the renderer's own occlusion rays instead.
+  /// shaded by the renderer's own occlusion rays instead. When it has faces (SolveOptions::faces:
+  /// one per make_receivers() receiver of this spacecraft), each body triangle of a face receiver
+  /// is coloured by that receiver's lit fraction (the side the camera sees: a two-sided part's
+  /// back is its `:back` receiver), shaded as the body is; the triangles of parts that are not
+  /// receivers (more than kMaxFaceGroupsPerPart normals), the unreceiving side of a one-sided
+  /// part, and the whole body without faces, keep the body's neutral colour.
   RenderResult render(const BodyFrameState& state, const Camera& camera, const Illumination* illumination = nullptr,
                       const RenderOptions& options = {});
 

@@ -115,16 +115,13 @@ struct Placement {
 };
 Placement least_covering_place(const CoverageMap& map, int width, int height, const std::vector<PixelRect>& taken = {});
 
-/// The linear colour the renderer gives a cell lit head-on with lit fraction `f` (0 ... 1): what
-/// the colour scale shows.
-std::array<float, 3> cell_colour(double f);
-
 /// The legend's box for `lines` at `size_px`, with room for the cell colour scale when
 /// `colour_scale`.
 std::array<int, 2> legend_size(const std::vector<std::string>& lines, int size_px, bool colour_scale);
 
 /// Draws the legend in `box` (from legend_size): lines of text in a darkened box and, when
-/// `colour_scale`, a bar of cell_colour from 0 to 1 with its ticks.
+/// `colour_scale`, a bar of the renderer's cell_colour (scene_renderer.hpp: the scale of panel cells
+/// and body faces) from 0 to 1 with its ticks.
 void draw_legend(Image& image, const PixelRect& box, const std::vector<std::string>& lines, int size_px,
                  bool colour_scale);
 
