@@ -218,7 +218,7 @@ Placement least_covering_place(const CoverageMap& map, int width, int height, co
 }
 
 namespace {
-constexpr const char* kScaleCaption = "Cell colour: lit fraction, head-on";
+constexpr const char* kScaleCaption = "Cells and body faces: lit fraction, head-on";
 int legend_pad(int size_px) { return std::max(3, size_px / 2); }
 int scale_bar_width(int size_px) { return 12 * size_px; }
 int scale_bar_height(int size_px) { return std::max(4, size_px); }
@@ -491,7 +491,8 @@ StepRender StepRenderer::render(const StepState& state, const std::string& view,
   const Scenario& s = *m.scenario;
   const Spacecraft& sc = s.spacecraft[m.index].spacecraft;
   StepRender out;
-  m.solver->solve(state.body, SolveOptions{true}, out.result);
+  // Cells and every receiver: the picture colours the body's face groups by their lit fractions.
+  m.solver->solve(state.body, SolveOptions{/*cells=*/true, /*faces=*/true}, out.result);
 
   out.camera = m.fixed_camera ? *m.fixed_camera : view_camera(view, sc, state.body, width, height);
   RenderOptions options;

@@ -152,7 +152,8 @@ struct StepRender {
   PixelRect legend;
 };
 
-/// Renders steps of one spacecraft: solves each with `method` (per-cell detail, penumbra applied),
+/// Renders steps of one spacecraft: solves each with `method` (per-cell detail and every receiver,
+/// so panel cells and body faces are coloured by their lit fractions; penumbra applied),
 /// renders the view, overlays the projection solver's shadow outline in the `sun` view, and draws
 /// the legend. Builds the solvers and the renderer once, for every step it is given.
 class StepRenderer {
