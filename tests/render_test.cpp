@@ -202,6 +202,133 @@ TEST(SceneRenderer, PanelCellsShowTheSolversLitFraction) {
   EXPECT_NEAR(half / full, o.ambient + (1 - o.ambient) * 0.5, 1e-6);
 }
 
+// The receiver of `name` in the solver's result order.
+size_t receiver_index(const ShadowSolver& solver, const std::string& name) {
+  const std::vector<Receiver>& receivers = solver.receivers();
+  for (size_t r = 0; r < receivers.size(); ++r) {
+    if (receivers[r].name == name) return r;
+  }
+  ADD_FAILURE() << "no receiver " << name;
+  return 0;
+}
+
+// `pixel` is `colour` times one shading factor `k`, to float rounding.
+void expect_shaded(const float* pixel, const std::array<float, 3>& colour, double k, const std::string& what) {
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_NEAR(pixel[d], colour[d] * k, 2e-6 * colour[d] + 1e-7) << what << ", channel " << d;
+  }
+}
+
+TEST(SceneRenderer, BodyFacesShowTheirReceiversLitFraction) {
+  // A unit cube, and a plate 0.5 m above its top face, beyond its +x edge: the Sun from +x+z at
+  // 45 degrees casts the plate's shadow on the top face's +x half (x in [0, 0.5]), so the face
+  // group cube:+z is half lit, while the camera looking down from +z sees the whole face beside
+  // the plate. A UV sphere of 224 facets off to -x is not split into receivers (more than
+  // kMaxFaceGroupsPerPart normals).
+  Spacecraft sc = unit_cube();
+  sc.parts.push_back({"ball", TriangleMesh::uv_ellipsoid(Vec3(0.4, 0.4, 0.4), 16, 8, Vec3(-1.5, 0, 0)), false, {}});
+  sc.panels.push_back(Panel::from_corner("plate", Vec3(0.5, -0.6, 1.0), Vec3::UnitX(), Vec3::UnitY(), 1.0, 1.2, 1, 1));
+  BodyFrameState state;
+  state.sun_body = Vec3(1, 0, 1).normalized();
+  ContourProjectionSolver solver(sc);
+  Illumination result = solver.solve(state, SolveOptions{true, true});
+  ASSERT_EQ(result.faces.size(), solver.receivers().size());
+  const size_t top = receiver_index(solver, "cube:+z");
+  ASSERT_NEAR(result.faces[top].lit_fraction, 0.5, 1e-9);
+  for (const Receiver& r : solver.receivers()) {
+    if (r.kind == ReceiverKind::body_face) {
+      EXPECT_EQ(r.index, 0) << r.name << ": the ball has no receivers";
+    }
+  }
+
+  SceneRenderer renderer(sc);
+  const Camera camera = view_camera("+z", sc, state, 240, 160);
+  RenderOptions options;
+  options.sun_arrow = false;
+  const RenderResult faces = renderer.render(state, camera, &result, options);
+  const RenderResult neutral = renderer.render(state, camera, nullptr, options);
+  auto pixel = [&](const RenderResult& r, const Vec3& p) {
+    const Vec3 px = *camera.project(p);
+    const int x = static_cast<int>(px.x()), y = static_cast<int>(px.y());
+    EXPECT_EQ(r.tags[static_cast<size_t>(y) * camera.width + x].kind, PixelTag::Kind::body) << p.transpose();
+    return r.image.at(x, y);
+  };
+  const Vec3 lit_half(-0.25, 0, 0.5), shaded_half(0.25, 0, 0.5), ball_top(-1.5, 0.05, 0.4);
+  // The face has one lit fraction, so both halves have its colour on the scale; each is shaded as
+  // the body is: the Sun at 45 degrees on the lit half, the ambient term alone in the shadow.
+  const std::array<float, 3> half = cell_colour(result.faces[top].lit_fraction);
+  const double k_lit = options.ambient + (1 - options.ambient) * std::sqrt(0.5);
+  expect_shaded(pixel(faces, lit_half), half, k_lit, "lit half");
+  expect_shaded(pixel(faces, shaded_half), half, options.ambient, "shaded half");
+  // Not the neutral body colour; the ball, which is no receiver, keeps it exactly.
+  EXPECT_NE(pixel(faces, lit_half)[2], pixel(neutral, lit_half)[2]);
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(pixel(faces, ball_top)[d], pixel(neutral, ball_top)[d]);
+
+  // The colour follows the receiver's lit fraction, not the shading: the same picture with the
+  // face fully lit and fully dark.
+  Illumination all = result, none = result;
+  all.faces[top].lit_fraction = 1.0;
+  none.faces[top].lit_fraction = 0.0;
+  const RenderResult lit = renderer.render(state, camera, &all, options);
+  const RenderResult dark = renderer.render(state, camera, &none, options);
+  expect_shaded(pixel(lit, lit_half), cell_colour(1.0), k_lit, "fully lit face");
+  expect_shaded(pixel(dark, lit_half), cell_colour(0.0), k_lit, "fully dark face");
+  EXPECT_GT(pixel(lit, lit_half)[2], 2 * pixel(dark, lit_half)[2]);
+
+  // A result without faces (or for another spacecraft) leaves the body neutral.
+  Illumination cells_only = result;
+  cells_only.faces.clear();
+  const RenderResult old = renderer.render(state, camera, &cells_only, options);
+  EXPECT_EQ(old.image.rgb, neutral.image.rgb);
+}
+
+TEST(SceneRenderer, TwoSidedPartShowsTheSideTheCameraSees) {
+  // A two-sided sheet lit from +z: its front (`sheet:+z`) fully lit, its back dark. From
+  // -z the camera sees the back: the dark end of the scale, shaded by the ambient term.
+  Spacecraft sc;
+  sc.parts.push_back({"sheet",
+                      TriangleMesh::from_triangles({Vec3(-1, -1, 0), Vec3(1, -1, 0), Vec3(1, 1, 0), Vec3(-1, 1, 0)},
+                                                   {{0, 1, 2}, {0, 2, 3}}),
+                      /*two_sided=*/true, std::nullopt});
+  BodyFrameState state;
+  state.sun_body = Vec3::UnitZ();
+  ContourProjectionSolver solver(sc);
+  const Illumination result = solver.solve(state, SolveOptions{true, true});
+  const size_t front = receiver_index(solver, "sheet:+z"), back = receiver_index(solver, "sheet:+z:back");
+  ASSERT_NEAR(result.faces[front].lit_fraction, 1.0, 1e-12);
+  ASSERT_EQ(result.faces[back].lit_fraction, 0.0);
+  SceneRenderer renderer(sc);
+  RenderOptions options;
+  options.sun_arrow = false;
+  const RenderResult above = renderer.render(state, view_camera("+z", sc, state, 64, 64), &result, options);
+  const RenderResult below = renderer.render(state, view_camera("-z", sc, state, 64, 64), &result, options);
+  expect_shaded(above.image.at(32, 32), cell_colour(result.faces[front].lit_fraction), 1.0, "front from +z");
+  expect_shaded(below.image.at(32, 32), cell_colour(0.0), options.ambient, "back from -z");
+}
+
+TEST(RenderCommand, EachStepColoursTheBodyFacesByItsOwnResult) {
+  // What `render` and `render --frames` draw: every step solved with its receivers, and the bus's
+  // faces drawn on the blue lit-fraction scale, not in the neutral gold.
+  const Scenario s = default_scenario();
+  const SpacecraftTimeline timeline(s, 0);
+  const size_t receivers = make_receivers(s.spacecraft[0].spacecraft).size();
+  StepRenderer renderer(s, 0, SolverMethod::raytrace);
+  for (const long long k : {0LL, timeline.step_count() / 3}) {
+    const StepRender r = renderer.render(timeline.state(k, {}), "iso", 160, 120, 1, false);
+    ASSERT_EQ(r.result.faces.size(), receivers) << "step " << k;
+    long long body = 0, blue = 0;
+    for (size_t i = 0; i < r.tags.size(); ++i) {
+      const float* p = r.image.rgb.data() + 3 * i;
+      // Not the yellow Sun arrow drawn over the body (its red is 1, above any shaded colour).
+      if (r.tags[i].kind != PixelTag::Kind::body || p[0] == 1.0f) continue;
+      ++body;
+      blue += p[2] > p[0];
+    }
+    EXPECT_GT(body, 0) << "step " << k;
+    EXPECT_EQ(blue, body) << "step " << k;
+  }
+}
+
 TEST(RenderCommand, ExrIsFloatRgbAndPngIs8Bit) {
   Image image(20, 16);
   for (size_t k = 0; k < image.rgb.size(); ++k) image.rgb[k] = 0.25f;
