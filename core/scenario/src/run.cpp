@@ -1,6 +1,7 @@
 #include "umbra/scenario/run.hpp"
 
 #include "umbra/model/error.hpp"
+#include "umbra/model/srp.hpp"
 #include "umbra/scenario/solver_factory.hpp"
 
 #include <chrono>
@@ -134,7 +135,13 @@ InstantComparison compare_instant(const Scenario& scenario, size_t spacecraft, c
   InstantComparison out;
   out.state = timeline.replayed_state_at(at.value_or(timeline.start()));
   out.samples_per_cell = samples_per_cell > 0 ? samples_per_cell : scenario.solver.samples_per_cell;
-  out.comparison = compare_solvers(scenario.spacecraft[spacecraft].spacecraft, out.state.body, out.samples_per_cell);
+  CompareOptions options;
+  options.samples_per_cell = out.samples_per_cell;
+  // The rays sample receivers at the scenario's density, so the bound is taken at the same n.
+  options.face_samples_per_m2 = scenario.solver.face_samples_per_m2;
+  out.face_samples_per_m2 = options.face_samples_per_m2;
+  options.pressure_pa = solar_flux_w_m2(out.state) / kSpeedOfLight_m_s;
+  out.comparison = compare_solvers(scenario.spacecraft[spacecraft].spacecraft, out.state.body, options);
   return out;
 }
 

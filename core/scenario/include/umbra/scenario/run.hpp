@@ -71,11 +71,13 @@ class InstantSolver {
   std::unique_ptr<Pool> pool_;
 };
 
-/// Both algorithms at one instant with k x k rays per cell (0: the scenario's samples_per_cell).
+/// Both algorithms at one instant with k x k rays per cell (0: the scenario's samples_per_cell),
+/// every receiver at the scenario's solver.face_samples_per_m2, the SRP at the step's flux.
 struct InstantComparison {
   StepState state;
   Comparison comparison;
   int samples_per_cell = 1;
+  double face_samples_per_m2 = 0;
 };
 InstantComparison compare_instant(const Scenario& scenario, size_t spacecraft, const std::optional<Epoch>& at,
                                   int samples_per_cell = 0);
