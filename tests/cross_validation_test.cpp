@@ -6,7 +6,8 @@
 //      panel sizes, poses and grids),
 //   2. grid refinement (M = N = 16, 64, 256),
 //   3. per cell against a 64 x 64-sample ray trace of each cell,
-//   4. the analytic cases of the foundation issue, exact in closed form.
+//   4. the analytic cases of the foundation issue, exact in closed form,
+//   5. every receiver (body faces, panel sides) and the SRP on them, through compare_solvers().
 //
 // The contract. A ray-traced sample at the centre of a sub-cell differs from the exact shadow only
 // if the exact boundary passes through that sub-cell (otherwise the sub-cell is wholly lit or wholly
@@ -26,6 +27,8 @@
 #include "umbra/projection/clip.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
+#include "umbra/scenario/compare.hpp"
+#include "umbra/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -33,6 +36,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -1033,6 +1037,216 @@ TEST(CrossValidation, GrazingSunEdgeAcrossTheAzimuthStaysWithinTheBoundAtEveryGr
     EXPECT_EQ(wrong, 0) << "M = N = " << m << ": uniform cells the ray tracer gets wrong, first in column "
                         << first_wrong << " (s from " << first_wrong * pitch << " m; shadow edge at " << x0 << " m)";
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 5. Receivers (issue 18): every body face group and panel side, and the SRP built on them, through
+// compare_solvers(). The ray tracer samples each triangle of a receiver at the centres of n x n
+// sub-triangles; a sample is wrong only where the exact boundary (the projection's
+// last_face_boundary) crosses its sub-triangle, which triangle_sample_area_bound() counts. The
+// same float caveat as for the panels holds (see the top of this file): the bound assumes each
+// ray's verdict is the one of the line through its sample point, and the random scenes keep every
+// part apart (gaps of 5 cm and more, far above the float reach) so no sample sits on a contact.
+
+OpticalProperties random_optics(Rng& rng) {
+  OpticalProperties o;
+  o.specular = rng.uniform(0.0, 0.6);
+  o.diffuse = rng.uniform(0.0, 1.0 - o.specular);
+  return o;
+}
+
+struct FaceScene {
+  Spacecraft craft;
+  BodyFrameState state;
+  double density = 400.0;
+};
+
+// A box bus with plates (two-sided), boxes and panels around it at random poses, none touching
+// another (bounding spheres apart by >= 5 cm), optics on everything, a random centre of mass near
+// the bus centre and a random Sun.
+FaceScene random_face_scene(uint64_t seed) {
+  Rng rng(seed * 0xD1B54A32D192ED03ULL + 7);
+  FaceScene scene;
+  Spacecraft& craft = scene.craft;
+  const Vec3 bus = rng.uniform_vec3(0.6, 1.6);
+  craft.parts.push_back({"bus", TriangleMesh::box(bus), false, random_optics(rng)});
+  struct Sphere {
+    Vec3 centre;
+    double radius;
+  };
+  std::vector<Sphere> taken = {{Vec3::Zero(), 0.5 * bus.norm()}};
+  // A centre for an object of bounding radius r: a random direction, out to beyond the bus, and
+  // clear of everything placed so far.
+  const auto place = [&](double r, Vec3& centre) {
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      const Vec3 dir = rng.unit_vector();
+      const double distance = 0.5 * bus.norm() + r + rng.uniform(0.05, 0.8);
+      const Vec3 c = dir * distance;
+      bool clear = true;
+      for (const Sphere& s : taken) clear = clear && (c - s.centre).norm() > s.radius + r + 0.05;
+      if (!clear) continue;
+      taken.push_back({c, r});
+      centre = c;
+      return true;
+    }
+    return false;
+  };
+  const int plates = rng.integer(0, 3);
+  for (int k = 0; k < plates; ++k) {
+    const double a = rng.uniform(0.2, 1.2);
+    const double b = rng.uniform(0.2, 1.2);
+    const Mat3 r = rng.rotation();
+    Vec3 c;
+    if (!place(0.5 * std::hypot(a, b), c)) continue;
+    const Vec3 u = r.col(0) * (0.5 * a);
+    const Vec3 v = r.col(1) * (0.5 * b);
+    BodyPart part{"plate" + std::to_string(k), test::quad(c - u - v, c + u - v, c + u + v, c - u + v), true,
+                  random_optics(rng)};
+    craft.parts.push_back(std::move(part));
+  }
+  const int boxes = rng.integer(0, 3);
+  for (int k = 0; k < boxes; ++k) {
+    const Vec3 size = rng.uniform_vec3(0.1, 0.8);
+    const Mat3 r = rng.rotation();
+    Vec3 c;
+    if (!place(0.5 * size.norm(), c)) continue;
+    craft.parts.push_back({"box" + std::to_string(k), TriangleMesh::box(size, c, r), false, random_optics(rng)});
+  }
+  const int panels = rng.integer(1, 3);
+  for (int k = 0; k < panels; ++k) {
+    const double length = rng.uniform(0.5, 2.5);
+    const double width = rng.uniform(0.3, 1.2);
+    const Mat3 r = rng.rotation();
+    Vec3 c;
+    if (!place(0.5 * std::hypot(length, width), c)) continue;
+    Panel panel = Panel::from_corner("wing" + std::to_string(k), c - 0.5 * length * r.col(0) - 0.5 * width * r.col(1),
+                                     r.col(0), r.col(1), length, width, 8, 8);
+    panel.optical = random_optics(rng);
+    panel.optical_back = random_optics(rng);
+    craft.panels.push_back(std::move(panel));
+  }
+  craft.srp = SrpConfig{rng.uniform_vec3(-0.2, 0.2), std::nullopt};
+  scene.state.sun_body = rng.unit_vector();
+  // Mostly the scenario's default density, sometimes a finer one: the bound must hold at any n.
+  scene.density = rng.chance(0.7) ? 400.0 : 2500.0;
+  return scene;
+}
+
+constexpr int kFaceSceneCount = 200;
+
+TEST(CrossValidation, RandomBodiesEveryFaceAndTheSrpWithinTheirBounds) {
+  int partly_shaded = 0;
+  int faces = 0;
+  double worst_area = 0.0;  // largest |difference| / bound over the faces with a boundary
+  double worst_force = 0.0;
+  double worst_torque = 0.0;
+  for (uint64_t seed = 1; seed <= kFaceSceneCount; ++seed) {
+    const FaceScene scene = random_face_scene(seed);
+    CompareOptions options;
+    options.face_samples_per_m2 = scene.density;
+    const Comparison c = compare_solvers(scene.craft, scene.state, options);
+    ASSERT_EQ(c.faces.size(), make_receivers(scene.craft).size()) << "seed " << seed;
+    for (const FaceComparison& f : c.faces) {
+      ++faces;
+      if (f.bound_m2 > 0.0) {
+        ++partly_shaded;
+        worst_area = std::max(worst_area, std::abs(f.difference_m2) / f.bound_m2);
+      }
+      EXPECT_LE(std::abs(f.difference_m2), f.bound_m2 + f.tolerance_m2)
+          << "seed " << seed << " face " << f.name << ": ray " << f.raytrace_lit_m2 << " exact " << f.projection_lit_m2
+          << " of " << f.area_m2 << " m^2, bound " << f.bound_m2 << " at " << scene.density << " per m^2";
+      EXPECT_LE(f.centroid_distance_m, f.centroid_bound_m + f.tolerance_m)
+          << "seed " << seed << " face " << f.name << ": centroid bound " << f.centroid_bound_m;
+      // The bound can never say more than "anything": it is capped at the triangles' area.
+      EXPECT_LE(f.bound_m2, f.area_m2 * (1.0 + 1e-12)) << "seed " << seed << " face " << f.name;
+    }
+    ASSERT_TRUE(c.srp) << "seed " << seed << ": every receiver has optics and the craft an srp block";
+    EXPECT_LE(c.srp->force_difference_N, c.srp->force_bound_N + c.srp->force_tolerance_N)
+        << "seed " << seed << ": force bound " << c.srp->force_bound_N;
+    EXPECT_LE(c.srp->torque_difference_Nm, c.srp->torque_bound_Nm + c.srp->torque_tolerance_Nm)
+        << "seed " << seed << ": torque bound " << c.srp->torque_bound_Nm;
+    for (const PanelComparison& p : c.panels)
+      EXPECT_TRUE(p.within()) << "seed " << seed << " panel " << p.name << ": ray " << p.lit_raytrace << " exact "
+                              << p.lit_projection << " bound " << p.bound << ", " << p.interior_mismatches
+                              << " interior cells differ";
+    EXPECT_TRUE(c.within()) << "seed " << seed;
+    if (c.srp->force_bound_N > 0.0) {
+      worst_force = std::max(worst_force, c.srp->force_difference_N / c.srp->force_bound_N);
+      worst_torque = std::max(worst_torque, c.srp->torque_difference_Nm / c.srp->torque_bound_Nm);
+    }
+  }
+  // The family must exercise the bound, not only faces nothing shades.
+  EXPECT_GE(partly_shaded, kFaceSceneCount / 2) << "of " << faces << " faces";
+  std::cout << partly_shaded << " of " << faces << " faces partly shaded; largest share of its bound: area "
+            << worst_area << ", SRP force " << worst_force << ", torque " << worst_torque << "\n";
+}
+
+TEST(CrossValidation, ACubeLitAlongAnAxisFeelsNoTorqueAboutItsCentre) {
+  Spacecraft craft;
+  OpticalProperties optics;
+  optics.specular = 0.3;
+  optics.diffuse = 0.4;
+  craft.parts.push_back({"cube", TriangleMesh::box(Vec3(1.0, 1.0, 1.0)), false, optics});
+  craft.srp = SrpConfig{Vec3::Zero(), std::nullopt};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double sign : {1.0, -1.0}) {
+      BodyFrameState state;
+      state.sun_body = sign * Vec3::Unit(axis);
+      const Comparison c = compare_solvers(craft, state, CompareOptions{});
+      ASSERT_TRUE(c.srp);
+      const double scale = 0.5 * c.srp->projection_force_N.norm();  // |lever| |F| of the lit face
+      ASSERT_GT(scale, 0.0);
+      EXPECT_LE(c.srp->projection_torque_Nm.norm(), 1e-15 * scale) << "axis " << axis << " sign " << sign;
+      EXPECT_LE(c.srp->raytrace_torque_Nm.norm(), 1e-15 * scale) << "axis " << axis << " sign " << sign;
+      // Along the Sun only: the lit face's normal is the Sun's, so the force is -P A (1 + rs + 2 rd / 3) s.
+      const double expected = c.srp->pressure_pa * (1.0 + optics.specular + 2.0 * optics.diffuse / 3.0);
+      EXPECT_NEAR(c.srp->projection_force_N.dot(-state.sun_body), expected, 1e-12 * expected);
+      EXPECT_TRUE(c.within());
+    }
+  }
+}
+
+TEST(CrossValidation, TheFaceBoundIsFarBelowTheFaceAreaOnAPartlyShadedFace) {
+  // A 1.5 m x 1.5 m deck (the bus's +z face) with a 1 m square plate 0.3 m above it, the Sun 20 deg
+  // off the deck's normal: the plate's shadow covers part of the deck, its edge crossing it.
+  Spacecraft craft;
+  craft.parts.push_back({"bus", TriangleMesh::box(Vec3(1.5, 1.5, 1.0))});
+  craft.parts.push_back(
+      {"plate", test::quad(Vec3(-0.2, -0.2, 0.8), Vec3(0.8, -0.2, 0.8), Vec3(0.8, 0.8, 0.8), Vec3(-0.2, 0.8, 0.8)), true});
+  BodyFrameState state;
+  const double tilt = 20.0 * kDegToRad;
+  state.sun_body = Vec3(std::sin(tilt), 0.3 * std::sin(tilt), std::cos(tilt)).normalized();
+  const std::vector<Receiver> receivers = make_receivers(craft);
+  const auto deck = static_cast<size_t>(
+      std::find_if(receivers.begin(), receivers.end(), [](const Receiver& r) { return r.name == "bus:+z"; }) -
+      receivers.begin());
+  ASSERT_LT(deck, receivers.size());
+  const auto deck_at = [&](double density) {
+    CompareOptions options;
+    options.face_samples_per_m2 = density;
+    const FaceComparison f = compare_solvers(craft, state, options).faces[deck];
+    EXPECT_GT(f.projection_lit_m2, 0.2 * f.area_m2) << density;
+    EXPECT_LT(f.projection_lit_m2, 0.8 * f.area_m2) << density;
+    EXPECT_GT(f.bound_m2, 0.0) << density;
+    EXPECT_LE(std::abs(f.difference_m2), f.bound_m2 + f.tolerance_m2) << density;
+    return f;
+  };
+  // The ray tracer's own default, a 1 cm pitch: the bound is a few per cent of the deck.
+  const FaceComparison fine = deck_at(RaytraceOptions{}.face_samples_per_m2);
+  EXPECT_LT(fine.bound_m2, 0.1 * fine.area_m2);
+  EXPECT_LT(fine.centroid_bound_m, 0.05);
+  // The scenario's default, a 5 cm pitch, is ~5 times coarser (n = 22 against 107 here) and its
+  // bound wider by about that (the per-segment terms that do not shrink with the pitch add a
+  // little more): on this deck just over 10 %. A run's faces trade accuracy for rays, and compare
+  // says by how much.
+  const FaceComparison coarse = deck_at(SolverConfig{}.face_samples_per_m2);
+  EXPECT_LT(coarse.bound_m2, 0.15 * coarse.area_m2);
+  EXPECT_GT(coarse.bound_m2 / fine.bound_m2, 4.0);
+  EXPECT_LT(coarse.bound_m2 / fine.bound_m2, 7.0);
+  std::cout << "deck of " << fine.area_m2 << " m^2, exact lit " << fine.projection_lit_m2 << " m^2: bound "
+            << fine.bound_m2 << " m^2 (ray error " << fine.difference_m2 << ") at " << RaytraceOptions{}.face_samples_per_m2
+            << " per m^2, " << coarse.bound_m2 << " m^2 (ray error " << coarse.difference_m2 << ") at "
+            << SolverConfig{}.face_samples_per_m2 << " per m^2\n";
 }
 
 }  // namespace
