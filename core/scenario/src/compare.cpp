@@ -21,14 +21,15 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 // about 1e-15, far below this.
 constexpr double kInteriorTolerance = 1e-9;
 
-// A tolerance, not a bound: the receivers' comparison adds this much of the receiver's area (its
-// size for the centroid, the fully lit force and torque for the SRP) to the derived bound. It
-// absorbs rounding that the bound does not model: the projection's lit polygons go through
-// Clipper's integer grid (2^-40 of the plane's size, an area error below perimeter * 2^-41 * size,
-// ~1e-12 of the area) and both solvers sum areas and moments in double; a face nothing shades has
-// a zero bound and would otherwise fail on the last bit. 1e-9 is three decades above that and
-// still far below any bound a shadow crossing a receiver produces at a usable density.
-constexpr double kFaceRoundingRel = 1e-9;
+// A tolerance, not a bound: added to every derived bound, as a fraction of the panel's lit
+// fraction range, of the receiver's area (its size for the centroid, the fully lit force and
+// torque for the SRP). It absorbs rounding that the bounds do not model: the projection's shadow
+// and lit polygons go through Clipper's integer grid (2^-40 of the plane's size, an area error
+// below perimeter * 2^-41 * size, ~1e-12 of the area) and both solvers sum areas and moments in
+// double. A panel or face with no boundary inside has a zero bound and would otherwise fail on the
+// last bit. 1e-9 is three decades above that and far below any bound a shadow crossing a receiver
+// produces at a usable density (tests/cross_validation_test.cpp's kLitSlack is the same figure).
+constexpr double kRoundingRel = 1e-9;
 
 struct FaceGeometry {
   std::vector<Triangle3> triangles;
@@ -124,6 +125,10 @@ Comparison compare_solvers(const Spacecraft& spacecraft, const BodyFrameState& s
     pc.lit_raytrace = a.lit_fraction;
     pc.lit_projection = b.lit_fraction;
     pc.difference = a.lit_fraction - b.lit_fraction;
+    // A panel the shadow covers exactly has a zero bound, and the projection's lit fraction may
+    // still carry ~1e-13 of rounding from the union (found by the random bodies of the
+    // cross-validation suite).
+    pc.tolerance = kRoundingRel;
     const Panel panel =
         state.panel_poses.empty() ? spacecraft.panels[p] : spacecraft.panels[p].transformed(state.panel_poses[p]);
     posed.push_back(panel);
@@ -165,10 +170,10 @@ Comparison compare_solvers(const Spacecraft& spacecraft, const BodyFrameState& s
       }
     }
     fc.bound_m2 = sunlit * bound;
-    fc.tolerance_m2 = kFaceRoundingRel * fc.area_m2;
+    fc.tolerance_m2 = kRoundingRel * fc.area_m2;
     fc.centroid_distance_m = (a.lit_centroid_m - b.lit_centroid_m).norm();
     fc.centroid_bound_m = centroid_bound(b.lit_area_m2, fc.bound_m2, b.lit_centroid_m, boundary, g);
-    fc.tolerance_m = kFaceRoundingRel * g.diameter;
+    fc.tolerance_m = kRoundingRel * g.diameter;
     c.faces.push_back(fc);
   }
 
@@ -216,8 +221,8 @@ Comparison compare_solvers(const Spacecraft& spacecraft, const BodyFrameState& s
         (b.lit_centroid_m - com).norm() * force_bound + fc.centroid_bound_m * (exact_force + force_bound);
     full_force += g * fc.area_m2;
   }
-  s.force_tolerance_N = kFaceRoundingRel * full_force;
-  s.torque_tolerance_Nm = kFaceRoundingRel * full_force * lever;
+  s.force_tolerance_N = kRoundingRel * full_force;
+  s.torque_tolerance_Nm = kRoundingRel * full_force * lever;
   c.srp = s;
   return c;
 }

@@ -12,6 +12,7 @@ nlohmann::json comparison_to_json(const Comparison& c) {
                       {"lit_fraction_projection", p.lit_projection},
                       {"difference", p.difference},
                       {"bound", p.bound},
+                      {"tolerance", p.tolerance},
                       {"max_cell_difference", p.max_cell_difference},
                       {"interior_cell_mismatches", p.interior_mismatches},
                       {"within_bound", p.within()}});

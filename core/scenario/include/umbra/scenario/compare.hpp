@@ -26,7 +26,9 @@ struct PanelComparison {
   /// Cells the exact shadow boundary does not reach (exact fraction 0 or 1) where the ray tracer
   /// says otherwise: a sample there can only be wrong through a solver bug.
   long long interior_mismatches = 0;
-  bool within() const { return std::abs(difference) <= bound && interior_mismatches == 0; }
+  /// Rounding allowance on top of the bound (not derived: see kRoundingRel in compare.cpp).
+  double tolerance = 0;
+  bool within() const { return std::abs(difference) <= bound + tolerance && interior_mismatches == 0; }
 };
 
 /// One receiver (a body face group or a panel side, receiver.hpp) by both solvers.
@@ -39,7 +41,7 @@ struct FaceComparison {
   /// Sum over the receiver's triangles of triangle_sample_area_bound() with the projection's exact
   /// boundary at the ray tracer's subdivision, times the Earth's sunlit fraction.
   double bound_m2 = 0;
-  /// Rounding allowance on top of the bound (not derived: see kFaceRoundingRel in compare.cpp).
+  /// Rounding allowance on top of the bound (not derived: see kRoundingRel in compare.cpp).
   double tolerance_m2 = 0;
   double centroid_distance_m = 0;  ///< |lit centroid (rays) - lit centroid (projection)|
   /// Bound on centroid_distance_m that follows from bound_m2 (derivation in compare.cpp).
