@@ -103,6 +103,23 @@ def test_snapshot_equals_the_cli_byte_for_byte(server):
     assert body == cli
 
 
+def test_snapshot_with_faces_gives_every_receiver_and_the_srp_as_the_cli(server):
+    with open(os.path.join(ROOT, "examples", "dish_srp.json")) as f:
+        s = json.load(f)
+    with open(os.path.join(ROOT, "examples", "data", "reflector.obj"), "rb") as f:
+        mesh = f.read()
+    dish = next(p for p in s["body"] if p.get("name") == "dish")
+    dish.pop("file")
+    dish.update({"data_base64": base64.b64encode(mesh).decode(), "format": "obj"})
+    _, body = execute(server, "snapshot", {"scenario": s, "at": "780", "faces": True, "method": "projection"})
+    cli = json.loads(umbra("snapshot", os.path.join(ROOT, "examples", "dish_srp.json"), "--at", "780", "--faces",
+                           "--method", "projection"))
+    got = json.loads(body)
+    assert got == cli
+    assert len(got["faces"]) == 66 and got["srp"]["torque_body_Nm"] != [0, 0, 0]
+    assert "faces" not in json.loads(execute(server, "snapshot", {"scenario": s, "at": "780"})[1])
+
+
 def test_sync_requests_for_one_scenario_reuse_it_and_agree(server):
     scenario = default_scenario()
     bodies = [execute(server, "snapshot", {"scenario": scenario, "at": str(t)})[1] for t in (0, 60, 0)]
