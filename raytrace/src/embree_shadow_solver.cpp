@@ -400,10 +400,10 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
     m.has_body = true;
     Eigen::AlignedBox3d body_box;
     for (const BodyPart& part : spacecraft.parts) {
-      const Eigen::AlignedBox3d box = part.mesh.bounds();
-      body_box.extend(box);
+      const Eigen::AlignedBox3d part_box = part.mesh.bounds();
+      body_box.extend(part_box);
       std::array<Vec3, 8> corners;
-      for (int c = 0; c < 8; ++c) corners[c] = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+      for (int c = 0; c < 8; ++c) corners[c] = part_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
       m.part_corners.push_back(corners);
       m.part_convex.push_back(static_cast<char>(part.mesh.is_convex()));
     }

@@ -7,6 +7,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace umbra {
@@ -64,6 +65,12 @@ struct Panel {
 /// One rigid part of the body (a box, inline triangles or a mesh file), kept apart so that
 /// per-part properties (convexity, closedness) can be decided once.
 struct BodyPart {
+  BodyPart() = default;
+  /// {label, mesh} as before the optical keys existed: brace-initialised parts stay short.
+  BodyPart(std::string label_in, TriangleMesh mesh_in, bool two_sided_in = false,
+           std::optional<OpticalProperties> optical_in = std::nullopt)
+      : label(std::move(label_in)), mesh(std::move(mesh_in)), two_sided(two_sided_in), optical(optical_in) {}
+
   std::string label;  ///< the part's `name` in the scenario, or `part<i>`
   TriangleMesh mesh;
   /// Its faces receive light on both sides (a sheet, an open dish); otherwise on the side their
