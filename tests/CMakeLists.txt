@@ -20,7 +20,8 @@ add_dependencies(cli_test umbra)
 if(UMBRA_MPI)
   add_test(NAME mpi_run COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_run_test.sh $<TARGET_FILE:umbra>
                                    ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_run_out)
-  set_tests_properties(mpi_run PROPERTIES TIMEOUT 180 PROCESSORS 2)
+  # Under ASan the runs take ~150 s (30 s in Release); the cap leaves room for a loaded CI machine.
+  set_tests_properties(mpi_run PROPERTIES TIMEOUT 420 PROCESSORS 2)
 endif()
 umbra_add_test(NAME cluster_partition SRCS cluster_partition_test.cpp DEPS umbra::cluster umbra::scenario)
 # Constellations (issue 17): Walker delta and TLE-file constellations in the scenario.

@@ -42,7 +42,13 @@ same_files() {
   done
 }
 
-walker=$src/examples/constellation_walker.json
+# The example at one face sample per m^2: this test is about the partition and the merge (every
+# file, faces.csv included, byte for byte), and the default density's face rays would be two thirds
+# of its time, past its budget under ASan.
+walker=$work/walker.json
+sed 's/"samples_per_cell": 1}/"samples_per_cell": 1, "face_samples_per_m2": 1}/' \
+  "$src/examples/constellation_walker.json" >"$walker"
+grep -q '"face_samples_per_m2": 1' "$walker" || fail "the Walker example's solver line changed: update this test's sed"
 "$umbra" run "$walker" --out "$work/w1" --threads 1 >"$work/w1.log" 2>&1 || fail "single-process Walker run: $(cat "$work/w1.log")"
 for n in 2 3; do
   mpirun "$n" "$umbra" run "$walker" --out "$work/w$n" --threads 1 >"$work/w$n.log" 2>&1 ||
