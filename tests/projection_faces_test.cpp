@@ -28,6 +28,7 @@ namespace {
 // and, where a shadow falls, Clipper's grid of 2^-41 of the face (~1e-12).
 constexpr double kExact = 1e-9;
 
+using test::polycube;
 using test::quad;
 using test::Rng;
 using test::sun_toward;
@@ -62,43 +63,6 @@ void expect_vec_near(const Vec3& a, const Vec3& b, double tol) {
   EXPECT_NEAR(a.x(), b.x(), tol);
   EXPECT_NEAR(a.y(), b.y(), tol);
   EXPECT_NEAR(a.z(), b.z(), tol);
-}
-
-// Closed, consistently wound, outward mesh of unit-grid cubes of edge h (as projection_test's).
-TriangleMesh polycube(const std::vector<std::array<int, 3>>& cells, double h, const Vec3& origin) {
-  std::map<std::array<int, 3>, bool> filled;
-  for (const auto& c : cells) filled[c] = true;
-  std::vector<Vec3> v;
-  std::vector<TriangleMesh::Face> f;
-  for (const auto& c : cells) {
-    for (int axis = 0; axis < 3; ++axis) {
-      for (int side : {0, 1}) {
-        std::array<int, 3> nb = c;
-        nb[axis] += side ? 1 : -1;
-        if (filled.count(nb)) continue;
-        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-        std::array<Vec3, 4> q;
-        for (int k = 0; k < 4; ++k) {
-          std::array<int, 3> g = c;
-          g[axis] += side;
-          g[a1] += (k == 1 || k == 2);
-          g[a2] += (k >= 2);
-          q[k] = origin + h * Vec3(g[0], g[1], g[2]);
-        }
-        const int b = static_cast<int>(v.size());
-        v.insert(v.end(), q.begin(), q.end());
-        // (a1, a2) is right-handed about +axis: counter-clockwise seen from +axis when side is 1.
-        if (side) {
-          f.push_back({b, b + 1, b + 3});
-          f.push_back({b + 1, b + 2, b + 3});
-        } else {
-          f.push_back({b, b + 3, b + 1});
-          f.push_back({b + 1, b + 3, b + 2});
-        }
-      }
-    }
-  }
-  return TriangleMesh::from_triangles(v, f);
 }
 
 // ---- analytic scenes --------------------------------------------------------------------------

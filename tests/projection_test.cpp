@@ -31,6 +31,7 @@ constexpr double kPanelArea = 4.0;
 constexpr double kExact = 1e-9 * kPanelArea;
 
 using test::floor_panel;
+using test::polycube;
 using test::Rng;
 using test::sun_toward;
 
@@ -54,45 +55,6 @@ TriangleMesh inside_out(const TriangleMesh& m) {
   std::vector<TriangleMesh::Face> f = m.faces();
   for (auto& t : f) std::swap(t[1], t[2]);
   return TriangleMesh::from_triangles(m.vertices(), f);
-}
-
-// Closed, consistently wound mesh of a set of cubes of edge h (a polycube), outward winding: a face
-// of a cube is emitted when the neighbouring cube is absent. Grid vertices are exact, so faces of
-// neighbouring cubes share vertices bit for bit and weld.
-TriangleMesh polycube(const std::vector<std::array<int, 3>>& cells, double h, const Vec3& origin) {
-  std::map<std::array<int, 3>, bool> filled;
-  for (const auto& c : cells) filled[c] = true;
-  std::vector<Vec3> v;
-  std::vector<TriangleMesh::Face> f;
-  for (const auto& c : cells) {
-    for (int axis = 0; axis < 3; ++axis) {
-      for (int side : {0, 1}) {
-        std::array<int, 3> nb = c;
-        nb[axis] += side ? 1 : -1;
-        if (filled.count(nb)) continue;
-        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-        std::array<Vec3, 4> q;
-        for (int k = 0; k < 4; ++k) {
-          std::array<int, 3> g = c;
-          g[axis] += side;
-          g[a1] += (k == 1 || k == 2);
-          g[a2] += (k >= 2);
-          q[k] = origin + h * Vec3(g[0], g[1], g[2]);
-        }
-        // (a1, a2) order is right-handed about +axis; reverse for the -axis side.
-        const int base = static_cast<int>(v.size());
-        for (const Vec3& p : q) v.push_back(p);
-        if (side) {
-          f.push_back({base, base + 1, base + 2});
-          f.push_back({base, base + 2, base + 3});
-        } else {
-          f.push_back({base, base + 2, base + 1});
-          f.push_back({base, base + 3, base + 2});
-        }
-      }
-    }
-  }
-  return TriangleMesh::from_triangles(v, f);
 }
 
 double overlap(double a0, double a1, double b0, double b1) {

@@ -5,6 +5,8 @@
 #include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"
 
+#include <array>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +55,45 @@ inline BodyFrameState sun_toward(const Vec3& sun) {
 /// A flat quad with corners a, b, c, d in order, as two triangles: an open mesh.
 inline TriangleMesh quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return TriangleMesh::from_triangles({a, b, c, d}, {{0, 1, 2}, {0, 2, 3}});
+}
+
+// Closed, consistently wound mesh of a set of cubes of edge h (a polycube), outward winding: a face
+// of a cube is emitted when the neighbouring cube is absent. Grid vertices are exact, so faces of
+// neighbouring cubes share vertices bit for bit and weld.
+inline TriangleMesh polycube(const std::vector<std::array<int, 3>>& cells, double h, const Vec3& origin) {
+  std::map<std::array<int, 3>, bool> filled;
+  for (const auto& c : cells) filled[c] = true;
+  std::vector<Vec3> v;
+  std::vector<TriangleMesh::Face> f;
+  for (const auto& c : cells) {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int side : {0, 1}) {
+        std::array<int, 3> nb = c;
+        nb[axis] += side ? 1 : -1;
+        if (filled.count(nb)) continue;
+        const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+        std::array<Vec3, 4> q;
+        for (int k = 0; k < 4; ++k) {
+          std::array<int, 3> g = c;
+          g[axis] += side;
+          g[a1] += (k == 1 || k == 2);
+          g[a2] += (k >= 2);
+          q[k] = origin + h * Vec3(g[0], g[1], g[2]);
+        }
+        // (a1, a2) order is right-handed about +axis; reverse for the -axis side.
+        const int base = static_cast<int>(v.size());
+        for (const Vec3& p : q) v.push_back(p);
+        if (side) {
+          f.push_back({base, base + 1, base + 2});
+          f.push_back({base, base + 2, base + 3});
+        } else {
+          f.push_back({base, base + 2, base + 1});
+          f.push_back({base, base + 3, base + 2});
+        }
+      }
+    }
+  }
+  return TriangleMesh::from_triangles(v, f);
 }
 
 }  // namespace umbra::test
