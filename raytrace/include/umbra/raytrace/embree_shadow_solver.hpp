@@ -53,7 +53,8 @@ struct RaytraceOptions {
   /// Receivers (SolveOptions::faces): samples per square metre of a receiver's surface. Each of
   /// its triangles is cut into n x n sub-triangles with n^2 >= area * density
   /// (triangle_subdivisions(), receiver.hpp) and one ray from each sub-triangle's centroid decides
-  /// it. 10000 is a 1 cm pitch. Positive and finite.
+  /// it. 10000 is a 1 cm pitch, for code that builds the solver itself; scenarios use their
+  /// solver.face_samples_per_m2 (kDefaultFaceSamplesPerM2 when unset). Positive and finite.
   double face_samples_per_m2 = 10000.0;
 };
 

@@ -62,6 +62,11 @@ Vec3 triangles_centroid(std::span<const Triangle3> triangles);
 // segment meets at most |extent across family f| / spacing_f + 1 lines of each family and so
 // visits at most (those crossings) + 1 sub-triangles.
 
+/// The receiver density of a scenario that does not set solver.face_samples_per_m2, and so of
+/// `compare`'s bound, which must use the rays' own density: a 5 cm pitch, which keeps a run's face
+/// rays near its panel rays for a small bus (BENCHMARKS.md, "Receivers").
+inline constexpr double kDefaultFaceSamplesPerM2 = 400.0;
+
 /// n for a triangle of `area_m2` at `samples_per_m2`: n^2 >= area * density, at least 1, at most 4096.
 int triangle_subdivisions(double area_m2, double samples_per_m2);
 

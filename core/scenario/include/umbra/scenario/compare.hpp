@@ -7,6 +7,7 @@
 // bounds, one on the spacecraft's SRP force and torque (model/srp.hpp).
 
 #include "umbra/model/illumination.hpp"
+#include "umbra/model/receiver.hpp"
 #include "umbra/model/spacecraft.hpp"
 
 #include <cmath>
@@ -88,7 +89,7 @@ struct CompareOptions {
   int samples_per_cell = 1;  ///< k x k rays per panel cell
   /// The ray tracer's receiver density (RaytraceOptions::face_samples_per_m2); the scenario's
   /// default (SolverConfig::face_samples_per_m2).
-  double face_samples_per_m2 = 400.0;
+  double face_samples_per_m2 = kDefaultFaceSamplesPerM2;
   /// Radiation pressure flux / c for the SRP comparison [Pa]; the default is 1361 W/m^2 (the
   /// flux at 1 au) over c. compare_instant() passes the flux at the spacecraft's distance.
   double pressure_pa = 1361.0 / 299792458.0;

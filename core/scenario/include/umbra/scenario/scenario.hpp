@@ -7,6 +7,7 @@
 #include "umbra/flight/eclipse.hpp"
 #include "umbra/model/geometry.hpp"
 #include "umbra/model/limits.hpp"
+#include "umbra/model/receiver.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/flight/power.hpp"
 #include "umbra/model/spacecraft.hpp"
@@ -55,7 +56,7 @@ struct SolverConfig {
   /// are solved (every run: faces.csv, srp.csv). 400 is a 5 cm pitch, which keeps a run's face rays
   /// near its panel rays for a small bus; the error bound (triangle_sample_area_bound) shrinks like
   /// 1 / sqrt(density). The projection is exact and ignores it.
-  double face_samples_per_m2 = 400.0;
+  double face_samples_per_m2 = kDefaultFaceSamplesPerM2;
 };
 
 /// One spacecraft of the scenario: its rigid body and panels, how it flies and how it points.
