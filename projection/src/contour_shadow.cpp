@@ -43,26 +43,32 @@ ContourShadow::ContourShadow(const TriangleMesh& mesh, Counted counted, int outw
     if (t >= 0) twin_same_direction_[h] = vertex_of(static_cast<int>(h)) == vertex_of(t) ? 1 : 0;
   }
   const size_t nf = faces_.size();
-  order_.resize(nf);
-  std::iota(order_.begin(), order_.end(), 0);
-  std::vector<Vec3> centroids(nf);
   const auto& vertices = mesh.vertices();
+  std::vector<Vec3> centroids(nf);
   for (size_t f = 0; f < nf; ++f) {
     centroids[f] = (vertices[faces_[f][0]] + vertices[faces_[f][1]] + vertices[faces_[f][2]]) / 3.0;
   }
+  // Two hierarchies over the same faces, each split on what its walk asks: the cone hierarchy on
+  // the faces' normals (classify(): its nodes are patches of the Gauss sphere, so their cones stay
+  // narrow from the top down and the walk follows the terminator's great circle), the box
+  // hierarchy on their centroids (loops(): its nodes are compact in space, so the plane cut opens
+  // only the boxes the plane passes through).
+  order_.resize(nf);
+  std::iota(order_.begin(), order_.end(), 0);
   nodes_.reserve(2 * nf / kLeafFaces + 2);
-  if (nf > 0) build(0, static_cast<int>(nf), centroids);
+  if (nf > 0) build(0, static_cast<int>(nf), mesh.face_normals());
+  box_order_.resize(nf);
+  std::iota(box_order_.begin(), box_order_.end(), 0);
+  box_nodes_.reserve(2 * nf / kLeafFaces + 2);
+  if (nf > 0) build_boxes(0, static_cast<int>(nf), centroids);
   if (!mesh.empty()) {
     center_ = mesh.bounds().center();
     scale_ = mesh.scale();
   }
   const size_t nodes = vertices.size() + mesh.edges().size();
-  height_stamp_.assign(vertices.size(), 0u);
-  height_.resize(vertices.size());
-  node_stamp_.assign(nodes, 0u);
-  first_out_.resize(nodes);
-  orientation_.assign(nf, 0);
-  orientation_stamp_.assign(nf, 0u);
+  height_.assign(vertices.size(), {});
+  first_out_.assign(nodes, {});
+  orientation_.assign(nf, {});
   build_cones_and_edge_lists();
 }
 
@@ -177,21 +183,11 @@ void ContourShadow::build_cones_and_edge_lists() {
   }
 }
 
-// Median split on the longest axis of the centroids' box, leaves of up to kLeafFaces faces; node
-// boxes bound the faces' vertices.
-int ContourShadow::build(int begin, int end, std::vector<Vec3>& centroids) {
+// Median split on the longest axis of the keys' box (the faces' normals), leaves of up to
+// kLeafFaces faces.
+int ContourShadow::build(int begin, int end, const std::vector<Vec3>& keys) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
-  Eigen::AlignedBox3d box;
-  Eigen::AlignedBox3d centroid_box;
-  const auto& vertices = mesh_->vertices();
-  for (int i = begin; i < end; ++i) {
-    const int f = order_[i];
-    for (int v : faces_[f]) box.extend(vertices[v]);
-    centroid_box.extend(centroids[f]);
-  }
-  nodes_[index].center = box.center();
-  nodes_[index].half = box.sizes() / 2.0;
   nodes_[index].face_begin = begin;
   nodes_[index].face_end = end;
   if (end - begin <= kLeafFaces) {
@@ -199,15 +195,49 @@ int ContourShadow::build(int begin, int end, std::vector<Vec3>& centroids) {
     nodes_[index].count = end - begin;
     return index;
   }
+  Eigen::AlignedBox3d key_box;
+  for (int i = begin; i < end; ++i) key_box.extend(keys[order_[i]]);
+  int axis = 0;
+  key_box.sizes().maxCoeff(&axis);
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                   [&](int a, int b) { return keys[a][axis] < keys[b][axis]; });
+  const int left = build(begin, mid, keys);
+  const int right = build(mid, end, keys);
+  nodes_[index].first = left;
+  nodes_[index].right = right;
+  return index;
+}
+
+// Median split on the longest axis of the centroids' box, leaves of up to kLeafFaces faces; node
+// boxes bound the faces' vertices.
+int ContourShadow::build_boxes(int begin, int end, const std::vector<Vec3>& centroids) {
+  const int index = static_cast<int>(box_nodes_.size());
+  box_nodes_.emplace_back();
+  Eigen::AlignedBox3d box;
+  Eigen::AlignedBox3d centroid_box;
+  const auto& vertices = mesh_->vertices();
+  for (int i = begin; i < end; ++i) {
+    const int f = box_order_[i];
+    for (int v : faces_[f]) box.extend(vertices[v]);
+    centroid_box.extend(centroids[f]);
+  }
+  box_nodes_[index].center = box.center();
+  box_nodes_[index].half = box.sizes() / 2.0;
+  if (end - begin <= kLeafFaces) {
+    box_nodes_[index].first = begin;
+    box_nodes_[index].count = end - begin;
+    return index;
+  }
   int axis = 0;
   centroid_box.sizes().maxCoeff(&axis);
   const int mid = begin + (end - begin) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+  std::nth_element(box_order_.begin() + begin, box_order_.begin() + mid, box_order_.begin() + end,
                    [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
-  const int left = build(begin, mid, centroids);
-  const int right = build(mid, end, centroids);
-  nodes_[index].first = left;
-  nodes_[index].right = right;
+  const int left = build_boxes(begin, mid, centroids);
+  const int right = build_boxes(mid, end, centroids);
+  box_nodes_[index].first = left;
+  box_nodes_[index].right = right;
   return index;
 }
 
@@ -219,11 +249,12 @@ int ContourShadow::orientation_of_normal(const Vec3& normal) const {
 }
 
 int ContourShadow::orientation(int f) {
-  if (orientation_stamp_[f] != step_now_) {
-    orientation_[f] = static_cast<signed char>(orientation_of_normal(mesh_->face_normals()[f]));
-    orientation_stamp_[f] = step_now_;
+  Stamped<signed char>& o = orientation_[f];
+  if (o.stamp != step_now_) {
+    o.value = static_cast<signed char>(orientation_of_normal(mesh_->face_normals()[f]));
+    o.stamp = step_now_;
   }
-  return orientation_[f];
+  return o.value;
 }
 
 // Face f runs its edge a -> b as o_f (a -> b); its twin g runs it as o_g (a -> b) when stored the
@@ -245,7 +276,7 @@ void ContourShadow::add_contour_of_face(int f) {
 void ContourShadow::classify_every_face(const Vec3& sun_body) {
   sun_ = sun_body;
   if (++step_now_ == 0) {
-    std::fill(orientation_stamp_.begin(), orientation_stamp_.end(), 0u);
+    for (auto& o : orientation_) o.stamp = 0u;
     step_now_ = 1;
   }
   contour_.clear();
@@ -331,7 +362,7 @@ void ContourShadow::check_cross_range(int begin, int end) {
 void ContourShadow::classify(const Vec3& sun_body) {
   sun_ = sun_body;
   if (++step_now_ == 0) {
-    std::fill(orientation_stamp_.begin(), orientation_stamp_.end(), 0u);
+    for (auto& o : orientation_) o.stamp = 0u;
     step_now_ = 1;
   }
   contour_.clear();
@@ -383,11 +414,12 @@ void ContourShadow::classify(const Vec3& sun_body) {
 }
 
 double ContourShadow::height(int v, const PanelFrame& frame) {
-  if (height_stamp_[v] != stamp_now_) {
-    height_[v] = frame.height(mesh_->vertices()[v]);
-    height_stamp_[v] = stamp_now_;
+  Stamped<double>& h = height_[v];
+  if (h.stamp != stamp_now_) {
+    h.value = frame.height(mesh_->vertices()[v]);
+    h.stamp = stamp_now_;
   }
-  return height_[v];
+  return h.value;
 }
 
 Vec2 ContourShadow::position(int node, const PanelFrame& frame) {
@@ -409,13 +441,13 @@ void ContourShadow::add_arc(int from, int to) {
   const int id = static_cast<int>(arcs_.size());
   arcs_.push_back({from, to});
   for (int node : {from, to}) {
-    if (node_stamp_[node] != stamp_now_) {
-      node_stamp_[node] = stamp_now_;
-      first_out_[node] = -1;
+    if (first_out_[node].stamp != stamp_now_) {
+      first_out_[node].stamp = stamp_now_;
+      first_out_[node].value = -1;
     }
   }
-  next_out_.push_back(first_out_[from]);
-  first_out_[from] = id;
+  next_out_.push_back(first_out_[from].value);
+  first_out_[from].value = id;
 }
 
 void ContourShadow::add_face_cut(int f, const PanelFrame& frame) {
@@ -446,8 +478,8 @@ void ContourShadow::add_face_cut(int f, const PanelFrame& frame) {
 
 bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
   if (++stamp_now_ == 0) {
-    std::fill(height_stamp_.begin(), height_stamp_.end(), 0u);
-    std::fill(node_stamp_.begin(), node_stamp_.end(), 0u);
+    for (auto& h : height_) h.stamp = 0u;
+    for (auto& o : first_out_) o.stamp = 0u;
     stamp_now_ = 1;
   }
   arcs_.clear();
@@ -474,13 +506,13 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
     }
   }
   // The cut segments, from the faces whose boxes straddle the plane only.
-  if (!nodes_.empty()) {
+  if (!box_nodes_.empty()) {
     const double margin = kBoxMarginRel * (scale_ + (center_ - frame.origin).norm());
     const Vec3 abs_n = frame.n.cwiseAbs();
     stack_.clear();
     stack_.push_back(0);
     while (!stack_.empty()) {
-      const Node& node = nodes_[stack_.back()];
+      const BoxNode& node = box_nodes_[stack_.back()];
       stack_.pop_back();
       ++work_.box_nodes;
       const double hc = frame.height(node.center);
@@ -491,7 +523,7 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
         stack_.push_back(node.right);
         continue;
       }
-      for (int i = node.first; i < node.first + node.count; ++i) add_face_cut(order_[i], frame);
+      for (int i = node.first; i < node.first + node.count; ++i) add_face_cut(box_order_[i], frame);
     }
   }
   return chain(frame, out);
@@ -504,9 +536,9 @@ bool ContourShadow::chain(const PanelFrame& frame, ShadowRegion& out) {
   work_.arcs = arcs_.size();
   used_.assign(arcs_.size(), 0);
   auto pop_outgoing = [&](int node) {
-    int e = first_out_[node];
+    int e = first_out_[node].value;
     while (e != -1 && used_[e]) e = next_out_[e];
-    first_out_[node] = e == -1 ? -1 : next_out_[e];
+    first_out_[node].value = e == -1 ? -1 : next_out_[e];
     return e;
   };
   for (size_t start = 0; start < arcs_.size(); ++start) {

@@ -27,16 +27,17 @@ namespace umbra {
 /// cut at the plane, and the cut segments of the faces that straddle the plane. Those arcs, chained
 /// at shared vertices and crossing points, are the loops; no face is unioned one by one.
 ///
-/// Cost. One bounding-volume hierarchy of the faces, built once, carries for each node its box, a
-/// cone that holds its faces' normals, its "cross" edges (the edges between a face of its left
-/// child and one of its right child: each manifold edge is the cross edge of exactly one node, the
-/// lowest that holds both faces, or lies inside a leaf) and its "special" half-edges (no twin, or
-/// a twin that runs the same way). classify() walks it from the root: a node whose cone lies wholly
-/// on one side of the plane across the Sun has one orientation for all its faces, so every edge
-/// inside it cancels and only its specials are looked at; a node the contour passes through looks
-/// at its cross edges (none when both children are uniform alike) and opens its children. loops()
-/// then touches the contour arcs and, through the boxes, only the faces whose boxes straddle the
-/// plane. Both follow the outline, not the face count.
+/// Cost. A cone hierarchy of the faces, built once by median splits of their normals (its nodes are
+/// patches of the Gauss sphere), carries for each node a cone that holds its faces' normals, its
+/// "cross" edges (the edges between a face of its left child and one of its right child: each
+/// manifold edge is the cross edge of exactly one node, the lowest that holds both faces, or lies
+/// inside a leaf) and its "special" half-edges (no twin, or a twin that runs the same way).
+/// classify() walks it from the root: a node whose cone lies wholly on one side of the plane across
+/// the Sun has one orientation for all its faces, so every edge inside it cancels and only its
+/// specials are looked at; a node the terminator's great circle passes through looks at its cross
+/// edges (none when both children are uniform alike) and opens its children. loops() then touches
+/// the contour arcs and, through a second hierarchy of boxes in space, only the faces whose boxes
+/// straddle the plane. Both follow the outline, not the face count.
 class ContourShadow {
  public:
   /// Which faces count. `all`: every face not edge-on, for open or inconsistently wound meshes (a
@@ -81,9 +82,8 @@ class ContourShadow {
   const Work& work() const { return work_; }
 
  private:
+  // A node of the cone hierarchy (classify()).
   struct Node {
-    Vec3 center;
-    Vec3 half;
     int first = 0;       // leaf: faces order_[first, first + count); inner: the left child
     int count = 0;       // 0 for an inner node
     int right = -1;      // inner: the right child
@@ -99,7 +99,16 @@ class ContourShadow {
     int special_begin = 0;  // special_[special_begin, special_end)
     int special_end = 0;
   };
-  int build(int begin, int end, std::vector<Vec3>& centroids);
+  // A node of the box hierarchy (loops()).
+  struct BoxNode {
+    Vec3 center;
+    Vec3 half;
+    int first = 0;   // leaf: faces box_order_[first, first + count); inner: the left child
+    int count = 0;   // 0 for an inner node
+    int right = -1;  // inner: the right child
+  };
+  int build(int begin, int end, const std::vector<Vec3>& keys);
+  int build_boxes(int begin, int end, const std::vector<Vec3>& centroids);
   int vertex_of(int h) const { return welded_[faces_[h / 3][h % 3]]; }
   int node_of_crossing(int edge) const { return vertex_count_ + edge; }
   void build_cones_and_edge_lists();
@@ -126,7 +135,9 @@ class ContourShadow {
   std::vector<int> twins_;
   std::vector<std::uint8_t> twin_same_direction_;  // per half-edge: the twin runs the same way
   std::vector<Node> nodes_;
-  std::vector<int> order_;  // faces in hierarchy order
+  std::vector<int> order_;  // faces in the cone hierarchy's order
+  std::vector<BoxNode> box_nodes_;
+  std::vector<int> box_order_;  // faces in the box hierarchy's order
   Vec3 center_ = Vec3::Zero();
   double scale_ = 0.0;
 
@@ -156,19 +167,23 @@ class ContourShadow {
 
   // Per step.
   unsigned step_now_ = 0;
-  std::vector<unsigned> orientation_stamp_;
   Vec3 sun_ = Vec3::UnitZ();
-  std::vector<signed char> orientation_;  // per face: +1 stored winding, -1 reversed, 0 not counted
+  // A value with the step (or panel) it was computed for, side by side so that a lookup scattered
+  // over the mesh costs one cache line, not two.
+  template <class T>
+  struct Stamped {
+    unsigned stamp = 0;
+    T value{};
+  };
+  std::vector<Stamped<signed char>> orientation_;  // per face: +1 stored winding, -1 reversed, 0 not counted
   std::vector<int> contour_;              // contour half-edges
 
   // Per panel; node arrays are indexed by vertex, then by V + edge (crossing points), valid when
   // their stamp is current. A crossing point's position is computed from its edge each time it is
   // needed, so both faces of the edge see the same point.
   unsigned stamp_now_ = 0;
-  std::vector<unsigned> height_stamp_;
-  std::vector<double> height_;
-  std::vector<unsigned> node_stamp_;
-  std::vector<int> first_out_;
+  std::vector<Stamped<double>> height_;
+  std::vector<Stamped<int>> first_out_;
   std::vector<std::array<int, 2>> arcs_;
   std::vector<int> next_out_;
   std::vector<char> used_;
