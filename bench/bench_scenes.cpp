@@ -224,6 +224,18 @@ Spacecraft make_scene(const std::string& body, int cells) {
 
 Vec3 bench_sun() { return Vec3(0.6, -0.7, 0.2).normalized(); }
 
+std::vector<BodyFrameState> tracking_orbit(int steps) {
+  const Vec3 hinge(0.0, 0.55, 0.0);  // tracking_panel()'s
+  std::vector<BodyFrameState> orbit(static_cast<size_t>(steps));
+  for (int k = 0; k < steps; ++k) {
+    const Eigen::AngleAxisd turn(2.0 * std::numbers::pi * k / steps, Vec3::UnitY());
+    BodyFrameState& step = orbit[static_cast<size_t>(k)];
+    step.sun_body = (turn * bench_sun()).normalized();
+    step.panel_poses = {Eigen::Translation3d(hinge) * turn * Eigen::Translation3d(-hinge)};
+  }
+  return orbit;
+}
+
 RaySet make_rays(const Spacecraft& craft, const Vec3& sun) {
   const Eigen::AlignedBox3d box = craft.bounds();
   const Vec3 centre = box.center();

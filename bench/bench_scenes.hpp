@@ -8,6 +8,7 @@
 //   box12      the default bus, a 1 x 1 x 1.5 m box, 12 triangles (lit fraction 11/15);
 //   sphereN    a UV sphere of radius 0.5 m with about N triangles (1k, 10k, 100k), closed and convex.
 
+#include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"
 
 #include <cstdint>
@@ -35,6 +36,13 @@ Spacecraft make_scene(const std::string& body, int cells);
 
 /// Toward the Sun, body frame, unit: the default scenario's direction.
 Vec3 bench_sun();
+
+/// One orbit of a realistic scene's steps, as `umbra run` gives them: the Sun turned about the
+/// body's y axis by 360 / steps degrees a step from bench_sun() (3.8 deg at the default 95 steps:
+/// 60 s steps of a 95-minute orbit) and the wing turned with it about its hinge, so that it keeps
+/// tracking and its plane keeps passing through the body. The solvers see a new Sun every step, so
+/// what a step touches is not left in cache by the previous one.
+std::vector<BodyFrameState> tracking_orbit(int steps = 95);
 
 /// Every ray of a panel's step as plain floats, in the order and with the arithmetic of
 /// EmbreeShadowSolver (k = 1): 4 x 4-cell tiles, tile-major, lane l of a tile at cell

@@ -43,11 +43,37 @@ void bm_projection(benchmark::State& state, SceneConfig config, bool cells) {
   state.counters["triangles"] = static_cast<double>(f.craft.parts[0].mesh.faces().size() + 2);
 }
 
+/// The area step over an orbit of a realistic scene (tracking_orbit()): one step an iteration,
+/// the next Sun each time.
+void bm_projection_orbit(benchmark::State& state, SceneConfig config) {
+  ProjectionFixture& f = fixture(config);
+  const std::vector<BodyFrameState> orbit = tracking_orbit();
+  Illumination out;
+  size_t k = 0;
+  for (auto _ : state) {
+    f.solver->solve(orbit[k], SolveOptions{false}, out);
+    benchmark::DoNotOptimize(out.panels[0].lit_fraction);
+    k = (k + 1) % orbit.size();
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());  // steps
+  // The mean over exactly one orbit, untimed, so that both solvers report the same steps.
+  double lit = 0.0;
+  for (const BodyFrameState& step : orbit) {
+    f.solver->solve(step, SolveOptions{false}, out);
+    lit += out.panels[0].lit_fraction;
+  }
+  state.counters["mean_lit_fraction"] = lit / static_cast<double>(orbit.size());
+}
+
 }  // namespace
 
 void register_projection(const SceneConfig& scene) {
   timed(benchmark::RegisterBenchmark(bench_name("proj.area", scene, 1).c_str(), bm_projection, scene, false));
   timed(benchmark::RegisterBenchmark(bench_name("proj.cells", scene, 1).c_str(), bm_projection, scene, true));
+  if (scene.body.starts_with("cad_")) {
+    timed(benchmark::RegisterBenchmark(bench_name("proj.orbit", scene, 1).c_str(), bm_projection_orbit, scene));
+  }
 }
 
 }  // namespace umbra::bench

@@ -303,6 +303,31 @@ void bm_adaptive(benchmark::State& state, SceneConfig config, int threads) {
   state.counters["rays"] = static_cast<double>(solver.last_ray_count());
 }
 
+/// Umbra's area step over an orbit of a realistic scene (tracking_orbit()), as proj.orbit: one
+/// step an iteration, the next Sun each time, 1 thread.
+void bm_umbra_orbit(benchmark::State& state, SceneConfig config) {
+  RayFixture& f = fixture(config);
+  EmbreeShadowSolver& solver = f.solver(true);
+  const std::vector<BodyFrameState> orbit = tracking_orbit();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+  Illumination out;
+  size_t k = 0;
+  for (auto _ : state) {
+    solver.solve(orbit[k], SolveOptions{false}, out);
+    benchmark::DoNotOptimize(out.panels[0].lit_fraction);
+    k = (k + 1) % orbit.size();
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());  // steps
+  // The mean over exactly one orbit, untimed, so that both solvers report the same steps.
+  double lit = 0.0;
+  for (const BodyFrameState& step : orbit) {
+    solver.solve(step, SolveOptions{false}, out);
+    lit += out.panels[0].lit_fraction;
+  }
+  state.counters["mean_lit_fraction"] = lit / static_cast<double>(orbit.size());
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> embree_reference(const RaySet& rays, const std::vector<size_t>& lanes) {
@@ -345,6 +370,7 @@ void register_raytrace_steps(const SceneConfig& scene) {
   add(bench_name("ray.raw16", scene, 1), bm_raw16, scene, 1, RawLayout::kStaticRobust);
   add(bench_name("ray.umbra", scene, 1), bm_umbra, scene, 1, true, true);
   add(bench_name("ray.umbra.area", scene, 1), bm_umbra, scene, 1, false, true);
+  add(bench_name("ray.orbit", scene, 1), bm_umbra_orbit, scene);
 }
 
 }  // namespace umbra::bench

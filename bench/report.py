@@ -376,6 +376,34 @@ def main():
             median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
             summary["ratios"]["ray_over_projection_area/median"] = median
             g16.append(goal("ray step / projection area step, median of the realistic scenes", median, 30))
+        # The same scenes over an orbit (bench_scenes.hpp, tracking_orbit()): a new Sun every step,
+        # as `umbra run` gives them, so what a step touches is not left in cache by the last one.
+        orows = []
+        orbit_ratios = []
+        for body in TRACKING_BODIES:
+            ray = rep.seconds("ray.orbit", body, 1000, 1)
+            proj = rep.seconds("proj.orbit", body, 1000, 1)
+            if ray is None and proj is None:
+                continue
+            v = ratio(ray, proj)
+            orows.append([body, fmt(ray * 1e3 if ray else None), fmt(proj * 1e3 if proj else None), fmt(v),
+                          fmt(rep.counter("mean_lit_fraction", "proj.orbit", body, 1000, 1), 6),
+                          fmt(rep.counter("mean_lit_fraction", "ray.orbit", body, 1000, 1), 6)])
+            if body in REALISTIC_BODIES:
+                summary["ratios"][f"orbit_ray_over_projection/{body}"] = v
+                g16.append(goal(f"over an orbit, ray step / projection area step, {body}", v, 10))
+                if v is not None:
+                    orbit_ratios.append(v)
+        if orows:
+            out.append("## Realistic scenes over an orbit (a new Sun every step; 1000^2 cells, 1 thread)\n")
+            out.append(table(["body", "ray step ms", "projection area ms", "ray / proj", "mean lit fraction (proj)",
+                              "mean lit fraction (rays)"], orows))
+            out.append("")
+        if orbit_ratios:
+            srt = sorted(orbit_ratios)
+            median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
+            summary["ratios"]["orbit_ray_over_projection/median"] = median
+            g16.append(goal("over an orbit, ray step / projection area step, median", median, 30))
         for shape in ("sphere", "torus"):
             v = ratio(rep.seconds("proj.area", f"cad_{shape}100k", 1000, 1),
                       rep.seconds("proj.area", f"cad_{shape}10k", 1000, 1))
