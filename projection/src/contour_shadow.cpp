@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <numeric>
 
@@ -17,6 +18,7 @@ constexpr int kChunkEdges = 16;
 // (rounding ~1e-16 of the same distances) falls on the other side: a straddling face missed by the
 // hierarchy would leave a loop open.
 constexpr double kBoxMarginRel = 1e-9;
+constexpr double kFloatMarginRel = 1e-6;
 
 int next_half_edge(int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; }
 
@@ -26,6 +28,19 @@ int next_half_edge(int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; }
 // orientation each would get alone. The cone's cosine is widened by kConeSlack for the same reason.
 constexpr double kConeMargin = 1e-7;
 constexpr double kConeSlack = 1e-12;
+
+// Per normal of a run: +keep_front when it faces the Sun, -keep_back when it faces away, 0
+// edge-on; the products in orientation_of_normal()'s order, so that both agree bit for bit.
+void orient_run(const double* __restrict x, const double* __restrict y, const double* __restrict z,
+                signed char* __restrict out, int n, double sx, double sy, double sz, long long keep_front,
+                long long keep_back) {
+  for (int i = 0; i < n; ++i) {
+    const double c = x[i] * sx + y[i] * sy + z[i] * sz;
+    const long long front = c > ContourShadow::kEdgeOnCos;
+    const long long back = c < -ContourShadow::kEdgeOnCos;
+    out[i] = static_cast<signed char>(keep_front * front - keep_back * back);
+  }
+}
 
 }  // namespace
 
@@ -61,6 +76,14 @@ ContourShadow::ContourShadow(const TriangleMesh& mesh, Counted counted, int outw
   std::iota(box_order_.begin(), box_order_.end(), 0);
   box_nodes_.reserve(2 * nf / kLeafFaces + 2);
   if (nf > 0) build_boxes(0, static_cast<int>(nf), centroids);
+  box_face_points_.resize(nf);
+  for (size_t i = 0; i < nf; ++i) {
+    const auto& face = faces_[box_order_[i]];
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = vertices[welded_[face[k]]];
+      for (int d = 0; d < 3; ++d) box_face_points_[i][3 * k + d] = static_cast<float>(p[d]);
+    }
+  }
   if (!mesh.empty()) {
     center_ = mesh.bounds().center();
     scale_ = mesh.scale();
@@ -222,8 +245,19 @@ int ContourShadow::build_boxes(int begin, int end, const std::vector<Vec3>& cent
     for (int v : faces_[f]) box.extend(vertices[v]);
     centroid_box.extend(centroids[f]);
   }
-  box_nodes_[index].center = box.center();
-  box_nodes_[index].half = box.sizes() / 2.0;
+  // Floats, rounded outward so that the box still holds every vertex: half the node's bytes, so a
+  // walk that misses the cache on most nodes misses half as often (two nodes a line, the left child
+  // beside its parent).
+  for (int d = 0; d < 3; ++d) {
+    const double lo = box.min()[d];
+    const double hi = box.max()[d];
+    float flo = static_cast<float>(lo);
+    float fhi = static_cast<float>(hi);
+    if (static_cast<double>(flo) > lo) flo = std::nextafter(flo, -std::numeric_limits<float>::infinity());
+    if (static_cast<double>(fhi) < hi) fhi = std::nextafter(fhi, std::numeric_limits<float>::infinity());
+    box_nodes_[index].lo[d] = flo;
+    box_nodes_[index].hi[d] = fhi;
+  }
   if (end - begin <= kLeafFaces) {
     box_nodes_[index].first = begin;
     box_nodes_[index].count = end - begin;
@@ -234,10 +268,9 @@ int ContourShadow::build_boxes(int begin, int end, const std::vector<Vec3>& cent
   const int mid = begin + (end - begin) / 2;
   std::nth_element(box_order_.begin() + begin, box_order_.begin() + mid, box_order_.begin() + end,
                    [&](int a, int b) { return centroids[a][axis] < centroids[b][axis]; });
-  const int left = build_boxes(begin, mid, centroids);
+  build_boxes(begin, mid, centroids);  // the left child, at index + 1
   const int right = build_boxes(mid, end, centroids);
-  box_nodes_[index].first = left;
-  box_nodes_[index].right = right;
+  box_nodes_[index].first = right;
   return index;
 }
 
@@ -337,18 +370,16 @@ void ContourShadow::check_cross_range(int begin, int end) {
   work_.cross_edges += static_cast<size_t>(n);
   if (cross_side_.size() < 2 * static_cast<size_t>(n)) cross_side_.resize(2 * static_cast<size_t>(n));
   const double sx = sun_.x(), sy = sun_.y(), sz = sun_.z();
+  // orientation_of_normal() without branches (which keep the compiler from vectorising): a side
+  // that does not count contributes 0.
   const bool lit_only = counted_ == Counted::lit_only;
-  const int outward = outward_sign_;
+  // (64-bit lanes as wide as the doubles', which GCC 12 vectorises where it does not for int.)
+  const long long keep_front = !lit_only || outward_sign_ > 0 ? 1 : 0;
+  const long long keep_back = !lit_only || outward_sign_ < 0 ? 1 : 0;
   for (int side = 0; side < 2; ++side) {
-    const double* x = cross_.normal[3 * side].data() + begin;
-    const double* y = cross_.normal[3 * side + 1].data() + begin;
-    const double* z = cross_.normal[3 * side + 2].data() + begin;
-    signed char* out = cross_side_.data() + side * n;
-    for (int i = 0; i < n; ++i) {
-      const double c = x[i] * sx + y[i] * sy + z[i] * sz;
-      const int o = c > kEdgeOnCos ? 1 : (c < -kEdgeOnCos ? -1 : 0);
-      out[i] = static_cast<signed char>(lit_only && o != outward ? 0 : o);
-    }
+    orient_run(cross_.normal[3 * side].data() + begin, cross_.normal[3 * side + 1].data() + begin,
+               cross_.normal[3 * side + 2].data() + begin, cross_side_.data() + side * n, n, sx, sy, sz, keep_front,
+               keep_back);
   }
   for (int i = 0; i < n; ++i) {
     const int a = cross_side_[i];
@@ -508,22 +539,42 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
   // The cut segments, from the faces whose boxes straddle the plane only.
   if (!box_nodes_.empty()) {
     const double margin = kBoxMarginRel * (scale_ + (center_ - frame.origin).norm());
+    // A face whose float vertices lie beyond this from the plane, all on one side, has its exact
+    // vertices on that side too (a float is within 6e-8 of its double, relative): it is settled
+    // from the leaf's contiguous copy without touching the mesh.
+    const double float_margin = kFloatMarginRel * (scale_ + center_.norm() + (center_ - frame.origin).norm());
     const Vec3 abs_n = frame.n.cwiseAbs();
     stack_.clear();
     stack_.push_back(0);
     while (!stack_.empty()) {
-      const BoxNode& node = box_nodes_[stack_.back()];
+      int index = stack_.back();
       stack_.pop_back();
-      ++work_.box_nodes;
-      const double hc = frame.height(node.center);
-      const double r = abs_n.dot(node.half);
-      if (hc - r > frame.eps + margin || hc + r < frame.eps - margin) continue;
-      if (node.count == 0) {
-        stack_.push_back(node.first);
-        stack_.push_back(node.right);
-        continue;
+      for (;;) {
+        const BoxNode& node = box_nodes_[static_cast<size_t>(index)];
+        ++work_.box_nodes;
+        const Vec3 lo(node.lo[0], node.lo[1], node.lo[2]);
+        const Vec3 hi(node.hi[0], node.hi[1], node.hi[2]);
+        const double hc = frame.height(0.5 * (lo + hi));
+        const double r = abs_n.dot(0.5 * (hi - lo));
+        if (hc - r > frame.eps + margin || hc + r < frame.eps - margin) break;
+        if (node.count != 0) {
+          for (int i = node.first; i < node.first + node.count; ++i) {
+            const std::array<float, 9>& q = box_face_points_[static_cast<size_t>(i)];
+            int above = 0;
+            int below = 0;
+            for (int k = 0; k < 3; ++k) {
+              const double h = frame.height(Vec3(q[3 * k], q[3 * k + 1], q[3 * k + 2]));
+              above += h > frame.eps + float_margin;
+              below += h <= frame.eps - float_margin;
+            }
+            if (above == 3 || below == 3) continue;
+            add_face_cut(box_order_[i], frame);
+          }
+          break;
+        }
+        stack_.push_back(node.first);  // the right child later, the left (next in memory) now
+        ++index;
       }
-      for (int i = node.first; i < node.first + node.count; ++i) add_face_cut(box_order_[i], frame);
     }
   }
   return chain(frame, out);

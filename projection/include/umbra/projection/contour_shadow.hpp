@@ -99,13 +99,12 @@ class ContourShadow {
     int special_begin = 0;  // special_[special_begin, special_end)
     int special_end = 0;
   };
-  // A node of the box hierarchy (loops()).
+  // A node of the box hierarchy (loops()), depth first: an inner node's left child follows it.
   struct BoxNode {
-    Vec3 center;
-    Vec3 half;
-    int first = 0;   // leaf: faces box_order_[first, first + count); inner: the left child
-    int count = 0;   // 0 for an inner node
-    int right = -1;  // inner: the right child
+    std::array<float, 3> lo;  // the box, rounded outward
+    std::array<float, 3> hi;
+    int first = 0;  // leaf: faces box_order_[first, first + count); inner: the right child
+    int count = 0;  // 0 for an inner node
   };
   int build(int begin, int end, const std::vector<Vec3>& keys);
   int build_boxes(int begin, int end, const std::vector<Vec3>& centroids);
@@ -138,6 +137,7 @@ class ContourShadow {
   std::vector<int> order_;  // faces in the cone hierarchy's order
   std::vector<BoxNode> box_nodes_;
   std::vector<int> box_order_;  // faces in the box hierarchy's order
+  std::vector<std::array<float, 9>> box_face_points_;  // per face in box_order_: its vertices, as floats
   Vec3 center_ = Vec3::Zero();
   double scale_ = 0.0;
 
