@@ -43,11 +43,12 @@ void bm_projection(benchmark::State& state, SceneConfig config, bool cells) {
   state.counters["triangles"] = static_cast<double>(f.craft.parts[0].mesh.faces().size() + 2);
 }
 
-/// The area step over an orbit of a realistic scene (tracking_orbit()): one step an iteration,
-/// the next Sun each time.
-void bm_projection_orbit(benchmark::State& state, SceneConfig config) {
+/// The area step over an orbit of a realistic scene (tracking_orbit()) in `steps` steps: one step
+/// an iteration, the next Sun each time (95: 60 s steps of a 95-minute orbit, 3.8 deg; 1140: 5 s
+/// steps, 0.32 deg, where the contour is updated from the last step's).
+void bm_projection_orbit(benchmark::State& state, SceneConfig config, int steps) {
   ProjectionFixture& f = fixture(config);
-  const std::vector<BodyFrameState> orbit = tracking_orbit();
+  const std::vector<BodyFrameState> orbit = tracking_orbit(steps);
   Illumination out;
   size_t k = 0;
   for (auto _ : state) {
@@ -72,7 +73,8 @@ void register_projection(const SceneConfig& scene) {
   timed(benchmark::RegisterBenchmark(bench_name("proj.area", scene, 1).c_str(), bm_projection, scene, false));
   timed(benchmark::RegisterBenchmark(bench_name("proj.cells", scene, 1).c_str(), bm_projection, scene, true));
   if (scene.body.starts_with("cad_")) {
-    timed(benchmark::RegisterBenchmark(bench_name("proj.orbit", scene, 1).c_str(), bm_projection_orbit, scene));
+    timed(benchmark::RegisterBenchmark(bench_name("proj.orbit", scene, 1).c_str(), bm_projection_orbit, scene, 95));
+    timed(benchmark::RegisterBenchmark(bench_name("proj.orbit5s", scene, 1).c_str(), bm_projection_orbit, scene, 1140));
   }
 }
 

@@ -383,10 +383,12 @@ def main():
         for body in TRACKING_BODIES:
             ray = rep.seconds("ray.orbit", body, 1000, 1)
             proj = rep.seconds("proj.orbit", body, 1000, 1)
+            fine = rep.seconds("proj.orbit5s", body, 1000, 1)
             if ray is None and proj is None:
                 continue
             v = ratio(ray, proj)
             orows.append([body, fmt(ray * 1e3 if ray else None), fmt(proj * 1e3 if proj else None), fmt(v),
+                          fmt(fine * 1e3 if fine else None), fmt(ratio(ray, fine)),
                           fmt(rep.counter("mean_lit_fraction", "proj.orbit", body, 1000, 1), 6),
                           fmt(rep.counter("mean_lit_fraction", "ray.orbit", body, 1000, 1), 6)])
             if body in REALISTIC_BODIES:
@@ -396,7 +398,8 @@ def main():
                     orbit_ratios.append(v)
         if orows:
             out.append("## Realistic scenes over an orbit (a new Sun every step; 1000^2 cells, 1 thread)\n")
-            out.append(table(["body", "ray step ms", "projection area ms", "ray / proj", "mean lit fraction (proj)",
+            out.append(table(["body", "ray step ms", "projection area ms", "ray / proj",
+                              "projection, 5 s steps ms", "ray / proj, 5 s steps", "mean lit fraction (proj)",
                               "mean lit fraction (rays)"], orows))
             out.append("")
         if orbit_ratios:

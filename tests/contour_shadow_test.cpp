@@ -248,7 +248,7 @@ TEST(ContourShadow, TheNormalConeWalkFindsExactlyTheContourOfTheFaceByFacePass) 
     if (every_face) {
       shadow.classify_every_face(sun);
     } else {
-      shadow.classify(sun);
+      shadow.classify_from_scratch(sun);
     }
     std::vector<int> c = shadow.contour();
     std::sort(c.begin(), c.end());
@@ -276,6 +276,109 @@ TEST(ContourShadow, TheNormalConeWalkFindsExactlyTheContourOfTheFaceByFacePass) 
       }
     }
   }
+}
+
+std::vector<int> sorted(std::vector<int> c) {
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+// A unit rotation of `sun` by `degrees` about a random axis across it.
+Vec3 turned(Rng& rng, const Vec3& sun, double degrees) {
+  const Vec3 axis = sun.cross(Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))).normalized();
+  return (Eigen::AngleAxisd(degrees * std::numbers::pi / 180.0, axis) * sun).normalized();
+}
+
+TEST(ContourShadow, TheIncrementalContourIsTheWalksOnEveryStepOfRandomSunPaths) {
+  // Coherence checked, not assumed: along random Sun paths (steps of 0 to 12 degrees, some exactly
+  // repeated, some axis-aligned with faces exactly edge-on), every step's contour is the set the
+  // face-by-face pass finds, whether classify() updated the last one or, past 1 degree, started
+  // from scratch; the loops of every step close.
+  size_t incremental_steps = 0;
+  size_t scratch_steps = 0;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    Rng rng(seed);
+    std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes;
+    meshes.emplace_back(random_blob(rng), ContourShadow::Counted::lit_only);
+    meshes.emplace_back(random_blob(rng), ContourShadow::Counted::all);
+    meshes.emplace_back(random_terrain(rng, true), ContourShadow::Counted::all);
+    meshes.emplace_back(TriangleMesh::uv_ellipsoid(Vec3(0.5, 0.3, 0.4), rng.integer(20, 200), rng.integer(10, 100)),
+                        ContourShadow::Counted::lit_only);
+    meshes.emplace_back(torus(rng.integer(20, 150), rng.integer(10, 80)), ContourShadow::Counted::all);
+    for (const auto& [mesh, counted] : meshes) {
+      ContourShadow shadow(mesh, counted, 1);
+      ContourShadow reference(mesh, counted, 1);
+      Vec3 sun = random_sun(rng);
+      for (int k = 0; k < 25; ++k) {
+        const double r = rng.uniform(0.0, 1.0);
+        if (k == 7) {
+          sun = Vec3::UnitZ();  // many faces exactly edge-on
+        } else if (r < 0.1) {
+          // the same Sun again
+        } else {
+          sun = turned(rng, sun, r < 0.85 ? rng.uniform(0.0, 0.99) : rng.uniform(1.1, 12.0));
+        }
+        shadow.classify(sun);
+        reference.classify_every_face(sun);
+        ASSERT_EQ(sorted(shadow.contour()), sorted(reference.contour())) << "seed " << seed << " step " << k;
+        (shadow.work().incremental ? incremental_steps : scratch_steps) += 1;
+        ShadowRegion loops;
+        EXPECT_TRUE(shadow.loops(PanelFrame(floor_panel(1, 1), sun, eps_for(mesh)), loops));
+      }
+    }
+  }
+  // Both paths ran.
+  EXPECT_GT(incremental_steps, 1000u);
+  EXPECT_GT(scratch_steps, 100u);
+}
+
+TEST(ContourShadow, CoherenceFallsBackToTheWalkWhenTheSunJumpsOrTooManyFacesChange) {
+  // A flat 64 x 64 plate (8192 faces with normal +z): the Sun crossing its horizon by half a degree
+  // turns every face over, more than the eighth of the faces the update may touch, so classify()
+  // abandons it for the walk from scratch; the contour is still exact.
+  const int n = 64;
+  std::vector<Vec3> v;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) v.emplace_back(1.0 * i / n, 1.0 * j / n, 0.5);
+  }
+  std::vector<TriangleMesh::Face> f;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i;
+      f.push_back({a, a + 1, a + n + 2});
+      f.push_back({a, a + n + 2, a + n + 1});
+    }
+  }
+  const TriangleMesh plate = TriangleMesh::from_triangles(std::move(v), f);
+  ContourShadow shadow(plate, ContourShadow::Counted::all, 1);
+  ContourShadow reference(plate, ContourShadow::Counted::all, 1);
+  auto elevation = [](double degrees) {
+    const double a = degrees * std::numbers::pi / 180.0;
+    return Vec3(std::cos(a), 0.0, std::sin(a));
+  };
+  shadow.classify(elevation(0.5));
+  EXPECT_FALSE(shadow.work().incremental);  // the first step has nothing to update
+  // Half a degree higher: no face turns over, the update touches none.
+  shadow.classify(elevation(1.0));
+  EXPECT_TRUE(shadow.work().incremental);
+  EXPECT_EQ(shadow.work().changed_faces, 0u);
+  reference.classify_every_face(elevation(1.0));
+  EXPECT_EQ(sorted(shadow.contour()), sorted(reference.contour()));
+  EXPECT_EQ(shadow.contour().size(), 4u * n);  // the plate's rim, every face counted
+  // 0.3 degrees below the horizon: all 8192 faces turn over, past the update's budget.
+  shadow.classify(elevation(0.2));
+  shadow.classify(elevation(-0.3));
+  EXPECT_FALSE(shadow.work().incremental);
+  EXPECT_GT(shadow.work().abandoned_after, 8192u / 8);
+  reference.classify_every_face(elevation(-0.3));
+  EXPECT_EQ(sorted(shadow.contour()), sorted(reference.contour()));
+  EXPECT_EQ(shadow.contour().size(), 4u * n);
+  // A jump of more than a degree: from scratch as well, before any face is looked at.
+  shadow.classify(elevation(-2.0));
+  EXPECT_FALSE(shadow.work().incremental);
+  EXPECT_EQ(shadow.work().abandoned_after, 0u);
+  reference.classify_every_face(elevation(-2.0));
+  EXPECT_EQ(sorted(shadow.contour()), sorted(reference.contour()));
 }
 
 TEST(ContourShadow, SolverGivesTheAnalyticShadowOfAnOpenPlateThroughThePlane) {

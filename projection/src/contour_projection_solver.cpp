@@ -604,7 +604,14 @@ void ContourProjectionSolver::Impl::add_union_body(PartState& part, const PanelF
     part.contour_current = true;
   }
   contour_loops.clear();
-  if (part.contour->loops(frame, contour_loops)) {
+  bool closed = part.contour->loops(frame, contour_loops);
+  if (!closed && part.contour->work().incremental) {
+    // The loops close whenever the contour is the walk's; if an updated one does not, walk again.
+    part.contour->classify_from_scratch(sun);
+    contour_loops.clear();
+    closed = part.contour->loops(frame, contour_loops);
+  }
+  if (closed) {
     for (int r = 0; r < contour_loops.ring_count(); ++r) polygon_union.add(contour_loops.ring(r));
     return;
   }

@@ -92,6 +92,7 @@ ContourShadow::ContourShadow(const TriangleMesh& mesh, Counted counted, int outw
   height_.assign(vertices.size(), {});
   first_out_.assign(nodes, {});
   orientation_.assign(nf, {});
+  member_.assign(3 * nf, -1);
   build_cones_and_edge_lists();
 }
 
@@ -101,6 +102,17 @@ void ContourShadow::build_cones_and_edge_lists() {
   const std::vector<Vec3>& normals = mesh_->face_normals();
   position_.resize(order_.size());
   for (size_t i = 0; i < order_.size(); ++i) position_[order_[i]] = static_cast<int>(i);
+  // The incremental classification's view of the faces, in the cone hierarchy's order: a leaf's
+  // faces and (mostly) their neighbours sit together in memory.
+  ordered_normals_.resize(order_.size());
+  ordered_twin_.assign(3 * order_.size(), -1);
+  for (size_t i = 0; i < order_.size(); ++i) {
+    ordered_normals_[i] = normals[order_[i]];
+    for (int k = 0; k < 3; ++k) {
+      const int t = twins_[3 * order_[i] + k];
+      if (t >= 0) ordered_twin_[3 * i + k] = (ordered_half_edge(t) << 1) | twin_same_direction_[3 * order_[i] + k];
+    }
+  }
   for (Node& node : nodes_) {
     Vec3 sum = Vec3::Zero();
     for (int i = node.face_begin; i < node.face_end; ++i) sum += normals[order_[i]];
@@ -275,8 +287,10 @@ int ContourShadow::build_boxes(int begin, int end, const std::vector<Vec3>& cent
 }
 
 // The one place a face's orientation is computed, so that every path agrees bit for bit.
-int ContourShadow::orientation_of_normal(const Vec3& normal) const {
-  const double c = normal.x() * sun_.x() + normal.y() * sun_.y() + normal.z() * sun_.z();
+int ContourShadow::orientation_of_normal(const Vec3& normal) const { return orientation_toward(normal, sun_); }
+
+int ContourShadow::orientation_toward(const Vec3& normal, const Vec3& sun) const {
+  const double c = normal.x() * sun.x() + normal.y() * sun.y() + normal.z() * sun.z();
   const int o = c > kEdgeOnCos ? 1 : (c < -kEdgeOnCos ? -1 : 0);
   return counted_ == Counted::lit_only && o != outward_sign_ ? 0 : o;
 }
@@ -307,13 +321,13 @@ void ContourShadow::add_contour_of_face(int f) {
 }
 
 void ContourShadow::classify_every_face(const Vec3& sun_body) {
-  sun_ = sun_body;
-  if (++step_now_ == 0) {
-    for (auto& o : orientation_) o.stamp = 0u;
-    step_now_ = 1;
-  }
+  next_step(sun_body);
+  for (int h : contour_) member_[ordered_half_edge(h)] = -1;
   contour_.clear();
   for (size_t f = 0; f < faces_.size(); ++f) add_contour_of_face(static_cast<int>(f));
+  for (size_t i = 0; i < contour_.size(); ++i) member_[ordered_half_edge(contour_[i])] = static_cast<int>(i);
+  coherent_ = true;
+  coherent_sun_ = sun_;
 }
 
 // +1 (-1) when every face under the node has its stored normal toward (away from) the Sun, as
@@ -321,8 +335,13 @@ void ContourShadow::classify_every_face(const Vec3& sun_body) {
 // With d = cos(angle of the axis to the Sun), the cone's directions have cosines to the Sun between
 // cos(angle + half-angle) and cos(angle - half-angle), expanded without an arc cosine.
 int ContourShadow::uniform_orientation(const Vec3& axis, double cone_cos, double cone_sin) const {
+  return uniform_orientation_toward(axis, cone_cos, cone_sin, sun_);
+}
+
+int ContourShadow::uniform_orientation_toward(const Vec3& axis, double cone_cos, double cone_sin,
+                                              const Vec3& sun) const {
   if (!(cone_cos > 0.0)) return 0;
-  const double d = std::clamp(axis.dot(sun_), -1.0, 1.0);
+  const double d = std::clamp(axis.dot(sun), -1.0, 1.0);
   const double across = std::sqrt(1.0 - d * d) * cone_sin;
   if (d * cone_cos - across > kConeMargin) return 1;
   if (d * cone_cos + across < -kConeMargin) return -1;
@@ -391,14 +410,100 @@ void ContourShadow::check_cross_range(int begin, int end) {
 }
 
 void ContourShadow::classify(const Vec3& sun_body) {
+  if (coherent_ && coherent_sun_.dot(sun_body) >= kCoherentMinCos) {
+    if (classify_incremental(sun_body)) return;
+    const size_t tried = work_.changed_faces;
+    classify_from_scratch(sun_body);
+    work_.abandoned_after = tried;
+    return;
+  }
+  classify_from_scratch(sun_body);
+}
+
+void ContourShadow::next_step(const Vec3& sun_body) {
   sun_ = sun_body;
   if (++step_now_ == 0) {
     for (auto& o : orientation_) o.stamp = 0u;
     step_now_ = 1;
   }
-  contour_.clear();
   work_ = Work{};
+}
+
+void ContourShadow::classify_from_scratch(const Vec3& sun_body) {
+  next_step(sun_body);
+  for (int h : contour_) member_[ordered_half_edge(h)] = -1;
+  contour_.clear();
+  coherent_ = false;
   if (nodes_.empty()) return;
+  walk_from_root();
+  for (size_t i = 0; i < contour_.size(); ++i) member_[ordered_half_edge(contour_[i])] = static_cast<int>(i);
+  coherent_ = true;
+  coherent_sun_ = sun_;
+}
+
+// The contour toward sun_body from the last step's: the faces whose orientation changed have their
+// normals between the two Suns' terminators, so the walk opens only the nodes whose cones are not
+// one orientation alike under both, and each changed face re-decides its three edges and their
+// twins. An edge neither of whose faces changed keeps its status, so the result is the set the walk
+// from scratch finds (contour_shadow_test checks it on every step of random Sun paths).
+bool ContourShadow::classify_incremental(const Vec3& sun_body) {
+  const Vec3 previous = coherent_sun_;
+  next_step(sun_body);
+  work_.incremental = true;
+  coherent_ = false;  // until the update completes
+  const size_t budget = std::max<size_t>(256, faces_.size() / 8);
+  auto update = [&](int oh) {
+    const int p = oh / 3;
+    const int o = orientation_toward(ordered_normals_[static_cast<size_t>(p)], sun_);
+    bool member = o != 0;
+    const int twin = ordered_twin_[static_cast<size_t>(oh)];
+    if (member && twin >= 0) {
+      const int ot = orientation_toward(ordered_normals_[static_cast<size_t>((twin >> 1) / 3)], sun_);
+      if (ot != 0 && ((twin & 1) ? ot == -o : ot == o)) member = false;
+    }
+    int& slot = member_[static_cast<size_t>(oh)];
+    if (member && slot < 0) {
+      slot = static_cast<int>(contour_.size());
+      contour_.push_back(3 * order_[static_cast<size_t>(p)] + oh % 3);
+    } else if (!member && slot >= 0) {
+      const int last = contour_.back();
+      contour_[static_cast<size_t>(slot)] = last;
+      member_[ordered_half_edge(last)] = slot;
+      contour_.pop_back();
+      slot = -1;
+    }
+  };
+  walk_.clear();
+  walk_.push_back({0, 0});
+  while (!walk_.empty()) {
+    const Node& node = nodes_[walk_.back()[0]];
+    walk_.pop_back();
+    ++work_.cone_nodes;
+    const int before = uniform_orientation_toward(node.cone_axis, node.cone_cos, node.cone_sin, previous);
+    if (before != 0 && before == uniform_orientation(node)) continue;  // no face here changed
+    if (node.count == 0) {
+      walk_.push_back({node.first, 0});
+      walk_.push_back({node.right, 0});
+      continue;
+    }
+    work_.leaf_faces += static_cast<size_t>(node.count);
+    for (int p = node.first; p < node.first + node.count; ++p) {
+      const Vec3& normal = ordered_normals_[static_cast<size_t>(p)];
+      if (orientation_toward(normal, previous) == orientation_toward(normal, sun_)) continue;
+      if (++work_.changed_faces > budget) return false;  // the walk from scratch is cheaper
+      for (int k = 0; k < 3; ++k) {
+        update(3 * p + k);
+        const int twin = ordered_twin_[static_cast<size_t>(3 * p + k)];
+        if (twin >= 0) update(twin >> 1);
+      }
+    }
+  }
+  coherent_ = true;
+  coherent_sun_ = sun_;
+  return true;
+}
+
+void ContourShadow::walk_from_root() {
   auto counted = [&](int uniform) { return counted_ == Counted::lit_only && uniform != outward_sign_ ? 0 : uniform; };
   walk_.clear();
   walk_.push_back({0, uniform_orientation(nodes_[0])});

@@ -53,8 +53,20 @@ class ContourShadow {
   /// Bound to `mesh`, which must outlive it. Builds the twin table and the face hierarchy.
   ContourShadow(const TriangleMesh& mesh, Counted counted, int outward_sign = 1);
 
-  /// Per step: the contour half-edges toward `sun_body` (unit), through the normal cones.
+  /// Per step: the contour half-edges toward `sun_body` (unit). When the last call's Sun is within
+  /// kCoherentMaxAngleDeg, the last contour is updated across the faces whose orientation changed
+  /// (those with normals between the two terminators, found through the normal cones); otherwise,
+  /// or when more than an eighth of the faces changed, the cone walk starts from scratch.
   void classify(const Vec3& sun_body);
+  /// The cone walk from the root, whatever the last step was (the fallback classify() takes, and
+  /// what a caller takes when the loops of an incremental step do not close).
+  void classify_from_scratch(const Vec3& sun_body);
+  /// Largest angle between consecutive Suns across which classify() updates the last contour. The
+  /// update costs what the faces between the two terminators cost, the walk what the terminator's
+  /// path through the hierarchy costs: over an orbit of the realistic scenes (bench proj.orbit) the
+  /// update is 20% cheaper at 0.3 deg a step (5 s steps in low orbit), even at 1.3 deg and 25-50%
+  /// dearer at 3.8 deg (60 s steps).
+  static constexpr double kCoherentMaxAngleDeg = 1.0;
   /// The same set by one pass over every face (the reference classify() is checked against).
   void classify_every_face(const Vec3& sun_body);
   /// The contour half-edges of the last classify(), in no particular order.
@@ -78,6 +90,9 @@ class ContourShadow {
     size_t leaf_faces = 0;     ///< faces of mixed leaves it classified one by one
     size_t box_nodes = 0;      ///< hierarchy nodes loops() tested against the plane
     size_t arcs = 0;           ///< arcs chained into loops
+    bool incremental = false;  ///< classify() updated the last step's contour
+    size_t changed_faces = 0;  ///< faces whose orientation changed since the last step (incremental)
+    size_t abandoned_after = 0;  ///< an update given up after this many changed faces for the walk, or 0
   };
   const Work& work() const { return work_; }
 
@@ -118,6 +133,12 @@ class ContourShadow {
   void check_cross_edges(const Node& node);
   int orientation(int f);
   int orientation_of_normal(const Vec3& normal) const;
+  int orientation_toward(const Vec3& normal, const Vec3& sun) const;
+  int uniform_orientation_toward(const Vec3& axis, double cone_cos, double cone_sin, const Vec3& sun) const;
+  void next_step(const Vec3& sun_body);
+  void walk_from_root();
+  bool classify_incremental(const Vec3& sun_body);
+  size_t ordered_half_edge(int h) const { return 3 * static_cast<size_t>(position_[h / 3]) + h % 3; }
   void add_contour_of_face(int f);
   double height(int v, const PanelFrame& frame);
   Vec2 position(int node, const PanelFrame& frame);
@@ -177,6 +198,14 @@ class ContourShadow {
   };
   std::vector<Stamped<signed char>> orientation_;  // per face: +1 stored winding, -1 reversed, 0 not counted
   std::vector<int> contour_;              // contour half-edges
+  // Coherence: the last contour as a set, and the faces in the cone hierarchy's order (a half-edge
+  // there is 3 * position + k).
+  static constexpr double kCoherentMinCos = 0.9998476951563913;  // cos(kCoherentMaxAngleDeg)
+  bool coherent_ = false;  // contour_ and member_ hold the contour toward coherent_sun_
+  Vec3 coherent_sun_ = Vec3::UnitZ();
+  std::vector<int> member_;          // per ordered half-edge: its index in contour_, or -1
+  std::vector<Vec3> ordered_normals_;
+  std::vector<int> ordered_twin_;  // per ordered half-edge: (twin's ordered half-edge << 1) | same direction, or -1
 
   // Per panel; node arrays are indexed by vertex, then by V + edge (crossing points), valid when
   // their stamp is current. A crossing point's position is computed from its edge each time it is
