@@ -92,7 +92,7 @@ ContourShadow::ContourShadow(const TriangleMesh& mesh, Counted counted, int outw
   height_.assign(vertices.size(), {});
   first_out_.assign(nodes, {});
   orientation_.assign(nf, {});
-  member_.assign(3 * nf, -1);
+  member_.assign(3 * nf, {});
   build_cones_and_edge_lists();
 }
 
@@ -322,10 +322,9 @@ void ContourShadow::add_contour_of_face(int f) {
 
 void ContourShadow::classify_every_face(const Vec3& sun_body) {
   next_step(sun_body);
-  for (int h : contour_) member_[ordered_half_edge(h)] = -1;
   contour_.clear();
   for (size_t f = 0; f < faces_.size(); ++f) add_contour_of_face(static_cast<int>(f));
-  for (size_t i = 0; i < contour_.size(); ++i) member_[ordered_half_edge(contour_[i])] = static_cast<int>(i);
+  members_current_ = false;
   coherent_ = true;
   coherent_sun_ = sun_;
 }
@@ -431,12 +430,12 @@ void ContourShadow::next_step(const Vec3& sun_body) {
 
 void ContourShadow::classify_from_scratch(const Vec3& sun_body) {
   next_step(sun_body);
-  for (int h : contour_) member_[ordered_half_edge(h)] = -1;
   contour_.clear();
   coherent_ = false;
   if (nodes_.empty()) return;
   walk_from_root();
-  for (size_t i = 0; i < contour_.size(); ++i) member_[ordered_half_edge(contour_[i])] = static_cast<int>(i);
+  // The set view of the contour is made only when an update needs it: a run of 60 s steps never does.
+  members_current_ = false;
   coherent_ = true;
   coherent_sun_ = sun_;
 }
@@ -452,6 +451,14 @@ bool ContourShadow::classify_incremental(const Vec3& sun_body) {
   work_.incremental = true;
   coherent_ = false;  // until the update completes
   const size_t budget = std::max<size_t>(256, faces_.size() / 8);
+  if (!members_current_) {
+    if (++member_epoch_ == 0) {
+      for (Member& m : member_) m.epoch = 0u;
+      member_epoch_ = 1;
+    }
+    for (size_t i = 0; i < contour_.size(); ++i) member_[ordered_half_edge(contour_[i])] = {member_epoch_, static_cast<int>(i)};
+    members_current_ = true;
+  }
   auto update = [&](int oh) {
     const int p = oh / 3;
     const int o = orientation_toward(ordered_normals_[static_cast<size_t>(p)], sun_);
@@ -461,16 +468,17 @@ bool ContourShadow::classify_incremental(const Vec3& sun_body) {
       const int ot = orientation_toward(ordered_normals_[static_cast<size_t>((twin >> 1) / 3)], sun_);
       if (ot != 0 && ((twin & 1) ? ot == -o : ot == o)) member = false;
     }
-    int& slot = member_[static_cast<size_t>(oh)];
-    if (member && slot < 0) {
-      slot = static_cast<int>(contour_.size());
+    Member& m = member_[static_cast<size_t>(oh)];
+    const bool was = m.epoch == member_epoch_ && m.index >= 0;
+    if (member && !was) {
+      m = {member_epoch_, static_cast<int>(contour_.size())};
       contour_.push_back(3 * order_[static_cast<size_t>(p)] + oh % 3);
-    } else if (!member && slot >= 0) {
+    } else if (!member && was) {
       const int last = contour_.back();
-      contour_[static_cast<size_t>(slot)] = last;
-      member_[ordered_half_edge(last)] = slot;
+      contour_[static_cast<size_t>(m.index)] = last;
+      member_[ordered_half_edge(last)].index = m.index;
       contour_.pop_back();
-      slot = -1;
+      m.index = -1;
     }
   };
   walk_.clear();

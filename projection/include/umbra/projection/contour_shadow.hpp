@@ -201,9 +201,17 @@ class ContourShadow {
   // Coherence: the last contour as a set, and the faces in the cone hierarchy's order (a half-edge
   // there is 3 * position + k).
   static constexpr double kCoherentMinCos = 0.9998476951563913;  // cos(kCoherentMaxAngleDeg)
-  bool coherent_ = false;  // contour_ and member_ hold the contour toward coherent_sun_
+  bool coherent_ = false;  // contour_ holds the contour toward coherent_sun_
   Vec3 coherent_sun_ = Vec3::UnitZ();
-  std::vector<int> member_;          // per ordered half-edge: its index in contour_, or -1
+  // Per ordered half-edge: its index in contour_ (or -1) when its epoch is member_epoch_ and
+  // members_current_; an entry of an older epoch means "not in the contour".
+  struct Member {
+    unsigned epoch = 0;
+    int index = -1;
+  };
+  std::vector<Member> member_;
+  unsigned member_epoch_ = 0;
+  bool members_current_ = false;
   std::vector<Vec3> ordered_normals_;
   std::vector<int> ordered_twin_;  // per ordered half-edge: (twin's ordered half-edge << 1) | same direction, or -1
 
