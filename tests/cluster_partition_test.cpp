@@ -96,6 +96,37 @@ TEST(ClusterPartition, BlocksInTheEarthsShadowCostLittle) {
   EXPECT_GT(dark, 0);  // a 7000 km orbit spends about 35 min of each 97 in the umbra
 }
 
+TEST(ClusterPartition, TheRayTracersCostCountsTheReceiversSamples) {
+  // Two spacecraft on one orbit with the same 10 x 5-cell wing, one on a 1 m bus, one on a 10 m
+  // bus: every run solves the body faces and panel sides too, so the ray tracer's step casts, at the
+  // default 400 samples per m^2, 12 x 15^2 samples on the small bus's triangles (0.5 m^2 each:
+  // n = ceil(sqrt(200))), 12 x 142^2 on the big one's (50 m^2), and 4 x 20^2 on the wing's two
+  // sides; with the per-step constant of 1000 the steps cost 5350 and 244618.
+  auto craft = [](const std::string& name, double size) {
+    const std::string s = std::to_string(size);
+    return R"({"name": ")" + name +
+           R"(", "orbit": {"type": "keplerian", "a_m": 7000000, "e": 0, "i_deg": 53, "raan_deg": 0, "argp_deg": 0, "ta_deg": 0},
+      "body": [{"type": "box", "size_m": [)" + s + "," + s + "," + s + R"(]}],
+      "panels": [{"name": "p", "origin_m": [0, 6, -0.5], "u": [0, 1, 0], "v": [0, 0, 1],
+                  "length_m": 2, "width_m": 1, "cells": [10, 5]}]})";
+  };
+  const std::string text = R"({"name": "r", "epoch": "2026-03-20T00:00:00Z", "duration_s": 6000, "step_s": 60,
+    "sun": {"model": "precise"}, "eclipse": {"model": "conical"}, "spacecraft": [)" +
+                           craft("small", 1.0) + "," + craft("big", 10.0) + "]}";
+  const Scenario s = parse_scenario(text, "r.json", ".");
+  const cluster::Partition rays = cluster::partition_run(s, SolverMethod::raytrace, 0, 1, 100);
+  const cluster::Partition projection = cluster::partition_run(s, SolverMethod::projection, 0, 1, 100);
+  ASSERT_EQ(rays.units.size() % 2, 0u);
+  for (size_t i = 0; i < rays.units.size(); i += 2) {
+    ASSERT_EQ(rays.units[i].spacecraft, 0u);
+    ASSERT_EQ(rays.units[i + 1].spacecraft, 1u);
+    // Same orbit, same steps: the same share in sunlight, so the units' costs are the steps'.
+    EXPECT_NEAR(rays.units[i + 1].cost / rays.units[i].cost, 244618.0 / 5350.0, 1e-9);
+    // The projection's cost follows triangles and receivers, which the two buses have alike.
+    EXPECT_NEAR(projection.units[i + 1].cost / projection.units[i].cost, 1.0, 1e-12);
+  }
+}
+
 TEST(ClusterPartition, OutsideAnMpiJobTheWorldIsOneProcess) {
   const cluster::World w = cluster::world();
   EXPECT_EQ(w.size, 1);

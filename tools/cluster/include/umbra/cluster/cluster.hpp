@@ -32,7 +32,8 @@ struct WorkUnit {
 
 /// The static assignment: units in the order the writer needs them (block by block, spacecraft by
 /// spacecraft within a block), each block's units spread over the ranks by estimated cost
-/// (cells x rays x steps; projection: triangles x panels x steps; steps in the Earth's umbra,
+/// (rays x steps, the rays of the cells and of the receivers' samples; projection: triangles x
+/// (panels + receivers / 2) x steps; steps in the Earth's umbra,
 /// found from a few sampled steps of each unit, at 5 %), largest first onto the least loaded rank,
 /// carrying the loads from block to block.
 struct Partition {
