@@ -44,13 +44,15 @@ void orient_run(const double* __restrict x, const double* __restrict y, const do
 
 }  // namespace
 
-ContourShadow::ContourShadow(const TriangleMesh& mesh, Counted counted, int outward_sign)
+ContourShadow::ContourShadow(const TriangleMesh& mesh, Counted counted, int outward_sign,
+                             double coherent_max_angle_deg)
     : mesh_(&mesh),
       faces_(mesh.faces()),
       welded_(mesh.welded_index()),
       counted_(counted),
       outward_sign_(outward_sign < 0 ? -1 : 1),
       vertex_count_(static_cast<int>(mesh.vertices().size())) {
+  coherent_min_cos_ = std::cos(std::clamp(coherent_max_angle_deg, 0.0, 180.0) * std::numbers::pi / 180.0);
   twins_ = mesh.half_edge_twins();
   twin_same_direction_.assign(twins_.size(), 0);
   for (size_t h = 0; h < twins_.size(); ++h) {
@@ -409,7 +411,7 @@ void ContourShadow::check_cross_range(int begin, int end) {
 }
 
 void ContourShadow::classify(const Vec3& sun_body) {
-  if (coherent_ && coherent_sun_.dot(sun_body) >= kCoherentMinCos) {
+  if (coherent_ && coherent_sun_.dot(sun_body) >= coherent_min_cos_) {
     if (classify_incremental(sun_body)) return;
     const size_t tried = work_.changed_faces;
     classify_from_scratch(sun_body);

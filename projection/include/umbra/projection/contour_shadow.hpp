@@ -50,22 +50,25 @@ class ContourShadow {
   /// SilhouetteExtractor::kEdgeOnCos).
   static constexpr double kEdgeOnCos = 1e-12;
 
-  /// Bound to `mesh`, which must outlive it. Builds the twin table and the face hierarchy.
-  ContourShadow(const TriangleMesh& mesh, Counted counted, int outward_sign = 1);
+  /// Bound to `mesh`, which must outlive it. Builds the twin table and the face hierarchies.
+  /// `coherent_max_angle_deg`: the largest Sun step classify() updates the last contour across
+  /// (kCoherentMaxAngleDeg; the benchmarks set others to measure the update against the walk).
+  ContourShadow(const TriangleMesh& mesh, Counted counted, int outward_sign = 1,
+                double coherent_max_angle_deg = kCoherentMaxAngleDeg);
 
   /// Per step: the contour half-edges toward `sun_body` (unit). When the last call's Sun is within
-  /// kCoherentMaxAngleDeg, the last contour is updated across the faces whose orientation changed
+  /// the coherent angle (kCoherentMaxAngleDeg unless the constructor was given another), the last contour is updated across the faces whose orientation changed
   /// (those with normals between the two terminators, found through the normal cones); otherwise,
   /// or when more than an eighth of the faces changed, the cone walk starts from scratch.
   void classify(const Vec3& sun_body);
   /// The cone walk from the root, whatever the last step was (the fallback classify() takes, and
   /// what a caller takes when the loops of an incremental step do not close).
   void classify_from_scratch(const Vec3& sun_body);
-  /// Largest angle between consecutive Suns across which classify() updates the last contour. The
-  /// update costs what the faces between the two terminators cost, the walk what the terminator's
-  /// path through the hierarchy costs: over an orbit of the realistic scenes (bench proj.orbit) the
-  /// update is 20% cheaper at 0.3 deg a step (5 s steps in low orbit), even at 1.3 deg and 25-50%
-  /// dearer at 3.8 deg (60 s steps).
+  /// Largest angle between consecutive Suns across which classify() updates the last contour, by
+  /// default. The update costs what the faces between the two terminators cost, the walk what the
+  /// terminator's path through the hierarchy costs: over an orbit of the realistic scenes (bench
+  /// contour.update<N> against contour.walk<N>, N steps an orbit) the update is cheaper at 0.32 deg
+  /// a step (5 s steps in low orbit) and dearer at 1.3 and 3.8 deg (20 s and 60 s steps).
   static constexpr double kCoherentMaxAngleDeg = 1.0;
   /// The same set by one pass over every face (the reference classify() is checked against).
   void classify_every_face(const Vec3& sun_body);
@@ -200,7 +203,7 @@ class ContourShadow {
   std::vector<int> contour_;              // contour half-edges
   // Coherence: the last contour as a set, and the faces in the cone hierarchy's order (a half-edge
   // there is 3 * position + k).
-  static constexpr double kCoherentMinCos = 0.9998476951563913;  // cos(kCoherentMaxAngleDeg)
+  double coherent_min_cos_ = 1.0;  // cos of the coherent angle
   bool coherent_ = false;  // contour_ holds the contour toward coherent_sun_
   Vec3 coherent_sun_ = Vec3::UnitZ();
   // Per ordered half-edge: its index in contour_ (or -1) when its epoch is member_epoch_ and
