@@ -243,6 +243,25 @@ TriangleMesh torus(int nu, int nv) {
   return TriangleMesh::from_triangles(std::move(v), f);
 }
 
+std::vector<int> sorted(std::vector<int> c) {
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+// The classification's test meshes: closed blobs counted both ways, an inconsistently wound
+// terrain, a fine ellipsoid and a torus (the hierarchy's hard cases: normals of every direction
+// close together).
+std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> classification_meshes(Rng& rng) {
+  std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes;
+  meshes.emplace_back(random_blob(rng), ContourShadow::Counted::lit_only);
+  meshes.emplace_back(random_blob(rng), ContourShadow::Counted::all);
+  meshes.emplace_back(random_terrain(rng, true), ContourShadow::Counted::all);
+  meshes.emplace_back(TriangleMesh::uv_ellipsoid(Vec3(0.5, 0.3, 0.4), rng.integer(20, 200), rng.integer(10, 100)),
+                      ContourShadow::Counted::lit_only);
+  meshes.emplace_back(torus(rng.integer(20, 150), rng.integer(10, 80)), ContourShadow::Counted::all);
+  return meshes;
+}
+
 TEST(ContourShadow, TheNormalConeWalkFindsExactlyTheContourOfTheFaceByFacePass) {
   auto sorted_contour = [](ContourShadow& shadow, const Vec3& sun, bool every_face) {
     if (every_face) {
@@ -250,19 +269,11 @@ TEST(ContourShadow, TheNormalConeWalkFindsExactlyTheContourOfTheFaceByFacePass) 
     } else {
       shadow.classify_from_scratch(sun);
     }
-    std::vector<int> c = shadow.contour();
-    std::sort(c.begin(), c.end());
-    return c;
+    return sorted(shadow.contour());
   };
   for (uint64_t seed = 1; seed <= 40; ++seed) {
     Rng rng(seed);
-    std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes;
-    meshes.emplace_back(random_blob(rng), ContourShadow::Counted::lit_only);
-    meshes.emplace_back(random_blob(rng), ContourShadow::Counted::all);
-    meshes.emplace_back(random_terrain(rng, true), ContourShadow::Counted::all);
-    meshes.emplace_back(TriangleMesh::uv_ellipsoid(Vec3(0.5, 0.3, 0.4), rng.integer(20, 200), rng.integer(10, 100)),
-                        ContourShadow::Counted::lit_only);
-    meshes.emplace_back(torus(rng.integer(20, 150), rng.integer(10, 80)), ContourShadow::Counted::all);
+    const std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes = classification_meshes(rng);
     for (const auto& [mesh, counted] : meshes) {
       ContourShadow shadow(mesh, counted, 1);
       for (int k = 0; k < 5; ++k) {
@@ -276,11 +287,6 @@ TEST(ContourShadow, TheNormalConeWalkFindsExactlyTheContourOfTheFaceByFacePass) 
       }
     }
   }
-}
-
-std::vector<int> sorted(std::vector<int> c) {
-  std::sort(c.begin(), c.end());
-  return c;
 }
 
 // A unit rotation of `sun` by `degrees` about a random axis across it.
@@ -298,13 +304,7 @@ TEST(ContourShadow, TheIncrementalContourIsTheWalksOnEveryStepOfRandomSunPaths) 
   size_t scratch_steps = 0;
   for (uint64_t seed = 1; seed <= 30; ++seed) {
     Rng rng(seed);
-    std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes;
-    meshes.emplace_back(random_blob(rng), ContourShadow::Counted::lit_only);
-    meshes.emplace_back(random_blob(rng), ContourShadow::Counted::all);
-    meshes.emplace_back(random_terrain(rng, true), ContourShadow::Counted::all);
-    meshes.emplace_back(TriangleMesh::uv_ellipsoid(Vec3(0.5, 0.3, 0.4), rng.integer(20, 200), rng.integer(10, 100)),
-                        ContourShadow::Counted::lit_only);
-    meshes.emplace_back(torus(rng.integer(20, 150), rng.integer(10, 80)), ContourShadow::Counted::all);
+    const std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes = classification_meshes(rng);
     for (const auto& [mesh, counted] : meshes) {
       ContourShadow shadow(mesh, counted, 1);
       ContourShadow reference(mesh, counted, 1);
