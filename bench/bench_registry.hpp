@@ -4,6 +4,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "umbra/model/illumination.hpp"
+
 #include <string>
 #include <vector>
 
@@ -23,6 +25,11 @@ std::string bench_name(const std::string& group, const SceneConfig& scene, int t
 /// the whole process: on a shared machine the wall-clock ratio of 2 to 1 thread depends on
 /// whether the second core is free, the CPU-time ratio shows what the second thread cost.
 benchmark::internal::Benchmark* timed(benchmark::internal::Benchmark* b);
+
+/// Times `solver` one step an iteration over `orbit` (the next Sun each time; totals only), then
+/// solves exactly one orbit untimed for the `mean_lit_fraction` counter, so that every solver
+/// reports the same steps whatever its iteration count.
+void time_orbit_steps(benchmark::State& state, ShadowSolver& solver, const std::vector<BodyFrameState>& orbit);
 
 /// Each adds its benchmarks for one scene, at each thread count of `threads` where that matters.
 void register_raytrace(const SceneConfig& scene, const std::vector<int>& threads);

@@ -4,8 +4,12 @@
 #include "bench_scenes.hpp"
 
 #include "umbra/projection/contour_projection_solver.hpp"
+#include "umbra/projection/contour_shadow.hpp"
+#include "umbra/projection/panel_frame.hpp"
 
+#include <map>
 #include <memory>
+#include <string>
 
 namespace umbra::bench {
 namespace {
@@ -49,22 +53,55 @@ void bm_projection(benchmark::State& state, SceneConfig config, bool cells) {
 void bm_projection_orbit(benchmark::State& state, SceneConfig config, int steps) {
   ProjectionFixture& f = fixture(config);
   const std::vector<BodyFrameState> orbit = tracking_orbit(steps);
-  Illumination out;
+  time_orbit_steps(state, *f.solver, orbit);
+}
+
+/// ContourShadow alone over the orbit in `steps` steps, the contour and the loops for the tracking
+/// wing each step: the last contour updated every step whatever the Sun's move (`update`) against
+/// the walk from scratch every step, the measurement behind kCoherentMaxAngleDeg. The faces count
+/// as the solver counts them: the lit ones of a consistently wound mesh (the bench's meshes are
+/// wound outward), every one otherwise.
+void bm_contour_orbit(benchmark::State& state, SceneConfig config, int steps, bool update) {
+  ProjectionFixture& f = fixture(config);
+  const TriangleMesh& mesh = f.craft.parts[0].mesh;
+  const std::vector<BodyFrameState> orbit = tracking_orbit(steps);
+  std::vector<PanelFrame> frames;
+  for (const BodyFrameState& step : orbit) {
+    frames.emplace_back(f.craft.panels[0].transformed(step.panel_poses[0]), step.sun_body, 1e-12 * mesh.scale());
+  }
+  ContourShadow shadow(mesh,
+                       mesh.is_consistently_wound() ? ContourShadow::Counted::lit_only : ContourShadow::Counted::all, 1,
+                       180.0);
+  ShadowRegion loops;
+  auto step = [&](size_t k) {
+    if (update) {
+      shadow.classify(orbit[k].sun_body);
+    } else {
+      shadow.classify_from_scratch(orbit[k].sun_body);
+    }
+    loops.clear();
+    return shadow.loops(frames[k], loops);
+  };
   size_t k = 0;
   for (auto _ : state) {
-    f.solver->solve(orbit[k], SolveOptions{false}, out);
-    benchmark::DoNotOptimize(out.panels[0].lit_fraction);
+    benchmark::DoNotOptimize(step(k));
     k = (k + 1) % orbit.size();
-    benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations());  // steps
-  // The mean over exactly one orbit, untimed, so that both solvers report the same steps.
-  double lit = 0.0;
-  for (const BodyFrameState& step : orbit) {
-    f.solver->solve(step, SolveOptions{false}, out);
-    lit += out.panels[0].lit_fraction;
+  // The work of a step, averaged over one orbit (untimed): where the time goes (BENCHMARKS.md).
+  std::map<std::string, double> work;
+  for (size_t i = 0; i < orbit.size(); ++i) {
+    step(i);
+    const ContourShadow::Work& w = shadow.work();
+    work["cone_nodes"] += static_cast<double>(w.cone_nodes);
+    work["cross_edges"] += static_cast<double>(w.cross_edges);
+    work["contour"] += static_cast<double>(shadow.contour_half_edges());
+    work["box_nodes"] += static_cast<double>(w.box_nodes);
+    work["cut_faces"] += static_cast<double>(shadow.cut_faces());
+    work["arcs"] += static_cast<double>(w.arcs);
+    work["changed_faces"] += static_cast<double>(w.changed_faces);
   }
-  state.counters["mean_lit_fraction"] = lit / static_cast<double>(orbit.size());
+  for (const auto& [name, total] : work) state.counters[name] = total / static_cast<double>(orbit.size());
 }
 
 }  // namespace
@@ -75,6 +112,16 @@ void register_projection(const SceneConfig& scene) {
   if (scene.body.starts_with("cad_")) {
     timed(benchmark::RegisterBenchmark(bench_name("proj.orbit", scene, 1).c_str(), bm_projection_orbit, scene, 95));
     timed(benchmark::RegisterBenchmark(bench_name("proj.orbit5s", scene, 1).c_str(), bm_projection_orbit, scene, 1140));
+    if (scene.body == "cad_sphere10k" || scene.body == "cad_sphere100k" || scene.body == "cad_torus100k" ||
+        scene.body == "cad_soup200k") {
+      // 60 s, 20 s and 5 s steps of the 95-minute orbit: 3.8, 1.3 and 0.32 deg.
+      for (int steps : {95, 285, 1140}) {
+        for (bool update : {false, true}) {
+          const std::string group = std::string(update ? "contour.update" : "contour.walk") + std::to_string(steps);
+          timed(benchmark::RegisterBenchmark(bench_name(group, scene, 1).c_str(), bm_contour_orbit, scene, steps, update));
+        }
+      }
+    }
   }
 }
 

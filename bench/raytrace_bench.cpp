@@ -310,22 +310,7 @@ void bm_umbra_orbit(benchmark::State& state, SceneConfig config) {
   EmbreeShadowSolver& solver = f.solver(true);
   const std::vector<BodyFrameState> orbit = tracking_orbit();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-  Illumination out;
-  size_t k = 0;
-  for (auto _ : state) {
-    solver.solve(orbit[k], SolveOptions{false}, out);
-    benchmark::DoNotOptimize(out.panels[0].lit_fraction);
-    k = (k + 1) % orbit.size();
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations());  // steps
-  // The mean over exactly one orbit, untimed, so that both solvers report the same steps.
-  double lit = 0.0;
-  for (const BodyFrameState& step : orbit) {
-    solver.solve(step, SolveOptions{false}, out);
-    lit += out.panels[0].lit_fraction;
-  }
-  state.counters["mean_lit_fraction"] = lit / static_cast<double>(orbit.size());
+  time_orbit_steps(state, solver, orbit);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@ Benchmark names are `<group>/<body>/<cells>/t<threads>` (bench/bench_registry.hp
 
 import argparse
 import json
+import statistics
 import sys
 
 
@@ -372,8 +373,7 @@ def main():
                           "ray / proj area", "ray / proj cells", "lit fraction (proj)", "lit fraction (rays)"], rows))
         out.append("")
         if area_ratios:
-            srt = sorted(area_ratios)
-            median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
+            median = statistics.median(area_ratios)
             summary["ratios"]["ray_over_projection_area/median"] = median
             g16.append(goal("ray step / projection area step, median of the realistic scenes", median, 30))
         # The same scenes over an orbit (bench_scenes.hpp, tracking_orbit()): a new Sun every step,
@@ -403,10 +403,26 @@ def main():
                               "mean lit fraction (rays)"], orows))
             out.append("")
         if orbit_ratios:
-            srt = sorted(orbit_ratios)
-            median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
+            median = statistics.median(orbit_ratios)
             summary["ratios"]["orbit_ray_over_projection/median"] = median
             g16.append(goal("over an orbit, ray step / projection area step, median", median, 30))
+        # The contour alone, updated every step against walked every step (ContourShadow's
+        # coherent angle): 95, 285, 1140 steps an orbit are 3.8, 1.3 and 0.32 deg a step.
+        crows = []
+        for body in TRACKING_BODIES:
+            row = [body]
+            for steps in (95, 285, 1140):
+                walk = rep.seconds(f"contour.walk{steps}", body, 1000, 1)
+                update = rep.seconds(f"contour.update{steps}", body, 1000, 1)
+                row += [fmt(walk * 1e3 if walk else None), fmt(update * 1e3 if update else None),
+                        fmt(ratio(update, walk))]
+            if any(c is not None and c != fmt(None) for c in row[1:]):
+                crows.append(row)
+        if crows:
+            out.append("## The contour over an orbit: updated from the last step against walked (ms a step, 1 thread)\n")
+            out.append(table(["body"] + [f"{h}, {d}" for d in ("3.8 deg", "1.3 deg", "0.32 deg")
+                                         for h in ("walk", "update", "update / walk")], crows))
+            out.append("")
         for shape in ("sphere", "torus"):
             v = ratio(rep.seconds("proj.area", f"cad_{shape}100k", 1000, 1),
                       rep.seconds("proj.area", f"cad_{shape}10k", 1000, 1))
@@ -433,8 +449,7 @@ def main():
                 out.append(table(["body", "ray step ms", "projection step ms", "ray / projection"], crows))
                 out.append("")
             if cli_ratios:
-                srt = sorted(cli_ratios)
-                median = srt[len(srt) // 2] if len(srt) % 2 else 0.5 * (srt[len(srt) // 2 - 1] + srt[len(srt) // 2])
+                median = statistics.median(cli_ratios)
                 g16.append(goal("`umbra run` step, ray / projection, median", median, 30))
         out.append("## Goals of issue 16\n")
         out.append(table(["goal", "measured", "target", ""], g16))

@@ -20,6 +20,24 @@ benchmark::internal::Benchmark* timed(benchmark::internal::Benchmark* b) {
   return b->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
 }
 
+void time_orbit_steps(benchmark::State& state, ShadowSolver& solver, const std::vector<BodyFrameState>& orbit) {
+  Illumination out;
+  size_t k = 0;
+  for (auto _ : state) {
+    solver.solve(orbit[k], SolveOptions{false}, out);
+    benchmark::DoNotOptimize(out.panels[0].lit_fraction);
+    k = (k + 1) % orbit.size();
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());  // steps
+  double lit = 0.0;
+  for (const BodyFrameState& step : orbit) {
+    solver.solve(step, SolveOptions{false}, out);
+    lit += out.panels[0].lit_fraction;
+  }
+  state.counters["mean_lit_fraction"] = lit / static_cast<double>(orbit.size());
+}
+
 namespace {
 
 void register_all(bool quick) {
