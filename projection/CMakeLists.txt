@@ -4,6 +4,6 @@ pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET GLOBAL polyclipping)
 
 umbra_add_library(NAME projection
   SRCS src/contour_projection_solver.cpp src/contour_shadow.cpp src/silhouette.cpp src/clip.cpp src/polygon_union.cpp
-       src/cell_coverage.cpp src/shadow_region.cpp src/receiver_plane.cpp
+       src/cell_coverage.cpp src/shadow_region.cpp src/receiver_plane.cpp src/panel_frame.cpp
   DEPS umbra::model
   PRIVATE_DEPS PkgConfig::POLYCLIPPING)

@@ -34,6 +34,7 @@ umbra_add_test(NAME raytrace_faces SRCS raytrace_faces_test.cpp DEPS umbra::rayt
 umbra_add_test(NAME embree_handles SRCS embree_handles_test.cpp DEPS umbra::raytrace embree)
 target_include_directories(embree_handles_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
 umbra_add_test(NAME clip SRCS clip_test.cpp DEPS umbra::projection)
+umbra_add_test(NAME panel_frame SRCS panel_frame_test.cpp DEPS umbra::projection umbra_test_support)
 umbra_add_test(NAME silhouette SRCS silhouette_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME cell_coverage SRCS cell_coverage_test.cpp DEPS umbra::projection)
 umbra_add_test(NAME projection SRCS projection_test.cpp DEPS umbra::projection)

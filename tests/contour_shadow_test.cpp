@@ -415,6 +415,129 @@ TEST(ContourShadow, SolverOnRandomBodiesMatchesTheBruteForceUnionInTotalsAndCell
   }
 }
 
+// Bodies beside the window, as a wing hinged on the bus has them: the plane cuts them and most of
+// their shadow falls beyond one side. Moved over the floor panel's edges in both directions.
+TriangleMesh shifted(const TriangleMesh& mesh, const Vec3& by) {
+  std::vector<Vec3> v = mesh.vertices();
+  for (Vec3& p : v) p += by;
+  return TriangleMesh::from_triangles(std::move(v), mesh.faces());
+}
+
+Vec3 beside_the_window(Rng& rng) {
+  const double across = rng.uniform(-1.6, 1.6);
+  const double along = rng.uniform(-0.5, 0.5);
+  return rng.chance(0.5) ? Vec3(across, along, 0.0) : Vec3(along, across, 0.0);
+}
+
+// The whole contour (classify) and the one walked for this panel alone (classify_for) give the
+// brute-force union inside the window, although both leave out of the loops what lies beyond its
+// outer side and close them by chords there; the test counts that they do.
+TEST(ContourShadow, BodiesBesideTheWindowGiveTheBruteForceUnionWithWhatLiesBeyondItLeftOut) {
+  int pruned_walks = 0;
+  int pruned_cuts = 0;
+  int chorded = 0;
+  int shadowed = 0;
+  for (uint64_t seed = 1; seed <= 120; ++seed) {
+    Rng rng(seed);
+    const bool closed = seed % 3 != 0;
+    const TriangleMesh mesh = shifted(closed ? random_blob(rng) : random_terrain(rng, seed % 2 == 0), beside_the_window(rng));
+    const Vec3 sun = random_sun(rng);
+    const PanelFrame frame(floor_panel(1, 1), sun, eps_for(mesh));
+    const double want = brute_force_area(mesh, frame, sun, false);
+    shadowed += want > 1e-3;
+    for (bool for_this_panel : {false, true}) {
+      ContourShadow shadow(mesh, closed ? ContourShadow::Counted::lit_only : ContourShadow::Counted::all);
+      if (for_this_panel) {
+        shadow.classify_for(sun, frame);
+      } else {
+        shadow.classify(sun);
+      }
+      ShadowRegion loops;
+      ASSERT_TRUE(shadow.loops(frame, loops)) << "seed " << seed;
+      const size_t outer = shadow.work().outer_nodes;
+      const size_t chords = shadow.work().chords;
+      PolygonUnion u;
+      u.reset(frame.window);
+      for (int r = 0; r < loops.ring_count(); ++r) u.add(loops.ring(r));
+      ShadowRegion region;
+      u.compute(region);
+      EXPECT_NEAR(region.area_m2(), want, kExact) << "seed " << seed << (for_this_panel ? " classify_for" : " classify");
+      if (for_this_panel) {
+        pruned_walks += outer > 0 && shadow.work().cone_nodes > 0;
+      } else {
+        pruned_cuts += outer > 0;
+      }
+      chorded += chords > 0;
+    }
+  }
+  // Not a vacuous pass: many bodies shade the window, and the walk, the cut and the chords all act.
+  EXPECT_GT(shadowed, 40);
+  EXPECT_GT(pruned_walks, 40);
+  EXPECT_GT(pruned_cuts, 20);
+  EXPECT_GT(chorded, 40);
+}
+
+// A sphere cut by the floor's plane beside the panel (x < 0), the Sun tilted by theta so that the
+// shadow moves toward +x (the Sun toward -x):
+// the shadow of its upper half reaches x = -0.55 + 0.5 / cos(theta), so the panel (x >= 0) only past
+// 24.6 deg, while the sphere's box reaches it past 5.7 deg. Between the two the box hierarchy
+// settles it without a contour; past, the shadow is the brute force's.
+TEST(ContourShadow, TheBoxHierarchyRejectsASphereWhoseBoxReachesThePanelButNotItself) {
+  const TriangleMesh sphere = shifted(TriangleMesh::uv_ellipsoid(Vec3(0.5, 0.5, 0.5), 96, 48, Vec3::Zero()),
+                                      Vec3(-0.55, 1.0, 0.0));
+  for (double theta_deg : {2.0, 8.0, 15.0, 27.0, 35.0, 50.0}) {
+    const double t = theta_deg * std::numbers::pi / 180.0;
+    const Vec3 sun(-std::sin(t), 0.0, std::cos(t));
+    const PanelFrame frame(floor_panel(1, 1), sun, eps_for(sphere));
+    ContourShadow shadow(sphere, ContourShadow::Counted::lit_only, 1);
+    const bool reaches = shadow.may_reach(frame, 0.0);
+    EXPECT_EQ(reaches, theta_deg > 24.0) << theta_deg << " deg";
+    EXPECT_GT(shadow.work().reach_nodes, 0u);
+    const double want = brute_force_area(sphere, frame, sun, true);
+    if (!reaches) {
+      EXPECT_EQ(want, 0.0) << theta_deg << " deg";
+    } else {
+      EXPECT_GT(want, 1e-3) << theta_deg << " deg";
+      EXPECT_NEAR(contour_area(shadow, frame, sun), want, kExact) << theta_deg << " deg";
+    }
+  }
+  // Through the solver: the same shadows, and none at all where the box hierarchy rejects.
+  ContourProjectionSolver solver(test::make_spacecraft({sphere}, {floor_panel(8, 8)}));
+  for (double theta_deg : {15.0, 35.0}) {
+    const double t = theta_deg * std::numbers::pi / 180.0;
+    const Vec3 sun(-std::sin(t), 0.0, std::cos(t));
+    const PanelFrame frame(floor_panel(1, 1), sun, 1e-12 * std::max(sphere.scale(), 1.0));
+    const Illumination out = solver.solve(sun_toward(sun), SolveOptions{true});
+    EXPECT_NEAR(out.panels[0].shadow_area_m2, brute_force_area(sphere, frame, sun, true), kExact) << theta_deg;
+  }
+}
+
+// Two panels on either side of a body the plane cuts: the first takes its own contour
+// (classify_for), the second the whole one, every later step again; both match the brute force.
+TEST(ContourShadow, TwoPanelsBesideOneBodyEachGetTheBruteForceShadow) {
+  const Panel left = Panel::from_corner("left", Vec3(-2.6, 0.0, 0.0), Vec3::UnitX(), Vec3::UnitY(), 2.0, 2.0, 8, 8);
+  const Panel right = floor_panel(8, 8);
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    Rng rng(seed);
+    const TriangleMesh blob = shifted(random_blob(rng), Vec3(-1.3, rng.uniform(-0.5, 0.5), 0.0));
+    ContourProjectionSolver solver(test::make_spacecraft({blob}, {left, right}));
+    for (int step = 0; step < 4; ++step) {
+      const Vec3 sun = random_sun(rng);
+      const Illumination out = solver.solve(sun_toward(sun), SolveOptions{true});
+      TriangleMesh all = blob;
+      const double scale = std::max(all.bounds().extend(Vec3(-2.6, 0, 0)).extend(Vec3(2, 2, 0)).diagonal().norm(), 1e-300);
+      for (int p = 0; p < 2; ++p) {
+        const PanelFrame frame(p == 0 ? left : right, sun, 1e-12 * scale);
+        const double want = brute_force_area(blob, frame, sun, false);
+        EXPECT_NEAR(out.panels[p].shadow_area_m2, want, kExact) << "seed " << seed << " step " << step << " panel " << p;
+        double covered = 0.0;
+        for (double lit : out.panels[p].cell_lit_fraction) covered += (1.0 - lit) * kPanelArea / 64.0;
+        EXPECT_NEAR(covered, want, kExact) << "seed " << seed << " step " << step << " panel " << p;
+      }
+    }
+  }
+}
+
 // An L-shaped prism (non-convex, closed) written as an OBJ triangle soup, every triangle with its
 // own three vertices jittered by up to 1e-7 m, as CAD exporters leave them.
 std::filesystem::path write_soup(const std::string& name, double jitter) {

@@ -56,7 +56,8 @@ struct PartState {
   OccluderPath path = OccluderPath::face_union;
   std::optional<SilhouetteExtractor> extractor;
   std::optional<ContourShadow> contour;  // non-convex parts: the shadow from contour edges
-  bool contour_current = false;
+  bool contour_current = false;  // the whole contour toward this step's Sun
+  bool contour_for_one = false;  // a receiver's own contour was taken this step (classify_for)
   ContourLoops loops;
   std::vector<int> used_vertices;  // welded representatives referenced by faces
   std::array<Vec3, 8> box_corners;
@@ -384,7 +385,11 @@ Extent ContourProjectionSolver::Impl::extent_of(const PartState& part, const Pan
   }
   if (h_max <= frame.eps) return Extent::behind;
   if (h_min > frame.eps) return all_out != 0 ? Extent::misses : Extent::front;
-  return Extent::straddles;
+  // Cut by the plane (a wing hinged on the bus): only the box's upper part can shade.
+  const double margin = kWindowMarginRel * frame.window.diagonal().norm();
+  return box_shadow_outcode(frame, part.box_corners.front(), part.box_corners.back(), margin) != 0
+             ? Extent::misses
+             : Extent::straddles;
 }
 
 void ContourProjectionSolver::Impl::compute_local(const PartState& part, const PanelFrame& frame) {
@@ -594,14 +599,25 @@ void ContourProjectionSolver::Impl::add_face(const TriangleMesh::Face& face, con
 void ContourProjectionSolver::Impl::add_union_body(PartState& part, const PanelFrame& frame) {
   const Extent extent = extent_of(part, frame);
   if (extent == Extent::behind || extent == Extent::misses) return;
+  // The part's sub-mesh boxes next: when none can shade the panel, neither the contour nor the
+  // loops are needed for it.
+  if (!part.contour->may_reach(frame, kWindowMarginRel * frame.window.diagonal().norm())) return;
   start_union(frame);
   // The loops of the contour edges and cut segments, whose positive winding is the union of the
   // counted faces' projections. For a closed, consistently wound part wholly in front of the panel
   // these are the silhouette loops (the lit surface's boundary); the hierarchy finds them without
   // a pass over every face.
+  // The first receiver of a step that needs the part's contour walks only what can shade it
+  // (classify_for); a second takes the whole contour, which every later one shares. When the last
+  // step took the whole contour and the Sun moved little, updating it serves every receiver.
   if (!part.contour_current) {
-    part.contour->classify(sun);
-    part.contour_current = true;
+    if (!part.contour_for_one && !part.contour->would_update(sun)) {
+      part.contour->classify_for(sun, frame);
+      part.contour_for_one = true;
+    } else {
+      part.contour->classify(sun);
+      part.contour_current = true;
+    }
   }
   contour_loops.clear();
   bool closed = part.contour->loops(frame, contour_loops);
@@ -707,6 +723,7 @@ void ContourProjectionSolver::solve_lit_panels(const SolveStep& step, Illuminati
   m.posed = &step.panels;
   for (PartState& part : m.parts) {
     part.loops_current = part.classified_current = part.traced_current = part.contour_current = false;
+    part.contour_for_one = false;
   }
 
   for (size_t k = 0; k < step.panels.size(); ++k) {

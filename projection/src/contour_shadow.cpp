@@ -22,6 +22,18 @@ constexpr double kFloatMarginRel = 1e-6;
 
 int next_half_edge(int h) { return 3 * (h / 3) + (h % 3 + 1) % 3; }
 
+// The nearest float at or below (above) x: boxes rounded outward still hold what they bound.
+float float_below(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float float_above(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
 // A node's cone is taken as one orientation only when every direction in it has a cosine to the
 // Sun beyond +-kConeMargin: then every face's computed cosine is beyond +-1e-7 less the rounding
 // of the cone's own arithmetic (~1e-15), far outside the edge-on band, so the node's faces get the
@@ -92,10 +104,32 @@ ContourShadow::ContourShadow(const TriangleMesh& mesh, Counted counted, int outw
   }
   const size_t nodes = vertices.size() + mesh.edges().size();
   height_.assign(vertices.size(), {});
-  first_out_.assign(nodes, {});
+  node_arcs_.assign(nodes, {});
   orientation_.assign(nf, {});
   member_.assign(3 * nf, {});
   build_cones_and_edge_lists();
+  // Each cone node's box in space (children follow their parent in nodes_), for classify_for().
+  node_boxes_.resize(nodes_.size());
+  for (size_t i = nodes_.size(); i-- > 0;) {
+    const Node& node = nodes_[i];
+    Eigen::AlignedBox3d box;
+    if (node.count != 0) {
+      for (int p = node.first; p < node.first + node.count; ++p) {
+        for (int k = 0; k < 3; ++k) box.extend(vertices[welded_[faces_[order_[p]][k]]]);
+      }
+    } else {
+      for (int child : {node.first, node.right}) {
+        for (int d = 0; d < 3; ++d) {
+          box.min()[d] = std::min(box.min()[d], static_cast<double>(node_boxes_[child][0][d]));
+          box.max()[d] = std::max(box.max()[d], static_cast<double>(node_boxes_[child][1][d]));
+        }
+      }
+    }
+    for (int d = 0; d < 3; ++d) {
+      node_boxes_[i][0][d] = float_below(box.min()[d]);
+      node_boxes_[i][1][d] = float_above(box.max()[d]);
+    }
+  }
 }
 
 // Per node: the cone about the mean normal through every face normal, the cross edges and the
@@ -256,21 +290,18 @@ int ContourShadow::build_boxes(int begin, int end, const std::vector<Vec3>& cent
   const auto& vertices = mesh_->vertices();
   for (int i = begin; i < end; ++i) {
     const int f = box_order_[i];
-    for (int v : faces_[f]) box.extend(vertices[v]);
+    for (int v : faces_[f]) {
+      box.extend(vertices[v]);
+      box.extend(vertices[welded_[v]]);  // the arcs' ends are welded vertices
+    }
     centroid_box.extend(centroids[f]);
   }
   // Floats, rounded outward so that the box still holds every vertex: half the node's bytes, so a
   // walk that misses the cache on most nodes misses half as often (two nodes a line, the left child
   // beside its parent).
   for (int d = 0; d < 3; ++d) {
-    const double lo = box.min()[d];
-    const double hi = box.max()[d];
-    float flo = static_cast<float>(lo);
-    float fhi = static_cast<float>(hi);
-    if (static_cast<double>(flo) > lo) flo = std::nextafter(flo, -std::numeric_limits<float>::infinity());
-    if (static_cast<double>(fhi) < hi) fhi = std::nextafter(fhi, std::numeric_limits<float>::infinity());
-    box_nodes_[index].lo[d] = flo;
-    box_nodes_[index].hi[d] = fhi;
+    box_nodes_[index].lo[d] = float_below(box.min()[d]);
+    box_nodes_[index].hi[d] = float_above(box.max()[d]);
   }
   if (end - begin <= kLeafFaces) {
     box_nodes_[index].first = begin;
@@ -324,6 +355,7 @@ void ContourShadow::add_contour_of_face(int f) {
 
 void ContourShadow::classify_every_face(const Vec3& sun_body) {
   next_step(sun_body);
+  pruned_ = {};
   contour_.clear();
   for (size_t f = 0; f < faces_.size(); ++f) add_contour_of_face(static_cast<int>(f));
   members_current_ = false;
@@ -411,7 +443,7 @@ void ContourShadow::check_cross_range(int begin, int end) {
 }
 
 void ContourShadow::classify(const Vec3& sun_body) {
-  if (coherent_ && coherent_sun_.dot(sun_body) >= coherent_min_cos_) {
+  if (would_update(sun_body)) {
     if (classify_incremental(sun_body)) return;
     const size_t tried = work_.changed_faces;
     classify_from_scratch(sun_body);
@@ -427,19 +459,65 @@ void ContourShadow::next_step(const Vec3& sun_body) {
     for (auto& o : orientation_) o.stamp = 0u;
     step_now_ = 1;
   }
+  const size_t reach_nodes = work_.reach_nodes;  // may_reach() runs before classify() for a panel
   work_ = Work{};
+  work_.reach_nodes = reach_nodes;
 }
 
 void ContourShadow::classify_from_scratch(const Vec3& sun_body) {
   next_step(sun_body);
   contour_.clear();
   coherent_ = false;
+  pruned_ = {};
   if (nodes_.empty()) return;
-  walk_from_root();
+  walk_from_root(pruned_);
   // The set view of the contour is made only when an update needs it: a run of 60 s steps never does.
   members_current_ = false;
   coherent_ = true;
   coherent_sun_ = sun_;
+}
+
+void ContourShadow::classify_for(const Vec3& sun_body, const PanelFrame& frame) {
+  next_step(sun_body);
+  contour_.clear();
+  coherent_ = false;  // not the whole contour: the next step walks
+  members_current_ = false;
+  pruned_ = outer_half_plane(frame);
+  if (!nodes_.empty()) walk_from_root(pruned_);
+}
+
+ContourShadow::OuterHalfPlane ContourShadow::outer_half_plane(const PanelFrame& frame) const {
+  OuterHalfPlane outer;
+  if (box_nodes_.empty()) return outer;
+  const BoxNode& root = box_nodes_[0];
+  const Box2 shadow = box_shadow_bounds(frame, Vec3(root.lo[0], root.lo[1], root.lo[2]),
+                                        Vec3(root.hi[0], root.hi[1], root.hi[2]));
+  outer.side = outer_side(frame, shadow);
+  if (outer.side == 0) return outer;
+  const double margin = kWindowMarginRel * frame.window.diagonal().norm();
+  // Where a point x projects: s = (x - o).(u - ku n), t = (x - o).(v - kv n) (PanelFrame).
+  const Vec3 gs = frame.u - frame.ku * frame.n;
+  const Vec3 gt = frame.v - frame.kv * frame.n;
+  const Box2& w = frame.window;
+  switch (outer.side) {
+    case kOutLeft:  // s < s_min
+      outer.g = gs;
+      outer.bound = w.min().x() - margin + gs.dot(frame.origin);
+      break;
+    case kOutRight:  // s > s_max
+      outer.g = -gs;
+      outer.bound = -(w.max().x() + margin) - gs.dot(frame.origin);
+      break;
+    case kOutBelow:  // t < t_min
+      outer.g = gt;
+      outer.bound = w.min().y() - margin + gt.dot(frame.origin);
+      break;
+    default:  // t > t_max
+      outer.g = -gt;
+      outer.bound = -(w.max().y() + margin) - gt.dot(frame.origin);
+      break;
+  }
+  return outer;
 }
 
 // The contour toward sun_body from the last step's: the faces whose orientation changed have their
@@ -513,15 +591,21 @@ bool ContourShadow::classify_incremental(const Vec3& sun_body) {
   return true;
 }
 
-void ContourShadow::walk_from_root() {
+void ContourShadow::walk_from_root(const OuterHalfPlane& outer) {
   auto counted = [&](int uniform) { return counted_ == Counted::lit_only && uniform != outward_sign_ ? 0 : uniform; };
   walk_.clear();
   walk_.push_back({0, uniform_orientation(nodes_[0])});
   while (!walk_.empty()) {
-    const Node& node = nodes_[walk_.back()[0]];
+    const int index = walk_.back()[0];
+    const Node& node = nodes_[index];
     const int uniform = walk_.back()[1];
     walk_.pop_back();
     ++work_.cone_nodes;
+    // Every arc of these faces projects beyond the window's outer side: loops() closes without it.
+    if (outer.side != 0 && outer.holds(node_boxes_[index][0], node_boxes_[index][1])) {
+      ++work_.outer_nodes;
+      continue;
+    }
     // Twins with no partner or running the same way never cancel by position; look at each.
     auto add_specials = [&] {
       work_.special_edges += static_cast<size_t>(node.special_end - node.special_begin);
@@ -587,13 +671,16 @@ void ContourShadow::add_arc(int from, int to) {
   const int id = static_cast<int>(arcs_.size());
   arcs_.push_back({from, to});
   for (int node : {from, to}) {
-    if (first_out_[node].stamp != stamp_now_) {
-      first_out_[node].stamp = stamp_now_;
-      first_out_[node].value = -1;
+    NodeArcs& n = node_arcs_[node];
+    if (n.stamp != stamp_now_) {
+      n = {stamp_now_, -1, 0};
+      touched_.push_back(node);
     }
   }
-  next_out_.push_back(first_out_[from].value);
-  first_out_[from].value = id;
+  next_out_.push_back(node_arcs_[from].first_out);
+  node_arcs_[from].first_out = id;
+  ++node_arcs_[from].degree;
+  --node_arcs_[to].degree;
 }
 
 void ContourShadow::add_face_cut(int f, const PanelFrame& frame) {
@@ -622,16 +709,54 @@ void ContourShadow::add_face_cut(int f, const PanelFrame& frame) {
   }
 }
 
+bool ContourShadow::may_reach(const PanelFrame& frame, double margin) {
+  work_.reach_nodes = 0;
+  stack_.clear();
+  if (!box_nodes_.empty()) stack_.push_back(0);
+  while (!stack_.empty()) {
+    int index = stack_.back();
+    stack_.pop_back();
+    for (;;) {
+      const BoxNode& node = box_nodes_[static_cast<size_t>(index)];
+      ++work_.reach_nodes;
+      const Vec3 lo(node.lo[0], node.lo[1], node.lo[2]);
+      const Vec3 hi(node.hi[0], node.hi[1], node.hi[2]);
+      if (box_shadow_outcode(frame, lo, hi, margin) != 0) break;
+      if (node.count != 0) return true;
+      stack_.push_back(node.first);
+      ++index;
+    }
+  }
+  return false;
+}
+
+// Chords from each node where more arcs end than start to one where more start than end, so that
+// every node has as many arcs out as in. The counts match: every arc adds one to each.
+void ContourShadow::close_loose_ends() {
+  ends_.clear();
+  starts_.clear();
+  for (int node : touched_) {
+    for (int d = node_arcs_[node].degree; d < 0; ++d) ends_.push_back(node);
+    for (int d = node_arcs_[node].degree; d > 0; --d) starts_.push_back(node);
+  }
+  work_.chords = ends_.size();
+  for (size_t i = 0; i < ends_.size() && i < starts_.size(); ++i) add_arc(ends_[i], starts_[i]);
+}
+
 bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
   if (++stamp_now_ == 0) {
     for (auto& h : height_) h.stamp = 0u;
-    for (auto& o : first_out_) o.stamp = 0u;
+    for (auto& o : node_arcs_) o.stamp = 0u;
     stamp_now_ = 1;
   }
   arcs_.clear();
   next_out_.clear();
+  touched_.clear();
   cut_faces_ = 0;
   work_.box_nodes = 0;
+  work_.chords = 0;
+  // The half-plane beyond the window that classify_for() left out, or one for the plane cut alone.
+  const OuterHalfPlane outer = pruned_.side != 0 ? pruned_ : outer_half_plane(frame);
   // The contour arcs, oriented as their face projects counter-clockwise, cut at the plane.
   for (int h : contour_) {
     const int f = h / 3;
@@ -651,7 +776,9 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
       }
     }
   }
-  // The cut segments, from the faces whose boxes straddle the plane only.
+  // The cut segments, from the faces whose boxes straddle the plane only, and of those only the
+  // ones not wholly beyond the window's outer side (a wing hinged beside the body: the plane's
+  // section is where the body is, the panel beside it).
   if (!box_nodes_.empty()) {
     const double margin = kBoxMarginRel * (scale_ + (center_ - frame.origin).norm());
     // A face whose float vertices lie beyond this from the plane, all on one side, has its exact
@@ -672,6 +799,10 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
         const double hc = frame.height(0.5 * (lo + hi));
         const double r = abs_n.dot(0.5 * (hi - lo));
         if (hc - r > frame.eps + margin || hc + r < frame.eps - margin) break;
+        if (outer.side != 0 && outer.holds(node.lo, node.hi)) {
+          ++work_.outer_nodes;
+          break;
+        }
         if (node.count != 0) {
           for (int i = node.first; i < node.first + node.count; ++i) {
             const std::array<float, 9>& q = box_face_points_[static_cast<size_t>(i)];
@@ -692,6 +823,7 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
       }
     }
   }
+  if (outer.side != 0) close_loose_ends();
   return chain(frame, out);
 }
 
@@ -702,9 +834,9 @@ bool ContourShadow::chain(const PanelFrame& frame, ShadowRegion& out) {
   work_.arcs = arcs_.size();
   used_.assign(arcs_.size(), 0);
   auto pop_outgoing = [&](int node) {
-    int e = first_out_[node].value;
+    int e = node_arcs_[node].first_out;
     while (e != -1 && used_[e]) e = next_out_[e];
-    first_out_[node].value = e == -1 ? -1 : next_out_[e];
+    node_arcs_[node].first_out = e == -1 ? -1 : next_out_[e];
     return e;
   };
   for (size_t start = 0; start < arcs_.size(); ++start) {

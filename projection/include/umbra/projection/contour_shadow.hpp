@@ -8,6 +8,7 @@
 #include "umbra/projection/shadow_region.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -70,14 +71,38 @@ class ContourShadow {
   /// contour.update<N> against contour.walk<N>, N steps an orbit) the update is cheaper at 0.32 deg
   /// a step (5 s steps in low orbit) and dearer at 1.3 and 3.8 deg (20 s and 60 s steps).
   static constexpr double kCoherentMaxAngleDeg = 1.0;
+  /// Per panel, in place of classify() when one panel takes the contour this step: the contour
+  /// toward `sun_body` without the parts that cannot matter to `frame`. The walk does not open the
+  /// nodes whose faces' boxes lie wholly beyond one side of the window (outer_side() of the mesh's
+  /// shadow; for a wing hinged on the bus, the side toward the body), and loops() then closes the
+  /// arcs it keeps by chords beyond that side (see loops()). The result serves loops() for this
+  /// frame only; the next classify() walks from scratch.
+  void classify_for(const Vec3& sun_body, const PanelFrame& frame);
+  /// Whether classify(sun_body) would update the last contour rather than walk from the root.
+  bool would_update(const Vec3& sun_body) const { return coherent_ && coherent_sun_.dot(sun_body) >= coherent_min_cos_; }
   /// The same set by one pass over every face (the reference classify() is checked against).
   void classify_every_face(const Vec3& sun_body);
   /// The contour half-edges of the last classify(), in no particular order.
   const std::vector<int>& contour() const { return contour_; }
 
-  /// Per panel, after classify(): appends the loops, projected to the panel's (s, t), to `out` (as
-  /// rings; they may overlap and wind several times). False when the arcs do not close into loops
-  /// (never expected; the caller then falls back to a face-by-face union).
+  /// Per panel, before classify(): false when no face's part above the plane can project onto the
+  /// window grown by `margin`, decided on the box hierarchy (each node's box cut at the plane and
+  /// projected, box_shadow_outcode; a node that cannot shade is not opened). The mesh then
+  /// casts no shadow on this panel, and neither classify() nor loops() is needed for it. True as
+  /// soon as one leaf's box may shade.
+  bool may_reach(const PanelFrame& frame, double margin);
+
+  /// Per panel, after classify() (or classify_for() with the same frame): appends the loops,
+  /// projected to the panel's (s, t), to `out` (as rings; they may overlap and wind several times),
+  /// exact inside the window. False when the arcs do not close into loops (never expected; the
+  /// caller then falls back to a face-by-face union).
+  ///
+  /// Arcs that lie beyond one side of the window need not be the true ones. Any chain of arcs in
+  /// the half-plane H beyond that side may be replaced by another chain in H with the same end
+  /// points: the two differ by a cycle in H, which winds zero times around every point outside H,
+  /// so every winding number inside the window stays. loops() therefore skips the plane cut of the
+  /// boxes lying in H (and classify_for() the contour there) and joins the arcs it keeps at their
+  /// loose ends, which then lie in H, by straight chords, which stay in it.
   bool loops(const PanelFrame& frame, ShadowRegion& out);
 
   /// Contour half-edges of the last classify() and straddling faces of the last loops().
@@ -92,6 +117,9 @@ class ContourShadow {
     size_t special_edges = 0;  ///< special half-edges it looked at
     size_t leaf_faces = 0;     ///< faces of mixed leaves it classified one by one
     size_t box_nodes = 0;      ///< hierarchy nodes loops() tested against the plane
+    size_t reach_nodes = 0;    ///< hierarchy nodes may_reach() tested against the window
+    size_t outer_nodes = 0;    ///< nodes classify_for() and loops() left closed, lying beyond the window
+    size_t chords = 0;         ///< chords loops() joined loose ends with
     size_t arcs = 0;           ///< arcs chained into loops
     bool incremental = false;  ///< classify() updated the last step's contour
     size_t changed_faces = 0;  ///< faces whose orientation changed since the last step (incremental)
@@ -124,6 +152,27 @@ class ContourShadow {
     int first = 0;  // leaf: faces box_order_[first, first + count); inner: the right child
     int count = 0;  // 0 for an inner node
   };
+  // The half-plane beyond one side of the window, as a set of points in space that project into
+  // it: {x : g.x < bound} (the projection is affine). side 0: none.
+  struct OuterHalfPlane {
+    unsigned side = 0;
+    Vec3 g = Vec3::Zero();
+    double bound = 0.0;
+    // Every point of the box [lo, hi] projects into the half-plane (whether above the plane or not,
+    // which is more than asked).
+    // The test's own rounding is paid for by a relative slack far above it, so that a Sun near
+    // grazing (ku, kv up to 1e100) cannot round a box into the half-plane.
+    bool holds(const std::array<float, 3>& lo, const std::array<float, 3>& hi) const {
+      const Vec3 l(lo[0], lo[1], lo[2]);
+      const Vec3 h(hi[0], hi[1], hi[2]);
+      const Vec3 c = 0.5 * (l + h);
+      const Vec3 r = 0.5 * (h - l);
+      const Vec3 ag = g.cwiseAbs();
+      const double reach = g.dot(c) + ag.dot(r);
+      return reach < bound - 1e-12 * (ag.dot(c.cwiseAbs() + r) + std::abs(bound));
+    }
+  };
+  OuterHalfPlane outer_half_plane(const PanelFrame& frame) const;
   int build(int begin, int end, const std::vector<Vec3>& keys);
   int build_boxes(int begin, int end, const std::vector<Vec3>& centroids);
   int vertex_of(int h) const { return welded_[faces_[h / 3][h % 3]]; }
@@ -139,7 +188,7 @@ class ContourShadow {
   int orientation_toward(const Vec3& normal, const Vec3& sun) const;
   int uniform_orientation_toward(const Vec3& axis, double cone_cos, double cone_sin, const Vec3& sun) const;
   void next_step(const Vec3& sun_body);
-  void walk_from_root();
+  void walk_from_root(const OuterHalfPlane& outer);
   bool classify_incremental(const Vec3& sun_body);
   size_t ordered_half_edge(int h) const { return 3 * static_cast<size_t>(position_[h / 3]) + h % 3; }
   void add_contour_of_face(int f);
@@ -147,6 +196,7 @@ class ContourShadow {
   Vec2 position(int node, const PanelFrame& frame);
   void add_arc(int from, int to);
   void add_face_cut(int f, const PanelFrame& frame);
+  void close_loose_ends();
   bool chain(const PanelFrame& frame, ShadowRegion& out);
 
   const TriangleMesh* mesh_;
@@ -158,6 +208,7 @@ class ContourShadow {
   std::vector<int> twins_;
   std::vector<std::uint8_t> twin_same_direction_;  // per half-edge: the twin runs the same way
   std::vector<Node> nodes_;
+  std::vector<std::array<std::array<float, 3>, 2>> node_boxes_;  // per cone node: its faces' box, rounded outward
   std::vector<int> order_;  // faces in the cone hierarchy's order
   std::vector<BoxNode> box_nodes_;
   std::vector<int> box_order_;  // faces in the box hierarchy's order
@@ -223,13 +274,22 @@ class ContourShadow {
   // needed, so both faces of the edge see the same point.
   unsigned stamp_now_ = 0;
   std::vector<Stamped<double>> height_;
-  std::vector<Stamped<int>> first_out_;
+  struct NodeArcs {
+    unsigned stamp = 0;
+    int first_out = -1;  // the last arc added from this node; next_out_ chains the others
+    int degree = 0;      // arcs out minus arcs in
+  };
+  std::vector<NodeArcs> node_arcs_;
+  std::vector<int> touched_;  // nodes with arcs this panel
+  OuterHalfPlane pruned_;     // the half-plane classify_for() left out of contour_ (side 0: none)
   std::vector<std::array<int, 2>> arcs_;
   std::vector<int> next_out_;
   std::vector<char> used_;
   std::vector<int> stack_;
   std::vector<std::array<int, 2>> walk_;  // classify(): (node, its uniform_orientation())
   std::vector<Vec2> ring_;
+  std::vector<int> ends_;
+  std::vector<int> starts_;
   size_t cut_faces_ = 0;
   Work work_;
 };

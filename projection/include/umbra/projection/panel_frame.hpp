@@ -57,4 +57,30 @@ struct PanelFrame {
   Vec2 project(const Vec3& l) const { return {l.x() - l.z() * ku, l.y() - l.z() * kv}; }
 };
 
+/// The window is grown by this fraction of its diagonal when bounds are tested against it, so that
+/// a bound's rounding can only keep a part, never drop one that reaches the panel.
+inline constexpr double kWindowMarginRel = 1e-9;
+
+/// The box [lo, hi]'s part above the plane (h > eps), projected: the window outcode bits (kOut*)
+/// that every point of its shadow has, for the window grown by `margin` on every side; all four when
+/// no part is above. That part is a convex polytope, the hull of the corners above the plane and of
+/// the points where the plane crosses the box's edges, and the projection is affine, so its shadow
+/// is the hull of those points' projections: all of them beyond one side of the window puts the
+/// whole shadow there. Nonzero: nothing inside the box can shade the panel. A box the plane cuts (a
+/// wing hinged on the bus) is thus rejected when its upper part's shadow misses, not only when the
+/// whole box's does.
+unsigned box_shadow_outcode(const PanelFrame& frame, const Vec3& lo, const Vec3& hi, double margin);
+
+/// The same for the plane's section of the box (its points at h = eps, which project onto
+/// themselves): the hull of the points where the plane crosses the box's edges. All four bits when
+/// the plane misses the box.
+unsigned box_section_outcode(const PanelFrame& frame, const Vec3& lo, const Vec3& hi, double margin);
+
+/// The bounding rectangle of the shadow of the box's part above the plane (empty when none is).
+Box2 box_shadow_bounds(const PanelFrame& frame, const Vec3& lo, const Vec3& hi);
+
+/// The side of the window (one kOut* bit) beyond which the largest part of `shadow` (a bounding
+/// rectangle in the panel's frame) lies, or 0 when none of it lies beyond any side.
+unsigned outer_side(const PanelFrame& frame, const Box2& shadow);
+
 }  // namespace umbra
