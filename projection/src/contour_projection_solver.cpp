@@ -33,6 +33,10 @@ constexpr double kSunSideTolRel = 1e-12;
 // "flat" CAD face may be that far from flat; an L-shaped part's two faces are a step apart, far more.
 constexpr double kPlaneTolRel = 1e-6;
 
+// A shaded panel front whose lit area, the rectangle's less the shadow's, is at or below this
+// fraction of the rectangle is wholly shaded: the difference is then the areas' rounding.
+constexpr double kEmptyLitRel = 1e-12;
+
 // Where a body part lies relative to one panel, from its bounding box first.
 enum class Extent { behind, misses, front, straddles };
 
@@ -236,12 +240,17 @@ struct ContourProjectionSolver::Impl {
   std::vector<std::vector<ReceiverPlane>> receiver_planes_of;
   std::vector<std::vector<std::array<Vec3, 2>>> face_boundary;
   std::vector<std::vector<std::vector<Vec3>>> face_lit_rings;
+  // Per receiver: its boundary and lit rings are still to be made from this step's panel shadow
+  // (a shaded panel front, whose area and centroid need no polygon operation): made when read.
+  std::vector<int> face_rings_pending;  // the panel whose shadow it is, or -1
   ShadowRegion face_shadow, face_lit;
   PolygonUnion lit_union;
 
   explicit Impl(const Spacecraft& sc);
   void frame_receivers(const std::vector<Receiver>& receivers);
   void solve_face(const Receiver& receiver, int r, const ShadowRegion* known_shadow, FaceIllumination& out);
+  void lit_of_plane(const ReceiverPlane& plane, const ShadowRegion& shadow, int r);
+  void make_pending_face_rings();
   static void add_lit_rings(const ShadowRegion& lit, const Panel& rect, std::vector<std::vector<Vec3>>& rings,
                             size_t& used);
   void shadow_on(const PanelFrame& frame, int skip_panel, ShadowRegion& region);
@@ -313,6 +322,29 @@ void ContourProjectionSolver::Impl::frame_receivers(const std::vector<Receiver>&
   }
 }
 
+// The lit set of one plane, its triangles less `shadow`, into face_lit, and its light-shadow
+// boundary appended to receiver r's.
+void ContourProjectionSolver::Impl::lit_of_plane(const ReceiverPlane& plane, const ShadowRegion& shadow, int r) {
+  lit_union.reset(Box2(Vec2::Zero(), Vec2(plane.rect.length_m, plane.rect.width_m)));
+  for (int k = 0; k < plane.surface.ring_count(); ++k) lit_union.add(plane.surface.ring(k));
+  for (int k = 0; k < shadow.ring_count(); ++k) lit_union.subtract(shadow.ring(k));
+  lit_union.compute(face_lit);
+  append_shadow_boundary(face_lit, plane, face_boundary[static_cast<size_t>(r)]);
+}
+
+void ContourProjectionSolver::Impl::make_pending_face_rings() {
+  for (size_t r = 0; r < face_rings_pending.size(); ++r) {
+    const int panel = face_rings_pending[r];
+    if (panel < 0) continue;
+    face_rings_pending[r] = -1;
+    const ReceiverPlane& plane = receiver_planes_of[r][0];
+    lit_of_plane(plane, shadows[static_cast<size_t>(panel)], static_cast<int>(r));
+    size_t used = 0;
+    add_lit_rings(face_lit, plane.rect, face_lit_rings[r], used);
+    face_lit_rings[r].resize(used);
+  }
+}
+
 // The lit rings in 3D, into `rings` from index `used` on, reusing the rings' storage across steps.
 void ContourProjectionSolver::Impl::add_lit_rings(const ShadowRegion& lit, const Panel& rect,
                                                   std::vector<std::vector<Vec3>>& rings, size_t& used) {
@@ -335,11 +367,29 @@ void ContourProjectionSolver::Impl::solve_face(const Receiver& receiver, int r, 
     panel_side_plane((*posed)[static_cast<size_t>(receiver.index)], receiver.kind == ReceiverKind::panel_back,
                      receiver_planes_of[r][0]);
   }
-  std::vector<std::array<Vec3, 2>>& boundary = face_boundary[r];
   std::vector<std::vector<Vec3>>& rings = face_lit_rings[r];
   size_t rings_used = 0;
   double area = 0.0;
   Vec3 moment = Vec3::Zero();
+  if (known_shadow != nullptr && !known_shadow->empty() && receiver_planes_of[r].size() == 1) {
+    // A shaded panel front: the shadow lies in the panel's rectangle, which is the whole plane, so
+    // the lit set's area and first moment are the rectangle's less the shadow's. Its rings and
+    // boundary, which only a reader of last_face_*() wants, are made when read.
+    const ReceiverPlane& plane = receiver_planes_of[r][0];
+    const RingMoments whole = ring_moments(plane.area);
+    const RingMoments shade = ring_moments(*known_shadow);
+    area = whole.area - shade.area;
+    if (area <= kEmptyLitRel * whole.area) {
+      area = 0.0;
+    } else {
+      const Vec2 first = whole.first - shade.first;
+      out.lit_centroid_m = plane.rect.origin_m + (first.x() * plane.rect.u + first.y() * plane.rect.v) / area;
+    }
+    out.lit_area_m2 = area;
+    rings.clear();
+    face_rings_pending[static_cast<size_t>(r)] = receiver.index;
+    return;
+  }
   for (const ReceiverPlane& plane : receiver_planes_of[r]) {
     const PanelFrame frame(plane.rect, sun, sun_side_tol);
     const ShadowRegion* shadow = known_shadow;
@@ -353,12 +403,8 @@ void ContourProjectionSolver::Impl::solve_face(const Receiver& receiver, int r, 
     const ShadowRegion* lit = &plane.area;
     const ShadowRegion* lit_rings = &plane.surface;
     if (!shadow->empty()) {
-      lit_union.reset(frame.window);
-      for (int k = 0; k < plane.surface.ring_count(); ++k) lit_union.add(plane.surface.ring(k));
-      for (int k = 0; k < shadow->ring_count(); ++k) lit_union.subtract(shadow->ring(k));
-      lit_union.compute(face_lit);
+      lit_of_plane(plane, *shadow, r);
       lit = lit_rings = &face_lit;
-      append_shadow_boundary(face_lit, plane, boundary);
     }
     const RingMoments m = ring_moments(*lit);
     area += m.area;
@@ -705,10 +751,12 @@ ContourProjectionSolver& ContourProjectionSolver::operator=(ContourProjectionSol
 const std::vector<ShadowRegion>& ContourProjectionSolver::last_shadow() const { return impl_->shadows; }
 
 const std::vector<std::vector<std::array<Vec3, 2>>>& ContourProjectionSolver::last_face_boundary() const {
+  impl_->make_pending_face_rings();
   return impl_->face_boundary;
 }
 
 const std::vector<std::vector<std::vector<Vec3>>>& ContourProjectionSolver::last_face_lit_polygons() const {
+  impl_->make_pending_face_rings();
   return impl_->face_lit_rings;
 }
 
@@ -761,10 +809,12 @@ void ContourProjectionSolver::solve_lit_faces(const SolveStep& step, Illuminatio
       m.face_boundary.clear();
       m.face_lit_rings.clear();
     }
+    m.face_rings_pending.clear();
     return;
   }
   m.face_boundary.resize(step.receivers.size());
   m.face_lit_rings.resize(step.receivers.size());
+  m.face_rings_pending.assign(step.receivers.size(), -1);
   for (size_t r = 0; r < step.receivers.size(); ++r) {
     m.face_boundary[r].clear();
     if (!step.face_lit[r]) {
