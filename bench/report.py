@@ -124,6 +124,7 @@ def main():
     ap.add_argument("bench_json")
     ap.add_argument("--cli", help="JSON written by run_benchmarks.sh for the `umbra run` timings")
     ap.add_argument("--cli-steps", help="JSON written by run_benchmarks.sh: `umbra run` step costs of the realistic scenes")
+    ap.add_argument("--cli-year-mesh", help="JSON written by run_benchmarks.sh: `umbra run` of a year with the 100k sphere")
     ap.add_argument("--machine", help="JSON with the machine description")
     ap.add_argument("--summary", help="write headline ratios and goal checks here")
     args = ap.parse_args()
@@ -451,6 +452,17 @@ def main():
             if cli_ratios:
                 median = statistics.median(cli_ratios)
                 g16.append(goal("`umbra run` step, ray / projection, median", median, 30))
+        if args.cli_year_mesh:
+            with open(args.cli_year_mesh) as f:
+                year = json.load(f)
+            if year.get("solved_seconds") is not None:
+                out.append("## A year at 60 s with the 100k sphere for a body (`umbra run`, projection, two 100 x 50-cell wings, 2 threads)\n")
+                out.append(table(["steps", "solved in (s)", "whole command, wall (s)"],
+                                 [[str(year["steps"]), fmt(year["solved_seconds"]), fmt(year["wall_seconds"])]]))
+                out.append("")
+                summary["ratios"]["year_sphere100k_solved_seconds"] = year["solved_seconds"]
+                g16.append(goal("a year at 60 s, cad_sphere100k, projection, 2 threads: `solved` time",
+                                year["solved_seconds"], 10, False, " s"))
         out.append("## Goals of issue 16\n")
         out.append(table(["goal", "measured", "target", ""], g16))
         out.append("")

@@ -88,6 +88,7 @@ TMPDIR="$out/tmp" "$bench" "${args[@]}" | tee "$out/solver_bench.txt" >&2
 # cells, one thread, the body from the OBJ file; the marginal cost of a step is the `solved N steps
 # in X s` time of 621 steps minus that of 21 (start-up not counted), for both solvers.
 echo "[]" > "$out/cli_steps.json"
+echo "{}" > "$out/cli_year_mesh.json"
 if [[ $quick -eq 0 && $faces -eq 0 ]]; then
   for body in cad_box12 cad_sphere100k cad_torus100k cad_dish25k cad_soup200k; do
     mesh="$out/tmp/umbra_bench_meshes/$body.obj"
@@ -125,6 +126,34 @@ EOF2
     done
   done
   rm -rf "$out/cli_run"
+  # A year at 60 s of the same scenario, both wings at their 100 x 50 cells, with the 100k sphere
+  # for its body, projection, 2 threads: the `solved N steps in X s` time (the engine and the CSV
+  # rows) and the whole command's wall time (with loading, the summary and the curves drawn).
+  year_mesh="$out/tmp/umbra_bench_meshes/cad_sphere100k.obj"
+  if [[ -f "$year_mesh" ]]; then
+    python3 - "$root/examples/paper_single_axis_day.json" "$out/year_sphere100k.json" "$year_mesh" <<'EOF2'
+import json, sys
+s = json.load(open(sys.argv[1]))
+s["name"] = "single-axis-year-sphere100k"
+s["duration_s"] = 365 * 86400
+s["solver"] = {"method": "projection"}
+s["body"] = [{"type": "mesh", "name": "body", "file": sys.argv[3]}]
+json.dump(s, open(sys.argv[2], "w"), indent=1)
+EOF2
+    rm -rf "$out/year_sphere100k_run"
+    start=$(date +%s.%N)
+    "$umbra" run "$out/year_sphere100k.json" --threads 2 --out "$out/year_sphere100k_run" \
+      > "$out/year_sphere100k.txt" 2>&1 || true
+    end=$(date +%s.%N)
+    python3 - "$out/cli_year_mesh.json" "$out/year_sphere100k.txt" "$start" "$end" <<'EOF2'
+import json, re, sys
+m = re.search(r"solved (\d+) steps in ([0-9.]+) s", open(sys.argv[2]).read())
+json.dump({"body": "cad_sphere100k", "threads": 2, "steps": int(m.group(1)) if m else None,
+           "solved_seconds": float(m.group(2)) if m else None,
+           "wall_seconds": float(sys.argv[4]) - float(sys.argv[3])}, open(sys.argv[1], "w"), indent=1)
+EOF2
+    rm -rf "$out/year_sphere100k_run"
+  fi
 fi
 
 # `umbra run` of a year, as a user runs it: CSV rows streamed to disk. Wall time and the peak
@@ -173,6 +202,6 @@ if [ "$faces" -eq 0 ] && [ -x /usr/bin/python3 ] && [ -x "$umbra" ]; then
   /usr/bin/python3 "$here/serve_throughput.py" --umbra "$umbra" > "$out/serve.md"
 fi
 
-python3 "$here/report.py" "$out/solver_bench.json" --cli "$out/cli_runs.json" --cli-steps "$out/cli_steps.json" \
+python3 "$here/report.py" "$out/solver_bench.json" --cli "$out/cli_runs.json" --cli-steps "$out/cli_steps.json" --cli-year-mesh "$out/cli_year_mesh.json" \
   --machine "$out/machine.json" --summary "$out/summary.json" | tee "$out/table.md"
 [ -f "$out/serve.md" ] && { echo; echo "### The service"; echo; cat "$out/serve.md"; } | tee -a "$out/table.md"

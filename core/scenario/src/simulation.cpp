@@ -6,6 +6,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cmath>
@@ -208,7 +209,8 @@ struct StepRunner::Impl {
     }
   }
 
-  void solve_batch(long long start, long long count) {
+  // Every spacecraft's state at each step of the batch (the steering may depend on the last step).
+  void place_batch(long long start, long long count) {
     for (size_t sc = 0; sc < n_sc; ++sc) {
       states[sc].resize(static_cast<size_t>(count));
       results[sc].resize(static_cast<size_t>(count));
@@ -223,7 +225,12 @@ struct StepRunner::Impl {
                           [&](long long k) { states[sc][static_cast<size_t>(k)] = tl.state(start + k, {}); });
       }
     }
-    tbb::parallel_for(0LL, count * static_cast<long long>(n_sc), [&](long long job) {
+  }
+
+  // The solves of batch steps [begin, end), every spacecraft's, in parallel.
+  void solve_steps(long long begin, long long end) {
+    const auto n = static_cast<long long>(n_sc);
+    tbb::parallel_for(begin * n, end * n, [&](long long job) {
       const size_t sc = static_cast<size_t>(job % static_cast<long long>(n_sc));
       const size_t k = static_cast<size_t>(job / static_cast<long long>(n_sc));
       auto& mine = solvers.local();
@@ -249,10 +256,29 @@ bool StepRunner::next_batch(StepSink& sink) {
   if (m.options.cancel && m.options.cancel->load()) return false;
   const long long start = m.next;
   const long long count = std::min(m.batch, m.total - start);
-  m.solve_batch(start, count);
-  for (long long k = 0; k < count; ++k) {
-    for (size_t sc = 0; sc < m.n_sc; ++sc)
-      sink.write(sc, m.states[sc][static_cast<size_t>(k)], m.results[sc][static_cast<size_t>(k)]);
+  m.place_batch(start, count);
+  // The batch in chunks, each written (in time order, by one task) while the next is solved: the
+  // writing (a CSV row per panel and face per step) overlaps the solves instead of leaving the
+  // other threads idle after them.
+  constexpr long long kChunks = 8;
+  const long long chunk = (count + kChunks - 1) / kChunks;
+  auto write = [&](long long begin, long long end) {
+    for (long long k = begin; k < end; ++k) {
+      for (size_t sc = 0; sc < m.n_sc; ++sc)
+        sink.write(sc, m.states[sc][static_cast<size_t>(k)], m.results[sc][static_cast<size_t>(k)]);
+    }
+  };
+  m.solve_steps(0, std::min(chunk, count));
+  for (long long begin = 0; begin < count; begin += chunk) {
+    const long long end = std::min(begin + chunk, count);
+    if (end == count) {
+      write(begin, end);
+      break;
+    }
+    tbb::task_group writer;
+    writer.run([&write, begin, end] { write(begin, end); });
+    m.solve_steps(end, std::min(end + chunk, count));
+    writer.wait();
   }
   m.next = start + count;
   if (m.options.progress) m.options.progress(m.next, m.total);
