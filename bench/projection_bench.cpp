@@ -56,12 +56,19 @@ void bm_projection_orbit(benchmark::State& state, SceneConfig config, int steps)
   time_orbit_steps(state, *f.solver, orbit);
 }
 
+/// How bm_contour_orbit takes each step's contour.
+enum class ContourMode {
+  walk,    // the whole contour, walked from scratch every step
+  update,  // the whole contour, updated from the last step's whatever the Sun's move
+  near,    // the walk for this panel alone (classify_for), what the solver takes for one panel
+};
+
 /// ContourShadow alone over the orbit in `steps` steps, the contour and the loops for the tracking
-/// wing each step: the last contour updated every step whatever the Sun's move (`update`) against
-/// the walk from scratch every step, the measurement behind kCoherentMaxAngleDeg. The faces count
-/// as the solver counts them: the lit ones of a consistently wound mesh (the bench's meshes are
-/// wound outward), every one otherwise.
-void bm_contour_orbit(benchmark::State& state, SceneConfig config, int steps, bool update) {
+/// wing each step: the last contour updated every step (`update`) against the walk from scratch
+/// every step, the measurement behind kCoherentMaxAngleDeg, and the walk of what can shade the
+/// wing alone (`near`). The faces count as the solver counts them: the lit ones of a consistently
+/// wound mesh (the bench's meshes are wound outward), every one otherwise.
+void bm_contour_orbit(benchmark::State& state, SceneConfig config, int steps, ContourMode mode) {
   ProjectionFixture& f = fixture(config);
   const TriangleMesh& mesh = f.craft.parts[0].mesh;
   const std::vector<BodyFrameState> orbit = tracking_orbit(steps);
@@ -74,10 +81,16 @@ void bm_contour_orbit(benchmark::State& state, SceneConfig config, int steps, bo
                        180.0);
   ShadowRegion loops;
   auto step = [&](size_t k) {
-    if (update) {
-      shadow.classify(orbit[k].sun_body);
-    } else {
-      shadow.classify_from_scratch(orbit[k].sun_body);
+    switch (mode) {
+      case ContourMode::walk:
+        shadow.classify_from_scratch(orbit[k].sun_body);
+        break;
+      case ContourMode::update:
+        shadow.classify(orbit[k].sun_body);
+        break;
+      case ContourMode::near:
+        shadow.classify_for(orbit[k].sun_body, frames[k]);
+        break;
     }
     loops.clear();
     return shadow.loops(frames[k], loops);
@@ -100,6 +113,8 @@ void bm_contour_orbit(benchmark::State& state, SceneConfig config, int steps, bo
     work["cut_faces"] += static_cast<double>(shadow.cut_faces());
     work["arcs"] += static_cast<double>(w.arcs);
     work["changed_faces"] += static_cast<double>(w.changed_faces);
+    work["outer_nodes"] += static_cast<double>(w.outer_nodes);
+    work["chords"] += static_cast<double>(w.chords);
   }
   for (const auto& [name, total] : work) state.counters[name] = total / static_cast<double>(orbit.size());
 }
@@ -116,11 +131,14 @@ void register_projection(const SceneConfig& scene) {
         scene.body == "cad_soup200k") {
       // 60 s, 20 s and 5 s steps of the 95-minute orbit: 3.8, 1.3 and 0.32 deg.
       for (int steps : {95, 285, 1140}) {
-        for (bool update : {false, true}) {
-          const std::string group = std::string(update ? "contour.update" : "contour.walk") + std::to_string(steps);
-          timed(benchmark::RegisterBenchmark(bench_name(group, scene, 1).c_str(), bm_contour_orbit, scene, steps, update));
+        for (ContourMode mode : {ContourMode::walk, ContourMode::update}) {
+          const std::string group =
+              std::string(mode == ContourMode::update ? "contour.update" : "contour.walk") + std::to_string(steps);
+          timed(benchmark::RegisterBenchmark(bench_name(group, scene, 1).c_str(), bm_contour_orbit, scene, steps, mode));
         }
       }
+      timed(benchmark::RegisterBenchmark(bench_name("contour.near95", scene, 1).c_str(), bm_contour_orbit, scene, 95,
+                                         ContourMode::near));
     }
   }
 }

@@ -424,6 +424,27 @@ def main():
             out.append(table(["body"] + [f"{h}, {d}" for d in ("3.8 deg", "1.3 deg", "0.32 deg")
                                          for h in ("walk", "update", "update / walk")], crows))
             out.append("")
+        # The work of a 60 s step: the whole contour walked against the walk for the wing alone
+        # (classify_for, what the solver takes for one panel), from the benchmarks' work counters.
+        wrows = []
+        for body in TRACKING_BODIES:
+            walk = rep.seconds("contour.walk95", body, 1000, 1)
+            near = rep.seconds("contour.near95", body, 1000, 1)
+            if walk is None or near is None:
+                continue
+            def both(name):
+                return (f"{fmt(rep.counter(name, 'contour.walk95', body, 1000, 1), 4)} / "
+                        f"{fmt(rep.counter(name, 'contour.near95', body, 1000, 1), 4)}")
+            wrows.append([body, fmt(walk * 1e3), fmt(near * 1e3), fmt(ratio(walk, near))] +
+                         [both(n) for n in ("cone_nodes", "cross_edges", "contour", "box_nodes", "cut_faces", "arcs")] +
+                         [fmt(rep.counter("outer_nodes", "contour.near95", body, 1000, 1), 4),
+                          fmt(rep.counter("chords", "contour.near95", body, 1000, 1), 4)])
+        if wrows:
+            out.append("## A 60 s step's contour and loops: the whole contour walked / the walk for the wing alone (1 thread)\n")
+            out.append(table(["body", "whole ms", "wing alone ms", "whole / alone", "cone nodes", "cross edges",
+                              "contour half-edges", "box nodes", "faces cut", "arcs", "nodes left beyond the window",
+                              "chords"], wrows))
+            out.append("")
         for shape in ("sphere", "torus"):
             v = ratio(rep.seconds("proj.area", f"cad_{shape}100k", 1000, 1),
                       rep.seconds("proj.area", f"cad_{shape}10k", 1000, 1))
