@@ -1,6 +1,6 @@
-// The bounds of PanelFrame: where the part of a box above the panel's plane, and the plane's
-// section of it, can project. Checked against dense samples of the same boxes: every sampled point
-// has the outcode bits the bound claims, and the shadow's bounding rectangle holds every sample.
+// The bounds of PanelFrame: where the part of a box above the panel's plane can project. Checked
+// against dense samples of the same boxes: every sampled point has the outcode bits the bound
+// claims, and the shadow's bounding rectangle holds every sample.
 #include "umbra/projection/panel_frame.hpp"
 
 #include <gtest/gtest.h>
@@ -40,17 +40,14 @@ RandomCase random_case(Rng& rng) {
 
 TEST(PanelFrame, BoxBoundsHoldEverySampledPointOfTheBox) {
   int shadow_beyond = 0;
-  int section_beyond = 0;
   int shadow_reaches = 0;
   for (uint64_t seed = 1; seed <= 400; ++seed) {
     Rng rng(seed);
     const RandomCase rc = random_case(rng);
     const PanelFrame frame(rc.panel, rc.sun, 1e-12);
     const unsigned shadow = box_shadow_outcode(frame, rc.lo, rc.hi, 0.0);
-    const unsigned section = box_section_outcode(frame, rc.lo, rc.hi, 0.0);
     const Box2 bounds = box_shadow_bounds(frame, rc.lo, rc.hi);
     shadow_beyond += shadow != 0;
-    section_beyond += section != 0;
     shadow_reaches += shadow == 0;
     bool any_above = false;
     for (int i = 0; i < 2000; ++i) {
@@ -63,23 +60,12 @@ TEST(PanelFrame, BoxBoundsHoldEverySampledPointOfTheBox) {
       EXPECT_EQ(outcode(p, frame.window) & shadow, shadow) << "seed " << seed;
       EXPECT_TRUE(bounds.exteriorDistance(p) <= 1e-9) << "seed " << seed;
     }
-    if (any_above) EXPECT_FALSE(bounds.isEmpty()) << "seed " << seed;
-    // The section: points of the box on the plane, from a sampled segment across it.
-    for (int i = 0; i < 200; ++i) {
-      const Vec3 ta = rng.uniform_vec3(0.0, 1.0);
-      const Vec3 tb = rng.uniform_vec3(0.0, 1.0);
-      const Vec3 la = frame.local(rc.lo + (rc.hi - rc.lo).cwiseProduct(ta));
-      const Vec3 lb = frame.local(rc.lo + (rc.hi - rc.lo).cwiseProduct(tb));
-      if ((la.z() > frame.eps) == (lb.z() > frame.eps)) continue;
-      Vec3 x = la + (lb - la) * ((la.z() - frame.eps) / (la.z() - lb.z()));
-      x.z() = frame.eps;
-      const Vec2 p = frame.project(x);
-      EXPECT_EQ(outcode(p, frame.window) & section, section) << "seed " << seed;
+    if (any_above) {
+      EXPECT_FALSE(bounds.isEmpty()) << "seed " << seed;
     }
   }
   // Each answer occurs often, so the checks above are not vacuous.
   EXPECT_GT(shadow_beyond, 60);
-  EXPECT_GT(section_beyond, 60);
   EXPECT_GT(shadow_reaches, 60);
 }
 
@@ -94,7 +80,6 @@ TEST(PanelFrame, ABoxCutByThePlaneBesideThePanelIsRejectedWhenItsUpperPartsShado
     const double t = deg * std::numbers::pi / 180.0;
     const PanelFrame frame(floor, Vec3(-std::sin(t), 0.0, std::cos(t)), 1e-12);
     EXPECT_EQ(box_shadow_outcode(frame, lo, hi, 0.0), deg < 5.7 ? kOutLeft : 0u) << deg;
-    EXPECT_EQ(box_section_outcode(frame, lo, hi, 0.0), static_cast<unsigned>(kOutLeft)) << deg;
     EXPECT_EQ(outer_side(frame, box_shadow_bounds(frame, lo, hi)), static_cast<unsigned>(kOutLeft)) << deg;
   }
   // A box wholly under the plane casts nothing: every side's bit.

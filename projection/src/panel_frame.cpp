@@ -58,15 +58,6 @@ unsigned box_shadow_outcode(const PanelFrame& frame, const Vec3& lo, const Vec3&
   return code;
 }
 
-unsigned box_section_outcode(const PanelFrame& frame, const Vec3& lo, const Vec3& hi, double margin) {
-  const LocalBox box(frame, lo, hi);
-  if (box.above == 0 || box.above == 0xffu) return kOutAll;
-  const Box2 window = grown(frame.window, margin);
-  unsigned code = kOutAll;
-  box.for_each_crossing(frame, [&](const Vec2& p) { return (code &= outcode(p, window)) != 0; });
-  return code;
-}
-
 Box2 box_shadow_bounds(const PanelFrame& frame, const Vec3& lo, const Vec3& hi) {
   const LocalBox box(frame, lo, hi);
   Box2 bounds;  // empty

@@ -71,11 +71,6 @@ inline constexpr double kWindowMarginRel = 1e-9;
 /// whole box's does.
 unsigned box_shadow_outcode(const PanelFrame& frame, const Vec3& lo, const Vec3& hi, double margin);
 
-/// The same for the plane's section of the box (its points at h = eps, which project onto
-/// themselves): the hull of the points where the plane crosses the box's edges. All four bits when
-/// the plane misses the box.
-unsigned box_section_outcode(const PanelFrame& frame, const Vec3& lo, const Vec3& hi, double margin);
-
 /// The bounding rectangle of the shadow of the box's part above the plane (empty when none is).
 Box2 box_shadow_bounds(const PanelFrame& frame, const Vec3& lo, const Vec3& hi);
 
