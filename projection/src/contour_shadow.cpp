@@ -709,8 +709,11 @@ void ContourShadow::add_face_cut(int f, const PanelFrame& frame) {
   }
 }
 
-bool ContourShadow::may_reach(const PanelFrame& frame, double margin) {
-  work_.reach_nodes = 0;
+// Depth first through the box hierarchy, the left child (next in memory) before the right: a node
+// is looked inside when open(node) says so, and an opened leaf is handed to leaf(node), which
+// returns false to stop the walk. False when stopped.
+template <class Open, class Leaf>
+bool ContourShadow::walk_boxes(Open&& open, Leaf&& leaf) {
   stack_.clear();
   if (!box_nodes_.empty()) stack_.push_back(0);
   while (!stack_.empty()) {
@@ -718,16 +721,29 @@ bool ContourShadow::may_reach(const PanelFrame& frame, double margin) {
     stack_.pop_back();
     for (;;) {
       const BoxNode& node = box_nodes_[static_cast<size_t>(index)];
-      ++work_.reach_nodes;
-      const Vec3 lo(node.lo[0], node.lo[1], node.lo[2]);
-      const Vec3 hi(node.hi[0], node.hi[1], node.hi[2]);
-      if (box_shadow_outcode(frame, lo, hi, margin) != 0) break;
-      if (node.count != 0) return true;
-      stack_.push_back(node.first);
+      if (!open(node)) break;
+      if (node.count != 0) {
+        if (!leaf(node)) return false;
+        break;
+      }
+      stack_.push_back(node.first);  // the right child later
       ++index;
     }
   }
-  return false;
+  return true;
+}
+
+bool ContourShadow::may_reach(const PanelFrame& frame, double margin) {
+  work_.reach_nodes = 0;
+  const bool none = walk_boxes(
+      [&](const BoxNode& node) {
+        ++work_.reach_nodes;
+        const Vec3 lo(node.lo[0], node.lo[1], node.lo[2]);
+        const Vec3 hi(node.hi[0], node.hi[1], node.hi[2]);
+        return box_shadow_outcode(frame, lo, hi, margin) == 0;
+      },
+      [](const BoxNode&) { return false; });  // one leaf that may shade settles it
+  return !none;
 }
 
 // Chords from each node where more arcs end than start to one where more start than end, so that
@@ -786,24 +802,21 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
     // from the leaf's contiguous copy without touching the mesh.
     const double float_margin = kFloatMarginRel * (scale_ + center_.norm() + (center_ - frame.origin).norm());
     const Vec3 abs_n = frame.n.cwiseAbs();
-    stack_.clear();
-    stack_.push_back(0);
-    while (!stack_.empty()) {
-      int index = stack_.back();
-      stack_.pop_back();
-      for (;;) {
-        const BoxNode& node = box_nodes_[static_cast<size_t>(index)];
-        ++work_.box_nodes;
-        const Vec3 lo(node.lo[0], node.lo[1], node.lo[2]);
-        const Vec3 hi(node.hi[0], node.hi[1], node.hi[2]);
-        const double hc = frame.height(0.5 * (lo + hi));
-        const double r = abs_n.dot(0.5 * (hi - lo));
-        if (hc - r > frame.eps + margin || hc + r < frame.eps - margin) break;
-        if (outer.side != 0 && outer.holds(node.lo, node.hi)) {
-          ++work_.outer_nodes;
-          break;
-        }
-        if (node.count != 0) {
+    walk_boxes(
+        [&](const BoxNode& node) {
+          ++work_.box_nodes;
+          const Vec3 lo(node.lo[0], node.lo[1], node.lo[2]);
+          const Vec3 hi(node.hi[0], node.hi[1], node.hi[2]);
+          const double hc = frame.height(0.5 * (lo + hi));
+          const double r = abs_n.dot(0.5 * (hi - lo));
+          if (hc - r > frame.eps + margin || hc + r < frame.eps - margin) return false;
+          if (outer.side != 0 && outer.holds(node.lo, node.hi)) {
+            ++work_.outer_nodes;
+            return false;
+          }
+          return true;
+        },
+        [&](const BoxNode& node) {
           for (int i = node.first; i < node.first + node.count; ++i) {
             const std::array<float, 9>& q = box_face_points_[static_cast<size_t>(i)];
             int above = 0;
@@ -816,12 +829,8 @@ bool ContourShadow::loops(const PanelFrame& frame, ShadowRegion& out) {
             if (above == 3 || below == 3) continue;
             add_face_cut(box_order_[i], frame);
           }
-          break;
-        }
-        stack_.push_back(node.first);  // the right child later, the left (next in memory) now
-        ++index;
-      }
-    }
+          return true;
+        });
   }
   if (outer.side != 0) close_loose_ends();
   return chain(frame, out);

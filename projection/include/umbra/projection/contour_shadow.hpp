@@ -197,6 +197,8 @@ class ContourShadow {
   void add_arc(int from, int to);
   void add_face_cut(int f, const PanelFrame& frame);
   void close_loose_ends();
+  template <class Open, class Leaf>
+  bool walk_boxes(Open&& open, Leaf&& leaf);
   bool chain(const PanelFrame& frame, ShadowRegion& out);
 
   const TriangleMesh* mesh_;
