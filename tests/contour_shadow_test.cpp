@@ -524,8 +524,7 @@ TEST(ContourShadow, TwoPanelsBesideOneBodyEachGetTheBruteForceShadow) {
     for (int step = 0; step < 4; ++step) {
       const Vec3 sun = random_sun(rng);
       const Illumination out = solver.solve(sun_toward(sun), SolveOptions{true});
-      TriangleMesh all = blob;
-      const double scale = std::max(all.bounds().extend(Vec3(-2.6, 0, 0)).extend(Vec3(2, 2, 0)).diagonal().norm(), 1e-300);
+      const double scale = std::max(blob.bounds().extend(Vec3(-2.6, 0, 0)).extend(Vec3(2, 2, 0)).diagonal().norm(), 1e-300);
       for (int p = 0; p < 2; ++p) {
         const PanelFrame frame(p == 0 ? left : right, sun, 1e-12 * scale);
         const double want = brute_force_area(blob, frame, sun, false);

@@ -418,24 +418,21 @@ void ContourProjectionSolver::Impl::solve_face(const Receiver& receiver, int r, 
 
 Extent ContourProjectionSolver::Impl::extent_of(const PartState& part, const PanelFrame& frame) {
   if (part.mesh->empty()) return Extent::behind;
-  // The bounding box holds the part, so the box's heights bound the part's, and the box's shadow
-  // (when all in front) holds the part's: a box corner test settles most parts in O(1).
+  // The bounding box holds the part, so the box's heights bound the part's, and the shadow of the
+  // box's part above the plane holds the part's (box_shadow_outcode): O(1) settles most parts, a
+  // part the plane cuts (a wing hinged on the bus) too.
   double h_min = std::numeric_limits<double>::infinity();
   double h_max = -h_min;
-  unsigned all_out = ~0u;
   for (const Vec3& c : part.box_corners) {
-    const Vec3 l = frame.local(c);
-    h_min = std::min(h_min, l.z());
-    h_max = std::max(h_max, l.z());
-    all_out &= outcode(frame.project(l), frame.window);
+    const double h = frame.height(c);
+    h_min = std::min(h_min, h);
+    h_max = std::max(h_max, h);
   }
   if (h_max <= frame.eps) return Extent::behind;
-  if (h_min > frame.eps) return all_out != 0 ? Extent::misses : Extent::front;
-  // Cut by the plane (a wing hinged on the bus): only the box's upper part can shade.
-  const double margin = kWindowMarginRel * frame.window.diagonal().norm();
-  return box_shadow_outcode(frame, part.box_corners.front(), part.box_corners.back(), margin) != 0
-             ? Extent::misses
-             : Extent::straddles;
+  if (box_shadow_outcode(frame, part.box_corners.front(), part.box_corners.back(), frame.window_margin()) != 0) {
+    return Extent::misses;
+  }
+  return h_min > frame.eps ? Extent::front : Extent::straddles;
 }
 
 void ContourProjectionSolver::Impl::compute_local(const PartState& part, const PanelFrame& frame) {
@@ -647,7 +644,7 @@ void ContourProjectionSolver::Impl::add_union_body(PartState& part, const PanelF
   if (extent == Extent::behind || extent == Extent::misses) return;
   // The part's sub-mesh boxes next: when none can shade the panel, neither the contour nor the
   // loops are needed for it.
-  if (!part.contour->may_reach(frame, kWindowMarginRel * frame.window.diagonal().norm())) return;
+  if (!part.contour->may_reach(frame, frame.window_margin())) return;
   start_union(frame);
   // The loops of the contour edges and cut segments, whose positive winding is the union of the
   // counted faces' projections. For a closed, consistently wound part wholly in front of the panel

@@ -494,7 +494,7 @@ ContourShadow::OuterHalfPlane ContourShadow::outer_half_plane(const PanelFrame& 
                                         Vec3(root.hi[0], root.hi[1], root.hi[2]));
   outer.side = outer_side(frame, shadow);
   if (outer.side == 0) return outer;
-  const double margin = kWindowMarginRel * frame.window.diagonal().norm();
+  const double margin = frame.window_margin();
   // Where a point x projects: s = (x - o).(u - ku n), t = (x - o).(v - kv n) (PanelFrame).
   const Vec3 gs = frame.u - frame.ku * frame.n;
   const Vec3 gt = frame.v - frame.kv * frame.n;

@@ -14,6 +14,10 @@ namespace umbra {
 // and keeps projected coordinates (<= 1e100 * size) and their cross products (<= 1e200) finite.
 inline constexpr double kMinSunCos = 1e-100;
 
+/// The window is grown by this fraction of its diagonal when bounds are tested against it, so that
+/// a bound's rounding can only keep a part, never drop one that reaches the panel.
+inline constexpr double kWindowMarginRel = 1e-9;
+
 // Why the panel's own frame. The paper (step 6.1-6.2) projects the shadow polygon and the panel
 // onto whichever coordinate plane the panel faces most (YOZ, XOZ or XOY, with 80-deg thresholds),
 // intersects there, and divides the area by cos(m_Rad), the angle between the panel normal and that
@@ -55,11 +59,9 @@ struct PanelFrame {
   }
   double height(const Vec3& x) const { return (x - origin).dot(n); }
   Vec2 project(const Vec3& l) const { return {l.x() - l.z() * ku, l.y() - l.z() * kv}; }
+  /// How far the window is grown for tests of bounds against it (kWindowMarginRel).
+  double window_margin() const { return kWindowMarginRel * window.diagonal().norm(); }
 };
-
-/// The window is grown by this fraction of its diagonal when bounds are tested against it, so that
-/// a bound's rounding can only keep a part, never drop one that reaches the panel.
-inline constexpr double kWindowMarginRel = 1e-9;
 
 /// The box [lo, hi]'s part above the plane (h > eps), projected: the window outcode bits (kOut*)
 /// that every point of its shadow has, for the window grown by `margin` on every side; all four when
