@@ -23,6 +23,9 @@ struct Limits {
   static constexpr int kMaxSunDiskSamples = 1024;  ///< directions over the solar disk per step
   /// Ray samples per m^2 of a receiver (solver.face_samples_per_m2): 1e6 is a 1 mm pitch.
   static constexpr double kMaxFaceSamplesPerM2 = 1e6;
+  static constexpr int kMaxEarthDirections = 4096;  ///< quadrature directions over the Earth cap per step
+  /// Nodes of an Earth albedo/emissivity map (a global 0.25 deg grid is 721 x 1440 = 1.04 M).
+  static constexpr long long kMaxEarthGridNodes = 1LL << 22;
 };
 
 }  // namespace umbra
