@@ -47,6 +47,7 @@ umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::scenario umb
 umbra_add_test(NAME eclipse SRCS eclipse_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME earth_radiation SRCS earth_radiation_test.cpp DEPS umbra::flight umbra_test_support)
 umbra_add_test(NAME thermal SRCS thermal_test.cpp DEPS umbra::flight umbra_test_support)
+umbra_add_test(NAME power_budget SRCS power_budget_test.cpp DEPS umbra::flight umbra_test_support)
 umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra::projection umbra::scenario)
 umbra_add_test(NAME raytrace_adaptive SRCS raytrace_adaptive_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 umbra_add_test(NAME run_resume SRCS run_resume_test.cpp DEPS umbra::tools nlohmann_json::nlohmann_json umbra_test_support)
