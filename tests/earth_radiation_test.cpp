@@ -302,6 +302,8 @@ TEST(EarthRadiation, TerminatorAcrossTheCapAgainstTheSurfaceIntegral) {
   const double r = kR + 600e3;
   const Vec3 p = r * Vec3::UnitX();
   const EarthRadiation earth = constant_earth(0.3, kOlr);
+  const double scale = 0.3 * kS * (kR / r) * (kR / r);
+  double worst = 0;
   for (double sun_deg : {30.0, 60.0, 85.0, 100.0}) {
     const Vec3 sun_unit(std::cos(sun_deg * kDegToRad), std::sin(sun_deg * kDegToRad), 0.0);
     const DirectionalSource src = earth.source_gcrf(input(p, kAstronomicalUnit_m * sun_unit));
@@ -311,9 +313,11 @@ TEST(EarthRadiation, TerminatorAcrossTheCapAgainstTheSurfaceIntegral) {
       const double got = src.irradiance_on(n).solar_w_m2;
       // 1 % of the subsolar nadir value: the scale of the field, since near the terminator the
       // plate's own value goes to zero.
-      EXPECT_NEAR(got, want, 0.01 * 0.3 * kS * (kR / r) * (kR / r)) << sun_deg << " deg, n = " << n.transpose();
+      EXPECT_NEAR(got, want, 0.01 * scale) << sun_deg << " deg, n = " << n.transpose();
+      worst = std::max(worst, std::abs(got - want) / scale);
     }
   }
+  std::printf("terminator across the cap, 600 km, D = 256: worst error %.2e of a S (R / r)^2\n", worst);
 }
 
 TEST(EarthRadiation, DarkCapGivesNoAlbedo) {
@@ -469,6 +473,23 @@ TEST(EarthGrid, BilinearPeriodicInLongitudeAndHeldPoleward) {
   const EarthPoint pt = EarthPoint::from_lat_lon(22.5 * kDegToRad, 45 * kDegToRad);
   EXPECT_NEAR(GridAlbedo(grid).albedo_at(pt, Epoch()), 0.75, 1e-12);
   EXPECT_NEAR(GridEmission(grid).exitance_at(pt, Epoch(), kS), 0.65 * kS / 4.0, 1e-9);
+}
+
+TEST(EarthGrid, UnevenSpacingInterpolatesLikeTheEvenOne) {
+  // Nodes at uneven latitudes and longitudes (the search path; the map above is even, the division
+  // path) of a field linear in both: bilinear interpolation reproduces it inside every cell.
+  const auto field = [](double lat, double lon) { return 0.002 * (lat + 90.0) + 0.001 * lon; };
+  std::string text = "latitude_deg,longitude_deg,albedo\n";
+  for (double lat : {-70.0, -20.0, 5.0, 60.0})
+    for (double lon : {10.0, 40.0, 150.0, 300.0}) {
+      text += std::to_string(lat) + "," + std::to_string(lon) + "," + std::to_string(field(lat, lon)) + "\n";
+    }
+  const EarthGrid g = EarthGrid::parse(text, "uneven.csv");
+  for (double lat : {-70.0, -45.5, 0.0, 4.9, 33.0, 60.0})
+    for (double lon : {10.0, 25.0, 149.0, 151.0, 299.9}) EXPECT_NEAR(g.albedo(lat, lon), field(lat, lon), 1e-6);
+  // Across the seam, 70 deg from 300 to 10 + 360: a quarter of the way at 317.5, 65/70 at 5 (= 365).
+  EXPECT_NEAR(g.albedo(5.0, 317.5), 0.75 * field(5.0, 300.0) + 0.25 * field(5.0, 10.0), 1e-6);
+  EXPECT_NEAR(g.albedo(5.0, 5.0), (5.0 * field(5.0, 300.0) + 65.0 * field(5.0, 10.0)) / 70.0, 1e-6);
 }
 
 TEST(EarthGrid, UniformGridEqualsTheConstantModel) {

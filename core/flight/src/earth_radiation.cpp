@@ -131,22 +131,49 @@ CapFrame EarthCapQuadrature::frame(const Vec3& r_sc_gcrf_m, const Vec3& referenc
   return f;
 }
 
+namespace {
+
+/// What the cells of one ring share in a given cone.
+struct RingGeometry {
+  double cos_psi = 1, sin_psi = 0;  ///< the angle from nadir
+  double distance_m = 0;            ///< from the spacecraft to the point met
+};
+
+RingGeometry ring_geometry(const CapFrame& f, double u_fraction) {
+  // psi from nadir: 1 - cos(psi) = u; sin(psi) = sqrt(u (2 - u)). The near intersection with the
+  // sphere is at p + t d with t = r cos(psi) - sqrt(R^2 - r^2 sin^2 psi); the root's argument is
+  // >= 0 inside the cone (0 on its rim, the limb).
+  const double u = u_fraction * f.cap_u;
+  const double sin2 = u * (2.0 - u);
+  const double r = f.distance_m;
+  const double disc = std::max(0.0, kEarthRadiationRadius_m * kEarthRadiationRadius_m - r * r * sin2);
+  return {1.0 - u, std::sqrt(sin2), r * (1.0 - u) - std::sqrt(disc)};
+}
+
+CapSample cell_sample(const CapFrame& f, const CapCell& c, const RingGeometry& g) {
+  CapSample s;
+  s.direction = g.cos_psi * f.nadir + g.sin_psi * (c.cos_phi * f.e1 + c.sin_phi * f.e2);
+  s.solid_angle_sr = c.area_fraction * f.cone_solid_angle_sr;
+  // The point is on the sphere: its distance from the centre is R to rounding.
+  s.point_unit = (f.position_m + g.distance_m * s.direction) / kEarthRadiationRadius_m;
+  return s;
+}
+
+}  // namespace
+
 CapSample EarthCapQuadrature::sample(const CapFrame& f, int k) const {
   const CapCell& c = cells_[static_cast<size_t>(k)];
-  // psi from nadir: 1 - cos(psi) = u = r^2 (1 - cos rho); sin(psi) = sqrt(u (2 - u)).
-  const double u = c.u_fraction * f.cap_u;
-  const double cos_psi = 1.0 - u;
-  const double sin_psi = std::sqrt(u * (2.0 - u));
-  CapSample s;
-  s.direction = cos_psi * f.nadir + sin_psi * (c.cos_phi * f.e1 + c.sin_phi * f.e2);
-  s.solid_angle_sr = c.area_fraction * f.cone_solid_angle_sr;
-  // The near intersection with the sphere: p + t d with t = r cos(psi) - sqrt(R^2 - r^2 sin^2 psi);
-  // the root's argument is >= 0 inside the cone (0 on its rim, the limb).
-  const double r = f.distance_m;
-  const double disc = std::max(0.0, kEarthRadiationRadius_m * kEarthRadiationRadius_m - r * r * (u * (2.0 - u)));
-  const double t = r * cos_psi - std::sqrt(disc);
-  s.point_unit = (f.position_m + t * s.direction).normalized();
-  return s;
+  return cell_sample(f, c, ring_geometry(f, c.u_fraction));
+}
+
+void EarthCapQuadrature::samples(const CapFrame& f, int first, std::span<CapSample> out) const {
+  int ring = -1;
+  RingGeometry g;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const CapCell& c = cells_[static_cast<size_t>(first) + i];
+    if (c.ring != ring) ring = c.ring, g = ring_geometry(f, c.u_fraction);
+    out[i] = cell_sample(f, c, g);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -191,8 +218,8 @@ void EarthRadiation::source_gcrf(const EarthRadiationInput& in, DirectionalSourc
   std::array<double, kBlock> exitance{};
   for (int first = 0; first < n; first += kBlock) {
     const int count = std::min(kBlock, n - first);
+    quadrature_.samples(frame, first, std::span<CapSample>(samples.data(), static_cast<size_t>(count)));
     for (int i = 0; i < count; ++i) {
-      samples[static_cast<size_t>(i)] = quadrature_.sample(frame, first + i);
       points[static_cast<size_t>(i)].unit_itrf = in.itrf_from_gcrf * samples[static_cast<size_t>(i)].point_unit;
     }
     const std::span<const EarthPoint> batch(points.data(), static_cast<size_t>(count));

@@ -30,7 +30,7 @@ double legendre_p2(double x) { return 0.5 * (3.0 * x * x - 1.0); }
 
 }  // namespace
 
-double EarthPoint::latitude_rad() const { return std::atan2(unit_itrf.z(), std::hypot(unit_itrf.x(), unit_itrf.y())); }
+double EarthPoint::latitude_rad() const { return std::asin(std::clamp(unit_itrf.z(), -1.0, 1.0)); }
 
 double EarthPoint::longitude_rad() const { return std::atan2(unit_itrf.y(), unit_itrf.x()); }
 
@@ -213,6 +213,17 @@ EarthGrid EarthGrid::parse(std::string_view text, const std::string& file) {
               std::to_string(grid.lon_deg_.size()) + " distinct longitudes for " + std::to_string(rows.size()) +
               " rows");
   }
+  // Most maps are uniform: then a node is found by a division instead of a search.
+  const auto uniform_step = [](const std::vector<double>& axis) {
+    if (axis.size() < 2) return 0.0;
+    const double step = (axis.back() - axis.front()) / static_cast<double>(axis.size() - 1);
+    for (size_t i = 1; i < axis.size(); ++i) {
+      if (std::abs(axis[i] - axis[i - 1] - step) > 1e-9 * step) return 0.0;
+    }
+    return step;
+  };
+  grid.lat_step_ = uniform_step(grid.lat_deg_);
+  grid.lon_step_ = uniform_step(grid.lon_deg_);
   const size_t n_lon = grid.lon_deg_.size();
   std::vector<int> first_line(static_cast<size_t>(nodes), 0);
   grid.albedo_.assign(static_cast<size_t>(nodes), 0.0);
@@ -263,9 +274,12 @@ double EarthGrid::interpolate(const std::vector<double>& values, double latitude
     if (latitude_deg >= lat_deg_.back()) {
       i0 = i1 = n_lat - 1;
     } else {
-      i1 = static_cast<size_t>(std::upper_bound(lat_deg_.begin(), lat_deg_.end(), latitude_deg) - lat_deg_.begin());
+      i1 = lat_step_ > 0.0 ? std::clamp(static_cast<size_t>((latitude_deg - lat_deg_.front()) / lat_step_) + 1,
+                                        size_t{1}, n_lat - 1)
+                           : static_cast<size_t>(std::upper_bound(lat_deg_.begin(), lat_deg_.end(), latitude_deg) -
+                                                 lat_deg_.begin());
       i0 = i1 - 1;
-      t = (latitude_deg - lat_deg_[i0]) / (lat_deg_[i1] - lat_deg_[i0]);
+      t = std::clamp((latitude_deg - lat_deg_[i0]) / (lat_deg_[i1] - lat_deg_[i0]), 0.0, 1.0);
     }
   }
   // Longitude: periodic, so the last meridian and the first (+ 360) bracket the seam.
@@ -275,7 +289,12 @@ double EarthGrid::interpolate(const std::vector<double>& values, double latitude
   if (n_lon > 1) {
     double lon = std::fmod(longitude_deg, 360.0);
     if (lon < 0.0) lon += 360.0;
-    const size_t up = static_cast<size_t>(std::upper_bound(lon_deg_.begin(), lon_deg_.end(), lon) - lon_deg_.begin());
+    // The first meridian east of lon (n_lon past the last one).
+    const size_t up =
+        lon_step_ > 0.0
+            ? (lon < lon_deg_.front() ? 0
+                                      : std::min(static_cast<size_t>((lon - lon_deg_.front()) / lon_step_) + 1, n_lon))
+            : static_cast<size_t>(std::upper_bound(lon_deg_.begin(), lon_deg_.end(), lon) - lon_deg_.begin());
     double lo = 0, hi = 0;
     if (up == 0) {  // west of the first meridian: between the last (- 360) and the first
       j0 = n_lon - 1, j1 = 0, lo = lon_deg_[j0] - 360.0, hi = lon_deg_[j1];

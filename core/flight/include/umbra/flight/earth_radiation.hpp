@@ -22,6 +22,7 @@
 
 #include <iosfwd>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace umbra {
@@ -102,6 +103,9 @@ class EarthCapQuadrature {
   CapFrame frame(const Vec3& r_sc_gcrf_m, const Vec3& reference_gcrf) const;
   /// Cell k's direction in that cone (requires frame.visible).
   CapSample sample(const CapFrame& frame, int k) const;
+  /// Cells first .. first + out.size() - 1 into `out`: sample() for each, with what depends only
+  /// on the ring (the angle from nadir, the distance to the point met) computed once per ring.
+  void samples(const CapFrame& frame, int first, std::span<CapSample> out) const;
 
  private:
   std::vector<CapCell> cells_;

@@ -170,7 +170,9 @@ class EarthGrid {
   double interpolate(const std::vector<double>& values, double latitude_deg, double longitude_deg) const;
   std::vector<double> lat_deg_;  ///< increasing
   std::vector<double> lon_deg_;  ///< increasing, in [0, 360)
-  std::vector<double> albedo_;   ///< [i_lat * longitudes + i_lon]
+  double lat_step_ = 0;          ///< the spacing when uniform (the node is found by division), else 0
+  double lon_step_ = 0;
+  std::vector<double> albedo_;  ///< [i_lat * longitudes + i_lon]
   std::vector<double> emissivity_;
 };
 
