@@ -60,9 +60,9 @@ double rk4(const ThinPlateThermal& p, double t0, const PlateHeatInput& in, doubl
 TEST(ThinPlate, SunNormalPlateReachesTheRadiativeEquilibrium) {
   const ThinPlateThermal p = panel();
   const PlateHeatInput in = sun_normal(kS);
-  const double t_eq = std::pow(0.91 * kS / (kSigma * (0.85 + 0.80)), 0.25);  // 338.6 K
+  const double t_eq = std::pow(0.91 * kS / (kSigma * (0.85 + 0.80)), 0.25);  // 339.2 K
   EXPECT_NEAR(equilibrium_temperature_k(p, in), t_eq, 1e-9);
-  // 60 s steps for 20 time constants (tau ~ 170 s at T_eq), from a cold start.
+  // 60 s steps for an hour, 35 time constants (tau = 103 s at T_eq), from a cold start.
   double t = 150.0;
   for (int i = 0; i < 60; ++i) t = step_plate_temperature(p, t, in, 60.0);
   EXPECT_NEAR(t, t_eq, 0.5);
