@@ -117,6 +117,46 @@ def test_at_forms_agree():
         scn.snapshot(at=[1, 2])
 
 
+def test_at_follows_the_cli_instant_rule(umbra_exe):
+    # One rule for every front end (the library's parse_instant): an instant outside the run's
+    # span is refused, numbers and text alike, with the message the CLI's --at gives.
+    scn = umbra.Scenario.default()
+    cli = run_cli(umbra_exe, "snapshot", "--at", "1000000000.0", check=False)
+    assert cli.returncode == 2, cli.stdout
+    calls = {
+        "snapshot": lambda at: scn.snapshot(at=at, cells=False),
+        "compare": lambda at: scn.compare(at=at),
+    }
+    for function, call in calls.items():
+        for at in (1e9, 1_000_000_000, dt.timedelta(seconds=1e9), "1000000000.0", -60, "2057-01-01T00:00:00Z"):
+            with pytest.raises(umbra.InputError) as info:
+                call(at)
+            e = info.value
+            assert (e.file, e.key_path) == (f"{function}()", "at"), str(e)
+            assert "is outside the run, which spans 2026-03-20T00:00:00.000Z to" in e.message, str(e)
+        with pytest.raises(umbra.InputError) as info:
+            call(1e9)
+        assert cli.stderr.strip().endswith(info.value.message), (cli.stderr, str(info.value))
+    # The span's ends are inside it.
+    assert scn.snapshot(at=0, cells=False).t_s == 0.0
+    assert scn.snapshot(at=scn.duration_s, cells=False).t_s == scn.duration_s
+
+
+def test_a_fixed_sun_has_no_instant(umbra_exe, tmp_path):
+    # A fixed Sun has no time: `at` is refused, as by `umbra snapshot --at` and the service.
+    d = fixed_sun_dict()
+    path = tmp_path / "fixed.json"
+    path.write_text(json.dumps(d))
+    cli = run_cli(umbra_exe, "snapshot", path, "--at", "600", check=False)
+    assert cli.returncode == 2 and "fixed" in cli.stderr
+    scn = umbra.Scenario.from_json(d)
+    for call in (lambda: scn.snapshot(at=600), lambda: scn.snapshot(at="600"), lambda: scn.compare(at=600)):
+        with pytest.raises(umbra.InputError) as info:
+            call()
+        assert info.value.key_path == "at" and cli.stderr.strip().endswith(info.value.message), str(info.value)
+    assert scn.snapshot().time_utc is None  # without `at` it solves, as before
+
+
 def test_step_is_the_runs_step():
     scn = umbra.Scenario.default()
     s = scn.snapshot(step=10, cells=False)

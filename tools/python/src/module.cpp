@@ -99,21 +99,16 @@ struct ScenarioCore {
     return static_cast<size_t>(index);
   }
 
-  /// The instant of an `at` argument: ISO-8601 UTC text or seconds since the scenario's start.
-  std::optional<Epoch> instant(const std::string& function, size_t spacecraft, const std::optional<std::string>& iso,
-                               const std::optional<double>& seconds) const {
-    if (iso) {
-      try {
-        return Epoch::from_iso8601(*iso);
-      } catch (const std::invalid_argument& e) {
-        argument_error(function, "at", e.what());
-      }
+  /// The instant of an `at` argument, by the library's rule for every front end (parse_instant:
+  /// ISO-8601 UTC or seconds since the epoch, inside the run's span, none for a fixed Sun); its
+  /// refusal names the function and the argument, as the other argument errors do.
+  std::optional<Epoch> instant(const std::string& function, const std::optional<std::string>& at) const {
+    if (!at) return std::nullopt;
+    try {
+      return parse_instant(*at, s(), "at");
+    } catch (const InputError& e) {
+      argument_error(function, "at", e.message());
     }
-    if (seconds) {
-      if (!std::isfinite(*seconds)) argument_error(function, "at", "seconds since the start must be finite");
-      return SpacecraftTimeline(s(), spacecraft).start() + *seconds;
-    }
-    return std::nullopt;
   }
 };
 
@@ -193,8 +188,7 @@ std::shared_ptr<Solved> solved_from(const ScenarioCore& core, size_t spacecraft,
   return out;
 }
 
-std::shared_ptr<Solved> snapshot(const ScenarioCore& core, long long spacecraft,
-                                 const std::optional<std::string>& at_iso, const std::optional<double>& at_seconds,
+std::shared_ptr<Solved> snapshot(const ScenarioCore& core, long long spacecraft, const std::optional<std::string>& at,
                                  const std::optional<long long>& step, const std::optional<std::string>& method,
                                  bool cells, const std::optional<int>& threads) {
   const char* fn = "snapshot";
@@ -204,13 +198,13 @@ std::shared_ptr<Solved> snapshot(const ScenarioCore& core, long long spacecraft,
   request.method = method_argument(fn, method);
   request.cells = cells;
   request.step = step;
-  if (step && (at_iso || at_seconds)) argument_error(fn, "step", "give either `at` or `step`, not both");
+  if (step && at) argument_error(fn, "step", "give either `at` or `step`, not both");
   auto out = solved_from(core, request.spacecraft, request.method.value_or(core.s().solver.method));
   std::shared_ptr<const Scenario> keep = core.scenario;
   {
     py::gil_scoped_release nogil;
     ThreadLimit limit(threads);
-    request.at = core.instant(fn, request.spacecraft, at_iso, at_seconds);
+    request.at = core.instant(fn, at);
     Instant instant = solve_instant(*keep, request);
     out->state = std::move(instant.state);
     out->illumination = std::move(instant.illumination);
@@ -229,8 +223,8 @@ struct ComparisonResult {
   bool fixed_sun = false;
 };
 
-ComparisonResult compare(const ScenarioCore& core, long long spacecraft, const std::optional<std::string>& at_iso,
-                         const std::optional<double>& at_seconds, int samples, const std::optional<int>& threads) {
+ComparisonResult compare(const ScenarioCore& core, long long spacecraft, const std::optional<std::string>& at,
+                         int samples, const std::optional<int>& threads) {
   const char* fn = "compare";
   check_threads(fn, threads);
   if (samples < 0 || samples > 64)
@@ -244,7 +238,7 @@ ComparisonResult compare(const ScenarioCore& core, long long spacecraft, const s
   {
     py::gil_scoped_release nogil;
     ThreadLimit limit(threads);
-    out.result = compare_instant(*keep, index, core.instant(fn, index, at_iso, at_seconds), samples);
+    out.result = compare_instant(*keep, index, core.instant(fn, at), samples);
   }
   return out;
 }
@@ -602,10 +596,9 @@ PYBIND11_MODULE(_umbra, m) {
   core.def(
       "spacecraft_index", [](const ScenarioCore& c, const std::string& name) { return c.s().spacecraft_index(name); },
       py::arg("name"));
-  core.def("snapshot", &snapshot, py::arg("spacecraft"), py::arg("at_iso"), py::arg("at_seconds"), py::arg("step"),
-           py::arg("method"), py::arg("cells"), py::arg("threads"));
-  core.def("compare", &compare, py::arg("spacecraft"), py::arg("at_iso"), py::arg("at_seconds"), py::arg("samples"),
-           py::arg("threads"));
+  core.def("snapshot", &snapshot, py::arg("spacecraft"), py::arg("at"), py::arg("step"), py::arg("method"),
+           py::arg("cells"), py::arg("threads"));
+  core.def("compare", &compare, py::arg("spacecraft"), py::arg("at"), py::arg("samples"), py::arg("threads"));
   core.def("run_to_dir", &run_to_dir, py::arg("out_dir"), py::arg("method"), py::arg("threads"), py::arg("strings"),
            py::arg("progress"));
   core.def(

@@ -71,25 +71,30 @@ def default_scenario_json() -> str:
 
 
 def _instant(at, function):
-    """`at` as (ISO-8601 UTC text, seconds since the start): one of them, or neither."""
+    """`at` as the text the library's instant rule reads (the CLI's --at): ISO-8601 UTC, or seconds
+    since the scenario's epoch; None for none. The rule itself (the run's span, no instant for a
+    fixed Sun) is the library's, so Python refuses what the CLI and the service refuse."""
     if at is None:
-        return None, None
+        return None
     if isinstance(at, str):
-        return at, None
+        return at
     if isinstance(at, _dt.datetime):
         if at.tzinfo is None:
             at = at.replace(tzinfo=_dt.timezone.utc)
         at = at.astimezone(_dt.timezone.utc)
-        return at.strftime("%Y-%m-%dT%H:%M:%S.%fZ"), None
+        return at.strftime("%Y-%m-%dT%H:%M:%S.%fZ")
     if isinstance(at, _dt.timedelta):
-        return None, at.total_seconds()
+        return repr(at.total_seconds())
     if isinstance(at, _numbers.Real) and not isinstance(at, bool):
-        return None, float(at)
+        try:
+            return repr(float(at))  # the shortest text that reads back as the same double
+        except OverflowError:
+            _umbra._raise_input_error(f"{function}()", "at", f"{at} seconds does not fit in a double")
     try:
         import numpy as np
 
         if isinstance(at, np.datetime64):
-            return str(np.datetime_as_string(at.astype("datetime64[us]"), unit="us")) + "Z", None
+            return str(np.datetime_as_string(at.astype("datetime64[us]"), unit="us")) + "Z"
     except ImportError:  # pragma: no cover
         pass
     raise TypeError(
@@ -251,7 +256,9 @@ class Scenario:
 
         at:         the instant: None (the scenario's start), an ISO-8601 UTC string
                     ("2026-03-20T06:00:00Z"), a datetime (naive ones are taken as UTC), or seconds
-                    (int/float, or a timedelta) since the scenario's start.
+                    (int/float, or a timedelta) since the scenario's start. The CLI's --at rule
+                    applies: an instant outside the run's span, or any instant of a fixed-Sun
+                    scenario (it has no time), raises InputError (key_path 'at').
         method:     'raytrace' or 'projection'; None: the scenario's solver.method.
         cells:      also solve the per-cell lit fractions (Panel.cells, shape (N, M)).
         threads:    limit the solve to this many threads (tbb::global_control for the call; with
@@ -263,13 +270,13 @@ class Scenario:
         Panel steering is replayed from the start as a run has it. Returns a Snapshot; its panels'
         numbers equal `umbra snapshot --cells` JSON's. The GIL is released while solving.
         """
-        iso, seconds = _instant(at, "snapshot")
+        at = _instant(at, "snapshot")
         if step is not None:
             if isinstance(step, bool) or not isinstance(step, _numbers.Integral):
                 raise TypeError(f"snapshot(): step must be an integer, not {type(step).__name__}")
             step = int(step)
         return self._core.snapshot(
-            self._spacecraft(spacecraft, "snapshot"), iso, seconds, step, method, bool(cells), threads
+            self._spacecraft(spacecraft, "snapshot"), at, step, method, bool(cells), threads
         )
 
     def compare(self, at=None, *, samples=None, spacecraft=None, threads=None) -> Comparison:
@@ -283,9 +290,9 @@ class Scenario:
         Returns a Comparison: per panel both lit fractions, their difference, the raster bound on
         it and the verdict ('ok' / 'EXCEEDS BOUND'). The GIL is released while solving.
         """
-        iso, seconds = _instant(at, "compare")
+        at = _instant(at, "compare")
         return self._core.compare(
-            self._spacecraft(spacecraft, "compare"), iso, seconds, 0 if samples is None else int(samples), threads
+            self._spacecraft(spacecraft, "compare"), at, 0 if samples is None else int(samples), threads
         )
 
     def run(self, method=None, threads=None, progress=True, *, strings=False, out_dir=None) -> Run:
