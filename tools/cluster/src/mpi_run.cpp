@@ -19,10 +19,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <exception>
+#include <limits>
 #include <map>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace umbra::cluster {
 
@@ -45,75 +47,56 @@ bool launched_by_mpi() {
   std::_Exit(code);
 }
 
-// StepRows as one message: [steps, then each text's length][one end offset per step and text][texts].
-constexpr size_t kTexts = 4;
-std::array<const std::string*, kTexts> texts(const StepRows& rows) {
-  return {&rows.series, &rows.faces, &rows.srp, &rows.strings};
-}
-std::array<std::string*, kTexts> texts(StepRows& rows) { return {&rows.series, &rows.faces, &rows.srp, &rows.strings}; }
-std::array<const std::vector<size_t>*, kTexts> ends(const StepRows& rows) {
-  return {&rows.series_end, &rows.faces_end, &rows.srp_end, &rows.strings_end};
-}
-std::array<std::vector<size_t>*, kTexts> ends(StepRows& rows) {
-  return {&rows.series_end, &rows.faces_end, &rows.srp_end, &rows.strings_end};
+// StepRows crosses to rank 0 as its own members, each in one message of MPI's type for it: the
+// four texts (the run files' lines, as RowPrinter printed them) and, for each, where every step's
+// lines end. Both ends walk this one table, in its order; a member added to StepRows must be
+// added to it, which the size check below enforces, so a new file's rows cannot stay on a rank.
+struct RowsMember {
+  std::string StepRows::*text;
+  std::vector<size_t> StepRows::*end;
+};
+constexpr std::array<RowsMember, 4> kRowsMembers = {{{&StepRows::series, &StepRows::series_end},
+                                                     {&StepRows::faces, &StepRows::faces_end},
+                                                     {&StepRows::srp, &StepRows::srp_end},
+                                                     {&StepRows::strings, &StepRows::strings_end}}};
+static_assert(sizeof(StepRows) == kRowsMembers.size() * (sizeof(std::string) + sizeof(std::vector<size_t>)),
+              "StepRows has a member kRowsMembers does not carry to rank 0");
+static_assert(sizeof(size_t) == sizeof(std::uint64_t), "the row ends travel as MPI_UINT64_T");
+
+int message_count(size_t n) {
+  if (n > static_cast<size_t>(std::numeric_limits<int>::max()))
+    throw InternalError("a block of rows of " + std::to_string(n) + " elements is too large for one MPI message");
+  return static_cast<int>(n);
 }
 
-std::vector<char> pack(const StepRows& rows) {
-  std::uint64_t head[1 + kTexts] = {rows.steps()};
-  size_t bytes = sizeof head + kTexts * rows.steps() * sizeof(std::uint64_t);
-  for (size_t t = 0; t < kTexts; ++t) {
-    head[1 + t] = texts(rows)[t]->size();
-    bytes += texts(rows)[t]->size();
+void send(const StepRows& rows) {
+  for (const RowsMember& m : kRowsMembers) {
+    const std::vector<size_t>& end = rows.*m.end;
+    const std::string& text = rows.*m.text;
+    MPI_Send(end.data(), message_count(end.size()), MPI_UINT64_T, 0, kRowsTag, MPI_COMM_WORLD);
+    MPI_Send(text.data(), message_count(text.size()), MPI_CHAR, 0, kRowsTag, MPI_COMM_WORLD);
   }
-  std::vector<char> buf(bytes);
-  char* p = buf.data();
-  const auto put = [&p](const void* data, size_t n) {
-    if (n) std::memcpy(p, data, n);
-    p += n;
-  };
-  put(head, sizeof head);
-  for (const std::vector<size_t>* e : ends(rows)) {
-    for (size_t v : *e) {
-      const std::uint64_t w = v;
-      put(&w, sizeof w);
-    }
-  }
-  for (const std::string* text : texts(rows)) put(text->data(), text->size());
-  return buf;
 }
 
-StepRows unpack(const std::vector<char>& buf) {
-  StepRows rows;
-  const char* p = buf.data();
-  const auto get = [&p](void* data, size_t n) {
-    if (n) std::memcpy(data, p, n);
-    p += n;
-  };
-  std::uint64_t head[1 + kTexts];
-  get(head, sizeof head);
-  for (std::vector<size_t>* e : ends(rows)) {
-    e->resize(head[0]);
-    for (size_t& v : *e) {
-      std::uint64_t w = 0;
-      get(&w, sizeof w);
-      v = w;
-    }
-  }
-  for (size_t t = 0; t < kTexts; ++t) {
-    texts(rows)[t]->assign(p, head[1 + t]);
-    p += head[1 + t];
-  }
-  return rows;
+// The next message from `source` into `into`, sized by what arrives (messages between two ranks
+// on one tag arrive in the order they were sent).
+template <class Buffer>
+void receive_into(int source, MPI_Datatype type, Buffer& into) {
+  MPI_Status status;
+  MPI_Probe(source, kRowsTag, MPI_COMM_WORLD, &status);
+  int count = 0;
+  MPI_Get_count(&status, type, &count);
+  into.resize(static_cast<size_t>(count));
+  MPI_Recv(into.data(), count, type, source, kRowsTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
 }
 
 StepRows receive(int source) {
-  MPI_Status status;
-  MPI_Probe(source, kRowsTag, MPI_COMM_WORLD, &status);
-  int bytes = 0;
-  MPI_Get_count(&status, MPI_BYTE, &bytes);
-  std::vector<char> buf(static_cast<size_t>(bytes));
-  MPI_Recv(buf.data(), bytes, MPI_BYTE, source, kRowsTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  return unpack(buf);
+  StepRows rows;
+  for (const RowsMember& m : kRowsMembers) {
+    receive_into(source, MPI_UINT64_T, rows.*m.end);
+    receive_into(source, MPI_CHAR, rows.*m.text);
+  }
+  return rows;
 }
 
 // Keeps the steps of one unit: a batch capped by memory may run past the unit's end.
@@ -152,19 +135,18 @@ class UnitSolver {
   }
 
  private:
+  // Spacecraft `index` alone with every other setting of the scenario: a copy of the whole
+  // struct (made once, without its spacecraft), so every field of Scenario, and any added to it
+  // later, reaches the units as the rank loaded it.
   const Scenario& single(size_t index) {
     auto it = singles_.find(index);
     if (it != singles_.end()) return it->second;
-    Scenario s;
-    s.name = scenario_.name;
-    s.source = scenario_.source;
-    s.epoch = scenario_.epoch;
-    s.duration_s = scenario_.duration_s;
-    s.step_s = scenario_.step_s;
-    s.sun = scenario_.sun;
-    s.eclipse = scenario_.eclipse;
-    s.solver = scenario_.solver;
-    s.text_hash = scenario_.text_hash;
+    if (!settings_) {
+      settings_.emplace(scenario_);
+      settings_->spacecraft.clear();
+      settings_->spacecraft.shrink_to_fit();
+    }
+    Scenario s = *settings_;
     s.spacecraft.push_back(scenario_.spacecraft[index]);
     return singles_.emplace(index, std::move(s)).first->second;
   }
@@ -173,6 +155,7 @@ class UnitSolver {
   SolverMethod method_;
   bool strings_;
   RunOptions options_;
+  std::optional<Scenario> settings_;    // the scenario without its spacecraft
   std::map<size_t, Scenario> singles_;  // node-based: the runners keep references
 };
 
@@ -183,8 +166,7 @@ class UnitSolver {
 void solve_and_send(const World& w, const Partition& part, UnitSolver& solver) {
   for (const WorkUnit& unit : part.units) {
     if (unit.rank != w.rank) continue;
-    const std::vector<char> buffer = pack(solver.solve(unit));
-    MPI_Send(buffer.data(), static_cast<int>(buffer.size()), MPI_BYTE, 0, kRowsTag, MPI_COMM_WORLD);
+    send(solver.solve(unit));
   }
 }
 
