@@ -1,7 +1,7 @@
 #!/bin/sh
 # `umbra run` under mpirun (issue 17): the files of 2 and 3 ranks (an uneven split) are the bytes
 # one process writes, for a Walker and a TLE-file constellation and for one spacecraft with power
-# and strings.csv split into step blocks; a rank killed mid-run fails the
+# and strings.csv split into step blocks; ranks that loaded different scenarios are refused; a rank killed mid-run fails the
 # run within a bounded time naming the rank, and --resume under another rank count ends with the
 # uninterrupted run's bytes.
 #   mpi_run_test.sh UMBRA MPIEXEC SOURCE_DIR WORK_DIR
@@ -77,6 +77,19 @@ for n in 2 3; do
     fail "mpirun -n $n TLE run: $(tail -5 "$work/t$n.log")"
   same_files "$work/t1" "$work/t$n"
 done
+
+# Ranks that load different scenarios (mpirun's MPMD form gives rank 1 another file, as a node
+# with another copy would): the run is refused before any step, exit 2, naming rank 1, rather
+# than rank 0 writing rank 1's rows as its own.
+sed 's/"width_m": 6.0/"width_m": 6.5/' "$work/tle.json" >"$work/tle-other.json"
+grep -q '"width_m": 6.5' "$work/tle-other.json" || fail "the TLE scenario's wing changed: update this test's sed"
+"$mpiexec" --allow-run-as-root --oversubscribe -n 1 "$umbra" run "$work/tle.json" --out "$work/mixed" --threads 1 : \
+  -n 1 "$umbra" run "$work/tle-other.json" --out "$work/mixed" --threads 1 >"$work/mixed.log" 2>&1
+code=$?
+[ "$code" -eq 2 ] || fail "ranks with different scenarios: mpirun exited $code, not 2"
+grep -q "MPI rank 1 of 2 loaded another scenario" "$work/mixed.log" || fail "the refusal does not name rank 1: $(cat "$work/mixed.log")"
+[ ! -e "$work/mixed/timeseries.csv" ] && [ ! -e "$work/mixed/timeseries.csv.partial" ] ||
+  fail "ranks with different scenarios left rows in $work/mixed"
 
 # One spacecraft with an electrical layout (per-cell results, the power model, strings.csv), split
 # into step blocks only.

@@ -1,4 +1,5 @@
-// The run over MPI ranks. Every rank holds the scenario and computes the same Partition; rank r
+// The run over MPI ranks. Every rank holds the scenario (each loads it; before any step the ranks
+// check through the run's fingerprint that it is rank 0's) and computes the same Partition; rank r
 // solves its units (StepRunner over one spacecraft's block of steps, oneTBB on its own cores) and
 // prints their rows (RowPrinter) as bytes, which it sends to rank 0. Rank 0 takes the units in the
 // writer's order, solving its own and receiving the others', and appends a block at a time to
@@ -224,6 +225,34 @@ void gather_and_write(const Partition& part, UnitSolver& solver, RunFiles& files
   }
 }
 
+// Rank 0 writes the rows of every rank as the rows of its own scenario, so every rank must have
+// loaded the same scenario, files and settings: each loads them itself (the CLI, from the same
+// path), which a node may see otherwise (another copy, a file edited in between, other options in
+// a script). The run's fingerprint (request.fingerprint, the library's hash of what changes the
+// rows), the method and the strings switch say; rank 0 learns which ranks differ from its own.
+std::vector<int> ranks_unlike_root(const World& w, const RunRequest& request, SolverMethod method) {
+  std::string key = request.fingerprint + " " + std::string(to_string(method)) + (request.strings ? " strings" : "");
+  std::uint64_t size = key.size();
+  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  std::string root_key = key;
+  root_key.resize(size);
+  MPI_Bcast(root_key.data(), message_count(size), MPI_CHAR, 0, MPI_COMM_WORLD);
+  int unlike = root_key != key ? 1 : 0;
+  std::vector<int> all(w.root() ? static_cast<size_t>(w.size) : 0);
+  MPI_Gather(&unlike, 1, MPI_INT, all.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<int> out;
+  for (int r = 0; r < static_cast<int>(all.size()); ++r) {
+    if (all[static_cast<size_t>(r)]) out.push_back(r);
+  }
+  return out;
+}
+
+std::string rank_list(const std::vector<int>& ranks) {
+  std::string out = ranks.size() == 1 ? "MPI rank " : "MPI ranks ";
+  for (size_t i = 0; i < ranks.size(); ++i) out += (i ? ", " : "") + std::to_string(ranks[i]);
+  return out;
+}
+
 }  // namespace
 
 World world() {
@@ -252,12 +281,19 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   result.method = request.method.value_or(scenario.solver.method);
   result.steps_total = scenario.step_count();
   // Rank 0 opens the files (or the partial ones of --resume) and tells every rank where to start;
-  // -1: it could not, and reports why itself.
+  // -1: it could not, or some rank loaded another scenario, and it reports why itself.
+  const std::vector<int> unlike = ranks_unlike_root(w, request, result.method);
   std::optional<RunFiles> files;
   long long first = 0;
   std::exception_ptr refused;
   if (w.root()) {
     try {
+      if (!unlike.empty()) {
+        throw InputError(scenario.source, "",
+                         rank_list(unlike) + " of " + std::to_string(w.size) +
+                             " loaded another scenario, other files it names or other settings than rank 0 (the "
+                             "run's fingerprint differs): every rank must read the same files with the same options");
+      }
       files.emplace(scenario, request.out_dir, request.fingerprint, request.resume);
       if (request.strings) files->write_strings_csv();
       first = files->resume_step();
