@@ -175,6 +175,16 @@ def test_steps_carry_power_and_cells():
     np.testing.assert_allclose(powers, ts["power_w"].to_numpy(), rtol=1e-8)
     assert items[3].panels[1].cells.shape == (50, 100)
     assert items[3].panels[1].power_ideal_w >= items[3].panels[1].power_w - 1e-9
+    # Without cells the run still solves them for the power model; every other figure is kept.
+    fields = ("name", "index", "area_m2", "shadow_area_m2", "lit_area_m2", "lit_fraction", "incidence_deg",
+              "hinge_deg", "hinge2_deg", "cells_u", "cells_v", "power_w", "power_ideal_w")
+    lean = list(scn.steps(cells=False))
+    assert len(lean) == len(items)
+    for a, b in zip(items, lean):
+        assert (b.t_s, b.sunlit_fraction, list(b.sun_body)) == (a.t_s, a.sunlit_fraction, list(a.sun_body))
+        for p, q in zip(a.panels, b.panels):
+            assert q.cells is None
+            assert [getattr(q, f) for f in fields] == [getattr(p, f) for f in fields]
 
 
 def test_compare_matches_cli(umbra_exe):

@@ -2,8 +2,6 @@
 
 #include "umbra/model/error.hpp"
 
-#include <pybind11/numpy.h>
-
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -129,5 +127,71 @@ nlohmann::json convert(py::handle value, const std::string& source, const std::s
 }  // namespace
 
 nlohmann::json to_json(py::handle value, const std::string& source) { return convert(value, source, ""); }
+
+Illumination without_cells(const Illumination& result) {
+  // Every member but the cells, by name: each structured binding stops compiling when its struct
+  // gains a member, so a new one cannot be dropped here unnoticed.
+  const auto& [sun_body, sunlit_fraction, panels, faces] = result;
+  Illumination out{sun_body, sunlit_fraction, {}, faces};
+  out.panels.reserve(panels.size());
+  for (const PanelIllumination& p : panels) {
+    const auto& [name, area_m2, shadow_area_m2, lit_area_m2, lit_fraction, incidence_rad, cells_u, cells_v, cells] = p;
+    static_cast<void>(cells);
+    out.panels.push_back(
+        {name, area_m2, shadow_area_m2, lit_area_m2, lit_fraction, incidence_rad, cells_u, cells_v, {}});
+  }
+  return out;
+}
+
+py::array_t<double> to_numpy(const Vec3& v) {
+  py::array_t<double> a(3);
+  auto m = a.mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < 3; ++i) m(i) = v[static_cast<int>(i)];
+  return a;
+}
+
+py::object to_datetime(const Epoch& t) {
+  std::string iso = t.iso8601_utc(6);  // 2026-03-20T12:00:00.000000Z
+  if (iso.size() > 19 && iso.compare(17, 2, "60") == 0) iso = iso.substr(0, 17) + "59.999999Z";
+  iso.back() = '+';
+  iso += "00:00";
+  return py::module_::import("datetime").attr("datetime").attr("fromisoformat")(iso);
+}
+
+py::dict panel_to_dict(const Panel& panel) {
+  py::dict d;
+  d["name"] = panel.name;
+  d["area_m2"] = panel.area_m2();
+  d["length_m"] = panel.length_m;
+  d["width_m"] = panel.width_m;
+  d["cells_u"] = panel.cells_u;
+  d["cells_v"] = panel.cells_v;
+  return d;
+}
+
+py::object worst_step_to_python(const Scenario& scenario, const WorstStep& worst) {
+  if (worst.step < 0) return py::none();
+  const SpacecraftConfig& sc = scenario.spacecraft[worst.spacecraft];
+  py::dict d;
+  d["step"] = worst.step;
+  d["spacecraft"] = sc.name;
+  d["spacecraft_index"] = worst.spacecraft;
+  d["panel"] = sc.spacecraft.panels[worst.panel].name;
+  d["panel_index"] = worst.panel;
+  d["shadow_fraction"] = worst.shadow_fraction;
+  return d;
+}
+
+py::dict run_result_to_dict(const Scenario& scenario, const RunResult& result) {
+  py::dict d;
+  d["method"] = std::string(to_string(result.method));
+  d["first_step"] = result.first_step;
+  d["steps_done"] = result.steps_done;
+  d["steps_total"] = result.steps_total;
+  d["solve_seconds"] = result.solve_seconds;
+  d["complete"] = result.complete();
+  d["worst"] = result.complete() ? worst_step_to_python(scenario, result.worst) : py::object(py::none());
+  return d;
+}
 
 }  // namespace umbra::python

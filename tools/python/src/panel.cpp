@@ -1,0 +1,115 @@
+// umbra.Panel: one panel of a solved instant, a view into the library's PanelIllumination (no
+// copy); its cells are a read-only numpy view on the solver's buffer, kept alive by a capsule
+// that owns a reference to the solved instant (no copy of a 1000 x 1000 panel either).
+#include "bindings.hpp"
+#include "solved.hpp"
+
+#include "umbra/model/error.hpp"
+#include "umbra/model/geometry.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+
+namespace py = pybind11;
+
+namespace umbra::python {
+
+namespace {
+
+// The read-only numpy view on a panel's cells: shape (N, M) = (cells_v, cells_u), C order, so
+// cells[j, i] is cell_lit_fraction[j * M + i]. The capsule owns a reference to the instant.
+py::object cells_view(const PanelView& v) {
+  const PanelIllumination& p = v.p();
+  if (p.cell_lit_fraction.empty()) return py::none();
+  UMBRA_CHECK_OP(p.cell_lit_fraction.size(), ==, static_cast<size_t>(p.cells_u) * static_cast<size_t>(p.cells_v));
+  auto* keep = new std::shared_ptr<const Solved>(v.owner);
+  py::capsule base(keep, [](void* ptr) { delete static_cast<std::shared_ptr<const Solved>*>(ptr); });
+  const auto row = static_cast<py::ssize_t>(sizeof(double)) * p.cells_u;
+  py::array_t<double> a({static_cast<py::ssize_t>(p.cells_v), static_cast<py::ssize_t>(p.cells_u)},
+                        {row, static_cast<py::ssize_t>(sizeof(double))}, p.cell_lit_fraction.data(), base);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+std::string panel_repr(const PanelView& v) {
+  const PanelIllumination& p = v.p();
+  return "<umbra.Panel '" + p.name + "' lit_fraction=" + py::repr(py::float_(p.lit_fraction)).cast<std::string>() +
+         " cells=" + std::to_string(p.cells_v) + "x" + std::to_string(p.cells_u) +
+         (p.cell_lit_fraction.empty() ? " (not solved per cell)" : "") + ">";
+}
+
+const PanelPower* panel_power(const PanelView& v, bool ideal) {
+  const auto& all = ideal ? v.owner->state.power_ideal : v.owner->state.power;
+  if (v.index >= all.size() || !all[v.index]) return nullptr;
+  return &*all[v.index];
+}
+
+}  // namespace
+
+void bind_panel(py::module_& m) {
+  py::class_<PanelView> panel(m, "Panel",
+                              "One panel of a solved instant (Snapshot.panels): the paper's outputs, eq. (5)-(7).\n\n"
+                              "Areas in m^2, angles in degrees. The cell grid is M = cells_u cells along the panel's\n"
+                              "u edge (its length) by N = cells_v cells along v (its width).");
+  panel.def_property_readonly(
+      "name", [](const PanelView& v) { return v.p().name; }, "The panel's name in the scenario.");
+  panel.def_property_readonly(
+      "index", [](const PanelView& v) { return v.index; }, "Its index in the spacecraft's panels.");
+  panel.def_property_readonly(
+      "area_m2", [](const PanelView& v) { return v.p().area_m2; }, "P_a: the panel's area [m^2].");
+  panel.def_property_readonly(
+      "shadow_area_m2", [](const PanelView& v) { return v.p().shadow_area_m2; },
+      "S_a: the area sunlight does not reach [m^2] (the Earth's penumbra included).");
+  panel.def_property_readonly(
+      "lit_area_m2", [](const PanelView& v) { return v.p().lit_area_m2; }, "I_a = P_a - S_a: the lit area [m^2].");
+  panel.def_property_readonly(
+      "lit_fraction", [](const PanelView& v) { return v.p().lit_fraction; }, "I_r = I_a / P_a, in [0, 1].");
+  panel.def_property_readonly(
+      "incidence_deg", [](const PanelView& v) { return v.p().incidence_rad * kRadToDeg; },
+      "Angle between the Sun and the panel's lit-face normal [deg], in [0, 180].");
+  panel.def_property_readonly(
+      "hinge_deg",
+      [](const PanelView& v) -> double {
+        const auto& h = v.owner->state.hinges;
+        return v.index < h.size() ? h[v.index].angle_rad * kRadToDeg : 0.0;
+      },
+      "The steering hinge angle [deg] (0 for a fixed panel).");
+  panel.def_property_readonly(
+      "hinge2_deg",
+      [](const PanelView& v) -> double {
+        const auto& h = v.owner->state.hinges;
+        return v.index < h.size() ? h[v.index].angle2_rad * kRadToDeg : 0.0;
+      },
+      "The second hinge angle of two-axis steering [deg] (0 otherwise).");
+  panel.def_property_readonly(
+      "cells_u", [](const PanelView& v) { return v.p().cells_u; }, "M: cells along u.");
+  panel.def_property_readonly(
+      "cells_v", [](const PanelView& v) { return v.p().cells_v; }, "N: cells along v.");
+  panel.def_property_readonly(
+      "cells", &cells_view,
+      "Per-cell lit fractions in [0, 1] as a read-only float64 numpy array of shape (N, M):\n"
+      "cells[j, i] is cell i along u in row j along v, i.e. the CLI's cell_lit_fraction[j*M + i].\n"
+      "A view on Umbra's own buffer (no copy), which it keeps alive. None when the instant was\n"
+      "solved without per-cell detail (cells=False).");
+  panel.def_property_readonly(
+      "power_w",
+      [](const PanelView& v) -> std::optional<double> {
+        const PanelPower* p = panel_power(v, false);
+        return p ? std::optional<double>(p->power_w) : std::nullopt;
+      },
+      "Electrical power at the operating point [W]: steps of a run (Scenario.steps) of panels with an\n"
+      "electrical layout; None otherwise (snapshots do not evaluate power).");
+  panel.def_property_readonly(
+      "power_ideal_w",
+      [](const PanelView& v) -> std::optional<double> {
+        const PanelPower* p = panel_power(v, true);
+        return p ? std::optional<double>(p->power_w) : std::nullopt;
+      },
+      "The same power with the lit area spread evenly over the cells (no mismatch) [W]; None as power_w.");
+  panel.def("__repr__", &panel_repr);
+}
+
+}  // namespace umbra::python
