@@ -36,10 +36,12 @@ def test_python_runs_while_umbra_solves():
 
     t = threading.Thread(target=work)
     ticks = 0
+    deadline = time.monotonic() + 300
     t.start()
-    while not done.is_set():
+    # Each wait returns after 1 ms while the run goes on, and at once when it ends.
+    while not done.wait(timeout=0.001):
         ticks += 1
-        time.sleep(0.001)
+        assert time.monotonic() < deadline, "the run did not end within 300 s"
     t.join()
     assert result["run"].steps == 3001
     assert ticks >= 20, f"the main thread ran only {ticks} times during a {result['run'].solve_seconds:.2f} s run"
