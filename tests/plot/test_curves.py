@@ -37,11 +37,12 @@ ORBIT_S = 5676.0  # a 500 km orbit: a long run's stride would sample it at nearl
 
 
 def write_run(out, steps, step_s, panels=("wing_py", "wing_my"), power=False, torn=False, seed=1, flux=False,
-              srp=(), fixed_sun=False):
+              srp=(), fixed_sun=False, spacecraft=("sat",), faces=FACES, incidence=None):
     """A synthetic run folder: per step and panel a shadow area that follows the orbit plus noise;
     per body face a lit fraction (and with `flux` an absorbed flux); with `srp` (spacecraft names)
     an srp.csv whose torques of ~1e-7 N m turn with the orbit, its GCRF columns empty for a
-    `fixed_sun`."""
+    `fixed_sun`. Each of `spacecraft` flies 1.3 rad behind the one before, so each has its own
+    eclipses (cos(phase) < -0.6: sunlit 0). `incidence(phase)`: the panels' Sun incidence [deg]."""
     rng = np.random.default_rng(seed)
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "timeseries.csv"), "w", newline="") as ts, \
@@ -53,19 +54,22 @@ def write_run(out, steps, step_s, panels=("wing_py", "wing_my"), power=False, to
         ws.writerow(SRP_HEADER)
         for k in range(steps):
             t = k * step_s
+            for n, sat in enumerate(spacecraft):
+                phase = 2 * math.pi * t / ORBIT_S - 1.3 * n
+                sunlit = sunlit_at(phase)
+                inc = incidence(phase) if incidence else 30 + 10 * math.cos(phase)
+                for i, p in enumerate(panels):
+                    shadow = 0.7 + 0.3 * math.sin(phase + 0.1 * i) + 0.05 * rng.standard_normal()
+                    pw = f"{100 * sunlit * (1 + 0.1 * i):.6g}" if power else ""
+                    row = ["2026-03-20T00:00:00.000Z", f"{t:.3f}", sat, p, sunlit] + [0.0] * 9 + \
+                          [f"{inc:.9g}", 0, 0, f"{shadow:.9g}", f"{2 - shadow:.9g}", 0.5, 600, pw, pw]
+                    w.writerow(row)
+                for i, face in enumerate(faces):
+                    lit = sunlit * min(1.0, max(0.0, 0.5 + 0.6 * math.sin(phase + i) + 0.05 * rng.standard_normal()))
+                    wf.writerow(["2026-03-20T00:00:00.000Z", f"{t:.3f}", sat, face, 1.5, f"{90 * sunlit:.6g}",
+                                 f"{1.5 * lit:.9g}", f"{lit:.9g}", f"{700 * lit + 3 * i:.9g}" if flux else ""])
             phase = 2 * math.pi * t / ORBIT_S
-            sunlit = 0.0 if math.cos(phase) < -0.6 else 1.0
-            for i, p in enumerate(panels):
-                shadow = 0.7 + 0.3 * math.sin(phase + 0.1 * i) + 0.05 * rng.standard_normal()
-                pw = f"{100 * sunlit * (1 + 0.1 * i):.6g}" if power else ""
-                row = ["2026-03-20T00:00:00.000Z", f"{t:.3f}", "sat", p, sunlit] + [0.0] * 9 + \
-                      [f"{30 + 10 * math.cos(phase):.9g}", 0, 0, f"{shadow:.9g}", f"{2 - shadow:.9g}", 0.5, 600,
-                       pw, pw]
-                w.writerow(row)
-            for i, face in enumerate(FACES):
-                lit = sunlit * min(1.0, max(0.0, 0.5 + 0.6 * math.sin(phase + i) + 0.05 * rng.standard_normal()))
-                wf.writerow(["2026-03-20T00:00:00.000Z", f"{t:.3f}", "sat", face, 1.5, f"{90 * sunlit:.6g}",
-                             f"{1.5 * lit:.9g}", f"{lit:.9g}", f"{700 * lit + 3 * i:.9g}" if flux else ""])
+            sunlit = sunlit_at(phase)
             for j, sc in enumerate(srp):
                 body = [1e-7 * sunlit * v for v in (math.sin(phase + j), math.cos(phase), 0.3 + rng.standard_normal())]
                 gcrf = [1e-7 * sunlit * v for v in (0.2 + math.cos(phase + j), 0.5, math.sin(2 * phase) - 0.1)]
@@ -75,6 +79,10 @@ def write_run(out, steps, step_s, panels=("wing_py", "wing_my"), power=False, to
         if torn:
             ts.write("2026-03-20T00:00:00.000Z,99999.000,sat,wing_py,1,0")  # an interrupted write
     return out
+
+
+def sunlit_at(phase):
+    return 0.0 if math.cos(phase) < -0.6 else 1.0
 
 
 def run_curves(out):
@@ -87,14 +95,25 @@ def read_csv(path):
     return rows[0], rows[1:]
 
 
-def daily_means_reference(out, field):
-    """Per (panel, day) mean of `field` over every row of timeseries.csv, by the csv module alone."""
+def self_shadow(row):
+    """The self-shadow of a timeseries.csv row whose Sun is fully up or fully down (these synthetic
+    runs have no penumbra): its shadow area where the Sun is up and in front of the panel, else None."""
+    up = float(row["sunlit_fraction"]) == 1.0 and float(row["sun_panel_incidence_deg"]) < 90.0
+    return float(row["shadow_area_m2"]) if up else None
+
+
+def daily_means_reference(out):
+    """Per (panel, day) the rows of timeseries.csv, and the sum, count, min and max of the self-shadow
+    over the rows that have one, by the csv module alone: [sum, count, min, max, rows]."""
     sums = {}
     with open(os.path.join(out, "timeseries.csv"), newline="") as f:
         for row in csv.DictReader(f):
             key = (row["spacecraft"] + " / " + row["panel"], math.floor(float(row["t_s"]) / 86400.0))
-            s = sums.setdefault(key, [0.0, 0, math.inf, -math.inf])
-            v = float(row[field])
+            s = sums.setdefault(key, [0.0, 0, math.inf, -math.inf, 0])
+            s[4] += 1
+            v = self_shadow(row)
+            if v is None:
+                continue
             s[0] += v
             s[1] += 1
             s[2] = min(s[2], v)
@@ -107,17 +126,18 @@ def test_long_run_daily_statistics_use_every_step(tmp_path):
     out = write_run(str(tmp_path / "run"), steps=4 * 8640 + 1, step_s=10.0)
     run_curves(out)
     header, rows = read_csv(os.path.join(out, "curves", "shadow_area.csv"))
-    assert header[0] == "t_d"
-    ref = daily_means_reference(out, "shadow_area_m2")
+    assert header[:3] == ["t_d", "steps", "complete"]
+    ref = daily_means_reference(out)
     assert len(rows) == 5  # days 0..3 and the last step, alone on day 4
     checked = 0
     for row in rows:
         day = math.floor(float(row[0]))
         assert float(row[0]) == day + 0.5
-        assert int(row[1]) == ref[("sat / wing_py", day)][1]
+        assert int(row[1]) == ref[("sat / wing_py", day)][4]  # every step of the day
+        assert row[2] == ("0" if day == 4 else "1")  # the lone last step is a partial day
         for panel in ("wing_py", "wing_my"):
             key = "sat / " + panel
-            s, n, lo, hi = ref[(key, day)]
+            s, n, lo, hi, _ = ref[(key, day)]
             mean = float(row[header.index(key + " mean")])
             assert mean == pytest.approx(s / n, rel=1e-12, abs=1e-12)
             assert float(row[header.index(key + " min")]) == lo
@@ -145,8 +165,10 @@ def test_short_run_csv_holds_every_plotted_value(tmp_path):
         ref = series[2 * k: 2 * k + 2]
         assert float(row[0]) == pytest.approx(float(ref[0]["t_s"]) / 3600.0, abs=1e-12)
         assert row[1] == ("1" if float(ref[0]["sunlit_fraction"]) < 1 else "0")
-        assert float(row[2]) == float(ref[0]["shadow_area_m2"])
-        assert float(row[3]) == float(ref[1]["shadow_area_m2"])
+        # The self-shadow: the row's shadow area with the Sun up, nothing (a gap) in eclipse.
+        for cell, r in zip(row[2:4], ref):
+            assert (float(cell) if cell else None) == self_shadow(r)
+    assert any(not row[2] for row in rows) and any(row[2] for row in rows)
     # No srp.csv and no optical properties: neither SRP curve, nor absorbed flux.
     made = os.listdir(os.path.join(out, "curves"))
     assert "face_lit_fraction.png" in made
@@ -175,8 +197,9 @@ class Figures:
             self.figs.append(fig)
 
     def by_name(self, name):
+        """The figure of curves/NAME.png."""
         for fig in self.figs:
-            if fig.axes[0].get_ylabel().startswith(name):
+            if fig.get_label() == name:
                 return fig
         raise KeyError(name)
 
@@ -210,7 +233,7 @@ def test_identical_series_are_drawn_apart_and_the_legend_is_outside(tmp_path, mo
 
     many = write_run(str(tmp_path / "many"), steps=20, step_s=60.0, panels=[f"p{i}" for i in range(12)])
     figures = draw(many, monkeypatch)
-    lines = figures.by_name("shadow area").axes[0].get_lines()
+    lines = figures.by_name("shadow_area").axes[0].get_lines()
     assert len(lines) == 12
     assert len({tuple(np.round(matplotlib_rgba(line.get_color()), 6)) for line in lines}) == 12
     for n in (3, 12, 25):
@@ -226,7 +249,7 @@ def matplotlib_rgba(colour):
 def test_single_step_run_is_a_bar_chart_not_an_empty_time_axis(tmp_path, monkeypatch):
     out = write_run(str(tmp_path / "run"), steps=1, step_s=60.0, power=True)
     figures = draw(out, monkeypatch)
-    ax = figures.by_name("shadow area").axes[0]
+    ax = figures.by_name("shadow_area").axes[0]
     assert "single instant" in ax.get_title()
     assert len(ax.patches) == 2 and not ax.get_lines()
     assert [t.get_text() for t in ax.get_xticklabels()] == ["sat / wing_py", "sat / wing_my"]
@@ -296,10 +319,14 @@ def test_short_run_face_and_srp_curves_hold_every_row(tmp_path, monkeypatch):
     assert sorted(ref["srp_momentum"]) == ["sat [N m s]", "sat2 [N m s]"]
     for name, series in ref.items():
         header, rows = read_csv(os.path.join(out, "curves", name + ".csv"))
-        assert header[:2] == ["t_h", "eclipse"]
-        assert header[2:] == list(series)  # every series, in first-seen order
+        # One eclipse column per spacecraft; sat2 has no panels, so no eclipse flag: empty.
+        dark = ["eclipse"] if name.startswith("face") else ["eclipse sat", "eclipse sat2"]
+        assert header[:1 + len(dark)] == ["t_h"] + dark
+        assert header[1 + len(dark):] == list(series)  # every series, in first-seen order
         assert len(rows) == 120
-        for col, (key, values) in enumerate(series.items(), start=2):
+        if len(dark) == 2:
+            assert {row[2] for row in rows} == {""} and {row[1] for row in rows} == {"0", "1"}
+        for col, (key, values) in enumerate(series.items(), start=1 + len(dark)):
             assert len(values) == 120
             scale = max(abs(v) for _, v in values)
             for row, (t, v) in zip(rows, values):
@@ -310,16 +337,21 @@ def test_short_run_face_and_srp_curves_hold_every_row(tmp_path, monkeypatch):
     for sc in ("sat", "sat2"):
         assert float(rows[-1][header.index(sc + " [N m s]")]) == pytest.approx(summary_momentum(out, sc, 60.0),
                                                                                 rel=1e-12)
-    # Torques of ~1e-7 N m: counted in nN m on the axis, and drawn across it, not flat at 0.
-    ax = figures.by_name("torque").axes[0]
-    assert ax.get_ylabel() == "torque [nN m]"
-    peak = max(abs(v) for values in ref["srp_torque"].values() for _, v in values)
-    assert 0.5 * peak < ax.get_ylim()[1] < 2 * peak
-    assert [line.get_label() for line in ax.get_lines()] == [k[:-len(" [N m]")] for k in ref["srp_torque"]]
+    # Torques of ~1e-7 N m: counted in nN m on the axis, and drawn across it, not flat at 0. Two
+    # spacecraft: one axes each, the same components in the same styles.
+    fig = figures.by_name("srp_torque")
+    for ax, sc in zip(fig.axes, ("sat", "sat2")):
+        assert ax.get_ylabel() == "torque [nN m]"
+        assert ax.get_title(loc="left") == sc
+        peak = max(abs(v) for key, values in ref["srp_torque"].items() if key.startswith(sc + " /") for _, v in values)
+        assert 0.5 * peak < ax.get_ylim()[1] < 2 * peak
+        assert [line.get_label() for line in ax.get_lines()] == ["x", "y", "z", "|T|"]
+    assert [(line.get_color(), line.get_linestyle()) for line in fig.axes[0].get_lines()] == \
+        [(line.get_color(), line.get_linestyle()) for line in fig.axes[1].get_lines()]
     h_peak = max(v for values in ref["srp_momentum"].values() for _, v in values)
     prefix = {1e-3: "m", 1e-6: "\u00b5", 1e-9: "n"}[10.0 ** (3 * math.floor(math.log10(h_peak) / 3))]
-    assert figures.by_name("momentum").axes[0].get_ylabel() == f"momentum [{prefix}N m s]"
-    assert figures.by_name("lit fraction").axes[0].get_ylabel() == "lit fraction"
+    assert figures.by_name("srp_momentum").axes[0].get_ylabel() == f"momentum [{prefix}N m s]"
+    assert figures.by_name("face_lit_fraction").axes[0].get_ylabel() == "lit fraction"
 
 
 def test_long_run_face_and_srp_curves_are_daily_statistics_of_every_row(tmp_path, monkeypatch):
@@ -470,3 +502,174 @@ def test_report_shows_the_faces_and_srp_of_summary_json(tmp_path):
     header, rows = read_csv(os.path.join(out, "curves", "srp_torque.csv"))
     magnitude = header.index(sc["name"] + " / |T| [N m]")
     assert max(float(r[magnitude]) for r in rows) == pytest.approx(s["peak_torque_Nm"], rel=1e-12)
+
+
+# ---------------------------------------------------------------------------------------------
+# Issue 28: eclipses per spacecraft, self-shadow apart from eclipse, partial days, readable axes.
+
+def eclipse_bands(ax):
+    """The (x0, x1) of every eclipse drawn in `ax`, with the (y0, y1) it spans: (0, 1) in axes
+    units for a grey band over the whole height, (row, row + 1) for a heat map row's white bar."""
+    out = []
+    for c in ax.collections:
+        if c.get_label() != "eclipse":
+            continue
+        if isinstance(c, curves.matplotlib.collections.LineCollection):
+            for seg in c.get_segments():
+                row = math.floor(seg[0][1])
+                out.append((min(seg[:, 0]), max(seg[:, 0]), row, row + 1))
+            continue
+        for path in c.get_paths():
+            v = path.vertices
+            out.append((v[:, 0].min(), v[:, 0].max(), v[:, 1].min(), v[:, 1].max()))
+    return out
+
+
+def timeseries_eclipse(out):
+    """{spacecraft: {t_h: sunlit_fraction < 1}} by the csv module alone."""
+    dark = {}
+    with open(os.path.join(out, "timeseries.csv"), newline="") as f:
+        for row in csv.DictReader(f):
+            dark.setdefault(row["spacecraft"], {})[float(row["t_s"]) / 3600.0] = float(row["sunlit_fraction"]) < 1
+    return dark
+
+
+def assert_bands_are_eclipses(bands, dark, what):
+    """Each step lies inside one of `bands` exactly when it is an eclipse step: a band stands for its
+    steps, from half a step before the first to half a step before the first sunlit one."""
+    assert any(dark.values()), what + ": no eclipse to check"
+    for t, d in dark.items():
+        inside = any(x0 < t < x1 for x0, x1, _, _ in bands)
+        assert inside == d, f"{what}: t = {t} h is {'dark' if d else 'sunlit'}, band: {inside}"
+
+
+@pytest.mark.skipif(not os.environ.get("UMBRA_EXE"), reason="needs UMBRA_EXE (the umbra executable)")
+def test_two_spacecraft_each_band_is_its_own_eclipse(tmp_path, monkeypatch):
+    # examples/two_spacecraft.json: sat_a and sat_b are in eclipse at different times. Each is drawn
+    # in an axes of its own, grey exactly over its own eclipse steps (not over the union of both).
+    out = str(tmp_path / "two")
+    subprocess.run([os.environ["UMBRA_EXE"], "run", os.path.join(ROOT, "examples", "two_spacecraft.json"),
+                    "--out", out, "--quiet"], check=True, timeout=600, capture_output=True)
+    dark = timeseries_eclipse(out)
+    assert sorted(dark) == ["sat_a", "sat_b"]
+    assert dark["sat_a"] != dark["sat_b"]
+    figures = draw(out, monkeypatch, render=False)
+    for name in ("shadow_area", "lit_area", "sun_panel_incidence", "sun_body_incidence", "face_lit_fraction"):
+        fig = figures.by_name(name)
+        axes = [ax for ax in fig.axes if ax.get_title(loc="left")]
+        assert [ax.get_title(loc="left") for ax in axes] == ["sat_a", "sat_b"], name
+        for ax in axes:
+            sc = ax.get_title(loc="left")
+            assert_bands_are_eclipses(eclipse_bands(ax), dark[sc], f"{name}, {sc}")
+        header, rows = read_csv(os.path.join(out, "curves", name + ".csv"))
+        assert header[1:3] == ["eclipse sat_a", "eclipse sat_b"]
+        for row in rows:
+            t = float(row[0])
+            assert (row[1], row[2]) == (str(int(dark["sat_a"][t])), str(int(dark["sat_b"][t])))
+
+
+def test_a_constellation_is_one_row_per_spacecraft_each_with_its_own_eclipses(tmp_path, monkeypatch):
+    # Eight spacecraft, more than MAX_MULTIPLES: per panel a heat map with a row per spacecraft,
+    # each row marked over that spacecraft's eclipses, and the fraction in eclipse below, instead
+    # of sixteen lines under the union of everyone's eclipses.
+    names = [f"sat{n}" for n in range(8)]
+    out = write_run(str(tmp_path / "walker"), steps=150, step_s=60.0, spacecraft=names)
+    figures = draw(out, monkeypatch, render=False)
+    dark = timeseries_eclipse(out)
+    fig = figures.by_name("shadow_area")
+    heat = [ax for ax in fig.axes if ax.get_title(loc="left") in ("wing_py", "wing_my")]
+    assert len(heat) == 2 and not any(ax.get_lines() for ax in heat)
+    for ax in heat:
+        assert [t.get_text() for t in ax.get_yticklabels()] == names
+        bands = eclipse_bands(ax)
+        for row, sc in enumerate(names):
+            assert_bands_are_eclipses([b for b in bands if (b[2], b[3]) == (row, row + 1)], dark[sc], sc)
+    assert all(ax.get_legend() is None for ax in fig.axes)
+    header, rows = read_csv(os.path.join(out, "curves", "shadow_area.csv"))
+    assert header[:3] == ["t_h", "eclipse fraction", "eclipse sat0"]
+    for row in rows:
+        t = float(row[0])
+        assert float(row[1]) == pytest.approx(sum(dark[sc][t] for sc in names) / len(names), abs=1e-12)
+    fraction = [ax for ax in fig.axes if ax.get_ylabel() == "in eclipse"]
+    assert len(fraction) == 1
+
+
+def test_self_shadow_leaves_out_eclipse_and_the_sun_behind_the_panel():
+    # A 2 m^2 panel: sunlit (0.3 m^2 self-shadow), eclipse, the Sun behind it, the Sun in its plane,
+    # and the penumbra with half the disk, where the row's lit area is half the geometric 1.7 m^2.
+    import pandas as pd
+    rows = pd.DataFrame({"sunlit_fraction": [1.0, 0.0, 1.0, 1.0, 0.5],
+                         "sun_panel_incidence_deg": [30.0, 30.0, 120.0, 90.0, 30.0],
+                         "shadow_area_m2": [0.3, 2.0, 2.0, 2.0, 1.15], "lit_area_m2": [1.7, 0.0, 0.0, 0.0, 0.85]})
+    got = curves.self_shadow_m2(rows)
+    assert got[0] == 0.3
+    assert np.isnan(got[1:4]).all()
+    assert got[4] == pytest.approx(0.3, abs=1e-12)
+
+
+def test_partial_days_are_marked_not_drawn_as_whole_days(tmp_path, monkeypatch):
+    # 4 days at 60 s and one step more: day 4 has that lone step. It is no point of the daily line
+    # (the false drop at the end), but a hollow marker with its range, said to be partial.
+    out = write_run(str(tmp_path / "run"), steps=4 * 1440 + 1, step_s=60.0, power=True)
+    figures = draw(out, monkeypatch, render=False)
+    for name in ("lit_area", "power"):
+        ax = figures.by_name(name).axes[0]
+        main = [line for line in ax.get_lines() if line.get_label() == "wing_py"][0]
+        x, y = main.get_xdata(), main.get_ydata()
+        assert list(x) == [0.5, 1.5, 2.5, 3.5, 4.5]
+        assert np.isfinite(y[:4]).all() and np.isnan(y[4])
+        hollow = [line for line in ax.get_lines() if line.get_markerfacecolor() == "none"]
+        assert hollow and all(list(line.get_xdata()) == [4.5] for line in hollow)
+        assert [t.get_text() for t in ax.texts] == ["partial day: 1 of 1440 steps"]
+        header, rows = read_csv(os.path.join(out, "curves", name + ".csv"))
+        assert header[:3] == ["t_d", "steps", "complete"]
+        assert [(r[1], r[2]) for r in rows] == [("1440", "1")] * 4 + [("1", "0")]
+    # A step that does not divide the day: whole days differ by one step and are all complete.
+    assert curves.partial_days({0: 12343, 1: 12342, 2: 12343, 3: 5}) == {0: False, 1: False, 2: False, 3: True}
+
+
+def offsets_and_legends(figures):
+    """[(figure, axis, offset text)] of every axis that shows an offset or multiplier, and
+    {figure: legend entries} over every legend of each figure."""
+    offsets, entries = [], {}
+    for fig in figures.figs:
+        fig.canvas.draw()
+        for ax in fig.axes:
+            for axis in (ax.xaxis, ax.yaxis):
+                if axis.get_offset_text().get_text():
+                    offsets.append((fig.get_label(), ax.get_ylabel(), axis.get_offset_text().get_text()))
+        legends = [ax.get_legend() for ax in fig.axes if ax.get_legend()] + list(fig.legends)
+        entries[fig.get_label()] = sum(len(leg.get_texts()) for leg in legends)
+    return offsets, entries
+
+
+def test_no_offset_text_and_at_most_20_legend_entries(tmp_path, monkeypatch):
+    # An incidence that changes by 0.006 deg about 35.61 deg (matplotlib would label it "+3.561e1")
+    # and 40 body face groups (40 lines and a legend nobody can read).
+    faces = [f"dish:n{i}" for i in range(40)]
+    out = write_run(str(tmp_path / "run"), steps=100, step_s=60.0, faces=faces, flux=True, power=True,
+                    srp=("sat",), incidence=lambda phase: 35.61 + 0.003 * math.cos(phase))
+    figures = draw(out, monkeypatch)
+    offsets, entries = offsets_and_legends(figures)
+    assert not offsets
+    assert max(entries.values()) <= 20, entries
+    incidence = figures.by_name("sun_panel_incidence").axes[0]
+    lo, hi = incidence.get_ylim()
+    assert hi - lo >= 1.0  # drawn flat, not as a wave of 0.006 deg
+    flux = figures.by_name("face_absorbed_flux").axes[0]
+    assert [t.get_text() for t in flux.get_yticklabels()] == faces  # a heat map, a row per face
+    assert any(isinstance(c, curves.matplotlib.collections.QuadMesh) for c in flux.collections)
+
+
+@pytest.mark.skipif(not os.environ.get("UMBRA_EXE"), reason="needs UMBRA_EXE (the umbra executable)")
+@pytest.mark.parametrize("example", ["default", "dish_srp"])
+def test_examples_have_no_offset_text_and_short_legends(tmp_path, monkeypatch, example):
+    # The default scenario's panel incidence (35.61 deg, +-0.002) and the dish's 62 face groups.
+    out = str(tmp_path / example)
+    args = [] if example == "default" else [os.path.join(ROOT, "examples", example + ".json")]
+    subprocess.run([os.environ["UMBRA_EXE"], "run", *args, "--out", out, "--quiet"], check=True, timeout=600,
+                   capture_output=True)
+    figures = draw(out, monkeypatch)
+    offsets, entries = offsets_and_legends(figures)
+    assert not offsets
+    assert entries and max(entries.values()) <= 20, entries
