@@ -254,9 +254,9 @@ TEST(SceneRenderer, BodyFacesShowTheirReceiversLitFraction) {
     return r.image.at(x, y);
   };
   const Vec3 lit_half(-0.25, 0, 0.5), shaded_half(0.25, 0, 0.5), ball_top(-1.5, 0.05, 0.4);
-  // The face has one lit fraction, so both halves have its colour on the scale; each is shaded as
-  // the body is: the Sun at 45 degrees on the lit half, the ambient term alone in the shadow.
-  const std::array<float, 3> half = cell_colour(result.faces[top].lit_fraction);
+  // The face has one lit fraction, so both halves have its colour on the bus's scale; each is
+  // shaded as the body is: the Sun at 45 degrees on the lit half, the ambient term alone in the shadow.
+  const std::array<float, 3> half = body_face_colour(result.faces[top].lit_fraction);
   const double k_lit = options.ambient + (1 - options.ambient) * std::sqrt(0.5);
   expect_shaded(pixel(faces, lit_half), half, k_lit, "lit half");
   expect_shaded(pixel(faces, shaded_half), half, options.ambient, "shaded half");
@@ -271,8 +271,8 @@ TEST(SceneRenderer, BodyFacesShowTheirReceiversLitFraction) {
   none.faces[top].lit_fraction = 0.0;
   const RenderResult lit = renderer.render(state, camera, &all, options);
   const RenderResult dark = renderer.render(state, camera, &none, options);
-  expect_shaded(pixel(lit, lit_half), cell_colour(1.0), k_lit, "fully lit face");
-  expect_shaded(pixel(dark, lit_half), cell_colour(0.0), k_lit, "fully dark face");
+  expect_shaded(pixel(lit, lit_half), body_face_colour(1.0), k_lit, "fully lit face");
+  expect_shaded(pixel(dark, lit_half), body_face_colour(0.0), k_lit, "fully dark face");
   EXPECT_GT(pixel(lit, lit_half)[2], 2 * pixel(dark, lit_half)[2]);
 
   // A result without faces (or for another spacecraft) leaves the body neutral.
@@ -302,13 +302,13 @@ TEST(SceneRenderer, TwoSidedPartShowsTheSideTheCameraSees) {
   options.sun_arrow = false;
   const RenderResult above = renderer.render(state, view_camera("+z", sc, state, 64, 64), &result, options);
   const RenderResult below = renderer.render(state, view_camera("-z", sc, state, 64, 64), &result, options);
-  expect_shaded(above.image.at(32, 32), cell_colour(result.faces[front].lit_fraction), 1.0, "front from +z");
-  expect_shaded(below.image.at(32, 32), cell_colour(0.0), options.ambient, "back from -z");
+  expect_shaded(above.image.at(32, 32), body_face_colour(result.faces[front].lit_fraction), 1.0, "front from +z");
+  expect_shaded(below.image.at(32, 32), body_face_colour(0.0), options.ambient, "back from -z");
 }
 
 TEST(RenderCommand, EachStepColoursTheBodyFacesByItsOwnResult) {
   // What `render` and `render --frames` draw: every step solved with its receivers, and the bus's
-  // faces drawn on the blue lit-fraction scale, not in the neutral gold.
+  // faces drawn on the lit-fraction scale in the bus's gold, never in the cells' blue.
   const Scenario s = default_scenario();
   const SpacecraftTimeline timeline(s, 0);
   const size_t receivers = make_receivers(s.spacecraft[0].spacecraft).size();
@@ -316,16 +316,90 @@ TEST(RenderCommand, EachStepColoursTheBodyFacesByItsOwnResult) {
   for (const long long k : {0LL, timeline.step_count() / 3}) {
     const StepRender r = renderer.render(timeline.state(k, {}), "iso", 160, 120, 1, false);
     ASSERT_EQ(r.result.faces.size(), receivers) << "step " << k;
-    long long body = 0, blue = 0;
+    long long body = 0, gold = 0;
     for (size_t i = 0; i < r.tags.size(); ++i) {
       const float* p = r.image.rgb.data() + 3 * i;
       // Not the yellow Sun arrow drawn over the body (its red is 1, above any shaded colour).
       if (r.tags[i].kind != PixelTag::Kind::body || p[0] == 1.0f) continue;
       ++body;
-      blue += p[2] > p[0];
+      gold += p[0] > p[1] && p[1] > p[2];
     }
     EXPECT_GT(body, 0) << "step " << k;
-    EXPECT_EQ(blue, body) << "step " << k;
+    EXPECT_EQ(gold, body) << "step " << k;
+  }
+}
+
+// The mean colour of the pixels whose centre ray saw `kind`, as chromaticity (r, g, b) / (r + g + b):
+// the hue whatever the brightness, so a lit and a shadowed part of one material agree.
+std::array<double, 3> mean_chromaticity(const StepRender& r, PixelTag::Kind kind, long long& count) {
+  std::array<double, 3> sum{0, 0, 0};
+  count = 0;
+  for (size_t i = 0; i < r.tags.size(); ++i) {
+    const float* p = r.image.rgb.data() + 3 * i;
+    if (r.tags[i].kind != kind || p[0] == 1.0f) continue;  // not the Sun arrow over it
+    const double total = static_cast<double>(p[0]) + p[1] + p[2];
+    if (total <= 0) continue;
+    for (int d = 0; d < 3; ++d) sum[d] += p[d] / total;
+    ++count;
+  }
+  for (double& v : sum) v /= std::max(1LL, count);
+  return sum;
+}
+
+TEST(RenderCommand, BodyAndSolarCellsAreDistinctMaterials) {
+  // Issue 28: in `umbra render` and the report the bus and the panels were the same blue (the
+  // body's faces on the cells' scale) and merged into one shape. In the default scenario's iso
+  // view, at a sunlit step and in eclipse, the body's pixels are gold (red over blue) and the
+  // cells' dark blue (blue over red), their mean hues far apart.
+  const Scenario s = default_scenario();
+  const SpacecraftTimeline timeline(s, 0);
+  StepRenderer renderer(s, 0, SolverMethod::raytrace);
+  int eclipse = 0;
+  for (const long long k : {0LL, timeline.step_count() / 2}) {
+    const StepState st = timeline.state(k, {});
+    eclipse += st.body.sunlit_fraction < 1.0;
+    const StepRender r = renderer.render(st, "iso", 320, 240, 1, false);
+    long long body = 0, cells = 0;
+    const std::array<double, 3> b = mean_chromaticity(r, PixelTag::Kind::body, body);
+    const std::array<double, 3> c = mean_chromaticity(r, PixelTag::Kind::panel_front, cells);
+    ASSERT_GT(body, 500) << "step " << k;
+    ASSERT_GT(cells, 500) << "step " << k;
+    EXPECT_GT(b[0], b[2] + 0.3) << "step " << k << ": the body is gold";
+    EXPECT_GT(c[2], c[0] + 0.3) << "step " << k << ": the cells are blue";
+    const double distance = std::hypot(b[0] - c[0], b[1] - c[1], b[2] - c[2]);
+    EXPECT_GT(distance, 0.5) << "step " << k;
+  }
+  EXPECT_EQ(eclipse, 1);  // the default orbit's middle step is in eclipse, its first is not
+}
+
+TEST(SceneRenderer, CellGapsAreDrawnWhereCellsAreBigEnough) {
+  // The 4 x 1 strip seen head-on, 200 px wide: 50 px cells show their gaps at 0.5, 1 and 1.5 m
+  // (light grey, brighter than the cells beside them), a 400 x 1 grid of 0.5 px cells none.
+  for (const int cells_u : {4, 400}) {
+    HeadOnStrip strip(std::vector<double>(static_cast<size_t>(cells_u), 1.0));
+    strip.sc.panels[0] = Panel::from_corner("p", Vec3(-1, -0.5, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 1, cells_u, 1);
+    strip.result.panels[0].cells_u = cells_u;
+    SceneRenderer renderer(strip.sc);
+    const Camera camera = view_camera("+z", strip.sc, strip.state, 200, 100);
+    RenderOptions options;
+    options.sun_arrow = false;
+    const RenderResult r = renderer.render(strip.state, camera, &strip.result, options);
+    const Panel& panel = strip.sc.panels[0];
+    const auto red = [&](double s_m) {
+      const Vec3 px = *camera.project(panel.point(s_m, 0.5));
+      return r.image.at(static_cast<int>(px.x()), static_cast<int>(px.y()))[0];
+    };
+    const float cell = red(0.25);
+    EXPECT_NEAR(cell, cell_colour(1.0)[0], 1e-6);
+    int gaps = 0;
+    for (const double s_m : {0.5, 1.0, 1.5}) {
+      // The pixel column whose centre is nearest the boundary.
+      const Vec3 px = *camera.project(panel.point(s_m, 0.5));
+      const int x = static_cast<int>(std::lround(px.x() - 0.5));
+      const int y = static_cast<int>(px.y());
+      gaps += r.image.at(x, y)[0] > 2 * cell;
+    }
+    EXPECT_EQ(gaps, cells_u == 4 ? 3 : 0) << cells_u << " cells";
   }
 }
 

@@ -28,12 +28,14 @@ using raytrace_internal::SceneHandle;
 
 namespace {
 
-// Linear-light colours. Gold foil for the bus (the neutral colour of body parts without a solver's
-// face result), dark blue cells (and the lit-fraction scale of cells and body faces: cell_colour),
-// the white substrate on a panel's back, a silver frame on its edge, near-black space; the Sun
-// arrow is yellow.
+// Linear-light colours, two materials that cannot be mistaken for each other: gold foil for the bus
+// (body parts, and the lit-fraction scale of the body's face groups: body_face_colour) and dark
+// blue solar cells (the lit-fraction scale of the cells: cell_colour) with light grey gaps between
+// cells where they are big enough to see; the white substrate on a panel's back, a silver frame
+// on its edge, near-black space; the Sun arrow is yellow.
 constexpr std::array<float, 3> kBodyColour = {0.80f, 0.55f, 0.18f};
-constexpr std::array<float, 3> kCellColour = {0.10f, 0.24f, 0.75f};
+constexpr std::array<float, 3> kCellColour = {0.035f, 0.08f, 0.36f};
+constexpr std::array<float, 3> kCellGapColour = {0.42f, 0.44f, 0.48f};
 constexpr std::array<float, 3> kPanelBackColour = {0.70f, 0.70f, 0.68f};
 constexpr std::array<float, 3> kFrameColour = {0.55f, 0.57f, 0.60f};
 constexpr std::array<float, 3> kBackground = {0.012f, 0.016f, 0.030f};
@@ -44,6 +46,10 @@ constexpr std::array<float, 3> kSunArrowColour = {1.0f, 0.78f, 0.08f};
 // 1.2e-7 L). A primary hit point is itself rounded in float along the view ray, so the margin is
 // ten times the solver's: still 0.1 mm on a 1 m spacecraft, far below a pixel.
 constexpr double kShadowOffsetRel = 1e-4;
+
+// The gaps between cells are drawn where a cell spans at least this many pixels (finer grids would
+// turn the panel grey), each gap about one pixel wide.
+constexpr double kCellGridMinPixels = 6.0;
 
 // Views are framed on the bounding sphere with this margin, so nothing touches the image border.
 constexpr double kFrameMargin = 1.08;
@@ -84,6 +90,10 @@ std::vector<Panel> posed_panels(const Spacecraft& spacecraft, const BodyFrameSta
 
 std::array<float, 3> cell_colour(double f, double ambient) {
   return shaded(kCellColour, std::clamp(f, 0.0, 1.0), ambient);
+}
+
+std::array<float, 3> body_face_colour(double f, double ambient) {
+  return shaded(kBodyColour, std::clamp(f, 0.0, 1.0), ambient);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -383,7 +393,7 @@ Sample shade(const ShadeContext& c, const Vec3& origin, const Vec3& dir) {
       // shading: the side the camera sees (its receiving normal toward the viewer), or none.
       int r = (*c.face_front)[rh.hit.primID];
       if (r >= 0 && (*c.face_normal)[static_cast<size_t>(r)].dot(dir) >= 0) r = (*c.face_back)[rh.hit.primID];
-      if (r >= 0) base = cell_colour((*c.faces)[static_cast<size_t>(r)].lit_fraction, c.ambient);
+      if (r >= 0) base = body_face_colour((*c.faces)[static_cast<size_t>(r)].lit_fraction, c.ambient);
     }
   } else {
     const Panel& panel = (*c.panels)[static_cast<size_t>(panel_index)];
@@ -396,8 +406,17 @@ Sample shade(const ShadeContext& c, const Vec3& origin, const Vec3& dir) {
       result = &c.illumination->panels[static_cast<size_t>(panel_index)];
       if (result->cell_lit_fraction.size() != static_cast<size_t>(panel.cell_count())) result = nullptr;
     }
+    const double footprint = c.footprint_abs + c.footprint_rel * t;
     if (front) {
       base = kCellColour;
+      // The gaps between cells, where a cell is big enough on screen to show them: the grid the
+      // colours below are given on.
+      const double du = panel.cell_length_m(), dv = panel.cell_width_m();
+      if (std::min(du, dv) >= kCellGridMinPixels * footprint) {
+        const double gu = std::abs(st.x() - du * std::round(st.x() / du));
+        const double gv = std::abs(st.y() - dv * std::round(st.y() / dv));
+        if (std::min(gu, gv) < 0.5 * footprint) base = kCellGapColour;
+      }
       if (result != nullptr) {
         // The solver's answer, cell by cell: a half-shadowed cell is drawn half as bright. The
         // cell fraction already carries the Earth's share (ShadowSolver::solve applies it).
@@ -413,7 +432,6 @@ Sample shade(const ShadeContext& c, const Vec3& origin, const Vec3& dir) {
     }
     // A frame about one pixel wide on the panel's edge, so a panel seen against the bus or in
     // shadow still shows its outline.
-    const double footprint = c.footprint_abs + c.footprint_rel * t;
     const double edge = std::min({st.x(), panel.length_m - st.x(), st.y(), panel.width_m - st.y()});
     if (edge < 1.2 * footprint) base = kFrameColour;
   }

@@ -3,7 +3,8 @@
 // Embree scene of the body and the panels at their current poses, Lambert shading by the Sun,
 // shadows from occlusion rays toward the Sun (a triangle blocks from either side, as in the
 // solver), and each panel's lit face coloured by its cells' lit fractions from a solver result,
-// each body face group (receiver.hpp) by its lit fraction, on the same colour scale.
+// each body face group (receiver.hpp) by its lit fraction, on the same brightness scale in the
+// bus's own gold (the two materials never look alike).
 // Embree stays behind the module's wall: this header includes no Embree header.
 
 #include "umbra/model/illumination.hpp"
@@ -88,12 +89,16 @@ struct RenderOptions {
   double ambient = 0.12;  ///< light reaching faces the Sun does not, so shadowed parts stay readable
 };
 
-/// The colour scale of lit fractions: the linear colour the renderer gives a panel cell, or a body
-/// face receiver, of lit fraction `f` (clamped to 0 ... 1) lit head-on and unshadowed, with
-/// `ambient` as in RenderOptions. A cell at incidence theta is drawn cell_colour(cos(theta) f);
-/// a body face's pixel is cell_colour(f) times the body's shading (ambient + (1 - ambient) times
-/// the direct light on the pixel), so one legend reads both.
+/// The colour scale of the cells' lit fractions: the linear colour the renderer gives a panel cell
+/// of lit fraction `f` (clamped to 0 ... 1) lit head-on and unshadowed, with `ambient` as in
+/// RenderOptions: dark blue, brighter with more light. A cell at incidence theta is drawn
+/// cell_colour(cos(theta) f).
 std::array<float, 3> cell_colour(double f, double ambient = RenderOptions{}.ambient);
+
+/// The same scale in the bus's gold for a body face receiver of lit fraction `f`: its pixel is
+/// body_face_colour(f) times the body's shading (ambient + (1 - ambient) times the direct light on
+/// the pixel). The brightness reads as on the cells' scale; the two materials never look alike.
+std::array<float, 3> body_face_colour(double f, double ambient = RenderOptions{}.ambient);
 
 struct RenderResult {
   Image image;
