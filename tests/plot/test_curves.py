@@ -12,6 +12,7 @@ import html.parser
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -673,3 +674,72 @@ def test_examples_have_no_offset_text_and_short_legends(tmp_path, monkeypatch, e
     offsets, entries = offsets_and_legends(figures)
     assert not offsets
     assert entries and max(entries.values()) <= 20, entries
+
+
+CHROMIUM = os.environ.get("UMBRA_CHROMIUM", "/usr/bin/chromium")
+
+
+def browse(page, tmp_path, width=1280, height=1000, extra=()):
+    """The <body> tag's data- attributes of `page` (a file URL, with its #fragment) as headless
+    chromium built it: the report's load script writes its checks there."""
+    r = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                        f"--user-data-dir={tmp_path / 'profile'}", f"--window-size={width},{height}", *extra,
+                        "--dump-dom", page], capture_output=True, text=True, timeout=120)
+    body = re.search(r"<body[^>]*>", r.stdout)
+    assert body, r.stderr[-2000:]
+    return dict(re.findall(r'(data-[a-z-]+)="([^"]*)"', body.group(0)))
+
+
+@pytest.mark.skipif(not os.environ.get("UMBRA_EXE") or not os.access(CHROMIUM, os.X_OK),
+                    reason="needs UMBRA_EXE (the umbra executable) and chromium")
+def test_report_shows_pictures_at_their_own_size_and_opens_them_full_size(tmp_path):
+    # Issue 28: the report drew 1100 px curves at 520 px and 960 px renders at 480 px, their text
+    # illegible, and nothing opened them larger. In a 1280 px wide window every curve and render
+    # is shown at its own size; each is the target of its own link, and opened (#fig-NAME) it
+    # covers the window at full size, its close link going back to where it was.
+    out = str(tmp_path / "out")
+    subprocess.run([os.environ["UMBRA_EXE"], "run", "--out", out, "--report", "--quiet"], check=True, timeout=600,
+                   capture_output=True)
+    page = open(os.path.join(out, "report.html")).read()
+    figures = re.findall(r'<figure class="zoom (curve|render)" id="fig-([a-z_]+)">(.*?)</figure>', page, re.S)
+    names = [name for _, name in [(k, n) for k, n, _ in figures]]
+    assert names == ["shadow_area", "lit_area", "sun_body_incidence", "sun_panel_incidence", "face_lit_fraction",
+                     "render_iso", "render_sun"]
+    for kind, name, inner in figures:
+        assert f'href="#fig-{name}"' in inner and f'href="#at-{name}"' in inner
+        assert f'id="at-{name}"' in page
+    url = "file://" + os.path.join(out, "report.html")
+    checks = browse(url, tmp_path)
+    assert checks["data-image-check"].startswith("ok ")
+    assert float(checks["data-figure-scale"]) >= 0.999  # none shrunk
+    for name in ("shadow_area", "render_iso"):
+        position, scale, size, window = browse(url + "#fig-" + name, tmp_path, 900, 700)["data-zoom"].split()
+        assert position == "fixed" and float(scale) >= 0.999  # full size, even in a window narrower than it
+        (w, h), (ww, wh) = ((int(v) for v in s.split("x")) for s in (size, window))
+        assert w >= ww and h >= wh  # over the whole window
+    # Clicked open, clicked shut, opened again and shut with Esc: the report in a frame of a page
+    # that clicks and reads its state (file: pages may read each other with this flag).
+    harness = tmp_path / "clicks.html"
+    harness.write_text(CLICKS.replace("REPORT", url))
+    steps = browse("file://" + str(harness), tmp_path, extra=("--allow-file-access-from-files",
+                                                              "--virtual-time-budget=5000"))["data-steps"]
+    assert steps.split("|") == ["#fig-lit_area fixed", "#at-lit_area static", "#fig-lit_area fixed",
+                                "#at-lit_area static"]
+
+
+CLICKS = """<!doctype html><html><body><iframe id="f" src="REPORT" width="1200" height="800"></iframe><script>
+var steps = [];
+document.getElementById('f').addEventListener('load', function () {
+  var w = this.contentWindow, fig = w.document.getElementById('fig-lit_area');
+  var state = function () { steps.push(w.location.hash + ' ' + w.getComputedStyle(fig).position); };
+  var actions = [function () { fig.querySelector('a.open').click(); },
+                 function () { state(); fig.querySelector('img').click(); },
+                 function () { state(); fig.querySelector('a.open').click(); },
+                 function () { state(); w.document.dispatchEvent(new w.KeyboardEvent('keydown', {key: 'Escape'})); },
+                 function () { state(); document.body.setAttribute('data-steps', steps.join('|')); }];
+  var next = function (k) { actions[k](); if (k + 1 < actions.length) setTimeout(function () { next(k + 1); }, 50); };
+  next(0);
+});
+</script></body></html>
+"""

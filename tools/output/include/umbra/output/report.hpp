@@ -4,7 +4,8 @@
 // per-panel energy and mean lit fraction, the electrical energy, energy per orbit and mismatch loss
 // of panels with an electrical layout, and the render and shadow masks at the worst-shadowed step.
 // Every image is embedded as a base64 data URI and nothing is fetched, so the page reads the same
-// offline and when mailed.
+// offline and when mailed. Curves and renders are shown at their own size and open full size over
+// the page when clicked (#fig-<name>).
 
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/run_summary.hpp"
