@@ -53,6 +53,8 @@ SKIPPED = [
     (r"^bench/run_benchmarks\.sh\b", "a ~3 min benchmark sweep; BENCHMARKS.md records its output"),
     (r"^tools/sun_disk_effect\.sh\b", "runs every example twice, once with a 64-direction solar disk (64 solves a step); the table below it is its output"),
     (r"^tools/fuzz\.sh\b", "fuzzes for minutes (CI's robustness stage runs it)"),
+    (r"^tools/make_doc_pictures\.sh\b", "rewrites docs/*.png: test_doc_pictures_are_current runs it into a scratch "
+     "folder and compares what it makes with docs/*.png"),
     (r"python3 -m venv|~/umbra-venv/", "a pip install into a fresh venv: ctest's python_pip_install does it"),
     (r"python3 -m pytest tests/python\b", "the Python suite: ctest's `python` runs it"),
 ]
@@ -387,6 +389,51 @@ def test_python_snippet(page, line, code, scratch):
     r = subprocess.run([sys.executable, "-c", code], cwd=str(scratch), capture_output=True, text=True, timeout=120,
                        env=env)
     assert r.returncode == 0, "%s:%d\n%s" % (page, line, r.stderr[-3000:])
+
+
+# ---------------------------------------------------------------------------------------------
+# Pictures
+
+# How far a picture made again may be from the committed one: renders are bit-identical for any
+# thread count on one build, but another CPU (Embree's SSE or AVX paths) or FreeType build may
+# turn some anti-aliased edge pixels. Such differences touch a few edge pixels (rendering with one
+# sample per pixel instead of two changes 0.26 % of the render by more than 24 levels, 0.17 levels
+# on average); a stale picture changes far more (the render of a step 30 s later: 1.8 %, 2.4
+# levels; 43b5760's render against today's, whose bus and cells differ in colour: 9.5 %, 6.7
+# levels; the README's picture of that commit, older still, against 43b5760's render: 7.5 %, 11.3).
+PICTURE_PIXELS_OFF = 0.005  # the fraction of pixels allowed to differ by more than ...
+PICTURE_LEVELS_OFF = 24  # ... this many levels (of 255) in some channel
+PICTURE_MEAN_OFF = 0.5  # and the mean difference allowed [levels]
+
+
+def test_doc_pictures_are_current(tmp_path):
+    # Every docs/*.png is what tools/make_doc_pictures.sh makes from this build, to the tolerance
+    # above: a change to the renderer or the curves must come with the pictures made again.
+    try:
+        import numpy as np
+        from PIL import Image
+    except ImportError:
+        pytest.skip("needs python3-numpy and python3-pil to compare pictures")
+    made = tmp_path / "pictures"
+    r = subprocess.run([os.path.join(ROOT, "tools", "make_doc_pictures.sh"), UMBRA, str(made)], capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    committed = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "docs", "*.png")))
+    assert sorted(os.listdir(made)) == committed, "tools/make_doc_pictures.sh must make every docs/*.png"
+    stale = []
+    for name in committed:
+        a = np.asarray(Image.open(os.path.join(ROOT, "docs", name)).convert("RGB"), dtype=np.int16)
+        b = np.asarray(Image.open(made / name).convert("RGB"), dtype=np.int16)
+        if a.shape != b.shape:
+            stale.append("%s: %s, made %s" % (name, a.shape[1::-1], b.shape[1::-1]))
+            continue
+        off = np.abs(a - b).max(axis=2)
+        pixels, mean = float((off > PICTURE_LEVELS_OFF).mean()), float(off.mean())
+        if pixels > PICTURE_PIXELS_OFF or mean > PICTURE_MEAN_OFF:
+            stale.append("%s: %.2f %% of the pixels off by more than %d levels, %.2f on average"
+                         % (name, 100 * pixels, PICTURE_LEVELS_OFF, mean))
+    assert not stale, "docs/*.png are stale (make them with tools/make_doc_pictures.sh build/tools/umbra docs): " + \
+        "; ".join(stale)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -1,0 +1,22 @@
+#!/bin/sh
+# The pictures in docs/ (README.md and docs/cli.md show them), made again from a build's umbra:
+#   tools/make_doc_pictures.sh [UMBRA] [DIR]     (default build/tools/umbra, docs)
+#   docs/default_iso.png      `umbra render` of the default scenario at its epoch, iso view, 800 x 600
+#   docs/dish_srp_torque.png  curves/srp_torque.png of `umbra run examples/dish_srp.json`
+# Run it after a change to the renderer, the curves or these scenarios, and commit the pictures:
+# tests/docs (test_doc_pictures_are_current) makes them again and fails when docs/*.png differ.
+set -eu
+here=$(cd "$(dirname "$0")/.." && pwd)
+umbra=${1:-$here/build/tools/umbra}
+out=${2:-$here/docs}
+mkdir -p "$out"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$umbra" render --at 0 --view iso --size 800x600 --samples 2 --out "$out/default_iso.png" > /dev/null
+"$umbra" run "$here/examples/dish_srp.json" --out "$work/dish" --quiet > /dev/null
+if [ ! -s "$work/dish/curves/srp_torque.png" ]; then
+  echo "make_doc_pictures.sh: umbra run drew no curves (python3-matplotlib is needed)" >&2
+  exit 1
+fi
+cp "$work/dish/curves/srp_torque.png" "$out/dish_srp_torque.png"
+echo "wrote $out/default_iso.png, $out/dish_srp_torque.png"
