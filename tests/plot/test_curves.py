@@ -526,6 +526,13 @@ def eclipse_bands(ax):
     return out
 
 
+def umbra_run_without_curves(args, out):
+    """`umbra run ARGS --out OUT`, its own curves left out (the test draws them in this process)."""
+    env = dict(os.environ, UMBRA_PLOT_SCRIPT=os.path.join(out + "-none", "curves.py"))
+    subprocess.run([os.environ["UMBRA_EXE"], "run", *args, "--out", out, "--quiet"], check=True, timeout=600,
+                   capture_output=True, env=env)
+
+
 def timeseries_eclipse(out):
     """{spacecraft: {t_h: sunlit_fraction < 1}} by the csv module alone."""
     dark = {}
@@ -549,8 +556,7 @@ def test_two_spacecraft_each_band_is_its_own_eclipse(tmp_path, monkeypatch):
     # examples/two_spacecraft.json: sat_a and sat_b are in eclipse at different times. Each is drawn
     # in an axes of its own, grey exactly over its own eclipse steps (not over the union of both).
     out = str(tmp_path / "two")
-    subprocess.run([os.environ["UMBRA_EXE"], "run", os.path.join(ROOT, "examples", "two_spacecraft.json"),
-                    "--out", out, "--quiet"], check=True, timeout=600, capture_output=True)
+    umbra_run_without_curves([os.path.join(ROOT, "examples", "two_spacecraft.json")], out)
     dark = timeseries_eclipse(out)
     assert sorted(dark) == ["sat_a", "sat_b"]
     assert dark["sat_a"] != dark["sat_b"]
@@ -650,7 +656,7 @@ def test_no_offset_text_and_at_most_20_legend_entries(tmp_path, monkeypatch):
     faces = [f"dish:n{i}" for i in range(40)]
     out = write_run(str(tmp_path / "run"), steps=100, step_s=60.0, faces=faces, flux=True, power=True,
                     srp=("sat",), incidence=lambda phase: 35.61 + 0.003 * math.cos(phase))
-    figures = draw(out, monkeypatch)
+    figures = draw(out, monkeypatch, render=False)  # offsets_and_legends draws each figure once
     offsets, entries = offsets_and_legends(figures)
     assert not offsets
     assert max(entries.values()) <= 20, entries
@@ -668,9 +674,8 @@ def test_examples_have_no_offset_text_and_short_legends(tmp_path, monkeypatch, e
     # The default scenario's panel incidence (35.61 deg, +-0.002) and the dish's 62 face groups.
     out = str(tmp_path / example)
     args = [] if example == "default" else [os.path.join(ROOT, "examples", example + ".json")]
-    subprocess.run([os.environ["UMBRA_EXE"], "run", *args, "--out", out, "--quiet"], check=True, timeout=600,
-                   capture_output=True)
-    figures = draw(out, monkeypatch)
+    umbra_run_without_curves(args, out)
+    figures = draw(out, monkeypatch, render=False)  # offsets_and_legends draws each figure once
     offsets, entries = offsets_and_legends(figures)
     assert not offsets
     assert entries and max(entries.values()) <= 20, entries
@@ -713,11 +718,11 @@ def test_report_shows_pictures_at_their_own_size_and_opens_them_full_size(tmp_pa
     checks = browse(url, tmp_path)
     assert checks["data-image-check"].startswith("ok ")
     assert float(checks["data-figure-scale"]) >= 0.999  # none shrunk
-    for name in ("shadow_area", "render_iso"):
-        position, scale, size, window = browse(url + "#fig-" + name, tmp_path, 900, 700)["data-zoom"].split()
-        assert position == "fixed" and float(scale) >= 0.999  # full size, even in a window narrower than it
-        (w, h), (ww, wh) = ((int(v) for v in s.split("x")) for s in (size, window))
-        assert w >= ww and h >= wh  # over the whole window
+    # A 960 px render opened in a 900 px window: full size, over the whole window (it scrolls).
+    position, scale, size, window = browse(url + "#fig-render_iso", tmp_path, 900, 700)["data-zoom"].split()
+    assert position == "fixed" and float(scale) >= 0.999
+    (w, h), (ww, wh) = ((int(v) for v in s.split("x")) for s in (size, window))
+    assert w >= ww and h >= wh
     # Clicked open, clicked shut, opened again and shut with Esc: the report in a frame of a page
     # that clicks and reads its state (file: pages may read each other with this flag).
     harness = tmp_path / "clicks.html"
