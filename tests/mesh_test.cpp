@@ -322,5 +322,66 @@ TEST(TriangleMesh, LocalConvexityAgreesWithTheBruteForceTest) {
   EXPECT_GT(cases, 1400);
 }
 
+// The same faces with every triangle's winding reversed (the mesh's inside is unchanged).
+TriangleMesh reversed(const TriangleMesh& m) {
+  std::vector<TriangleMesh::Face> faces = m.faces();
+  for (TriangleMesh::Face& f : faces) std::swap(f[1], f[2]);
+  return TriangleMesh::from_triangles(m.vertices(), faces);
+}
+
+TEST(TriangleMesh, EnclosesExactlyThePointsInsideARotatedBox) {
+  test::Rng rng(20260601);
+  const Vec3 size(1.0, 2.0, 0.5), centre(3.0, -1.0, 2.0);
+  const Mat3 r = rng.rotation();
+  const TriangleMesh box = TriangleMesh::box(size, centre, r), inward = reversed(box);
+  int inside = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    const Vec3 local = rng.uniform_vec3(-1.5, 1.5);  // in the box's frame, in half sizes
+    // Points within 1e-9 of a face are on the surface, where either answer is right.
+    if ((local.cwiseAbs() - Vec3::Ones()).cwiseAbs().minCoeff() < 1e-9) continue;
+    const bool truth = (local.cwiseAbs().array() < 1.0).all();
+    const Vec3 p = centre + r * local.cwiseProduct(0.5 * size);
+    EXPECT_EQ(box.encloses(p), truth) << "trial " << trial;
+    EXPECT_EQ(inward.encloses(p), truth) << "trial " << trial << " (inward winding)";
+    inside += truth;
+  }
+  EXPECT_GT(inside, 1000);  // (2/3)^3 of the draws: both answers are exercised
+  EXPECT_LT(inside, 2000);
+}
+
+TEST(TriangleMesh, EnclosesAShellButNotItsCavityOrTheGapBetweenParts) {
+  // A 4 m box with a 2 m cavity (its inner wall a second closed surface), and a separate 1 m box
+  // beside it: inside counts the crossings' parity, so the cavity is outside.
+  TriangleMesh mesh = TriangleMesh::box(Vec3(4, 4, 4));
+  mesh.append(reversed(TriangleMesh::box(Vec3(2, 2, 2))));
+  mesh.append(TriangleMesh::box(Vec3(1, 1, 1), Vec3(5, 0, 0)));
+  ASSERT_TRUE(mesh.is_closed());
+  EXPECT_TRUE(mesh.encloses(Vec3(1.5, 0.1, -0.2)));   // in the wall
+  EXPECT_FALSE(mesh.encloses(Vec3(0.1, 0.2, 0.3)));   // in the cavity
+  EXPECT_FALSE(mesh.encloses(Vec3(3.0, 0.1, 0.2)));   // between the two parts
+  EXPECT_TRUE(mesh.encloses(Vec3(5.1, -0.2, 0.3)));   // in the small box
+  EXPECT_FALSE(mesh.encloses(Vec3(7.0, 0.0, 0.0)));   // beyond it
+}
+
+TEST(TriangleMesh, EnclosesTheInsideOfAnEllipsoid) {
+  // The UV ellipsoid is inscribed: its vertices lie on the ellipsoid, and with 48 slices and 24
+  // stacks its faces stay beyond cos(pi / 48) cos(pi / 48) > 0.99 of the way to it (the in-radius
+  // of the scaled sphere), so a point at a scaled radius below 0.99 is inside, above 1 outside.
+  const Vec3 radii(2.0, 1.0, 0.5), centre(-1.0, 4.0, 0.0);
+  const TriangleMesh e = TriangleMesh::uv_ellipsoid(radii, 48, 24, centre);
+  test::Rng rng(20260602);
+  int inside = 0, outside = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Vec3 scaled = rng.uniform_vec3(-1.3, 1.3);
+    const double radius = scaled.norm();
+    if (radius >= 0.99 && radius <= 1.0) continue;
+    const Vec3 p = centre + scaled.cwiseProduct(radii);
+    EXPECT_EQ(e.encloses(p), radius < 0.99) << "trial " << trial << " at scaled radius " << radius;
+    (radius < 0.99 ? inside : outside) += 1;
+  }
+  EXPECT_GT(inside, 500);
+  EXPECT_GT(outside, 500);
+}
+
 }  // namespace
 }  // namespace umbra

@@ -359,6 +359,29 @@ bool TriangleMesh::is_convex() const {
   return edges_are_convex(*this, twin, out, tol) && vertices_are_convex(*this, twin, out);
 }
 
+// The ray's direction is skewed to no axis, so it passes through an edge or vertex of a modelled
+// (axis-aligned, symmetric) body only by accident: there a crossing could count twice or not at
+// all. Each triangle is the Moller-Trumbore test, counting hits at a positive distance.
+bool TriangleMesh::encloses(const Vec3& p) const {
+  const Vec3 dir = Vec3(0.5381, 0.6194, 0.5716).normalized();
+  int crossings = 0;
+  for (const Face& f : faces_) {
+    const Vec3& a = vertices_[f[0]];
+    const Vec3 e1 = vertices_[f[1]] - a, e2 = vertices_[f[2]] - a;
+    const Vec3 q = dir.cross(e2);
+    const double det = e1.dot(q);
+    if (std::abs(det) < 1e-300) continue;
+    const Vec3 s = p - a;
+    const double u = s.dot(q) / det;
+    if (u < 0 || u > 1) continue;
+    const Vec3 r = s.cross(e1);
+    const double v = dir.dot(r) / det;
+    if (v < 0 || u + v > 1) continue;
+    if (e2.dot(r) / det > 0) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
 Eigen::AlignedBox3d TriangleMesh::bounds() const {
   Eigen::AlignedBox3d box;
   for (const Face& f : faces_) {

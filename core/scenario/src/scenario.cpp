@@ -978,29 +978,6 @@ void parse_solver(const JsonNode& root, Scenario& s) {
   }
 }
 
-// Whether `p` lies inside the closed mesh: the parity of a ray's crossings of its triangles. The
-// ray's direction is skewed to no axis, so it passes through an edge or vertex of a modelled
-// (axis-aligned, symmetric) body only by accident.
-bool inside_closed_mesh(const TriangleMesh& mesh, const Vec3& p) {
-  const Vec3 dir = Vec3(0.5381, 0.6194, 0.5716).normalized();
-  int crossings = 0;
-  for (const TriangleMesh::Face& f : mesh.faces()) {
-    const Vec3& a = mesh.vertices()[f[0]];
-    const Vec3 e1 = mesh.vertices()[f[1]] - a, e2 = mesh.vertices()[f[2]] - a;
-    const Vec3 q = dir.cross(e2);
-    const double det = e1.dot(q);
-    if (std::abs(det) < 1e-300) continue;
-    const Vec3 s = p - a;
-    const double u = s.dot(q) / det;
-    if (u < 0 || u > 1) continue;
-    const Vec3 r = s.cross(e1);
-    const double v = dir.dot(r) / det;
-    if (v < 0 || u + v > 1) continue;
-    if (e2.dot(r) / det > 0) ++crossings;
-  }
-  return crossings % 2 == 1;
-}
-
 // Panels the user probably did not mean, at their scenario poses: a lit face buried in a closed
 // body part (always lit fraction 0), or two panels on top of each other facing the same way (a
 // shadow ray leaves a panel's plane before it could meet the other, so both are lit: the area
@@ -1029,7 +1006,7 @@ void check_panel_placement(Scenario& s) {
       if (!part.mesh.is_closed()) continue;
       for (size_t i : candidates) {
         const Panel& p = panels[i];
-        if (!inside_closed_mesh(part.mesh, p.point(0.5 * p.length_m, 0.5 * p.width_m) + tol * p.normal())) continue;
+        if (!part.mesh.encloses(p.point(0.5 * p.length_m, 0.5 * p.width_m) + tol * p.normal())) continue;
         buried[i] = true;
         s.warnings.push_back(where + "the lit face of panel '" + p.name + "' is inside body part '" + part.label +
                              "' at its centre: the body shades it, its lit fraction stays 0");

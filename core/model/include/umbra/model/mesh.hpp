@@ -74,6 +74,10 @@ class TriangleMesh {
   /// For half-edge 3 f + k (edge k of face f, from vertex k to vertex (k + 1) % 3), the half-edge of
   /// the other face on the same edge, or -1 on an open or non-manifold edge.
   std::vector<int> half_edge_twins() const;
+  /// Whether `p` lies inside the volume the mesh encloses: the parity of the crossings of a ray
+  /// from `p` with the triangles. Meaningful for a closed mesh (is_closed()) of any winding; an
+  /// open mesh gives the parity all the same. A point on the surface may go either way. O(faces).
+  bool encloses(const Vec3& p) const;
   Eigen::AlignedBox3d bounds() const;
   /// Largest extent of the bounding box [m]; sets the scale of geometric tolerances.
   double scale() const;
