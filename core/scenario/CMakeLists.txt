@@ -2,7 +2,9 @@
 # end (CLI, service, Python) calls. It is the one target that knows both solvers (solver_factory);
 # JSON, Assimp, oneTBB and the solvers' own dependencies stay private.
 umbra_add_library(NAME scenario
-  SRCS src/scenario.cpp src/default_scenario.cpp src/json_reader.cpp src/electrical_reader.cpp src/panel_fit.cpp
+  SRCS src/scenario.cpp src/default_scenario.cpp src/json_reader.cpp src/file_source.cpp src/base64.cpp
+       src/timing_reader.cpp src/body_reader.cpp src/optical_reader.cpp src/panel_reader.cpp src/electrical_reader.cpp
+       src/orbit_reader.cpp src/attitude_reader.cpp src/solver_reader.cpp src/panel_placement.cpp src/panel_fit.cpp
        src/mesh_import.cpp src/simulation.cpp src/solver_factory.cpp src/compare.cpp src/run_summary.cpp
        src/run_files.cpp src/run.cpp src/constellation.cpp src/spacecraft_srp.cpp
   DEPS umbra::flight

@@ -259,4 +259,6 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source)
   }
 }
 
+Vec3 parse_unit_axis(const JsonNode& node) { return node.as_nonzero_vec3().normalized(); }
+
 }  // namespace umbra::internal

@@ -58,6 +58,9 @@ class JsonNode {
   const std::string* source_;
 };
 
+/// A direction: any non-zero vector, normalised.
+Vec3 parse_unit_axis(const JsonNode& node);
+
 /// Parses JSON text, turning a syntax error into an InputError with line and column.
 nlohmann::json parse_json_text(std::string_view text, const std::string& source);
 

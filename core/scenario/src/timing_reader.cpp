@@ -1,0 +1,81 @@
+#include "internal/timing_reader.hpp"
+
+#include "umbra/model/limits.hpp"
+
+#include <optional>
+#include <stdexcept>
+
+namespace umbra::internal {
+
+void parse_sun(const JsonNode& root, Scenario& s) {
+  const JsonNode sun = root.at("sun");
+  if (!sun.json().is_object()) sun.fail("must be an object with a \"model\"");
+  const std::string model = sun.at("model").as_choice({"fixed", "paper", "precise"});
+  s.sun.model = model == "fixed" ? SunModelKind::fixed : model == "paper" ? SunModelKind::paper : SunModelKind::precise;
+  if (s.sun.fixed()) {
+    sun.expect_object({"model", "direction_body"});
+    s.sun.direction_body = sun.at("direction_body").as_nonzero_vec3().normalized();
+  } else {
+    sun.expect_object({"model"});
+  }
+}
+
+void parse_timing(const JsonNode& root, Scenario& s) {
+  const bool fixed_sun = s.sun.fixed();
+  if (auto epoch = root.find("epoch")) {
+    try {
+      s.epoch = Epoch::from_iso8601(epoch->as_string());
+    } catch (const std::invalid_argument& e) {
+      epoch->fail(e.what());
+    }
+  } else if (!fixed_sun) {
+    root.at("epoch");  // throws: missing required key
+  }
+  if (auto d = root.find("duration_s")) {
+    s.duration_s = d->as_number();
+    if (s.duration_s < 0) d->fail("must not be negative");
+  }
+  if (auto st = root.find("step_s")) s.step_s = st->as_positive();
+  if (static_cast<double>(s.duration_s) / s.step_s > static_cast<double>(Limits::kMaxSteps)) {
+    (root.has("step_s") ? root.at("step_s") : root.at("duration_s"))
+        .fail("the run would have more than " + std::to_string(Limits::kMaxSteps) + " steps");
+  }
+}
+
+void parse_eclipse(const JsonNode& root, Scenario& s) {
+  if (auto ecl = root.find("eclipse")) {
+    ecl->expect_object({"model", "atmosphere_m", "earth"});
+    if (ecl->has("model")) {
+      const JsonNode m = ecl->at("model");
+      s.eclipse.model = parse_eclipse_model(m.as_choice({"none", "cylindrical", "conical"}));
+    }
+    if (auto atm = ecl->find("atmosphere_m")) {
+      s.eclipse.atmosphere_m = atm->as_number();
+      if (s.eclipse.atmosphere_m < 0 || s.eclipse.atmosphere_m > 1e6) atm->fail("must be in [0, 1e6] m");
+    }
+    if (auto earth = ecl->find("earth")) {
+      s.eclipse.earth = earth->as_choice({"sphere", "wgs84"}) == "wgs84" ? EarthShape::wgs84 : EarthShape::sphere;
+    }
+  }
+}
+
+void check_spans(Scenario& s) {
+  const bool fixed_sun = s.sun.fixed();
+  if (s.epoch && !fixed_sun) {
+    const TimeSpan run{*s.epoch, *s.epoch + s.duration_s};
+    for (const SpacecraftConfig& sc : s.spacecraft) {
+      const std::string prefix = sc.key_path.empty() ? "" : sc.key_path + ".";
+      auto check = [&](const std::optional<TimeSpan>& span, const char* key) {
+        if (span && !(span->contains(run.begin) && span->contains(run.end))) {
+          throw InputError(s.source, prefix + key,
+                           "covers " + span->begin.iso8601_utc(3) + " to " + span->end.iso8601_utc(3) +
+                               ", not the whole run " + run.begin.iso8601_utc(3) + " to " + run.end.iso8601_utc(3));
+        }
+      };
+      if (sc.propagator) check(sc.propagator->valid_span(), "orbit");
+      if (sc.attitude.history) check(sc.attitude.history->valid_span(), "attitude");
+    }
+  }
+}
+
+}  // namespace umbra::internal
