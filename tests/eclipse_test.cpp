@@ -360,18 +360,8 @@ TEST(SunlitFraction, DegenerateInputsHaveDefinedValues) {
   }
 }
 
-TEST(EclipseModel, ParseAndPrint) {
-  EXPECT_EQ(parse_eclipse_model("none"), EclipseModel::none);
-  EXPECT_EQ(parse_eclipse_model("cylindrical"), EclipseModel::cylindrical);
-  EXPECT_EQ(parse_eclipse_model("conical"), EclipseModel::conical);
-  EXPECT_THROW(parse_eclipse_model("Conical"), std::invalid_argument);
-  EXPECT_THROW(parse_eclipse_model(""), std::invalid_argument);
-  EXPECT_EQ(parse_earth_shape("wgs84"), EarthShape::wgs84);
-  EXPECT_EQ(parse_earth_shape("sphere"), EarthShape::sphere);
-  EXPECT_THROW(parse_earth_shape("WGS-84"), std::invalid_argument);
-  for (EclipseModel m : {EclipseModel::none, EclipseModel::cylindrical, EclipseModel::conical}) {
-    EXPECT_EQ(parse_eclipse_model(to_string(m)), m);
-  }
+// The names themselves are enum_names_test's; here what the options print.
+TEST(EclipseModel, Print) {
   std::ostringstream os;
   os << EclipseOptions{};
   EXPECT_EQ(os.str(), "EclipseOptions{model=conical, atmosphere_m=0, earth=sphere}");

@@ -321,6 +321,44 @@ TEST(ScenarioBadInput, InvalidJsonNamesLineAndColumn) {
   EXPECT_THROW(parse_scenario("{\"name\": \"\xff\"}", "utf8.json", "."), InputError);
 }
 
+// A key that names an enum value refuses any other name with exactly its table's names, in the
+// table's order (enum_names.hpp): the message cannot drift from what the reader accepts.
+TEST(ScenarioBadInput, AnEnumChoiceListsExactlyItsTablesNames) {
+  struct Choice {
+    const char* key;
+    std::function<void(json&)> set;  // puts "bogus" at `key`
+    std::string names;               // the table's names, as the message joins them
+  };
+  const std::vector<Choice> choices = {
+      {"sun.model", [](json& j) { j["sun"]["model"] = "bogus"; }, kSunModelNames.joined(" ")},
+      {"solver.method", [](json& j) { j["solver"]["method"] = "bogus"; }, kSolverMethodNames.joined(" ")},
+      {"eclipse.model", [](json& j) { j["eclipse"]["model"] = "bogus"; }, kEclipseModelNames.joined(" ")},
+      {"eclipse.earth", [](json& j) { j["eclipse"]["earth"] = "bogus"; }, kEarthShapeNames.joined(" ")},
+      {"attitude.type", [](json& j) { j["attitude"] = {{"type", "bogus"}}; }, kAttitudeTypeNames.joined(" ")},
+      {"attitude.secondary", [](json& j) { j["attitude"] = {{"type", "sun"}, {"secondary", "bogus"}}; },
+       kAttitudeSecondaryNames.joined(" ")},
+      {"panels[0].steering.type", [](json& j) { j["panels"][0]["steering"] = {{"type", "bogus"}}; },
+       kSteeringTypeNames.joined(" ")},
+      {"panels[0].electrical.mode",
+       [](json& j) {
+         j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 100}}},
+                                         {"mode", "bogus"}};
+       },
+       kElectricalModeNames.joined(" ")},
+  };
+  for (const Choice& c : choices) {
+    json j = orbiting();
+    c.set(j);
+    try {
+      parse(j);
+      ADD_FAILURE() << c.key << ": accepted \"bogus\"";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.location(), c.key);
+      EXPECT_EQ(e.message(), "'bogus' is not one of: " + c.names) << c.key;
+    }
+  }
+}
+
 TEST(ScenarioBadInput, HugeNumberIsNotFinite) {
   const std::string text = test::edited(example().dump(), "\"length_m\":2.0", "\"length_m\":1e999");
   EXPECT_TRUE(test::throws_input_error([&] { parse_scenario(text, "demo.json", "."); },

@@ -499,7 +499,7 @@ TEST(SunDiskScenario, TimelineAndFactory) {
   // A fixed Sun is at 1 au.
   EXPECT_EQ(SpacecraftTimeline(on, 0).state(0, {}).body.sun_angular_radius_rad,
             sun_angular_radius(kAstronomicalUnit_m));
-  for (const SolverMethod method : {SolverMethod::raytrace, SolverMethod::projection}) {
+  for (const SolverMethod method : kSolverMethodNames.values()) {
     auto solver = make_solver(method, on, on.spacecraft[0].spacecraft);
     const auto* disk = dynamic_cast<SunDiskSolver*>(solver.get());
     ASSERT_NE(disk, nullptr) << to_string(method);

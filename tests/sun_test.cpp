@@ -301,13 +301,13 @@ TEST(PaperSun, ErrorOverAYear) {
 }
 
 TEST(SunModel, FactoryNamesAndErrors) {
-  EXPECT_EQ(make_sun_model("paper")->name(), "paper");
-  EXPECT_EQ(make_sun_model("precise")->name(), "precise");
-  EXPECT_THROW(make_sun_model("Precise"), std::invalid_argument);
-  EXPECT_THROW(make_sun_model(""), std::invalid_argument);
+  EXPECT_EQ(make_sun_model(SunModelKind::paper)->name(), "paper");
+  EXPECT_EQ(make_sun_model(SunModelKind::precise)->name(), "precise");
+  EXPECT_THROW(make_sun_model(SunModelKind::fixed), std::invalid_argument);
   // Both models put the Sun about 1 au away in the same direction.
   const Epoch t = Epoch::from_iso8601("2026-06-21T08:24:00Z");
-  const Vec3 a = make_sun_model("paper")->position_gcrf_m(t), b = make_sun_model("precise")->position_gcrf_m(t);
+  const Vec3 a = make_sun_model(SunModelKind::paper)->position_gcrf_m(t);
+  const Vec3 b = make_sun_model(SunModelKind::precise)->position_gcrf_m(t);
   EXPECT_NEAR(a.norm() / kAstronomicalUnit_m, 1.0, 0.02);
   EXPECT_LT(angle_between(a, b) * kRadToDeg, 0.05);
 }

@@ -179,37 +179,8 @@ Eigen::Isometry3d steering_pose(const Steering& steering, const HingeAngles& ang
   return pose;
 }
 
-AttitudeLaw::Secondary parse_attitude_secondary(std::string_view name) {
-  if (name == "orbit_normal") return AttitudeLaw::Secondary::orbit_normal;
-  if (name == "north") return AttitudeLaw::Secondary::north;
-  throw std::invalid_argument("unknown secondary target \"" + std::string(name) +
-                              "\" (expected \"orbit_normal\" or \"north\")");
-}
-
-Steering::Type parse_steering_type(std::string_view name) {
-  if (name == "fixed") return Steering::Type::fixed;
-  if (name == "single_axis") return Steering::Type::single_axis;
-  if (name == "two_axis") return Steering::Type::two_axis;
-  throw std::invalid_argument("unknown steering type \"" + std::string(name) +
-                              "\" (expected \"fixed\", \"single_axis\" or \"two_axis\")");
-}
-
-std::string_view to_string(AttitudeLaw::Secondary secondary) {
-  switch (secondary) {
-    case AttitudeLaw::Secondary::orbit_normal: return "orbit_normal";
-    case AttitudeLaw::Secondary::north: return "north";
-  }
-  return "?";
-}
-
-std::string_view to_string(Steering::Type type) {
-  switch (type) {
-    case Steering::Type::fixed: return "fixed";
-    case Steering::Type::single_axis: return "single_axis";
-    case Steering::Type::two_axis: return "two_axis";
-  }
-  return "?";
-}
+std::string_view to_string(AttitudeLaw::Secondary secondary) { return kAttitudeSecondaryNames.name(secondary); }
+std::string_view to_string(Steering::Type type) { return kSteeringTypeNames.name(type); }
 
 std::ostream& operator<<(std::ostream& os, AttitudeLaw::Secondary secondary) { return os << to_string(secondary); }
 std::ostream& operator<<(std::ostream& os, Steering::Type type) { return os << to_string(type); }

@@ -32,22 +32,12 @@ bool is_leap(int y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 
 }  // namespace
 
-std::string_view to_string(CcsdsTimeSystem ts) {
-  switch (ts) {
-    case CcsdsTimeSystem::utc: return "UTC";
-    case CcsdsTimeSystem::tai: return "TAI";
-    case CcsdsTimeSystem::tt: return "TT";
-    case CcsdsTimeSystem::gps: return "GPS";
-  }
-  return "?";
-}
+std::string_view to_string(CcsdsTimeSystem ts) { return kCcsdsTimeSystemNames.name(ts); }
 
 CcsdsTimeSystem parse_ccsds_time_system(std::string_view name) {
-  if (name == "UTC") return CcsdsTimeSystem::utc;
-  if (name == "TAI") return CcsdsTimeSystem::tai;
-  if (name == "TT") return CcsdsTimeSystem::tt;
-  if (name == "GPS") return CcsdsTimeSystem::gps;
-  reject("TIME_SYSTEM " + std::string(name) + " is not supported (use UTC, TAI, TT or GPS)");
+  if (const auto ts = kCcsdsTimeSystemNames.parse(name)) return *ts;
+  reject("TIME_SYSTEM " + std::string(name) + " is not supported (use " + kCcsdsTimeSystemNames.joined(", ", " or ") +
+         ")");
 }
 
 std::ostream& operator<<(std::ostream& os, CcsdsTimeSystem ts) { return os << to_string(ts); }

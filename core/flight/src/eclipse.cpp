@@ -124,36 +124,8 @@ double sunlit_fraction(const Vec3& r_sc_gcrf_m, const Vec3& r_sun_gcrf_m, const 
   return visible_disk_fraction(a_sun, b_earth, c);
 }
 
-EclipseModel parse_eclipse_model(std::string_view name) {
-  if (name == "none") return EclipseModel::none;
-  if (name == "cylindrical") return EclipseModel::cylindrical;
-  if (name == "conical") return EclipseModel::conical;
-  throw std::invalid_argument("unknown eclipse model \"" + std::string(name) +
-                              "\" (expected \"none\", \"cylindrical\" or \"conical\")");
-}
-
-EarthShape parse_earth_shape(std::string_view name) {
-  if (name == "sphere") return EarthShape::sphere;
-  if (name == "wgs84") return EarthShape::wgs84;
-  throw std::invalid_argument("unknown Earth shape \"" + std::string(name) + "\" (expected \"sphere\" or \"wgs84\")");
-}
-
-std::string_view to_string(EclipseModel model) {
-  switch (model) {
-    case EclipseModel::none: return "none";
-    case EclipseModel::cylindrical: return "cylindrical";
-    case EclipseModel::conical: return "conical";
-  }
-  return "?";
-}
-
-std::string_view to_string(EarthShape shape) {
-  switch (shape) {
-    case EarthShape::sphere: return "sphere";
-    case EarthShape::wgs84: return "wgs84";
-  }
-  return "?";
-}
+std::string_view to_string(EclipseModel model) { return kEclipseModelNames.name(model); }
+std::string_view to_string(EarthShape shape) { return kEarthShapeNames.name(shape); }
 
 std::ostream& operator<<(std::ostream& os, EclipseModel model) { return os << to_string(model); }
 std::ostream& operator<<(std::ostream& os, EarthShape shape) { return os << to_string(shape); }

@@ -271,21 +271,12 @@ StateVector OemPropagator::interpolate(const Segment& seg, const Epoch& t) const
   return {p, dp};
 }
 
-std::string_view to_string(OemInterpolation method) {
-  switch (method) {
-    case OemInterpolation::lagrange: return "LAGRANGE";
-    case OemInterpolation::hermite: return "HERMITE";
-    case OemInterpolation::linear: return "LINEAR";
-  }
-  return "?";
-}
+std::string_view to_string(OemInterpolation method) { return kOemInterpolationNames.name(method); }
 
 OemInterpolation parse_oem_interpolation(std::string_view name) {
-  if (name == "LAGRANGE") return OemInterpolation::lagrange;
-  if (name == "HERMITE") return OemInterpolation::hermite;
-  if (name == "LINEAR") return OemInterpolation::linear;
-  throw std::invalid_argument("INTERPOLATION " + std::string(name) +
-                              " is not supported (use LAGRANGE, HERMITE or LINEAR)");
+  if (const auto method = kOemInterpolationNames.parse(name)) return *method;
+  throw std::invalid_argument("INTERPOLATION " + std::string(name) + " is not supported (use " +
+                              kOemInterpolationNames.joined(", ", " or ") + ")");
 }
 
 std::ostream& operator<<(std::ostream& os, OemInterpolation m) { return os << to_string(m); }

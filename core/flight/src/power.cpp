@@ -784,20 +784,7 @@ PanelPower panel_power(const PanelElectrical& electrical, const Panel& panel, co
   return PanelPowerModel(electrical, panel).evaluate(result, irradiance_w_m2);
 }
 
-PanelElectrical::Mode parse_electrical_mode(std::string_view name) {
-  if (name == "mpp") return PanelElectrical::Mode::mpp;
-  if (name == "fixed_voltage") return PanelElectrical::Mode::fixed_voltage;
-  throw std::invalid_argument("unknown electrical mode \"" + std::string(name) +
-                              "\" (expected \"mpp\" or \"fixed_voltage\")");
-}
-
-std::string_view to_string(PanelElectrical::Mode mode) {
-  switch (mode) {
-    case PanelElectrical::Mode::mpp: return "mpp";
-    case PanelElectrical::Mode::fixed_voltage: return "fixed_voltage";
-  }
-  return "?";
-}
+std::string_view to_string(PanelElectrical::Mode mode) { return kElectricalModeNames.name(mode); }
 
 std::ostream& operator<<(std::ostream& os, PanelElectrical::Mode mode) { return os << to_string(mode); }
 

@@ -230,10 +230,15 @@ Vec3 InterpolatedSun::position_gcrf_m(const Epoch& t) const {
          (h11 * h_) * velocity_mps_[i + 1];
 }
 
-std::unique_ptr<SunModel> make_sun_model(std::string_view name) {
-  if (name == "paper") return std::make_unique<PaperSun>();
-  if (name == "precise") return std::make_unique<PreciseSun>();
-  throw std::invalid_argument("unknown sun model \"" + std::string(name) + "\" (expected \"paper\" or \"precise\")");
+std::string_view to_string(SunModelKind kind) { return kSunModelNames.name(kind); }
+
+std::unique_ptr<SunModel> make_sun_model(SunModelKind kind) {
+  switch (kind) {
+    case SunModelKind::paper: return std::make_unique<PaperSun>();
+    case SunModelKind::precise: return std::make_unique<PreciseSun>();
+    case SunModelKind::fixed: break;
+  }
+  throw std::invalid_argument("a fixed Sun (sun.model \"fixed\") is given in the body frame and has no model");
 }
 
 }  // namespace umbra

@@ -119,10 +119,7 @@ PanelElectrical parse_panel_electrical(const JsonNode& node, const Panel& panel)
     e.blocking = true;
     if (auto vf = blocking->find("v_forward")) e.blocking_v_forward = forward_drop(*vf);
   }
-  if (auto mode = node.find("mode")) {
-    e.mode = mode->as_choice({"mpp", "fixed_voltage"}) == "mpp" ? PanelElectrical::Mode::mpp
-                                                                : PanelElectrical::Mode::fixed_voltage;
-  }
+  if (auto mode = node.find("mode")) e.mode = mode->as_choice(kElectricalModeNames);
   if (e.mode == PanelElectrical::Mode::fixed_voltage) {
     e.bus_voltage_v = node.at("bus_voltage_v").as_positive();
   } else if (node.has("bus_voltage_v")) {

@@ -96,9 +96,11 @@ std::string JsonNode::as_string() const {
 std::string JsonNode::as_choice(std::initializer_list<const char*> choices) const {
   const std::string s = as_string();
   if (std::any_of(choices.begin(), choices.end(), [&](const char* c) { return s == c; })) return s;
-  std::string message = "'" + s + "' is not one of:";
-  for (const char* c : choices) message += std::string(" ") + c;
-  fail(message);
+  fail_choice(s, std::vector<std::string>(choices.begin(), choices.end()));
+}
+
+void JsonNode::fail_choice(const std::string& value, const std::vector<std::string>& choices) const {
+  fail("'" + value + "' is not one of: " + join_names(choices, " "));
 }
 
 double JsonNode::as_number() const {

@@ -128,16 +128,14 @@ Panel parse_panel(const JsonNode& node) {
 Steering parse_steering(const JsonNode& node, const Panel& panel) {
   if (!node.json().is_object()) node.fail("must be an object with a \"type\"");
   Steering st;
-  const std::string type = node.at("type").as_choice({"fixed", "single_axis", "two_axis"});
-  if (type == "fixed") {
+  st.type = node.at("type").as_choice(kSteeringTypeNames);
+  if (st.type == Steering::Type::fixed) {
     node.expect_object({"type"});
     return st;
   }
-  if (type == "single_axis") {
-    st.type = Steering::Type::single_axis;
+  if (st.type == Steering::Type::single_axis) {
     node.expect_object({"type", "axis", "hinge_m", "min_deg", "max_deg", "max_rate_deg_s"});
   } else {
-    st.type = Steering::Type::two_axis;
     node.expect_object(
         {"type", "axis", "hinge_m", "min_deg", "max_deg", "max_rate_deg_s", "axis2", "min2_deg", "max2_deg"});
   }

@@ -155,20 +155,9 @@ void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scena
 
 }  // namespace
 
-std::string_view to_string(SunModelKind kind) {
-  static constexpr std::string_view kNames[] = {"fixed", "paper", "precise"};  // in enum order
-  return kNames[static_cast<int>(kind)];
-}
+std::string_view to_string(SolverMethod method) { return kSolverMethodNames.name(method); }
 
-std::string_view to_string(SolverMethod method) {
-  return method == SolverMethod::projection ? "projection" : "raytrace";
-}
-
-std::optional<SolverMethod> parse_solver_method(std::string_view name) {
-  if (name == "raytrace") return SolverMethod::raytrace;
-  if (name == "projection") return SolverMethod::projection;
-  return std::nullopt;
-}
+std::optional<SolverMethod> parse_solver_method(std::string_view name) { return kSolverMethodNames.parse(name); }
 
 long long Scenario::step_count() const { return static_cast<long long>(std::floor(duration_s / step_s + 1e-9)) + 1; }
 

@@ -19,7 +19,7 @@ SpacecraftTimeline::SpacecraftTimeline(const Scenario& scenario, size_t spacecra
   if (!scenario.sun.fixed()) {
     UMBRA_CHECK(scenario.epoch.has_value());
     UMBRA_CHECK(config_->propagator != nullptr);
-    sun_ = make_sun_model(to_string(scenario.sun.model));
+    sun_ = make_sun_model(scenario.sun.model);
     // A run with many steps per ephemeris node reads the Sun from nodes (InterpolatedSun, within
     // a metre of the model): ERFA's ephemeris was most of a long run's time.
     const double nodes = scenario.duration_s / InterpolatedSun::kDefaultNodeSpacing_s + 2.0;

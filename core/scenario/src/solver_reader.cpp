@@ -17,8 +17,7 @@ void parse_solver(const JsonNode& root, Scenario& s) {
                       " (1 mm pitch)");
       }
     }
-    if (solver->has("method"))
-      s.solver.method = *parse_solver_method(solver->at("method").as_choice({"raytrace", "projection"}));
+    if (solver->has("method")) s.solver.method = solver->at("method").as_choice(kSolverMethodNames);
     if (auto adaptive = solver->find("adaptive")) {
       if (!adaptive->json().is_boolean()) adaptive->fail("must be true or false");
       s.solver.adaptive = adaptive->json().get<bool>();

@@ -10,8 +10,7 @@ namespace umbra::internal {
 void parse_sun(const JsonNode& root, Scenario& s) {
   const JsonNode sun = root.at("sun");
   if (!sun.json().is_object()) sun.fail("must be an object with a \"model\"");
-  const std::string model = sun.at("model").as_choice({"fixed", "paper", "precise"});
-  s.sun.model = model == "fixed" ? SunModelKind::fixed : model == "paper" ? SunModelKind::paper : SunModelKind::precise;
+  s.sun.model = sun.at("model").as_choice(kSunModelNames);
   if (s.sun.fixed()) {
     sun.expect_object({"model", "direction_body"});
     s.sun.direction_body = sun.at("direction_body").as_nonzero_vec3().normalized();
@@ -45,17 +44,12 @@ void parse_timing(const JsonNode& root, Scenario& s) {
 void parse_eclipse(const JsonNode& root, Scenario& s) {
   if (auto ecl = root.find("eclipse")) {
     ecl->expect_object({"model", "atmosphere_m", "earth"});
-    if (ecl->has("model")) {
-      const JsonNode m = ecl->at("model");
-      s.eclipse.model = parse_eclipse_model(m.as_choice({"none", "cylindrical", "conical"}));
-    }
+    if (ecl->has("model")) s.eclipse.model = ecl->at("model").as_choice(kEclipseModelNames);
     if (auto atm = ecl->find("atmosphere_m")) {
       s.eclipse.atmosphere_m = atm->as_number();
       if (s.eclipse.atmosphere_m < 0 || s.eclipse.atmosphere_m > 1e6) atm->fail("must be in [0, 1e6] m");
     }
-    if (auto earth = ecl->find("earth")) {
-      s.eclipse.earth = earth->as_choice({"sphere", "wgs84"}) == "wgs84" ? EarthShape::wgs84 : EarthShape::sphere;
-    }
+    if (auto earth = ecl->find("earth")) s.eclipse.earth = earth->as_choice(kEarthShapeNames);
   }
 }
 

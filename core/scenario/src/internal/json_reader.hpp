@@ -3,6 +3,7 @@
 // names the file and the exact place (`panels[0].cells[1]: must be a positive integer`). All
 // scenario modules read their keys through this, so the error wording is the same everywhere.
 
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/geometry.hpp"
 
@@ -44,6 +45,14 @@ class JsonNode {
   std::string as_string() const;
   /// A string from a closed set of choices.
   std::string as_choice(std::initializer_list<const char*> choices) const;
+  /// A name of an enum's table (enum_names.hpp), as its value; any other string is an error that
+  /// lists the table's names.
+  template <class E, std::size_t N>
+  E as_choice(const EnumNames<E, N>& names) const {
+    const std::string s = as_string();
+    if (const std::optional<E> value = names.parse(s)) return *value;
+    fail_choice(s, names.names());
+  }
   double as_number() const;    ///< finite
   double as_positive() const;  ///< finite and > 0
   long long as_integer() const;
@@ -53,6 +62,8 @@ class JsonNode {
   Vec3 as_positive_vec3() const;
 
  private:
+  [[noreturn]] void fail_choice(const std::string& value, const std::vector<std::string>& choices) const;
+
   const nlohmann::json* value_;
   std::string path_;
   const std::string* source_;

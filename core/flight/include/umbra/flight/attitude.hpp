@@ -3,6 +3,7 @@
 // frame; steering then sets each panel's hinge angle(s) from the body-frame Sun direction, and
 // moves the panel rigidly before a solver sees it (the body's BVH and adjacency stay as built).
 
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/geometry.hpp"
 #include "umbra/model/spacecraft.hpp"
 #include "umbra/flight/time.hpp"
@@ -51,6 +52,15 @@ struct AttitudeLaw {
                                     const Vec3& sun_gcrf_unit) const;
 };
 
+/// The names of scenario files' `attitude.type` (a history is what a CCSDS AEM file gives) and
+/// `attitude.secondary`.
+inline constexpr auto kAttitudeTypeNames = enum_names<AttitudeLaw::Type>({{AttitudeLaw::Type::inertial, "inertial"},
+                                                                          {AttitudeLaw::Type::nadir, "nadir"},
+                                                                          {AttitudeLaw::Type::sun, "sun"},
+                                                                          {AttitudeLaw::Type::history, "aem"}});
+inline constexpr auto kAttitudeSecondaryNames = enum_names<AttitudeLaw::Secondary>(
+    {{AttitudeLaw::Secondary::orbit_normal, "orbit_normal"}, {AttitudeLaw::Secondary::north, "north"}});
+
 /// Rotation that takes body axis `a` onto `target` and brings body axis `b` as close as possible to
 /// `target2` (the classic two-vector "triad" construction). a and b must not be parallel; if target
 /// and target2 are parallel, any perpendicular is used for the second.
@@ -75,6 +85,11 @@ struct Steering {
   bool rate_limited() const { return std::isfinite(max_rate_rad_s); }
 };
 
+/// The names of scenario files' `steering.type`.
+inline constexpr auto kSteeringTypeNames = enum_names<Steering::Type>({{Steering::Type::fixed, "fixed"},
+                                                                       {Steering::Type::single_axis, "single_axis"},
+                                                                       {Steering::Type::two_axis, "two_axis"}});
+
 /// Hinge angles of one panel at one step (the second only for two_axis).
 struct HingeAngles {
   double angle_rad = 0;
@@ -88,11 +103,6 @@ HingeAngles steer(const Panel& panel, const Steering& steering, const Vec3& sun_
 
 /// The rigid pose that turns the scenario panel to the given hinge angles.
 Eigen::Isometry3d steering_pose(const Steering& steering, const HingeAngles& angles);
-
-/// "orbit_normal" | "north"; throws std::invalid_argument otherwise.
-AttitudeLaw::Secondary parse_attitude_secondary(std::string_view name);
-/// "fixed" | "single_axis" | "two_axis"; throws std::invalid_argument otherwise.
-Steering::Type parse_steering_type(std::string_view name);
 
 std::string_view to_string(AttitudeLaw::Secondary secondary);
 std::string_view to_string(Steering::Type type);

@@ -4,6 +4,7 @@
 // both in their KVN (keyword = value) text form.
 
 #include "umbra/flight/time.hpp"
+#include "umbra/model/enum_names.hpp"
 
 #include <iosfwd>
 #include <string>
@@ -14,6 +15,11 @@ namespace umbra {
 /// TIME_SYSTEM of a CCSDS message segment (502.0-B-2 annex A, "time systems"). GPS time runs at
 /// TAI's rate with GPS = TAI - 19 s exactly (its 1980-01-06 origin); TT = TAI + 32.184 s.
 enum class CcsdsTimeSystem { utc, tai, tt, gps };
+/// The TIME_SYSTEM values.
+inline constexpr auto kCcsdsTimeSystemNames = enum_names<CcsdsTimeSystem>({{CcsdsTimeSystem::utc, "UTC"},
+                                                                           {CcsdsTimeSystem::tai, "TAI"},
+                                                                           {CcsdsTimeSystem::tt, "TT"},
+                                                                           {CcsdsTimeSystem::gps, "GPS"}});
 
 /// "UTC", "TAI", "TT", "GPS".
 std::string_view to_string(CcsdsTimeSystem ts);

@@ -3,6 +3,7 @@
 // positions (the engine); the scenario chooses the options.
 
 #include "umbra/model/constants.hpp"
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/geometry.hpp"
 
 #include <iosfwd>
@@ -12,6 +13,12 @@ namespace umbra {
 
 enum class EclipseModel { none, cylindrical, conical };
 enum class EarthShape { sphere, wgs84 };
+
+/// Their names, in scenario files (`eclipse.model`, `eclipse.earth`) and outputs.
+inline constexpr auto kEclipseModelNames = enum_names<EclipseModel>(
+    {{EclipseModel::none, "none"}, {EclipseModel::cylindrical, "cylindrical"}, {EclipseModel::conical, "conical"}});
+inline constexpr auto kEarthShapeNames =
+    enum_names<EarthShape>({{EarthShape::sphere, "sphere"}, {EarthShape::wgs84, "wgs84"}});
 
 struct EclipseOptions {
   EclipseModel model = EclipseModel::conical;
@@ -41,11 +48,6 @@ struct EclipseOptions {
 /// Never NaN: spacecraft inside the occulting body -> 0; spacecraft at or inside the Sun, or a
 /// degenerate Sun direction (zero vector) -> 1; any non-finite input -> 0.
 double sunlit_fraction(const Vec3& r_sc_gcrf_m, const Vec3& r_sun_gcrf_m, const EclipseOptions& options);
-
-/// "none" | "cylindrical" | "conical"; throws std::invalid_argument otherwise.
-EclipseModel parse_eclipse_model(std::string_view name);
-/// "sphere" | "wgs84"; throws std::invalid_argument otherwise.
-EarthShape parse_earth_shape(std::string_view name);
 
 std::string_view to_string(EclipseModel model);
 std::string_view to_string(EarthShape shape);

@@ -11,6 +11,7 @@
 #include "umbra/model/geometry.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/flight/time.hpp"
+#include "umbra/model/enum_names.hpp"
 
 #include <filesystem>
 #include <iosfwd>
@@ -30,6 +31,10 @@ struct OemState {
 };
 
 enum class OemInterpolation { lagrange, hermite, linear };
+/// The INTERPOLATION values.
+inline constexpr auto kOemInterpolationNames = enum_names<OemInterpolation>({{OemInterpolation::lagrange, "LAGRANGE"},
+                                                                             {OemInterpolation::hermite, "HERMITE"},
+                                                                             {OemInterpolation::linear, "LINEAR"}});
 /// The INTERPOLATION value: "LAGRANGE", "HERMITE", "LINEAR".
 std::string_view to_string(OemInterpolation method);
 /// "LAGRANGE" | "HERMITE" | "LINEAR"; throws std::invalid_argument otherwise.

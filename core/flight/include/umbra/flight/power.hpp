@@ -8,6 +8,7 @@
 // is treated as receiving lit_fraction of the light spread evenly over it (its photocurrent scales
 // with its lit fraction); the cell's own internal current crowding is not modelled.
 
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"
 
@@ -172,8 +173,9 @@ class PanelPowerModel {
 PanelPower panel_power(const PanelElectrical& electrical, const Panel& panel, const PanelIllumination& result,
                        double irradiance_w_m2);
 
-/// "mpp" | "fixed_voltage"; throws std::invalid_argument otherwise.
-PanelElectrical::Mode parse_electrical_mode(std::string_view name);
+/// The names of scenario files' `electrical.mode`.
+inline constexpr auto kElectricalModeNames = enum_names<PanelElectrical::Mode>(
+    {{PanelElectrical::Mode::mpp, "mpp"}, {PanelElectrical::Mode::fixed_voltage, "fixed_voltage"}});
 std::string_view to_string(PanelElectrical::Mode mode);
 std::ostream& operator<<(std::ostream& os, PanelElectrical::Mode mode);
 

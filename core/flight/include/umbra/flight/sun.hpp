@@ -9,6 +9,7 @@
 //    apparent geocentric Sun, good to a few milliarcseconds.
 
 #include "umbra/model/constants.hpp"
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/geometry.hpp"
 #include "umbra/flight/time.hpp"
 
@@ -18,6 +19,14 @@
 #include <vector>
 
 namespace umbra {
+
+/// Where the Sun is: `fixed` in the body frame (nothing moves, no epoch or orbit needed), or a
+/// SunModel evaluated at each step's epoch: the paper's mean/true Sun or ERFA's.
+enum class SunModelKind { fixed, paper, precise };
+/// Their names, in scenario files (`sun.model`) and outputs; a SunModel's name() is its kind's.
+inline constexpr auto kSunModelNames = enum_names<SunModelKind>(
+    {{SunModelKind::fixed, "fixed"}, {SunModelKind::paper, "paper"}, {SunModelKind::precise, "precise"}});
+std::string_view to_string(SunModelKind kind);
 
 /// A model of the Sun's geocentric position.
 class SunModel {
@@ -51,7 +60,7 @@ std::ostream& operator<<(std::ostream& os, const PaperSunAngles& a);
 /// (sun_test.cpp, PaperSun.ErrorOverAYear). Intended for 1950-2050, the formulae's stated range.
 class PaperSun final : public SunModel {
  public:
-  std::string_view name() const override { return "paper"; }
+  std::string_view name() const override { return kSunModelNames.name(SunModelKind::paper); }
   Vec3 position_gcrf_m(const Epoch& t) const override;
   /// The paper's angles at t (of date), before the rotation into GCRF.
   PaperSunAngles angles(const Epoch& t) const;
@@ -64,7 +73,7 @@ class PaperSun final : public SunModel {
 /// (geocentric by definition), TDB - TT (< 2 ms). See sun.cpp for the figures.
 class PreciseSun final : public SunModel {
  public:
-  std::string_view name() const override { return "precise"; }
+  std::string_view name() const override { return kSunModelNames.name(SunModelKind::precise); }
   Vec3 position_gcrf_m(const Epoch& t) const override;
   /// The geometric geocentric Sun (no light time, no aberration), GCRF [m]: for comparisons.
   Vec3 geometric_position_gcrf_m(const Epoch& t) const;
@@ -96,7 +105,7 @@ class InterpolatedSun final : public SunModel {
   std::vector<Vec3> velocity_mps_;  ///< d/dt of position_m_, by a central difference
 };
 
-/// "paper" or "precise"; throws std::invalid_argument otherwise.
-std::unique_ptr<SunModel> make_sun_model(std::string_view name);
+/// The model of `kind`: PaperSun or PreciseSun; throws std::invalid_argument for `fixed`, which has none.
+std::unique_ptr<SunModel> make_sun_model(SunModelKind kind);
 
 }  // namespace umbra

@@ -10,6 +10,8 @@
 #include "umbra/model/receiver.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/flight/power.hpp"
+#include "umbra/flight/sun.hpp"
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/spacecraft.hpp"
 #include "umbra/flight/time.hpp"
 
@@ -24,18 +26,19 @@
 
 namespace umbra {
 
-/// Where the Sun is: `fixed` in the body frame (nothing moves, no epoch or orbit needed), or a
-/// SunModel (sun.hpp) evaluated at each step's epoch: the paper's mean/true Sun or ERFA's.
-enum class SunModelKind { fixed, paper, precise };
 /// The shadow algorithm: Algorithm 1 (EmbreeShadowSolver) or Algorithm 2 (ContourProjectionSolver).
+/// A new one is a row here and a case in make_solver (solver_factory.cpp); docs/architecture.md.
 enum class SolverMethod { raytrace, projection };
+/// Their names, in scenario files (`solver.method`), on the command line (`--method`), in requests
+/// and in outputs; each solver's ShadowSolver::method() is its row's name.
+inline constexpr auto kSolverMethodNames =
+    enum_names<SolverMethod>({{SolverMethod::raytrace, "raytrace"}, {SolverMethod::projection, "projection"}});
 
-/// The names used in scenario files, on the command line and in outputs.
-std::string_view to_string(SunModelKind kind);
 std::string_view to_string(SolverMethod method);
-/// "raytrace" | "projection"; nullopt for anything else.
+/// A name of kSolverMethodNames; nullopt for anything else.
 std::optional<SolverMethod> parse_solver_method(std::string_view name);
 
+/// Where the Sun is (SunModelKind, sun.hpp).
 struct SunConfig {
   SunModelKind model = SunModelKind::fixed;
   Vec3 direction_body = Vec3::UnitZ();  ///< fixed only: unit vector toward the Sun, body frame
