@@ -6,6 +6,7 @@
 #include "umbra/flight/oem.hpp"
 #include "umbra/flight/power.hpp"
 #include "umbra/flight/sun.hpp"
+#include "umbra/raytrace/scene_renderer.hpp"
 #include "umbra/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -40,6 +41,7 @@ TEST(EnumNames, JoinsAnyListOfNames) {
   EXPECT_EQ(join_names(std::vector<std::string>{}), "");
   EXPECT_EQ(join_names(std::vector<std::string>{"a"}, ", ", " or "), "a");
   EXPECT_EQ(join_names(std::vector<std::string>{"a", "b"}, ", ", " or "), "a or b");
+  EXPECT_EQ(join_names(kViewNames), "iso, sun, +x, -x, +y, -y, +z, -z");
 }
 
 // Every value's name reads back as that value and every name as the value that writes it; the
@@ -91,6 +93,13 @@ TEST(EnumNames, TheFileFormatsRefuseWhatTheirTablesLack) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "TIME_SYSTEM TDB is not supported (use UTC, TAI, TT or GPS)");
   }
+}
+
+// Each solver names itself (ShadowSolver::method()) as its SolverMethod's row: sun_disk_test checks
+// that for the solvers make_solver builds. Views have no enum: their list is kViewNames, and
+// view_names() is the same list.
+TEST(EnumNames, ViewNamesAreOneList) {
+  EXPECT_EQ(view_names(), std::vector<std::string>(kViewNames.begin(), kViewNames.end()));
 }
 
 }  // namespace

@@ -140,7 +140,7 @@ std::ostream& operator<<(std::ostream& os, const Camera& c) {
 }
 
 const std::vector<std::string>& view_names() {
-  static const std::vector<std::string> names = {"iso", "sun", "+x", "-x", "+y", "-y", "+z", "-z"};
+  static const std::vector<std::string> names(kViewNames.begin(), kViewNames.end());
   return names;
 }
 
@@ -187,9 +187,7 @@ Camera view_camera(std::string_view view, const Spacecraft& spacecraft, const Bo
     const Vec3 screen_up = std::abs(toward_viewer.z()) > 0.95 ? up : Vec3(Vec3::UnitZ());
     return Camera::look(centre + distance * toward_viewer, -toward_viewer, screen_up, false, tan_half, width, height);
   }
-  std::string names;
-  for (const std::string& v : view_names()) names += (names.empty() ? "" : ", ") + v;
-  throw std::invalid_argument("unknown view '" + std::string(view) + "' (one of: " + names + ")");
+  throw std::invalid_argument("unknown view '" + std::string(view) + "' (one of: " + join_names(kViewNames) + ")");
 }
 
 // ---------------------------------------------------------------------------------------------

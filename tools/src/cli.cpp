@@ -11,6 +11,7 @@
 #include "umbra/output/report.hpp"
 #include "umbra/output/result_json.hpp"
 #include "umbra/output/run_outputs.hpp"
+#include "umbra/raytrace/scene_renderer.hpp"
 
 #include <CLI/CLI.hpp>
 #include <OpenImageIO/oiioversion.h>
@@ -60,7 +61,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 void add_common(CLI::App& cmd, CommonOptions& o) {
   cmd.add_option("scenario", o.scenario_file, "Scenario JSON file (default: the embedded default scenario)");
   cmd.add_option("--method", o.method, "Shadow algorithm, overriding the scenario's solver.method")
-      ->check(CLI::IsMember({"raytrace", "projection"}));
+      ->check(CLI::IsMember(kSolverMethodNames.names()));
 }
 
 int snapshot(const CommonOptions& o, const std::string& at, const std::string& craft, bool cells, bool faces,
@@ -380,13 +381,13 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   rnd->fallthrough();
   rnd->add_option("scenario", render_args.scenario_file, "Scenario JSON file (default: the embedded default scenario)");
   rnd->add_option("--method", render_args.method, "Solver whose cell lit fractions colour the panels")
-      ->check(CLI::IsMember({"raytrace", "projection"}));
+      ->check(CLI::IsMember(kSolverMethodNames.names()));
   rnd->add_option("--at", render_args.at,
                   "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   rnd->add_option("--spacecraft", render_args.spacecraft, "Which spacecraft of the scenario (default: the first)");
   rnd->add_option("--out", render_args.out, "Image file (.png, .exr)")->capture_default_str();
   rnd->add_option("--size", render_args.size, "Image size WxH")->capture_default_str();
-  rnd->add_option("--view", render_args.view, "iso, sun, +x, -x, +y, -y, +z, -z")->capture_default_str();
+  rnd->add_option("--view", render_args.view, join_names(kViewNames))->capture_default_str();
   rnd->add_option("--samples", render_args.samples, "s x s samples per pixel")
       ->check(CLI::Range(1, 8))
       ->capture_default_str();

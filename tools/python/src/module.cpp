@@ -77,7 +77,8 @@ std::optional<SolverMethod> method_argument(const std::string& function, const s
   const auto m = parse_solver_method(*name);
   if (!m)
     argument_error(function, "method",
-                   "must be \"raytrace\" or \"projection\" (or None: the scenario's), not \"" + *name + "\"");
+                   "must be \"" + kSolverMethodNames.joined("\" or \"") + "\" (or None: the scenario's), not \"" +
+                       *name + "\"");
   return m;
 }
 

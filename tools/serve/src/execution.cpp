@@ -5,6 +5,7 @@
 #include "umbra/output/render_command.hpp"
 #include "umbra/output/result_json.hpp"
 #include "umbra/output/run_outputs.hpp"
+#include "umbra/raytrace/scene_renderer.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -28,7 +29,8 @@ constexpr const char* kRequest = "request";
 struct InputSpec {
   const char* name;
   const char* type;  // JSON Schema type
-  const char* description;
+  std::string description;
+  std::vector<std::string> choices = {};  // JSON Schema enum: the names a string may be
 };
 
 const std::vector<InputSpec>& input_specs(Process p) {
@@ -39,7 +41,9 @@ const std::vector<InputSpec>& input_specs(Process p) {
   static const InputSpec at{"at", "string",
                             "Instant: ISO-8601 UTC or seconds since the epoch (\"600\"); default: the epoch"};
   static const InputSpec spacecraft{"spacecraft", "string", "Which spacecraft (default: the first)"};
-  static const InputSpec method{"method", "string", "raytrace or projection (default: the scenario's solver.method)"};
+  static const InputSpec method{"method", "string",
+                                kSolverMethodNames.joined(" or ") + " (default: the scenario's solver.method)",
+                                kSolverMethodNames.names()};
   static const std::vector<InputSpec> snapshot = {
       scenario, at, spacecraft, method, {"cells", "boolean", "Include the per-cell lit fractions"},
       {"faces", "boolean", "Include every body face and panel side: lit area, absorbed flux, SRP force and torque"}};
@@ -49,7 +53,7 @@ const std::vector<InputSpec>& input_specs(Process p) {
                                                 at,
                                                 spacecraft,
                                                 method,
-                                                {"view", "string", "iso, sun, +x, -x, +y, -y, +z, -z"},
+                                                {"view", "string", join_names(kViewNames), view_names()},
                                                 {"size", "string", "Image size WxH (default 1024x768)"},
                                                 {"samples", "integer", "s x s samples per pixel (1-8, default 2)"}};
   static const std::vector<InputSpec> run = {
@@ -164,8 +168,10 @@ json process_description(Process p) {
   d["outputTransmission"] = json::array({"value", "reference"});
   json inputs = json::object();
   for (const InputSpec& in : input_specs(p)) {
+    json schema = {{"type", in.type}};
+    if (!in.choices.empty()) schema["enum"] = in.choices;
     inputs[in.name] = {{"title", in.name}, {"description", in.description}, {"minOccurs", 0}, {"maxOccurs", 1},
-                       {"schema", {{"type", in.type}}}};
+                       {"schema", std::move(schema)}};
   }
   d["inputs"] = std::move(inputs);
   return d;
@@ -248,7 +254,7 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   e.at = parse_instant(string_input(inputs, "at"), s, "inputs.at");
   if (const std::string m = string_input(inputs, "method"); !m.empty()) {
     e.method = parse_solver_method(m);
-    if (!e.method) fail_input("method", "'" + m + "': must be raytrace or projection");
+    if (!e.method) fail_input("method", "'" + m + "': must be " + kSolverMethodNames.joined(" or "));
   }
   e.cells = boolean_input(inputs, "cells");
   e.faces = boolean_input(inputs, "faces");
@@ -258,9 +264,8 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   if (process == Process::render) {
     e.samples = integer_input(inputs, "samples", 1, 8).value_or(2);
     if (const std::string v = string_input(inputs, "view"); !v.empty()) {
-      static const std::vector<std::string> views = {"iso", "sun", "+x", "-x", "+y", "-y", "+z", "-z"};
-      if (std::find(views.begin(), views.end(), v) == views.end()) {
-        fail_input("view", "'" + v + "': unknown view (one of: iso, sun, +x, -x, +y, -y, +z, -z)");
+      if (std::find(kViewNames.begin(), kViewNames.end(), v) == kViewNames.end()) {
+        fail_input("view", "'" + v + "': unknown view (one of: " + join_names(kViewNames) + ")");
       }
       e.view = v;
     }

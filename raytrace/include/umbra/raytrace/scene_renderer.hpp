@@ -6,6 +6,7 @@
 // each body face group (receiver.hpp) by its lit fraction, on the same colour scale.
 // Embree stays behind the module's wall: this header includes no Embree header.
 
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"
 
@@ -65,7 +66,9 @@ struct Camera {
 /// The named views of `umbra render --view`: `iso` (three-quarter view from the side the panels'
 /// lit faces face), `+x`, `-x`, `+y`, `-y`, `+z`, `-z` (orthographic, looking from that side toward
 /// the spacecraft) and `sun` (orthographic from the Sun: the visible part of each panel is exactly its
-/// lit area). Returns the list for messages.
+/// lit area). The one list of them: messages and help texts show it through join_names.
+inline constexpr std::array<std::string_view, 8> kViewNames = {"iso", "sun", "+x", "-x", "+y", "-y", "+z", "-z"};
+/// kViewNames as strings (for CLI11 and JSON).
 const std::vector<std::string>& view_names();
 
 /// The camera of a named view framing the whole spacecraft (body and panels at the state's poses).
