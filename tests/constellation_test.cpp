@@ -256,5 +256,15 @@ TEST(Constellation, TleKeysAreValidatedWithTheirKeyPath) {
                                        {.location = "constellation.tle_file"}));
 }
 
+// "tle_file" goes through the scenario's one resolution of a "file" key (file_source.cpp), as
+// orbit.file does: a folder is called a folder, not a missing file.
+TEST(Constellation, TleFileIsResolvedAsEveryFileKey) {
+  json j = tle_scenario("*");
+  j["constellation"]["tle_file"] = "tests/data/tle";
+  EXPECT_TRUE(test::throws_input_error(
+      [&] { parse(j, directory_resolver(UMBRA_SOURCE_DIR)); },
+      {.location = "constellation.tle_file", .words = {"is a folder, not a TLE file"}}));
+}
+
 }  // namespace
 }  // namespace umbra

@@ -1,5 +1,6 @@
 #include "internal/constellation.hpp"
 
+#include "internal/file_source.hpp"
 #include "umbra/flight/sgp4.hpp"
 #include "umbra/flight/tle.hpp"
 #include "umbra/model/error.hpp"
@@ -113,13 +114,8 @@ Constellation parse_tle_constellation(const JsonNode& node, const FileResolver& 
                                       std::vector<std::string>& warnings) {
   const JsonNode file = node.at("tle_file");
   if (file.as_string().empty()) file.fail("must name a TLE file");
-  ResolvedFile resolved;
-  try {
-    resolved = files(file.as_string(), "TLE");
-  } catch (const InputError& e) {
-    file.fail(e.message());
-  }
-  const std::string display = resolved.display.empty() ? resolved.path.lexically_normal().string() : resolved.display;
+  const ResolvedFile resolved = resolve(file, files, "TLE");
+  const std::string& display = resolved.display;
   std::vector<TleElements> sets;
   try {
     if (resolved.bytes) {
