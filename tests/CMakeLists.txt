@@ -90,6 +90,10 @@ target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UM
 # The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
 umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
 target_compile_definitions(run_api_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The cost model and the limits (issue 25): refusals by the functions that do the work, estimates
+# against the real documents and files.
+umbra_add_test(NAME cost SRCS cost_test.cpp DEPS umbra::scenario umbra::output nlohmann_json::nlohmann_json umbra_test_support)
+target_compile_definitions(cost_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Usability (issue 13): what a new user trips over, through the command line in-process.
 umbra_add_test(NAME cli_usability SRCS cli_usability_test.cpp DEPS umbra::tools)
 target_compile_definitions(cli_usability_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,6 @@
 #include "umbra/scenario/run.hpp"
 
+#include "internal/cost_figures.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/srp.hpp"
 #include "umbra/scenario/solver_factory.hpp"
@@ -20,15 +21,15 @@ SolverMethod method_of(const Scenario& scenario, const std::optional<SolverMetho
   return method.value_or(scenario.solver.method);
 }
 
-void check_spacecraft(const Scenario& scenario, size_t index) {
+}  // namespace
+
+void internal::check_spacecraft(const Scenario& scenario, size_t index) {
   if (index >= scenario.spacecraft.size()) {
     throw InputError(scenario.source, "spacecraft",
                      "no spacecraft number " + std::to_string(index) + " (the scenario has " +
                          std::to_string(scenario.spacecraft.size()) + ")");
   }
 }
-
-}  // namespace
 
 std::optional<Epoch> parse_instant(std::string_view text, const Scenario& scenario, const std::string& what) {
   if (text.empty()) return std::nullopt;
@@ -67,10 +68,8 @@ SolverFactory solver_factory(const Scenario& scenario, SolverMethod method) {
   return [&scenario, method](const Spacecraft& sc) { return make_solver(method, scenario, sc); };
 }
 
-namespace {
-
 // Where the instant is, as a run has it; the solve is left to the caller's solver.
-Instant place_instant(const Scenario& scenario, const InstantRequest& request) {
+Instant internal::place_instant(const Scenario& scenario, const InstantRequest& request) {
   check_spacecraft(scenario, request.spacecraft);
   const SpacecraftTimeline timeline(scenario, request.spacecraft);
   Instant out;
@@ -88,10 +87,9 @@ Instant place_instant(const Scenario& scenario, const InstantRequest& request) {
   return out;
 }
 
-}  // namespace
-
 Instant solve_instant(const Scenario& scenario, const InstantRequest& request) {
-  Instant out = place_instant(scenario, request);
+  Instant out = internal::place_instant(scenario, request);
+  check_limits(estimate_instant(scenario, request, out.state), "snapshot");
   auto solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
   solver->solve(out.state.body, SolveOptions{request.cells, request.faces}, out.illumination);
   return out;
@@ -101,6 +99,8 @@ struct InstantSolver::Pool {
   std::mutex mutex;
   // Idle solvers by (spacecraft, method).
   std::map<std::pair<size_t, SolverMethod>, std::vector<std::unique_ptr<ShadowSolver>>> idle;
+  // What the estimates need of each spacecraft, worked out at its first request.
+  std::map<size_t, std::shared_ptr<const internal::CraftFigures>> figures;
 };
 
 InstantSolver::InstantSolver(std::shared_ptr<const Scenario> scenario)
@@ -108,9 +108,28 @@ InstantSolver::InstantSolver(std::shared_ptr<const Scenario> scenario)
 
 InstantSolver::~InstantSolver() = default;
 
+std::shared_ptr<const internal::CraftFigures> InstantSolver::figures(size_t spacecraft) const {
+  internal::check_spacecraft(*scenario_, spacecraft);
+  {
+    std::lock_guard lock(pool_->mutex);
+    const auto it = pool_->figures.find(spacecraft);
+    if (it != pool_->figures.end()) return it->second;
+  }
+  // Outside the lock: a large mesh takes a while, and another spacecraft's requests need not wait.
+  auto f = std::make_shared<const internal::CraftFigures>(internal::craft_figures(*scenario_, spacecraft));
+  std::lock_guard lock(pool_->mutex);
+  return pool_->figures.emplace(spacecraft, std::move(f)).first->second;
+}
+
+WorkEstimate InstantSolver::estimate(const InstantRequest& request) const {
+  const auto f = figures(request.spacecraft);
+  return internal::estimate_instant(*scenario_, request, *f, nullptr);
+}
+
 Instant InstantSolver::solve(const InstantRequest& request) const {
   const Scenario& scenario = *scenario_;
-  Instant out = place_instant(scenario, request);
+  Instant out = internal::place_instant(scenario, request);
+  check_limits(internal::estimate_instant(scenario, request, *figures(request.spacecraft), &out.state), "snapshot");
   const auto key = std::make_pair(request.spacecraft, out.method);
   std::unique_ptr<ShadowSolver> solver;
   {
@@ -130,7 +149,7 @@ Instant InstantSolver::solve(const InstantRequest& request) const {
 
 InstantComparison compare_instant(const Scenario& scenario, size_t spacecraft, const std::optional<Epoch>& at,
                                   int samples_per_cell) {
-  check_spacecraft(scenario, spacecraft);
+  check_limits(estimate_compare(scenario, spacecraft, samples_per_cell), "compare");
   const SpacecraftTimeline timeline(scenario, spacecraft);
   InstantComparison out;
   out.state = timeline.replayed_state_at(at.value_or(timeline.start()));
@@ -166,6 +185,7 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   if (request.strings) files.write_strings_csv();
 
   RunOptions options = run_options(scenario, request.strings);
+  options.method = result.method;
   options.first_step = files.resume_step();
   options.cancel = request.cancel;
   options.progress = request.progress;

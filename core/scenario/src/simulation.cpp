@@ -2,6 +2,7 @@
 
 #include "umbra/model/error.hpp"
 #include "umbra/model/sun_disk.hpp"
+#include "umbra/scenario/cost.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -149,6 +150,23 @@ void evaluate_power(const std::vector<std::unique_ptr<const PanelPowerModel>>& m
 
 }  // namespace
 
+long long run_batch_steps(const Scenario& scenario, const RunOptions& options) {
+  long long batch = std::max(1, options.batch_steps);
+  // A batch holds every one of its steps' results; with per-cell detail that is 8 bytes per cell
+  // per step, so a 4096 x 4096 panel would need 34 GiB for 256 steps. Cap the batch so its cells
+  // stay within kMaxBatchCellBytes (one step always fits: the limits bound a step's cells).
+  if (options.solve.cells) {
+    constexpr long long kMaxBatchCellBytes = 256LL << 20;
+    long long cells_per_step = 0;
+    for (const SpacecraftConfig& sc : scenario.spacecraft) {
+      for (const Panel& p : sc.spacecraft.panels) cells_per_step += p.cell_count();
+    }
+    const long long bytes_per_step = std::max(1LL, cells_per_step) * static_cast<long long>(sizeof(double));
+    batch = std::clamp(kMaxBatchCellBytes / bytes_per_step, 1LL, batch);
+  }
+  return batch;
+}
+
 struct StepRunner::Impl {
   const Scenario& scenario;
   SolverFactory make_solver;
@@ -172,21 +190,10 @@ struct StepRunner::Impl {
         n_sc(s.spacecraft.size()),
         total(s.step_count()),
         solvers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<ShadowSolver>>(n); }) {
+    check_limits(estimate_run(scenario, options), "the run");
     timelines.reserve(n_sc);
     for (size_t i = 0; i < n_sc; ++i) timelines.emplace_back(scenario, i);
-    batch = std::max(1, options.batch_steps);
-    // A batch holds every one of its steps' results; with per-cell detail that is 8 bytes per cell
-    // per step, so a 4096 x 4096 panel would need 34 GiB for 256 steps. Cap the batch so its cells
-    // stay within kMaxBatchCellBytes (one step always fits: the limits bound a step's cells).
-    if (options.solve.cells) {
-      constexpr long long kMaxBatchCellBytes = 256LL << 20;
-      long long cells_per_step = 0;
-      for (const SpacecraftConfig& sc : scenario.spacecraft) {
-        for (const Panel& p : sc.spacecraft.panels) cells_per_step += p.cell_count();
-      }
-      const long long bytes_per_step = std::max(1LL, cells_per_step) * static_cast<long long>(sizeof(double));
-      batch = std::clamp(kMaxBatchCellBytes / bytes_per_step, 1LL, batch);
-    }
+    batch = run_batch_steps(scenario, options);
     // The electrical models, built once (the cell fit, the strings) and shared read-only by the
     // workers: evaluating them is as costly as a projection step, so it runs in the parallel batch.
     power_models.resize(n_sc);

@@ -1,7 +1,12 @@
 #pragma once
-// Every stated input limit in one place. The scenario reader checks them where input enters,
-// before anything is allocated; the readers of the lower targets (TLE, CCSDS, meshes) check the
-// file-size limit themselves, so a caller that bypasses the scenario is held to it too.
+// Every stated input limit in one place. The scenario reader checks the limits of a scenario where
+// input enters, before anything is allocated; the readers of the lower targets (TLE, CCSDS, meshes)
+// check the file-size limit themselves, so a caller that bypasses the scenario is held to it too.
+// The limits of what a request or a run asks for (samples per cell given with the request, the
+// totals over every panel, step and spacecraft) are checked by check_limits
+// (umbra/scenario/cost.hpp) inside the library functions that do the work: solve_instant,
+// InstantSolver::solve, compare_instant and StepRunner (so run_to_files). No front end checks
+// them again.
 
 #include <cstdint>
 
@@ -23,6 +28,27 @@ struct Limits {
   static constexpr int kMaxSunDiskSamples = 1024;  ///< directions over the solar disk per step
   /// Ray samples per m^2 of a receiver (solver.face_samples_per_m2): 1e6 is a 1 mm pitch.
   static constexpr double kMaxFaceSamplesPerM2 = 1e6;
+
+  // Totals of one solve: one instant of the spacecraft asked (snapshot, compare, render), or one
+  // step of a run over all its spacecraft. Each per-panel and per-scenario limit above can be met
+  // while their product is absurd (256 panels of 4096 x 4096 cells seen through a 64-direction
+  // solar disk: 2.7e11 rays), so the work and memory of one solve are bounded in total too.
+  /// Panel rays of the ray tracer: cells over all panels x k^2 x sun-disk directions (4.3e9: 15 to
+  /// 30 s of one core at the 150 to 300 Mrays/s of BENCHMARKS.md's ray step).
+  static constexpr long long kMaxRaysPerSolve = 1LL << 32;
+  /// Receiver samples (solver.face_samples_per_m2 over every body face and panel side) x sun-disk
+  /// directions, when faces are solved: the same budget as the panels' rays.
+  static constexpr long long kMaxFaceSamplesPerSolve = 1LL << 32;
+  /// Per-cell results held at once when cells are asked: 67 M cells, 512 MiB of lit fractions
+  /// (four panels at kMaxCellsPerPanel).
+  static constexpr long long kMaxCellsPerSolve = 1LL << 26;
+
+  // Totals of one run (every spacecraft, every step still to solve).
+  /// Per-cell results a run computes when it asks for cells (a power model's panels): steps x
+  /// cells, 1.1e12 (a year at 60 s steps with 2 M cells per step).
+  static constexpr long long kMaxCellStepsPerRun = 1LL << 40;
+  /// The CSV files of one run (timeseries, faces, srp, strings): 1 TiB.
+  static constexpr std::uint64_t kMaxRunOutputBytes = 1ULL << 40;
 };
 
 }  // namespace umbra

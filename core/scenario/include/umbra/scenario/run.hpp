@@ -22,6 +22,11 @@
 
 namespace umbra {
 
+struct WorkEstimate;  // cost.hpp
+namespace internal {
+struct CraftFigures;
+}
+
 /// An instant of the run as a user writes it: ISO-8601 UTC ("2026-03-20T06:00:00Z") or seconds
 /// since the scenario's epoch ("600", "600s", "90.5"). Empty: none (the run's start). `what`
 /// names the input in errors ("--at", "inputs.at"). Throws InputError for text that is neither,
@@ -48,7 +53,8 @@ struct InstantRequest {
   bool faces = false;                  ///< every receiver's lit area (Illumination::faces)
 };
 
-/// Solves one instant. Throws InputError for a spacecraft index or step out of range.
+/// Solves one instant. Throws InputError for a spacecraft index or step out of range, and for a
+/// request beyond the limits (check_limits, cost.hpp).
 Instant solve_instant(const Scenario& scenario, const InstantRequest& request);
 
 /// solve_instant for many requests on one scenario (a client sweeping times through the service):
@@ -64,15 +70,21 @@ class InstantSolver {
 
   const Scenario& scenario() const { return *scenario_; }
   Instant solve(const InstantRequest& request) const;
+  /// estimate_instant (cost.hpp) of a request, from figures of the spacecraft worked out at its
+  /// first request and kept (a front end bounds a request by it before solving).
+  WorkEstimate estimate(const InstantRequest& request) const;
 
  private:
   struct Pool;
+  std::shared_ptr<const internal::CraftFigures> figures(size_t spacecraft) const;
   std::shared_ptr<const Scenario> scenario_;
   std::unique_ptr<Pool> pool_;
 };
 
 /// Both algorithms at one instant with k x k rays per cell (0: the scenario's samples_per_cell),
 /// every receiver at the scenario's solver.face_samples_per_m2, the SRP at the step's flux.
+/// Throws InputError for a k outside 1 ... Limits::kMaxSamplesPerCell and for a comparison beyond
+/// the limits' totals (check_limits, cost.hpp).
 struct InstantComparison {
   StepState state;
   Comparison comparison;

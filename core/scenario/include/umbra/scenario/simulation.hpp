@@ -108,13 +108,21 @@ struct RunOptions {
   /// panel's lit fraction is spread evenly). `power_strings` adds every string's operating point.
   bool power = true;
   bool power_strings = false;
+  /// The solver `make_solver` builds, for the run's cost estimate (estimate_run, cost.hpp) and its
+  /// limits; none: the scenario's solver.method.
+  std::optional<SolverMethod> method;
 };
+
+/// Steps a StepRunner solves at once: options.batch_steps, fewer when their per-cell results would
+/// hold more than 256 MiB (at least one).
+long long run_batch_steps(const Scenario& scenario, const RunOptions& options);
 
 /// The time loop as a stream: each call to next_batch() solves the next batch of steps of every
 /// spacecraft in parallel and hands them to the sink in time order, so a caller can pull a run
 /// batch by batch (Python's iterator, a service job between progress reports) in bounded memory.
 /// Memory: one batch of results plus one solver per spacecraft per worker thread, independent of
-/// the run's length.
+/// the run's length. The constructor checks the run against the limits (check_limits of
+/// estimate_run, cost.hpp) and throws InputError before anything is solved.
 class StepRunner {
  public:
   StepRunner(const Scenario& scenario, SolverFactory make_solver, const RunOptions& options = {});
