@@ -233,6 +233,20 @@ TEST_F(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(cli({"--help"}).status, kExitOk);
 }
 
+// The limit of samples per cell is the library's (Limits::kMaxSamplesPerCell, 16), refused by
+// compare_instant with its message: the command line once allowed 64 on its own.
+TEST_F(Cli, CompareRefusesMoreSamplesPerCellThanTheLibraryAllows) {
+  const CliResult r = cli({"compare", kFixedSun, "--samples", "32"});
+  EXPECT_EQ(r.status, kExitBadInput) << r.out;
+  EXPECT_EQ(r.err.find(kFixedSun + ": compare asks for 32 x 32 samples per cell; the limit is 1 ... 16 "
+                                    "(Limits::kMaxSamplesPerCell)"),
+            0u)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(cli({"compare", kFixedSun, "--samples", "0"}).status, kExitBadInput);  // not a count of samples
+  EXPECT_EQ(cli({"compare", kFixedSun, "--samples", "16"}).status, kExitOk);
+}
+
 TEST_F(Cli, UnwritableMaskFolderExitsTwo) {
   const std::string blocker = write("file", "x");
   const CliResult r = cli({"snapshot", kFixedSun, "--masks", blocker + "/masks"});

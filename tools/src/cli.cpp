@@ -27,6 +27,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -371,7 +372,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                   "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   cmp->add_option("--spacecraft", cmp_craft, "Which spacecraft of the scenario (default: the first)");
   cmp->add_option("--samples", cmp_samples, "k x k rays per cell (default: the scenario's samples_per_cell)")
-      ->check(CLI::Range(1, 64));
+      ->check(CLI::Range(1, std::numeric_limits<int>::max()));  // a count; its limit is the library's
   cmp->add_flag("--json", cmp_json, "Print the comparison as JSON");
 
   RenderArgs render_args;

@@ -233,8 +233,6 @@ ComparisonResult compare(const ScenarioCore& core, long long spacecraft, const s
                          const std::optional<double>& at_seconds, int samples, const std::optional<int>& threads) {
   const char* fn = "compare";
   check_threads(fn, threads);
-  if (samples < 0 || samples > 64)
-    argument_error(fn, "samples", "must be in 1 ... 64 (or None: the scenario's samples_per_cell)");
   ComparisonResult out;
   const size_t index = core.spacecraft_argument(fn, spacecraft);
   out.scenario_name = core.s().name;

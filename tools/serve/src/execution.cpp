@@ -254,7 +254,7 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   e.faces = boolean_input(inputs, "faces");
   e.strings = boolean_input(inputs, "strings");
   e.report = boolean_input(inputs, "report");
-  if (process == Process::compare) e.samples = integer_input(inputs, "samples", 1, 64).value_or(0);
+  if (process == Process::compare) e.samples = integer_input(inputs, "samples", 1, std::numeric_limits<int>::max()).value_or(0);
   if (process == Process::render) {
     e.samples = integer_input(inputs, "samples", 1, 8).value_or(2);
     if (const std::string v = string_input(inputs, "view"); !v.empty()) {
