@@ -8,6 +8,7 @@
 #include "umbra/cluster/cluster.hpp"
 
 #include "umbra/model/error.hpp"
+#include "umbra/scenario/cost.hpp"
 #include "umbra/scenario/run_files.hpp"
 #include "umbra/scenario/simulation.hpp"
 
@@ -269,6 +270,11 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   RunResult result;
   result.method = request.method.value_or(scenario.solver.method);
   result.steps_total = scenario.step_count();
+  // The whole run against the limits (each unit's StepRunner sees one spacecraft only): every rank
+  // refuses alike, before any opens or solves anything.
+  RunOptions whole = run_options(scenario, request.strings);
+  whole.method = result.method;
+  check_limits(estimate_run(scenario, whole), "the run");
   // Rank 0 opens the files (or the partial ones of --resume) and tells every rank where to start;
   // -1: it could not, and reports why itself.
   std::optional<RunFiles> files;

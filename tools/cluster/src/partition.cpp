@@ -1,6 +1,7 @@
 #include "umbra/cluster/cluster.hpp"
 
 #include "umbra/model/receiver.hpp"
+#include "umbra/scenario/cost.hpp"
 #include "umbra/scenario/simulation.hpp"
 
 #include <algorithm>
@@ -17,24 +18,6 @@ double row_bytes_per_step(const SpacecraftConfig& sc) {
          100.0 * 6.0 * static_cast<double>(sc.spacecraft.parts.size());
 }
 
-// Samples the ray tracer casts on one step for the receivers (every body face group and both
-// sides of every panel, which every run solves): their triangles at the scenario's face density.
-double face_rays(const Spacecraft& spacecraft, double samples_per_m2) {
-  auto samples = [&](double area_m2) {
-    const double n = triangle_subdivisions(area_m2, samples_per_m2);
-    return n * n;
-  };
-  double rays = 0;
-  for (const Receiver& r : make_receivers(spacecraft)) {
-    if (r.kind == ReceiverKind::body_face) {
-      for (const Triangle3& t : r.triangles) rays += samples(0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm());
-    } else {
-      rays += 2.0 * samples(0.5 * spacecraft.panels[static_cast<size_t>(r.index)].area_m2());  // two triangles
-    }
-  }
-  return rays;
-}
-
 // Relative cost of one step of one spacecraft: the ray tracer's work grows with rays (cells x k^2,
 // and the receivers' samples), the projection solver's with the occluders' triangles per panel and
 // per receiver (a receiver's shadow costs about half a panel's: bench faces.proj against
@@ -47,7 +30,9 @@ double step_cost(const SpacecraftConfig& sc, SolverMethod method, const SolverCo
   if (method == SolverMethod::raytrace) {
     const double k = solver.samples_per_cell;
     for (const Panel& p : sc.spacecraft.panels) cost += static_cast<double>(p.cell_count()) * k * k;
-    cost += face_rays(sc.spacecraft, solver.face_samples_per_m2);
+    // The receivers' samples (every body face group and both sides of every panel, which every run
+    // solves) at the scenario's face density.
+    cost += static_cast<double>(receiver_samples(sc.spacecraft, solver.face_samples_per_m2));
   } else {
     const double receivers = static_cast<double>(make_receivers(sc.spacecraft).size());
     cost += (static_cast<double>(sc.spacecraft.panels.size()) + 0.5 * receivers) * 100.0 * (1.0 + triangles);
