@@ -58,6 +58,8 @@ umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario)
 umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)
 # Pictures (issue 8): the renderer against known pictures and the exact solver; the report in a browser.
 umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection PkgConfig::OIIO TBB::tbb umbra_test_support)
+# The render command's frames (tools/src/render_command.cpp), from inside the CLI's wall.
+target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
                                       ${CMAKE_CURRENT_BINARY_DIR}/report_test_out)
 set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -3,12 +3,15 @@
 // bit-identical output for any thread count.
 
 #include "umbra/model/error.hpp"
+#include "umbra/model/limits.hpp"
+#include "umbra/scenario/run.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
 #include "umbra/tools/cli.hpp"
-#include "umbra/output/render_command.hpp"
+#include "umbra/output/render.hpp"
+#include "commands.hpp"  // tools/src: the render command itself
 #include "umbra/output/report.hpp"
 
 #include <OpenImageIO/imageio.h>
@@ -23,6 +26,7 @@
 #include <sstream>
 
 #include "support/compare.hpp"
+#include "support/input_error.hpp"
 
 namespace umbra {
 namespace {
@@ -351,6 +355,63 @@ TEST(RenderCommand, ExrIsFloatRgbAndPngIs8Bit) {
   EXPECT_EQ(bytes[0], 137);
 }
 
+// The bytes a front end sends (encode_image) are the file's (write_image): PNG and JPEG byte for
+// byte; EXR's header carries the time it was written (capDate), so its pixels are compared.
+TEST(ImageFile, EncodedBytesAreTheFilesBytes) {
+  const Scenario s = default_scenario();
+  RenderRequest request;
+  request.at = parse_instant("1200", s);
+  request.width = 160;
+  request.height = 120;
+  request.samples = 1;
+  const StepRender r = render_instant(s, request);
+  const auto dir = std::filesystem::path(::testing::TempDir());
+  for (const char* name : {"e.png", "e.jpg"}) {
+    write_image(r.image, dir / name);
+    const std::vector<unsigned char> bytes = encode_image(r.image, *image_format_of(dir / name));
+    EXPECT_TRUE(test::same_bytes(std::string(bytes.begin(), bytes.end()), test::read_file(dir / name))) << name;
+  }
+  const std::vector<unsigned char> exr = encode_image(r.image, ImageFormat::exr);
+  std::ofstream(dir / "e.exr", std::ios::binary).write(reinterpret_cast<const char*>(exr.data()),
+                                                        static_cast<std::streamsize>(exr.size()));
+  auto in = OIIO::ImageInput::open((dir / "e.exr").string());
+  ASSERT_TRUE(in) << OIIO::geterror();
+  std::vector<float> back(r.image.rgb.size());
+  ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, back.data()));
+  EXPECT_EQ(back, r.image.rgb);
+  EXPECT_EQ(image_format_of("A.JPEG"), ImageFormat::jpeg);
+  EXPECT_EQ(image_format_of("a.tif"), std::nullopt);
+  EXPECT_EQ(media_type(ImageFormat::png), "image/png");
+}
+
+// render_instant is the StepRenderer's picture of the instant, steering replayed as a run has it.
+TEST(RenderInstant, IsTheStepRenderersPictureAndRefusesBeyondTheLimits) {
+  const Scenario s = default_scenario();
+  RenderRequest request;
+  request.at = parse_instant("1200", s);
+  request.view = "sun";
+  request.width = 200;
+  request.height = 150;
+  request.samples = 1;
+  const StepRender direct = StepRenderer(s, 0, s.solver.method)
+                                .render(SpacecraftTimeline(s, 0).replayed_state_at(*request.at), "sun", 200, 150, 1);
+  EXPECT_EQ(render_instant(s, request).image.rgb, direct.image.rgb);
+
+  RenderRequest bad = request;
+  bad.samples = Limits::kMaxPixelSamples + 1;
+  EXPECT_TRUE(test::throws_input_error([&] { (void)render_instant(s, bad); },
+                                       {.words = {"9 x 9 samples per pixel", "Limits::kMaxPixelSamples"}}));
+  bad = request;
+  bad.width = Limits::kMaxImageSide + 1;
+  EXPECT_TRUE(test::throws_input_error([&] { (void)render_instant(s, bad); }, {.words = {"Limits::kMaxImageSide"}}));
+  bad = request;
+  bad.view = "top";
+  EXPECT_TRUE(test::throws_input_error([&] { (void)render_instant(s, bad); }, {.words = {"view 'top'"}}));
+  bad = request;
+  bad.spacecraft = 3;
+  EXPECT_TRUE(test::throws_input_error([&] { (void)render_instant(s, bad); }, {.location = "spacecraft"}));
+}
+
 // Sum of the picture's values inside a rectangle.
 double ink(const Image& image, int x0, int y0, int x1, int y1) {
   double sum = 0;
@@ -591,13 +652,13 @@ TEST(RenderCommand, CancelledFramesStopWithExitThreeAndNoContactSheet) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "render_cancel";
   std::filesystem::remove_all(dir);
   const std::atomic<bool> stop{true};  // as if Ctrl-C came before the first frame
-  RenderArgs a;
+  cli::RenderArgs a;
   a.frames_dir = dir.string();
   a.every = 24;
   a.size = "64x48";
   a.cancel = &stop;
   std::ostringstream out, err;
-  EXPECT_EQ(render_command(a, out, err), kRenderInterrupted);
+  EXPECT_EQ(cli::render_command(a, out, err), kExitInterrupted);
   EXPECT_NE(err.str().find("interrupted after frame 0 of 4"), std::string::npos) << err.str();
   EXPECT_FALSE(std::filesystem::exists(dir / "contact_sheet.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "contact_sheet.png.partial"));

@@ -10,9 +10,9 @@ add_subdirectory(serve)
 add_subdirectory(cluster)
 
 umbra_add_library(NAME tools
-  SRCS src/cli.cpp
+  SRCS src/cli.cpp src/render_command.cpp
   DEPS umbra::scenario umbra::output
-  PRIVATE_DEPS umbra::serve umbra::cluster umbra::projection CLI11::CLI11 PkgConfig::OIIO TBB::tbb)
+  PRIVATE_DEPS umbra::serve umbra::cluster CLI11::CLI11 PkgConfig::OIIO TBB::tbb)
 
 add_executable(umbra umbra.cpp)
 target_link_libraries(umbra PRIVATE umbra::tools umbra_warnings)

@@ -1,5 +1,7 @@
 #include "umbra/tools/cli.hpp"
 
+#include "commands.hpp"
+#include "umbra/model/limits.hpp"
 #include "umbra/cluster/cluster.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/scenario/run.hpp"
@@ -7,7 +9,6 @@
 #include "umbra/serve/serve.hpp"
 #include "umbra/output/compare.hpp"
 #include "umbra/output/mask_writer.hpp"
-#include "umbra/output/render_command.hpp"
 #include "umbra/output/report.hpp"
 #include "umbra/output/result_json.hpp"
 #include "umbra/output/run_outputs.hpp"
@@ -300,7 +301,7 @@ std::optional<std::string> unknown_subcommand(int argc, const char* const* argv)
 }
 
 // Flags that only mean something together: say so instead of ignoring one.
-void check_render_flags(const CLI::App& rnd, const RenderArgs& a) {
+void check_render_flags(const CLI::App& rnd, const cli::RenderArgs& a) {
   if (a.frames_dir.empty()) {
     if (rnd.count("--every") > 0)
       throw InputError("--every", "", "only applies with --frames DIR (one frame per k-th step)");
@@ -375,7 +376,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));  // a count; its limit is the library's
   cmp->add_flag("--json", cmp_json, "Print the comparison as JSON");
 
-  RenderArgs render_args;
+  cli::RenderArgs render_args;
   CLI::App* rnd =
       app.add_subcommand("render", "Render the spacecraft in sunlight with its shadows (PNG, or EXR for .exr)");
   rnd->fallthrough();
@@ -389,7 +390,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   rnd->add_option("--size", render_args.size, "Image size WxH")->capture_default_str();
   rnd->add_option("--view", render_args.view, "iso, sun, +x, -x, +y, -y, +z, -z")->capture_default_str();
   rnd->add_option("--samples", render_args.samples, "s x s samples per pixel")
-      ->check(CLI::Range(1, 8))
+      ->check(CLI::Range(1, Limits::kMaxPixelSamples))
       ->capture_default_str();
   rnd->add_option("--frames", render_args.frames_dir, "Write one frame per step into this folder, and a contact sheet");
   rnd->add_option("--every", render_args.every, "With --frames: every k-th step")->check(CLI::Range(1, 1000000));
@@ -445,12 +446,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (*run) return run_job(run_opts, out_dir, quiet, resume, report, strings_csv, out, err);
     if (*rnd) {
       check_render_flags(*rnd, render_args);
-      if (render_args.frames_dir.empty()) return render_command(render_args, out, err);
+      if (render_args.frames_dir.empty()) return cli::render_command(render_args, out, err);
       // Ctrl-C between frames stops the render with the frames so far, as it stops a run.
-      static_assert(kRenderInterrupted == kExitInterrupted);
       StopSignals signals;
       render_args.cancel = &g_cancel;
-      return render_command(render_args, out, err);
+      return cli::render_command(render_args, out, err);
     }
     if (*srv) {
       serve::parse_listen(listen, serve_opts);

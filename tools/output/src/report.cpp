@@ -1,7 +1,7 @@
 #include "umbra/output/report.hpp"
 
 #include "umbra/output/mask_writer.hpp"
-#include "umbra/output/render_command.hpp"
+#include "umbra/output/render.hpp"
 
 #include <nlohmann/json.hpp>
 

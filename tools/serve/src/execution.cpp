@@ -2,7 +2,7 @@
 
 #include "umbra/model/error.hpp"
 #include "umbra/output/compare.hpp"
-#include "umbra/output/render_command.hpp"
+#include "umbra/output/render.hpp"
 #include "umbra/output/result_json.hpp"
 #include "umbra/output/run_outputs.hpp"
 

@@ -5,8 +5,8 @@
 // The limits of what a request or a run asks for (samples per cell given with the request, the
 // totals over every panel, step and spacecraft) are checked by check_limits
 // (umbra/scenario/cost.hpp) inside the library functions that do the work: solve_instant,
-// InstantSolver::solve, compare_instant and StepRunner (so run_to_files). No front end checks
-// them again.
+// InstantSolver::solve, compare_instant, StepRunner (so run_to_files) and the render's
+// StepRenderer. No front end checks them again.
 
 #include <cstdint>
 
@@ -49,6 +49,13 @@ struct Limits {
   static constexpr long long kMaxCellStepsPerRun = 1LL << 40;
   /// The CSV files of one run (timeseries, faces, srp, strings): 1 TiB.
   static constexpr std::uint64_t kMaxRunOutputBytes = 1ULL << 40;
+
+  // Pictures (umbra render, the report, the service's render), checked by the output library's
+  // StepRenderer and parse_size; the frames by `umbra render --frames`, which renders them.
+  static constexpr int kMinImageSide = 16;              ///< pixels
+  static constexpr int kMaxImageSide = 8192;            ///< pixels
+  static constexpr int kMaxPixelSamples = 8;            ///< s: s x s samples per pixel
+  static constexpr long long kMaxRenderFrames = 10000;  ///< a year at 60 s is 525 601 steps: --every thins them
 };
 
 }  // namespace umbra

@@ -2,8 +2,8 @@
 // What a request or a run will cost, known before it is done: the work (cells, rays, receiver
 // samples, steps), the peak working memory and the size of what it returns or writes. Every
 // library function that does the work checks its estimate against the totals of Limits
-// (check_limits): solve_instant, InstantSolver::solve, compare_instant and StepRunner (and so
-// run_to_files). A front end calls the estimate for its own bounds
+// (check_limits): solve_instant, InstantSolver::solve, compare_instant, StepRunner (and so
+// run_to_files), and the render's StepRenderer (tools/output). A front end calls the estimate for its own bounds
 // (the service's request memory and job output) and never re-checks a limit.
 //
 // The figures are upper bounds, close where the format allows: see each function.
