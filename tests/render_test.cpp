@@ -11,7 +11,7 @@
 #include "umbra/raytrace/scene_renderer.hpp"
 #include "umbra/tools/cli.hpp"
 #include "umbra/output/render.hpp"
-#include "commands.hpp"  // tools/src: the render command itself
+#include "render_command.hpp"  // tools/src: the render command itself
 #include "umbra/output/report.hpp"
 
 #include <OpenImageIO/imageio.h>

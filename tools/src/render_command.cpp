@@ -1,3 +1,5 @@
+#include "render_command.hpp"
+
 #include "commands.hpp"
 
 #include "umbra/model/error.hpp"
@@ -19,12 +21,6 @@
 namespace umbra::cli {
 
 namespace {
-
-Scenario load(const RenderArgs& a, std::ostream& err) {
-  Scenario s = a.scenario_file.empty() ? default_scenario() : load_scenario(a.scenario_file);
-  for (const std::string& w : s.warnings) err << "warning: " << s.source << ": " << w << "\n";
-  return s;
-}
 
 std::string format(const char* fmt, double a) {
   char buf[64];
@@ -142,7 +138,7 @@ class ContactSheetWriter {
 }  // namespace
 
 int render_command(const RenderArgs& a, std::ostream& out, std::ostream& err) {
-  const Scenario s = load(a, err);
+  const Scenario s = load(a.scenario_file, err);
   const size_t index = a.spacecraft.empty() ? 0 : s.spacecraft_index(a.spacecraft);
   const std::array<int, 2> size = parse_size(a.size);
   const std::vector<std::string>& views = view_names();
@@ -152,7 +148,7 @@ int render_command(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     throw InputError("--view", "", "'" + a.view + "': unknown view (one of: " + names + ")");
   }
   if (!a.video.empty() && a.frames_dir.empty()) throw InputError("--video", "", "needs --frames DIR for its frames");
-  const SolverMethod method = a.method.empty() ? s.solver.method : *parse_solver_method(a.method);
+  const SolverMethod method = method_for(a.method, s);
   const SpacecraftTimeline timeline(s, index);
   if (!a.frames_dir.empty()) {
     const long long every = std::max(1, a.every);

@@ -1,0 +1,143 @@
+#include "commands.hpp"
+
+#include "umbra/cluster/cluster.hpp"
+#include "umbra/output/run_outputs.hpp"
+#include "umbra/scenario/run.hpp"
+#include "umbra/tools/cli.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <string_view>
+
+namespace umbra::cli {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The run's table on stdout: one line per panel, from the run's summary. The name columns are as
+// wide as the longest name; the electrical columns appear when some panel has an electrical model.
+void print_run_table(const RunResult& r, std::ostream& out) {
+  size_t sc_width = std::string_view("spacecraft").size(), panel_width = std::string_view("panel").size();
+  bool power = false;
+  for (const SpacecraftSummary& sc : r.summary) {
+    sc_width = std::max(sc_width, sc.name.size());
+    for (const PanelSummary& p : sc.panels) {
+      panel_width = std::max(panel_width, p.name.size());
+      power = power || p.power.has_value();
+    }
+  }
+  const int w1 = static_cast<int>(sc_width), w2 = static_cast<int>(panel_width);
+  char line[512];
+  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %11s %10s %10s %12s %15s", w1, "spacecraft", w2, "panel",
+                "mean_lit", "min_lit", "min_lit_sun", "mean_lit_sun", "lit_time_h", "incident_Wh", "energy_lit_frac");
+  out << line;
+  if (power) {
+    std::snprintf(line, sizeof line, " %13s %9s", "electrical_Wh", "mismatch");
+    out << line;
+  }
+  out << "\n";
+  for (const SpacecraftSummary& sc : r.summary) {
+    for (const PanelSummary& p : sc.panels) {
+      // A quantity that does not exist (the Sun never up, 0 / 0) is '-', never a made-up 0.
+      const auto cell = [](const std::optional<double>& v, int width, const char* format) {
+        char buf[32];
+        if (v)
+          std::snprintf(buf, sizeof buf, format, width, *v);
+        else
+          std::snprintf(buf, sizeof buf, "%*s", width, "-");
+        return std::string(buf);
+      };
+      std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %s %s %10.3f %12.2f %s", w1, sc.name.c_str(), w2,
+                    p.name.c_str(), p.mean_lit_fraction, p.min_lit_fraction,
+                    cell(p.min_lit_fraction_sunlit, 11, "%*.4f").c_str(),
+                    cell(p.mean_lit_fraction_sunlit, 12, "%*.4f").c_str(), p.lit_time_s / 3600.0, p.incident_energy_Wh,
+                    cell(p.energy_weighted_lit_fraction, 15, "%*.4f").c_str());
+      out << line;
+      if (p.power) {
+        std::snprintf(line, sizeof line, " %13.2f %9.4f", p.power->energy_Wh, p.power->mismatch_loss_fraction);
+        out << line;
+      } else if (power) {
+        std::snprintf(line, sizeof line, " %13s %9s", "-", "-");
+        out << line;
+      }
+      out << "\n";
+    }
+    out << "  " << sc.name << ": " << sc.eclipse_intervals.size() << " eclipse interval(s)\n";
+  }
+  const long long solved = r.steps_total - r.first_step;
+  std::snprintf(line, sizeof line, "\nsolved %lld steps in %.3f s (%.1f steps/s)\n", solved, r.solve_seconds,
+                static_cast<double>(solved) / std::max(r.solve_seconds, 1e-9));
+  out << line;
+}
+
+}  // namespace
+
+int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scenario s = load(a.common.scenario_file, err);
+  const std::filesystem::path dir(a.out_dir);
+  RunRequest request;
+  request.method = method_for(a.common.method, s);
+  request.out_dir = dir;
+  request.fingerprint = run_fingerprint(s, *request.method);
+  request.resume = a.resume;
+  request.strings = a.strings;
+  request.cancel = stop_flag();
+  auto last_report = std::chrono::steady_clock::now();
+  bool reported = false;
+  request.progress = [&](long long done, long long total) {
+    // A progress line only for runs long enough to wonder about (after 2 s), at most twice a second.
+    const auto now = std::chrono::steady_clock::now();
+    if (a.quiet || seconds_since(t0) < 2.0 || std::chrono::duration<double>(now - last_report).count() < 0.5) return;
+    last_report = now;
+    reported = true;
+    char line[128];
+    std::snprintf(line, sizeof line, "\rstep %lld / %lld (%.0f%%), %.1f s", done, total, 100.0 * done / total,
+                  seconds_since(t0));
+    err << line << std::flush;
+  };
+  // Under mpirun / srun every rank runs this; rank 0 alone prints and writes (tools/cluster).
+  const cluster::World world = cluster::world();
+  // The header first, flushed: an interrupted run (or one piped into another program) shows it.
+  if (world.root()) {
+    out << "umbra run: scenario '" << s.name << "' (" << s.source << "), method " << to_string(*request.method)
+        << ", " << s.step_count() << (s.step_count() == 1 ? " step" : " steps");
+    if (s.step_count() > 1) out << " of " << s.step_s << " s";
+    if (world.size > 1) out << " on " << world.size << " MPI ranks";
+    out << "\n\n" << std::flush;
+  }
+  RunResult result;
+  {
+    StopSignals signals;
+    result = cluster::run_to_files(s, request);
+  }
+  if (!world.root()) return kExitOk;
+  if (reported) err << "\n";
+  if (!result.complete()) {
+    err << "umbra run: interrupted after step " << result.steps_done << " of " << result.steps_total
+        << "; the rows so far are in " << (dir / "timeseries.csv.partial").string()
+        << "; continue with the same command and --resume\n";
+    return kExitInterrupted;
+  }
+  if (reported) err << "\n";
+
+  const RunOutputs extras = write_run_outputs(s, result, dir, a.report, err);
+
+  print_run_table(result, out);
+  out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv, summary.json";
+  if (extras.mask_count) out << ", masks/ (worst-shadowed step)";
+  if (extras.curves) out << ", curves/*.png";
+  if (a.report) out << ", report.html";
+  out << "\n";
+  return kExitOk;
+}
+
+}  // namespace umbra::cli
