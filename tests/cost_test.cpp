@@ -200,6 +200,29 @@ TEST(Estimates, BoundTheSnapshotsDocumentWithCells) {
   expect_close_bound(estimate_instant(s, request).output_bytes, snapshot_bytes(s, request), 2.5, "projection");
 }
 
+// The service's estimate: the same figures, worked out once per spacecraft of the scenario.
+TEST(Estimates, InstantSolverEstimatesAsEstimateInstant) {
+  const auto s = std::make_shared<const Scenario>(example("two_spacecraft.json"));
+  const InstantSolver pooled(s);
+  for (size_t craft = 0; craft < s->spacecraft.size(); ++craft) {
+    for (const char* at : {"0", "1200"}) {
+      InstantRequest request;
+      request.spacecraft = craft;
+      request.at = parse_instant(at, *s);
+      request.method = SolverMethod::raytrace;
+      request.faces = craft == 1;
+      const WorkEstimate a = pooled.estimate(request), b = estimate_instant(*s, request);
+      EXPECT_EQ(a.output_bytes, b.output_bytes);
+      EXPECT_EQ(a.memory_bytes, b.memory_bytes);
+      EXPECT_EQ(a.panel_rays, b.panel_rays);
+      EXPECT_EQ(a.face_samples, b.face_samples);
+    }
+  }
+  InstantRequest request;
+  request.spacecraft = 2;
+  EXPECT_TRUE(throws_input_error([&] { (void)pooled.estimate(request); }, {.location = "spacecraft"}));
+}
+
 TEST(Estimates, BoundTheDocumentsWithFacesAndTheComparison) {
   const Scenario dish = example("dish_srp.json");
   InstantRequest request;

@@ -322,21 +322,26 @@ WorkEstimate estimate_instant(const Scenario& scenario, const InstantRequest& re
 
 }  // namespace internal
 
-WorkEstimate estimate_instant(const Scenario& scenario, const InstantRequest& request) {
-  const internal::CraftFigures f = internal::craft_figures(scenario, request.spacecraft);
+WorkEstimate internal::estimate_unplaced_instant(const Scenario& scenario, const InstantRequest& request,
+                                                 const CraftFigures& f) {
   // The ray tracer's cells print as widely as the Earth's sunlit fraction makes them: place the
   // instant to know it (as the solve will).
   const bool placed = request.cells && method_of(scenario, request.method) == SolverMethod::raytrace &&
                       !scenario.solver.sun_disk && !scenario.sun.fixed() &&
                       scenario.eclipse.model != EclipseModel::none;
   if (placed) {
-    const Instant at = internal::place_instant(scenario, request);
-    return internal::estimate_instant(scenario, request, f, &at.state);
+    const Instant at = place_instant(scenario, request);
+    return estimate_instant(scenario, request, f, &at.state);
   }
   if (request.step && (*request.step < 0 || *request.step >= scenario.step_count())) {
-    (void)internal::place_instant(scenario, request);  // throws, naming the run's steps
+    (void)place_instant(scenario, request);  // throws, naming the run's steps
   }
-  return internal::estimate_instant(scenario, request, f, nullptr);
+  return estimate_instant(scenario, request, f, nullptr);
+}
+
+WorkEstimate estimate_instant(const Scenario& scenario, const InstantRequest& request) {
+  return internal::estimate_unplaced_instant(scenario, request,
+                                             internal::craft_figures(scenario, request.spacecraft));
 }
 
 WorkEstimate estimate_instant(const Scenario& scenario, const InstantRequest& request, const StepState& state) {

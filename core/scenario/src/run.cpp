@@ -122,8 +122,7 @@ std::shared_ptr<const internal::CraftFigures> InstantSolver::figures(size_t spac
 }
 
 WorkEstimate InstantSolver::estimate(const InstantRequest& request) const {
-  const auto f = figures(request.spacecraft);
-  return internal::estimate_instant(*scenario_, request, *f, nullptr);
+  return internal::estimate_unplaced_instant(*scenario_, request, *figures(request.spacecraft));
 }
 
 Instant InstantSolver::solve(const InstantRequest& request) const {

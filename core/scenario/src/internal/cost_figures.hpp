@@ -48,6 +48,9 @@ CraftFigures craft_figures(const Scenario& scenario, size_t spacecraft);
 
 WorkEstimate estimate_instant(const Scenario& scenario, const InstantRequest& request, const CraftFigures& figures,
                               const StepState* state);
+/// The same for an instant not yet placed: placed here when that tightens the bound.
+WorkEstimate estimate_unplaced_instant(const Scenario& scenario, const InstantRequest& request,
+                                       const CraftFigures& figures);
 
 /// Throws InputError naming the scenario for a spacecraft index outside it.
 void check_spacecraft(const Scenario& scenario, size_t index);

@@ -71,7 +71,8 @@ class InstantSolver {
   const Scenario& scenario() const { return *scenario_; }
   Instant solve(const InstantRequest& request) const;
   /// estimate_instant (cost.hpp) of a request, from figures of the spacecraft worked out at its
-  /// first request and kept (a front end bounds a request by it before solving).
+  /// first request and kept (a front end bounds a request by it before solving). Like
+  /// estimate_instant it places the instant when that tightens the bound (ray-traced cells).
   WorkEstimate estimate(const InstantRequest& request) const;
 
  private:
