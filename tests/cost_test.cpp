@@ -9,6 +9,7 @@
 #include "umbra/scenario/run.hpp"
 #include "umbra/scenario/solver_factory.hpp"
 
+#include "support/compare.hpp"
 #include "support/input_error.hpp"
 
 #include <gtest/gtest.h>
@@ -17,7 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -30,17 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::throws_input_error;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("umbra_cost_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 // The default scenario with its JSON edited (a key path set to a value).
 Scenario default_with(const std::function<void(nlohmann::json&)>& edit, const std::string& source = "edited.json") {
@@ -52,7 +41,7 @@ Scenario default_with(const std::function<void(nlohmann::json&)>& edit, const st
 // An example of examples/ with its span cut to `duration_s` (0: as it is).
 Scenario example(const std::string& name, double duration_s = 0) {
   const fs::path dir = fs::path(UMBRA_SOURCE_DIR) / "examples";
-  nlohmann::json j = nlohmann::json::parse(slurp(dir / name));
+  nlohmann::json j = nlohmann::json::parse(test::read_file(dir / name));
   if (duration_s > 0) j["duration_s"] = duration_s;
   return parse_scenario(j.dump(), name, dir);
 }
@@ -260,7 +249,8 @@ TEST(Estimates, BoundTheCsvFilesOfARun) {
   cases.push_back({"fixed_sun", example("fixed_sun_snapshot.json"), false});
   cases.push_back({"tle", example("tle_sentinel2a.json", 1800), false});
   for (const Case& c : cases) {
-    const fs::path dir = scratch(c.name);
+    const fs::path dir = fs::path(::testing::TempDir()) / ("umbra_cost_" + c.name);
+    fs::remove_all(dir);
     RunRequest request;
     request.method = SolverMethod::projection;
     request.out_dir = dir;

@@ -20,6 +20,23 @@ float linear_to_srgb(float c) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
+// Each format's file extension (which picks OpenImageIO's writer) and media type.
+struct FormatName {
+  ImageFormat format;
+  const char* extension;
+  const char* media_type;
+};
+constexpr FormatName kFormats[] = {{ImageFormat::png, "png", "image/png"},
+                                   {ImageFormat::jpeg, "jpg", "image/jpeg"},
+                                   {ImageFormat::exr, "exr", "image/x-exr"}};
+
+const FormatName& name_of(ImageFormat format) {
+  for (const FormatName& f : kFormats) {
+    if (f.format == format) return f;
+  }
+  return kFormats[0];
+}
+
 std::string lower_extension(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -49,20 +66,14 @@ void write_pixels(OIIO::ImageOutput& out, const Image& image, bool exr, const st
 
 std::optional<ImageFormat> image_format_of(const std::filesystem::path& file) {
   const std::string ext = lower_extension(file);
-  if (ext == ".png") return ImageFormat::png;
-  if (ext == ".jpg" || ext == ".jpeg") return ImageFormat::jpeg;
-  if (ext == ".exr") return ImageFormat::exr;
+  if (ext == ".jpeg") return ImageFormat::jpeg;
+  for (const FormatName& f : kFormats) {
+    if (ext == std::string(".") + f.extension) return f.format;
+  }
   return std::nullopt;
 }
 
-std::string_view media_type(ImageFormat format) {
-  switch (format) {
-    case ImageFormat::png: return "image/png";
-    case ImageFormat::jpeg: return "image/jpeg";
-    case ImageFormat::exr: return "image/x-exr";
-  }
-  return "application/octet-stream";
-}
+std::string_view media_type(ImageFormat format) { return name_of(format).media_type; }
 
 std::vector<unsigned char> to_srgb8(const Image& image) {
   std::vector<unsigned char> bytes(image.rgb.size());
@@ -74,7 +85,7 @@ std::vector<unsigned char> to_srgb8(const Image& image) {
 
 std::vector<unsigned char> encode_image(const Image& image, ImageFormat format) {
   // The writer is chosen by this name's extension and writes into the vector, not a file.
-  const std::string name = format == ImageFormat::png ? "image.png" : format == ImageFormat::jpeg ? "image.jpg" : "image.exr";
+  const std::string name = std::string("image.") + name_of(format).extension;
   const std::string what = std::string(media_type(format)) + " in memory";
   std::vector<unsigned char> bytes;
   OIIO::Filesystem::IOVecOutput memory(bytes);
