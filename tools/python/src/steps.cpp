@@ -56,6 +56,7 @@ class StepIterator {
     RunOptions options = run_options(s);  // as run_to_files: the power model's cells, the faces
     options.solve.cells = options.solve.cells || cells;
     options.batch_steps = batch_steps;
+    options.method = method_;  // the limits are checked for the solver that runs, not the scenario's
     sink_ = std::make_unique<QueueSink>(*core_, method_, cells);
     py::gil_scoped_release nogil;
     runner_ = std::make_unique<StepRunner>(s, solver_factory(s, method_), options);
