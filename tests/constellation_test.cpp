@@ -113,7 +113,7 @@ TEST(Constellation, EveryMemberIsACopyOfTheTemplate) {
     EXPECT_EQ(sc.spacecraft.parts[0].mesh.faces().size(), 12u);
     ASSERT_EQ(sc.steering.size(), 1u);
     EXPECT_EQ(sc.steering[0].type, Steering::Type::single_axis);
-    EXPECT_EQ(sc.attitude.type, AttitudeLaw::Type::nadir);
+    EXPECT_EQ(sc.attitude.modes[0].law.type, AttitudeLaw::Type::nadir);
     EXPECT_EQ(sc.key_path, "constellation");
   }
 }

@@ -386,8 +386,8 @@ TEST(CcsdsScenario, ExampleScenarioReadsTheOemAndAem) {
   ASSERT_EQ(s.spacecraft.size(), 1u);
   const SpacecraftConfig& sc = s.spacecraft[0];
   ASSERT_NE(sc.propagator, nullptr);
-  EXPECT_EQ(sc.attitude.type, AttitudeLaw::Type::history);
-  ASSERT_NE(sc.attitude.history, nullptr);
+  EXPECT_EQ(sc.attitude.modes[0].law.type, AttitudeLaw::Type::history);
+  ASSERT_NE(sc.attitude.modes[0].law.history, nullptr);
   EXPECT_FALSE(sc.orbit.has_value());
   const KeplerianPropagator kep(leo_elements(), t0());
   EXPECT_LT((sc.propagator->state_gcrf(t0() + 1234.5).r_m - kep.state_gcrf(t0() + 1234.5).r_m).norm(), 1e-3);

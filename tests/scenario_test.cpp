@@ -83,10 +83,46 @@ TEST(Scenario, ParsesOrbitEclipseAttitudeAndSteering) {
   EXPECT_DOUBLE_EQ(sc.orbit->a_m, 6878137);
   EXPECT_NEAR(sc.orbit->i_rad, 97.4 * kDegToRad, 1e-15);
   EXPECT_TRUE(sc.j2);
-  EXPECT_EQ(sc.attitude.type, AttitudeLaw::Type::nadir);
+  EXPECT_EQ(sc.attitude.modes[0].law.type, AttitudeLaw::Type::nadir);
   EXPECT_EQ(sc.steering[0].type, Steering::Type::single_axis);
   EXPECT_NEAR(sc.steering[0].max_rad, 0.5 * std::numbers::pi, 1e-15);
   EXPECT_TRUE(sc.steering[0].rate_limited());
+}
+
+TEST(Scenario, AttitudeModesAndEclipseSwitch) {
+  json j = orbiting();
+  j["attitude"] = {{"max_rate_deg_s", 2},
+                   {"modes",
+                    {{{"from", -10}, {"type", "nadir"}},
+                     {{"from", "2026-03-20T00:05:00Z"}, {"type", "sun"}, {"axis", {0, 0, -1}}, {"secondary_axis", {0, 1, 0}}},
+                     {{"from", 450.5},
+                      {"type", "eclipse_switch"},
+                      {"below", 1},
+                      {"sunlit", {{"type", "sun"}, {"axis", {1, 0, 0}}}},
+                      {"eclipse", {{"type", "inertial"}, {"q_body_gcrf", {1, 0, 0, 0}}}}}}}};
+  const AttitudeProfile a = parse(j).spacecraft[0].attitude;
+  ASSERT_EQ(a.modes.size(), 3u);
+  EXPECT_EQ(a.modes[0].from_s, -10.0);
+  EXPECT_DOUBLE_EQ(a.modes[1].from_s, 300.0);
+  EXPECT_EQ(a.modes[1].law.type, AttitudeLaw::Type::sun);
+  EXPECT_EQ(a.modes[2].from_s, 450.5);
+  ASSERT_TRUE(a.modes[2].eclipse_law.has_value());
+  EXPECT_EQ(a.modes[2].eclipse_law->type, AttitudeLaw::Type::inertial);
+  EXPECT_EQ(a.modes[2].eclipse_below, 1.0);
+  EXPECT_NEAR(a.max_rate_rad_s, 2.0 * kDegToRad, 1e-18);
+  // Which law flies when: a mode from its start, the eclipse law below the threshold.
+  EXPECT_EQ(a.law_at(299.0, 1.0).type, AttitudeLaw::Type::nadir);
+  EXPECT_EQ(a.law_at(300.0, 1.0).type, AttitudeLaw::Type::sun);
+  EXPECT_EQ(a.law_at(500.0, 1.0).type, AttitudeLaw::Type::sun);
+  EXPECT_EQ(a.law_at(500.0, 0.999).type, AttitudeLaw::Type::inertial);
+  // One eclipse switch alone; the default threshold is the middle of the penumbra.
+  j["attitude"] = {{"type", "eclipse_switch"}, {"sunlit", {{"type", "sun"}, {"axis", {1, 0, 0}}}}, {"eclipse", {{"type", "nadir"}}}};
+  const AttitudeProfile e = parse(j).spacecraft[0].attitude;
+  ASSERT_EQ(e.modes.size(), 1u);
+  EXPECT_EQ(e.modes[0].eclipse_below, 0.5);
+  EXPECT_FALSE(e.rate_limited());
+  EXPECT_EQ(e.law_at(0, 0.49).type, AttitudeLaw::Type::nadir);
+  EXPECT_EQ(e.law_at(0, 0.5).type, AttitudeLaw::Type::sun);
 }
 
 TEST(Scenario, SeveralSpacecraft) {
@@ -100,7 +136,7 @@ TEST(Scenario, SeveralSpacecraft) {
   const Scenario s = parse(j);
   ASSERT_EQ(s.spacecraft.size(), 2u);
   EXPECT_EQ(s.spacecraft_index("b"), 1u);
-  EXPECT_EQ(s.spacecraft[1].attitude.type, AttitudeLaw::Type::inertial);
+  EXPECT_EQ(s.spacecraft[1].attitude.modes[0].law.type, AttitudeLaw::Type::inertial);
   EXPECT_THROW(s.spacecraft_index("c"), InputError);
   j["spacecraft"][1]["name"] = "a";
   EXPECT_THROW(parse(j), InputError);
@@ -270,6 +306,45 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"inside the Earth", [](json& j) { j["orbit"]["a_m"] = 6000000; }, "orbit.a_m", "inside the Earth"},
         BadCase{"orbit type", [](json& j) { j["orbit"]["type"] = "sgp8"; }, "orbit.type", "is not one of"},
         BadCase{"j2 not a bool", [](json& j) { j["orbit"]["j2"] = "yes"; }, "orbit.j2", "true or false"},
+        BadCase{"first mode after the epoch",
+                [](json& j) { j["attitude"] = {{"modes", {{{"from", 60}, {"type", "nadir"}}}}}; },
+                "attitude.modes[0].from", "must begin at the epoch"},
+        BadCase{"modes out of order",
+                [](json& j) {
+                  j["attitude"] = {{"modes", {{{"from", 0}, {"type", "nadir"}}, {{"from", 0}, {"type", "nadir"}}}}};
+                },
+                "attitude.modes[1].from", "later than the mode before"},
+        BadCase{"mode start not a time",
+                [](json& j) {
+                  j["attitude"] = {{"modes", {{{"from", 0}, {"type", "nadir"}}, {{"from", "soon"}, {"type", "nadir"}}}}};
+                },
+                "attitude.modes[1].from", "ISO-8601"},
+        BadCase{"mode without a start",
+                [](json& j) { j["attitude"] = {{"modes", {{{"type", "nadir"}}}}}; }, "attitude.modes[0].from",
+                "missing required key"},
+        BadCase{"no modes", [](json& j) { j["attitude"] = {{"modes", json::array()}}; }, "attitude.modes",
+                "at least one mode"},
+        BadCase{"eclipse switch without its eclipse law",
+                [](json& j) { j["attitude"] = {{"type", "eclipse_switch"}, {"sunlit", {{"type", "nadir"}}}}; },
+                "attitude.eclipse", "missing required key"},
+        BadCase{"eclipse switch in an eclipse switch",
+                [](json& j) {
+                  j["attitude"] = {{"type", "eclipse_switch"},
+                                   {"sunlit", {{"type", "eclipse_switch"}}},
+                                   {"eclipse", {{"type", "nadir"}}}};
+                },
+                "attitude.sunlit", "one attitude law"},
+        BadCase{"eclipse threshold",
+                [](json& j) {
+                  j["attitude"] = {
+                      {"type", "eclipse_switch"}, {"sunlit", {{"type", "nadir"}}}, {"eclipse", {{"type", "nadir"}}}, {"below", 2}};
+                },
+                "attitude.below", "(0, 1]"},
+        BadCase{"slew rate on one law", [](json& j) { j["attitude"] = {{"type", "nadir"}, {"max_rate_deg_s", 1}}; },
+                "attitude.max_rate_deg_s", "unknown key"},
+        BadCase{"zero slew rate",
+                [](json& j) { j["attitude"] = {{"max_rate_deg_s", 0}, {"modes", {{{"from", 0}, {"type", "nadir"}}}}}; },
+                "attitude.max_rate_deg_s", "positive"},
         BadCase{"eclipse model", [](json& j) { j["eclipse"]["model"] = "umbral"; }, "eclipse.model", "is not one of"},
         BadCase{"negative atmosphere", [](json& j) { j["eclipse"]["atmosphere_m"] = -5; }, "eclipse.atmosphere_m",
                 "[0, 1e6]"},
@@ -462,6 +537,19 @@ TEST_F(ScenarioFiles, MeshScaleTooLargeBlamesTheScale) {
   j["body"][1]["panels_from_mesh"]["cells_per_m"] = {50000, 50000};
   EXPECT_TRUE(test::throws_input_error(
       [&] { parse(j); }, {.location = "body[1].panels_from_mesh.cells_per_m", .words = {"1 x 1 m", "\"scale\""}}));
+}
+
+TEST(Scenario, SunAttitudeWithoutAxisIsWarnedAbout) {
+  // The default, +x, is named; in a mode schedule the warning names the mode.
+  json j = orbiting();
+  j["attitude"] = {{"type", "sun"}};
+  EXPECT_TRUE(warned(parse(j), {"attitude: a \"sun\" attitude without \"axis\" points body +x at the Sun"}));
+  j["attitude"]["axis"] = {1, 0, 0};
+  EXPECT_TRUE(parse(j).warnings.empty());
+  j["attitude"] = {{"modes", {{{"from", 0}, {"type", "nadir"}}, {{"from", 60}, {"type", "sun"}}}}};
+  ASSERT_EQ(parse(j).warnings.size(), 1u);
+  EXPECT_EQ(parse(j).warnings[0].rfind("attitude.modes[1]: a \"sun\" attitude without \"axis\"", 0), 0u)
+      << parse(j).warnings[0];
 }
 
 TEST_F(ScenarioFiles, FolderIsSaidToBeAFolder) {

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "support/compare.hpp"
@@ -142,6 +144,134 @@ TEST(Simulation, RateLimitedSteeringIsSequentialAndBounded) {
     const double step =
         std::remainder(sink.steps[k].hinges[0].angle_rad - sink.steps[k - 1].hinges[0].angle_rad, 2 * std::numbers::pi);
     EXPECT_LE(std::abs(step), 3 * kDegToRad + 1e-12) << "step " << k;
+  }
+}
+
+// The attitude laws of the tests below, and a scenario flying a profile of them.
+AttitudeLaw nadir_law() {
+  AttitudeLaw law;
+  law.type = AttitudeLaw::Type::nadir;
+  return law;
+}
+AttitudeLaw sun_law() {
+  AttitudeLaw law;
+  law.type = AttitudeLaw::Type::sun;
+  law.sun_axis_body = Vec3::UnitZ();
+  law.secondary_axis_body = Vec3::UnitY();
+  return law;
+}
+AttitudeLaw inertial_law(const Eigen::Quaterniond& q) {
+  AttitudeLaw law;
+  law.type = AttitudeLaw::Type::inertial;
+  law.q_body_gcrf = q;
+  return law;
+}
+Scenario flying(const AttitudeProfile& profile) {
+  Scenario s = default_scenario();
+  s.spacecraft[0].attitude = profile;
+  return s;
+}
+
+TEST(AttitudeModes, EachModeFliesItsLawOnEitherSideOfItsStart) {
+  // nadir from the epoch, an inertial attitude from 1830 s (between steps 30 and 31), Sun-pointing
+  // from 3600 s (on step 60): every step has bit for bit the attitude of a run flying its law alone.
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+  AttitudeProfile profile;
+  profile.modes = {{0.0, nadir_law(), std::nullopt, 0.5},
+                   {1830.0, inertial_law(q), std::nullopt, 0.5},
+                   {3600.0, sun_law(), std::nullopt, 0.5}};
+  const Scenario s = flying(profile);
+  const SpacecraftTimeline timeline(s, 0);
+  EXPECT_FALSE(timeline.sequential_steering());  // instantaneous switches keep steps independent
+  const Scenario nadir = flying(AttitudeProfile::single(nadir_law()));
+  const Scenario inertial = flying(AttitudeProfile::single(inertial_law(q)));
+  const Scenario sun = flying(AttitudeProfile::single(sun_law()));
+  for (long long k = 0; k < s.step_count(); ++k) {
+    const double t = 60.0 * static_cast<double>(k);
+    const Scenario& alone = t < 1830.0 ? nadir : t < 3600.0 ? inertial : sun;
+    const StepState st = timeline.state(k, {});
+    EXPECT_TRUE(st.q_body_gcrf.coeffs() == SpacecraftTimeline(alone, 0).state(k, {}).q_body_gcrf.coeffs()) << k;
+  }
+  EXPECT_TRUE(timeline.state(30, {}).q_body_gcrf.isApprox(SpacecraftTimeline(nadir, 0).state(30, {}).q_body_gcrf));
+  EXPECT_TRUE(timeline.state(31, {}).q_body_gcrf.coeffs() == q.coeffs());
+}
+
+TEST(AttitudeModes, EclipseSwitchFollowsTheEclipseFunction) {
+  // Sun-pointing while the sunlit fraction is at least 0.5, nadir below: the default orbit crosses
+  // the Earth's shadow, so both laws fly.
+  AttitudeProfile profile;
+  profile.modes = {{0.0, sun_law(), nadir_law(), 0.5}};
+  const Scenario s = flying(profile);
+  // A timeline keeps a pointer to its scenario: each scenario outlives its timeline.
+  const Scenario nadir_alone = flying(AttitudeProfile::single(nadir_law()));
+  const Scenario sun_alone = flying(AttitudeProfile::single(sun_law()));
+  const SpacecraftTimeline timeline(s, 0), nadir(nadir_alone, 0), sun(sun_alone, 0);
+  int dark = 0, lit = 0;
+  for (long long k = 0; k < s.step_count(); ++k) {
+    const StepState st = timeline.state(k, {});
+    const bool eclipse = st.body.sunlit_fraction < 0.5;
+    (eclipse ? dark : lit) += 1;
+    EXPECT_TRUE(st.q_body_gcrf.coeffs() == (eclipse ? nadir : sun).state(k, {}).q_body_gcrf.coeffs()) << k;
+  }
+  EXPECT_GT(dark, 10);
+  EXPECT_GT(lit, 10);
+}
+
+TEST(AttitudeModes, RateLimitedSlewTakesAngleOverRateAndNeverTurnsFaster) {
+  // An inertial attitude q1, then from 600 s q2, 100 deg away, at 0.5 deg/s: the slew begins at
+  // 600 s, turns 0.5 deg/s about the one axis and reaches q2 200 s later (the step at 840 s, the
+  // first at or after 800 s), and no step turns more than 0.5 deg/s x 60 s.
+  const Eigen::Quaterniond q1 = Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond q2(Eigen::AngleAxisd(100.0 * kDegToRad, Vec3(1, 1, 0).normalized()));
+  const double rate = 0.5 * kDegToRad;
+  AttitudeProfile profile;
+  profile.modes = {{0.0, inertial_law(q1), std::nullopt, 0.5}, {600.0, inertial_law(q2), std::nullopt, 0.5}};
+  profile.max_rate_rad_s = rate;
+  const Scenario s = flying(profile);
+  const SpacecraftTimeline timeline(s, 0);
+  EXPECT_TRUE(timeline.sequential_steering());
+  RecordingSink sink;
+  run_simulation(s, projection(), sink);
+  const std::vector<StepState>& st = sink.steps;
+  for (size_t k = 0; k < st.size(); ++k) {
+    const double t = st[k].t_s;
+    if (t <= 600.0) {
+      EXPECT_TRUE(st[k].q_body_gcrf.coeffs() == q1.coeffs()) << t;
+    } else if (t < 800.0) {
+      EXPECT_NEAR(attitude_angle(q1, st[k].q_body_gcrf), rate * (t - 600.0), 1e-9) << t;
+      EXPECT_NEAR(attitude_angle(st[k].q_body_gcrf, q2), 100.0 * kDegToRad - rate * (t - 600.0), 1e-9) << t;
+    } else {
+      EXPECT_TRUE(st[k].q_body_gcrf.coeffs() == q2.coeffs()) << t;
+    }
+    if (k > 0) EXPECT_LE(attitude_angle(st[k - 1].q_body_gcrf, st[k].q_body_gcrf), rate * 60.0 + 1e-12) << t;
+  }
+  // Every instant of the run as a snapshot, or a run resumed at step 12, has the run's attitude
+  // bit for bit (the slew is replayed); between steps the turn is rate x the time since the step.
+  for (size_t k = 0; k < st.size(); k += 3) {
+    const StepState snap = timeline.replayed_state_at(timeline.start() + st[k].t_s);
+    EXPECT_TRUE(snap.q_body_gcrf.coeffs() == st[k].q_body_gcrf.coeffs()) << k;
+  }
+  EXPECT_NEAR(attitude_angle(q1, timeline.replayed_state_at(timeline.start() + 630.0).q_body_gcrf), rate * 30.0, 1e-9);
+  RecordingSink resumed;
+  RunOptions options;
+  options.first_step = 12;
+  run_simulation(s, projection(), resumed, options);
+  ASSERT_EQ(resumed.steps.size(), st.size() - 12);
+  for (size_t k = 0; k < resumed.steps.size(); ++k)
+    EXPECT_TRUE(resumed.steps[k].q_body_gcrf.coeffs() == st[k + 12].q_body_gcrf.coeffs()) << k;
+}
+
+TEST(Simulation, ASnapshotOnAStepOfARateLimitedRunIsThatStep) {
+  // Rate-limited steering: an instant on step k is step k as the run has it (it once took one
+  // more step of turning from step k's own hinges).
+  Scenario s = default_scenario();
+  s.spacecraft[0].steering[0].max_rate_rad_s = 0.05 * kDegToRad;
+  RecordingSink sink;
+  run_simulation(s, projection(), sink);
+  const SpacecraftTimeline timeline(s, 0);
+  for (size_t k = 0; k < sink.steps.size(); k += 7) {
+    const StepState snap = timeline.replayed_state_at(timeline.start() + sink.steps[k].t_s);
+    EXPECT_EQ(snap.hinges[0].angle_rad, sink.steps[k].hinges[0].angle_rad) << k;
   }
 }
 

@@ -348,9 +348,13 @@ def same_shape(doc, real, path="$"):
 
 
 def merged(base, fragment):
+    """The fragment's keys over the default's; an object of another "type" (a sun-synchronous orbit
+    over the default's Keplerian one, a mode schedule over its nadir attitude) replaces the default's
+    instead of adding keys to it."""
     out = dict(base)
     for k, v in fragment.items():
-        out[k] = merged(base[k], v) if isinstance(v, dict) and isinstance(base.get(k), dict) else v
+        same_kind = isinstance(base.get(k), dict) and base[k].get("type") == (v.get("type") if isinstance(v, dict) else None)
+        out[k] = merged(base[k], v) if isinstance(v, dict) and same_kind else v
     return out
 
 

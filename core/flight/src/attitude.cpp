@@ -2,6 +2,7 @@
 
 #include "umbra/model/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 #include <stdexcept>
@@ -114,6 +115,45 @@ Eigen::Quaterniond AttitudeLaw::q_body_gcrf_at(const Epoch& t, const Vec3& r_m, 
     }
   }
   throw InternalError("unknown attitude type");
+}
+
+AttitudeProfile AttitudeProfile::single(const AttitudeLaw& law) {
+  AttitudeProfile p;
+  p.modes.push_back({0.0, law, std::nullopt, 0.5});
+  return p;
+}
+
+const AttitudeMode& AttitudeProfile::mode_at(double t_s) const {
+  UMBRA_CHECK(!modes.empty());
+  // The first mode whose start is after t_s ends the search; the one before it is in force.
+  const auto later = std::upper_bound(modes.begin() + 1, modes.end(), t_s,
+                                      [](double t, const AttitudeMode& m) { return t < m.from_s; });
+  return *(later - 1);
+}
+
+const AttitudeLaw& AttitudeProfile::law_at(double t_s, double sunlit_fraction) const {
+  const AttitudeMode& mode = mode_at(t_s);
+  return mode.eclipse_law && sunlit_fraction < mode.eclipse_below ? *mode.eclipse_law : mode.law;
+}
+
+Eigen::Quaterniond AttitudeProfile::target(const Epoch& t, double t_s, double sunlit_fraction, const Vec3& r_m,
+                                           const Vec3& v_mps, const Vec3& sun_gcrf_unit) const {
+  return law_at(t_s, sunlit_fraction).q_body_gcrf_at(t, r_m, v_mps, sun_gcrf_unit);
+}
+
+double attitude_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  // |<a, b>| = cos(angle / 2) for unit quaternions; the absolute value takes the shorter way (q and
+  // -q are one attitude). atan2 of the vector part keeps small angles accurate.
+  const Eigen::Quaterniond d = a.conjugate() * b;
+  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
+}
+
+Eigen::Quaterniond slew_toward(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to, double max_angle_rad) {
+  const double angle = attitude_angle(from, to);
+  if (!(angle > max_angle_rad)) return to;
+  // Eigen's slerp follows the shorter arc at a constant rate about the relative rotation's axis:
+  // the fraction max / angle of the way is a turn of exactly max_angle_rad about that axis.
+  return from.slerp(max_angle_rad / angle, to).normalized();
 }
 
 bool Steering::free() const { return max_rad - min_rad >= kTwoPi - 1e-12 && !rate_limited(); }

@@ -85,10 +85,12 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
   }
   if (auto srp = node.find("srp"))
     sc.spacecraft.srp = internal::parse_srp(*srp, node.path().empty() ? "" : node.path() + ".", sc.spacecraft, warnings);
-  sc.attitude.type = AttitudeLaw::Type::nadir;
+  AttitudeLaw nadir;
+  nadir.type = AttitudeLaw::Type::nadir;
+  sc.attitude = AttitudeProfile::single(nadir);
   if (auto att = node.find("attitude")) {
     if (fixed_sun) att->fail("with sun.model \"fixed\" the Sun is given in the body frame; an attitude has no effect");
-    sc.attitude = internal::parse_attitude(*att, files);
+    sc.attitude = internal::parse_attitude(*att, files, *epoch, warnings);
   }
   return sc;
 }

@@ -32,21 +32,23 @@ SpacecraftTimeline::SpacecraftTimeline(const Scenario& scenario, size_t spacecra
   // ERFA fills its leap-second table on first use, which is not thread-safe: touch it here, before
   // any step runs on a worker thread.
   (void)start().utc();
-  sequential_ = std::any_of(config_->steering.begin(), config_->steering.end(),
+  sequential_ = config_->attitude.rate_limited() ||
+                std::any_of(config_->steering.begin(), config_->steering.end(),
                             [](const Steering& s) { return s.type != Steering::Type::fixed && s.rate_limited(); });
 }
 
 Epoch SpacecraftTimeline::start() const { return scenario_->epoch.value_or(Epoch::from_utc(2000, 1, 1, 12, 0, 0.0)); }
 
-StepState SpacecraftTimeline::state(long long k, const std::vector<HingeAngles>& previous) const {
+StepState SpacecraftTimeline::state(long long k, const StepCarry& previous) const {
   const double t_s = static_cast<double>(k) * scenario_->step_s;
-  StepState st = evaluate(start() + t_s, t_s, previous);
+  StepState st = evaluate(start() + t_s, t_s, previous, scenario_->step_s);
   st.index = k;
   return st;
 }
 
-StepState SpacecraftTimeline::state_at(const Epoch& t, const std::vector<HingeAngles>& previous) const {
-  StepState st = evaluate(t, t - start(), previous);
+StepState SpacecraftTimeline::state_at(const Epoch& t, const StepCarry& previous) const {
+  const double t_s = t - start();
+  StepState st = evaluate(t, t_s, previous, std::max(0.0, t_s - previous.t_s));
   st.index = -1;
   return st;
 }
@@ -59,25 +61,33 @@ StepState TimelineWalk::at(long long k) {
     next_ = k + 1;
     return timeline_->state(k, {});
   }
-  for (; next_ < k; ++next_) hinges_ = timeline_->state(next_, hinges_).hinges;
-  StepState st = timeline_->state(k, hinges_);
-  hinges_ = st.hinges;
+  for (; next_ < k; ++next_) carry_ = timeline_->state(next_, carry_).carry();
+  StepState st = timeline_->state(k, carry_);
+  carry_ = st.carry();
   next_ = k + 1;
   return st;
 }
 
 StepState SpacecraftTimeline::replayed_state_at(const Epoch& t) const {
-  std::vector<HingeAngles> previous;
+  StepCarry previous;
   if (sequential_) {
-    // The last step of the run at or before t; an instant before the run starts has no history.
     const double since = t - start();
-    const long long last = std::min(steps_ - 1, static_cast<long long>(std::floor(since / scenario_->step_s)));
-    for (long long j = 0; j <= last; ++j) previous = state(j, previous).hinges;
+    const long long k = std::llround(since / scenario_->step_s);
+    // An instant on a step is that step as the run has it, bit for bit.
+    if (k >= 0 && k < steps_ && start() + static_cast<double>(k) * scenario_->step_s == t) {
+      StepState st = replayed_state(k);
+      st.index = -1;
+      return st;
+    }
+    // Otherwise the run's steps before t, then the turn since the last of them; an instant before
+    // the run starts has no history.
+    const long long last = std::min(steps_ - 1, static_cast<long long>(std::ceil(since / scenario_->step_s)) - 1);
+    for (long long j = 0; j <= last; ++j) previous = state(j, previous).carry();
   }
   return state_at(t, previous);
 }
 
-StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::vector<HingeAngles>& previous) const {
+StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const StepCarry& previous, double elapsed_s) const {
   StepState st;
   st.t_s = t_s;
   st.t = t;
@@ -91,7 +101,16 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
     st.sun_distance_m = to_sun.norm();
     sun_from_sc_gcrf = to_sun / st.sun_distance_m;
     st.body.sunlit_fraction = sunlit_fraction(st.sc_gcrf.r_m, r_sun, scenario_->eclipse);
-    st.q_body_gcrf = config_->attitude.q_body_gcrf_at(st.t, st.sc_gcrf.r_m, st.sc_gcrf.v_mps, sun_from_sc_gcrf);
+    const AttitudeProfile& attitude = config_->attitude;
+    st.q_body_gcrf = attitude.target(st.t, t_s, st.body.sunlit_fraction, st.sc_gcrf.r_m, st.sc_gcrf.v_mps,
+                                     sun_from_sc_gcrf);
+    // A rate-limited attitude turns from the step before toward its law (the first step starts on
+    // it); a mode that began since that step starts its slew when it begins.
+    if (attitude.rate_limited() && previous.q_body_gcrf) {
+      const double began_s = attitude.mode_at(t_s).from_s;
+      const double turning_s = began_s > t_s - elapsed_s ? t_s - began_s : elapsed_s;
+      st.q_body_gcrf = slew_toward(*previous.q_body_gcrf, st.q_body_gcrf, attitude.max_rate_rad_s * turning_s);
+    }
     st.body.sun_body = (st.q_body_gcrf * sun_from_sc_gcrf).normalized();
   } else {
     // A Sun fixed in the body frame: no orbit, no eclipse, the same geometry at every step.
@@ -109,10 +128,9 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
     const Steering& steering = config_->steering[i];
     if (steering.type == Steering::Type::fixed) continue;
     // The first step (or any step without a rate limit) turns straight to the best angle.
-    const bool limited = steering.rate_limited() && i < previous.size();
-    const HingeAngles start = limited ? previous[i] : HingeAngles{};
-    const double max_step =
-        limited ? steering.max_rate_rad_s * scenario_->step_s : std::numeric_limits<double>::infinity();
+    const bool limited = steering.rate_limited() && i < previous.hinges.size();
+    const HingeAngles start = limited ? previous.hinges[i] : HingeAngles{};
+    const double max_step = limited ? steering.max_rate_rad_s * elapsed_s : std::numeric_limits<double>::infinity();
     st.hinges[i] = steer(panels[i], steering, st.body.sun_body, start, max_step);
     moved = true;
   }
@@ -181,7 +199,7 @@ struct StepRunner::Impl {
   tbb::enumerable_thread_specific<std::vector<std::unique_ptr<ShadowSolver>>> solvers;
   std::vector<std::vector<StepState>> states;
   std::vector<std::vector<Illumination>> results;
-  std::vector<std::vector<HingeAngles>> last_hinges;
+  std::vector<StepCarry> last_carry;
 
   Impl(const Scenario& s, SolverFactory factory, const RunOptions& o)
       : scenario(s),
@@ -206,13 +224,13 @@ struct StepRunner::Impl {
     }
     states.resize(n_sc);
     results.resize(n_sc);
-    last_hinges.resize(n_sc);
+    last_carry.resize(n_sc);
     next = std::clamp(options.first_step, 0LL, total);
     // A resumed run replays the (cheap, solver-free) steering pass of the steps already written, so
     // rate-limited hinges continue exactly where an uninterrupted run would have them.
     for (size_t sc = 0; sc < n_sc; ++sc) {
       if (!timelines[sc].sequential_steering()) continue;
-      for (long long k = 0; k < next; ++k) last_hinges[sc] = timelines[sc].state(k, last_hinges[sc]).hinges;
+      for (long long k = 0; k < next; ++k) last_carry[sc] = timelines[sc].state(k, last_carry[sc]).carry();
     }
   }
 
@@ -224,8 +242,8 @@ struct StepRunner::Impl {
       const SpacecraftTimeline& tl = timelines[sc];
       if (tl.sequential_steering()) {
         for (long long k = 0; k < count; ++k) {
-          states[sc][static_cast<size_t>(k)] = tl.state(start + k, last_hinges[sc]);
-          last_hinges[sc] = states[sc][static_cast<size_t>(k)].hinges;
+          states[sc][static_cast<size_t>(k)] = tl.state(start + k, last_carry[sc]);
+          last_carry[sc] = states[sc][static_cast<size_t>(k)].carry();
         }
       } else {
         tbb::parallel_for(0LL, count,

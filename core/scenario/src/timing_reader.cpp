@@ -2,6 +2,7 @@
 
 #include "umbra/model/limits.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 
@@ -67,7 +68,24 @@ void check_spans(Scenario& s) {
         }
       };
       if (sc.propagator) check(sc.propagator->valid_span(), "orbit");
-      if (sc.attitude.history) check(sc.attitude.history->valid_span(), "attitude");
+      // An attitude table need only cover the part of the run its mode flies.
+      const std::vector<AttitudeMode>& modes = sc.attitude.modes;
+      for (size_t i = 0; i < modes.size(); ++i) {
+        const double from = std::max(0.0, modes[i].from_s);
+        const double until = i + 1 < modes.size() ? std::min(s.duration_s, modes[i + 1].from_s) : s.duration_s;
+        if (from > s.duration_s) break;
+        const std::string key = modes.size() > 1 ? "attitude.modes[" + std::to_string(i) + "]" : "attitude";
+        for (const AttitudeLaw* law : {&modes[i].law, modes[i].eclipse_law ? &*modes[i].eclipse_law : nullptr}) {
+          if (!law || !law->history) continue;
+          const TimeSpan span = law->history->valid_span();
+          if (!(span.contains(run.begin + from) && span.contains(run.begin + until))) {
+            throw InputError(s.source, prefix + key,
+                             "covers " + span.begin.iso8601_utc(3) + " to " + span.end.iso8601_utc(3) +
+                                 ", not the part of the run it flies, " + (run.begin + from).iso8601_utc(3) + " to " +
+                                 (run.begin + until).iso8601_utc(3));
+          }
+        }
+      }
     }
   }
 }

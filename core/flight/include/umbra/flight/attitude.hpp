@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace umbra {
 
@@ -51,6 +52,48 @@ struct AttitudeLaw {
   Eigen::Quaterniond q_body_gcrf_at(const Epoch& t, const Vec3& r_m, const Vec3& v_mps,
                                     const Vec3& sun_gcrf_unit) const;
 };
+
+/// One mode of an attitude schedule: from `from_s` (seconds since the run's epoch) until the next
+/// mode begins the body flies `law`; with an `eclipse_law` it flies that one instead while the
+/// Earth hides the Sun, i.e. while the sunlit fraction (eclipse.hpp, the scenario's eclipse model)
+/// is below `eclipse_below` ("sun-pointing in sunlight, nadir in eclipse").
+struct AttitudeMode {
+  double from_s = 0;
+  AttitudeLaw law;
+  std::optional<AttitudeLaw> eclipse_law;
+  double eclipse_below = 0.5;  ///< in (0, 1]: 0.5 switches in the middle of the penumbra
+};
+
+/// How the body is pointed over a run: modes in time order, and how it turns when the law in force
+/// changes (a new mode, entering or leaving eclipse). With no rate limit it turns at once: each
+/// step has exactly its law's attitude, and steps stay independent. With `max_rate_rad_s` the body
+/// follows its law through slew_toward: from the previous step's attitude it turns about the
+/// eigen-axis toward the law's attitude by at most max_rate_rad_s times the time since that step,
+/// so a slew runs at that constant rate until it reaches the new law, and then tracks it (a law
+/// that itself turns faster than the limit is followed with a lag). Each step then depends on the
+/// step before, like rate-limited steering; the run's first step starts on its law.
+struct AttitudeProfile {
+  std::vector<AttitudeMode> modes;  ///< at least one; from_s increasing, the first at or before 0
+  double max_rate_rad_s = std::numeric_limits<double>::infinity();
+
+  /// A single law over the whole run.
+  static AttitudeProfile single(const AttitudeLaw& law);
+  bool rate_limited() const { return std::isfinite(max_rate_rad_s); }
+  /// The mode in force at t_s: the last one begun by then (the first, before any has begun).
+  const AttitudeMode& mode_at(double t_s) const;
+  /// The law in force at t_s for a spacecraft whose sunlit fraction is `sunlit_fraction`.
+  const AttitudeLaw& law_at(double t_s, double sunlit_fraction) const;
+  /// The attitude the law in force asks for (before any slew), as AttitudeLaw::q_body_gcrf_at.
+  Eigen::Quaterniond target(const Epoch& t, double t_s, double sunlit_fraction, const Vec3& r_m, const Vec3& v_mps,
+                            const Vec3& sun_gcrf_unit) const;
+};
+
+/// The angle [rad, 0..pi] of the rotation that takes attitude `a` to attitude `b`.
+double attitude_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+
+/// One step of an eigen-axis slew: `from` turned toward `to` about the axis of the rotation between
+/// them (the shorter way) by max_angle_rad, or `to` itself when it is no farther than that.
+Eigen::Quaterniond slew_toward(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to, double max_angle_rad);
 
 /// The names of scenario files' `attitude.type` (a history is what a CCSDS AEM file gives) and
 /// `attitude.secondary`.

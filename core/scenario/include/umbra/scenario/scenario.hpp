@@ -72,7 +72,9 @@ struct SpacecraftConfig {
   /// The trajectory, built once when the scenario is read (Keplerian, TLE, ephemeris file);
   /// required unless the Sun is `fixed`. Shared and immutable: every worker thread reads it.
   std::shared_ptr<const Propagator> propagator;
-  AttitudeLaw attitude;                    ///< default nadir (LVLH)
+  /// How the body points: one law (default nadir, LVLH), an eclipse switch or a schedule of
+  /// modes, with instantaneous or rate-limited turns between them (attitude.hpp).
+  AttitudeProfile attitude;
   std::vector<std::string> steering_keys;  ///< key path of each panel (for messages)
   /// Electrical layout of panel i (its "electrical" key) at index i; shorter than the panels, or
   /// an empty entry, when a panel has none (then no power is computed for it). Use electrical_of().

@@ -17,6 +17,16 @@
 
 namespace umbra {
 
+/// What a step takes over from the step before when steps are sequential
+/// (SpacecraftTimeline::sequential_steering()): the hinges of rate-limited panels and the attitude
+/// of a rate-limited slew, and when that step was. Empty ({}) for the first step, or when nothing
+/// is rate-limited: then each step turns straight to its laws.
+struct StepCarry {
+  std::vector<HingeAngles> hinges;                ///< per panel; empty: none
+  std::optional<Eigen::Quaterniond> q_body_gcrf;  ///< the attitude; none: none
+  double t_s = 0;                                 ///< that step's time, seconds since the epoch
+};
+
 /// Everything about one spacecraft at one step except the solver's result.
 struct StepState {
   long long index = 0;
@@ -33,6 +43,9 @@ struct StepState {
   /// evenly (PanelPowerModel::evaluate / evaluate_ideal).
   std::vector<std::optional<PanelPower>> power;
   std::vector<std::optional<PanelPower>> power_ideal;
+
+  /// What the next step needs of this one when steps are sequential.
+  StepCarry carry() const { return {hinges, q_body_gcrf, t_s}; }
 };
 
 /// Irradiance on a plane facing the Sun at the state's Sun distance, before any shadow or
@@ -45,13 +58,15 @@ class SpacecraftTimeline {
   SpacecraftTimeline(const Scenario& scenario, size_t spacecraft_index);
 
   long long step_count() const { return steps_; }
-  /// True when some panel's slew rate is limited, so step k needs step k-1's hinge angles.
+  /// True when some panel's slew rate or the attitude's is limited, so step k needs step k-1's
+  /// hinge angles or attitude (StepCarry).
   bool sequential_steering() const { return sequential_; }
-  /// The state at step k; `previous` holds step k-1's hinge angles (empty for the first step or
-  /// when steering is not rate-limited).
-  StepState state(long long k, const std::vector<HingeAngles>& previous) const;
-  /// The state at any instant (for snapshots); index is -1.
-  StepState state_at(const Epoch& t, const std::vector<HingeAngles>& previous = {}) const;
+  /// The state at step k; `previous` is step k-1's carry (empty for the first step or when
+  /// nothing is rate-limited). The rate limits allow one step_s of turning.
+  StepState state(long long k, const StepCarry& previous) const;
+  /// The state at any instant (for snapshots); index is -1. With a carry, the rate limits allow
+  /// the time since its step of turning.
+  StepState state_at(const Epoch& t, const StepCarry& previous = {}) const;
   /// The state at step k as a run from step 0 reaches it: rate-limited steering is replayed over
   /// the steps before (cheap, no solver), so the hinges are where the run has them.
   StepState replayed_state(long long k) const;
@@ -63,7 +78,7 @@ class SpacecraftTimeline {
  private:
   const Scenario* scenario_;
   const SpacecraftConfig* config_;
-  StepState evaluate(const Epoch& t, double t_s, const std::vector<HingeAngles>& previous) const;
+  StepState evaluate(const Epoch& t, double t_s, const StepCarry& previous, double elapsed_s) const;
   std::unique_ptr<SunModel> sun_;
   std::shared_ptr<const Propagator> propagator_;
   long long steps_ = 1;
@@ -81,8 +96,8 @@ class TimelineWalk {
 
  private:
   const SpacecraftTimeline* timeline_;
-  long long next_ = 0;               ///< first step whose hinges are not yet in `hinges_`
-  std::vector<HingeAngles> hinges_;  ///< step next_ - 1's hinges
+  long long next_ = 0;  ///< first step whose carry is not yet in `carry_`
+  StepCarry carry_;     ///< step next_ - 1's
 };
 
 /// Receives the results in time order, spacecraft by spacecraft within a step.
