@@ -144,6 +144,21 @@ TEST(CliScenarioCheck, ListsThePanels) {
   EXPECT_NE(r.out.find("steering "), std::string::npos) << r.out;
 }
 
+TEST(CliScenarioCheck, PrintsTheOrbit) {
+  // 550 km circular: period 2 pi sqrt(a^3 / mu) = 5739.0 s = 95.65 min, the J2 sun-synchronous
+  // inclination 97.59 deg, and the 10:30 node the scenario asked for.
+  const CliResult r = cli({"scenario", "--check", kExamples + "sun_synchronous.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* words : {"orbit: period 95.65 min, perigee 550.0 km, apogee 550.0 km, inclination 97.59 deg, LTAN 10:30",
+                            "over the run: eclipse ", " % of the steps (umbra ", "), beta ", " deg (193 steps)"}) {
+    EXPECT_NE(r.out.find(words), std::string::npos) << words << "\n" << r.out;
+  }
+  // A fixed Sun has no orbit to print.
+  const CliResult fixed = cli({"scenario", "--check", kExamples + "fixed_sun_snapshot.json"});
+  ASSERT_EQ(fixed.status, 0) << fixed.err;
+  EXPECT_EQ(fixed.out.find("orbit:"), std::string::npos) << fixed.out;
+}
+
 TEST(CliInput, DuplicateKeysAreErrorsNamingTheKeyPath) {
   const std::string file =
       scenario_file("duplicate", default_with("\"duration_s\": 5700", "\"duration_s\": 5700, \"duration_s\": 60"));

@@ -213,6 +213,55 @@ TEST(KeplerianPropagator, SunSynchronousRaanRate) {
   EXPECT_NEAR(el.i_rad, 98.19 * kDegToRad, 1e-12);
 }
 
+TEST(SunSynchronous, InclinationMatchesPublishedValues) {
+  // By hand (orbit.cpp): 550 km circular, n = 1.09483e-3 rad/s, (R/a)^2 = 0.847521,
+  // cos i = -1.99106e-7 / (1.5 n J2 (R/a)^2) = -0.132130, i = 97.593 deg. 700 km: 98.188 deg, as the
+  // test above. Landsat 8 (705 km, NASA's published 98.2 deg) to its printed digits.
+  EXPECT_NEAR(sun_synchronous_inclination(kEarthEquatorialRadius_m + 550e3) * kRadToDeg, 97.593, 0.001);
+  EXPECT_NEAR(sun_synchronous_inclination(kEarthEquatorialRadius_m + 700e3) * kRadToDeg, 98.188, 0.001);
+  EXPECT_NEAR(sun_synchronous_inclination(kEarthEquatorialRadius_m + 705e3) * kRadToDeg, 98.2, 0.05);
+  // Eccentricity shrinks p = a (1 - e^2), which speeds the node up: less tilt past 90 deg is needed.
+  EXPECT_LT(sun_synchronous_inclination(7e6, 0.05), sun_synchronous_inclination(7e6, 0.0));
+  // Higher than about 12,350 km no inclination turns the node fast enough (cos i would be < -1).
+  EXPECT_GT(sun_synchronous_inclination(12.3e6) * kRadToDeg, 170.0);
+  EXPECT_THROW(sun_synchronous_inclination(12.4e6), std::invalid_argument);
+  EXPECT_THROW(sun_synchronous_inclination(-1.0), std::invalid_argument);
+  EXPECT_THROW(sun_synchronous_inclination(7e6, 1.0), std::invalid_argument);
+}
+
+TEST(SunSynchronous, NodeTurnsAtTheSunsMeanMotion) {
+  // The inclination is the one whose J2 rate, as KeplerianPropagator flies it, is the Sun's.
+  for (double altitude_km : {300.0, 550.0, 800.0, 1500.0, 4000.0}) {
+    for (double e : {0.0, 0.01, 0.1}) {
+      const double a = kEarthEquatorialRadius_m + altitude_km * 1e3;
+      if (a * (1 - e) < kEarthEquatorialRadius_m) continue;
+      const KeplerianPropagator p({a, e, sun_synchronous_inclination(a, e), 1.0, 0.5, 0.0}, Epoch(), true);
+      EXPECT_NEAR(p.raan_rate_rad_s(), kSunMeanMotion_rad_s, 1e-14 * kSunMeanMotion_rad_s)
+          << altitude_km << " km, e " << e;
+    }
+  }
+  EXPECT_NEAR(kSunMeanMotion_rad_s * kRadToDeg * 86400.0, 360.0 / 365.2422, 1e-15);
+}
+
+TEST(BetaAngle, IsTheSunsElevationAboveTheOrbitPlane) {
+  // A polar orbit with RAAN 0: h = R3(0) R1(90 deg) z = -y. A Sun at (cos b, -sin b, 0) is b above
+  // the plane on h's side; the Sun in the plane (along +-x or z) gives 0.
+  const StateVector s = elements_to_state({7e6, 0.0, kPi / 2, 0.0, 0.0, 0.3});
+  for (double b_deg : {-90.0, -60.0, -12.5, 0.0, 7.0, 45.0, 89.0, 90.0}) {
+    const double b = b_deg * kDegToRad;
+    const Vec3 sun = 1.496e11 * Vec3(std::cos(b), -std::sin(b), 0.0);
+    EXPECT_NEAR(beta_angle(s.r_m, s.v_mps, sun), b, 1e-12) << b_deg;
+  }
+  EXPECT_NEAR(beta_angle(s.r_m, s.v_mps, Vec3::UnitZ()), 0.0, 1e-15);
+  // It depends on the plane only, not on where the spacecraft is in it, nor on the Sun's distance.
+  const StateVector later = elements_to_state({7e6, 0.0, kPi / 2, 0.0, 0.0, 2.1});
+  const Vec3 sun(0.3, -0.8, 0.5);
+  EXPECT_NEAR(beta_angle(s.r_m, s.v_mps, sun), beta_angle(later.r_m, later.v_mps, 1e9 * sun), 1e-12);
+  // Degenerate inputs give 0, never NaN.
+  EXPECT_EQ(beta_angle(s.r_m, s.r_m, sun), 0.0);
+  EXPECT_EQ(beta_angle(s.r_m, s.v_mps, Vec3::Zero()), 0.0);
+}
+
 TEST(KeplerianPropagator, J2RatesVanishWhereTheTheorySaysSo) {
   // dRAAN/dt ~ cos i: 0 for polar orbits. dargp/dt ~ (4 - 5 sin^2 i): 0 at the critical inclination
   // asin(sqrt(4/5)) = 63.4349 deg (Molniya). The J2 part of dM/dt ~ (2 - 3 sin^2 i): 0 at

@@ -1,5 +1,6 @@
 #include "umbra/model/error.hpp"
 #include "umbra/scenario/scenario.hpp"
+#include "umbra/flight/sun.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -87,6 +88,35 @@ TEST(Scenario, ParsesOrbitEclipseAttitudeAndSteering) {
   EXPECT_EQ(sc.steering[0].type, Steering::Type::single_axis);
   EXPECT_NEAR(sc.steering[0].max_rad, 0.5 * std::numbers::pi, 1e-15);
   EXPECT_TRUE(sc.steering[0].rate_limited());
+}
+
+TEST(Scenario, SunSynchronousOrbitFromAltitudeAndLocalTime) {
+  json j = orbiting();
+  j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "10:30"}};
+  const Scenario s = parse(j);
+  const SpacecraftConfig& sc = s.spacecraft[0];
+  ASSERT_TRUE(sc.orbit.has_value());
+  EXPECT_TRUE(sc.j2);
+  EXPECT_DOUBLE_EQ(sc.orbit->a_m, kEarthEquatorialRadius_m + 550e3);
+  EXPECT_EQ(sc.orbit->e, 0.0);
+  EXPECT_NEAR(sc.orbit->i_rad * kRadToDeg, 97.593, 0.001);
+  // The RAAN puts the node at 10:30 local mean solar time at the epoch: 22.5 deg west of the mean
+  // Sun, whose GCRS right ascension astropy gives as 357.205461677 deg then (sun_test.cpp).
+  EXPECT_NEAR(std::remainder(sc.orbit->raan_rad * kRadToDeg - (357.205461677 - 22.5), 360.0), 0.0, 1e-6);
+  EXPECT_NEAR(local_time_of_node(sc.orbit->raan_rad, *s.epoch), 10.5, 1e-9);
+  // The descending node at 22:30 is the same orbit; "HH:MM:SS" and hours are read too.
+  j["orbit"].erase("ltan");
+  j["orbit"]["ltdn"] = "22:30:00";
+  EXPECT_NEAR(parse(j).spacecraft[0].orbit->raan_rad, sc.orbit->raan_rad, 1e-12);
+  j["orbit"]["ltdn"] = 22.5;
+  EXPECT_NEAR(parse(j).spacecraft[0].orbit->raan_rad, sc.orbit->raan_rad, 1e-12);
+  // Eccentricity, argument of perigee and of latitude at the epoch.
+  j["orbit"].update({{"e", 0.001}, {"argp_deg", 90}, {"arg_lat_deg", 30}});
+  const KeplerianElements el = *parse(j).spacecraft[0].orbit;
+  EXPECT_EQ(el.e, 0.001);
+  EXPECT_NEAR(el.argp_rad * kRadToDeg, 90.0, 1e-12);
+  EXPECT_NEAR((el.argp_rad + el.ta_rad) * kRadToDeg, 30.0, 1e-12);
+  EXPECT_NEAR(el.i_rad, sun_synchronous_inclination(el.a_m, 0.001), 1e-15);
 }
 
 TEST(Scenario, AttitudeModesAndEclipseSwitch) {
@@ -345,6 +375,36 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"zero slew rate",
                 [](json& j) { j["attitude"] = {{"max_rate_deg_s", 0}, {"modes", {{{"from", 0}, {"type", "nadir"}}}}}; },
                 "attitude.max_rate_deg_s", "positive"},
+        BadCase{"sso without a local time",
+                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}}; }, "orbit",
+                "exactly one of \"ltan\""},
+        BadCase{"sso with both local times",
+                [](json& j) {
+                  j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "10:30"}, {"ltdn", "22:30"}};
+                },
+                "orbit", "exactly one of"},
+        BadCase{"sso local time malformed",
+                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "10h30"}}; },
+                "orbit.ltan", "HH:MM"},
+        BadCase{"sso local time out of range",
+                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "24:10"}}; },
+                "orbit.ltan", "HH:MM"},
+        BadCase{"sso hours out of range",
+                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", 24}}; },
+                "orbit.ltan", "[0, 24)"},
+        BadCase{"sso too high",
+                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 7000}, {"ltan", "06:00"}}; },
+                "orbit.altitude_km", "sun-synchronous"},
+        BadCase{"sso elements",
+                [](json& j) {
+                  j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "06:00"}, {"i_deg", 98}};
+                },
+                "orbit.i_deg", "unknown key"},
+        BadCase{"sso perigee in the Earth",
+                [](json& j) {
+                  j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "06:00"}, {"e", 0.2}};
+                },
+                "orbit.e", "inside the Earth"},
         BadCase{"eclipse model", [](json& j) { j["eclipse"]["model"] = "umbral"; }, "eclipse.model", "is not one of"},
         BadCase{"negative atmosphere", [](json& j) { j["eclipse"]["atmosphere_m"] = -5; }, "eclipse.atmosphere_m",
                 "[0, 1e6]"},

@@ -1,5 +1,7 @@
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
+#include "umbra/scenario/orbit_summary.hpp"
+#include "umbra/flight/sun.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/projection/shadow_region.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
@@ -259,6 +261,42 @@ TEST(AttitudeModes, RateLimitedSlewTakesAngleOverRateAndNeverTurnsFaster) {
   ASSERT_EQ(resumed.steps.size(), st.size() - 12);
   for (size_t k = 0; k < resumed.steps.size(); ++k)
     EXPECT_TRUE(resumed.steps[k].q_body_gcrf.coeffs() == st[k + 12].q_body_gcrf.coeffs()) << k;
+}
+
+TEST(OrbitSummary, EclipseFractionAndBetaOfACircularOrbit) {
+  // A cylindrical shadow on a circular orbit: the spacecraft is in it while the angle phi from the
+  // anti-Sun direction (in the orbit plane) has |cos phi| > sqrt(1 - (R/a)^2) / cos beta, a fraction
+  // acos(sqrt(1 - (R/a)^2) / cos beta) / pi of the orbit. Over one orbit beta moves by < 0.1 deg,
+  // and the steps (10 s of a 5739 s orbit) resolve the fraction to 2 steps.
+  Scenario s = default_scenario();
+  const double a = kEarthEquatorialRadius_m + 550e3;
+  const Epoch epoch = *s.epoch;
+  s.spacecraft[0].orbit = KeplerianElements{a, 0.0, sun_synchronous_inclination(a), raan_for_local_time(10.5, epoch),
+                                            0.0, 0.0};
+  s.spacecraft[0].propagator = std::make_shared<KeplerianPropagator>(*s.spacecraft[0].orbit, epoch, true);
+  s.eclipse.model = EclipseModel::cylindrical;
+  s.duration_s = 5739.0;
+  s.step_s = 10.0;
+  const std::optional<OrbitSummary> o = orbit_summary(s, 0);
+  ASSERT_TRUE(o.has_value());
+  EXPECT_NEAR(o->period_s, 2 * std::numbers::pi * std::sqrt(a * a * a / kEarthMu_m3s2), 1e-6);
+  EXPECT_NEAR(o->perigee_altitude_m, 550e3, 1e-3);
+  EXPECT_NEAR(o->inclination_rad, sun_synchronous_inclination(a), 1e-9);
+  EXPECT_NEAR(o->ltan_h, 10.5, 1e-6);
+  EXPECT_LT(o->max_beta_rad - o->min_beta_rad, 0.1 * kDegToRad);
+  const double beta = 0.5 * (o->min_beta_rad + o->max_beta_rad);
+  const double r_over_a = kEarthEquatorialRadius_m / a;
+  const double expected = std::acos(std::sqrt(1 - r_over_a * r_over_a) / std::cos(beta)) / std::numbers::pi;
+  EXPECT_NEAR(o->eclipse_fraction, expected, 2.0 / static_cast<double>(o->steps_sampled));
+  EXPECT_EQ(o->umbra_fraction, o->eclipse_fraction);  // a cylinder has no penumbra
+  EXPECT_EQ(o->steps_sampled, s.step_count());
+  // The beta angle is the library's of each step's geometry.
+  const StepState st = SpacecraftTimeline(s, 0).state(0, {});
+  EXPECT_GE(beta_angle(st.sc_gcrf.r_m, st.sc_gcrf.v_mps, st.sun_gcrf), o->min_beta_rad);
+  // A fixed Sun has no orbit.
+  Scenario fixed = s;
+  fixed.sun.model = SunModelKind::fixed;
+  EXPECT_FALSE(orbit_summary(fixed, 0).has_value());
 }
 
 TEST(Simulation, ASnapshotOnAStepOfARateLimitedRunIsThatStep) {

@@ -1,5 +1,7 @@
 #include "umbra/flight/sun.hpp"
 
+#include "umbra/flight/orbit.hpp"
+
 #include <erfa.h>
 #include <gtest/gtest.h>
 
@@ -298,6 +300,87 @@ TEST(PaperSun, ErrorOverAYear) {
   EXPECT_LT(max_deg, 0.012);
   EXPECT_LT(rms_deg, 0.006);
   EXPECT_LT(max_km, 15000.0);
+}
+
+// astropy's mean Sun in GCRS, from tests/reference/sso_reference.py, pasted verbatim.
+struct MeanSunRow {
+  const char* iso_utc;
+  double ra_mean_deg;
+  double ra_apparent_deg;
+};
+// astropy 5.2.1: {ISO UTC, mean Sun RA GCRS [deg], apparent Sun RA GCRS [deg]}
+constexpr MeanSunRow kAstropyMeanSun[] = {
+    {"2026-03-20T00:00:00Z", 357.205461677, 359.101281568},
+    {"2026-06-21T12:00:00Z", 89.360220657, 89.750286472},
+    {"2024-12-01T06:30:00Z", 250.292235261, 247.517010960},
+    {"2030-09-23T18:45:00Z", 182.264541349, 180.324348952},
+    {"2001-01-01T00:00:00Z", 280.701909585, 281.554739314},
+};
+
+double wrap_deg(double d) { return std::remainder(d, 360.0); }
+
+TEST(MeanSun, MatchesAstropy) {
+  for (const MeanSunRow& row : kAstropyMeanSun) {
+    const Epoch t = Epoch::from_iso8601(row.iso_utc);
+    EXPECT_NEAR(wrap_deg(mean_sun_right_ascension_gcrf(t) * kRadToDeg - row.ra_mean_deg), 0.0, 1e-6) << row.iso_utc;
+    // The apparent Sun is where PreciseSun is; the two differ by the equation of time (at most
+    // 16.5 min, 4.1 deg), which is why a node's local time is not counted on the apparent Sun.
+    const Vec3 sun = PreciseSun().position_gcrf_m(t);
+    EXPECT_NEAR(wrap_deg(std::atan2(sun.y(), sun.x()) * kRadToDeg - row.ra_apparent_deg), 0.0, 1e-5) << row.iso_utc;
+    EXPECT_LT(std::abs(wrap_deg(row.ra_mean_deg - row.ra_apparent_deg)), 4.2) << row.iso_utc;
+  }
+}
+
+TEST(MeanSun, LocalTimeAndRaanAreInverse) {
+  const Epoch t = Epoch::from_iso8601("2026-06-21T12:00:00Z");
+  // 12:00 puts the node under the mean Sun, 18:00 90 deg east of it.
+  EXPECT_NEAR(raan_for_local_time(12.0, t), mean_sun_right_ascension_gcrf(t), 1e-15);
+  EXPECT_NEAR(wrap_deg((raan_for_local_time(18.0, t) - mean_sun_right_ascension_gcrf(t)) * kRadToDeg), 90.0, 1e-12);
+  for (double h : {0.0, 6.0, 10.5, 13.75, 22.5, 23.99}) {
+    EXPECT_NEAR(local_time_of_node(raan_for_local_time(h, t), t), h, 1e-12) << h;
+  }
+}
+
+// Local mean solar time at the sub-satellite point, by the definition of UT1 (mean solar time at
+// Greenwich, taken as UTC): UT + longitude / 15 deg/h, the longitude from the spacecraft's right
+// ascension on the mean equator of date minus ERFA's GMST.
+double local_mean_solar_time_h(const Vec3& r_gcrf, const Epoch& t) {
+  const Vec3 of_date = gcrf_to_mean_of_date(r_gcrf, t);
+  const JulianDate u = t.utc(), tt = t.tt();
+  const double longitude = std::atan2(of_date.y(), of_date.x()) - eraGmst06(u.jd1, u.jd2, tt.jd1, tt.jd2);
+  double day_fraction = (u.jd1 - 0.5 - std::floor(u.jd1 - 0.5)) + u.jd2;
+  day_fraction -= std::floor(day_fraction);
+  const double h = std::fmod(24.0 * day_fraction + longitude * kRadToDeg / 15.0, 24.0);
+  return h < 0 ? h + 24.0 : h;
+}
+
+// The first equator crossing (ascending: z from - to +, or descending) after t, to a millisecond.
+Epoch node_crossing(const Propagator& p, Epoch t, bool ascending) {
+  const auto z = [&](const Epoch& e) { return (ascending ? 1.0 : -1.0) * p.state_gcrf(e).r_m.z(); };
+  while (!(z(t) < 0 && z(t + 10.0) >= 0)) t = t + 10.0;
+  double lo = 0, hi = 10.0;
+  while (hi - lo > 1e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (z(t + mid) < 0 ? lo : hi) = mid;
+  }
+  return t + hi;
+}
+
+TEST(SunSynchronous, TheNodeCrossesAtItsLocalTimeAllRun) {
+  // A 550 km orbit built for a 10:30 ascending node: every ascending crossing over 90 days is at
+  // 10:30 local mean solar time at the point crossed, and every descending one at 22:30. The node
+  // turns with the mean Sun, so the local time does not drift (the true Sun would move it by the
+  // equation of time, up to 16 min, over the same months).
+  const Epoch epoch = Epoch::from_iso8601("2026-03-20T00:00:00Z");
+  const double a = kEarthEquatorialRadius_m + 550e3;
+  const KeplerianPropagator p({a, 0.0, sun_synchronous_inclination(a), raan_for_local_time(10.5, epoch), 0.0, 1.0},
+                              epoch, true);
+  for (double day : {0.0, 1.0, 10.0, 45.0, 90.0}) {
+    const Epoch up = node_crossing(p, epoch + day * 86400.0, true);
+    EXPECT_NEAR(local_mean_solar_time_h(p.state_gcrf(up).r_m, up), 10.5, 0.1 / 60.0) << "day " << day;
+    const Epoch down = node_crossing(p, up, false);
+    EXPECT_NEAR(local_mean_solar_time_h(p.state_gcrf(down).r_m, down), 22.5, 0.1 / 60.0) << "day " << day;
+  }
 }
 
 TEST(SunModel, FactoryNamesAndErrors) {

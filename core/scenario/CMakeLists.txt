@@ -6,6 +6,6 @@ umbra_add_library(NAME scenario
        src/timing_reader.cpp src/body_reader.cpp src/optical_reader.cpp src/panel_reader.cpp src/electrical_reader.cpp
        src/orbit_reader.cpp src/attitude_reader.cpp src/solver_reader.cpp src/panel_placement.cpp src/panel_fit.cpp
        src/mesh_import.cpp src/simulation.cpp src/solver_factory.cpp src/compare.cpp src/run_summary.cpp
-       src/run_files.cpp src/run.cpp src/constellation.cpp src/spacecraft_srp.cpp src/cost.cpp
+       src/run_files.cpp src/run.cpp src/constellation.cpp src/spacecraft_srp.cpp src/cost.cpp src/orbit_summary.cpp
   DEPS umbra::flight
   PRIVATE_DEPS umbra::raytrace umbra::projection nlohmann_json::nlohmann_json assimp::assimp TBB::tbb)

@@ -1,11 +1,41 @@
 #include "commands.hpp"
 
+#include "umbra/scenario/orbit_summary.hpp"
 #include "umbra/tools/cli.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <ostream>
 
 namespace umbra::cli {
+
+namespace {
+
+// The orbit as the library summarises it (orbit_summary.hpp); nothing for a fixed Sun.
+void print_orbit(const Scenario& s, size_t index, std::ostream& out) {
+  const std::optional<OrbitSummary> o = orbit_summary(s, index);
+  if (!o) return;
+  char line[256];
+  if (o->elliptic) {
+    const long long ltan_min = std::llround(o->ltan_h * 60.0) % (24 * 60);
+    std::snprintf(line, sizeof line,
+                  "    orbit: period %.2f min, perigee %.1f km, apogee %.1f km, inclination %.2f deg, "
+                  "LTAN %02lld:%02lld (osculating at the epoch)\n",
+                  o->period_s / 60.0, o->perigee_altitude_m / 1e3, o->apogee_altitude_m / 1e3,
+                  o->inclination_rad * kRadToDeg, ltan_min / 60, ltan_min % 60);
+    out << line;
+  } else {
+    out << "    orbit: not a closed orbit at the epoch\n";
+  }
+  std::snprintf(line, sizeof line,
+                "    over the run: eclipse %.1f %% of the steps (umbra %.1f %%), beta %.1f to %.1f deg (%lld steps)\n",
+                100.0 * o->eclipse_fraction, 100.0 * o->umbra_fraction, o->min_beta_rad * kRadToDeg,
+                o->max_beta_rad * kRadToDeg, o->steps_sampled);
+  out << line;
+}
+
+}  // namespace
 
 int scenario_command(const ScenarioArgs& a, std::ostream& out, std::ostream& err) {
   if (a.print_default) {
@@ -31,6 +61,7 @@ int scenario_command(const ScenarioArgs& a, std::ostream& out, std::ostream& err
                     sc.electrical_of(i) ? "electrical model" : "no electrical model");
       out << line;
     }
+    print_orbit(s, static_cast<size_t>(&sc - s.spacecraft.data()), out);
   }
   return kExitOk;
 }

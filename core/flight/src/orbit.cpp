@@ -162,6 +162,34 @@ KeplerianElements state_to_elements(const StateVector& s, double mu) {
   return el;
 }
 
+// Sun-synchronous inclination (Vallado, "Fundamentals of Astrodynamics and Applications", 3rd ed.
+// 2007, ch. 11, sun-synchronous orbits; Wertz & Larson, "Space Mission Analysis and Design", 3rd
+// ed. 1999, sec. 6.2): the node must precess eastward at the Sun's mean motion n_sun,
+//   dRAAN/dt = -(3/2) n J2 (R/p)^2 cos i = n_sun   ->   cos i = -n_sun / ((3/2) n J2 (R/p)^2),
+// with n = sqrt(mu / a^3) (the same rate KeplerianPropagator flies, so its node keeps the local
+// time). 550 km circular: n = 1.0948e-3 rad/s, (R/a)^2 = 0.8475, cos i = -0.13213, i = 97.59 deg.
+double sun_synchronous_inclination(double a_m, double e) {
+  if (!(std::isfinite(a_m) && a_m > 0)) throw std::invalid_argument("semi-major axis must be positive");
+  if (!(e >= 0 && e < 1)) throw std::invalid_argument("eccentricity must be in [0, 1)");
+  const double n = std::sqrt(kEarthMu_m3s2 / (a_m * a_m * a_m));
+  const double p = a_m * (1.0 - e * e);
+  const double rate_per_cos_i = 1.5 * n * kEarthJ2 * (kEarthEquatorialRadius_m / p) * (kEarthEquatorialRadius_m / p);
+  const double cos_i = -kSunMeanMotion_rad_s / rate_per_cos_i;
+  if (cos_i < -1.0) {
+    throw std::invalid_argument("no inclination makes an orbit of a = " + std::to_string(a_m / 1e3) +
+                                " km sun-synchronous: J2 turns its node at most " +
+                                std::to_string(rate_per_cos_i / kSunMeanMotion_rad_s) + " times the Sun's rate");
+  }
+  return std::acos(cos_i);
+}
+
+double beta_angle(const Vec3& r_m, const Vec3& v_mps, const Vec3& sun) {
+  const Vec3 h = r_m.cross(v_mps);
+  const double hn = h.norm(), sn = sun.norm();
+  if (!(hn > 0) || !(sn > 0) || !std::isfinite(hn) || !std::isfinite(sn)) return 0.0;
+  return std::asin(std::clamp(h.dot(sun) / (hn * sn), -1.0, 1.0));
+}
+
 // First-order secular J2 rates (Vallado 3rd ed. sec. 9.6, Algorithm 64 PKEPLER), p = a (1 - e^2),
 // n = sqrt(mu / a^3):
 //   dRAAN/dt = -(3/2) n J2 (R/p)^2 cos i

@@ -230,6 +230,33 @@ Vec3 InterpolatedSun::position_gcrf_m(const Epoch& t) const {
          (h11 * h_) * velocity_mps_[i + 1];
 }
 
+// ---------------------------------------------------------------------------------------------
+// The mean Sun. Mean solar time is the hour angle of the mean Sun + 12 h, and UT1 is mean solar
+// time at Greenwich, so the mean Sun's Greenwich hour angle is 15 deg/h (UT1 - 12 h) and its right
+// ascension of date GMST - 15 deg/h (UT1 - 12 h). With the IAU 2006 GMST at UT1 = 0 h on J2000
+// (100.4606 deg) that is 280.4606 deg, and it grows by 0.98564736 deg/day: the Astronomical
+// Almanac's mean longitude of the Sun (L, sun.cpp's PaperSun), as it must be. It is on the mean
+// equator of date; its GCRF right ascension comes from the direction rotated into GCRF.
+double mean_sun_right_ascension_gcrf(const Epoch& t) {
+  const JulianDate u = t.utc();  // UT1 = UTC (|UT1 - UTC| < 0.9 s, 0.004 deg)
+  const JulianDate tt = t.tt();
+  double day_fraction = (u.jd1 - 0.5 - std::floor(u.jd1 - 0.5)) + u.jd2;
+  day_fraction -= std::floor(day_fraction);
+  const double gmst = eraGmst06(u.jd1, u.jd2, tt.jd1, tt.jd2);
+  const double ra_of_date = gmst - (kTwoPi * day_fraction - kPi);
+  const Vec3 gcrf = mean_of_date_to_gcrf(Vec3(std::cos(ra_of_date), std::sin(ra_of_date), 0.0), t);
+  return wrap_two_pi(std::atan2(gcrf.y(), gcrf.x()));
+}
+
+double raan_for_local_time(double local_time_h, const Epoch& t) {
+  return wrap_two_pi(mean_sun_right_ascension_gcrf(t) + (local_time_h - 12.0) * (kTwoPi / 24.0));
+}
+
+double local_time_of_node(double raan_rad, const Epoch& t) {
+  const double h = 12.0 + wrap_pi(raan_rad - mean_sun_right_ascension_gcrf(t)) * (24.0 / kTwoPi);
+  return h >= 24.0 ? h - 24.0 : h;
+}
+
 std::string_view to_string(SunModelKind kind) { return kSunModelNames.name(kind); }
 
 std::unique_ptr<SunModel> make_sun_model(SunModelKind kind) {

@@ -4,11 +4,13 @@
 #include "umbra/flight/oem.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/flight/sgp4.hpp"
+#include "umbra/flight/sun.hpp"
 #include "umbra/flight/tle.hpp"
 
 #include <cctype>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 namespace umbra::internal {
 
@@ -123,7 +125,7 @@ std::shared_ptr<const Propagator> parse_oem_orbit(const JsonNode& node, const Fi
 
 KeplerianElements parse_keplerian(const JsonNode& node, bool& j2) {
   if (!node.json().is_object()) node.fail("must be an object with a \"type\"");
-  node.at("type").as_choice({"keplerian", "tle", "oem"});
+  node.at("type").as_choice({"keplerian", "sun_synchronous", "tle", "oem"});
   node.expect_object({"type", "a_m", "e", "i_deg", "raan_deg", "argp_deg", "ta_deg", "j2"});
   KeplerianElements el;
   el.a_m = node.at("a_m").as_positive();
@@ -146,6 +148,69 @@ KeplerianElements parse_keplerian(const JsonNode& node, bool& j2) {
   return el;
 }
 
+// A local solar time: "HH:MM" or "HH:MM:SS" (24 h clock), or a number of hours, in [0, 24).
+double parse_local_time(const JsonNode& node) {
+  double hours = 0;
+  if (node.json().is_number()) {
+    hours = node.as_number();
+  } else {
+    const std::string text = node.as_string();
+    // Two or three fields of digits separated by ':', each of two digits.
+    double fields[3] = {0, 0, 0};
+    size_t count = 0, pos = 0;
+    bool ok = true;
+    while (ok && count < 3) {
+      const size_t end = text.find(':', pos);
+      const std::string field = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+      ok = field.size() == 2 && std::isdigit(static_cast<unsigned char>(field[0])) &&
+           std::isdigit(static_cast<unsigned char>(field[1]));
+      if (ok) fields[count++] = std::stod(field);
+      if (end == std::string::npos) break;
+      pos = end + 1;
+      ok = ok && count < 3;
+    }
+    if (!ok || count < 2 || fields[0] > 23 || fields[1] > 59 || fields[2] > 59)
+      node.fail("must be a local solar time \"HH:MM\" or \"HH:MM:SS\" (24 h clock, e.g. \"10:30\") or a number "
+                "of hours");
+    hours = fields[0] + fields[1] / 60.0 + fields[2] / 3600.0;
+  }
+  if (hours < 0 || hours >= 24) node.fail("must be a local solar time in [0, 24) hours");
+  return hours;
+}
+
+// `"type": "sun_synchronous"`: a mean altitude and the local time of a node give the elements at
+// the epoch. The inclination is the J2 sun-synchronous one (sun_synchronous_inclination), the
+// RAAN the one that puts the ascending node at that local mean solar time (raan_for_local_time),
+// and J2 is on, so the node keeps that local time over the run.
+KeplerianElements parse_sun_synchronous(const JsonNode& node, const Epoch& epoch) {
+  node.expect_object({"type", "altitude_km", "ltan", "ltdn", "e", "argp_deg", "arg_lat_deg"});
+  if (node.has("ltan") == node.has("ltdn"))
+    node.fail("needs exactly one of \"ltan\" (local time of the ascending node, \"10:30\") and \"ltdn\"");
+  KeplerianElements el;
+  const JsonNode altitude = node.at("altitude_km");
+  el.a_m = kEarthEquatorialRadius_m + altitude.as_positive() * 1e3;
+  if (auto e = node.find("e")) {
+    el.e = e->as_number();
+    if (el.e < 0.0 || el.e >= 1.0) e->fail("must be in [0, 1) (closed orbits only)");
+  }
+  if (el.a_m * (1.0 - el.e) < kEarthEquatorialRadius_m) {
+    (node.has("e") ? node.at("e") : altitude)
+        .fail("perigee radius " + std::to_string(el.a_m * (1.0 - el.e)) + " m is inside the Earth");
+  }
+  try {
+    el.i_rad = sun_synchronous_inclination(el.a_m, el.e);
+  } catch (const std::invalid_argument& err) {
+    altitude.fail(err.what());
+  }
+  const bool ascending = node.has("ltan");
+  const double local_time = parse_local_time(node.at(ascending ? "ltan" : "ltdn"));
+  el.raan_rad = raan_for_local_time(ascending ? local_time : std::fmod(local_time + 12.0, 24.0), epoch);
+  el.argp_rad = node.has("argp_deg") ? node.at("argp_deg").as_number() * kDegToRad : 0.0;
+  const double arg_lat = node.has("arg_lat_deg") ? node.at("arg_lat_deg").as_number() * kDegToRad : 0.0;
+  el.ta_rad = arg_lat - el.argp_rad;
+  return el;
+}
+
 }  // namespace
 
 void parse_orbit(const JsonNode& orbit, const FileResolver& files, const Epoch& epoch,
@@ -154,6 +219,10 @@ void parse_orbit(const JsonNode& orbit, const FileResolver& files, const Epoch& 
     sc.propagator = parse_tle_orbit(orbit, files, epoch, warnings);  // `sc.orbit` stays empty
   } else if (orbit.has("type") && orbit.at("type").json() == "oem") {
     sc.propagator = parse_oem_orbit(orbit, files);  // `sc.orbit` stays empty
+  } else if (orbit.has("type") && orbit.at("type").json() == "sun_synchronous") {
+    sc.orbit = parse_sun_synchronous(orbit, epoch);
+    sc.j2 = true;
+    sc.propagator = std::make_shared<KeplerianPropagator>(*sc.orbit, epoch, sc.j2);
   } else {
     sc.orbit = parse_keplerian(orbit, sc.j2);
     sc.propagator = std::make_shared<KeplerianPropagator>(*sc.orbit, epoch, sc.j2);

@@ -5,6 +5,7 @@
 #include "umbra/model/geometry.hpp"
 #include "umbra/flight/time.hpp"
 
+#include <numbers>
 #include <optional>
 
 #include <iosfwd>
@@ -21,6 +22,10 @@ constexpr double kEarthFlattening = 1.0 / 298.257223563;
 /// Earth's second zonal harmonic J2 (unnormalised): EGM96, J2 = -sqrt(5) C20 with the normalised
 /// C20 = -0.484165371736e-3 (Lemoine et al. 1998, NASA/TP-1998-206861), = 1.0826267e-3.
 constexpr double kEarthJ2 = 1.08262668e-3;
+
+/// The Sun's mean motion, 360 deg per tropical year of 365.2422 days [rad/s]: the nodal
+/// precession rate that makes an orbit sun-synchronous.
+constexpr double kSunMeanMotion_rad_s = 2.0 * std::numbers::pi / (365.2422 * 86400.0);
 
 /// Position and velocity, GCRF.
 struct StateVector {
@@ -73,6 +78,19 @@ StateVector elements_to_state(const KeplerianElements& el, double mu = kEarthMu_
 /// equatorial orbits (e below 1e-11, sin i below 1e-11). Throws std::invalid_argument if the
 /// state is not an elliptic orbit (zero position, energy >= 0, zero angular momentum).
 KeplerianElements state_to_elements(const StateVector& s, double mu = kEarthMu_m3s2);
+
+/// The inclination [rad, 90..180 deg] of a sun-synchronous orbit of semi-major axis a_m and
+/// eccentricity e: the one whose first-order secular J2 nodal precession (the rate
+/// KeplerianPropagator flies, -(3/2) n J2 (R/p)^2 cos i) equals kSunMeanMotion_rad_s; derivation
+/// in orbit.cpp and docs/models.md. Throws std::invalid_argument for invalid a or e, or when the
+/// orbit is too high for any inclination to precess that fast (a above about 12,350 km at e = 0).
+double sun_synchronous_inclination(double a_m, double e = 0.0);
+
+/// The beta angle [rad, -pi/2..pi/2]: the angle between the orbit plane and the direction to the
+/// Sun, positive when the Sun is on the side of the orbit's angular momentum r x v.
+/// beta = asin(h_hat . s_hat), with `sun` the Sun's position (or any vector toward it) from the
+/// Earth's centre, GCRF. 0 for a zero angular momentum or a zero Sun vector.
+double beta_angle(const Vec3& r_m, const Vec3& v_mps, const Vec3& sun);
 
 /// Two-body propagation from elements at an epoch, optionally with the J2 secular drift of the RAAN,
 /// the argument of perigee and the mean anomaly. The rates are the first-order secular J2 rates

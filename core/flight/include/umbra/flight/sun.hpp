@@ -105,6 +105,25 @@ class InterpolatedSun final : public SunModel {
   std::vector<Vec3> velocity_mps_;  ///< d/dt of position_m_, by a central difference
 };
 
+/// Right ascension of the mean Sun in GCRF [rad, 0..2 pi): the fictitious Sun that moves uniformly
+/// along the equator and keeps mean solar time (Newcomb's), on which the local times of
+/// sun-synchronous orbits are counted. Of date it is GMST - (UT1 - 12 h) (IAU 2006 GMST, ERFA
+/// eraGmst06; UT1 taken as UTC, < 0.9 s), the same 280.46 deg + 0.9856474 deg/day as the
+/// Astronomical Almanac's mean longitude L; the direction is then rotated from the mean equator
+/// of date into GCRF (0.36 deg of precession in 2026). The apparent Sun differs from it by the
+/// equation of time, up to 16 minutes (4 deg).
+double mean_sun_right_ascension_gcrf(const Epoch& t);
+
+/// The RAAN [rad, 0..2 pi) whose ascending node lies at local mean solar time `local_time_h` [h]
+/// at t: the local time of a node is 12 h + (RAAN - RA of the mean Sun) / (15 deg/h), so
+/// RAAN = RA_mean_sun + 15 deg/h (local_time_h - 12 h). A descending node at L is an ascending
+/// node at L + 12 h.
+double raan_for_local_time(double local_time_h, const Epoch& t);
+
+/// The local mean solar time [h, 0..24) of the node at `raan_rad` at t (raan_for_local_time
+/// inverted).
+double local_time_of_node(double raan_rad, const Epoch& t);
+
 /// The model of `kind`: PaperSun or PreciseSun; throws std::invalid_argument for `fixed`, which has none.
 std::unique_ptr<SunModel> make_sun_model(SunModelKind kind);
 
