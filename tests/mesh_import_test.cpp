@@ -6,10 +6,12 @@
 #include "umbra/model/mesh.hpp"
 #include "umbra/scenario/mesh_import.hpp"
 #include "umbra/scenario/scenario.hpp"
+#include "umbra/scenario/simulation.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -218,6 +220,93 @@ TEST(PanelsFromMesh, TheGltfExampleScenarioReads) {
     EXPECT_LT((p.normal() - Vec3(0, 0, -1)).norm(), 1e-6);
   }
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+}
+
+// examples/gltf_spacecraft.json with what CAD panels lacked: each wing its own panels_from_mesh
+// entry with a 7-cell string, optics on both sides, steering, and the body's optics and an srp block.
+nlohmann::json gltf_with_power() {
+  nlohmann::json j = nlohmann::json::parse(test::read_file(kExamples / "gltf_spacecraft.json"));
+  j["duration_s"] = 1200;
+  const nlohmann::json optical = {{"specular", 0.05}, {"diffuse", 0.1}};
+  const nlohmann::json electrical = {{"strings", {{"layout", "rows"}, {"cells_per_string", 7}}}};
+  nlohmann::json& body = j["body"][0];
+  body["optical"] = optical;
+  body["panels_from_mesh"] = nlohmann::json::array(
+      {{{"match", "panel_wing_left"}, {"cells", {7, 1}}, {"electrical", electrical}, {"optical", optical},
+        {"optical_back", optical}},
+       {{"match", "panel_wing_r*"}, {"cells", {7, 1}}, {"electrical", electrical}, {"optical", optical},
+        {"optical_back", optical}, {"steering", {{"type", "single_axis"}, {"axis", {0, 1, 0}}}}}});
+  j["srp"] = {{"center_of_mass_m", {0, 0, 0}}, {"mass_kg", 100}};
+  return j;
+}
+
+Scenario parse_gltf(const nlohmann::json& j) { return parse_scenario(j.dump(), "gltf.json", kExamples); }
+
+// Collects each step's power and the electrical figures of the run.
+struct PowerSink final : StepSink {
+  void write(size_t, const StepState& st, const Illumination&) override { steps.push_back(st); }
+  std::vector<StepState> steps;
+};
+
+TEST(PanelsFromMesh, EachEntryGivesItsPanelsElectricsOpticsAndSteering) {
+  const Scenario s = parse_gltf(gltf_with_power());
+  const SpacecraftConfig& sc = s.spacecraft.at(0);
+  ASSERT_EQ(sc.spacecraft.panels.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    const Panel& p = sc.spacecraft.panels[i];
+    ASSERT_NE(sc.electrical_of(i), nullptr) << p.name;
+    EXPECT_EQ(sc.electrical_of(i)->strings.size(), 1u);
+    EXPECT_TRUE(p.optical && p.optical_back) << p.name;
+    EXPECT_EQ(p.optical->diffuse, 0.1);
+  }
+  EXPECT_EQ(sc.steering[0].type, Steering::Type::fixed);
+  EXPECT_EQ(sc.steering[1].type, Steering::Type::single_axis);
+  EXPECT_TRUE(sc.spacecraft.srp.has_value());
+  // The CAD panels now give watts: some step in sunlight has power on both wings.
+  PowerSink sink;
+  run_simulation(s, [](const Spacecraft& c) { return std::make_unique<ContourProjectionSolver>(c); }, sink);
+  bool powered = false;
+  for (const StepState& st : sink.steps) {
+    ASSERT_EQ(st.power.size(), 2u);
+    powered = powered || (st.power[0] && st.power[0]->power_w > 0 && st.power[1] && st.power[1]->power_w > 0);
+  }
+  EXPECT_TRUE(powered);
+}
+
+TEST(PanelsFromMesh, ErrorsNameTheEntryAndTheMeshPanel) {
+  // A layout that does not fit the panel's cells: the entry's key and the panel of the file.
+  nlohmann::json j = gltf_with_power();
+  j["body"][0]["panels_from_mesh"][1]["electrical"]["strings"]["cells_per_string"] = 5;
+  EXPECT_TRUE(test::throws_input_error(
+      [&] { parse_gltf(j); },
+      {.file = "gltf.json",
+       .location = "body[0].panels_from_mesh[1].electrical.strings.cells_per_string (panel 'panel_wing_right' of "
+                   "gltf_spacecraft.gltf)"}));
+  // A hinge along the panel's normal, for the panel it steers.
+  j = gltf_with_power();
+  j["body"][0]["panels_from_mesh"][1]["steering"]["axis"] = {0, 0, 1};
+  EXPECT_TRUE(test::throws_input_error(
+      [&] { parse_gltf(j); },
+      {.location = "body[0].panels_from_mesh[1].steering.axis (panel 'panel_wing_right' of gltf_spacecraft.gltf)",
+       .words = {"normal"}}));
+  // SRP without a mesh panel's optics names the entry, not a "panels" key the file lacks.
+  j = gltf_with_power();
+  j["body"][0]["panels_from_mesh"][0].erase("optical_back");
+  EXPECT_TRUE(test::throws_input_error(
+      [&] { parse_gltf(j); },
+      {.location = "srp",
+       .words = {"panel 'panel_wing_left' (body[0].panels_from_mesh[0] (panel 'panel_wing_left' of "
+                 "gltf_spacecraft.gltf)) lacks optical_back"}}));
+  // A node two entries match, and an entry that matches nothing.
+  j = gltf_with_power();
+  j["body"][0]["panels_from_mesh"][1]["match"] = "panel_*";
+  EXPECT_TRUE(test::throws_input_error([&] { parse_gltf(j); },
+                                       {.location = "body[0].panels_from_mesh[1].match",
+                                        .words = {"node 'panel_wing_left' matches body[0].panels_from_mesh[0] too"}}));
+  j = gltf_with_power();
+  j["body"][0]["panels_from_mesh"][1]["match"] = "solar_array*";
+  EXPECT_TRUE(test::throws_input_error([&] { parse_gltf(j); },
+                                       {.location = "body[0].panels_from_mesh[1].match", .words = {"matches no node"}}));
 }
 
 class MeshFileErrors : public ::testing::Test {

@@ -1,5 +1,6 @@
 #include "internal/body_reader.hpp"
 
+#include "internal/electrical_reader.hpp"
 #include "internal/file_source.hpp"
 #include "internal/optical_reader.hpp"
 #include "internal/panel_fit.hpp"
@@ -74,8 +75,28 @@ TriangleMesh parse_triangles(const JsonNode& node) {
 // a glob into panels, each its best-fit rectangle; everything else is body.
 struct MeshFileParts {
   TriangleMesh body;
-  std::vector<Panel> panels;
+  std::vector<MeshPanel> panels;
 };
+
+// What a "panels_from_mesh" entry gives each panel it matches, read against that panel (its cells
+// for the strings, its normal for the steering). An error names the entry's key and the panel
+// ("body[0].panels_from_mesh[1].electrical.strings (panel 'wing_left' of craft.gltf): ..."), since
+// one entry serves every panel its glob matches.
+MeshPanel mesh_panel(const JsonNode& entry, Panel p, const std::string& file_name) {
+  MeshPanel out;
+  out.key = entry.path();
+  out.origin = "panel '" + p.name + "' of " + file_name;
+  try {
+    if (auto optical = entry.find("optical")) p.optical = parse_optical(*optical);
+    if (auto optical = entry.find("optical_back")) p.optical_back = parse_optical(*optical);
+    if (auto steering = entry.find("steering")) out.steering = parse_steering(*steering, p);
+    if (auto electrical = entry.find("electrical")) out.electrical = parse_panel_electrical(*electrical, p);
+  } catch (const InputError& e) {
+    throw InputError(e.file(), e.location() + " (" + out.origin + ")", e.message());
+  }
+  out.panel = std::move(p);
+  return out;
+}
 
 MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, std::vector<std::string>& warnings) {
   const double scale = node.has("scale") ? node.at("scale").as_positive() : 1.0;
@@ -125,63 +146,89 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, s
     return TriangleMesh::from_triangles(std::move(v), mesh.faces());
   };
 
-  const std::optional<JsonNode> pfm = node.find("panels_from_mesh");
-  std::string pattern;
-  if (pfm) {
-    pfm->expect_object({"match", "cells", "cells_per_m"});
-    pattern = pfm->at("match").as_string();
-    if (pattern.empty()) pfm->at("match").fail("must be a glob such as \"panel*\"");
+  // "panels_from_mesh": one entry (an object) or several (an array), each a glob and what its
+  // panels get: cells, and as a `panels` entry would, optics, steering and an electrical layout.
+  std::vector<JsonNode> entries;
+  if (const std::optional<JsonNode> pfm = node.find("panels_from_mesh")) {
+    if (pfm->json().is_array()) {
+      if (pfm->size() == 0) pfm->fail("needs at least one entry {\"match\": glob, ...}");
+      for (size_t k = 0; k < pfm->size(); ++k) entries.push_back((*pfm)[k]);
+    } else {
+      entries.push_back(*pfm);
+    }
   }
+  std::vector<std::string> patterns;
+  for (const JsonNode& entry : entries) {
+    entry.expect_object({"match", "cells", "cells_per_m", "steering", "electrical", "optical", "optical_back"});
+    patterns.push_back(entry.at("match").as_string());
+    if (patterns.back().empty()) entry.at("match").fail("must be a glob such as \"panel*\"");
+  }
+  const std::string file_name = resolved.bytes ? resolved.display : display_path(path);
+  const std::string short_name = std::filesystem::path(file_name).filename().string();  // for per-panel messages
   MeshFileParts out;
   std::set<std::string> taken;
   std::string all_names;
+  std::vector<int> matched(entries.size(), 0);
   for (size_t i = 0; i < parts.size(); ++i) {
     const NamedPart& part = parts[i];
     all_names += (all_names.empty() ? "'" : ", '") + part.name + "'";
     const TriangleMesh placed = place(part.mesh);
-    if (!pfm || fnmatch(pattern.c_str(), part.name.c_str(), 0) != 0) {
+    std::optional<size_t> which;
+    for (size_t k = 0; k < entries.size(); ++k) {
+      if (fnmatch(patterns[k].c_str(), part.name.c_str(), 0) != 0) continue;
+      if (which) {
+        entries[k].at("match").fail("node '" + part.name + "' matches " + entries[*which].path() +
+                                    " too: a node may become one panel only");
+      }
+      which = k;
+    }
+    if (!which) {
       out.body.append(placed);
       continue;
     }
+    ++matched[*which];
     if (placed.empty()) continue;
+    const JsonNode& pfm = entries[*which];
     const internal::PanelFit fit = internal::fit_panel_rectangle(placed);
     Panel p = fit.panel;
     std::string base = sanitized_panel_name(part.name, out.panels.size());
     p.name = base;
     for (int k = 2; !taken.insert(p.name).second; ++k) p.name = base + "_" + std::to_string(k);
     if (p.name != part.name)
-      warnings.push_back(pfm->path() + ": node '" + part.name + "' becomes panel '" + p.name + "'");
+      warnings.push_back(pfm.path() + ": node '" + part.name + "' becomes panel '" + p.name + "'");
     const double size = std::max({p.length_m, p.width_m, p.origin_m.cwiseAbs().maxCoeff()});
     if (p.length_m < 1e-9 * size || p.width_m < 1e-9 * size)
-      pfm->fail("node '" + part.name + "' has no extent in two directions: not a panel");
-    set_mesh_panel_cells(node, *pfm, p);
+      pfm.fail("node '" + part.name + "' has no extent in two directions: not a panel");
+    set_mesh_panel_cells(node, pfm, p);
     const auto mm = [](double m) { return std::to_string(std::lround(m * 1e6) / 1e3) + " mm"; };
     if (!fit.planar) {
-      warnings.push_back(pfm->path() + ": node '" + part.name + "' is not planar: vertices up to " +
+      warnings.push_back(pfm.path() + ": node '" + part.name + "' is not planar: vertices up to " +
                          mm(fit.planarity_m) + " from its best-fit plane; the panel is that plane's rectangle");
     }
     if (!fit.rectangular) {
-      warnings.push_back(pfm->path() + ": node '" + part.name + "' is not a rectangle: its triangles cover " +
+      warnings.push_back(pfm.path() + ": node '" + part.name + "' is not a rectangle: its triangles cover " +
                          std::to_string(std::lround(fit.fill_ratio * 100)) + " % of the best-fit " +
                          std::to_string(p.length_m) + " x " + std::to_string(p.width_m) +
                          " m rectangle that becomes the panel");
     }
     if (!fit.winding_decides) {
-      warnings.push_back(pfm->path() + ": node '" + part.name +
+      warnings.push_back(pfm.path() + ": node '" + part.name +
                          "' faces both ways (closed or two-sided): lit side taken along +" +
                          "normal with a positive largest component; give it one-sided faces to choose");
     }
-    out.panels.push_back(std::move(p));
+    out.panels.push_back(mesh_panel(pfm, std::move(p), short_name));
   }
-  if (pfm && out.panels.empty())
-    pfm->at("match").fail("matches no node of '" + display_path(path) + "' (it has " + all_names + ")");
+  for (size_t k = 0; k < entries.size(); ++k) {
+    if (matched[k] == 0)
+      entries[k].at("match").fail("matches no node of '" + file_name + "' (it has " + all_names + ")");
+  }
   return out;
 }
 
 }  // namespace
 
 BodyPart parse_body_part(const JsonNode& node, size_t index, const FileResolver& files,
-                         std::vector<std::string>& warnings, std::vector<Panel>& mesh_panels) {
+                         std::vector<std::string>& warnings, std::vector<MeshPanel>& mesh_panels) {
   if (!node.json().is_object()) node.fail("must be an object with a \"type\"");
   const std::string type = node.at("type").as_choice({"box", "triangles", "mesh"});
   BodyPart part;
@@ -204,10 +251,10 @@ BodyPart parse_body_part(const JsonNode& node, size_t index, const FileResolver&
     // A file of panels only leaves no body: the caller then drops the empty part.
     if (part.mesh.empty() && !file.panels.empty()) {
       part.label = node.has("name") ? node.at("name").as_string() : "part" + std::to_string(index);
-      for (Panel& p : file.panels) mesh_panels.push_back(std::move(p));
+      for (MeshPanel& p : file.panels) mesh_panels.push_back(std::move(p));
       return part;
     }
-    for (Panel& p : file.panels) mesh_panels.push_back(std::move(p));
+    for (MeshPanel& p : file.panels) mesh_panels.push_back(std::move(p));
   }
   part.label = node.has("name") ? node.at("name").as_string() : "part" + std::to_string(index);
   if (auto two = node.find("two_sided")) {

@@ -22,24 +22,25 @@ OpticalProperties parse_optical(const JsonNode& node) {
 }
 
 SrpConfig parse_srp(const JsonNode& node, const std::string& prefix, const Spacecraft& spacecraft,
-                    std::vector<std::string>& warnings) {
+                    const std::vector<std::string>& panel_keys, std::vector<std::string>& warnings) {
   if (!node.json().is_object()) node.fail("must be an object {\"center_of_mass_m\": [x, y, z], \"mass_kg\": m}");
   node.expect_object({"center_of_mass_m", "mass_kg"});
   SrpConfig srp;
   srp.center_of_mass_m = node.at("center_of_mass_m").as_vec3();
   if (auto mass = node.find("mass_kg")) srp.mass_kg = mass->as_positive();
   const std::string body_key = prefix + "body";
-  const std::string panels_key = prefix + "panels";
   for (size_t i = 0; i < spacecraft.parts.size(); ++i) {
     if (!spacecraft.parts[i].optical) {
       node.fail("needs \"optical\" on every surface that receives light; body part '" + spacecraft.parts[i].label +
                 "' (" + body_key + ") has none");
     }
   }
-  for (const Panel& p : spacecraft.panels) {
+  for (size_t i = 0; i < spacecraft.panels.size(); ++i) {
+    const Panel& p = spacecraft.panels[i];
     if (!p.optical || !p.optical_back) {
+      const std::string key = i < panel_keys.size() ? panel_keys[i] : prefix + "panels";
       node.fail("needs \"optical\" and \"optical_back\" on every panel (both sides receive light); panel '" +
-                p.name + "' (" + panels_key + ") lacks " + (p.optical ? "optical_back" : "optical"));
+                p.name + "' (" + key + ") lacks " + (p.optical ? "optical_back" : "optical"));
     }
   }
   std::vector<std::string> skipped;

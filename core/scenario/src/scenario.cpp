@@ -32,11 +32,9 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
   sc.name = node.has("name") ? node.at("name").as_string() : std::string("spacecraft");
   const JsonNode body = node.at("body");
   body.expect_array();
-  std::vector<Panel> mesh_panels;            // from "panels_from_mesh", after the "panels" list
-  std::vector<std::string> mesh_panel_keys;  // the body entry each came from
+  std::vector<internal::MeshPanel> mesh_panels;  // from "panels_from_mesh", after the "panels" list
   for (size_t i = 0; i < body.size(); ++i) {
     BodyPart part = internal::parse_body_part(body[i], i, files, warnings, mesh_panels);
-    mesh_panel_keys.resize(mesh_panels.size(), body[i].path() + ".panels_from_mesh");
     triangles += static_cast<long long>(part.mesh.faces().size());
     if (!part.mesh.empty()) sc.spacecraft.parts.push_back(std::move(part));
     if (triangles > Limits::kMaxTriangles) {
@@ -56,25 +54,31 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
     panels.fail("more than " + std::to_string(Limits::kMaxPanels) + " panels");
   }
   std::set<std::string> names;
+  std::vector<std::string> panel_keys;  // where each panel was given, for the SRP's message
   for (size_t i = 0; i < panels.size(); ++i) {
     Panel p = internal::parse_panel(panels[i]);
     if (!names.insert(p.name).second) panels[i].at("name").fail("duplicate panel name '" + p.name + "'");
     sc.steering.push_back(panels[i].has("steering") ? internal::parse_steering(panels[i].at("steering"), p) : Steering{});
     sc.steering_keys.push_back(panels[i].path() + ".steering");
+    panel_keys.push_back(panels[i].path());
     if (auto el = panels[i].find("electrical")) {
       sc.electrical.resize(i + 1);
       sc.electrical[i] = internal::parse_panel_electrical(*el, p);
     }
     sc.spacecraft.panels.push_back(std::move(p));
   }
-  for (size_t i = 0; i < mesh_panels.size(); ++i) {
-    if (!names.insert(mesh_panels[i].name).second) {
-      throw InputError(node.source(), mesh_panel_keys[i],
-                       "panel name '" + mesh_panels[i].name + "' from the mesh is taken already");
+  for (internal::MeshPanel& mp : mesh_panels) {
+    if (!names.insert(mp.panel.name).second) {
+      throw InputError(node.source(), mp.key, "panel name '" + mp.panel.name + "' from the mesh is taken already");
     }
-    sc.steering.emplace_back();  // fixed: mesh panels are body-mounted
-    sc.steering_keys.push_back(mesh_panel_keys[i]);
-    sc.spacecraft.panels.push_back(std::move(mesh_panels[i]));
+    sc.steering.push_back(mp.steering);  // fixed (body-mounted) unless the entry steers it
+    sc.steering_keys.push_back(mp.key + ".steering (" + mp.origin + ")");
+    panel_keys.push_back(mp.key + " (" + mp.origin + ")");
+    if (mp.electrical) {
+      sc.electrical.resize(sc.spacecraft.panels.size() + 1);
+      sc.electrical.back() = std::move(mp.electrical);
+    }
+    sc.spacecraft.panels.push_back(std::move(mp.panel));
   }
 
   if (auto orbit = node.find("orbit")) {
@@ -84,7 +88,8 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
     node.at("orbit");  // throws: missing required key
   }
   if (auto srp = node.find("srp"))
-    sc.spacecraft.srp = internal::parse_srp(*srp, node.path().empty() ? "" : node.path() + ".", sc.spacecraft, warnings);
+    sc.spacecraft.srp = internal::parse_srp(*srp, node.path().empty() ? "" : node.path() + ".", sc.spacecraft,
+                                            panel_keys, warnings);
   AttitudeLaw nadir;
   nadir.type = AttitudeLaw::Type::nadir;
   sc.attitude = AttitudeProfile::single(nadir);

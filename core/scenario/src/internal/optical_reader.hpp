@@ -16,8 +16,9 @@ OpticalProperties parse_optical(const JsonNode& node);
 
 /// "srp": {"center_of_mass_m": [x, y, z], "mass_kg": m}. SRP is the sum over every surface that
 /// receives light, so each of them needs its optical properties: a surface left without would add
-/// an invented force (or none), and the total would be wrong without a word.
+/// an invented force (or none), and the total would be wrong without a word. `panel_keys` names
+/// where each panel was given ("panels[0]", "body[0].panels_from_mesh (panel 'w' of craft.gltf)").
 SrpConfig parse_srp(const JsonNode& node, const std::string& prefix, const Spacecraft& spacecraft,
-                    std::vector<std::string>& warnings);
+                    const std::vector<std::string>& panel_keys, std::vector<std::string>& warnings);
 
 }  // namespace umbra::internal
