@@ -599,6 +599,33 @@ TEST_F(ScenarioFiles, MeshScaleTooLargeBlamesTheScale) {
       [&] { parse(j); }, {.location = "body[1].panels_from_mesh.cells_per_m", .words = {"1 x 1 m", "\"scale\""}}));
 }
 
+TEST_F(ScenarioFiles, SuspiciousSizesAndStepsAreWarnedAbout) {
+  // A mesh in millimetres read as metres: a 1 m box becomes 1000 m; the warning names the part,
+  // its size and the fix. With the scale, no warning.
+  const std::filesystem::path meshes = std::filesystem::path(UMBRA_TEST_DATA_DIR) / "meshes";
+  json j = example();
+  j["body"][1] = {{"type", "mesh"}, {"file", (meshes / "box_mm.gltf").string()}};
+  EXPECT_TRUE(warned(parse(j), {"body[1] (mesh '", "box_mm.gltf", "m across, more than 100 m", "\"scale\": 0.001"}))
+      << parse(j).warnings.size();
+  j["body"][1]["scale"] = 0.001;
+  EXPECT_TRUE(parse(j).warnings.empty()) << parse(j).warnings.front();
+  // A panel 2000 m long (a length in millimetres).
+  j = example();
+  j["panels"][0]["length_m"] = 2000;
+  j["panels"][0]["cells"] = {20, 1};
+  EXPECT_TRUE(warned(parse(j), {"panels[0] (panel 'wing_py') is 2000 m across", "metres?"}));
+  // A box part as large.
+  j = example();
+  j["body"][0]["size_m"] = {1, 1, 150};
+  EXPECT_TRUE(warned(parse(j), {"body[0] (box 'part0') is 150 m across"}));
+  // A step longer than the run: the run is its first instant.
+  j = orbiting();
+  j["step_s"] = 900;
+  EXPECT_TRUE(warned(parse(j), {"step_s", "longer than the run", "first instant only"}));
+  j["step_s"] = 600;  // the run's two ends: no warning
+  EXPECT_TRUE(parse(j).warnings.empty());
+}
+
 TEST(Scenario, SunAttitudeWithoutAxisIsWarnedAbout) {
   // The default, +x, is named; in a mode schedule the warning names the mode.
   json j = orbiting();

@@ -19,6 +19,15 @@ namespace umbra::internal {
 
 namespace {
 
+// What to say when a mesh (or a panel from it) is too large: most likely a file in millimetres.
+std::string mesh_scale_hint(const JsonNode& mesh) {
+  if (mesh.has("scale")) {
+    return "with \"scale\": " + std::to_string(mesh.at("scale").as_positive()) +
+           "; \"scale\" multiplies the file's coordinates into metres (0.001 for a file in millimetres)";
+  }
+  return "is the file in millimetres? Then set \"scale\": 0.001";
+}
+
 Mat3 parse_rotation(const JsonNode& node) {
   node.expect_object({"axis", "angle_deg"});
   const Vec3 axis = node.at("axis").as_nonzero_vec3();
@@ -200,6 +209,8 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, s
     if (p.length_m < 1e-9 * size || p.width_m < 1e-9 * size)
       pfm.fail("node '" + part.name + "' has no extent in two directions: not a panel");
     set_mesh_panel_cells(node, pfm, p);
+    warn_if_large(std::max(p.length_m, p.width_m), pfm.path() + " (panel '" + p.name + "')", mesh_scale_hint(node),
+                  warnings);
     const auto mm = [](double m) { return std::to_string(std::lround(m * 1e6) / 1e3) + " mm"; };
     if (!fit.planar) {
       warnings.push_back(pfm.path() + ": node '" + part.name + "' is not planar: vertices up to " +
@@ -267,6 +278,13 @@ BodyPart parse_body_part(const JsonNode& node, size_t index, const FileResolver&
                        " zero-area triangle(s)");
   }
   if (part.mesh.empty()) node.fail("has no triangle with a non-zero area");
+  const double size = part.mesh.bounds().sizes().maxCoeff();
+  if (type == "mesh") {
+    const std::string what = node.has("file") ? "mesh '" + node.at("file").as_string() + "'" : "inline mesh";
+    warn_if_large(size, node.path() + " (" + what + ")", mesh_scale_hint(node), warnings);
+  } else {
+    warn_if_large(size, node.path() + " (" + type + " '" + part.label + "')", "are its coordinates in metres?", warnings);
+  }
   return part;
 }
 

@@ -24,6 +24,15 @@ double parse_angle_limit(const JsonNode& node) {
 
 }  // namespace
 
+void warn_if_large(double size_m, const std::string& where, const std::string& hint,
+                   std::vector<std::string>& warnings) {
+  if (!(size_m > kLargeSize_m)) return;
+  char size[32];
+  std::snprintf(size, sizeof size, "%.4g", size_m);
+  warnings.push_back(where + " is " + size + " m across, more than " + std::to_string(static_cast<int>(kLargeSize_m)) +
+                     " m: " + hint);
+}
+
 bool is_safe_name(const std::string& s) {
   if (s.empty() || s.size() > 64 || s == "." || s == "..") return false;
   for (char c : s) {

@@ -14,6 +14,7 @@
 #include "umbra/model/error.hpp"
 #include "umbra/model/text_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -57,6 +58,8 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
   std::vector<std::string> panel_keys;  // where each panel was given, for the SRP's message
   for (size_t i = 0; i < panels.size(); ++i) {
     Panel p = internal::parse_panel(panels[i]);
+    internal::warn_if_large(std::max(p.length_m, p.width_m), panels[i].path() + " (panel '" + p.name + "')",
+                            "are length_m and width_m in metres?", warnings);
     if (!names.insert(p.name).second) panels[i].at("name").fail("duplicate panel name '" + p.name + "'");
     sc.steering.push_back(panels[i].has("steering") ? internal::parse_steering(panels[i].at("steering"), p) : Steering{});
     sc.steering_keys.push_back(panels[i].path() + ".steering");

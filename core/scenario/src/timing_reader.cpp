@@ -35,7 +35,13 @@ void parse_timing(const JsonNode& root, Scenario& s) {
     s.duration_s = d->as_number();
     if (s.duration_s < 0) d->fail("must not be negative");
   }
-  if (auto st = root.find("step_s")) s.step_s = st->as_positive();
+  if (auto st = root.find("step_s")) {
+    s.step_s = st->as_positive();
+    if (s.duration_s > 0 && s.step_s > s.duration_s) {
+      s.warnings.push_back(st->path() + ": " + std::to_string(s.step_s) + " s is longer than the run (duration_s " +
+                           std::to_string(s.duration_s) + " s): the run is its first instant only");
+    }
+  }
   if (static_cast<double>(s.duration_s) / s.step_s > static_cast<double>(Limits::kMaxSteps)) {
     (root.has("step_s") ? root.at("step_s") : root.at("duration_s"))
         .fail("the run would have more than " + std::to_string(Limits::kMaxSteps) + " steps");

@@ -7,6 +7,7 @@
 #include "umbra/model/spacecraft.hpp"
 
 #include <string>
+#include <vector>
 
 namespace umbra::internal {
 
@@ -16,6 +17,16 @@ bool is_safe_name(const std::string& s);
 /// A mesh node's name as a panel name. Panel names become file names (masks/<name>.png): keep
 /// [A-Za-z0-9_.-], replace the rest by '_', cut at 64; an empty name becomes "panel<index>".
 std::string sanitized_panel_name(const std::string& raw, size_t index);
+
+/// Beyond this size along a side [m], a body part or a panel is most likely in the wrong unit (a
+/// file in millimetres read as metres, a length in mm): said in a warning, not refused, since a
+/// large antenna or a station may be meant.
+inline constexpr double kLargeSize_m = 100.0;
+
+/// The warning for something of `size_m` along its longest side at `where` ("body[0] (mesh
+/// 'bus.stl')", "panels[1] (panel 'wing')"), when it exceeds kLargeSize_m; `hint` ends it.
+void warn_if_large(double size_m, const std::string& where, const std::string& hint,
+                   std::vector<std::string>& warnings);
 
 /// panels[i] (all but its "steering" and "electrical" keys).
 Panel parse_panel(const JsonNode& node);
