@@ -42,6 +42,8 @@ void register_peers(const SceneConfig& scene);
 /// densities with their error against the projection, 1 thread; `scenes` are "default",
 /// "dish_srp" (the example) or realistic scene names.
 void register_faces(const std::vector<std::string>& scenes);
+/// The power model's step on a 200 x 100-cell panel, fully lit and with a slanted shadow edge.
+void register_power();
 /// Whole runs through the time loop: a day and (unless `quick`) a year at 60 s steps.
 void register_runs(bool quick);
 

@@ -3,7 +3,8 @@
 // thread. The rays are timed at several face densities, each with the largest lit-area error it
 // makes against the exact projection on that step (counter max_err_m2) and its rays per step, so a
 // reader can match the error; bench/report.py scales the step's time to 40 000 face rays, beside
-// pyRTX's published 23 ms per 40 000-ray evaluation (4 bounces there, one here).
+// pyRTX's published 23 ms per 40 000-ray evaluation (4 bounces there, one here). On the default
+// spacecraft the projection is also timed over a turn of the Sun, faces on and off.
 #include "bench_registry.hpp"
 #include "bench_scenes.hpp"
 
@@ -16,7 +17,9 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
+#include <vector>
 
 namespace umbra::bench {
 namespace {
@@ -91,6 +94,42 @@ void bm_faces(benchmark::State& state, std::string name, int density, bool faces
   }
 }
 
+// The projection over one turn of the Sun about the body's z axis (elevation 0.3) in 2000 steps, one
+// step an iteration, with the receivers (`faces`) or the panels alone: the faces' per-step cost on
+// a scene whose shadows move, where bm_faces repeats one step. The scene's panels stay at their pose
+// of that step.
+void bm_faces_turn(benchmark::State& state, std::string name, bool faces) {
+  tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  const FacesScene& sc = scene(name);
+  constexpr int kSteps = 2000;
+  std::vector<BodyFrameState> turn(kSteps, sc.state);
+  for (int i = 0; i < kSteps; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / kSteps;
+    turn[static_cast<size_t>(i)].sun_body = Vec3(std::cos(a), std::sin(a), 0.3).normalized();
+    turn[static_cast<size_t>(i)].sunlit_fraction = 1.0;  // the turn in full Sun, whatever the Earth does at that step
+  }
+  const SolveOptions options{false, faces};
+  ContourProjectionSolver solver(sc.craft);
+  Illumination out;
+  size_t k = 0;
+  for (auto _ : state) {
+    solver.solve(turn[k], options, out);
+    benchmark::DoNotOptimize(out.panels[0].lit_fraction);
+    benchmark::ClobberMemory();
+    k = (k + 1) % turn.size();
+  }
+  state.SetItemsProcessed(state.iterations());  // steps
+  state.counters["receivers"] = static_cast<double>(solver.receivers().size());
+  double lit = 0.0, shaded = 0.0;
+  for (const BodyFrameState& step : turn) {
+    solver.solve(step, options, out);
+    lit += out.panels[0].lit_fraction;
+    shaded += out.panels[0].shadow_area_m2 > 0 && out.panels[0].lit_fraction > 0 ? 1 : 0;
+  }
+  state.counters["mean_lit_fraction"] = lit / static_cast<double>(turn.size());
+  state.counters["partly_shaded"] = shaded / static_cast<double>(turn.size());
+}
+
 }  // namespace
 
 void register_faces(const std::vector<std::string>& scenes) {
@@ -102,6 +141,10 @@ void register_faces(const std::vector<std::string>& scenes) {
     for (int density : {400, 2500, 10000}) {
       timed(benchmark::RegisterBenchmark(bench_name("faces.ray" + std::to_string(density), config, 1).c_str(),
                                          bm_faces, name, density, true));
+    }
+    if (name == "default") {
+      timed(benchmark::RegisterBenchmark(bench_name("panels.proj.turn", config, 1).c_str(), bm_faces_turn, name, false));
+      timed(benchmark::RegisterBenchmark(bench_name("faces.proj.turn", config, 1).c_str(), bm_faces_turn, name, true));
     }
   }
 }

@@ -267,6 +267,29 @@ def main():
                           "max lit-area error m^2", "rays / projection", "ms per 40k face rays"], rows))
         out.append("")
 
+    # The receivers over a turn of the Sun (the default spacecraft, projection, faces_bench.cpp).
+    panels_turn = rep.seconds("panels.proj.turn", "default", 0, 1)
+    faces_turn = rep.seconds("faces.proj.turn", "default", 0, 1)
+    if panels_turn is not None and faces_turn is not None:
+        out.append("## Receivers over a turn of the Sun: the default spacecraft, projection (ms per step, 1 thread)\n")
+        out.append(table(["receivers", "panels only", "faces + panels", "the faces' cost"],
+                         [[fmt(rep.counter("receivers", "faces.proj.turn", "default", 0, 1), 3), fmt(ms(panels_turn)),
+                           fmt(ms(faces_turn)), fmt(ms(faces_turn - panels_turn))]]))
+        out.append("")
+
+    # The power model's step (power_bench.cpp): 1000 strings of 20 cells, a bypass diode per cell.
+    rows = []
+    for group, label in (("power.lit", "fully lit"), ("power.shaded", "slanted shadow edge")):
+        for threads in (1, 2):
+            t = rep.seconds(group, "panel200x100", 0, threads)
+            if t is not None:
+                rows.append([label, str(threads),
+                             fmt(rep.counter("distinct_strings", group, "panel200x100", 0, threads), 3), fmt(ms(t))])
+    if rows:
+        out.append("## The power model's step: a 200 x 100-cell panel in 1000 strings (ms per step)\n")
+        out.append(table(["cells", "threads", "distinct strings", "ms"], rows))
+        out.append("")
+
     # 6. Whole runs.
     rows = []
     for (group, label, cells, threads), r in sorted(runs.items()):

@@ -134,8 +134,9 @@ struct PanelPower {
 /// I(V) = sum of string currents is formed on a 512-point voltage grid, the best grid point is the
 /// global search (it sees every local maximum that bypass diodes create), and the exact curves
 /// refine it within +-8 grid steps to 1e-6 of the voltage range: regula falsi on dP/dV where the
-/// window holds one peak, golden section otherwise. Cost: ~0.1 ms for a fully lit 200 x 100
-/// panel, ~11 ms with a slanted shadow edge across 100 of its 1000 strings (one loaded core).
+/// window holds one peak, golden section otherwise. Cost (bench/power_bench.cpp: power.lit,
+/// power.shaded): ~0.1 ms for a fully lit 200 x 100 panel, ~11 ms with a slanted shadow edge across
+/// 100 of its 1000 strings (one loaded core).
 class PanelPowerModel {
  public:
   /// Fits the cell at the layout's temperature and scales it to the panel's cell area. Throws
