@@ -17,7 +17,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -258,10 +257,7 @@ TEST(EdgeCases, LargestPanel4096x4096Cells) {
   EXPECT_NEAR(exact.panels[0].lit_fraction, 2.5 / 4.0, kExactTol);
 
   EmbreeShadowSolver ray(sc);
-  const auto t0 = std::chrono::steady_clock::now();
   const Illumination r = ray.solve(state, SolveOptions{true});
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "4096 x 4096 ray step: " << seconds << " s\n";
   expect_sane(r, sc, true, "raytrace");
   const double bound =
       raster_lit_fraction_bound(sc.panels[0], 1, projection.last_shadow()[0].boundary_segments(sc.panels[0]));

@@ -4,10 +4,13 @@
 #include "umbra/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <set>
+#include <vector>
 
 #include "support/rng.hpp"
 
@@ -261,32 +264,42 @@ TEST(PanelPower, MismatchExceedsTheLitAreaLoss) {
   EXPECT_NEAR(with / full, (9 * 2.411 - 0.7) / (10 * 2.411), 0.005);
 }
 
-// The step cost stated in the README: a 200 x 100 panel in strings of 20 along rows with a bypass
-// diode per cell, a diagonal shadow edge across a third of it (every shaded string different).
-TEST(PanelPower, StepCostOfA200x100Panel) {
+// A 200 x 100 panel in 1000 strings of 20 along rows with a bypass diode per cell, under a slanted
+// shadow edge across a third of it (bench/power_bench.cpp times this step). Strings whose cells have
+// the same lit fractions share one curve: with one cell per bypass group a string's groups are its
+// cells, so the curves are the distinct sorted fraction lists. The distinct strings are solved in
+// parallel, each into its own slot and summed in order, so one thread gives the same bits as several.
+TEST(PanelPower, IdenticalStringsShareACurveOnAnyThreadCount) {
   const Panel panel = Panel::from_corner("", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 4.0, 2.0, 200, 100);
-  const PanelPowerModel model(rows(panel, 20, 1), panel);
+  const PanelElectrical e = rows(panel, 20, 1);
+  const PanelPowerModel model(e, panel);
   std::vector<double> f(20000, 1.0);
   for (int j = 0; j < 100; ++j) {
     for (int i = 0; i < 200; ++i) {
-      const double edge = 40.0 + 0.5 * j + 0.37 * i;  // shadow where i < edge along a slanted line
-      const double d = edge - i * 1.3;
+      const double d = 40.0 + 0.5 * j + 0.37 * i - i * 1.3;  // shadow where d > 0
       f[static_cast<size_t>(j * 200 + i)] = d > 1 ? 0.0 : (d < 0 ? 1.0 : 1.0 - d);
     }
   }
-  const int reps = 20;
-  const auto t0 = std::chrono::steady_clock::now();
-  PanelPower p;
-  for (int r = 0; r < reps; ++r) p = model.evaluate(f, 1361.0);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / reps;
-  const auto t1 = std::chrono::steady_clock::now();
-  for (int r = 0; r < reps; ++r) model.evaluate(std::vector<double>(20000, 1.0), 1361.0);
-  const double ms_lit = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count() / reps;
-  std::cout << "200x100 panel, 1000 strings: shaded step " << ms << " ms (" << p.distinct_strings
-            << " distinct strings), fully lit step " << ms_lit << " ms; " << p << "\n";
-  EXPECT_GT(p.power_w, 0.0);
-  // The times are printed, not asserted: on a shared machine a unit test cannot tell a slow step
-  // from a busy one. A speed bound belongs in bench/, which does not time the power model yet.
+  std::set<std::vector<double>> distinct;
+  for (const std::vector<int>& string : e.strings) {
+    std::vector<double> key;
+    for (int c : string) key.push_back(f[static_cast<size_t>(c)]);
+    std::sort(key.begin(), key.end());
+    distinct.insert(key);
+  }
+  const PanelPower p = model.evaluate(f, 1361.0);
+  EXPECT_EQ(p.distinct_strings, static_cast<int>(distinct.size())) << p;
+  EXPECT_GT(p.distinct_strings, 8);  // enough to be solved in parallel
+  EXPECT_GT(p.power_w, 0.0) << p;
+  EXPECT_LT(p.power_w, model.evaluate(std::vector<double>(20000, 1.0), 1361.0).power_w) << p;
+  PanelPower one;
+  {
+    tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    one = model.evaluate(f, 1361.0);
+  }
+  EXPECT_EQ(one.power_w, p.power_w);
+  EXPECT_EQ(one.voltage_v, p.voltage_v);
+  EXPECT_EQ(one.current_a, p.current_a);
 }
 
 // ---- the scenario's "electrical" key

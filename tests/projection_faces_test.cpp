@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 #include <polyclipping/clipper.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -548,35 +547,6 @@ TEST(ProjectionFaces, FacesOffLeavesFacesEmptyAndPanelsBitForBit) {
     with.solve(state, off);
     EXPECT_TRUE(with.last_face_boundary().empty());
   }
-}
-
-// The default scene (the bus and its 200 x 100-cell wing) over one revolution of the Sun: the time
-// per step with faces off and on, printed for the record (the per-step cost of faces).
-TEST(ProjectionFaces, CostOfFacesOnTheDefaultScene) {
-  const Spacecraft craft = test::make_spacecraft({TriangleMesh::box(Vec3(1.0, 1.0, 1.5))}, {test::wing_py(200, 100)});
-  ContourProjectionSolver solver(craft);
-  Illumination out;
-  auto time_per_step = [&](bool faces) {
-    SolveOptions o;
-    o.faces = faces;
-    constexpr int kSteps = 2000;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < kSteps; ++i) {
-      const double a = 2.0 * std::numbers::pi * i / kSteps;
-      solver.solve(sun_toward(Vec3(std::cos(a), std::sin(a), 0.3)), o, out);
-    }
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / kSteps;
-  };
-  time_per_step(true);  // warm up
-  // The fastest of five runs: the least disturbed by whatever else the machine is doing.
-  double off = std::numeric_limits<double>::infinity();
-  double on = off;
-  for (int run = 0; run < 5; ++run) {
-    off = std::min(off, time_per_step(false));
-    on = std::min(on, time_per_step(true));
-  }
-  std::printf("bus + wing (200 x 100 cells): %.4f ms per step faces off, %.4f ms faces on\n", off, on);
-  EXPECT_GT(on, 0.0);
 }
 
 }  // namespace
