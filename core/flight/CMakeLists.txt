@@ -2,7 +2,7 @@
 # and what the panels deliver. ERFA (time scales, ephemerides) and oneTBB (the power model's
 # search) stay private.
 umbra_add_library(NAME flight
-  SRCS src/time.cpp src/sun.cpp src/orbit.cpp src/eclipse.cpp src/attitude.cpp src/power.cpp
-       src/ccsds_kvn.cpp src/oem.cpp src/aem.cpp src/tle.cpp src/sgp4.cpp
+  SRCS src/time.cpp src/sun.cpp src/orbit.cpp src/eclipse.cpp src/attitude.cpp src/power.cpp src/single_diode.cpp
+       src/string_curves.cpp src/ccsds_kvn.cpp src/oem.cpp src/aem.cpp src/tle.cpp src/sgp4.cpp
   DEPS umbra::model
   PRIVATE_DEPS PkgConfig::ERFA TBB::tbb)
