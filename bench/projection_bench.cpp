@@ -3,9 +3,9 @@
 #include "bench_registry.hpp"
 #include "bench_scenes.hpp"
 
+#include "internal/contour_shadow.hpp"
+#include "internal/panel_frame.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
-#include "umbra/projection/contour_shadow.hpp"
-#include "umbra/projection/panel_frame.hpp"
 
 #include <map>
 #include <memory>

@@ -3,7 +3,14 @@
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET GLOBAL polyclipping)
 
 umbra_add_library(NAME projection
-  SRCS src/contour_projection_solver.cpp src/contour_shadow.cpp src/silhouette.cpp src/clip.cpp src/polygon_union.cpp
-       src/cell_coverage.cpp src/shadow_region.cpp src/receiver_plane.cpp src/panel_frame.cpp
+  SRCS src/contour_projection_solver.cpp src/shadow_region.cpp src/internal/contour_shadow.cpp
+       src/internal/silhouette.cpp src/internal/clip.cpp src/internal/polygon_union.cpp src/internal/cell_coverage.cpp
+       src/internal/receiver_plane.cpp src/internal/panel_frame.cpp
   DEPS umbra::model
   PRIVATE_DEPS PkgConfig::POLYCLIPPING)
+
+# The module's private headers (src/internal/), for the tests and benchmarks that check its parts
+# from inside the wall; no library links this.
+add_library(umbra_projection_internal INTERFACE)
+target_include_directories(umbra_projection_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(umbra_projection_internal INTERFACE umbra::projection)

@@ -33,11 +33,12 @@ umbra_add_test(NAME raytrace_faces SRCS raytrace_faces_test.cpp DEPS umbra::rayt
 # The raytrace module's private Embree wrappers, tested from inside its wall (hence its src/ dir).
 umbra_add_test(NAME embree_handles SRCS embree_handles_test.cpp DEPS umbra::raytrace embree)
 target_include_directories(embree_handles_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
-umbra_add_test(NAME clip SRCS clip_test.cpp DEPS umbra::projection)
-umbra_add_test(NAME panel_frame SRCS panel_frame_test.cpp DEPS umbra::projection umbra_test_support)
-umbra_add_test(NAME silhouette SRCS silhouette_test.cpp DEPS umbra::projection)
-umbra_add_test(NAME cell_coverage SRCS cell_coverage_test.cpp DEPS umbra::projection)
-umbra_add_test(NAME projection SRCS projection_test.cpp DEPS umbra::projection)
+# The projection module's parts, tested from inside its wall through its private headers.
+umbra_add_test(NAME clip SRCS clip_test.cpp DEPS umbra_projection_internal)
+umbra_add_test(NAME panel_frame SRCS panel_frame_test.cpp DEPS umbra_projection_internal umbra_test_support)
+umbra_add_test(NAME silhouette SRCS silhouette_test.cpp DEPS umbra_projection_internal)
+umbra_add_test(NAME cell_coverage SRCS cell_coverage_test.cpp DEPS umbra_projection_internal)
+umbra_add_test(NAME projection SRCS projection_test.cpp DEPS umbra_projection_internal)
 # Face receivers (issue 18), against a reference built on Clipper directly.
 umbra_add_test(NAME projection_faces SRCS projection_faces_test.cpp DEPS umbra::projection PkgConfig::POLYCLIPPING)
 umbra_add_test(NAME time SRCS time_test.cpp DEPS umbra::flight PkgConfig::ERFA)
@@ -45,7 +46,7 @@ umbra_add_test(NAME sun SRCS sun_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME orbit SRCS orbit_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection TBB::tbb umbra_test_support)
 umbra_add_test(NAME eclipse SRCS eclipse_test.cpp DEPS umbra::flight)
-umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra::projection umbra::scenario)
+umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra_projection_internal umbra::scenario)
 umbra_add_test(NAME raytrace_adaptive SRCS raytrace_adaptive_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 umbra_add_test(NAME run_resume SRCS run_resume_test.cpp DEPS umbra::tools nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(run_resume_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>" UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -85,7 +86,7 @@ find_package(Boost 1.74 CONFIG REQUIRED)
 umbra_add_test(NAME fuzz_regressions
   SRCS fuzz_regressions_test.cpp fuzz/fuzz_scenario.cpp fuzz/fuzz_mesh.cpp fuzz/fuzz_clip.cpp fuzz/fuzz_tle.cpp
        fuzz/fuzz_oem.cpp fuzz/fuzz_aem.cpp fuzz/fuzz_serve.cpp
-  DEPS umbra::scenario umbra::projection umbra::serve Boost::headers umbra_test_support)
+  DEPS umbra::scenario umbra_projection_internal umbra::serve Boost::headers umbra_test_support)
 target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 # The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
 umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
@@ -126,7 +127,7 @@ else()
   set_tests_properties(serve PROPERTIES TIMEOUT 1500
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
-umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra::projection umbra::scenario umbra_test_support)
+umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra_projection_internal umbra::scenario umbra_test_support)
 
 # The documentation (tests/docs): every command and JSON snippet of README.md and docs/*.md is run
 # or checked against the build's umbra, so the pages cannot drift from the program. The curl lines

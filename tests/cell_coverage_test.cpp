@@ -1,10 +1,10 @@
 // Per-cell coverage (paper sections VI-VII): exact cell fractions by boundary accumulation, checked
 // against analytic rectangle overlaps and against the paper's brute force, Sutherland-Hodgman
 // clipping of the shadow against every cell.
-#include "umbra/projection/cell_coverage.hpp"
+#include "internal/cell_coverage.hpp"
 
-#include "umbra/projection/clip.hpp"
-#include "umbra/projection/polygon_union.hpp"
+#include "internal/clip.hpp"
+#include "internal/polygon_union.hpp"
 
 #include <gtest/gtest.h>
 

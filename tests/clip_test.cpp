@@ -2,8 +2,8 @@
 // section VII), Sutherland-Hodgman, the hull, the paper's convex intersection (steps 6.3-6.5) and the
 // polygon union. The clippers are checked against each other and against analytic cases; the convex
 // intersection against Sutherland-Hodgman, which shares no code path with it.
-#include "umbra/projection/clip.hpp"
-#include "umbra/projection/polygon_union.hpp"
+#include "internal/clip.hpp"
+#include "internal/polygon_union.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,10 +3,10 @@
 // at the panel's plane (seeded random open, non-convex, inconsistently wound and non-manifold
 // meshes); the hierarchy's plane cut against a count over all faces; analytic shadows through the
 // solver; triangle soups welded at load time.
-#include "umbra/projection/contour_shadow.hpp"
+#include "internal/contour_shadow.hpp"
 
+#include "internal/polygon_union.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
-#include "umbra/projection/polygon_union.hpp"
 #include "umbra/scenario/mesh_import.hpp"
 
 #include <gtest/gtest.h>

@@ -24,7 +24,7 @@
 // Replay: every assertion message starts with the case's seed; UMBRA_XVAL_SEED=<seed> restricts the
 // family to that one case (e.g. `UMBRA_XVAL_SEED=17 cross_validation_test`).
 
-#include "umbra/projection/clip.hpp"
+#include "internal/clip.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 #include "umbra/scenario/compare.hpp"

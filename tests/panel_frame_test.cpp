@@ -1,7 +1,7 @@
 // The bounds of PanelFrame: where the part of a box above the panel's plane can project. Checked
 // against dense samples of the same boxes: every sampled point has the outcode bits the bound
 // claims, and the shadow's bounding rectangle holds every sample.
-#include "umbra/projection/panel_frame.hpp"
+#include "internal/panel_frame.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,8 +4,8 @@
 // steady state allocation-free; a step's cost.
 #include "umbra/projection/contour_projection_solver.hpp"
 
+#include "internal/clip.hpp"
 #include "umbra/model/error.hpp"
-#include "umbra/projection/clip.hpp"
 
 #include <gtest/gtest.h>
 

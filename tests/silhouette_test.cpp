@@ -1,9 +1,9 @@
 // Paper step 3: silhouette loops. For convex bodies seen from many Sun directions the loops are one
 // closed, simple polygon whose area seen from the Sun is the sum of the lit faces' projected areas;
 // for any closed, consistently wound body the loops' signed areas add up to that same sum.
-#include "umbra/projection/silhouette.hpp"
+#include "internal/silhouette.hpp"
 
-#include "umbra/projection/clip.hpp"
+#include "internal/clip.hpp"
 
 #include <gtest/gtest.h>
 

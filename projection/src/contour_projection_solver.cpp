@@ -1,13 +1,13 @@
 #include "umbra/projection/contour_projection_solver.hpp"
 
+#include "internal/cell_coverage.hpp"
+#include "internal/clip.hpp"
+#include "internal/contour_shadow.hpp"
+#include "internal/panel_frame.hpp"
+#include "internal/polygon_union.hpp"
+#include "internal/receiver_plane.hpp"
+#include "internal/silhouette.hpp"
 #include "umbra/model/error.hpp"
-#include "umbra/projection/cell_coverage.hpp"
-#include "umbra/projection/clip.hpp"
-#include "umbra/projection/contour_shadow.hpp"
-#include "umbra/projection/panel_frame.hpp"
-#include "umbra/projection/polygon_union.hpp"
-#include "umbra/projection/receiver_plane.hpp"
-#include "umbra/projection/silhouette.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,6 +1,6 @@
 #include "umbra/projection/shadow_region.hpp"
 
-#include "umbra/projection/clip.hpp"
+#include "internal/clip.hpp"
 
 #include <algorithm>
 #include <cmath>

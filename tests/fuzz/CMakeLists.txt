@@ -13,7 +13,7 @@ endfunction()
 
 umbra_add_fuzzer(scenario umbra::scenario)
 umbra_add_fuzzer(mesh umbra::scenario)
-umbra_add_fuzzer(clip umbra::projection)
+umbra_add_fuzzer(clip umbra_projection_internal)
 umbra_add_fuzzer(tle umbra::flight)
 umbra_add_fuzzer(oem umbra::flight)
 umbra_add_fuzzer(aem umbra::flight)

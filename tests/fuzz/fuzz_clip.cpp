@@ -22,8 +22,8 @@
 // Boost is not used at all.
 #include "fuzz_entry_points.hpp"
 
-#include "umbra/projection/clip.hpp"
-#include "umbra/projection/polygon_union.hpp"
+#include "internal/clip.hpp"
+#include "internal/polygon_union.hpp"
 #include "umbra/projection/shadow_region.hpp"
 
 #include <algorithm>

@@ -4,7 +4,7 @@
 // (libpolyclipping), a well-kept library, not our own; Clipper stays behind this header (pimpl) and
 // umbra_projection links it PRIVATE.
 
-#include "umbra/projection/clip.hpp"
+#include "internal/clip.hpp"
 #include "umbra/projection/shadow_region.hpp"
 
 #include <memory>

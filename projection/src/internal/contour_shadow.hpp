@@ -3,8 +3,8 @@
 // oriented loops of its contour edges, for the positive-winding union: the general path of
 // Algorithm 2, at a cost that follows the outline instead of the faces.
 
+#include "internal/panel_frame.hpp"
 #include "umbra/model/mesh.hpp"
-#include "umbra/projection/panel_frame.hpp"
 #include "umbra/projection/shadow_region.hpp"
 
 #include <array>

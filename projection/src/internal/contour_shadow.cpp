@@ -1,4 +1,4 @@
-#include "umbra/projection/contour_shadow.hpp"
+#include "internal/contour_shadow.hpp"
 
 #include <algorithm>
 #include <cmath>

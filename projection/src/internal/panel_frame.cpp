@@ -1,4 +1,4 @@
-#include "umbra/projection/panel_frame.hpp"
+#include "internal/panel_frame.hpp"
 
 #include <array>
 

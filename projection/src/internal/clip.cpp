@@ -1,4 +1,4 @@
-#include "umbra/projection/clip.hpp"
+#include "internal/clip.hpp"
 
 #include <algorithm>
 #include <utility>

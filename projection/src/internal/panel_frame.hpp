@@ -2,8 +2,8 @@
 // The receiving panel's plane and the projection onto it along the Sun, shared by the solver and
 // the contour-shadow builder.
 
+#include "internal/clip.hpp"
 #include "umbra/model/spacecraft.hpp"
-#include "umbra/projection/clip.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "umbra/projection/polygon_union.hpp"
+#include "internal/polygon_union.hpp"
 
 #include "umbra/model/error.hpp"
 

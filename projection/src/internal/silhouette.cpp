@@ -1,4 +1,4 @@
-#include "umbra/projection/silhouette.hpp"
+#include "internal/silhouette.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "umbra/projection/cell_coverage.hpp"
+#include "internal/cell_coverage.hpp"
 
 #include "umbra/model/error.hpp"
 

@@ -1,7 +1,7 @@
-#include "umbra/projection/receiver_plane.hpp"
+#include "internal/receiver_plane.hpp"
 
-#include "umbra/projection/clip.hpp"
-#include "umbra/projection/polygon_union.hpp"
+#include "internal/clip.hpp"
+#include "internal/polygon_union.hpp"
 
 #include <algorithm>
 #include <cmath>
