@@ -172,6 +172,12 @@ class ContourShadow {
       return reach < bound - 1e-12 * (ag.dot(c.cwiseAbs() + r) + std::abs(bound));
     }
   };
+  // A node's cone is taken as one orientation only when every direction in it has a cosine to the
+  // Sun beyond +-kConeMargin: then every face's computed cosine is beyond +-1e-7 less the rounding
+  // of the cone's own arithmetic (~1e-15), far outside the edge-on band, so the node's faces get the
+  // orientation each would get alone. The cone's cosine is widened by kConeSlack for the same reason.
+  static constexpr double kConeMargin = 1e-7;
+  static constexpr double kConeSlack = 1e-12;
   OuterHalfPlane outer_half_plane(const PanelFrame& frame) const;
   int build(int begin, int end, const std::vector<Vec3>& keys);
   int build_boxes(int begin, int end, const std::vector<Vec3>& centroids);
@@ -295,5 +301,24 @@ class ContourShadow {
   size_t cut_faces_ = 0;
   Work work_;
 };
+
+// The one place a face's orientation is computed, so that every path agrees bit for bit; inline, as
+// the walk (contour_walk.cpp) and the loops (contour_loops.cpp) ask it face by face.
+inline int ContourShadow::orientation_of_normal(const Vec3& normal) const { return orientation_toward(normal, sun_); }
+
+inline int ContourShadow::orientation_toward(const Vec3& normal, const Vec3& sun) const {
+  const double c = normal.x() * sun.x() + normal.y() * sun.y() + normal.z() * sun.z();
+  const int o = c > kEdgeOnCos ? 1 : (c < -kEdgeOnCos ? -1 : 0);
+  return counted_ == Counted::lit_only && o != outward_sign_ ? 0 : o;
+}
+
+inline int ContourShadow::orientation(int f) {
+  Stamped<signed char>& o = orientation_[f];
+  if (o.stamp != step_now_) {
+    o.value = static_cast<signed char>(orientation_of_normal(mesh_->face_normals()[f]));
+    o.stamp = step_now_;
+  }
+  return o.value;
+}
 
 }  // namespace umbra
