@@ -143,8 +143,10 @@ void register_faces(const std::vector<std::string>& scenes) {
                                          bm_faces, name, density, true));
     }
     if (name == "default") {
-      timed(benchmark::RegisterBenchmark(bench_name("panels.proj.turn", config, 1).c_str(), bm_faces_turn, name, false));
-      timed(benchmark::RegisterBenchmark(bench_name("faces.proj.turn", config, 1).c_str(), bm_faces_turn, name, true));
+      for (bool faces : {false, true}) {
+        const std::string group = faces ? "faces.proj.turn" : "panels.proj.turn";
+        timed(benchmark::RegisterBenchmark(bench_name(group, config, 1).c_str(), bm_faces_turn, name, faces));
+      }
     }
   }
 }

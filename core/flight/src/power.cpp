@@ -1,3 +1,5 @@
+// The panel's power model: its operating point (the global search on the sampled curves, refined on
+// the exact ones, or a fixed bus voltage) for one step's lit fractions, and the model's names.
 #include "umbra/flight/power.hpp"
 
 #include "internal/string_curves.hpp"

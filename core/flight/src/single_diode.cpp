@@ -1,3 +1,5 @@
+// One solar cell: the datasheet moved to a temperature, the single-diode fit to it, the cell's
+// curve and its maximum-power point.
 #include "umbra/flight/power.hpp"
 
 #include "internal/junction.hpp"

@@ -1,3 +1,5 @@
+// The strings' curves (identical strings grouped, each curve's levels, bypass groups and samples)
+// and the panel layouts that make the strings.
 #include "internal/string_curves.hpp"
 
 #include <map>

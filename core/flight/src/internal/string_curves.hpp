@@ -75,7 +75,6 @@ struct Context {
     return v;
   }
 
-  // Exact string current at string voltage u (bracketed by the samples).
   // Exact string current at string voltage u (bracketed by the samples), and dI/du if asked.
   double current(const Curve& c, double u, double* didu = nullptr) const {
     const auto& is = c.i_samples;
