@@ -55,7 +55,7 @@ Curve build_curve(const std::vector<int>& cells, const std::vector<double>& leve
 
 }  // namespace
 
-std::vector<Curve> group_strings(const PanelElectrical& el, const CellFractions& frac, std::vector<int>& type_of) {
+std::vector<Curve> group_strings(const PanelElectrical& el, CellFractions frac, std::vector<int>& type_of) {
   const size_t ns = el.strings.size();
   type_of.assign(ns, -1);
   std::vector<Curve> curves;
@@ -112,7 +112,7 @@ std::vector<Curve> group_strings(const PanelElectrical& el, const CellFractions&
   return curves;
 }
 
-void build_curves(std::vector<Curve>& curves, const PanelElectrical& el, const CellFractions& frac, double iph_full,
+void build_curves(std::vector<Curve>& curves, const PanelElectrical& el, CellFractions frac, double iph_full,
                   int cell_count) {
   // Photocurrent of every cell that a representative string uses.
   std::vector<double> level(static_cast<size_t>(cell_count), 0.0);

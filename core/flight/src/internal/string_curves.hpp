@@ -99,7 +99,9 @@ struct Context {
 };
 
 // A cell's lit fraction in one step, clamped to [0, 1]: from the per-cell fractions, or the
-// uniform one when there are none.
+// uniform one when there are none. Passed by value: the loops over every cell then keep its fields
+// in registers, as they did when the functions below were local to power.cpp (by reference across
+// the file boundary they reload them, ~6 % more instructions in a fully lit step's grouping).
 struct CellFractions {
   const std::vector<double>& fractions;
   bool use_cells;
@@ -113,10 +115,10 @@ struct CellFractions {
 // count, fraction); the others share one per multiset of (bypass group, sorted fractions). Each
 // curve gets its representative string and how many strings it stands for; type_of[s] is string
 // s's curve.
-std::vector<Curve> group_strings(const PanelElectrical& el, const CellFractions& frac, std::vector<int>& type_of);
+std::vector<Curve> group_strings(const PanelElectrical& el, CellFractions frac, std::vector<int>& type_of);
 
 // Each curve's photocurrent levels and bypass groups, from its representative string's cells.
-void build_curves(std::vector<Curve>& curves, const PanelElectrical& el, const CellFractions& frac, double iph_full,
+void build_curves(std::vector<Curve>& curves, const PanelElectrical& el, CellFractions frac, double iph_full,
                   int cell_count);
 
 // Samples a curve's V(I) from I_lo (V >= v_max + vb, or 0 behind a blocking diode: no reverse
