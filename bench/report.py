@@ -287,7 +287,7 @@ def main():
                              fmt(rep.counter("distinct_strings", group, "panel200x100", 0, threads), 3), fmt(ms(t))])
     if rows:
         out.append("## The power model's step: a 200 x 100-cell panel in 1000 strings (ms per step)\n")
-        out.append(table(["cells", "threads", "distinct strings", "ms"], rows))
+        out.append(table(["lit fractions", "threads", "distinct strings", "ms"], rows))
         out.append("")
 
     # 6. Whole runs.
