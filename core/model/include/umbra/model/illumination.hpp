@@ -3,6 +3,7 @@
 // (CLI, tests, benchmarks, image export) can switch algorithms and compare them on identical input.
 
 #include "umbra/model/geometry.hpp"
+#include "umbra/model/radiation_source.hpp"
 #include "umbra/model/receiver.hpp"
 #include "umbra/model/spacecraft.hpp"
 
@@ -23,6 +24,11 @@ struct BodyFrameState {
   double sun_angular_radius_rad = 0.0;
   /// Current pose of each panel relative to its scenario pose (steering). Empty: all identity.
   std::vector<Eigen::Isometry3d> panel_poses;
+  /// The Earth's albedo and infrared as weighted parallel directions, body frame
+  /// (radiation_source.hpp; flight's EarthRadiation builds it). Empty: no Earth light, and the
+  /// results' `earth_*` fields stay zero. Independent of sunlit_fraction: the albedo comes from
+  /// the Earth's sunlit points, which the source's weights already account for.
+  DirectionalSource earth;
 };
 
 /// The paper's panel outputs, eq. (5)-(7), plus incidence and per-cell detail.
@@ -37,6 +43,10 @@ struct PanelIllumination {
   int cells_v = 0;            ///< N
   /// Lit fraction of each cell in [0, 1], index j*M + i; empty when per-cell detail was not asked.
   std::vector<double> cell_lit_fraction;
+  /// The Earth's light (BodyFrameState::earth) on each side, mean over the side's area, the
+  /// spacecraft's own shadows included [W/m^2 per band]; zero without an Earth source.
+  BandIrradiance earth_front;
+  BandIrradiance earth_back;
 };
 
 /// One receiver's light (receiver.hpp): a body face group or a panel side.
@@ -48,6 +58,9 @@ struct FaceIllumination {
   double incidence_rad = 0; ///< angle between the Sun and the receiving side's normal, [0, pi]
   Vec3 normal_body = Vec3::UnitZ();     ///< the receiving side's unit normal at this step, body frame
   Vec3 lit_centroid_m = Vec3::Zero();   ///< centroid of the lit area, body frame; the receiver's centroid when none is lit
+  /// The Earth's light (BodyFrameState::earth) on the receiving side, mean over its area, the
+  /// other parts' shadows included [W/m^2 per band]; zero without an Earth source.
+  BandIrradiance earth;
 };
 
 /// One solver step's result: every panel of the spacecraft, in scenario order.
