@@ -73,6 +73,8 @@ std::vector<Receiver> make_receivers(const Spacecraft& spacecraft, int max_group
         back.triangles.reserve(g.triangles.size());
         for (const Triangle3& t : g.triangles) back.triangles.push_back(reversed(t));
         r.triangles = std::move(g.triangles);
+        r.opposite = static_cast<int>(all.size()) + 1;
+        back.opposite = static_cast<int>(all.size());
         all.push_back(std::move(r));
         all.push_back(std::move(back));
       } else {
@@ -91,6 +93,7 @@ std::vector<Receiver> make_receivers(const Spacecraft& spacecraft, int max_group
       r.normal = side == 0 ? panel.normal() : Vec3(-panel.normal());
       r.area_m2 = panel.area_m2();
       r.optical = side == 0 ? panel.optical : panel.optical_back;
+      r.opposite = static_cast<int>(all.size()) + (side == 0 ? 1 : -1);
       all.push_back(std::move(r));
     }
   }

@@ -26,6 +26,11 @@ struct Limits {
   static constexpr int kMaxEarthDirections = 4096;  ///< quadrature directions over the Earth cap per step
   /// Nodes of an Earth albedo/emissivity map (a global 0.25 deg grid is 721 x 1440 = 1.04 M).
   static constexpr long long kMaxEarthGridNodes = 1LL << 22;
+  /// srp.bounces: three capture over 99 % of the reflected part on GNSS-like bodies; a dish
+  /// interior may want a few more. Each bounce traces at most one ray per reflected ray.
+  static constexpr int kMaxSrpBounces = 8;
+  /// The SRP table's finest grid step [deg]: 721 x 361 directions.
+  static constexpr double kMinSrpTableStepDeg = 0.5;
 };
 
 }  // namespace umbra

@@ -33,6 +33,9 @@ struct Receiver {
   std::vector<int> faces;
   double area_m2 = 0.0;
   std::optional<OpticalProperties> optical;
+  /// The receiver on the other side of the same surface (a panel's other side, a two-sided part's
+  /// `:back` and its front), or -1 (a face of a closed part: its other side is inside the body).
+  int opposite = -1;
 };
 
 /// Parts with more distinct face normals than this (curved CAD surfaces, thousands of facets) are

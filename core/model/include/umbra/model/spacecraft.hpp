@@ -18,6 +18,9 @@ namespace umbra {
 struct OpticalProperties {
   double specular = 0.0;  ///< rs
   double diffuse = 0.0;   ///< rd
+  /// Infrared emissivity in [0, 1]: how a plate's re-emitted power divides between its two sides
+  /// (SrpConfig::reemission, srp.hpp). Needed only on panels when re-emission is on.
+  std::optional<double> emissivity = std::nullopt;
   double absorbed() const { return 1.0 - specular - diffuse; }
 };
 
@@ -79,10 +82,19 @@ struct BodyPart {
   std::optional<OpticalProperties> optical;  ///< none: no SRP model for its faces
 };
 
+/// What becomes of the power a surface absorbs, for SRP: nothing (it is not re-emitted, or not
+/// modelled), or `instant`: re-emitted at once as Lambertian infrared from the plate's side(s) by
+/// their emissivities (srp.hpp, emission_fraction).
+enum class Reemission { none, instant };
+
 /// Where solar radiation pressure acts from: the torque is taken about the centre of mass.
 struct SrpConfig {
   Vec3 center_of_mass_m = Vec3::Zero();  ///< body frame [m]
   std::optional<double> mass_kg;         ///< with a mass, the acceleration too
+  /// Interactions of the light followed: 1 is the direct light alone (its reflections leave);
+  /// N > 1 traces the reflected light onto other surfaces N - 1 more times (srp.hpp, ReflectedSrp).
+  int bounces = 1;
+  Reemission reemission = Reemission::none;
 };
 
 struct Spacecraft {
