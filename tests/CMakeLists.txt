@@ -30,6 +30,9 @@ target_compile_definitions(constellation_test PRIVATE UMBRA_SOURCE_DIR="${PROJEC
 umbra_add_test(NAME attitude SRCS attitude_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME raytrace SRCS raytrace_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 umbra_add_test(NAME raytrace_faces SRCS raytrace_faces_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
+# Multiple reflections (issue 29): the tracer against closed forms; its sampler from inside the wall.
+umbra_add_test(NAME reflection SRCS reflection_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
+target_include_directories(reflection_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
 # The raytrace module's private Embree wrappers, tested from inside its wall (hence its src/ dir).
 umbra_add_test(NAME embree_handles SRCS embree_handles_test.cpp DEPS umbra::raytrace embree)
 target_include_directories(embree_handles_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)

@@ -3,6 +3,7 @@
 #include "internal/adaptive_trace.hpp"
 #include "internal/embree_handles.hpp"
 #include "internal/face_trace.hpp"
+#include "internal/ray_start.hpp"
 #include "internal/spacecraft_geometry.hpp"
 #include "internal/tile_kernel.hpp"
 #include "umbra/model/error.hpp"
@@ -27,6 +28,7 @@ using raytrace_internal::FaceChunk;
 using raytrace_internal::FaceTriangle;
 using raytrace_internal::GeometryHandle;
 using raytrace_internal::kFaceChunkSamples;
+using raytrace_internal::kOriginOffsetRel;
 using raytrace_internal::kPacketSize;
 using raytrace_internal::kTileSide;
 using raytrace_internal::lane_i;
@@ -37,23 +39,12 @@ using raytrace_internal::Packet;
 using raytrace_internal::PanelJob;
 using raytrace_internal::PosedPanels;
 using raytrace_internal::SceneHandle;
+using raytrace_internal::start_offset;
 using raytrace_internal::trace_adaptive;
 using raytrace_internal::trace_tiles;
 using raytrace_internal::TraceSetup;
 
 namespace {
-
-// Rays start this far (relative to the spacecraft's extent L) above the panel, so a ray can never
-// hit its own panel: after centring, coordinates are at most ~L, where a float ulp is 2^-23 L =
-// 1.2e-7 L, and Embree's robust triangle test and our float origins are each off by a few ulps.
-// 1e-5 L is ~80 ulps, a wide margin, yet only 10 um on a 1 m spacecraft, far below any cell pitch,
-// so occluders are practically never missed. A ray leaving at height h above the plane only climbs
-// (dot(n, sun) > 0), so the margin holds at any incidence, even grazing. The start is moved up the
-// ray through the cell centre, not along the normal: lifted along the normal by h, the ray would
-// pass h tan(incidence) beside the centre (573 h at 89.9 deg, a shadow edge 6 mm off on a 1 m
-// spacecraft, an error that does not shrink with the grid; tests/cross_validation_test.cpp).
-// See start_offset().
-constexpr double kOriginOffsetRel = 1e-5;
 
 // Largest k the kernel accepts: a tile's 16 k^2 sample counts must fit an int with room to spare.
 // The scenario reader enforces the user-facing limit (Limits::kMaxSamplesPerCell, 16, in
@@ -75,18 +66,6 @@ constexpr long long kMinRaysPerTask = 1024;
 // Receiver samples are traced in batches of at most this many (whole triangles; a larger triangle
 // is a batch of its own), so their scratch stays at ~24 MB however large the spacecraft.
 constexpr std::size_t kMaxFaceBatchSamples = std::size_t{1} << 20;
-
-/// Where a panel's rays start, relative to their cell centres: up the ray through the centre to
-/// the height `lift` above the panel (kOriginOffsetRel), so the ray is the one through the centre.
-/// That point is lift / dot(n, sun) away, which a Sun nearly in the panel's plane makes large; it
-/// is kept within `extent` (so that float origins stay as precise as the geometry), and the
-/// height still missing then comes from a step along the normal. Only a Sun within
-/// kOriginOffsetRel rad (2 arcsec) of the plane takes that second branch.
-Vec3 start_offset(const Vec3& n, const Vec3& sun, double lift, double extent) {
-  const double n_sun = n.dot(sun);
-  const double along = std::min(lift / n_sun, extent);
-  return along * sun + std::max(0.0, lift - along * n_sun) * n;
-}
 
 /// Where, on `target`, a point x lands when it is moved along the Sun down to the panel's plane:
 /// the (s, t) of the ray, through a cell centre, that passes through x. The map is affine, so
@@ -365,37 +344,14 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
   }
   m.options = options;
   m.device = EmbreeDevice::shared();
-  m.panels = PosedPanels(spacecraft.panels);
-
-  // Embree works in float. Centring on the bounding box makes the float error a fraction of the
-  // spacecraft's size, wherever the body-frame origin happens to be.
-  const Eigen::AlignedBox3d box = spacecraft.bounds();
-  if (!box.isEmpty()) {
-    m.centre = box.center();
-    m.extent_m = box.diagonal().maxCoeff();
-    m.origin_offset_m = kOriginOffsetRel * m.extent_m;
-  }
-
-  const RTCDevice device = m.device->get();
-  // Two scenes, traced one after the other. The body's is static: Embree builds one BVH over all
-  // its triangles, once, and rays traverse it exactly as they would in a hand-written Embree
-  // program. Measured against the previous layout (one DYNAMIC scene of LOW quality, whose top
-  // level joins a per-geometry BVH of the body and of each panel), that top level cost 20% of the
-  // rays' time on a 12-triangle body (bench/: ray.raw16dyn against ray.raw16, BENCHMARKS.md). The
-  // panels' scene is tiny (two triangles each) and is rebuilt whole when a panel moves, and a
-  // panel's rays enter it only from the cells that another panel's footprint along the Sun covers
-  // (cull_range(), PanelJob::panel_cells), which most configurations (wings on opposite sides of
-  // the bus) never have.
-  // ROBUST makes the triangle test watertight, so rays through shared edges and edge-on triangles
-  // are not lost. Embree 3 does not cull back faces unless built to (Debian's is not), so
-  // triangles block light from either side.
-  m.body_scene = SceneHandle(rtcNewScene(device));
-  m.panel_scene = SceneHandle(rtcNewScene(device));
-  m.device->check("rtcNewScene");
-  rtcSetSceneFlags(m.body_scene.get(), RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneFlags(m.panel_scene.get(), RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST);
-
-  m.body = make_body_geometry(*m.device, spacecraft, m.centre, RTC_BUILD_QUALITY_MEDIUM, "solver");
+  raytrace_internal::SpacecraftScenes scenes = raytrace_internal::make_spacecraft_scenes(*m.device, spacecraft, "solver");
+  m.centre = scenes.centre;
+  m.extent_m = scenes.extent_m;
+  m.origin_offset_m = scenes.origin_offset_m;
+  m.body_scene = std::move(scenes.body_scene);
+  m.panel_scene = std::move(scenes.panel_scene);
+  m.body = std::move(scenes.body);
+  m.panels = std::move(scenes.panels);
   if (m.body) {
     m.has_body = true;
     Eigen::AlignedBox3d body_box;
@@ -408,22 +364,7 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
       m.part_convex.push_back(static_cast<char>(part.mesh.is_convex()));
     }
     for (int c = 0; c < 8; ++c) m.body_corners[c] = body_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
-    rtcAttachGeometry(m.body_scene.get(), m.body.get());
-    m.device->check("body geometry");
   }
-  rtcCommitScene(m.body_scene.get());
-  m.device->check("rtcCommitScene (body)");
-
-  // Each panel is its own geometry, so that steering rewrites only its four vertices.
-  m.panels.geometry.reserve(m.panels.scenario.size());
-  for (const Panel& panel : m.panels.scenario) {
-    GeometryHandle geometry = make_panel_geometry(*m.device, panel, m.centre, RTC_BUILD_QUALITY_MEDIUM, "solver");
-    rtcAttachGeometry(m.panel_scene.get(), geometry.get());
-    m.device->check("panel geometry");
-    m.panels.geometry.push_back(std::move(geometry));
-  }
-  rtcCommitScene(m.panel_scene.get());
-  m.device->check("rtcCommitScene (panels)");
 }
 
 EmbreeShadowSolver::~EmbreeShadowSolver() = default;

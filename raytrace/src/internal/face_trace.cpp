@@ -30,6 +30,7 @@ void trace_face_chunk(const TraceSetup& setup, const FaceBatch& batch, FaceChunk
       if (p.rays.tfar[l] >= 0.0f) {
         ++chunk.lit;
         chunk.lit_sum += points[first + static_cast<std::size_t>(l)];
+        if (batch.sample_lit) batch.sample_lit[first + static_cast<std::size_t>(l)] = 1;
       }
     }
   }

@@ -43,6 +43,9 @@ struct FaceBatch {
   Vec3 centre = Vec3::Zero();  ///< the scenes' centre (their coordinates are relative to it) [m]
   bool through_body = false;   ///< the spacecraft has body triangles
   bool through_panels = false;
+  /// When set (one entry per sample of `points`), each unblocked sample's entry is set to 1; a
+  /// chunk writes only its own samples' entries. The reflection tracer's sources use it.
+  char* sample_lit = nullptr;
 };
 
 /// Traces chunk's samples and sets its lit and lit_sum; depends only on its arguments.

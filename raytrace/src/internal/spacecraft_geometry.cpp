@@ -1,5 +1,7 @@
 #include "internal/spacecraft_geometry.hpp"
 
+#include "internal/ray_start.hpp"
+
 #include "umbra/model/error.hpp"
 
 #include <algorithm>
@@ -110,6 +112,57 @@ bool PosedPanels::apply(const std::vector<Eigen::Isometry3d>& poses, const Vec3&
     changed = true;
   }
   return changed;
+}
+
+SpacecraftScenes make_spacecraft_scenes(EmbreeDevice& device, const Spacecraft& spacecraft, const char* what) {
+  SpacecraftScenes out;
+  out.panels = PosedPanels(spacecraft.panels);
+  // Embree works in float. Centring on the bounding box makes the float error a fraction of the
+  // spacecraft's size, wherever the body-frame origin happens to be.
+  const Eigen::AlignedBox3d box = spacecraft.bounds();
+  if (!box.isEmpty()) {
+    out.centre = box.center();
+    out.extent_m = box.diagonal().maxCoeff();
+    out.origin_offset_m = kOriginOffsetRel * out.extent_m;
+  }
+  // Two scenes, traced one after the other. The body's is static: Embree builds one BVH over all
+  // its triangles, once, and rays traverse it exactly as they would in a hand-written Embree
+  // program. Measured against the previous layout (one DYNAMIC scene of LOW quality, whose top
+  // level joins a per-geometry BVH of the body and of each panel), that top level cost 20% of the
+  // rays' time on a 12-triangle body (bench/: ray.raw16dyn against ray.raw16, BENCHMARKS.md). The
+  // panels' scene is tiny (two triangles each) and is rebuilt whole when a panel moves, and a
+  // panel's rays enter it only from the cells that another panel's footprint along the Sun covers
+  // (cull_range(), PanelJob::panel_cells), which most configurations (wings on opposite sides of
+  // the bus) never have.
+  // ROBUST makes the triangle test watertight, so rays through shared edges and edge-on triangles
+  // are not lost. Embree 3 does not cull back faces unless built to (Debian's is not), so
+  // triangles block light from either side.
+  const RTCDevice rtc = device.get();
+  out.body_scene = SceneHandle(rtcNewScene(rtc));
+  out.panel_scene = SceneHandle(rtcNewScene(rtc));
+  device.check("rtcNewScene");
+  rtcSetSceneFlags(out.body_scene.get(), RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneFlags(out.panel_scene.get(), RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST);
+
+  out.body = make_body_geometry(device, spacecraft, out.centre, RTC_BUILD_QUALITY_MEDIUM, what);
+  if (out.body) {
+    rtcAttachGeometry(out.body_scene.get(), out.body.get());
+    device.check("body geometry");
+  }
+  rtcCommitScene(out.body_scene.get());
+  device.check("rtcCommitScene (body)");
+
+  // Each panel is its own geometry, so that steering rewrites only its four vertices.
+  out.panels.geometry.reserve(out.panels.scenario.size());
+  for (const Panel& panel : out.panels.scenario) {
+    GeometryHandle geometry = make_panel_geometry(device, panel, out.centre, RTC_BUILD_QUALITY_MEDIUM, what);
+    rtcAttachGeometry(out.panel_scene.get(), geometry.get());
+    device.check("panel geometry");
+    out.panels.geometry.push_back(std::move(geometry));
+  }
+  rtcCommitScene(out.panel_scene.get());
+  device.check("rtcCommitScene (panels)");
+  return out;
 }
 
 }  // namespace umbra::raytrace_internal

@@ -52,4 +52,19 @@ struct PosedPanels {
   bool apply(const std::vector<Eigen::Isometry3d>& poses, const Vec3& centre);
 };
 
+/// What every tracer of a spacecraft (the shadow solver, the reflection tracer) traces through:
+/// the body's static scene and the panels' dynamic one, with the frame they are built in.
+struct SpacecraftScenes {
+  Vec3 centre = Vec3::Zero();   ///< the bounding box's centre, body frame [m]
+  double extent_m = 0.0;        ///< the box's largest side [m]
+  double origin_offset_m = 0.0; ///< kOriginOffsetRel x extent: how far rays start off a surface [m]
+  SceneHandle body_scene;       ///< committed; empty of geometry when the body has no triangles
+  SceneHandle panel_scene;      ///< committed, one geometry per panel (attached in panel order)
+  GeometryHandle body;          ///< empty when the body has no triangles
+  PosedPanels panels;           ///< at the scenario poses, with their geometries
+};
+
+/// Builds both scenes on `device`; `what` names the caller in Embree error messages.
+SpacecraftScenes make_spacecraft_scenes(EmbreeDevice& device, const Spacecraft& spacecraft, const char* what);
+
 }  // namespace umbra::raytrace_internal
