@@ -189,6 +189,29 @@ TEST(Reflections, BitIdenticalForAnyThreadCount) {
   }
 }
 
+TEST(Reflections, ATracerUsedAgainEqualsANewOne) {
+  // A tracer keeps its scenes and scratch from step to step; each step must be as from a new one.
+  const Spacecraft craft = open_box_and_wing();
+  ReflectionOptions options;
+  options.bounces = 3;
+  EmbreeShadowSolver solver(craft, RaytraceOptions{});
+  ReflectionTracer reused(craft, options);
+  for (const Vec3& sun : {Vec3(0.2, 0.1, 1.0), Vec3(-0.5, 0.4, 0.6), Vec3(0.7, -0.2, 0.3)}) {
+    const BodyFrameState state = sun_toward(sun);
+    Illumination ill;
+    solver.solve(state, kFaces, ill);
+    ReflectedSrp again, fresh;
+    reused.trace(state, ill, kFlux, Vec3::Zero(), again);
+    ReflectionTracer(craft, options).trace(state, ill, kFlux, Vec3::Zero(), fresh);
+    EXPECT_EQ(again.rays, fresh.rays);
+    EXPECT_EQ(again.reflected_w, fresh.reflected_w);
+    EXPECT_EQ(again.escaped_w, fresh.escaped_w);
+    for (size_t r = 0; r < fresh.receivers.size(); ++r) {
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(again.receivers[r].force.force_N[k], fresh.receivers[r].force.force_N[k]);
+    }
+  }
+}
+
 TEST(Reflections, RefusesOptionsOutOfRange) {
   const Spacecraft craft = dihedral(1.0);
   for (int bounces : {1, 9}) {

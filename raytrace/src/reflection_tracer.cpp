@@ -95,7 +95,8 @@ struct ReflectionTracer::Impl {
   std::vector<std::size_t> source_first;  // receiver r's sources are [source_first[r], source_first[r + 1])
   std::vector<char> sample_lit;     // per source sample of the step
   std::vector<double> sampled_lit;  // per receiver: the lit samples' area [m^2]
-  std::vector<Vec3> points;
+  std::vector<Vec3> points;       // a source batch's samples
+  std::vector<Vec3> leaving;      // one source triangle's samples, when its light is sent off
   std::vector<FaceTriangle> batch_triangles;
   std::vector<FaceChunk> chunks;
   std::vector<BounceRay> rays;
@@ -239,6 +240,9 @@ void ReflectionTracer::Impl::trace_sources(const Vec3& sun) {
   std::size_t total = 0;
   for (const SourceTriangle& s : sources) total = std::max(total, s.first + static_cast<size_t>(s.n) * s.n);
   sample_lit.assign(total, 0);
+  points.clear();
+  batch_triangles.clear();
+  chunks.clear();
   std::size_t batch_first = 0;
   for (const SourceTriangle& s : sources) {
     const size_t count = static_cast<size_t>(s.n) * static_cast<size_t>(s.n);
@@ -439,12 +443,12 @@ void ReflectionTracer::trace(const BodyFrameState& state, const Illumination& il
       const double scale = face.lit_area_m2 / sampled;
       for (size_t k = m.source_first[r]; k < m.source_first[r + 1]; ++k) {
         const SourceTriangle& s = m.sources[k];
-        m.points.clear();
-        triangle_samples(s.tri, s.n, m.points);
+        m.leaving.clear();
+        triangle_samples(s.tri, s.n, m.leaving);
         const double weight = s.area_m2 / (static_cast<double>(s.n) * s.n) * scale;
-        for (size_t j = 0; j < m.points.size(); ++j) {
+        for (size_t j = 0; j < m.leaving.size(); ++j) {
           if (m.sample_lit[s.first + j]) {
-            m.emit(m.points[j], face.normal_body, sun, cos, flux_w_m2 * cos * weight, optical, path, out);
+            m.emit(m.leaving[j], face.normal_body, sun, cos, flux_w_m2 * cos * weight, optical, path, out);
           }
         }
         if (m.rays.size() >= kMaxBounceBatchRays) m.follow(center_of_mass, out);
