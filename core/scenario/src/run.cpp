@@ -2,6 +2,7 @@
 
 #include "umbra/model/error.hpp"
 #include "umbra/model/srp.hpp"
+#include "umbra/scenario/spacecraft_srp.hpp"
 #include "umbra/scenario/solver_factory.hpp"
 
 #include <chrono>
@@ -94,6 +95,7 @@ Instant solve_instant(const Scenario& scenario, const InstantRequest& request) {
   Instant out = place_instant(scenario, request);
   auto solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
   solver->solve(out.state.body, SolveOptions{request.cells, request.faces}, out.illumination);
+  trace_step_reflections(scenario, scenario.spacecraft[request.spacecraft], out.state, out.illumination);
   return out;
 }
 
@@ -123,6 +125,7 @@ Instant InstantSolver::solve(const InstantRequest& request) const {
   }
   if (!solver) solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
   solver->solve(out.state.body, SolveOptions{request.cells, request.faces}, out.illumination);
+  trace_step_reflections(scenario, scenario.spacecraft[request.spacecraft], out.state, out.illumination);
   std::lock_guard lock(pool_->mutex);
   pool_->idle[key].push_back(std::move(solver));
   return out;

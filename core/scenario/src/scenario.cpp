@@ -6,6 +6,7 @@
 #include "internal/panel_fit.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/receiver.hpp"
+#include "umbra/model/srp.hpp"
 #include "umbra/model/text_file.hpp"
 #include "umbra/scenario/mesh_import.hpp"
 #include "umbra/flight/sgp4.hpp"
@@ -15,6 +16,7 @@
 
 #include <fnmatch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -334,7 +336,7 @@ MeshFileParts parse_mesh_file(const JsonNode& node, const FileResolver& files, s
 // rest, 1 - rs - rd, is absorbed, so neither may be negative and they may not add up past 1.
 OpticalProperties parse_optical(const JsonNode& node) {
   if (!node.json().is_object()) node.fail("must be an object {\"specular\": rs, \"diffuse\": rd}");
-  node.expect_object({"specular", "diffuse"});
+  node.expect_object({"specular", "diffuse", "emissivity"});
   OpticalProperties o;
   for (const char* key : {"specular", "diffuse"}) {
     const JsonNode k = node.at(key);
@@ -345,6 +347,11 @@ OpticalProperties parse_optical(const JsonNode& node) {
   if (o.specular + o.diffuse > 1.0 + 1e-12) {
     node.fail("specular + diffuse = " + std::to_string(o.specular + o.diffuse) +
               " exceeds 1: more light would leave the surface than reaches it");
+  }
+  if (auto e = node.find("emissivity")) {
+    const double v = e->as_number();
+    if (v < 0.0 || v > 1.0) e->fail("must be within [0, 1] (the infrared emissivity)");
+    o.emissivity = v;
   }
   return o;
 }
@@ -682,10 +689,42 @@ AttitudeLaw parse_attitude(const JsonNode& node, const FileResolver& files) {
 // "srp": {"center_of_mass_m": [x, y, z], "mass_kg": m}. SRP is the sum over every surface that
 // receives light, so each of them needs its optical properties: a surface left without would add
 // an invented force (or none), and the total would be wrong without a word.
+// The SRP model's keys (issue 29): "bounces": N (1 ... Limits::kMaxSrpBounces, default 1: the
+// direct light alone) and "reemission": "none" | "instant". Instant re-emission divides a panel's
+// re-emitted heat between its sides by their emissivities, so both of every panel's sides need one.
+void parse_srp_model(const JsonNode& node, const std::string& panels_key, const Spacecraft& spacecraft,
+                     SrpConfig& srp) {
+  if (auto b = node.find("bounces")) {
+    const long long bounces = b->as_integer();
+    srp.bounces = static_cast<int>(std::clamp<long long>(bounces, 0, Limits::kMaxSrpBounces + 1));
+    if (bounces < 1 || bounces > Limits::kMaxSrpBounces) {
+      b->fail("must be 1 ... " + std::to_string(Limits::kMaxSrpBounces) +
+              " (1: the direct light alone; N: its reflections followed onto other surfaces N - 1 times)");
+    }
+  }
+  if (auto r = node.find("reemission")) {
+    srp.reemission = *parse_reemission(r->as_choice({"none", "instant"}));
+  }
+  if (srp.reemission != Reemission::instant) return;
+  for (const Panel& p : spacecraft.panels) {
+    const bool front = p.optical && p.optical->emissivity;
+    const bool back = p.optical_back && p.optical_back->emissivity;
+    if (!front || !back) {
+      node.at("reemission").fail("\"instant\" needs \"emissivity\" in \"optical\" and \"optical_back\" of every panel (the "
+                                 "re-emitted heat divides between its sides by them); panel '" +
+                                 p.name + "' (" + panels_key + ") has none in " + (front ? "optical_back" : "optical"));
+    }
+    if (!(*p.optical->emissivity + *p.optical_back->emissivity > 0.0)) {
+      node.at("reemission").fail("\"instant\" needs a positive emissivity on one side of panel '" + p.name + "' (" +
+                                 panels_key + "): with none the plate could not radiate");
+    }
+  }
+}
+
 SrpConfig parse_srp(const JsonNode& node, const std::string& prefix, const Spacecraft& spacecraft,
                     std::vector<std::string>& warnings) {
   if (!node.json().is_object()) node.fail("must be an object {\"center_of_mass_m\": [x, y, z], \"mass_kg\": m}");
-  node.expect_object({"center_of_mass_m", "mass_kg"});
+  node.expect_object({"center_of_mass_m", "mass_kg", "bounces", "reemission"});
   SrpConfig srp;
   srp.center_of_mass_m = node.at("center_of_mass_m").as_vec3();
   if (auto mass = node.find("mass_kg")) srp.mass_kg = mass->as_positive();
@@ -703,6 +742,7 @@ SrpConfig parse_srp(const JsonNode& node, const std::string& prefix, const Space
                 p.name + "' (" + panels_key + ") lacks " + (p.optical ? "optical_back" : "optical"));
     }
   }
+  parse_srp_model(node, panels_key, spacecraft, srp);
   std::vector<std::string> skipped;
   make_receivers(spacecraft, kMaxFaceGroupsPerPart, &skipped);
   for (const std::string& label : skipped) {

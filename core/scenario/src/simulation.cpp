@@ -2,6 +2,7 @@
 
 #include "umbra/model/error.hpp"
 #include "umbra/model/sun_disk.hpp"
+#include "umbra/scenario/spacecraft_srp.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -159,8 +160,10 @@ struct StepRunner::Impl {
   long long next = 0;
   std::vector<SpacecraftTimeline> timelines;
   std::vector<std::vector<std::unique_ptr<const PanelPowerModel>>> power_models;
-  // One solver per spacecraft per worker thread: ShadowSolver::solve is not re-entrant.
+  // One solver per spacecraft per worker thread: ShadowSolver::solve is not re-entrant. The same
+  // for the reflection tracers of the spacecraft whose SRP follows reflected light.
   tbb::enumerable_thread_specific<std::vector<std::unique_ptr<ShadowSolver>>> solvers;
+  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<SrpTracer>>> tracers;
   std::vector<std::vector<StepState>> states;
   std::vector<std::vector<Illumination>> results;
   std::vector<std::vector<HingeAngles>> last_hinges;
@@ -171,7 +174,8 @@ struct StepRunner::Impl {
         options(o),
         n_sc(s.spacecraft.size()),
         total(s.step_count()),
-        solvers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<ShadowSolver>>(n); }) {
+        solvers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<ShadowSolver>>(n); }),
+        tracers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<SrpTracer>>(n); }) {
     timelines.reserve(n_sc);
     for (size_t i = 0; i < n_sc; ++i) timelines.emplace_back(scenario, i);
     batch = std::max(1, options.batch_steps);
@@ -239,6 +243,11 @@ struct StepRunner::Impl {
       // solver) while it waits inside the solver's nested parallel loop.
       tbb::this_task_arena::isolate([&] { mine[sc]->solve(states[sc][k].body, options.solve, results[sc][k]); });
       evaluate_power(power_models[sc], options.power_strings, states[sc][k], results[sc][k]);
+      if (options.solve.faces && traces_reflections(scenario.spacecraft[sc])) {
+        auto& tracer = tracers.local()[sc];
+        if (!tracer) tracer = std::make_unique<SrpTracer>(scenario, scenario.spacecraft[sc]);
+        tbb::this_task_arena::isolate([&] { tracer->trace(states[sc][k], results[sc][k]); });
+      }
     });
   }
 };

@@ -5,6 +5,7 @@
 // sequential), so they are solved in parallel batches and handed to the sink in time order.
 
 #include "umbra/model/illumination.hpp"
+#include "umbra/model/srp.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/flight/sun.hpp"
 
@@ -33,6 +34,9 @@ struct StepState {
   /// evenly (PanelPowerModel::evaluate / evaluate_ideal).
   std::vector<std::optional<PanelPower>> power;
   std::vector<std::optional<PanelPower>> power_ideal;
+  /// With srp.bounces > 1, filled after the solve (SrpTracer): the light the surfaces reflect onto
+  /// each other, which step_srp adds to the direct light's force.
+  std::optional<ReflectedSrp> reflections;
 };
 
 /// Irradiance on a plane facing the Sun at the state's Sun distance, before any shadow or
