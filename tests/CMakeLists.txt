@@ -15,6 +15,8 @@ umbra_add_test(NAME srp_run SRCS srp_run_test.cpp DEPS umbra::scenario nlohmann_
 # Multiple reflections and re-emission through the scenario and the run (issue 29).
 umbra_add_test(NAME srp_bounces SRCS srp_bounces_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(srp_bounces_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The SRP attitude table and its files, against the snapshot and a SPAD reader of the format's definition.
+umbra_add_test(NAME srp_table SRCS srp_table_test.cpp DEPS umbra::scenario TBB::tbb umbra_test_support)
 umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")

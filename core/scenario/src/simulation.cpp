@@ -99,6 +99,23 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
     st.body.sunlit_fraction = 1.0;
     st.body.sun_body = scenario_->sun.direction_body;
   }
+  steer_panels(st, previous);
+  return st;
+}
+
+StepState SpacecraftTimeline::state_toward(const Vec3& sun_body) const {
+  StepState st;
+  st.index = -1;
+  st.t = start();
+  st.sun_gcrf = Vec3::Zero();
+  st.body.sunlit_fraction = 1.0;
+  st.body.sun_body = sun_body;
+  steer_panels(st, {});
+  return st;
+}
+
+// The Sun's disk and the panels' hinges for the Sun in st.body.sun_body at st.sun_distance_m.
+void SpacecraftTimeline::steer_panels(StepState& st, const std::vector<HingeAngles>& previous) const {
   // The finite solar disk: its angular radius at this step's distance (1 au for a fixed Sun).
   if (scenario_->solver.sun_disk) st.body.sun_angular_radius_rad = sun_angular_radius(st.sun_distance_m);
 
@@ -121,7 +138,6 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
     for (size_t i = 0; i < panels.size(); ++i)
       st.body.panel_poses[i] = steering_pose(config_->steering[i], st.hinges[i]);
   }
-  return st;
 }
 
 double solar_flux_w_m2(const StepState& state) {

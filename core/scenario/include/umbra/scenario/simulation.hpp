@@ -63,11 +63,16 @@ class SpacecraftTimeline {
   StepState replayed_state_at(const Epoch& t) const;
   /// The scenario epoch, or J2000 for a fixed-Sun scenario that has none.
   Epoch start() const;
+  /// The state of a Sun fixed at the unit `sun_body` in the body frame, as a fixed-Sun scenario's
+  /// first step has it: 1 au away, no eclipse, every panel turned straight to its steering law's
+  /// best angle (rate limits do not apply: there is no step before). Index -1, at start().
+  StepState state_toward(const Vec3& sun_body) const;
 
  private:
   const Scenario* scenario_;
   const SpacecraftConfig* config_;
   StepState evaluate(const Epoch& t, double t_s, const std::vector<HingeAngles>& previous) const;
+  void steer_panels(StepState& st, const std::vector<HingeAngles>& previous) const;
   std::unique_ptr<SunModel> sun_;
   std::shared_ptr<const Propagator> propagator_;
   long long steps_ = 1;
