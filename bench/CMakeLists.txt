@@ -3,7 +3,7 @@
 # bench/run_benchmarks.sh, which prints the table with the ratio columns; see BENCHMARKS.md.
 add_executable(solver_bench
   solver_bench.cpp bench_scenes.cpp raytrace_bench.cpp projection_bench.cpp peer_bench.cpp run_bench.cpp
-  faces_bench.cpp)
+  faces_bench.cpp srp_bench.cpp)
 # The raw baselines call Embree directly, so the bench links it (the solver still hides it).
 target_link_libraries(solver_bench PRIVATE umbra::scenario umbra::raytrace umbra::projection embree TBB::tbb benchmark::benchmark
                                            umbra_warnings)

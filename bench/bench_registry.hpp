@@ -44,5 +44,8 @@ void register_peers(const SceneConfig& scene);
 void register_faces(const std::vector<std::string>& scenes);
 /// Whole runs through the time loop: a day and (unless `quick`) a year at 60 s steps.
 void register_runs(bool quick);
+/// Multiple reflections on the dish example (bounces 2..4, one thread, and at pyRTX's ray count)
+/// and (unless `quick`) the SRP table at 5 deg on two threads.
+void register_srp(bool quick);
 
 }  // namespace umbra::bench

@@ -69,6 +69,7 @@ void register_all(bool quick) {
 #if UMBRA_BENCH_HAVE_PROJECTION_SOLVER
   register_faces(quick ? std::vector<std::string>{"default", "dish_srp"}
                        : std::vector<std::string>{"default", "dish_srp", "cad_box12", "cad_dish25k", "cad_soup200k"});
+  register_srp(quick);
 #endif
   register_runs(quick);
 }
