@@ -426,6 +426,7 @@ void ReflectionTracer::trace(const BodyFrameState& state, const Illumination& il
   }
   m.source_first[m.receivers.size()] = m.sources.size();
   m.trace_sources(sun);
+  out.source_rays = static_cast<long long>(m.sample_lit.size());
 
   // The reflected light, leaving each lit sample with its share of the solver's lit area (which
   // carries the exact polygon, the Earth's penumbra and the solar disk); a receiver the solver

@@ -18,7 +18,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <string>
+#include <system_error>
 
 namespace umbra {
 
@@ -107,6 +109,30 @@ std::string srp_table_spad(const SrpTable& table) {
     out.push_back('\n');
   }
   return out;
+}
+
+std::vector<std::filesystem::path> write_srp_table(const SrpTable& table, const std::filesystem::path& dir,
+                                                   bool spad) {
+  std::vector<std::pair<std::filesystem::path, std::string>> files;
+  files.emplace_back(dir / "srp_table.csv", srp_table_csv(table));
+  if (spad) files.emplace_back(dir / "srp_table.spad", srp_table_spad(table));
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw OutputError(dir.string() + ": cannot create folder: " + ec.message());
+  std::vector<std::filesystem::path> written;
+  for (const auto& [path, text] : files) {
+    const std::filesystem::path partial = path.string() + ".partial";
+    {
+      std::ofstream f(partial, std::ios::binary | std::ios::trunc);
+      f.write(text.data(), static_cast<std::streamsize>(text.size()));
+      f.close();
+      if (!f) throw OutputError(partial.string() + ": cannot write");
+    }
+    std::filesystem::rename(partial, path, ec);
+    if (ec) throw OutputError(path.string() + ": cannot write: " + ec.message());
+    written.push_back(path);
+  }
+  return written;
 }
 
 }  // namespace umbra

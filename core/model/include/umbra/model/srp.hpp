@@ -69,6 +69,7 @@ struct ReflectedSrp {
   double absorbed_w = 0.0;   ///< of it, absorbed on the way, by any surface [W]
   double escaped_w = 0.0;    ///< of it, gone: rays that left, and what the N-th bounce reflects [W]
   long long rays = 0;        ///< rays traced (bounces 2..N)
+  long long source_rays = 0; ///< Sun rays that found which of the sources' points are lit
 };
 
 /// Thermal emission of one step, per receiver (receivers() order): the power radiated out of its

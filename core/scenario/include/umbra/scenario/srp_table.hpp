@@ -20,6 +20,7 @@
 #include "umbra/scenario/scenario.hpp"
 
 #include <atomic>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -77,5 +78,12 @@ std::string srp_table_csv(const SrpTable& table);
 /// InputError ("--format spad") when the step is not a whole number of degrees: GMAT and STK read
 /// integer steps only.
 std::string srp_table_spad(const SrpTable& table);
+
+/// Writes `dir`/srp_table.csv and, with `spad`, `dir`/srp_table.spad (each to a `.partial` file,
+/// then renamed, so a reader never sees half a table), making `dir` if needed; returns the paths
+/// written. Throws OutputError naming the file that cannot be written, InputError as
+/// srp_table_spad does (before anything is written).
+std::vector<std::filesystem::path> write_srp_table(const SrpTable& table, const std::filesystem::path& dir,
+                                                   bool spad);
 
 }  // namespace umbra
