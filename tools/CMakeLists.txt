@@ -10,7 +10,7 @@ add_subdirectory(serve)
 add_subdirectory(cluster)
 
 umbra_add_library(NAME tools
-  SRCS src/cli.cpp
+  SRCS src/cli.cpp src/srp_table_command.cpp
   DEPS umbra::scenario umbra::output
   PRIVATE_DEPS umbra::serve umbra::cluster umbra::projection CLI11::CLI11 PkgConfig::OIIO TBB::tbb)
 

@@ -1,5 +1,6 @@
 #include "umbra/tools/cli.hpp"
 
+#include "srp_table_command.hpp"
 #include "umbra/cluster/cluster.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/scenario/run.hpp"
@@ -272,7 +273,7 @@ int compare(const CommonOptions& o, const std::string& at, const std::string& cr
   return c.within() ? kExitOk : kExitDisagree;
 }
 
-constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario", "serve"};
+constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario", "serve", "srp-table"};
 
 // `umbra --version`: ours, and the versions of the libraries whose behaviour the results depend on.
 std::string version_text() {
@@ -424,8 +425,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   srv->add_option("--token-file", token_file,
                   "File holding a bearer token every request must carry (required off loopback)");
 
+  SrpTableArgs table_args;
+  CLI::App* table = add_srp_table_command(app, table_args);
+
   // In every subcommand's --help too (the top-level option also works before the subcommand).
-  for (CLI::App* sub : {snap, run, cmp, rnd, scen, srv}) {
+  for (CLI::App* sub : {snap, run, cmp, rnd, scen, srv, table}) {
     sub->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   }
 
@@ -460,6 +464,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       return serve::serve(serve_opts, out, err);
     }
     if (*cmp) return compare(cmp_opts, cmp_at, cmp_craft, cmp_samples, cmp_json, out, err);
+    if (*table) {
+      StopSignals signals;
+      table_args.cancel = &g_cancel;
+      return srp_table_command(table_args, out, err);
+    }
     if (*scen) {
       if (print_default) {
         out << default_scenario_json();
