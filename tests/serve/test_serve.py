@@ -63,7 +63,7 @@ def test_landing_conformance_and_processes(server):
     conf = server.json("GET", "/conformance")
     assert "http://www.opengis.net/spec/ogcapi-processes-1/1.0/conf/core" in conf["conformsTo"]
     ids = [p["id"] for p in server.json("GET", "/processes")["processes"]]
-    assert ids == ["snapshot", "compare", "render", "run"]
+    assert ids == ["snapshot", "compare", "render", "run", "srp-table"]
     for pid in ids:
         d = server.json("GET", "/processes/" + pid)
         assert d["id"] == pid and d["inputs"] and d["outputs"] and d["jobControlOptions"]

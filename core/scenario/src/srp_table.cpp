@@ -1,5 +1,6 @@
 #include "umbra/scenario/srp_table.hpp"
 
+#include "internal/spad_step.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/limits.hpp"
 #include "umbra/scenario/simulation.hpp"
@@ -53,7 +54,7 @@ Vec3 sun_direction_body(double azimuth_deg, double elevation_deg) {
   return {ce * cos_deg(azimuth_deg), ce * sin_deg(azimuth_deg), sin_deg(elevation_deg)};
 }
 
-SrpTable srp_table(const Scenario& scenario, const SrpTableRequest& request) {
+void check_srp_table_request(const Scenario& scenario, const SrpTableRequest& request, bool spad) {
   if (request.spacecraft >= scenario.spacecraft.size()) {
     throw InputError(scenario.source, "spacecraft",
                      "no spacecraft " + std::to_string(request.spacecraft) + " (the scenario has " +
@@ -72,6 +73,14 @@ SrpTable srp_table(const Scenario& scenario, const SrpTableRequest& request) {
                      "must divide 180 into whole steps between " + std::to_string(Limits::kMinSrpTableStepDeg) +
                          " and 90 degrees (it is " + std::to_string(step) + ")");
   }
+  if (spad) internal::check_spad_step(step);
+}
+
+SrpTable srp_table(const Scenario& scenario, const SrpTableRequest& request) {
+  check_srp_table_request(scenario, request);
+  const SpacecraftConfig& config = scenario.spacecraft[request.spacecraft];
+  const double step = request.step_deg;
+  const long long half = steps_in_half_turn(step);
 
   SrpTable table;
   table.scenario = scenario.name;

@@ -11,6 +11,7 @@
 // spacecraft in the body frame (az = atan2(y, x), el = atan2(z, sqrt(x^2 + y^2))) and accelerates
 // the spacecraft by P(r) A / m with the area vector A = F / P: the force's own direction.
 
+#include "internal/spad_step.hpp"
 #include "internal/timeseries_csv.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/srp.hpp"
@@ -73,14 +74,22 @@ std::string srp_table_csv(const SrpTable& table) {
   return out;
 }
 
+namespace internal {
+
+void check_spad_step(double step_deg) {
+  if (std::fabs(step_deg - std::round(step_deg)) > 1e-9) {
+    throw InputError("srp-table", "--format spad",
+                     "GMAT and STK read whole-degree steps only; the table's step is " + std::to_string(step_deg) +
+                         " deg");
+  }
+}
+
+}  // namespace internal
+
 std::string srp_table_spad(const SrpTable& table) {
   UMBRA_CHECK(table.complete);
+  internal::check_spad_step(table.step_deg);
   const double step = std::round(table.step_deg);
-  if (std::fabs(table.step_deg - step) > 1e-9) {
-    throw InputError("srp-table", "--format spad",
-                     "GMAT and STK read whole-degree steps only; the table's step is " +
-                         std::to_string(table.step_deg) + " deg");
-  }
   const std::string step_text = std::to_string(static_cast<long long>(step));
   std::string out;
   out += "Version            : 4.27\n";

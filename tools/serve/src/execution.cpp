@@ -5,6 +5,7 @@
 #include "umbra/output/render_command.hpp"
 #include "umbra/output/result_json.hpp"
 #include "umbra/output/run_outputs.hpp"
+#include "umbra/scenario/srp_table.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -54,11 +55,15 @@ const std::vector<InputSpec>& input_specs(Process p) {
                                                 {"samples", "integer", "s x s samples per pixel (1-8, default 2)"}};
   static const std::vector<InputSpec> run = {
       scenario, method, {"strings", "boolean", "Also strings.csv"}, {"report", "boolean", "Also report.html"}};
+  static const std::vector<InputSpec> srp_table = {
+      scenario, spacecraft, method, {"step_deg", "number", "Azimuth and elevation step [deg], dividing 180 (default 5)"},
+      {"format", "string", "csv (srp_table.csv) or spad (also srp_table.spad, whole-degree steps); default csv"}};
   switch (p) {
     case Process::snapshot: return snapshot;
     case Process::compare: return compare;
     case Process::render: return render;
     case Process::run: return run;
+    case Process::srp_table: return srp_table;
   }
   return snapshot;
 }
@@ -116,14 +121,18 @@ std::string_view to_string(Process p) {
     case Process::compare: return "compare";
     case Process::render: return "render";
     case Process::run: return "run";
+    case Process::srp_table: return "srp-table";
   }
   return "snapshot";
 }
 
 const std::vector<Process>& all_processes() {
-  static const std::vector<Process> all = {Process::snapshot, Process::compare, Process::render, Process::run};
+  static const std::vector<Process> all = {Process::snapshot, Process::compare, Process::render, Process::run,
+                                           Process::srp_table};
   return all;
 }
+
+bool asynchronous_only(Process p) { return p == Process::run || p == Process::srp_table; }
 
 json process_description(Process p) {
   json d;
@@ -159,8 +168,16 @@ json process_description(Process p) {
                       {"faces.csv", {{"schema", {{"type", "string"}, {"contentMediaType", "text/csv"}}}}},
                       {"summary.json", {{"schema", {{"type", "object"}, {"contentMediaType", "application/json"}}}}}};
       break;
+    case Process::srp_table:
+      d["title"] = "SRP force and torque over attitude";
+      d["description"] = "The SRP table over the Sun's direction in the body frame, per unit solar flux (umbra "
+                         "srp-table): srp_table.csv, and srp_table.spad for GMAT and STK when asked for.";
+      d["outputs"] = {{"srp_table.csv", {{"schema", {{"type", "string"}, {"contentMediaType", "text/csv"}}}}},
+                      {"srp_table.spad", {{"schema", {{"type", "string"}, {"contentMediaType", "text/plain"}}}}}};
+      break;
   }
-  d["jobControlOptions"] = p == Process::run ? json::array({"async-execute"}) : json::array({"sync-execute", "async-execute"});
+  d["jobControlOptions"] =
+      asynchronous_only(p) ? json::array({"async-execute"}) : json::array({"sync-execute", "async-execute"});
   d["outputTransmission"] = json::array({"value", "reference"});
   json inputs = json::object();
   for (const InputSpec& in : input_specs(p)) {
@@ -255,6 +272,25 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   e.strings = boolean_input(inputs, "strings");
   e.report = boolean_input(inputs, "report");
   if (process == Process::compare) e.samples = integer_input(inputs, "samples", 1, 64).value_or(0);
+  if (process == Process::srp_table) {
+    if (const auto it = inputs.find("step_deg"); it != inputs.end()) {
+      if (!it->is_number()) fail_input("step_deg", "must be a number of degrees");
+      e.step_deg = it->get<double>();
+    }
+    const std::string format = string_input(inputs, "format");
+    if (!format.empty() && format != "csv" && format != "spad") fail_input("format", "must be csv or spad");
+    e.spad = format == "spad";
+    // What the table would refuse, refused now: before a job exists.
+    SrpTableRequest table;
+    table.spacecraft = e.spacecraft;
+    table.step_deg = e.step_deg;
+    try {
+      check_srp_table_request(s, table, e.spad);
+    } catch (const InputError& err) {
+      fail_input(err.location() == "step_deg" || err.location() == "--format spad" ? "step_deg" : "scenario",
+                 err.message());
+    }
+  }
   if (process == Process::render) {
     e.samples = integer_input(inputs, "samples", 1, 8).value_or(2);
     if (const std::string v = string_input(inputs, "view"); !v.empty()) {
@@ -310,7 +346,10 @@ InstantOutput execute_instant(const Execution& e, const std::filesystem::path& s
       std::filesystem::remove(file, ec);
       break;
     }
-    case Process::run: throw InputError(kRequest, "", "the run process is asynchronous only (Prefer: respond-async)");
+    case Process::run:
+    case Process::srp_table:
+      throw InputError(kRequest, "", "the " + std::string(to_string(e.process)) +
+                                         " process is asynchronous only (Prefer: respond-async)");
   }
   return out;
 }

@@ -126,7 +126,7 @@ void Service::build_routes() {
   route("/", {{http::verb::get, "Landing page"}});
   route("/conformance", {{http::verb::get, "Conformance classes"}});
   route("/api", {{http::verb::get, "This API as an OpenAPI 3.0 document"}});
-  route("/processes", {{http::verb::get, "The processes: snapshot, compare, render, run"}});
+  route("/processes", {{http::verb::get, "The processes: snapshot, compare, render, run, srp-table"}});
   route("/processes/{processID}", {{http::verb::get, "One process: inputs, outputs, job control"}});
   route("/processes/{processID}/execution",
         {{http::verb::post, "Execute a process (synchronously, or as a job with Prefer: respond-async)"}});
@@ -294,7 +294,7 @@ Reply Service::process(const std::string& id) const {
   const auto p = parse_process(id);
   if (!p) {
     return problem_reply(404, std::string(kOgcProblem) + "no-such-process", "No Such Process",
-                         "no process '" + id + "' (the processes: snapshot, compare, render, run)");
+                         "no process '" + id + "' (the processes: snapshot, compare, render, run, srp-table)");
   }
   json d = process_description(*p);
   d["links"] = {{{"href", "/processes/" + id + "/execution"}, {"rel", std::string(kOgcRel) + "execute"},
@@ -324,7 +324,7 @@ void Service::execute(const std::string& id, const HttpRequest& request, std::st
   const auto p = parse_process(id);
   if (!p) return respond(process(id));
   const std::string prefer(request[http::field::prefer]);
-  const bool async = *p == Process::run || prefer.find("respond-async") != std::string::npos;
+  const bool async = asynchronous_only(*p) || prefer.find("respond-async") != std::string::npos;
   auto task = [this, process = *p, async, body = std::move(body), respond]() mutable {
     bool responded = false;
     Respond once = [&](Reply r) {
@@ -418,6 +418,17 @@ void Service::run_job(const std::string& id, const Execution& e, bool resume) {
         } else {
           store_.remove_outputs(id);
         }
+        return;
+      }
+    } else if (e.process == Process::srp_table) {
+      const bool complete = execute_srp_table(e, store_.out_dir(id), cancel.get(), [&](long long done, long long total) {
+        update(id, [&](JobStatus& s) {
+          s.progress = std::min(99, static_cast<int>(100 * done / std::max(1LL, total)));
+          s.message = "direction " + std::to_string(done) + " of " + std::to_string(total);
+        });
+      });
+      if (!complete) {
+        if (!stopping_) store_.remove_outputs(id);  // a shutdown leaves it to the next server, which starts over
         return;
       }
     } else {

@@ -65,9 +65,14 @@ struct SrpTable {
 /// s(az, el) as above, unit; exact (0 or +-1 components) where az or el is a multiple of 90 deg.
 Vec3 sun_direction_body(double azimuth_deg, double elevation_deg);
 
+/// Throws InputError for a spacecraft index out of range, a spacecraft without an `srp` block, a
+/// step out of range (below Limits::kMinSrpTableStepDeg, above 90) or not dividing 180, and, with
+/// `spad`, a step that is not whole degrees: what srp_table() and srp_table_spad() refuse, for a
+/// front end that wants to refuse before it starts (a service job).
+void check_srp_table_request(const Scenario& scenario, const SrpTableRequest& request, bool spad = false);
+
 /// The table, in parallel (oneTBB, one solver and tracer per thread), bit-identical for any thread
-/// count. Throws InputError for a spacecraft index out of range, a spacecraft without an `srp`
-/// block, a step out of range or not dividing 180, or a grid past Limits::kMinSrpTableStepDeg.
+/// count. Throws as check_srp_table_request().
 SrpTable srp_table(const Scenario& scenario, const SrpTableRequest& request);
 
 /// srp_table.csv: a header line, then one line per row (the columns' units in their names).

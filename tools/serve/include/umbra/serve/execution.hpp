@@ -22,10 +22,12 @@
 
 namespace umbra::serve {
 
-enum class Process { snapshot, compare, render, run };
+enum class Process { snapshot, compare, render, run, srp_table };
 std::optional<Process> parse_process(std::string_view id);
 std::string_view to_string(Process p);
 const std::vector<Process>& all_processes();
+/// run and srp-table: jobs only (Prefer: respond-async is implied).
+bool asynchronous_only(Process p);
 /// The OGC process description of `p` (title, description, inputs, outputs, jobControlOptions).
 nlohmann::json process_description(Process p);
 
@@ -60,6 +62,8 @@ struct Execution {
   int width = 1024, height = 768;  ///< render
   bool strings = false;            ///< run: also strings.csv
   bool report = false;             ///< run: also report.html
+  double step_deg = 5.0;           ///< srp-table: the grid step
+  bool spad = false;               ///< srp-table: also srp_table.spad (format "spad")
 
   const Scenario& scenario() const { return solver->scenario(); }
 };
@@ -85,5 +89,10 @@ InstantOutput execute_instant(const Execution& e, const std::filesystem::path& s
 RunResult execute_run(const Execution& e, const std::filesystem::path& out_dir, bool resume,
                       const std::atomic<bool>* cancel, const std::function<void(long long, long long)>& progress,
                       std::ostream& warnings);
+
+/// srp-table, into `out_dir` as `umbra srp-table --out out_dir` writes it (srp_table_process.cpp);
+/// false when cancelled, with nothing written.
+bool execute_srp_table(const Execution& e, const std::filesystem::path& out_dir, const std::atomic<bool>* cancel,
+                       const std::function<void(long long, long long)>& progress);
 
 }  // namespace umbra::serve
