@@ -44,7 +44,7 @@ set_target_properties(umbra_model umbra_flight umbra_scenario umbra_raytrace umb
 set(UMBRA_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/umbra")
 
 pybind11_add_module(umbra_python src/module.cpp src/errors.cpp src/arguments.cpp src/convert.cpp src/scenario.cpp
-                    src/panel.cpp src/snapshot.cpp src/compare.cpp src/run.cpp src/steps.cpp)
+                    src/panel.cpp src/snapshot.cpp src/compare.cpp src/run.cpp src/steps.cpp src/srp_table.cpp)
 target_link_libraries(umbra_python PRIVATE umbra::scenario nlohmann_json::nlohmann_json TBB::tbb umbra_warnings)
 target_include_directories(umbra_python PRIVATE src)
 set_target_properties(umbra_python PROPERTIES

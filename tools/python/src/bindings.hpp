@@ -24,5 +24,7 @@ void bind_compare(pybind11::module_& m, ScenarioClass& core);
 void bind_run(ScenarioClass& core);
 /// StepIterator and ScenarioCore.steps: the steps of a run as a stream.
 void bind_steps(pybind11::module_& m, ScenarioClass& core);
+/// ScenarioCore.srp_table_csv: the SRP attitude table, as the text of srp_table.csv.
+void bind_srp_table(ScenarioClass& core);
 
 }  // namespace umbra::python

@@ -28,4 +28,5 @@ PYBIND11_MODULE(_umbra, m) {
   bind_compare(m, core);
   bind_run(core);
   bind_steps(m, core);
+  bind_srp_table(core);
 }

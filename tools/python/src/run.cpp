@@ -5,12 +5,12 @@
 #include "arguments.hpp"
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "monitor.hpp"
 
 #include "umbra/scenario/run.hpp"
 
 #include <pybind11/stl.h>
 
-#include <atomic>
 #include <optional>
 #include <string>
 
@@ -19,49 +19,6 @@ namespace py = pybind11;
 namespace umbra::python {
 
 namespace {
-
-// Between two batches of a run: takes the GIL briefly, checks for Ctrl-C and calls the Python
-// progress callable. An exception from either cancels the run and is re-raised after it.
-class RunMonitor {
- public:
-  explicit RunMonitor(py::object progress) : progress_(std::move(progress)) {}
-  RunMonitor(const RunMonitor&) = delete;
-  RunMonitor& operator=(const RunMonitor&) = delete;
-  ~RunMonitor() {
-    if (pending_) {
-      py::gil_scoped_acquire gil;
-      pending_.reset();
-    }
-  }
-
-  const std::atomic<bool>* cancel() const { return &cancel_; }
-
-  // Called on the thread that runs the steps, without the GIL.
-  void between_batches(long long done, long long total) {
-    py::gil_scoped_acquire gil;
-    if (pending_) return;
-    try {
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      if (!progress_.is_none()) progress_(total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0);
-    } catch (py::error_already_set& e) {
-      pending_.emplace(std::move(e));
-      cancel_.store(true);
-    }
-  }
-
-  // With the GIL held, after the run: raise what stopped it.
-  void rethrow() {
-    if (!pending_) return;
-    py::error_already_set e = std::move(*pending_);
-    pending_.reset();
-    throw e;
-  }
-
- private:
-  py::object progress_;
-  std::atomic<bool> cancel_{false};
-  std::optional<py::error_already_set> pending_;
-};
 
 py::dict run_to_dir(const ScenarioCore& core, const std::string& out_dir, const std::optional<std::string>& method,
                     const std::optional<int>& threads, bool strings, py::object progress) {

@@ -334,6 +334,41 @@ class Scenario:
                 bar.close()
         return Run(self, directory, info, temporary)
 
+    def srp_table(self, step_deg=5.0, method=None, threads=None, progress=False, *, spacecraft=None):
+        """The SRP force and torque over attitude (the CLI's `umbra srp-table`), as a DataFrame.
+
+        One row per Sun direction of an azimuth/elevation grid in the body frame, az -180 ... 180
+        and el -90 ... 90 degrees in steps of step_deg (which must divide 180), both ends included,
+        azimuth outer: the columns of srp_table.csv, azimuth_deg, elevation_deg, force_{x,y,z}
+        in N per W/m^2 and torque_{x,y,z} about the centre of mass in N m per W/m^2 (multiply by the
+        solar flux at the spacecraft), lit_area_m2 and cross_section_m2. Each direction is solved
+        as a fixed Sun's first step with the scenario's solver, bounces and re-emission, the panels
+        steered to their law's angle (docs/models.md, "The SRP attitude table").
+
+        method, threads: as for run(). progress: False (default), True for a bar, or a
+        callable(fraction). The GIL is released while the table is computed; Ctrl-C stops it after
+        the batch of directions in hand and is re-raised.
+        """
+        import io
+        import pandas as pd
+
+        callback = None
+        bar = None
+        if progress is True:
+            bar = _ProgressBar(f"umbra srp-table {self.name}")
+            callback = bar
+        elif callable(progress):
+            callback = progress
+        elif progress not in (False, None):
+            raise TypeError("srp_table(): progress must be True, False or a callable(fraction)")
+        try:
+            text = self._core.srp_table_csv(float(step_deg), method, self._spacecraft(spacecraft, "srp_table"),
+                                            threads, callback)
+        finally:
+            if bar is not None:
+                bar.close()
+        return pd.read_csv(io.StringIO(text), float_precision="round_trip")
+
     def steps(self, method=None, threads=None, *, cells=False, batch_steps=256) -> StepIterator:
         """The steps of the run as a stream, in bounded memory (for long runs).
 

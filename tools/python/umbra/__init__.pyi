@@ -224,6 +224,15 @@ class Scenario:
         strings: bool = ...,
         out_dir: Optional[PathLike] = ...,
     ) -> Run: ...
+    def srp_table(
+        self,
+        step_deg: float = ...,
+        method: Optional[Method] = ...,
+        threads: Optional[int] = ...,
+        progress: Union[bool, Callable[[float], Any]] = ...,
+        *,
+        spacecraft: Union[None, str, int] = ...,
+    ) -> pd.DataFrame: ...
     def steps(
         self,
         method: Optional[Method] = ...,
