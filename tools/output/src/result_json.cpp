@@ -85,6 +85,17 @@ nlohmann::json faces_to_json(const Scenario& scenario, size_t spacecraft, const 
       srp["acceleration_gcrf_m_s2"] =
           step->acceleration_gcrf_m_s2 ? vec(*step->acceleration_gcrf_m_s2) : nlohmann::json(nullptr);
     }
+    // Only with the model's additions, so a one-bounce snapshot stays as it was.
+    const SrpConfig& model = *config.spacecraft.srp;
+    if (model.bounces > 1 || model.reemission != Reemission::none) {
+      const SrpEnergy& e = step->body.energy;
+      srp["bounces"] = model.bounces;
+      srp["reemission"] = to_string(model.reemission);
+      srp["reemission_force_body_N"] = vec(step->body.reemission.force_N);
+      srp["reemission_torque_body_Nm"] = vec(step->body.reemission.torque_Nm);
+      srp["energy_w"] = {{"incident", e.incident_w}, {"absorbed", e.absorbed_w}, {"escaped", e.escaped_w},
+                         {"reemitted", e.reemitted_w}};
+    }
   }
   return faces;
 }
