@@ -12,6 +12,11 @@ umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
 umbra_add_test(NAME receiver SRCS receiver_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp SRCS srp_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp_run SRCS srp_run_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
+# Multiple reflections and re-emission through the scenario and the run (issue 29).
+umbra_add_test(NAME srp_bounces SRCS srp_bounces_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
+target_compile_definitions(srp_bounces_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The SRP attitude table and its files, against the snapshot and a SPAD reader of the format's definition.
+umbra_add_test(NAME srp_table SRCS srp_table_test.cpp DEPS umbra::scenario TBB::tbb umbra_test_support)
 umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 # Every enum name table (enum_names.hpp) of model, flight, scenario and raytrace.
 umbra_add_test(NAME enum_names SRCS enum_names_test.cpp DEPS umbra::scenario umbra::raytrace)
@@ -32,6 +37,9 @@ target_compile_definitions(constellation_test PRIVATE UMBRA_SOURCE_DIR="${PROJEC
 umbra_add_test(NAME attitude SRCS attitude_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME raytrace SRCS raytrace_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 umbra_add_test(NAME raytrace_faces SRCS raytrace_faces_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
+# Multiple reflections (issue 29): the tracer against closed forms; its sampler from inside the wall.
+umbra_add_test(NAME reflection SRCS reflection_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
+target_include_directories(reflection_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
 # The raytrace module's private Embree wrappers, tested from inside its wall (hence its src/ dir).
 umbra_add_test(NAME embree_handles SRCS embree_handles_test.cpp DEPS umbra::raytrace embree)
 target_include_directories(embree_handles_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
@@ -105,6 +113,9 @@ target_compile_definitions(cost_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_
 # Usability (issue 13): what a new user trips over, through the command line in-process.
 umbra_add_test(NAME cli_usability SRCS cli_usability_test.cpp DEPS umbra::tools)
 target_compile_definitions(cli_usability_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `umbra srp-table` (issue 29), in-process.
+umbra_add_test(NAME cli_srp_table SRCS cli_srp_table_test.cpp DEPS umbra::tools umbra_test_support)
+target_compile_definitions(cli_srp_table_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The Python module (tools/python): pytest suites in tests/python, where the module is built and
 # pytest is installed for its interpreter; `python_pip_install` installs the package into a fresh
 # venv, offline, reusing this build. The tests marked `timing` (two threads against one) are a
