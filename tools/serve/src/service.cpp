@@ -1,6 +1,8 @@
 #include "service.hpp"
 
+#include "app_scene.hpp"
 #include "atomic_file.hpp"
+#include "static_app.hpp"
 #include "umbra/model/error.hpp"
 
 #include <boost/beast/http.hpp>
@@ -137,9 +139,13 @@ void Service::build_routes() {
   route("/jobs/{jobID}/results/{path}", {{http::verb::get, "One output file"}});
   route("/files", {{http::verb::post, "Upload a file (mesh, TLE, OEM, AEM) for scenarios to name as upload:ID"}});
   route("/files/{fileID}", {{http::verb::get, "An upload's name and size"}});
+  route("/app/scene", {{http::verb::post, "The browser app's 3D view: body, posed panels, Sun and Earth at an instant "
+                                          "(a snapshot's inputs)"}});
 }
 
 void Service::handle(HttpRequest&& request, Respond respond) {
+  // The browser app's files are public (they are the repository's); what the page asks the API is not.
+  if (auto app = app_reply(request, app_dir_)) return respond(std::move(*app));
   if (!config_.token.empty()) {
     const std::string auth(request[http::field::authorization]);
     if (!constant_time_equal(auth, "Bearer " + config_.token)) {
@@ -214,6 +220,15 @@ void Service::dispatch(const HttpRequest& request, const Match& m, const std::st
     if (!u) return respond(not_found("no upload '" + param("fileID") + "'"));
     return respond(json_reply({{"id", u->id}, {"name", u->name}, {"bytes", u->bytes}, {"reference", "upload:" + u->id}}));
   }
+  if (p == "/app/scene") {
+    // On the workers, as a snapshot is: a scenario's parse may take a while.
+    if (!submit([this, body, respond] { respond(scene_reply(body, cache_, uploads_.resolver())); })) {
+      Reply r = problem_reply(503, "/problems/busy", "Service Unavailable", "the queue is full; try again later");
+      r.headers.emplace_back("Retry-After", "5");
+      respond(std::move(r));
+    }
+    return;
+  }
   respond(not_found("no route " + p));
 }
 
@@ -227,7 +242,8 @@ Reply Service::landing() const {
           {"title", "The API definition"}},
          {{"href", "/conformance"}, {"rel", std::string(kOgcRel) + "conformance"}, {"type", "application/json"}},
          {{"href", "/processes"}, {"rel", std::string(kOgcRel) + "processes"}, {"type", "application/json"}},
-         {{"href", "/jobs"}, {"rel", std::string(kOgcRel) + "job-list"}, {"type", "application/json"}}}}});
+         {{"href", "/jobs"}, {"rel", std::string(kOgcRel) + "job-list"}, {"type", "application/json"}},
+         {{"href", "/app/"}, {"rel", "alternate"}, {"type", "text/html"}, {"title", "The browser app"}}}}});
 }
 
 Reply Service::conformance() const {

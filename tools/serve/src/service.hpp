@@ -5,6 +5,7 @@
 
 #include "http_server.hpp"
 #include "job_store.hpp"
+#include "static_app.hpp"
 #include "umbra/serve/execution.hpp"
 #include "uploads.hpp"
 
@@ -79,6 +80,7 @@ class Service {
   UploadStore uploads_;
   ScenarioCache cache_;
   std::vector<Route> routes_;
+  std::filesystem::path app_dir_ = find_app_dir();  ///< the browser app's files (static_app.hpp), or empty
 
   tbb::task_arena arena_;
   std::mutex tasks_mutex_;
