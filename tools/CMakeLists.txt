@@ -4,10 +4,12 @@
 #            the CLI is testable in-process;
 #   serve/   `umbra serve`, the HTTP service;
 #   cluster/ `umbra run` over the ranks of an MPI job;
-#   python/  the Python module.
+#   python/  the Python module;
+#   web/     the browser app `umbra serve` serves at /app/ (JavaScript, built with npm when found).
 add_subdirectory(output)
 add_subdirectory(serve)
 add_subdirectory(cluster)
+add_subdirectory(web)
 
 umbra_add_library(NAME tools
   SRCS src/cli.cpp
