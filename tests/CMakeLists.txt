@@ -129,6 +129,16 @@ else()
   set_tests_properties(serve PROPERTIES TIMEOUT 1500
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+# The browser app (tools/web, issue 30) in Debian's headless Chromium, driven by playwright-core
+# (tools/web's npm packages), against the build's `umbra serve` on 127.0.0.1:0: skipped (77) without
+# Chromium, the packages or the built app.
+find_program(UMBRA_TEST_NODE node)
+if(NOT UMBRA_TEST_NODE)
+  message(STATUS "web_app test: off (node is needed)")
+else()
+  add_test(NAME web_app COMMAND ${UMBRA_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/app_test.mjs $<TARGET_FILE:umbra>)
+  set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2)
+endif()
 umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra::projection umbra::scenario umbra_test_support)
 
 # The documentation (tests/docs): every command and JSON snippet of README.md and docs/*.md is run
