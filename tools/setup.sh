@@ -43,6 +43,17 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# The browser app (tools/web, served at /app/): its npm packages as package-lock.json pins them,
+# through the machine's Node.js (20.19 or later) and npm; without them the service runs without
+# its app. Not again while node_modules is newer than the lock (npm ci starts from nothing).
+web=$root/tools/web
+if ! command -v npm > /dev/null 2>&1; then
+  echo "== no npm: the browser app is not built (tools/web needs Node.js 20 and npm)"
+elif [ ! "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
+  echo "== npm ci (tools/web)"
+  (cd "$web" && npm ci --prefer-offline --no-audit --no-fund --loglevel=error > /dev/null)
+fi
+
 echo "== building (Release) in $build"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j "$jobs"
