@@ -49,6 +49,7 @@ export function seriesOf(csv, spacecraft) {
     lit_fraction: column('lit_fraction'),
     lit_area: column('lit_area_m2'),
     incidence: column('sun_panel_incidence_deg'),
+    hinge: column('hinge_deg'),
     power: csv.header.includes('power_w') ? column('power_w') : null,
     soc: soc ? column(soc)[0] : null,
   };
@@ -82,8 +83,9 @@ export class Curves {
     const charts = [
       { title: 'Lit fraction', unit: '', data: s.lit_fraction, range: [0, 1.02], extra: { label: 'sunlit (Earth)', values: s.sunlit, dash: [4, 4] } },
       { title: 'Lit area', unit: 'm²', data: s.lit_area },
-      { title: 'Sun incidence', unit: '°', data: s.incidence },
+      { title: 'Sun incidence', unit: '°', data: s.incidence, range: atLeast(10) },
     ];
+    if (s.hinge.some((p) => p.some((v) => v !== null && v !== 0))) charts.push({ title: 'Hinge angle', unit: '°', data: s.hinge });
     if (s.power && s.power.some((p) => p.some((v) => v !== null))) {
       const total = s.times.map((_, k) => s.power.reduce((a, p) => a + (p[k] ?? 0), 0));
       charts.push({ title: 'Power', unit: 'W', data: s.power, extra: { label: 'total', values: total, dash: [] , colour: '#ffffff' } });
@@ -163,6 +165,7 @@ export class Curves {
     if (!(x >= u.bbox.left && x <= u.bbox.left + u.bbox.width)) return;
     const ctx = u.ctx;
     ctx.save();
+    ctx.setLineDash([]);
     ctx.strokeStyle = '#ffd34d';
     ctx.lineWidth = 1.5 * devicePixelRatio;
     ctx.beginPath();
@@ -180,7 +183,18 @@ export class Curves {
   }
 }
 
-const CHART_HEIGHT = 120;
+const CHART_HEIGHT = 150;
+
+// A y range at least `span` wide around the data: a near-constant series (a tracking panel's
+// incidence) is drawn flat, not as its last digits magnified.
+function atLeast(span) {
+  return (u, min, max) => {
+    if (min == null || max == null) return [0, span];
+    if (max - min >= span) return [min, max];
+    const mid = (min + max) / 2;
+    return [mid - span / 2, mid + span / 2];
+  };
+}
 
 function chartWidth(box) { return Math.max(200, Math.floor(box.clientWidth)); }
 

@@ -37,7 +37,7 @@ export function showInstant(box, scene, snapshot, power) {
     bar.append(fill);
     const details = document.createElement('div');
     details.className = 'muted';
-    const parts = [`${fmt(p.lit_area_m2, 3)} of ${fmt(p.area_m2, 2)} m²`, `incidence ${fmt(p.incidence_deg)}°`];
+    const parts = [`${fmt(p.lit_area_m2, 3)} m² lit`, `incidence ${fmt(p.incidence_deg)}°`];
     if (p.hinge_deg !== undefined) parts.push(`hinge ${fmt(p.hinge_deg)}°`);
     if (power && power[i] !== null && power[i] !== undefined) parts.push(`power ${fmt(power[i])} W (run)`);
     details.textContent = parts.join(' · ');

@@ -49,6 +49,7 @@ const form = new ScenarioForm($('form'), (path, value) => {
   }
 });
 const view = new View3D($('view'));
+$('view-fit').addEventListener('click', () => { view.fit(); view.renderNow(); });
 const curves = new Curves($('curves'), (tS, k) => setTime(k, true));
 
 function setStatus(text, kind = '') {

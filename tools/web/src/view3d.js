@@ -273,18 +273,42 @@ export class View3D {
     }
   }
 
-  /// The camera at an angle that shows the body, the panels' lit faces and the arrows.
+  /// The camera at an angle that shows the body, the panels' lit faces and the arrows with their
+  /// labels, as large as the view lets them be.
   fit() {
-    if (!this.centre) return;
-    const sun = this.sceneJson ? vec(this.sceneJson.sun_body).normalize() : new THREE.Vector3(1, 0, 0);
+    if (!this.centre || !this.sceneJson) return;
+    const scene = this.sceneJson;
+    const sun = vec(scene.sun_body).normalize();
     // From the Sun's side, a little off it, so the lit faces and the shadows face the viewer.
     const side = new THREE.Vector3().crossVectors(sun, this.camera.up).normalize();
     if (!Number.isFinite(side.x) || side.lengthSq() < 1e-6) side.set(1, 0, 0);
-    const dir = sun.clone().multiplyScalar(0.8).add(side.multiplyScalar(0.55)).add(this.camera.up.clone().multiplyScalar(0.35))
-      .normalize();
-    const distance = this.size / (2 * Math.tan((this.camera.fov * Math.PI) / 360)) * 1.15;
-    this.camera.position.copy(this.centre.clone().add(dir.multiplyScalar(distance)));
-    this.controls.target.copy(this.centre);
+    const dir = sun.clone().add(side.multiplyScalar(0.4)).add(this.camera.up.clone().multiplyScalar(0.3)).normalize();
+    const right = new THREE.Vector3().crossVectors(this.camera.up, dir).normalize();
+    const up = new THREE.Vector3().crossVectors(dir, right);
+    const lo = vec(scene.bounds_m.min);
+    const hi = vec(scene.bounds_m.max);
+    const points = [];
+    for (const x of [lo.x, hi.x]) for (const y of [lo.y, hi.y]) for (const z of [lo.z, hi.z]) points.push(new THREE.Vector3(x, y, z));
+    const r = this.size * 0.75 * 1.2;  // the arrows' labels (placeHelpers)
+    points.push(this.centre.clone().add(sun.clone().multiplyScalar(r)));
+    if (scene.earth_body) points.push(this.centre.clone().add(vec(scene.earth_body).normalize().multiplyScalar(r)));
+    // The middle of the points across the view, then the distance at which they all fit.
+    const xs = points.map((p) => p.clone().sub(this.centre).dot(right));
+    const ys = points.map((p) => p.clone().sub(this.centre).dot(up));
+    const target = this.centre.clone()
+      .add(right.clone().multiplyScalar((Math.min(...xs) + Math.max(...xs)) / 2))
+      .add(up.clone().multiplyScalar((Math.min(...ys) + Math.max(...ys)) / 2));
+    const tanV = Math.tan((this.camera.fov * Math.PI) / 360);
+    const tanH = tanV * this.camera.aspect;
+    let distance = 0;
+    for (const p of points) {
+      const d = p.clone().sub(target);
+      const z = d.dot(dir);
+      distance = Math.max(distance, z + Math.abs(d.dot(right)) / tanH, z + Math.abs(d.dot(up)) / tanV);
+    }
+    distance *= 1.08;
+    this.camera.position.copy(target.clone().add(dir.multiplyScalar(distance)));
+    this.controls.target.copy(target);
     this.camera.near = distance / 100;
     this.camera.far = distance * 100;
     this.camera.updateProjectionMatrix();
