@@ -58,17 +58,28 @@ if (!fs.existsSync(path.join(appDir, 'index.html'))) skip(`the build has no app 
 
 const data = fs.mkdtempSync(path.join(os.tmpdir(), 'umbra-web-test-'));
 const log = fs.openSync(path.join(data, 'serve.log'), 'a');
-const server = spawn(umbra, ['serve', '--listen', '127.0.0.1:0', '--data', path.join(data, 'data'), '--workers', '2'],
-  { stdio: ['ignore', 'pipe', log] });
-const port = await new Promise((resolve, reject) => {
-  const lines = readline.createInterface({ input: server.stdout });
-  lines.once('line', (line) => {
-    const m = /^listening on http:\/\/127\.0\.0\.1:(\d+)$/.exec(line.trim());
-    if (m) resolve(Number(m[1]));
-    else reject(new Error(`umbra serve did not start: ${line}`));
+// `umbra serve` on a free loopback port: {server, port}.
+async function startServer(name, ...extra) {
+  const server = spawn(umbra, ['serve', '--listen', '127.0.0.1:0', '--data', path.join(data, name), '--workers', '2', ...extra],
+    { stdio: ['ignore', 'pipe', log] });
+  const port = await new Promise((resolve, reject) => {
+    const lines = readline.createInterface({ input: server.stdout });
+    lines.once('line', (line) => {
+      const m = /^listening on http:\/\/127\.0\.0\.1:(\d+)$/.exec(line.trim());
+      if (m) resolve(Number(m[1]));
+      else reject(new Error(`umbra serve did not start: ${line}`));
+    });
+    server.once('exit', (code) => reject(new Error(`umbra serve exited with ${code}`)));
   });
-  server.once('exit', (code) => reject(new Error(`umbra serve exited with ${code}`)));
-});
+  return { server, port };
+}
+async function stopServer(server) {
+  if (server.exitCode !== null) return;
+  const exited = new Promise((r) => server.once('exit', r));
+  server.kill('SIGTERM');
+  await exited;
+}
+const { server, port } = await startServer('data');
 const base = `http://127.0.0.1:${port}`;
 
 // A GET with the path sent as written (fetch would resolve its dot segments first).
@@ -111,11 +122,6 @@ function assert(cond, message) {
 const CELL_DARK = [18, 24, 52];   // tools/web/src/view3d.js: lit fraction 0
 const CELL_LIT = [80, 160, 255];  // lit fraction 1
 const near = (px, rgb, tol) => px.every((v, k) => Math.abs(v - rgb[k]) <= tol);
-// A pixel on the cells' scale, CELL_DARK to CELL_LIT, at any lit fraction.
-function onScale(px) {
-  const f = Math.min(1, Math.max(0, (px[2] - CELL_DARK[2]) / (CELL_LIT[2] - CELL_DARK[2])));
-  return near(px, CELL_DARK.map((d, k) => d + (CELL_LIT[k] - d) * f), 12);
-}
 
 const browser = await chromium.launch({
   executablePath: chromiumPath,
@@ -137,9 +143,11 @@ page.setDefaultTimeout(60000);
 const ready = () => page.waitForFunction(() => document.body.dataset.state === 'ready');
 const atInstant = (t) => page.waitForFunction((t) => document.body.dataset.state === 'ready' && document.body.dataset.instant === String(t), t);
 
-// The canvas's pixels as [r, g, b] at CSS pixel (x, y) of the canvas, and colour counts.
+// The canvas read back in the page (the view keeps its drawing buffer): the [r, g, b] at each
+// CSS pixel (x, y) of `points`, and how many pixels have each of the test's colours (counted in
+// the page: a million pixels do not cross to the test).
 function canvasPixels(points) {
-  return page.evaluate((points) => {
+  return page.evaluate(({ points, dark, lit }) => {
     const gl = document.querySelector('#view canvas');
     const c = document.createElement('canvas');
     c.width = gl.width;
@@ -152,9 +160,19 @@ function canvasPixels(points) {
       const i = 4 * (Math.round(y * scale) * c.width + Math.round(x * scale));
       return [img[i], img[i + 1], img[i + 2]];
     };
-    return { size: [gl.clientWidth, gl.clientHeight], samples: points.map(at),
-      all: Array.from({ length: c.width * c.height }, (_, k) => [img[4 * k], img[4 * k + 1], img[4 * k + 2]]) };
-  }, points);
+    const near = (r, g, b, rgb, tol) => Math.abs(r - rgb[0]) <= tol && Math.abs(g - rgb[1]) <= tol && Math.abs(b - rgb[2]) <= tol;
+    const counts = { lit: 0, dark: 0, bus: 0, scale: 0 };
+    for (let k = 0; k < img.length; k += 4) {
+      const r = img[k], g = img[k + 1], b = img[k + 2];
+      if (near(r, g, b, lit, 10)) counts.lit++;
+      if (near(r, g, b, dark, 10)) counts.dark++;
+      if (r > b + 40 && g > b + 10 && r > 60) counts.bus++;  // the bus's gold
+      // On the cells' scale, dark to lit, at any lit fraction.
+      const f = Math.min(1, Math.max(0, (b - dark[2]) / (lit[2] - dark[2])));
+      if (near(r, g, b, dark.map((d, i) => d + (lit[i] - d) * f), 12)) counts.scale++;
+    }
+    return { samples: points.map(at), counts };
+  }, { points, dark: CELL_DARK, lit: CELL_LIT });
 }
 
 // The CSS pixel of a body-frame point for a camera at `eye` looking at `target` with `up`, a
@@ -250,11 +268,8 @@ try {
       assert(r.status() === 200, `GET /app/: ${r.status()}`);
       await ready();
       assert(consoleErrors.length === 0, `console errors: ${consoleErrors.join(' | ')}`);
-      const { all } = await canvasPixels([]);
       // The default scenario at its epoch: wing_py's root in the bus's shadow, the rest lit.
-      const lit = all.filter((p) => near(p, CELL_LIT, 10)).length;
-      const dark = all.filter((p) => near(p, CELL_DARK, 10)).length;
-      const bus = all.filter((p) => p[0] > p[2] + 40 && p[1] > p[2] + 10 && p[0] > 60).length;
+      const { lit, dark, bus } = (await canvasPixels([])).counts;
       assert(lit > 5000, `only ${lit} pixels of lit cells`);
       assert(dark > 200, `only ${dark} pixels of shadowed cells`);
       assert(bus > 2000, `only ${bus} pixels of the bus's gold`);
@@ -402,9 +417,26 @@ try {
       await ready();
       const text = await page.inputValue('#json');
       assert(/"file": "upload:[0-9a-f]+"/.test(text) && !text.includes('data/'), 'the files were not uploaded');
-      const { all } = await canvasPixels([]);
-      const cells = all.filter(onScale).length;
+      const cells = (await canvasPixels([])).counts.scale;
       assert(cells > 1000, `only ${cells} pixels of cells`);
+    });
+
+    await check('with a token the page loads, asks for the token, and works once it is given', async () => {
+      const token = 'a-test-token-of-32-characters-ok';
+      fs.writeFileSync(path.join(data, 'token'), `${token}\n`);
+      const guarded = await startServer('guarded', '--token-file', path.join(data, 'token'));
+      const other = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+      try {
+        await other.goto(`http://127.0.0.1:${guarded.port}/app/`);
+        await other.waitForSelector('#token-box:not([hidden])');
+        assert(/token/.test(await other.textContent('#status')), 'the status does not ask for the token');
+        await other.fill('#token', token);
+        await other.dispatchEvent('#token', 'change');
+        await other.waitForFunction(() => document.body.dataset.state === 'ready' && /valid/.test(document.querySelector('#status').textContent));
+      } finally {
+        await other.close();
+        await stopServer(guarded.server);
+      }
     });
 
     await check('no console errors over the whole session', async () => {
@@ -413,11 +445,7 @@ try {
   }
 } finally {
   await browser.close();
-  if (server.exitCode === null) {
-    const exited = new Promise((r) => server.once('exit', r));
-    server.kill('SIGTERM');
-    await exited;
-  }
+  await stopServer(server);
   fs.rmSync(data, { recursive: true, force: true });
 }
 

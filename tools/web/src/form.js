@@ -79,8 +79,8 @@ function fieldsOf(scenario, base) {
   });
   sections.push({ title: 'Solver', fields: [
     { path: 'solver.method', label: 'method', kind: 'select', options: ['raytrace', 'projection'] },
-    { path: 'solver.samples_per_cell', label: 'rays per cell (k × k)', kind: 'int' },
-    { path: 'solver.sun_disk', label: 'solar disk (penumbra)', kind: 'bool' },
+    { path: 'solver.samples_per_cell', label: 'rays per cell (k × k)', kind: 'int', placeholder: '1' },
+    { path: 'solver.sun_disk', label: 'solar disk', kind: 'bool' },
   ] });
   return sections;
 }
