@@ -402,6 +402,23 @@ try {
       assert(label.includes('t = 900 s'), `the time label: ${label}`);
     });
 
+    await check('a long run is cancelled from the page', async () => {
+      const duration = page.locator('.field[data-path="duration_s"] input');
+      await duration.fill('864000');
+      await duration.dispatchEvent('change');
+      await page.waitForFunction(() => /14401 steps/.test(document.querySelector('#status').textContent));
+      await page.click('#run');
+      await page.waitForFunction(() => /^running/.test(document.querySelector('#run-message').textContent));
+      await page.click('#cancel');
+      await page.waitForFunction(() => ['successful', 'failed', 'dismissed'].includes(document.body.dataset.run) &&
+        document.querySelector('#run-message').textContent === 'cancelled');
+      assert(await page.evaluate(() => document.body.dataset.run) === 'dismissed', 'the job was not dismissed');
+      assert(!(await page.isDisabled('#run')), 'Run stays disabled');
+      await duration.fill('1200');
+      await duration.dispatchEvent('change');
+      await page.waitForFunction(() => /21 steps/.test(document.querySelector('#status').textContent));
+    });
+
     await check('both solvers compared at the instant, per panel', async () => {
       await page.click('#compare');
       await page.waitForSelector('#compare-result tr[data-panel="wing_py"]');

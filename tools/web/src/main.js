@@ -315,6 +315,7 @@ $('run').addEventListener('click', async () => {
   if (!state.valid) return;
   const text = state.validText;
   $('run').disabled = true;
+  document.body.dataset.run = 'running';
   $('downloads').replaceChildren();
   $('progress').value = 0;
   $('run-message').textContent = 'submitting…';
@@ -328,7 +329,7 @@ $('run').addEventListener('click', async () => {
       $('run-message').textContent = `${s.status}: ${s.message ?? ''}`;
       state.run.status = s.status;
     }, follow.signal);
-    await finished(last ?? (await api.getJson(`/jobs/${job.jobID}`)));
+    await finished(await untilEnded(job.jobID, last));
   } catch (e) {
     if (e.name !== 'AbortError') $('run-message').textContent = `run: ${e.message}`;
   } finally {
@@ -337,6 +338,19 @@ $('run').addEventListener('click', async () => {
     follow = null;
   }
 });
+
+// The job's last status: the stream's, or, when the stream ended first (a dropped connection), the
+// status asked for once a second until the job has ended.
+async function untilEnded(id, last) {
+  const ended = (s) => s && ['successful', 'failed', 'dismissed'].includes(s.status);
+  while (!ended(last)) {
+    await new Promise((r) => setTimeout(r, 1000));
+    last = await api.getJson(`/jobs/${encodeURIComponent(id)}`);
+    $('progress').value = last.progress ?? 0;
+    $('run-message').textContent = `${last.status}: ${last.message ?? ''}`;
+  }
+  return last;
+}
 
 $('cancel').addEventListener('click', async () => {
   if (!state.run) return;
