@@ -92,6 +92,10 @@ export class JsonEditor {
     const y = m.top + this.error.line * m.line;
     const h = this.area.clientHeight;
     if (y < this.area.scrollTop || y > this.area.scrollTop + h - 3 * m.line) this.area.scrollTop = Math.max(0, y - h / 3);
+    // And across: the key at a third of the width when it is out of view.
+    const x = m.left + this.error.column * m.char;
+    const w = this.area.clientWidth;
+    if (x < this.area.scrollLeft + m.left || x > this.area.scrollLeft + w - 8 * m.char) this.area.scrollLeft = Math.max(0, x - w / 3);
     this.place();
   }
 
@@ -109,7 +113,8 @@ export class JsonEditor {
     this.marks.append(band);
     const gutterBox = this.root.querySelector('.gutter');
     const codeBox = this.root.querySelector('.code');
-    const left = Math.max(0, Math.min(m.left + this.error.column * m.char - this.area.scrollLeft, codeBox.clientWidth - 160));
+    const left = Math.max(0, Math.min(m.left + this.error.column * m.char - this.area.scrollLeft,
+      codeBox.clientWidth - this.bubble.offsetWidth - 4));
     this.bubble.style.top = `${top + (this.error.lastLine - this.error.line + 1) * m.line + 2}px`;
     this.bubble.style.left = `${gutterBox.offsetWidth + left}px`;
     const g = document.createElement('div');
