@@ -135,10 +135,11 @@ Illumination without_cells(const Illumination& result) {
   Illumination out{sun_body, sunlit_fraction, {}, faces};
   out.panels.reserve(panels.size());
   for (const PanelIllumination& p : panels) {
-    const auto& [name, area_m2, shadow_area_m2, lit_area_m2, lit_fraction, incidence_rad, cells_u, cells_v, cells] = p;
+    const auto& [name, area_m2, shadow_area_m2, lit_area_m2, lit_fraction, incidence_rad, cells_u, cells_v, cells,
+                 earth_front, earth_back] = p;
     static_cast<void>(cells);
-    out.panels.push_back(
-        {name, area_m2, shadow_area_m2, lit_area_m2, lit_fraction, incidence_rad, cells_u, cells_v, {}});
+    out.panels.push_back({name, area_m2, shadow_area_m2, lit_area_m2, lit_fraction, incidence_rad, cells_u, cells_v, {},
+                          earth_front, earth_back});
   }
   return out;
 }
