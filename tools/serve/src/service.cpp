@@ -1,6 +1,8 @@
 #include "service.hpp"
 
+#include "app_scene.hpp"
 #include "atomic_file.hpp"
+#include "static_app.hpp"
 #include "umbra/model/error.hpp"
 
 #include <boost/beast/http.hpp>
@@ -126,7 +128,7 @@ void Service::build_routes() {
   route("/", {{http::verb::get, "Landing page"}});
   route("/conformance", {{http::verb::get, "Conformance classes"}});
   route("/api", {{http::verb::get, "This API as an OpenAPI 3.0 document"}});
-  route("/processes", {{http::verb::get, "The processes: snapshot, compare, render, run"}});
+  route("/processes", {{http::verb::get, "The processes: snapshot, compare, render, run, srp-table"}});
   route("/processes/{processID}", {{http::verb::get, "One process: inputs, outputs, job control"}});
   route("/processes/{processID}/execution",
         {{http::verb::post, "Execute a process (synchronously, or as a job with Prefer: respond-async)"}});
@@ -137,9 +139,13 @@ void Service::build_routes() {
   route("/jobs/{jobID}/results/{path}", {{http::verb::get, "One output file"}});
   route("/files", {{http::verb::post, "Upload a file (mesh, TLE, OEM, AEM) for scenarios to name as upload:ID"}});
   route("/files/{fileID}", {{http::verb::get, "An upload's name and size"}});
+  route("/app/scene", {{http::verb::post, "The browser app's 3D view: body, posed panels, Sun and Earth at an instant "
+                                          "(a snapshot's inputs)"}});
 }
 
 void Service::handle(HttpRequest&& request, Respond respond) {
+  // The browser app's files are public (they are the repository's); what the page asks the API is not.
+  if (auto app = app_reply(request, app_dir_)) return respond(std::move(*app));
   if (!config_.token.empty()) {
     const std::string auth(request[http::field::authorization]);
     if (!constant_time_equal(auth, "Bearer " + config_.token)) {
@@ -214,6 +220,15 @@ void Service::dispatch(const HttpRequest& request, const Match& m, const std::st
     if (!u) return respond(not_found("no upload '" + param("fileID") + "'"));
     return respond(json_reply({{"id", u->id}, {"name", u->name}, {"bytes", u->bytes}, {"reference", "upload:" + u->id}}));
   }
+  if (p == "/app/scene") {
+    // On the workers, as a snapshot is: a scenario's parse may take a while.
+    if (!submit([this, body, respond] { respond(scene_reply(body, cache_, uploads_.resolver())); })) {
+      Reply r = problem_reply(503, "/problems/busy", "Service Unavailable", "the queue is full; try again later");
+      r.headers.emplace_back("Retry-After", "5");
+      respond(std::move(r));
+    }
+    return;
+  }
   respond(not_found("no route " + p));
 }
 
@@ -227,7 +242,8 @@ Reply Service::landing() const {
           {"title", "The API definition"}},
          {{"href", "/conformance"}, {"rel", std::string(kOgcRel) + "conformance"}, {"type", "application/json"}},
          {{"href", "/processes"}, {"rel", std::string(kOgcRel) + "processes"}, {"type", "application/json"}},
-         {{"href", "/jobs"}, {"rel", std::string(kOgcRel) + "job-list"}, {"type", "application/json"}}}}});
+         {{"href", "/jobs"}, {"rel", std::string(kOgcRel) + "job-list"}, {"type", "application/json"}},
+         {{"href", "/app/"}, {"rel", "alternate"}, {"type", "text/html"}, {"title", "The browser app"}}}}});
 }
 
 Reply Service::conformance() const {
@@ -294,7 +310,7 @@ Reply Service::process(const std::string& id) const {
   const auto p = parse_process(id);
   if (!p) {
     return problem_reply(404, std::string(kOgcProblem) + "no-such-process", "No Such Process",
-                         "no process '" + id + "' (the processes: snapshot, compare, render, run)");
+                         "no process '" + id + "' (the processes: snapshot, compare, render, run, srp-table)");
   }
   json d = process_description(*p);
   d["links"] = {{{"href", "/processes/" + id + "/execution"}, {"rel", std::string(kOgcRel) + "execute"},
@@ -324,7 +340,7 @@ void Service::execute(const std::string& id, const HttpRequest& request, std::st
   const auto p = parse_process(id);
   if (!p) return respond(process(id));
   const std::string prefer(request[http::field::prefer]);
-  const bool async = *p == Process::run || prefer.find("respond-async") != std::string::npos;
+  const bool async = asynchronous_only(*p) || prefer.find("respond-async") != std::string::npos;
   auto task = [this, process = *p, async, body = std::move(body), respond]() mutable {
     bool responded = false;
     Respond once = [&](Reply r) {
@@ -418,6 +434,17 @@ void Service::run_job(const std::string& id, const Execution& e, bool resume) {
         } else {
           store_.remove_outputs(id);
         }
+        return;
+      }
+    } else if (e.process == Process::srp_table) {
+      const bool complete = execute_srp_table(e, store_.out_dir(id), cancel.get(), [&](long long done, long long total) {
+        update(id, [&](JobStatus& s) {
+          s.progress = std::min(99, static_cast<int>(100 * done / std::max(1LL, total)));
+          s.message = "direction " + std::to_string(done) + " of " + std::to_string(total);
+        });
+      });
+      if (!complete) {
+        if (!stopping_) store_.remove_outputs(id);  // a shutdown leaves it to the next server, which starts over
         return;
       }
     } else {

@@ -59,6 +59,11 @@ struct Limits {
   static constexpr int kMaxImageSide = 8192;            ///< pixels
   static constexpr int kMaxPixelSamples = 8;            ///< s: s x s samples per pixel
   static constexpr long long kMaxRenderFrames = 10000;  ///< a year at 60 s is 525 601 steps: --every thins them
+  /// srp.bounces: three capture over 99 % of the reflected part on GNSS-like bodies; a dish
+  /// interior may want a few more. Each bounce traces at most one ray per reflected ray.
+  static constexpr int kMaxSrpBounces = 8;
+  /// The SRP table's finest grid step [deg]: 721 x 361 directions.
+  static constexpr double kMinSrpTableStepDeg = 0.5;
 };
 
 }  // namespace umbra
