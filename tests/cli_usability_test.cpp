@@ -149,8 +149,12 @@ TEST(CliScenarioCheck, PrintsTheOrbit) {
   // inclination 97.59 deg, and the 10:30 node the scenario asked for.
   const CliResult r = cli({"scenario", "--check", kExamples + "sun_synchronous.json"});
   ASSERT_EQ(r.status, 0) << r.err;
+  // Beta by hand at the epoch (2026-06-21 00:00 UTC): the node at the mean Sun's RA 88.867 deg
+  // (sun_test.cpp's astropy row, less 12 h of 0.9856 deg/day) - 22.5 = 66.367 deg, the Sun at
+  // RA 89.23 deg, declination 23.435 deg: sin beta = sin i cos d sin(RAAN - RA) + cos i sin d,
+  // beta = -23.95 deg; it moves by under 0.1 deg over the 96 minutes.
   for (const char* words : {"orbit: period 95.65 min, perigee 550.0 km, apogee 550.0 km, inclination 97.59 deg, LTAN 10:30",
-                            "over the run: eclipse ", " % of the steps (umbra ", "), beta ", " deg (193 steps)"}) {
+                            "over the run: eclipse ", " % of the steps (umbra ", "), beta -24.0 to -23.9 deg (193 steps)"}) {
     EXPECT_NE(r.out.find(words), std::string::npos) << words << "\n" << r.out;
   }
   // A fixed Sun has no orbit to print.
