@@ -4,7 +4,7 @@ pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET GLOBAL polyclipping)
 
 umbra_add_library(NAME projection
   SRCS src/contour_projection_solver.cpp src/contour_projection_occluders.cpp src/contour_projection_convex_cut.cpp
-       src/contour_projection_faces.cpp src/shadow_region.cpp src/internal/contour_shadow.cpp
+       src/contour_projection_faces.cpp src/contour_projection_earth.cpp src/shadow_region.cpp src/internal/contour_shadow.cpp
        src/internal/contour_walk.cpp src/internal/contour_loops.cpp src/internal/silhouette.cpp src/internal/clip.cpp
        src/internal/polygon_union.cpp src/internal/cell_coverage.cpp src/internal/receiver_plane.cpp
        src/internal/panel_frame.cpp

@@ -145,6 +145,7 @@ void ContourProjectionSolver::solve_lit_panels(const SolveStep& step, Illuminati
     m.coverage.write_lit(lit);
   }
   solve_lit_faces(step, out);
+  m.solve_earth(step, out);
 }
 
 }  // namespace umbra

@@ -103,6 +103,7 @@ bool prepare_face_result(const Receiver& receiver, const Vec3& normal, std::span
   out.lit_centroid_m = triangles_centroid(triangles);
   out.lit_area_m2 = 0.0;
   out.lit_fraction = 0.0;
+  out.earth = {};  // the algorithm sets it when the step has an Earth source
   return normal.dot(state.sun_body) > 0.0 && state.sunlit_fraction > 0.0;
 }
 
@@ -113,6 +114,8 @@ bool prepare_panel_result(const Panel& panel, const BodyFrameState& state, const
   out.cells_u = panel.cells_u;
   out.cells_v = panel.cells_v;
   out.incidence_rad = angle_between(panel.normal(), state.sun_body);
+  out.earth_front = {};  // the algorithm sets them when the step has an Earth source
+  out.earth_back = {};
   if (options.cells) {
     out.cell_lit_fraction.resize(static_cast<size_t>(panel.cell_count()));
   } else {

@@ -80,11 +80,22 @@ struct ContourProjectionSolver::Impl {
   ShadowRegion face_shadow, face_lit;
   PolygonUnion lit_union;
 
+  // The Earth's light (contour_projection_earth.cpp): each panel side as one plane (2k front, 2k + 1
+  // back) at the step's pose, each body-face plane's unshadowed area, and the running sums per
+  // panel side and per receiver over the step's directions.
+  std::vector<ReceiverPlane> earth_sides;
+  std::vector<std::vector<double>> plane_area_of;  // per receiver, per plane [m^2]
+  std::vector<BandIrradiance> earth_side_sum, earth_face_sum;
+  ShadowRegion earth_shadow;
+
   explicit Impl(const Spacecraft& sc);
   void frame_receivers(const std::vector<Receiver>& receivers);
   void solve_face(const Receiver& receiver, int r, const ShadowRegion* known_shadow, FaceIllumination& out);
   void lit_of_plane(const ReceiverPlane& plane, const ShadowRegion& shadow, int r);
   void make_pending_face_rings();
+  void solve_earth(const SolveStep& step, Illumination& out);
+  double lit_area_along(const Vec3& direction, const ReceiverPlane& plane, int skip_panel, bool whole_rect);
+  void invalidate_part_caches();
   static void add_lit_rings(const ShadowRegion& lit, const Panel& rect, std::vector<std::vector<Vec3>>& rings,
                             size_t& used);
   void shadow_on(const PanelFrame& frame, int skip_panel, ShadowRegion& region);
