@@ -169,7 +169,145 @@ struct EmbreeShadowSolver::Impl {
   bool receiver_can_be_shaded(const Receiver& receiver, const Vec3& normal, const std::vector<Triangle3>& triangles,
                               const std::vector<Panel>& posed, const Vec3& sun) const;
   void trace_face_batch(const TraceSetup& setup);
+
+  // The Earth's light: every receiver's geometry and normal at the step's pose, its triangles'
+  // samples on the Earth's grid (earth_samples_per_m2) with their chunks, and per direction and
+  // triangle the unblocked samples.
+  long long last_earth_rays = 0;
+  std::vector<std::vector<Triangle3>> earth_geometry;
+  std::vector<Vec3> earth_normal;
+  std::vector<Vec3> earth_points;
+  std::vector<FaceTriangle> earth_triangles;
+  std::vector<FaceChunk> earth_chunks;
+  std::vector<std::size_t> earth_first_triangle;  // per receiver, and one past the last
+  std::vector<std::size_t> earth_first_chunk;     // per triangle, and one past the last
+  std::vector<long long> earth_lit;               // direction-major: [i * triangles + t]
+  std::vector<long long> earth_rays;              // per direction
+  std::vector<BandIrradiance> earth_sum;          // per receiver
+  void solve_earth(const SolveStep& step, const std::vector<Receiver>& receivers, const TraceSetup& sun_setup,
+                   Illumination& out);
+  void trace_earth_direction(const SolveStep& step, const std::vector<Receiver>& receivers,
+                             const TraceSetup& sun_setup, std::size_t i);
 };
+
+// One direction of the Earth's source: each receiver in front of which it lies is traced (or
+// found out of every occluder's reach, then lit whole) on its Earth samples. Writes only row i of
+// earth_lit and earth_rays, and depends only on its arguments: any thread may take any direction.
+void EmbreeShadowSolver::Impl::trace_earth_direction(const SolveStep& step, const std::vector<Receiver>& receivers,
+                                                     const TraceSetup& sun_setup, std::size_t i) {
+  const SourceDirection& source = step.state.earth.directions[i];
+  const std::size_t triangle_count = earth_triangles.size();
+  long long* lit = earth_lit.data() + i * triangle_count;
+  const double norm = source.direction.norm();
+  if (!(source.weight.total_w_m2() > 0.0) || !(norm > 0.0) || !std::isfinite(norm)) return;
+  const Vec3 d = source.direction / norm;
+  TraceSetup setup = sun_setup;
+  setup.dir = {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z())};
+  Packet packet(setup.dir);
+  std::vector<FaceTriangle> one(1);  // the triangle being traced, with this direction's lift
+  FaceBatch batch;
+  batch.points = &earth_points;
+  batch.triangles = &one;
+  batch.centre = centre;
+  batch.through_body = has_body;
+  batch.through_panels = !panels.current.empty();
+  for (std::size_t r = 0; r < receivers.size(); ++r) {
+    if (!(earth_normal[r].dot(d) > 0.0)) continue;  // below the receiving side's plane: nothing
+    const std::size_t t0 = earth_first_triangle[r];
+    const std::size_t t1 = earth_first_triangle[r + 1];
+    if (options.cull && !receiver_can_be_shaded(receivers[r], earth_normal[r], earth_geometry[r], step.panels, d)) {
+      for (std::size_t t = t0; t < t1; ++t) lit[t] = static_cast<long long>(earth_triangles[t].n) * earth_triangles[t].n;
+      continue;
+    }
+    const Vec3 lift = start_offset(earth_normal[r], d, origin_offset_m, extent_m);
+    for (std::size_t t = t0; t < t1; ++t) {
+      one[0] = earth_triangles[t];
+      one[0].lift = lift;
+      long long unblocked = 0;
+      for (std::size_t c = earth_first_chunk[t]; c < earth_first_chunk[t + 1]; ++c) {
+        FaceChunk chunk = earth_chunks[c];
+        chunk.triangle = 0;
+        raytrace_internal::trace_face_chunk(setup, batch, chunk, packet);
+        unblocked += chunk.lit;
+        earth_rays[i] += static_cast<long long>(chunk.end - chunk.begin);
+      }
+      lit[t] = unblocked;
+    }
+  }
+}
+
+void EmbreeShadowSolver::Impl::solve_earth(const SolveStep& step, const std::vector<Receiver>& receivers,
+                                           const TraceSetup& sun_setup, Illumination& out) {
+  last_earth_rays = 0;
+  const DirectionalSource& source = step.state.earth;
+  if (source.empty()) return;  // prepare_*_result() left every earth_* at zero
+  const std::size_t count = receivers.size();
+  earth_geometry.resize(count);
+  earth_normal.resize(count);
+  earth_points.clear();
+  earth_triangles.clear();
+  earth_chunks.clear();
+  earth_first_triangle.assign(count + 1, 0);
+  earth_first_chunk.clear();
+  for (std::size_t r = 0; r < count; ++r) {
+    receiver_geometry(receivers[r], step.panels, earth_normal[r], earth_geometry[r]);
+    earth_first_triangle[r] = earth_triangles.size();
+    for (const Triangle3& tri : earth_geometry[r]) {
+      const double area = 0.5 * (tri[1] - tri[0]).cross(tri[2] - tri[0]).norm();
+      if (!(area > 0.0)) continue;
+      FaceTriangle t;
+      t.receiver = static_cast<int>(r);
+      t.area_m2 = area;
+      t.n = earth_subdivisions(area, options.earth_samples_per_m2);
+      t.first = earth_points.size();
+      triangle_samples(tri, t.n, earth_points);
+      earth_first_chunk.push_back(earth_chunks.size());
+      raytrace_internal::add_face_chunks(static_cast<int>(earth_triangles.size()), t.first,
+                                         static_cast<std::size_t>(t.n) * static_cast<std::size_t>(t.n), earth_chunks);
+      earth_triangles.push_back(t);
+    }
+  }
+  earth_first_triangle[count] = earth_triangles.size();
+  earth_first_chunk.push_back(earth_chunks.size());
+  const std::size_t directions = source.directions.size();
+  earth_lit.assign(directions * earth_triangles.size(), 0);
+  earth_rays.assign(directions, 0);
+  const auto per_direction = static_cast<long long>(std::max<std::size_t>(1, earth_points.size()));
+  if (per_direction * static_cast<long long>(directions) < kSequentialRays) {
+    for (std::size_t i = 0; i < directions; ++i) trace_earth_direction(step, receivers, sun_setup, i);
+  } else {
+    const auto grain = static_cast<std::size_t>(std::max(1LL, kMinRaysPerTask / per_direction));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, directions, grain), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i < range.end(); ++i) trace_earth_direction(step, receivers, sun_setup, i);
+    });
+  }
+  // Summed in direction order, then triangle order: the same additions for any thread count.
+  earth_sum.assign(count, BandIrradiance{});
+  for (std::size_t i = 0; i < directions; ++i) {
+    const SourceDirection& sd = source.directions[i];
+    last_earth_rays += earth_rays[i];
+    const double norm = sd.direction.norm();
+    if (!(sd.weight.total_w_m2() > 0.0) || !(norm > 0.0) || !std::isfinite(norm)) continue;
+    const Vec3 d = sd.direction / norm;
+    const long long* lit = earth_lit.data() + i * earth_triangles.size();
+    for (std::size_t r = 0; r < count; ++r) {
+      const double cos_in = earth_normal[r].dot(d);
+      if (!(cos_in > 0.0) || !(receivers[r].area_m2 > 0.0)) continue;
+      double lit_m2 = 0.0;
+      for (std::size_t t = earth_first_triangle[r]; t < earth_first_triangle[r + 1]; ++t) {
+        const FaceTriangle& tri = earth_triangles[t];
+        lit_m2 += tri.area_m2 * static_cast<double>(lit[t]) / (static_cast<double>(tri.n) * tri.n);
+      }
+      earth_sum[r] += (cos_in * std::min(lit_m2 / receivers[r].area_m2, 1.0)) * sd.weight;
+    }
+  }
+  for (std::size_t r = 0; r < count; ++r) {
+    const Receiver& receiver = receivers[r];
+    if (receiver.kind == ReceiverKind::panel_front) out.panels[static_cast<std::size_t>(receiver.index)].earth_front = earth_sum[r];
+    if (receiver.kind == ReceiverKind::panel_back) out.panels[static_cast<std::size_t>(receiver.index)].earth_back = earth_sum[r];
+    if (step.options.faces) out.faces[r].earth = earth_sum[r];
+  }
+}
 
 void EmbreeShadowSolver::Impl::apply_poses(const std::vector<Eigen::Isometry3d>& poses) {
   if (panels.apply(poses, centre)) {
@@ -337,6 +475,7 @@ EmbreeShadowSolver::EmbreeShadowSolver(const Spacecraft& spacecraft, const Raytr
     UMBRA_CHECK_OP(options.adaptive_spacing % kTileSide, ==, 0);
   }
   UMBRA_CHECK(options.face_samples_per_m2 > 0.0 && std::isfinite(options.face_samples_per_m2));
+  UMBRA_CHECK(options.earth_samples_per_m2 > 0.0 && std::isfinite(options.earth_samples_per_m2));
   for (const Panel& panel : spacecraft.panels) {
     UMBRA_CHECK_OP(panel.cells_u, >=, 1);
     UMBRA_CHECK_OP(panel.cells_v, >=, 1);
@@ -376,6 +515,12 @@ const RaytraceOptions& EmbreeShadowSolver::options() const { return impl_->optio
 long long EmbreeShadowSolver::last_ray_count() const { return impl_->last_rays; }
 
 long long EmbreeShadowSolver::last_face_ray_count() const { return impl_->last_face_rays; }
+
+long long EmbreeShadowSolver::last_earth_ray_count() const { return impl_->last_earth_rays; }
+
+int earth_subdivisions(double area_m2, double earth_samples_per_m2) {
+  return std::max(kMinEarthSubdivisions, triangle_subdivisions(area_m2, earth_samples_per_m2));
+}
 
 void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& out) {
   Impl& m = *impl_;
@@ -466,6 +611,7 @@ void EmbreeShadowSolver::solve_lit_panels(const SolveStep& step, Illumination& o
 
   m.last_face_rays = 0;
   if (!step.receivers.empty()) m.solve_faces(step, setup, out);
+  m.solve_earth(step, receivers(), setup, out);
 }
 
 std::ostream& operator<<(std::ostream& os, const RaytraceOptions& options) {
@@ -473,7 +619,8 @@ std::ostream& operator<<(std::ostream& os, const RaytraceOptions& options) {
             << ", use_packets=" << (options.use_packets ? "true" : "false")
             << ", cull=" << (options.cull ? "true" : "false") << ", adaptive=" << (options.adaptive ? "true" : "false")
             << ", adaptive_spacing=" << options.adaptive_spacing
-            << ", face_samples_per_m2=" << options.face_samples_per_m2 << "}";
+            << ", face_samples_per_m2=" << options.face_samples_per_m2
+            << ", earth_samples_per_m2=" << options.earth_samples_per_m2 << "}";
 }
 
 }  // namespace umbra

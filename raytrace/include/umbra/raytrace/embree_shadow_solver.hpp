@@ -56,7 +56,23 @@ struct RaytraceOptions {
   /// it. 10000 is a 1 cm pitch, for code that builds the solver itself; scenarios use their
   /// solver.face_samples_per_m2 (kDefaultFaceSamplesPerM2 when unset). Positive and finite.
   double face_samples_per_m2 = 10000.0;
+  /// The Earth's light (BodyFrameState::earth): samples per square metre of every receiver (the
+  /// body faces and both sides of every panel, whether or not SolveOptions::faces is set), for one
+  /// occlusion ray per sample and per direction of the source. The Earth's field varies slowly over
+  /// a panel, so this grid is much coarser than the Sun's: each triangle is cut into n x n
+  /// sub-triangles with n^2 >= area * density and n >= kMinEarthSubdivisions, i.e. a 10 cm pitch by
+  /// default and at least 2 x 16 samples per panel side. The error of a side's irradiance is at most
+  /// sum_i w_i cos_i times triangle_sample_area_bound() of the shadow boundary along d_i over the
+  /// side's area (docs/models.md). Positive and finite.
+  double earth_samples_per_m2 = 100.0;
 };
+
+/// Fewest subdivisions of a receiver triangle for the Earth's rays (RaytraceOptions::earth_samples_per_m2).
+inline constexpr int kMinEarthSubdivisions = 4;
+
+/// n for a receiver triangle of `area_m2` on the Earth's grid: triangle_subdivisions() at
+/// `earth_samples_per_m2`, at least kMinEarthSubdivisions. compare's bound uses the same n.
+int earth_subdivisions(double area_m2, double earth_samples_per_m2);
 
 std::ostream& operator<<(std::ostream& os, const RaytraceOptions& options);
 
@@ -92,6 +108,9 @@ class EmbreeShadowSolver final : public ShadowSolver {
   /// Rays the last solve() traced for the receivers (SolveOptions::faces): one per sample of every
   /// receiver the Sun is in front of; 0 with faces off. Not part of last_ray_count().
   long long last_face_ray_count() const;
+  /// Rays the last solve() traced for the Earth's light (BodyFrameState::earth): per direction, one
+  /// per Earth sample of every receiver in front of which it lies and that an occluder can reach.
+  long long last_earth_ray_count() const;
 
  private:
   /// Applies the step's panel poses to the panel scene (poses equal to the previous call's cost
