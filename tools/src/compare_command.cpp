@@ -43,6 +43,19 @@ int compare_command(const CompareArgs& a, std::ostream& out, std::ostream& err) 
                     f.centroid_distance_m, f.centroid_bound_m, f.within() ? "ok" : "EXCEEDS BOUND");
       out << line;
     }
+    if (!c.earth.empty()) {
+      std::snprintf(line, sizeof line, "\n%-22s %12s %12s %11s %11s %12s %12s %11s %11s  %s\n", "earth [W/m^2]",
+                    "alb_raytrace", "alb_exact", "difference", "bound", "ir_raytrace", "ir_exact", "difference",
+                    "bound", "verdict");
+      out << line;
+      for (const EarthComparison& e : c.earth) {
+        std::snprintf(line, sizeof line, "%-22s %12.6f %12.6f %11.3e %11.3e %12.6f %12.6f %11.3e %11.3e  %s\n",
+                      e.name.c_str(), e.raytrace.solar_w_m2, e.projection.solar_w_m2, e.difference.solar_w_m2,
+                      e.bound.solar_w_m2, e.raytrace.infrared_w_m2, e.projection.infrared_w_m2,
+                      e.difference.infrared_w_m2, e.bound.infrared_w_m2, e.within() ? "ok" : "EXCEEDS BOUND");
+        out << line;
+      }
+    }
     if (c.srp) {
       const SrpComparison& r = *c.srp;
       std::snprintf(line, sizeof line,

@@ -81,9 +81,78 @@ double centroid_bound(double exact_lit, double delta, const Vec3& exact_centroid
   return g.diameter;
 }
 
+// The Earth's light on every panel side (EarthComparison): each direction of the source shaded
+// alone by a projection solver of its own, whose exact boundary along that direction gives the
+// rays' sub-triangle bound at the Earth grid's subdivision; the bounds add with the weights.
+void compare_earth(const Spacecraft& spacecraft, const BodyFrameState& state, const CompareOptions& compare,
+                   const std::vector<Receiver>& receivers, const std::vector<Panel>& posed,
+                   const Illumination& by_ray, const Illumination& exact, Comparison& c) {
+  struct Side {
+    int receiver = -1;
+    FaceGeometry geometry;
+    std::vector<int> subdivisions;  // per triangle, the Earth grid's n
+    double area = 0;
+    BandIrradiance bound, unshadowed;
+  };
+  std::vector<Side> sides(2 * posed.size());
+  for (size_t r = 0; r < receivers.size(); ++r) {
+    const Receiver& receiver = receivers[r];
+    if (receiver.kind == ReceiverKind::body_face) continue;
+    Side& side = sides[2 * static_cast<size_t>(receiver.index) + (receiver.kind == ReceiverKind::panel_back ? 1 : 0)];
+    side.receiver = static_cast<int>(r);
+    side.geometry = face_geometry(receiver, posed, compare.earth_samples_per_m2);
+    side.area = receiver.area_m2;
+    for (const Triangle3& t : side.geometry.triangles) {
+      const double area = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm();
+      side.subdivisions.push_back(earth_subdivisions(area, compare.earth_samples_per_m2));
+    }
+  }
+  ContourProjectionSolver along(spacecraft);
+  BodyFrameState one = state;
+  one.earth = {};
+  one.sunlit_fraction = 1.0;
+  const SolveOptions faces_only{false, true};
+  Illumination scratch;
+  for (const SourceDirection& d : state.earth.directions) {
+    const double norm = d.direction.norm();
+    if (!(d.weight.total_w_m2() > 0.0) || !(norm > 0.0) || !std::isfinite(norm)) continue;
+    one.sun_body = d.direction / norm;
+    along.solve(one, faces_only, scratch);
+    const auto& boundaries = along.last_face_boundary();
+    for (Side& side : sides) {
+      const double cos_in = side.geometry.normal.dot(one.sun_body);
+      if (side.receiver < 0 || !(cos_in > 0.0) || !(side.area > 0.0)) continue;
+      side.unshadowed += cos_in * d.weight;
+      const auto& boundary = boundaries[static_cast<size_t>(side.receiver)];
+      if (boundary.empty()) continue;  // wholly lit or wholly shaded along d: every sample agrees
+      double delta = 0.0;
+      for (size_t t = 0; t < side.geometry.triangles.size(); ++t)
+        delta += triangle_sample_area_bound(side.geometry.triangles[t], side.subdivisions[t], boundary);
+      side.bound += (cos_in * std::min(1.0, delta / side.area)) * d.weight;
+    }
+  }
+  for (size_t k = 0; k < posed.size(); ++k) {
+    for (int back = 0; back < 2; ++back) {
+      const Side& side = sides[2 * k + static_cast<size_t>(back)];
+      EarthComparison e;
+      e.name = by_ray.panels[k].name + (back ? ":back" : ":front");
+      e.raytrace = back ? by_ray.panels[k].earth_back : by_ray.panels[k].earth_front;
+      e.projection = back ? exact.panels[k].earth_back : exact.panels[k].earth_front;
+      e.difference = e.raytrace + (-1.0) * e.projection;
+      e.bound = side.bound;
+      e.unshadowed = side.unshadowed;
+      e.tolerance = kRoundingRel * side.unshadowed;
+      c.earth.push_back(e);
+    }
+  }
+}
+
 }  // namespace
 
 bool Comparison::within() const {
+  for (const EarthComparison& e : earth) {
+    if (!e.within()) return false;
+  }
   for (const PanelComparison& p : panels) {
     if (!p.within()) return false;
   }
@@ -103,6 +172,7 @@ Comparison compare_solvers(const Spacecraft& spacecraft, const BodyFrameState& s
   RaytraceOptions ray_options;
   ray_options.samples_per_cell = compare.samples_per_cell;
   ray_options.face_samples_per_m2 = compare.face_samples_per_m2;
+  ray_options.earth_samples_per_m2 = compare.earth_samples_per_m2;
   EmbreeShadowSolver ray(spacecraft, ray_options);
   c.raytrace_setup_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
@@ -176,6 +246,8 @@ Comparison compare_solvers(const Spacecraft& spacecraft, const BodyFrameState& s
     fc.tolerance_m = kRoundingRel * g.diameter;
     c.faces.push_back(fc);
   }
+
+  if (!state.earth.empty()) compare_earth(spacecraft, state, compare, receivers, posed, by_ray, exact, c);
 
   if (!spacecraft.srp) return c;
   if (!std::all_of(receivers.begin(), receivers.end(), [](const Receiver& r) { return r.optical.has_value(); }))

@@ -45,14 +45,33 @@ nlohmann::json comparison_to_json(const Comparison& c) {
            {"torque_bound_Nm", s.torque_bound_Nm},
            {"within_bound", s.within()}};
   }
-  return {{"panels", std::move(panels)},
-          {"faces", std::move(faces)},
-          {"srp", std::move(srp)},
-          {"raytrace_ms", c.raytrace_ms},
-          {"projection_ms", c.projection_ms},
-          {"raytrace_setup_ms", c.raytrace_setup_ms},
-          {"projection_setup_ms", c.projection_setup_ms},
-          {"within_bound", c.within()}};
+  nlohmann::json out = {{"panels", std::move(panels)},
+                         {"faces", std::move(faces)},
+                         {"srp", std::move(srp)},
+                         {"raytrace_ms", c.raytrace_ms},
+                         {"projection_ms", c.projection_ms},
+                         {"raytrace_setup_ms", c.raytrace_setup_ms},
+                         {"projection_setup_ms", c.projection_setup_ms},
+                         {"within_bound", c.within()}};
+  // Only with an Earth source, so that a comparison without one prints what it did before.
+  if (!c.earth.empty()) {
+    const auto bands = [](const BandIrradiance& e) {
+      return nlohmann::json{{"albedo_w_m2", e.solar_w_m2}, {"ir_w_m2", e.infrared_w_m2}};
+    };
+    nlohmann::json earth = nlohmann::json::array();
+    for (const EarthComparison& e : c.earth) {
+      earth.push_back({{"name", e.name},
+                       {"raytrace", bands(e.raytrace)},
+                       {"projection", bands(e.projection)},
+                       {"difference", bands(e.difference)},
+                       {"bound", bands(e.bound)},
+                       {"unshadowed", bands(e.unshadowed)},
+                       {"tolerance", bands(e.tolerance)},
+                       {"within_bound", e.within()}});
+    }
+    out["earth"] = std::move(earth);
+  }
+  return out;
 }
 
 nlohmann::json instant_comparison_to_json(const Scenario& scenario, size_t spacecraft, const InstantComparison& ic) {

@@ -5,6 +5,7 @@
 // <embree3/rtcore.h> (the Embree objects live behind a pimpl) and umbra_raytrace links it PRIVATE.
 
 #include "umbra/model/illumination.hpp"
+#include "umbra/model/receiver.hpp"
 #include "umbra/model/spacecraft.hpp"
 
 #include <iosfwd>
@@ -64,7 +65,7 @@ struct RaytraceOptions {
   /// default and at least 2 x 16 samples per panel side. The error of a side's irradiance is at most
   /// sum_i w_i cos_i times triangle_sample_area_bound() of the shadow boundary along d_i over the
   /// side's area (docs/models.md). Positive and finite.
-  double earth_samples_per_m2 = 100.0;
+  double earth_samples_per_m2 = kDefaultEarthSamplesPerM2;
 };
 
 /// Fewest subdivisions of a receiver triangle for the Earth's rays (RaytraceOptions::earth_samples_per_m2).

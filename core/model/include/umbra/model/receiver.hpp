@@ -70,6 +70,10 @@ Vec3 triangles_centroid(std::span<const Triangle3> triangles);
 /// rays near its panel rays for a small bus (BENCHMARKS.md, "Receivers").
 inline constexpr double kDefaultFaceSamplesPerM2 = 400.0;
 
+/// The ray tracer's grid for the Earth's light (RaytraceOptions::earth_samples_per_m2) unless set
+/// otherwise, and so `compare`'s: a 10 cm pitch, the Earth's field varying slowly over a panel.
+inline constexpr double kDefaultEarthSamplesPerM2 = 100.0;
+
 /// n for a triangle of `area_m2` at `samples_per_m2`: n^2 >= area * density, at least 1, at most 4096.
 int triangle_subdivisions(double area_m2, double samples_per_m2);
 

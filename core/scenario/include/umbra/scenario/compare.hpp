@@ -73,9 +73,34 @@ struct SrpComparison {
   }
 };
 
+/// The Earth's light (BodyFrameState::earth) on one panel side by both solvers [W/m^2 per band].
+/// The projection is exact for the source's directions; the rays sample each side on the Earth
+/// grid (RaytraceOptions::earth_samples_per_m2), so per band
+///   |E_rays - E_proj| <= sum_i w_i cos_i delta_i / A,
+/// delta_i the sub-triangle bound (triangle_sample_area_bound) of the side's triangles at the Earth
+/// grid's subdivision, with the projection's exact shadow boundary along direction i.
+struct EarthComparison {
+  std::string name;  ///< `<panel>:front` or `<panel>:back`
+  BandIrradiance raytrace;
+  BandIrradiance projection;
+  BandIrradiance difference;  ///< raytrace - projection
+  BandIrradiance bound;       ///< on |difference|, per band
+  BandIrradiance unshadowed;  ///< sum_i w_i max(0, n . d_i): the side's light were nothing to shade it
+  /// Rounding allowance on top of the bound: kRoundingRel (compare.cpp) of the side's unshadowed
+  /// irradiance, per band (not derived).
+  BandIrradiance tolerance;
+  bool within() const {
+    return std::abs(difference.solar_w_m2) <= bound.solar_w_m2 + tolerance.solar_w_m2 &&
+           std::abs(difference.infrared_w_m2) <= bound.infrared_w_m2 + tolerance.infrared_w_m2;
+  }
+};
+
 struct Comparison {
   std::vector<PanelComparison> panels;
   std::vector<FaceComparison> faces;  ///< every receiver, in ShadowSolver::receivers() order
+  /// With an Earth source (BodyFrameState::earth): each panel's front then back, in panel order;
+  /// empty otherwise.
+  std::vector<EarthComparison> earth;
   /// With Spacecraft::srp and optical properties on every receiver; otherwise none.
   std::optional<SrpComparison> srp;
   double raytrace_ms = 0;  ///< one solve, after the solver was built
@@ -90,6 +115,8 @@ struct CompareOptions {
   /// The ray tracer's receiver density (RaytraceOptions::face_samples_per_m2); the scenario's
   /// default (SolverConfig::face_samples_per_m2).
   double face_samples_per_m2 = kDefaultFaceSamplesPerM2;
+  /// The ray tracer's Earth grid (RaytraceOptions::earth_samples_per_m2), for the Earth's bound.
+  double earth_samples_per_m2 = kDefaultEarthSamplesPerM2;
   /// Radiation pressure flux / c for the SRP comparison [Pa]; the default is 1361 W/m^2 (the
   /// flux at 1 au) over c. compare_instant() passes the flux at the spacecraft's distance.
   double pressure_pa = 1361.0 / 299792458.0;
