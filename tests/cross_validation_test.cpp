@@ -7,7 +7,9 @@
 //   2. grid refinement (M = N = 16, 64, 256),
 //   3. per cell against a 64 x 64-sample ray trace of each cell,
 //   4. the analytic cases of the foundation issue, exact in closed form,
-//   5. every receiver (body faces, panel sides) and the SRP on them, through compare_solvers().
+//   5. every receiver (body faces, panel sides) and the SRP on them, through compare_solvers(),
+//   6. the Earth's albedo and infrared (BodyFrameState::earth) on every panel side, through
+//      compare_solvers(): the rays on their Earth grid against the exact projection per direction.
 //
 // The contract. A ray-traced sample at the centre of a sub-cell differs from the exact shadow only
 // if the exact boundary passes through that sub-cell (otherwise the sub-cell is wholly lit or wholly
@@ -25,6 +27,9 @@
 // family to that one case (e.g. `UMBRA_XVAL_SEED=17 cross_validation_test`).
 
 #include "internal/clip.hpp"
+#include "umbra/flight/earth_radiation.hpp"
+#include "umbra/flight/earth_surface.hpp"
+#include "umbra/model/constants.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/embree_shadow_solver.hpp"
 #include "umbra/scenario/compare.hpp"
@@ -1247,6 +1252,54 @@ TEST(CrossValidation, TheFaceBoundIsFarBelowTheFaceAreaOnAPartlyShadedFace) {
             << fine.bound_m2 << " m^2 (ray error " << fine.difference_m2 << ") at " << RaytraceOptions{}.face_samples_per_m2
             << " per m^2, " << coarse.bound_m2 << " m^2 (ray error " << coarse.difference_m2 << ") at "
             << SolverConfig{}.face_samples_per_m2 << " per m^2\n";
+}
+
+TEST(CrossValidation, EarthLightOnEveryPanelSideIsWithinTheRaysBound) {
+  // The default bus and wing, the Earth at 500 km (albedo 0.3 at a generic Sun, OLR 237 W/m^2),
+  // nadir turned to four body directions: toward the wing's front past the bus, its back, along
+  // the wing's plane (both sides see half the cap) and straight at the front. Where the bus hides
+  // part of the cap from part of the wing, the rays' Earth grid (10 cm, >= 4 x 4 per triangle)
+  // must stay within the bound compare_solvers() derives from the projection's exact boundary
+  // along each direction, and that bound must be a small part of the side's irradiance.
+  Spacecraft craft = test::bus_and_wing(8);
+  craft.panels.push_back(Panel::from_corner("wing_my", Vec3(0.0, -2.55, -0.5), Vec3::UnitY(), Vec3::UnitZ(), 2.0, 1.0,
+                                            8, 8));
+  const EarthRadiation earth(std::make_shared<ConstantAlbedo>(0.3), std::make_shared<ConstantEmission>(237.0));
+  const Vec3 r_sc = (kEarthRadiationRadius_m + 500e3) * Vec3::UnitX();
+  const Vec3 r_sun = kAstronomicalUnit_m * Vec3(0.8, 0.5, 0.33).normalized();
+  const DirectionalSource gcrf =
+      earth.source_gcrf(EarthRadiationInput::at(Epoch::from_utc(2026, 6, 1, 0, 0, 0.0), r_sc, r_sun));
+  int shaded_sides = 0;
+  double worst_share = 0.0;  // largest |difference| / bound
+  for (const Vec3& nadir : {Vec3(1.0, -1.0, 0.0), Vec3(-1.0, -1.0, 0.3), Vec3(0.0, 0.2, -1.0), Vec3(1.0, 0.0, 0.0)}) {
+    SCOPED_TRACE(nadir.transpose());
+    BodyFrameState state = sun_toward(test::default_sun());
+    const Mat3 body_from_gcrf = Eigen::Quaterniond::FromTwoVectors(-Vec3::UnitX(), nadir.normalized()).toRotationMatrix();
+    state.earth = gcrf.rotated(body_from_gcrf);
+    const Comparison c = compare_solvers(craft, state, CompareOptions{});
+    ASSERT_EQ(c.earth.size(), 2 * craft.panels.size());
+    for (const EarthComparison& e : c.earth) {
+      SCOPED_TRACE(e.name);
+      EXPECT_TRUE(e.within()) << "difference " << e.difference << " bound " << e.bound;
+      EXPECT_GE(e.projection.total_w_m2(), 0.0);
+      if (e.bound.total_w_m2() > 0.0) {
+        ++shaded_sides;
+        // The bound is a worst case (every sub-triangle the boundary crosses counted wrong); at the
+        // 10 cm grid it is up to ~15 % of the side's unshadowed light where the bus shades a wing,
+        // while the rays' error stays below 5 % of the bound (printed below).
+        EXPECT_LT(e.bound.total_w_m2(), 0.2 * e.unshadowed.total_w_m2());
+        EXPECT_LE(e.projection.total_w_m2(), e.unshadowed.total_w_m2() * (1.0 + 1e-12));
+        worst_share = std::max(worst_share, std::abs(e.difference.total_w_m2()) / e.bound.total_w_m2());
+        std::cout << e.name << " at nadir " << nadir.transpose() << ": exact " << e.projection << ", rays "
+                  << e.raytrace << ", bound " << e.bound << "\n";
+      }
+    }
+    EXPECT_TRUE(c.within());
+  }
+  EXPECT_GE(shaded_sides, 3);  // the bus does shade the wings' Earth light in several attitudes
+  std::cout << "largest share of its bound: " << worst_share << "\n";
+  // Without an Earth source the comparison has no Earth rows.
+  EXPECT_TRUE(compare_solvers(craft, sun_toward(test::default_sun()), CompareOptions{}).earth.empty());
 }
 
 }  // namespace
