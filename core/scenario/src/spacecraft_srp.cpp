@@ -66,6 +66,15 @@ std::optional<StepSrp> step_srp(const Scenario& scenario, const SpacecraftConfig
   out.force_gcrf_N = to_gcrf * out.body.total.force_N;
   out.torque_gcrf_Nm = to_gcrf * out.body.total.torque_Nm;
   if (srp->mass_kg) out.acceleration_gcrf_m_s2 = out.force_gcrf_N / *srp->mass_kg;
+  if (!state.body.earth.empty()) {
+    std::vector<Panel> posed = config.spacecraft.panels;
+    if (!state.body.panel_poses.empty()) {
+      for (size_t k = 0; k < posed.size(); ++k) posed[k] = posed[k].transformed(state.body.panel_poses[k]);
+    }
+    earth_radiation_pressure(receivers, posed, result, state.body.earth, srp->center_of_mass_m, out.erp);
+    out.erp_force_gcrf_N = to_gcrf * out.erp.total.force_N;
+    out.erp_torque_gcrf_Nm = to_gcrf * out.erp.total.torque_Nm;
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 // on the thread that solved, into StepState::reflections); with srp.reemission the absorbed power's
 // thermal recoil is added.
 
+#include "umbra/model/earth_radiation_pressure.hpp"
 #include "umbra/model/srp.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
@@ -23,6 +24,12 @@ struct StepSrp {
   std::optional<Vec3> acceleration_gcrf_m_s2;  ///< with srp.mass_kg
   double pressure_pa = 0;                      ///< flux / c at the spacecraft
   bool inertial = true;  ///< false for a fixed Sun (no inertial frame: the GCRF fields mean nothing)
+  /// Earth radiation pressure (model/earth_radiation_pressure.hpp) when the step has an Earth
+  /// source (BodyFrameState::earth), else zero: a part of its own, not in `body`'s total nor in
+  /// force_gcrf_N, so that the Sun's SRP reads as before; a caller wanting the whole adds the two.
+  EarthRadiationPressure erp;
+  Vec3 erp_force_gcrf_N = Vec3::Zero();
+  Vec3 erp_torque_gcrf_Nm = Vec3::Zero();
 };
 
 /// Whether the spacecraft's SRP follows reflected light (an `srp` block with bounces > 1).
