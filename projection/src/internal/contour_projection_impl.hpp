@@ -84,8 +84,11 @@ struct ContourProjectionSolver::Impl {
   // back) at the step's pose, each body-face plane's unshadowed area, and the running sums per
   // panel side and per receiver over the step's directions.
   std::vector<ReceiverPlane> earth_sides;
-  std::vector<std::vector<double>> plane_area_of;  // per receiver, per plane [m^2]
+  std::vector<std::vector<double>> plane_area_of;  // per receiver, per plane: its triangles' area [m^2]
+  std::vector<std::vector<char>> plane_is_rect_of;  // per receiver, per plane: the area is the rectangle's
   std::vector<BandIrradiance> earth_side_sum, earth_face_sum;
+  std::vector<char> side_shadable;                 // per panel side: can_be_shaded()
+  std::vector<std::vector<char>> plane_shadable_of;  // per receiver, per plane: can_be_shaded()
   ShadowRegion earth_shadow;
 
   explicit Impl(const Spacecraft& sc);
@@ -94,8 +97,10 @@ struct ContourProjectionSolver::Impl {
   void lit_of_plane(const ReceiverPlane& plane, const ShadowRegion& shadow, int r);
   void make_pending_face_rings();
   void solve_earth(const SolveStep& step, Illumination& out);
-  double lit_area_along(const Vec3& direction, const ReceiverPlane& plane, int skip_panel, bool whole_rect);
+  double lit_area_along(const Vec3& direction, const ReceiverPlane& plane, int skip_panel, bool whole_rect,
+                        double whole);
   void invalidate_part_caches();
+  bool can_be_shaded(const ReceiverPlane& plane, int skip_panel) const;
   static void add_lit_rings(const ShadowRegion& lit, const Panel& rect, std::vector<std::vector<Vec3>>& rings,
                             size_t& used);
   void shadow_on(const PanelFrame& frame, int skip_panel, ShadowRegion& region);
