@@ -233,6 +233,22 @@ TEST(EarthLight, RaysAreBitIdenticalForAnyThreadCount) {
   for (size_t r = 0; r < one.faces.size(); ++r) EXPECT_EQ(one.faces[r].earth, two.faces[r].earth) << one.faces[r].name;
 }
 
+TEST(EarthLight, TheRaysCullChangesNoSample) {
+  // Packets out of every occluder's reach are lit without Embree: the very result of tracing them.
+  const DirectionalSource source = earth_source();
+  const Spacecraft craft = test::make_spacecraft({hider_quad(-1.0, 0.0), TriangleMesh::box(Vec3(0.3, 0.3, 0.3), Vec3(0.3, 0.0, 0.0))},
+                                                 {nadir_plate()});
+  RaytraceOptions unculled;
+  unculled.cull = false;
+  EmbreeShadowSolver culled_solver(craft);
+  EmbreeShadowSolver unculled_solver(craft, unculled);
+  const Illumination a = culled_solver.solve(state_with(source), faces_on());
+  const Illumination b = unculled_solver.solve(state_with(source), faces_on());
+  EXPECT_LT(culled_solver.last_earth_ray_count(), unculled_solver.last_earth_ray_count());
+  EXPECT_EQ(a.panels[0].earth_front, b.panels[0].earth_front);
+  for (size_t r = 0; r < a.faces.size(); ++r) EXPECT_EQ(a.faces[r].earth, b.faces[r].earth) << a.faces[r].name;
+}
+
 TEST(EarthLight, RaytraceOptionsCheckTheEarthDensity) {
   const Spacecraft craft = test::make_spacecraft({}, {nadir_plate()});
   EXPECT_EQ(RaytraceOptions{}.earth_samples_per_m2, 100.0);

@@ -168,6 +168,9 @@ struct EmbreeShadowSolver::Impl {
   void add_face_triangle(int receiver, const Triangle3& tri, const Vec3& lift, const TraceSetup& setup);
   bool receiver_can_be_shaded(const Receiver& receiver, const Vec3& normal, const std::vector<Triangle3>& triangles,
                               const std::vector<Panel>& posed, const Vec3& sun) const;
+  template <class ForEachPoint>
+  bool points_can_be_shaded(const Receiver& receiver, const Vec3& normal, const std::vector<Panel>& posed,
+                            const Vec3& sun, const ForEachPoint& for_each_point) const;
   void trace_face_batch(const TraceSetup& setup);
 
   // The Earth's light: every receiver's geometry and normal at the step's pose, its triangles'
@@ -181,6 +184,7 @@ struct EmbreeShadowSolver::Impl {
   std::vector<FaceChunk> earth_chunks;
   std::vector<std::size_t> earth_first_triangle;  // per receiver, and one past the last
   std::vector<std::size_t> earth_first_chunk;     // per triangle, and one past the last
+  std::vector<Eigen::AlignedBox3d> earth_chunk_box;  // per chunk: the box of its samples
   std::vector<long long> earth_lit;               // direction-major: [i * triangles + t]
   std::vector<long long> earth_rays;              // per direction
   std::vector<BandIrradiance> earth_sum;          // per receiver
@@ -226,6 +230,15 @@ void EmbreeShadowSolver::Impl::trace_earth_direction(const SolveStep& step, cons
       long long unblocked = 0;
       for (std::size_t c = earth_first_chunk[t]; c < earth_first_chunk[t + 1]; ++c) {
         FaceChunk chunk = earth_chunks[c];
+        const Eigen::AlignedBox3d& box = earth_chunk_box[c];
+        // A packet of samples out of every occluder's reach is lit without Embree, as its rays
+        // would find it (the receivers' cull, on the box of the packet's samples).
+        if (options.cull && !points_can_be_shaded(receivers[r], earth_normal[r], step.panels, d, [&](const auto& visit) {
+              for (int k = 0; k < 8; ++k) visit(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+            })) {
+          unblocked += static_cast<long long>(chunk.end - chunk.begin);
+          continue;
+        }
         chunk.triangle = 0;
         raytrace_internal::trace_face_chunk(setup, batch, chunk, packet);
         unblocked += chunk.lit;
@@ -263,12 +276,19 @@ void EmbreeShadowSolver::Impl::solve_earth(const SolveStep& step, const std::vec
       triangle_samples(tri, t.n, earth_points);
       earth_first_chunk.push_back(earth_chunks.size());
       raytrace_internal::add_face_chunks(static_cast<int>(earth_triangles.size()), t.first,
-                                         static_cast<std::size_t>(t.n) * static_cast<std::size_t>(t.n), earth_chunks);
+                                         static_cast<std::size_t>(t.n) * static_cast<std::size_t>(t.n), earth_chunks,
+                                         static_cast<std::size_t>(kPacketSize));
       earth_triangles.push_back(t);
     }
   }
   earth_first_triangle[count] = earth_triangles.size();
   earth_first_chunk.push_back(earth_chunks.size());
+  earth_chunk_box.resize(earth_chunks.size());
+  for (std::size_t c = 0; c < earth_chunks.size(); ++c) {
+    Eigen::AlignedBox3d& box = earth_chunk_box[c];
+    box.setEmpty();
+    for (std::size_t k = earth_chunks[c].begin; k < earth_chunks[c].end; ++k) box.extend(earth_points[k]);
+  }
   const std::size_t directions = source.directions.size();
   earth_lit.assign(directions * earth_triangles.size(), 0);
   earth_rays.assign(directions, 0);
@@ -363,6 +383,19 @@ void EmbreeShadowSolver::Impl::solve_faces(const SolveStep& step, const TraceSet
 bool EmbreeShadowSolver::Impl::receiver_can_be_shaded(const Receiver& receiver, const Vec3& normal,
                                                       const std::vector<Triangle3>& triangles,
                                                       const std::vector<Panel>& posed, const Vec3& sun) const {
+  return points_can_be_shaded(receiver, normal, posed, sun, [&](const auto& visit) {
+    for (const Triangle3& t : triangles) {
+      for (const Vec3& x : t) visit(x);
+    }
+  });
+}
+
+// The test above for any set of receiver points (a receiver's vertices, or the corners of a box
+// holding some of its samples), which `for_each_point` visits.
+template <class ForEachPoint>
+bool EmbreeShadowSolver::Impl::points_can_be_shaded(const Receiver& receiver, const Vec3& normal,
+                                                    const std::vector<Panel>& posed, const Vec3& sun,
+                                                    const ForEachPoint& for_each_point) const {
   const double n_sun = normal.dot(sun);
   const Vec3 a = std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
   const Vec3 u = normal.cross(a).normalized();
@@ -373,12 +406,10 @@ bool EmbreeShadowSolver::Impl::receiver_can_be_shaded(const Receiver& receiver, 
   };
   Eigen::AlignedBox2d target;
   double lowest = std::numeric_limits<double>::infinity();
-  for (const Triangle3& t : triangles) {
-    for (const Vec3& x : t) {
-      target.extend(image(x));
-      lowest = std::min(lowest, x.dot(normal));
-    }
-  }
+  for_each_point([&](const Vec3& x) {
+    target.extend(image(x));
+    lowest = std::min(lowest, x.dot(normal));
+  });
   const double margin = kCullMarginRel * extent_m / n_sun + 100.0 * origin_offset_m / n_sun;
   target.min().array() -= margin;
   target.max().array() += margin;

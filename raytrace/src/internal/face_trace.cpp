@@ -36,12 +36,13 @@ void trace_face_chunk(const TraceSetup& setup, const FaceBatch& batch, FaceChunk
   }
 }
 
-void add_face_chunks(int t, std::size_t first, std::size_t count, std::vector<FaceChunk>& chunks) {
-  for (std::size_t begin = 0; begin < count; begin += kFaceChunkSamples) {
+void add_face_chunks(int t, std::size_t first, std::size_t count, std::vector<FaceChunk>& chunks,
+                     std::size_t chunk_samples) {
+  for (std::size_t begin = 0; begin < count; begin += chunk_samples) {
     FaceChunk chunk;
     chunk.triangle = t;
     chunk.begin = first + begin;
-    chunk.end = first + std::min(count, begin + kFaceChunkSamples);
+    chunk.end = first + std::min(count, begin + chunk_samples);
     chunks.push_back(chunk);
   }
 }

@@ -51,7 +51,9 @@ struct FaceBatch {
 /// Traces chunk's samples and sets its lit and lit_sum; depends only on its arguments.
 void trace_face_chunk(const TraceSetup& setup, const FaceBatch& batch, FaceChunk& chunk, Packet& p);
 
-/// Appends the chunks of triangle `t` (its n^2 samples from `first`) to `chunks`.
-void add_face_chunks(int t, std::size_t first, std::size_t count, std::vector<FaceChunk>& chunks);
+/// Appends the chunks of triangle `t` (its n^2 samples from `first`), of `chunk_samples` each (the
+/// last one shorter), to `chunks`.
+void add_face_chunks(int t, std::size_t first, std::size_t count, std::vector<FaceChunk>& chunks,
+                     std::size_t chunk_samples = kFaceChunkSamples);
 
 }  // namespace umbra::raytrace_internal
