@@ -3,10 +3,10 @@
 # bench/run_benchmarks.sh, which prints the table with the ratio columns; see BENCHMARKS.md.
 add_executable(solver_bench
   solver_bench.cpp bench_scenes.cpp raytrace_bench.cpp projection_bench.cpp peer_bench.cpp run_bench.cpp
-  faces_bench.cpp power_bench.cpp srp_bench.cpp)
+  faces_bench.cpp power_bench.cpp srp_bench.cpp earth_bench.cpp)
 # The raw baselines call Embree directly, so the bench links it (the solver still hides it); the
 # contour benchmarks time the projection's ContourShadow through its private headers.
-target_link_libraries(solver_bench PRIVATE umbra::scenario umbra::raytrace umbra_projection_internal embree TBB::tbb
+target_link_libraries(solver_bench PRIVATE umbra::scenario umbra::flight umbra::raytrace umbra_projection_internal embree TBB::tbb
                                            benchmark::benchmark umbra_warnings)
 
 # The projection solver is being finished in its own module; benchmark it as soon as its library

@@ -49,5 +49,7 @@ void register_runs(bool quick);
 /// Multiple reflections on the dish example (bounces 2..4, one thread, and at pyRTX's ray count)
 /// and (unless `quick`) the SRP table at 5 deg on two threads.
 void register_srp(bool quick);
+/// The default scenario's step with faces, with and without the Earth's light, both solvers, 1 thread.
+void register_earth();
 
 }  // namespace umbra::bench

@@ -70,6 +70,7 @@ void register_all(bool quick) {
   register_faces(quick ? std::vector<std::string>{"default", "dish_srp"}
                        : std::vector<std::string>{"default", "dish_srp", "cad_box12", "cad_dish25k", "cad_soup200k"});
   register_srp(quick);
+  register_earth();
 #endif
   register_power();
   register_runs(quick);
