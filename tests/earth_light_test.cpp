@@ -117,6 +117,11 @@ TEST(EarthLight, UnshadowedNadirPlateGetsTheSourcesSumAndTheClosedForm) {
     EXPECT_EQ(out.panels[0].lit_area_m2, 0.0);
     const Illumination dark = solver->solve(state_with({}), faces_on());
     EXPECT_EQ(dark.panels[0].earth_front, BandIrradiance{});
+    // In the Earth's shadow the Sun's light is gone, the Earth's (whose weights hold the night
+    // side's zero albedo) is not.
+    BodyFrameState eclipsed = state_with(source);
+    eclipsed.sunlit_fraction = 0.0;
+    EXPECT_EQ(solver->solve(eclipsed, faces_on()).panels[0].earth_front, out.panels[0].earth_front);
   }
 }
 
