@@ -5,7 +5,9 @@
 #include "umbra/flight/power.hpp"
 #include "umbra/model/srp.hpp"
 #include "umbra/scenario/run.hpp"
+#include "umbra/scenario/simulation.hpp"
 #include "umbra/scenario/solver_factory.hpp"
+#include "umbra/scenario/spacecraft_srp.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -242,6 +244,33 @@ TEST(SrpRun, TheEarthsPenumbraScalesEveryLitAreaAndSoTheForce) {
     spacecraft_srp(solver->receivers(), part, state.sun_body, 4.5e-6, Vec3::Zero(), b);
     EXPECT_NEAR((b.total.force_N - 0.3 * a.total.force_N).norm(), 0.0, 1e-15 * a.total.force_N.norm());
     EXPECT_NEAR((b.total.torque_Nm - 0.3 * a.total.torque_Nm).norm(), 0.0, 1e-15 * a.total.torque_Nm.norm());
+  }
+}
+
+TEST(SrpRun, TheEarthsRadiationPressureIsAPartOfItsOwn) {
+  // One Earth direction along -x (toward the Earth) of 100 W/m^2 albedo and 50 W/m^2 IR reaches
+  // only the bus's -x face (area 1, rs 0.2, rd 0.3) head-on, unshadowed: the force is
+  // (w A / c) [-(1 - rs) d - (2 rs + 2 rd / 3) n] with d = n = -x, i.e. 150 / c (0.8 + 0.4 + 0.2)
+  // along +x, through the face's centre (-0.5, 0, 0): no torque about the origin.
+  const Scenario s = parse(half_shaded_cube());
+  const SpacecraftConfig& config = s.spacecraft[0];
+  SpacecraftTimeline timeline(s, 0);
+  StepState st = timeline.state_toward(Vec3::UnitZ());
+  for (const SolverMethod method : {SolverMethod::projection, SolverMethod::raytrace}) {
+    auto solver = make_solver(method, s, config.spacecraft);
+    st.body.earth = {};
+    const Illumination sun_only = solver->solve(st.body, SolveOptions{false, true});
+    const std::optional<StepSrp> without = step_srp(s, config, solver->receivers(), st, sun_only);
+    st.body.earth = DirectionalSource::parallel(-Vec3::UnitX(), BandIrradiance{100.0, 50.0});
+    const Illumination lit = solver->solve(st.body, SolveOptions{false, true});
+    const std::optional<StepSrp> with = step_srp(s, config, solver->receivers(), st, lit);
+    ASSERT_TRUE(without && with);
+    EXPECT_EQ(without->erp.total.force_N, Vec3::Zero());
+    EXPECT_EQ(with->body.total.force_N, without->body.total.force_N);  // the Sun's part untouched
+    const double expected = 150.0 / kSpeedOfLight_m_s * (0.8 + 0.4 + 0.2);
+    EXPECT_NEAR((with->erp.total.force_N - expected * Vec3::UnitX()).norm(), 0.0, 1e-12 * expected);
+    EXPECT_NEAR(with->erp.total.torque_Nm.norm(), 0.0, 1e-12 * expected);
+    EXPECT_NEAR((with->erp_force_gcrf_N - st.q_body_gcrf.conjugate() * with->erp.total.force_N).norm(), 0.0, 1e-20);
   }
 }
 
