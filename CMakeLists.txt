@@ -24,12 +24,15 @@ find_package(assimp REQUIRED)  # -> assimp::assimp (Debian 12: 5.2.5)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 
+include(GNUInstallDirs)
 include(cmake/umbra_helpers.cmake)
 
 add_subdirectory(core)
 add_subdirectory(raytrace)
 add_subdirectory(projection)
 add_subdirectory(tools)
+# The version header and what `cmake --install` installs (find_package(Umbra)), after the targets.
+include(cmake/umbra_install.cmake)
 
 if(UMBRA_BUILD_TESTS)
   enable_testing()

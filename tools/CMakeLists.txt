@@ -16,7 +16,6 @@ umbra_add_library(NAME tools
 
 add_executable(umbra umbra.cpp)
 target_link_libraries(umbra PRIVATE umbra::tools umbra_warnings)
-target_compile_definitions(umbra_tools PRIVATE UMBRA_VERSION="${PROJECT_VERSION}")
 
 # The Python module (`import umbra`), when pybind11 is there: tools/python.
 add_subdirectory(python)

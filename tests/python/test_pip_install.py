@@ -8,6 +8,7 @@ already-built tree is reused; unset, the build configures its own (build/pip-cma
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 
@@ -34,18 +35,22 @@ def test_pip_install_into_a_fresh_venv(tmp_path):
         env=env, capture_output=True, text=True, timeout=3000,
     )
     assert pip.returncode == 0, pip.stdout[-4000:] + pip.stderr[-4000:]
-    assert "Successfully installed umbra-0.1.0" in pip.stdout
+    # The one version, project(umbra VERSION ...) in CMakeLists.txt: the package's and the module's.
+    version = re.search(r"^project\(umbra\s+VERSION\s+([0-9.]+)", (ROOT / "CMakeLists.txt").read_text(), re.MULTILINE)[1]
+    assert f"Successfully installed umbra-{version}" in pip.stdout
     code = (
         "import umbra, numpy as np\n"
         "snap = umbra.Scenario.default().snapshot(at=60)\n"
         "assert isinstance(snap.panels[0].cells, np.ndarray)\n"
         "print(umbra.__file__)\n"
+        "print(umbra.__version__)\n"
         "print(snap.panels[0].lit_fraction)\n"
     )
     out = subprocess.run([venv_dir / "bin" / "python", "-c", code], cwd=tmp_path, env=env,
                          capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
-    installed, lit = out.stdout.split()
+    installed, module_version, lit = out.stdout.split()
     assert installed.startswith(str(venv_dir)), installed
+    assert module_version == version
     assert 0 < float(lit) < 1
     assert (venv_dir / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / "site-packages" / "umbra" / "__init__.pyi").exists()

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import glob
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -31,6 +32,18 @@ except ImportError:  # pragma: no cover - without python3-wheel pip builds no wh
     _bdist_wheel = None
 
 ROOT = Path(__file__).resolve().parents[2]
+
+
+def _project_version() -> str:
+    """The version in `project(umbra VERSION x.y.z ...)` of CMakeLists.txt, the one place it is written."""
+    text = (ROOT / "CMakeLists.txt").read_text(encoding="utf-8")
+    m = re.search(r"^project\(umbra\s+VERSION\s+([0-9.]+)", text, re.MULTILINE)
+    if m is None:
+        raise RuntimeError("CMakeLists.txt has no `project(umbra VERSION ...)` line")
+    return m.group(1)
+
+
+VERSION = _project_version()  # pyproject.toml's [tool.setuptools.dynamic] version
 
 
 def _run(cmd):

@@ -11,6 +11,7 @@
 #include "umbra/output/report.hpp"
 #include "umbra/output/result_json.hpp"
 #include "umbra/output/run_outputs.hpp"
+#include "umbra/version.hpp"
 
 #include <CLI/CLI.hpp>
 #include <OpenImageIO/oiioversion.h>

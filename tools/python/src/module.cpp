@@ -18,6 +18,7 @@
 #include "umbra/scenario/run.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
+#include "umbra/version.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -453,6 +454,7 @@ PYBIND11_MODULE(_umbra, m) {
 
   m.doc() =
       "The compiled core of the umbra module; use `import umbra` (its classes and functions are documented there).";
+  m.attr("__version__") = UMBRA_VERSION;  // umbra/version.hpp: project(umbra VERSION) in CMakeLists.txt
 
   // Exceptions. InputError: bad input, with the file and the key path; a ValueError.
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);

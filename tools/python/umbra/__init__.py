@@ -43,7 +43,7 @@ from ._umbra import (
     StepIterator,
 )
 
-__version__ = "0.1.0"
+__version__ = _umbra.__version__  # the version the extension was built as (CMakeLists.txt)
 
 __all__ = [
     "Comparison",
