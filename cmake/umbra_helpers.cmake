@@ -1,3 +1,7 @@
+# Where `cmake --install` puts the files the program reads at run time (the plot script), relative
+# to the prefix; the build tree keeps them at the same place relative to its programs.
+set(UMBRA_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/umbra)
+
 # Project warnings, linked PRIVATE into every target so they never leak to consumers.
 add_library(umbra_warnings INTERFACE)
 target_compile_options(umbra_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)

@@ -7,19 +7,30 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <ostream>
 #include <string>
+#include <system_error>
 
 namespace umbra {
 
 namespace {
 
+// The plot script: $UMBRA_PLOT_SCRIPT, else curves.py at UMBRA_DATA_FROM_BIN from the running
+// program's folder, where `cmake --install` and the build tree both put it (tools/output/CMakeLists.txt).
+std::string plot_script() {
+  if (const char* env = std::getenv("UMBRA_PLOT_SCRIPT"); env && *env) return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "<program folder>/" UMBRA_DATA_FROM_BIN "/curves.py";  // no /proc: named, not found
+  return (exe.parent_path() / UMBRA_DATA_FROM_BIN / "curves.py").lexically_normal().string();
+}
+
 // Runs `tools/plot/curves.py` on the output folder. The curves are a convenience on top of the
 // CSVs, so a machine without python3-matplotlib gets a warning, not a failed run.
 bool plot_curves(const std::filesystem::path& dir, std::ostream& err) {
-  const char* env = std::getenv("UMBRA_PLOT_SCRIPT");
-  const std::string script = env && *env ? env : UMBRA_PLOT_SCRIPT;
+  const std::string script = plot_script();
   if (!std::filesystem::exists(script)) {
     err << "warning: plot script " << script << " not found; curves not drawn\n";
     return false;
