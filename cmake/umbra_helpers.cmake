@@ -39,10 +39,13 @@ function(umbra_add_library)
   set(target umbra_${ARG_NAME})
   add_library(${target} STATIC ${ARG_SRCS})
   add_library(umbra::${ARG_NAME} ALIAS ${target})
-  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_features(${target} PUBLIC cxx_std_20)
-  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} umbra_warnings)
+  # umbra_warnings only in this build: a static library's private links reach whoever links it, and
+  # an installed library's users (cmake/umbra_install.cmake) get neither our warnings nor a sanitizer.
+  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:umbra_warnings>)
 endfunction()
 
 # umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
