@@ -142,3 +142,14 @@ else()
   set_tests_properties(docs PROPERTIES TIMEOUT 600
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;UMBRA_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# The installed package (issue 25): `cmake --install` into a scratch prefix in this build, then
+# examples/cpp built against it with find_package(Umbra) and run (tests/install/consumer_test.cmake).
+# Not in a sanitized or fuzzing build: its static libraries need a runtime the package does not
+# hand to its users.
+if(UMBRA_SANITIZE STREQUAL "none" AND NOT UMBRA_BUILD_FUZZ)
+  add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCXX=${CMAKE_CXX_COMPILER}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
+endif()
