@@ -5,6 +5,15 @@ set(UMBRA_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/umbra)
 # Project warnings, linked PRIVATE into every target so they never leak to consumers.
 add_library(umbra_warnings INTERFACE)
 target_compile_options(umbra_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# CI builds with UMBRA_WERROR: the Release build with GCC 12 (tools/setup.sh test) and the fuzz
+# build with Clang 14 (tools/ci_robustness.sh, tools/fuzz.sh), so no warning of either comes back.
+# Not the GCC sanitizer builds: GCC's manual recommends against -Werror with sanitizers, whose
+# instrumentation raises false positives. Off by default and for `tools/setup.sh run`: another
+# compiler warns about other things, which must not stop a user building.
+option(UMBRA_WERROR "Treat the project's warnings as errors (CI)" OFF)
+if(UMBRA_WERROR)
+  target_compile_options(umbra_warnings INTERFACE -Werror)
+endif()
 
 # Sanitizers (UMBRA_SANITIZE: none, address = ASan + UBSan, thread = TSan), carried by umbra_warnings
 # so every target of ours is instrumented and every program of ours links the runtime. UBSan does

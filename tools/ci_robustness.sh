@@ -9,6 +9,11 @@
 #                            explores with a random seed each time)
 #        UMBRA_ROBUSTNESS    stages to run, a subset of "asan tsan fuzz" (default "asan fuzz")
 #        UMBRA_JOBS          build and test parallelism (default nproc)
+#        UMBRA_WERROR        the fuzz build's (Clang's) warnings are errors (default ON; OFF to try
+#                            another compiler). The GCC sanitizer builds keep warnings as warnings:
+#                            GCC's manual recommends against -Werror with sanitizers, whose
+#                            instrumentation raises false positives (-Wmaybe-uninitialized); the
+#                            Release build (tools/setup.sh test) is GCC's -Werror gate.
 # Needs clang and libclang-rt-14-dev for the fuzz stage (tools/setup.sh installs them).
 set -euo pipefail
 
@@ -20,6 +25,7 @@ jobs=${UMBRA_JOBS:-$(nproc)}
 # race on each; see tests/sanitizers/tsan.supp). It becomes useful with a TSan-built oneTBB.
 stages=${UMBRA_ROBUSTNESS:-asan fuzz}
 fuzz_seconds=${UMBRA_FUZZ_SECONDS:-60}
+werror=${UMBRA_WERROR:-ON}
 start=$SECONDS
 stamp() { echo "== [$((SECONDS - start)) s] $*"; }
 
@@ -33,14 +39,14 @@ for stage in $stages; do
   case "$stage" in
     asan)
       stamp "ASan + UBSan: configure and build (preset asan, build-asan)"
-      cmake --preset asan >/dev/null
+      cmake --preset asan -DUMBRA_WERROR=OFF >/dev/null
       cmake --build --preset asan -j "$jobs"
       stamp "ASan + UBSan: ctest"
       ctest --preset asan -j "$jobs"
       ;;
     tsan)
       stamp "TSan: configure and build ${tsan_targets[*]} (preset tsan, build-tsan)"
-      cmake --preset tsan >/dev/null
+      cmake --preset tsan -DUMBRA_WERROR=OFF >/dev/null
       cmake --build --preset tsan -j "$jobs" --target "${tsan_targets[@]}"
       # The preset's filter picks the multi-threaded tests of those programs (CMakePresets.json).
       stamp "TSan: ctest --preset tsan"
@@ -53,7 +59,7 @@ for stage in $stages; do
         # and loops on malformed input inside libassimp.so (tests/fuzz/regressions/README.md): its
         # findings are Assimp's, so it runs by hand (`tools/fuzz.sh 600 mesh`) and its corpus and
         # regressions are replayed by fuzz_regressions_test in every suite instead.
-        UMBRA_JOBS=$jobs UMBRA_FUZZ_SEED=${UMBRA_FUZZ_SEED:-1} tools/fuzz.sh "$fuzz_seconds" scenario clip tle oem aem serve
+        UMBRA_WERROR=$werror UMBRA_JOBS=$jobs UMBRA_FUZZ_SEED=${UMBRA_FUZZ_SEED:-1} tools/fuzz.sh "$fuzz_seconds" scenario clip tle oem aem serve
       fi
       ;;
     *) echo "tools/ci_robustness.sh: unknown stage '$stage' (asan, tsan, fuzz)" >&2; exit 2 ;;

@@ -8,7 +8,8 @@
 #   tools/fuzz.sh [SECONDS] [TARGET...]      default 60 s each, every target built
 #   env: UMBRA_FUZZ_SECONDS (overrides the default), UMBRA_FUZZ_SEED (libFuzzer's -seed; unset:
 #        a random seed per run), UMBRA_FUZZ_BUILD_DIR (build-fuzz),
-#        UMBRA_FUZZ_WORK (a temporary folder), UMBRA_JOBS (build parallelism), UMBRA_FUZZ_NO_BUILD=1
+#        UMBRA_FUZZ_WORK (a temporary folder), UMBRA_JOBS (build parallelism), UMBRA_FUZZ_NO_BUILD=1,
+#        UMBRA_WERROR (ON: warnings are errors, as tools/ci_robustness.sh builds; default OFF)
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -26,7 +27,8 @@ fi
 if [ "${UMBRA_FUZZ_NO_BUILD:-0}" != 1 ]; then
   echo "== configuring fuzz targets (clang++, ASan + UBSan + libFuzzer) in $build"
   cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DUMBRA_SANITIZE=address -DUMBRA_BUILD_FUZZ=ON -DUMBRA_BUILD_TESTS=OFF -DUMBRA_BUILD_BENCH=OFF >/dev/null
+    -DUMBRA_SANITIZE=address -DUMBRA_BUILD_FUZZ=ON -DUMBRA_BUILD_TESTS=OFF -DUMBRA_BUILD_BENCH=OFF \
+    -DUMBRA_WERROR="${UMBRA_WERROR:-OFF}" >/dev/null
 fi
 # The `fuzz` target builds every fuzzer this tree has (TLE, OEM and AEM join once core builds
 # their readers, tests/fuzz/readers.cmake); with no TARGET given, all of them run.

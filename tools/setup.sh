@@ -43,8 +43,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# Warnings are errors for `test` (CI: Debian 12's GCC 12 must build without one), not for `run`:
+# a user on another compiler may see warnings this project has not met, and still gets a program.
+# Given each time, so a tree configured by one mode does not keep the other's setting.
+# UMBRA_WERROR=OFF tools/setup.sh test runs the suite without it.
+werror=OFF
+[ "$mode" = test ] && werror=ON
+werror=${UMBRA_WERROR:-$werror}
+
 echo "== building (Release) in $build"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DUMBRA_WERROR="$werror"
 cmake --build "$build" -j "$jobs"
 
 if [ "$mode" = run ]; then
