@@ -44,6 +44,11 @@ set_target_properties(umbra_model umbra_flight umbra_scenario umbra_raytrace umb
 set(UMBRA_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/umbra")
 
 pybind11_add_module(umbra_python src/module.cpp src/convert.cpp)
+# pybind11 links the module with -flto, whose code generation GCC then runs in one process and
+# warns about it ("using serial compilation of 7 LTRANS jobs"); =auto runs it on make's jobs.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_link_options(umbra_python PRIVATE -flto=auto)
+endif()
 target_link_libraries(umbra_python PRIVATE umbra::scenario nlohmann_json::nlohmann_json TBB::tbb umbra_warnings)
 target_include_directories(umbra_python PRIVATE src)
 set_target_properties(umbra_python PROPERTIES
