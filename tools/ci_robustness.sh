@@ -26,8 +26,7 @@ jobs=${UMBRA_JOBS:-$(nproc)}
 stages=${UMBRA_ROBUSTNESS:-asan fuzz}
 fuzz_seconds=${UMBRA_FUZZ_SECONDS:-60}
 werror=${UMBRA_WERROR:-ON}
-start=$SECONDS
-stamp() { echo "== [$((SECONDS - start)) s] $*"; }
+source tools/ci_stage.sh
 
 # The TSan subset: the tests that run our code on several TBB workers at once (the ray tracer's
 # parallel tiles, the simulation's parallel steps, the CLI's --threads). Everything else is
@@ -38,31 +37,36 @@ tsan_targets=(raytrace_test simulation_test cli_test)
 for stage in $stages; do
   case "$stage" in
     asan)
-      stamp "ASan + UBSan: configure and build (preset asan, build-asan)"
+      stage_begin "ASan + UBSan: configure and build (preset asan, build-asan)"
       cmake --preset asan -DUMBRA_WERROR=OFF >/dev/null
       cmake --build --preset asan -j "$jobs"
-      stamp "ASan + UBSan: ctest"
+      stage_end
+      stage_begin "ASan + UBSan: ctest"
       ctest --preset asan -j "$jobs"
+      stage_end
       ;;
     tsan)
-      stamp "TSan: configure and build ${tsan_targets[*]} (preset tsan, build-tsan)"
+      stage_begin "TSan: configure and build ${tsan_targets[*]} (preset tsan, build-tsan)"
       cmake --preset tsan -DUMBRA_WERROR=OFF >/dev/null
       cmake --build --preset tsan -j "$jobs" --target "${tsan_targets[@]}"
+      stage_end
       # The preset's filter picks the multi-threaded tests of those programs (CMakePresets.json).
-      stamp "TSan: ctest --preset tsan"
+      stage_begin "TSan: ctest --preset tsan"
       ctest --preset tsan -j 1
+      stage_end
       ;;
     fuzz)
       if [ "$fuzz_seconds" -gt 0 ]; then
-        stamp "libFuzzer: ${fuzz_seconds} s per target (build-fuzz)"
+        stage_begin "libFuzzer: build, then ${fuzz_seconds} s per target (build-fuzz)"
         # The gate fuzzes our own readers and clipper. fuzz_mesh feeds Debian's Assimp, which leaks
         # and loops on malformed input inside libassimp.so (tests/fuzz/regressions/README.md): its
         # findings are Assimp's, so it runs by hand (`tools/fuzz.sh 600 mesh`) and its corpus and
         # regressions are replayed by fuzz_regressions_test in every suite instead.
         UMBRA_WERROR=$werror UMBRA_JOBS=$jobs UMBRA_FUZZ_SEED=${UMBRA_FUZZ_SEED:-1} tools/fuzz.sh "$fuzz_seconds" scenario clip tle oem aem serve
+        stage_end
       fi
       ;;
     *) echo "tools/ci_robustness.sh: unknown stage '$stage' (asan, tsan, fuzz)" >&2; exit 2 ;;
   esac
 done
-stamp "robustness stages passed: $stages"
+echo "== robustness stages passed: $stages"

@@ -10,6 +10,8 @@ case "$mode" in run|test) ;; *) echo "usage: tools/setup.sh run|test" >&2; exit 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${UMBRA_BUILD_DIR:-$root/build}
 jobs=${UMBRA_JOBS:-$(nproc)}
+# stage_begin / stage_end: each step prints its time when it ends (CI's stage times).
+source "$root/tools/ci_stage.sh"
 
 packages=(
   build-essential cmake pkg-config
@@ -31,6 +33,7 @@ packages=(
 # runs the service's curl lines of docs/service.md (tests/docs), and .ci/run's robustness stage
 # builds the libFuzzer targets with clang.
 if [ "$mode" = test ]; then packages+=(chromium curl clang libclang-rt-14-dev); fi
+stage_begin "apt: packages"
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -42,6 +45,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+stage_end
 
 # Warnings are errors for `test` (CI: Debian 12's GCC 12 must build without one), not for `run`:
 # a user on another compiler may see warnings this project has not met, and still gets a program.
@@ -51,15 +55,17 @@ werror=OFF
 [ "$mode" = test ] && werror=ON
 werror=${UMBRA_WERROR:-$werror}
 
-echo "== building (Release) in $build"
+stage_begin "Release: configure and build in $build"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DUMBRA_WERROR="$werror"
 cmake --build "$build" -j "$jobs"
+stage_end
 
 if [ "$mode" = run ]; then
   out=${UMBRA_OUT:-$root/umbra-out}
   echo "== umbra run: default scenario -> $out"
   "$build/tools/umbra" run --out "$out"
 else
-  echo "== tests"
+  stage_begin "Release: ctest"
   ctest --test-dir "$build" --output-on-failure -j "$jobs"
+  stage_end
 fi
