@@ -47,6 +47,18 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 stage_end
 
+# The browser app (tools/web, served at /app/): its npm packages as package-lock.json pins them,
+# through the machine's Node.js (20.19 or later) and npm; without them the service runs without
+# its app. Not again while node_modules is newer than the lock (npm ci starts from nothing).
+web=$root/tools/web
+if ! command -v npm > /dev/null 2>&1; then
+  echo "== no npm: the browser app is not built (tools/web needs Node.js 20 and npm)"
+elif [ ! "$web/node_modules/.package-lock.json" -nt "$web/package-lock.json" ]; then
+  stage_begin "npm ci (tools/web)"
+  (cd "$web" && npm ci --prefer-offline --no-audit --no-fund --loglevel=error > /dev/null)
+  stage_end
+fi
+
 # Warnings are errors for `test` (CI: Debian 12's GCC 12 must build without one), not for `run`:
 # a user on another compiler may see warnings this project has not met, and still gets a program.
 # Given each time, so a tree configured by one mode does not keep the other's setting.

@@ -43,7 +43,8 @@ set_target_properties(umbra_model umbra_flight umbra_scenario umbra_raytrace umb
 
 set(UMBRA_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/umbra")
 
-pybind11_add_module(umbra_python src/module.cpp src/convert.cpp)
+pybind11_add_module(umbra_python src/module.cpp src/errors.cpp src/arguments.cpp src/convert.cpp src/scenario.cpp
+                    src/panel.cpp src/snapshot.cpp src/compare.cpp src/run.cpp src/steps.cpp src/srp_table.cpp)
 # pybind11 links the module with -flto, whose code generation GCC then runs in one process and
 # warns about it ("using serial compilation of 7 LTRANS jobs"); =auto runs it on make's jobs.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
