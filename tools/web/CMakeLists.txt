@@ -4,6 +4,13 @@
 # under the prefix. Built when node, npm and the pinned packages (`npm ci` here: tools/setup.sh
 # runs it) are there; otherwise the service runs without its app and says so at /app/.
 include(GNUInstallDirs)
+# The sanitizer presets turn it off: the bundle is the same JavaScript in every tree, and the
+# tests that open it (web_app) run in the Release suite only.
+option(UMBRA_BUILD_WEB "Build the browser app (needs Node.js 20.19 or later and npm ci in tools/web)" ON)
+if(NOT UMBRA_BUILD_WEB)
+  message(STATUS "Browser app: off (UMBRA_BUILD_WEB=OFF)")
+  return()
+endif()
 find_program(UMBRA_NODE node)
 set(umbra_web_out "${PROJECT_BINARY_DIR}/share/umbra/web")
 if(UMBRA_NODE)
