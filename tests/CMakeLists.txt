@@ -5,6 +5,11 @@ target_include_directories(umbra_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(umbra_test_support PUBLIC umbra::model GTest::gtest PRIVATE umbra_warnings)
 
 # One test program per module, plus cross-validation suites. Each helper call is one line.
+#
+# Label `non-cpp`: the tests whose subject is not our C++ but the Python module and plot script,
+# the HTML report and the browser app in Chromium, the pages of docs/ (curves, docs, python,
+# python_pip_install, report_chromium, web_app). They run in the Release suite; the ASan preset
+# leaves them out (CMakePresets.json), as the C++ they call is what the other tests run there.
 umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
 # The shared fixtures of tests/support/ themselves.
 umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra_test_support)
@@ -76,7 +81,7 @@ umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrac
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
                                       ${CMAKE_CURRENT_BINARY_DIR}/report_test_out)
-set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS non-cpp)
 # The curves (tools/plot/curves.py) and the report's electrical table (issue 13), with the interpreter
 # `umbra run` draws the curves with: Debian's, where python3-matplotlib is installed.
 find_program(UMBRA_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -89,7 +94,7 @@ if(NOT UMBRA_PLOT_PYTHON OR umbra_no_plot_deps)
 else()
   add_test(NAME curves COMMAND ${UMBRA_PLOT_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/plot -q -p no:cacheprovider
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(curves PROPERTIES TIMEOUT 600
+  set_tests_properties(curves PROPERTIES TIMEOUT 600 LABELS non-cpp
                        ENVIRONMENT "UMBRA_EXE=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 # Robustness (issue 7): numerical edge cases and limits through both solvers; the fuzzers' past
@@ -131,8 +136,8 @@ if(TARGET umbra_python)
     add_test(NAME python COMMAND ${umbra_pytest} -m "not timing and not pip" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     add_test(NAME python_pip_install COMMAND ${umbra_pytest} -m pip WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python PROPERTIES ENVIRONMENT "${umbra_pytest_env}")
-    set_tests_properties(python PROPERTIES TIMEOUT 600)
-    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800
+    set_tests_properties(python PROPERTIES TIMEOUT 600 LABELS non-cpp)
+    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800 LABELS non-cpp
       ENVIRONMENT "${umbra_pytest_env};UMBRA_PIP_CMAKE_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endif()
 endif()
@@ -157,7 +162,7 @@ if(NOT UMBRA_TEST_NODE)
   message(STATUS "web_app test: off (node is needed)")
 else()
   add_test(NAME web_app COMMAND ${UMBRA_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/app_test.mjs $<TARGET_FILE:umbra>)
-  set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2)
+  set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2 LABELS non-cpp)
 endif()
 umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra_projection_internal umbra::scenario umbra_test_support)
 
@@ -172,7 +177,7 @@ if(umbra_docs_no_pytest)
 else()
   add_test(NAME docs COMMAND ${umbra_docs_python} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/docs -q -rs -p no:cacheprovider
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(docs PROPERTIES TIMEOUT 600
+  set_tests_properties(docs PROPERTIES TIMEOUT 600 LABELS non-cpp
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;UMBRA_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
 
