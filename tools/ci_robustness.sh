@@ -26,7 +26,8 @@ jobs=${UMBRA_JOBS:-$(nproc)}
 stages=${UMBRA_ROBUSTNESS:-asan fuzz}
 fuzz_seconds=${UMBRA_FUZZ_SECONDS:-60}
 werror=${UMBRA_WERROR:-ON}
-source tools/ci_stage.sh
+source tools/ci_lib.sh
+use_ccache "$root"
 
 # The TSan subset: the tests that run our code on several TBB workers at once (the ray tracer's
 # parallel tiles, the simulation's parallel steps, the CLI's --threads). Everything else is
@@ -38,7 +39,7 @@ for stage in $stages; do
   case "$stage" in
     asan)
       stage_begin "ASan + UBSan: configure and build (preset asan, build-asan)"
-      cmake --preset asan -DUMBRA_WERROR=OFF >/dev/null
+      cmake --preset asan -DUMBRA_WERROR=OFF "${ccache_args[@]}" >/dev/null
       cmake --build --preset asan -j "$jobs"
       stage_end
       stage_begin "ASan + UBSan: ctest"
@@ -47,7 +48,7 @@ for stage in $stages; do
       ;;
     tsan)
       stage_begin "TSan: configure and build ${tsan_targets[*]} (preset tsan, build-tsan)"
-      cmake --preset tsan -DUMBRA_WERROR=OFF >/dev/null
+      cmake --preset tsan -DUMBRA_WERROR=OFF "${ccache_args[@]}" >/dev/null
       cmake --build --preset tsan -j "$jobs" --target "${tsan_targets[@]}"
       stage_end
       # The preset's filter picks the multi-threaded tests of those programs (CMakePresets.json).

@@ -19,6 +19,9 @@ seconds=${1:-${UMBRA_FUZZ_SECONDS:-60}}
 build=${UMBRA_FUZZ_BUILD_DIR:-$root/build-fuzz}
 jobs=${UMBRA_JOBS:-$(nproc)}
 work=${UMBRA_FUZZ_WORK:-$(mktemp -d "${TMPDIR:-/tmp}/umbra-fuzz.XXXXXX")}
+# use_ccache: compile through ccache when it is installed.
+source "$root/tools/ci_lib.sh"
+use_ccache "$root"
 
 if ! command -v clang++ >/dev/null; then
   echo "tools/fuzz.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2
@@ -29,7 +32,7 @@ if [ "${UMBRA_FUZZ_NO_BUILD:-0}" != 1 ]; then
   echo "== configuring fuzz targets (clang++, ASan + UBSan + libFuzzer) in $build"
   cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DUMBRA_SANITIZE=address -DUMBRA_BUILD_FUZZ=ON -DUMBRA_BUILD_TESTS=OFF -DUMBRA_BUILD_BENCH=OFF \
-    -DUMBRA_WERROR="${UMBRA_WERROR:-OFF}" >/dev/null
+    -DUMBRA_WERROR="${UMBRA_WERROR:-OFF}" "${ccache_args[@]}" >/dev/null
 fi
 # The `fuzz` target builds every fuzzer this tree has (TLE, OEM and AEM join once core builds
 # their readers, tests/fuzz/readers.cmake); with no TARGET given, all of them run.

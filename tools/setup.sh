@@ -10,8 +10,8 @@ case "$mode" in run|test) ;; *) echo "usage: tools/setup.sh run|test" >&2; exit 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${UMBRA_BUILD_DIR:-$root/build}
 jobs=${UMBRA_JOBS:-$(nproc)}
-# stage_begin / stage_end: each step prints its time when it ends (CI's stage times).
-source "$root/tools/ci_stage.sh"
+# stage_begin / stage_end (each step prints its time when it ends) and use_ccache.
+source "$root/tools/ci_lib.sh"
 
 packages=(
   build-essential cmake pkg-config
@@ -31,8 +31,9 @@ packages=(
 )
 # The test mode also opens the HTML report in a real headless browser (tests/report_test.sh),
 # runs the service's curl lines of docs/service.md (tests/docs), and .ci/run's robustness stage
-# builds the libFuzzer targets with clang.
-if [ "$mode" = test ]; then packages+=(chromium curl clang libclang-rt-14-dev); fi
+# builds the libFuzzer targets with clang; ccache keeps the compiled objects of the three build
+# trees (Release, ASan, fuzz) for the next run.
+if [ "$mode" = test ]; then packages+=(chromium curl clang libclang-rt-14-dev ccache); fi
 stage_begin "apt: packages"
 missing=()
 for p in "${packages[@]}"; do
@@ -67,8 +68,9 @@ werror=OFF
 [ "$mode" = test ] && werror=ON
 werror=${UMBRA_WERROR:-$werror}
 
+use_ccache "$root"
 stage_begin "Release: configure and build in $build"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DUMBRA_WERROR="$werror"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DUMBRA_WERROR="$werror" "${ccache_args[@]}"
 cmake --build "$build" -j "$jobs"
 stage_end
 

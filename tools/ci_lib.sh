@@ -1,0 +1,34 @@
+# Shell functions the build scripts share (sourced by tools/setup.sh, tools/ci_robustness.sh and
+# tools/fuzz.sh).
+#
+# Stage times: each CI stage prints its wall time when it ends, with the load average (the machine
+# may be shared). With UMBRA_STAGE_TIMES set (.ci/run does), every stage also appends
+# "seconds<TAB>name" to that file for the summary at the end of the log.
+#   stage_begin "ASan build"; ...commands...; stage_end
+stage_begin() {
+  _stage_name=$1
+  _stage_start=$SECONDS
+  echo "== $_stage_name"
+}
+stage_end() {
+  local took=$((SECONDS - _stage_start))
+  printf '== %s: %d s (%d:%02d), load %s\n' "$_stage_name" "$took" $((took / 60)) $((took % 60)) \
+    "$(cut -d' ' -f1-3 /proc/loadavg)"
+  if [ -n "${UMBRA_STAGE_TIMES:-}" ]; then printf '%d\t%s\n' "$took" "$_stage_name" >>"$UMBRA_STAGE_TIMES"; fi
+}
+
+# The compiler cache: with ccache installed (tools/setup.sh test installs it), every build tree
+# compiles through it, so a second CI run, or a tree configured again, compiles only what changed.
+# CCACHE_BASEDIR (default: the source tree) makes the cached commands relative, so another clone
+# of the same commit hits the Release objects too; the sanitizer and fuzz trees, built with -g,
+# hit from their own path only (ccache hashes the folder into their debug information).
+# Sets the array ccache_args to the CMake option, or to nothing without ccache (or with
+# UMBRA_CCACHE=0).
+#   use_ccache ROOT; cmake ... "${ccache_args[@]}"
+use_ccache() {
+  ccache_args=()
+  if [ "${UMBRA_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
+    ccache_args=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$1}
+  fi
+}
