@@ -10,6 +10,11 @@ target_link_libraries(umbra_test_support PUBLIC umbra::model GTest::gtest PRIVAT
 # the HTML report and the browser app in Chromium, the pages of docs/ (curves, docs, python,
 # python_pip_install, report_chromium, web_app). They run in the Release suite; the ASan preset
 # leaves them out (CMakePresets.json), as the C++ they call is what the other tests run there.
+#
+# COST on the long tests: ctest starts the costliest first, and a fresh clone has no timings of
+# its own (Testing/Temporary/CTestCostData.txt) to order them by, so without it the service and
+# docs suites, declared late, would start last and run alone at the end of a -j2 run. The figures
+# are roughly their seconds in Release on two idle cores; only their order matters.
 umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
 # The shared fixtures of tests/support/ themselves.
 umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra_test_support)
@@ -33,7 +38,7 @@ if(UMBRA_MPI)
   add_test(NAME mpi_run COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_run_test.sh $<TARGET_FILE:umbra>
                                    ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_run_out)
   # Under ASan the runs take ~150 s (30 s in Release); the cap leaves room for a loaded CI machine.
-  set_tests_properties(mpi_run PROPERTIES TIMEOUT 420 PROCESSORS 2)
+  set_tests_properties(mpi_run PROPERTIES TIMEOUT 420 PROCESSORS 2 COST 25)
 endif()
 umbra_add_test(NAME cluster_partition SRCS cluster_partition_test.cpp DEPS umbra::cluster umbra::scenario)
 # Constellations (issue 17): Walker delta and TLE-file constellations in the scenario.
@@ -81,7 +86,7 @@ umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrac
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
                                       ${CMAKE_CURRENT_BINARY_DIR}/report_test_out)
-set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS non-cpp)
+set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS non-cpp COST 20)
 # The curves (tools/plot/curves.py) and the report's electrical table (issue 13), with the interpreter
 # `umbra run` draws the curves with: Debian's, where python3-matplotlib is installed.
 find_program(UMBRA_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -94,7 +99,7 @@ if(NOT UMBRA_PLOT_PYTHON OR umbra_no_plot_deps)
 else()
   add_test(NAME curves COMMAND ${UMBRA_PLOT_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/plot -q -p no:cacheprovider
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(curves PROPERTIES TIMEOUT 600 LABELS non-cpp
+  set_tests_properties(curves PROPERTIES TIMEOUT 600 LABELS non-cpp COST 30
                        ENVIRONMENT "UMBRA_EXE=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 # Robustness (issue 7): numerical edge cases and limits through both solvers; the fuzzers' past
@@ -136,8 +141,8 @@ if(TARGET umbra_python)
     add_test(NAME python COMMAND ${umbra_pytest} -m "not timing and not pip" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     add_test(NAME python_pip_install COMMAND ${umbra_pytest} -m pip WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python PROPERTIES ENVIRONMENT "${umbra_pytest_env}")
-    set_tests_properties(python PROPERTIES TIMEOUT 600 LABELS non-cpp)
-    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800 LABELS non-cpp
+    set_tests_properties(python PROPERTIES TIMEOUT 600 LABELS non-cpp COST 15)
+    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800 LABELS non-cpp COST 10
       ENVIRONMENT "${umbra_pytest_env};UMBRA_PIP_CMAKE_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endif()
 endif()
@@ -151,7 +156,7 @@ if(umbra_serve_no_pytest)
 else()
   add_test(NAME serve COMMAND ${UMBRA_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/serve -q -p no:cacheprovider -s
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(serve PROPERTIES TIMEOUT 1500
+  set_tests_properties(serve PROPERTIES TIMEOUT 1500 COST 50
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 # The browser app (tools/web, issue 30) in Debian's headless Chromium, driven by playwright-core
@@ -162,7 +167,7 @@ if(NOT UMBRA_TEST_NODE)
   message(STATUS "web_app test: off (node is needed)")
 else()
   add_test(NAME web_app COMMAND ${UMBRA_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/app_test.mjs $<TARGET_FILE:umbra>)
-  set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2 LABELS non-cpp)
+  set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2 LABELS non-cpp COST 25)
 endif()
 umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra_projection_internal umbra::scenario umbra_test_support)
 
@@ -177,7 +182,7 @@ if(umbra_docs_no_pytest)
 else()
   add_test(NAME docs COMMAND ${umbra_docs_python} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/docs -q -rs -p no:cacheprovider
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(docs PROPERTIES TIMEOUT 600 LABELS non-cpp
+  set_tests_properties(docs PROPERTIES TIMEOUT 600 LABELS non-cpp COST 60
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;UMBRA_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
 
