@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shell functions the build scripts share (sourced by tools/setup.sh, tools/ci_robustness.sh and
 # tools/fuzz.sh).
 #
@@ -25,6 +26,7 @@ stage_end() {
 # Sets the array ccache_args to the CMake option, or to nothing without ccache (or with
 # UMBRA_CCACHE=0).
 #   use_ccache ROOT; cmake ... "${ccache_args[@]}"
+# shellcheck disable=SC2034  # ccache_args is read by the scripts that source this file
 use_ccache() {
   ccache_args=()
   if [ "${UMBRA_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
