@@ -24,6 +24,12 @@ cp "$work/dish/curves/srp_torque.png" "$out/dish_srp_torque.png"
 # The app's picture needs node, Chromium and the build's app (npm ci in tools/web before the build).
 status=0
 node "$here/tests/web/app_test.mjs" "$umbra" --screenshot "$out/app.png" > "$work/app.log" 2>&1 || status=$?
+if [ "$status" -eq 77 ]; then
+  # Without Chromium or tools/web's packages the app cannot be drawn here: the other two are made,
+  # and the exit status says one picture was skipped (what ctest counts as a skip).
+  echo "make_doc_pictures.sh: docs/app.png skipped: $(cat "$work/app.log")" >&2
+  exit 77
+fi
 if [ "$status" -ne 0 ]; then
   echo "make_doc_pictures.sh: docs/app.png not made (exit $status):" >&2
   cat "$work/app.log" >&2

@@ -421,8 +421,12 @@ def test_doc_pictures_are_current(tmp_path):
     made = tmp_path / "pictures"
     r = subprocess.run([os.path.join(ROOT, "tools", "make_doc_pictures.sh"), UMBRA, str(made)], capture_output=True,
                        text=True, timeout=300)
-    assert r.returncode == 0, r.stderr
+    # 77: the app's picture could not be drawn here (no Chromium or no npm packages); the others are
+    # still checked, and CI, which has both, checks all of them.
+    assert r.returncode in (0, 77), r.stderr
     committed = sorted(os.path.basename(p) for p in glob.glob(os.path.join(ROOT, "docs", "*.png")))
+    if r.returncode == 77:
+        committed.remove("app.png")
     assert sorted(os.listdir(made)) == committed, "tools/make_doc_pictures.sh must make every docs/*.png"
     stale = []
     for name in committed:
