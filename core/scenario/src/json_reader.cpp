@@ -1,5 +1,7 @@
 #include "internal/json_reader.hpp"
 
+#include "umbra/model/limits.hpp"
+
 #include <set>
 #include <vector>
 
@@ -173,6 +175,12 @@ class KeyPathTracker {
       case E::object_start:
       case E::array_start:
         count_element();
+        // Bounded while parsing: whatever walks the document later (a copy, a dump) recurses.
+        if (frames_.size() >= static_cast<size_t>(Limits::kMaxJsonDepth)) {
+          throw InputError(*source_, path(false),
+                           "arrays and objects nested deeper than " + std::to_string(Limits::kMaxJsonDepth) +
+                               " levels (the limit)");
+        }
         frames_.push_back(Frame{event == E::array_start, {}, -1, {}});
         break;
       case E::object_end:

@@ -1,5 +1,6 @@
 #include "umbra/serve/execution.hpp"
 
+#include "request_json.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/output/compare.hpp"
 #include "umbra/output/render_command.hpp"
@@ -199,13 +200,7 @@ size_t ScenarioCache::size() const {
 }
 
 Execution parse_execution(Process process, std::string_view body, ScenarioCache& cache, const FileResolver& files) {
-  json request;
-  try {
-    request = json::parse(body);
-  } catch (const json::exception& e) {
-    // parse_error and out_of_range alike: '1e9999' is a number no double holds.
-    throw InputError(kRequest, "", std::string("malformed JSON: ") + e.what());
-  }
+  const json request = parse_request_json(body, kRequest);
   if (!request.is_object()) throw InputError(kRequest, "", "must be a JSON object {\"inputs\": {...}}");
   for (const auto& [key, value] : request.items()) {
     if (key != "inputs" && key != "outputs" && key != "response") {
@@ -215,7 +210,10 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   if (auto r = request.find("response"); r != request.end() && !(r->is_string() && (*r == "raw" || *r == "document"))) {
     throw InputError(kRequest, "response", "must be \"raw\" or \"document\"");
   }
-  const json inputs = request.value("inputs", json::object());
+  // A reference, not a copy: nothing here walks the document more often than it must.
+  static const json kNoInputs = json::object();
+  const auto found = request.find("inputs");
+  const json& inputs = found == request.end() ? kNoInputs : *found;
   if (!inputs.is_object()) throw InputError(kRequest, "inputs", "must be an object");
   const std::vector<InputSpec>& specs = input_specs(process);
   for (const auto& item : inputs.items()) {

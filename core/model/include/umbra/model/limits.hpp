@@ -23,6 +23,7 @@ struct Limits {
   static constexpr int kMaxSunDiskSamples = 1024;  ///< directions over the solar disk per step
   /// Ray samples per m^2 of a receiver (solver.face_samples_per_m2): 1e6 is a 1 mm pitch.
   static constexpr double kMaxFaceSamplesPerM2 = 1e6;
+  static constexpr int kMaxJsonDepth = 64;  ///< arrays and objects nested in one JSON document (scenario, request)
 };
 
 }  // namespace umbra

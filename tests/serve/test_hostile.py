@@ -1,0 +1,77 @@
+"""`umbra serve` against hostile requests (issue 26): each case on its own server on 127.0.0.1:0,
+which must answer it with a problem document, keep serving, and keep its memory (VmRSS from
+/proc) under a bound.
+
+Run by ctest (`serve`) with UMBRA_BIN set to the build's umbra; by hand:
+    UMBRA_BIN=build/tools/umbra /usr/bin/python3 -m pytest -q tests/serve/test_hostile.py
+"""
+
+import json
+import os
+import subprocess
+
+import pytest
+
+from serve_support import UMBRA, Server
+
+# Every limit of one JSON document (core/model/include/umbra/model/limits.hpp, kMaxJsonDepth).
+MAX_JSON_DEPTH = 64
+# A server at rest with the default scenario cached is ~60 MB; a request that is refused must not
+# have allocated anything like its size. Under AddressSanitizer RSS holds the quarantine and the
+# shadow memory, so the bound is the sanitizer's, not ours.
+RSS_BOUND_KIB = (1024 if "ASAN_OPTIONS" in os.environ else 300) * 1024
+
+
+@pytest.fixture
+def server(tmp_path):
+    s = Server(tmp_path / "data", "--workers", "2")
+    yield s
+    assert s.stop() == 0
+
+
+def problem(server, method, path, body=None, headers=None):
+    status, hdrs, data = server.request(method, path, body, headers)
+    assert hdrs.get("content-type") == "application/problem+json", (status, data[:300])
+    p = json.loads(data)
+    assert p["status"] == status and p["title"] and p["type"] and p["detail"]
+    return status, p
+
+
+def assert_alive_and_bounded(server):
+    assert server.proc.poll() is None, "the server died"
+    assert server.json("POST", "/processes/snapshot/execution", {"inputs": {"at": "60"}})["panels"]
+    assert server.rss_kib() < RSS_BOUND_KIB, server.rss_kib()
+
+
+def nested(depth):
+    return "[" * depth + "]" * depth
+
+
+# --- 1. nesting depth ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("depth", [MAX_JSON_DEPTH + 1, 100000])
+def test_deep_nesting_is_a_400_naming_the_limit_and_the_server_lives(server, depth):
+    # At 43b5760 the 100 000-level body (~200 KB) killed the server with SIGSEGV (a recursive copy).
+    body = '{"inputs": {"at": ' + nested(depth) + "}}"
+    status, p = problem(server, "POST", "/processes/snapshot/execution", body)
+    assert status == 400
+    assert "nested deeper than %d levels" % MAX_JSON_DEPTH in p["detail"], p["detail"]
+    status, p = problem(server, "POST", "/processes/run/execution", '{"inputs": {"scenario": {"name": '
+                        + nested(depth) + "}}}", {"Prefer": "respond-async"})
+    assert status == 400 and str(MAX_JSON_DEPTH) in p["detail"], p["detail"]
+    assert_alive_and_bounded(server)
+
+
+def test_nesting_at_the_limit_is_parsed_and_judged_on_its_content(server):
+    # 2 levels are the envelope ({"inputs": {...}}): the value may nest the rest.
+    status, p = problem(server, "POST", "/processes/snapshot/execution",
+                        '{"inputs": {"at": ' + nested(MAX_JSON_DEPTH - 2) + "}}")
+    assert status == 400 and p["detail"].startswith("request: inputs.at: "), p["detail"]
+
+
+def test_the_same_nesting_in_a_scenario_file_is_exit_2_naming_the_limit(tmp_path):
+    path = tmp_path / "nest.json"
+    path.write_text('{"name": ' + nested(100000) + "}")
+    r = subprocess.run([UMBRA, "snapshot", str(path)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2, r
+    assert "nested deeper than %d levels" % MAX_JSON_DEPTH in r.stderr and str(path) in r.stderr, r.stderr
