@@ -81,7 +81,7 @@ class Server:
                 raise
         self.proc.stdout.close()
         self.log.close()
-        with open(self.log_path) as f:
+        with open(self.log_path, errors="replace") as f:
             self.stderr = f.read()
         return self.proc.returncode
 

@@ -75,3 +75,50 @@ def test_the_same_nesting_in_a_scenario_file_is_exit_2_naming_the_limit(tmp_path
     r = subprocess.run([UMBRA, "snapshot", str(path)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2, r
     assert "nested deeper than %d levels" % MAX_JSON_DEPTH in r.stderr and str(path) in r.stderr, r.stderr
+
+
+# --- 2. invalid UTF-8 ----------------------------------------------------------------------------
+
+def raw_request(server, request_bytes):
+    """Sends bytes as they are (http.client would refuse a non-ASCII path); (status, body)."""
+    import socket
+    with socket.create_connection(("127.0.0.1", server.port), timeout=30) as sock:
+        sock.sendall(request_bytes)
+        data = b""
+        while True:
+            chunk = sock.recv(65536)
+            if not chunk:
+                break
+            data += chunk
+    head, _, body = data.partition(b"\r\n\r\n")
+    status = int(head.split(b" ", 2)[1])
+    assert b"content-type: application/problem+json" in head.lower(), head
+    return status, json.loads(body)
+
+
+@pytest.mark.parametrize("body", [b"\xff", b'{"inputs": {"at": "\xff"}}', b'{"inputs": {"\xc0\xaf": 1}}',
+                                  b'{"inputs": {"scenario": {"name": "\xed\xa0\x80"}}}'])
+def test_invalid_utf8_in_a_body_is_a_400(server, body):
+    # At 43b5760: 500 ([json.exception.type_error.316]) from writing the problem itself.
+    status, p = problem(server, "POST", "/processes/snapshot/execution", body)
+    assert status == 400 and "UTF-8" in p["detail"], p["detail"]
+    assert_alive_and_bounded(server)
+
+
+@pytest.mark.parametrize("path", [b"/jobs/\xff", b"/processes/%ff", b"/processes/snap%c3", b"/files/%zz"])
+def test_invalid_utf8_or_escapes_in_a_path_are_a_400(server, path):
+    status, p = raw_request(server, b"GET " + path + b" HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+    assert status == 400 and "UTF-8" in p["detail"], p
+    assert_alive_and_bounded(server)
+
+
+@pytest.mark.parametrize("name", ["%ff.glb", "bus%0a.glb", "%c3%28.obj"])
+def test_an_upload_name_that_is_not_utf8_text_is_a_400_and_leaves_no_file(server, name):
+    status, p = problem(server, "POST", "/files?name=" + name, b"solid x\nendsolid x\n")
+    assert status == 400 and "name: " in p["detail"], p["detail"]
+    assert os.listdir(os.path.join(server.data_dir, "files")) == []
+    status, p = raw_request(server, b"POST /files?name=\xff.stl HTTP/1.1\r\nHost: x\r\nContent-Length: 3\r\n"
+                                    b"Connection: close\r\n\r\nabc")
+    assert status == 400
+    assert os.listdir(os.path.join(server.data_dir, "files")) == []
+    assert_alive_and_bounded(server)

@@ -1,5 +1,7 @@
 #include "http_server.hpp"
 
+#include "text.hpp"
+
 #include <boost/asio/bind_executor.hpp>
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
@@ -25,7 +27,11 @@ Reply problem_reply(unsigned status, const std::string& type, const std::string&
   Reply r;
   r.status = status;
   r.content_type = "application/problem+json";
-  r.body = nlohmann::json{{"type", type}, {"title", title}, {"status", status}, {"detail", detail}}.dump(2) + "\n";
+  // The detail quotes the client's input, which may be anything: cut short, and any byte that is
+  // not UTF-8 replaced, so that the problem itself can always be written.
+  r.body = nlohmann::json{{"type", type}, {"title", title}, {"status", status}, {"detail", shorten(detail)}}
+               .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+           "\n";
   return r;
 }
 
@@ -44,7 +50,7 @@ class RequestLog {
     char tail[64];
     std::snprintf(tail, sizeof tail, " %u %llu %.1f ms\n", status, static_cast<unsigned long long>(bytes), ms);
     std::lock_guard lock(mutex_);
-    out_ << text << " " << method << " " << target << tail << std::flush;
+    out_ << text << " " << printable_utf8(method) << " " << printable_utf8(target) << tail << std::flush;
   }
 
  private:

@@ -41,7 +41,7 @@ std::string utc_now() {
   const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
   std::tm tm{};
   gmtime_r(&seconds, &tm);
-  char text[40];
+  char text[64];  // room for any int the format could meet (-Wformat-truncation)
   std::snprintf(text, sizeof text, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
                 tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
   return text;
@@ -77,7 +77,8 @@ JobStatus JobStore::create(const std::string& process, const nlohmann::json& req
 }
 
 void JobStore::save(const JobStatus& status) const {
-  write_file_atomically(dir(status.id) / "status.json", status.to_json().dump(2) + "\n");
+  write_file_atomically(dir(status.id) / "status.json",
+                        status.to_json().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 std::optional<JobStatus> JobStore::load(const std::string& id) const {

@@ -26,7 +26,28 @@ std::string cut_last_read(std::string what) {
 
 }  // namespace
 
+namespace {
+
+std::string line_and_column(std::string_view text, size_t offset) {
+  size_t line = 1, column = 1;
+  for (size_t i = 0; i < std::min(offset, text.size()); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+}  // namespace
+
 nlohmann::json parse_request_json(std::string_view text, const std::string& source) {
+  // JSON text is UTF-8 (RFC 8259); said so, at the byte, before the parser says something vaguer.
+  if (const size_t bad = invalid_utf8_at(text); bad < text.size()) {
+    throw InputError(source, line_and_column(text, bad), "not UTF-8 (JSON text must be UTF-8)");
+  }
   const auto depth_limit = [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json&) {
     using E = nlohmann::json::parse_event_t;
     if ((event == E::object_start || event == E::array_start) && depth >= Limits::kMaxJsonDepth) {
@@ -39,20 +60,11 @@ nlohmann::json parse_request_json(std::string_view text, const std::string& sour
   try {
     return nlohmann::json::parse(text.begin(), text.end(), depth_limit);
   } catch (const nlohmann::json::parse_error& e) {
-    size_t line = 1, column = 1;
-    const size_t end = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
-    for (size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
+    // e.byte is the 1-based offset of the failing character.
     const std::string what = e.what();
     const size_t colon = what.find(": ", what.find("parse error"));
     const std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
-    throw InputError(source, "line " + std::to_string(line) + ", column " + std::to_string(column),
+    throw InputError(source, line_and_column(text, e.byte > 0 ? e.byte - 1 : 0),
                      "malformed JSON: " + printable_utf8(cut_last_read(detail)));
   } catch (const nlohmann::json::exception& e) {
     // out_of_range (a number no double holds, '1e9999') carries no position of its own.

@@ -1,6 +1,7 @@
 #include "service.hpp"
 
 #include "atomic_file.hpp"
+#include "text.hpp"
 #include "umbra/model/error.hpp"
 
 #include <boost/beast/http.hpp>
@@ -22,7 +23,7 @@ constexpr const char* kOgcProblem = "http://www.opengis.net/def/exceptions/ogcap
 Reply json_reply(const json& j, unsigned status = 200) {
   Reply r;
   r.status = status;
-  r.body = j.dump(2) + "\n";
+  r.body = j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
   return r;
 }
 
@@ -60,19 +61,27 @@ std::string content_type_of(const std::filesystem::path& file) {
   return "application/octet-stream";
 }
 
-std::vector<std::string> split_path(std::string_view target) {
+// The target's path as segments, each percent-decoded once (so "%2e%2e" is the segment "..",
+// which no route's whitelist holds, and "%2F" stays inside its segment). nullopt for a malformed
+// escape or a segment that is not UTF-8.
+std::optional<std::vector<std::string>> split_path(std::string_view target) {
   const size_t query = target.find('?');
   if (query != std::string_view::npos) target = target.substr(0, query);
   std::vector<std::string> parts;
   size_t start = 1;
   while (start <= target.size()) {
     const size_t end = std::min(target.find('/', start), target.size());
-    if (end > start) parts.emplace_back(target.substr(start, end - start));
+    if (end > start) {
+      auto segment = percent_decode(target.substr(start, end - start));
+      if (!segment || !valid_utf8(*segment)) return std::nullopt;
+      parts.push_back(std::move(*segment));
+    }
     start = end + 1;
   }
   return parts;
 }
 
+// The query parameter `key`, percent-decoded; InputError for one that is malformed or not UTF-8.
 std::string query_value(std::string_view target, std::string_view key) {
   const size_t q = target.find('?');
   if (q == std::string_view::npos) return "";
@@ -81,7 +90,13 @@ std::string query_value(std::string_view target, std::string_view key) {
     const size_t amp = rest.find('&');
     const std::string_view pair = rest.substr(0, amp);
     const size_t eq = pair.find('=');
-    if (pair.substr(0, eq) == key && eq != std::string_view::npos) return std::string(pair.substr(eq + 1));
+    if (pair.substr(0, eq) == key && eq != std::string_view::npos) {
+      const auto value = percent_decode(pair.substr(eq + 1));
+      if (!value || !valid_utf8(*value)) {
+        throw InputError("request", std::string(key), "the query parameter is not percent-encoded UTF-8");
+      }
+      return *value;
+    }
     if (amp == std::string_view::npos) break;
     rest = rest.substr(amp + 1);
   }
@@ -119,7 +134,7 @@ void Service::build_routes() {
   const auto route = [&](std::string pattern, std::vector<std::pair<http::verb, std::string>> methods) {
     Route r;
     r.pattern = pattern;
-    r.segments = split_path(pattern);
+    r.segments = *split_path(pattern);
     r.methods = std::move(methods);
     routes_.push_back(std::move(r));
   };
@@ -149,7 +164,13 @@ void Service::handle(HttpRequest&& request, Respond respond) {
       return respond(std::move(r));
     }
   }
-  const std::vector<std::string> parts = split_path(std::string(request.target()));
+  const std::string target(request.target());
+  const auto split = split_path(target);
+  if (!split) {
+    return respond(problem_reply(400, "/problems/bad-path", "Bad Request",
+                                 "the path is not percent-encoded UTF-8: " + printable_utf8(target)));
+  }
+  const std::vector<std::string>& parts = *split;
   for (const Route& route : routes_) {
     const bool rest = !route.segments.empty() && route.segments.back() == "{path}";
     if (rest ? parts.size() < route.segments.size() : parts.size() != route.segments.size()) continue;
@@ -188,7 +209,7 @@ void Service::handle(HttpRequest&& request, Respond respond) {
       return respond(problem_reply(500, "/problems/internal", "Internal Server Error", e.what()));
     }
   }
-  respond(not_found("no route " + std::string(request.method_string()) + " " + std::string(request.target()) +
+  respond(not_found("no route " + std::string(request.method_string()) + " " + printable_utf8(target) +
                     " (GET /api lists them)"));
 }
 

@@ -36,14 +36,16 @@ bool continuation(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x8
 
 }  // namespace
 
-bool valid_utf8(std::string_view text) {
+size_t invalid_utf8_at(std::string_view text) {
   for (size_t i = 0; i < text.size();) {
     const size_t n = utf8_char_length(text, i);
-    if (n == 0) return false;
+    if (n == 0) return i;
     i += n;
   }
-  return true;
+  return text.size();
 }
+
+bool valid_utf8(std::string_view text) { return invalid_utf8_at(text) == text.size(); }
 
 std::string printable_utf8(std::string_view text) {
   std::string out;

@@ -11,6 +11,8 @@ namespace umbra::serve {
 
 /// Well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF).
 bool valid_utf8(std::string_view text);
+/// The offset of the first byte that is not part of well-formed UTF-8, or text.size().
+size_t invalid_utf8_at(std::string_view text);
 
 /// `text` with every byte that is not part of well-formed UTF-8 written as \xNN.
 std::string printable_utf8(std::string_view text);

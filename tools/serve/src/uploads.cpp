@@ -2,10 +2,12 @@
 
 #include "atomic_file.hpp"
 #include "job_store.hpp"
+#include "text.hpp"
 #include "umbra/model/error.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 
@@ -21,13 +23,27 @@ Upload UploadStore::add(const std::string& bytes, const std::string& name) {
   if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos || name == "." || name == "..") {
     throw InputError("name", "", "must be a plain file name such as bus.glb, not a path");
   }
+  // Checked before anything is written: the name goes into the JSON beside the file.
+  if (!valid_utf8(name) || std::any_of(name.begin(), name.end(), [](char c) {
+        return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+      })) {
+    throw InputError("name", "", "must be UTF-8 text without control characters");
+  }
   static thread_local std::mt19937_64 rng{std::random_device{}()};
   char id[33];
   std::snprintf(id, sizeof id, "%016llx%016llx", static_cast<unsigned long long>(rng()),
                 static_cast<unsigned long long>(rng()));
   Upload u{id, name, bytes.size()};
-  write_file_atomically(dir_ / u.id, bytes);
-  write_file_atomically(dir_ / (u.id + ".json"), nlohmann::json{{"name", name}, {"bytes", u.bytes}}.dump());
+  try {
+    write_file_atomically(dir_ / u.id, bytes);
+    write_file_atomically(dir_ / (u.id + ".json"), nlohmann::json{{"name", name}, {"bytes", u.bytes}}.dump());
+  } catch (...) {
+    // Both or neither: a file without its name is an orphan nothing lists.
+    std::error_code ec;
+    std::filesystem::remove(dir_ / u.id, ec);
+    std::filesystem::remove(dir_ / (u.id + ".json"), ec);
+    throw;
+  }
   return u;
 }
 
