@@ -2,8 +2,12 @@
 // The HTTP layer of the service (Boost.Beast, asynchronous): accepts connections, reads each
 // request under a body limit, a header limit and a read timeout (a slow client is cut off),
 // hands it to the Handler, and writes the Reply whenever the handler gives it (from any thread:
-// solves run elsewhere and never block the I/O threads). Keep-alive, files streamed from disk,
-// Server-Sent Events. One log line per request.
+// solves run elsewhere and never block the I/O threads) under a write timeout. Keep-alive, HEAD
+// (the GET's headers), files streamed from disk, Server-Sent Events. A request refused before its
+// body was read (413, 431, 400) is answered, then the rest of the body is read and discarded for a
+// bounded time ("lingering close"), so that a client still sending sees the answer and not a
+// reset. Past --max-connections a connection gets a 503 and is closed; when the process is out of
+// file descriptors the accept loop backs off instead of spinning. One log line per request.
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
@@ -41,7 +45,11 @@ using Handler = std::function<void(HttpRequest&&, Respond)>;
 struct HttpLimits {
   std::size_t max_body_bytes = 64u << 20;
   std::size_t max_header_bytes = 16u << 10;
-  std::chrono::milliseconds read_timeout{30000};
+  std::chrono::milliseconds read_timeout{30000};  ///< to read one request, or to wait for the next
+  /// Without progress: a client that stops reading its answer is cut off after it.
+  std::chrono::milliseconds write_timeout{30000};
+  /// Open connections; one more is answered 503 and closed.
+  int max_connections = 1024;
 };
 
 /// A JSON problem (RFC 7807) reply.
