@@ -16,7 +16,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 
 class Server:
-    def __init__(self, data_dir, *args, env=None):
+    def __init__(self, data_dir, *args, env=None, preexec_fn=None):
         self.data_dir = str(data_dir)
         self.args = list(args)
         # The request log goes to a file: a pipe nobody reads would fill and stall the server.
@@ -26,7 +26,7 @@ class Server:
         self.log = open(self.log_path, "a")
         self.proc = subprocess.Popen(
             [UMBRA, "serve", "--listen", "127.0.0.1:0", "--data", self.data_dir, *self.args],
-            stdout=subprocess.PIPE, stderr=self.log, text=True, env=env)
+            stdout=subprocess.PIPE, stderr=self.log, text=True, env=env, preexec_fn=preexec_fn)
         line = self.proc.stdout.readline().strip()
         if not line.startswith("listening on http://127.0.0.1:"):
             self.proc.kill()
@@ -63,6 +63,12 @@ class Server:
             time.sleep(0.05)
         raise AssertionError("job %s did not reach %s in %s s" % (job_id, until, timeout))
 
+    def cpu_seconds(self):
+        """User + system CPU time the server has used so far (/proc/PID/stat)."""
+        with open("/proc/%d/stat" % self.proc.pid) as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
     def rss_kib(self):
         with open("/proc/%d/status" % self.proc.pid) as f:
             for line in f:
@@ -84,6 +90,19 @@ class Server:
         with open(self.log_path, errors="replace") as f:
             self.stderr = f.read()
         return self.proc.returncode
+
+
+def wait_until(condition, timeout=60, what="the condition"):
+    """Polls `condition` until it returns something true (which is returned); a test waits on
+    what it needs, never for a fixed time."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = condition()
+        if value:
+            return value
+        if time.monotonic() > deadline:
+            raise AssertionError("%s did not hold within %s s" % (what, timeout))
+        time.sleep(0.02)
 
 
 def umbra(*args, check=True):

@@ -22,9 +22,10 @@ MAX_JSON_DEPTH = 64
 RSS_BOUND_KIB = (1024 if "ASAN_OPTIONS" in os.environ else 300) * 1024
 
 
-@pytest.fixture
-def server(tmp_path):
-    s = Server(tmp_path / "data", "--workers", "2")
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    # One server for the module: every case also checks that it still answers afterwards.
+    s = Server(tmp_path_factory.mktemp("data"), "--workers", "2", "--max-body-mb", "16")
     yield s
     assert s.stop() == 0
 
@@ -117,8 +118,30 @@ def test_an_upload_name_that_is_not_utf8_text_is_a_400_and_leaves_no_file(server
     status, p = problem(server, "POST", "/files?name=" + name, b"solid x\nendsolid x\n")
     assert status == 400 and "name: " in p["detail"], p["detail"]
     assert os.listdir(os.path.join(server.data_dir, "files")) == []
+    files_before = sorted(os.listdir(os.path.join(server.data_dir, "files")))
     status, p = raw_request(server, b"POST /files?name=\xff.stl HTTP/1.1\r\nHost: x\r\nContent-Length: 3\r\n"
                                     b"Connection: close\r\n\r\nabc")
     assert status == 400
-    assert os.listdir(os.path.join(server.data_dir, "files")) == []
+    assert sorted(os.listdir(os.path.join(server.data_dir, "files"))) == files_before == []
+    assert_alive_and_bounded(server)
+
+
+# --- 6. what an error quotes ---------------------------------------------------------------------
+
+LARGE = 6 << 20
+LARGE_BAD_BODIES = {
+    "quoted-value": lambda: '{"inputs": {"at": "' + "x" * LARGE + '"}}',        # a value the library quotes
+    "endless-string": lambda: '{"inputs": {"at": "' + "x" * LARGE,              # a string that never ends
+    "scenario-value": lambda: '{"inputs": {"scenario": {"name": "n", "sun": "' + "y" * LARGE + '"}}}',
+}
+
+
+@pytest.mark.parametrize("kind", sorted(LARGE_BAD_BODIES))
+def test_a_large_bad_input_is_not_echoed_back(server, kind):
+    # At 43b5760 the detail held the whole input (a 60 MB body came back in the problem).
+    status, hdrs, data = server.request("POST", "/processes/snapshot/execution", LARGE_BAD_BODIES[kind]())
+    assert status == 400 and len(data) < 2000, (status, len(data), data[:300])
+    detail = json.loads(data)["detail"]
+    # Where the error is stays: the key path at the start, the end of what was quoted.
+    assert detail.startswith(("request: ", "inputs.at: ", "scenario: ")), detail
     assert_alive_and_bounded(server)

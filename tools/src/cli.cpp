@@ -405,24 +405,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   scen->require_option(1);
 
   serve::ServeOptions serve_opts;
-  std::string listen = "127.0.0.1:8080", data_dir = "umbra-data", token_file;
-  double max_body_mb = 64;
   CLI::App* srv = app.add_subcommand("serve", "Run the illumination service: HTTP/JSON (OGC API - Processes)");
   srv->fallthrough();
-  srv->add_option("--listen", listen, "HOST:PORT to listen on (port 0: any free one)")->capture_default_str();
-  srv->add_option("--data", data_dir, "Folder for jobs and uploads (kept across restarts)")->capture_default_str();
-  srv->add_option("--workers", serve_opts.workers, "Solver threads (default: all cores)")->check(CLI::Range(1, 1024));
-  srv->add_option("--max-queue", serve_opts.max_queue, "Requests and jobs waiting or running before 503")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  srv->add_option("--max-body-mb", max_body_mb, "Largest request body [MiB]")
-      ->check(CLI::Range(0.001, 4096.0))
-      ->capture_default_str();
-  srv->add_option("--request-timeout-s", serve_opts.request_timeout_s, "Time to read one request [s]")
-      ->check(CLI::Range(0.1, 3600.0))
-      ->capture_default_str();
-  srv->add_option("--token-file", token_file,
-                  "File holding a bearer token every request must carry (required off loopback)");
+  serve::add_serve_options(*srv, serve_opts);
 
   // In every subcommand's --help too (the top-level option also works before the subcommand).
   for (CLI::App* sub : {snap, run, cmp, rnd, scen, srv}) {
@@ -452,10 +437,6 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       return render_command(render_args, out, err);
     }
     if (*srv) {
-      serve::parse_listen(listen, serve_opts);
-      serve_opts.data_dir = data_dir;
-      serve_opts.token_file = token_file;
-      serve_opts.max_body_bytes = static_cast<size_t>(max_body_mb * 1024 * 1024);
       if (threads > 0 && serve_opts.workers == 0) serve_opts.workers = threads;
       return serve::serve(serve_opts, out, err);
     }

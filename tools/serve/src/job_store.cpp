@@ -98,6 +98,11 @@ nlohmann::json JobStore::request(const std::string& id) const {
   return nlohmann::json::parse(*text);
 }
 
+std::optional<std::string> JobStore::request_text(const std::string& id) const {
+  if (!valid_id(id)) return std::nullopt;
+  return read_whole_file(dir(id) / "request.json");
+}
+
 std::vector<JobStatus> JobStore::list() const {
   std::vector<JobStatus> jobs;
   std::error_code ec;

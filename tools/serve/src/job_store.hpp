@@ -39,6 +39,8 @@ class JobStore {
   void save(const JobStatus& status) const;
   std::optional<JobStatus> load(const std::string& id) const;
   nlohmann::json request(const std::string& id) const;
+  /// request.json as text, or nullopt.
+  std::optional<std::string> request_text(const std::string& id) const;
   /// Every job on disk, oldest first (a folder without a readable status is skipped).
   std::vector<JobStatus> list() const;
   /// Deletes the job's outputs (the folder keeps its status: the job stays listed as dismissed).

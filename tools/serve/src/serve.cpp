@@ -9,9 +9,14 @@
 #include <boost/asio/ip/address.hpp>
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <boost/asio/post.hpp>
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
 #include <ostream>
 #include <thread>
 
@@ -45,7 +50,9 @@ void parse_listen(const std::string& text, ServeOptions& options) {
   options.port = static_cast<std::uint16_t>(std::stoi(port));
 }
 
-int serve(const ServeOptions& options, std::ostream& out, std::ostream& err) {
+int serve(const ServeOptions& given, std::ostream& out, std::ostream& err) {
+  ServeOptions options = given;
+  parse_listen(options.listen, options);
   const net::ip::address address = net::ip::make_address(options.host);
   std::string token;
   if (!options.token_file.empty()) {
@@ -68,13 +75,21 @@ int serve(const ServeOptions& options, std::ostream& out, std::ostream& err) {
 
   // The arena's threads are all workers (no caller joins it): let the pool have that many.
   tbb::global_control pool(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(std::max(1, workers)) + 1);
-  ServiceConfig config{options.data_dir, std::max(1, workers), options.max_queue, token};
+  ServiceConfig config;
+  config.data_dir = options.data_dir;
+  config.workers = std::max(1, workers);
+  config.max_queue = options.max_queue;
+  config.token = token;
+  config.max_data_bytes = static_cast<std::uintmax_t>(options.max_data_gb * 1024 * 1024 * 1024);
+  config.job_retention_s = options.job_retention_h * 3600;
   Service service(config, err);
 
   net::io_context io;
   HttpLimits limits;
-  limits.max_body_bytes = options.max_body_bytes;
+  limits.max_body_bytes = static_cast<std::size_t>(options.max_body_mb * 1024 * 1024);
   limits.read_timeout = std::chrono::milliseconds(static_cast<long long>(options.request_timeout_s * 1000));
+  limits.write_timeout = std::chrono::milliseconds(static_cast<long long>(options.write_timeout_s * 1000));
+  limits.max_connections = options.max_connections;
   HttpServer server(io, {address, options.port}, limits,
                     [&service](HttpRequest&& request, Respond respond) {
                       service.handle(std::move(request), std::move(respond));
@@ -84,12 +99,16 @@ int serve(const ServeOptions& options, std::ostream& out, std::ostream& err) {
   // while connections are still served.
   auto work = net::make_work_guard(io);
   std::thread stopper;
+  net::steady_timer sweep_timer(net::make_strand(io));
+  std::atomic<bool> stopped{false};
   net::signal_set signals(io, SIGINT, SIGTERM);
   signals.async_wait([&](const boost::system::error_code& ec, int sig) {
     if (ec) return;
     err << "umbra serve: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT")
         << ": no new requests; running jobs checkpoint and resume on the next start\n";
     server.stop();
+    stopped = true;
+    net::post(sweep_timer.get_executor(), [&] { sweep_timer.cancel(); });
     stopper = std::thread([&] {
       service.shutdown();
       work.reset();
@@ -103,6 +122,16 @@ int serve(const ServeOptions& options, std::ostream& out, std::ostream& err) {
   out << "listening on http://" << host << ":" << endpoint.port() << std::endl;
   server.start();
   service.recover_jobs();
+  // Retention: the timer only starts the sweep, which runs on the workers.
+  std::function<void()> schedule_sweep = [&] {
+    sweep_timer.expires_after(service.retention_sweep_interval());
+    sweep_timer.async_wait([&](const boost::system::error_code& ec) {
+      if (ec || stopped) return;
+      service.sweep_retention();
+      schedule_sweep();
+    });
+  };
+  if (options.job_retention_h > 0) net::post(sweep_timer.get_executor(), schedule_sweep);
 
   // Two I/O threads: the solves run on the service's arena, so I/O needs little.
   std::thread second([&] { io.run(); });

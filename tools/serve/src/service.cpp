@@ -1,6 +1,6 @@
 #include "service.hpp"
 
-#include "atomic_file.hpp"
+#include "replies.hpp"
 #include "text.hpp"
 #include "umbra/model/error.hpp"
 
@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <sstream>
 
 namespace umbra::serve {
 
@@ -16,28 +15,6 @@ namespace http = boost::beast::http;
 using nlohmann::json;
 
 namespace {
-
-constexpr const char* kOgcRel = "http://www.opengis.net/def/rel/ogc/1.0/";
-constexpr const char* kOgcProblem = "http://www.opengis.net/def/exceptions/ogcapi-processes-1/1.0/";
-
-Reply json_reply(const json& j, unsigned status = 200) {
-  Reply r;
-  r.status = status;
-  r.body = j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
-  return r;
-}
-
-Reply not_found(const std::string& detail) {
-  return problem_reply(404, "/problems/not-found", "Not Found", detail);
-}
-
-Reply no_such_job(const std::string& id) {
-  return problem_reply(404, std::string(kOgcProblem) + "no-such-job", "No Such Job", "no job '" + id + "'");
-}
-
-Reply invalid_input(const std::string& detail) {
-  return problem_reply(400, "/problems/invalid-input", "Bad Request", detail);
-}
 
 // Compares in time independent of where the strings differ (a token must not leak by timing).
 bool constant_time_equal(std::string_view a, std::string_view b) {
@@ -49,16 +26,6 @@ bool constant_time_equal(std::string_view a, std::string_view b) {
     diff |= static_cast<unsigned char>(x ^ y);
   }
   return diff == 0;
-}
-
-std::string content_type_of(const std::filesystem::path& file) {
-  const std::string ext = file.extension().string();
-  if (ext == ".csv") return "text/csv";
-  if (ext == ".json") return "application/json";
-  if (ext == ".png") return "image/png";
-  if (ext == ".exr") return "image/x-exr";
-  if (ext == ".html") return "text/html; charset=utf-8";
-  return "application/octet-stream";
 }
 
 // The target's path as segments, each percent-decoded once (so "%2e%2e" is the segment "..",
@@ -103,6 +70,10 @@ std::string query_value(std::string_view target, std::string_view key) {
   return "";
 }
 
+json upload_json(const Upload& u) {
+  return {{"id", u.id}, {"name", u.name}, {"bytes", u.bytes}, {"reference", "upload:" + u.id}};
+}
+
 }  // namespace
 
 // A route: a path pattern of literal segments and {parameters} ({path} takes the rest), the
@@ -123,9 +94,12 @@ Service::Service(ServiceConfig config, std::ostream& log)
       log_(log),
       store_(config_.data_dir),
       uploads_(config_.data_dir),
+      quota_(config_.max_data_bytes),
+      registry_(store_),
       arena_(std::max(1, config_.workers), 0) {
   build_routes();
-  for (JobStatus& s : store_.list()) jobs_.emplace(s.id, std::move(s));
+  for (const Upload& u : uploads_.all()) quota_.set("files/" + u.id, u.bytes);
+  for (const JobStatus& s : registry_.all()) quota_.set("jobs/" + s.id, DataQuota::size_on_disk(store_.dir(s.id)));
 }
 
 Service::~Service() { shutdown(); }
@@ -151,7 +125,7 @@ void Service::build_routes() {
   route("/jobs/{jobID}/results", {{http::verb::get, "The job's outputs, with hrefs"}});
   route("/jobs/{jobID}/results/{path}", {{http::verb::get, "One output file"}});
   route("/files", {{http::verb::post, "Upload a file (mesh, TLE, OEM, AEM) for scenarios to name as upload:ID"}});
-  route("/files/{fileID}", {{http::verb::get, "An upload's name and size"}});
+  route("/files/{fileID}", {{http::verb::get, "An upload's name and size"}, {http::verb::delete_, "Delete an upload"}});
 }
 
 void Service::handle(HttpRequest&& request, Respond respond) {
@@ -202,7 +176,7 @@ void Service::handle(HttpRequest&& request, Respond respond) {
     }
     std::string body = std::move(request.body());
     try {
-      return dispatch(request, m, body, respond);
+      return dispatch(request, m, std::move(body), respond);
     } catch (const InputError& e) {
       return respond(invalid_input(e.what()));
     } catch (const std::exception& e) {
@@ -213,28 +187,23 @@ void Service::handle(HttpRequest&& request, Respond respond) {
                     " (GET /api lists them)"));
 }
 
-void Service::dispatch(const HttpRequest& request, const Match& m, const std::string& body, Respond& respond) {
+void Service::dispatch(const HttpRequest& request, const Match& m, std::string body, Respond& respond) {
   const std::string& p = m.route->pattern;
   const auto param = [&](const char* name) { return m.params.at(name); };
+  const bool del = request.method() == http::verb::delete_;
   if (p == "/") return respond(landing());
   if (p == "/conformance") return respond(conformance());
   if (p == "/api") return respond(openapi());
   if (p == "/processes") return respond(processes());
   if (p == "/processes/{processID}") return respond(process(param("processID")));
-  if (p == "/processes/{processID}/execution") return execute(param("processID"), request, body, respond);
+  if (p == "/processes/{processID}/execution") return execute(param("processID"), request, std::move(body), respond);
   if (p == "/jobs") return respond(jobs());
-  if (p == "/jobs/{jobID}") {
-    return respond(request.method() == http::verb::delete_ ? dismiss(param("jobID")) : job(param("jobID")));
-  }
+  if (p == "/jobs/{jobID}") return respond(del ? dismiss(param("jobID")) : job(param("jobID")));
   if (p == "/jobs/{jobID}/events") return respond(events(param("jobID")));
   if (p == "/jobs/{jobID}/results") return respond(results(param("jobID")));
   if (p == "/jobs/{jobID}/results/{path}") return respond(result_file(param("jobID"), param("path")));
-  if (p == "/files") return respond(upload(request, body));
-  if (p == "/files/{fileID}") {
-    const auto u = uploads_.find(param("fileID"));
-    if (!u) return respond(not_found("no upload '" + param("fileID") + "'"));
-    return respond(json_reply({{"id", u->id}, {"name", u->name}, {"bytes", u->bytes}, {"reference", "upload:" + u->id}}));
-  }
+  if (p == "/files") return upload(request, std::move(body), respond);
+  if (p == "/files/{fileID}") return respond(del ? delete_upload(param("fileID")) : upload_info(param("fileID")));
   respond(not_found("no route " + p));
 }
 
@@ -336,312 +305,83 @@ bool Service::submit(std::function<void()> task) {
       log_ << "internal error in a task: " << e.what() << "\n";
     }
     std::lock_guard lock(tasks_mutex_);
-    if (--tasks_ == 0) tasks_done_.notify_all();
+    --tasks_;
+    tasks_done_.notify_all();
   });
   return true;
 }
 
-void Service::execute(const std::string& id, const HttpRequest& request, std::string body, Respond respond) {
-  const auto p = parse_process(id);
-  if (!p) return respond(process(id));
-  const std::string prefer(request[http::field::prefer]);
-  const bool async = *p == Process::run || prefer.find("respond-async") != std::string::npos;
-  auto task = [this, process = *p, async, body = std::move(body), respond]() mutable {
-    bool responded = false;
-    Respond once = [&](Reply r) {
-      responded = true;
-      respond(std::move(r));
-    };
-    try {
-      execute_task(process, async, body, once);
-    } catch (const std::exception& err) {
-      if (!responded) once(problem_reply(500, "/problems/internal", "Internal Server Error", err.what()));
-      else throw;
-    }
-  };
-  if (!submit(std::move(task))) {
-    Reply r = problem_reply(503, "/problems/busy", "Service Unavailable",
-                            stopping_ ? "the server is shutting down"
-                                      : "the queue is full (" + std::to_string(config_.max_queue) +
-                                            " requests and jobs, --max-queue); try again later");
-    r.headers.emplace_back("Retry-After", "5");
-    respond(std::move(r));
-  }
-}
-
-void Service::execute_task(Process process, bool async, const std::string& body, Respond& respond) {
-  Execution e;
-  try {
-    e = parse_execution(process, body, cache_, uploads_.resolver());
-  } catch (const InputError& err) {
-    return respond(invalid_input(err.what()));
-  }
-  if (!async) {
-    try {
-      InstantOutput out = execute_instant(e, config_.data_dir / "tmp");
-      Reply r;
-      r.content_type = out.content_type;
-      r.body = std::move(out.body);
-      return respond(std::move(r));
-    } catch (const InputError& err) {
-      return respond(invalid_input(err.what()));
-    }
-  }
-  JobStatus s = store_.create(std::string(to_string(process)), json::parse(body));
+void Service::submit_housekeeping(std::function<void()> task) {
   {
-    std::lock_guard lock(jobs_mutex_);
-    jobs_[s.id] = s;
-    cancels_[s.id] = std::make_shared<std::atomic<bool>>(false);
+    std::lock_guard lock(tasks_mutex_);
+    ++chores_;
   }
-  Reply r = json_reply(status_json(s), 201);
-  r.headers.emplace_back("Location", "/jobs/" + s.id);
-  r.headers.emplace_back("Preference-Applied", "respond-async");
-  respond(std::move(r));
-  run_job(s.id, e, false);
-}
-
-void Service::run_job(const std::string& id, const Execution& e, bool resume) {
-  std::shared_ptr<std::atomic<bool>> cancel;
-  {
-    std::lock_guard lock(jobs_mutex_);
-    auto& c = cancels_[id];
-    if (!c) c = std::make_shared<std::atomic<bool>>(false);
-    cancel = c;
-  }
-  if (stopping_ || *cancel) return;
-  update(id, [](JobStatus& s) {
-    s.status = "running";
-    if (s.started.empty()) s.started = utc_now();
-    s.message = "running";
+  arena_.enqueue([this, task = std::move(task)] {
+    try {
+      task();
+    } catch (const std::exception& e) {
+      log_ << "internal error in housekeeping: " << e.what() << "\n";
+    }
+    std::lock_guard lock(tasks_mutex_);
+    --chores_;
+    tasks_done_.notify_all();
   });
-  try {
-    if (e.process == Process::run) {
-      int last_percent = -1;
-      std::ostringstream warnings;
-      const RunResult r = execute_run(e, store_.out_dir(id), resume, cancel.get(),
-                                      [&](long long done, long long total) {
-                                        const int percent = static_cast<int>(100 * done / std::max(1LL, total));
-                                        if (percent == last_percent) return;
-                                        last_percent = percent;
-                                        update(id, [&](JobStatus& s) {
-                                          s.progress = std::min(99, percent);
-                                          s.message = "step " + std::to_string(done) + " of " + std::to_string(total);
-                                        });
-                                      },
-                                      warnings);
-      if (!r.complete()) {
-        // A shutdown leaves the job running on disk: the next server resumes it. A dismissal
-        // already set its status.
-        if (stopping_) {
-          update(id, [&](JobStatus& s) {
-            s.message = "interrupted at step " + std::to_string(r.steps_done) + " by a server shutdown; resumes on restart";
-          });
-        } else {
-          store_.remove_outputs(id);
-        }
-        return;
-      }
-    } else {
-      const InstantOutput out = execute_instant(e, store_.dir(id) / "tmp");
-      write_file_atomically(store_.out_dir(id) / out.file_name, out.body);
-      std::error_code ec;
-      std::filesystem::remove_all(store_.dir(id) / "tmp", ec);
-    }
-    update(id, [](JobStatus& s) {
-      s.status = "successful";
-      s.progress = 100;
-      s.message = "done";
-      s.finished = utc_now();
-    });
-  } catch (const std::exception& err) {
-    const bool input = dynamic_cast<const InputError*>(&err) != nullptr;
-    update(id, [&](JobStatus& s) {
-      s.status = "failed";
-      s.message = input ? err.what() : std::string("internal error: ") + err.what();
-      s.finished = utc_now();
-    });
-  }
-}
-
-void Service::recover_jobs() {
-  std::vector<JobStatus> pending;
-  {
-    std::lock_guard lock(jobs_mutex_);
-    for (const auto& [id, s] : jobs_) {
-      if (!s.finished_state()) pending.push_back(s);
-    }
-  }
-  std::sort(pending.begin(), pending.end(), [](const JobStatus& a, const JobStatus& b) { return a.created < b.created; });
-  for (const JobStatus& s : pending) {
-    const bool resume = std::filesystem::exists(store_.out_dir(s.id) / "timeseries.csv.partial");
-    log_ << "recovering job " << s.id << " (" << s.process << ", " << s.status << (resume ? ", resuming" : "") << ")\n";
-    const bool queued = submit([this, s, resume] {
-      Execution e;
-      try {
-        const json request = store_.request(s.id);
-        e = parse_execution(*parse_process(request.at("process").get<std::string>()), request.at("body").dump(), cache_,
-                            uploads_.resolver());
-      } catch (const std::exception& err) {
-        update(s.id, [&](JobStatus& st) {
-          st.status = "failed";
-          st.message = std::string("cannot restart: ") + err.what();
-          st.finished = utc_now();
-        });
-        return;
-      }
-      run_job(s.id, e, resume);
-    });
-    if (!queued) log_ << "job " << s.id << " left for the next start: the queue is full\n";
-  }
 }
 
 void Service::shutdown() {
   stopping_ = true;
-  {
-    std::lock_guard lock(jobs_mutex_);
-    for (auto& [id, cancel] : cancels_) *cancel = true;
-  }
+  registry_.cancel_all();
   std::unique_lock lock(tasks_mutex_);
-  tasks_done_.wait(lock, [&] { return tasks_ == 0; });
+  tasks_done_.wait(lock, [&] { return tasks_ == 0 && chores_ == 0; });
 }
 
-std::optional<JobStatus> Service::status_of(const std::string& id) const {
-  std::lock_guard lock(jobs_mutex_);
-  const auto it = jobs_.find(id);
-  if (it == jobs_.end()) return std::nullopt;
-  return it->second;
-}
+// --- uploads ---------------------------------------------------------------------------------
 
-void Service::update(const std::string& id, const std::function<void(JobStatus&)>& change) {
-  std::lock_guard lock(jobs_mutex_);
-  auto it = jobs_.find(id);
-  if (it == jobs_.end() || it->second.finished_state()) return;
-  change(it->second);
-  it->second.updated = utc_now();
-  store_.save(it->second);
-}
-
-json Service::status_json(const JobStatus& s) const {
-  json j = s.to_json();
-  json links = {{{"href", "/jobs/" + s.id}, {"rel", "self"}, {"type", "application/json"}},
-                {{"href", "/jobs/" + s.id + "/events"}, {"rel", "monitor"}, {"type", "text/event-stream"}}};
-  if (s.status == "successful") {
-    links.push_back({{"href", "/jobs/" + s.id + "/results"}, {"rel", std::string(kOgcRel) + "results"},
-                     {"type", "application/json"}});
-  }
-  j["links"] = std::move(links);
-  return j;
-}
-
-Reply Service::jobs() const {
-  json list = json::array();
-  {
-    std::lock_guard lock(jobs_mutex_);
-    std::vector<const JobStatus*> sorted;
-    for (const auto& [id, s] : jobs_) sorted.push_back(&s);
-    std::sort(sorted.begin(), sorted.end(), [](auto* a, auto* b) { return a->created < b->created; });
-    for (const JobStatus* s : sorted) list.push_back(status_json(*s));
-  }
-  return json_reply({{"jobs", list}, {"links", {{{"href", "/jobs"}, {"rel", "self"}}}}});
-}
-
-Reply Service::job(const std::string& id) const {
-  const auto s = status_of(id);
-  if (!s) return no_such_job(id);
-  return json_reply(status_json(*s));
-}
-
-Reply Service::dismiss(const std::string& id) {
-  std::shared_ptr<std::atomic<bool>> cancel;
-  JobStatus s;
-  {
-    std::lock_guard lock(jobs_mutex_);
-    auto it = jobs_.find(id);
-    if (it == jobs_.end()) return no_such_job(id);
-    if (auto c = cancels_.find(id); c != cancels_.end()) cancel = c->second;
-    JobStatus& st = it->second;
-    const bool was_running = !st.finished_state();
-    st.status = "dismissed";
-    st.message = was_running ? "cancelled" : "results deleted";
-    st.updated = utc_now();
-    if (st.finished.empty()) st.finished = st.updated;
-    store_.save(st);
-    s = st;
-  }
-  if (cancel) *cancel = true;
-  // A running job deletes its partial files when it stops at its next batch.
-  store_.remove_outputs(id);
-  return json_reply(status_json(s));
-}
-
-Reply Service::events(const std::string& id) {
-  if (!status_of(id)) return no_such_job(id);
-  Reply r;
-  r.content_type = "text/event-stream";
-  auto last = std::make_shared<std::string>();
-  r.events = [this, id, last](std::string& out) {
-    const auto s = status_of(id);
-    if (!s) return false;
-    const std::string text = status_json(*s).dump();
-    if (text != *last) {
-      *last = text;
-      out += "event: status\ndata: " + text + "\n\n";
-    }
-    return !s->finished_state();
-  };
-  return r;
-}
-
-std::vector<std::string> Service::result_files(const std::string& id) const {
-  std::vector<std::string> files;
-  const std::filesystem::path out = store_.out_dir(id);
-  std::error_code ec;
-  for (auto it = std::filesystem::recursive_directory_iterator(out, ec);
-       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-    if (it->is_regular_file()) files.push_back(std::filesystem::relative(it->path(), out).generic_string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-Reply Service::results(const std::string& id) const {
-  const auto s = status_of(id);
-  if (!s) return no_such_job(id);
-  if (s->status != "successful") {
-    return problem_reply(404, std::string(kOgcProblem) + "result-not-ready", "Result Not Ready",
-                         "job " + id + " is " + s->status + (s->message.empty() ? "" : ": " + s->message));
-  }
-  json outputs = json::object();
-  for (const std::string& f : result_files(id)) {
-    outputs[f] = {{"href", "/jobs/" + id + "/results/" + f}, {"type", content_type_of(f)}};
-  }
-  return json_reply(outputs);
-}
-
-Reply Service::result_file(const std::string& id, const std::string& path) const {
-  const auto s = status_of(id);
-  if (!s) return no_such_job(id);
-  if (s->status != "successful") {
-    return problem_reply(404, std::string(kOgcProblem) + "result-not-ready", "Result Not Ready",
-                         "job " + id + " is " + s->status);
-  }
-  // Only a file the job wrote: the listing is the whitelist, so no path can leave the job's folder.
-  const std::vector<std::string> files = result_files(id);
-  if (std::find(files.begin(), files.end(), path) == files.end()) {
-    return not_found("job " + id + " has no output '" + path + "' (GET /jobs/" + id + "/results lists them)");
-  }
-  Reply r;
-  r.file = store_.out_dir(id) / path;
-  r.content_type = content_type_of(path);
-  return r;
-}
-
-Reply Service::upload(const HttpRequest& request, std::string body) {
-  if (body.empty()) return invalid_input("request: the body is empty: send the file's bytes");
+void Service::upload(const HttpRequest& request, std::string body, Respond respond) {
+  if (body.empty()) return respond(invalid_input("request: the body is empty: send the file's bytes"));
   const std::string name = query_value(std::string(request.target()), "name");
-  const Upload u = uploads_.add(body, name);
-  Reply r = json_reply({{"id", u.id}, {"name", u.name}, {"bytes", u.bytes}, {"reference", "upload:" + u.id}}, 201);
-  r.headers.emplace_back("Location", "/files/" + u.id);
+  if (const auto why = quota_.refusal(body.size())) return respond(insufficient_storage(*why));
+  // Written (and fsync'ed) on a worker: the I/O threads never wait on the disk.
+  auto task = [this, name, body = std::move(body), respond]() mutable {
+    try {
+      const Upload u = uploads_.add(body, name);
+      quota_.set("files/" + u.id, u.bytes);
+      Reply r = json_reply(upload_json(u), 201);
+      r.headers.emplace_back("Location", "/files/" + u.id);
+      respond(std::move(r));
+    } catch (const InputError& e) {
+      respond(invalid_input(e.what()));
+    } catch (const std::exception& e) {
+      respond(problem_reply(500, "/problems/internal", "Internal Server Error", e.what()));
+    }
+  };
+  if (!submit(std::move(task))) respond(busy(stopping_, config_.max_queue));
+}
+
+Reply Service::upload_info(const std::string& id) const {
+  const auto u = uploads_.find(id);
+  if (!u) return not_found("no upload '" + id + "'");
+  return json_reply(upload_json(*u));
+}
+
+Reply Service::delete_upload(const std::string& id) {
+  if (!uploads_.find(id)) return not_found("no upload '" + id + "'");
+  // A job that has not ended may still read it (a restarted server parses the request again).
+  const std::string reference = "upload:" + id;
+  for (const JobStatus& s : registry_.all()) {
+    if (s.finished_state()) continue;
+    const auto text = store_.request_text(s.id);
+    if (text && text->find(reference) != std::string::npos) {
+      return problem_reply(409, "/problems/in-use", "Conflict",
+                           "upload '" + id + "' is named by job " + s.id + ", which is " + s.status +
+                               ": delete it after the job has ended");
+    }
+  }
+  uploads_.remove(id);
+  quota_.erase("files/" + id);
+  Reply r;
+  r.status = 204;
+  r.content_type.clear();
   return r;
 }
 

@@ -2,8 +2,11 @@
 // The API of `umbra serve` (OGC API - Processes - Part 1: Core): the routes, the jobs and their
 // execution on a oneTBB arena, independent of the transport (http_server.hpp) so that each is
 // small. Every route is in one table, which also produces the OpenAPI document at /api.
+// service.cpp: the routes and the documents; service_jobs.cpp: executions, jobs and their files.
 
+#include "data_quota.hpp"
 #include "http_server.hpp"
+#include "job_registry.hpp"
 #include "job_store.hpp"
 #include "umbra/serve/execution.hpp"
 #include "uploads.hpp"
@@ -13,7 +16,6 @@
 #include <atomic>
 #include <condition_variable>
 #include <filesystem>
-#include <map>
 #include <memory>
 #include <mutex>
 #include <ostream>
@@ -26,7 +28,9 @@ struct ServiceConfig {
   std::filesystem::path data_dir;
   int workers = 1;
   int max_queue = 64;
-  std::string token;  ///< empty: no authentication (loopback only)
+  std::string token;                 ///< empty: no authentication (loopback only)
+  std::uintmax_t max_data_bytes = 0;  ///< uploads and job files; 0: no limit
+  double job_retention_s = 0;         ///< finished jobs' files deleted after it; 0: kept
 };
 
 class Service {
@@ -37,8 +41,14 @@ class Service {
   Service& operator=(const Service&) = delete;
 
   void handle(HttpRequest&& request, Respond respond);
-  /// Restarts what the last server left: accepted jobs start, running ones resume.
+  /// Restarts what the last server left: accepted jobs start, running ones resume; the files of
+  /// dismissed jobs that a crash left are deleted.
   void recover_jobs();
+  /// Deletes the files of jobs that ended longer than --job-retention-h ago (their status stays,
+  /// dismissed, with the reason). Called periodically; the deletions run on the workers.
+  void sweep_retention();
+  /// How often sweep_retention is worth calling.
+  std::chrono::milliseconds retention_sweep_interval() const;
   /// Stops taking work; running jobs stop at their next batch with their files flushed (status
   /// left `running`, so the next server resumes them); waits for every task.
   void shutdown();
@@ -47,7 +57,7 @@ class Service {
   struct Route;
   struct Match;
   void build_routes();
-  void dispatch(const HttpRequest& request, const Match& match, const std::string& body, Respond& respond);
+  void dispatch(const HttpRequest& request, const Match& match, std::string body, Respond& respond);
 
   Reply landing() const;
   Reply conformance() const;
@@ -62,14 +72,17 @@ class Service {
   Reply events(const std::string& id);
   Reply results(const std::string& id) const;
   Reply result_file(const std::string& id, const std::string& path) const;
-  Reply upload(const HttpRequest& request, std::string body);
+  void upload(const HttpRequest& request, std::string body, Respond respond);
+  Reply upload_info(const std::string& id) const;
+  Reply delete_upload(const std::string& id);
 
   // Work on the arena, counted against --max-queue; false when the queue is full.
   bool submit(std::function<void()> task);
+  // Housekeeping (deleting files) on the arena, never refused: it only frees.
+  void submit_housekeeping(std::function<void()> task);
   void run_job(const std::string& id, const Execution& e, bool resume);
-  std::optional<JobStatus> status_of(const std::string& id) const;
-  /// Applies `change` unless the job has already ended (a dismissed job stays dismissed); saves it.
-  void update(const std::string& id, const std::function<void(JobStatus&)>& change);
+  void delete_job_files(const std::string& id, const std::string& message);
+  void sweep_retention_now();
   nlohmann::json status_json(const JobStatus& s) const;
   std::vector<std::string> result_files(const std::string& id) const;
 
@@ -77,18 +90,17 @@ class Service {
   std::ostream& log_;
   JobStore store_;
   UploadStore uploads_;
+  DataQuota quota_;
+  JobRegistry registry_;
   ScenarioCache cache_;
   std::vector<Route> routes_;
 
   tbb::task_arena arena_;
   std::mutex tasks_mutex_;
   std::condition_variable tasks_done_;
-  int tasks_ = 0;
+  int tasks_ = 0;      // counted against --max-queue
+  int chores_ = 0;     // housekeeping, not counted
   std::atomic<bool> stopping_{false};
-
-  mutable std::mutex jobs_mutex_;
-  std::map<std::string, JobStatus> jobs_;
-  std::map<std::string, std::shared_ptr<std::atomic<bool>>> cancels_;
 };
 
 }  // namespace umbra::serve

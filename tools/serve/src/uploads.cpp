@@ -59,6 +59,24 @@ std::optional<Upload> UploadStore::find(const std::string& id) const {
   }
 }
 
+bool UploadStore::remove(const std::string& id) const {
+  if (!find(id)) return false;
+  std::error_code ec;
+  std::filesystem::remove(dir_ / id, ec);
+  std::filesystem::remove(dir_ / (id + ".json"), ec);
+  return true;
+}
+
+std::vector<Upload> UploadStore::all() const {
+  std::vector<Upload> list;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_, ec)) {
+    if (entry.path().extension() != ".json") continue;
+    if (auto u = find(entry.path().stem().string())) list.push_back(std::move(*u));
+  }
+  return list;
+}
+
 FileResolver UploadStore::resolver() const {
   return [this](const std::string& reference, std::string_view kind) {
     constexpr std::string_view kPrefix = "upload:";

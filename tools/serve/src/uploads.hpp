@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace umbra::serve {
 
@@ -26,6 +27,10 @@ class UploadStore {
   /// Stores `bytes` under a new id. `name` (may be empty) must be a plain file name.
   Upload add(const std::string& bytes, const std::string& name);
   std::optional<Upload> find(const std::string& id) const;
+  /// Deletes the upload (its file, then its name). False when there is none.
+  bool remove(const std::string& id) const;
+  /// Every upload on disk.
+  std::vector<Upload> all() const;
   /// The resolver of scenarios that arrive over HTTP: "upload:ID" only.
   FileResolver resolver() const;
 
