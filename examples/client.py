@@ -27,7 +27,9 @@ class Client:
 
     def call(self, method, path, body=None, headers=None, raw=False):
         data = json.dumps(body).encode() if isinstance(body, (dict, list)) else body
-        req = urllib.request.Request(self.url + path, data=data, method=method,
+        # The server's links are absolute; the routes here are written as paths.
+        url = path if path.startswith(("http://", "https://")) else self.url + path
+        req = urllib.request.Request(url, data=data, method=method,
                                      headers={**self.headers, **(headers or {})})
         try:
             with urllib.request.urlopen(req) as resp:
@@ -86,7 +88,8 @@ def main():
             scenario = json.load(f)
         upload_files(client, scenario, os.path.dirname(os.path.abspath(args.scenario)))
         inputs["scenario"] = scenario
-    job = client.call("POST", "/processes/run/execution", {"inputs": inputs},
+    # "document": the results as a document of links to the outputs (OGC API - Processes 1.0).
+    job = client.call("POST", "/processes/run/execution", {"inputs": inputs, "response": "document"},
                       {"Content-Type": "application/json", "Prefer": "respond-async"})
     job_id = job["jobID"]
     print("job", job_id, "accepted")
@@ -99,7 +102,7 @@ def main():
         sys.exit("job %s ended %s: %s" % (job_id, status["status"], status.get("message", "")))
     results = client.call("GET", "/jobs/%s/results" % job_id)
     with open(args.out, "wb") as f:
-        f.write(client.call("GET", results["timeseries.csv"]["href"], raw=True))
+        f.write(client.call("GET", results["timeseries"]["href"], raw=True))
     print("wrote", args.out, "; the other outputs:", ", ".join(sorted(results)))
 
 

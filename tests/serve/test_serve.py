@@ -19,7 +19,7 @@ import http.client
 
 import pytest
 
-from serve_support import ROOT, Server, default_scenario, example, umbra
+from serve_support import ROOT, Server, default_scenario, example, umbra, wait_until
 
 PREFER_ASYNC = {"Prefer": "respond-async"}
 
@@ -41,7 +41,7 @@ def execute(server, process, inputs, headers=None, expect=200):
 def submit(server, process, inputs):
     hdrs, body = execute(server, process, inputs, PREFER_ASYNC, expect=201)
     status = json.loads(body)
-    assert hdrs["location"] == "/jobs/" + status["jobID"]
+    assert hdrs["location"] == "http://127.0.0.1:%d/jobs/%s" % (server.port, status["jobID"])
     assert status["status"] in ("accepted", "running")
     return status["jobID"]
 
@@ -68,7 +68,7 @@ def test_landing_conformance_and_processes(server):
         d = server.json("GET", "/processes/" + pid)
         assert d["id"] == pid and d["inputs"] and d["outputs"] and d["jobControlOptions"]
         assert "scenario" in d["inputs"]
-    assert server.json("GET", "/processes/run")["jobControlOptions"] == ["async-execute"]
+    assert server.json("GET", "/processes/run")["jobControlOptions"] == ["async-execute", "dismiss"]
 
 
 def test_every_route_in_the_openapi_document_answers(server):
@@ -85,7 +85,7 @@ def test_every_route_in_the_openapi_document_answers(server):
             # A listed route exists: never "no route" (404 from the router) nor 405. Ids that do
             # not exist are 404 with their own problem type.
             assert status != 405, (method, path)
-            if status == 404:
+            if status == 404 and method not in ("head", "options"):
                 _, _, p = problem(server, method.upper(), concrete, {"inputs": {}} if method == "post" else None)
                 assert "no route" not in p["detail"], (method, path, p)
 
@@ -166,14 +166,19 @@ def run_cli_files(tmp_path, scenario, *flags):
     return out
 
 
+def job_files(server, job_id):
+    """The run's files by path, from its `files` output: {path: href}."""
+    return {link["title"]: link["href"] for link in server.json("GET", "/jobs/%s/results/files" % job_id)}
+
+
 def assert_run_files_equal(server, job_id, cli_out, names):
-    listing = server.json("GET", "/jobs/%s/results" % job_id)
+    listing = job_files(server, job_id)
     for name in names:
         assert name in listing, (name, sorted(listing))
-        status, hdrs, data = server.request("GET", listing[name]["href"])
+        status, hdrs, data = server.request("GET", listing[name])
         assert status == 200 and int(hdrs["content-length"]) == len(data)
         assert data == (cli_out / name).read_bytes(), name
-    mine = json.loads(server.request("GET", listing["summary.json"]["href"])[2])
+    mine = json.loads(server.request("GET", listing["summary.json"])[2])
     cli = json.loads((cli_out / "summary.json").read_text())
     for j in (mine, cli):
         j.pop("run_seconds")
@@ -199,8 +204,11 @@ def test_run_job_with_events_equals_umbra_run(server, tmp_path):
 def test_async_snapshot_is_a_job_with_the_sync_result(server):
     job = submit(server, "snapshot", {"at": "300"})
     assert server.wait_job(job)["status"] == "successful"
-    listing = server.json("GET", "/jobs/%s/results" % job)
-    assert server.request("GET", listing["result.json"]["href"])[2] == umbra("snapshot", "--at", "300")
+    # Raw (the default) with one output: its bytes; the output also by its id.
+    status, hdrs, data = server.request("GET", "/jobs/%s/results" % job)
+    assert status == 200 and hdrs["content-type"] == "application/json"
+    assert data == umbra("snapshot", "--at", "300")
+    assert server.request("GET", "/jobs/%s/results/result" % job)[2] == data
 
 
 # --- errors -----------------------------------------------------------------------------------
@@ -224,7 +232,7 @@ def test_every_error_class_is_a_problem_with_its_status(server):
     status, _, p = problem(server, "GET", "/nowhere")
     assert status == 404
     status, hdrs, p = problem(server, "DELETE", "/processes")
-    assert status == 405 and hdrs["allow"] == "GET"
+    assert status == 405 and hdrs["allow"] == "GET, HEAD, OPTIONS"
     status, _, p = problem(server, "GET", "/jobs/" + "f" * 32)
     assert status == 404 and p["type"].endswith("no-such-job")
     status, _, p = problem(server, "GET", "/jobs/../../etc/passwd")
@@ -242,7 +250,7 @@ def test_results_before_the_end_and_dismissal(server):
     assert status == 404 and p["type"].endswith("result-not-ready")
     s = server.json("DELETE", "/jobs/" + job)
     assert s["status"] == "dismissed"
-    time.sleep(0.5)
+    wait_until(lambda: "files deleted" in server.json("GET", "/jobs/" + job)["message"], what="the job's files deleted")
     assert server.json("GET", "/jobs/" + job)["status"] == "dismissed"
 
 

@@ -1,5 +1,6 @@
 #include "umbra/serve/execution.hpp"
 
+#include "processes.hpp"
 #include "request_json.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/output/compare.hpp"
@@ -26,44 +27,6 @@ constexpr const char* kRequest = "request";
   throw InputError(kRequest, "inputs." + key, message);
 }
 
-struct InputSpec {
-  const char* name;
-  const char* type;  // JSON Schema type
-  const char* description;
-};
-
-const std::vector<InputSpec>& input_specs(Process p) {
-  static const InputSpec scenario{"scenario", "object",
-                                  "The scenario JSON object, as in a scenario file (default: the embedded default "
-                                  "scenario). Files come inline (\"data_base64\" with \"format\" for meshes, \"text\" "
-                                  "for TLE, OEM and AEM) or as uploads (\"file\": \"upload:ID\")."};
-  static const InputSpec at{"at", "string",
-                            "Instant: ISO-8601 UTC or seconds since the epoch (\"600\"); default: the epoch"};
-  static const InputSpec spacecraft{"spacecraft", "string", "Which spacecraft (default: the first)"};
-  static const InputSpec method{"method", "string", "raytrace or projection (default: the scenario's solver.method)"};
-  static const std::vector<InputSpec> snapshot = {
-      scenario, at, spacecraft, method, {"cells", "boolean", "Include the per-cell lit fractions"},
-      {"faces", "boolean", "Include every body face and panel side: lit area, absorbed flux, SRP force and torque"}};
-  static const std::vector<InputSpec> compare = {
-      scenario, at, spacecraft, {"samples", "integer", "k x k rays per cell (default: the scenario's)"}};
-  static const std::vector<InputSpec> render = {scenario,
-                                                at,
-                                                spacecraft,
-                                                method,
-                                                {"view", "string", "iso, sun, +x, -x, +y, -y, +z, -z"},
-                                                {"size", "string", "Image size WxH (default 1024x768)"},
-                                                {"samples", "integer", "s x s samples per pixel (1-8, default 2)"}};
-  static const std::vector<InputSpec> run = {
-      scenario, method, {"strings", "boolean", "Also strings.csv"}, {"report", "boolean", "Also report.html"}};
-  switch (p) {
-    case Process::snapshot: return snapshot;
-    case Process::compare: return compare;
-    case Process::render: return render;
-    case Process::run: return run;
-  }
-  return snapshot;
-}
-
 std::string random_name(const char* suffix) {
   static thread_local std::mt19937_64 rng{std::random_device{}()};
   std::ostringstream name;
@@ -79,98 +42,155 @@ std::string read_file_bytes(const std::filesystem::path& file) {
   return std::move(text).str();
 }
 
+bool only_keys(const json& j, std::initializer_list<const char*> keys) {
+  return std::all_of(j.items().begin(), j.items().end(), [&](const auto& item) {
+    return std::any_of(keys.begin(), keys.end(), [&](const char* k) { return item.key() == k; });
+  });
+}
+
+// OGC 1.0 qualifiedInputValue: {"value": ..., "mediaType": ..., "encoding": ..., "schema": ...}.
+bool is_qualified(const json& v) {
+  return v.is_object() && v.contains("value") && only_keys(v, {"value", "mediaType", "encoding", "schema"});
+}
+
+// OGC 1.0 link: {"href": ..., "rel"?, "type"?, "hreflang"?, "title"?}.
+bool is_reference(const json& v) {
+  return v.is_object() && v.contains("href") && only_keys(v, {"href", "rel", "type", "hreflang", "title"});
+}
+
+// The value of an input given plainly or qualified (whose media type, if given, must be one the
+// input takes).
+const json& plain_value(const json& v, const std::string& key, const char* media_type = "application/json") {
+  if (!is_qualified(v)) return v;
+  if (const auto m = v.find("mediaType"); m != v.end()) {
+    if (!m->is_string() || (m->get<std::string>() != media_type && key == "scenario")) {
+      fail_input(key + ".mediaType", std::string("must be ") + media_type);
+    }
+  }
+  return v.at("value");
+}
+
 bool boolean_input(const json& inputs, const char* key) {
   const auto it = inputs.find(key);
   if (it == inputs.end()) return false;
-  if (!it->is_boolean()) fail_input(key, "must be true or false");
-  return it->get<bool>();
+  const json& v = plain_value(*it, key);
+  if (!v.is_boolean()) fail_input(key, "must be true or false");
+  return v.get<bool>();
 }
 
 std::string string_input(const json& inputs, const char* key) {
   const auto it = inputs.find(key);
   if (it == inputs.end()) return "";
-  if (!it->is_string()) fail_input(key, "must be a string");
-  return it->get<std::string>();
+  const json& v = plain_value(*it, key);
+  if (!v.is_string()) fail_input(key, "must be a string");
+  return v.get<std::string>();
 }
 
 std::optional<int> integer_input(const json& inputs, const char* key, int lo, int hi) {
   const auto it = inputs.find(key);
   if (it == inputs.end()) return std::nullopt;
-  if (!it->is_number_integer() || it->get<long long>() < lo || it->get<long long>() > hi) {
+  const json& v = plain_value(*it, key);
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
     fail_input(key, "must be an integer in " + std::to_string(lo) + " ... " + std::to_string(hi));
   }
-  return static_cast<int>(it->get<long long>());
+  return static_cast<int>(v.get<long long>());
+}
+
+// The scenario input: absent (the default), an object, a qualified value (an object, or its JSON
+// text), or a link to an upload of the file. Parsed once per distinct text (the cache).
+std::shared_ptr<const InstantSolver> scenario_input(const json& inputs, ScenarioCache& cache,
+                                                    const FileResolver& files) {
+  const auto it = inputs.find("scenario");
+  if (it == inputs.end()) {
+    return cache.get("", [] { return std::make_shared<const Scenario>(default_scenario()); });
+  }
+  std::string text;
+  std::string source = "scenario";
+  if (is_reference(*it)) {
+    const json& href = it->at("href");
+    if (!href.is_string()) fail_input("scenario.href", "must be a string");
+    ResolvedFile file;
+    try {
+      file = files(href.get<std::string>(), "scenario");
+    } catch (const InputError& err) {
+      fail_input("scenario.href", err.message());
+    }
+    if (!file.bytes) fail_input("scenario.href", "cannot be read");
+    text = std::move(*file.bytes);
+    source = "scenario (" + file.display + ")";
+  } else {
+    const json& v = plain_value(*it, "scenario");
+    if (v.is_string() && is_qualified(*it)) {
+      text = v.get<std::string>();
+    } else if (v.is_object()) {
+      text = v.dump();
+    } else {
+      fail_input("scenario", "must be a scenario JSON object, a qualified value or {\"href\": \"/files/ID\"}");
+    }
+  }
+  return cache.get(text, [&]() -> std::shared_ptr<const Scenario> {
+    return std::make_shared<const Scenario>(parse_scenario(text, source, files));
+  });
+}
+
+// "response" and "outputs" of the request: which outputs go back, each by value or reference.
+Delivery parse_delivery(Process process, const json& request) {
+  Delivery d;
+  if (const auto r = request.find("response"); r != request.end()) {
+    if (!r->is_string() || (*r != "raw" && *r != "document")) {
+      throw InputError(kRequest, "response", "must be \"raw\" or \"document\"");
+    }
+    d.document = *r == "document";
+  }
+  // Offered by value unless the process offers only references (a run's files).
+  const Transmission fallback = process == Process::run ? Transmission::reference : Transmission::value;
+  const auto outs = request.find("outputs");
+  if (outs == request.end() || (outs->is_object() && outs->empty())) {
+    for (const OutputSpec& o : output_specs(process)) d.outputs.emplace_back(o.id, fallback);
+    return d;
+  }
+  if (!outs->is_object()) throw InputError(kRequest, "outputs", "must be an object {\"<output id>\": {...}}");
+  for (const OutputSpec& o : output_specs(process)) {
+    const auto it = outs->find(o.id);
+    if (it == outs->end()) continue;
+    const std::string key = "outputs." + o.id;
+    if (!it->is_object() || !only_keys(*it, {"transmissionMode", "format"})) {
+      throw InputError(kRequest, key, "must be an object with \"transmissionMode\" and/or \"format\"");
+    }
+    Transmission mode = fallback;
+    if (const auto m = it->find("transmissionMode"); m != it->end()) {
+      if (*m == "value") {
+        mode = Transmission::value;
+      } else if (*m == "reference") {
+        mode = Transmission::reference;
+      } else {
+        throw InputError(kRequest, key + ".transmissionMode", "must be \"value\" or \"reference\"");
+      }
+    }
+    if (mode == Transmission::value && process == Process::run) {
+      throw InputError(kRequest, key + ".transmissionMode",
+                       "the run's outputs are offered by reference only (outputTransmission)");
+    }
+    if (const auto f = it->find("format"); f != it->end()) {
+      const auto media = f->is_object() ? f->find("mediaType") : f->end();
+      if (!f->is_object() || (media != f->end() && *media != o.media_type)) {
+        throw InputError(kRequest, key + ".format", "output '" + o.id + "' is " + o.media_type + " only");
+      }
+    }
+    d.outputs.emplace_back(o.id, mode);
+  }
+  for (const auto& item : outs->items()) {
+    if (!find_output(process, item.key())) {
+      std::string known;
+      for (const OutputSpec& o : output_specs(process)) known += (known.empty() ? "" : ", ") + o.id;
+      throw InputError(kRequest, "outputs." + item.key(),
+                       "unknown output of process '" + std::string(to_string(process)) + "' (its outputs: " + known + ")");
+    }
+  }
+  return d;
 }
 
 }  // namespace
-
-std::optional<Process> parse_process(std::string_view id) {
-  for (Process p : all_processes()) {
-    if (to_string(p) == id) return p;
-  }
-  return std::nullopt;
-}
-
-std::string_view to_string(Process p) {
-  switch (p) {
-    case Process::snapshot: return "snapshot";
-    case Process::compare: return "compare";
-    case Process::render: return "render";
-    case Process::run: return "run";
-  }
-  return "snapshot";
-}
-
-const std::vector<Process>& all_processes() {
-  static const std::vector<Process> all = {Process::snapshot, Process::compare, Process::render, Process::run};
-  return all;
-}
-
-json process_description(Process p) {
-  json d;
-  d["id"] = to_string(p);
-  d["version"] = "1.0.0";
-  switch (p) {
-    case Process::snapshot:
-      d["title"] = "Illumination at one instant";
-      d["description"] = "Shadow area, lit area, lit fraction and incidence of every panel at one instant "
-                         "(umbra snapshot).";
-      d["outputs"] = {{"result", {{"title", "The snapshot JSON"}, {"schema", {{"type", "object"},
-                                                                                {"contentMediaType", "application/json"}}}}}};
-      break;
-    case Process::compare:
-      d["title"] = "Both algorithms at one instant";
-      d["description"] = "Ray tracing and contour projection side by side, checked against the ray grid's bound "
-                         "(umbra compare --json).";
-      d["outputs"] = {{"result", {{"title", "The comparison JSON"}, {"schema", {{"type", "object"},
-                                                                                  {"contentMediaType", "application/json"}}}}}};
-      break;
-    case Process::render:
-      d["title"] = "Picture of the spacecraft in sunlight";
-      d["description"] = "The spacecraft rendered with its shadows, cells coloured by lit fraction (umbra render).";
-      d["outputs"] = {{"image", {{"title", "PNG image"}, {"schema", {{"type", "string"},
-                                                                       {"contentEncoding", "binary"},
-                                                                       {"contentMediaType", "image/png"}}}}}};
-      break;
-    case Process::run:
-      d["title"] = "Time series over the scenario's span";
-      d["description"] = "The main job (umbra run): timeseries.csv, faces.csv, summary.json, masks, curves, and "
-                         "strings.csv and report.html when asked for.";
-      d["outputs"] = {{"timeseries.csv", {{"schema", {{"type", "string"}, {"contentMediaType", "text/csv"}}}}},
-                      {"faces.csv", {{"schema", {{"type", "string"}, {"contentMediaType", "text/csv"}}}}},
-                      {"summary.json", {{"schema", {{"type", "object"}, {"contentMediaType", "application/json"}}}}}};
-      break;
-  }
-  d["jobControlOptions"] = p == Process::run ? json::array({"async-execute"}) : json::array({"sync-execute", "async-execute"});
-  d["outputTransmission"] = json::array({"value", "reference"});
-  json inputs = json::object();
-  for (const InputSpec& in : input_specs(p)) {
-    inputs[in.name] = {{"title", in.name}, {"description", in.description}, {"minOccurs", 0}, {"maxOccurs", 1},
-                       {"schema", {{"type", in.type}}}};
-  }
-  d["inputs"] = std::move(inputs);
-  return d;
-}
 
 std::shared_ptr<const InstantSolver> ScenarioCache::get(const std::string& text,
                                                         const std::function<std::shared_ptr<const Scenario>()>& parse) {
@@ -204,11 +224,8 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   if (!request.is_object()) throw InputError(kRequest, "", "must be a JSON object {\"inputs\": {...}}");
   for (const auto& [key, value] : request.items()) {
     if (key != "inputs" && key != "outputs" && key != "response") {
-      throw InputError(kRequest, key, "unknown key (an execution request has \"inputs\")");
+      throw InputError(kRequest, key, "unknown key (an execution request has \"inputs\", \"outputs\" and \"response\")");
     }
-  }
-  if (auto r = request.find("response"); r != request.end() && !(r->is_string() && (*r == "raw" || *r == "document"))) {
-    throw InputError(kRequest, "response", "must be \"raw\" or \"document\"");
   }
   // A reference, not a copy: nothing here walks the document more often than it must.
   static const json kNoInputs = json::object();
@@ -220,36 +237,31 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
     const std::string& key = item.key();
     if (std::none_of(specs.begin(), specs.end(), [&](const InputSpec& s) { return key == s.name; })) {
       std::string known;
-      for (const InputSpec& s : specs) known += (known.empty() ? "" : ", ") + std::string(s.name);
+      for (const InputSpec& s : specs) known += (known.empty() ? "" : ", ") + s.name;
       fail_input(key, "unknown input of process '" + std::string(to_string(process)) + "' (its inputs: " + known + ")");
     }
   }
 
   Execution e;
   e.process = process;
-  const auto scenario = inputs.find("scenario");
-  if (scenario != inputs.end() && !scenario->is_object()) fail_input("scenario", "must be a scenario JSON object");
-  const std::string text = scenario == inputs.end() ? std::string() : scenario->dump();
-  e.solver = cache.get(text, [&]() -> std::shared_ptr<const Scenario> {
-    if (text.empty()) return std::make_shared<const Scenario>(default_scenario());
-    return std::make_shared<const Scenario>(parse_scenario(text, "scenario", files));
-  });
+  e.delivery = parse_delivery(process, request);
+  e.solver = scenario_input(inputs, cache, files);
   const Scenario& s = e.scenario();
 
   if (const std::string craft = string_input(inputs, "spacecraft"); !craft.empty()) {
     try {
-      e.spacecraft = s.spacecraft_index(craft);
+      e.instant.spacecraft = s.spacecraft_index(craft);
     } catch (const InputError& err) {
       fail_input("spacecraft", err.message());
     }
   }
-  e.at = parse_instant(string_input(inputs, "at"), s, "inputs.at");
+  e.instant.at = parse_instant(string_input(inputs, "at"), s, "inputs.at");
   if (const std::string m = string_input(inputs, "method"); !m.empty()) {
-    e.method = parse_solver_method(m);
-    if (!e.method) fail_input("method", "'" + m + "': must be raytrace or projection");
+    e.instant.method = parse_solver_method(m);
+    if (!e.instant.method) fail_input("method", "'" + m + "': must be raytrace or projection");
   }
-  e.cells = boolean_input(inputs, "cells");
-  e.faces = boolean_input(inputs, "faces");
+  e.instant.cells = boolean_input(inputs, "cells");
+  e.instant.faces = boolean_input(inputs, "faces");
   e.strings = boolean_input(inputs, "strings");
   e.report = boolean_input(inputs, "report");
   if (process == Process::compare) e.samples = integer_input(inputs, "samples", 1, 64).value_or(0);
@@ -272,39 +284,60 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
       }
     }
   }
+  // Exactly the outputs asked for: one the inputs do not make is an error, not an absence.
+  const std::vector<std::string> produced = produced_outputs(e);
+  const bool named = request.contains("outputs") && !request.at("outputs").empty();
+  auto& outs = e.delivery.outputs;
+  for (const auto& [id, mode] : outs) {
+    if (named && std::find(produced.begin(), produced.end(), id) == produced.end()) {
+      throw InputError(kRequest, "outputs." + id, "this execution does not make it (only when " +
+                                                       find_output(process, id)->when + ")");
+    }
+  }
+  outs.erase(std::remove_if(outs.begin(), outs.end(),
+                            [&](const auto& o) {
+                              return std::find(produced.begin(), produced.end(), o.first) == produced.end();
+                            }),
+             outs.end());
   return e;
+}
+
+std::vector<std::string> produced_outputs(const Execution& e) {
+  std::vector<std::string> ids;
+  for (const OutputSpec& o : output_specs(e.process)) {
+    if (o.id == "strings" && !e.strings) continue;
+    if (o.id == "report" && !e.report) continue;
+    if (o.id == "srp" && !writes_srp(e.scenario())) continue;
+    ids.push_back(o.id);
+  }
+  return ids;
 }
 
 InstantOutput execute_instant(const Execution& e, const std::filesystem::path& scratch) {
   const Scenario& s = e.scenario();
+  const size_t craft = e.instant.spacecraft;
   InstantOutput out;
   switch (e.process) {
     case Process::snapshot: {
-      InstantRequest request;
-      request.spacecraft = e.spacecraft;
-      request.at = e.at;
-      request.method = e.method;
-      request.cells = e.cells;
-      request.faces = e.faces;
-      const Instant instant = e.solver->solve(request);
-      out = {"application/json", snapshot_to_json(s, e.spacecraft, instant, e.cells).dump(2) + "\n", "result.json"};
+      const Instant instant = e.solver->solve(e.instant);
+      out = {"application/json", snapshot_to_json(s, craft, instant, e.instant.cells).dump(2) + "\n", "result"};
       break;
     }
     case Process::compare: {
-      const InstantComparison ic = compare_instant(s, e.spacecraft, e.at, e.samples);
-      out = {"application/json", instant_comparison_to_json(s, e.spacecraft, ic).dump(2) + "\n", "result.json"};
+      const InstantComparison ic = compare_instant(s, craft, e.instant.at, e.samples);
+      out = {"application/json", instant_comparison_to_json(s, craft, ic).dump(2) + "\n", "result"};
       break;
     }
     case Process::render: {
-      const SpacecraftTimeline timeline(s, e.spacecraft);
-      StepRenderer renderer(s, e.spacecraft, e.method.value_or(s.solver.method));
-      const StepState st = timeline.replayed_state_at(e.at.value_or(timeline.start()));
+      const SpacecraftTimeline timeline(s, craft);
+      StepRenderer renderer(s, craft, e.instant.method.value_or(s.solver.method));
+      const StepState st = timeline.replayed_state_at(e.instant.at.value_or(timeline.start()));
       const StepRender r = renderer.render(st, e.view, e.width, e.height, e.samples);
       std::error_code ec;
       std::filesystem::create_directories(scratch, ec);
       const std::filesystem::path file = scratch / random_name(".png");
       write_image(r.image, file);
-      out = {"image/png", read_file_bytes(file), "view.png"};
+      out = {"image/png", read_file_bytes(file), "image"};
       std::filesystem::remove(file, ec);
       break;
     }
@@ -318,7 +351,7 @@ RunResult execute_run(const Execution& e, const std::filesystem::path& out_dir, 
                       std::ostream& warnings) {
   const Scenario& s = e.scenario();
   RunRequest request;
-  request.method = e.method.value_or(s.solver.method);
+  request.method = e.instant.method.value_or(s.solver.method);
   request.out_dir = out_dir;
   request.fingerprint = run_fingerprint(s, *request.method);
   request.resume = resume;

@@ -164,7 +164,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void prepare(http::response<Body>& res, const Reply& reply) {
     res.set(http::field::server, "umbra");
     if (!reply.content_type.empty()) res.set(http::field::content_type, reply.content_type);
-    for (const auto& [name, value] : reply.headers) res.set(name, value);
+    for (const auto& [name, value] : reply.headers) res.insert(name, value);
     res.keep_alive(keep_alive_);
   }
 

@@ -16,8 +16,9 @@ JobRegistry::JobRegistry(JobStore& store) : store_(store) {
   }
 }
 
-JobStatus JobRegistry::add(const std::string& process, const nlohmann::json& request) {
-  JobStatus s = store_.create(process, request);
+JobStatus JobRegistry::add(const std::string& process, const nlohmann::json& body, const std::string& base,
+                           const nlohmann::json& delivery) {
+  JobStatus s = store_.create(process, body, base, delivery);
   auto e = std::make_unique<Entry>();
   e->status = s;
   std::lock_guard lock(mutex_);

@@ -26,7 +26,8 @@ class JobRegistry {
   explicit JobRegistry(JobStore& store);
 
   /// A new job (store.create), accepted.
-  JobStatus add(const std::string& process, const nlohmann::json& request);
+  JobStatus add(const std::string& process, const nlohmann::json& body, const std::string& base,
+                const nlohmann::json& delivery);
   std::optional<JobStatus> get(const std::string& id) const;
   /// Every job, oldest first.
   std::vector<JobStatus> all() const;

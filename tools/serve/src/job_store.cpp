@@ -59,7 +59,8 @@ bool JobStore::valid_id(std::string_view id) {
          });
 }
 
-JobStatus JobStore::create(const std::string& process, const nlohmann::json& request) {
+JobStatus JobStore::create(const std::string& process, const nlohmann::json& body, const std::string& base,
+                           const nlohmann::json& delivery) {
   static thread_local std::mt19937_64 rng{std::random_device{}()};
   JobStatus s;
   char id[33];
@@ -71,7 +72,9 @@ JobStatus JobStore::create(const std::string& process, const nlohmann::json& req
   std::error_code ec;
   std::filesystem::create_directories(out_dir(s.id), ec);
   if (ec) throw OutputError("cannot create " + out_dir(s.id).string() + ": " + ec.message());
-  write_file_atomically(dir(s.id) / "request.json", nlohmann::json{{"process", process}, {"body", request}}.dump());
+  write_file_atomically(dir(s.id) / "request.json",
+                        nlohmann::json{{"process", process}, {"body", body}, {"base", base}}.dump());
+  write_file_atomically(dir(s.id) / "delivery.json", delivery.dump());
   save(s);
   return s;
 }
@@ -96,6 +99,17 @@ nlohmann::json JobStore::request(const std::string& id) const {
   const auto text = read_whole_file(dir(id) / "request.json");
   if (!text) throw OutputError("job " + id + ": request.json is missing");
   return nlohmann::json::parse(*text);
+}
+
+std::optional<nlohmann::json> JobStore::delivery(const std::string& id) const {
+  if (!valid_id(id)) return std::nullopt;
+  const auto text = read_whole_file(dir(id) / "delivery.json");
+  if (!text) return std::nullopt;
+  try {
+    return nlohmann::json::parse(*text);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
 }
 
 std::optional<std::string> JobStore::request_text(const std::string& id) const {

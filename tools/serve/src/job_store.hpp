@@ -34,8 +34,13 @@ class JobStore {
   /// Creates DATA/jobs. Throws OutputError.
   explicit JobStore(const std::filesystem::path& data_dir);
 
-  /// A new job: a fresh random id, its folder, request.json and an `accepted` status.
-  JobStatus create(const std::string& process, const nlohmann::json& request);
+  /// A new job: a fresh random id, its folder, request.json ({"process", "body", "base"}: the
+  /// execution body as received and the server's address it was sent to), delivery.json (how its
+  /// results go back) and an `accepted` status.
+  JobStatus create(const std::string& process, const nlohmann::json& body, const std::string& base,
+                   const nlohmann::json& delivery);
+  /// delivery.json, or nullopt (a job of an older server).
+  std::optional<nlohmann::json> delivery(const std::string& id) const;
   void save(const JobStatus& status) const;
   std::optional<JobStatus> load(const std::string& id) const;
   nlohmann::json request(const std::string& id) const;

@@ -119,6 +119,7 @@ int serve(const ServeOptions& given, std::ostream& out, std::ostream& err) {
   // The first line only once SIGTERM is handled: a client that reads it may stop us at once.
   const auto endpoint = server.local_endpoint();
   const std::string host = address.is_v6() ? "[" + address.to_string() + "]" : address.to_string();
+  service.set_base_url("http://" + host + ":" + std::to_string(endpoint.port()));
   out << "listening on http://" << host << ":" << endpoint.port() << std::endl;
   server.start();
   service.recover_jobs();

@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <map>
 
 namespace umbra::serve {
 
@@ -48,40 +51,29 @@ std::optional<std::vector<std::string>> split_path(std::string_view target) {
   return parts;
 }
 
-// The query parameter `key`, percent-decoded; InputError for one that is malformed or not UTF-8.
+// The query parameter `key`, percent-decoded ("" when absent); InputError for a malformed query.
 std::string query_value(std::string_view target, std::string_view key) {
-  const size_t q = target.find('?');
-  if (q == std::string_view::npos) return "";
-  std::string_view rest = target.substr(q + 1);
-  while (!rest.empty()) {
-    const size_t amp = rest.find('&');
-    const std::string_view pair = rest.substr(0, amp);
-    const size_t eq = pair.find('=');
-    if (pair.substr(0, eq) == key && eq != std::string_view::npos) {
-      const auto value = percent_decode(pair.substr(eq + 1));
-      if (!value || !valid_utf8(*value)) {
-        throw InputError("request", std::string(key), "the query parameter is not percent-encoded UTF-8");
-      }
-      return *value;
-    }
-    if (amp == std::string_view::npos) break;
-    rest = rest.substr(amp + 1);
+  std::string bad;
+  const auto pairs = parse_query(target, &bad);
+  if (!pairs) throw InputError("request", bad, "the query parameter is not percent-encoded UTF-8");
+  for (const auto& [k, v] : *pairs) {
+    if (k == key) return v;
   }
   return "";
 }
 
-json upload_json(const Upload& u) {
-  return {{"id", u.id}, {"name", u.name}, {"bytes", u.bytes}, {"reference", "upload:" + u.id}};
+json upload_json(const Upload& u, const std::string& base) {
+  return {{"id", u.id}, {"name", u.name}, {"bytes", u.bytes}, {"reference", "upload:" + u.id},
+          {"href", base + "/files/" + u.id}};
 }
 
 }  // namespace
 
-// A route: a path pattern of literal segments and {parameters} ({path} takes the rest), the
-// methods it answers and what each does.
+// A route: a path pattern of literal segments and {parameters} ({path} takes the rest) and its
+// operations, which also make the OpenAPI document.
 struct Service::Route {
-  std::string pattern;
+  PathDoc doc;
   std::vector<std::string> segments;
-  std::vector<std::pair<http::verb, std::string>> methods;  // verb, summary for /api
 };
 
 struct Service::Match {
@@ -105,44 +97,140 @@ Service::Service(ServiceConfig config, std::ostream& log)
 Service::~Service() { shutdown(); }
 
 void Service::build_routes() {
-  const auto route = [&](std::string pattern, std::vector<std::pair<http::verb, std::string>> methods) {
+  using R = ResponseDoc;
+  const R bad_path{400, "A path parameter that is not percent-encoded UTF-8", "exception", {}};
+  const R no_job{404, "No such job (" + std::string(kOgcProblem) + "no-such-job)", "exception", {}};
+  const R not_ready{404, "No such job, or its results are not ready (result-not-ready)", "exception", {}};
+  const R invalid{400, "Invalid input: the detail names the key", "exception", {}};
+  const R busy_queue{503, "The queue is full (--max-queue) or the server is stopping", "exception", {"Retry-After"}};
+  const R full{507, "The data folder is full (--max-data-gb)", "exception", {}};
+  const auto route = [&](std::string pattern, std::vector<OperationDoc> operations) {
     Route r;
-    r.pattern = pattern;
+    r.doc.pattern = pattern;
     r.segments = *split_path(pattern);
-    r.methods = std::move(methods);
+    r.doc.operations = std::move(operations);
     routes_.push_back(std::move(r));
   };
-  route("/", {{http::verb::get, "Landing page"}});
-  route("/conformance", {{http::verb::get, "Conformance classes"}});
-  route("/api", {{http::verb::get, "This API as an OpenAPI 3.0 document"}});
-  route("/processes", {{http::verb::get, "The processes: snapshot, compare, render, run"}});
-  route("/processes/{processID}", {{http::verb::get, "One process: inputs, outputs, job control"}});
+  route("/", {{"GET", "Landing page", {}, "", {{200, "Links to the API, conformance, processes, jobs", "landingPage", {}}}}});
+  route("/conformance", {{"GET", "Conformance classes", {}, "", {{200, "The classes", "confClasses", {}}}}});
+  route("/api", {{"GET", "This API as an OpenAPI 3.0 document", {}, "", {{200, "The document", "openapi", {}}}}});
+  route("/processes", {{"GET", "The processes: snapshot, compare, render, run", {}, "",
+                        {{200, "The process summaries", "processList", {}}}}});
+  route("/processes/{processID}",
+        {{"GET", "One process: inputs, outputs, job control", {"processID"}, "",
+          {{200, "The process description", "process", {}}, bad_path,
+           {404, "No such process (no-such-process)", "exception", {}}}}});
   route("/processes/{processID}/execution",
-        {{http::verb::post, "Execute a process (synchronously, or as a job with Prefer: respond-async)"}});
-  route("/jobs", {{http::verb::get, "The jobs"}});
-  route("/jobs/{jobID}", {{http::verb::get, "A job's status"}, {http::verb::delete_, "Cancel a job or delete its results"}});
-  route("/jobs/{jobID}/events", {{http::verb::get, "Server-Sent Events of the job's status until it ends"}});
-  route("/jobs/{jobID}/results", {{http::verb::get, "The job's outputs, with hrefs"}});
-  route("/jobs/{jobID}/results/{path}", {{http::verb::get, "One output file"}});
-  route("/files", {{http::verb::post, "Upload a file (mesh, TLE, OEM, AEM) for scenarios to name as upload:ID"}});
-  route("/files/{fileID}", {{http::verb::get, "An upload's name and size"}, {http::verb::delete_, "Delete an upload"}});
+        {{"POST",
+          "Execute a process: synchronously (snapshot, compare, render), or as a job with Prefer: respond-async",
+          {"processID", "Prefer"},
+          "execute",
+          {{200, "Synchronous: the raw output (response raw, the default) or the results document", "execution", {}},
+           {201, "A job: its status", "statusInfo", {"Location", "Preference-Applied"}},
+           {204, "Synchronous, raw, by reference: a Link header per output", "", {"Link"}},
+           invalid,
+           {404, "No such process (no-such-process)", "exception", {}},
+           busy_queue,
+           full}}});
+  route("/jobs", {{"GET", "The jobs, filtered, a page at a time (the next link)",
+                   {"limit", "offset", "type", "processID-query", "status", "datetime", "minDuration", "maxDuration"},
+                   "",
+                   {{200, "The jobs", "jobList", {}}, {400, "A malformed query parameter", "exception", {}}}}});
+  route("/jobs/{jobID}", {{"GET", "A job's status", {"jobID"}, "", {{200, "The status", "statusInfo", {}}, bad_path, no_job}},
+                          {"DELETE", "Dismiss a job: cancel it, delete its files (its status stays, dismissed)",
+                           {"jobID"}, "", {{200, "The status, dismissed", "statusInfo", {}}, bad_path, no_job}}});
+  route("/jobs/{jobID}/events", {{"GET", "Server-Sent Events of the job's status until it ends", {"jobID"}, "",
+                                  {{200, "The stream", "events", {}}, bad_path, no_job}}});
+  route("/jobs/{jobID}/results",
+        {{"GET", "The job's results: the raw output (response raw, one output by value), the results document, "
+                 "or Link headers (raw, by reference)",
+          {"jobID"}, "",
+          {{200, "The raw output or the results document", "execution", {}},
+           {204, "Raw by reference: a Link header per output", "", {"Link"}}, bad_path, not_ready}}});
+  route("/jobs/{jobID}/results/{path}",
+        {{"GET", "One output by its id, or a file of the job by its path (the files output lists them)",
+          {"jobID", "path"}, "", {{200, "The output's bytes", "output", {}}, bad_path,
+                                  {404, "No such job, output or file, or not ready", "exception", {}}}}});
+  route("/files", {{"POST", "Upload a file (scenario, mesh, TLE, OEM, AEM) for scenarios to name as /files/ID",
+                    {"name"}, "file",
+                    {{201, "The upload", "upload", {"Location"}}, {400, "No body, or a name that is not a plain file name", "exception", {}},
+                     busy_queue, full}}});
+  route("/files/{fileID}", {{"GET", "An upload's name and size", {"fileID"}, "",
+                             {{200, "The upload", "upload", {}}, bad_path, {404, "No such upload", "exception", {}}}},
+                            {"DELETE", "Delete an upload", {"fileID"}, "",
+                             {{204, "Deleted", "", {}}, bad_path, {404, "No such upload", "exception", {}},
+                              {409, "A job that has not ended names it", "exception", {}}}}});
+}
+
+namespace {
+
+// RFC 7235: the scheme is case-insensitive, then one or more spaces, then the credentials.
+std::string bearer_token(std::string_view header) {
+  constexpr std::string_view kScheme = "bearer";
+  if (header.size() <= kScheme.size()) return "";
+  for (size_t i = 0; i < kScheme.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(header[i])) != kScheme[i]) return "";
+  }
+  if (header[kScheme.size()] != ' ') return "";
+  std::string_view token = header.substr(kScheme.size());
+  while (!token.empty() && token.front() == ' ') token.remove_prefix(1);
+  while (!token.empty() && token.back() == ' ') token.remove_suffix(1);
+  return std::string(token);
+}
+
+// The methods a path answers, as Allow lists them.
+std::string allow_of(const PathDoc& doc) {
+  std::string allow;
+  for (const OperationDoc& op : doc.operations) {
+    allow += (allow.empty() ? "" : ", ") + op.method;
+    if (op.method == "GET") allow += ", HEAD";
+  }
+  return allow + ", OPTIONS";
+}
+
+}  // namespace
+
+std::string Service::base_of(const HttpRequest& request) const {
+  // Host as the client wrote it, if it is a plain host[:port]: links are absolute (an OGC client
+  // resolves them against nothing), and never carry a header's stray bytes.
+  const std::string host(request[http::field::host]);
+  const bool plain = !host.empty() && host.size() < 256 && std::all_of(host.begin(), host.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == ':' || c == '[' || c == ']';
+  });
+  return plain ? "http://" + host : config_.base_url;
 }
 
 void Service::handle(HttpRequest&& request, Respond respond) {
   if (!config_.token.empty()) {
     const std::string auth(request[http::field::authorization]);
-    if (!constant_time_equal(auth, "Bearer " + config_.token)) {
+    if (!constant_time_equal(bearer_token(auth), config_.token)) {
       Reply r = problem_reply(401, "/problems/unauthorized", "Unauthorized",
                               auth.empty() ? "this server needs Authorization: Bearer <token>" : "wrong token");
       r.headers.emplace_back("WWW-Authenticate", "Bearer");
       return respond(std::move(r));
     }
   }
-  const std::string target(request.target());
-  const auto split = split_path(target);
+  // RFC 7230 5.3.2: a server accepts the absolute form (http://HOST/path) as well as the path.
+  std::string target(request.target());
+  for (const char* scheme : {"http://", "https://"}) {
+    if (target.rfind(scheme, 0) == 0) {
+      const size_t slash = target.find('/', std::strlen(scheme));
+      target = slash == std::string::npos ? "/" : target.substr(slash);
+    }
+  }
+  const Call call{request, std::move(target), base_of(request)};
+  const std::string method(request.method_string());
+  if (call.target == "*" && request.method() == http::verb::options) {
+    Reply r;
+    r.status = 204;
+    r.content_type.clear();
+    r.headers.emplace_back("Allow", "GET, HEAD, POST, DELETE, OPTIONS");
+    return respond(std::move(r));
+  }
+  const auto split = split_path(call.target);
   if (!split) {
     return respond(problem_reply(400, "/problems/bad-path", "Bad Request",
-                                 "the path is not percent-encoded UTF-8: " + printable_utf8(target)));
+                                 "the path is not percent-encoded UTF-8: " + printable_utf8(call.target)));
   }
   const std::vector<std::string>& parts = *split;
   for (const Route& route : routes_) {
@@ -164,60 +252,70 @@ void Service::handle(HttpRequest&& request, Respond respond) {
       }
     }
     if (!ok) continue;
-    const bool allowed = std::any_of(route.methods.begin(), route.methods.end(),
-                                     [&](const auto& v) { return v.first == request.method(); });
-    if (!allowed) {
-      std::string allow;
-      for (const auto& [verb, summary] : route.methods) allow += (allow.empty() ? "" : ", ") + std::string(http::to_string(verb));
+    if (request.method() == http::verb::options) {
+      Reply r;
+      r.status = 204;
+      r.content_type.clear();
+      r.headers.emplace_back("Allow", allow_of(route.doc));
+      return respond(std::move(r));
+    }
+    // HEAD is GET without the body (the transport leaves it out).
+    const std::string as = request.method() == http::verb::head ? "GET" : method;
+    const auto& ops = route.doc.operations;
+    if (std::none_of(ops.begin(), ops.end(), [&](const OperationDoc& op) { return op.method == as; })) {
       Reply r = problem_reply(405, "/problems/method-not-allowed", "Method Not Allowed",
-                              std::string(request.method_string()) + " is not allowed on " + route.pattern);
-      r.headers.emplace_back("Allow", allow);
+                              printable_utf8(method) + " is not allowed on " + route.doc.pattern);
+      r.headers.emplace_back("Allow", allow_of(route.doc));
       return respond(std::move(r));
     }
     std::string body = std::move(request.body());
     try {
-      return dispatch(request, m, std::move(body), respond);
+      return dispatch(call, m, std::move(body), respond);
     } catch (const InputError& e) {
       return respond(invalid_input(e.what()));
     } catch (const std::exception& e) {
       return respond(problem_reply(500, "/problems/internal", "Internal Server Error", e.what()));
     }
   }
-  respond(not_found("no route " + std::string(request.method_string()) + " " + printable_utf8(target) +
+  respond(not_found("no route " + printable_utf8(method) + " " + printable_utf8(call.target) +
                     " (GET /api lists them)"));
 }
 
-void Service::dispatch(const HttpRequest& request, const Match& m, std::string body, Respond& respond) {
-  const std::string& p = m.route->pattern;
+void Service::dispatch(const Call& call, const Match& m, std::string body, Respond& respond) {
+  const std::string& p = m.route->doc.pattern;
   const auto param = [&](const char* name) { return m.params.at(name); };
-  const bool del = request.method() == http::verb::delete_;
-  if (p == "/") return respond(landing());
+  const bool del = call.request.method() == http::verb::delete_;
+  if (p == "/") return respond(landing(call));
   if (p == "/conformance") return respond(conformance());
   if (p == "/api") return respond(openapi());
-  if (p == "/processes") return respond(processes());
-  if (p == "/processes/{processID}") return respond(process(param("processID")));
-  if (p == "/processes/{processID}/execution") return execute(param("processID"), request, std::move(body), respond);
-  if (p == "/jobs") return respond(jobs());
-  if (p == "/jobs/{jobID}") return respond(del ? dismiss(param("jobID")) : job(param("jobID")));
-  if (p == "/jobs/{jobID}/events") return respond(events(param("jobID")));
-  if (p == "/jobs/{jobID}/results") return respond(results(param("jobID")));
-  if (p == "/jobs/{jobID}/results/{path}") return respond(result_file(param("jobID"), param("path")));
-  if (p == "/files") return upload(request, std::move(body), respond);
-  if (p == "/files/{fileID}") return respond(del ? delete_upload(param("fileID")) : upload_info(param("fileID")));
+  if (p == "/processes") return respond(processes(call));
+  if (p == "/processes/{processID}") return respond(process(call, param("processID")));
+  if (p == "/processes/{processID}/execution") return execute(call, param("processID"), std::move(body), respond);
+  if (p == "/jobs") return respond(jobs(call));
+  if (p == "/jobs/{jobID}") return respond(del ? dismiss(call, param("jobID")) : job(call, param("jobID")));
+  if (p == "/jobs/{jobID}/events") return respond(events(call, param("jobID")));
+  if (p == "/jobs/{jobID}/results") return respond(results(call, param("jobID")));
+  if (p == "/jobs/{jobID}/results/{path}") return respond(result(call, param("jobID"), param("path")));
+  if (p == "/files") return upload(call, std::move(body), respond);
+  if (p == "/files/{fileID}") return respond(del ? delete_upload(param("fileID")) : upload_info(call, param("fileID")));
   respond(not_found("no route " + p));
 }
 
-Reply Service::landing() const {
+Reply Service::landing(const Call& call) const {
+  const std::string& b = call.base;
   return json_reply(
       {{"title", "Umbra illumination service"},
        {"description", "Sunlight and self-shadow on spacecraft solar panels over an orbit (OGC API - Processes)"},
        {"links",
-        {{{"href", "/"}, {"rel", "self"}, {"type", "application/json"}, {"title", "This document"}},
-         {{"href", "/api"}, {"rel", "service-desc"}, {"type", "application/vnd.oai.openapi+json;version=3.0"},
+        {{{"href", b + "/"}, {"rel", "self"}, {"type", "application/json"}, {"title", "This document"}},
+         {{"href", b + "/api"}, {"rel", "service-desc"}, {"type", "application/vnd.oai.openapi+json;version=3.0"},
           {"title", "The API definition"}},
-         {{"href", "/conformance"}, {"rel", std::string(kOgcRel) + "conformance"}, {"type", "application/json"}},
-         {{"href", "/processes"}, {"rel", std::string(kOgcRel) + "processes"}, {"type", "application/json"}},
-         {{"href", "/jobs"}, {"rel", std::string(kOgcRel) + "job-list"}, {"type", "application/json"}}}}});
+         {{"href", b + "/conformance"}, {"rel", std::string(kOgcRel) + "conformance"}, {"type", "application/json"},
+          {"title", "Conformance classes"}},
+         {{"href", b + "/processes"}, {"rel", std::string(kOgcRel) + "processes"}, {"type", "application/json"},
+          {"title", "The processes"}},
+         {{"href", b + "/jobs"}, {"rel", std::string(kOgcRel) + "job-list"}, {"type", "application/json"},
+          {"title", "The jobs"}}}}});
 }
 
 Reply Service::conformance() const {
@@ -231,63 +329,36 @@ Reply Service::conformance() const {
 }
 
 Reply Service::openapi() const {
-  json paths = json::object();
-  for (const Route& r : routes_) {
-    json item = json::object();
-    for (const auto& [verb, summary] : r.methods) {
-      json op = {{"summary", summary}, {"responses", {{"default", {{"description", "JSON, or application/problem+json"}}}}}};
-      json params = json::array();
-      for (const std::string& seg : r.segments) {
-        if (seg.front() == '{') {
-          params.push_back({{"name", seg.substr(1, seg.size() - 2)}, {"in", "path"}, {"required", true},
-                            {"schema", {{"type", "string"}}}});
-        }
-      }
-      if (!params.empty()) op["parameters"] = params;
-      if (verb == http::verb::post) {
-        op["requestBody"] = {{"required", true},
-                             {"content", {{r.pattern == "/files" ? "application/octet-stream" : "application/json",
-                                           {{"schema", {{"type", r.pattern == "/files" ? "string" : "object"}}}}}}}};
-      }
-      std::string method(http::to_string(verb));
-      std::transform(method.begin(), method.end(), method.begin(), [](unsigned char c) { return std::tolower(c); });
-      item[method] = std::move(op);
-    }
-    paths[r.pattern] = std::move(item);
-  }
-  json doc = {{"openapi", "3.0.3"},
-              {"info", {{"title", "Umbra illumination service"}, {"version", "1.0.0"},
-                        {"description", "OGC API - Processes - Part 1: Core"}}},
-              {"paths", std::move(paths)}};
-  if (!config_.token.empty()) {
-    doc["components"] = {{"securitySchemes", {{"bearer", {{"type", "http"}, {"scheme", "bearer"}}}}}};
-    doc["security"] = json::array({{{"bearer", json::array()}}});
-  }
-  Reply r = json_reply(doc);
+  std::vector<PathDoc> paths;
+  for (const Route& r : routes_) paths.push_back(r.doc);
+  Reply r = json_reply(openapi_document(paths, !config_.token.empty()));
   r.content_type = "application/vnd.oai.openapi+json;version=3.0";
   return r;
 }
 
-Reply Service::processes() const {
+Reply Service::processes(const Call& call) const {
   json list = json::array();
   for (Process p : all_processes()) {
     json d = process_description(p);
     d.erase("inputs");
     d.erase("outputs");
-    d["links"] = {{{"href", "/processes/" + std::string(to_string(p))}, {"rel", "self"}, {"type", "application/json"}}};
+    d["links"] = {{{"href", call.base + "/processes/" + std::string(to_string(p))},
+                   {"rel", "self"}, {"type", "application/json"}, {"title", "The process description"}}};
     list.push_back(std::move(d));
   }
-  return json_reply({{"processes", list}, {"links", {{{"href", "/processes"}, {"rel", "self"}}}}});
+  return json_reply({{"processes", list},
+                     {"links", {{{"href", call.base + "/processes"}, {"rel", "self"}, {"type", "application/json"}}}}});
 }
 
-Reply Service::process(const std::string& id) const {
+Reply Service::process(const Call& call, const std::string& id) const {
   const auto p = parse_process(id);
   if (!p) {
     return problem_reply(404, std::string(kOgcProblem) + "no-such-process", "No Such Process",
                          "no process '" + id + "' (the processes: snapshot, compare, render, run)");
   }
   json d = process_description(*p);
-  d["links"] = {{{"href", "/processes/" + id + "/execution"}, {"rel", std::string(kOgcRel) + "execute"},
+  d["links"] = {{{"href", call.base + "/processes/" + id}, {"rel", "self"}, {"type", "application/json"}},
+                {{"href", call.base + "/processes/" + id + "/execution"}, {"rel", std::string(kOgcRel) + "execute"},
                  {"title", "Execute"}}};
   return json_reply(d);
 }
@@ -337,17 +408,17 @@ void Service::shutdown() {
 
 // --- uploads ---------------------------------------------------------------------------------
 
-void Service::upload(const HttpRequest& request, std::string body, Respond respond) {
+void Service::upload(const Call& call, std::string body, Respond respond) {
   if (body.empty()) return respond(invalid_input("request: the body is empty: send the file's bytes"));
-  const std::string name = query_value(std::string(request.target()), "name");
+  const std::string name = query_value(call.target, "name");
   if (const auto why = quota_.refusal(body.size())) return respond(insufficient_storage(*why));
   // Written (and fsync'ed) on a worker: the I/O threads never wait on the disk.
-  auto task = [this, name, body = std::move(body), respond]() mutable {
+  auto task = [this, name, base = call.base, body = std::move(body), respond]() mutable {
     try {
       const Upload u = uploads_.add(body, name);
       quota_.set("files/" + u.id, u.bytes);
-      Reply r = json_reply(upload_json(u), 201);
-      r.headers.emplace_back("Location", "/files/" + u.id);
+      Reply r = json_reply(upload_json(u, base), 201);
+      r.headers.emplace_back("Location", base + "/files/" + u.id);
       respond(std::move(r));
     } catch (const InputError& e) {
       respond(invalid_input(e.what()));
@@ -358,20 +429,20 @@ void Service::upload(const HttpRequest& request, std::string body, Respond respo
   if (!submit(std::move(task))) respond(busy(stopping_, config_.max_queue));
 }
 
-Reply Service::upload_info(const std::string& id) const {
+Reply Service::upload_info(const Call& call, const std::string& id) const {
   const auto u = uploads_.find(id);
   if (!u) return not_found("no upload '" + id + "'");
-  return json_reply(upload_json(*u));
+  return json_reply(upload_json(*u, call.base));
 }
 
 Reply Service::delete_upload(const std::string& id) {
   if (!uploads_.find(id)) return not_found("no upload '" + id + "'");
   // A job that has not ended may still read it (a restarted server parses the request again).
-  const std::string reference = "upload:" + id;
   for (const JobStatus& s : registry_.all()) {
     if (s.finished_state()) continue;
     const auto text = store_.request_text(s.id);
-    if (text && text->find(reference) != std::string::npos) {
+    // Named as upload:ID, /files/ID or by its URL: the id itself is in the text.
+    if (text && text->find(id) != std::string::npos) {
       return problem_reply(409, "/problems/in-use", "Conflict",
                            "upload '" + id + "' is named by job " + s.id + ", which is " + s.status +
                                ": delete it after the job has ended");

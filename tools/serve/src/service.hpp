@@ -8,6 +8,7 @@
 #include "http_server.hpp"
 #include "job_registry.hpp"
 #include "job_store.hpp"
+#include "openapi.hpp"
 #include "umbra/serve/execution.hpp"
 #include "uploads.hpp"
 
@@ -29,6 +30,7 @@ struct ServiceConfig {
   int workers = 1;
   int max_queue = 64;
   std::string token;                 ///< empty: no authentication (loopback only)
+  std::string base_url;              ///< http://HOST:PORT listened on: links when a request has no Host
   std::uintmax_t max_data_bytes = 0;  ///< uploads and job files; 0: no limit
   double job_retention_s = 0;         ///< finished jobs' files deleted after it; 0: kept
 };
@@ -41,6 +43,8 @@ class Service {
   Service& operator=(const Service&) = delete;
 
   void handle(HttpRequest&& request, Respond respond);
+  /// The address links start with when a request names none (Host): known once bound.
+  void set_base_url(std::string url) { config_.base_url = std::move(url); }
   /// Restarts what the last server left: accepted jobs start, running ones resume; the files of
   /// dismissed jobs that a crash left are deleted.
   void recover_jobs();
@@ -56,24 +60,32 @@ class Service {
  private:
   struct Route;
   struct Match;
+  /// One request as the routes see it: its target and the address the client reached us at
+  /// (http://HOST:PORT, from Host), which every link of an answer starts with.
+  struct Call {
+    const HttpRequest& request;
+    std::string target;
+    std::string base;
+  };
   void build_routes();
-  void dispatch(const HttpRequest& request, const Match& match, std::string body, Respond& respond);
+  void dispatch(const Call& call, const Match& match, std::string body, Respond& respond);
+  std::string base_of(const HttpRequest& request) const;
 
-  Reply landing() const;
+  Reply landing(const Call& call) const;
   Reply conformance() const;
   Reply openapi() const;
-  Reply processes() const;
-  Reply process(const std::string& id) const;
-  void execute(const std::string& id, const HttpRequest& request, std::string body, Respond respond);
-  void execute_task(Process process, bool async, const std::string& body, Respond& respond);
-  Reply jobs() const;
-  Reply job(const std::string& id) const;
-  Reply dismiss(const std::string& id);
-  Reply events(const std::string& id);
-  Reply results(const std::string& id) const;
-  Reply result_file(const std::string& id, const std::string& path) const;
-  void upload(const HttpRequest& request, std::string body, Respond respond);
-  Reply upload_info(const std::string& id) const;
+  Reply processes(const Call& call) const;
+  Reply process(const Call& call, const std::string& id) const;
+  void execute(const Call& call, const std::string& id, std::string body, Respond respond);
+  void execute_task(Process process, bool async, const std::string& body, const std::string& base, Respond& respond);
+  Reply jobs(const Call& call) const;
+  Reply job(const Call& call, const std::string& id) const;
+  Reply dismiss(const Call& call, const std::string& id);
+  Reply events(const Call& call, const std::string& id);
+  Reply results(const Call& call, const std::string& id) const;
+  Reply result(const Call& call, const std::string& id, const std::string& name) const;
+  void upload(const Call& call, std::string body, Respond respond);
+  Reply upload_info(const Call& call, const std::string& id) const;
   Reply delete_upload(const std::string& id);
 
   // Work on the arena, counted against --max-queue; false when the queue is full.
@@ -83,8 +95,10 @@ class Service {
   void run_job(const std::string& id, const Execution& e, bool resume);
   void delete_job_files(const std::string& id, const std::string& message);
   void sweep_retention_now();
-  nlohmann::json status_json(const JobStatus& s) const;
-  std::vector<std::string> result_files(const std::string& id) const;
+  nlohmann::json status_json(const JobStatus& s, const std::string& base) const;
+  /// Not ready (404) unless the job is successful.
+  std::optional<Reply> results_not_ready(const std::string& id) const;
+  Delivery delivery_of(const JobStatus& s) const;
 
   ServiceConfig config_;
   std::ostream& log_;

@@ -3,7 +3,9 @@
 #include "service.hpp"
 
 #include "atomic_file.hpp"
+#include "job_list.hpp"
 #include "replies.hpp"
+#include "results.hpp"
 #include "umbra/model/error.hpp"
 
 #include <boost/beast/http.hpp>
@@ -21,19 +23,6 @@ using nlohmann::json;
 
 namespace {
 
-// "2026-01-02T03:04:05.678Z" as seconds since 1970 (nullopt for anything else).
-std::optional<double> utc_seconds(const std::string& iso) {
-  std::tm tm{};
-  int ms = 0;
-  if (std::sscanf(iso.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%3dZ", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour,
-                  &tm.tm_min, &tm.tm_sec, &ms) != 7) {
-    return std::nullopt;
-  }
-  tm.tm_year -= 1900;
-  tm.tm_mon -= 1;
-  return static_cast<double>(timegm(&tm)) + ms / 1000.0;
-}
-
 std::string hours_text(double seconds) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", seconds / 3600.0);
@@ -42,22 +31,22 @@ std::string hours_text(double seconds) {
 
 }  // namespace
 
-void Service::execute(const std::string& id, const HttpRequest& request, std::string body, Respond respond) {
+void Service::execute(const Call& call, const std::string& id, std::string body, Respond respond) {
   const auto p = parse_process(id);
-  if (!p) return respond(process(id));
-  const std::string prefer(request[http::field::prefer]);
+  if (!p) return respond(process(call, id));
+  const std::string prefer(call.request[http::field::prefer]);
   const bool async = *p == Process::run || prefer.find("respond-async") != std::string::npos;
   if (async) {
     if (const auto why = quota_.refusal(0)) return respond(insufficient_storage(*why));
   }
-  auto task = [this, process = *p, async, body = std::move(body), respond]() mutable {
+  auto task = [this, process = *p, async, base = call.base, body = std::move(body), respond]() mutable {
     bool responded = false;
     Respond once = [&](Reply r) {
       responded = true;
       respond(std::move(r));
     };
     try {
-      execute_task(process, async, body, once);
+      execute_task(process, async, body, base, once);
     } catch (const std::exception& err) {
       if (!responded) once(problem_reply(500, "/problems/internal", "Internal Server Error", err.what()));
       else throw;
@@ -66,30 +55,45 @@ void Service::execute(const std::string& id, const HttpRequest& request, std::st
   if (!submit(std::move(task))) respond(busy(stopping_, config_.max_queue));
 }
 
-void Service::execute_task(Process process, bool async, const std::string& body, Respond& respond) {
+void Service::execute_task(Process process, bool async, const std::string& body, const std::string& base,
+                           Respond& respond) {
   Execution e;
   try {
-    e = parse_execution(process, body, cache_, uploads_.resolver());
+    e = parse_execution(process, body, cache_, uploads_.resolver(base));
   } catch (const InputError& err) {
     return respond(invalid_input(err.what()));
   }
-  if (!async) {
+  const auto& outs = e.delivery.outputs;
+  const bool by_value = std::all_of(outs.begin(), outs.end(), [](const auto& o) { return o.second == Transmission::value; });
+  if (!async && by_value) {
     try {
-      InstantOutput out = execute_instant(e, config_.data_dir / "tmp");
-      Reply r;
-      r.content_type = out.content_type;
-      r.body = std::move(out.body);
-      return respond(std::move(r));
+      const InstantOutput out = execute_instant(e, config_.data_dir / "tmp");
+      return respond(results_reply({process, {}, &out, ""}, e.delivery));
     } catch (const InputError& err) {
       return respond(invalid_input(err.what()));
     }
   }
-  const JobStatus s = registry_.add(std::string(to_string(process)), json::parse(body));
-  Reply r = json_reply(status_json(s), 201);
-  r.headers.emplace_back("Location", "/jobs/" + s.id);
-  r.headers.emplace_back("Preference-Applied", "respond-async");
-  respond(std::move(r));
+  // A job: asked for, or needed to keep what a reference points at.
+  if (!async) {
+    if (const auto why = quota_.refusal(0)) return respond(insufficient_storage(*why));
+  }
+  const JobStatus s = registry_.add(std::string(to_string(process)), json::parse(body), base, e.delivery.to_json());
+  if (async) {
+    Reply r = json_reply(status_json(s, base), 201);
+    r.headers.emplace_back("Location", base + "/jobs/" + s.id);
+    r.headers.emplace_back("Preference-Applied", "respond-async");
+    respond(std::move(r));
+    return run_job(s.id, e, false);
+  }
   run_job(s.id, e, false);
+  const auto done = registry_.get(s.id);
+  if (done && done->status == "successful") {
+    return respond(results_reply({process, store_.out_dir(s.id), nullptr, base + "/jobs/" + s.id + "/results"},
+                                 e.delivery));
+  }
+  const std::string why = done ? done->message : "the job is gone";
+  respond(why.rfind("internal error", 0) == 0 ? problem_reply(500, "/problems/internal", "Internal Server Error", why)
+                                              : invalid_input(why));
 }
 
 void Service::run_job(const std::string& id, const Execution& e, bool resume) {
@@ -128,7 +132,7 @@ void Service::run_job(const std::string& id, const Execution& e, bool resume) {
       }
     } else {
       const InstantOutput out = execute_instant(e, store_.dir(id) / "tmp");
-      write_file_atomically(store_.out_dir(id) / out.file_name, out.body);
+      write_file_atomically(store_.out_dir(id) / find_output(e.process, out.output)->file, out.body);
       std::error_code ec;
       std::filesystem::remove_all(store_.dir(id) / "tmp", ec);
     }
@@ -181,7 +185,7 @@ void Service::recover_jobs() {
       try {
         const json request = store_.request(s.id);
         e = parse_execution(*parse_process(request.at("process").get<std::string>()), request.at("body").dump(), cache_,
-                            uploads_.resolver());
+                            uploads_.resolver(request.value("base", std::string())));
       } catch (const std::exception& err) {
         registry_.update(s.id, [&](JobStatus& st) {
           st.status = "failed";
@@ -212,7 +216,7 @@ void Service::sweep_retention_now() {
   const double now = static_cast<double>(std::time(nullptr));
   for (const JobStatus& s : registry_.all()) {
     if (s.status != "successful" && s.status != "failed") continue;
-    const auto finished = utc_seconds(s.finished);
+    const auto finished = parse_rfc3339(s.finished);
     if (!finished || now - *finished < config_.job_retention_s) continue;
     const std::string reason = "its files were deleted " + hours_text(config_.job_retention_s) +
                                " h after it ended (--job-retention-h); it was " + s.status +
@@ -222,31 +226,46 @@ void Service::sweep_retention_now() {
   }
 }
 
-json Service::status_json(const JobStatus& s) const {
+json Service::status_json(const JobStatus& s, const std::string& base) const {
   json j = s.to_json();
-  json links = {{{"href", "/jobs/" + s.id}, {"rel", "self"}, {"type", "application/json"}},
-                {{"href", "/jobs/" + s.id + "/events"}, {"rel", "monitor"}, {"type", "text/event-stream"}}};
+  const std::string self = base + "/jobs/" + s.id;
+  json links = {{{"href", self}, {"rel", "self"}, {"type", "application/json"}, {"title", "The job's status"}},
+                {{"href", self + "/events"}, {"rel", "monitor"}, {"type", "text/event-stream"},
+                 {"title", "The status as Server-Sent Events"}}};
   if (s.status == "successful") {
-    links.push_back({{"href", "/jobs/" + s.id + "/results"}, {"rel", std::string(kOgcRel) + "results"},
-                     {"type", "application/json"}});
+    links.push_back({{"href", self + "/results"}, {"rel", std::string(kOgcRel) + "results"},
+                     {"type", "application/json"}, {"title", "The results"}});
   }
   j["links"] = std::move(links);
   return j;
 }
 
-Reply Service::jobs() const {
+Reply Service::jobs(const Call& call) const {
+  const JobQuery q = parse_job_query(call.target);
+  size_t matched = 0;
+  const std::vector<JobStatus> page =
+      select_jobs(registry_.all(), q, static_cast<double>(std::time(nullptr)), matched);
   json list = json::array();
-  for (const JobStatus& s : registry_.all()) list.push_back(status_json(s));
-  return json_reply({{"jobs", list}, {"links", {{{"href", "/jobs"}, {"rel", "self"}}}}});
+  for (const JobStatus& s : page) list.push_back(status_json(s, call.base));
+  const std::string url = call.base + "/jobs";
+  json links = {{{"href", url + q.query_string(q.offset)}, {"rel", "self"}, {"type", "application/json"}}};
+  if (q.offset + q.limit < static_cast<long long>(matched)) {
+    links.push_back({{"href", url + q.query_string(q.offset + q.limit)}, {"rel", "next"}, {"type", "application/json"}});
+  }
+  if (q.offset > 0) {
+    links.push_back({{"href", url + q.query_string(std::max(0LL, q.offset - q.limit))}, {"rel", "prev"},
+                     {"type", "application/json"}});
+  }
+  return json_reply({{"jobs", std::move(list)}, {"links", std::move(links)}, {"numberMatched", matched}});
 }
 
-Reply Service::job(const std::string& id) const {
+Reply Service::job(const Call& call, const std::string& id) const {
   const auto s = registry_.get(id);
   if (!s) return no_such_job(id);
-  return json_reply(status_json(*s));
+  return json_reply(status_json(*s, call.base));
 }
 
-Reply Service::dismiss(const std::string& id) {
+Reply Service::dismiss(const Call& call, const std::string& id) {
   const auto d = registry_.dismiss(id, [](const JobStatus& s) {
     return s.finished_state() ? "dismissed: its results are deleted" : "dismissed: cancelled";
   });
@@ -255,18 +274,18 @@ Reply Service::dismiss(const std::string& id) {
   if (d->delete_files) {
     submit_housekeeping([this, id, message = d->status.message] { delete_job_files(id, message + "; files deleted"); });
   }
-  return json_reply(status_json(d->status));
+  return json_reply(status_json(d->status, call.base));
 }
 
-Reply Service::events(const std::string& id) {
+Reply Service::events(const Call& call, const std::string& id) {
   if (!registry_.get(id)) return no_such_job(id);
   Reply r;
   r.content_type = "text/event-stream";
   auto last = std::make_shared<std::string>();
-  r.events = [this, id, last](std::string& out) {
+  r.events = [this, id, last, base = call.base](std::string& out) {
     const auto s = registry_.get(id);
     if (!s) return false;
-    const std::string text = status_json(*s).dump(-1, ' ', false, json::error_handler_t::replace);
+    const std::string text = status_json(*s, base).dump(-1, ' ', false, json::error_handler_t::replace);
     if (text != *last) {
       *last = text;
       out += "event: status\ndata: " + text + "\n\n";
@@ -276,48 +295,46 @@ Reply Service::events(const std::string& id) {
   return r;
 }
 
-std::vector<std::string> Service::result_files(const std::string& id) const {
-  std::vector<std::string> files;
-  const std::filesystem::path out = store_.out_dir(id);
-  std::error_code ec;
-  for (auto it = std::filesystem::recursive_directory_iterator(out, ec);
-       !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-    if (it->is_regular_file()) files.push_back(std::filesystem::relative(it->path(), out).generic_string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-Reply Service::results(const std::string& id) const {
+std::optional<Reply> Service::results_not_ready(const std::string& id) const {
   const auto s = registry_.get(id);
   if (!s) return no_such_job(id);
-  if (s->status != "successful") {
-    return problem_reply(404, std::string(kOgcProblem) + "result-not-ready", "Result Not Ready",
-                         "job " + id + " is " + s->status + (s->message.empty() ? "" : ": " + s->message));
-  }
-  json outputs = json::object();
-  for (const std::string& f : result_files(id)) {
-    outputs[f] = {{"href", "/jobs/" + id + "/results/" + f}, {"type", content_type_of(f)}};
-  }
-  return json_reply(outputs);
+  if (s->status == "successful") return std::nullopt;
+  return problem_reply(404, std::string(kOgcProblem) + "result-not-ready", "Result Not Ready",
+                       "job " + id + " is " + s->status + (s->message.empty() ? "" : ": " + s->message));
 }
 
-Reply Service::result_file(const std::string& id, const std::string& path) const {
-  const auto s = registry_.get(id);
-  if (!s) return no_such_job(id);
-  if (s->status != "successful") {
-    return problem_reply(404, std::string(kOgcProblem) + "result-not-ready", "Result Not Ready",
-                         "job " + id + " is " + s->status);
+Delivery Service::delivery_of(const JobStatus& s) const {
+  if (const auto d = store_.delivery(s.id)) {
+    try {
+      return Delivery::from_json(*d);
+    } catch (const std::exception&) {
+    }
   }
-  // Only a file the job wrote: the listing is the whitelist, so no path can leave the job's folder.
-  const std::vector<std::string> files = result_files(id);
-  if (std::find(files.begin(), files.end(), path) == files.end()) {
-    return not_found("job " + id + " has no output '" + path + "' (GET /jobs/" + id + "/results lists them)");
+  // A job of an older server: a document of every output by reference.
+  Delivery d;
+  d.document = true;
+  const Process p = parse_process(s.process).value_or(Process::run);
+  for (const OutputSpec& o : output_specs(p)) {
+    if (o.file.empty() || std::filesystem::exists(store_.out_dir(s.id) / o.file)) {
+      d.outputs.emplace_back(o.id, Transmission::reference);
+    }
   }
-  Reply r;
-  r.file = store_.out_dir(id) / path;
-  r.content_type = content_type_of(path);
-  return r;
+  return d;
+}
+
+Reply Service::results(const Call& call, const std::string& id) const {
+  if (auto r = results_not_ready(id)) return *r;
+  const JobStatus s = *registry_.get(id);
+  const ResultSource source{*parse_process(s.process), store_.out_dir(id), nullptr, call.base + "/jobs/" + id + "/results"};
+  return results_reply(source, delivery_of(s));
+}
+
+Reply Service::result(const Call& call, const std::string& id, const std::string& name) const {
+  if (auto r = results_not_ready(id)) return *r;
+  const JobStatus s = *registry_.get(id);
+  const ResultSource source{*parse_process(s.process), store_.out_dir(id), nullptr, call.base + "/jobs/" + id + "/results"};
+  if (auto r = output_reply(source, name)) return *r;
+  return not_found("job " + id + " has no output or file '" + name + "' (GET /jobs/" + id + "/results/files lists them)");
 }
 
 }  // namespace umbra::serve

@@ -114,4 +114,29 @@ std::optional<std::string> percent_decode(std::string_view text) {
   return out;
 }
 
+std::optional<std::vector<std::pair<std::string, std::string>>> parse_query(std::string_view target,
+                                                                            std::string* bad_part) {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  const size_t q = target.find('?');
+  if (q == std::string_view::npos) return pairs;
+  std::string_view rest = target.substr(q + 1);
+  while (!rest.empty()) {
+    const size_t amp = rest.find('&');
+    const std::string_view pair = rest.substr(0, amp);
+    if (!pair.empty()) {
+      const size_t eq = pair.find('=');
+      auto key = percent_decode(pair.substr(0, eq));
+      auto value = percent_decode(eq == std::string_view::npos ? std::string_view() : pair.substr(eq + 1));
+      if (!key || !value || !valid_utf8(*key) || !valid_utf8(*value)) {
+        if (bad_part) *bad_part = printable_utf8(pair.substr(0, eq));
+        return std::nullopt;
+      }
+      pairs.emplace_back(std::move(*key), std::move(*value));
+    }
+    if (amp == std::string_view::npos) break;
+    rest = rest.substr(amp + 1);
+  }
+  return pairs;
+}
+
 }  // namespace umbra::serve

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace umbra::serve {
 
@@ -28,5 +30,11 @@ std::string shorten(std::string_view text, size_t max_chars = 240);
 /// %XX decoded once ('+' is left as it is: it is a plus in a path). nullopt for a malformed
 /// escape or a decoded NUL.
 std::optional<std::string> percent_decode(std::string_view text);
+
+/// The query of a request target ("?a=1&b=x%20y") as decoded (key, value) pairs in order; a key
+/// without '=' has an empty value. nullopt when a part is malformed or not UTF-8; `bad_part` then
+/// gets its key as it was sent (printable).
+std::optional<std::vector<std::pair<std::string, std::string>>> parse_query(std::string_view target,
+                                                                            std::string* bad_part = nullptr);
 
 }  // namespace umbra::serve

@@ -77,16 +77,27 @@ std::vector<Upload> UploadStore::all() const {
   return list;
 }
 
-FileResolver UploadStore::resolver() const {
-  return [this](const std::string& reference, std::string_view kind) {
-    constexpr std::string_view kPrefix = "upload:";
-    if (reference.rfind(kPrefix, 0) != 0) {
+FileResolver UploadStore::resolver(const std::string& base) const {
+  return [this, base](const std::string& reference, std::string_view kind) {
+    // The id of this server's upload the reference names, or "" for any other reference.
+    const auto upload_id = [&]() -> std::string {
+      std::vector<std::string> prefixes = {"upload:", "/files/"};
+      if (!base.empty()) prefixes.push_back(base + "/files/");
+      for (const std::string& prefix : prefixes) {
+        if (reference.rfind(prefix, 0) == 0) return reference.substr(prefix.size());
+      }
+      return "";
+    };
+    const std::string id = upload_id();
+    if (id.empty()) {
+      const std::string inline_form = kind == "mesh"       ? "\"data_base64\" with \"format\""
+                                      : kind == "scenario" ? "the scenario object"
+                                                           : "\"text\"";
       throw InputError("", "",
-                       "the service reads no files of its own: send the " + std::string(kind) +
-                           " inline (" + (kind == "mesh" ? "\"data_base64\" with \"format\"" : "\"text\"") +
-                           ") or upload it (POST /files) and name it \"upload:ID\"");
+                       "the service reads no files of its own and fetches none: send the " + std::string(kind) +
+                           " inline (" + inline_form + ") or upload it (POST /files) and name it \"upload:ID\" or "
+                           "\"/files/ID\"");
     }
-    const std::string id = reference.substr(kPrefix.size());
     const auto upload = find(id);
     if (!upload) throw InputError("", "", "no upload '" + id + "' (POST /files returns the id)");
     ResolvedFile r;

@@ -1,8 +1,9 @@
 #pragma once
 // Files a client sends ahead of a scenario (POST /files): DATA/files/{id} with DATA/files/{id}.json
 // naming the file ("bus.glb", whose extension gives a mesh its format). A scenario names one as
-// "file": "upload:ID"; the service's FileResolver turns exactly that into the bytes and refuses
-// every other reference, so no scenario can make the server read a file of its own.
+// "file": "upload:ID" (or by its URL, "/files/ID"); the service's FileResolver turns exactly that
+// into the bytes and refuses every other reference, so no scenario can make the server read a
+// file of its own, nor fetch one from elsewhere.
 
 #include "umbra/scenario/scenario.hpp"
 
@@ -31,8 +32,10 @@ class UploadStore {
   bool remove(const std::string& id) const;
   /// Every upload on disk.
   std::vector<Upload> all() const;
-  /// The resolver of scenarios that arrive over HTTP: "upload:ID" only.
-  FileResolver resolver() const;
+  /// The resolver of scenarios that arrive over HTTP: this server's uploads only, named
+  /// "upload:ID", "/files/ID" or `base` + "/files/ID" (base: "http://HOST:PORT", as the client
+  /// reached the server).
+  FileResolver resolver(const std::string& base = "") const;
 
  private:
   std::filesystem::path dir_;

@@ -1,8 +1,8 @@
 #pragma once
 // The processes of the service and their execution requests: the body of
-// POST /processes/{id}/execution ({"inputs": {...}}) validated into an Execution, and the code
-// that executes one, through the same library calls and output formats as the CLI subcommand of
-// the same name, so the bytes are the CLI's.
+// POST /processes/{id}/execution ({"inputs": {...}, "outputs": {...}, "response": ...}) validated
+// into an Execution, and the code that executes one, through the same library calls and output
+// formats as the CLI subcommand of the same name, so the bytes are the CLI's.
 
 #include "umbra/scenario/run.hpp"
 
@@ -26,8 +26,36 @@ enum class Process { snapshot, compare, render, run };
 std::optional<Process> parse_process(std::string_view id);
 std::string_view to_string(Process p);
 const std::vector<Process>& all_processes();
-/// The OGC process description of `p` (title, description, inputs, outputs, jobControlOptions).
+/// The OGC process description of `p` (title, description, inputs, outputs, jobControlOptions,
+/// outputTransmission), from the tables of inputs and outputs below.
 nlohmann::json process_description(Process p);
+
+/// An output a process declares: its id (the key of the results document), the media type, and
+/// the file of the job's folder that holds it (none: `files`, the listing of every file a run
+/// wrote, made when it is asked for).
+struct OutputSpec {
+  std::string id;
+  std::string title;
+  std::string media_type;
+  std::string file;
+  std::string when;  ///< "" always; otherwise the condition, for the description
+};
+const std::vector<OutputSpec>& output_specs(Process p);
+const OutputSpec* find_output(Process p, std::string_view id);
+
+enum class Transmission { value, reference };
+
+/// How the results go back (OGC 1.0 execute: "response" and "outputs"): raw (the default, the
+/// output's own bytes) or a results document, and each output by value or as a link.
+struct Delivery {
+  bool document = false;
+  /// The outputs asked for, in the order of the process's table; every output the execution
+  /// produces when the request names none.
+  std::vector<std::pair<std::string, Transmission>> outputs;
+  nlohmann::json to_json() const;
+  /// Throws std::exception for a document that is not one.
+  static Delivery from_json(const nlohmann::json& j);
+};
 
 /// Parsed scenarios with their solvers, most recently used first, keyed by the scenario's
 /// canonical JSON text: a client sweeping times over one scenario pays its parse and its BVH once.
@@ -50,31 +78,34 @@ class ScenarioCache {
 struct Execution {
   Process process = Process::snapshot;
   std::shared_ptr<const InstantSolver> solver;  ///< the scenario (and, for snapshots, its solvers)
-  size_t spacecraft = 0;
-  std::optional<Epoch> at;
-  std::optional<SolverMethod> method;
-  bool cells = false;              ///< snapshot
-  bool faces = false;              ///< snapshot: every receiver and the SRP
+  /// The instant, spacecraft and method of snapshot, compare and render (compare and render use
+  /// spacecraft and at; a run uses method), as the library takes them.
+  InstantRequest instant;
   int samples = 0;                 ///< compare: rays per cell (0: the scenario's); render: per pixel
   std::string view = "iso";        ///< render
   int width = 1024, height = 768;  ///< render
   bool strings = false;            ///< run: also strings.csv
   bool report = false;             ///< run: also report.html
+  Delivery delivery;
 
   const Scenario& scenario() const { return solver->scenario(); }
 };
 
 /// Validates `body` (JSON text) for `process`. Every error is an InputError: malformed JSON names
 /// line and column, an unknown or wrong input names `inputs.KEY`, an invalid scenario keeps the
-/// scenario's own key path (`scenario: panels[0].cells[1]: ...`). Files of the scenario go through
-/// `files`.
+/// scenario's own key path (`scenario: panels[0].cells[1]: ...`). An input may be given as a
+/// qualified value ({"value": ..., "mediaType": ...}); the scenario also by reference to an
+/// upload ({"href": "/files/ID"}). Files go through `files` (kind "scenario" for the scenario).
 Execution parse_execution(Process process, std::string_view body, ScenarioCache& cache, const FileResolver& files);
+
+/// The outputs `e` produces (a run's strings, srp and report only when they are written).
+std::vector<std::string> produced_outputs(const Execution& e);
 
 /// The result of a synchronous process: what the CLI prints (JSON) or writes (PNG).
 struct InstantOutput {
   std::string content_type;
   std::string body;
-  std::string file_name;  ///< as a job's result: result.json or view.png
+  std::string output;  ///< its output id: result or image
 };
 
 /// snapshot, compare or render. `scratch` is a folder for the render's image file.
