@@ -28,9 +28,12 @@ packages=(
   python3-venv python3-setuptools python3-wheel
 )
 # The test mode also opens the HTML report in a real headless browser (tests/report_test.sh),
-# runs the service's curl lines of docs/service.md (tests/docs), and .ci/run's robustness stage
-# builds the libFuzzer targets with clang.
-if [ "$mode" = test ]; then packages+=(chromium curl clang libclang-rt-14-dev); fi
+# runs the service's curl lines of docs/service.md (tests/docs), checks the service against the
+# OGC schemas and with generated requests (tests/serve: jsonschema, hypothesis), and .ci/run's
+# robustness stage builds the libFuzzer targets with clang.
+if [ "$mode" = test ]; then
+  packages+=(chromium curl clang libclang-rt-14-dev python3-hypothesis python3-jsonschema)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,13 +1,15 @@
 // libFuzzer target: what a client sends to `umbra serve`. The bytes go through Beast's request
 // parser with the server's limits; a request that parses has its body validated as the execution
 // request of the process its target names (snapshot when none), with the service's rule that no
-// file may be read. The contract: only InputError (or Beast's refusal) on any input.
+// file may be read. The contract: only InputError (or Beast's refusal) on any input, and its
+// message is UTF-8 (it goes into a JSON problem document).
 #include "fuzz_entry_points.hpp"
 
 #include "umbra/serve/execution.hpp"
 
 #include <boost/asio/buffer.hpp>
 #include <boost/beast/http.hpp>
+#include <nlohmann/json.hpp>
 
 #include <string>
 
@@ -42,7 +44,13 @@ void serve_request(const uint8_t* data, size_t size) {
   const FileResolver no_files = [](const std::string&, std::string_view) -> ResolvedFile {
     throw InputError("", "", "the service reads no files of its own");
   };
-  swallow_input_errors([&] { (void)serve::parse_execution(process, parser.get().body(), cache, no_files); });
+  try {
+    (void)serve::parse_execution(process, parser.get().body(), cache, no_files);
+  } catch (const InputError& e) {
+    // The message becomes a problem document's detail: it must be UTF-8, or writing the problem
+    // fails (a 500 for a bad byte at 43b5760). nlohmann refuses anything else (type_error 316).
+    (void)nlohmann::json(e.what()).dump();
+  }
 }
 
 }  // namespace umbra::fuzz

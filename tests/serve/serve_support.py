@@ -13,10 +13,16 @@ import time
 
 UMBRA = os.environ.get("UMBRA_BIN", "umbra")
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# A run without its curves (see skip_curves.py): for servers and CLI runs whose curves no test reads.
+NO_CURVES = dict(os.environ, UMBRA_PLOT_SCRIPT=os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                            "skip_curves.py"))
 
 
 class Server:
-    def __init__(self, data_dir, *args, env=None, preexec_fn=None):
+    def __init__(self, data_dir, *args, env=None, preexec_fn=None, curves=False):
+        """`curves`: runs draw their curves (python3-matplotlib), which costs seconds a run."""
+        if env is None and not curves:
+            env = NO_CURVES
         self.data_dir = str(data_dir)
         self.args = list(args)
         # The request log goes to a file: a pipe nobody reads would fill and stall the server.
@@ -105,9 +111,9 @@ def wait_until(condition, timeout=60, what="the condition"):
         time.sleep(0.02)
 
 
-def umbra(*args, check=True):
-    """Runs the CLI; returns stdout bytes."""
-    r = subprocess.run([UMBRA, *args], capture_output=True)
+def umbra(*args, check=True, curves=False):
+    """Runs the CLI; returns stdout bytes. A run draws its curves only with `curves`."""
+    r = subprocess.run([UMBRA, *args], capture_output=True, env=None if curves else NO_CURVES)
     if check and r.returncode != 0:
         raise AssertionError("umbra %s failed (%d): %s" % (" ".join(args), r.returncode, r.stderr.decode()))
     return r.stdout

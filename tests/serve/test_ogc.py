@@ -21,7 +21,7 @@ PREFER_ASYNC = {"Prefer": "respond-async"}
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
-    s = Server(tmp_path_factory.mktemp("data"), "--workers", "2")
+    s = Server(tmp_path_factory.mktemp("data"), "--workers", "2", curves=True)
     yield s
     assert s.stop() == 0
 
@@ -121,7 +121,8 @@ def test_a_run_returns_exactly_its_declared_outputs_by_reference(server):
         status, hdrs, data = server.request("GET", link["href"])
         assert status == 200 and hdrs["content-type"].startswith(link["type"]), (oid, hdrs)
     files = {f["title"] for f in server.json("GET", doc["files"]["href"])}
-    assert {"timeseries.csv", "faces.csv", "summary.json", "strings.csv", "masks/step.json"} <= files
+    assert {"timeseries.csv", "faces.csv", "summary.json", "strings.csv", "masks/step.json",
+            "curves/lit_area.png"} <= files
     status, p = problem(server, "POST", "/processes/run/execution",
                         {"inputs": {}, "outputs": {"timeseries": {"transmissionMode": "value"}}}, PREFER_ASYNC)
     assert status == 400 and "by reference only" in p["detail"]

@@ -158,11 +158,11 @@ def read_events(server, job_id, timeout=600):
     return events
 
 
-def run_cli_files(tmp_path, scenario, *flags):
+def run_cli_files(tmp_path, scenario, *flags, curves=False):
     path = tmp_path / "scenario.json"
     path.write_text(json.dumps(scenario))
     out = tmp_path / "cli-out"
-    umbra("run", str(path), "--out", str(out), "--quiet", *flags)
+    umbra("run", str(path), "--out", str(out), "--quiet", *flags, curves=curves)
     return out
 
 
@@ -404,51 +404,63 @@ def test_bounded_load_all_answered_identical_and_rss_flat(server):
 # --- nothing lost -----------------------------------------------------------------------------
 
 def multi_day_run():
-    """Long enough (28 800 ray-traced steps, seconds in Release) that a kill lands mid-solve."""
+    """Long enough (11 520 ray-traced steps, about 2 s in Release) that a kill lands mid-solve."""
     s = example("paper_single_axis_day.json")
-    s["duration_s"] = 20 * 86400
+    s["duration_s"] = 8 * 86400
     s["solver"]["method"] = "raytrace"
     return s
 
 
-def assert_restart_resumes(tmp_path, data, job, scenario, *args):
+@pytest.fixture(scope="module")
+def multi_day_reference(tmp_path_factory):
+    """The uninterrupted run of multi_day_run() by the CLI, once for every test that resumes it."""
+    return run_cli_files(tmp_path_factory.mktemp("reference"), multi_day_run())
+
+
+# What a resumed run writes byte for byte as an uninterrupted one does: everything but the EXR
+# masks (OpenImageIO writes the wall-clock time into their header, capDate), report.html (the
+# solve time) and summary.json's run_seconds (compared apart from it).
+def resumed_files(listing):
+    return sorted(f for f in listing if not f.endswith(".exr") and f not in ("report.html", "summary.json"))
+
+
+def assert_restart_resumes(data, job, reference, *args):
     """A new server on the same DATA resumes the job, which ends with an uninterrupted run's bytes."""
     restarted = Server(data, *args)
     try:
         final = restarted.wait_job(job)
         assert final["status"] == "successful", final
-        cli_out = run_cli_files(tmp_path, scenario)
-        assert_run_files_equal(restarted, job, cli_out, ["timeseries.csv", "faces.csv"])
+        listing = job_files(restarted, job)
+        assert sorted(listing) == sorted(str(p.relative_to(reference)) for p in reference.rglob("*") if p.is_file())
+        assert_run_files_equal(restarted, job, reference, resumed_files(listing))
     finally:
         assert restarted.stop() == 0
     assert "resuming" in restarted.stderr
 
 
-def test_kill_9_during_a_run_loses_nothing(tmp_path):
-    scenario = multi_day_run()
+def test_kill_9_during_a_run_loses_nothing(tmp_path, multi_day_reference):
     data = tmp_path / "d"
     s = Server(data, "--workers", "1")
-    job = submit(s, "run", {"scenario": scenario})
+    job = submit(s, "run", {"scenario": multi_day_run()})
     status = s.wait_job(job, progress=20)
     assert status["status"] == "running" and status["progress"] < 99, status
     s.proc.kill()  # kill -9: no checkpoint, no goodbye
     s.proc.wait()
     s.stop()
-    assert_restart_resumes(tmp_path, data, job, scenario, "--workers", "2")
+    assert_restart_resumes(data, job, multi_day_reference, "--workers", "2")
 
 
-def test_sigterm_checkpoints_and_the_next_server_resumes(tmp_path):
-    scenario = multi_day_run()
+def test_sigterm_checkpoints_and_the_next_server_resumes(tmp_path, multi_day_reference):
     data = tmp_path / "d"
     s = Server(data, "--workers", "1")
-    job = submit(s, "run", {"scenario": scenario})
+    job = submit(s, "run", {"scenario": multi_day_run()})
     s.wait_job(job, progress=10)
     t0 = time.monotonic()
     assert s.stop(signal.SIGTERM) == 0
     assert time.monotonic() - t0 < 10
     on_disk = json.loads((data / "jobs" / job / "status.json").read_text())
     assert on_disk["status"] == "running"
-    assert_restart_resumes(tmp_path, data, job, scenario)
+    assert_restart_resumes(data, job, multi_day_reference)
 
 
 def test_sigterm_right_after_the_first_line_is_a_clean_stop(tmp_path):
