@@ -71,6 +71,9 @@ def test_an_oversized_body_gets_a_413_the_client_reads(tmp_path):
             conn.close()
             assert resp.status == 413 and b"--max-body-mb" in data, (resp.status, data[:200])
         assert s.json("GET", "/")["links"]
+        # What was dropped was never held: 40 MB went by.
+        bound = (1024 if "ASAN_OPTIONS" in os.environ else 300) * 1024
+        assert s.rss_kib() < bound, s.rss_kib()
     finally:
         assert s.stop() == 0
 
