@@ -91,6 +91,7 @@ void Service::execute_task(Process process, bool async, const std::string& body,
     return respond(results_reply({process, store_.out_dir(s.id), nullptr, base + "/jobs/" + s.id + "/results"},
                                  e.delivery));
   }
+  if (stopping_ && done && !done->finished_state()) return respond(busy(true, config_.max_queue));
   const std::string why = done ? done->message : "the job is gone";
   respond(why.rfind("internal error", 0) == 0 ? problem_reply(500, "/problems/internal", "Internal Server Error", why)
                                               : invalid_input(why));
