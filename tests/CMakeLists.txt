@@ -13,6 +13,8 @@ umbra_add_test(NAME receiver SRCS receiver_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp SRCS srp_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp_run SRCS srp_run_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
+# Every enum name table (enum_names.hpp) of model, flight, scenario and raytrace.
+umbra_add_test(NAME enum_names SRCS enum_names_test.cpp DEPS umbra::scenario umbra::raytrace)
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")
 add_dependencies(cli_test umbra)
@@ -45,6 +47,9 @@ umbra_add_test(NAME sun SRCS sun_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME orbit SRCS orbit_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection TBB::tbb umbra_test_support)
 umbra_add_test(NAME eclipse SRCS eclipse_test.cpp DEPS umbra::flight)
+umbra_add_test(NAME earth_radiation SRCS earth_radiation_test.cpp DEPS umbra::flight umbra_test_support)
+umbra_add_test(NAME thermal SRCS thermal_test.cpp DEPS umbra::flight umbra_test_support)
+umbra_add_test(NAME power_budget SRCS power_budget_test.cpp DEPS umbra::flight umbra_test_support)
 umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra::projection umbra::scenario)
 umbra_add_test(NAME raytrace_adaptive SRCS raytrace_adaptive_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 umbra_add_test(NAME run_resume SRCS run_resume_test.cpp DEPS umbra::tools nlohmann_json::nlohmann_json umbra_test_support)
@@ -58,6 +63,8 @@ umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario)
 umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)
 # Pictures (issue 8): the renderer against known pictures and the exact solver; the report in a browser.
 umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection PkgConfig::OIIO TBB::tbb umbra_test_support)
+# The render command's frames (tools/src/render_command.cpp), from inside the CLI's wall.
+target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
                                       ${CMAKE_CURRENT_BINARY_DIR}/report_test_out)
 set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
@@ -90,6 +97,10 @@ target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UM
 # The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
 umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
 target_compile_definitions(run_api_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The cost model and the limits (issue 25): refusals by the functions that do the work, estimates
+# against the real documents and files.
+umbra_add_test(NAME cost SRCS cost_test.cpp DEPS umbra::scenario umbra::output nlohmann_json::nlohmann_json umbra_test_support)
+target_compile_definitions(cost_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Usability (issue 13): what a new user trips over, through the command line in-process.
 umbra_add_test(NAME cli_usability SRCS cli_usability_test.cpp DEPS umbra::tools)
 target_compile_definitions(cli_usability_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,16 +4,15 @@
 #include "request_json.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/output/compare.hpp"
-#include "umbra/output/render_command.hpp"
+#include "umbra/output/render.hpp"
 #include "umbra/output/result_json.hpp"
 #include "umbra/output/run_outputs.hpp"
+#include "umbra/raytrace/scene_renderer.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <fstream>
-#include <random>
-#include <sstream>
+#include <limits>
 
 namespace umbra::serve {
 
@@ -25,21 +24,6 @@ constexpr const char* kRequest = "request";
 
 [[noreturn]] void fail_input(const std::string& key, const std::string& message) {
   throw InputError(kRequest, "inputs." + key, message);
-}
-
-std::string random_name(const char* suffix) {
-  static thread_local std::mt19937_64 rng{std::random_device{}()};
-  std::ostringstream name;
-  name << std::hex << rng() << rng() << suffix;
-  return name.str();
-}
-
-std::string read_file_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw OutputError("cannot read back " + file.string());
-  return std::move(text).str();
 }
 
 bool only_keys(const json& j, std::initializer_list<const char*> keys) {
@@ -258,27 +242,34 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   e.instant.at = parse_instant(string_input(inputs, "at"), s, "inputs.at");
   if (const std::string m = string_input(inputs, "method"); !m.empty()) {
     e.instant.method = parse_solver_method(m);
-    if (!e.instant.method) fail_input("method", "'" + m + "': must be raytrace or projection");
+    if (!e.instant.method) fail_input("method", "'" + m + "': must be " + kSolverMethodNames.joined(" or "));
   }
   e.instant.cells = boolean_input(inputs, "cells");
   e.instant.faces = boolean_input(inputs, "faces");
   e.strings = boolean_input(inputs, "strings");
   e.report = boolean_input(inputs, "report");
-  if (process == Process::compare) e.samples = integer_input(inputs, "samples", 1, 64).value_or(0);
+  // The library refuses samples, sizes and views beyond its limits (cost.hpp, render.hpp): only
+  // the type is checked here.
+  if (process == Process::compare) {
+    e.samples = integer_input(inputs, "samples", 1, std::numeric_limits<int>::max()).value_or(0);
+  }
   if (process == Process::render) {
-    e.samples = integer_input(inputs, "samples", 1, 8).value_or(2);
+    RenderRequest& r = e.render;
+    r.spacecraft = e.instant.spacecraft;
+    r.at = e.instant.at;
+    r.method = e.instant.method;
+    r.samples = integer_input(inputs, "samples", 1, std::numeric_limits<int>::max()).value_or(r.samples);
     if (const std::string v = string_input(inputs, "view"); !v.empty()) {
-      static const std::vector<std::string> views = {"iso", "sun", "+x", "-x", "+y", "-y", "+z", "-z"};
-      if (std::find(views.begin(), views.end(), v) == views.end()) {
-        fail_input("view", "'" + v + "': unknown view (one of: iso, sun, +x, -x, +y, -y, +z, -z)");
+      if (std::find(kViewNames.begin(), kViewNames.end(), v) == kViewNames.end()) {
+        fail_input("view", "'" + v + "': unknown view (one of: " + join_names(kViewNames) + ")");
       }
-      e.view = v;
+      r.view = v;
     }
     if (const std::string size = string_input(inputs, "size"); !size.empty()) {
       try {
         const std::array<int, 2> wh = parse_size(size);
-        e.width = wh[0];
-        e.height = wh[1];
+        r.width = wh[0];
+        r.height = wh[1];
       } catch (const InputError& err) {
         fail_input("size", err.message());
       }
@@ -313,7 +304,7 @@ std::vector<std::string> produced_outputs(const Execution& e) {
   return ids;
 }
 
-InstantOutput execute_instant(const Execution& e, const std::filesystem::path& scratch) {
+InstantOutput execute_instant(const Execution& e) {
   const Scenario& s = e.scenario();
   const size_t craft = e.instant.spacecraft;
   InstantOutput out;
@@ -329,16 +320,10 @@ InstantOutput execute_instant(const Execution& e, const std::filesystem::path& s
       break;
     }
     case Process::render: {
-      const SpacecraftTimeline timeline(s, craft);
-      StepRenderer renderer(s, craft, e.instant.method.value_or(s.solver.method));
-      const StepState st = timeline.replayed_state_at(e.instant.at.value_or(timeline.start()));
-      const StepRender r = renderer.render(st, e.view, e.width, e.height, e.samples);
-      std::error_code ec;
-      std::filesystem::create_directories(scratch, ec);
-      const std::filesystem::path file = scratch / random_name(".png");
-      write_image(r.image, file);
-      out = {"image/png", read_file_bytes(file), "image"};
-      std::filesystem::remove(file, ec);
+      // In memory: the PNG's bytes are those umbra render writes to its file.
+      const StepRender r = render_instant(s, e.render);
+      const std::vector<unsigned char> png = encode_image(r.image, ImageFormat::png);
+      out = {"image/png", std::string(png.begin(), png.end()), "image"};
       break;
     }
     case Process::run: throw InputError(kRequest, "", "the run process is asynchronous only (Prefer: respond-async)");

@@ -1,6 +1,9 @@
 // The processes' tables: inputs and outputs, and the OGC process descriptions made from them.
 #include "processes.hpp"
 
+#include "umbra/model/limits.hpp"
+#include "umbra/raytrace/scene_renderer.hpp"
+
 #include <algorithm>
 
 namespace umbra::serve {
@@ -9,8 +12,9 @@ using nlohmann::json;
 
 namespace {
 
-const json kMethods = json::array({"raytrace", "projection"});
-const json kViews = json::array({"iso", "sun", "+x", "-x", "+y", "-y", "+z", "-z"});
+// The library's name tables and limits, never copies of them.
+json method_names() { return kSolverMethodNames.names(); }
+json views() { return view_names(); }
 
 }  // namespace
 
@@ -26,7 +30,7 @@ const std::vector<InputSpec>& input_specs(Process p) {
                             {{"type", "string"}}};
   static const InputSpec spacecraft{"spacecraft", "Which spacecraft (default: the first)", {{"type", "string"}}};
   static const InputSpec method{"method", "The solver (default: the scenario's solver.method)",
-                                {{"type", "string"}, {"enum", kMethods}}};
+                                {{"type", "string"}, {"enum", method_names()}}};
   static const std::vector<InputSpec> snapshot = {
       scenario,
       at,
@@ -41,16 +45,19 @@ const std::vector<InputSpec>& input_specs(Process p) {
       at,
       spacecraft,
       {"samples", "k x k rays per cell (default: the scenario's)",
-       {{"type", "integer"}, {"minimum", 1}, {"maximum", 64}}}};
+       {{"type", "integer"}, {"minimum", 1}, {"maximum", Limits::kMaxSamplesPerCell}}}};
   static const std::vector<InputSpec> render = {
       scenario,
       at,
       spacecraft,
       method,
-      {"view", "The camera", {{"type", "string"}, {"enum", kViews}, {"default", "iso"}}},
-      {"size", "Image size WxH", {{"type", "string"}, {"pattern", "^[0-9]+x[0-9]+$"}, {"default", "1024x768"}}},
+      {"view", "The camera", {{"type", "string"}, {"enum", views()}, {"default", "iso"}}},
+      {"size",
+       "Image size WxH, each side " + std::to_string(Limits::kMinImageSide) + " ... " +
+           std::to_string(Limits::kMaxImageSide) + " pixels",
+       {{"type", "string"}, {"pattern", "^[0-9]+x[0-9]+$"}, {"default", "1024x768"}}},
       {"samples", "s x s samples per pixel",
-       {{"type", "integer"}, {"minimum", 1}, {"maximum", 8}, {"default", 2}}}};
+       {{"type", "integer"}, {"minimum", 1}, {"maximum", Limits::kMaxPixelSamples}, {"default", 2}}}};
   static const std::vector<InputSpec> run = {
       scenario,
       method,

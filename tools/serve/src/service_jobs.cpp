@@ -67,7 +67,7 @@ void Service::execute_task(Process process, bool async, const std::string& body,
   const bool by_value = std::all_of(outs.begin(), outs.end(), [](const auto& o) { return o.second == Transmission::value; });
   if (!async && by_value) {
     try {
-      const InstantOutput out = execute_instant(e, config_.data_dir / "tmp");
+      const InstantOutput out = execute_instant(e);
       return respond(results_reply({process, {}, &out, ""}, e.delivery));
     } catch (const InputError& err) {
       return respond(invalid_input(err.what()));
@@ -132,10 +132,8 @@ void Service::run_job(const std::string& id, const Execution& e, bool resume) {
         });
       }
     } else {
-      const InstantOutput out = execute_instant(e, store_.dir(id) / "tmp");
+      const InstantOutput out = execute_instant(e);
       write_file_atomically(store_.out_dir(id) / find_output(e.process, out.output)->file, out.body);
-      std::error_code ec;
-      std::filesystem::remove_all(store_.dir(id) / "tmp", ec);
     }
     if (complete) {
       // Counted before the job is seen to have ended, so that what follows it sees its files.

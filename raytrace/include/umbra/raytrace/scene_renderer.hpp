@@ -3,9 +3,11 @@
 // Embree scene of the body and the panels at their current poses, Lambert shading by the Sun,
 // shadows from occlusion rays toward the Sun (a triangle blocks from either side, as in the
 // solver), and each panel's lit face coloured by its cells' lit fractions from a solver result,
-// each body face group (receiver.hpp) by its lit fraction, on the same colour scale.
+// each body face group (receiver.hpp) by its lit fraction, on the same brightness scale in the
+// bus's own gold (the two materials never look alike).
 // Embree stays behind the module's wall: this header includes no Embree header.
 
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"
 
@@ -65,7 +67,9 @@ struct Camera {
 /// The named views of `umbra render --view`: `iso` (three-quarter view from the side the panels'
 /// lit faces face), `+x`, `-x`, `+y`, `-y`, `+z`, `-z` (orthographic, looking from that side toward
 /// the spacecraft) and `sun` (orthographic from the Sun: the visible part of each panel is exactly its
-/// lit area). Returns the list for messages.
+/// lit area). The one list of them: messages and help texts show it through join_names.
+inline constexpr std::array<std::string_view, 8> kViewNames = {"iso", "sun", "+x", "-x", "+y", "-y", "+z", "-z"};
+/// kViewNames as strings (for CLI11 and JSON).
 const std::vector<std::string>& view_names();
 
 /// The camera of a named view framing the whole spacecraft (body and panels at the state's poses).
@@ -88,12 +92,16 @@ struct RenderOptions {
   double ambient = 0.12;  ///< light reaching faces the Sun does not, so shadowed parts stay readable
 };
 
-/// The colour scale of lit fractions: the linear colour the renderer gives a panel cell, or a body
-/// face receiver, of lit fraction `f` (clamped to 0 ... 1) lit head-on and unshadowed, with
-/// `ambient` as in RenderOptions. A cell at incidence theta is drawn cell_colour(cos(theta) f);
-/// a body face's pixel is cell_colour(f) times the body's shading (ambient + (1 - ambient) times
-/// the direct light on the pixel), so one legend reads both.
+/// The colour scale of the cells' lit fractions: the linear colour the renderer gives a panel cell
+/// of lit fraction `f` (clamped to 0 ... 1) lit head-on and unshadowed, with `ambient` as in
+/// RenderOptions: dark blue, brighter with more light. A cell at incidence theta is drawn
+/// cell_colour(cos(theta) f).
 std::array<float, 3> cell_colour(double f, double ambient = RenderOptions{}.ambient);
+
+/// The same scale in the bus's gold for a body face receiver of lit fraction `f`: its pixel is
+/// body_face_colour(f) times the body's shading (ambient + (1 - ambient) times the direct light on
+/// the pixel). The brightness reads as on the cells' scale; the two materials never look alike.
+std::array<float, 3> body_face_colour(double f, double ambient = RenderOptions{}.ambient);
 
 struct RenderResult {
   Image image;

@@ -4,6 +4,7 @@
 // into an Execution, and the code that executes one, through the same library calls and output
 // formats as the CLI subcommand of the same name, so the bytes are the CLI's.
 
+#include "umbra/output/render.hpp"
 #include "umbra/scenario/run.hpp"
 
 #include <nlohmann/json_fwd.hpp>
@@ -81,9 +82,8 @@ struct Execution {
   /// The instant, spacecraft and method of snapshot, compare and render (compare and render use
   /// spacecraft and at; a run uses method), as the library takes them.
   InstantRequest instant;
-  int samples = 0;                 ///< compare: rays per cell (0: the scenario's); render: per pixel
-  std::string view = "iso";        ///< render
-  int width = 1024, height = 768;  ///< render
+  int samples = 0;                 ///< compare: rays per cell (0: the scenario's)
+  RenderRequest render;            ///< render: the instant's, and the picture's view, size and samples
   bool strings = false;            ///< run: also strings.csv
   bool report = false;             ///< run: also report.html
   Delivery delivery;
@@ -108,8 +108,8 @@ struct InstantOutput {
   std::string output;  ///< its output id: result or image
 };
 
-/// snapshot, compare or render. `scratch` is a folder for the render's image file.
-InstantOutput execute_instant(const Execution& e, const std::filesystem::path& scratch);
+/// snapshot, compare or render, in memory.
+InstantOutput execute_instant(const Execution& e);
 
 /// run, into `out_dir` as `umbra run --out out_dir` writes it (masks, curves and, when asked,
 /// the report included); `resume` continues partial files left by an interrupted run.
