@@ -1,4 +1,4 @@
-"""`umbra serve`'s own policy (issue 26, items 4-6): a 413 the client reads, the connection cap,
+"""`umbra serve`'s own policy (issue 26, items 3-6): memory and job output bounded before solving, a 413 the client reads, the connection cap,
 descriptors running out, a client that stops reading, the data quota, retention, deleting uploads
 and dismissing jobs. Each case on its own server on 127.0.0.1:0, bounded in count and time.
 
@@ -9,6 +9,7 @@ Run by ctest (`serve`); by hand:
 import http.client
 import json
 import os
+import re
 import resource
 import socket
 import time
@@ -53,6 +54,84 @@ def http_response(sock):
     lines = head.decode("latin-1").split("\r\n")
     headers = {k.lower(): v.strip() for k, v in (line.split(":", 1) for line in lines[1:])}
     return int(lines[0].split()[1]), headers, body
+
+
+# --- 3. memory and output bounded before solving ----------------------------------------------
+
+def panels_of(n, side):
+    """The default scenario with n fixed panels of side x side cells."""
+    s = default_scenario()
+    first = s["panels"][0]
+    s["panels"] = []
+    for i in range(n):
+        p = {k: v for k, v in first.items() if k != "steering"}
+        p.update(name="p%d" % i, cells=[side, side], origin_m=[0.0, 0.55 + 2.1 * i, -0.5])
+        s["panels"].append(p)
+    return s
+
+
+def test_a_request_over_max_request_mb_is_a_413_naming_the_figure_before_anything_is_solved(tmp_path):
+    # At 43b5760 16 panels of 4096^2 cells with "cells" passed 6 GB of RSS before being killed.
+    # Now the library's estimate (umbra/scenario/cost.hpp) of the solve and its answer is
+    # refused against --max-request-mb (default 512) before the solve.
+    s = Server(tmp_path / "d")
+    try:
+        for inputs in ({"scenario": panels_of(16, 4096), "cells": True},
+                       {"scenario": panels_of(1, 4096), "cells": True}):
+            status, _, p = problem(s, "POST", "/processes/snapshot/execution", {"inputs": inputs})
+            assert status == 413 and "--max-request-mb" in p["detail"] and "iB of memory" in p["detail"], p
+            # Also as a job: nothing is accepted that cannot be held.
+            status, _, p = problem(s, "POST", "/processes/snapshot/execution", {"inputs": inputs}, PREFER_ASYNC)
+            assert status == 413 and "--max-request-mb" in p["detail"], p
+        assert s.json("GET", "/jobs")["jobs"] == []
+        # Without "cells" a panel's answer is small: the same 4096^2 panel is solved.
+        assert s.json("POST", "/processes/snapshot/execution",
+                      {"inputs": {"scenario": panels_of(1, 4096)}})["panels"][0]["lit_fraction"] >= 0
+        bound = (1024 if "ASAN_OPTIONS" in os.environ else 300) * 1024
+        assert s.rss_kib() < bound, s.rss_kib()
+    finally:
+        assert s.stop() == 0
+
+
+def test_under_a_larger_max_request_mb_the_librarys_own_limits_still_refuse(tmp_path):
+    s = Server(tmp_path / "d", "--max-request-mb", "100000")
+    try:
+        # 2^28 cells: past Limits::kMaxCellsPerSolve, refused by the library's check, not the server's.
+        status, _, p = problem(s, "POST", "/processes/snapshot/execution",
+                               {"inputs": {"scenario": panels_of(16, 4096), "cells": True}})
+        assert status == 400 and "kMaxCellsPerSolve" in p["detail"], p
+    finally:
+        assert s.stop() == 0
+
+
+def test_every_process_is_bounded_by_the_estimate(tmp_path):
+    s = Server(tmp_path / "d", "--max-request-mb", "0.01")  # 10 KiB: less than any solver
+    try:
+        for process, inputs in (("snapshot", {}), ("compare", {}), ("render", {"size": "64x64"}),
+                                ("run", {"scenario": year_run()})):
+            status, _, p = problem(s, "POST", "/processes/%s/execution" % process, {"inputs": inputs}, PREFER_ASYNC)
+            assert status == 413 and "--max-request-mb" in p["detail"] and " 0.0 " not in p["detail"], (process, p)
+    finally:
+        assert s.stop() == 0
+
+
+def test_a_job_over_max_job_output_gb_or_the_data_quota_is_refused_before_it_starts(tmp_path):
+    # A year at 60 s: the library estimates 692 MiB of CSV; over 1 MiB of --max-job-output-gb it is a 413
+    # naming the estimate and the option; over what --max-data-gb leaves, a 507.
+    s = Server(tmp_path / "d", "--max-job-output-gb", "%.12f" % (1 / 1024))
+    try:
+        status, _, p = problem(s, "POST", "/processes/run/execution", {"inputs": {"scenario": year_run()}}, PREFER_ASYNC)
+        assert status == 413 and "--max-job-output-gb" in p["detail"] and re.search(r"writes an estimated [0-9.]+ MiB", p["detail"]), p
+        assert s.json("GET", "/jobs")["jobs"] == []
+        assert submit(s, "snapshot", {"at": "60"})
+    finally:
+        assert s.stop() == 0
+    s = Server(tmp_path / "e", "--max-data-gb", "%.12f" % (1 / 1024))
+    try:
+        status, _, p = problem(s, "POST", "/processes/run/execution", {"inputs": {"scenario": year_run()}}, PREFER_ASYNC)
+        assert status == 507 and "--max-data-gb" in p["detail"], p
+    finally:
+        assert s.stop() == 0
 
 
 # --- 4. the 413 is read, not reset ---------------------------------------------------------------
@@ -212,8 +291,9 @@ def test_the_data_quota_refuses_uploads_and_jobs_with_507(tmp_path):
         status, _, p = problem(s, "POST", "/files?name=b.bin", b"b" * 2000)
         assert status == 507 and "--max-data-gb" in p["detail"], p
         assert s.request("DELETE", "/files/" + first["id"])[0] == 204
-        s.json("POST", "/files?name=b.bin", b"b" * 2700, expect=201)
-        # A job's files count once it has ended: a snapshot's result, status and request ~1.4 KB.
+        s.json("POST", "/files?name=b.bin", b"b" * 1200, expect=201)
+        # A job needs room for its estimated output (a snapshot's: ~2.6 KB) when it is accepted,
+        # and its files count once it has ended (result, status and request ~1.4 KB).
         job = submit(s, "snapshot", {"at": "60"})
         assert s.wait_job(job)["status"] == "successful"
         status, _, p = problem(s, "POST", "/processes/snapshot/execution", {"inputs": {}}, PREFER_ASYNC)

@@ -6,6 +6,6 @@ find_package(Threads REQUIRED)
 umbra_add_library(NAME serve
   SRCS src/serve.cpp src/service.cpp src/http_server.cpp src/execution.cpp src/job_store.cpp src/uploads.cpp
        src/atomic_file.cpp src/request_json.cpp src/text.cpp src/serve_options.cpp src/service_jobs.cpp src/job_registry.cpp src/data_quota.cpp
-       src/replies.cpp src/processes.cpp src/results.cpp src/job_list.cpp src/openapi.cpp
+       src/replies.cpp src/processes.cpp src/results.cpp src/job_list.cpp src/openapi.cpp src/request_budget.cpp
   DEPS umbra::scenario
   PRIVATE_DEPS umbra::output CLI11::CLI11 Boost::headers Threads::Threads TBB::tbb nlohmann_json::nlohmann_json)

@@ -304,14 +304,51 @@ std::vector<std::string> produced_outputs(const Execution& e) {
   return ids;
 }
 
-InstantOutput execute_instant(const Execution& e) {
+WorkEstimate estimate_execution(const Execution& e) {
+  const Scenario& s = e.scenario();
+  switch (e.process) {
+    case Process::snapshot: return e.solver->estimate(e.instant);
+    case Process::compare: return estimate_compare(s, e.instant.spacecraft, e.samples);
+    case Process::render: {
+      // What StepRenderer solves before it draws (render.hpp).
+      InstantRequest solve;
+      solve.spacecraft = e.render.spacecraft;
+      solve.at = e.render.at;
+      solve.method = e.render.method;
+      solve.cells = true;
+      solve.faces = true;
+      return estimate_instant(s, solve);
+    }
+    case Process::run: {
+      RunOptions options = run_options(s, e.strings);
+      options.method = e.instant.method.value_or(s.solver.method);
+      return estimate_run(s, options);
+    }
+  }
+  return {};
+}
+
+InstantOutput execute_instant(const Execution& e, std::uint64_t answer_bytes) {
   const Scenario& s = e.scenario();
   const size_t craft = e.instant.spacecraft;
   InstantOutput out;
   switch (e.process) {
     case Process::snapshot: {
-      const Instant instant = e.solver->solve(e.instant);
-      out = {"application/json", snapshot_to_json(s, craft, instant, e.instant.cells).dump(2) + "\n", "result"};
+      // One of the solve's cells, the document and its text at a time where they are large.
+      json doc;
+      {
+        const Instant instant = e.solver->solve(e.instant);
+        doc = snapshot_to_json(s, craft, instant, e.instant.cells);
+      }
+      // The library's bound on the text: no doubling as it grows (pages never written stay unused).
+      std::string text;
+      text.reserve(static_cast<size_t>(std::min<std::uint64_t>(answer_bytes, 1ULL << 34)));
+      // What doc.dump(2) does, into that string (dump has no way to size its result).
+      nlohmann::detail::serializer<json> serializer(nlohmann::detail::output_adapter<char, std::string>(text), ' ');
+      serializer.dump(doc, true, false, 2);
+      doc = json();
+      text += '\n';
+      out = {"application/json", std::move(text), "result"};
       break;
     }
     case Process::compare: {

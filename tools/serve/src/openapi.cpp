@@ -190,7 +190,12 @@ std::string lower(std::string text) {
 std::vector<ResponseDoc> common_responses(const OperationDoc& op, bool bearer) {
   std::vector<ResponseDoc> out;
   if (bearer) out.push_back({401, "No or a wrong bearer token", "exception", {"WWW-Authenticate"}});
-  if (!op.request_body.empty()) out.push_back({413, "The body exceeds --max-body-mb", "exception", {}});
+  if (!op.request_body.empty()) {
+    out.push_back({413,
+                   "The body exceeds --max-body-mb, or an execution's estimated memory --max-request-mb or a job's "
+                   "estimated output --max-job-output-gb",
+                   "exception", {}});
+  }
   out.push_back({431, "The headers exceed 16 KiB", "exception", {}});
   out.push_back({500, "A bug in the server", "exception", {}});
   out.push_back({503, "Too many connections (--max-connections) or requests (--max-queue)", "exception", {"Retry-After"}});

@@ -85,7 +85,7 @@ Reply results_reply(const ResultSource& source, const Delivery& delivery) {
     Reply r;
     r.content_type = o.media_type;
     if (source.instant) {
-      r.body = source.instant->body;
+      r.body = std::move(source.instant->body);
     } else if (o.file.empty()) {
       r.body = output_bytes(source, o);
     } else {

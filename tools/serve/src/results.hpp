@@ -18,7 +18,9 @@ namespace umbra::serve {
 struct ResultSource {
   Process process = Process::snapshot;
   std::filesystem::path out_dir;  ///< the job's out/ (a job), or empty
-  const InstantOutput* instant = nullptr;  ///< a synchronous answer in memory, or nullptr
+  /// A synchronous answer in memory, or nullptr. A raw answer takes its body (moved: an answer
+  /// of cell arrays can be hundreds of MB, not to be held twice).
+  InstantOutput* instant = nullptr;
   std::string results_url;  ///< absolute: http://HOST/jobs/ID/results (references point below it)
 };
 

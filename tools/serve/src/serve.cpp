@@ -82,6 +82,8 @@ int serve(const ServeOptions& given, std::ostream& out, std::ostream& err) {
   config.token = token;
   config.max_data_bytes = static_cast<std::uintmax_t>(options.max_data_gb * 1024 * 1024 * 1024);
   config.job_retention_s = options.job_retention_h * 3600;
+  config.budget.max_request_bytes = static_cast<std::uint64_t>(options.max_request_mb * 1024 * 1024);
+  config.budget.max_job_output_bytes = static_cast<std::uint64_t>(options.max_job_output_gb * 1024 * 1024 * 1024);
   Service service(config, err);
 
   net::io_context io;

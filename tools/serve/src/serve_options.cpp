@@ -33,6 +33,14 @@ void add_serve_options(CLI::App& serve, ServeOptions& o) {
                    "dismissed [h] (0: kept)")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
+  serve.add_option("--max-request-mb", o.max_request_mb,
+                   "One execution's estimated memory, its solve and its answer, before 413 [MiB] (0: no limit)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->capture_default_str();
+  serve.add_option("--max-job-output-gb", o.max_job_output_gb,
+                   "A job's estimated output before 413 [GiB]; past the disk's free space it is 507 (0: no limit)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
   serve.add_option("--token-file", o.token_file,
                    "File holding a bearer token every request must carry (required off loopback)");
 }

@@ -103,7 +103,7 @@ void Service::build_routes() {
   const R not_ready{404, "No such job, or its results are not ready (result-not-ready)", "exception", {}};
   const R invalid{400, "Invalid input: the detail names the key", "exception", {}};
   const R busy_queue{503, "The queue is full (--max-queue) or the server is stopping", "exception", {"Retry-After"}};
-  const R full{507, "The data folder is full (--max-data-gb)", "exception", {}};
+  const R full{507, "The data folder is full (--max-data-gb), or its disk has no room for a job's estimated output", "exception", {}};
   const auto route = [&](std::string pattern, std::vector<OperationDoc> operations) {
     Route r;
     r.doc.pattern = pattern;

@@ -9,6 +9,7 @@
 #include "job_registry.hpp"
 #include "job_store.hpp"
 #include "openapi.hpp"
+#include "request_budget.hpp"
 #include "umbra/serve/execution.hpp"
 #include "uploads.hpp"
 
@@ -33,6 +34,7 @@ struct ServiceConfig {
   std::string base_url;              ///< http://HOST:PORT listened on: links when a request has no Host
   std::uintmax_t max_data_bytes = 0;  ///< uploads and job files; 0: no limit
   double job_retention_s = 0;         ///< finished jobs' files deleted after it; 0: kept
+  RequestBudget budget;               ///< --max-request-mb, --max-job-output-gb
 };
 
 class Service {
@@ -93,6 +95,8 @@ class Service {
   // Housekeeping (deleting files) on the arena, never refused: it only frees.
   void submit_housekeeping(std::function<void()> task);
   void run_job(const std::string& id, const Execution& e, bool resume);
+  /// Free space on the data folder's disk (the largest value when it cannot be known).
+  std::uintmax_t free_disk_bytes() const;
   void delete_job_files(const std::string& id, const std::string& message);
   void sweep_retention_now();
   nlohmann::json status_json(const JobStatus& s, const std::string& base) const;

@@ -4,6 +4,7 @@
 
 #include "atomic_file.hpp"
 #include "job_list.hpp"
+#include "request_budget.hpp"
 #include "replies.hpp"
 #include "results.hpp"
 #include "umbra/model/error.hpp"
@@ -65,18 +66,28 @@ void Service::execute_task(Process process, bool async, const std::string& body,
   }
   const auto& outs = e.delivery.outputs;
   const bool by_value = std::all_of(outs.begin(), outs.end(), [](const auto& o) { return o.second == Transmission::value; });
-  if (!async && by_value) {
+  // A job: asked for, or needed to keep what a reference points at.
+  const bool job = async || !by_value;
+  // Bounded before anything is solved, by the library's estimate of what it will cost.
+  WorkEstimate cost;
+  try {
+    cost = estimate_execution(e);
+  } catch (const InputError& err) {
+    return respond(invalid_input(err.what()));
+  }
+  const std::string what = process == Process::run ? "the run" : std::string(to_string(process));
+  if (auto refusal = refuse_over_budget(cost, what, process != Process::run, job, config_.budget, free_disk_bytes())) {
+    return respond(std::move(*refusal));
+  }
+  if (!job) {
     try {
-      const InstantOutput out = execute_instant(e);
+      InstantOutput out = execute_instant(e, cost.output_bytes);
       return respond(results_reply({process, {}, &out, ""}, e.delivery));
     } catch (const InputError& err) {
       return respond(invalid_input(err.what()));
     }
   }
-  // A job: asked for, or needed to keep what a reference points at.
-  if (!async) {
-    if (const auto why = quota_.refusal(0)) return respond(insufficient_storage(*why));
-  }
+  if (const auto why = quota_.refusal(cost.output_bytes)) return respond(insufficient_storage(*why));
   const JobStatus s = registry_.add(std::string(to_string(process)), json::parse(body), base, e.delivery.to_json());
   if (async) {
     Reply r = json_reply(status_json(s, base), 201);
@@ -95,6 +106,13 @@ void Service::execute_task(Process process, bool async, const std::string& body,
   const std::string why = done ? done->message : "the job is gone";
   respond(why.rfind("internal error", 0) == 0 ? problem_reply(500, "/problems/internal", "Internal Server Error", why)
                                               : invalid_input(why));
+}
+
+std::uintmax_t Service::free_disk_bytes() const {
+  std::error_code ec;
+  const std::filesystem::space_info space = std::filesystem::space(config_.data_dir, ec);
+  // Unknown (a file system that does not say): the writes themselves will fail if it is full.
+  return ec ? UINTMAX_MAX : space.available;
 }
 
 void Service::run_job(const std::string& id, const Execution& e, bool resume) {

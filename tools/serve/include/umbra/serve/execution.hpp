@@ -5,6 +5,7 @@
 // formats as the CLI subcommand of the same name, so the bytes are the CLI's.
 
 #include "umbra/output/render.hpp"
+#include "umbra/scenario/cost.hpp"
 #include "umbra/scenario/run.hpp"
 
 #include <nlohmann/json_fwd.hpp>
@@ -108,8 +109,16 @@ struct InstantOutput {
   std::string output;  ///< its output id: result or image
 };
 
-/// snapshot, compare or render, in memory.
-InstantOutput execute_instant(const Execution& e);
+/// What `e` will cost, from the library's estimates (umbra/scenario/cost.hpp) and before anything
+/// is solved: a snapshot its solver's estimate, a compare estimate_compare, a render the solve it
+/// draws (cells and every receiver), a run estimate_run of the whole run. The front end bounds
+/// its own resources by it (--max-request-mb, --max-job-output-gb); the library's limits are
+/// checked by the functions that do the work. Throws InputError as the estimates do.
+WorkEstimate estimate_execution(const Execution& e);
+
+/// snapshot, compare or render, in memory. `answer_bytes`: room kept for a snapshot's text at
+/// once (its estimate's output_bytes), so that it is not copied as it grows.
+InstantOutput execute_instant(const Execution& e, std::uint64_t answer_bytes = 0);
 
 /// run, into `out_dir` as `umbra run --out out_dir` writes it (masks, curves and, when asked,
 /// the report included); `resume` continues partial files left by an interrupted run.

@@ -31,6 +31,11 @@ struct ServeOptions {
   int max_connections = 1024;        ///< open connections; one more gets 503
   double max_data_gb = 50;           ///< uploads and job files under DATA [GiB] before 507; 0: no limit
   double job_retention_h = 168;      ///< a finished job's files are deleted after this [h]; 0: kept
+  /// One execution's estimated memory (its solve and, for an instant, its answer) before 413
+  /// [MiB]; 0: no limit. The estimate is the library's (umbra/scenario/cost.hpp).
+  double max_request_mb = 512;
+  /// A job's estimated output before 413 [GiB] (and always: the disk's free space before 507); 0: no limit.
+  double max_job_output_gb = 10;
   std::filesystem::path token_file;  ///< empty: no token (loopback only)
 
   // Set from `listen` by parse_listen.
