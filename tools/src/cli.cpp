@@ -1,6 +1,7 @@
 #include "umbra/tools/cli.hpp"
 
 #include "commands.hpp"
+#include "srp_table_command.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/limits.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
@@ -116,7 +117,7 @@ CLI::App* add_serve(CLI::App& app, cli::ServeArgs& a) {
   return srv;
 }
 
-constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario", "serve"};
+constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario", "serve", "srp-table"};
 
 // `umbra --version`: ours, and the versions of the libraries whose behaviour the results depend on.
 std::string version_text() {
@@ -186,8 +187,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   CLI::App* const rnd = add_render(app, render_args);
   CLI::App* const scen = add_scenario(app, scenario_args);
   CLI::App* const srv = add_serve(app, serve_args);
+  SrpTableArgs table_args;
+  CLI::App* const table = add_srp_table_command(app, table_args);
   // In every subcommand's --help too (the top-level option also works before the subcommand).
-  for (CLI::App* sub : {snap, run, cmp, rnd, scen, srv}) {
+  for (CLI::App* sub : {snap, run, cmp, rnd, scen, srv, table}) {
     sub->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   }
 
@@ -213,6 +216,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     }
     if (*srv) return cli::serve_command(serve_args, threads, out, err);
     if (*cmp) return cli::compare_command(compare_args, out, err);
+    if (*table) {
+      cli::StopSignals signals;
+      table_args.cancel = cli::stop_flag();
+      return srp_table_command(table_args, out, err);
+    }
     if (*scen) return cli::scenario_command(scenario_args, out, err);
     return kExitBadInput;
   } catch (const InputError& e) {

@@ -3,6 +3,7 @@
 #include "umbra/model/error.hpp"
 #include "umbra/model/sun_disk.hpp"
 #include "umbra/scenario/cost.hpp"
+#include "umbra/scenario/spacecraft_srp.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -99,6 +100,23 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
     st.body.sunlit_fraction = 1.0;
     st.body.sun_body = scenario_->sun.direction_body;
   }
+  steer_panels(st, previous);
+  return st;
+}
+
+StepState SpacecraftTimeline::state_toward(const Vec3& sun_body) const {
+  StepState st;
+  st.index = -1;
+  st.t = start();
+  st.sun_gcrf = Vec3::Zero();
+  st.body.sunlit_fraction = 1.0;
+  st.body.sun_body = sun_body;
+  steer_panels(st, {});
+  return st;
+}
+
+// The Sun's disk and the panels' hinges for the Sun in st.body.sun_body at st.sun_distance_m.
+void SpacecraftTimeline::steer_panels(StepState& st, const std::vector<HingeAngles>& previous) const {
   // The finite solar disk: its angular radius at this step's distance (1 au for a fixed Sun).
   if (scenario_->solver.sun_disk) st.body.sun_angular_radius_rad = sun_angular_radius(st.sun_distance_m);
 
@@ -121,7 +139,6 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
     for (size_t i = 0; i < panels.size(); ++i)
       st.body.panel_poses[i] = steering_pose(config_->steering[i], st.hinges[i]);
   }
-  return st;
 }
 
 double solar_flux_w_m2(const StepState& state) {
@@ -177,8 +194,10 @@ struct StepRunner::Impl {
   long long next = 0;
   std::vector<SpacecraftTimeline> timelines;
   std::vector<std::vector<std::unique_ptr<const PanelPowerModel>>> power_models;
-  // One solver per spacecraft per worker thread: ShadowSolver::solve is not re-entrant.
+  // One solver per spacecraft per worker thread: ShadowSolver::solve is not re-entrant. The same
+  // for the reflection tracers of the spacecraft whose SRP follows reflected light.
   tbb::enumerable_thread_specific<std::vector<std::unique_ptr<ShadowSolver>>> solvers;
+  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<SrpTracer>>> tracers;
   std::vector<std::vector<StepState>> states;
   std::vector<std::vector<Illumination>> results;
   std::vector<std::vector<HingeAngles>> last_hinges;
@@ -189,7 +208,8 @@ struct StepRunner::Impl {
         options(o),
         n_sc(s.spacecraft.size()),
         total(s.step_count()),
-        solvers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<ShadowSolver>>(n); }) {
+        solvers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<ShadowSolver>>(n); }),
+        tracers([n = s.spacecraft.size()] { return std::vector<std::unique_ptr<SrpTracer>>(n); }) {
     check_limits(estimate_run(scenario, options), "the run");
     timelines.reserve(n_sc);
     for (size_t i = 0; i < n_sc; ++i) timelines.emplace_back(scenario, i);
@@ -246,6 +266,11 @@ struct StepRunner::Impl {
       // solver) while it waits inside the solver's nested parallel loop.
       tbb::this_task_arena::isolate([&] { mine[sc]->solve(states[sc][k].body, options.solve, results[sc][k]); });
       evaluate_power(power_models[sc], options.power_strings, states[sc][k], results[sc][k]);
+      if (options.solve.faces && traces_reflections(scenario.spacecraft[sc])) {
+        auto& tracer = tracers.local()[sc];
+        if (!tracer) tracer = std::make_unique<SrpTracer>(scenario, scenario.spacecraft[sc]);
+        tbb::this_task_arena::isolate([&] { tracer->trace(states[sc][k], results[sc][k]); });
+      }
     });
   }
 };

@@ -8,6 +8,7 @@
 #include "umbra/output/result_json.hpp"
 #include "umbra/output/run_outputs.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
+#include "umbra/scenario/srp_table.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -127,7 +128,7 @@ Delivery parse_delivery(Process process, const json& request) {
     d.document = *r == "document";
   }
   // Offered by value unless the process offers only references (a run's files).
-  const Transmission fallback = process == Process::run ? Transmission::reference : Transmission::value;
+  const Transmission fallback = asynchronous_only(process) ? Transmission::reference : Transmission::value;
   const auto outs = request.find("outputs");
   if (outs == request.end() || (outs->is_object() && outs->empty())) {
     for (const OutputSpec& o : output_specs(process)) d.outputs.emplace_back(o.id, fallback);
@@ -151,9 +152,10 @@ Delivery parse_delivery(Process process, const json& request) {
         throw InputError(kRequest, key + ".transmissionMode", "must be \"value\" or \"reference\"");
       }
     }
-    if (mode == Transmission::value && process == Process::run) {
+    if (mode == Transmission::value && asynchronous_only(process)) {
       throw InputError(kRequest, key + ".transmissionMode",
-                       "the run's outputs are offered by reference only (outputTransmission)");
+                       "the " + std::string(to_string(process)) +
+                           " process's outputs are offered by reference only (outputTransmission)");
     }
     if (const auto f = it->find("format"); f != it->end()) {
       const auto media = f->is_object() ? f->find("mediaType") : f->end();
@@ -253,6 +255,26 @@ Execution parse_execution(Process process, std::string_view body, ScenarioCache&
   if (process == Process::compare) {
     e.samples = integer_input(inputs, "samples", 1, std::numeric_limits<int>::max()).value_or(0);
   }
+  if (process == Process::srp_table) {
+    if (const auto it = inputs.find("step_deg"); it != inputs.end()) {
+      const json& v = plain_value(*it, "step_deg");
+      if (!v.is_number()) fail_input("step_deg", "must be a number of degrees");
+      e.step_deg = v.get<double>();
+    }
+    const std::string format = string_input(inputs, "format");
+    if (!format.empty() && format != "csv" && format != "spad") fail_input("format", "must be csv or spad");
+    e.spad = format == "spad";
+    // What the table would refuse, refused now: before a job exists.
+    SrpTableRequest table;
+    table.spacecraft = e.instant.spacecraft;
+    table.step_deg = e.step_deg;
+    try {
+      check_srp_table_request(s, table, e.spad);
+    } catch (const InputError& err) {
+      fail_input(err.location() == "step_deg" || err.location() == "--format spad" ? "step_deg" : "scenario",
+                 err.message());
+    }
+  }
   if (process == Process::render) {
     RenderRequest& r = e.render;
     r.spacecraft = e.instant.spacecraft;
@@ -299,6 +321,7 @@ std::vector<std::string> produced_outputs(const Execution& e) {
     if (o.id == "strings" && !e.strings) continue;
     if (o.id == "report" && !e.report) continue;
     if (o.id == "srp" && !writes_srp(e.scenario())) continue;
+    if (o.id == "spad" && !e.spad) continue;
     ids.push_back(o.id);
   }
   return ids;
@@ -323,6 +346,18 @@ WorkEstimate estimate_execution(const Execution& e) {
       RunOptions options = run_options(s, e.strings);
       options.method = e.instant.method.value_or(s.solver.method);
       return estimate_run(s, options);
+    }
+    case Process::srp_table: {
+      // The table solves one instant per direction, with every receiver: one such solve's memory
+      // (the library has no estimate of the table's file, a row per direction: a few MB at most).
+      InstantRequest solve;
+      solve.spacecraft = e.instant.spacecraft;
+      solve.method = e.instant.method;
+      solve.cells = false;
+      solve.faces = true;
+      WorkEstimate w = estimate_instant(s, solve);
+      w.output_bytes = 0;
+      return w;
     }
   }
   return {};
@@ -363,7 +398,10 @@ InstantOutput execute_instant(const Execution& e, std::uint64_t answer_bytes) {
       out = {"image/png", std::string(png.begin(), png.end()), "image"};
       break;
     }
-    case Process::run: throw InputError(kRequest, "", "the run process is asynchronous only (Prefer: respond-async)");
+    case Process::run:
+    case Process::srp_table:
+      throw InputError(kRequest, "", "the " + std::string(to_string(e.process)) +
+                                         " process is asynchronous only (Prefer: respond-async)");
   }
   return out;
 }

@@ -95,6 +95,14 @@ json schemas() {
                    {{"inputs", {{"type", "object"}, {"additionalProperties", true}}},
                     {"outputs", {{"type", "object"}, {"additionalProperties", ref("output")}}},
                     {"response", {{"type", "string"}, {"enum", {"raw", "document"}}, {"default", "raw"}}}}}};
+  // POST /app/scene (app_scene.hpp): what the browser app's 3D view draws.
+  s["scene"] = {{"type", "object"},
+                {"required", {"parts", "panels", "sun_body", "earth_body", "steps", "step_s", "duration_s"}},
+                {"properties",
+                 {{"parts", array_of({{"type", "object"}})},
+                  {"panels", array_of({{"type", "object"}})},
+                  {"sun_body", array_of({{"type", "number"}})},
+                  {"steps", {{"type", "integer"}, {"minimum", 1}}}}}};
   s["upload"] = {{"type", "object"},
                  {"required", {"id", "name", "bytes", "reference"}},
                  {"properties",
@@ -112,7 +120,7 @@ json parameters() {
                 {"schema", std::move(schema)}, {"style", "form"}, {"explode", false}};
   };
   json p;
-  p["processID"] = path("processID", "snapshot, compare, render or run");
+  p["processID"] = path("processID", "snapshot, compare, render, run or srp-table");
   p["jobID"] = path("jobID", "32 lower-case hex digits");
   p["fileID"] = path("fileID", "32 lower-case hex digits");
   p["path"] = path("path", "An output id, or the path of a file of the job (may hold '/')");
@@ -130,7 +138,7 @@ json parameters() {
   p["maxDuration"] = query("maxDuration", "Jobs that have run at most this long [s]", {{"type", "integer"}, {"minimum", 0}});
   p["name"] = query("name", "The file's name; its extension gives a mesh its format (bus.glb)", kString);
   p["Prefer"] = {{"name", "Prefer"}, {"in", "header"}, {"required", false},
-                 {"description", "respond-async: run as a job (201 and Location); the run process always is one"},
+                 {"description", "respond-async: run as a job (201 and Location); run and srp-table always are"},
                  {"schema", kString}};
   return p;
 }
@@ -156,6 +164,7 @@ json content_of(const std::string& body) {
   if (body == "output") {
     return {{"application/json", {{"schema", any}}},
             {"text/csv", {{"schema", kString}}},
+            {"text/plain", {{"schema", kString}}},
             {"text/html", {{"schema", kString}}},
             {"image/png", {{"schema", {{"type", "string"}, {"format", "binary"}}}}},
             {"image/x-exr", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}};

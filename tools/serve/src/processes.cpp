@@ -63,11 +63,20 @@ const std::vector<InputSpec>& input_specs(Process p) {
       method,
       {"strings", "Also strings.csv (output strings)", {{"type", "boolean"}, {"default", false}}},
       {"report", "Also report.html (output report)", {{"type", "boolean"}, {"default", false}}}};
+  static const std::vector<InputSpec> srp_table = {
+      scenario,
+      spacecraft,
+      method,
+      {"step_deg", "Azimuth and elevation step [deg], dividing 180 (default 5)",
+       {{"type", "number"}, {"exclusiveMinimum", 0}, {"maximum", 180}, {"default", 5}}},
+      {"format", "csv (srp_table.csv) or spad (also srp_table.spad, whole-degree steps)",
+       {{"type", "string"}, {"enum", json::array({"csv", "spad"})}, {"default", "csv"}}}};
   switch (p) {
     case Process::snapshot: return snapshot;
     case Process::compare: return compare;
     case Process::render: return render;
     case Process::run: return run;
+    case Process::srp_table: return srp_table;
   }
   return snapshot;
 }
@@ -87,11 +96,16 @@ const std::vector<OutputSpec>& output_specs(Process p) {
       {"srp", "The solar radiation pressure at every step", "text/csv", "srp.csv", "the scenario has an srp block"},
       {"report", "The HTML report", "text/html", "report.html", "inputs.report is true"},
       {"files", "Links to every file the run wrote (masks/, curves/, renders included)", "application/json", "", ""}};
+  static const std::vector<OutputSpec> srp_table = {
+      {"table", "The SRP force and torque per unit flux over the Sun's direction, as umbra srp-table writes it",
+       "text/csv", "srp_table.csv", ""},
+      {"spad", "The same table for GMAT and STK (SPAD)", "text/plain", "srp_table.spad", "inputs.format is spad"}};
   switch (p) {
     case Process::snapshot: return snapshot;
     case Process::compare: return compare;
     case Process::render: return render;
     case Process::run: return run;
+    case Process::srp_table: return srp_table;
   }
   return snapshot;
 }
@@ -115,14 +129,18 @@ std::string_view to_string(Process p) {
     case Process::compare: return "compare";
     case Process::render: return "render";
     case Process::run: return "run";
+    case Process::srp_table: return "srp-table";
   }
   return "snapshot";
 }
 
 const std::vector<Process>& all_processes() {
-  static const std::vector<Process> all = {Process::snapshot, Process::compare, Process::render, Process::run};
+  static const std::vector<Process> all = {Process::snapshot, Process::compare, Process::render, Process::run,
+                                           Process::srp_table};
   return all;
 }
+
+bool asynchronous_only(Process p) { return p == Process::run || p == Process::srp_table; }
 
 json process_description(Process p) {
   json d;
@@ -148,11 +166,17 @@ json process_description(Process p) {
       d["description"] = "The main job (umbra run): timeseries.csv, faces.csv, summary.json, masks, curves, and "
                          "strings.csv, srp.csv and report.html when they are written. Its outputs go back as links.";
       break;
+    case Process::srp_table:
+      d["title"] = "SRP force and torque over attitude";
+      d["description"] = "The SRP table over the Sun's direction in the body frame, per unit solar flux (umbra "
+                         "srp-table): srp_table.csv, and srp_table.spad for GMAT and STK when asked for. A job; its "
+                         "outputs go back as links.";
+      break;
   }
-  d["jobControlOptions"] = p == Process::run ? json::array({"async-execute", "dismiss"})
-                                             : json::array({"sync-execute", "async-execute", "dismiss"});
-  // A run's files can be gigabytes: they are offered by reference only.
-  d["outputTransmission"] = p == Process::run ? json::array({"reference"}) : json::array({"value", "reference"});
+  d["jobControlOptions"] = asynchronous_only(p) ? json::array({"async-execute", "dismiss"})
+                                                : json::array({"sync-execute", "async-execute", "dismiss"});
+  // A job's files (a run's can be gigabytes) are offered by reference only.
+  d["outputTransmission"] = asynchronous_only(p) ? json::array({"reference"}) : json::array({"value", "reference"});
   json inputs = json::object();
   for (const InputSpec& in : input_specs(p)) {
     inputs[in.name] = {{"title", in.name}, {"description", in.description}, {"minOccurs", 0}, {"maxOccurs", 1},

@@ -1,5 +1,6 @@
 #include "service.hpp"
 
+#include "app_scene.hpp"
 #include "replies.hpp"
 #include "text.hpp"
 #include "umbra/model/error.hpp"
@@ -114,7 +115,7 @@ void Service::build_routes() {
   route("/", {{"GET", "Landing page", {}, "", {{200, "Links to the API, conformance, processes, jobs", "landingPage", {}}}}});
   route("/conformance", {{"GET", "Conformance classes", {}, "", {{200, "The classes", "confClasses", {}}}}});
   route("/api", {{"GET", "This API as an OpenAPI 3.0 document", {}, "", {{200, "The document", "openapi", {}}}}});
-  route("/processes", {{"GET", "The processes: snapshot, compare, render, run", {}, "",
+  route("/processes", {{"GET", "The processes: snapshot, compare, render, run, srp-table", {}, "",
                         {{200, "The process summaries", "processList", {}}}}});
   route("/processes/{processID}",
         {{"GET", "One process: inputs, outputs, job control", {"processID"}, "",
@@ -160,6 +161,10 @@ void Service::build_routes() {
                             {"DELETE", "Delete an upload", {"fileID"}, "",
                              {{204, "Deleted", "", {}}, bad_path, {404, "No such upload", "exception", {}},
                               {409, "A job that has not ended names it", "exception", {}}}}});
+  route("/app/scene", {{"POST",
+                        "The browser app's 3D view: body, posed panels, Sun and Earth at an instant (a snapshot's "
+                        "inputs)",
+                        {}, "execute", {{200, "The scene", "scene", {}}, invalid, busy_queue}}});
 }
 
 namespace {
@@ -201,6 +206,8 @@ std::string Service::base_of(const HttpRequest& request) const {
 }
 
 void Service::handle(HttpRequest&& request, Respond respond) {
+  // The browser app's files are public (they are the repository's); what the page asks the API is not.
+  if (auto app = app_reply(request, app_dir_)) return respond(std::move(*app));
   if (!config_.token.empty()) {
     const std::string auth(request[http::field::authorization]);
     if (!constant_time_equal(bearer_token(auth), config_.token)) {
@@ -298,6 +305,15 @@ void Service::dispatch(const Call& call, const Match& m, std::string body, Respo
   if (p == "/jobs/{jobID}/results/{path}") return respond(result(call, param("jobID"), param("path")));
   if (p == "/files") return upload(call, std::move(body), respond);
   if (p == "/files/{fileID}") return respond(del ? delete_upload(param("fileID")) : upload_info(call, param("fileID")));
+  if (p == "/app/scene") {
+    // On the workers, as a snapshot is: a scenario's parse may take a while.
+    if (!submit([this, body = std::move(body), respond, base = call.base] {
+          respond(scene_reply(body, cache_, uploads_.resolver(base)));
+        })) {
+      respond(busy(stopping_, config_.max_queue));
+    }
+    return;
+  }
   respond(not_found("no route " + p));
 }
 
@@ -315,7 +331,8 @@ Reply Service::landing(const Call& call) const {
          {{"href", b + "/processes"}, {"rel", std::string(kOgcRel) + "processes"}, {"type", "application/json"},
           {"title", "The processes"}},
          {{"href", b + "/jobs"}, {"rel", std::string(kOgcRel) + "job-list"}, {"type", "application/json"},
-          {"title", "The jobs"}}}}});
+          {"title", "The jobs"}},
+         {{"href", b + "/app/"}, {"rel", "alternate"}, {"type", "text/html"}, {"title", "The browser app"}}}}});
 }
 
 Reply Service::conformance() const {
@@ -354,7 +371,7 @@ Reply Service::process(const Call& call, const std::string& id) const {
   const auto p = parse_process(id);
   if (!p) {
     return problem_reply(404, std::string(kOgcProblem) + "no-such-process", "No Such Process",
-                         "no process '" + id + "' (the processes: snapshot, compare, render, run)");
+                         "no process '" + id + "' (the processes: snapshot, compare, render, run, srp-table)");
   }
   json d = process_description(*p);
   d["links"] = {{{"href", call.base + "/processes/" + id}, {"rel", "self"}, {"type", "application/json"}},

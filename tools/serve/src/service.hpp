@@ -10,6 +10,7 @@
 #include "job_store.hpp"
 #include "openapi.hpp"
 #include "request_budget.hpp"
+#include "static_app.hpp"
 #include "umbra/serve/execution.hpp"
 #include "uploads.hpp"
 
@@ -112,6 +113,7 @@ class Service {
   JobRegistry registry_;
   ScenarioCache cache_;
   std::vector<Route> routes_;
+  std::filesystem::path app_dir_ = find_app_dir();  ///< the browser app's files (static_app.hpp), or empty
 
   tbb::task_arena arena_;
   std::mutex tasks_mutex_;

@@ -36,7 +36,7 @@ void Service::execute(const Call& call, const std::string& id, std::string body,
   const auto p = parse_process(id);
   if (!p) return respond(process(call, id));
   const std::string prefer(call.request[http::field::prefer]);
-  const bool async = *p == Process::run || prefer.find("respond-async") != std::string::npos;
+  const bool async = asynchronous_only(*p) || prefer.find("respond-async") != std::string::npos;
   if (async) {
     if (const auto why = quota_.refusal(0)) return respond(insufficient_storage(*why));
   }
@@ -76,7 +76,8 @@ void Service::execute_task(Process process, bool async, const std::string& body,
     return respond(invalid_input(err.what()));
   }
   const std::string what = process == Process::run ? "the run" : std::string(to_string(process));
-  if (auto refusal = refuse_over_budget(cost, what, process != Process::run, job, config_.budget, free_disk_bytes())) {
+  const bool instant = !asynchronous_only(process);
+  if (auto refusal = refuse_over_budget(cost, what, instant, job, config_.budget, free_disk_bytes())) {
     return respond(std::move(*refusal));
   }
   if (!job) {
@@ -149,6 +150,20 @@ void Service::run_job(const std::string& id, const Execution& e, bool resume) {
           s.message = "interrupted at step " + std::to_string(r.steps_done) + " by a server shutdown; resumes on restart";
         });
       }
+    } else if (e.process == Process::srp_table) {
+      const auto progress = [&](long long done, long long total) {
+        registry_.update(
+            id,
+            [&](JobStatus& s) {
+              s.progress = std::min(99, static_cast<int>(100 * done / std::max(1LL, total)));
+              s.message = "direction " + std::to_string(done) + " of " + std::to_string(total);
+            },
+            JobRegistry::Save::throttled);
+      };
+      complete = execute_srp_table(e, store_.out_dir(id), cancel, progress);
+      // Nothing is written until the table is whole: a shutdown leaves the job to the next server,
+      // which starts it over.
+      if (!complete && !stopping_) store_.remove_outputs(id);
     } else {
       const InstantOutput out = execute_instant(e);
       write_file_atomically(store_.out_dir(id) / find_output(e.process, out.output)->file, out.body);

@@ -5,6 +5,7 @@
 // sequential), so they are solved in parallel batches and handed to the sink in time order.
 
 #include "umbra/model/illumination.hpp"
+#include "umbra/model/srp.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/flight/sun.hpp"
 
@@ -33,6 +34,9 @@ struct StepState {
   /// evenly (PanelPowerModel::evaluate / evaluate_ideal).
   std::vector<std::optional<PanelPower>> power;
   std::vector<std::optional<PanelPower>> power_ideal;
+  /// With srp.bounces > 1, filled after the solve (SrpTracer): the light the surfaces reflect onto
+  /// each other, which step_srp adds to the direct light's force.
+  std::optional<ReflectedSrp> reflections;
 };
 
 /// Irradiance on a plane facing the Sun at the state's Sun distance, before any shadow or
@@ -59,11 +63,16 @@ class SpacecraftTimeline {
   StepState replayed_state_at(const Epoch& t) const;
   /// The scenario epoch, or J2000 for a fixed-Sun scenario that has none.
   Epoch start() const;
+  /// The state of a Sun fixed at the unit `sun_body` in the body frame, as a fixed-Sun scenario's
+  /// first step has it: 1 au away, no eclipse, every panel turned straight to its steering law's
+  /// best angle (rate limits do not apply: there is no step before). Index -1, at start().
+  StepState state_toward(const Vec3& sun_body) const;
 
  private:
   const Scenario* scenario_;
   const SpacecraftConfig* config_;
   StepState evaluate(const Epoch& t, double t_s, const std::vector<HingeAngles>& previous) const;
+  void steer_panels(StepState& st, const std::vector<HingeAngles>& previous) const;
   std::unique_ptr<SunModel> sun_;
   std::shared_ptr<const Propagator> propagator_;
   long long steps_ = 1;

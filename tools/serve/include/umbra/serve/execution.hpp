@@ -24,10 +24,12 @@
 
 namespace umbra::serve {
 
-enum class Process { snapshot, compare, render, run };
+enum class Process { snapshot, compare, render, run, srp_table };
 std::optional<Process> parse_process(std::string_view id);
 std::string_view to_string(Process p);
 const std::vector<Process>& all_processes();
+/// run and srp-table: jobs only (Prefer: respond-async is implied).
+bool asynchronous_only(Process p);
 /// The OGC process description of `p` (title, description, inputs, outputs, jobControlOptions,
 /// outputTransmission), from the tables of inputs and outputs below.
 nlohmann::json process_description(Process p);
@@ -87,6 +89,8 @@ struct Execution {
   RenderRequest render;            ///< render: the instant's, and the picture's view, size and samples
   bool strings = false;            ///< run: also strings.csv
   bool report = false;             ///< run: also report.html
+  double step_deg = 5.0;           ///< srp-table: the grid step
+  bool spad = false;               ///< srp-table: also srp_table.spad (format "spad")
   Delivery delivery;
 
   const Scenario& scenario() const { return solver->scenario(); }
@@ -125,5 +129,10 @@ InstantOutput execute_instant(const Execution& e, std::uint64_t answer_bytes = 0
 RunResult execute_run(const Execution& e, const std::filesystem::path& out_dir, bool resume,
                       const std::atomic<bool>* cancel, const std::function<void(long long, long long)>& progress,
                       std::ostream& warnings);
+
+/// srp-table, into `out_dir` as `umbra srp-table --out out_dir` writes it (srp_table_process.cpp);
+/// false when cancelled, with nothing written.
+bool execute_srp_table(const Execution& e, const std::filesystem::path& out_dir, const std::atomic<bool>* cancel,
+                       const std::function<void(long long, long long)>& progress);
 
 }  // namespace umbra::serve
