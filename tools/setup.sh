@@ -30,10 +30,13 @@ packages=(
   python3-venv python3-setuptools python3-wheel
 )
 # The test mode also opens the HTML report in a real headless browser (tests/report_test.sh),
-# runs the service's curl lines of docs/service.md (tests/docs), and .ci/run's robustness stage
-# builds the libFuzzer targets with clang; ccache keeps the compiled objects of the three build
-# trees (Release, ASan, fuzz) for the next run.
-if [ "$mode" = test ]; then packages+=(chromium curl clang libclang-rt-14-dev ccache); fi
+# runs the service's curl lines of docs/service.md (tests/docs), checks the service against the
+# OGC schemas and with generated requests (tests/serve: jsonschema, hypothesis), and .ci/run's
+# robustness stage builds the libFuzzer targets with clang; ccache keeps the compiled objects of the
+# three build trees (Release, ASan, fuzz) for the next run.
+if [ "$mode" = test ]; then
+  packages+=(chromium curl clang libclang-rt-14-dev ccache python3-hypothesis python3-jsonschema)
+fi
 stage_begin "apt: packages"
 missing=()
 for p in "${packages[@]}"; do

@@ -13,10 +13,16 @@ import time
 
 UMBRA = os.environ.get("UMBRA_BIN", "umbra")
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+# A run without its curves (see skip_curves.py): for servers and CLI runs whose curves no test reads.
+NO_CURVES = dict(os.environ, UMBRA_PLOT_SCRIPT=os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                            "skip_curves.py"))
 
 
 class Server:
-    def __init__(self, data_dir, *args, env=None):
+    def __init__(self, data_dir, *args, env=None, preexec_fn=None, curves=False):
+        """`curves`: runs draw their curves (python3-matplotlib), which costs seconds a run."""
+        if env is None and not curves:
+            env = NO_CURVES
         self.data_dir = str(data_dir)
         self.args = list(args)
         # The request log goes to a file: a pipe nobody reads would fill and stall the server.
@@ -26,7 +32,7 @@ class Server:
         self.log = open(self.log_path, "a")
         self.proc = subprocess.Popen(
             [UMBRA, "serve", "--listen", "127.0.0.1:0", "--data", self.data_dir, *self.args],
-            stdout=subprocess.PIPE, stderr=self.log, text=True, env=env)
+            stdout=subprocess.PIPE, stderr=self.log, text=True, env=env, preexec_fn=preexec_fn)
         line = self.proc.stdout.readline().strip()
         if not line.startswith("listening on http://127.0.0.1:"):
             self.proc.kill()
@@ -63,6 +69,12 @@ class Server:
             time.sleep(0.05)
         raise AssertionError("job %s did not reach %s in %s s" % (job_id, until, timeout))
 
+    def cpu_seconds(self):
+        """User + system CPU time the server has used so far (/proc/PID/stat)."""
+        with open("/proc/%d/stat" % self.proc.pid) as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
     def rss_kib(self):
         with open("/proc/%d/status" % self.proc.pid) as f:
             for line in f:
@@ -81,14 +93,27 @@ class Server:
                 raise
         self.proc.stdout.close()
         self.log.close()
-        with open(self.log_path) as f:
+        with open(self.log_path, errors="replace") as f:
             self.stderr = f.read()
         return self.proc.returncode
 
 
-def umbra(*args, check=True):
-    """Runs the CLI; returns stdout bytes."""
-    r = subprocess.run([UMBRA, *args], capture_output=True)
+def wait_until(condition, timeout=60, what="the condition"):
+    """Polls `condition` until it returns something true (which is returned); a test waits on
+    what it needs, never for a fixed time."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = condition()
+        if value:
+            return value
+        if time.monotonic() > deadline:
+            raise AssertionError("%s did not hold within %s s" % (what, timeout))
+        time.sleep(0.02)
+
+
+def umbra(*args, check=True, curves=False):
+    """Runs the CLI; returns stdout bytes. A run draws its curves only with `curves`."""
+    r = subprocess.run([UMBRA, *args], capture_output=True, env=None if curves else NO_CURVES)
     if check and r.returncode != 0:
         raise AssertionError("umbra %s failed (%d): %s" % (" ".join(args), r.returncode, r.stderr.decode()))
     return r.stdout

@@ -113,20 +113,8 @@ CLI::App* add_scenario(CLI::App& app, cli::ScenarioArgs& a) {
 CLI::App* add_serve(CLI::App& app, cli::ServeArgs& a) {
   CLI::App* srv = app.add_subcommand("serve", "Run the illumination service: HTTP/JSON (OGC API - Processes)");
   srv->fallthrough();
-  srv->add_option("--listen", a.listen, "HOST:PORT to listen on (port 0: any free one)")->capture_default_str();
-  srv->add_option("--data", a.data_dir, "Folder for jobs and uploads (kept across restarts)")->capture_default_str();
-  srv->add_option("--workers", a.options.workers, "Solver threads (default: all cores)")->check(CLI::Range(1, 1024));
-  srv->add_option("--max-queue", a.options.max_queue, "Requests and jobs waiting or running before 503")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  srv->add_option("--max-body-mb", a.max_body_mb, "Largest request body [MiB]")
-      ->check(CLI::Range(0.001, 4096.0))
-      ->capture_default_str();
-  srv->add_option("--request-timeout-s", a.options.request_timeout_s, "Time to read one request [s]")
-      ->check(CLI::Range(0.1, 3600.0))
-      ->capture_default_str();
-  srv->add_option("--token-file", a.token_file,
-                  "File holding a bearer token every request must carry (required off loopback)");
+  // The server's options live beside ServeOptions (tools/serve), its policy's one home.
+  serve::add_serve_options(*srv, a.options);
   return srv;
 }
 

@@ -87,11 +87,7 @@ int scenario_command(const ScenarioArgs& args, std::ostream& out, std::ostream& 
 
 /// `umbra serve`: the service until SIGTERM. `threads` (--threads) stands in for --workers.
 struct ServeArgs {
-  serve::ServeOptions options;
-  std::string listen = "127.0.0.1:8080";
-  std::string data_dir = "umbra-data";
-  std::string token_file;
-  double max_body_mb = 64;
+  serve::ServeOptions options;  ///< bound by serve::add_serve_options
 };
 int serve_command(const ServeArgs& args, int threads, std::ostream& out, std::ostream& err);
 

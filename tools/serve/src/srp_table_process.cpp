@@ -7,9 +7,9 @@ namespace umbra::serve {
 bool execute_srp_table(const Execution& e, const std::filesystem::path& out_dir, const std::atomic<bool>* cancel,
                        const std::function<void(long long, long long)>& progress) {
   SrpTableRequest request;
-  request.spacecraft = e.spacecraft;
+  request.spacecraft = e.instant.spacecraft;
   request.step_deg = e.step_deg;
-  request.method = e.method;
+  request.method = e.instant.method;
   request.cancel = cancel;
   request.progress = progress;
   const SrpTable table = srp_table(e.scenario(), request);

@@ -87,7 +87,8 @@ export async function upload(name, bytes) {
 }
 
 export async function submitRun(inputs) {
-  const r = await request('POST', '/processes/run/execution', { json: { inputs } });
+  // A results document of links (OGC 1.0 "document"), which jobFiles reads.
+  const r = await request('POST', '/processes/run/execution', { json: { inputs, response: 'document' } });
   return r.json();
 }
 
@@ -102,7 +103,7 @@ export async function jobFiles(id) {
     if (o && typeof o.href === 'string') files.push({ name, href: o.href, type: o.type || '' });
   };
   for (const [name, o] of Object.entries(doc)) {
-    if (Array.isArray(o)) o.forEach((f, i) => add(f.name || `${name}[${i}]`, f));
+    if (Array.isArray(o)) o.forEach((f, i) => add(f.title || f.name || `${name}[${i}]`, f));
     else add(name, o);
   }
   return files;

@@ -31,6 +31,7 @@ struct Limits {
   static constexpr int kMaxEarthDirections = 4096;  ///< quadrature directions over the Earth cap per step
   /// Nodes of an Earth albedo/emissivity map (a global 0.25 deg grid is 721 x 1440 = 1.04 M).
   static constexpr long long kMaxEarthGridNodes = 1LL << 22;
+  static constexpr int kMaxJsonDepth = 64;  ///< arrays and objects nested in one JSON document (scenario, request)
 
   // Totals of one solve: one instant of the spacecraft asked (snapshot, compare, render), or one
   // step of a run over all its spacecraft. Each per-panel and per-scenario limit above can be met
