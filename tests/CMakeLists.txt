@@ -9,6 +9,7 @@ umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
 # The shared fixtures of tests/support/ themselves.
 umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra_test_support)
 umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
+umbra_add_test(NAME output_file SRCS output_file_test.cpp DEPS umbra::model)
 umbra_add_test(NAME receiver SRCS receiver_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp SRCS srp_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp_run SRCS srp_run_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)

@@ -2,5 +2,5 @@
 # it (raytrace, projection) link nothing else of ours.
 umbra_add_library(NAME model
   SRCS src/geometry.cpp src/error.cpp src/mesh.cpp src/spacecraft.cpp src/illumination.cpp src/sun_disk.cpp
-       src/text_file.cpp src/receiver.cpp src/srp.cpp
+       src/text_file.cpp src/output_file.cpp src/receiver.cpp src/srp.cpp
   DEPS Eigen3::Eigen)

@@ -5,6 +5,5 @@ find_package(Boost 1.74 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 umbra_add_library(NAME serve
   SRCS src/serve.cpp src/service.cpp src/http_server.cpp src/execution.cpp src/job_store.cpp src/uploads.cpp
-       src/atomic_file.cpp
   DEPS umbra::scenario
   PRIVATE_DEPS umbra::output Boost::headers Threads::Threads TBB::tbb nlohmann_json::nlohmann_json)

@@ -1,6 +1,6 @@
 #include "job_store.hpp"
 
-#include "atomic_file.hpp"
+#include "umbra/model/output_file.hpp"
 #include "umbra/model/error.hpp"
 
 #include <algorithm>

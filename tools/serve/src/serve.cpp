@@ -1,6 +1,6 @@
 #include "umbra/serve/serve.hpp"
 
-#include "atomic_file.hpp"
+#include "umbra/model/output_file.hpp"
 #include "http_server.hpp"
 #include "service.hpp"
 #include "umbra/model/error.hpp"

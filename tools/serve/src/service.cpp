@@ -1,6 +1,6 @@
 #include "service.hpp"
 
-#include "atomic_file.hpp"
+#include "umbra/model/output_file.hpp"
 #include "umbra/model/error.hpp"
 
 #include <boost/beast/http.hpp>

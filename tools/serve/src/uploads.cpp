@@ -1,6 +1,6 @@
 #include "uploads.hpp"
 
-#include "atomic_file.hpp"
+#include "umbra/model/output_file.hpp"
 #include "job_store.hpp"
 #include "umbra/model/error.hpp"
 
