@@ -6,12 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 #include "support/compare.hpp"
@@ -26,16 +28,28 @@ namespace fs = std::filesystem;
   return test::same_text(test::read_file(dir / "full" / file), test::read_file(dir / "cut" / file));
 }
 
+// How a child runs: where its stderr goes, and a file size limit standing for a full disk
+// (RLIMIT_FSIZE with SIGXFSZ ignored: a write past it fails with EFBIG, as one fails with ENOSPC).
+struct ChildOptions {
+  fs::path stderr_file = "/dev/null";
+  std::optional<rlim_t> file_size_limit;
+};
+
 // Runs the real program (signals need a process of its own); returns the child's pid.
-pid_t spawn(const std::vector<std::string>& args) {
+pid_t spawn(const std::vector<std::string>& args, const ChildOptions& options = {}) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);  // curves are not what this test is about
-    freopen("/dev/null", "w", stderr);
+    freopen(options.stderr_file.c_str(), "w", stderr);
     freopen("/dev/null", "w", stdout);
+    if (options.file_size_limit) {
+      signal(SIGXFSZ, SIG_IGN);
+      const rlimit limit{*options.file_size_limit, *options.file_size_limit};
+      if (setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(126);
+    }
     execv(UMBRA_EXE, argv.data());
     _exit(127);
   }
@@ -112,6 +126,22 @@ TEST_F(RunResume, SigkillMidRowThenResumeGivesByteIdenticalFiles) {
   if (!interrupt(dir / "cut", SIGKILL, status)) GTEST_SKIP() << "the run finished before it could be killed";
   ASSERT_EQ(wait_for(spawn(run_args(dir / "cut", true))), kExitOk);
   EXPECT_TRUE(same_file(dir, "timeseries.csv"));
+}
+
+// A full disk while the rows stream: exit 1 naming the file and the reason, and the rows written
+// before stay resumable; the resume, with room again, ends with an uninterrupted run's files.
+TEST_F(RunResume, AFullDiskExitsOneNamingTheFileAndTheRunResumes) {
+  ASSERT_EQ(wait_for(spawn(run_args(dir / "full", false))), kExitOk);
+  ChildOptions cramped;
+  cramped.stderr_file = dir / "stderr.txt";
+  cramped.file_size_limit = 300'000;  // a few hundred steps of timeseries.csv
+  EXPECT_EQ(wait_for(spawn(run_args(dir / "cut", false), cramped)), kExitOutput);
+  const std::string message = test::read_file(cramped.stderr_file);
+  EXPECT_NE(message.find(".csv.partial: cannot write: File too large"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(dir / "cut" / "timeseries.csv"));
+  ASSERT_EQ(wait_for(spawn(run_args(dir / "cut", true))), kExitOk);
+  EXPECT_TRUE(same_file(dir, "timeseries.csv"));
+  EXPECT_TRUE(same_file(dir, "faces.csv"));
 }
 
 TEST_F(RunResume, ResumeRefusesWhatItCannotContinue) {

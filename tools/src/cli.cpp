@@ -493,7 +493,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     return kExitBadInput;
   } catch (const OutputError& e) {
     err << e.what() << "\n";
-    return kExitBadInput;
+    return kExitOutput;
   } catch (const std::bad_alloc&) {
     err << "internal error: out of memory\n";
     return kExitInternal;

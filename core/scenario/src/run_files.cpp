@@ -2,6 +2,7 @@
 
 #include "internal/timeseries_csv.hpp"
 #include "umbra/model/error.hpp"
+#include "umbra/model/output_file.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -90,9 +91,9 @@ void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination&
 RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint,
                    bool resume)
     : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), printer_(scenario, false), summary_(scenario) {
-  streams_.push_back({"timeseries.csv", kSeriesHeader});
-  streams_.push_back({"faces.csv", kFacesHeader});
-  if (writes_srp(scenario)) streams_.push_back({"srp.csv", kSrpHeader});
+  streams_.push_back({"timeseries.csv", kSeriesHeader, 0, {}});
+  streams_.push_back({"faces.csv", kFacesHeader, 0, {}});
+  if (writes_srp(scenario)) streams_.push_back({"srp.csv", kSrpHeader, 0, {}});
   for (const SpacecraftConfig& sc : scenario.spacecraft) {
     size_t faces = 0;
     for (const Receiver& r : make_receivers(sc.spacecraft)) faces += r.kind == ReceiverKind::body_face;
@@ -109,15 +110,10 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
     resume_from_partial();
     return;
   }
-  {
-    std::ofstream f(dir / kFingerprintFile);
-    f << fingerprint_ << "\n";
-    if (!f) throw OutputError((dir / kFingerprintFile).string() + ": cannot write");
-  }
+  write_file_atomically(dir / kFingerprintFile, fingerprint_ + "\n");
   for (Stream& s : streams_) {
-    s.file = std::fopen(partial(dir / s.name).string().c_str(), "w");
-    if (!s.file) throw OutputError(dir.string() + ": cannot create the output files");
-    std::fputs(s.header, s.file);
+    s.file.emplace(partial(dir / s.name));
+    s.file->write(s.header);
   }
 }
 
@@ -202,19 +198,15 @@ void RunFiles::resume_from_partial() {
       }
     }
     in.close();
-    std::filesystem::resize_file(file, end);
-    s.file = std::fopen(file.string().c_str(), "a");
-    if (!s.file) throw OutputError(where + ": cannot reopen the partial files");
+    std::error_code ec;
+    std::filesystem::resize_file(file, end, ec);
+    if (ec) throw OutputError(file.string() + ": cannot cut after its last complete step: " + ec.message());
+    s.file.emplace(file, OutputFile::Mode::append);
   }
   resume_step_ = complete;
 }
 
-RunFiles::~RunFiles() {
-  for (Stream& s : streams_) {
-    if (s.file) std::fclose(s.file);
-  }
-  if (strings_) std::fclose(strings_);
-}
+RunFiles::~RunFiles() = default;
 
 void RunFiles::write(size_t sc_index, const StepState& st, const Illumination& result) {
   StepRows& rows = printer_.rows();
@@ -231,13 +223,10 @@ void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
   const std::string_view series = slice(rows.series, rows.series_end);
   const std::string_view faces = slice(rows.faces, rows.faces_end);
   const std::string_view srp = slice(rows.srp, rows.srp_end);
-  std::fwrite(series.data(), 1, series.size(), streams_[0].file);
-  std::fwrite(faces.data(), 1, faces.size(), streams_[1].file);
-  if (streams_.size() > 2) std::fwrite(srp.data(), 1, srp.size(), streams_[2].file);
-  if (strings_) {
-    const std::string_view strings = slice(rows.strings, rows.strings_end);
-    std::fwrite(strings.data(), 1, strings.size(), strings_);
-  }
+  streams_[0].file->write(series);
+  streams_[1].file->write(faces);
+  if (streams_.size() > 2) streams_[2].file->write(srp);
+  if (strings_) strings_->write(slice(rows.strings, rows.strings_end));
   // The totals are read back from the lines as printed, as a resumed run reads them.
   const auto each_line = [](std::string_view text, const auto& use) {
     size_t index = 0;
@@ -259,50 +248,26 @@ void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
 }
 
 void RunFiles::write_strings_csv() {
-  const auto file = dir_ / "strings.csv";
-  strings_ = std::fopen(file.string().c_str(), "w");
-  if (!strings_) throw OutputError(file.string() + ": cannot create file");
+  strings_.emplace(dir_ / "strings.csv");
   printer_.print_strings(true);
-  std::fputs("time_utc,t_s,spacecraft,panel,string,voltage_v,current_a,power_w\n", strings_);
+  strings_->write("time_utc,t_s,spacecraft,panel,string,voltage_v,current_a,power_w\n");
 }
 
 void RunFiles::flush() {
-  if (strings_) std::fflush(strings_);
+  if (strings_) strings_->flush();
   for (Stream& s : streams_) {
-    if (s.file) std::fflush(s.file);
+    if (s.file) s.file->flush();
   }
 }
 
 std::string RunFiles::finish(const RunInfo& info) {
-  for (Stream& s : streams_) {
-    const bool failed = std::fflush(s.file) != 0 || std::ferror(s.file);
-    std::fclose(s.file);
-    s.file = nullptr;
-    if (failed) throw OutputError(dir_.string() + ": writing the time series failed (disk full?)");
-  }
-  if (strings_) {
-    const bool failed = std::fflush(strings_) != 0 || std::ferror(strings_);
-    std::fclose(strings_);
-    strings_ = nullptr;
-    if (failed) throw OutputError((dir_ / "strings.csv").string() + ": write failed (disk full?)");
-  }
-  for (const Stream& s : streams_) {
-    std::error_code ec;
-    std::filesystem::rename(partial(dir_ / s.name), dir_ / s.name, ec);
-    if (ec) throw OutputError((dir_ / s.name).string() + ": " + ec.message());
-  }
-
+  // Each file synced and renamed (OutputFile::commit), then summary.json, whose presence says the
+  // run is complete; the fingerprint goes last, so a crash before it leaves a resumable run.
+  for (Stream& s : streams_) s.file->commit(dir_ / s.name);
+  if (strings_) strings_->sync();
   const std::string text = summary_.json(info);
-  const auto file = dir_ / "summary.json";
-  const auto tmp = dir_ / "summary.json.partial";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw OutputError(file.string() + ": cannot write");
-  }
+  write_file_atomically(dir_ / "summary.json", text);
   std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw OutputError(file.string() + ": " + ec.message());
   std::filesystem::remove(dir_ / kFingerprintFile, ec);
   return text;
 }

@@ -313,7 +313,7 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   } catch (const InputError& e) {
     abort_job(w, e.what(), 2);
   } catch (const OutputError& e) {
-    abort_job(w, e.what(), 2);
+    abort_job(w, e.what(), 1);
   } catch (const std::exception& e) {
     abort_job(w, std::string("internal error: ") + e.what(), 1);
   }

@@ -6,10 +6,12 @@
 namespace umbra {
 
 /// Exit codes: 0 success, 2 bad input or usage (one line on `err` naming the file and key path),
-/// 1 internal error, 3 interrupted (Ctrl-C / SIGTERM; `umbra run --resume` continues), 4 `umbra compare` found the
+/// 1 internal error or an output that could not be written (a full disk: the line names the file),
+/// 3 interrupted (Ctrl-C / SIGTERM; `umbra run --resume` continues), 4 `umbra compare` found the
 /// solvers further apart than the ray grid's bound.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
+inline constexpr int kExitOutput = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInterrupted = 3;
 inline constexpr int kExitDisagree = 4;

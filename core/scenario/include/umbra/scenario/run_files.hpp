@@ -10,12 +10,13 @@
 // step, rebuilds the totals from the rows kept (read back through the same row reader the totals
 // use) and carries on, so its summary.json equals an uninterrupted run's.
 
+#include "umbra/model/output_file.hpp"
 #include "umbra/scenario/run_summary.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
 
-#include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -98,11 +99,11 @@ class RunFiles final : public StepSink {
     const char* name;
     const char* header;
     size_t rows_per_step = 0;
-    std::FILE* file = nullptr;
+    std::optional<OutputFile> file;
   };
   std::vector<Stream> streams_;  // timeseries.csv, faces.csv, then srp.csv when writes_srp()
   std::vector<size_t> face_rows_;  // per spacecraft: its rows of faces.csv per step
-  std::FILE* strings_ = nullptr;
+  std::optional<OutputFile> strings_;
   RowPrinter printer_;
   RunSummary summary_;
   long long resume_step_ = 0;
