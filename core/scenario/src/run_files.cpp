@@ -1,6 +1,6 @@
 #include "umbra/scenario/run_files.hpp"
 
-#include "internal/timeseries_csv.hpp"
+#include "internal/series_row.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/output_file.hpp"
 
@@ -13,14 +13,32 @@ namespace umbra {
 
 namespace {
 
-using internal::CsvLine;
-using internal::kFacesHeader;
-using internal::kSeriesHeader;
-using internal::kSrpHeader;
+using internal::RowFile;
 
 constexpr const char* kFingerprintFile = ".umbra-run";
 
 std::filesystem::path partial(const std::filesystem::path& file) { return file.string() + ".partial"; }
+
+// A file's lines of StepRows, and where each step's end.
+template <class Rows>
+auto& text_of(Rows& rows, RowFile file) {
+  switch (file) {
+    case RowFile::series: return rows.series;
+    case RowFile::faces: return rows.faces;
+    case RowFile::srp: return rows.srp;
+    case RowFile::strings: return rows.strings;
+  }
+  UMBRA_CHECK(false);
+}
+const std::vector<size_t>& ends_of(const StepRows& rows, RowFile file) {
+  switch (file) {
+    case RowFile::series: return rows.series_end;
+    case RowFile::faces: return rows.faces_end;
+    case RowFile::srp: return rows.srp_end;
+    case RowFile::strings: return rows.strings_end;
+  }
+  UMBRA_CHECK(false);
+}
 
 }  // namespace
 
@@ -47,41 +65,13 @@ RowPrinter::RowPrinter(const Scenario& scenario, bool strings) : scenario_(scena
 }
 
 void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination& result) {
-  const SpacecraftConfig& sc = scenario_.spacecraft[sc_index];
-  const std::vector<Receiver>& receivers = receivers_[sc_index];
-  UMBRA_CHECK_OP(result.faces.size(), ==, receivers.size());
-  // A fixed Sun has no time: time_utc stays empty rather than an invented J2000.
-  const std::string utc = scenario_.sun.fixed() ? std::string() : st.t.iso8601_utc(3);
-  CsvLine line;
-  const auto add = [&line](std::string& text) {
-    text.append(line.fields());
-    text.push_back('\n');
-  };
-  for (size_t i = 0; i < result.panels.size(); ++i) {
-    const PanelIllumination& p = result.panels[i];
-    internal::format_series_row(line, utc, st, sc.name, i, p);
-    add(rows_.series);
-    const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
-    if (has_power && strings_) {
-      const PanelPower& pw = *st.power[i];
-      for (size_t k = 0; k < pw.strings.size(); ++k) {
-        line.clear();
-        line.text(utc).fixed(st.t_s, 3).text(sc.name).text(p.name).integer(k);
-        line.general(pw.strings[k].voltage_v, 9).general(pw.strings[k].current_a, 9).general(pw.strings[k].power_w, 9);
-        add(rows_.strings);
-      }
-    }
-  }
-  // faces.csv: the body's receivers; the panels' sides are in timeseries.csv (front) and srp.csv.
-  for (size_t r = 0; r < receivers.size(); ++r) {
-    if (receivers[r].kind != ReceiverKind::body_face) continue;
-    internal::format_face_row(line, utc, st, sc.name, result.faces[r], receivers[r].optical);
-    add(rows_.faces);
-  }
-  if (const auto srp = step_srp(scenario_, sc, receivers, st, result)) {
-    internal::format_srp_row(line, utc, st, sc.name, *srp);
-    add(rows_.srp);
-  }
+  internal::CsvLine line;
+  internal::print_step_rows(scenario_, sc_index, receivers_[sc_index], st, result, strings_, line,
+                            [this](RowFile file, size_t, std::string_view row) {
+                              std::string& text = text_of(rows_, file);
+                              text.append(row);
+                              text.push_back('\n');
+                            });
   rows_.series_end.push_back(rows_.series.size());
   rows_.faces_end.push_back(rows_.faces.size());
   rows_.srp_end.push_back(rows_.srp.size());
@@ -91,16 +81,12 @@ void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination&
 RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint,
                    bool resume)
     : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), printer_(scenario, false), summary_(scenario) {
-  streams_.push_back({"timeseries.csv", kSeriesHeader, 0, {}});
-  streams_.push_back({"faces.csv", kFacesHeader, 0, {}});
-  if (writes_srp(scenario)) streams_.push_back({"srp.csv", kSrpHeader, 0, {}});
-  for (const SpacecraftConfig& sc : scenario.spacecraft) {
-    size_t faces = 0;
-    for (const Receiver& r : make_receivers(sc.spacecraft)) faces += r.kind == ReceiverKind::body_face;
-    face_rows_.push_back(faces);
-    streams_[0].rows_per_step += sc.spacecraft.panels.size();
-    streams_[1].rows_per_step += faces;
-    if (streams_.size() > 2 && sc.spacecraft.srp) ++streams_[2].rows_per_step;
+  streams_.push_back({RowFile::series, {}, {}});
+  streams_.push_back({RowFile::faces, {}, {}});
+  if (writes_srp(scenario)) streams_.push_back({RowFile::srp, {}, {}});
+  for (Stream& s : streams_) {
+    for (const SpacecraftConfig& sc : scenario.spacecraft)
+      s.rows.push_back(internal::rows_per_step(s.file, sc, make_receivers(sc.spacecraft)));
   }
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -112,15 +98,15 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
   }
   write_file_atomically(dir / kFingerprintFile, fingerprint_ + "\n");
   for (Stream& s : streams_) {
-    s.file.emplace(partial(dir / s.name));
-    s.file->write(s.header);
+    s.out.emplace(partial(dir / internal::file_name(s.file)));
+    s.out->write(internal::header(s.file));
   }
 }
 
 void RunFiles::resume_from_partial() {
   const std::string where = dir_.string();
   for (const Stream& s : streams_) {
-    if (!std::filesystem::exists(partial(dir_ / s.name))) {
+    if (!std::filesystem::exists(partial(dir_ / internal::file_name(s.file)))) {
       throw InputError(where, "--resume",
                        std::filesystem::exists(dir_ / "timeseries.csv") ? "the run there is already complete"
                                                                         : "no interrupted run to resume there");
@@ -136,14 +122,14 @@ void RunFiles::resume_from_partial() {
   // Every file is streamed twice (count the complete rows, then re-read that many), so resuming
   // a year-long run holds one row at a time, not the file. A killed run may leave half a line:
   // only lines that end in a newline count.
-  auto open_after_header = [](const std::filesystem::path& file, const char* header, std::ifstream& in) {
+  auto open_after_header = [](const std::filesystem::path& file, const std::string& header, std::ifstream& in) {
     in.open(file, std::ios::binary);
     std::string line;
     if (!std::getline(in, line) || in.eof()) throw InputError(file.string(), "line 1", "missing header");
     if (line + "\n" != header) throw InputError(file.string(), "line 1", "not written by this version of umbra");
     return static_cast<std::uintmax_t>(line.size() + 1);
   };
-  auto count_lines = [&](const std::filesystem::path& file, const char* header) {
+  auto count_lines = [&](const std::filesystem::path& file, const std::string& header) {
     std::ifstream in;
     open_after_header(file, header, in);
     size_t n = 0;
@@ -153,47 +139,30 @@ void RunFiles::resume_from_partial() {
   };
   long long complete = scenario_.step_count();
   for (const Stream& s : streams_) {
-    if (s.rows_per_step == 0) continue;
-    complete = std::min(complete,
-                        static_cast<long long>(count_lines(partial(dir_ / s.name), s.header) / s.rows_per_step));
+    size_t per_step = 0;
+    for (size_t rows : s.rows) per_step += rows;
+    if (per_step == 0) continue;
+    const auto file = partial(dir_ / internal::file_name(s.file));
+    complete = std::min(complete, static_cast<long long>(count_lines(file, internal::header(s.file)) / per_step));
   }
 
   // The totals are rebuilt from the rows kept, read back as RunFiles::append reads them; each file
   // is then cut after its last complete step and reopened to append.
-  const size_t n_sc = scenario_.spacecraft.size();
-  for (size_t f = 0; f < streams_.size(); ++f) {
-    Stream& s = streams_[f];
-    const auto file = partial(dir_ / s.name);
+  for (Stream& s : streams_) {
+    const auto file = partial(dir_ / internal::file_name(s.file));
     std::ifstream in;
-    std::uintmax_t end = open_after_header(file, s.header, in);
+    std::uintmax_t end = open_after_header(file, internal::header(s.file), in);
     std::string text;
     size_t line = 1;
     for (long long k = 0; k < complete; ++k) {
-      for (size_t sc = 0; sc < n_sc; ++sc) {
-        const Spacecraft& craft = scenario_.spacecraft[sc].spacecraft;
-        size_t rows = 0;
-        if (f == 0) rows = craft.panels.size();
-        if (f == 1) rows = face_rows_[sc];
-        if (f == 2) rows = craft.srp ? 1 : 0;
-        for (size_t i = 0; i < rows; ++i) {
+      for (size_t sc = 0; sc < s.rows.size(); ++sc) {
+        for (size_t i = 0; i < s.rows[sc]; ++i) {
           std::getline(in, text);
           ++line;
           end += text.size() + 1;
-          long long step = 0;
-          if (f == 0) {
-            const TimeseriesRow row = internal::parse_series_row(text, sc, i, scenario_.step_s);
-            step = row.step;
-            summary_.add(row);
-          } else if (f == 1) {
-            const FaceRow row = internal::parse_face_row(text, sc, i, scenario_.step_s);
-            step = row.step;
-            summary_.add(row);
-          } else {
-            const SrpRow row = internal::parse_srp_row(text, sc, scenario_.step_s);
-            step = row.step;
-            summary_.add(row);
-          }
-          if (step != k) throw InputError(file.string(), "line " + std::to_string(line), "rows are not in step order");
+          const auto step = internal::add_printed_row(summary_, s.file, text, sc, i, scenario_.step_s);
+          if (!step) throw InputError(file.string(), "line " + std::to_string(line), "not a row of this file");
+          if (*step != k) throw InputError(file.string(), "line " + std::to_string(line), "rows are not in step order");
         }
       }
     }
@@ -201,7 +170,7 @@ void RunFiles::resume_from_partial() {
     std::error_code ec;
     std::filesystem::resize_file(file, end, ec);
     if (ec) throw OutputError(file.string() + ": cannot cut after its last complete step: " + ec.message());
-    s.file.emplace(file, OutputFile::Mode::append);
+    s.out.emplace(file, OutputFile::Mode::append);
   }
   resume_step_ = complete;
 }
@@ -220,50 +189,41 @@ void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
     const size_t begin = step == 0 ? 0 : end[step - 1];
     return std::string_view(text).substr(begin, end[step] - begin);
   };
-  const std::string_view series = slice(rows.series, rows.series_end);
-  const std::string_view faces = slice(rows.faces, rows.faces_end);
-  const std::string_view srp = slice(rows.srp, rows.srp_end);
-  streams_[0].file->write(series);
-  streams_[1].file->write(faces);
-  if (streams_.size() > 2) streams_[2].file->write(srp);
-  if (strings_) strings_->write(slice(rows.strings, rows.strings_end));
   // The totals are read back from the lines as printed, as a resumed run reads them.
-  const auto each_line = [](std::string_view text, const auto& use) {
+  const auto write = [&](RowFile file, OutputFile& out) {
+    const std::string_view text = slice(text_of(rows, file), ends_of(rows, file));
+    out.write(text);
     size_t index = 0;
     for (size_t begin = 0; begin < text.size(); ++index) {
       const size_t end = text.find('\n', begin);
-      use(text.substr(begin, end - begin), index);
+      const bool read =
+          internal::add_printed_row(summary_, file, text.substr(begin, end - begin), sc_index, index, scenario_.step_s)
+              .has_value();
+      UMBRA_CHECK(read);
       begin = end + 1;
     }
   };
-  each_line(series, [&](std::string_view line, size_t i) {
-    summary_.add(internal::parse_series_row(line, sc_index, i, scenario_.step_s));
-  });
-  each_line(faces, [&](std::string_view line, size_t i) {
-    summary_.add(internal::parse_face_row(line, sc_index, i, scenario_.step_s));
-  });
-  each_line(srp, [&](std::string_view line, size_t) {
-    summary_.add(internal::parse_srp_row(line, sc_index, scenario_.step_s));
-  });
+  for (Stream& s : streams_) write(s.file, *s.out);
+  if (strings_) strings_->write(slice(rows.strings, rows.strings_end));
 }
 
 void RunFiles::write_strings_csv() {
   strings_.emplace(dir_ / "strings.csv");
   printer_.print_strings(true);
-  strings_->write("time_utc,t_s,spacecraft,panel,string,voltage_v,current_a,power_w\n");
+  strings_->write(internal::header(RowFile::strings));
 }
 
 void RunFiles::flush() {
   if (strings_) strings_->flush();
   for (Stream& s : streams_) {
-    if (s.file) s.file->flush();
+    if (s.out) s.out->flush();
   }
 }
 
 std::string RunFiles::finish(const RunInfo& info) {
   // Each file synced and renamed (OutputFile::commit), then summary.json, whose presence says the
   // run is complete; the fingerprint goes last, so a crash before it leaves a resumable run.
-  for (Stream& s : streams_) s.file->commit(dir_ / s.name);
+  for (Stream& s : streams_) s.out->commit(dir_ / internal::file_name(s.file));
   if (strings_) strings_->sync();
   const std::string text = summary_.json(info);
   write_file_atomically(dir_ / "summary.json", text);

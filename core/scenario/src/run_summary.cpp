@@ -1,6 +1,6 @@
 #include "umbra/scenario/run_summary.hpp"
 
-#include "internal/timeseries_csv.hpp"
+#include "internal/series_row.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/scenario/spacecraft_srp.hpp"
@@ -12,167 +12,6 @@
 #include <stdexcept>
 
 namespace umbra {
-
-namespace internal {
-
-CsvLine& CsvLine::integer(size_t v) {
-  separator();
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  text_.append(buf, r.ptr);
-  return *this;
-}
-
-void CsvLine::write_to(std::FILE* file) {
-  text_.push_back('\n');
-  std::fwrite(text_.data(), 1, text_.size(), file);
-  text_.pop_back();
-}
-
-CsvLine& CsvLine::number(double v, std::chars_format format, int precision) {
-  separator();
-  char buf[352];  // %.12f of the largest double is 309 digits + 13
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, format, precision);
-  UMBRA_CHECK(r.ec == std::errc());
-  text_.append(buf, r.ptr);
-  return *this;
-}
-
-namespace {
-
-double deg(double rad) { return rad * kRadToDeg; }
-
-// Splits a CSV line (no quoting: names are restricted to [A-Za-z0-9_.-]) into its fields.
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t start = 0;
-  for (size_t i = 0; i <= line.size(); ++i) {
-    if (i == line.size() || line[i] == ',') {
-      out.push_back(line.substr(start, i - start));
-      start = i + 1;
-    }
-  }
-  return out;
-}
-
-double number(std::string_view field) {
-  // strtod, not from_chars: it reads the same text printf wrote, including "inf" if it ever did.
-  const std::string text(field);
-  return std::strtod(text.c_str(), nullptr);
-}
-
-}  // namespace
-
-void format_series_row(CsvLine& line, const std::string& utc, const StepState& st, const std::string& spacecraft,
-                       size_t i, const PanelIllumination& p) {
-  const Vec3& sb = st.body.sun_body;
-  const double irradiance = solar_flux_w_m2(st) * std::max(0.0, std::cos(p.incidence_rad)) * st.body.sunlit_fraction;
-  line.clear();
-  line.text(utc).fixed(st.t_s, 3).text(spacecraft).text(p.name).general(st.body.sunlit_fraction, 9);
-  if (utc.empty()) {
-    // A fixed Sun has no time, no orbit and no inertial frame: those fields stay empty.
-    for (int k = 0; k < 6; ++k) line.text("");
-  } else {
-    for (int k = 0; k < 3; ++k) line.general(st.sun_gcrf[k], 12);
-    for (int k = 0; k < 3; ++k) line.fixed(st.sc_gcrf.r_m[k], 6);
-  }
-  for (int k = 0; k < 3; ++k) line.general(sb[k], 12);
-  line.general(deg(p.incidence_rad), 9)
-      .general(deg(st.hinges[i].angle_rad), 9)
-      .general(deg(st.hinges[i].angle2_rad), 9);
-  line.general(p.shadow_area_m2, 9).general(p.lit_area_m2, 9).general(p.lit_fraction, 9).general(irradiance, 9);
-  const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
-  if (has_power) {
-    line.general(st.power[i]->power_w, 9).general(st.power_ideal[i]->power_w, 9);
-  } else {
-    line.text("").text("");  // a panel without an electrical layout: empty power fields
-  }
-}
-
-TimeseriesRow parse_series_row(std::string_view line, size_t sc, size_t panel, double step_s) {
-  const auto f = split(line);
-  UMBRA_CHECK_OP(f.size(), ==, size_t{23});
-  TimeseriesRow r;
-  r.spacecraft = sc;
-  r.panel = panel;
-  r.time_utc = std::string(f[0]);
-  r.t_s = number(f[1]);
-  r.step = std::llround(r.t_s / step_s);
-  r.sunlit_fraction = number(f[4]);
-  r.incidence_deg = number(f[14]);
-  r.lit_area_m2 = number(f[18]);
-  r.lit_fraction = number(f[19]);
-  r.irradiance_w_m2 = number(f[20]);
-  r.has_power = !f[21].empty();
-  if (r.has_power) {
-    r.power_w = number(f[21]);
-    r.power_ideal_w = number(f[22]);
-  }
-  return r;
-}
-
-void format_face_row(CsvLine& line, const std::string& utc, const StepState& st, const std::string& spacecraft,
-                     const FaceIllumination& face, const std::optional<OpticalProperties>& optical) {
-  line.clear();
-  line.text(utc).fixed(st.t_s, 3).text(spacecraft).text(face.name).general(face.area_m2, 9);
-  line.general(deg(face.incidence_rad), 9).general(face.lit_area_m2, 9).general(face.lit_fraction, 9);
-  if (optical) {
-    line.general(absorbed_flux_w_m2(face, *optical, solar_flux_w_m2(st)), 9);
-  } else {
-    line.text("");  // no optical properties: no absorbed flux (an invented absorptance would be an invented heat load)
-  }
-}
-
-FaceRow parse_face_row(std::string_view line, size_t sc, size_t face, double step_s) {
-  const auto f = split(line);
-  UMBRA_CHECK_OP(f.size(), ==, size_t{9});
-  FaceRow r;
-  r.spacecraft = sc;
-  r.face = face;
-  r.time_utc = std::string(f[0]);
-  r.t_s = number(f[1]);
-  r.step = std::llround(r.t_s / step_s);
-  r.lit_area_m2 = number(f[6]);
-  r.lit_fraction = number(f[7]);
-  if (!f[8].empty()) r.absorbed_flux_w_m2 = number(f[8]);
-  return r;
-}
-
-void format_srp_row(CsvLine& line, const std::string& utc, const StepState& st, const std::string& spacecraft,
-                    const StepSrp& srp) {
-  line.clear();
-  line.text(utc).fixed(st.t_s, 3).text(spacecraft);
-  for (int k = 0; k < 3; ++k) line.general(srp.body.total.force_N[k], 9);
-  for (int k = 0; k < 3; ++k) line.general(srp.body.total.torque_Nm[k], 9);
-  for (int k = 0; k < 3; ++k) srp.inertial ? line.general(srp.force_gcrf_N[k], 9) : line.text("");
-  for (int k = 0; k < 3; ++k) srp.inertial ? line.general(srp.torque_gcrf_Nm[k], 9) : line.text("");
-  for (int k = 0; k < 3; ++k) {
-    if (srp.inertial && srp.acceleration_gcrf_m_s2) {
-      line.general((*srp.acceleration_gcrf_m_s2)[k], 9);
-    } else {
-      line.text("");
-    }
-  }
-}
-
-SrpRow parse_srp_row(std::string_view line, size_t sc, double step_s) {
-  const auto f = split(line);
-  UMBRA_CHECK_OP(f.size(), ==, size_t{18});
-  SrpRow r;
-  r.spacecraft = sc;
-  r.time_utc = std::string(f[0]);
-  r.t_s = number(f[1]);
-  r.step = std::llround(r.t_s / step_s);
-  for (int k = 0; k < 3; ++k) r.torque_body_Nm[k] = number(f[6 + k]);
-  if (!f[12].empty()) {
-    Vec3 t;
-    for (int k = 0; k < 3; ++k) t[k] = number(f[12 + k]);
-    r.torque_gcrf_Nm = t;
-  }
-  return r;
-}
-
-}  // namespace internal
 
 namespace {
 
@@ -287,28 +126,16 @@ const WorstStep& RunSummary::worst() const { return state_->worst; }
 
 void RunSummary::add_step(size_t sc, const StepState& state, const Illumination& result) {
   const Scenario& s = *state_->scenario;
-  const std::string utc = s.sun.fixed() ? std::string() : state.t.iso8601_utc(3);
-  for (size_t i = 0; i < result.panels.size(); ++i) {
-    internal::format_series_row(state_->line, utc, state, s.spacecraft[sc].name, i, result.panels[i]);
-    add(internal::parse_series_row(state_->line.fields(), sc, i, s.step_s));
-  }
-  const SpacecraftTotals& tot = state_->totals[sc];
+  const std::vector<Receiver>& receivers = state_->totals[sc].receivers;
   // Faces not solved would read as faces never lit: refuse rather than sum zeros.
-  if (result.faces.size() != tot.receivers.size())
+  if (result.faces.size() != receivers.size())
     throw std::invalid_argument("RunSummary::add_step: the step was solved without faces (use run_options())");
-  {
-    size_t face = 0;
-    for (size_t r = 0; r < tot.receivers.size(); ++r) {
-      if (tot.receivers[r].kind != ReceiverKind::body_face) continue;
-      internal::format_face_row(state_->line, utc, state, s.spacecraft[sc].name, result.faces[r],
-                                tot.receivers[r].optical);
-      add(internal::parse_face_row(state_->line.fields(), sc, face++, s.step_s));
-    }
-    if (const auto srp = step_srp(s, s.spacecraft[sc], tot.receivers, state, result)) {
-      internal::format_srp_row(state_->line, utc, state, s.spacecraft[sc].name, *srp);
-      add(internal::parse_srp_row(state_->line.fields(), sc, s.step_s));
-    }
-  }
+  // Each row as RunFiles prints it, read back as RunFiles and resume read it.
+  internal::print_step_rows(s, sc, receivers, state, result, false, state_->line,
+                            [&](internal::RowFile file, size_t index, std::string_view line) {
+                              const bool read = internal::add_printed_row(*this, file, line, sc, index, s.step_s).has_value();
+                              UMBRA_CHECK(read);
+                            });
 }
 
 namespace {

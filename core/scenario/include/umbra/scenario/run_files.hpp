@@ -22,6 +22,10 @@
 
 namespace umbra {
 
+namespace internal {
+enum class RowFile;  // the files and their row schemas (src/internal/series_row.hpp)
+}  // namespace internal
+
 /// The lines RunFiles writes for one spacecraft over consecutive steps, as bytes: printed where
 /// the steps are solved (an MPI rank) and appended in step order by the one writer (RunFiles::append),
 /// so a distributed run writes what one process writes.
@@ -94,15 +98,13 @@ class RunFiles final : public StepSink {
   const Scenario& scenario_;
   std::filesystem::path dir_;
   std::string fingerprint_;
-  /// One of the files streamed in step order, resumable: its rows per step (over all spacecraft).
+  /// One of the files streamed in step order, resumable.
   struct Stream {
-    const char* name;
-    const char* header;
-    size_t rows_per_step = 0;
-    std::optional<OutputFile> file;
+    internal::RowFile file;
+    std::vector<size_t> rows;  ///< per spacecraft: its rows of the file per step
+    std::optional<OutputFile> out;
   };
   std::vector<Stream> streams_;  // timeseries.csv, faces.csv, then srp.csv when writes_srp()
-  std::vector<size_t> face_rows_;  // per spacecraft: its rows of faces.csv per step
   std::optional<OutputFile> strings_;
   RowPrinter printer_;
   RunSummary summary_;

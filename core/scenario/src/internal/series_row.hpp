@@ -1,0 +1,87 @@
+#pragma once
+// The rows of the run's CSV files: timeseries.csv (a step's panel), faces.csv (a step's body face
+// group), srp.csv (a step's spacecraft) and strings.csv (a step's string of cells), each one
+// RowSchema (row_schema.hpp), the table in series_row.cpp. RunFiles prints and resumes through
+// them, RunSummary reads the printed rows back through them.
+
+#include "internal/row_schema.hpp"
+#include "umbra/scenario/run_summary.hpp"
+#include "umbra/scenario/simulation.hpp"
+#include "umbra/scenario/spacecraft_srp.hpp"
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace umbra::internal {
+
+/// What one row of each file is printed from. An empty `utc` is a fixed-Sun run's: no time, so
+/// the inertial-frame fields are left empty too.
+struct SeriesSource {
+  const std::string& utc;
+  const StepState& state;
+  const std::string& spacecraft;
+  size_t panel;
+  const PanelIllumination& result;
+};
+struct FaceSource {
+  const std::string& utc;
+  const StepState& state;
+  const std::string& spacecraft;
+  const FaceIllumination& face;
+  const std::optional<OpticalProperties>& optical;  ///< none: no absorbed flux (an empty field)
+};
+struct SrpSource {
+  const std::string& utc;
+  const StepState& state;
+  const std::string& spacecraft;
+  const StepSrp& srp;
+};
+struct StringSource {
+  const std::string& utc;
+  const StepState& state;
+  const std::string& spacecraft;
+  const std::string& panel;
+  size_t string;
+  const OperatingPoint& point;
+};
+
+/// A strings.csv row as read back: resume checks its step.
+struct StringRow {
+  long long step = 0;
+  double t_s = 0;
+};
+
+const RowSchema<SeriesSource, TimeseriesRow>& series_schema();
+const RowSchema<FaceSource, FaceRow>& face_schema();
+const RowSchema<SrpSource, SrpRow>& srp_schema();
+const RowSchema<StringSource, StringRow>& string_schema();
+
+/// The files a run streams, one row schema each.
+enum class RowFile { series, faces, srp, strings };
+const char* file_name(RowFile file);  ///< "timeseries.csv", ...
+const std::string& header(RowFile file);
+
+/// How many rows of `file` one step of a spacecraft has (its panels, its body face groups, one SRP
+/// row with an `srp` block, its strings of cells); `receivers` are its make_receivers().
+size_t rows_per_step(RowFile file, const SpacecraftConfig& spacecraft, const std::vector<Receiver>& receivers);
+
+/// Where print_step_rows hands each line (without its newline): its file and its index among the
+/// step's rows of that file.
+using RowSink = std::function<void(RowFile file, size_t index, std::string_view line)>;
+
+/// Prints every row of one step of spacecraft `sc` (solved with faces against `receivers`), file by
+/// file in file order; strings.csv's rows only with `strings`.
+void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Receiver>& receivers,
+                     const StepState& state, const Illumination& result, bool strings, CsvLine& line,
+                     const RowSink& sink);
+
+/// Reads a printed row of `file` back (row `index` of its step, spacecraft `sc`) and adds it to
+/// `summary` (strings.csv's rows to nothing). Returns the row's step from its t_s, or nullopt when
+/// the line is not a row of that file (another number of fields).
+std::optional<long long> add_printed_row(RunSummary& summary, RowFile file, std::string_view line, size_t sc,
+                                         size_t index, double step_s);
+
+}  // namespace umbra::internal

@@ -1,0 +1,327 @@
+#include "internal/series_row.hpp"
+
+#include "umbra/model/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace umbra::internal {
+
+CsvLine& CsvLine::number(double v, Format format) {
+  separator();
+  char buf[352];  // %.12f of the largest double is 309 digits + 13
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, format.style, format.precision);
+  UMBRA_CHECK(r.ec == std::errc());
+  text_.append(buf, r.ptr);
+  return *this;
+}
+
+CsvLine& CsvLine::integer(size_t v) {
+  separator();
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  text_.append(buf, r.ptr);
+  return *this;
+}
+
+CsvLine& CsvLine::value(const Value& v, Format format) {
+  if (const double* x = std::get_if<double>(&v)) return number(*x, format);
+  if (const std::string_view* s = std::get_if<std::string_view>(&v)) return text(*s);
+  if (const size_t* i = std::get_if<size_t>(&v)) return integer(*i);
+  return text("");
+}
+
+double read_number(std::string_view field) {
+  // from_chars reads what to_chars wrote (inf and nan included) to the same double, as strtod would.
+  double v = 0;
+  if (std::from_chars(field.data(), field.data() + field.size(), v).ec != std::errc()) return 0;
+  return v;
+}
+
+namespace {
+
+double deg(double rad) { return rad * kRadToDeg; }
+
+// What a fixed Sun cannot say (no time, no orbit, no inertial frame) is an empty field.
+template <class Source>
+Value inertial(const Source& s, double v) {
+  return s.utc.empty() ? Value() : Value(v);
+}
+
+// The panel's power at the operating point and evenly lit; none without an electrical layout.
+const PanelPower* power(const SeriesSource& s, const std::vector<std::optional<PanelPower>>& of) {
+  const size_t i = s.panel;
+  const StepState& st = s.state;
+  const bool has = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
+  return has ? &*of[i] : nullptr;
+}
+
+Value power_w(const SeriesSource& s, const std::vector<std::optional<PanelPower>>& of) {
+  const PanelPower* p = power(s, of);
+  return p ? Value(p->power_w) : Value();
+}
+
+// An SRP figure in GCRF: none for a fixed Sun; the acceleration also none without a mass.
+Value srp_gcrf(const SrpSource& s, double v) { return s.srp.inertial ? Value(v) : Value(); }
+Value srp_acceleration(const SrpSource& s, int k) {
+  const std::optional<Vec3>& a = s.srp.acceleration_gcrf_m_s2;
+  return s.srp.inertial && a ? Value((*a)[k]) : Value();
+}
+
+// GCRF torque of an srp.csv row, present when its fields are.
+Vec3& torque_gcrf(SrpRow& r) {
+  if (!r.torque_gcrf_Nm) r.torque_gcrf_Nm = Vec3::Zero();
+  return *r.torque_gcrf_Nm;
+}
+
+template <int K>
+void read_torque_gcrf(std::string_view f, SrpRow& r) {
+  if (!f.empty()) torque_gcrf(r)[K] = read_number(f);
+}
+
+template <int K>
+void read_torque_body(std::string_view f, SrpRow& r) {
+  r.torque_body_Nm[K] = read_number(f);
+}
+
+}  // namespace
+
+// timeseries.csv: one row per (step, spacecraft, panel). A new column is one line here (and its
+// reader, when the statistics need it, one field of TimeseriesRow); its name says its unit.
+const RowSchema<SeriesSource, TimeseriesRow>& series_schema() {
+  using S = SeriesSource;
+  using R = TimeseriesRow;
+  static const RowSchema<S, R> schema({
+      {"time_utc", kText, [](const S& s) -> Value { return s.utc; }, into<&R::time_utc>},
+      {"t_s", fixed(3), [](const S& s) -> Value { return s.state.t_s; }, into<&R::t_s>},
+      {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
+      {"panel", kText, [](const S& s) -> Value { return s.result.name; }},
+      {"sunlit_fraction", general(9), [](const S& s) -> Value { return s.state.body.sunlit_fraction; },
+       into<&R::sunlit_fraction>},
+      {"sun_gcrf_x", general(12), [](const S& s) { return inertial(s, s.state.sun_gcrf.x()); }},
+      {"sun_gcrf_y", general(12), [](const S& s) { return inertial(s, s.state.sun_gcrf.y()); }},
+      {"sun_gcrf_z", general(12), [](const S& s) { return inertial(s, s.state.sun_gcrf.z()); }},
+      {"sc_gcrf_x_m", fixed(6), [](const S& s) { return inertial(s, s.state.sc_gcrf.r_m.x()); }},
+      {"sc_gcrf_y_m", fixed(6), [](const S& s) { return inertial(s, s.state.sc_gcrf.r_m.y()); }},
+      {"sc_gcrf_z_m", fixed(6), [](const S& s) { return inertial(s, s.state.sc_gcrf.r_m.z()); }},
+      {"sun_body_x", general(12), [](const S& s) -> Value { return s.state.body.sun_body.x(); }},
+      {"sun_body_y", general(12), [](const S& s) -> Value { return s.state.body.sun_body.y(); }},
+      {"sun_body_z", general(12), [](const S& s) -> Value { return s.state.body.sun_body.z(); }},
+      {"sun_panel_incidence_deg", general(9), [](const S& s) -> Value { return deg(s.result.incidence_rad); },
+       into<&R::incidence_deg>},
+      {"hinge_deg", general(9), [](const S& s) -> Value { return deg(s.state.hinges[s.panel].angle_rad); }},
+      {"hinge2_deg", general(9), [](const S& s) -> Value { return deg(s.state.hinges[s.panel].angle2_rad); }},
+      {"shadow_area_m2", general(9), [](const S& s) -> Value { return s.result.shadow_area_m2; }},
+      {"lit_area_m2", general(9), [](const S& s) -> Value { return s.result.lit_area_m2; }, into<&R::lit_area_m2>},
+      {"lit_fraction", general(9), [](const S& s) -> Value { return s.result.lit_fraction; },
+       into<&R::lit_fraction>},
+      {"irradiance_w_m2", general(9),
+       [](const S& s) -> Value {
+         const double cos_incidence = std::max(0.0, std::cos(s.result.incidence_rad));
+         return solar_flux_w_m2(s.state) * cos_incidence * s.state.body.sunlit_fraction;
+       },
+       into<&R::irradiance_w_m2>},
+      {"power_w", general(9), [](const S& s) { return power_w(s, s.state.power); },
+       [](std::string_view f, R& r) {
+         r.has_power = !f.empty();
+         r.power_w = read_number(f);
+       }},
+      {"power_ideal_w", general(9), [](const S& s) { return power_w(s, s.state.power_ideal); },
+       [](std::string_view f, R& r) { r.power_ideal_w = read_number(f); }},
+  });
+  return schema;
+}
+
+// faces.csv: one row per (step, spacecraft, body face group).
+const RowSchema<FaceSource, FaceRow>& face_schema() {
+  using S = FaceSource;
+  using R = FaceRow;
+  static const RowSchema<S, R> schema({
+      {"time_utc", kText, [](const S& s) -> Value { return s.utc; }, into<&R::time_utc>},
+      {"t_s", fixed(3), [](const S& s) -> Value { return s.state.t_s; }, into<&R::t_s>},
+      {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
+      {"face", kText, [](const S& s) -> Value { return s.face.name; }},
+      {"area_m2", general(9), [](const S& s) -> Value { return s.face.area_m2; }},
+      {"sun_incidence_deg", general(9), [](const S& s) -> Value { return deg(s.face.incidence_rad); }},
+      {"lit_area_m2", general(9), [](const S& s) -> Value { return s.face.lit_area_m2; }, into<&R::lit_area_m2>},
+      {"lit_fraction", general(9), [](const S& s) -> Value { return s.face.lit_fraction; }, into<&R::lit_fraction>},
+      // No optical properties: no absorbed flux (an invented absorptance would be an invented heat load).
+      {"absorbed_flux_w_m2", general(9),
+       [](const S& s) {
+         return s.optical ? Value(absorbed_flux_w_m2(s.face, *s.optical, solar_flux_w_m2(s.state))) : Value();
+       },
+       into<&R::absorbed_flux_w_m2>},
+  });
+  return schema;
+}
+
+// srp.csv: one row per (step, spacecraft with an `srp` block); the GCRF fields are empty for a
+// fixed Sun, the acceleration without a mass.
+const RowSchema<SrpSource, SrpRow>& srp_schema() {
+  using S = SrpSource;
+  using R = SrpRow;
+  static const RowSchema<S, R> schema({
+      {"time_utc", kText, [](const S& s) -> Value { return s.utc; }, into<&R::time_utc>},
+      {"t_s", fixed(3), [](const S& s) -> Value { return s.state.t_s; }, into<&R::t_s>},
+      {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
+      {"force_body_x_N", general(9), [](const S& s) -> Value { return s.srp.body.total.force_N.x(); }},
+      {"force_body_y_N", general(9), [](const S& s) -> Value { return s.srp.body.total.force_N.y(); }},
+      {"force_body_z_N", general(9), [](const S& s) -> Value { return s.srp.body.total.force_N.z(); }},
+      {"torque_body_x_Nm", general(9), [](const S& s) -> Value { return s.srp.body.total.torque_Nm.x(); },
+       read_torque_body<0>},
+      {"torque_body_y_Nm", general(9), [](const S& s) -> Value { return s.srp.body.total.torque_Nm.y(); },
+       read_torque_body<1>},
+      {"torque_body_z_Nm", general(9), [](const S& s) -> Value { return s.srp.body.total.torque_Nm.z(); },
+       read_torque_body<2>},
+      {"force_gcrf_x_N", general(9), [](const S& s) { return srp_gcrf(s, s.srp.force_gcrf_N.x()); }},
+      {"force_gcrf_y_N", general(9), [](const S& s) { return srp_gcrf(s, s.srp.force_gcrf_N.y()); }},
+      {"force_gcrf_z_N", general(9), [](const S& s) { return srp_gcrf(s, s.srp.force_gcrf_N.z()); }},
+      {"torque_gcrf_x_Nm", general(9), [](const S& s) { return srp_gcrf(s, s.srp.torque_gcrf_Nm.x()); },
+       read_torque_gcrf<0>},
+      {"torque_gcrf_y_Nm", general(9), [](const S& s) { return srp_gcrf(s, s.srp.torque_gcrf_Nm.y()); },
+       read_torque_gcrf<1>},
+      {"torque_gcrf_z_Nm", general(9), [](const S& s) { return srp_gcrf(s, s.srp.torque_gcrf_Nm.z()); },
+       read_torque_gcrf<2>},
+      {"accel_gcrf_x_m_s2", general(9), [](const S& s) { return srp_acceleration(s, 0); }},
+      {"accel_gcrf_y_m_s2", general(9), [](const S& s) { return srp_acceleration(s, 1); }},
+      {"accel_gcrf_z_m_s2", general(9), [](const S& s) { return srp_acceleration(s, 2); }},
+  });
+  return schema;
+}
+
+// strings.csv (--strings): one row per (step, spacecraft, panel with an electrical layout, string).
+const RowSchema<StringSource, StringRow>& string_schema() {
+  using S = StringSource;
+  using R = StringRow;
+  static const RowSchema<S, R> schema({
+      {"time_utc", kText, [](const S& s) -> Value { return s.utc; }},
+      {"t_s", fixed(3), [](const S& s) -> Value { return s.state.t_s; }, into<&R::t_s>},
+      {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
+      {"panel", kText, [](const S& s) -> Value { return s.panel; }},
+      {"string", kText, [](const S& s) -> Value { return s.string; }},
+      {"voltage_v", general(9), [](const S& s) -> Value { return s.point.voltage_v; }},
+      {"current_a", general(9), [](const S& s) -> Value { return s.point.current_a; }},
+      {"power_w", general(9), [](const S& s) -> Value { return s.point.power_w; }},
+  });
+  return schema;
+}
+
+const char* file_name(RowFile file) {
+  switch (file) {
+    case RowFile::series: return "timeseries.csv";
+    case RowFile::faces: return "faces.csv";
+    case RowFile::srp: return "srp.csv";
+    case RowFile::strings: return "strings.csv";
+  }
+  UMBRA_CHECK(false);
+}
+
+const std::string& header(RowFile file) {
+  switch (file) {
+    case RowFile::series: return series_schema().header();
+    case RowFile::faces: return face_schema().header();
+    case RowFile::srp: return srp_schema().header();
+    case RowFile::strings: return string_schema().header();
+  }
+  UMBRA_CHECK(false);
+}
+
+size_t rows_per_step(RowFile file, const SpacecraftConfig& sc, const std::vector<Receiver>& receivers) {
+  switch (file) {
+    case RowFile::series: return sc.spacecraft.panels.size();
+    case RowFile::faces:
+      return static_cast<size_t>(std::count_if(receivers.begin(), receivers.end(),
+                                               [](const Receiver& r) { return r.kind == ReceiverKind::body_face; }));
+    case RowFile::srp: return sc.spacecraft.srp ? 1 : 0;
+    case RowFile::strings: {
+      size_t n = 0;
+      for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) if (const PanelElectrical* e = sc.electrical_of(i)) n += e->strings.size();
+      return n;
+    }
+  }
+  UMBRA_CHECK(false);
+}
+
+void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Receiver>& receivers,
+                     const StepState& st, const Illumination& result, bool strings, CsvLine& line,
+                     const RowSink& sink) {
+  const SpacecraftConfig& config = scenario.spacecraft[sc];
+  UMBRA_CHECK_OP(result.faces.size(), ==, receivers.size());
+  // A fixed Sun has no time: time_utc stays empty rather than an invented J2000.
+  const std::string utc = scenario.sun.fixed() ? std::string() : st.t.iso8601_utc(3);
+  size_t string_row = 0;
+  for (size_t i = 0; i < result.panels.size(); ++i) {
+    const PanelIllumination& p = result.panels[i];
+    series_schema().print(line, {utc, st, config.name, i, p});
+    sink(RowFile::series, i, line.fields());
+    const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
+    if (!strings || !has_power) continue;
+    const std::vector<OperatingPoint>& points = st.power[i]->strings;
+    for (size_t k = 0; k < points.size(); ++k) {
+      string_schema().print(line, {utc, st, config.name, p.name, k, points[k]});
+      sink(RowFile::strings, string_row++, line.fields());
+    }
+  }
+  // faces.csv: the body's receivers; the panels' sides are in timeseries.csv (front) and srp.csv.
+  size_t face = 0;
+  for (size_t r = 0; r < receivers.size(); ++r) {
+    if (receivers[r].kind != ReceiverKind::body_face) continue;
+    face_schema().print(line, {utc, st, config.name, result.faces[r], receivers[r].optical});
+    sink(RowFile::faces, face++, line.fields());
+  }
+  if (const auto srp = step_srp(scenario, config, receivers, st, result)) {
+    srp_schema().print(line, {utc, st, config.name, *srp});
+    sink(RowFile::srp, 0, line.fields());
+  }
+}
+
+namespace {
+
+long long step_of(double t_s, double step_s) { return std::llround(t_s / step_s); }
+
+template <class Source, class Row>
+std::optional<Row> read_row(const RowSchema<Source, Row>& schema, std::string_view line, double step_s) {
+  Row r;
+  if (!schema.read(line, r)) return std::nullopt;
+  r.step = step_of(r.t_s, step_s);
+  return r;
+}
+
+}  // namespace
+
+std::optional<long long> add_printed_row(RunSummary& summary, RowFile file, std::string_view line, size_t sc,
+                                         size_t index, double step_s) {
+  switch (file) {
+    case RowFile::series: {
+      std::optional<TimeseriesRow> r = read_row(series_schema(), line, step_s);
+      if (!r) return std::nullopt;
+      r->spacecraft = sc;
+      r->panel = index;
+      summary.add(*r);
+      return r->step;
+    }
+    case RowFile::faces: {
+      std::optional<FaceRow> r = read_row(face_schema(), line, step_s);
+      if (!r) return std::nullopt;
+      r->spacecraft = sc;
+      r->face = index;
+      summary.add(*r);
+      return r->step;
+    }
+    case RowFile::srp: {
+      std::optional<SrpRow> r = read_row(srp_schema(), line, step_s);
+      if (!r) return std::nullopt;
+      r->spacecraft = sc;
+      summary.add(*r);
+      return r->step;
+    }
+    case RowFile::strings: {
+      const std::optional<StringRow> r = read_row(string_schema(), line, step_s);
+      if (!r) return std::nullopt;
+      return r->step;
+    }
+  }
+  UMBRA_CHECK(false);
+}
+
+}  // namespace umbra::internal
