@@ -173,6 +173,10 @@ TEST(Constellation, TleFileFromDisk) {
   const Scenario s = parse(j, directory_resolver(UMBRA_SOURCE_DIR));
   ASSERT_EQ(s.spacecraft.size(), 1u);
   EXPECT_EQ(s.spacecraft[0].name, "SENTINEL-2A");
+  // The file is one of the scenario's inputs, which a resumed run checks (run_files.hpp).
+  ASSERT_EQ(s.inputs.size(), 1u);
+  EXPECT_EQ(s.inputs[0].key, "constellation.tle_file");
+  EXPECT_EQ(s.inputs[0].name, "tests/data/tle/sentinel2.tle");
 }
 
 struct BadKey {

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <optional>
 #include <sstream>
 
 namespace umbra {
@@ -179,7 +181,6 @@ TEST(RunSummary, FromStepStatesEqualsTheFilesSummary) {
   RunRequest request;
   request.method = SolverMethod::projection;
   request.out_dir = dir;
-  request.fingerprint = "test";
   const RunResult files = run_to_files(s, request);
   ASSERT_TRUE(files.complete());
 
@@ -315,6 +316,136 @@ TEST(InlineFiles, TleTextPicksTheSetAsTheFileDoes) {
       parse_scenario(head + "\"text\": " + nlohmann::json(slurp(tle)).dump() + "}}", "t.json", fs::temp_directory_path());
   const Epoch t = *from_file.epoch + 300.0;
   EXPECT_EQ(from_file.spacecraft[0].propagator->state_gcrf(t).r_m, from_text.spacecraft[0].propagator->state_gcrf(t).r_m);
+}
+
+// --resume continues only the same run. Two spacecraft read every kind of file (a mesh, an OEM
+// orbit, an AEM attitude, a TLE file); a run is interrupted after its first batch, and each
+// change since is refused, naming what changed, before the partial files are touched.
+class ResumeFingerprint : public ::testing::Test {
+ protected:
+  fs::path dir = scratch(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path scenario = dir / "inputs.json";
+  std::string text = R"({"name": "inputs", "epoch": "2026-03-20T00:00:00Z", "duration_s": 5940, "step_s": 10,
+    "sun": {"model": "precise"}, "solver": {"method": "projection"},
+    "spacecraft": [
+      {"name": "oem", "orbit": {"type": "oem", "file": "leo_sso.oem"},
+       "attitude": {"type": "aem", "file": "leo_sso_nadir.aem"},
+       "body": [{"type": "mesh", "file": "box.obj"}],
+       "panels": [{"name": "p", "origin_m": [-2, -2, -1], "u": [1, 0, 0], "v": [0, 1, 0],
+                   "length_m": 4, "width_m": 4, "cells": [8, 8]}]},
+      {"name": "tle", "orbit": {"type": "tle", "name": "SENTINEL-2A", "file": "sentinel2.tle"},
+       "body": [{"type": "box", "size_m": [1, 1, 1]}],
+       "panels": [{"name": "p", "origin_m": [-2, -2, -1], "u": [1, 0, 0], "v": [0, 1, 0],
+                   "length_m": 4, "width_m": 4, "cells": [8, 8]}]}]})";
+
+  void SetUp() override {
+    const fs::path examples = fs::path(UMBRA_SOURCE_DIR) / "examples" / "data";
+    const fs::path data(UMBRA_TEST_DATA_DIR);
+    for (const fs::path& f : {examples / "leo_sso.oem", examples / "leo_sso_nadir.aem", data / "meshes" / "box.obj",
+                              data / "tle" / "sentinel2.tle"})
+      fs::copy_file(f, dir / f.filename());
+    std::ofstream(scenario) << text;
+  }
+  void TearDown() override { fs::remove_all(dir); }
+
+  // A run of the scenario as it is on disk now; `interrupt`: stopped after its first batch.
+  RunResult run(const fs::path& out, bool resume, bool interrupt = false, std::optional<SolverMethod> method = {},
+                bool strings = false) {
+    const Scenario s = load_scenario(scenario);
+    std::atomic<bool> cancel{false};
+    RunRequest request;
+    request.method = method;
+    request.out_dir = out;
+    request.resume = resume;
+    request.strings = strings;
+    request.cancel = &cancel;
+    if (interrupt) request.progress = [&cancel](long long, long long) { cancel = true; };
+    return run_to_files(s, request);
+  }
+
+  // The message of the InputError a resume of `out` gives; "" when it resumes.
+  std::string refusal(const fs::path& out, std::optional<SolverMethod> method = {}, bool strings = false) {
+    try {
+      run(out, true, true, method, strings);
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.location(), "--resume");
+      return e.message();
+    }
+    return "";
+  }
+};
+
+TEST_F(ResumeFingerprint, EveryFileTheScenarioReadsIsAnInput) {
+  const Scenario s = load_scenario(scenario);
+  std::map<std::string, std::string> names;
+  for (const ScenarioInput& i : s.inputs) {
+    names[i.key] = i.name;
+    EXPECT_EQ(i.hash.rfind("fnv1a64:", 0), 0u) << i.hash;
+    EXPECT_EQ(i.hash.size(), 24u) << i.hash;
+  }
+  const std::map<std::string, std::string> expected = {{"spacecraft[0].body[0].file", "box.obj"},
+                                                       {"spacecraft[0].orbit.file", "leo_sso.oem"},
+                                                       {"spacecraft[0].attitude.file", "leo_sso_nadir.aem"},
+                                                       {"spacecraft[1].orbit.file", "sentinel2.tle"}};
+  EXPECT_EQ(names, expected);
+  EXPECT_EQ(s.inputs.size(), expected.size());
+  // Inline data is part of the scenario's text, not an input.
+  EXPECT_TRUE(default_scenario().inputs.empty());
+}
+
+TEST_F(ResumeFingerprint, AChangedFileIsRefusedByItsKeyAndTheUnchangedRunResumesByteIdentical) {
+  ASSERT_TRUE(run(dir / "full", false).complete());
+  const RunResult cut = run(dir / "cut", false, true);
+  ASSERT_FALSE(cut.complete());
+  ASSERT_GT(cut.steps_done, 0);
+  const std::vector<std::pair<std::string, std::string>> files = {{"spacecraft[0].body[0].file", "box.obj"},
+                                                                   {"spacecraft[0].orbit.file", "leo_sso.oem"},
+                                                                   {"spacecraft[0].attitude.file", "leo_sso_nadir.aem"},
+                                                                   {"spacecraft[1].orbit.file", "sentinel2.tle"}};
+  for (const auto& [key, name] : files) {
+    const std::string original = slurp(dir / name);
+    std::ofstream(dir / name, std::ios::app) << "\n";  // one byte more: the rows may not change, the input has
+    EXPECT_NE(refusal(dir / "cut").find(key + " " + name + " changed since the interrupted run"), std::string::npos)
+        << refusal(dir / "cut");
+    std::ofstream(dir / name, std::ios::binary | std::ios::trunc) << original;
+  }
+  const RunResult resumed = run(dir / "cut", true);
+  ASSERT_TRUE(resumed.complete());
+  EXPECT_EQ(resumed.first_step, cut.steps_done);
+  for (const char* file : {"timeseries.csv", "faces.csv"}) {
+    EXPECT_EQ(slurp(dir / "cut" / file), slurp(dir / "full" / file)) << file;
+  }
+  auto summary = [](const fs::path& p) {
+    nlohmann::json j = nlohmann::json::parse(slurp(p / "summary.json"));
+    j.erase("run_seconds");
+    return j;
+  };
+  EXPECT_EQ(summary(dir / "cut"), summary(dir / "full"));
+}
+
+TEST_F(ResumeFingerprint, ChangedOptionsTextOrVersionAreNamed) {
+  ASSERT_FALSE(run(dir / "cut", false, true).complete());
+  EXPECT_NE(refusal(dir / "cut", SolverMethod::raytrace).find("--method changed from projection to raytrace"),
+            std::string::npos);
+  EXPECT_NE(refusal(dir / "cut", {}, true).find("--strings is given now but was not to the interrupted run"),
+            std::string::npos);
+  std::ofstream(scenario) << text << "\n";
+  EXPECT_NE(refusal(dir / "cut").find("the scenario text changed since the interrupted run"), std::string::npos);
+  std::ofstream(scenario) << text;
+
+  // .umbra-run is JSON a person can read; another version's partial files are refused by version.
+  const fs::path fingerprint = dir / "cut" / ".umbra-run";
+  nlohmann::json j = nlohmann::json::parse(slurp(fingerprint));
+  EXPECT_EQ(j.at("method"), "projection");
+  EXPECT_EQ(j.at("inputs").size(), 4u);
+  EXPECT_EQ(j.at("inputs")[0].at("key"), load_scenario(scenario).inputs[0].key);
+  const std::string version = j.at("umbra");
+  j["umbra"] = "0.0.1";
+  std::ofstream(fingerprint) << j.dump(2);
+  EXPECT_NE(refusal(dir / "cut").find("umbra 0.0.1 wrote the partial files, this is " + version), std::string::npos)
+      << refusal(dir / "cut");
+  std::ofstream(fingerprint) << "0123456789abcdef\n";  // what umbra 0.1.0 wrote before
+  EXPECT_NE(refusal(dir / "cut").find("cannot tell what the interrupted run there was"), std::string::npos);
 }
 
 TEST(InstantSolver, KeepsItsSolversAndAnswersAsSolveInstant) {

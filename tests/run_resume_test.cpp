@@ -128,6 +128,28 @@ TEST_F(RunResume, SigkillMidRowThenResumeGivesByteIdenticalFiles) {
   EXPECT_TRUE(same_file(dir, "timeseries.csv"));
 }
 
+// A file the scenario reads, edited while the run was interrupted: the resume refuses with exit 2
+// and names the file by its key, instead of mixing two spacecraft's rows in one file.
+TEST_F(RunResume, AMeshEditedSinceTheInterruptionIsRefusedByItsKey) {
+  fs::copy_file(fs::path(UMBRA_TEST_DATA_DIR) / "meshes" / "box.obj", dir / "box.obj");
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(scenario));
+  j["body"].push_back({{"type", "mesh"}, {"name", "antenna"}, {"file", "box.obj"}, {"scale", 0.2},
+                       {"offset_m", {0.0, 0.0, -2.0}}});
+  std::ofstream(scenario) << j.dump();
+  int status = 0;
+  if (!interrupt(dir / "cut", SIGINT, status)) GTEST_SKIP() << "the run finished before it could be interrupted";
+  const std::string mesh = test::read_file(dir / "box.obj");
+  std::ofstream(dir / "box.obj", std::ios::app) << "# edited\n";
+  ChildOptions options;
+  options.stderr_file = dir / "stderr.txt";
+  EXPECT_EQ(wait_for(spawn(run_args(dir / "cut", true), options)), kExitBadInput);
+  const std::string message = test::read_file(options.stderr_file);
+  const std::string key = "body[" + std::to_string(j["body"].size() - 1) + "].file";
+  EXPECT_NE(message.find(key + " box.obj changed since the interrupted run"), std::string::npos) << message;
+  std::ofstream(dir / "box.obj", std::ios::binary | std::ios::trunc) << mesh;
+  EXPECT_EQ(wait_for(spawn(run_args(dir / "cut", true))), kExitOk);
+}
+
 // A full disk while the rows stream: exit 1 naming the file and the reason, and the rows written
 // before stay resumable; the resume, with room again, ends with an uninterrupted run's files.
 TEST_F(RunResume, AFullDiskExitsOneNamingTheFileAndTheRunResumes) {

@@ -134,7 +134,6 @@ fs::path run(const Scenario& s, SolverMethod method, const std::string& tag) {
   RunRequest request;
   request.method = method;
   request.out_dir = dir;
-  request.fingerprint = "test";
   EXPECT_TRUE(run_to_files(s, request).complete());
   return dir;
 }

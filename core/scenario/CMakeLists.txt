@@ -4,6 +4,8 @@
 umbra_add_library(NAME scenario
   SRCS src/scenario.cpp src/default_scenario.cpp src/json_reader.cpp src/electrical_reader.cpp src/panel_fit.cpp
        src/mesh_import.cpp src/simulation.cpp src/solver_factory.cpp src/compare.cpp src/run_summary.cpp
-       src/series_row.cpp src/run_files.cpp src/run.cpp src/constellation.cpp src/spacecraft_srp.cpp
+       src/series_row.cpp src/scenario_inputs.cpp src/run_files.cpp src/run.cpp src/constellation.cpp src/spacecraft_srp.cpp
   DEPS umbra::flight
   PRIVATE_DEPS umbra::raytrace umbra::projection nlohmann_json::nlohmann_json assimp::assimp TBB::tbb)
+# The version a run's fingerprint records (.umbra-run): the project's, from the top CMakeLists.txt.
+target_compile_definitions(umbra_scenario PRIVATE UMBRA_VERSION="${PROJECT_VERSION}")

@@ -170,7 +170,6 @@ int run_job(const CommonOptions& o, const std::string& out_dir, bool quiet, bool
   RunRequest request;
   request.method = method_for(o, s);
   request.out_dir = dir;
-  request.fingerprint = run_fingerprint(s, *request.method);
   request.resume = resume;
   request.strings = strings;
   request.cancel = &g_cancel;

@@ -1,5 +1,6 @@
 #include "internal/constellation.hpp"
 
+#include "internal/scenario_inputs.hpp"
 #include "umbra/flight/sgp4.hpp"
 #include "umbra/flight/tle.hpp"
 #include "umbra/model/error.hpp"
@@ -119,6 +120,7 @@ Constellation parse_tle_constellation(const JsonNode& node, const FileResolver& 
   } catch (const InputError& e) {
     file.fail(e.message());
   }
+  note_input(file, resolved);  // for --resume: Scenario::inputs
   const std::string display = resolved.display.empty() ? resolved.path.lexically_normal().string() : resolved.display;
   std::vector<TleElements> sets;
   try {

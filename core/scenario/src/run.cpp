@@ -162,8 +162,7 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   RunResult result;
   result.method = method_of(scenario, request.method);
   result.steps_total = scenario.step_count();
-  RunFiles files(scenario, request.out_dir, request.fingerprint, request.resume);
-  if (request.strings) files.write_strings_csv();
+  RunFiles files(scenario, request.out_dir, run_fingerprint(scenario, result.method, request.strings), request.resume);
 
   RunOptions options = run_options(scenario, request.strings);
   options.first_step = files.resume_step();

@@ -1,8 +1,13 @@
 #include "umbra/scenario/run_files.hpp"
 
+#include "internal/scenario_inputs.hpp"
 #include "internal/series_row.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/output_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 
 #include <cstdio>
 #include <fstream>
@@ -18,6 +23,40 @@ using internal::RowFile;
 constexpr const char* kFingerprintFile = ".umbra-run";
 
 std::filesystem::path partial(const std::filesystem::path& file) { return file.string() + ".partial"; }
+
+// .umbra-run: the fingerprint as JSON, readable by a person wondering what a folder holds.
+std::string fingerprint_json(const RunFingerprint& f) {
+  nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
+  for (const ScenarioInput& i : f.inputs) inputs.push_back({{"key", i.key}, {"name", i.name}, {"hash", i.hash}});
+  const nlohmann::ordered_json j = {{"umbra", f.version},
+                            {"scenario_text", f.scenario_text},
+                            {"inputs", std::move(inputs)},
+                            {"method", std::string(to_string(f.method))},
+                            {"strings", f.strings}};
+  return j.dump(2) + "\n";
+}
+
+// None when the file is missing or not a fingerprint this version writes.
+std::optional<RunFingerprint> read_fingerprint(const std::filesystem::path& file) {
+  const std::optional<std::string> text = read_whole_file(file);
+  if (!text) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(*text);
+    RunFingerprint f;
+    f.version = j.at("umbra").get<std::string>();
+    f.scenario_text = j.at("scenario_text").get<std::string>();
+    for (const nlohmann::json& i : j.at("inputs")) {
+      f.inputs.push_back({i.at("key").get<std::string>(), i.at("name").get<std::string>(), i.at("hash").get<std::string>()});
+    }
+    const std::optional<SolverMethod> method = parse_solver_method(j.at("method").get<std::string>());
+    if (!method) return std::nullopt;
+    f.method = *method;
+    f.strings = j.at("strings").get<bool>();
+    return f;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
 
 // A file's lines of StepRows, and where each step's end.
 template <class Rows>
@@ -78,7 +117,7 @@ void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination&
   rows_.strings_end.push_back(rows_.strings.size());
 }
 
-RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint,
+RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint,
                    bool resume)
     : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), printer_(scenario, false), summary_(scenario) {
   streams_.push_back({RowFile::series, {}, {}});
@@ -94,12 +133,19 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
 
   if (resume) {
     resume_from_partial();
-    return;
+  } else {
+    write_file_atomically(dir / kFingerprintFile, fingerprint_json(fingerprint_));
+    for (Stream& s : streams_) {
+      s.out.emplace(partial(dir / internal::file_name(s.file)));
+      s.out->write(internal::header(s.file));
+    }
   }
-  write_file_atomically(dir / kFingerprintFile, fingerprint_ + "\n");
-  for (Stream& s : streams_) {
-    s.out.emplace(partial(dir / internal::file_name(s.file)));
-    s.out->write(internal::header(s.file));
+  if (fingerprint_.strings) {
+    // Every string's voltage, current and power at every step, for panels with an electrical
+    // layout (not resumable: a resumed run's file holds the new steps).
+    strings_.emplace(dir_ / "strings.csv");
+    printer_.print_strings(true);
+    strings_->write(internal::header(RowFile::strings));
   }
 }
 
@@ -112,11 +158,18 @@ void RunFiles::resume_from_partial() {
                                                                         : "no interrupted run to resume there");
     }
   }
-  std::ifstream fp(dir_ / kFingerprintFile);
-  std::string stored;
-  std::getline(fp, stored);
-  if (stored != fingerprint_) {
-    throw InputError(where, "--resume", "the interrupted run there used another scenario or other settings");
+  const std::optional<RunFingerprint> earlier = read_fingerprint(dir_ / kFingerprintFile);
+  if (!earlier) {
+    throw InputError(where, "--resume",
+                     "cannot tell what the interrupted run there was (its " + std::string(kFingerprintFile) +
+                         " is missing or from another version of umbra); run without --resume to start afresh");
+  }
+  if (const std::vector<std::string> changes = fingerprint_.changes_since(*earlier); !changes.empty()) {
+    std::string what;
+    for (const std::string& c : changes) what += (what.empty() ? "" : "; ") + c;
+    throw InputError(where, "--resume",
+                     "cannot continue the interrupted run there: " + what +
+                         " (undo the change, or run without --resume to start afresh)");
   }
 
   // Every file is streamed twice (count the complete rows, then re-read that many), so resuming
@@ -207,12 +260,6 @@ void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
   if (strings_) strings_->write(slice(rows.strings, rows.strings_end));
 }
 
-void RunFiles::write_strings_csv() {
-  strings_.emplace(dir_ / "strings.csv");
-  printer_.print_strings(true);
-  strings_->write(internal::header(RowFile::strings));
-}
-
 void RunFiles::flush() {
   if (strings_) strings_->flush();
   for (Stream& s : streams_) {
@@ -236,15 +283,47 @@ std::string RunFiles::finish(const RunInfo& info) {
 
 namespace umbra {
 
-std::string run_fingerprint(const Scenario& scenario, SolverMethod method) {
-  const std::string settings =
-      "\nmethod=" + std::string(to_string(method)) + "\nk=" + std::to_string(scenario.solver.samples_per_cell) +
-      "\nface_samples_per_m2=" + std::to_string(scenario.solver.face_samples_per_m2);
-  uint64_t h = scenario.text_hash;  // FNV-1a is a stream: the text's state, continued with the settings
-  for (unsigned char c : settings) h = (h ^ c) * 1099511628211ULL;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
+std::vector<std::string> RunFingerprint::changes_since(const RunFingerprint& earlier) const {
+  std::vector<std::string> out;
+  if (version != earlier.version) {
+    out.push_back("umbra " + earlier.version + " wrote the partial files, this is " + version);
+  }
+  if (scenario_text != earlier.scenario_text) out.push_back("the scenario text changed since the interrupted run");
+  const auto find = [](const std::vector<ScenarioInput>& in, const std::string& key) {
+    return std::find_if(in.begin(), in.end(), [&key](const ScenarioInput& i) { return i.key == key; });
+  };
+  for (const ScenarioInput& now : inputs) {
+    const auto then = find(earlier.inputs, now.key);
+    if (then == earlier.inputs.end()) {
+      out.push_back(now.key + " " + now.name + " was not read by the interrupted run");
+    } else if (then->name != now.name) {
+      out.push_back(now.key + " names " + now.name + ", the interrupted run's named " + then->name);
+    } else if (then->hash != now.hash) {
+      out.push_back(now.key + " " + now.name + " changed since the interrupted run");
+    }
+  }
+  for (const ScenarioInput& then : earlier.inputs) {
+    if (find(inputs, then.key) == inputs.end()) out.push_back(then.key + " " + then.name + " is no longer read");
+  }
+  if (method != earlier.method) {
+    out.push_back("--method changed from " + std::string(to_string(earlier.method)) + " to " +
+                  std::string(to_string(method)));
+  }
+  if (strings != earlier.strings) {
+    out.push_back(strings ? "--strings is given now but was not to the interrupted run"
+                          : "--strings was given to the interrupted run but not now");
+  }
+  return out;
+}
+
+RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings) {
+  RunFingerprint f;
+  f.version = UMBRA_VERSION;
+  f.scenario_text = internal::hash_text(scenario.text_hash);
+  f.inputs = scenario.inputs;
+  f.method = method;
+  f.strings = strings;
+  return f;
 }
 
 }  // namespace umbra

@@ -4,6 +4,7 @@
 #include "internal/electrical_reader.hpp"
 #include "internal/json_reader.hpp"
 #include "internal/panel_fit.hpp"
+#include "internal/scenario_inputs.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/receiver.hpp"
 #include "umbra/model/text_file.hpp"
@@ -56,6 +57,7 @@ ResolvedFile resolve(const JsonNode& file, const FileResolver& files, std::strin
     const bool vowel = !kind.empty() && std::string_view("aeiouAEIOU").find(kind[0]) != std::string_view::npos;
     file.fail("'" + r.display + "' is a folder, not " + (vowel ? "an " : "a ") + std::string(kind) + " file");
   }
+  internal::note_input(file, r);  // for --resume: Scenario::inputs
   return r;
 }
 
@@ -1100,6 +1102,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   root.expect_object({"name", "epoch", "duration_s", "step_s", "sun", "eclipse", "solver", "spacecraft", "body",
                       "panels", "orbit", "attitude", "srp", "constellation"});
 
+  internal::InputLog inputs;  // what resolve() reads, into s.inputs
   Scenario s;
   s.source = source;
   s.text_hash = 1469598103934665603ULL;
@@ -1112,6 +1115,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   check_spans(s);
   check_panel_placement(s);
   parse_solver(root, s);
+  s.inputs = inputs.take();
   return s;
 }
 

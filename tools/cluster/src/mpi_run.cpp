@@ -276,8 +276,7 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   std::exception_ptr refused;
   if (w.root()) {
     try {
-      files.emplace(scenario, request.out_dir, request.fingerprint, request.resume);
-      if (request.strings) files->write_strings_csv();
+      files.emplace(scenario, request.out_dir, run_fingerprint(scenario, result.method, request.strings), request.resume);
       first = files->resume_step();
     } catch (...) {
       refused = std::current_exception();

@@ -302,7 +302,6 @@ py::dict run_to_dir(const ScenarioCore& core, const std::string& out_dir, const 
   RunRequest request;
   request.method = method_argument(fn, method);
   request.out_dir = out_dir;
-  request.fingerprint = run_fingerprint(core.s(), request.method.value_or(core.s().solver.method));
   request.strings = strings;
   RunMonitor monitor(std::move(progress));
   request.cancel = monitor.cancel();

@@ -322,7 +322,6 @@ RunResult execute_run(const Execution& e, const std::filesystem::path& out_dir, 
   RunRequest request;
   request.method = e.method.value_or(s.solver.method);
   request.out_dir = out_dir;
-  request.fingerprint = run_fingerprint(s, *request.method);
   request.resume = resume;
   request.strings = e.strings;
   request.cancel = cancel;

@@ -91,8 +91,7 @@ RunOptions run_options(const Scenario& scenario, bool strings = false);
 struct RunRequest {
   std::optional<SolverMethod> method;  ///< none: the scenario's solver.method
   std::filesystem::path out_dir;
-  std::string fingerprint;                    ///< run_fingerprint() of the scenario text and settings
-  bool resume = false;                        ///< continue the partial files in out_dir
+  bool resume = false;                        ///< continue the partial files in out_dir (same run_fingerprint())
   bool strings = false;                       ///< also strings.csv
   const std::atomic<bool>* cancel = nullptr;  ///< checked between batches
   std::function<void(long long done, long long total)> progress;

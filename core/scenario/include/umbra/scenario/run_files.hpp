@@ -56,14 +56,34 @@ class RowPrinter final : public StepSink {
 /// Whether a run of `scenario` writes srp.csv: some spacecraft has an `srp` block.
 bool writes_srp(const Scenario& scenario);
 
+/// What a run's rows depend on, kept in `.umbra-run` (JSON) beside the partial files, so that a
+/// resumed run continues only the same run: the program that writes the rows, the scenario's text,
+/// the content of every file it read (Scenario::inputs) and the options that change rows.
+struct RunFingerprint {
+  std::string version;        ///< of umbra
+  std::string scenario_text;  ///< hash of the scenario's JSON text
+  std::vector<ScenarioInput> inputs;
+  SolverMethod method = SolverMethod::raytrace;
+  bool strings = false;  ///< strings.csv too
+
+  /// What differs in this run from `earlier`'s, one sentence each, naming the input or option
+  /// ("body[0].file bus.obj changed since the interrupted run", "--method changed from raytrace to
+  /// projection"); empty when nothing does.
+  std::vector<std::string> changes_since(const RunFingerprint& earlier) const;
+};
+
+/// The fingerprint of a run of `scenario` with `method` (and strings.csv with `strings`).
+RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings = false);
+
 class RunFiles final : public StepSink {
  public:
-  /// Opens `dir`/timeseries.csv.partial and faces.csv.partial (creating dir). `fingerprint`
-  /// identifies the scenario and settings; with `resume` the partial files of an earlier run with
-  /// the same fingerprint are kept up to their last complete step (see resume_step()). Throws
-  /// OutputError for unwritable folders and InputError when there is nothing (or something else)
-  /// to resume.
-  RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint, bool resume);
+  /// Opens `dir`/timeseries.csv.partial and faces.csv.partial (creating dir), and strings.csv with
+  /// `fingerprint.strings`. With `resume` the partial files of an earlier run with the same
+  /// fingerprint are kept up to their last complete step (see resume_step()). Throws OutputError
+  /// for unwritable folders and InputError when there is nothing to resume, or when the
+  /// interrupted run's fingerprint differs (the message says what changed).
+  RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint,
+           bool resume);
   ~RunFiles() override;
   RunFiles(const RunFiles&) = delete;
   RunFiles& operator=(const RunFiles&) = delete;
@@ -77,10 +97,6 @@ class RunFiles final : public StepSink {
   /// run's scenario) and adds it to the totals: what write() does with a step printed elsewhere.
   /// The caller keeps write()'s order: steps in time order, spacecraft in order within a step.
   void append(size_t spacecraft_index, const StepRows& rows, size_t step);
-
-  /// Also write `dir`/strings.csv: every string's voltage, current and power at every step, for
-  /// panels with an electrical layout (not resumable: a resumed run's file holds the new steps).
-  void write_strings_csv();
 
   /// Flushes the partial files (an interrupted run keeps them for --resume).
   void flush();
@@ -97,7 +113,7 @@ class RunFiles final : public StepSink {
 
   const Scenario& scenario_;
   std::filesystem::path dir_;
-  std::string fingerprint_;
+  RunFingerprint fingerprint_;
   /// One of the files streamed in step order, resumable.
   struct Stream {
     internal::RowFile file;
@@ -110,9 +126,5 @@ class RunFiles final : public StepSink {
   RunSummary summary_;
   long long resume_step_ = 0;
 };
-
-/// The run's fingerprint for resume: FNV-1a over the scenario's text and the settings that change
-/// the rows, as 16 hex digits. A resumed run refuses another scenario's partial files.
-std::string run_fingerprint(const Scenario& scenario, SolverMethod method);
 
 }  // namespace umbra

@@ -80,6 +80,14 @@ struct SpacecraftConfig {
   std::string key_path;  ///< "" (top level) or "spacecraft[i]", for messages
 };
 
+/// A file the scenario read through its FileResolver (a `"file"` key: mesh, TLE, OEM, AEM), as a
+/// resumed run checks it: the same key, the same name, the same bytes.
+struct ScenarioInput {
+  std::string key;   ///< key path, e.g. "body[0].file"
+  std::string name;  ///< the reference as written, e.g. "bus.obj"
+  std::string hash;  ///< of the content: "fnv1a64:" and 16 hex digits ("unreadable" if it could not be read)
+};
+
 struct Scenario {
   std::string name;
   std::string source;          ///< file the scenario came from, or `<default scenario>`
@@ -93,6 +101,8 @@ struct Scenario {
   std::vector<std::string> warnings;         ///< non-fatal findings (dropped degenerate triangles, ...)
   /// FNV-1a state over the JSON text the scenario was parsed from (run_fingerprint continues it).
   std::uint64_t text_hash = 0;
+  /// Every file the scenario read, in the order read (inline data is in the text).
+  std::vector<ScenarioInput> inputs;
 
   /// Number of time steps: floor(duration / step) + 1.
   long long step_count() const;
