@@ -79,9 +79,12 @@ class RunResume : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir); }
 
+  std::vector<std::string> flags;  // more options for every run
+
   std::vector<std::string> run_args(const fs::path& out, bool resume) {
     std::vector<std::string> a = {"umbra", "run", scenario.string(), "--quiet", "--out", out.string()};
     if (resume) a.push_back("--resume");
+    a.insert(a.end(), flags.begin(), flags.end());
     return a;
   }
 
@@ -125,6 +128,24 @@ TEST_F(RunResume, SigkillMidRowThenResumeGivesByteIdenticalFiles) {
   int status = 0;
   if (!interrupt(dir / "cut", SIGKILL, status)) GTEST_SKIP() << "the run finished before it could be killed";
   ASSERT_EQ(wait_for(spawn(run_args(dir / "cut", true))), kExitOk);
+  EXPECT_TRUE(same_file(dir, "timeseries.csv"));
+}
+
+// strings.csv resumes like the other files (it was cut to the resumed steps): the paper's power
+// example over half a day, each string's operating point at every step.
+TEST_F(RunResume, StringsCsvResumesByteIdentical) {
+  nlohmann::json j =
+      nlohmann::json::parse(std::ifstream(std::string(UMBRA_SOURCE_DIR) + "/examples/paper_single_axis_power.json"));
+  j["duration_s"] = 43200;
+  std::ofstream(scenario) << j.dump();
+  flags = {"--strings"};
+  ASSERT_EQ(wait_for(spawn(run_args(dir / "full", false))), kExitOk);
+  int status = 0;
+  if (!interrupt(dir / "cut", SIGINT, status)) GTEST_SKIP() << "the run finished before it could be interrupted";
+  EXPECT_EQ(status, kExitInterrupted);
+  EXPECT_TRUE(fs::exists(dir / "cut" / "strings.csv.partial"));
+  ASSERT_EQ(wait_for(spawn(run_args(dir / "cut", true))), kExitOk);
+  EXPECT_TRUE(same_file(dir, "strings.csv"));
   EXPECT_TRUE(same_file(dir, "timeseries.csv"));
 }
 

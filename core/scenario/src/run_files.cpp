@@ -119,10 +119,15 @@ void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination&
 
 RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint,
                    bool resume)
-    : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), printer_(scenario, false), summary_(scenario) {
+    : scenario_(scenario),
+      dir_(dir),
+      fingerprint_(fingerprint),
+      printer_(scenario, fingerprint.strings),
+      summary_(scenario) {
   streams_.push_back({RowFile::series, {}, {}});
   streams_.push_back({RowFile::faces, {}, {}});
   if (writes_srp(scenario)) streams_.push_back({RowFile::srp, {}, {}});
+  if (fingerprint.strings) streams_.push_back({RowFile::strings, {}, {}});
   for (Stream& s : streams_) {
     for (const SpacecraftConfig& sc : scenario.spacecraft)
       s.rows.push_back(internal::rows_per_step(s.file, sc, make_receivers(sc.spacecraft)));
@@ -133,31 +138,23 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
 
   if (resume) {
     resume_from_partial();
-  } else {
-    write_file_atomically(dir / kFingerprintFile, fingerprint_json(fingerprint_));
-    for (Stream& s : streams_) {
-      s.out.emplace(partial(dir / internal::file_name(s.file)));
-      s.out->write(internal::header(s.file));
-    }
+    return;
   }
-  if (fingerprint_.strings) {
-    // Every string's voltage, current and power at every step, for panels with an electrical
-    // layout (not resumable: a resumed run's file holds the new steps).
-    strings_.emplace(dir_ / "strings.csv");
-    printer_.print_strings(true);
-    strings_->write(internal::header(RowFile::strings));
+  write_file_atomically(dir / kFingerprintFile, fingerprint_json(fingerprint_));
+  for (Stream& s : streams_) {
+    s.out.emplace(partial(dir / internal::file_name(s.file)));
+    s.out->write(internal::header(s.file));
   }
 }
 
 void RunFiles::resume_from_partial() {
   const std::string where = dir_.string();
-  for (const Stream& s : streams_) {
-    if (!std::filesystem::exists(partial(dir_ / internal::file_name(s.file)))) {
-      throw InputError(where, "--resume",
-                       std::filesystem::exists(dir_ / "timeseries.csv") ? "the run there is already complete"
-                                                                        : "no interrupted run to resume there");
-    }
+  if (!std::filesystem::exists(dir_ / kFingerprintFile) && !std::filesystem::exists(partial(dir_ / "timeseries.csv"))) {
+    throw InputError(where, "--resume",
+                     std::filesystem::exists(dir_ / "timeseries.csv") ? "the run there is already complete"
+                                                                      : "no interrupted run to resume there");
   }
+  // What changed is said before what is missing: a resume with --strings added misses strings.csv.
   const std::optional<RunFingerprint> earlier = read_fingerprint(dir_ / kFingerprintFile);
   if (!earlier) {
     throw InputError(where, "--resume",
@@ -170,6 +167,13 @@ void RunFiles::resume_from_partial() {
     throw InputError(where, "--resume",
                      "cannot continue the interrupted run there: " + what +
                          " (undo the change, or run without --resume to start afresh)");
+  }
+  for (const Stream& s : streams_) {
+    const auto file = partial(dir_ / internal::file_name(s.file));
+    if (!std::filesystem::exists(file)) {
+      throw InputError(file.string(), "--resume",
+                       "missing: the interrupted run's files are incomplete; run without --resume to start afresh");
+    }
   }
 
   // Every file is streamed twice (count the complete rows, then re-read that many), so resuming
@@ -257,11 +261,9 @@ void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
     }
   };
   for (Stream& s : streams_) write(s.file, *s.out);
-  if (strings_) strings_->write(slice(rows.strings, rows.strings_end));
 }
 
 void RunFiles::flush() {
-  if (strings_) strings_->flush();
   for (Stream& s : streams_) {
     if (s.out) s.out->flush();
   }
@@ -271,7 +273,6 @@ std::string RunFiles::finish(const RunInfo& info) {
   // Each file synced and renamed (OutputFile::commit), then summary.json, whose presence says the
   // run is complete; the fingerprint goes last, so a crash before it leaves a resumable run.
   for (Stream& s : streams_) s.out->commit(dir_ / internal::file_name(s.file));
-  if (strings_) strings_->sync();
   const std::string text = summary_.json(info);
   write_file_atomically(dir_ / "summary.json", text);
   std::error_code ec;

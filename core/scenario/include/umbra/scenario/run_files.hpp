@@ -1,9 +1,8 @@
 #pragma once
-// What a run writes: timeseries.csv, faces.csv and (for spacecraft with an `srp` block) srp.csv
-// streamed row by row in time order (a long run never holds its series in memory), strings.csv on
-// request, and summary.json from the running
-// totals (RunSummary). The CLI, the service and the Python module write through this one class,
-// so their files are the same bytes.
+// What a run writes: timeseries.csv, faces.csv, (for spacecraft with an `srp` block) srp.csv and
+// (on request) strings.csv streamed row by row in time order (a long run never holds its series in
+// memory), and summary.json from the running totals (RunSummary). The CLI, the service, the Python
+// module and MPI write through this one class, so their files are the same bytes.
 //
 // Nothing is lost when a run stops early: rows go to `<name>.partial` files that are renamed only
 // when the run completes, and a later run with resume = true truncates them to their last complete
@@ -44,7 +43,6 @@ class RowPrinter final : public StepSink {
   RowPrinter(const Scenario& scenario, bool strings);
   void write(size_t spacecraft_index, const StepState& state, const Illumination& result) override;
   StepRows& rows() { return rows_; }
-  void print_strings(bool on) { strings_ = on; }
 
  private:
   const Scenario& scenario_;
@@ -77,11 +75,12 @@ RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bo
 
 class RunFiles final : public StepSink {
  public:
-  /// Opens `dir`/timeseries.csv.partial and faces.csv.partial (creating dir), and strings.csv with
-  /// `fingerprint.strings`. With `resume` the partial files of an earlier run with the same
-  /// fingerprint are kept up to their last complete step (see resume_step()). Throws OutputError
-  /// for unwritable folders and InputError when there is nothing to resume, or when the
-  /// interrupted run's fingerprint differs (the message says what changed).
+  /// Opens `dir`/timeseries.csv.partial and faces.csv.partial (creating dir), srp.csv.partial for
+  /// writes_srp() and strings.csv.partial with `fingerprint.strings`. With `resume` the partial
+  /// files of an earlier run with the same fingerprint are kept up to their last complete step (see
+  /// resume_step()). Throws OutputError for unwritable folders and InputError when there is
+  /// nothing to resume, or when the interrupted run's fingerprint differs (the message says what
+  /// changed).
   RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint,
            bool resume);
   ~RunFiles() override;
@@ -120,8 +119,8 @@ class RunFiles final : public StepSink {
     std::vector<size_t> rows;  ///< per spacecraft: its rows of the file per step
     std::optional<OutputFile> out;
   };
-  std::vector<Stream> streams_;  // timeseries.csv, faces.csv, then srp.csv when writes_srp()
-  std::optional<OutputFile> strings_;
+  // timeseries.csv, faces.csv, then srp.csv when writes_srp() and strings.csv with fingerprint.strings
+  std::vector<Stream> streams_;
   RowPrinter printer_;
   RunSummary summary_;
   long long resume_step_ = 0;
