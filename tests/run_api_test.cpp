@@ -448,6 +448,25 @@ TEST_F(ResumeFingerprint, ChangedOptionsTextOrVersionAreNamed) {
   EXPECT_NE(refusal(dir / "cut").find("cannot tell what the interrupted run there was"), std::string::npos);
 }
 
+// summary.json's run_seconds is the wall time of every segment of an interrupted and resumed run:
+// each interruption records its segment's in .umbra-run, and the last adds its own.
+TEST_F(ResumeFingerprint, RunSecondsIsTheSumOverTheSegments) {
+  const auto recorded = [&] { return nlohmann::json::parse(slurp(dir / "cut" / ".umbra-run")).at("run_seconds").get<double>(); };
+  ASSERT_FALSE(run(dir / "cut", false, true).complete());
+  const double first = recorded();
+  EXPECT_GT(first, 0.0);
+  const RunResult second = run(dir / "cut", true, true);
+  ASSERT_FALSE(second.complete());
+  ASSERT_GT(second.steps_done, second.first_step);
+  const double two = recorded();
+  EXPECT_GT(two, first);
+  const RunResult last = run(dir / "cut", true);
+  ASSERT_TRUE(last.complete());
+  const double total = nlohmann::json::parse(slurp(dir / "cut" / "summary.json")).at("run_seconds").get<double>();
+  EXPECT_EQ(total, two + last.solve_seconds);
+  EXPECT_EQ(nlohmann::json::parse(last.summary_json).at("run_seconds").get<double>(), total);
+}
+
 TEST(InstantSolver, KeepsItsSolversAndAnswersAsSolveInstant) {
   auto s = std::make_shared<const Scenario>(default_scenario());
   const InstantSolver solver(s);

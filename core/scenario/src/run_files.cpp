@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 
 #include <cstdio>
 #include <fstream>
@@ -24,25 +25,33 @@ constexpr const char* kFingerprintFile = ".umbra-run";
 
 std::filesystem::path partial(const std::filesystem::path& file) { return file.string() + ".partial"; }
 
-// .umbra-run: the fingerprint as JSON, readable by a person wondering what a folder holds.
-std::string fingerprint_json(const RunFingerprint& f) {
+// .umbra-run, as JSON a person wondering what a folder holds can read: the fingerprint, and the
+// wall time the run's earlier segments spent (summary.json's run_seconds is their sum).
+struct RunRecord {
+  RunFingerprint fingerprint;
+  double run_seconds = 0;
+};
+
+std::string record_json(const RunFingerprint& f, double run_seconds) {
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
   for (const ScenarioInput& i : f.inputs) inputs.push_back({{"key", i.key}, {"name", i.name}, {"hash", i.hash}});
   const nlohmann::ordered_json j = {{"umbra", f.version},
-                            {"scenario_text", f.scenario_text},
-                            {"inputs", std::move(inputs)},
-                            {"method", std::string(to_string(f.method))},
-                            {"strings", f.strings}};
+                                    {"scenario_text", f.scenario_text},
+                                    {"inputs", std::move(inputs)},
+                                    {"method", std::string(to_string(f.method))},
+                                    {"strings", f.strings},
+                                    {"run_seconds", run_seconds}};
   return j.dump(2) + "\n";
 }
 
-// None when the file is missing or not a fingerprint this version writes.
-std::optional<RunFingerprint> read_fingerprint(const std::filesystem::path& file) {
+// None when the file is missing or not a record this version writes.
+std::optional<RunRecord> read_record(const std::filesystem::path& file) {
   const std::optional<std::string> text = read_whole_file(file);
   if (!text) return std::nullopt;
   try {
     const nlohmann::json j = nlohmann::json::parse(*text);
-    RunFingerprint f;
+    RunRecord r;
+    RunFingerprint& f = r.fingerprint;
     f.version = j.at("umbra").get<std::string>();
     f.scenario_text = j.at("scenario_text").get<std::string>();
     for (const nlohmann::json& i : j.at("inputs")) {
@@ -52,7 +61,8 @@ std::optional<RunFingerprint> read_fingerprint(const std::filesystem::path& file
     if (!method) return std::nullopt;
     f.method = *method;
     f.strings = j.at("strings").get<bool>();
-    return f;
+    r.run_seconds = j.at("run_seconds").get<double>();
+    return r;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }
@@ -138,13 +148,14 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
 
   if (resume) {
     resume_from_partial();
-    return;
+  } else {
+    write_file_atomically(dir / kFingerprintFile, record_json(fingerprint_, 0.0));
+    for (Stream& s : streams_) {
+      s.out.emplace(partial(dir / internal::file_name(s.file)));
+      s.out->write(internal::header(s.file));
+    }
   }
-  write_file_atomically(dir / kFingerprintFile, fingerprint_json(fingerprint_));
-  for (Stream& s : streams_) {
-    s.out.emplace(partial(dir / internal::file_name(s.file)));
-    s.out->write(internal::header(s.file));
-  }
+  opened_ = std::chrono::steady_clock::now();  // this segment's time counts from here, as the solve's does
 }
 
 void RunFiles::resume_from_partial() {
@@ -155,13 +166,13 @@ void RunFiles::resume_from_partial() {
                                                                       : "no interrupted run to resume there");
   }
   // What changed is said before what is missing: a resume with --strings added misses strings.csv.
-  const std::optional<RunFingerprint> earlier = read_fingerprint(dir_ / kFingerprintFile);
+  const std::optional<RunRecord> earlier = read_record(dir_ / kFingerprintFile);
   if (!earlier) {
     throw InputError(where, "--resume",
                      "cannot tell what the interrupted run there was (its " + std::string(kFingerprintFile) +
                          " is missing or from another version of umbra); run without --resume to start afresh");
   }
-  if (const std::vector<std::string> changes = fingerprint_.changes_since(*earlier); !changes.empty()) {
+  if (const std::vector<std::string> changes = fingerprint_.changes_since(earlier->fingerprint); !changes.empty()) {
     std::string what;
     for (const std::string& c : changes) what += (what.empty() ? "" : "; ") + c;
     throw InputError(where, "--resume",
@@ -175,6 +186,7 @@ void RunFiles::resume_from_partial() {
                        "missing: the interrupted run's files are incomplete; run without --resume to start afresh");
     }
   }
+  earlier_seconds_ = earlier->run_seconds;
 
   // Every file is streamed twice (count the complete rows, then re-read that many), so resuming
   // a year-long run holds one row at a time, not the file. A killed run may leave half a line:
@@ -232,7 +244,19 @@ void RunFiles::resume_from_partial() {
   resume_step_ = complete;
 }
 
-RunFiles::~RunFiles() = default;
+RunFiles::~RunFiles() {
+  // A run that stops on an error (a full disk) keeps its time too, when the disk still takes it.
+  if (finished_) return;
+  try {
+    save_seconds();
+  } catch (const OutputError&) {
+  }
+}
+
+void RunFiles::save_seconds() {
+  const double segment = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_).count();
+  write_file_atomically(dir_ / kFingerprintFile, record_json(fingerprint_, earlier_seconds_ + segment));
+}
 
 void RunFiles::write(size_t sc_index, const StepState& st, const Illumination& result) {
   StepRows& rows = printer_.rows();
@@ -267,14 +291,20 @@ void RunFiles::flush() {
   for (Stream& s : streams_) {
     if (s.out) s.out->flush();
   }
+  save_seconds();
 }
 
 std::string RunFiles::finish(const RunInfo& info) {
-  // Each file synced and renamed (OutputFile::commit), then summary.json, whose presence says the
-  // run is complete; the fingerprint goes last, so a crash before it leaves a resumable run.
-  for (Stream& s : streams_) s.out->commit(dir_ / internal::file_name(s.file));
-  const std::string text = summary_.json(info);
+  // What can fail for want of room (the last buffered rows, the fsyncs, summary.json's blocks)
+  // happens while every CSV is still partial, so a full disk here leaves a run that --resume
+  // completes; the renames, which need no room, come last, each synced (OutputFile::commit).
+  for (Stream& s : streams_) s.out->sync();
+  RunInfo all = info;
+  all.run_seconds += earlier_seconds_;
+  const std::string text = summary_.json(all);
   write_file_atomically(dir_ / "summary.json", text);
+  for (Stream& s : streams_) s.out->commit(dir_ / internal::file_name(s.file));
+  finished_ = true;
   std::error_code ec;
   std::filesystem::remove(dir_ / kFingerprintFile, ec);
   return text;

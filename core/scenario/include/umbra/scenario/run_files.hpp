@@ -14,6 +14,7 @@
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -97,18 +98,25 @@ class RunFiles final : public StepSink {
   /// The caller keeps write()'s order: steps in time order, spacecraft in order within a step.
   void append(size_t spacecraft_index, const StepRows& rows, size_t step);
 
-  /// Flushes the partial files (an interrupted run keeps them for --resume).
+  /// Flushes the partial files (an interrupted run keeps them for --resume) and records in
+  /// `.umbra-run` the time spent so far (this segment's since the files were opened, plus the
+  /// earlier segments' of a resumed run). A run stopped by an error records it when destroyed.
   void flush();
 
   /// Completes the run: renames the CSVs to their final names and writes summary.json
-  /// (atomically), returning its text.
+  /// (atomically), returning its text. `info.run_seconds` is this segment's solve time: a resumed
+  /// run's summary.json has it plus the earlier segments' (earlier_seconds()).
   std::string finish(const RunInfo& info);
+
+  /// The wall time the interrupted segments before this one spent (0 for a fresh run).
+  double earlier_seconds() const { return earlier_seconds_; }
 
   const RunSummary& summary() const { return summary_; }
   const WorstStep& worst() const { return summary_.worst(); }
 
  private:
   void resume_from_partial();
+  void save_seconds();
 
   const Scenario& scenario_;
   std::filesystem::path dir_;
@@ -124,6 +132,9 @@ class RunFiles final : public StepSink {
   RowPrinter printer_;
   RunSummary summary_;
   long long resume_step_ = 0;
+  double earlier_seconds_ = 0;
+  std::chrono::steady_clock::time_point opened_;
+  bool finished_ = false;
 };
 
 }  // namespace umbra

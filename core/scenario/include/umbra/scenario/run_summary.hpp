@@ -141,7 +141,7 @@ struct WorstStep {
 struct RunInfo {
   SolverMethod method = SolverMethod::raytrace;
   std::string source;      ///< the scenario's source
-  double run_seconds = 0;  ///< the solve's wall time
+  double run_seconds = 0;  ///< the solve's wall time, summed over the segments of a resumed run
 };
 
 class RunSummary {
