@@ -124,8 +124,7 @@ TEST_F(OutputFileTest, OpeningFailuresNameTheFile) {
     OutputFile missing(dir / "absent.partial", OutputFile::Mode::append);
     FAIL() << "appending to a missing file was accepted";
   } catch (const OutputError& e) {
-    EXPECT_NE(std::string(e.what()).find("absent.partial: cannot reopen: No such file"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("absent.partial: cannot reopen: No such file"), std::string::npos) << e.what();
   }
   try {
     write_file_atomically(dir / "no" / "such" / "folder.json", "x");

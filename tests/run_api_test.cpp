@@ -399,9 +399,9 @@ TEST_F(ResumeFingerprint, AChangedFileIsRefusedByItsKeyAndTheUnchangedRunResumes
   ASSERT_FALSE(cut.complete());
   ASSERT_GT(cut.steps_done, 0);
   const std::vector<std::pair<std::string, std::string>> files = {{"spacecraft[0].body[0].file", "box.obj"},
-                                                                   {"spacecraft[0].orbit.file", "leo_sso.oem"},
-                                                                   {"spacecraft[0].attitude.file", "leo_sso_nadir.aem"},
-                                                                   {"spacecraft[1].orbit.file", "sentinel2.tle"}};
+                                                                  {"spacecraft[0].orbit.file", "leo_sso.oem"},
+                                                                  {"spacecraft[0].attitude.file", "leo_sso_nadir.aem"},
+                                                                  {"spacecraft[1].orbit.file", "sentinel2.tle"}};
   for (const auto& [key, name] : files) {
     const std::string original = slurp(dir / name);
     std::ofstream(dir / name, std::ios::app) << "\n";  // one byte more: the rows may not change, the input has
@@ -451,7 +451,9 @@ TEST_F(ResumeFingerprint, ChangedOptionsTextOrVersionAreNamed) {
 // summary.json's run_seconds is the wall time of every segment of an interrupted and resumed run:
 // each interruption records its segment's in .umbra-run, and the last adds its own.
 TEST_F(ResumeFingerprint, RunSecondsIsTheSumOverTheSegments) {
-  const auto recorded = [&] { return nlohmann::json::parse(slurp(dir / "cut" / ".umbra-run")).at("run_seconds").get<double>(); };
+  const auto recorded = [&] {
+    return nlohmann::json::parse(slurp(dir / "cut" / ".umbra-run")).at("run_seconds").get<double>();
+  };
   ASSERT_FALSE(run(dir / "cut", false, true).complete());
   const double first = recorded();
   EXPECT_GT(first, 0.0);

@@ -154,8 +154,8 @@ TEST_F(RunResume, StringsCsvResumesByteIdentical) {
 TEST_F(RunResume, AMeshEditedSinceTheInterruptionIsRefusedByItsKey) {
   fs::copy_file(fs::path(UMBRA_TEST_DATA_DIR) / "meshes" / "box.obj", dir / "box.obj");
   nlohmann::json j = nlohmann::json::parse(std::ifstream(scenario));
-  j["body"].push_back({{"type", "mesh"}, {"name", "antenna"}, {"file", "box.obj"}, {"scale", 0.2},
-                       {"offset_m", {0.0, 0.0, -2.0}}});
+  j["body"].push_back(
+      {{"type", "mesh"}, {"name", "antenna"}, {"file", "box.obj"}, {"scale", 0.2}, {"offset_m", {0.0, 0.0, -2.0}}});
   std::ofstream(scenario) << j.dump();
   int status = 0;
   if (!interrupt(dir / "cut", SIGINT, status)) GTEST_SKIP() << "the run finished before it could be interrupted";

@@ -35,12 +35,9 @@ struct RunRecord {
 std::string record_json(const RunFingerprint& f, double run_seconds) {
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
   for (const ScenarioInput& i : f.inputs) inputs.push_back({{"key", i.key}, {"name", i.name}, {"hash", i.hash}});
-  const nlohmann::ordered_json j = {{"umbra", f.version},
-                                    {"scenario_text", f.scenario_text},
-                                    {"inputs", std::move(inputs)},
-                                    {"method", std::string(to_string(f.method))},
-                                    {"strings", f.strings},
-                                    {"run_seconds", run_seconds}};
+  const nlohmann::ordered_json j = {{"umbra", f.version},          {"scenario_text", f.scenario_text},
+                                    {"inputs", std::move(inputs)}, {"method", std::string(to_string(f.method))},
+                                    {"strings", f.strings},        {"run_seconds", run_seconds}};
   return j.dump(2) + "\n";
 }
 
@@ -55,7 +52,8 @@ std::optional<RunRecord> read_record(const std::filesystem::path& file) {
     f.version = j.at("umbra").get<std::string>();
     f.scenario_text = j.at("scenario_text").get<std::string>();
     for (const nlohmann::json& i : j.at("inputs")) {
-      f.inputs.push_back({i.at("key").get<std::string>(), i.at("name").get<std::string>(), i.at("hash").get<std::string>()});
+      f.inputs.push_back(
+          {i.at("key").get<std::string>(), i.at("name").get<std::string>(), i.at("hash").get<std::string>()});
     }
     const std::optional<SolverMethod> method = parse_solver_method(j.at("method").get<std::string>());
     if (!method) return std::nullopt;

@@ -133,7 +133,8 @@ void RunSummary::add_step(size_t sc, const StepState& state, const Illumination&
   // Each row as RunFiles prints it, read back as RunFiles and resume read it.
   internal::print_step_rows(s, sc, receivers, state, result, false, state_->line,
                             [&](internal::RowFile file, size_t index, std::string_view line) {
-                              const bool read = internal::add_printed_row(*this, file, line, sc, index, s.step_s).has_value();
+                              const bool read =
+                                  internal::add_printed_row(*this, file, line, sc, index, s.step_s).has_value();
                               UMBRA_CHECK(read);
                             });
 }

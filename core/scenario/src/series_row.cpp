@@ -113,8 +113,7 @@ const RowSchema<SeriesSource, TimeseriesRow>& series_schema() {
       {"hinge2_deg", general(9), [](const S& s) -> Value { return deg(s.state.hinges[s.panel].angle2_rad); }},
       {"shadow_area_m2", general(9), [](const S& s) -> Value { return s.result.shadow_area_m2; }},
       {"lit_area_m2", general(9), [](const S& s) -> Value { return s.result.lit_area_m2; }, into<&R::lit_area_m2>},
-      {"lit_fraction", general(9), [](const S& s) -> Value { return s.result.lit_fraction; },
-       into<&R::lit_fraction>},
+      {"lit_fraction", general(9), [](const S& s) -> Value { return s.result.lit_fraction; }, into<&R::lit_fraction>},
       {"irradiance_w_m2", general(9),
        [](const S& s) -> Value {
          const double cos_incidence = std::max(0.0, std::cos(s.result.incidence_rad));
@@ -235,16 +234,17 @@ size_t rows_per_step(RowFile file, const SpacecraftConfig& sc, const std::vector
     case RowFile::srp: return sc.spacecraft.srp ? 1 : 0;
     case RowFile::strings: {
       size_t n = 0;
-      for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) if (const PanelElectrical* e = sc.electrical_of(i)) n += e->strings.size();
+      for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) {
+        if (const PanelElectrical* e = sc.electrical_of(i)) n += e->strings.size();
+      }
       return n;
     }
   }
   UMBRA_CHECK(false);
 }
 
-void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Receiver>& receivers,
-                     const StepState& st, const Illumination& result, bool strings, CsvLine& line,
-                     const RowSink& sink) {
+void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Receiver>& receivers, const StepState& st,
+                     const Illumination& result, bool strings, CsvLine& line, const RowSink& sink) {
   const SpacecraftConfig& config = scenario.spacecraft[sc];
   UMBRA_CHECK_OP(result.faces.size(), ==, receivers.size());
   // A fixed Sun has no time: time_utc stays empty rather than an invented J2000.

@@ -276,7 +276,8 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   std::exception_ptr refused;
   if (w.root()) {
     try {
-      files.emplace(scenario, request.out_dir, run_fingerprint(scenario, result.method, request.strings), request.resume);
+      const RunFingerprint fingerprint = run_fingerprint(scenario, result.method, request.strings);
+      files.emplace(scenario, request.out_dir, fingerprint, request.resume);
       first = files->resume_step();
     } catch (...) {
       refused = std::current_exception();

@@ -82,8 +82,7 @@ class RunFiles final : public StepSink {
   /// resume_step()). Throws OutputError for unwritable folders and InputError when there is
   /// nothing to resume, or when the interrupted run's fingerprint differs (the message says what
   /// changed).
-  RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint,
-           bool resume);
+  RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint, bool resume);
   ~RunFiles() override;
   RunFiles(const RunFiles&) = delete;
   RunFiles& operator=(const RunFiles&) = delete;
