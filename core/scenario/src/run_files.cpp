@@ -9,8 +9,6 @@
 
 #include <algorithm>
 #include <chrono>
-
-#include <cstdio>
 #include <fstream>
 #include <string_view>
 #include <system_error>
@@ -158,10 +156,13 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
 
 void RunFiles::resume_from_partial() {
   const std::string where = dir_.string();
-  if (!std::filesystem::exists(dir_ / kFingerprintFile) && !std::filesystem::exists(partial(dir_ / "timeseries.csv"))) {
-    throw InputError(where, "--resume",
-                     std::filesystem::exists(dir_ / "timeseries.csv") ? "the run there is already complete"
-                                                                      : "no interrupted run to resume there");
+  if (!std::filesystem::exists(partial(dir_ / "timeseries.csv"))) {
+    if (std::filesystem::exists(dir_ / "timeseries.csv")) {
+      throw InputError(where, "--resume", "the run there is already complete");
+    }
+    if (!std::filesystem::exists(dir_ / kFingerprintFile)) {
+      throw InputError(where, "--resume", "no interrupted run to resume there");
+    }
   }
   // What changed is said before what is missing: a resume with --strings added misses strings.csv.
   const std::optional<RunRecord> earlier = read_record(dir_ / kFingerprintFile);
