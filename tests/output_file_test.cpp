@@ -38,7 +38,7 @@ class OutputFileTest : public ::testing::Test {
   }
 
   // Runs `body` in a child limited to `limit` bytes per file; returns what it wrote to the pipe
-  // (the OutputError's text) and whether it exited 0.
+  // (the StorageError's text) and whether it exited 0.
   static std::pair<std::string, bool> with_file_size_limit(rlim_t limit, const std::function<void(int fd)>& body) {
     int pipe_fd[2];
     if (::pipe(pipe_fd) != 0) return {"pipe failed", false};
@@ -82,7 +82,7 @@ TEST_F(OutputFileTest, AFullDiskNamesTheFileKeepsTheOldOneAndRemovesTheTemporary
     try {
       write_file_atomically(file, std::string(5000, 'x'));
       say(fd, "no error");
-    } catch (const OutputError& e) {
+    } catch (const StorageError& e) {  // the storage failed, not the folder: exit 1, resumable
       say(fd, e.what());
     }
   });
@@ -102,7 +102,7 @@ TEST_F(OutputFileTest, AStreamKeepsWhatWasWrittenBeforeTheDiskFilledAndAppendsAf
       for (int i = 0; i < 100; ++i) out.write(row);
       out.flush();
       say(fd, "no error");
-    } catch (const OutputError& e) {
+    } catch (const StorageError& e) {
       say(fd, e.what());
     }
   });
@@ -119,16 +119,22 @@ TEST_F(OutputFileTest, AStreamKeepsWhatWasWrittenBeforeTheDiskFilledAndAppendsAf
   EXPECT_EQ(fs::file_size(dir / "rows.csv"), 2004u);
 }
 
+// A folder that cannot be written is the user's to fix (another --out): an OutputError, not a
+// StorageError.
 TEST_F(OutputFileTest, OpeningFailuresNameTheFile) {
   try {
     OutputFile missing(dir / "absent.partial", OutputFile::Mode::append);
     FAIL() << "appending to a missing file was accepted";
+  } catch (const StorageError& e) {
+    FAIL() << "not a storage failure: " << e.what();
   } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("absent.partial: cannot reopen: No such file"), std::string::npos) << e.what();
   }
   try {
     write_file_atomically(dir / "no" / "such" / "folder.json", "x");
     FAIL() << "a file in a missing folder was accepted";
+  } catch (const StorageError& e) {
+    FAIL() << "not a storage failure: " << e.what();
   } catch (const OutputError& e) {
     EXPECT_NE(std::string(e.what()).find("folder.json"), std::string::npos) << e.what();
   }

@@ -178,13 +178,25 @@ TEST_F(RunResume, AFullDiskExitsOneNamingTheFileAndTheRunResumes) {
   ChildOptions cramped;
   cramped.stderr_file = dir / "stderr.txt";
   cramped.file_size_limit = 300'000;  // a few hundred steps of timeseries.csv
-  EXPECT_EQ(wait_for(spawn(run_args(dir / "cut", false), cramped)), kExitOutput);
+  EXPECT_EQ(wait_for(spawn(run_args(dir / "cut", false), cramped)), kExitStorage);
   const std::string message = test::read_file(cramped.stderr_file);
   EXPECT_NE(message.find(".csv.partial: cannot write: File too large"), std::string::npos) << message;
   EXPECT_FALSE(fs::exists(dir / "cut" / "timeseries.csv"));
   ASSERT_EQ(wait_for(spawn(run_args(dir / "cut", true))), kExitOk);
   EXPECT_TRUE(same_file(dir, "timeseries.csv"));
   EXPECT_TRUE(same_file(dir, "faces.csv"));
+}
+
+// An output folder that cannot be created (here a regular file stands in its path) is the user's
+// to fix, not the storage failing: exit 2 naming the folder, as any bad input, not 1.
+TEST_F(RunResume, AnOutputFolderThatCannotBeCreatedIsBadInputNamingIt) {
+  std::ofstream(dir / "a_file") << "not a folder";
+  ChildOptions options;
+  options.stderr_file = dir / "stderr.txt";
+  EXPECT_EQ(wait_for(spawn(run_args(dir / "a_file" / "out", false), options)), kExitBadInput);
+  const std::string message = test::read_file(options.stderr_file);
+  EXPECT_NE(message.find((dir / "a_file" / "out").string() + ": cannot create folder"), std::string::npos) << message;
+  EXPECT_EQ(wait_for(spawn(run_args(dir / "a_file", false), options)), kExitBadInput);
 }
 
 TEST_F(RunResume, ResumeRefusesWhatItCannotContinue) {

@@ -3,7 +3,7 @@
 # one process writes, for a Walker and a TLE-file constellation and for one spacecraft with power
 # and strings.csv split into step blocks; a rank killed mid-run fails the
 # run within a bounded time naming the rank, and --resume under another rank count ends with the
-# uninterrupted run's bytes.
+# uninterrupted run's bytes; an output folder that cannot be made exits 2, a full disk 1.
 #   mpi_run_test.sh UMBRA MPIEXEC SOURCE_DIR WORK_DIR
 set -u
 umbra=$1
@@ -58,6 +58,27 @@ for n in 2 3; do
 done
 [ "$(grep -c ',walker-P[1-3]-S[1-8],' "$work/w1/timeseries.csv")" -eq $((24 * 1441 * 2)) ] ||
   fail "timeseries.csv does not hold 24 satellites x 1441 steps x 2 panels"
+
+# An output folder that cannot be created (a regular file in its path) is bad input: exit 2 naming
+# it. A full disk under rank 0 (a file size limit on the ranks, not on mpirun, whose shared memory
+# needs the room) is the storage failing: exit 1 naming the file; --resume with room again ends
+# with the uninterrupted run's bytes.
+echo "not a folder" >"$work/a_file"
+mpirun 2 "$umbra" run "$walker" --out "$work/a_file/out" --threads 1 >"$work/nodir.log" 2>&1
+code=$?
+[ "$code" -eq 2 ] || fail "an output folder that cannot be created exited $code, not 2"
+grep -q "a_file/out: cannot create folder" "$work/nodir.log" || fail "the folder is not named: $(cat "$work/nodir.log")"
+# shellcheck disable=SC2016
+mpirun 2 sh -c 'trap "" XFSZ; ulimit -f 500; exec "$0" "$@"' "$umbra" run "$walker" --out "$work/cramped" \
+  --threads 1 >"$work/cramped.log" 2>&1
+code=$?
+[ "$code" -eq 1 ] || fail "a full disk exited $code, not 1"
+grep -q "cramped/timeseries.csv.partial: cannot write: File too large" "$work/cramped.log" ||
+  fail "the full disk's file is not named: $(grep 'umbra run' "$work/cramped.log")"
+[ ! -e "$work/cramped/timeseries.csv" ] || fail "a full disk left a complete-looking timeseries.csv"
+mpirun 2 "$umbra" run "$walker" --out "$work/cramped" --threads 1 --resume >"$work/cramped-resume.log" 2>&1 ||
+  fail "--resume after a full disk: $(tail -5 "$work/cramped-resume.log")"
+same_files "$work/w1" "$work/cramped"
 
 # A TLE-file constellation (more ranks than satellites: some ranks get blocks, not spacecraft).
 cat >"$work/tle.json" <<JSON

@@ -490,9 +490,12 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   } catch (const InputError& e) {
     err << e.what() << "\n";
     return kExitBadInput;
+  } catch (const StorageError& e) {
+    err << e.what() << "\n";
+    return kExitStorage;
   } catch (const OutputError& e) {
     err << e.what() << "\n";
-    return kExitOutput;
+    return kExitBadInput;
   } catch (const std::bad_alloc&) {
     err << "internal error: out of memory\n";
     return kExitInternal;

@@ -19,7 +19,11 @@ namespace {
 // "out/summary.json: cannot write: No space left on device". Callers read errno at once, before
 // building a message can change it.
 [[noreturn]] void fail_at(const std::filesystem::path& file, const std::string& what, int error) {
-  throw OutputError(file.string() + ": cannot " + what + ": " + std::generic_category().message(error));
+  const std::string message = file.string() + ": cannot " + what + ": " + std::generic_category().message(error);
+  // The storage failing (no room, a limit, the device) is told apart from a folder that cannot be
+  // written (no such folder, no permission): the user frees space for one, names another for the other.
+  if (error == ENOSPC || error == EDQUOT || error == EFBIG || error == EIO) throw StorageError(message);
+  throw OutputError(message);
 }
 
 }  // namespace

@@ -312,8 +312,10 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
     result.summary_json = files->finish(RunInfo{result.method, scenario.source, result.solve_seconds});
   } catch (const InputError& e) {
     abort_job(w, e.what(), 2);
-  } catch (const OutputError& e) {
+  } catch (const StorageError& e) {
     abort_job(w, e.what(), 1);
+  } catch (const OutputError& e) {
+    abort_job(w, e.what(), 2);
   } catch (const std::exception& e) {
     abort_job(w, std::string("internal error: ") + e.what(), 1);
   }

@@ -5,13 +5,14 @@
 
 namespace umbra {
 
-/// Exit codes: 0 success, 2 bad input or usage (one line on `err` naming the file and key path),
-/// 1 internal error or an output that could not be written (a full disk: the line names the file),
-/// 3 interrupted (Ctrl-C / SIGTERM; `umbra run --resume` continues), 4 `umbra compare` found the
-/// solvers further apart than the ray grid's bound.
+/// Exit codes: 0 success, 2 bad input or usage (one line on `err` naming the file and key path; an
+/// output folder that cannot be written too), 1 internal error or the storage failing under a write
+/// (a full disk: the line names the file; `umbra run --resume` continues), 3 interrupted (Ctrl-C /
+/// SIGTERM; `umbra run --resume` continues), 4 `umbra compare` found the solvers further apart than
+/// the ray grid's bound.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
-inline constexpr int kExitOutput = 1;
+inline constexpr int kExitStorage = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInterrupted = 3;
 inline constexpr int kExitDisagree = 4;

@@ -32,6 +32,14 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The storage failed under a write: no space left, a quota or file size limit, an I/O error.
+/// Unlike a folder that cannot be written (an OutputError the user fixes by naming another), what
+/// was written before stays, and an interrupted run resumes once there is room.
+class StorageError : public OutputError {
+ public:
+  using OutputError::OutputError;
+};
+
 /// A broken internal invariant: a bug in Umbra, never the user's input.
 class InternalError : public std::logic_error {
  public:

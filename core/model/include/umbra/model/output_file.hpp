@@ -1,8 +1,9 @@
 #pragma once
 // Every file a run or a job leaves behind is written through here, so none is lost or left half
 // written without an error saying so:
-//   - every write is checked, and a failure (a full disk: ENOSPC; a file size limit: EFBIG) is an
-//     OutputError naming the file and the system's reason;
+//   - every write is checked, and a failure is an OutputError naming the file and the system's
+//     reason; a StorageError when the storage failed (a full disk: ENOSPC, a quota, a file size
+//     limit: EFBIG, an I/O error);
 //   - a file that must survive a crash or a power cut whole or not at all is written beside its
 //     name, synced, renamed over it, and the folder synced (a rename is durable only once its
 //     folder is): write_file_atomically, or OutputFile::commit for a file streamed over a run.
