@@ -13,7 +13,14 @@ umbra_add_test(NAME output_file SRCS output_file_test.cpp DEPS umbra::model)
 umbra_add_test(NAME receiver SRCS receiver_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp SRCS srp_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp_run SRCS srp_run_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
+# Multiple reflections and re-emission through the scenario and the run (issue 29).
+umbra_add_test(NAME srp_bounces SRCS srp_bounces_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
+target_compile_definitions(srp_bounces_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The SRP attitude table and its files, against the snapshot and a SPAD reader of the format's definition.
+umbra_add_test(NAME srp_table SRCS srp_table_test.cpp DEPS umbra::scenario TBB::tbb umbra_test_support)
 umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
+# Every enum name table (enum_names.hpp) of model, flight, scenario and raytrace.
+umbra_add_test(NAME enum_names SRCS enum_names_test.cpp DEPS umbra::scenario umbra::raytrace)
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")
 add_dependencies(cli_test umbra)
@@ -31,14 +38,18 @@ target_compile_definitions(constellation_test PRIVATE UMBRA_SOURCE_DIR="${PROJEC
 umbra_add_test(NAME attitude SRCS attitude_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME raytrace SRCS raytrace_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 umbra_add_test(NAME raytrace_faces SRCS raytrace_faces_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
+# Multiple reflections (issue 29): the tracer against closed forms; its sampler from inside the wall.
+umbra_add_test(NAME reflection SRCS reflection_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
+target_include_directories(reflection_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
 # The raytrace module's private Embree wrappers, tested from inside its wall (hence its src/ dir).
 umbra_add_test(NAME embree_handles SRCS embree_handles_test.cpp DEPS umbra::raytrace embree)
 target_include_directories(embree_handles_test PRIVATE ${PROJECT_SOURCE_DIR}/raytrace/src)
-umbra_add_test(NAME clip SRCS clip_test.cpp DEPS umbra::projection)
-umbra_add_test(NAME panel_frame SRCS panel_frame_test.cpp DEPS umbra::projection umbra_test_support)
-umbra_add_test(NAME silhouette SRCS silhouette_test.cpp DEPS umbra::projection)
-umbra_add_test(NAME cell_coverage SRCS cell_coverage_test.cpp DEPS umbra::projection)
-umbra_add_test(NAME projection SRCS projection_test.cpp DEPS umbra::projection)
+# The projection module's parts, tested from inside its wall through its private headers.
+umbra_add_test(NAME clip SRCS clip_test.cpp DEPS umbra_projection_internal)
+umbra_add_test(NAME panel_frame SRCS panel_frame_test.cpp DEPS umbra_projection_internal umbra_test_support)
+umbra_add_test(NAME silhouette SRCS silhouette_test.cpp DEPS umbra_projection_internal)
+umbra_add_test(NAME cell_coverage SRCS cell_coverage_test.cpp DEPS umbra_projection_internal)
+umbra_add_test(NAME projection SRCS projection_test.cpp DEPS umbra_projection_internal)
 # Face receivers (issue 18), against a reference built on Clipper directly.
 umbra_add_test(NAME projection_faces SRCS projection_faces_test.cpp DEPS umbra::projection PkgConfig::POLYCLIPPING)
 umbra_add_test(NAME time SRCS time_test.cpp DEPS umbra::flight PkgConfig::ERFA)
@@ -46,7 +57,10 @@ umbra_add_test(NAME sun SRCS sun_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME orbit SRCS orbit_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection TBB::tbb umbra_test_support)
 umbra_add_test(NAME eclipse SRCS eclipse_test.cpp DEPS umbra::flight)
-umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra::projection umbra::scenario)
+umbra_add_test(NAME earth_radiation SRCS earth_radiation_test.cpp DEPS umbra::flight umbra_test_support)
+umbra_add_test(NAME thermal SRCS thermal_test.cpp DEPS umbra::flight umbra_test_support)
+umbra_add_test(NAME power_budget SRCS power_budget_test.cpp DEPS umbra::flight umbra_test_support)
+umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra_projection_internal umbra::scenario)
 umbra_add_test(NAME raytrace_adaptive SRCS raytrace_adaptive_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 umbra_add_test(NAME run_resume SRCS run_resume_test.cpp DEPS umbra::tools nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(run_resume_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>" UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -55,10 +69,12 @@ umbra_add_test(NAME oem SRCS oem_test.cpp DEPS umbra::scenario umbra_test_suppor
 umbra_add_test(NAME aem SRCS aem_test.cpp DEPS umbra::flight umbra_test_support)
 umbra_add_test(NAME tle SRCS tle_test.cpp DEPS umbra::scenario umbra_test_support)
 umbra_add_test(NAME sgp4 SRCS sgp4_test.cpp DEPS umbra::flight PkgConfig::ERFA)
-umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario)
+umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario TBB::tbb)
 umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)
 # Pictures (issue 8): the renderer against known pictures and the exact solver; the report in a browser.
 umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection PkgConfig::OIIO TBB::tbb umbra_test_support)
+# The render command's frames (tools/src/render_command.cpp), from inside the CLI's wall.
+target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
                                       ${CMAKE_CURRENT_BINARY_DIR}/report_test_out)
 set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
@@ -86,14 +102,21 @@ find_package(Boost 1.74 CONFIG REQUIRED)
 umbra_add_test(NAME fuzz_regressions
   SRCS fuzz_regressions_test.cpp fuzz/fuzz_scenario.cpp fuzz/fuzz_mesh.cpp fuzz/fuzz_clip.cpp fuzz/fuzz_tle.cpp
        fuzz/fuzz_oem.cpp fuzz/fuzz_aem.cpp fuzz/fuzz_serve.cpp
-  DEPS umbra::scenario umbra::projection umbra::serve Boost::headers umbra_test_support)
+  DEPS umbra::scenario umbra_projection_internal umbra::serve Boost::headers umbra_test_support)
 target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 # The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
 umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
 target_compile_definitions(run_api_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The cost model and the limits (issue 25): refusals by the functions that do the work, estimates
+# against the real documents and files.
+umbra_add_test(NAME cost SRCS cost_test.cpp DEPS umbra::scenario umbra::output nlohmann_json::nlohmann_json umbra_test_support)
+target_compile_definitions(cost_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Usability (issue 13): what a new user trips over, through the command line in-process.
 umbra_add_test(NAME cli_usability SRCS cli_usability_test.cpp DEPS umbra::tools)
 target_compile_definitions(cli_usability_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `umbra srp-table` (issue 29), in-process.
+umbra_add_test(NAME cli_srp_table SRCS cli_srp_table_test.cpp DEPS umbra::tools umbra_test_support)
+target_compile_definitions(cli_srp_table_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The Python module (tools/python): pytest suites in tests/python, where the module is built and
 # pytest is installed for its interpreter; `python_pip_install` installs the package into a fresh
 # venv, offline, reusing this build. The tests marked `timing` (two threads against one) are a
@@ -127,7 +150,17 @@ else()
   set_tests_properties(serve PROPERTIES TIMEOUT 1500
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
-umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra::projection umbra::scenario umbra_test_support)
+# The browser app (tools/web, issue 30) in Debian's headless Chromium, driven by playwright-core
+# (tools/web's npm packages), against the build's `umbra serve` on 127.0.0.1:0: skipped (77) without
+# Chromium, the packages or the built app.
+find_program(UMBRA_TEST_NODE node)
+if(NOT UMBRA_TEST_NODE)
+  message(STATUS "web_app test: off (node is needed)")
+else()
+  add_test(NAME web_app COMMAND ${UMBRA_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/app_test.mjs $<TARGET_FILE:umbra>)
+  set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2)
+endif()
+umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra_projection_internal umbra::scenario umbra_test_support)
 
 # The documentation (tests/docs): every command and JSON snippet of README.md and docs/*.md is run
 # or checked against the build's umbra, so the pages cannot drift from the program. The curl lines

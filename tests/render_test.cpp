@@ -3,12 +3,15 @@
 // bit-identical output for any thread count.
 
 #include "umbra/model/error.hpp"
+#include "umbra/model/limits.hpp"
+#include "umbra/scenario/run.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
 #include "umbra/projection/contour_projection_solver.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
 #include "umbra/tools/cli.hpp"
-#include "umbra/output/render_command.hpp"
+#include "umbra/output/render.hpp"
+#include "render_command.hpp"  // tools/src: the render command itself
 #include "umbra/output/report.hpp"
 
 #include <OpenImageIO/imageio.h>
@@ -23,6 +26,7 @@
 #include <sstream>
 
 #include "support/compare.hpp"
+#include "support/input_error.hpp"
 
 namespace umbra {
 namespace {
@@ -254,9 +258,9 @@ TEST(SceneRenderer, BodyFacesShowTheirReceiversLitFraction) {
     return r.image.at(x, y);
   };
   const Vec3 lit_half(-0.25, 0, 0.5), shaded_half(0.25, 0, 0.5), ball_top(-1.5, 0.05, 0.4);
-  // The face has one lit fraction, so both halves have its colour on the scale; each is shaded as
-  // the body is: the Sun at 45 degrees on the lit half, the ambient term alone in the shadow.
-  const std::array<float, 3> half = cell_colour(result.faces[top].lit_fraction);
+  // The face has one lit fraction, so both halves have its colour on the bus's scale; each is
+  // shaded as the body is: the Sun at 45 degrees on the lit half, the ambient term alone in the shadow.
+  const std::array<float, 3> half = body_face_colour(result.faces[top].lit_fraction);
   const double k_lit = options.ambient + (1 - options.ambient) * std::sqrt(0.5);
   expect_shaded(pixel(faces, lit_half), half, k_lit, "lit half");
   expect_shaded(pixel(faces, shaded_half), half, options.ambient, "shaded half");
@@ -271,8 +275,8 @@ TEST(SceneRenderer, BodyFacesShowTheirReceiversLitFraction) {
   none.faces[top].lit_fraction = 0.0;
   const RenderResult lit = renderer.render(state, camera, &all, options);
   const RenderResult dark = renderer.render(state, camera, &none, options);
-  expect_shaded(pixel(lit, lit_half), cell_colour(1.0), k_lit, "fully lit face");
-  expect_shaded(pixel(dark, lit_half), cell_colour(0.0), k_lit, "fully dark face");
+  expect_shaded(pixel(lit, lit_half), body_face_colour(1.0), k_lit, "fully lit face");
+  expect_shaded(pixel(dark, lit_half), body_face_colour(0.0), k_lit, "fully dark face");
   EXPECT_GT(pixel(lit, lit_half)[2], 2 * pixel(dark, lit_half)[2]);
 
   // A result without faces (or for another spacecraft) leaves the body neutral.
@@ -302,13 +306,13 @@ TEST(SceneRenderer, TwoSidedPartShowsTheSideTheCameraSees) {
   options.sun_arrow = false;
   const RenderResult above = renderer.render(state, view_camera("+z", sc, state, 64, 64), &result, options);
   const RenderResult below = renderer.render(state, view_camera("-z", sc, state, 64, 64), &result, options);
-  expect_shaded(above.image.at(32, 32), cell_colour(result.faces[front].lit_fraction), 1.0, "front from +z");
-  expect_shaded(below.image.at(32, 32), cell_colour(0.0), options.ambient, "back from -z");
+  expect_shaded(above.image.at(32, 32), body_face_colour(result.faces[front].lit_fraction), 1.0, "front from +z");
+  expect_shaded(below.image.at(32, 32), body_face_colour(0.0), options.ambient, "back from -z");
 }
 
 TEST(RenderCommand, EachStepColoursTheBodyFacesByItsOwnResult) {
   // What `render` and `render --frames` draw: every step solved with its receivers, and the bus's
-  // faces drawn on the blue lit-fraction scale, not in the neutral gold.
+  // faces drawn on the lit-fraction scale in the bus's gold, never in the cells' blue.
   const Scenario s = default_scenario();
   const SpacecraftTimeline timeline(s, 0);
   const size_t receivers = make_receivers(s.spacecraft[0].spacecraft).size();
@@ -316,16 +320,90 @@ TEST(RenderCommand, EachStepColoursTheBodyFacesByItsOwnResult) {
   for (const long long k : {0LL, timeline.step_count() / 3}) {
     const StepRender r = renderer.render(timeline.state(k, {}), "iso", 160, 120, 1, false);
     ASSERT_EQ(r.result.faces.size(), receivers) << "step " << k;
-    long long body = 0, blue = 0;
+    long long body = 0, gold = 0;
     for (size_t i = 0; i < r.tags.size(); ++i) {
       const float* p = r.image.rgb.data() + 3 * i;
       // Not the yellow Sun arrow drawn over the body (its red is 1, above any shaded colour).
       if (r.tags[i].kind != PixelTag::Kind::body || p[0] == 1.0f) continue;
       ++body;
-      blue += p[2] > p[0];
+      gold += p[0] > p[1] && p[1] > p[2];
     }
     EXPECT_GT(body, 0) << "step " << k;
-    EXPECT_EQ(blue, body) << "step " << k;
+    EXPECT_EQ(gold, body) << "step " << k;
+  }
+}
+
+// The mean colour of the pixels whose centre ray saw `kind`, as chromaticity (r, g, b) / (r + g + b):
+// the hue whatever the brightness, so a lit and a shadowed part of one material agree.
+std::array<double, 3> mean_chromaticity(const StepRender& r, PixelTag::Kind kind, long long& count) {
+  std::array<double, 3> sum{0, 0, 0};
+  count = 0;
+  for (size_t i = 0; i < r.tags.size(); ++i) {
+    const float* p = r.image.rgb.data() + 3 * i;
+    if (r.tags[i].kind != kind || p[0] == 1.0f) continue;  // not the Sun arrow over it
+    const double total = static_cast<double>(p[0]) + p[1] + p[2];
+    if (total <= 0) continue;
+    for (int d = 0; d < 3; ++d) sum[d] += p[d] / total;
+    ++count;
+  }
+  for (double& v : sum) v /= std::max(1LL, count);
+  return sum;
+}
+
+TEST(RenderCommand, BodyAndSolarCellsAreDistinctMaterials) {
+  // Issue 28: in `umbra render` and the report the bus and the panels were the same blue (the
+  // body's faces on the cells' scale) and merged into one shape. In the default scenario's iso
+  // view, at a sunlit step and in eclipse, the body's pixels are gold (red over blue) and the
+  // cells' dark blue (blue over red), their mean hues far apart.
+  const Scenario s = default_scenario();
+  const SpacecraftTimeline timeline(s, 0);
+  StepRenderer renderer(s, 0, SolverMethod::raytrace);
+  int eclipse = 0;
+  for (const long long k : {0LL, timeline.step_count() / 2}) {
+    const StepState st = timeline.state(k, {});
+    eclipse += st.body.sunlit_fraction < 1.0;
+    const StepRender r = renderer.render(st, "iso", 320, 240, 1, false);
+    long long body = 0, cells = 0;
+    const std::array<double, 3> b = mean_chromaticity(r, PixelTag::Kind::body, body);
+    const std::array<double, 3> c = mean_chromaticity(r, PixelTag::Kind::panel_front, cells);
+    ASSERT_GT(body, 500) << "step " << k;
+    ASSERT_GT(cells, 500) << "step " << k;
+    EXPECT_GT(b[0], b[2] + 0.3) << "step " << k << ": the body is gold";
+    EXPECT_GT(c[2], c[0] + 0.3) << "step " << k << ": the cells are blue";
+    const double distance = std::hypot(b[0] - c[0], b[1] - c[1], b[2] - c[2]);
+    EXPECT_GT(distance, 0.5) << "step " << k;
+  }
+  EXPECT_EQ(eclipse, 1);  // the default orbit's middle step is in eclipse, its first is not
+}
+
+TEST(SceneRenderer, CellGapsAreDrawnWhereCellsAreBigEnough) {
+  // The 4 x 1 strip seen head-on, 200 px wide: 50 px cells show their gaps at 0.5, 1 and 1.5 m
+  // (light grey, brighter than the cells beside them), a 400 x 1 grid of 0.5 px cells none.
+  for (const int cells_u : {4, 400}) {
+    HeadOnStrip strip(std::vector<double>(static_cast<size_t>(cells_u), 1.0));
+    strip.sc.panels[0] = Panel::from_corner("p", Vec3(-1, -0.5, 0), Vec3::UnitX(), Vec3::UnitY(), 2, 1, cells_u, 1);
+    strip.result.panels[0].cells_u = cells_u;
+    SceneRenderer renderer(strip.sc);
+    const Camera camera = view_camera("+z", strip.sc, strip.state, 200, 100);
+    RenderOptions options;
+    options.sun_arrow = false;
+    const RenderResult r = renderer.render(strip.state, camera, &strip.result, options);
+    const Panel& panel = strip.sc.panels[0];
+    const auto red = [&](double s_m) {
+      const Vec3 px = *camera.project(panel.point(s_m, 0.5));
+      return r.image.at(static_cast<int>(px.x()), static_cast<int>(px.y()))[0];
+    };
+    const float cell = red(0.25);
+    EXPECT_NEAR(cell, cell_colour(1.0)[0], 1e-6);
+    int gaps = 0;
+    for (const double s_m : {0.5, 1.0, 1.5}) {
+      // The pixel column whose centre is nearest the boundary.
+      const Vec3 px = *camera.project(panel.point(s_m, 0.5));
+      const int x = static_cast<int>(std::lround(px.x() - 0.5));
+      const int y = static_cast<int>(px.y());
+      gaps += r.image.at(x, y)[0] > 2 * cell;
+    }
+    EXPECT_EQ(gaps, cells_u == 4 ? 3 : 0) << cells_u << " cells";
   }
 }
 
@@ -349,6 +427,63 @@ TEST(RenderCommand, ExrIsFloatRgbAndPngIs8Bit) {
   std::vector<unsigned char> bytes(image.rgb.size());
   ASSERT_TRUE(png->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, bytes.data()));
   EXPECT_EQ(bytes[0], 137);
+}
+
+// The bytes a front end sends (encode_image) are the file's (write_image): PNG and JPEG byte for
+// byte; EXR's header carries the time it was written (capDate), so its pixels are compared.
+TEST(ImageFile, EncodedBytesAreTheFilesBytes) {
+  const Scenario s = default_scenario();
+  RenderRequest request;
+  request.at = parse_instant("1200", s);
+  request.width = 160;
+  request.height = 120;
+  request.samples = 1;
+  const StepRender r = render_instant(s, request);
+  const auto dir = std::filesystem::path(::testing::TempDir());
+  for (const char* name : {"e.png", "e.jpg"}) {
+    write_image(r.image, dir / name);
+    const std::vector<unsigned char> bytes = encode_image(r.image, *image_format_of(dir / name));
+    EXPECT_TRUE(test::same_bytes(std::string(bytes.begin(), bytes.end()), test::read_file(dir / name))) << name;
+  }
+  const std::vector<unsigned char> exr = encode_image(r.image, ImageFormat::exr);
+  std::ofstream(dir / "e.exr", std::ios::binary).write(reinterpret_cast<const char*>(exr.data()),
+                                                        static_cast<std::streamsize>(exr.size()));
+  auto in = OIIO::ImageInput::open((dir / "e.exr").string());
+  ASSERT_TRUE(in) << OIIO::geterror();
+  std::vector<float> back(r.image.rgb.size());
+  ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, back.data()));
+  EXPECT_EQ(back, r.image.rgb);
+  EXPECT_EQ(image_format_of("A.JPEG"), ImageFormat::jpeg);
+  EXPECT_EQ(image_format_of("a.tif"), std::nullopt);
+  EXPECT_EQ(media_type(ImageFormat::png), "image/png");
+}
+
+// render_instant is the StepRenderer's picture of the instant, steering replayed as a run has it.
+TEST(RenderInstant, IsTheStepRenderersPictureAndRefusesBeyondTheLimits) {
+  const Scenario s = default_scenario();
+  RenderRequest request;
+  request.at = parse_instant("1200", s);
+  request.view = "sun";
+  request.width = 200;
+  request.height = 150;
+  request.samples = 1;
+  const StepRender direct = StepRenderer(s, 0, s.solver.method)
+                                .render(SpacecraftTimeline(s, 0).replayed_state_at(*request.at), "sun", 200, 150, 1);
+  EXPECT_EQ(render_instant(s, request).image.rgb, direct.image.rgb);
+
+  RenderRequest bad = request;
+  bad.samples = Limits::kMaxPixelSamples + 1;
+  EXPECT_TRUE(test::throws_input_error([&] { (void)render_instant(s, bad); },
+                                       {.words = {"9 x 9 samples per pixel", "Limits::kMaxPixelSamples"}}));
+  bad = request;
+  bad.width = Limits::kMaxImageSide + 1;
+  EXPECT_TRUE(test::throws_input_error([&] { (void)render_instant(s, bad); }, {.words = {"Limits::kMaxImageSide"}}));
+  bad = request;
+  bad.view = "top";
+  EXPECT_TRUE(test::throws_input_error([&] { (void)render_instant(s, bad); }, {.words = {"view 'top'"}}));
+  bad = request;
+  bad.spacecraft = 3;
+  EXPECT_TRUE(test::throws_input_error([&] { (void)render_instant(s, bad); }, {.location = "spacecraft"}));
 }
 
 // Sum of the picture's values inside a rectangle.
@@ -591,13 +726,13 @@ TEST(RenderCommand, CancelledFramesStopWithExitThreeAndNoContactSheet) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "render_cancel";
   std::filesystem::remove_all(dir);
   const std::atomic<bool> stop{true};  // as if Ctrl-C came before the first frame
-  RenderArgs a;
+  cli::RenderArgs a;
   a.frames_dir = dir.string();
   a.every = 24;
   a.size = "64x48";
   a.cancel = &stop;
   std::ostringstream out, err;
-  EXPECT_EQ(render_command(a, out, err), kRenderInterrupted);
+  EXPECT_EQ(cli::render_command(a, out, err), kExitInterrupted);
   EXPECT_NE(err.str().find("interrupted after frame 0 of 4"), std::string::npos) << err.str();
   EXPECT_FALSE(std::filesystem::exists(dir / "contact_sheet.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "contact_sheet.png.partial"));

@@ -1,5 +1,6 @@
 #include "internal/ccsds_kvn.hpp"
 
+#include "umbra/model/output_file.hpp"
 #include "umbra/model/text_file.hpp"
 
 #include <erfa.h>
@@ -8,7 +9,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -32,22 +32,12 @@ bool is_leap(int y) { return (y % 4 == 0 && y % 100 != 0) || y % 400 == 0; }
 
 }  // namespace
 
-std::string_view to_string(CcsdsTimeSystem ts) {
-  switch (ts) {
-    case CcsdsTimeSystem::utc: return "UTC";
-    case CcsdsTimeSystem::tai: return "TAI";
-    case CcsdsTimeSystem::tt: return "TT";
-    case CcsdsTimeSystem::gps: return "GPS";
-  }
-  return "?";
-}
+std::string_view to_string(CcsdsTimeSystem ts) { return kCcsdsTimeSystemNames.name(ts); }
 
 CcsdsTimeSystem parse_ccsds_time_system(std::string_view name) {
-  if (name == "UTC") return CcsdsTimeSystem::utc;
-  if (name == "TAI") return CcsdsTimeSystem::tai;
-  if (name == "TT") return CcsdsTimeSystem::tt;
-  if (name == "GPS") return CcsdsTimeSystem::gps;
-  reject("TIME_SYSTEM " + std::string(name) + " is not supported (use UTC, TAI, TT or GPS)");
+  if (const auto ts = kCcsdsTimeSystemNames.parse(name)) return *ts;
+  reject("TIME_SYSTEM " + std::string(name) + " is not supported (use " + kCcsdsTimeSystemNames.joined(", ", " or ") +
+         ")");
 }
 
 std::ostream& operator<<(std::ostream& os, CcsdsTimeSystem ts) { return os << to_string(ts); }
@@ -312,11 +302,8 @@ void write_kvn_header(std::ostream& os, const KvnMessageKind& kind, const KvnHea
   os << "ORIGINATOR = " << header.originator << "\n";
 }
 
-void write_message_file(const std::filesystem::path& file, const std::string& text, const KvnMessageKind& kind) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw InputError(file.string(), "", std::string("cannot write the ") + kind.name + " file");
+void write_message_file(const std::filesystem::path& file, const std::string& text) {
+  write_file_atomically(file, text);  // whole or not at all; a failure names the file and the reason
 }
 
 MetadataBlock read_metadata_block(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& src,

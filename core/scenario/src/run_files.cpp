@@ -30,12 +30,19 @@ struct RunRecord {
   double run_seconds = 0;
 };
 
-std::string record_json(const RunFingerprint& f, double run_seconds) {
+nlohmann::ordered_json fingerprint_json(const RunFingerprint& f) {
   nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
   for (const ScenarioInput& i : f.inputs) inputs.push_back({{"key", i.key}, {"name", i.name}, {"hash", i.hash}});
-  const nlohmann::ordered_json j = {{"umbra", f.version},          {"scenario_text", f.scenario_text},
-                                    {"inputs", std::move(inputs)}, {"method", std::string(to_string(f.method))},
-                                    {"strings", f.strings},        {"run_seconds", run_seconds}};
+  return {{"umbra", f.version},
+          {"scenario_text", f.scenario_text},
+          {"inputs", std::move(inputs)},
+          {"method", std::string(to_string(f.method))},
+          {"strings", f.strings}};
+}
+
+std::string record_json(const RunFingerprint& f, double run_seconds) {
+  nlohmann::ordered_json j = fingerprint_json(f);
+  j["run_seconds"] = run_seconds;
   return j.dump(2) + "\n";
 }
 
@@ -345,6 +352,8 @@ std::vector<std::string> RunFingerprint::changes_since(const RunFingerprint& ear
   }
   return out;
 }
+
+std::string RunFingerprint::json() const { return fingerprint_json(*this).dump(); }
 
 RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings) {
   RunFingerprint f;

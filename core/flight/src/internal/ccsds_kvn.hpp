@@ -101,8 +101,9 @@ void take_kvn_header(Message& message, KvnHeader&& header) {
 }
 /// The header lines, in the order parse_kvn_header() reads them.
 void write_kvn_header(std::ostream& os, const KvnMessageKind& kind, const KvnHeader& header);
-/// Writes a whole message to `file`; throws InputError naming it when that fails.
-void write_message_file(const std::filesystem::path& file, const std::string& text, const KvnMessageKind& kind);
+/// Writes a whole message to `file` through the one atomic writer (write_file_atomically): whole or
+/// not at all; an OutputError (a StorageError for a full disk) names the file when that fails.
+void write_message_file(const std::filesystem::path& file, const std::string& text);
 
 /// A metadata keyword's value and the line it stands on.
 struct MetaValue {

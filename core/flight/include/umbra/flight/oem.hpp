@@ -11,6 +11,7 @@
 #include "umbra/model/geometry.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/flight/time.hpp"
+#include "umbra/model/enum_names.hpp"
 
 #include <filesystem>
 #include <iosfwd>
@@ -30,6 +31,10 @@ struct OemState {
 };
 
 enum class OemInterpolation { lagrange, hermite, linear };
+/// The INTERPOLATION values.
+inline constexpr auto kOemInterpolationNames = enum_names<OemInterpolation>({{OemInterpolation::lagrange, "LAGRANGE"},
+                                                                             {OemInterpolation::hermite, "HERMITE"},
+                                                                             {OemInterpolation::linear, "LINEAR"}});
 /// The INTERPOLATION value: "LAGRANGE", "HERMITE", "LINEAR".
 std::string_view to_string(OemInterpolation method);
 /// "LAGRANGE" | "HERMITE" | "LINEAR"; throws std::invalid_argument otherwise.
@@ -79,7 +84,7 @@ OemFile read_oem(const std::filesystem::path& file);
 /// segment's TIME_SYSTEM, so parse_oem(write_oem(x)) reproduces x to those resolutions and
 /// write_oem(parse_oem(write_oem(x))) is the same text.
 std::string write_oem(const OemFile& oem);
-/// Writes write_oem(oem) to a file. Throws InputError naming the file if it cannot be written.
+/// Writes write_oem(oem) to a file, atomically. Throws OutputError naming the file if it cannot be written.
 void write_oem_file(const std::filesystem::path& file, const OemFile& oem);
 
 /// The state of an OEM ephemeris at any instant of its usable span, interpolated.

@@ -8,6 +8,7 @@
 // is treated as receiving lit_fraction of the light spread evenly over it (its photocurrent scales
 // with its lit fraction); the cell's own internal current crowding is not modelled.
 
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"
 
@@ -134,8 +135,9 @@ struct PanelPower {
 /// I(V) = sum of string currents is formed on a 512-point voltage grid, the best grid point is the
 /// global search (it sees every local maximum that bypass diodes create), and the exact curves
 /// refine it within +-8 grid steps to 1e-6 of the voltage range: regula falsi on dP/dV where the
-/// window holds one peak, golden section otherwise. Cost: ~0.1 ms for a fully lit 200 x 100
-/// panel, ~11 ms with a slanted shadow edge across 100 of its 1000 strings (one loaded core).
+/// window holds one peak, golden section otherwise. Cost (bench/power_bench.cpp: power.lit,
+/// power.shaded): ~0.1 ms for a fully lit 200 x 100 panel, ~11 ms with a slanted shadow edge across
+/// 100 of its 1000 strings (one loaded core).
 class PanelPowerModel {
  public:
   /// Fits the cell at the layout's temperature and scales it to the panel's cell area. Throws
@@ -172,8 +174,9 @@ class PanelPowerModel {
 PanelPower panel_power(const PanelElectrical& electrical, const Panel& panel, const PanelIllumination& result,
                        double irradiance_w_m2);
 
-/// "mpp" | "fixed_voltage"; throws std::invalid_argument otherwise.
-PanelElectrical::Mode parse_electrical_mode(std::string_view name);
+/// The names of scenario files' `electrical.mode`.
+inline constexpr auto kElectricalModeNames = enum_names<PanelElectrical::Mode>(
+    {{PanelElectrical::Mode::mpp, "mpp"}, {PanelElectrical::Mode::fixed_voltage, "fixed_voltage"}});
 std::string_view to_string(PanelElectrical::Mode mode);
 std::ostream& operator<<(std::ostream& os, PanelElectrical::Mode mode);
 

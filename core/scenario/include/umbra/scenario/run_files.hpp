@@ -69,6 +69,9 @@ struct RunFingerprint {
   /// ("body[0].file bus.obj changed since the interrupted run", "--method changed from raytrace to
   /// projection"); empty when nothing does.
   std::vector<std::string> changes_since(const RunFingerprint& earlier) const;
+
+  /// As `.umbra-run` records it (without the time spent), on one line: equal texts, equal runs.
+  std::string json() const;
 };
 
 /// The fingerprint of a run of `scenario` with `method` (and strings.csv with `strings`).
