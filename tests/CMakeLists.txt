@@ -116,7 +116,8 @@ umbra_add_test(NAME cli_usability SRCS cli_usability_test.cpp DEPS umbra::tools)
 target_compile_definitions(cli_usability_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # `umbra srp-table` (issue 29), in-process.
 umbra_add_test(NAME cli_srp_table SRCS cli_srp_table_test.cpp DEPS umbra::tools umbra_test_support)
-target_compile_definitions(cli_srp_table_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(cli_srp_table_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UMBRA_EXE="$<TARGET_FILE:umbra>")
+add_dependencies(cli_srp_table_test umbra)
 # The Python module (tools/python): pytest suites in tests/python, where the module is built and
 # pytest is installed for its interpreter; `python_pip_install` installs the package into a fresh
 # venv, offline, reusing this build. The tests marked `timing` (two threads against one) are a

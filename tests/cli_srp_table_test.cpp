@@ -1,5 +1,6 @@
 // `umbra srp-table` through the command line in-process (issue 29): the files it writes equal the
-// library's table, the SPAD file with --format spad, and its refusals with exit 2.
+// library's table, the SPAD file with --format spad, and its refusals with exit 2; a full disk
+// exits 1 naming the file and keeps the table written before.
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/srp_table.hpp"
 #include "umbra/tools/cli.hpp"
@@ -7,11 +8,16 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <unistd.h>
 #include <string>
+#include <vector>
 
 namespace umbra {
 namespace {
@@ -61,6 +67,48 @@ TEST(CliSrpTable, RefusesWhatItCannotTabulateWithExit2) {
   EXPECT_FALSE(fs::exists(dir / "srp_table.csv"));
   r = cli({"srp-table", kDish, "--format", "xml"});
   EXPECT_EQ(r.status, kExitBadInput);
+  fs::remove_all(dir);
+}
+
+// The real program under a file size limit standing for a full disk (RLIMIT_FSIZE with SIGXFSZ
+// ignored: a write past it fails with EFBIG, as one fails with ENOSPC); its exit status.
+int run_with_file_size_limit(const std::vector<std::string>& args, rlim_t limit, const fs::path& stderr_file) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (!freopen(stderr_file.c_str(), "w", stderr) || !freopen("/dev/null", "w", stdout)) _exit(125);
+    signal(SIGXFSZ, SIG_IGN);
+    const rlimit r{limit, limit};
+    if (setrlimit(RLIMIT_FSIZE, &r) != 0) _exit(126);
+    execv(UMBRA_EXE, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// The table's files go through the library's one atomic writer: a full disk is exit 1 naming the
+// file, and the table an earlier run wrote stays whole, with no temporary file beside it.
+TEST(CliSrpTable, AFullDiskExitsOneNamingTheFileAndKeepsTheEarlierTable) {
+  const fs::path dir = fresh_dir("full");
+  ASSERT_EQ(cli({"srp-table", kDish, "--step-deg", "90", "--out", dir.string(), "--quiet"}).status, 0);
+  const std::string earlier = read(dir / "srp_table.csv");
+  ASSERT_LT(earlier.size(), 20'000u);
+  const fs::path err = fs::temp_directory_path() / ("umbra_srp_table_full_" + std::to_string(::getpid()) + ".txt");
+  EXPECT_EQ(run_with_file_size_limit({"umbra", "srp-table", kDish, "--step-deg", "10", "--out", dir.string(), "--quiet"},
+                                     20'000, err),
+            kExitStorage);
+  const std::string message = read(err);
+  EXPECT_NE(message.find("srp_table.csv"), std::string::npos) << message;
+  EXPECT_NE(message.find("cannot write: File too large"), std::string::npos) << message;
+  EXPECT_EQ(read(dir / "srp_table.csv"), earlier);
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename(), "srp_table.csv") << "left beside the table: " << entry.path();
+  }
+  fs::remove(err);
   fs::remove_all(dir);
 }
 
