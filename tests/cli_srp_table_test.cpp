@@ -98,8 +98,8 @@ TEST(CliSrpTable, AFullDiskExitsOneNamingTheFileAndKeepsTheEarlierTable) {
   const std::string earlier = read(dir / "srp_table.csv");
   ASSERT_LT(earlier.size(), 20'000u);
   const fs::path err = fs::temp_directory_path() / ("umbra_srp_table_full_" + std::to_string(::getpid()) + ".txt");
-  EXPECT_EQ(run_with_file_size_limit({"umbra", "srp-table", kDish, "--step-deg", "10", "--out", dir.string(), "--quiet"},
-                                     20'000, err),
+  EXPECT_EQ(run_with_file_size_limit(
+                {"umbra", "srp-table", kDish, "--step-deg", "10", "--out", dir.string(), "--quiet"}, 20'000, err),
             kExitStorage);
   const std::string message = read(err);
   EXPECT_NE(message.find("srp_table.csv"), std::string::npos) << message;
