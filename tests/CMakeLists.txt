@@ -5,6 +5,16 @@ target_include_directories(umbra_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(umbra_test_support PUBLIC umbra::model GTest::gtest PRIVATE umbra_warnings)
 
 # One test program per module, plus cross-validation suites. Each helper call is one line.
+#
+# Label `non-cpp`: the tests whose subject is not our C++ but the Python module and plot script,
+# the HTML report and the browser app in Chromium, the pages of docs/ (curves, docs, python,
+# python_pip_install, report_chromium, web_app). They run in the Release suite; the ASan preset
+# leaves them out (CMakePresets.json), as the C++ they call is what the other tests run there.
+#
+# COST on the long tests: ctest starts the costliest first, and a fresh clone has no timings of
+# its own (Testing/Temporary/CTestCostData.txt) to order them by, so without it the service and
+# docs suites, declared late, would start last and run alone at the end of a -j2 run. The figures
+# are roughly their seconds in Release on two idle cores; only their order matters.
 umbra_add_test(NAME geometry SRCS geometry_test.cpp DEPS umbra::model)
 # The shared fixtures of tests/support/ themselves.
 umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra_test_support)
@@ -29,7 +39,7 @@ if(UMBRA_MPI)
   add_test(NAME mpi_run COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_run_test.sh $<TARGET_FILE:umbra>
                                    ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_run_out)
   # Under ASan the runs take ~150 s (30 s in Release); the cap leaves room for a loaded CI machine.
-  set_tests_properties(mpi_run PROPERTIES TIMEOUT 420 PROCESSORS 2)
+  set_tests_properties(mpi_run PROPERTIES TIMEOUT 420 PROCESSORS 2 COST 25)
 endif()
 umbra_add_test(NAME cluster_partition SRCS cluster_partition_test.cpp DEPS umbra::cluster umbra::scenario)
 # Constellations (issue 17): Walker delta and TLE-file constellations in the scenario.
@@ -58,9 +68,11 @@ umbra_add_test(NAME orbit SRCS orbit_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME simulation SRCS simulation_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection TBB::tbb umbra_test_support)
 umbra_add_test(NAME eclipse SRCS eclipse_test.cpp DEPS umbra::flight)
 umbra_add_test(NAME earth_radiation SRCS earth_radiation_test.cpp DEPS umbra::flight umbra_test_support)
+umbra_add_test(NAME earth_light SRCS earth_light_test.cpp DEPS umbra::raytrace umbra::projection umbra::flight TBB::tbb umbra_test_support)
+umbra_add_test(NAME earth_radiation_pressure SRCS earth_radiation_pressure_test.cpp DEPS umbra::projection umbra::flight umbra_test_support)
 umbra_add_test(NAME thermal SRCS thermal_test.cpp DEPS umbra::flight umbra_test_support)
 umbra_add_test(NAME power_budget SRCS power_budget_test.cpp DEPS umbra::flight umbra_test_support)
-umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra_projection_internal umbra::scenario)
+umbra_add_test(NAME cross_validation SRCS cross_validation_test.cpp DEPS umbra::raytrace umbra_projection_internal umbra::scenario umbra::flight)
 umbra_add_test(NAME raytrace_adaptive SRCS raytrace_adaptive_test.cpp DEPS umbra::raytrace TBB::tbb umbra_test_support)
 umbra_add_test(NAME run_resume SRCS run_resume_test.cpp DEPS umbra::tools nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(run_resume_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>" UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -70,14 +82,14 @@ umbra_add_test(NAME aem SRCS aem_test.cpp DEPS umbra::flight umbra_test_support)
 umbra_add_test(NAME tle SRCS tle_test.cpp DEPS umbra::scenario umbra_test_support)
 umbra_add_test(NAME sgp4 SRCS sgp4_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario TBB::tbb)
-umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection umbra_test_support)
+umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection nlohmann_json::nlohmann_json umbra_test_support)
 # Pictures (issue 8): the renderer against known pictures and the exact solver; the report in a browser.
 umbra_add_test(NAME render SRCS render_test.cpp DEPS umbra::tools umbra::raytrace umbra::projection PkgConfig::OIIO TBB::tbb umbra_test_support)
 # The render command's frames (tools/src/render_command.cpp), from inside the CLI's wall.
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/src)
 add_test(NAME report_chromium COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:umbra>
                                       ${CMAKE_CURRENT_BINARY_DIR}/report_test_out)
-set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(report_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS non-cpp COST 20)
 # The curves (tools/plot/curves.py) and the report's electrical table (issue 13), with the interpreter
 # `umbra run` draws the curves with: Debian's, where python3-matplotlib is installed.
 find_program(UMBRA_PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -90,7 +102,7 @@ if(NOT UMBRA_PLOT_PYTHON OR umbra_no_plot_deps)
 else()
   add_test(NAME curves COMMAND ${UMBRA_PLOT_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/plot -q -p no:cacheprovider
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(curves PROPERTIES TIMEOUT 600
+  set_tests_properties(curves PROPERTIES TIMEOUT 600 LABELS non-cpp COST 30
                        ENVIRONMENT "UMBRA_EXE=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 # Robustness (issue 7): numerical edge cases and limits through both solvers; the fuzzers' past
@@ -133,8 +145,8 @@ if(TARGET umbra_python)
     add_test(NAME python COMMAND ${umbra_pytest} -m "not timing and not pip" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     add_test(NAME python_pip_install COMMAND ${umbra_pytest} -m pip WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(python PROPERTIES ENVIRONMENT "${umbra_pytest_env}")
-    set_tests_properties(python PROPERTIES TIMEOUT 600)
-    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800
+    set_tests_properties(python PROPERTIES TIMEOUT 600 LABELS non-cpp COST 15)
+    set_tests_properties(python_pip_install PROPERTIES TIMEOUT 1800 LABELS non-cpp COST 10
       ENVIRONMENT "${umbra_pytest_env};UMBRA_PIP_CMAKE_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endif()
 endif()
@@ -148,7 +160,7 @@ if(umbra_serve_no_pytest)
 else()
   add_test(NAME serve COMMAND ${UMBRA_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/serve -q -p no:cacheprovider -s
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(serve PROPERTIES TIMEOUT 1500
+  set_tests_properties(serve PROPERTIES TIMEOUT 1500 COST 50
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 # The browser app (tools/web, issue 30) in Debian's headless Chromium, driven by playwright-core
@@ -159,7 +171,7 @@ if(NOT UMBRA_TEST_NODE)
   message(STATUS "web_app test: off (node is needed)")
 else()
   add_test(NAME web_app COMMAND ${UMBRA_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/app_test.mjs $<TARGET_FILE:umbra>)
-  set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2)
+  set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2 LABELS non-cpp COST 25)
 endif()
 umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra_projection_internal umbra::scenario umbra_test_support)
 
@@ -174,6 +186,17 @@ if(umbra_docs_no_pytest)
 else()
   add_test(NAME docs COMMAND ${umbra_docs_python} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/docs -q -rs -p no:cacheprovider
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(docs PROPERTIES TIMEOUT 600
+  set_tests_properties(docs PROPERTIES TIMEOUT 600 LABELS non-cpp COST 60
     ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;UMBRA_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()
+
+# The installed package (issue 25): `cmake --install` into a scratch prefix in this build, then
+# examples/cpp built against it with find_package(Umbra) and run (tests/install/consumer_test.cmake).
+# Not in a sanitized or fuzzing build: its static libraries need a runtime the package does not
+# hand to its users.
+if(UMBRA_SANITIZE STREQUAL "none" AND NOT UMBRA_BUILD_FUZZ)
+  add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCXX=${CMAKE_CXX_COMPILER}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 600 LABELS install)
 endif()

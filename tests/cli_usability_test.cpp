@@ -144,6 +144,25 @@ TEST(CliScenarioCheck, ListsThePanels) {
   EXPECT_NE(r.out.find("steering "), std::string::npos) << r.out;
 }
 
+TEST(CliScenarioCheck, PrintsTheOrbit) {
+  // 550 km circular: period 2 pi sqrt(a^3 / mu) = 5739.0 s = 95.65 min, the J2 sun-synchronous
+  // inclination 97.59 deg, and the 10:30 node the scenario asked for.
+  const CliResult r = cli({"scenario", "--check", kExamples + "sun_synchronous.json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Beta by hand at the epoch (2026-06-21 00:00 UTC): the node at the mean Sun's RA 88.867 deg
+  // (sun_test.cpp's astropy row, less 12 h of 0.9856 deg/day) - 22.5 = 66.367 deg, the Sun at
+  // RA 89.23 deg, declination 23.435 deg: sin beta = sin i cos d sin(RAAN - RA) + cos i sin d,
+  // beta = -23.95 deg; it moves by under 0.1 deg over the 96 minutes.
+  for (const char* words : {"orbit: period 95.65 min, perigee 550.0 km, apogee 550.0 km, inclination 97.59 deg, LTAN 10:30",
+                            "over the run: eclipse ", " % of the steps (umbra ", "), beta -24.0 to -23.9 deg (193 steps)"}) {
+    EXPECT_NE(r.out.find(words), std::string::npos) << words << "\n" << r.out;
+  }
+  // A fixed Sun has no orbit to print.
+  const CliResult fixed = cli({"scenario", "--check", kExamples + "fixed_sun_snapshot.json"});
+  ASSERT_EQ(fixed.status, 0) << fixed.err;
+  EXPECT_EQ(fixed.out.find("orbit:"), std::string::npos) << fixed.out;
+}
+
 TEST(CliInput, DuplicateKeysAreErrorsNamingTheKeyPath) {
   const std::string file =
       scenario_file("duplicate", default_with("\"duration_s\": 5700", "\"duration_s\": 5700, \"duration_s\": 60"));

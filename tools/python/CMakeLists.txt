@@ -45,6 +45,11 @@ set(UMBRA_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/umbra")
 
 pybind11_add_module(umbra_python src/module.cpp src/errors.cpp src/arguments.cpp src/convert.cpp src/scenario.cpp
                     src/panel.cpp src/snapshot.cpp src/compare.cpp src/run.cpp src/steps.cpp src/srp_table.cpp)
+# pybind11 links the module with -flto, whose code generation GCC then runs in one process and
+# warns about it ("using serial compilation of 7 LTRANS jobs"); =auto runs it on make's jobs.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_link_options(umbra_python PRIVATE -flto=auto)
+endif()
 target_link_libraries(umbra_python PRIVATE umbra::scenario nlohmann_json::nlohmann_json TBB::tbb umbra_warnings)
 target_include_directories(umbra_python PRIVATE src)
 set_target_properties(umbra_python PROPERTIES

@@ -5,6 +5,7 @@
 #include "umbra/model/error.hpp"
 #include "umbra/model/limits.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
+#include "umbra/version.hpp"
 
 #include <CLI/CLI.hpp>
 #include <OpenImageIO/oiioversion.h>

@@ -36,7 +36,8 @@ namespace {
 // The SRP model's keys (issue 29): "bounces": N (1 ... Limits::kMaxSrpBounces, default 1: the
 // direct light alone) and "reemission": "none" | "instant". Instant re-emission divides a panel's
 // re-emitted heat between its sides by their emissivities, so both of every panel's sides need one.
-void parse_srp_model(const JsonNode& node, const std::string& panels_key, const Spacecraft& spacecraft,
+// `panel_keys[i]` names where panel i was given.
+void parse_srp_model(const JsonNode& node, const std::vector<std::string>& panel_keys, const Spacecraft& spacecraft,
                      SrpConfig& srp) {
   if (auto b = node.find("bounces")) {
     const long long bounces = b->as_integer();
@@ -50,7 +51,9 @@ void parse_srp_model(const JsonNode& node, const std::string& panels_key, const 
     srp.reemission = *parse_reemission(r->as_choice({"none", "instant"}));
   }
   if (srp.reemission != Reemission::instant) return;
-  for (const Panel& p : spacecraft.panels) {
+  for (size_t i = 0; i < spacecraft.panels.size(); ++i) {
+    const Panel& p = spacecraft.panels[i];
+    const std::string& panels_key = panel_keys[i];
     const bool front = p.optical && p.optical->emissivity;
     const bool back = p.optical_back && p.optical_back->emissivity;
     if (!front || !back) {
@@ -68,27 +71,30 @@ void parse_srp_model(const JsonNode& node, const std::string& panels_key, const 
 }  // namespace
 
 SrpConfig parse_srp(const JsonNode& node, const std::string& prefix, const Spacecraft& spacecraft,
-                    std::vector<std::string>& warnings) {
+                    const std::vector<std::string>& panel_keys, std::vector<std::string>& warnings) {
   if (!node.json().is_object()) node.fail("must be an object {\"center_of_mass_m\": [x, y, z], \"mass_kg\": m}");
   node.expect_object({"center_of_mass_m", "mass_kg", "bounces", "reemission"});
   SrpConfig srp;
   srp.center_of_mass_m = node.at("center_of_mass_m").as_vec3();
   if (auto mass = node.find("mass_kg")) srp.mass_kg = mass->as_positive();
   const std::string body_key = prefix + "body";
-  const std::string panels_key = prefix + "panels";
   for (size_t i = 0; i < spacecraft.parts.size(); ++i) {
     if (!spacecraft.parts[i].optical) {
       node.fail("needs \"optical\" on every surface that receives light; body part '" + spacecraft.parts[i].label +
                 "' (" + body_key + ") has none");
     }
   }
-  for (const Panel& p : spacecraft.panels) {
+  std::vector<std::string> keys = panel_keys;  // where each panel was given
+  keys.resize(spacecraft.panels.size(), prefix + "panels");
+  for (size_t i = 0; i < spacecraft.panels.size(); ++i) {
+    const Panel& p = spacecraft.panels[i];
     if (!p.optical || !p.optical_back) {
+      const std::string& key = keys[i];
       node.fail("needs \"optical\" and \"optical_back\" on every panel (both sides receive light); panel '" +
-                p.name + "' (" + panels_key + ") lacks " + (p.optical ? "optical_back" : "optical"));
+                p.name + "' (" + key + ") lacks " + (p.optical ? "optical_back" : "optical"));
     }
   }
-  parse_srp_model(node, panels_key, spacecraft, srp);
+  parse_srp_model(node, keys, spacecraft, srp);
   std::vector<std::string> skipped;
   make_receivers(spacecraft, kMaxFaceGroupsPerPart, &skipped);
   for (const std::string& label : skipped) {

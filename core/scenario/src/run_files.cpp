@@ -4,6 +4,7 @@
 #include "internal/series_row.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/output_file.hpp"
+#include "umbra/version.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -357,7 +358,7 @@ std::string RunFingerprint::json() const { return fingerprint_json(*this).dump()
 
 RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings) {
   RunFingerprint f;
-  f.version = UMBRA_VERSION;
+  f.version = UMBRA_VERSION;  // umbra/version.hpp: the one version string
   f.scenario_text = internal::hash_text(scenario.text_hash);
   f.inputs = scenario.inputs;
   f.method = method;

@@ -18,6 +18,16 @@
 
 namespace umbra {
 
+/// What a step takes over from the step before when steps are sequential
+/// (SpacecraftTimeline::sequential_steering()): the hinges of rate-limited panels and the attitude
+/// of a rate-limited slew, and when that step was. Empty ({}) for the first step, or when nothing
+/// is rate-limited: then each step turns straight to its laws.
+struct StepCarry {
+  std::vector<HingeAngles> hinges;                ///< per panel; empty: none
+  std::optional<Eigen::Quaterniond> q_body_gcrf;  ///< the attitude; none: none
+  double t_s = 0;                                 ///< that step's time, seconds since the epoch
+};
+
 /// Everything about one spacecraft at one step except the solver's result.
 struct StepState {
   long long index = 0;
@@ -37,6 +47,9 @@ struct StepState {
   /// With srp.bounces > 1, filled after the solve (SrpTracer): the light the surfaces reflect onto
   /// each other, which step_srp adds to the direct light's force.
   std::optional<ReflectedSrp> reflections;
+
+  /// What the next step needs of this one when steps are sequential.
+  StepCarry carry() const { return {hinges, q_body_gcrf, t_s}; }
 };
 
 /// Irradiance on a plane facing the Sun at the state's Sun distance, before any shadow or
@@ -49,13 +62,15 @@ class SpacecraftTimeline {
   SpacecraftTimeline(const Scenario& scenario, size_t spacecraft_index);
 
   long long step_count() const { return steps_; }
-  /// True when some panel's slew rate is limited, so step k needs step k-1's hinge angles.
+  /// True when some panel's slew rate or the attitude's is limited, so step k needs step k-1's
+  /// hinge angles or attitude (StepCarry).
   bool sequential_steering() const { return sequential_; }
-  /// The state at step k; `previous` holds step k-1's hinge angles (empty for the first step or
-  /// when steering is not rate-limited).
-  StepState state(long long k, const std::vector<HingeAngles>& previous) const;
-  /// The state at any instant (for snapshots); index is -1.
-  StepState state_at(const Epoch& t, const std::vector<HingeAngles>& previous = {}) const;
+  /// The state at step k; `previous` is step k-1's carry (empty for the first step or when
+  /// nothing is rate-limited). The rate limits allow one step_s of turning.
+  StepState state(long long k, const StepCarry& previous) const;
+  /// The state at any instant (for snapshots); index is -1. With a carry, the rate limits allow
+  /// the time since its step of turning.
+  StepState state_at(const Epoch& t, const StepCarry& previous = {}) const;
   /// The state at step k as a run from step 0 reaches it: rate-limited steering is replayed over
   /// the steps before (cheap, no solver), so the hinges are where the run has them.
   StepState replayed_state(long long k) const;
@@ -71,8 +86,9 @@ class SpacecraftTimeline {
  private:
   const Scenario* scenario_;
   const SpacecraftConfig* config_;
-  StepState evaluate(const Epoch& t, double t_s, const std::vector<HingeAngles>& previous) const;
-  void steer_panels(StepState& st, const std::vector<HingeAngles>& previous) const;
+  StepState evaluate(const Epoch& t, double t_s, const StepCarry& previous, double elapsed_s) const;
+  /// Rate-limited hinges turn from previous.hinges by at most their rate x elapsed_s.
+  void steer_panels(StepState& st, const StepCarry& previous, double elapsed_s) const;
   std::unique_ptr<SunModel> sun_;
   std::shared_ptr<const Propagator> propagator_;
   long long steps_ = 1;
@@ -90,8 +106,8 @@ class TimelineWalk {
 
  private:
   const SpacecraftTimeline* timeline_;
-  long long next_ = 0;               ///< first step whose hinges are not yet in `hinges_`
-  std::vector<HingeAngles> hinges_;  ///< step next_ - 1's hinges
+  long long next_ = 0;  ///< first step whose carry is not yet in `carry_`
+  StepCarry carry_;     ///< step next_ - 1's
 };
 
 /// Receives the results in time order, spacecraft by spacecraft within a step.
