@@ -227,6 +227,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   } catch (const InputError& e) {
     err << e.what() << "\n";
     return kExitBadInput;
+  } catch (const StorageError& e) {  // a full disk: what was written stays, --resume continues
+    err << e.what() << "\n";
+    return kExitStorage;
   } catch (const OutputError& e) {
     err << e.what() << "\n";
     return kExitBadInput;

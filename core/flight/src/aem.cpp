@@ -238,7 +238,7 @@ std::string write_aem(const AemFile& aem) {
 }
 
 void write_aem_file(const std::filesystem::path& file, const AemFile& aem) {
-  internal::write_message_file(file, write_aem(aem), kAemKind);
+  internal::write_message_file(file, write_aem(aem));
 }
 
 AemAttitude::AemAttitude(const AemFile& aem, std::string source) : aem_(aem), source_(std::move(source)) {

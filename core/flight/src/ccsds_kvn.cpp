@@ -1,5 +1,6 @@
 #include "internal/ccsds_kvn.hpp"
 
+#include "umbra/model/output_file.hpp"
 #include "umbra/model/text_file.hpp"
 
 #include <erfa.h>
@@ -8,7 +9,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -302,11 +302,8 @@ void write_kvn_header(std::ostream& os, const KvnMessageKind& kind, const KvnHea
   os << "ORIGINATOR = " << header.originator << "\n";
 }
 
-void write_message_file(const std::filesystem::path& file, const std::string& text, const KvnMessageKind& kind) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw InputError(file.string(), "", std::string("cannot write the ") + kind.name + " file");
+void write_message_file(const std::filesystem::path& file, const std::string& text) {
+  write_file_atomically(file, text);  // whole or not at all; a failure names the file and the reason
 }
 
 MetadataBlock read_metadata_block(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& src,

@@ -1,7 +1,7 @@
 #include "umbra/scenario/cost.hpp"
 
 #include "internal/cost_figures.hpp"
-#include "internal/timeseries_csv.hpp"
+#include "internal/series_row.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/limits.hpp"
 #include "umbra/model/receiver.hpp"
@@ -72,8 +72,11 @@ constexpr size_t kValueChars = general_chars(9, false);  // a fraction, area, an
 constexpr size_t kSignedChars = general_chars(9, true);  // a force, torque, power or hinge angle
 // iso8601_utc(3): "2026-03-20T06:00:00.000Z".
 constexpr size_t kUtcChars = 24;
-// strings.csv's header line (run_files.cpp: 65 characters), at most.
-constexpr size_t kStringsHeaderBytes = 80;
+// The commas of a row of a file: its columns' count (the row schemas, series_row.cpp) less one.
+template <class Schema>
+size_t commas(const Schema& schema) {
+  return schema.size() - 1;
+}
 
 size_t chars_general(double v, int precision) {
   char buf[64];
@@ -407,23 +410,26 @@ WorkEstimate estimate_run(const Scenario& scenario, const RunOptions& options) {
     for (const internal::CraftFigures::PanelRow& p : f.panel_rows) {
       const bool power = p.power && options.power;
       const size_t hinges = (p.turning_hinges >= 1 ? kSignedChars : 1) + (p.turning_hinges >= 2 ? kSignedChars : 1);
-      row_chars += static_cast<double>(lead + p.name + sunlit + gcrf + 3 * kUnitChars + kValueChars + hinges +
-                                       4 * kValueChars + (power ? 2 * kSignedChars : 0) + 22 + 1);
+      row_chars +=
+          static_cast<double>(lead + p.name + sunlit + gcrf + 3 * kUnitChars + kValueChars + hinges + 4 * kValueChars +
+                              (power ? 2 * kSignedChars : 0) + commas(internal::series_schema()) + 1);
       rows_per_step += 1;
       if (power && options.power_strings) {
         for (size_t k = 0; k < p.strings; ++k)
-          row_chars += static_cast<double>(lead + p.name + digits(k) + 3 * kSignedChars + 7 + 1);
+          row_chars +=
+              static_cast<double>(lead + p.name + digits(k) + 3 * kSignedChars + commas(internal::string_schema()) + 1);
         rows_per_step += static_cast<double>(p.strings);
       }
     }
     for (const internal::CraftFigures::FaceRow& face : f.face_rows) {
-      row_chars += static_cast<double>(lead + face.fixed + 3 * kValueChars + (face.optical ? kValueChars : 0) + 8 + 1);
+      row_chars += static_cast<double>(lead + face.fixed + 3 * kValueChars + (face.optical ? kValueChars : 0) +
+                                       commas(internal::face_schema()) + 1);
       rows_per_step += 1;
     }
     if (f.srp) {
       any_srp = true;
       const size_t inertial = fixed ? 0 : 6 * kSignedChars + (f.mass ? 3 * kSignedChars : 0);
-      row_chars += static_cast<double>(lead + 6 * kSignedChars + inertial + 17 + 1);
+      row_chars += static_cast<double>(lead + 6 * kSignedChars + inertial + commas(internal::srp_schema()) + 1);
       rows_per_step += 1;
     }
   }
@@ -434,9 +440,10 @@ WorkEstimate estimate_run(const Scenario& scenario, const RunOptions& options) {
   double bytes = static_cast<double>(e.steps) * row_chars +
                  rows_per_step * time_field_chars(first, total, scenario.step_s);
   if (first == 0 && e.steps > 0) {
-    bytes += static_cast<double>(std::strlen(internal::kSeriesHeader) + std::strlen(internal::kFacesHeader));
-    if (any_srp) bytes += static_cast<double>(std::strlen(internal::kSrpHeader));
-    if (options.power_strings) bytes += kStringsHeaderBytes;
+    using internal::header, internal::RowFile;
+    bytes += static_cast<double>(header(RowFile::series).size() + header(RowFile::faces).size());
+    if (any_srp) bytes += static_cast<double>(header(RowFile::srp).size());
+    if (options.power_strings) bytes += static_cast<double>(header(RowFile::strings).size());
   }
   e.output_bytes = saturating_bytes(bytes);
   return e;

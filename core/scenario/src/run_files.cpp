@@ -1,9 +1,15 @@
 #include "umbra/scenario/run_files.hpp"
 
-#include "internal/timeseries_csv.hpp"
+#include "internal/scenario_inputs.hpp"
+#include "internal/series_row.hpp"
 #include "umbra/model/error.hpp"
+#include "umbra/model/output_file.hpp"
+#include "umbra/version.hpp"
 
-#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <string_view>
 #include <system_error>
@@ -12,14 +18,80 @@ namespace umbra {
 
 namespace {
 
-using internal::CsvLine;
-using internal::kFacesHeader;
-using internal::kSeriesHeader;
-using internal::kSrpHeader;
+using internal::RowFile;
 
 constexpr const char* kFingerprintFile = ".umbra-run";
 
 std::filesystem::path partial(const std::filesystem::path& file) { return file.string() + ".partial"; }
+
+// .umbra-run, as JSON a person wondering what a folder holds can read: the fingerprint, and the
+// wall time the run's earlier segments spent (summary.json's run_seconds is their sum).
+struct RunRecord {
+  RunFingerprint fingerprint;
+  double run_seconds = 0;
+};
+
+nlohmann::ordered_json fingerprint_json(const RunFingerprint& f) {
+  nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
+  for (const ScenarioInput& i : f.inputs) inputs.push_back({{"key", i.key}, {"name", i.name}, {"hash", i.hash}});
+  return {{"umbra", f.version},
+          {"scenario_text", f.scenario_text},
+          {"inputs", std::move(inputs)},
+          {"method", std::string(to_string(f.method))},
+          {"strings", f.strings}};
+}
+
+std::string record_json(const RunFingerprint& f, double run_seconds) {
+  nlohmann::ordered_json j = fingerprint_json(f);
+  j["run_seconds"] = run_seconds;
+  return j.dump(2) + "\n";
+}
+
+// None when the file is missing or not a record this version writes.
+std::optional<RunRecord> read_record(const std::filesystem::path& file) {
+  const std::optional<std::string> text = read_whole_file(file);
+  if (!text) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(*text);
+    RunRecord r;
+    RunFingerprint& f = r.fingerprint;
+    f.version = j.at("umbra").get<std::string>();
+    f.scenario_text = j.at("scenario_text").get<std::string>();
+    for (const nlohmann::json& i : j.at("inputs")) {
+      f.inputs.push_back(
+          {i.at("key").get<std::string>(), i.at("name").get<std::string>(), i.at("hash").get<std::string>()});
+    }
+    const std::optional<SolverMethod> method = parse_solver_method(j.at("method").get<std::string>());
+    if (!method) return std::nullopt;
+    f.method = *method;
+    f.strings = j.at("strings").get<bool>();
+    r.run_seconds = j.at("run_seconds").get<double>();
+    return r;
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+}
+
+// A file's lines of StepRows, and where each step's end.
+template <class Rows>
+auto& text_of(Rows& rows, RowFile file) {
+  switch (file) {
+    case RowFile::series: return rows.series;
+    case RowFile::faces: return rows.faces;
+    case RowFile::srp: return rows.srp;
+    case RowFile::strings: return rows.strings;
+  }
+  UMBRA_CHECK(false);
+}
+const std::vector<size_t>& ends_of(const StepRows& rows, RowFile file) {
+  switch (file) {
+    case RowFile::series: return rows.series_end;
+    case RowFile::faces: return rows.faces_end;
+    case RowFile::srp: return rows.srp_end;
+    case RowFile::strings: return rows.strings_end;
+  }
+  UMBRA_CHECK(false);
+}
 
 }  // namespace
 
@@ -46,60 +118,33 @@ RowPrinter::RowPrinter(const Scenario& scenario, bool strings) : scenario_(scena
 }
 
 void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination& result) {
-  const SpacecraftConfig& sc = scenario_.spacecraft[sc_index];
-  const std::vector<Receiver>& receivers = receivers_[sc_index];
-  UMBRA_CHECK_OP(result.faces.size(), ==, receivers.size());
-  // A fixed Sun has no time: time_utc stays empty rather than an invented J2000.
-  const std::string utc = scenario_.sun.fixed() ? std::string() : st.t.iso8601_utc(3);
-  CsvLine line;
-  const auto add = [&line](std::string& text) {
-    text.append(line.fields());
-    text.push_back('\n');
-  };
-  for (size_t i = 0; i < result.panels.size(); ++i) {
-    const PanelIllumination& p = result.panels[i];
-    internal::format_series_row(line, utc, st, sc.name, i, p);
-    add(rows_.series);
-    const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
-    if (has_power && strings_) {
-      const PanelPower& pw = *st.power[i];
-      for (size_t k = 0; k < pw.strings.size(); ++k) {
-        line.clear();
-        line.text(utc).fixed(st.t_s, 3).text(sc.name).text(p.name).integer(k);
-        line.general(pw.strings[k].voltage_v, 9).general(pw.strings[k].current_a, 9).general(pw.strings[k].power_w, 9);
-        add(rows_.strings);
-      }
-    }
-  }
-  // faces.csv: the body's receivers; the panels' sides are in timeseries.csv (front) and srp.csv.
-  for (size_t r = 0; r < receivers.size(); ++r) {
-    if (receivers[r].kind != ReceiverKind::body_face) continue;
-    internal::format_face_row(line, utc, st, sc.name, result.faces[r], receivers[r].optical);
-    add(rows_.faces);
-  }
-  if (const auto srp = step_srp(scenario_, sc, receivers, st, result)) {
-    internal::format_srp_row(line, utc, st, sc.name, *srp);
-    add(rows_.srp);
-  }
+  internal::CsvLine line;
+  internal::print_step_rows(scenario_, sc_index, receivers_[sc_index], st, result, strings_, line,
+                            [this](RowFile file, size_t, std::string_view row) {
+                              std::string& text = text_of(rows_, file);
+                              text.append(row);
+                              text.push_back('\n');
+                            });
   rows_.series_end.push_back(rows_.series.size());
   rows_.faces_end.push_back(rows_.faces.size());
   rows_.srp_end.push_back(rows_.srp.size());
   rows_.strings_end.push_back(rows_.strings.size());
 }
 
-RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint,
+RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint,
                    bool resume)
-    : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), printer_(scenario, false), summary_(scenario) {
-  streams_.push_back({"timeseries.csv", kSeriesHeader});
-  streams_.push_back({"faces.csv", kFacesHeader});
-  if (writes_srp(scenario)) streams_.push_back({"srp.csv", kSrpHeader});
-  for (const SpacecraftConfig& sc : scenario.spacecraft) {
-    size_t faces = 0;
-    for (const Receiver& r : make_receivers(sc.spacecraft)) faces += r.kind == ReceiverKind::body_face;
-    face_rows_.push_back(faces);
-    streams_[0].rows_per_step += sc.spacecraft.panels.size();
-    streams_[1].rows_per_step += faces;
-    if (streams_.size() > 2 && sc.spacecraft.srp) ++streams_[2].rows_per_step;
+    : scenario_(scenario),
+      dir_(dir),
+      fingerprint_(fingerprint),
+      printer_(scenario, fingerprint.strings),
+      summary_(scenario) {
+  streams_.push_back({RowFile::series, {}, {}});
+  streams_.push_back({RowFile::faces, {}, {}});
+  if (writes_srp(scenario)) streams_.push_back({RowFile::srp, {}, {}});
+  if (fingerprint.strings) streams_.push_back({RowFile::strings, {}, {}});
+  for (Stream& s : streams_) {
+    for (const SpacecraftConfig& sc : scenario.spacecraft)
+      s.rows.push_back(internal::rows_per_step(s.file, sc, make_receivers(sc.spacecraft)));
   }
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -107,47 +152,60 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
 
   if (resume) {
     resume_from_partial();
-    return;
+  } else {
+    write_file_atomically(dir / kFingerprintFile, record_json(fingerprint_, 0.0));
+    for (Stream& s : streams_) {
+      s.out.emplace(partial(dir / internal::file_name(s.file)));
+      s.out->write(internal::header(s.file));
+    }
   }
-  {
-    std::ofstream f(dir / kFingerprintFile);
-    f << fingerprint_ << "\n";
-    if (!f) throw OutputError((dir / kFingerprintFile).string() + ": cannot write");
-  }
-  for (Stream& s : streams_) {
-    s.file = std::fopen(partial(dir / s.name).string().c_str(), "w");
-    if (!s.file) throw OutputError(dir.string() + ": cannot create the output files");
-    std::fputs(s.header, s.file);
-  }
+  opened_ = std::chrono::steady_clock::now();  // this segment's time counts from here, as the solve's does
 }
 
 void RunFiles::resume_from_partial() {
   const std::string where = dir_.string();
-  for (const Stream& s : streams_) {
-    if (!std::filesystem::exists(partial(dir_ / s.name))) {
-      throw InputError(where, "--resume",
-                       std::filesystem::exists(dir_ / "timeseries.csv") ? "the run there is already complete"
-                                                                        : "no interrupted run to resume there");
+  if (!std::filesystem::exists(partial(dir_ / "timeseries.csv"))) {
+    if (std::filesystem::exists(dir_ / "timeseries.csv")) {
+      throw InputError(where, "--resume", "the run there is already complete");
+    }
+    if (!std::filesystem::exists(dir_ / kFingerprintFile)) {
+      throw InputError(where, "--resume", "no interrupted run to resume there");
     }
   }
-  std::ifstream fp(dir_ / kFingerprintFile);
-  std::string stored;
-  std::getline(fp, stored);
-  if (stored != fingerprint_) {
-    throw InputError(where, "--resume", "the interrupted run there used another scenario or other settings");
+  // What changed is said before what is missing: a resume with --strings added misses strings.csv.
+  const std::optional<RunRecord> earlier = read_record(dir_ / kFingerprintFile);
+  if (!earlier) {
+    throw InputError(where, "--resume",
+                     "cannot tell what the interrupted run there was (its " + std::string(kFingerprintFile) +
+                         " is missing or from another version of umbra); run without --resume to start afresh");
   }
+  if (const std::vector<std::string> changes = fingerprint_.changes_since(earlier->fingerprint); !changes.empty()) {
+    std::string what;
+    for (const std::string& c : changes) what += (what.empty() ? "" : "; ") + c;
+    throw InputError(where, "--resume",
+                     "cannot continue the interrupted run there: " + what +
+                         " (undo the change, or run without --resume to start afresh)");
+  }
+  for (const Stream& s : streams_) {
+    const auto file = partial(dir_ / internal::file_name(s.file));
+    if (!std::filesystem::exists(file)) {
+      throw InputError(file.string(), "--resume",
+                       "missing: the interrupted run's files are incomplete; run without --resume to start afresh");
+    }
+  }
+  earlier_seconds_ = earlier->run_seconds;
 
   // Every file is streamed twice (count the complete rows, then re-read that many), so resuming
   // a year-long run holds one row at a time, not the file. A killed run may leave half a line:
   // only lines that end in a newline count.
-  auto open_after_header = [](const std::filesystem::path& file, const char* header, std::ifstream& in) {
+  auto open_after_header = [](const std::filesystem::path& file, const std::string& header, std::ifstream& in) {
     in.open(file, std::ios::binary);
     std::string line;
     if (!std::getline(in, line) || in.eof()) throw InputError(file.string(), "line 1", "missing header");
     if (line + "\n" != header) throw InputError(file.string(), "line 1", "not written by this version of umbra");
     return static_cast<std::uintmax_t>(line.size() + 1);
   };
-  auto count_lines = [&](const std::filesystem::path& file, const char* header) {
+  auto count_lines = [&](const std::filesystem::path& file, const std::string& header) {
     std::ifstream in;
     open_after_header(file, header, in);
     size_t n = 0;
@@ -157,63 +215,54 @@ void RunFiles::resume_from_partial() {
   };
   long long complete = scenario_.step_count();
   for (const Stream& s : streams_) {
-    if (s.rows_per_step == 0) continue;
-    complete = std::min(complete,
-                        static_cast<long long>(count_lines(partial(dir_ / s.name), s.header) / s.rows_per_step));
+    size_t per_step = 0;
+    for (size_t rows : s.rows) per_step += rows;
+    if (per_step == 0) continue;
+    const auto file = partial(dir_ / internal::file_name(s.file));
+    complete = std::min(complete, static_cast<long long>(count_lines(file, internal::header(s.file)) / per_step));
   }
 
   // The totals are rebuilt from the rows kept, read back as RunFiles::append reads them; each file
   // is then cut after its last complete step and reopened to append.
-  const size_t n_sc = scenario_.spacecraft.size();
-  for (size_t f = 0; f < streams_.size(); ++f) {
-    Stream& s = streams_[f];
-    const auto file = partial(dir_ / s.name);
+  for (Stream& s : streams_) {
+    const auto file = partial(dir_ / internal::file_name(s.file));
     std::ifstream in;
-    std::uintmax_t end = open_after_header(file, s.header, in);
+    std::uintmax_t end = open_after_header(file, internal::header(s.file), in);
     std::string text;
     size_t line = 1;
     for (long long k = 0; k < complete; ++k) {
-      for (size_t sc = 0; sc < n_sc; ++sc) {
-        const Spacecraft& craft = scenario_.spacecraft[sc].spacecraft;
-        size_t rows = 0;
-        if (f == 0) rows = craft.panels.size();
-        if (f == 1) rows = face_rows_[sc];
-        if (f == 2) rows = craft.srp ? 1 : 0;
-        for (size_t i = 0; i < rows; ++i) {
+      for (size_t sc = 0; sc < s.rows.size(); ++sc) {
+        for (size_t i = 0; i < s.rows[sc]; ++i) {
           std::getline(in, text);
           ++line;
           end += text.size() + 1;
-          long long step = 0;
-          if (f == 0) {
-            const TimeseriesRow row = internal::parse_series_row(text, sc, i, scenario_.step_s);
-            step = row.step;
-            summary_.add(row);
-          } else if (f == 1) {
-            const FaceRow row = internal::parse_face_row(text, sc, i, scenario_.step_s);
-            step = row.step;
-            summary_.add(row);
-          } else {
-            const SrpRow row = internal::parse_srp_row(text, sc, scenario_.step_s);
-            step = row.step;
-            summary_.add(row);
-          }
-          if (step != k) throw InputError(file.string(), "line " + std::to_string(line), "rows are not in step order");
+          const auto step = internal::add_printed_row(summary_, s.file, text, sc, i, scenario_.step_s);
+          if (!step) throw InputError(file.string(), "line " + std::to_string(line), "not a row of this file");
+          if (*step != k) throw InputError(file.string(), "line " + std::to_string(line), "rows are not in step order");
         }
       }
     }
     in.close();
-    std::filesystem::resize_file(file, end);
-    s.file = std::fopen(file.string().c_str(), "a");
-    if (!s.file) throw OutputError(where + ": cannot reopen the partial files");
+    std::error_code ec;
+    std::filesystem::resize_file(file, end, ec);
+    if (ec) throw OutputError(file.string() + ": cannot cut after its last complete step: " + ec.message());
+    s.out.emplace(file, OutputFile::Mode::append);
   }
   resume_step_ = complete;
 }
 
 RunFiles::~RunFiles() {
-  for (Stream& s : streams_) {
-    if (s.file) std::fclose(s.file);
+  // A run that stops on an error (a full disk) keeps its time too, when the disk still takes it.
+  if (finished_) return;
+  try {
+    save_seconds();
+  } catch (const OutputError&) {
   }
-  if (strings_) std::fclose(strings_);
+}
+
+void RunFiles::save_seconds() {
+  const double segment = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_).count();
+  write_file_atomically(dir_ / kFingerprintFile, record_json(fingerprint_, earlier_seconds_ + segment));
 }
 
 void RunFiles::write(size_t sc_index, const StepState& st, const Illumination& result) {
@@ -228,81 +277,42 @@ void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
     const size_t begin = step == 0 ? 0 : end[step - 1];
     return std::string_view(text).substr(begin, end[step] - begin);
   };
-  const std::string_view series = slice(rows.series, rows.series_end);
-  const std::string_view faces = slice(rows.faces, rows.faces_end);
-  const std::string_view srp = slice(rows.srp, rows.srp_end);
-  std::fwrite(series.data(), 1, series.size(), streams_[0].file);
-  std::fwrite(faces.data(), 1, faces.size(), streams_[1].file);
-  if (streams_.size() > 2) std::fwrite(srp.data(), 1, srp.size(), streams_[2].file);
-  if (strings_) {
-    const std::string_view strings = slice(rows.strings, rows.strings_end);
-    std::fwrite(strings.data(), 1, strings.size(), strings_);
-  }
   // The totals are read back from the lines as printed, as a resumed run reads them.
-  const auto each_line = [](std::string_view text, const auto& use) {
+  const auto write = [&](RowFile file, OutputFile& out) {
+    const std::string_view text = slice(text_of(rows, file), ends_of(rows, file));
+    out.write(text);
     size_t index = 0;
     for (size_t begin = 0; begin < text.size(); ++index) {
       const size_t end = text.find('\n', begin);
-      use(text.substr(begin, end - begin), index);
+      const bool read =
+          internal::add_printed_row(summary_, file, text.substr(begin, end - begin), sc_index, index, scenario_.step_s)
+              .has_value();
+      UMBRA_CHECK(read);
       begin = end + 1;
     }
   };
-  each_line(series, [&](std::string_view line, size_t i) {
-    summary_.add(internal::parse_series_row(line, sc_index, i, scenario_.step_s));
-  });
-  each_line(faces, [&](std::string_view line, size_t i) {
-    summary_.add(internal::parse_face_row(line, sc_index, i, scenario_.step_s));
-  });
-  each_line(srp, [&](std::string_view line, size_t) {
-    summary_.add(internal::parse_srp_row(line, sc_index, scenario_.step_s));
-  });
-}
-
-void RunFiles::write_strings_csv() {
-  const auto file = dir_ / "strings.csv";
-  strings_ = std::fopen(file.string().c_str(), "w");
-  if (!strings_) throw OutputError(file.string() + ": cannot create file");
-  printer_.print_strings(true);
-  std::fputs("time_utc,t_s,spacecraft,panel,string,voltage_v,current_a,power_w\n", strings_);
+  for (Stream& s : streams_) write(s.file, *s.out);
 }
 
 void RunFiles::flush() {
-  if (strings_) std::fflush(strings_);
   for (Stream& s : streams_) {
-    if (s.file) std::fflush(s.file);
+    if (s.out) s.out->flush();
   }
+  save_seconds();
 }
 
 std::string RunFiles::finish(const RunInfo& info) {
-  for (Stream& s : streams_) {
-    const bool failed = std::fflush(s.file) != 0 || std::ferror(s.file);
-    std::fclose(s.file);
-    s.file = nullptr;
-    if (failed) throw OutputError(dir_.string() + ": writing the time series failed (disk full?)");
-  }
-  if (strings_) {
-    const bool failed = std::fflush(strings_) != 0 || std::ferror(strings_);
-    std::fclose(strings_);
-    strings_ = nullptr;
-    if (failed) throw OutputError((dir_ / "strings.csv").string() + ": write failed (disk full?)");
-  }
-  for (const Stream& s : streams_) {
-    std::error_code ec;
-    std::filesystem::rename(partial(dir_ / s.name), dir_ / s.name, ec);
-    if (ec) throw OutputError((dir_ / s.name).string() + ": " + ec.message());
-  }
-
-  const std::string text = summary_.json(info);
-  const auto file = dir_ / "summary.json";
-  const auto tmp = dir_ / "summary.json.partial";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw OutputError(file.string() + ": cannot write");
-  }
+  // What can fail for want of room (the last buffered rows, the fsyncs, summary.json's blocks)
+  // happens while every CSV is still partial, so a full disk here leaves a run that --resume
+  // completes; the renames, which need no room, come last, each synced (OutputFile::commit).
+  for (Stream& s : streams_) s.out->sync();
+  RunInfo all = info;
+  all.run_seconds += earlier_seconds_;
+  const std::string text = summary_.json(all);
+  write_file_atomically(dir_ / "summary.json", text);
+  for (Stream& s : streams_) s.out->commit(dir_ / internal::file_name(s.file));
+  finished_ = true;
   std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw OutputError(file.string() + ": " + ec.message());
   std::filesystem::remove(dir_ / kFingerprintFile, ec);
   return text;
 }
@@ -311,15 +321,49 @@ std::string RunFiles::finish(const RunInfo& info) {
 
 namespace umbra {
 
-std::string run_fingerprint(const Scenario& scenario, SolverMethod method) {
-  const std::string settings =
-      "\nmethod=" + std::string(to_string(method)) + "\nk=" + std::to_string(scenario.solver.samples_per_cell) +
-      "\nface_samples_per_m2=" + std::to_string(scenario.solver.face_samples_per_m2);
-  uint64_t h = scenario.text_hash;  // FNV-1a is a stream: the text's state, continued with the settings
-  for (unsigned char c : settings) h = (h ^ c) * 1099511628211ULL;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
+std::vector<std::string> RunFingerprint::changes_since(const RunFingerprint& earlier) const {
+  std::vector<std::string> out;
+  if (version != earlier.version) {
+    out.push_back("umbra " + earlier.version + " wrote the partial files, this is " + version);
+  }
+  if (scenario_text != earlier.scenario_text) out.push_back("the scenario text changed since the interrupted run");
+  const auto find = [](const std::vector<ScenarioInput>& in, const std::string& key) {
+    return std::find_if(in.begin(), in.end(), [&key](const ScenarioInput& i) { return i.key == key; });
+  };
+  for (const ScenarioInput& now : inputs) {
+    const auto then = find(earlier.inputs, now.key);
+    if (then == earlier.inputs.end()) {
+      out.push_back(now.key + " " + now.name + " was not read by the interrupted run");
+    } else if (then->name != now.name) {
+      out.push_back(now.key + " names " + now.name + ", the interrupted run's named " + then->name);
+    } else if (then->hash != now.hash) {
+      out.push_back(now.key + " " + now.name + " changed since the interrupted run");
+    }
+  }
+  for (const ScenarioInput& then : earlier.inputs) {
+    if (find(inputs, then.key) == inputs.end()) out.push_back(then.key + " " + then.name + " is no longer read");
+  }
+  if (method != earlier.method) {
+    out.push_back("--method changed from " + std::string(to_string(earlier.method)) + " to " +
+                  std::string(to_string(method)));
+  }
+  if (strings != earlier.strings) {
+    out.push_back(strings ? "--strings is given now but was not to the interrupted run"
+                          : "--strings was given to the interrupted run but not now");
+  }
+  return out;
+}
+
+std::string RunFingerprint::json() const { return fingerprint_json(*this).dump(); }
+
+RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings) {
+  RunFingerprint f;
+  f.version = UMBRA_VERSION;  // umbra/version.hpp: the one version string
+  f.scenario_text = internal::hash_text(scenario.text_hash);
+  f.inputs = scenario.inputs;
+  f.method = method;
+  f.strings = strings;
+  return f;
 }
 
 }  // namespace umbra

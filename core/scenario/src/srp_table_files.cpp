@@ -12,14 +12,14 @@
 // the spacecraft by P(r) A / m with the area vector A = F / P: the force's own direction.
 
 #include "internal/spad_step.hpp"
-#include "internal/timeseries_csv.hpp"
+#include "internal/row_schema.hpp"
 #include "umbra/model/error.hpp"
+#include "umbra/model/output_file.hpp"
 #include "umbra/model/srp.hpp"
 #include "umbra/scenario/srp_table.hpp"
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <string>
 #include <system_error>
 
@@ -35,7 +35,7 @@ constexpr const char* kCsvHeader =
 
 // Significant digits of the CSV's numbers: the table is read by tools that interpolate it, and 12
 // digits keep it far below any interpolation error while staying readable.
-constexpr int kCsvDigits = 12;
+constexpr internal::Format kCsvDigits = internal::general(12);
 // Decimals of the SPAD areas [m^2]: fixed notation, as SPAD and GMAT's own files write it, to 1e-12 m^2.
 constexpr int kSpadAreaDecimals = 12;
 
@@ -64,10 +64,10 @@ std::string srp_table_csv(const SrpTable& table) {
   CsvLine line;
   for (const SrpTableRow& row : table.rows) {
     line.clear();
-    line.fixed(row.azimuth_deg, 6).fixed(row.elevation_deg, 6);
-    for (int k = 0; k < 3; ++k) line.general(row.force_per_flux[k], kCsvDigits);
-    for (int k = 0; k < 3; ++k) line.general(row.torque_per_flux[k], kCsvDigits);
-    line.general(row.lit_area_m2, kCsvDigits).general(row.cross_section_m2, kCsvDigits);
+    line.number(row.azimuth_deg, internal::fixed(6)).number(row.elevation_deg, internal::fixed(6));
+    for (int k = 0; k < 3; ++k) line.number(row.force_per_flux[k], kCsvDigits);
+    for (int k = 0; k < 3; ++k) line.number(row.torque_per_flux[k], kCsvDigits);
+    line.number(row.lit_area_m2, kCsvDigits).number(row.cross_section_m2, kCsvDigits);
     out.append(line.fields());
     out.push_back('\n');
   }
@@ -130,15 +130,7 @@ std::vector<std::filesystem::path> write_srp_table(const SrpTable& table, const 
   if (ec) throw OutputError(dir.string() + ": cannot create folder: " + ec.message());
   std::vector<std::filesystem::path> written;
   for (const auto& [path, text] : files) {
-    const std::filesystem::path partial = path.string() + ".partial";
-    {
-      std::ofstream f(partial, std::ios::binary | std::ios::trunc);
-      f.write(text.data(), static_cast<std::streamsize>(text.size()));
-      f.close();
-      if (!f) throw OutputError(partial.string() + ": cannot write");
-    }
-    std::filesystem::rename(partial, path, ec);
-    if (ec) throw OutputError(path.string() + ": cannot write: " + ec.message());
+    write_file_atomically(path, text);  // whole or not at all, a full disk named (a StorageError)
     written.push_back(path);
   }
   return written;

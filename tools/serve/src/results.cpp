@@ -1,6 +1,6 @@
 #include "results.hpp"
 
-#include "atomic_file.hpp"
+#include "umbra/model/output_file.hpp"
 #include "replies.hpp"
 #include "umbra/model/error.hpp"
 

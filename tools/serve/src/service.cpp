@@ -3,6 +3,8 @@
 #include "app_scene.hpp"
 #include "replies.hpp"
 #include "text.hpp"
+#include "static_app.hpp"
+#include "umbra/model/output_file.hpp"
 #include "umbra/model/error.hpp"
 
 #include <boost/beast/http.hpp>

@@ -2,7 +2,7 @@
 // once or kept as a job on disk; its status, events and results; dismissal and retention.
 #include "service.hpp"
 
-#include "atomic_file.hpp"
+#include "umbra/model/output_file.hpp"
 #include "job_list.hpp"
 #include "request_budget.hpp"
 #include "replies.hpp"

@@ -84,7 +84,7 @@ OemFile read_oem(const std::filesystem::path& file);
 /// segment's TIME_SYSTEM, so parse_oem(write_oem(x)) reproduces x to those resolutions and
 /// write_oem(parse_oem(write_oem(x))) is the same text.
 std::string write_oem(const OemFile& oem);
-/// Writes write_oem(oem) to a file. Throws InputError naming the file if it cannot be written.
+/// Writes write_oem(oem) to a file, atomically. Throws OutputError naming the file if it cannot be written.
 void write_oem_file(const std::filesystem::path& file, const OemFile& oem);
 
 /// The state of an OEM ephemeris at any instant of its usable span, interpolated.

@@ -1,25 +1,30 @@
 #pragma once
-// What a run writes: timeseries.csv, faces.csv and (for spacecraft with an `srp` block) srp.csv
-// streamed row by row in time order (a long run never holds its series in memory), strings.csv on
-// request, and summary.json from the running
-// totals (RunSummary). The CLI, the service and the Python module write through this one class,
-// so their files are the same bytes.
+// What a run writes: timeseries.csv, faces.csv, (for spacecraft with an `srp` block) srp.csv and
+// (on request) strings.csv streamed row by row in time order (a long run never holds its series in
+// memory), and summary.json from the running totals (RunSummary). The CLI, the service, the Python
+// module and MPI write through this one class, so their files are the same bytes.
 //
 // Nothing is lost when a run stops early: rows go to `<name>.partial` files that are renamed only
 // when the run completes, and a later run with resume = true truncates them to their last complete
 // step, rebuilds the totals from the rows kept (read back through the same row reader the totals
 // use) and carries on, so its summary.json equals an uninterrupted run's.
 
+#include "umbra/model/output_file.hpp"
 #include "umbra/scenario/run_summary.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
 
-#include <cstdio>
+#include <chrono>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace umbra {
+
+namespace internal {
+enum class RowFile;  // the files and their row schemas (src/internal/series_row.hpp)
+}  // namespace internal
 
 /// The lines RunFiles writes for one spacecraft over consecutive steps, as bytes: printed where
 /// the steps are solved (an MPI rank) and appended in step order by the one writer (RunFiles::append),
@@ -39,7 +44,6 @@ class RowPrinter final : public StepSink {
   RowPrinter(const Scenario& scenario, bool strings);
   void write(size_t spacecraft_index, const StepState& state, const Illumination& result) override;
   StepRows& rows() { return rows_; }
-  void print_strings(bool on) { strings_ = on; }
 
  private:
   const Scenario& scenario_;
@@ -51,14 +55,37 @@ class RowPrinter final : public StepSink {
 /// Whether a run of `scenario` writes srp.csv: some spacecraft has an `srp` block.
 bool writes_srp(const Scenario& scenario);
 
+/// What a run's rows depend on, kept in `.umbra-run` (JSON) beside the partial files, so that a
+/// resumed run continues only the same run: the program that writes the rows, the scenario's text,
+/// the content of every file it read (Scenario::inputs) and the options that change rows.
+struct RunFingerprint {
+  std::string version;        ///< of umbra
+  std::string scenario_text;  ///< hash of the scenario's JSON text
+  std::vector<ScenarioInput> inputs;
+  SolverMethod method = SolverMethod::raytrace;
+  bool strings = false;  ///< strings.csv too
+
+  /// What differs in this run from `earlier`'s, one sentence each, naming the input or option
+  /// ("body[0].file bus.obj changed since the interrupted run", "--method changed from raytrace to
+  /// projection"); empty when nothing does.
+  std::vector<std::string> changes_since(const RunFingerprint& earlier) const;
+
+  /// As `.umbra-run` records it (without the time spent), on one line: equal texts, equal runs.
+  std::string json() const;
+};
+
+/// The fingerprint of a run of `scenario` with `method` (and strings.csv with `strings`).
+RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings = false);
+
 class RunFiles final : public StepSink {
  public:
-  /// Opens `dir`/timeseries.csv.partial and faces.csv.partial (creating dir). `fingerprint`
-  /// identifies the scenario and settings; with `resume` the partial files of an earlier run with
-  /// the same fingerprint are kept up to their last complete step (see resume_step()). Throws
-  /// OutputError for unwritable folders and InputError when there is nothing (or something else)
-  /// to resume.
-  RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint, bool resume);
+  /// Opens `dir`/timeseries.csv.partial and faces.csv.partial (creating dir), srp.csv.partial for
+  /// writes_srp() and strings.csv.partial with `fingerprint.strings`. With `resume` the partial
+  /// files of an earlier run with the same fingerprint are kept up to their last complete step (see
+  /// resume_step()). Throws OutputError for unwritable folders and InputError when there is
+  /// nothing to resume, or when the interrupted run's fingerprint differs (the message says what
+  /// changed).
+  RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint, bool resume);
   ~RunFiles() override;
   RunFiles(const RunFiles&) = delete;
   RunFiles& operator=(const RunFiles&) = delete;
@@ -73,43 +100,43 @@ class RunFiles final : public StepSink {
   /// The caller keeps write()'s order: steps in time order, spacecraft in order within a step.
   void append(size_t spacecraft_index, const StepRows& rows, size_t step);
 
-  /// Also write `dir`/strings.csv: every string's voltage, current and power at every step, for
-  /// panels with an electrical layout (not resumable: a resumed run's file holds the new steps).
-  void write_strings_csv();
-
-  /// Flushes the partial files (an interrupted run keeps them for --resume).
+  /// Flushes the partial files (an interrupted run keeps them for --resume) and records in
+  /// `.umbra-run` the time spent so far (this segment's since the files were opened, plus the
+  /// earlier segments' of a resumed run). A run stopped by an error records it when destroyed.
   void flush();
 
   /// Completes the run: renames the CSVs to their final names and writes summary.json
-  /// (atomically), returning its text.
+  /// (atomically), returning its text. `info.run_seconds` is this segment's solve time: a resumed
+  /// run's summary.json has it plus the earlier segments' (earlier_seconds()).
   std::string finish(const RunInfo& info);
+
+  /// The wall time the interrupted segments before this one spent (0 for a fresh run).
+  double earlier_seconds() const { return earlier_seconds_; }
 
   const RunSummary& summary() const { return summary_; }
   const WorstStep& worst() const { return summary_.worst(); }
 
  private:
   void resume_from_partial();
+  void save_seconds();
 
   const Scenario& scenario_;
   std::filesystem::path dir_;
-  std::string fingerprint_;
-  /// One of the files streamed in step order, resumable: its rows per step (over all spacecraft).
+  RunFingerprint fingerprint_;
+  /// One of the files streamed in step order, resumable.
   struct Stream {
-    const char* name;
-    const char* header;
-    size_t rows_per_step = 0;
-    std::FILE* file = nullptr;
+    internal::RowFile file;
+    std::vector<size_t> rows;  ///< per spacecraft: its rows of the file per step
+    std::optional<OutputFile> out;
   };
-  std::vector<Stream> streams_;  // timeseries.csv, faces.csv, then srp.csv when writes_srp()
-  std::vector<size_t> face_rows_;  // per spacecraft: its rows of faces.csv per step
-  std::FILE* strings_ = nullptr;
+  // timeseries.csv, faces.csv, then srp.csv when writes_srp() and strings.csv with fingerprint.strings
+  std::vector<Stream> streams_;
   RowPrinter printer_;
   RunSummary summary_;
   long long resume_step_ = 0;
+  double earlier_seconds_ = 0;
+  std::chrono::steady_clock::time_point opened_;
+  bool finished_ = false;
 };
-
-/// The run's fingerprint for resume: FNV-1a over the scenario's text and the settings that change
-/// the rows, as 16 hex digits. A resumed run refuses another scenario's partial files.
-std::string run_fingerprint(const Scenario& scenario, SolverMethod method);
 
 }  // namespace umbra
