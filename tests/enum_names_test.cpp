@@ -5,6 +5,7 @@
 #include "umbra/flight/eclipse.hpp"
 #include "umbra/flight/oem.hpp"
 #include "umbra/flight/power.hpp"
+#include "umbra/flight/power_budget.hpp"
 #include "umbra/flight/sun.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
 #include "umbra/scenario/scenario.hpp"
@@ -71,6 +72,11 @@ TEST(EnumNames, EveryTableRoundTrips) {
   expect_round_trip(kElectricalModeNames, "PanelElectrical::Mode");
   expect_round_trip(kCcsdsTimeSystemNames, "CcsdsTimeSystem");
   expect_round_trip(kOemInterpolationNames, "OemInterpolation");
+  expect_round_trip(kRegulatorKindNames, "RegulatorKind");
+  // EarthSurfaceModel has no to_string either: its names are the scenario's earth_radiation models.
+  for (const EarthSurfaceModel v : kEarthSurfaceModelNames.values()) {
+    EXPECT_EQ(kEarthSurfaceModelNames.parse(kEarthSurfaceModelNames.name(v)), v);
+  }
   // AttitudeLaw::Type has no to_string (nothing prints it); its names are the scenario's.
   for (const AttitudeLaw::Type v : kAttitudeTypeNames.values()) {
     EXPECT_EQ(kAttitudeTypeNames.parse(kAttitudeTypeNames.name(v)), v);

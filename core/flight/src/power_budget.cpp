@@ -236,12 +236,11 @@ double PowerBudgetSummary::max_depth_of_discharge() const {
 // ---------------------------------------------------------------------------------------------
 
 RegulatorKind parse_regulator_kind(std::string_view name) {
-  if (name == "mppt") return RegulatorKind::mppt;
-  if (name == "direct") return RegulatorKind::direct;
+  if (const std::optional<RegulatorKind> kind = kRegulatorKindNames.parse(name)) return *kind;
   throw std::invalid_argument("regulator must be \"mppt\" or \"direct\", not \"" + std::string(name) + "\"");
 }
 
-std::string_view to_string(RegulatorKind kind) { return kind == RegulatorKind::mppt ? "mppt" : "direct"; }
+std::string_view to_string(RegulatorKind kind) { return kRegulatorKindNames.name(kind); }
 
 std::ostream& operator<<(std::ostream& os, RegulatorKind kind) { return os << to_string(kind); }
 

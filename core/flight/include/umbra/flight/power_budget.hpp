@@ -12,6 +12,8 @@
 // is the state a run carries: the one after step k is a function of the one after step k - 1 and
 // step k's array power (resumable).
 
+#include "umbra/model/enum_names.hpp"
+
 #include <iosfwd>
 #include <optional>
 #include <string_view>
@@ -25,6 +27,9 @@ namespace umbra {
 /// each panel at its maximum power) or `direct` (direct energy transfer: the panels clamped to the
 /// bus voltage, PanelElectrical::Mode::fixed_voltage), which is the caller's business.
 enum class RegulatorKind { mppt, direct };
+/// Their names, in scenario files (`power_system.regulator.type`) and outputs.
+inline constexpr auto kRegulatorKindNames =
+    enum_names<RegulatorKind>({{RegulatorKind::mppt, "mppt"}, {RegulatorKind::direct, "direct"}});
 
 struct Regulator {
   RegulatorKind kind = RegulatorKind::mppt;
@@ -149,7 +154,7 @@ class PowerBudgetSummary {
   std::optional<double> first_below_;
 };
 
-/// "mppt" | "direct"; throws std::invalid_argument otherwise.
+/// A name of kRegulatorKindNames; throws std::invalid_argument otherwise.
 RegulatorKind parse_regulator_kind(std::string_view name);
 std::string_view to_string(RegulatorKind kind);
 std::ostream& operator<<(std::ostream& os, RegulatorKind kind);
