@@ -194,7 +194,7 @@ Constellation parse_constellation(const JsonNode& node, const std::string& scena
   const JsonNode tmpl = node.at("template");
   if (!tmpl.json().is_object()) tmpl.fail("must be an object with \"body\", \"panels\" and \"attitude\"");
   // The name and the orbit are each member's own.
-  tmpl.expect_object({"body", "panels", "attitude", "srp"});
+  tmpl.expect_object({"body", "panels", "attitude", "srp", "power_system"});
 
   Constellation out = node.has("walker") ? parse_walker(node.at("walker"), scenario_name, epoch)
                                          : parse_tle_constellation(node, files, epoch, warnings);

@@ -87,7 +87,7 @@ void set_mesh_panel_cells(const JsonNode& mesh, const JsonNode& pfm, Panel& p) {
 
 Panel parse_panel(const JsonNode& node) {
   node.expect_object({"name", "origin_m", "u", "v", "length_m", "width_m", "cells", "steering", "electrical", "optical",
-                      "optical_back"});
+                      "optical_back", "thermal"});
   Panel p;
   if (auto optical = node.find("optical")) p.optical = parse_optical(*optical);
   if (auto optical = node.find("optical_back")) p.optical_back = parse_optical(*optical);

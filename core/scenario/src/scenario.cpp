@@ -3,13 +3,16 @@
 #include "internal/attitude_reader.hpp"
 #include "internal/body_reader.hpp"
 #include "internal/constellation.hpp"
+#include "internal/earth_radiation_reader.hpp"
 #include "internal/electrical_reader.hpp"
 #include "internal/json_reader.hpp"
 #include "internal/optical_reader.hpp"
 #include "internal/orbit_reader.hpp"
 #include "internal/panel_placement.hpp"
 #include "internal/panel_reader.hpp"
+#include "internal/power_system_reader.hpp"
 #include "internal/solver_reader.hpp"
+#include "internal/thermal_reader.hpp"
 #include "internal/timing_reader.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/text_file.hpp"
@@ -65,6 +68,10 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
       sc.electrical.resize(i + 1);
       sc.electrical[i] = internal::parse_panel_electrical(*el, p);
     }
+    if (auto th = panels[i].find("thermal")) {
+      sc.thermal.resize(i + 1);
+      sc.thermal[i] = internal::parse_panel_thermal(*th);
+    }
     sc.spacecraft.panels.push_back(std::move(p));
   }
   for (size_t i = 0; i < mesh_panels.size(); ++i) {
@@ -83,6 +90,7 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
   } else if (!fixed_sun) {
     node.at("orbit");  // throws: missing required key
   }
+  if (auto ps = node.find("power_system")) sc.power_system = internal::parse_power_system(*ps, sc);
   if (auto srp = node.find("srp"))
     sc.spacecraft.srp = internal::parse_srp(*srp, node.path().empty() ? "" : node.path() + ".", sc.spacecraft, warnings);
   sc.attitude.type = AttitudeLaw::Type::nadir;
@@ -97,7 +105,7 @@ SpacecraftConfig parse_spacecraft(const JsonNode& node, const FileResolver& file
 // every member with the member's name and orbit.
 void add_constellation(const JsonNode& node, const JsonNode& root, const FileResolver& files,
                        const std::optional<Epoch>& epoch, Scenario& s, long long& triangles) {
-  for (const char* key : {"spacecraft", "body", "panels", "orbit", "attitude", "srp"}) {
+  for (const char* key : {"spacecraft", "body", "panels", "orbit", "attitude", "srp", "power_system"}) {
     if (root.has(key)) root.at(key).fail("cannot be given with \"constellation\" (its template holds the spacecraft)");
   }
   if (!epoch) node.fail("needs a moving Sun: set sun.model to \"precise\" or \"paper\" with an epoch");
@@ -129,7 +137,7 @@ void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scena
     return;
   }
   if (auto list = root.find("spacecraft")) {
-    for (const char* key : {"body", "panels", "orbit", "attitude", "srp"}) {
+    for (const char* key : {"body", "panels", "orbit", "attitude", "srp", "power_system"}) {
       if (root.has(key)) root.at(key).fail("belongs inside each entry of \"spacecraft\" when that list is given");
     }
     list->expect_array();
@@ -140,7 +148,7 @@ void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scena
     std::set<std::string> names;
     for (size_t i = 0; i < list->size(); ++i) {
       const JsonNode entry = (*list)[i];
-      entry.expect_object({"name", "body", "panels", "orbit", "attitude", "srp"});
+      entry.expect_object({"name", "body", "panels", "orbit", "attitude", "srp", "power_system"});
       const JsonNode name = entry.at("name");
       if (!internal::is_safe_name(name.as_string())) name.fail("must be 1-64 characters of letters, digits, '_', '-' or '.'");
       if (!names.insert(name.as_string()).second) name.fail("duplicate spacecraft name '" + name.as_string() + "'");
@@ -158,6 +166,14 @@ void parse_all_spacecraft(const JsonNode& root, const FileResolver& files, Scena
 std::string_view to_string(SolverMethod method) { return kSolverMethodNames.name(method); }
 
 std::optional<SolverMethod> parse_solver_method(std::string_view name) { return kSolverMethodNames.parse(name); }
+
+bool SpacecraftConfig::carries_state() const {
+  if (power_system) return true;
+  for (const auto& t : thermal) {
+    if (t) return true;
+  }
+  return false;
+}
 
 long long Scenario::step_count() const { return static_cast<long long>(std::floor(duration_s / step_s + 1e-9)) + 1; }
 
@@ -178,7 +194,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   const nlohmann::json doc = internal::parse_json_text(json_text, source);
   const JsonNode root(doc, "", source);
   root.expect_object({"name", "epoch", "duration_s", "step_s", "sun", "eclipse", "solver", "spacecraft", "body",
-                      "panels", "orbit", "attitude", "srp", "constellation"});
+                      "panels", "orbit", "attitude", "srp", "power_system", "constellation", "earth_radiation"});
 
   Scenario s;
   s.source = source;
@@ -188,6 +204,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   internal::parse_sun(root, s);
   internal::parse_timing(root, s);
   internal::parse_eclipse(root, s);
+  internal::parse_earth_radiation(root, files, s);
   parse_all_spacecraft(root, files, s);
   internal::check_spans(s);
   internal::check_panel_placement(s);

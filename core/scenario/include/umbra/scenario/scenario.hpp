@@ -4,13 +4,16 @@
 // nothing downstream has to re-check user input.
 
 #include "umbra/flight/attitude.hpp"
+#include "umbra/flight/earth_radiation.hpp"
 #include "umbra/flight/eclipse.hpp"
 #include "umbra/model/geometry.hpp"
 #include "umbra/model/limits.hpp"
 #include "umbra/model/receiver.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/flight/power.hpp"
+#include "umbra/flight/power_budget.hpp"
 #include "umbra/flight/sun.hpp"
+#include "umbra/flight/thermal.hpp"
 #include "umbra/model/enum_names.hpp"
 #include "umbra/model/spacecraft.hpp"
 #include "umbra/flight/time.hpp"
@@ -62,6 +65,23 @@ struct SolverConfig {
   double face_samples_per_m2 = kDefaultFaceSamplesPerM2;
 };
 
+/// What `earth_radiation.albedo.model` and `earth_radiation.ir.model` name (earth_surface.hpp):
+/// one value everywhere, Knocke's zonal model, or a latitude/longitude map read from a CSV file.
+enum class EarthSurfaceModel { constant, knocke, grid };
+inline constexpr auto kEarthSurfaceModelNames = enum_names<EarthSurfaceModel>(
+    {{EarthSurfaceModel::constant, "constant"}, {EarthSurfaceModel::knocke, "knocke"}, {EarthSurfaceModel::grid, "grid"}});
+
+/// `earth_radiation` (top level): the Earth's albedo and infrared as a light source, the same
+/// Earth for every spacecraft (the spacecraft see it from their own positions). Absent: no Earth
+/// light, and every output is what it was before the key existed.
+struct EarthRadiationConfig {
+  std::optional<EarthSurfaceModel> albedo;  ///< none: no albedo
+  std::optional<EarthSurfaceModel> ir;      ///< none: no infrared
+  int directions = kDefaultEarthDirections;  ///< of the cap quadrature, 1 ... Limits::kMaxEarthDirections
+  /// Built once when the scenario is read (a grid file parsed once); immutable, read by every worker.
+  std::shared_ptr<const EarthRadiation> source;
+};
+
 /// One spacecraft of the scenario: its rigid body and panels, how it flies and how it points.
 struct SpacecraftConfig {
   std::string name;
@@ -80,6 +100,17 @@ struct SpacecraftConfig {
   const PanelElectrical* electrical_of(size_t panel) const {
     return panel < electrical.size() && electrical[panel] ? &*electrical[panel] : nullptr;
   }
+  /// Thermal properties of panel i (its "thermal" key) at index i, like `electrical`: a panel with
+  /// one carries a temperature from step to step, which its electrical model then uses. Use thermal_of().
+  std::vector<std::optional<ThinPlateThermal>> thermal;
+  const ThinPlateThermal* thermal_of(size_t panel) const {
+    return panel < thermal.size() && thermal[panel] ? &*thermal[panel] : nullptr;
+  }
+  /// `power_system`: the regulator, the load and the battery that the panels' power feeds.
+  std::optional<PowerSystem> power_system;
+  /// Whether a step depends on the step before through a carried state (a panel temperature or the
+  /// battery's state of charge), which a run integrates in step order.
+  bool carries_state() const;
   std::string key_path;  ///< "" (top level) or "spacecraft[i]", for messages
 };
 
@@ -91,6 +122,7 @@ struct Scenario {
   double step_s = 60.0;        ///< time step [s]
   SunConfig sun;
   EclipseOptions eclipse;
+  std::optional<EarthRadiationConfig> earth_radiation;
   SolverConfig solver;
   std::vector<SpacecraftConfig> spacecraft;  ///< at least one
   std::vector<std::string> warnings;         ///< non-fatal findings (dropped degenerate triangles, ...)
