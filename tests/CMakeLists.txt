@@ -11,6 +11,8 @@ umbra_add_test(NAME support SRCS support_test.cpp DEPS umbra_test_support)
 umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
 umbra_add_test(NAME receiver SRCS receiver_test.cpp DEPS umbra::model)
 umbra_add_test(NAME srp SRCS srp_test.cpp DEPS umbra::model)
+# The Earth's light, panel temperature and the power budget through the scenario and the run (issue 27).
+umbra_add_test(NAME earth_run SRCS earth_run_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 umbra_add_test(NAME srp_run SRCS srp_run_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 # Multiple reflections and re-emission through the scenario and the run (issue 29).
 umbra_add_test(NAME srp_bounces SRCS srp_bounces_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)

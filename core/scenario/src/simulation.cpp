@@ -1,5 +1,6 @@
 #include "umbra/scenario/simulation.hpp"
 
+#include "internal/carried_state.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/sun_disk.hpp"
 #include "umbra/scenario/cost.hpp"
@@ -94,6 +95,12 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const std::ve
     st.body.sunlit_fraction = sunlit_fraction(st.sc_gcrf.r_m, r_sun, scenario_->eclipse);
     st.q_body_gcrf = config_->attitude.q_body_gcrf_at(st.t, st.sc_gcrf.r_m, st.sc_gcrf.v_mps, sun_from_sc_gcrf);
     st.body.sun_body = (st.q_body_gcrf * sun_from_sc_gcrf).normalized();
+    // The Earth's albedo and infrared, seen from this position, turned into the body frame.
+    if (scenario_->earth_radiation) {
+      const EarthRadiationInput in = EarthRadiationInput::at(st.t, st.sc_gcrf.r_m, r_sun);
+      const DirectionalSource earth_gcrf = scenario_->earth_radiation->source->source_gcrf(in);
+      earth_gcrf.rotate_into(st.q_body_gcrf.toRotationMatrix(), st.body.earth);
+    }
   } else {
     // A Sun fixed in the body frame: no orbit, no eclipse, the same geometry at every step.
     st.sun_gcrf = Vec3::Zero();
@@ -148,14 +155,16 @@ double solar_flux_w_m2(const StepState& state) {
 
 namespace {
 
-void evaluate_power(const std::vector<std::unique_ptr<const PanelPowerModel>>& models, bool per_string,
-                    StepState& state, const Illumination& result) {
+// Panels with a "thermal" key are left to the carried state (carried_state.cpp), which evaluates
+// them in step order at their temperature.
+void evaluate_power(const std::vector<std::unique_ptr<const PanelPowerModel>>& models, const SpacecraftConfig& sc,
+                    bool per_string, StepState& state, const Illumination& result) {
   state.power.assign(result.panels.size(), std::nullopt);
   state.power_ideal.assign(result.panels.size(), std::nullopt);
   const double flux = solar_flux_w_m2(state);
   for (size_t i = 0; i < result.panels.size() && i < models.size(); ++i) {
     const PanelPowerModel* model = models[i].get();
-    if (!model) continue;
+    if (!model || sc.thermal_of(i)) continue;
     // The cells' lit fractions already carry the Earth's sunlit fraction: the model gets the
     // plane irradiance before any shadow, flux * cos(incidence).
     const PanelIllumination& p = result.panels[i];
@@ -201,6 +210,9 @@ struct StepRunner::Impl {
   std::vector<std::vector<StepState>> states;
   std::vector<std::vector<Illumination>> results;
   std::vector<std::vector<HingeAngles>> last_hinges;
+  // The carried state (temperatures, state of charge) of each spacecraft that has one, advanced in
+  // step order as the steps are handed to the sink.
+  std::vector<std::unique_ptr<internal::StateCarrier>> carriers;
 
   Impl(const Scenario& s, SolverFactory factory, const RunOptions& o)
       : scenario(s),
@@ -223,6 +235,15 @@ struct StepRunner::Impl {
         const PanelElectrical* e = cfg.electrical_of(i);
         power_models[sc].push_back(e ? std::make_unique<const PanelPowerModel>(*e, cfg.spacecraft.panels[i]) : nullptr);
       }
+    }
+    carriers.resize(n_sc);
+    for (size_t sc = 0; sc < n_sc; ++sc) {
+      const SpacecraftConfig& cfg = scenario.spacecraft[sc];
+      if (!cfg.carries_state()) continue;
+      const bool resumed = options.first_step > 0 && sc < options.carried.size();
+      UMBRA_CHECK(options.first_step <= 0 || resumed);
+      carriers[sc] = std::make_unique<internal::StateCarrier>(scenario, cfg, options.power,
+                                                              resumed ? options.carried[sc] : initial_carried_state(cfg));
     }
     states.resize(n_sc);
     results.resize(n_sc);
@@ -265,7 +286,7 @@ struct StepRunner::Impl {
       // Isolation keeps this thread from picking up another outer step (and re-entering its own
       // solver) while it waits inside the solver's nested parallel loop.
       tbb::this_task_arena::isolate([&] { mine[sc]->solve(states[sc][k].body, options.solve, results[sc][k]); });
-      evaluate_power(power_models[sc], options.power_strings, states[sc][k], results[sc][k]);
+      evaluate_power(power_models[sc], scenario.spacecraft[sc], options.power_strings, states[sc][k], results[sc][k]);
       if (options.solve.faces && traces_reflections(scenario.spacecraft[sc])) {
         auto& tracer = tracers.local()[sc];
         if (!tracer) tracer = std::make_unique<SrpTracer>(scenario, scenario.spacecraft[sc]);
@@ -296,8 +317,11 @@ bool StepRunner::next_batch(StepSink& sink) {
   const long long chunk = (count + kChunks - 1) / kChunks;
   auto write = [&](long long begin, long long end) {
     for (long long k = begin; k < end; ++k) {
-      for (size_t sc = 0; sc < m.n_sc; ++sc)
-        sink.write(sc, m.states[sc][static_cast<size_t>(k)], m.results[sc][static_cast<size_t>(k)]);
+      for (size_t sc = 0; sc < m.n_sc; ++sc) {
+        StepState& state = m.states[sc][static_cast<size_t>(k)];
+        if (m.carriers[sc]) m.carriers[sc]->advance(state, m.results[sc][static_cast<size_t>(k)]);
+        sink.write(sc, state, m.results[sc][static_cast<size_t>(k)]);
+      }
     }
   };
   m.solve_steps(0, std::min(chunk, count));

@@ -37,7 +37,26 @@ struct StepState {
   /// With srp.bounces > 1, filled after the solve (SrpTracer): the light the surfaces reflect onto
   /// each other, which step_srp adds to the direct light's force.
   std::optional<ReflectedSrp> reflections;
+  /// Filled in step order (the carried state, below) for a spacecraft with panels that have a
+  /// "thermal" key: per panel, the plate's temperature at the end of the step [K] (empty optional
+  /// for the others). Such a panel's `power` was computed at its temperature at the start of the
+  /// step: the previous step's value here (initial_c at the first step).
+  std::vector<std::optional<double>> temperature_k;
+  /// With a `power_system`: the step's budget (array power = the sum of `power`), its state of
+  /// charge at the end of the step.
+  std::optional<PowerBudgetStep> power_budget;
 };
+
+/// What a run carries from one step of a spacecraft to the next: its thermal panels' temperatures
+/// and its battery's state of charge, as after the last step written. A resumed run restores it
+/// (RunOptions::carried), read back from the last rows it wrote.
+struct CarriedState {
+  std::vector<std::optional<double>> temperature_k;  ///< per panel; set for the panels with a "thermal" key
+  std::optional<double> soc;                         ///< with a power_system
+};
+
+/// The state before the first step: every thermal panel at its initial_c, the battery at its initial_soc.
+CarriedState initial_carried_state(const SpacecraftConfig& sc);
 
 /// Irradiance on a plane facing the Sun at the state's Sun distance, before any shadow or
 /// eclipse [W/m^2]: kSolarFluxAt1Au_W_m2 scaled by the inverse square of the distance in au.
@@ -120,6 +139,10 @@ struct RunOptions {
   /// The solver `make_solver` builds, for the run's cost estimate (estimate_run, cost.hpp) and its
   /// limits; none: the scenario's solver.method.
   std::optional<SolverMethod> method;
+  /// Resume (first_step > 0) of a scenario whose spacecraft carry a state (SpacecraftConfig::
+  /// carries_state): that state after step first_step - 1, one entry per spacecraft. Empty: the
+  /// initial state (initial_carried_state), right only for a run from step 0.
+  std::vector<CarriedState> carried;
 };
 
 /// Steps a StepRunner solves at once: options.batch_steps, fewer when their per-cell results would

@@ -1,0 +1,340 @@
+// The Earth's light, panel temperature and the power budget through the scenario and the run
+// (issue 27, the run side): the keys refused with their key path; the Earth source in the body
+// frame against the nadir plate's closed form; a plate's temperature against its radiative
+// equilibrium and its linearised time constant; a thermal panel's power at its carried
+// temperature; the battery against its closed forms, in sunlight and across an eclipse.
+#include "umbra/flight/power.hpp"
+#include "umbra/flight/power_budget.hpp"
+#include "umbra/flight/thermal.hpp"
+#include "umbra/model/constants.hpp"
+#include "umbra/scenario/simulation.hpp"
+#include "umbra/scenario/solver_factory.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <vector>
+
+#include "support/input_error.hpp"
+
+namespace umbra {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+Scenario parse(const json& j) { return parse_scenario(j.dump(), "earth.json", fs::path(".")); }
+
+// A small cubesat in a 550 km sun-synchronous orbit with Earth radiation, a thermal wing and a battery.
+json orbiting() {
+  return json::parse(R"({
+    "name": "earth-run",
+    "epoch": "2026-03-20T00:00:00Z", "duration_s": 5760, "step_s": 60,
+    "sun": {"model": "precise"}, "eclipse": {"model": "cylindrical"},
+    "orbit": {"type": "keplerian", "a_m": 6928137, "e": 0.0, "i_deg": 97.6, "raan_deg": 0,
+              "argp_deg": 0, "ta_deg": 0},
+    "attitude": {"type": "nadir"},
+    "earth_radiation": {"albedo": {"model": "constant", "value": 0.3}, "ir": {"model": "constant", "olr_w_m2": 237},
+                        "directions": 256},
+    "body": [{"type": "box", "name": "bus", "size_m": [0.1, 0.1, 0.3]}],
+    "panels": [{"name": "wing", "origin_m": [0, 0.06, -0.15], "u": [0, 1, 0], "v": [0, 0, 1],
+                "length_m": 0.2, "width_m": 0.3, "cells": [2, 6],
+                "steering": {"type": "single_axis", "axis": [0, 1, 0], "hinge_m": [0, 0.06, 0]},
+                "electrical": {"strings": {"layout": "rows", "cells_per_string": 6}},
+                "thermal": {"absorptance_front": 0.9, "absorptance_back": 0.3, "emissivity_front": 0.85,
+                            "emissivity_back": 0.8, "heat_capacity_j_m2_k": 2000, "initial_c": 20}}],
+    "power_system": {"regulator": {"type": "mppt", "efficiency": 0.95}, "load_w": 2.0,
+                     "battery": {"capacity_wh": 20, "initial_soc": 0.9, "charge_efficiency": 0.95,
+                                 "discharge_efficiency": 0.9, "min_soc": 0.3}}
+  })");
+}
+
+TEST(EarthRunScenario, ReadsTheKeys) {
+  const Scenario s = parse(orbiting());
+  ASSERT_TRUE(s.earth_radiation);
+  EXPECT_EQ(s.earth_radiation->albedo, EarthSurfaceModel::constant);
+  EXPECT_EQ(s.earth_radiation->ir, EarthSurfaceModel::constant);
+  EXPECT_EQ(s.earth_radiation->source->quadrature().size(), 256);
+  const SpacecraftConfig& sc = s.spacecraft[0];
+  ASSERT_NE(sc.thermal_of(0), nullptr);
+  EXPECT_DOUBLE_EQ(sc.thermal_of(0)->initial_temperature_k, 293.15);
+  ASSERT_TRUE(sc.power_system);
+  EXPECT_EQ(sc.power_system->regulator.kind, RegulatorKind::mppt);
+  EXPECT_DOUBLE_EQ(sc.power_system->battery.capacity_wh, 20);
+  EXPECT_TRUE(sc.carries_state());
+  json plain = orbiting();
+  plain.erase("earth_radiation");
+  plain.erase("power_system");
+  plain["panels"][0].erase("thermal");
+  const Scenario p = parse(plain);
+  EXPECT_FALSE(p.earth_radiation);
+  EXPECT_FALSE(p.spacecraft[0].carries_state());
+}
+
+TEST(EarthRunScenario, RefusesBadKeysWithTheKeyPath) {
+  struct Case {
+    const char* what;
+    std::function<void(json&)> edit;
+    const char* location;
+    const char* words;
+  };
+  const std::vector<Case> cases = {
+      {"an unknown albedo model", [](json& j) { j["earth_radiation"]["albedo"]["model"] = "ceres"; },
+       "earth_radiation.albedo.model", "knocke"},
+      {"an albedo above 1", [](json& j) { j["earth_radiation"]["albedo"]["value"] = 1.5; },
+       "earth_radiation.albedo.value", "[0, 1]"},
+      {"a constant albedo without its value", [](json& j) { j["earth_radiation"]["albedo"].erase("value"); },
+       "earth_radiation.albedo.value", "missing"},
+      {"a negative OLR", [](json& j) { j["earth_radiation"]["ir"]["olr_w_m2"] = -1; }, "earth_radiation.ir.olr_w_m2",
+       "[0, 10000]"},
+      {"knocke with a value", [](json& j) { j["earth_radiation"]["ir"] = {{"model", "knocke"}, {"olr_w_m2", 1}}; },
+       "earth_radiation.ir.olr_w_m2", "unknown key"},
+      {"too many directions", [](json& j) { j["earth_radiation"]["directions"] = 5000; },
+       "earth_radiation.directions", "4096"},
+      {"zero directions", [](json& j) { j["earth_radiation"]["directions"] = 0; }, "earth_radiation.directions",
+       "positive"},
+      {"neither band", [](json& j) { j["earth_radiation"] = {{"directions", 64}}; }, "earth_radiation", "albedo"},
+      {"a grid without a file", [](json& j) { j["earth_radiation"]["albedo"] = {{"model", "grid"}}; },
+       "earth_radiation.albedo.file", "missing"},
+      {"a grid file that is not there",
+       [](json& j) { j["earth_radiation"]["albedo"] = {{"model", "grid"}, {"file", "no-such-map.csv"}}; },
+       "earth_radiation.albedo.file", "not found"},
+      {"a bad line in an inline grid",
+       [](json& j) {
+         j["earth_radiation"]["albedo"] = {{"model", "grid"},
+                                           {"text", "latitude_deg,longitude_deg,albedo\n0,0,2\n"}};
+       },
+       "earth_radiation.albedo.text", "line 2"},
+      {"a grid IR without emissivity",
+       [](json& j) {
+         j["earth_radiation"]["ir"] = {
+             {"model", "grid"},
+             {"text", "latitude_deg,longitude_deg,albedo\n-90,0,0.3\n-90,180,0.3\n90,0,0.3\n90,180,0.3\n"}};
+       },
+       "earth_radiation.ir.text", "emissivity"},
+      {"a stray thermal key", [](json& j) { j["panels"][0]["thermal"]["absorptance"] = 0.5; },
+       "panels[0].thermal.absorptance", "unknown key"},
+      {"an absorptance above 1", [](json& j) { j["panels"][0]["thermal"]["absorptance_front"] = 1.1; },
+       "panels[0].thermal.absorptance_front", "[0, 1]"},
+      {"no emissivity at all",
+       [](json& j) {
+         j["panels"][0]["thermal"]["emissivity_front"] = 0;
+         j["panels"][0]["thermal"]["emissivity_back"] = 0;
+       },
+       "panels[0].thermal.emissivity_back", "radiate"},
+      {"a zero heat capacity", [](json& j) { j["panels"][0]["thermal"]["heat_capacity_j_m2_k"] = 0; },
+       "panels[0].thermal.heat_capacity_j_m2_k", "positive"},
+      {"below absolute zero", [](json& j) { j["panels"][0]["thermal"]["initial_c"] = -300; },
+       "panels[0].thermal.initial_c", "-273.15"},
+      {"a missing initial temperature", [](json& j) { j["panels"][0]["thermal"].erase("initial_c"); },
+       "panels[0].thermal.initial_c", "missing"},
+      {"an unknown regulator", [](json& j) { j["power_system"]["regulator"]["type"] = "pwm"; },
+       "power_system.regulator.type", "mppt"},
+      {"a regulator efficiency of 0", [](json& j) { j["power_system"]["regulator"]["efficiency"] = 0; },
+       "power_system.regulator.efficiency", "(0, 1]"},
+      {"direct with panels at their maximum power",
+       [](json& j) { j["power_system"]["regulator"]["type"] = "direct"; }, "power_system.regulator.type",
+       "fixed_voltage"},
+      {"a negative load", [](json& j) { j["power_system"]["load_w"] = -1; }, "power_system.load_w", ">= 0"},
+      {"a schedule not from 0", [](json& j) { j["power_system"]["load_w"] = {{10, 1}, {20, 2}}; },
+       "power_system.load_w[0][0]", "t_s = 0"},
+      {"a schedule going back", [](json& j) { j["power_system"]["load_w"] = {{0, 1}, {20, 2}, {20, 3}}; },
+       "power_system.load_w[2][0]", "strictly increasing"},
+      {"a schedule entry not a pair", [](json& j) { j["power_system"]["load_w"] = {{0, 1, 2}}; },
+       "power_system.load_w[0]", "[t_s, W]"},
+      {"a battery without capacity", [](json& j) { j["power_system"]["battery"].erase("capacity_wh"); },
+       "power_system.battery.capacity_wh", "missing"},
+      {"a state of charge above 1", [](json& j) { j["power_system"]["battery"]["initial_soc"] = 1.2; },
+       "power_system.battery.initial_soc", "[0, 1]"},
+      {"a discharge efficiency of 0", [](json& j) { j["power_system"]["battery"]["discharge_efficiency"] = 0; },
+       "power_system.battery.discharge_efficiency", "(0, 1]"},
+      {"a power system without an electrical panel",
+       [](json& j) { j["panels"][0].erase("electrical"); }, "power_system", "electrical"},
+      {"earth radiation with a fixed Sun",
+       [](json& j) {
+         j["sun"] = {{"model", "fixed"}, {"direction_body", {0, 0, 1}}};
+         j.erase("epoch");
+         j.erase("orbit");
+         j.erase("attitude");
+       },
+       "earth_radiation", "moving Sun"},
+  };
+  for (const Case& c : cases) {
+    json j = orbiting();
+    c.edit(j);
+    EXPECT_TRUE(test::throws_input_error([&] { parse(j); },
+                                         {.file = "earth.json", .location = c.location, .words = {c.words}}))
+        << c.what;
+  }
+}
+
+// Every step of spacecraft 0, in the order the sink got them.
+struct Recorder : StepSink {
+  std::vector<StepState> states;
+  std::vector<Illumination> results;
+  void write(size_t sc, const StepState& state, const Illumination& result) override {
+    if (sc != 0) return;
+    states.push_back(state);
+    results.push_back(result);
+  }
+};
+
+Recorder run(const Scenario& s, SolverMethod method = SolverMethod::projection) {
+  Recorder r;
+  RunOptions o;
+  o.solve.faces = true;
+  o.batch_steps = 7;  // several batches, so the carried state crosses them
+  run_simulation(s, [&](const Spacecraft& sc) { return make_solver(method, s, sc); }, r, o);
+  return r;
+}
+
+TEST(EarthRunTimeline, BuildsTheEarthSourceInTheBodyFrameOnlyWhenAsked) {
+  const Scenario s = parse(orbiting());
+  const SpacecraftTimeline tl(s, 0);
+  const StepState st = tl.state(3, {});
+  ASSERT_EQ(st.body.earth.directions.size(), 256u);
+  // A nadir plate's IR is OLR (R / r)^2 (the quadrature is exact for it: earth_radiation.hpp).
+  const Vec3 nadir_body = st.q_body_gcrf * (-st.sc_gcrf.r_m.normalized());
+  const double ratio = kEarthRadiationRadius_m / st.sc_gcrf.r_m.norm();
+  EXPECT_NEAR(st.body.earth.irradiance_on(nadir_body).infrared_w_m2, 237 * ratio * ratio, 1e-9 * 237);
+  // Rotated, not rebuilt: the body-frame source is the GCRF one turned by the attitude.
+  const DirectionalSource gcrf = s.earth_radiation->source->source_gcrf(
+      EarthRadiationInput::at(st.t, st.sc_gcrf.r_m, st.sun_gcrf * kAstronomicalUnit_m));
+  EXPECT_NEAR(gcrf.total_weight().infrared_w_m2, st.body.earth.total_weight().infrared_w_m2, 1e-9);
+  json plain = orbiting();
+  plain.erase("earth_radiation");
+  const Scenario p = parse(plain);
+  EXPECT_TRUE(SpacecraftTimeline(p, 0).state(3, {}).body.earth.empty());
+}
+
+// A 1 m^2 plate facing a fixed Sun at 1 au; thermal only (no cells), so it reaches
+// (a S / (sigma (e_f + e_b)))^(1/4).
+json sun_facing_plate() {
+  return json::parse(R"({
+    "name": "plate", "duration_s": 7200, "step_s": 60,
+    "sun": {"model": "fixed", "direction_body": [0, 0, 1]},
+    "body": [{"type": "box", "name": "stub", "size_m": [0.1, 0.1, 0.1], "center_m": [0, 0, -5]}],
+    "panels": [{"name": "plate", "origin_m": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 1,
+                "width_m": 1, "cells": [4, 4],
+                "thermal": {"absorptance_front": 0.9, "absorptance_back": 0.2, "emissivity_front": 0.85,
+                            "emissivity_back": 0.75, "heat_capacity_j_m2_k": 1500, "initial_c": -40}}]
+  })");
+}
+
+double equilibrium_k(double a, double ef, double eb) {
+  return std::pow(a * kSolarFluxAt1Au_W_m2 / (kStefanBoltzmann_W_m2_K4 * (ef + eb)), 0.25);
+}
+
+TEST(EarthRunThermal, APlateInAFixedSunReachesItsRadiativeEquilibrium) {
+  for (const SolverMethod method : {SolverMethod::projection, SolverMethod::raytrace}) {
+    const Recorder r = run(parse(sun_facing_plate()), method);
+    ASSERT_EQ(r.states.size(), 121u);
+    const double eq = equilibrium_k(0.9, 0.85, 0.75);
+    ASSERT_TRUE(r.states.back().temperature_k[0]);
+    EXPECT_NEAR(*r.states.back().temperature_k[0], eq, 0.5) << to_string(method);
+    // Warming monotonically from -40 C, never past the equilibrium.
+    double last = 233.15;
+    for (const StepState& st : r.states) {
+      EXPECT_GE(*st.temperature_k[0], last - 1e-9);
+      EXPECT_LE(*st.temperature_k[0], eq + 1e-9);
+      last = *st.temperature_k[0];
+    }
+  }
+}
+
+TEST(EarthRunThermal, NearEquilibriumTheOffsetDecaysWithTheLinearisedTimeConstant) {
+  json j = sun_facing_plate();
+  const double eq = equilibrium_k(0.9, 0.85, 0.75);
+  const double tau = 1500 / (4 * kStefanBoltzmann_W_m2_K4 * (0.85 + 0.75) * eq * eq * eq);
+  j["panels"][0]["thermal"]["initial_c"] = eq + 0.5 - kZeroCelsius_K;
+  j["step_s"] = tau;
+  j["duration_s"] = 2 * tau;
+  const Recorder r = run(parse(j));
+  ASSERT_EQ(r.states.size(), 3u);
+  // After one and two time constants: 0.5 K e^-1 and 0.5 K e^-2, to the linearisation's error
+  // (the offset is 0.15 % of T, so the quartic's curvature moves it by well under 1 %).
+  EXPECT_NEAR(*r.states[0].temperature_k[0] - eq, 0.5 * std::exp(-1.0), 0.01 * 0.5 * std::exp(-1.0));
+  EXPECT_NEAR(*r.states[1].temperature_k[0] - eq, 0.5 * std::exp(-2.0), 0.01 * 0.5 * std::exp(-2.0));
+}
+
+TEST(EarthRunThermal, AThermalPanelsPowerIsTakenAtItsCarriedTemperature) {
+  json j = sun_facing_plate();
+  j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 4}}}};
+  j["duration_s"] = 600;
+  const Scenario s = parse(j);
+  const Recorder r = run(s);
+  const Panel& panel = s.spacecraft[0].spacecraft.panels[0];
+  double t_start = 233.15;
+  double previous_power = 0;
+  for (size_t k = 0; k < r.states.size(); ++k) {
+    PanelElectrical at = *s.spacecraft[0].electrical_of(0);
+    at.temperature_c = t_start - kZeroCelsius_K;
+    const double expected = panel_power(at, panel, r.results[k].panels[0], kSolarFluxAt1Au_W_m2).power_w;
+    ASSERT_TRUE(r.states[k].power[0]);
+    EXPECT_DOUBLE_EQ(r.states[k].power[0]->power_w, expected) << "step " << k;
+    // Warming cells lose voltage: the power falls step by step.
+    if (k > 0) {
+      EXPECT_LT(r.states[k].power[0]->power_w, previous_power);
+    }
+    previous_power = r.states[k].power[0]->power_w;
+    t_start = *r.states[k].temperature_k[0];
+  }
+  // Without the thermal block the layout's constant 28 C holds.
+  j["panels"][0].erase("thermal");
+  const Recorder cold = run(parse(j));
+  EXPECT_TRUE(cold.states[0].temperature_k.empty() || !cold.states[0].temperature_k[0]);
+  EXPECT_NEAR(cold.states[0].power[0]->power_w, cold.states.back().power[0]->power_w, 1e-12);
+}
+
+// The battery in a fixed Sun: the array's power is the same at every step, so the state of charge
+// is linear in time until the battery is full.
+TEST(EarthRunBattery, WithConstantArrayPowerAndLoadTheStateOfChargeFollowsTheClosedForm) {
+  json j = sun_facing_plate();
+  j["panels"][0].erase("thermal");
+  j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 4}}}};
+  j["duration_s"] = 3600;
+  for (const double load : {10.0, 400.0}) {
+    j["power_system"] = json::parse(R"({"regulator": {"type": "mppt", "efficiency": 0.9},
+        "battery": {"capacity_wh": 50, "initial_soc": 0.5, "charge_efficiency": 0.95, "discharge_efficiency": 0.8}})");
+    j["power_system"]["load_w"] = load;
+    const Recorder r = run(parse(j));
+    const double array = r.states[0].power[0]->power_w;
+    ASSERT_GT(array, 50.0);
+    const double net = 0.9 * array - load;
+    const double rate = (net > 0 ? 0.95 * net : net / 0.8) / (50 * 3600);  // per second
+    for (size_t k = 0; k < r.states.size(); ++k) {
+      const PowerBudgetStep& b = *r.states[k].power_budget;
+      EXPECT_DOUBLE_EQ(b.array_power_w, array);
+      const double expected = std::clamp(0.5 + rate * 60.0 * static_cast<double>(k + 1), 0.0, 1.0);
+      EXPECT_NEAR(b.soc_end, expected, 1e-12) << "load " << load << " step " << k;
+    }
+    EXPECT_NEAR(r.states.back().power_budget->soc_end, load < 100 ? 1.0 : 0.0, 1e-12) << load;
+  }
+}
+
+// Across an eclipse the array gives nothing, so the battery alone carries the load:
+// its state of charge drops by load x duration / (discharge_efficiency x capacity).
+TEST(EarthRunBattery, AcrossAnEclipseTheStateOfChargeDropsByTheLoadOverTheDischargeEfficiency) {
+  const Recorder r = run(parse(orbiting()));
+  double drop = 0;
+  double dark_s = 0;
+  for (const StepState& st : r.states) {
+    if (st.body.sunlit_fraction != 0) continue;
+    const PowerBudgetStep& b = *st.power_budget;
+    EXPECT_EQ(b.array_power_w, 0.0);
+    drop += b.soc_begin - b.soc_end;
+    dark_s += b.dt_s;
+  }
+  ASSERT_GT(dark_s, 1200.0);  // a 550 km orbit at the equinox spends ~35 min in the shadow
+  EXPECT_NEAR(drop, 2.0 * dark_s / (0.9 * 20 * 3600), 1e-12);
+  // The steps hand the state of charge on: each begins where the one before ended.
+  for (size_t k = 1; k < r.states.size(); ++k) {
+    EXPECT_EQ(r.states[k].power_budget->soc_begin, r.states[k - 1].power_budget->soc_end);
+  }
+}
+
+}  // namespace
+}  // namespace umbra
