@@ -233,14 +233,15 @@ TEST(EarthRunThermal, APlateInAFixedSunReachesItsRadiativeEquilibrium) {
     const Recorder r = run(parse(sun_facing_plate()), method);
     ASSERT_EQ(r.states.size(), 121u);
     const double eq = equilibrium_k(0.9, 0.85, 0.75);
-    ASSERT_TRUE(r.states.back().temperature_k[0]);
-    EXPECT_NEAR(*r.states.back().temperature_k[0], eq, 0.5) << to_string(method);
+    ASSERT_TRUE(r.states.back().temperature_c[0]);
+    EXPECT_NEAR((*r.states.back().temperature_c[0] + kZeroCelsius_K), eq, 0.5) << to_string(method);
     // Warming monotonically from -40 C, never past the equilibrium.
     double last = 233.15;
     for (const StepState& st : r.states) {
-      EXPECT_GE(*st.temperature_k[0], last - 1e-9);
-      EXPECT_LE(*st.temperature_k[0], eq + 1e-9);
-      last = *st.temperature_k[0];
+      const double t = *st.temperature_c[0] + kZeroCelsius_K;
+      EXPECT_GE(t, last - 1e-9);
+      EXPECT_LE(t, eq + 1e-9);
+      last = t;
     }
   }
 }
@@ -256,8 +257,8 @@ TEST(EarthRunThermal, NearEquilibriumTheOffsetDecaysWithTheLinearisedTimeConstan
   ASSERT_EQ(r.states.size(), 3u);
   // After one and two time constants: 0.5 K e^-1 and 0.5 K e^-2, to the linearisation's error
   // (the offset is 0.15 % of T, so the quartic's curvature moves it by well under 1 %).
-  EXPECT_NEAR(*r.states[0].temperature_k[0] - eq, 0.5 * std::exp(-1.0), 0.01 * 0.5 * std::exp(-1.0));
-  EXPECT_NEAR(*r.states[1].temperature_k[0] - eq, 0.5 * std::exp(-2.0), 0.01 * 0.5 * std::exp(-2.0));
+  EXPECT_NEAR(*r.states[0].temperature_c[0] + kZeroCelsius_K - eq, 0.5 * std::exp(-1.0), 0.01 * 0.5 * std::exp(-1.0));
+  EXPECT_NEAR(*r.states[1].temperature_c[0] + kZeroCelsius_K - eq, 0.5 * std::exp(-2.0), 0.01 * 0.5 * std::exp(-2.0));
 }
 
 TEST(EarthRunThermal, AThermalPanelsPowerIsTakenAtItsCarriedTemperature) {
@@ -280,13 +281,71 @@ TEST(EarthRunThermal, AThermalPanelsPowerIsTakenAtItsCarriedTemperature) {
       EXPECT_LT(r.states[k].power[0]->power_w, previous_power);
     }
     previous_power = r.states[k].power[0]->power_w;
-    t_start = *r.states[k].temperature_k[0];
+    t_start = *r.states[k].temperature_c[0] + kZeroCelsius_K;
   }
   // Without the thermal block the layout's constant 28 C holds.
   j["panels"][0].erase("thermal");
   const Recorder cold = run(parse(j));
-  EXPECT_TRUE(cold.states[0].temperature_k.empty() || !cold.states[0].temperature_k[0]);
+  EXPECT_TRUE(cold.states[0].temperature_c.empty() || !cold.states[0].temperature_c[0]);
   EXPECT_NEAR(cold.states[0].power[0]->power_w, cold.states.back().power[0]->power_w, 1e-12);
+}
+
+// A solver that leaves every panel unshadowed and reports a given Earth light on its front: the
+// run's side of the Earth's light (the cells' current, the plate's balance) checked with inputs
+// that do not depend on the solvers' shading of the Earth.
+class GivenEarthSolver final : public ShadowSolver {
+ public:
+  GivenEarthSolver(const Spacecraft& sc, BandIrradiance front) : ShadowSolver(sc), front_(front) {}
+  std::string_view method() const override { return "given-earth"; }
+
+ private:
+  void solve_lit_panels(const SolveStep& step, Illumination& out) override {
+    for (size_t k = 0; k < out.panels.size(); ++k) {
+      out.panels[k].earth_front = front_;
+      if (!step.lit[k]) continue;
+      out.panels[k].shadow_area_m2 = 0;
+      if (step.options.cells) out.panels[k].cell_lit_fraction.assign(step.panels[k].cell_count(), 1.0);
+    }
+    for (size_t r = 0; r < step.face_lit.size(); ++r) {
+      if (!step.face_lit[r]) continue;
+      out.faces[r].lit_area_m2 = out.faces[r].area_m2;
+    }
+  }
+  BandIrradiance front_;
+};
+
+Recorder run_given_earth(const Scenario& s, BandIrradiance front) {
+  Recorder r;
+  RunOptions o;
+  o.solve.faces = true;
+  run_simulation(s, [&](const Spacecraft& sc) { return std::make_unique<GivenEarthSolver>(sc, front); }, r, o);
+  return r;
+}
+
+TEST(EarthRunThermal, AlbedoHeatsTheFrontWithItsAbsorptanceAndTheInfraredWithItsEmissivity) {
+  const BandIrradiance earth{200.0, 150.0};
+  const Recorder r = run_given_earth(parse(sun_facing_plate()), earth);
+  const double q = 0.9 * (kSolarFluxAt1Au_W_m2 + 200.0) + 0.85 * 150.0;
+  const double eq = std::pow(q / (kStefanBoltzmann_W_m2_K4 * (0.85 + 0.75)), 0.25);
+  EXPECT_NEAR((*r.states.back().temperature_c[0] + kZeroCelsius_K), eq, 0.5);
+  EXPECT_GT(eq, equilibrium_k(0.9, 0.85, 0.75) + 10);  // the Earth's light matters here
+}
+
+TEST(EarthRunPower, AlbedoDrivesTheCellsLikeSunlightAndTheInfraredDoesNot) {
+  json j = sun_facing_plate();
+  j["panels"][0].erase("thermal");
+  j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 4}}}};
+  j["duration_s"] = 60;
+  const Scenario s = parse(j);
+  const Panel& panel = s.spacecraft[0].spacecraft.panels[0];
+  const PanelElectrical& el = *s.spacecraft[0].electrical_of(0);
+  const Recorder with = run_given_earth(s, {200.0, 150.0});
+  const Recorder ir_only = run_given_earth(s, {0.0, 150.0});
+  EXPECT_DOUBLE_EQ(with.states[0].power[0]->power_w,
+                   panel_power(el, panel, with.results[0].panels[0], kSolarFluxAt1Au_W_m2 + 200.0).power_w);
+  EXPECT_DOUBLE_EQ(ir_only.states[0].power[0]->power_w,
+                   panel_power(el, panel, ir_only.results[0].panels[0], kSolarFluxAt1Au_W_m2).power_w);
+  EXPECT_GT(with.states[0].power[0]->power_w, 1.1 * ir_only.states[0].power[0]->power_w);
 }
 
 // The battery in a fixed Sun: the array's power is the same at every step, so the state of charge

@@ -10,9 +10,9 @@ namespace umbra {
 
 CarriedState initial_carried_state(const SpacecraftConfig& sc) {
   CarriedState c;
-  c.temperature_k.resize(sc.spacecraft.panels.size());
+  c.temperature_c.resize(sc.spacecraft.panels.size());
   for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) {
-    if (const ThinPlateThermal* t = sc.thermal_of(i)) c.temperature_k[i] = t->initial_temperature_k;
+    if (const ThinPlateThermal* t = sc.thermal_of(i)) c.temperature_c[i] = t->initial_temperature_k - kZeroCelsius_K;
   }
   if (sc.power_system) c.soc = sc.power_system->battery.initial_soc;
   return c;
@@ -37,6 +37,17 @@ bool fits_at(const CellDatasheet& cell, double t_c) {
 }
 
 }  // namespace
+
+CellLight cell_light(const PanelIllumination& p, double plane_w_m2, PanelIllumination& scratch) {
+  const double albedo = p.earth_front.solar_w_m2;
+  if (!(albedo > 0)) return {&p, plane_w_m2};
+  const double plane = plane_w_m2 > 0 ? plane_w_m2 : 0.0;
+  const double total = plane + albedo;
+  scratch = p;
+  for (double& f : scratch.cell_lit_fraction) f = (plane * f + albedo) / total;
+  scratch.lit_fraction = (plane * p.lit_fraction + albedo) / total;
+  return {&scratch, total};
+}
 
 std::pair<double, double> fit_temperature_range_c(const CellDatasheet& cell, double limit_c, double tolerance_c) {
   const double ref = cell.temperature_c;
@@ -80,7 +91,7 @@ PlateHeatInput plate_heat_input(const StepState& state, const Illumination& resu
 StateCarrier::StateCarrier(const Scenario& scenario, const SpacecraftConfig& sc, bool power, CarriedState start)
     : scenario_(&scenario), sc_(&sc), power_(power), carried_(std::move(start)) {
   const size_t n = sc.spacecraft.panels.size();
-  carried_.temperature_k.resize(n);
+  carried_.temperature_c.resize(n);
   front_receiver_.assign(n, -1);
   back_receiver_.assign(n, -1);
   fit_range_c_.assign(n, {0.0, 0.0});
@@ -103,26 +114,28 @@ StateCarrier::StateCarrier(const Scenario& scenario, const SpacecraftConfig& sc,
 void StateCarrier::advance(StepState& state, const Illumination& result) {
   const double dt = scenario_->step_s;
   const auto& panels = sc_->spacecraft.panels;
-  state.temperature_k.assign(panels.size(), std::nullopt);
+  state.temperature_c.assign(panels.size(), std::nullopt);
   state.power.resize(panels.size());
   state.power_ideal.resize(panels.size());
   const double flux = solar_flux_w_m2(state);
   for (size_t i = 0; i < panels.size() && i < result.panels.size(); ++i) {
     const ThinPlateThermal* plate = sc_->thermal_of(i);
     if (!plate) continue;
-    const double t_start = carried_.temperature_k[i].value_or(plate->initial_temperature_k);
+    const double t_start = carried_.temperature_c[i] ? *carried_.temperature_c[i] + kZeroCelsius_K
+                                                     : plate->initial_temperature_k;
     const PanelElectrical* el = sc_->electrical_of(i);
     double electrical_w = 0;
     if (el && power_) {
-      const PanelIllumination& p = result.panels[i];
-      const double plane = flux * std::max(0.0, std::cos(p.incidence_rad));
-      if (plane > 0 && p.lit_fraction > 0) {
+      const PanelIllumination& lit = result.panels[i];
+      PanelIllumination scratch;
+      const CellLight light = cell_light(lit, flux * std::max(0.0, std::cos(lit.incidence_rad)), scratch);
+      if (!light.dark()) {
         // The cell fitted at the plate's temperature: the datasheet's temperature slopes move it.
         PanelElectrical at_t = *el;
         at_t.temperature_c = std::clamp(t_start - kZeroCelsius_K, fit_range_c_[i].first, fit_range_c_[i].second);
         const PanelPowerModel model(at_t, panels[i]);
-        state.power[i] = model.evaluate(p, plane, false);
-        state.power_ideal[i] = model.evaluate_ideal(p, plane);
+        state.power[i] = model.evaluate(*light.result, light.irradiance_w_m2, false);
+        state.power_ideal[i] = model.evaluate_ideal(*light.result, light.irradiance_w_m2);
       } else {
         state.power[i] = PanelPower{};  // dark: no photocurrent, nothing delivered
         state.power_ideal[i] = PanelPower{};
@@ -131,9 +144,9 @@ void StateCarrier::advance(StepState& state, const Illumination& result) {
     }
     PlateHeatInput in = plate_heat_input(state, result, i, front_receiver_[i], back_receiver_[i]);
     in.electrical_w_m2 = electrical_w / panels[i].area_m2();
-    const double t_end = step_plate_temperature(*plate, t_start, in, dt);
-    state.temperature_k[i] = t_end;
-    carried_.temperature_k[i] = t_end;
+    const double t_end_c = step_plate_temperature(*plate, t_start, in, dt) - kZeroCelsius_K;
+    state.temperature_c[i] = t_end_c;
+    carried_.temperature_c[i] = t_end_c;
   }
   if (sc_->power_system) {
     double array_w = 0;

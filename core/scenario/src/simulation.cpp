@@ -168,9 +168,10 @@ void evaluate_power(const std::vector<std::unique_ptr<const PanelPowerModel>>& m
     // The cells' lit fractions already carry the Earth's sunlit fraction: the model gets the
     // plane irradiance before any shadow, flux * cos(incidence).
     const PanelIllumination& p = result.panels[i];
-    const double plane = flux * std::max(0.0, std::cos(p.incidence_rad));
-    state.power[i] = model->evaluate(p, plane, per_string);
-    state.power_ideal[i] = model->evaluate_ideal(p, plane);
+    PanelIllumination scratch;
+    const internal::CellLight light = internal::cell_light(p, flux * std::max(0.0, std::cos(p.incidence_rad)), scratch);
+    state.power[i] = model->evaluate(*light.result, light.irradiance_w_m2, per_string);
+    state.power_ideal[i] = model->evaluate_ideal(*light.result, light.irradiance_w_m2);
   }
 }
 

@@ -13,7 +13,7 @@
 //
 // The cell's datasheet moves with temperature along its linear slopes (CellDatasheet::
 // at_temperature), which hold over a finite range only: far from the reference temperature the
-// figures admit no single-diode fit (for the default cell below about -60 C, where Imp nears Isc).
+// figures admit no single-diode fit (for the default cell below about -70 C, where Imp nears Isc).
 // The electrical model therefore takes the temperature clamped into the range where the fit exists
 // (found once per panel, to 0.01 K); a panel in the dark produces nothing and is not fitted.
 
@@ -47,6 +47,20 @@ class StateCarrier {
   /// Per thermal panel with cells: the range of cell temperatures [C] that admit a fit.
   std::vector<std::pair<double, double>> fit_range_c_;
 };
+
+/// The solar-band light on a panel's cells as PanelPowerModel takes it: the Sun's plane irradiance
+/// `plane_w_m2` on each cell's lit fraction plus the Earth's albedo on the front (earth_front's
+/// solar band: its mean over the front, the spacecraft's shadows included), spread evenly over the
+/// cells, since the Earth's light varies slowly across a panel. The albedo drives the cells'
+/// current like sunlight (its spectrum is close to the Sun's); the infrared generates nothing.
+/// Without albedo `p` itself and `plane_w_m2`; with it, the cells' combined fractions of
+/// plane + albedo, written into `scratch`.
+struct CellLight {
+  const PanelIllumination* result = nullptr;
+  double irradiance_w_m2 = 0;
+  bool dark() const { return !(irradiance_w_m2 > 0) || !(result->lit_fraction > 0); }
+};
+CellLight cell_light(const PanelIllumination& p, double plane_w_m2, PanelIllumination& scratch);
 
 /// The temperatures [C] within `limit_c` of the datasheet's reference at which `cell` still admits
 /// a single-diode fit (the reference temperature must), to `tolerance_c`.

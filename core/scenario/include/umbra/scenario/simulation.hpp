@@ -38,10 +38,10 @@ struct StepState {
   /// each other, which step_srp adds to the direct light's force.
   std::optional<ReflectedSrp> reflections;
   /// Filled in step order (the carried state, below) for a spacecraft with panels that have a
-  /// "thermal" key: per panel, the plate's temperature at the end of the step [K] (empty optional
+  /// "thermal" key: per panel, the plate's temperature at the end of the step [C] (empty optional
   /// for the others). Such a panel's `power` was computed at its temperature at the start of the
   /// step: the previous step's value here (initial_c at the first step).
-  std::vector<std::optional<double>> temperature_k;
+  std::vector<std::optional<double>> temperature_c;
   /// With a `power_system`: the step's budget (array power = the sum of `power`), its state of
   /// charge at the end of the step.
   std::optional<PowerBudgetStep> power_budget;
@@ -49,9 +49,10 @@ struct StepState {
 
 /// What a run carries from one step of a spacecraft to the next: its thermal panels' temperatures
 /// and its battery's state of charge, as after the last step written. A resumed run restores it
-/// (RunOptions::carried), read back from the last rows it wrote.
+/// (RunOptions::carried), read back from the last rows it wrote: the values are carried as they are
+/// printed (the temperature in C, printed to round-trip), so a resumed run continues bit for bit.
 struct CarriedState {
-  std::vector<std::optional<double>> temperature_k;  ///< per panel; set for the panels with a "thermal" key
+  std::vector<std::optional<double>> temperature_c;  ///< per panel; set for the panels with a "thermal" key
   std::optional<double> soc;                         ///< with a power_system
 };
 
