@@ -286,6 +286,16 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   RunOptions whole = run_options(scenario, request.strings);
   whole.method = result.method;
   check_limits(estimate_run(scenario, whole), "the run");
+  // A thermal panel's temperature and a battery's state of charge are carried from step to step
+  // (simulation.hpp, CarriedState): step blocks solved side by side on the ranks cannot start from
+  // the state their predecessor ends with. Every rank refuses alike, before anything is opened.
+  for (const SpacecraftConfig& sc : scenario.spacecraft) {
+    if (!sc.carries_state()) continue;
+    throw InputError(scenario.source, sc.key_path.empty() ? "power_system" : sc.key_path,
+                     "spacecraft '" + sc.name +
+                         "' carries a panel temperature or a state of charge from step to step (\"thermal\", "
+                         "\"power_system\"), which MPI's step blocks cannot hand on: run it with umbra run alone");
+  }
   // Rank 0 opens the files (or the partial ones of --resume) and tells every rank where to start;
   // -1: it could not, or some rank loaded another scenario, and it reports why itself.
   const std::vector<int> unlike = ranks_unlike_root(w, request, result.method);
