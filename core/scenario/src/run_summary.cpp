@@ -409,7 +409,7 @@ std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
     // Still in shadow when the run ends: the interval has an entry but no exit.
     if (tot.in_eclipse) close_eclipse(tot, std::nullopt, tot.last_t_s);
     const SpacecraftConfig& cfg = m.scenario->spacecraft[s];
-    SpacecraftSummary sc{cfg.name, tot.steps, tot.sunlit_time_s, tot.eclipses, {}, {}, std::nullopt};
+    SpacecraftSummary sc{cfg.name, tot.steps, tot.sunlit_time_s, tot.eclipses, {}, {}, std::nullopt, std::nullopt};
     for (size_t i = 0; i < tot.panels.size(); ++i) {
       const PanelTotals& pt = tot.panels[i];
       PanelSummary p;

@@ -10,6 +10,7 @@
 // timeseries.csv to the last digit, and a resumed run rebuilds its totals from the partial file
 // bit for bit, so its summary equals an uninterrupted run's.
 
+#include "umbra/flight/power_budget.hpp"
 #include "umbra/scenario/scenario.hpp"
 #include "umbra/scenario/simulation.hpp"
 
@@ -35,6 +36,21 @@ struct TimeseriesRow {
   bool has_power = false;  ///< the panel has an electrical layout (power fields not empty)
   double power_w = 0;
   double power_ideal_w = 0;
+  /// With earth_radiation: the Earth's albedo and infrared on the panel's front, mean over it.
+  std::optional<double> albedo_w_m2;
+  std::optional<double> earth_ir_w_m2;
+  /// A panel with a "thermal" key: its temperature at the end of the step (resume restores it).
+  std::optional<double> temperature_c;
+};
+
+/// One row of power_budget.csv as printed (a spacecraft with a power_system).
+struct PowerBudgetRow {
+  long long step = 0;
+  size_t spacecraft = 0;
+  std::string time_utc;
+  double t_s = 0;
+  double array_power_w = 0;  ///< the step's array power, printed to round-trip
+  double soc = 0;            ///< the state of charge at the end of the step, printed to round-trip
 };
 
 /// One row of faces.csv as printed.
@@ -78,6 +94,20 @@ struct PanelPowerSummary {
   std::optional<double> energy_per_orbit_Wh;
 };
 
+/// The Earth's albedo and infrared on a panel's front over a span (means over its steps, peaks).
+struct EarthLightFigures {
+  double mean_albedo_w_m2 = 0;
+  double peak_albedo_w_m2 = 0;
+  double mean_earth_ir_w_m2 = 0;
+  double peak_earth_ir_w_m2 = 0;
+};
+struct EarthLightSummary {
+  EarthLightFigures run;
+  /// Orbit k: the steps beginning in [k P, (k + 1) P) (P the Keplerian period; the whole run is
+  /// one orbit without one), as the battery's orbits.
+  std::vector<EarthLightFigures> orbits;
+};
+
 struct PanelSummary {
   std::string name;
   double mean_lit_fraction = 0;  ///< over all steps (eclipse steps count as 0)
@@ -94,6 +124,21 @@ struct PanelSummary {
   /// instant, or one in eclipse throughout).
   std::optional<double> energy_weighted_lit_fraction;
   std::optional<PanelPowerSummary> power;  ///< panels with an electrical layout
+  /// With earth_radiation: the Earth's light on the front (timeseries.csv's albedo_w_m2 and
+  /// earth_ir_w_m2), means over the steps and peaks, over the run and per orbit [W/m^2].
+  std::optional<EarthLightSummary> earth;
+  /// A thermal panel: its lowest and highest temperature over the run [C].
+  std::optional<double> min_temperature_c, max_temperature_c;
+};
+
+/// The battery over the run (a spacecraft with a power_system): PowerBudgetSummary's figures.
+struct BatterySummary {
+  double min_soc = 1;
+  double t_min_soc_s = 0;
+  std::string min_soc_utc;                      ///< empty for a fixed Sun
+  double max_depth_of_discharge = 0;            ///< the largest of any orbit
+  std::optional<double> first_below_min_soc_s;  ///< since the run's start, if it fell below min_soc
+  std::vector<OrbitPowerBudget> orbits;
 };
 
 /// Where sensors, radiators and cold equipment go (the paper's "subject to sun"): per body face
@@ -126,6 +171,7 @@ struct SpacecraftSummary {
   std::vector<PanelSummary> panels;
   std::vector<FaceSummary> faces;
   std::optional<SrpSummary> srp;
+  std::optional<BatterySummary> battery;  ///< with a power_system
 };
 
 /// The worst-shadowed sunlit step: largest shadow fraction with the whole Sun up and in front of
@@ -160,6 +206,11 @@ class RunSummary {
   void add(const TimeseriesRow& row);
   void add(const FaceRow& row);
   void add(const SrpRow& row);
+  void add(const PowerBudgetRow& row);
+
+  /// The state after the last step added of spacecraft `sc` (its thermal panels' temperatures, its
+  /// state of charge), as its rows printed them: what a resumed run continues from.
+  CarriedState carried(size_t sc) const;
 
   const WorstStep& worst() const;
   /// The figures so far; an eclipse still open is closed at the last step added.
