@@ -254,7 +254,6 @@ TEST(Estimates, BoundTheCsvFilesOfARun) {
     RunRequest request;
     request.method = SolverMethod::projection;
     request.out_dir = dir;
-    request.fingerprint = run_fingerprint(c.scenario, SolverMethod::projection);
     request.strings = c.strings;
     ASSERT_TRUE(run_to_files(c.scenario, request).complete()) << c.name;
     RunOptions options = run_options(c.scenario, c.strings);

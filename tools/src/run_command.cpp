@@ -87,7 +87,6 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
   RunRequest request;
   request.method = method_for(a.common.method, s);
   request.out_dir = dir;
-  request.fingerprint = run_fingerprint(s, *request.method);
   request.resume = a.resume;
   request.strings = a.strings;
   request.cancel = stop_flag();

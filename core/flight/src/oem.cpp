@@ -193,7 +193,7 @@ std::string write_oem(const OemFile& oem) {
 }
 
 void write_oem_file(const std::filesystem::path& file, const OemFile& oem) {
-  internal::write_message_file(file, write_oem(oem), kOemKind);
+  internal::write_message_file(file, write_oem(oem));
 }
 
 OemPropagator::OemPropagator(const OemFile& oem, std::string source) : oem_(oem), source_(std::move(source)) {

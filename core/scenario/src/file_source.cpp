@@ -1,6 +1,7 @@
 #include "internal/file_source.hpp"
 
 #include "internal/base64.hpp"
+#include "internal/scenario_inputs.hpp"
 #include "umbra/model/limits.hpp"
 
 #include <system_error>
@@ -25,6 +26,7 @@ ResolvedFile resolve(const JsonNode& file, const FileResolver& files, std::strin
     const bool vowel = !kind.empty() && std::string_view("aeiouAEIOU").find(kind[0]) != std::string_view::npos;
     file.fail("'" + r.display + "' is a folder, not " + (vowel ? "an " : "a ") + std::string(kind) + " file");
   }
+  note_input(file, r);  // for --resume: Scenario::inputs
   return r;
 }
 

@@ -11,6 +11,7 @@
 #include "internal/panel_placement.hpp"
 #include "internal/panel_reader.hpp"
 #include "internal/power_system_reader.hpp"
+#include "internal/scenario_inputs.hpp"
 #include "internal/solver_reader.hpp"
 #include "internal/thermal_reader.hpp"
 #include "internal/timing_reader.hpp"
@@ -196,6 +197,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   root.expect_object({"name", "epoch", "duration_s", "step_s", "sun", "eclipse", "solver", "spacecraft", "body",
                       "panels", "orbit", "attitude", "srp", "power_system", "constellation", "earth_radiation"});
 
+  internal::InputLog inputs;  // what resolve() reads, into s.inputs
   Scenario s;
   s.source = source;
   s.text_hash = 1469598103934665603ULL;
@@ -209,6 +211,7 @@ Scenario parse_scenario(std::string_view json_text, const std::string& source, c
   internal::check_spans(s);
   internal::check_panel_placement(s);
   internal::parse_solver(root, s);
+  s.inputs = inputs.take();
   return s;
 }
 

@@ -229,10 +229,11 @@ void gather_and_write(const Partition& part, UnitSolver& solver, RunFiles& files
 // Rank 0 writes the rows of every rank as the rows of its own scenario, so every rank must have
 // loaded the same scenario, files and settings: each loads them itself (the CLI, from the same
 // path), which a node may see otherwise (another copy, a file edited in between, other options in
-// a script). The run's fingerprint (request.fingerprint, the library's hash of what changes the
-// rows), the method and the strings switch say; rank 0 learns which ranks differ from its own.
-std::vector<int> ranks_unlike_root(const World& w, const RunRequest& request, SolverMethod method) {
-  std::string key = request.fingerprint + " " + std::string(to_string(method)) + (request.strings ? " strings" : "");
+// a script). The run's fingerprint (the library's record of what changes the rows: the version,
+// the scenario's text, the content of the files it read, the method and the strings switch) says;
+// rank 0 learns which ranks differ from its own.
+std::vector<int> ranks_unlike_root(const World& w, const RunFingerprint& fingerprint) {
+  const std::string key = fingerprint.json();
   std::uint64_t size = key.size();
   MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
   std::string root_key = key;
@@ -298,7 +299,8 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   }
   // Rank 0 opens the files (or the partial ones of --resume) and tells every rank where to start;
   // -1: it could not, or some rank loaded another scenario, and it reports why itself.
-  const std::vector<int> unlike = ranks_unlike_root(w, request, result.method);
+  const RunFingerprint fingerprint = run_fingerprint(scenario, result.method, request.strings);
+  const std::vector<int> unlike = ranks_unlike_root(w, fingerprint);
   std::optional<RunFiles> files;
   long long first = 0;
   std::exception_ptr refused;
@@ -310,8 +312,7 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
                              " loaded another scenario, other files it names or other settings than rank 0 (the "
                              "run's fingerprint differs): every rank must read the same files with the same options");
       }
-      files.emplace(scenario, request.out_dir, request.fingerprint, request.resume);
-      if (request.strings) files->write_strings_csv();
+      files.emplace(scenario, request.out_dir, fingerprint, request.resume);
       first = files->resume_step();
     } catch (...) {
       refused = std::current_exception();
@@ -346,6 +347,8 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
     result.summary_json = files->finish(RunInfo{result.method, scenario.source, result.solve_seconds});
   } catch (const InputError& e) {
     abort_job(w, e.what(), 2);
+  } catch (const StorageError& e) {
+    abort_job(w, e.what(), 1);
   } catch (const OutputError& e) {
     abort_job(w, e.what(), 2);
   } catch (const std::exception& e) {

@@ -2,6 +2,7 @@
 
 #include "umbra/output/mask_writer.hpp"
 #include "umbra/output/render.hpp"
+#include "umbra/model/output_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -353,9 +354,7 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
   h << "</body></html>\n";
 
   const auto file = dir / "report.html";
-  std::ofstream out(file, std::ios::binary);
-  out << h.str();
-  if (!out) throw OutputError(file.string() + ": cannot write");
+  write_file_atomically(file, h.str());
   return file;
 }
 

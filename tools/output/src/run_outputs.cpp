@@ -2,12 +2,12 @@
 
 #include "umbra/output/mask_writer.hpp"
 #include "umbra/output/report.hpp"
+#include "umbra/model/output_file.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <ostream>
 #include <string>
 
@@ -57,14 +57,11 @@ RunOutputs write_run_outputs(const Scenario& s, const RunResult& result, const s
     at_worst.method = result.method;
     const Instant instant = solve_instant(s, at_worst);
     outputs.mask_count = write_masks(instant.illumination, dir / "masks").size();
-    std::ofstream f(dir / "masks" / "step.json");
-    f << nlohmann::json{{"step", worst.step},
-                        {"time_utc",
-                         s.sun.fixed() ? nlohmann::json(nullptr) : nlohmann::json(instant.state.t.iso8601_utc(3))},
-                        {"spacecraft", s.spacecraft[worst.spacecraft].name}}
-             .dump(2)
-      << "\n";
-    if (!f) throw OutputError("cannot write " + (dir / "masks" / "step.json").string());
+    const nlohmann::json step = {
+        {"step", worst.step},
+        {"time_utc", s.sun.fixed() ? nlohmann::json(nullptr) : nlohmann::json(instant.state.t.iso8601_utc(3))},
+        {"spacecraft", s.spacecraft[worst.spacecraft].name}};
+    write_file_atomically(dir / "masks" / "step.json", step.dump(2) + "\n");
   }
   outputs.curves = plot_curves(dir, warnings);
   // After the masks and curves: the report embeds them.

@@ -1,8 +1,8 @@
 #include "service.hpp"
 
 #include "app_scene.hpp"
-#include "atomic_file.hpp"
 #include "static_app.hpp"
+#include "umbra/model/output_file.hpp"
 #include "umbra/model/error.hpp"
 
 #include <boost/beast/http.hpp>
