@@ -7,14 +7,19 @@
 #include "umbra/flight/power_budget.hpp"
 #include "umbra/flight/thermal.hpp"
 #include "umbra/model/constants.hpp"
+#include "umbra/scenario/run.hpp"
 #include "umbra/scenario/simulation.hpp"
 #include "umbra/scenario/solver_factory.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
 #include <functional>
 #include <vector>
 
@@ -393,6 +398,85 @@ TEST(EarthRunBattery, AcrossAnEclipseTheStateOfChargeDropsByTheLoadOverTheDischa
   for (size_t k = 1; k < r.states.size(); ++k) {
     EXPECT_EQ(r.states[k].power_budget->soc_begin, r.states[k - 1].power_budget->soc_end);
   }
+}
+
+// The files: timeseries.csv's new columns only with their keys, power_budget.csv, and a run
+// interrupted after its first batch and resumed (the temperatures and the state of charge read
+// back from its last rows) that ends with an uninterrupted run's bytes.
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("umbra_earth_run_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(EarthRunFiles, AnInterruptedRunResumesWithTheCarriedStateToTheSameBytes) {
+  json j = orbiting();
+  j["duration_s"] = 3 * 5760;  // 289 steps: two batches of run_options' 256
+  const Scenario s = parse(j);
+  const fs::path whole = scratch("whole"), cut = scratch("cut");
+  RunRequest r;
+  r.out_dir = whole;
+  ASSERT_TRUE(run_to_files(s, r).complete());
+
+  std::atomic<bool> stop{false};
+  r.out_dir = cut;
+  r.cancel = &stop;
+  r.progress = [&](long long done, long long) {
+    if (done > 0) stop = true;
+  };
+  const RunResult first = run_to_files(s, r);
+  ASSERT_FALSE(first.complete());
+  ASSERT_GT(first.steps_done, 0);
+  stop = false;
+  r.progress = nullptr;
+  r.resume = true;
+  const RunResult rest = run_to_files(s, r);
+  ASSERT_TRUE(rest.complete());
+  EXPECT_EQ(rest.first_step, first.steps_done);
+  for (const char* f : {"timeseries.csv", "faces.csv", "power_budget.csv"}) {
+    ASSERT_TRUE(fs::exists(whole / f)) << f;
+    EXPECT_EQ(slurp(whole / f), slurp(cut / f)) << f;
+  }
+  const json a = json::parse(slurp(whole / "summary.json")), b = json::parse(slurp(cut / "summary.json"));
+  EXPECT_EQ(a["spacecraft"][0]["battery"], b["spacecraft"][0]["battery"]);
+  EXPECT_EQ(a["spacecraft"][0]["panels"], b["spacecraft"][0]["panels"]);
+  // The columns and the file: the header names them, the summary has the battery's figures.
+  const std::string series = slurp(whole / "timeseries.csv");
+  const std::string header = series.substr(0, series.find('\n'));
+  EXPECT_NE(header.find(",albedo_w_m2,earth_ir_w_m2,temperature_c"), std::string::npos) << header;
+  const json& battery = a["spacecraft"][0]["battery"];
+  // The eclipses' drop, 2 W x ~35 min / (0.9 x 20 Wh) = 0.065, is the orbit's depth of discharge
+  // at least; the lowest state of charge is no higher than the start's.
+  EXPECT_GT(battery["max_depth_of_discharge"].get<double>(), 0.05);
+  EXPECT_LE(battery["min_soc"].get<double>(), 0.9);
+  EXPECT_GE(battery["orbits"].size(), 3u);
+  fs::remove_all(whole);
+  fs::remove_all(cut);
+}
+
+TEST(EarthRunFiles, WithoutTheNewKeysTheFilesHaveNoNewColumnsOrFile) {
+  json j = orbiting();
+  j.erase("earth_radiation");
+  j.erase("power_system");
+  j["panels"][0].erase("thermal");
+  const fs::path out = scratch("plain");
+  RunRequest r;
+  r.out_dir = out;
+  ASSERT_TRUE(run_to_files(parse(j), r).complete());
+  const std::string series = slurp(out / "timeseries.csv");
+  const std::string header = series.substr(0, series.find('\n'));
+  EXPECT_EQ(header.find("albedo"), std::string::npos);
+  EXPECT_EQ(header.find("temperature_c"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "power_budget.csv"));
+  EXPECT_FALSE(json::parse(slurp(out / "summary.json"))["spacecraft"][0].contains("battery"));
+  fs::remove_all(out);
 }
 
 }  // namespace

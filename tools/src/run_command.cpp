@@ -132,6 +132,7 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
 
   print_run_table(result, out);
   out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv, summary.json";
+  if (writes_power_budget(s)) out << ", power_budget.csv";
   if (extras.mask_count) out << ", masks/ (worst-shadowed step)";
   if (extras.curves) out << ", curves/*.png";
   if (a.report) out << ", report.html";

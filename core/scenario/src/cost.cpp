@@ -70,6 +70,7 @@ constexpr size_t general_chars(int precision, bool can_be_negative) {
 constexpr size_t kUnitChars = general_chars(12, true);  // a unit vector's component, %.12g
 constexpr size_t kValueChars = general_chars(9, false);  // a fraction, area, angle or flux, %.9g
 constexpr size_t kSignedChars = general_chars(9, true);  // a force, torque, power or hinge angle
+constexpr size_t kRoundTripChars = 24;  // the shortest round-trip text of any double: -2.2250738585072014e-308
 // iso8601_utc(3): "2026-03-20T06:00:00.000Z".
 constexpr size_t kUtcChars = 24;
 // The commas of a row of a file: its columns' count (the row schemas, series_row.cpp) less one.
@@ -393,7 +394,13 @@ WorkEstimate estimate_run(const Scenario& scenario, const RunOptions& options) {
   double row_chars = 0;      // every row of a step, over every file and spacecraft, but t_s
   double rows_per_step = 0;  // rows of a step (each prints t_s)
   double solvers = 0, step_bytes = 0;
-  bool any_srp = false;
+  bool any_srp = false, any_budget = false;
+  // The Earth's light and the temperature: columns of every panel's row when the scenario has them.
+  const size_t earth_chars = scenario.earth_radiation ? 2 * kValueChars : 0;
+  bool thermal = false;
+  for (const SpacecraftConfig& sc : scenario.spacecraft) {
+    for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) thermal = thermal || sc.thermal_of(i);
+  }
   for (size_t i = 0; i < scenario.spacecraft.size(); ++i) {
     const internal::CraftFigures f = internal::craft_figures(scenario, i);
     add_craft(e, f);
@@ -412,7 +419,8 @@ WorkEstimate estimate_run(const Scenario& scenario, const RunOptions& options) {
       const size_t hinges = (p.turning_hinges >= 1 ? kSignedChars : 1) + (p.turning_hinges >= 2 ? kSignedChars : 1);
       row_chars +=
           static_cast<double>(lead + p.name + sunlit + gcrf + 3 * kUnitChars + kValueChars + hinges + 4 * kValueChars +
-                              (power ? 2 * kSignedChars : 0) + commas(internal::series_schema()) + 1);
+                              (power ? 2 * kSignedChars : 0) + earth_chars + (thermal ? kRoundTripChars : 0) +
+                              commas(internal::series_schema(scenario)) + 1);
       rows_per_step += 1;
       if (power && options.power_strings) {
         for (size_t k = 0; k < p.strings; ++k)
@@ -432,6 +440,12 @@ WorkEstimate estimate_run(const Scenario& scenario, const RunOptions& options) {
       row_chars += static_cast<double>(lead + 6 * kSignedChars + inertial + commas(internal::srp_schema()) + 1);
       rows_per_step += 1;
     }
+    if (scenario.spacecraft[i].power_system) {
+      any_budget = true;
+      row_chars +=
+          static_cast<double>(lead + 2 * kRoundTripChars + 5 * kSignedChars + commas(internal::budget_schema()) + 1);
+      rows_per_step += 1;
+    }
   }
   const double threads = std::max(1, tbb::this_task_arena::max_concurrency());
   const double batch = static_cast<double>(std::min<long long>(std::max<long long>(1, e.steps), run_batch_steps(scenario, options)));
@@ -441,9 +455,10 @@ WorkEstimate estimate_run(const Scenario& scenario, const RunOptions& options) {
                  rows_per_step * time_field_chars(first, total, scenario.step_s);
   if (first == 0 && e.steps > 0) {
     using internal::header, internal::RowFile;
-    bytes += static_cast<double>(header(RowFile::series).size() + header(RowFile::faces).size());
-    if (any_srp) bytes += static_cast<double>(header(RowFile::srp).size());
-    if (options.power_strings) bytes += static_cast<double>(header(RowFile::strings).size());
+    bytes += static_cast<double>(header(RowFile::series, scenario).size() + header(RowFile::faces, scenario).size());
+    if (any_srp) bytes += static_cast<double>(header(RowFile::srp, scenario).size());
+    if (options.power_strings) bytes += static_cast<double>(header(RowFile::strings, scenario).size());
+    if (any_budget) bytes += static_cast<double>(header(RowFile::power_budget, scenario).size());
   }
   e.output_bytes = saturating_bytes(bytes);
   return e;

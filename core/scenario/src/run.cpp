@@ -188,6 +188,10 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   RunOptions options = run_options(scenario, request.strings);
   options.method = result.method;
   options.first_step = files.resume_step();
+  // A resumed run continues the temperatures and states of charge its last rows printed.
+  if (options.first_step > 0) {
+    for (size_t sc = 0; sc < scenario.spacecraft.size(); ++sc) options.carried.push_back(files.summary().carried(sc));
+  }
   options.cancel = request.cancel;
   options.progress = request.progress;
   result.first_step = files.resume_step();

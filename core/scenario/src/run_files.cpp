@@ -79,6 +79,7 @@ auto& text_of(Rows& rows, RowFile file) {
     case RowFile::faces: return rows.faces;
     case RowFile::srp: return rows.srp;
     case RowFile::strings: return rows.strings;
+    case RowFile::power_budget: return rows.power_budget;
   }
   UMBRA_CHECK(false);
 }
@@ -88,6 +89,7 @@ const std::vector<size_t>& ends_of(const StepRows& rows, RowFile file) {
     case RowFile::faces: return rows.faces_end;
     case RowFile::srp: return rows.srp_end;
     case RowFile::strings: return rows.strings_end;
+    case RowFile::power_budget: return rows.power_budget_end;
   }
   UMBRA_CHECK(false);
 }
@@ -99,10 +101,19 @@ void StepRows::clear() {
   faces.clear();
   srp.clear();
   strings.clear();
+  power_budget.clear();
   series_end.clear();
   faces_end.clear();
   srp_end.clear();
   strings_end.clear();
+  power_budget_end.clear();
+}
+
+bool writes_power_budget(const Scenario& scenario) {
+  for (const SpacecraftConfig& sc : scenario.spacecraft) {
+    if (sc.power_system) return true;
+  }
+  return false;
 }
 
 bool writes_srp(const Scenario& scenario) {
@@ -128,6 +139,7 @@ void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination&
   rows_.faces_end.push_back(rows_.faces.size());
   rows_.srp_end.push_back(rows_.srp.size());
   rows_.strings_end.push_back(rows_.strings.size());
+  rows_.power_budget_end.push_back(rows_.power_budget.size());
 }
 
 RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint,
@@ -141,6 +153,7 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
   streams_.push_back({RowFile::faces, {}, {}});
   if (writes_srp(scenario)) streams_.push_back({RowFile::srp, {}, {}});
   if (fingerprint.strings) streams_.push_back({RowFile::strings, {}, {}});
+  if (writes_power_budget(scenario)) streams_.push_back({RowFile::power_budget, {}, {}});
   for (Stream& s : streams_) {
     for (const SpacecraftConfig& sc : scenario.spacecraft)
       s.rows.push_back(internal::rows_per_step(s.file, sc, make_receivers(sc.spacecraft)));
@@ -155,7 +168,7 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
     write_file_atomically(dir / kFingerprintFile, record_json(fingerprint_, 0.0));
     for (Stream& s : streams_) {
       s.out.emplace(partial(dir / internal::file_name(s.file)));
-      s.out->write(internal::header(s.file));
+      s.out->write(internal::header(s.file, scenario_));
     }
   }
   opened_ = std::chrono::steady_clock::now();  // this segment's time counts from here, as the solve's does
@@ -218,7 +231,7 @@ void RunFiles::resume_from_partial() {
     for (size_t rows : s.rows) per_step += rows;
     if (per_step == 0) continue;
     const auto file = partial(dir_ / internal::file_name(s.file));
-    complete = std::min(complete, static_cast<long long>(count_lines(file, internal::header(s.file)) / per_step));
+    complete = std::min(complete, static_cast<long long>(count_lines(file, internal::header(s.file, scenario_)) / per_step));
   }
 
   // The totals are rebuilt from the rows kept, read back as RunFiles::append reads them; each file
@@ -226,7 +239,7 @@ void RunFiles::resume_from_partial() {
   for (Stream& s : streams_) {
     const auto file = partial(dir_ / internal::file_name(s.file));
     std::ifstream in;
-    std::uintmax_t end = open_after_header(file, internal::header(s.file), in);
+    std::uintmax_t end = open_after_header(file, internal::header(s.file, scenario_), in);
     std::string text;
     size_t line = 1;
     for (long long k = 0; k < complete; ++k) {
@@ -235,7 +248,7 @@ void RunFiles::resume_from_partial() {
           std::getline(in, text);
           ++line;
           end += text.size() + 1;
-          const auto step = internal::add_printed_row(summary_, s.file, text, sc, i, scenario_.step_s);
+          const auto step = internal::add_printed_row(scenario_, summary_, s.file, text, sc, i);
           if (!step) throw InputError(file.string(), "line " + std::to_string(line), "not a row of this file");
           if (*step != k) throw InputError(file.string(), "line " + std::to_string(line), "rows are not in step order");
         }
@@ -284,7 +297,7 @@ void RunFiles::append(size_t sc_index, const StepRows& rows, size_t step) {
     for (size_t begin = 0; begin < text.size(); ++index) {
       const size_t end = text.find('\n', begin);
       const bool read =
-          internal::add_printed_row(summary_, file, text.substr(begin, end - begin), sc_index, index, scenario_.step_s)
+          internal::add_printed_row(scenario_, summary_, file, text.substr(begin, end - begin), sc_index, index)
               .has_value();
       UMBRA_CHECK(read);
       begin = end + 1;

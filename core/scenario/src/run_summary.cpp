@@ -1,5 +1,6 @@
 #include "umbra/scenario/run_summary.hpp"
 
+#include "internal/budget_stats.hpp"
 #include "internal/series_row.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/model/error.hpp"
@@ -76,7 +77,9 @@ nlohmann::json optional_number(const std::optional<double>& v) {
 }  // namespace
 
 struct RunSummary::State {
+  explicit State(const Scenario& s) : scenario(&s), budget(s) {}
   const Scenario* scenario = nullptr;
+  internal::BudgetStats budget;  // the Earth's light, the temperatures, the battery
   std::vector<SpacecraftTotals> totals;
   WorstStep worst;
   internal::CsvLine line;
@@ -102,8 +105,7 @@ struct RunSummary::State {
   }
 };
 
-RunSummary::RunSummary(const Scenario& scenario) : state_(std::make_unique<State>()) {
-  state_->scenario = &scenario;
+RunSummary::RunSummary(const Scenario& scenario) : state_(std::make_unique<State>(scenario)) {
   for (const SpacecraftConfig& sc : scenario.spacecraft) {
     SpacecraftTotals t;
     t.panels.resize(sc.spacecraft.panels.size());
@@ -134,7 +136,7 @@ void RunSummary::add_step(size_t sc, const StepState& state, const Illumination&
   internal::print_step_rows(s, sc, receivers, state, result, false, state_->line,
                             [&](internal::RowFile file, size_t index, std::string_view line) {
                               const bool read =
-                                  internal::add_printed_row(*this, file, line, sc, index, s.step_s).has_value();
+                                  internal::add_printed_row(s, *this, file, line, sc, index).has_value();
                               UMBRA_CHECK(read);
                             });
 }
@@ -190,6 +192,7 @@ void RunSummary::add(const TimeseriesRow& r) {
   // irradiance = flux * cos(incidence) * sunlit fraction, so flux * cos = irradiance / sunlit.
   const double flux_cos = r.sunlit_fraction > 0 ? r.irradiance_w_m2 / r.sunlit_fraction : 0.0;
 
+  m.budget.add(r);
   PanelTotals& pt = tot.panels[r.panel];
   pt.lit_fraction_sum += r.lit_fraction;
   pt.min_lit_fraction = std::min(pt.min_lit_fraction, r.lit_fraction);
@@ -228,6 +231,10 @@ void RunSummary::add(const TimeseriesRow& r) {
   if (!eclipsed && tot.in_eclipse) close_eclipse(tot, r.time_utc, r.t_s);
   tot.last_t_s = r.t_s;
 }
+
+void RunSummary::add(const PowerBudgetRow& r) { state_->budget.add(r); }
+
+CarriedState RunSummary::carried(size_t sc) const { return state_->budget.carried(sc); }
 
 std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
   const State& m = *state_;
@@ -279,10 +286,57 @@ std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
       if (tot.srp.inertial) srp.momentum_gcrf_Nms = tot.srp.momentum_gcrf_Nms;
       sc.srp = srp;
     }
+    m.budget.fill(s, sc);
     out.push_back(std::move(sc));
   }
   return out;
 }
+
+namespace {
+
+nlohmann::json earth_figures_json(const EarthLightFigures& f) {
+  return {{"mean_albedo_w_m2", f.mean_albedo_w_m2},
+          {"peak_albedo_w_m2", f.peak_albedo_w_m2},
+          {"mean_earth_ir_w_m2", f.mean_earth_ir_w_m2},
+          {"peak_earth_ir_w_m2", f.peak_earth_ir_w_m2}};
+}
+
+nlohmann::json earth_json(const EarthLightSummary& e) {
+  nlohmann::json j = earth_figures_json(e.run);
+  nlohmann::json orbits = nlohmann::json::array();
+  for (size_t k = 0; k < e.orbits.size(); ++k) {
+    orbits.push_back(earth_figures_json(e.orbits[k]));
+    orbits.back()["orbit"] = k;
+  }
+  j["orbits"] = std::move(orbits);
+  return j;
+}
+
+nlohmann::json battery_json(const BatterySummary& b) {
+  nlohmann::json orbits = nlohmann::json::array();
+  for (const OrbitPowerBudget& o : b.orbits) {
+    orbits.push_back({{"orbit", o.orbit},
+                      {"t_begin_s", o.t_begin_s},
+                      {"t_end_s", o.t_end_s},
+                      {"complete", o.complete},
+                      {"min_soc", o.soc_min},
+                      {"min_soc_t_s", o.t_soc_min_s},
+                      {"depth_of_discharge", o.depth_of_discharge},
+                      {"bus_energy_Wh", o.bus_energy_wh},
+                      {"load_energy_Wh", o.load_energy_wh},
+                      {"margin_Wh", o.margin_wh},
+                      {"shunt_energy_Wh", o.shunt_energy_wh},
+                      {"unmet_energy_Wh", o.unmet_energy_wh}});
+  }
+  return {{"min_soc", b.min_soc},
+          {"min_soc_t_s", b.t_min_soc_s},
+          {"min_soc_utc", b.min_soc_utc.empty() ? nlohmann::json(nullptr) : nlohmann::json(b.min_soc_utc)},
+          {"max_depth_of_discharge", b.max_depth_of_discharge},
+          {"first_below_min_soc_t_s", optional_number(b.first_below_min_soc_s)},
+          {"orbits", std::move(orbits)}};
+}
+
+}  // namespace
 
 std::string RunSummary::json(const RunInfo& info) const {
   const Scenario& s = *state_->scenario;
@@ -321,6 +375,10 @@ std::string RunSummary::json(const RunInfo& info) const {
             {"energy_per_orbit_Wh", optional_number(w.energy_per_orbit_Wh)},
         };
       }
+      if (p.earth) panels.back()["earth_radiation"] = earth_json(*p.earth);
+      if (p.min_temperature_c) {
+        panels.back()["temperature_c"] = {{"min", *p.min_temperature_c}, {"max", *p.max_temperature_c}};
+      }
     }
     nlohmann::json faces = nlohmann::json::array();
     for (const FaceSummary& f : sc.faces) {
@@ -349,6 +407,7 @@ std::string RunSummary::json(const RunInfo& info) const {
                                   {"peak_torque_t_s", sc.srp->peak_t_s},
                                   {"momentum", std::move(momentum)}};
     }
+    if (sc.battery) spacecraft.back()["battery"] = battery_json(*sc.battery);
   }
   nlohmann::json summary = {
       {"scenario", s.name},

@@ -10,7 +10,8 @@ namespace umbra::internal {
 CsvLine& CsvLine::number(double v, Format format) {
   separator();
   char buf[352];  // %.12f of the largest double is 309 digits + 13
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, format.style, format.precision);
+  const auto r = format.precision < 0 ? std::to_chars(buf, buf + sizeof buf, v)
+                                      : std::to_chars(buf, buf + sizeof buf, v, format.style, format.precision);
   UMBRA_CHECK(r.ec == std::errc());
   text_.append(buf, r.ptr);
   return *this;
@@ -87,11 +88,14 @@ void read_torque_body(std::string_view f, SrpRow& r) {
 }  // namespace
 
 // timeseries.csv: one row per (step, spacecraft, panel). A new column is one line here (and its
-// reader, when the statistics need it, one field of TimeseriesRow); its name says its unit.
-const RowSchema<SeriesSource, TimeseriesRow>& series_schema() {
+// reader, when the statistics need it, one field of TimeseriesRow); its name says its unit. The
+// columns of the Earth's light and the temperature come only with their scenario keys.
+namespace {
+
+std::vector<RowSchema<SeriesSource, TimeseriesRow>::Column> series_columns(bool earth, bool thermal) {
   using S = SeriesSource;
   using R = TimeseriesRow;
-  static const RowSchema<S, R> schema({
+  std::vector<RowSchema<S, R>::Column> columns({
       {"time_utc", kText, [](const S& s) -> Value { return s.utc; }, into<&R::time_utc>},
       {"t_s", fixed(3), [](const S& s) -> Value { return s.state.t_s; }, into<&R::t_s>},
       {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
@@ -128,8 +132,68 @@ const RowSchema<SeriesSource, TimeseriesRow>& series_schema() {
       {"power_ideal_w", general(9), [](const S& s) { return power_w(s, s.state.power_ideal); },
        [](std::string_view f, R& r) { r.power_ideal_w = read_number(f); }},
   });
+  // The Earth's light on the front, mean over it (the spacecraft's shadows included).
+  if (earth) {
+    columns.push_back({"albedo_w_m2", general(9), [](const S& s) -> Value { return s.result.earth_front.solar_w_m2; },
+                       into<&R::albedo_w_m2>});
+    columns.push_back({"earth_ir_w_m2", general(9),
+                       [](const S& s) -> Value { return s.result.earth_front.infrared_w_m2; },
+                       into<&R::earth_ir_w_m2>});
+  }
+  // The plate's temperature at the end of the step, printed to round-trip (resume continues from
+  // it); empty for a panel without a "thermal" key.
+  if (thermal) {
+    columns.push_back({"temperature_c", kRoundTrip,
+                       [](const S& s) {
+                         const auto& t = s.state.temperature_c;
+                         return s.panel < t.size() && t[s.panel] ? Value(*t[s.panel]) : Value();
+                       },
+                       into<&R::temperature_c>});
+  }
+  return columns;
+}
+
+bool any_thermal(const Scenario& scenario) {
+  for (const SpacecraftConfig& sc : scenario.spacecraft) {
+    for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) {
+      if (sc.thermal_of(i)) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+const RowSchema<SeriesSource, TimeseriesRow>& series_schema(const Scenario& scenario) {
+  using Schema = RowSchema<SeriesSource, TimeseriesRow>;
+  static const Schema plain(series_columns(false, false)), earth(series_columns(true, false)),
+      thermal(series_columns(false, true)), both(series_columns(true, true));
+  const bool e = scenario.earth_radiation.has_value(), t = any_thermal(scenario);
+  return e ? (t ? both : earth) : (t ? thermal : plain);
+}
+
+// power_budget.csv: one row per (step, spacecraft with a power_system): the step's means [W] and
+// the state of charge at its end. The array power and the state of charge round-trip, so the
+// statistics integrate the step again exactly and a resumed run continues from the last one.
+const RowSchema<BudgetSource, PowerBudgetRow>& budget_schema() {
+  using S = BudgetSource;
+  using R = PowerBudgetRow;
+  static const RowSchema<S, R> schema({
+      {"time_utc", kText, [](const S& s) -> Value { return s.utc; }, into<&R::time_utc>},
+      {"t_s", fixed(3), [](const S& s) -> Value { return s.state.t_s; }, into<&R::t_s>},
+      {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
+      {"array_power_w", kRoundTrip, [](const S& s) -> Value { return s.step.array_power_w; }, into<&R::array_power_w>},
+      {"bus_power_w", general(9), [](const S& s) -> Value { return s.step.bus_power_w; }},
+      {"load_w", general(9), [](const S& s) -> Value { return s.step.load_w; }},
+      {"battery_power_w", general(9), [](const S& s) -> Value { return s.step.battery_power_w; }},
+      {"shunt_w", general(9), [](const S& s) -> Value { return s.step.shunt_w; }},
+      {"unmet_w", general(9), [](const S& s) -> Value { return s.step.unmet_w; }},
+      {"soc", kRoundTrip, [](const S& s) -> Value { return s.step.soc_end; }, into<&R::soc>},
+  });
   return schema;
 }
+
+
 
 // faces.csv: one row per (step, spacecraft, body face group).
 const RowSchema<FaceSource, FaceRow>& face_schema() {
@@ -211,16 +275,18 @@ const char* file_name(RowFile file) {
     case RowFile::faces: return "faces.csv";
     case RowFile::srp: return "srp.csv";
     case RowFile::strings: return "strings.csv";
+    case RowFile::power_budget: return "power_budget.csv";
   }
   UMBRA_CHECK(false);
 }
 
-const std::string& header(RowFile file) {
+const std::string& header(RowFile file, const Scenario& scenario) {
   switch (file) {
-    case RowFile::series: return series_schema().header();
+    case RowFile::series: return series_schema(scenario).header();
     case RowFile::faces: return face_schema().header();
     case RowFile::srp: return srp_schema().header();
     case RowFile::strings: return string_schema().header();
+    case RowFile::power_budget: return budget_schema().header();
   }
   UMBRA_CHECK(false);
 }
@@ -232,6 +298,7 @@ size_t rows_per_step(RowFile file, const SpacecraftConfig& sc, const std::vector
       return static_cast<size_t>(std::count_if(receivers.begin(), receivers.end(),
                                                [](const Receiver& r) { return r.kind == ReceiverKind::body_face; }));
     case RowFile::srp: return sc.spacecraft.srp ? 1 : 0;
+    case RowFile::power_budget: return sc.power_system ? 1 : 0;
     case RowFile::strings: {
       size_t n = 0;
       for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) {
@@ -252,7 +319,7 @@ void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Rece
   size_t string_row = 0;
   for (size_t i = 0; i < result.panels.size(); ++i) {
     const PanelIllumination& p = result.panels[i];
-    series_schema().print(line, {utc, st, config.name, i, p});
+    series_schema(scenario).print(line, {utc, st, config.name, i, p});
     sink(RowFile::series, i, line.fields());
     const bool has_power = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
     if (!strings || !has_power) continue;
@@ -273,6 +340,11 @@ void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Rece
     srp_schema().print(line, {utc, st, config.name, *srp});
     sink(RowFile::srp, 0, line.fields());
   }
+  if (config.power_system) {
+    UMBRA_CHECK(st.power_budget.has_value());
+    budget_schema().print(line, {utc, st, config.name, *st.power_budget});
+    sink(RowFile::power_budget, 0, line.fields());
+  }
 }
 
 namespace {
@@ -289,11 +361,12 @@ std::optional<Row> read_row(const RowSchema<Source, Row>& schema, std::string_vi
 
 }  // namespace
 
-std::optional<long long> add_printed_row(RunSummary& summary, RowFile file, std::string_view line, size_t sc,
-                                         size_t index, double step_s) {
+std::optional<long long> add_printed_row(const Scenario& scenario, RunSummary& summary, RowFile file,
+                                         std::string_view line, size_t sc, size_t index) {
+  const double step_s = scenario.step_s;
   switch (file) {
     case RowFile::series: {
-      std::optional<TimeseriesRow> r = read_row(series_schema(), line, step_s);
+      std::optional<TimeseriesRow> r = read_row(series_schema(scenario), line, step_s);
       if (!r) return std::nullopt;
       r->spacecraft = sc;
       r->panel = index;
@@ -318,6 +391,13 @@ std::optional<long long> add_printed_row(RunSummary& summary, RowFile file, std:
     case RowFile::strings: {
       const std::optional<StringRow> r = read_row(string_schema(), line, step_s);
       if (!r) return std::nullopt;
+      return r->step;
+    }
+    case RowFile::power_budget: {
+      std::optional<PowerBudgetRow> r = read_row(budget_schema(), line, step_s);
+      if (!r) return std::nullopt;
+      r->spacecraft = sc;
+      summary.add(*r);
       return r->step;
     }
   }

@@ -25,6 +25,9 @@ struct Format {
 };
 constexpr Format general(int precision) { return {std::chars_format::general, precision}; }
 constexpr Format fixed(int precision) { return {std::chars_format::fixed, precision}; }
+/// The shortest text that reads back as the same double (to_chars without a precision): for the
+/// state a resumed run continues from (a temperature, a state of charge), which must round-trip.
+inline constexpr Format kRoundTrip{std::chars_format::general, -1};
 inline constexpr Format kText{};  ///< a text or integer column (no number format)
 
 /// One field's value: nothing (an empty field: no power model, no inertial frame), a number

@@ -48,24 +48,36 @@ struct StringSource {
   const OperatingPoint& point;
 };
 
+struct BudgetSource {
+  const std::string& utc;
+  const StepState& state;
+  const std::string& spacecraft;
+  const PowerBudgetStep& step;
+};
+
 /// A strings.csv row as read back: resume checks its step.
 struct StringRow {
   long long step = 0;
   double t_s = 0;
 };
 
-const RowSchema<SeriesSource, TimeseriesRow>& series_schema();
+/// timeseries.csv's columns for `scenario`: albedo_w_m2 and earth_ir_w_m2 only with earth_radiation,
+/// temperature_c only when some panel has a "thermal" key, so a run without them prints what it
+/// printed before those keys existed.
+const RowSchema<SeriesSource, TimeseriesRow>& series_schema(const Scenario& scenario);
 const RowSchema<FaceSource, FaceRow>& face_schema();
 const RowSchema<SrpSource, SrpRow>& srp_schema();
 const RowSchema<StringSource, StringRow>& string_schema();
+/// power_budget.csv: one row per step of a spacecraft with a power_system.
+const RowSchema<BudgetSource, PowerBudgetRow>& budget_schema();
 
 /// The files a run streams, one row schema each.
-enum class RowFile { series, faces, srp, strings };
+enum class RowFile { series, faces, srp, strings, power_budget };
 const char* file_name(RowFile file);  ///< "timeseries.csv", ...
-const std::string& header(RowFile file);
+const std::string& header(RowFile file, const Scenario& scenario);
 
 /// How many rows of `file` one step of a spacecraft has (its panels, its body face groups, one SRP
-/// row with an `srp` block, its strings of cells); `receivers` are its make_receivers().
+/// row with an `srp` block, its strings of cells, one budget row with a `power_system`); `receivers` are its make_receivers().
 size_t rows_per_step(RowFile file, const SpacecraftConfig& spacecraft, const std::vector<Receiver>& receivers);
 
 /// Where print_step_rows hands each line (without its newline): its file and its index among the
@@ -81,7 +93,7 @@ void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Rece
 /// Reads a printed row of `file` back (row `index` of its step, spacecraft `sc`) and adds it to
 /// `summary` (strings.csv's rows to nothing). Returns the row's step from its t_s, or nullopt when
 /// the line is not a row of that file (another number of fields).
-std::optional<long long> add_printed_row(RunSummary& summary, RowFile file, std::string_view line, size_t sc,
-                                         size_t index, double step_s);
+std::optional<long long> add_printed_row(const Scenario& scenario, RunSummary& summary, RowFile file,
+                                         std::string_view line, size_t sc, size_t index);
 
 }  // namespace umbra::internal

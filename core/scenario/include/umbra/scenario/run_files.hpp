@@ -30,9 +30,9 @@ enum class RowFile;  // the files and their row schemas (src/internal/series_row
 /// the steps are solved (an MPI rank) and appended in step order by the one writer (RunFiles::append),
 /// so a distributed run writes what one process writes.
 struct StepRows {
-  std::string series, faces, srp, strings;  ///< every step's lines of each file, one step after another
+  std::string series, faces, srp, strings, power_budget;  ///< every step's lines of each file, one step after another
   /// Per step: where its lines end in each text (step i spans [end[i-1], end[i])).
-  std::vector<size_t> series_end, faces_end, srp_end, strings_end;
+  std::vector<size_t> series_end, faces_end, srp_end, strings_end, power_budget_end;
   size_t steps() const { return series_end.size(); }
   void clear();
 };
@@ -54,6 +54,8 @@ class RowPrinter final : public StepSink {
 
 /// Whether a run of `scenario` writes srp.csv: some spacecraft has an `srp` block.
 bool writes_srp(const Scenario& scenario);
+/// Whether a run of the scenario writes power_budget.csv: some spacecraft has a power_system.
+bool writes_power_budget(const Scenario& scenario);
 
 /// What a run's rows depend on, kept in `.umbra-run` (JSON) beside the partial files, so that a
 /// resumed run continues only the same run: the program that writes the rows, the scenario's text,
@@ -80,7 +82,8 @@ RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bo
 class RunFiles final : public StepSink {
  public:
   /// Opens `dir`/timeseries.csv.partial and faces.csv.partial (creating dir), srp.csv.partial for
-  /// writes_srp() and strings.csv.partial with `fingerprint.strings`. With `resume` the partial
+  /// writes_srp(), strings.csv.partial with `fingerprint.strings` and power_budget.csv.partial for
+  /// writes_power_budget(). With `resume` the partial
   /// files of an earlier run with the same fingerprint are kept up to their last complete step (see
   /// resume_step()). Throws OutputError for unwritable folders and InputError when there is
   /// nothing to resume, or when the interrupted run's fingerprint differs (the message says what
