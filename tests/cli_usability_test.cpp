@@ -89,6 +89,45 @@ TEST(CliFlags, ThreadsIsInEverySubcommandsHelp) {
   }
 }
 
+// The README: every command takes --threads N, before or after its own arguments, and it changes
+// nothing else (at 43b5760 `scenario --check FILE --threads 2` was refused, CLI11 counting --threads
+// among the options of which exactly one was required, and `scenario --threads 2` looked for a
+// scenario file called "").
+TEST(CliFlags, EverySubcommandTakesThreadsBeforeAndAfterItsArguments) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_usability_threads";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const std::string fixed = kExamples + "fixed_sun_snapshot.json";
+  const std::string png = (dir / "r.png").string();
+  const std::vector<std::vector<std::string>> commands = {
+      {"snapshot", fixed},
+      {"compare", fixed},
+      {"render", fixed, "--size", "64x48", "--out", png},
+      {"scenario", "--check", fixed},
+      {"scenario", "--print-default"},
+      {"run", fixed, "--quiet", "--out", (dir / "run").string()},
+      {"serve", "--listen", "no-port-here"},  // refused after parsing: --threads was taken
+  };
+  for (const std::vector<std::string>& args : commands) {
+    std::vector<std::string> before = {args[0], "--threads", "2"}, after = args, top = {"--threads", "2"};
+    before.insert(before.end(), args.begin() + 1, args.end());
+    after.insert(after.end(), {"--threads", "2"});
+    top.insert(top.end(), args.begin(), args.end());
+    const CliResult plain = cli(args);
+    for (const std::vector<std::string>& with : {before, after, top}) {
+      const CliResult r = cli(with);
+      EXPECT_EQ(r.status, plain.status) << with[0] << " " << with[1] << ": " << r.err;
+      EXPECT_EQ(r.err, plain.err) << with[0] << " " << with[1];
+    }
+    EXPECT_EQ(plain.status, args[0] == "serve" ? kExitBadInput : kExitOk) << args[0] << ": " << plain.err;
+  }
+  // Neither --print-default nor --check: say what scenario wants, not "no such scenario file".
+  const CliResult neither = cli({"scenario", "--threads", "2"});
+  EXPECT_EQ(neither.status, kExitBadInput);
+  EXPECT_NE(neither.err.find("give --print-default or --check FILE"), std::string::npos) << neither.err;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CliFlags, VersionNamesTheLibraries) {
   const CliResult r = cli({"--version"});
   EXPECT_EQ(r.status, 0);

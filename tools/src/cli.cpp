@@ -105,7 +105,8 @@ CLI::App* add_scenario(CLI::App& app, cli::ScenarioArgs& a) {
   auto* pd = scen->add_flag("--print-default", a.print_default, "Write the embedded default scenario to stdout");
   auto* ck = scen->add_option("--check", a.check_file, "Validate a scenario file and summarise it");
   pd->excludes(ck);
-  scen->require_option(1);
+  // Not require_option(1): it would count --threads, which every subcommand takes; one of the two
+  // is asked for in scenario_command instead.
   return scen;
 }
 

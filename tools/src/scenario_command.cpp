@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include "umbra/model/error.hpp"
 #include "umbra/scenario/orbit_summary.hpp"
 #include "umbra/tools/cli.hpp"
 
@@ -42,6 +43,8 @@ int scenario_command(const ScenarioArgs& a, std::ostream& out, std::ostream& err
     out << default_scenario_json();
     return kExitOk;
   }
+  if (a.check_file.empty())
+    throw InputError("umbra scenario", "", "give --print-default or --check FILE (umbra scenario --help)");
   const Scenario s = load_scenario(a.check_file);
   for (const std::string& w : s.warnings) err << "warning: " << s.source << ": " << w << "\n";
   out << s.source << ": ok: scenario '" << s.name << "', " << s.step_count() << " step(s)\n";
