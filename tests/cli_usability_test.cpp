@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace umbra {
 namespace {
 
@@ -82,7 +84,7 @@ TEST(CliFlags, RenderFlagsThatNeedEachOtherAreErrors) {
 }
 
 TEST(CliFlags, ThreadsIsInEverySubcommandsHelp) {
-  for (const char* sub : {"run", "snapshot", "compare", "render", "scenario"}) {
+  for (const char* sub : {"run", "plot", "snapshot", "compare", "render", "scenario"}) {
     const CliResult r = cli({sub, "--help"});
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("--threads"), std::string::npos) << sub << ":\n" << r.out;
@@ -264,6 +266,58 @@ TEST(CliRun, TheSelfShadowAloneIsReportedOverTheSunlitSteps) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
   }
   EXPECT_NE(r.out.find("min_lit_sun"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 28 item 1: drawing is apart from the solve. --no-curves draws nothing; `umbra plot` then
+// draws the curves and the report from the folder without solving (timeseries.csv untouched).
+TEST(CliPlot, RunWithNoCurvesThenPlotDrawsThem) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_plot";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", UMBRA_SOURCE_DIR "/tools/plot/curves.py", 1);
+  const CliResult run = cli({"run", kExamples + "two_spacecraft.json", "--quiet", "--no-curves", "--out", dir.string()});
+  ASSERT_EQ(run.status, kExitOk) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "curves")) << run.out;
+  EXPECT_EQ(run.out.find("curves/"), std::string::npos) << run.out;
+  const auto series_time = std::filesystem::last_write_time(dir / "timeseries.csv");
+  const CliResult plot = cli({"plot", dir.string(), "--report"});
+  ASSERT_EQ(plot.status, kExitOk) << plot.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "curves" / "lit_area.png")) << plot.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.html")) << plot.out;
+  EXPECT_EQ(std::filesystem::last_write_time(dir / "timeseries.csv"), series_time);
+  // Not a run's folder: said so, exit 2.
+  const CliResult none = cli({"plot", (dir / "curves").string()});
+  EXPECT_EQ(none.status, kExitBadInput);
+  EXPECT_NE(none.err.find("no complete run there"), std::string::npos) << none.err;
+  std::filesystem::remove_all(dir);
+}
+
+// Ctrl-C while drawing (at 43b5760: exit 130, no message, no report, and --resume said "already
+// complete"). The plot script stands in for a user pressing Ctrl-C: it sends SIGINT to this
+// process while it runs, as the terminal does to both.
+TEST(CliPlot, CtrlCWhileDrawingExitsThreeNamingWhatIsMissing) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_plot_cancel";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path script = dir / "interrupting_plot.py";
+  std::ofstream(script) << "import os, signal, sys\nos.kill(int(os.environ['UMBRA_TEST_PID']), signal.SIGINT)\n"
+                           "sys.exit(1)\n";
+  setenv("UMBRA_TEST_PID", std::to_string(getpid()).c_str(), 1);
+  setenv("UMBRA_PLOT_SCRIPT", script.c_str(), 1);
+  const std::string out = (dir / "out").string();
+  const CliResult run = cli({"run", kExamples + "two_spacecraft.json", "--quiet", "--report", "--out", out});
+  EXPECT_EQ(run.status, kExitInterrupted) << run.err;
+  EXPECT_NE(run.err.find("curves/*.png and report.html are missing; draw them with: umbra plot " + out + " --report"),
+            std::string::npos)
+      << run.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "report.html"));
+  EXPECT_NE(run.out.find("mean_lit"), std::string::npos) << "the table is printed: " << run.out;
+  // What the message says to do works.
+  setenv("UMBRA_PLOT_SCRIPT", UMBRA_SOURCE_DIR "/tools/plot/curves.py", 1);
+  const CliResult plot = cli({"plot", out, "--report"});
+  EXPECT_EQ(plot.status, kExitOk) << plot.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "report.html"));
   std::filesystem::remove_all(dir);
 }
 

@@ -12,7 +12,7 @@ add_subdirectory(cluster)
 add_subdirectory(web)
 
 umbra_add_library(NAME tools
-  SRCS src/cli.cpp src/cli_common.cpp src/snapshot_command.cpp src/run_command.cpp src/compare_command.cpp
+  SRCS src/cli.cpp src/cli_common.cpp src/snapshot_command.cpp src/run_command.cpp src/plot_command.cpp src/compare_command.cpp
        src/render_command.cpp src/scenario_command.cpp src/serve_command.cpp src/srp_table_command.cpp
   DEPS umbra::scenario umbra::output
   PRIVATE_DEPS umbra::serve umbra::cluster CLI11::CLI11 PkgConfig::OIIO TBB::tbb)

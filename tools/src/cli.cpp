@@ -57,7 +57,18 @@ CLI::App* add_run(CLI::App& app, cli::RunArgs& a) {
   run->add_flag("--strings", a.strings, "Also write strings.csv: each string's voltage, current and power per step");
   run->add_flag("--resume", a.resume, "Continue an interrupted run in --out from its last complete step");
   run->add_flag("--report", a.report, "Also write report.html (self-contained: curves, tables, renders, masks)");
+  run->add_flag("--no-curves", a.no_curves, "Do not draw curves/*.png (umbra plot OUT draws them later)");
   return run;
+}
+
+CLI::App* add_plot(CLI::App& app, cli::PlotArgs& a) {
+  CLI::App* plot = app.add_subcommand("plot", "Draw the curves (and the report) of a finished run's output folder, no solve");
+  plot->fallthrough();
+  plot->add_option("out", a.out_dir, "The run's output folder (umbra run --out)")->required();
+  plot->add_flag("--report", a.report, "Also write report.html");
+  plot->add_option("--scenario", a.scenario_file,
+                   "The run's scenario file (default: the one its summary.json names)");
+  return plot;
 }
 
 CLI::App* add_compare(CLI::App& app, cli::CompareArgs& a) {
@@ -130,7 +141,7 @@ CLI::App* add_serve(CLI::App& app, cli::ServeArgs& a) {
   return srv;
 }
 
-constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario", "serve", "srp-table"};
+constexpr const char* kSubcommands[] = {"run", "snapshot", "compare", "render", "scenario", "plot", "serve", "srp-table"};
 
 // `umbra --version`: ours, and the versions of the libraries whose behaviour the results depend on.
 std::string version_text() {
@@ -196,6 +207,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   cli::ServeArgs serve_args;
   CLI::App* const snap = add_snapshot(app, snapshot_args);
   CLI::App* const run = add_run(app, run_args);
+  cli::PlotArgs plot_args;
+  CLI::App* const plot = add_plot(app, plot_args);
   CLI::App* const cmp = add_compare(app, compare_args);
   CLI::App* const rnd = add_render(app, render_args);
   CLI::App* const scen = add_scenario(app, scenario_args);
@@ -203,7 +216,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   SrpTableArgs table_args;
   CLI::App* const table = add_srp_table_command(app, table_args);
   // In every subcommand's --help too (the top-level option also works before the subcommand).
-  for (CLI::App* sub : {snap, run, cmp, rnd, scen, srv, table}) {
+  for (CLI::App* sub : {snap, run, plot, cmp, rnd, scen, srv, table}) {
     sub->add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   }
 
@@ -219,6 +232,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     if (threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
     if (*snap) return cli::snapshot_command(snapshot_args, out, err);
     if (*run) return cli::run_command(run_args, out, err);
+    if (*plot) {
+      cli::StopSignals signals;
+      return cli::plot_command(plot_args, out, err);
+    }
     if (*rnd) {
       check_render_flags(*rnd, render_args);
       if (render_args.frames_dir.empty()) return cli::render_command(render_args, out, err);

@@ -65,8 +65,18 @@ struct RunArgs {
   bool resume = false;
   bool report = false;
   bool strings = false;
+  bool no_curves = false;
 };
 int run_command(const RunArgs& args, std::ostream& out, std::ostream& err);
+
+/// `umbra plot`: the curves and (report) report.html of a complete run's output folder, without
+/// solving it again; the scenario is the one summary.json names, or `scenario_file`.
+struct PlotArgs {
+  std::string out_dir;
+  std::string scenario_file;
+  bool report = false;
+};
+int plot_command(const PlotArgs& args, std::ostream& out, std::ostream& err);
 
 /// `umbra compare`: both solvers at one instant, as a table or JSON; kExitDisagree beyond the bound.
 struct CompareArgs {

@@ -114,11 +114,9 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
     if (world.size > 1) out << " on " << world.size << " MPI ranks";
     out << "\n\n" << std::flush;
   }
-  RunResult result;
-  {
-    StopSignals signals;
-    result = cluster::run_to_files(s, request);
-  }
+  // Ctrl-C stops the solve between batches and the drawing after it (the plot script gets it too).
+  StopSignals signals;
+  const RunResult result = cluster::run_to_files(s, request);
   if (!world.root()) return kExitOk;
   if (reported) err << "\n";
   if (!result.complete()) {
@@ -129,14 +127,25 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
   }
   if (reported) err << "\n";
 
-  const RunOutputs extras = write_run_outputs(s, result, dir, a.report, err);
+  // summary.json is written: the results are complete whatever happens while drawing.
+  const RunOutputs extras =
+      write_run_outputs(s, result, dir, RunOutputOptions{!a.no_curves, a.report, stop_flag()}, err);
 
   print_run_table(result, out);
   out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv, summary.json";
   if (extras.mask_count) out << ", masks/ (worst-shadowed step)";
   if (extras.curves) out << ", curves/*.png";
-  if (a.report) out << ", report.html";
+  if (extras.report) out << ", report.html";
   out << "\n";
+  if (extras.interrupted) {
+    const bool curves_missing = !a.no_curves && !extras.curves;
+    err << "umbra run: interrupted while drawing; the results are complete in " << dir.string()
+        << " (CSVs, summary.json), but " << (curves_missing ? "curves/*.png" : "")
+        << (curves_missing && a.report ? " and " : "") << (a.report ? "report.html" : "")
+        << (curves_missing && a.report ? " are" : " is") << " missing; draw them with: umbra plot " << dir.string()
+        << (a.report ? " --report" : "") << "\n";
+    return kExitInterrupted;
+  }
   return kExitOk;
 }
 

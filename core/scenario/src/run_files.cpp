@@ -87,6 +87,31 @@ void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination&
   rows_.strings_end.push_back(rows_.strings.size());
 }
 
+WorstStep worst_step_of_run(const Scenario& scenario, const std::filesystem::path& dir) {
+  const auto file = dir / "timeseries.csv";
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "no complete run there (umbra run writes it)");
+  std::string line;
+  if (!std::getline(in, line) || line + "\n" != internal::kSeriesHeader)
+    throw InputError(file.string(), "line 1", "not written by this version of umbra");
+  RunSummary summary(scenario);
+  size_t number = 1;
+  for (long long k = 0; k < scenario.step_count(); ++k) {
+    for (size_t sc = 0; sc < scenario.spacecraft.size(); ++sc) {
+      for (size_t i = 0; i < scenario.spacecraft[sc].spacecraft.panels.size(); ++i) {
+        ++number;
+        if (!std::getline(in, line) || in.eof())
+          throw InputError(file.string(), "line " + std::to_string(number), "the run has fewer rows than its scenario");
+        const TimeseriesRow row = internal::parse_series_row(line, sc, i, scenario.step_s);
+        if (row.step != k)
+          throw InputError(file.string(), "line " + std::to_string(number), "not a run of this scenario");
+        summary.add(row);
+      }
+    }
+  }
+  return summary.worst();
+}
+
 RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const std::string& fingerprint,
                    bool resume)
     : scenario_(scenario), dir_(dir), fingerprint_(fingerprint), printer_(scenario, false), summary_(scenario) {

@@ -1,7 +1,9 @@
 #include "umbra/output/run_outputs.hpp"
 
 #include "umbra/output/mask_writer.hpp"
+#include "umbra/model/error.hpp"
 #include "umbra/output/report.hpp"
+#include "umbra/scenario/run_files.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -43,10 +45,26 @@ bool plot_curves(const std::filesystem::path& dir, std::ostream& err) {
   return true;
 }
 
+bool cancelled(const RunOutputOptions& options) { return options.cancel && options.cancel->load(); }
+
+// The curves then the report (which embeds them), each only if not cancelled before it; a
+// cancel that arrives while the plot script runs (Ctrl-C reaches it too) counts as cancelled.
+void draw(const Scenario& s, SolverMethod method, const std::filesystem::path& dir, const WorstStep& worst,
+          const RunOutputOptions& options, std::ostream& warnings, RunOutputs& outputs) {
+  if (options.curves && !cancelled(options)) outputs.curves = plot_curves(dir, warnings) && !cancelled(options);
+  if (options.report && !cancelled(options)) {
+    std::ifstream in(dir / "summary.json");
+    if (!in) throw InputError((dir / "summary.json").string(), "", "no complete run there (umbra run writes it)");
+    write_report(s, method, nlohmann::json::parse(in), worst, dir);
+    outputs.report = true;
+  }
+  outputs.interrupted = cancelled(options);
+}
+
 }  // namespace
 
-RunOutputs write_run_outputs(const Scenario& s, const RunResult& result, const std::filesystem::path& dir, bool report,
-                             std::ostream& warnings) {
+RunOutputs write_run_outputs(const Scenario& s, const RunResult& result, const std::filesystem::path& dir,
+                             const RunOutputOptions& options, std::ostream& warnings) {
   RunOutputs outputs;
   // The shadow masks at the worst-shadowed sunlit step, re-solved with per-cell detail.
   const WorstStep& worst = result.worst;
@@ -66,12 +84,17 @@ RunOutputs write_run_outputs(const Scenario& s, const RunResult& result, const s
       << "\n";
     if (!f) throw OutputError("cannot write " + (dir / "masks" / "step.json").string());
   }
-  outputs.curves = plot_curves(dir, warnings);
-  // After the masks and curves: the report embeds them.
-  if (report) {
-    write_report(s, result.method, nlohmann::json::parse(result.summary_json), worst, dir);
-    outputs.report = true;
-  }
+  draw(s, result.method, dir, worst, options, warnings, outputs);
+  return outputs;
+}
+
+RunOutputs redraw_run_outputs(const Scenario& s, SolverMethod method, const std::filesystem::path& dir,
+                              const RunOutputOptions& options, std::ostream& warnings) {
+  RunOutputs outputs;
+  if (!std::filesystem::exists(dir / "summary.json"))
+    throw InputError((dir / "summary.json").string(), "", "no complete run there (umbra run writes it)");
+  const WorstStep worst = options.report ? worst_step_of_run(s, dir) : WorstStep{};
+  draw(s, method, dir, worst, options, warnings, outputs);
   return outputs;
 }
 

@@ -372,7 +372,7 @@ RunResult execute_run(const Execution& e, const std::filesystem::path& out_dir, 
   request.cancel = cancel;
   request.progress = progress;
   RunResult result = run_to_files(s, request);
-  if (result.complete()) write_run_outputs(s, result, out_dir, e.report, warnings);
+  if (result.complete()) write_run_outputs(s, result, out_dir, RunOutputOptions{.report = e.report}, warnings);
   return result;
 }
 

@@ -48,6 +48,12 @@ class RowPrinter final : public StepSink {
   StepRows rows_;
 };
 
+/// The worst-shadowed step of the complete run of `scenario` in `dir` (RunSummary::worst()), read
+/// back from its timeseries.csv through the row reader a resumed run uses: what `umbra plot
+/// --report` needs to draw the report without solving the run again. Throws InputError when the
+/// file is missing or was not written for this scenario.
+WorstStep worst_step_of_run(const Scenario& scenario, const std::filesystem::path& dir);
+
 /// Whether a run of `scenario` writes srp.csv: some spacecraft has an `srp` block.
 bool writes_srp(const Scenario& scenario);
 
