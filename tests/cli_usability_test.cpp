@@ -321,5 +321,19 @@ TEST(CliPlot, CtrlCWhileDrawingExitsThreeNamingWhatIsMissing) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 28 item 8: the face table held m^2 under the panel table's fraction headers and gave the
+// centroid columns no unit. Every face column but the name and verdict names its unit.
+TEST(CliCompare, TheFaceTableHeadersNameTheirUnits) {
+  const CliResult r = cli({"compare", kExamples + "fixed_sun_snapshot.json"});
+  ASSERT_EQ(r.status, kExitOk) << r.err;
+  const size_t at = r.out.find("\nface ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  std::istringstream header(r.out.substr(at + 1, r.out.find('\n', at + 1) - at - 1));
+  const std::vector<std::string> expected = {"face",     "area_m2",      "lit_raytrace_m2",  "lit_exact_m2", "difference_m2",
+                                             "bound_m2", "centroid_d_m", "centroid_bound_m", "verdict"};
+  std::vector<std::string> words{std::istream_iterator<std::string>(header), std::istream_iterator<std::string>()};
+  EXPECT_EQ(words, expected);
+}
+
 }  // namespace
 }  // namespace umbra

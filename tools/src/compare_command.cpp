@@ -34,11 +34,14 @@ int compare_command(const CompareArgs& a, std::ostream& out, std::ostream& err) 
                     p.interior_mismatches, p.within() ? "ok" : "EXCEEDS BOUND");
       out << line;
     }
-    std::snprintf(line, sizeof line, "\n%-22s %10s %12s %12s %11s %11s %10s %10s  %s\n", "face", "area_m2",
-                  "lit_raytrace", "lit_exact", "difference", "bound", "centroid", "c_bound", "verdict");
+    // Areas here (the panel table's lit columns are fractions), and the lit centroids' distance:
+    // each header says what its column holds and in which unit.
+    std::snprintf(line, sizeof line, "\n%-22s %10s %15s %15s %13s %11s %12s %16s  %s\n", "face", "area_m2",
+                  "lit_raytrace_m2", "lit_exact_m2", "difference_m2", "bound_m2", "centroid_d_m", "centroid_bound_m",
+                  "verdict");
     out << line;
     for (const FaceComparison& f : c.faces) {
-      std::snprintf(line, sizeof line, "%-22s %10.5f %12.8f %12.8f %11.3e %11.3e %10.3e %10.3e  %s\n", f.name.c_str(),
+      std::snprintf(line, sizeof line, "%-22s %10.5f %15.8f %15.8f %13.3e %11.3e %12.3e %16.3e  %s\n", f.name.c_str(),
                     f.area_m2, f.raytrace_lit_m2, f.projection_lit_m2, f.difference_m2, f.bound_m2,
                     f.centroid_distance_m, f.centroid_bound_m, f.within() ? "ok" : "EXCEEDS BOUND");
       out << line;
