@@ -335,5 +335,41 @@ TEST(CliCompare, TheFaceTableHeadersNameTheirUnits) {
   EXPECT_EQ(words, expected);
 }
 
+// Issue 28 item 19: --strings without an electrical model wrote an empty strings.csv without a
+// word; the "wrote" line left out srp.csv and strings.csv; --version and JPEG were not in --help.
+TEST(CliRoughEdges, StringsWithoutAnElectricalModelIsRefused) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_strings";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const CliResult r = cli({"run", kExamples + "fixed_sun_snapshot.json", "--quiet", "--strings", "--out", dir.string()});
+  EXPECT_EQ(r.status, kExitBadInput);
+  EXPECT_NE(r.err.find("strings: no panel has an electrical model"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "strings.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliRoughEdges, TheWroteLineNamesEveryFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_wrote";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const CliResult srp = cli({"run", kExamples + "dish_srp.json", "--quiet", "--out", (dir / "srp").string()});
+  ASSERT_EQ(srp.status, kExitOk) << srp.err;
+  EXPECT_NE(srp.out.find("faces.csv, srp.csv, summary.json"), std::string::npos) << srp.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "srp" / "srp.csv"));
+  const CliResult strings = cli({"run", kExamples + "paper_single_axis_power.json", "--quiet", "--strings", "--out",
+                                 (dir / "strings").string()});
+  ASSERT_EQ(strings.status, kExitOk) << strings.err;
+  EXPECT_NE(strings.out.find("faces.csv, strings.csv, summary.json"), std::string::npos) << strings.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "strings" / "strings.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliRoughEdges, HelpListsVersionAndJpeg) {
+  const CliResult top = cli({"--help"});
+  EXPECT_NE(top.out.find("--version"), std::string::npos) << top.out;
+  const CliResult render = cli({"render", "--help"});
+  EXPECT_NE(render.out.find(".jpg"), std::string::npos) << render.out;
+}
+
 }  // namespace
 }  // namespace umbra

@@ -97,7 +97,7 @@ CLI::App* add_render(CLI::App& app, cli::RenderArgs& render_args) {
   rnd->add_option("--at", render_args.at,
                   "Instant: ISO-8601 UTC (2026-03-20T06:00:00Z) or seconds since the epoch (600); default: the epoch");
   rnd->add_option("--spacecraft", render_args.spacecraft, "Which spacecraft of the scenario (default: the first)");
-  rnd->add_option("--out", render_args.out, "Image file (.png, .exr)")->capture_default_str();
+  rnd->add_option("--out", render_args.out, "Image file (.png, .jpg / .jpeg, .exr)")->capture_default_str();
   rnd->add_option("--size", render_args.size, "Image size WxH")->capture_default_str();
   rnd->add_option("--view", render_args.view, join_names(kViewNames))->capture_default_str();
   rnd->add_option("--samples", render_args.samples, "s x s samples per pixel")
@@ -197,6 +197,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   }
   CLI::App app{"umbra: sunlight and self-shadow on spacecraft solar panels"};
   app.require_subcommand(1);
+  // Handled before parsing (above); declared so that --help lists it.
+  bool version_listed = false;
+  app.add_flag("--version", version_listed, "Print umbra's version and its libraries' (Embree, oneTBB, OpenImageIO)");
   int threads = 0;
   app.add_option("--threads", threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cli::SnapshotArgs snapshot_args;

@@ -3,6 +3,7 @@
 #include "umbra/cluster/cluster.hpp"
 #include "umbra/output/run_outputs.hpp"
 #include "umbra/scenario/run.hpp"
+#include "umbra/scenario/run_files.hpp"
 #include "umbra/tools/cli.hpp"
 
 #include <algorithm>
@@ -132,10 +133,15 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
       write_run_outputs(s, result, dir, RunOutputOptions{!a.no_curves, a.report, stop_flag()}, err);
 
   print_run_table(result, out);
-  out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv, summary.json";
+  // Every file the run wrote (issue 28 item 19: srp.csv, strings.csv and the renders were left out).
+  out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv";
+  if (writes_srp(s)) out << ", srp.csv";
+  if (a.strings) out << ", strings.csv";
+  out << ", summary.json";
   if (extras.mask_count) out << ", masks/ (worst-shadowed step)";
   if (extras.curves) out << ", curves/*.png";
   if (extras.report) out << ", report.html";
+  if (extras.report && result.worst.step >= 0) out << ", render_worst_iso.png, render_worst_sun.png";
   out << "\n";
   if (extras.interrupted) {
     const bool curves_missing = !a.no_curves && !extras.curves;

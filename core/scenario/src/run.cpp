@@ -183,6 +183,17 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   RunResult result;
   result.method = method_of(scenario, request.method);
   result.steps_total = scenario.step_count();
+  // strings.csv holds the strings of panels with an electrical layout: without one it would be an
+  // empty table written without a word (issue 28 item 19), so the request is refused instead.
+  if (request.strings) {
+    bool any = false;
+    for (const SpacecraftConfig& sc : scenario.spacecraft) {
+      for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) any = any || sc.electrical_of(i) != nullptr;
+    }
+    if (!any)
+      throw InputError(scenario.source, "strings",
+                       "no panel has an electrical model (panels[].electrical), so there are no strings to write");
+  }
   RunFiles files(scenario, request.out_dir, request.fingerprint, request.resume);
   if (request.strings) files.write_strings_csv();
 
