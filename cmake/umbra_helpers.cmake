@@ -1,6 +1,19 @@
+# Where `cmake --install` puts the files the program reads at run time (the plot script), relative
+# to the prefix; the build tree keeps them at the same place relative to its programs.
+set(UMBRA_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/umbra)
+
 # Project warnings, linked PRIVATE into every target so they never leak to consumers.
 add_library(umbra_warnings INTERFACE)
 target_compile_options(umbra_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# CI builds with UMBRA_WERROR: the Release build with GCC 12 (tools/setup.sh test) and the fuzz
+# build with Clang 14 (tools/ci_robustness.sh, tools/fuzz.sh), so no warning of either comes back.
+# Not the GCC sanitizer builds: GCC's manual recommends against -Werror with sanitizers, whose
+# instrumentation raises false positives. Off by default and for `tools/setup.sh run`: another
+# compiler warns about other things, which must not stop a user building.
+option(UMBRA_WERROR "Treat the project's warnings as errors (CI)" OFF)
+if(UMBRA_WERROR)
+  target_compile_options(umbra_warnings INTERFACE -Werror)
+endif()
 
 # Sanitizers (UMBRA_SANITIZE: none, address = ASan + UBSan, thread = TSan), carried by umbra_warnings
 # so every target of ours is instrumented and every program of ours links the runtime. UBSan does
@@ -35,10 +48,13 @@ function(umbra_add_library)
   set(target umbra_${ARG_NAME})
   add_library(${target} STATIC ${ARG_SRCS})
   add_library(umbra::${ARG_NAME} ALIAS ${target})
-  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_features(${target} PUBLIC cxx_std_20)
-  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} umbra_warnings)
+  # umbra_warnings only in this build: a static library's private links reach whoever links it, and
+  # an installed library's users (cmake/umbra_install.cmake) get neither our warnings nor a sanitizer.
+  target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:umbra_warnings>)
 endfunction()
 
 # umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)

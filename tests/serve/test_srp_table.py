@@ -42,17 +42,27 @@ def test_srp_table_job_equals_the_cli(server, tmp_path):
     job = json.loads(body)["jobID"]
     done = server.wait_job(job)
     assert done["status"] == "successful" and done["progress"] == 100, done
-    listing = server.json("GET", "/jobs/%s/results" % job)
+    # Its outputs (table, spad) as a results document of links, and the files by their names.
+    status, hdrs, body = server.request("POST", "/processes/srp-table/execution", {
+        "inputs": {"scenario": scenario, "step_deg": 30, "format": "spad", "method": "projection"},
+        "response": "document"}, {"Prefer": "respond-async"})
+    assert status == 201, body[:2000]
+    second = json.loads(body)["jobID"]
+    assert server.wait_job(second)["status"] == "successful"
+    document = server.json("GET", "/jobs/%s/results" % second)
+    assert set(document) == {"table", "spad"}, document
+    assert server.request("GET", document["table"]["href"])[2] == \
+        server.request("GET", "/jobs/%s/results/srp_table.csv" % job)[2]
     path = tmp_path / "scenario.json"
     path.write_text(json.dumps(scenario))
     out = tmp_path / "cli"
     umbra("srp-table", str(path), "--step-deg", "30", "--format", "spad", "--method", "projection", "--out", str(out),
           "--quiet")
     for name in ("srp_table.csv", "srp_table.spad"):
-        status, hdrs, data = server.request("GET", listing[name]["href"])
+        status, hdrs, data = server.request("GET", "/jobs/%s/results/%s" % (job, name))
         assert status == 200
         assert data == (out / name).read_bytes(), name
-    assert server.request("GET", listing["srp_table.csv"]["href"])[1]["content-type"] == "text/csv"
+    assert server.request("GET", "/jobs/%s/results/table" % job)[1]["content-type"] == "text/csv"
 
 
 def test_srp_table_is_a_job_and_refuses_bad_inputs_before_one(server):
@@ -73,5 +83,6 @@ def test_srp_table_is_a_job_and_refuses_bad_inputs_before_one(server):
     s = server.wait_job(json.loads(body)["jobID"])
     assert s["status"] == "successful"
     description = server.json("GET", "/processes/srp-table")
-    assert description["jobControlOptions"] == ["async-execute"]
+    assert description["jobControlOptions"] == ["async-execute", "dismiss"]
+    assert set(description["outputs"]) == {"table", "spad"}
     assert set(description["inputs"]) == {"scenario", "spacecraft", "method", "step_deg", "format"}

@@ -13,6 +13,7 @@
 //   - a library value crosses into Python by one conversion per type (convert.hpp).
 
 #include "bindings.hpp"
+#include "umbra/version.hpp"
 
 #include <pybind11/pybind11.h>
 
@@ -21,6 +22,7 @@ PYBIND11_MODULE(_umbra, m) {
 
   m.doc() =
       "The compiled core of the umbra module; use `import umbra` (its classes and functions are documented there).";
+  m.attr("__version__") = UMBRA_VERSION;  // umbra/version.hpp: project(umbra VERSION) in CMakeLists.txt
   bind_errors(m);
   ScenarioClass core = bind_scenario(m);
   bind_panel(m);

@@ -21,12 +21,12 @@ Reply invalid_input(const std::string& detail) {
 
 json scene_json(const Execution& e) {
   const Scenario& s = e.scenario();
-  const SpacecraftConfig& config = s.spacecraft[e.spacecraft];
+  const SpacecraftConfig& config = s.spacecraft[e.instant.spacecraft];
   const Spacecraft& craft = config.spacecraft;
-  const SpacecraftTimeline timeline(s, e.spacecraft);
+  const SpacecraftTimeline timeline(s, e.instant.spacecraft);
   // The hinges where a run has them (rate-limited steering replayed), as the snapshot and the
   // render see them.
-  const StepState st = timeline.replayed_state_at(e.at.value_or(timeline.start()));
+  const StepState st = timeline.replayed_state_at(e.instant.at.value_or(timeline.start()));
 
   json j;
   j["scenario"] = s.name;

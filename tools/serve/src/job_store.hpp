@@ -34,11 +34,18 @@ class JobStore {
   /// Creates DATA/jobs. Throws OutputError.
   explicit JobStore(const std::filesystem::path& data_dir);
 
-  /// A new job: a fresh random id, its folder, request.json and an `accepted` status.
-  JobStatus create(const std::string& process, const nlohmann::json& request);
+  /// A new job: a fresh random id, its folder, request.json ({"process", "body", "base"}: the
+  /// execution body as received and the server's address it was sent to), delivery.json (how its
+  /// results go back) and an `accepted` status.
+  JobStatus create(const std::string& process, const nlohmann::json& body, const std::string& base,
+                   const nlohmann::json& delivery);
+  /// delivery.json, or nullopt (a job of an older server).
+  std::optional<nlohmann::json> delivery(const std::string& id) const;
   void save(const JobStatus& status) const;
   std::optional<JobStatus> load(const std::string& id) const;
   nlohmann::json request(const std::string& id) const;
+  /// request.json as text, or nullopt.
+  std::optional<std::string> request_text(const std::string& id) const;
   /// Every job on disk, oldest first (a folder without a readable status is skipped).
   std::vector<JobStatus> list() const;
   /// Deletes the job's outputs (the folder keeps its status: the job stays listed as dismissed).
