@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace umbra {
 namespace {
 
@@ -82,11 +84,50 @@ TEST(CliFlags, RenderFlagsThatNeedEachOtherAreErrors) {
 }
 
 TEST(CliFlags, ThreadsIsInEverySubcommandsHelp) {
-  for (const char* sub : {"run", "snapshot", "compare", "render", "scenario"}) {
+  for (const char* sub : {"run", "plot", "snapshot", "compare", "render", "scenario"}) {
     const CliResult r = cli({sub, "--help"});
     EXPECT_EQ(r.status, 0) << sub;
     EXPECT_NE(r.out.find("--threads"), std::string::npos) << sub << ":\n" << r.out;
   }
+}
+
+// The README: every command takes --threads N, before or after its own arguments, and it changes
+// nothing else (at 43b5760 `scenario --check FILE --threads 2` was refused, CLI11 counting --threads
+// among the options of which exactly one was required, and `scenario --threads 2` looked for a
+// scenario file called "").
+TEST(CliFlags, EverySubcommandTakesThreadsBeforeAndAfterItsArguments) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_usability_threads";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const std::string fixed = kExamples + "fixed_sun_snapshot.json";
+  const std::string png = (dir / "r.png").string();
+  const std::vector<std::vector<std::string>> commands = {
+      {"snapshot", fixed},
+      {"compare", fixed},
+      {"render", fixed, "--size", "64x48", "--out", png},
+      {"scenario", "--check", fixed},
+      {"scenario", "--print-default"},
+      {"run", fixed, "--quiet", "--out", (dir / "run").string()},
+      {"serve", "--listen", "no-port-here"},  // refused after parsing: --threads was taken
+  };
+  for (const std::vector<std::string>& args : commands) {
+    std::vector<std::string> before = {args[0], "--threads", "2"}, after = args, top = {"--threads", "2"};
+    before.insert(before.end(), args.begin() + 1, args.end());
+    after.insert(after.end(), {"--threads", "2"});
+    top.insert(top.end(), args.begin(), args.end());
+    const CliResult plain = cli(args);
+    for (const std::vector<std::string>& with : {before, after, top}) {
+      const CliResult r = cli(with);
+      EXPECT_EQ(r.status, plain.status) << with[0] << " " << with[1] << ": " << r.err;
+      EXPECT_EQ(r.err, plain.err) << with[0] << " " << with[1];
+    }
+    EXPECT_EQ(plain.status, args[0] == "serve" ? kExitBadInput : kExitOk) << args[0] << ": " << plain.err;
+  }
+  // Neither --print-default nor --check: say what scenario wants, not "no such scenario file".
+  const CliResult neither = cli({"scenario", "--threads", "2"});
+  EXPECT_EQ(neither.status, kExitBadInput);
+  EXPECT_NE(neither.err.find("give --print-default or --check FILE"), std::string::npos) << neither.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CliFlags, VersionNamesTheLibraries) {
@@ -226,6 +267,108 @@ TEST(CliRun, TheSelfShadowAloneIsReportedOverTheSunlitSteps) {
   }
   EXPECT_NE(r.out.find("min_lit_sun"), std::string::npos) << r.out;
   std::filesystem::remove_all(dir);
+}
+
+// Issue 28 item 1: drawing is apart from the solve. --no-curves draws nothing; `umbra plot` then
+// draws the curves and the report from the folder without solving (timeseries.csv untouched).
+TEST(CliPlot, RunWithNoCurvesThenPlotDrawsThem) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_plot";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", UMBRA_SOURCE_DIR "/tools/plot/curves.py", 1);
+  const CliResult run = cli({"run", kExamples + "two_spacecraft.json", "--quiet", "--no-curves", "--out", dir.string()});
+  ASSERT_EQ(run.status, kExitOk) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "curves")) << run.out;
+  EXPECT_EQ(run.out.find("curves/"), std::string::npos) << run.out;
+  const auto series_time = std::filesystem::last_write_time(dir / "timeseries.csv");
+  const CliResult plot = cli({"plot", dir.string(), "--report"});
+  ASSERT_EQ(plot.status, kExitOk) << plot.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "curves" / "lit_area.png")) << plot.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "report.html")) << plot.out;
+  EXPECT_EQ(std::filesystem::last_write_time(dir / "timeseries.csv"), series_time);
+  // Not a run's folder: said so, exit 2.
+  const CliResult none = cli({"plot", (dir / "curves").string()});
+  EXPECT_EQ(none.status, kExitBadInput);
+  EXPECT_NE(none.err.find("no complete run there"), std::string::npos) << none.err;
+  std::filesystem::remove_all(dir);
+}
+
+// Ctrl-C while drawing (at 43b5760: exit 130, no message, no report, and --resume said "already
+// complete"). The plot script stands in for a user pressing Ctrl-C: it sends SIGINT to this
+// process while it runs, as the terminal does to both.
+TEST(CliPlot, CtrlCWhileDrawingExitsThreeNamingWhatIsMissing) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_plot_cancel";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path script = dir / "interrupting_plot.py";
+  std::ofstream(script) << "import os, signal, sys\nos.kill(int(os.environ['UMBRA_TEST_PID']), signal.SIGINT)\n"
+                           "sys.exit(1)\n";
+  setenv("UMBRA_TEST_PID", std::to_string(getpid()).c_str(), 1);
+  setenv("UMBRA_PLOT_SCRIPT", script.c_str(), 1);
+  const std::string out = (dir / "out").string();
+  const CliResult run = cli({"run", kExamples + "two_spacecraft.json", "--quiet", "--report", "--out", out});
+  EXPECT_EQ(run.status, kExitInterrupted) << run.err;
+  EXPECT_NE(run.err.find("curves/*.png and report.html are missing; draw them with: umbra plot " + out + " --report"),
+            std::string::npos)
+      << run.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "report.html"));
+  EXPECT_NE(run.out.find("mean_lit"), std::string::npos) << "the table is printed: " << run.out;
+  // What the message says to do works.
+  setenv("UMBRA_PLOT_SCRIPT", UMBRA_SOURCE_DIR "/tools/plot/curves.py", 1);
+  const CliResult plot = cli({"plot", out, "--report"});
+  EXPECT_EQ(plot.status, kExitOk) << plot.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "report.html"));
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 28 item 8: the face table held m^2 under the panel table's fraction headers and gave the
+// centroid columns no unit. Every face column but the name and verdict names its unit.
+TEST(CliCompare, TheFaceTableHeadersNameTheirUnits) {
+  const CliResult r = cli({"compare", kExamples + "fixed_sun_snapshot.json"});
+  ASSERT_EQ(r.status, kExitOk) << r.err;
+  const size_t at = r.out.find("\nface ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  std::istringstream header(r.out.substr(at + 1, r.out.find('\n', at + 1) - at - 1));
+  const std::vector<std::string> expected = {"face",     "area_m2",      "lit_raytrace_m2",  "lit_exact_m2", "difference_m2",
+                                             "bound_m2", "centroid_d_m", "centroid_bound_m", "verdict"};
+  std::vector<std::string> words{std::istream_iterator<std::string>(header), std::istream_iterator<std::string>()};
+  EXPECT_EQ(words, expected);
+}
+
+// Issue 28 item 19: --strings without an electrical model wrote an empty strings.csv without a
+// word; the "wrote" line left out srp.csv and strings.csv; --version and JPEG were not in --help.
+TEST(CliRoughEdges, StringsWithoutAnElectricalModelIsRefused) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_strings";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const CliResult r = cli({"run", kExamples + "fixed_sun_snapshot.json", "--quiet", "--strings", "--out", dir.string()});
+  EXPECT_EQ(r.status, kExitBadInput);
+  EXPECT_NE(r.err.find("strings: no panel has an electrical model"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "strings.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliRoughEdges, TheWroteLineNamesEveryFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_wrote";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const CliResult srp = cli({"run", kExamples + "dish_srp.json", "--quiet", "--out", (dir / "srp").string()});
+  ASSERT_EQ(srp.status, kExitOk) << srp.err;
+  EXPECT_NE(srp.out.find("faces.csv, srp.csv, summary.json"), std::string::npos) << srp.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "srp" / "srp.csv"));
+  const CliResult strings = cli({"run", kExamples + "paper_single_axis_power.json", "--quiet", "--strings", "--out",
+                                 (dir / "strings").string()});
+  ASSERT_EQ(strings.status, kExitOk) << strings.err;
+  EXPECT_NE(strings.out.find("faces.csv, strings.csv, summary.json"), std::string::npos) << strings.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "strings" / "strings.csv"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliRoughEdges, HelpListsVersionAndJpeg) {
+  const CliResult top = cli({"--help"});
+  EXPECT_NE(top.out.find("--version"), std::string::npos) << top.out;
+  const CliResult render = cli({"render", "--help"});
+  EXPECT_NE(render.out.find(".jpg"), std::string::npos) << render.out;
 }
 
 }  // namespace

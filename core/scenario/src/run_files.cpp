@@ -143,6 +143,30 @@ void RowPrinter::write(size_t sc_index, const StepState& st, const Illumination&
   rows_.power_budget_end.push_back(rows_.power_budget.size());
 }
 
+WorstStep worst_step_of_run(const Scenario& scenario, const std::filesystem::path& dir) {
+  const auto file = dir / "timeseries.csv";
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "", "no complete run there (umbra run writes it)");
+  std::string line;
+  if (!std::getline(in, line) || line + "\n" != internal::header(internal::RowFile::series, scenario))
+    throw InputError(file.string(), "line 1", "not written by this version of umbra");
+  RunSummary summary(scenario);
+  size_t number = 1;
+  for (long long k = 0; k < scenario.step_count(); ++k) {
+    for (size_t sc = 0; sc < scenario.spacecraft.size(); ++sc) {
+      for (size_t i = 0; i < scenario.spacecraft[sc].spacecraft.panels.size(); ++i) {
+        ++number;
+        if (!std::getline(in, line) || in.eof())
+          throw InputError(file.string(), "line " + std::to_string(number), "the run has fewer rows than its scenario");
+        const std::optional<long long> step =
+            internal::add_printed_row(scenario, summary, internal::RowFile::series, line, sc, i);
+        if (step != k) throw InputError(file.string(), "line " + std::to_string(number), "not a run of this scenario");
+      }
+    }
+  }
+  return summary.worst();
+}
+
 RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, const RunFingerprint& fingerprint,
                    bool resume)
     : scenario_(scenario),
