@@ -201,6 +201,43 @@ TEST(RunSummary, FromStepStatesEqualsTheFilesSummary) {
   fs::remove_all(dir);
 }
 
+// Rows as timeseries.csv prints them for panel 0 of the default scenario's first spacecraft.
+TimeseriesRow panel_row(const Scenario& s, long long step, double sunlit, double incidence_deg, double lit) {
+  TimeseriesRow r;
+  r.step = step;
+  r.t_s = static_cast<double>(step) * s.step_s;
+  r.time_utc = "t" + std::to_string(step);
+  r.sunlit_fraction = sunlit;
+  r.incidence_deg = incidence_deg;
+  r.lit_fraction = lit;
+  r.lit_area_m2 = lit * s.spacecraft[0].spacecraft.panels[0].area_m2();
+  r.irradiance_w_m2 = incidence_deg < 90 ? 1361.0 * std::cos(incidence_deg * kDegToRad) * sunlit : 0.0;
+  return r;
+}
+
+TEST(RunSummary, SelfShadowIsOverTheStepsWithTheSunInFrontAndOutsideEclipse) {
+  // A fixed wing never shadowed by the body: lit wherever the Sun is in front of it and up. The
+  // Sun behind it (incidence > 90, lit fraction 0) and the eclipse are not self-shadow; the
+  // old statistics counted them and read 0.0 (min) and below 1 (mean) for such a wing.
+  Scenario s = default_scenario();
+  s.duration_s = 6 * s.step_s;
+  ASSERT_EQ(s.step_count(), 7);
+  RunSummary summary(s);
+  const std::vector<TimeseriesRow> rows = {
+      panel_row(s, 0, 1.0, 30.0, 1.0),  panel_row(s, 1, 1.0, 120.0, 0.0), panel_row(s, 2, 1.0, 150.0, 0.0),
+      panel_row(s, 3, 0.0, 60.0, 0.0),  panel_row(s, 4, 0.5, 60.0, 0.5),  panel_row(s, 5, 1.0, 89.0, 1.0),
+      panel_row(s, 6, 1.0, 100.0, 0.0)};
+  for (const TimeseriesRow& r : rows) summary.add(r);
+  const PanelSummary p = summary.spacecraft()[0].panels[0];
+  ASSERT_TRUE(p.min_lit_fraction_sunlit && p.mean_lit_fraction_sunlit);
+  EXPECT_EQ(*p.min_lit_fraction_sunlit, 1.0);
+  EXPECT_EQ(*p.mean_lit_fraction_sunlit, 1.0);
+  // Sun behind: steps 1 and 2 (a full step each) and 6 (the run's end, half a step).
+  EXPECT_DOUBLE_EQ(p.sun_behind_time_s, 2.5 * s.step_s);
+  EXPECT_NE(summary.json({}).find("\"sun_behind_time_s\": " + std::to_string(static_cast<int>(2.5 * s.step_s))),
+            std::string::npos);
+}
+
 TEST(SolveInstant, ReplaysSteeringAndRefusesStepsOutsideTheRun) {
   const Scenario s = default_scenario();
   InstantRequest request;

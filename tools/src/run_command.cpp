@@ -37,8 +37,9 @@ void print_run_table(const RunResult& r, std::ostream& out) {
   }
   const int w1 = static_cast<int>(sc_width), w2 = static_cast<int>(panel_width);
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %11s %10s %10s %12s %15s", w1, "spacecraft", w2, "panel",
-                "mean_lit", "min_lit", "min_lit_sun", "mean_lit_sun", "lit_time_h", "incident_Wh", "energy_lit_frac");
+  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %11s %10s %10s %12s %12s %15s", w1, "spacecraft", w2,
+                "panel", "mean_lit", "min_lit", "min_lit_sun", "mean_lit_sun", "lit_time_h", "sun_behind_h",
+                "incident_Wh", "energy_lit_frac");
   out << line;
   if (power) {
     std::snprintf(line, sizeof line, " %13s %9s", "electrical_Wh", "mismatch");
@@ -56,10 +57,11 @@ void print_run_table(const RunResult& r, std::ostream& out) {
           std::snprintf(buf, sizeof buf, "%*s", width, "-");
         return std::string(buf);
       };
-      std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %s %s %10.3f %12.2f %s", w1, sc.name.c_str(), w2,
-                    p.name.c_str(), p.mean_lit_fraction, p.min_lit_fraction,
+      std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %s %s %10.3f %12.3f %12.2f %s", w1, sc.name.c_str(),
+                    w2, p.name.c_str(), p.mean_lit_fraction, p.min_lit_fraction,
                     cell(p.min_lit_fraction_sunlit, 11, "%*.4f").c_str(),
-                    cell(p.mean_lit_fraction_sunlit, 12, "%*.4f").c_str(), p.lit_time_s / 3600.0, p.incident_energy_Wh,
+                    cell(p.mean_lit_fraction_sunlit, 12, "%*.4f").c_str(), p.lit_time_s / 3600.0,
+                    p.sun_behind_time_s / 3600.0, p.incident_energy_Wh,
                     cell(p.energy_weighted_lit_fraction, 15, "%*.4f").c_str());
       out << line;
       if (p.power) {

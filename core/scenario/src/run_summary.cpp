@@ -37,10 +37,11 @@ struct SrpTotals {
 struct PanelTotals {
   double lit_fraction_sum = 0;  // over all steps
   double min_lit_fraction = 1;
-  long long sunlit_steps = 0;  // steps with any Sun, and the self-shadow alone over them
+  long long sunlit_steps = 0;  // steps with the Sun up and in front, and the self-shadow alone over them
   double sunlit_lit_fraction_sum = 0;
   double min_sunlit_lit_fraction = 1;
   double lit_time_s = 0;           // time with some light on the panel
+  double sun_behind_time_s = 0;    // time with the Sun up but behind the panel's plane
   double energy_J = 0;             // incident on the lit area
   double unshadowed_energy_J = 0;  // what the whole panel would get without self-shadow
   bool has_power = false;
@@ -196,7 +197,12 @@ void RunSummary::add(const TimeseriesRow& r) {
   PanelTotals& pt = tot.panels[r.panel];
   pt.lit_fraction_sum += r.lit_fraction;
   pt.min_lit_fraction = std::min(pt.min_lit_fraction, r.lit_fraction);
-  if (r.sunlit_fraction > 0) {
+  // Self-shadow is what the spacecraft's own parts hide of a panel facing the Sun: the Earth's
+  // shadow is divided out (penumbra) or left out (umbra), and the Sun behind the panel is its own
+  // figure, not a panel in shadow.
+  const bool sun_in_front = r.incidence_deg < 90.0;
+  if (r.sunlit_fraction > 0 && !sun_in_front) pt.sun_behind_time_s += dt;
+  if (r.sunlit_fraction > 0 && sun_in_front) {
     const double self = std::min(1.0, r.lit_fraction / r.sunlit_fraction);
     ++pt.sunlit_steps;
     pt.sunlit_lit_fraction_sum += self;
@@ -252,6 +258,7 @@ std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
       p.mean_lit_fraction = tot.steps ? pt.lit_fraction_sum / static_cast<double>(tot.steps) : 0.0;
       p.min_lit_fraction = pt.min_lit_fraction;
       p.lit_time_s = pt.lit_time_s;
+      p.sun_behind_time_s = pt.sun_behind_time_s;
       p.incident_energy_Wh = pt.energy_J / 3600.0;
       p.unshadowed_energy_Wh = pt.unshadowed_energy_J / 3600.0;
       if (pt.unshadowed_energy_J > 0) p.energy_weighted_lit_fraction = pt.energy_J / pt.unshadowed_energy_J;
@@ -362,6 +369,7 @@ std::string RunSummary::json(const RunInfo& info) const {
           {"energy_weighted_lit_fraction", optional_number(p.energy_weighted_lit_fraction)},
           {"mean_lit_fraction_sunlit", optional_number(p.mean_lit_fraction_sunlit)},
           {"min_lit_fraction_sunlit", optional_number(p.min_lit_fraction_sunlit)},
+          {"sun_behind_time_s", p.sun_behind_time_s},
       });
       if (p.power) {
         const PanelPowerSummary& w = *p.power;

@@ -234,7 +234,8 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
     h << "<p>" << sc["steps"].get<long long>() << " steps, sunlit "
       << num(sc["sunlit_time_s"].get<double>() / 3600.0, "%.3f") << " h.</p>\n";
     h << "<table><tr><th>panel</th><th>mean lit fraction</th><th>min lit fraction</th>"
-         "<th>mean lit fraction, Sun up (self-shadow alone)</th><th>min lit fraction, Sun up</th><th>lit time [h]</th>"
+         "<th>mean lit fraction, Sun up in front (self-shadow alone)</th><th>min lit fraction, Sun up in front</th>"
+         "<th>lit time [h]</th><th>Sun behind the panel [h]</th>"
          "<th>incident energy [Wh]</th><th>unshadowed energy [Wh]</th><th>energy-weighted lit fraction</th></tr>\n";
     for (const auto& p : sc["panels"]) {
       h << "<tr><td>" << escape(p["name"].get<std::string>()) << "</td><td class=\"n\">"
@@ -243,6 +244,7 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
         << optional_num(p["mean_lit_fraction_sunlit"]) << "</td><td class=\"n\">"
         << optional_num(p["min_lit_fraction_sunlit"]) << "</td><td class=\"n\">"
         << num(p["lit_time_s"].get<double>() / 3600.0, "%.3f") << "</td><td class=\"n\">"
+        << num(p["sun_behind_time_s"].get<double>() / 3600.0, "%.3f") << "</td><td class=\"n\">"
         << num(p["incident_energy_Wh"].get<double>(), "%.2f") << "</td><td class=\"n\">"
         << num(p["unshadowed_energy_Wh"].get<double>(), "%.2f") << "</td><td class=\"n\">"
         << optional_num(p["energy_weighted_lit_fraction"]) << "</td></tr>\n";

@@ -112,10 +112,13 @@ struct PanelSummary {
   std::string name;
   double mean_lit_fraction = 0;  ///< over all steps (eclipse steps count as 0)
   double min_lit_fraction = 1;   ///< over all steps (0 whenever the run has an eclipse)
-  /// The self-shadow alone: over the steps with any Sun (sunlit fraction > 0), the lit fraction
-  /// divided by the sunlit fraction. None when the Sun is never up.
+  /// The self-shadow alone: over the steps with the Sun up (sunlit fraction > 0: outside the
+  /// umbra; in the penumbra the lit fraction is divided by the sunlit fraction) and in front of
+  /// the panel (incidence < 90 deg), the lit fraction over the sunlit fraction. The Sun behind the
+  /// panel is not self-shadow (sun_behind_time_s). None when the Sun is never up in front.
   std::optional<double> mean_lit_fraction_sunlit;
   std::optional<double> min_lit_fraction_sunlit;
+  double sun_behind_time_s = 0;  ///< time with the Sun up but behind the panel's plane
   double lit_time_s = 0;            ///< time with some light on the panel
   double incident_energy_Wh = 0;    ///< sunlight reaching the lit area
   double unshadowed_energy_Wh = 0;  ///< what the whole panel would get without self-shadow
