@@ -34,7 +34,7 @@ umbra_add_test(NAME scenario SRCS scenario_test.cpp DEPS umbra::scenario nlohman
 # Every enum name table (enum_names.hpp) of model, flight, scenario and raytrace.
 umbra_add_test(NAME enum_names SRCS enum_names_test.cpp DEPS umbra::scenario umbra::raytrace)
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
-target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>")
+target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>" UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test umbra)
 # `umbra run` under mpirun (issue 17): 2 and 3 ranks against one process, and a killed rank.
 if(UMBRA_MPI)

@@ -110,6 +110,15 @@ TEST_F(Cli, NonConvexTrianglesBodyWithinTheBoundForBothMethods) {
   }
 }
 
+// At 43b5760 `umbra compare examples/dish_srp.json` exited 4 at the epoch: a face group lit
+// edge-on (+x: 1.3e-11 m^2 by the rays, 0 exact) had its centroids compared against a zero bound,
+// and the fully lit curved groups' centroids (1e-9 m apart) against 3e-10 m of tolerance.
+TEST_F(Cli, CompareOfTheDishExampleIsWithinItsBounds) {
+  const CliResult r = cli({"compare", std::string(UMBRA_SOURCE_DIR) + "/examples/dish_srp.json"});
+  EXPECT_EQ(r.status, kExitOk) << r.out << r.err;
+  EXPECT_EQ(r.out.find("EXCEEDS"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, MasksMatchTheCellFractions) {
   const std::string masks = (dir / "masks").string();
   const CliResult r = cli({"snapshot", kFixedSun, "--cells", "--masks", masks});

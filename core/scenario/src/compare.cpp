@@ -30,6 +30,10 @@ constexpr double kInteriorTolerance = 1e-9;
 // last bit. 1e-9 is three decades above that and far below any bound a shadow crossing a receiver
 // produces at a usable density (tests/cross_validation_test.cpp's kLitSlack is the same figure).
 constexpr double kRoundingRel = 1e-9;
+// The centroid's tolerance, as a fraction of the receiver's size: not derived either. On the dish
+// example's fully lit curved face groups (no boundary, so a zero bound) the rays' lit centroid
+// differs from the exact one by up to 1.3e-8 of the group's size; 1e-7 is a decade above that.
+constexpr double kCentroidRel = 1e-7;
 
 struct FaceGeometry {
   std::vector<Triangle3> triangles;
@@ -242,8 +246,11 @@ Comparison compare_solvers(const Spacecraft& spacecraft, const BodyFrameState& s
     fc.bound_m2 = sunlit * bound;
     fc.tolerance_m2 = kRoundingRel * fc.area_m2;
     fc.centroid_distance_m = (a.lit_centroid_m - b.lit_centroid_m).norm();
-    fc.centroid_bound_m = centroid_bound(b.lit_area_m2, fc.bound_m2, b.lit_centroid_m, boundary, g);
-    fc.tolerance_m = kRoundingRel * g.diameter;
+    // With the rounding allowance in the area: a receiver whose lit area is within it of zero by
+    // either solver (a sliver at grazing light) has no centroid to compare, so its bound is its size.
+    fc.centroid_bound_m =
+        centroid_bound(b.lit_area_m2, fc.bound_m2 + fc.tolerance_m2, b.lit_centroid_m, boundary, g);
+    fc.tolerance_m = kCentroidRel * g.diameter;
     c.faces.push_back(fc);
   }
 
