@@ -50,17 +50,18 @@ bool launched_by_mpi() {
 }
 
 // StepRows crosses to rank 0 as its own members, each in one message of MPI's type for it: the
-// four texts (the run files' lines, as RowPrinter printed them) and, for each, where every step's
+// texts (the run files' lines, as RowPrinter printed them) and, for each, where every step's
 // lines end. Both ends walk this one table, in its order; a member added to StepRows must be
 // added to it, which the size check below enforces, so a new file's rows cannot stay on a rank.
 struct RowsMember {
   std::string StepRows::*text;
   std::vector<size_t> StepRows::*end;
 };
-constexpr std::array<RowsMember, 4> kRowsMembers = {{{&StepRows::series, &StepRows::series_end},
+constexpr std::array<RowsMember, 5> kRowsMembers = {{{&StepRows::series, &StepRows::series_end},
                                                      {&StepRows::faces, &StepRows::faces_end},
                                                      {&StepRows::srp, &StepRows::srp_end},
-                                                     {&StepRows::strings, &StepRows::strings_end}}};
+                                                     {&StepRows::strings, &StepRows::strings_end},
+                                                     {&StepRows::power_budget, &StepRows::power_budget_end}}};
 static_assert(sizeof(StepRows) == kRowsMembers.size() * (sizeof(std::string) + sizeof(std::vector<size_t>)),
               "StepRows has a member kRowsMembers does not carry to rank 0");
 static_assert(sizeof(size_t) == sizeof(std::uint64_t), "the row ends travel as MPI_UINT64_T");
