@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -477,6 +478,119 @@ TEST(EarthRunFiles, WithoutTheNewKeysTheFilesHaveNoNewColumnsOrFile) {
   EXPECT_FALSE(fs::exists(out / "power_budget.csv"));
   EXPECT_FALSE(json::parse(slurp(out / "summary.json"))["spacecraft"][0].contains("battery"));
   fs::remove_all(out);
+}
+
+// A CSV file as its header's names and its rows' fields.
+struct Csv {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> rows;
+  size_t column(const std::string& name) const {
+    const auto it = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(it, names.end()) << name;
+    return static_cast<size_t>(it - names.begin());
+  }
+  double number(size_t row, const std::string& name) const { return std::stod(rows[row][column(name)]); }
+};
+
+Csv read_csv(const fs::path& p) {
+  std::istringstream in(slurp(p));
+  Csv csv;
+  std::string line;
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> fields;
+    std::stringstream ls(l);
+    for (std::string f; std::getline(ls, f, ',');) fields.push_back(f);
+    if (!l.empty() && l.back() == ',') fields.emplace_back();
+    return fields;
+  };
+  if (std::getline(in, line)) csv.names = split(line);
+  while (std::getline(in, line)) csv.rows.push_back(split(line));
+  return csv;
+}
+
+// The wing fixed in the bus's y-z plane (no steering): nothing rises past the bus's +z (nadir)
+// face, which then sees the whole Earth; the Earth's infrared only, black optics with an emissivity.
+json earth_facing_bus() {
+  json j = orbiting();
+  j.erase("power_system");
+  j["panels"][0].erase("steering");
+  j["panels"][0].erase("electrical");
+  j["panels"][0].erase("thermal");
+  j["panels"][0]["optical"] = {{"specular", 0.0}, {"diffuse", 0.0}};
+  j["panels"][0]["optical_back"] = {{"specular", 0.0}, {"diffuse", 0.0}};
+  j["body"][0]["optical"] = {{"specular", 0.1}, {"diffuse", 0.2}, {"emissivity", 0.8}};
+  j["earth_radiation"].erase("albedo");
+  j["srp"] = {{"center_of_mass_m", {0, 0, 0}}, {"mass_kg", 4}};
+  j["duration_s"] = 600;
+  return j;
+}
+
+TEST(EarthRunFiles, FacesAbsorbTheEarthsInfraredWithTheirEmissivityAndSrpHasTheEarthsPush) {
+  const Scenario s = parse(earth_facing_bus());
+  const fs::path out = scratch("erp");
+  RunRequest r;
+  r.out_dir = out;
+  ASSERT_TRUE(run_to_files(s, r).complete());
+  const double ratio = kEarthRadiationRadius_m / 6928137.0;
+  const double nadir_ir = 237 * ratio * ratio;  // OLR (R / r)^2 on the nadir face (quadrature exact)
+
+  const Csv faces = read_csv(out / "faces.csv");
+  ASSERT_GT(faces.rows.size(), 0u);
+  size_t nadir_rows = 0;
+  for (size_t k = 0; k < faces.rows.size(); ++k) {
+    const std::string& face = faces.rows[k][faces.column("face")];
+    const double ir = faces.number(k, "absorbed_earth_ir_w_m2");
+    const double albedo = faces.number(k, "absorbed_albedo_w_m2");
+    EXPECT_EQ(albedo, 0.0) << "no albedo band";
+    EXPECT_GE(ir, 0.0);
+    EXPECT_LE(ir, 0.8 * nadir_ir * (1 + 1e-9)) << face;  // no face sees more of the Earth than the nadir one
+    if (face.size() >= 2 && face.substr(face.size() - 2) == "+z") {
+      ++nadir_rows;
+      EXPECT_NEAR(ir, 0.8 * nadir_ir, 1e-6 * nadir_ir) << k;
+    }
+    if (face.size() >= 2 && face.substr(face.size() - 2) == "-z") EXPECT_LT(ir, 1e-9 * nadir_ir) << k;
+  }
+  EXPECT_EQ(nadir_rows, 11u);
+
+  // srp.csv: the Earth's push in columns of its own, away from the Earth, in both frames alike;
+  // the Sun's columns as a run without the Earth prints them.
+  const Csv srp = read_csv(out / "srp.csv");
+  ASSERT_EQ(srp.rows.size(), 11u);
+  const Csv series = read_csv(out / "timeseries.csv");
+  double area = 0.2 * 0.3 * 2;  // the wing's two sides
+  area += 2 * (0.1 * 0.1 + 2 * 0.1 * 0.3);
+  for (size_t k = 0; k < srp.rows.size(); ++k) {
+    const Vec3 body(srp.number(k, "erp_force_body_x_N"), srp.number(k, "erp_force_body_y_N"),
+                    srp.number(k, "erp_force_body_z_N"));
+    const Vec3 gcrf(srp.number(k, "erp_force_gcrf_x_N"), srp.number(k, "erp_force_gcrf_y_N"),
+                    srp.number(k, "erp_force_gcrf_z_N"));
+    const Vec3 r_m(series.number(k, "sc_gcrf_x_m"), series.number(k, "sc_gcrf_y_m"), series.number(k, "sc_gcrf_z_m"));
+    EXPECT_NEAR(body.norm(), gcrf.norm(), 1e-6 * body.norm()) << k;
+    EXPECT_GT(body.norm(), 0.0);
+    // At most every surface's whole IR, reflected straight back: 2 E A / c.
+    EXPECT_LT(body.norm(), 2 * nadir_ir * area / kSpeedOfLight_mps) << k;
+    EXPECT_GT(-body.z(), 0.9 * body.norm()) << k;            // +z is nadir: pushed toward -z
+    EXPECT_GT(gcrf.dot(r_m.normalized()), 0.9 * gcrf.norm()) << k;  // away from the Earth
+    const Vec3 torque(srp.number(k, "erp_torque_body_x_Nm"), srp.number(k, "erp_torque_body_y_Nm"),
+                      srp.number(k, "erp_torque_body_z_Nm"));
+    EXPECT_GT(torque.norm(), 0.0) << k;  // the wing off the centre of mass
+  }
+  json j = earth_facing_bus();
+  j.erase("earth_radiation");
+  const fs::path plain = scratch("erp_plain");
+  r.out_dir = plain;
+  ASSERT_TRUE(run_to_files(parse(j), r).complete());
+  const Csv sun = read_csv(plain / "srp.csv");
+  ASSERT_EQ(sun.rows.size(), srp.rows.size());
+  for (size_t k = 0; k < sun.rows.size(); ++k) {
+    for (size_t c = 0; c < sun.names.size(); ++c) EXPECT_EQ(srp.rows[k][c], sun.rows[k][c]) << sun.names[c];
+  }
+  EXPECT_EQ(sun.names, std::vector<std::string>(srp.names.begin(), srp.names.begin() + sun.names.size()));
+  EXPECT_EQ(srp.names.size(), sun.names.size() + 12);
+  EXPECT_EQ(slurp(plain / "srp.csv").find("erp"), std::string::npos);
+  EXPECT_EQ(slurp(plain / "faces.csv").find("absorbed_albedo"), std::string::npos);
+  fs::remove_all(out);
+  fs::remove_all(plain);
 }
 
 }  // namespace

@@ -430,14 +430,19 @@ WorkEstimate estimate_run(const Scenario& scenario, const RunOptions& options) {
       }
     }
     for (const internal::CraftFigures::FaceRow& face : f.face_rows) {
-      row_chars += static_cast<double>(lead + face.fixed + 3 * kValueChars + (face.optical ? kValueChars : 0) +
-                                       commas(internal::face_schema()) + 1);
+      // With earth_radiation the absorbed albedo and IR (at most two figures, with optics only).
+      const size_t optical = face.optical ? (scenario.earth_radiation ? 3 : 1) * kValueChars : 0;
+      row_chars += static_cast<double>(lead + face.fixed + 3 * kValueChars + optical +
+                                       commas(internal::face_schema(scenario)) + 1);
       rows_per_step += 1;
     }
     if (f.srp) {
       any_srp = true;
       const size_t inertial = fixed ? 0 : 6 * kSignedChars + (f.mass ? 3 * kSignedChars : 0);
-      row_chars += static_cast<double>(lead + 6 * kSignedChars + inertial + commas(internal::srp_schema()) + 1);
+      // The Earth radiation pressure: body force and torque, and in GCRF unless the Sun is fixed.
+      const size_t erp = scenario.earth_radiation ? (fixed ? 6 : 12) * kSignedChars : 0;
+      row_chars +=
+          static_cast<double>(lead + 6 * kSignedChars + inertial + erp + commas(internal::srp_schema(scenario)) + 1);
       rows_per_step += 1;
     }
     if (scenario.spacecraft[i].power_system) {

@@ -1,5 +1,6 @@
 #include "internal/series_row.hpp"
 
+#include "umbra/model/earth_absorption.hpp"
 #include "umbra/model/error.hpp"
 
 #include <algorithm>
@@ -195,11 +196,14 @@ const RowSchema<BudgetSource, PowerBudgetRow>& budget_schema() {
 
 
 
-// faces.csv: one row per (step, spacecraft, body face group).
-const RowSchema<FaceSource, FaceRow>& face_schema() {
+// faces.csv: one row per (step, spacecraft, body face group); with earth_radiation also the Earth's
+// light each face absorbs.
+namespace {
+
+std::vector<RowSchema<FaceSource, FaceRow>::Column> face_columns(bool earth) {
   using S = FaceSource;
   using R = FaceRow;
-  static const RowSchema<S, R> schema({
+  std::vector<RowSchema<S, R>::Column> columns({
       {"time_utc", kText, [](const S& s) -> Value { return s.utc; }, into<&R::time_utc>},
       {"t_s", fixed(3), [](const S& s) -> Value { return s.state.t_s; }, into<&R::t_s>},
       {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
@@ -215,15 +219,36 @@ const RowSchema<FaceSource, FaceRow>& face_schema() {
        },
        into<&R::absorbed_flux_w_m2>},
   });
-  return schema;
+  // model/earth_absorption.hpp: empty without optical properties, the IR also without an emissivity.
+  if (earth) {
+    columns.push_back({"absorbed_albedo_w_m2", general(9), [](const S& s) {
+                         return s.optical ? Value(absorbed_earth_light(s.face, *s.optical).albedo_w_m2) : Value();
+                       }});
+    columns.push_back({"absorbed_earth_ir_w_m2", general(9), [](const S& s) {
+                         const auto ir = s.optical ? absorbed_earth_light(s.face, *s.optical).infrared_w_m2
+                                                   : std::optional<double>();
+                         return ir ? Value(*ir) : Value();
+                       }});
+  }
+  return columns;
+}
+
+}  // namespace
+
+const RowSchema<FaceSource, FaceRow>& face_schema(const Scenario& scenario) {
+  static const RowSchema<FaceSource, FaceRow> plain(face_columns(false)), earth(face_columns(true));
+  return scenario.earth_radiation ? earth : plain;
 }
 
 // srp.csv: one row per (step, spacecraft with an `srp` block); the GCRF fields are empty for a
-// fixed Sun, the acceleration without a mass.
-const RowSchema<SrpSource, SrpRow>& srp_schema() {
+// fixed Sun, the acceleration without a mass. With earth_radiation the Earth radiation pressure
+// (StepSrp::erp) follows in columns of its own, not in the Sun's totals.
+namespace {
+
+std::vector<RowSchema<SrpSource, SrpRow>::Column> srp_columns(bool earth) {
   using S = SrpSource;
   using R = SrpRow;
-  static const RowSchema<S, R> schema({
+  std::vector<RowSchema<S, R>::Column> columns({
       {"time_utc", kText, [](const S& s) -> Value { return s.utc; }, into<&R::time_utc>},
       {"t_s", fixed(3), [](const S& s) -> Value { return s.state.t_s; }, into<&R::t_s>},
       {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
@@ -249,7 +274,30 @@ const RowSchema<SrpSource, SrpRow>& srp_schema() {
       {"accel_gcrf_y_m_s2", general(9), [](const S& s) { return srp_acceleration(s, 1); }},
       {"accel_gcrf_z_m_s2", general(9), [](const S& s) { return srp_acceleration(s, 2); }},
   });
-  return schema;
+  if (earth) {
+    columns.insert(columns.end(), {
+        {"erp_force_body_x_N", general(9), [](const S& s) -> Value { return s.srp.erp.total.force_N.x(); }},
+        {"erp_force_body_y_N", general(9), [](const S& s) -> Value { return s.srp.erp.total.force_N.y(); }},
+        {"erp_force_body_z_N", general(9), [](const S& s) -> Value { return s.srp.erp.total.force_N.z(); }},
+        {"erp_torque_body_x_Nm", general(9), [](const S& s) -> Value { return s.srp.erp.total.torque_Nm.x(); }},
+        {"erp_torque_body_y_Nm", general(9), [](const S& s) -> Value { return s.srp.erp.total.torque_Nm.y(); }},
+        {"erp_torque_body_z_Nm", general(9), [](const S& s) -> Value { return s.srp.erp.total.torque_Nm.z(); }},
+        {"erp_force_gcrf_x_N", general(9), [](const S& s) { return srp_gcrf(s, s.srp.erp_force_gcrf_N.x()); }},
+        {"erp_force_gcrf_y_N", general(9), [](const S& s) { return srp_gcrf(s, s.srp.erp_force_gcrf_N.y()); }},
+        {"erp_force_gcrf_z_N", general(9), [](const S& s) { return srp_gcrf(s, s.srp.erp_force_gcrf_N.z()); }},
+        {"erp_torque_gcrf_x_Nm", general(9), [](const S& s) { return srp_gcrf(s, s.srp.erp_torque_gcrf_Nm.x()); }},
+        {"erp_torque_gcrf_y_Nm", general(9), [](const S& s) { return srp_gcrf(s, s.srp.erp_torque_gcrf_Nm.y()); }},
+        {"erp_torque_gcrf_z_Nm", general(9), [](const S& s) { return srp_gcrf(s, s.srp.erp_torque_gcrf_Nm.z()); }},
+    });
+  }
+  return columns;
+}
+
+}  // namespace
+
+const RowSchema<SrpSource, SrpRow>& srp_schema(const Scenario& scenario) {
+  static const RowSchema<SrpSource, SrpRow> plain(srp_columns(false)), earth(srp_columns(true));
+  return scenario.earth_radiation ? earth : plain;
 }
 
 // strings.csv (--strings): one row per (step, spacecraft, panel with an electrical layout, string).
@@ -283,8 +331,8 @@ const char* file_name(RowFile file) {
 const std::string& header(RowFile file, const Scenario& scenario) {
   switch (file) {
     case RowFile::series: return series_schema(scenario).header();
-    case RowFile::faces: return face_schema().header();
-    case RowFile::srp: return srp_schema().header();
+    case RowFile::faces: return face_schema(scenario).header();
+    case RowFile::srp: return srp_schema(scenario).header();
     case RowFile::strings: return string_schema().header();
     case RowFile::power_budget: return budget_schema().header();
   }
@@ -333,11 +381,11 @@ void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Rece
   size_t face = 0;
   for (size_t r = 0; r < receivers.size(); ++r) {
     if (receivers[r].kind != ReceiverKind::body_face) continue;
-    face_schema().print(line, {utc, st, config.name, result.faces[r], receivers[r].optical});
+    face_schema(scenario).print(line, {utc, st, config.name, result.faces[r], receivers[r].optical});
     sink(RowFile::faces, face++, line.fields());
   }
   if (const auto srp = step_srp(scenario, config, receivers, st, result)) {
-    srp_schema().print(line, {utc, st, config.name, *srp});
+    srp_schema(scenario).print(line, {utc, st, config.name, *srp});
     sink(RowFile::srp, 0, line.fields());
   }
   if (config.power_system) {
@@ -374,7 +422,7 @@ std::optional<long long> add_printed_row(const Scenario& scenario, RunSummary& s
       return r->step;
     }
     case RowFile::faces: {
-      std::optional<FaceRow> r = read_row(face_schema(), line, step_s);
+      std::optional<FaceRow> r = read_row(face_schema(scenario), line, step_s);
       if (!r) return std::nullopt;
       r->spacecraft = sc;
       r->face = index;
@@ -382,7 +430,7 @@ std::optional<long long> add_printed_row(const Scenario& scenario, RunSummary& s
       return r->step;
     }
     case RowFile::srp: {
-      std::optional<SrpRow> r = read_row(srp_schema(), line, step_s);
+      std::optional<SrpRow> r = read_row(srp_schema(scenario), line, step_s);
       if (!r) return std::nullopt;
       r->spacecraft = sc;
       summary.add(*r);

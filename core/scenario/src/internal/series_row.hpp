@@ -65,8 +65,8 @@ struct StringRow {
 /// temperature_c only when some panel has a "thermal" key, so a run without them prints what it
 /// printed before those keys existed.
 const RowSchema<SeriesSource, TimeseriesRow>& series_schema(const Scenario& scenario);
-const RowSchema<FaceSource, FaceRow>& face_schema();
-const RowSchema<SrpSource, SrpRow>& srp_schema();
+const RowSchema<FaceSource, FaceRow>& face_schema(const Scenario& scenario);
+const RowSchema<SrpSource, SrpRow>& srp_schema(const Scenario& scenario);
 const RowSchema<StringSource, StringRow>& string_schema();
 /// power_budget.csv: one row per step of a spacecraft with a power_system.
 const RowSchema<BudgetSource, PowerBudgetRow>& budget_schema();
