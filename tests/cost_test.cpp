@@ -244,6 +244,15 @@ TEST(Estimates, BoundTheCsvFilesOfARun) {
   std::vector<Case> cases;
   cases.push_back({"default", default_scenario(), false});
   cases.push_back({"dish_srp", example("dish_srp.json", 1800), false});
+  {  // with earth_radiation: the Earth's columns of timeseries.csv, faces.csv and srp.csv
+    const fs::path dir = fs::path(UMBRA_SOURCE_DIR) / "examples";
+    nlohmann::json j = nlohmann::json::parse(test::read_file(dir / "dish_srp.json"));
+    j["duration_s"] = 1800;
+    j["earth_radiation"] = {{"albedo", {{"model", "constant"}, {"value", 0.3}}},
+                            {"ir", {{"model", "constant"}, {"olr_w_m2", 237}}},
+                            {"directions", 64}};
+    cases.push_back({"dish_srp_earth", parse_scenario(j.dump(), "dish_srp.json", dir), false});
+  }
   cases.push_back({"power_strings", example("paper_single_axis_power.json", 3600), true});
   cases.push_back({"two_spacecraft", example("two_spacecraft.json", 1800), false});
   cases.push_back({"fixed_sun", example("fixed_sun_snapshot.json"), false});
