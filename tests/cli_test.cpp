@@ -180,6 +180,68 @@ TEST_F(Cli, SnapshotAtAnInstant) {
   EXPECT_EQ(cli({"snapshot", "--spacecraft", "nobody"}).status, kExitBadInput);
 }
 
+// A 0.1 x 0.1 x 0.3 m bus nadir-pointing in a circular 550 km orbit with the Earth's infrared only,
+// its wing in the bus's y-z plane: nothing rises past the +z (nadir) face, which sees the whole
+// Earth, OLR (R / r)^2 (the quadrature is exact for it), and absorbs its emissivity's share.
+TEST_F(Cli, SnapshotGivesTheEarthsLightPerPanelAndFaceOnlyWithEarthRadiation) {
+  json scenario = json::parse(R"({
+    "name": "nadir-bus", "epoch": "2026-03-20T00:00:00Z", "duration_s": 600, "step_s": 60,
+    "sun": {"model": "precise"}, "eclipse": {"model": "cylindrical"},
+    "orbit": {"type": "keplerian", "a_m": 6928137, "e": 0.0, "i_deg": 97.6, "raan_deg": 0, "argp_deg": 0, "ta_deg": 0},
+    "attitude": {"type": "nadir"},
+    "earth_radiation": {"ir": {"model": "constant", "olr_w_m2": 237}, "directions": 256},
+    "body": [{"type": "box", "name": "bus", "size_m": [0.1, 0.1, 0.3],
+              "optical": {"specular": 0.1, "diffuse": 0.2, "emissivity": 0.8}}],
+    "panels": [{"name": "wing", "origin_m": [0, 0.06, -0.15], "u": [0, 1, 0], "v": [0, 0, 1],
+                "length_m": 0.2, "width_m": 0.3, "cells": [2, 6],
+                "optical": {"specular": 0, "diffuse": 0}, "optical_back": {"specular": 0, "diffuse": 0}}],
+    "srp": {"center_of_mass_m": [0, 0, 0]}
+  })");
+  const std::string path = write("earth.json", scenario.dump());
+  const CliResult r = cli({"snapshot", path, "--faces"});
+  ASSERT_EQ(r.status, kExitOk) << r.err;
+  const json j = json::parse(r.out);
+  const double ratio = 6378137.0 / 6928137.0;
+  const double nadir_ir = 237 * ratio * ratio;
+  const json& wing = j["panels"][0];
+  ASSERT_TRUE(wing.contains("earth_front") && wing.contains("earth_back")) << wing.dump();
+  EXPECT_EQ(wing["earth_front"]["albedo_w_m2"].get<double>(), 0.0);  // no albedo band
+  // The wing stands edge-on to the Earth: each side sees half of it, alike to the quadrature.
+  const double front = wing["earth_front"]["ir_w_m2"].get<double>(), back = wing["earth_back"]["ir_w_m2"].get<double>();
+  EXPECT_GT(front, 0.0);
+  EXPECT_LT(front, nadir_ir);
+  EXPECT_NEAR(front, back, 0.05 * front);
+  bool nadir_seen = false;
+  for (const json& f : j["faces"]) {
+    ASSERT_TRUE(f.contains("earth")) << f.dump();
+    const json& e = f["earth"];
+    if (f["kind"] != "body_face") {
+      EXPECT_TRUE(e["absorbed_ir_w_m2"].is_null());  // the wing's optics have no emissivity
+      EXPECT_EQ(e["absorbed_albedo_w_m2"].get<double>(), 0.0);
+      continue;
+    }
+    EXPECT_NEAR(e["absorbed_ir_w_m2"].get<double>(), 0.8 * e["ir_w_m2"].get<double>(), 1e-12 * nadir_ir);
+    EXPECT_EQ(e["absorbed_albedo_w_m2"].get<double>(), 0.0);
+    const std::string name = f["name"];
+    if (name.size() >= 2 && name.substr(name.size() - 2) == "+z") {
+      nadir_seen = true;
+      EXPECT_NEAR(e["ir_w_m2"].get<double>(), nadir_ir, 1e-6 * nadir_ir);
+    }
+  }
+  EXPECT_TRUE(nadir_seen);
+  // The Earth's push is away from it: along -z, the nadir axis.
+  const json& erp = j["srp"]["erp_force_body_N"];
+  ASSERT_TRUE(erp.is_array()) << j["srp"].dump();
+  EXPECT_LT(erp[2].get<double>(), 0.0);
+  EXPECT_TRUE(j["srp"].contains("erp_force_gcrf_N"));
+
+  scenario.erase("earth_radiation");
+  const CliResult plain = cli({"snapshot", write("plain.json", scenario.dump()), "--faces"});
+  ASSERT_EQ(plain.status, kExitOk) << plain.err;
+  EXPECT_EQ(plain.out.find("earth"), std::string::npos) << plain.out;
+  EXPECT_EQ(plain.out.find("erp_"), std::string::npos);
+}
+
 TEST_F(Cli, PrintDefaultGivesAScenarioThatLoads) {
   const CliResult r = cli({"scenario", "--print-default"});
   ASSERT_EQ(r.status, kExitOk);

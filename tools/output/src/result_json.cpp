@@ -1,5 +1,6 @@
 #include "umbra/output/result_json.hpp"
 
+#include "umbra/model/earth_absorption.hpp"
 #include "umbra/scenario/spacecraft_srp.hpp"
 
 #include <nlohmann/json.hpp>
@@ -31,6 +32,10 @@ nlohmann::json illumination_to_json(const Illumination& result, bool with_cells)
 namespace {
 
 nlohmann::json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json bands(const BandIrradiance& e) { return {{"albedo_w_m2", e.solar_w_m2}, {"ir_w_m2", e.infrared_w_m2}}; }
+
+nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
 std::string_view kind_name(ReceiverKind kind) {
   switch (kind) {
@@ -72,6 +77,19 @@ nlohmann::json faces_to_json(const Scenario& scenario, size_t spacecraft, const 
       j["srp_force_body_N"] = vec(step->body.receivers[r]->force_N);
       j["srp_torque_body_Nm"] = vec(step->body.receivers[r]->torque_Nm);
     }
+    // The Earth's light only with earth_radiation, so that other snapshots stay as they were; the
+    // absorbed part null without optical properties (the IR also without an emissivity).
+    if (scenario.earth_radiation) {
+      nlohmann::json earth = bands(f.earth);
+      earth["absorbed_albedo_w_m2"] = nullptr;
+      earth["absorbed_ir_w_m2"] = nullptr;
+      if (receivers[r].optical) {
+        const AbsorbedEarthLight a = absorbed_earth_light(f, *receivers[r].optical);
+        earth["absorbed_albedo_w_m2"] = a.albedo_w_m2;
+        earth["absorbed_ir_w_m2"] = optional_number(a.infrared_w_m2);
+      }
+      j["earth"] = std::move(earth);
+    }
     faces.push_back(std::move(j));
   }
   if (step) {
@@ -84,6 +102,15 @@ nlohmann::json faces_to_json(const Scenario& scenario, size_t spacecraft, const 
       srp["torque_gcrf_Nm"] = vec(step->torque_gcrf_Nm);
       srp["acceleration_gcrf_m_s2"] =
           step->acceleration_gcrf_m_s2 ? vec(*step->acceleration_gcrf_m_s2) : nlohmann::json(nullptr);
+    }
+    // The Earth radiation pressure, apart from the Sun's total (StepSrp::erp), only with earth_radiation.
+    if (scenario.earth_radiation) {
+      srp["erp_force_body_N"] = vec(step->erp.total.force_N);
+      srp["erp_torque_body_Nm"] = vec(step->erp.total.torque_Nm);
+      if (step->inertial) {
+        srp["erp_force_gcrf_N"] = vec(step->erp_force_gcrf_N);
+        srp["erp_torque_gcrf_Nm"] = vec(step->erp_torque_gcrf_Nm);
+      }
     }
     // Only with the model's additions, so a one-bounce snapshot stays as it was.
     const SrpConfig& model = *config.spacecraft.srp;
@@ -113,6 +140,14 @@ nlohmann::json snapshot_to_json(const Scenario& scenario, size_t spacecraft, con
   }
   nlohmann::json& panels = j["panels"];
   for (size_t i = 0; i < panels.size() && i < st.hinges.size(); ++i) panels[i]["hinge_deg"] = st.hinges[i].angle_rad * kRadToDeg;
+  // The Earth's light on each side [W/m^2], only with earth_radiation (other snapshots unchanged).
+  if (scenario.earth_radiation) {
+    const std::vector<PanelIllumination>& lit = instant.illumination.panels;
+    for (size_t i = 0; i < panels.size() && i < lit.size(); ++i) {
+      panels[i]["earth_front"] = bands(lit[i].earth_front);
+      panels[i]["earth_back"] = bands(lit[i].earth_back);
+    }
+  }
   if (!instant.illumination.faces.empty()) {
     nlohmann::json srp;
     j["faces"] = faces_to_json(scenario, spacecraft, instant, srp);
