@@ -449,6 +449,31 @@ def test_report_shows_the_electrical_results_of_summary_json(tmp_path):
 
 
 @pytest.mark.skipif(not os.environ.get("UMBRA_EXE"), reason="needs UMBRA_EXE (the umbra executable)")
+def test_report_shows_the_state_of_charge_of_power_budget_csv(tmp_path):
+    # examples/leo_power_budget.json for one orbit: the report embeds the state-of-charge curve,
+    # whose CSV holds power_budget.csv's soc at every step, and the Earth-light and temperature ones.
+    with open(os.path.join(ROOT, "examples", "leo_power_budget.json")) as f:
+        scenario = json.load(f)
+    scenario["duration_s"] = 5760
+    path = str(tmp_path / "leo.json")
+    with open(path, "w") as f:
+        json.dump(scenario, f)
+    out = str(tmp_path / "leo")
+    subprocess.run([os.environ["UMBRA_EXE"], "run", path, "--out", out, "--report", "--quiet"], check=True,
+                   timeout=600)
+    with open(os.path.join(out, "report.html")) as f:
+        page = f.read()
+    for caption in ("battery state of charge", "Earth albedo on the front", "temperature of each thermal panel"):
+        assert caption in page
+    _, budget = read_csv(os.path.join(out, "power_budget.csv"))
+    header, rows = read_csv(os.path.join(out, "curves", "state_of_charge.csv"))
+    assert header[:2] == ["t_h", "eclipse"] and len(header) == 3
+    assert len(rows) == len(budget) == 5760 // 30 + 1
+    for row, b in zip(rows, budget):
+        assert float(row[2]) == pytest.approx(float(b[-1]), rel=1e-8)
+
+
+@pytest.mark.skipif(not os.environ.get("UMBRA_EXE"), reason="needs UMBRA_EXE (the umbra executable)")
 def test_report_shows_the_faces_and_srp_of_summary_json(tmp_path):
     # The default scenario with optical properties on the bus and both sides of the wings, and an
     # srp block: the report's tables equal summary.json, and the curves agree with it.
@@ -748,3 +773,43 @@ document.getElementById('f').addEventListener('load', function () {
 });
 </script></body></html>
 """
+
+
+def test_earth_light_temperature_and_state_of_charge_curves_hold_every_row(tmp_path):
+    # A run with earth_radiation, a thermal panel and a power_system: timeseries.csv's albedo, IR
+    # and temperature columns and power_budget.csv's state of charge, each drawn with every row in
+    # its CSV; the same run without them draws none of the three.
+    plain = write_run(str(tmp_path / "plain"), steps=120, step_s=60.0, panels=("wing_py",))
+    out = write_run(str(tmp_path / "run"), steps=120, step_s=60.0, panels=("wing_py",))
+    path = os.path.join(out, "timeseries.csv")
+    header, rows = read_csv(path)
+    albedo = [120.0 + 50.0 * math.sin(0.1 * k) for k in range(len(rows))]
+    ir = [210.0 + 5.0 * math.cos(0.05 * k) for k in range(len(rows))]
+    temperature = [-20.0 + 0.5 * k for k in range(len(rows))]
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header + ["albedo_w_m2", "earth_ir_w_m2", "temperature_c"])
+        for row, a, e, c in zip(rows, albedo, ir, temperature):
+            w.writerow(row + [f"{a:.9g}", f"{e:.9g}", repr(c)])
+    soc = [0.9 - 0.001 * k for k in range(len(rows))]
+    with open(os.path.join(out, "power_budget.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow("time_utc,t_s,spacecraft,array_power_w,bus_power_w,load_w,battery_power_w,shunt_w,unmet_w,soc"
+                   .split(","))
+        for row, s in zip(rows, soc):
+            w.writerow([row[0], row[1], "sat", 10, 9.5, 2, 7.5, 0, 0, repr(s)])
+    run_curves(out)
+    run_curves(plain)
+    checks = {"earth_light": {"sat / wing_py": albedo, "sat / wing_py (Earth infrared)": ir},
+              "panel_temperature": {"sat / wing_py": temperature},
+              "state_of_charge": {"sat": soc}}
+    for name, series in checks.items():
+        assert os.path.exists(os.path.join(out, "curves", name + ".png")), name
+        assert not os.path.exists(os.path.join(plain, "curves", name + ".png")), name
+        got_header, got = read_csv(os.path.join(out, "curves", name + ".csv"))
+        assert got_header == ["t_h", "eclipse"] + list(series), name
+        assert len(got) == 120
+        for col, values in enumerate(series.values(), start=2):
+            for k, (row, v) in enumerate(zip(got, values)):
+                assert float(row[0]) == pytest.approx(k * 60.0 / 3600.0, abs=1e-12)
+                assert float(row[col]) == pytest.approx(v, rel=1e-8, abs=1e-12), (name, k)  # %.9g

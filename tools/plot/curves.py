@@ -6,7 +6,10 @@
 reads OUT_DIR/timeseries.csv and OUT_DIR/faces.csv and writes OUT_DIR/curves/shadow_area.png (the
 self-shadow: drawn only where the Sun is in front of the panel and outside eclipse, so the Earth's
 shadow is not drawn as the whole panel in shadow), lit_area.png, sun_body_incidence.png and
-sun_panel_incidence.png (and power.png when some panel has an electrical layout),
+sun_panel_incidence.png (and power.png when some panel has an electrical layout, earth_light.png
+with the Earth's albedo and infrared on the panel fronts when the run has earth_radiation,
+panel_temperature.png when some panel has a thermal key, and state_of_charge.png from
+OUT_DIR/power_budget.csv when the run has one),
 face_lit_fraction.png (and face_absorbed_flux.png when the faces have optical properties), and
 from OUT_DIR/srp.csv, when the run has one, srp_torque.png (the body-frame torque components and
 magnitude) and srp_momentum.png (the magnitude of the angular momentum the torque accumulates in
@@ -855,8 +858,9 @@ def draw_single_instant(ax, title, data, lines, extra, companion_label, out_csv,
 
 
 # Every curve main() may draw, each as NAME.png and NAME.csv in OUT_DIR/curves.
-CURVES = ("shadow_area", "lit_area", "sun_body_incidence", "sun_panel_incidence", "power", "face_lit_fraction",
-          "face_absorbed_flux", "srp_torque", "srp_momentum")
+CURVES = ("shadow_area", "lit_area", "sun_body_incidence", "sun_panel_incidence", "power", "earth_light",
+          "panel_temperature", "state_of_charge", "face_lit_fraction", "face_absorbed_flux", "srp_torque",
+          "srp_momentum")
 
 
 def main():
@@ -873,7 +877,8 @@ def main():
         for ext in (".png", ".csv"):
             if os.path.exists(os.path.join(curves, name + ext)):
                 os.remove(os.path.join(curves, name + ext))
-    panel_fields = ("lit_area_m2", "sun_panel_incidence_deg", "power_w", "power_ideal_w")
+    panel_fields = ("lit_area_m2", "sun_panel_incidence_deg", "power_w", "power_ideal_w", "albedo_w_m2",
+                    "earth_ir_w_m2", "temperature_c")
     panels = read_series(os.path.join(out, "timeseries.csv"), ("spacecraft", "panel"), panel_fields,
                          derived=(SELF_SHADOW,))
     faces = read_series(os.path.join(out, "faces.csv"), ("spacecraft", "face"),
@@ -897,6 +902,19 @@ def main():
     if "power_w" in panels.fields:  # plot() draws nothing when the column is empty throughout
         plot(path("power"), "Electrical power", "power [W]", panels, "power_w", eclipse,
              companion="power_ideal_w", companion_label=" (lit area spread evenly)", heat_range=(0.0, None))
+    # The Earth's light on the panels' fronts (a run with earth_radiation): the albedo solid, the
+    # infrared dotted; and the plates' temperature (panels with a "thermal" key). A run without
+    # those keys has no such columns, and plot() draws nothing for a column it lacks.
+    plot(path("earth_light"), "Earth albedo on the panel fronts", "irradiance [W/m$^2$]", panels, "albedo_w_m2",
+         eclipse, companion="earth_ir_w_m2", companion_label=" (Earth infrared)", heat_range=(0.0, None))
+    plot(path("panel_temperature"), "Panel temperature", "temperature [$^\\circ$C]", panels, "temperature_c",
+         eclipse, min_span=1.0, cmap="coolwarm")
+    # The battery's state of charge at the end of each step (spacecraft with a power_system).
+    budget_csv = os.path.join(out, "power_budget.csv")
+    if os.path.exists(budget_csv):
+        budget = read_series(budget_csv, ("spacecraft",), ("soc",))
+        plot(path("state_of_charge"), "Battery state of charge", "state of charge", budget, "soc", eclipse,
+             min_span=0.01, heat_range=(0.0, 1.0))
     # The body faces' own light (issue 18): where sensors and radiators go. Faces without optical
     # properties have no absorbed flux, and plot() draws nothing for a column empty throughout.
     plot(path("face_lit_fraction"), "Lit fraction of the body faces", "lit fraction", faces, "lit_fraction", eclipse,
