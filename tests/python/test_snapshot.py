@@ -50,6 +50,9 @@ def assert_same_as_cli(snap, j):
         assert p.incidence_deg == q["incidence_deg"]
         assert p.hinge_deg == q["hinge_deg"]
         assert [p.cells_u, p.cells_v] == q["cells"]
+        # The Earth's light: both only with earth_radiation, then the same doubles.
+        assert p.earth_front == q.get("earth_front")
+        assert p.earth_back == q.get("earth_back")
         m, n = q["cells"]
         flat = q["cell_lit_fraction"]
         assert p.cells.shape == (n, m)
@@ -66,6 +69,19 @@ def test_default_scenario_matches_cli(umbra_exe, method):
     snap = umbra.Scenario.default().snapshot(at=at, method=method, cells=True)
     assert_same_as_cli(snap, j)
     assert 0.0 < snap.panels[0].lit_fraction < 1.0
+
+
+def test_earth_light_matches_cli_and_only_with_earth_radiation(umbra_exe):
+    leo = str(EXAMPLES / "leo_power_budget.json")
+    at = "2026-03-20T00:10:00Z"
+    j = cli_snapshot(umbra_exe, leo, at=at)
+    snap = umbra.Scenario.from_file(leo).snapshot(at=at, cells=True)
+    assert_same_as_cli(snap, j)
+    # Nadir pointing in a 550 km orbit: some panel side sees the Earth's infrared, none more than a
+    # nadir plate's OLR (R / r)^2 with the largest OLR a model gives (< 400 W/m^2).
+    ir = [side["ir_w_m2"] for p in snap.panels for side in (p.earth_front, p.earth_back)]
+    assert max(ir) > 0.0 and all(0.0 <= v < 400.0 for v in ir)
+    assert all(p.earth_front is None and p.earth_back is None for p in umbra.Scenario.default().snapshot().panels)
 
 
 def test_scenario_files_match_cli(umbra_exe):

@@ -47,6 +47,17 @@ const PanelPower* panel_power(const PanelView& v, bool ideal) {
   return &*all[v.index];
 }
 
+// The Earth's light on one side as the snapshot JSON gives it; None without earth_radiation (the
+// step then has no Earth source), so that such a scenario's panels read as before.
+py::object earth_light(const PanelView& v, bool front) {
+  if (v.owner->state.body.earth.empty()) return py::none();
+  const BandIrradiance& e = front ? v.p().earth_front : v.p().earth_back;
+  py::dict d;
+  d["albedo_w_m2"] = e.solar_w_m2;
+  d["ir_w_m2"] = e.infrared_w_m2;
+  return d;
+}
+
 }  // namespace
 
 void bind_panel(py::module_& m) {
@@ -109,6 +120,14 @@ void bind_panel(py::module_& m) {
         return p ? std::optional<double>(p->power_w) : std::nullopt;
       },
       "The same power with the lit area spread evenly over the cells (no mismatch) [W]; None as power_w.");
+  panel.def_property_readonly(
+      "earth_front", [](const PanelView& v) { return earth_light(v, true); },
+      "The Earth's light on the front (the cell side), mean over it, the spacecraft's shadows included:\n"
+      "{'albedo_w_m2': ..., 'ir_w_m2': ...} [W/m^2] (the snapshot JSON's earth_front); None without\n"
+      "earth_radiation in the scenario.");
+  panel.def_property_readonly(
+      "earth_back", [](const PanelView& v) { return earth_light(v, false); },
+      "The same on the back; None without earth_radiation.");
   panel.def("__repr__", &panel_repr);
 }
 
