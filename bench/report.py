@@ -111,6 +111,15 @@ def ray_lit_fraction(rep, body):
     return 1.0 - blocked / rays if blocked is not None and rays else None
 
 
+def section(out, title, headers, rows):
+    """Appends the section `## title` with its table, or nothing when it has no rows (its
+    benchmarks were not run)."""
+    if rows:
+        out.append(f"## {title}\n")
+        out.append(table(headers, rows))
+        out.append("")
+
+
 def ms(seconds):
     return None if seconds is None else 1e3 * seconds
 
@@ -217,11 +226,9 @@ def main():
             continue
         rows.append([body, f"{cells}^2", fmt(ray * 1e3 if ray else None), fmt(area * 1e6 if area else None),
                      fmt(cl * 1e3 if cl else None), fmt(ratio(ray, area)), fmt(ratio(ray, cl))])
-    if rows:
-        out.append("## Projection step against the ray step (1 thread)\n")
-        out.append(table(["body", "cells", "ray step ms", "projection area us", "projection cells ms",
-                          "ray / proj area", "ray / proj cells"], rows))
-        out.append("")
+    section(out, "Projection step against the ray step (1 thread)",
+            ["body", "cells", "ray step ms", "projection area us", "projection cells ms",
+             "ray / proj area", "ray / proj cells"], rows)
 
     # 5. Peers.
     rows = []
@@ -236,11 +243,9 @@ def main():
                      fmt(ratio(raw16, cg)), fmt(ratio(umbra, br)),
                      f"{fmt(rep.counter('disagree', 'peer.cgal', body, cells, 1), 3)} / "
                      f"{fmt(rep.counter('disagree', 'peer.brute', body, cells, 1), 3)}"])
-    if rows:
-        out.append("## Peers on the same rays (Mrays/s, 1 thread; the peers trace an even subsample)\n")
-        out.append(table(["body", "cells", "Umbra", "raw16", "CGAL AABB", "brute force", "Umbra / CGAL",
-                          "raw16 / CGAL", "Umbra / brute", "disagree CGAL / brute"], rows))
-        out.append("")
+    section(out, "Peers on the same rays (Mrays/s, 1 thread; the peers trace an even subsample)",
+            ["body", "cells", "Umbra", "raw16", "CGAL AABB", "brute force", "Umbra / CGAL",
+             "raw16 / CGAL", "Umbra / brute", "disagree CGAL / brute"], rows)
 
     # Receivers (issue 18): faces + panels per step, both solvers, rays at several face densities.
     rows = []
@@ -261,11 +266,9 @@ def main():
             rows.append([body, fmt(receivers, 3), f"rays, {density}/m^2", fmt(ms(ray_panels)), fmt(ms(t)),
                          fmt(face_rays, 3), fmt(rep.counter("max_err_m2", group, body, 0, 1), 3),
                          fmt(ratio(t, proj)), fmt(ms(per_40k))])
-    if rows:
-        out.append("## Receivers: every body face and panel side with the panels (ms per step, 1 thread)\n")
-        out.append(table(["scene", "receivers", "solver", "panels only", "faces + panels", "face rays",
-                          "max lit-area error m^2", "rays / projection", "ms per 40k face rays"], rows))
-        out.append("")
+    section(out, "Receivers: every body face and panel side with the panels (ms per step, 1 thread)",
+            ["scene", "receivers", "solver", "panels only", "faces + panels", "face rays",
+             "max lit-area error m^2", "rays / projection", "ms per 40k face rays"], rows)
 
     # The receivers over a turn of the Sun (the default spacecraft, projection, faces_bench.cpp).
     panels_turn = rep.seconds("panels.proj.turn", "default", 0, 1)
@@ -285,10 +288,8 @@ def main():
             if t is not None:
                 rows.append([label, str(threads),
                              fmt(rep.counter("distinct_strings", group, "panel200x100", 0, threads), 3), fmt(ms(t))])
-    if rows:
-        out.append("## The power model's step: a 200 x 100-cell panel in 1000 strings (ms per step)\n")
-        out.append(table(["lit fractions", "threads", "distinct strings", "ms"], rows))
-        out.append("")
+    section(out, "The power model's step: a 200 x 100-cell panel in 1000 strings (ms per step)",
+            ["lit fractions", "threads", "distinct strings", "ms"], rows)
 
     # 6. Whole runs.
     rows = []
@@ -307,10 +308,8 @@ def main():
                          + f"; peak RSS {c['max_rss_mb']:.0f} MB"
                          + (f" ({c['baseline_rss_mb']:.0f} MB of it the program and its libraries)"
                             if "baseline_rss_mb" in c else "")])
-    if rows:
-        out.append("## Whole runs at 60 s steps (engine through run_simulation; CLI with CSV output)\n")
-        out.append(table(["solver", "span", "cells", "threads", "seconds", "steps", "k steps/s"], rows))
-        out.append("")
+    section(out, "Whole runs at 60 s steps (engine through run_simulation; CLI with CSV output)",
+            ["solver", "span", "cells", "threads", "seconds", "steps", "k steps/s"], rows)
 
     # Goals (issue 5).
     def goal(text, value, target, higher=True, unit="x"):
@@ -392,10 +391,9 @@ def main():
             summary["ratios"][f"ray_over_projection_cells/{body}"] = v
             g16.append(goal(f"ray step / projection exact cells step, {body}, 1000^2", v, 3))
     if rows:
-        out.append("## Realistic scenes: the wing's plane through the body (1000^2 cells, 1 thread)\n")
-        out.append(table(["body", "triangles", "ray step ms", "projection area ms", "projection cells ms",
-                          "ray / proj area", "ray / proj cells", "lit fraction (proj)", "lit fraction (rays)"], rows))
-        out.append("")
+        section(out, "Realistic scenes: the wing's plane through the body (1000^2 cells, 1 thread)",
+                ["body", "triangles", "ray step ms", "projection area ms", "projection cells ms",
+                 "ray / proj area", "ray / proj cells", "lit fraction (proj)", "lit fraction (rays)"], rows)
         if area_ratios:
             median = statistics.median(area_ratios)
             summary["ratios"]["ray_over_projection_area/median"] = median
@@ -420,12 +418,10 @@ def main():
                 g16.append(goal(f"over an orbit, ray step / projection area step, {body}", v, 10))
                 if v is not None:
                     orbit_ratios.append(v)
-        if orows:
-            out.append("## Realistic scenes over an orbit (a new Sun every step; 1000^2 cells, 1 thread)\n")
-            out.append(table(["body", "ray step ms", "projection area ms", "ray / proj",
-                              "projection, 5 s steps ms", "ray / proj, 5 s steps", "mean lit fraction (proj)",
-                              "mean lit fraction (rays)"], orows))
-            out.append("")
+        section(out, "Realistic scenes over an orbit (a new Sun every step; 1000^2 cells, 1 thread)",
+                ["body", "ray step ms", "projection area ms", "ray / proj",
+                 "projection, 5 s steps ms", "ray / proj, 5 s steps", "mean lit fraction (proj)",
+                 "mean lit fraction (rays)"], orows)
         if orbit_ratios:
             median = statistics.median(orbit_ratios)
             summary["ratios"]["orbit_ray_over_projection/median"] = median
@@ -442,11 +438,9 @@ def main():
                         fmt(ratio(update, walk))]
             if any(c is not None and c != fmt(None) for c in row[1:]):
                 crows.append(row)
-        if crows:
-            out.append("## The contour over an orbit: updated from the last step against walked (ms a step, 1 thread)\n")
-            out.append(table(["body"] + [f"{h}, {d}" for d in ("3.8 deg", "1.3 deg", "0.32 deg")
-                                         for h in ("walk", "update", "update / walk")], crows))
-            out.append("")
+        section(out, "The contour over an orbit: updated from the last step against walked (ms a step, 1 thread)",
+                ["body"] + [f"{h}, {d}" for d in ("3.8 deg", "1.3 deg", "0.32 deg")
+                            for h in ("walk", "update", "update / walk")], crows)
         # The work of a 60 s step: the whole contour walked against the walk for the wing alone
         # (classify_for, what the solver takes for one panel), from the benchmarks' work counters.
         wrows = []
@@ -462,12 +456,10 @@ def main():
                          [both(n) for n in ("cone_nodes", "cross_edges", "contour", "box_nodes", "cut_faces", "arcs")] +
                          [fmt(rep.counter("outer_nodes", "contour.near95", body, 1000, 1), 4),
                           fmt(rep.counter("chords", "contour.near95", body, 1000, 1), 4)])
-        if wrows:
-            out.append("## A 60 s step's contour and loops: the whole contour walked / the walk for the wing alone (1 thread)\n")
-            out.append(table(["body", "whole ms", "wing alone ms", "whole / alone", "cone nodes", "cross edges",
-                              "contour half-edges", "box nodes", "faces cut", "arcs", "nodes left beyond the window",
-                              "chords"], wrows))
-            out.append("")
+        section(out, "A 60 s step's contour and loops: the whole contour walked / the walk for the wing alone (1 thread)",
+                ["body", "whole ms", "wing alone ms", "whole / alone", "cone nodes", "cross edges",
+                 "contour half-edges", "box nodes", "faces cut", "arcs", "nodes left beyond the window",
+                 "chords"], wrows)
         for shape in ("sphere", "torus"):
             v = ratio(rep.seconds("proj.area", f"cad_{shape}100k", 1000, 1),
                       rep.seconds("proj.area", f"cad_{shape}10k", 1000, 1))
@@ -489,10 +481,8 @@ def main():
                 g16.append(goal(f"`umbra run` step, ray / projection, {body}", v, 10))
                 if v is not None:
                     cli_ratios.append(v)
-            if crows:
-                out.append("## Realistic scenes through `umbra run` (marginal step: 621 minus 21 steps, 1 thread)\n")
-                out.append(table(["body", "ray step ms", "projection step ms", "ray / projection"], crows))
-                out.append("")
+            section(out, "Realistic scenes through `umbra run` (marginal step: 621 minus 21 steps, 1 thread)",
+                    ["body", "ray step ms", "projection step ms", "ray / projection"], crows)
             if cli_ratios:
                 median = statistics.median(cli_ratios)
                 g16.append(goal("`umbra run` step, ray / projection, median", median, 30))
