@@ -18,126 +18,88 @@ the standard and not against the server's own /api document:
 
 import re
 
-LINK = {
-    "type": "object",
-    "required": ["href"],
-    "properties": {
-        "href": {"type": "string", "minLength": 1},
-        "rel": {"type": "string"},
-        "type": {"type": "string"},
-        "hreflang": {"type": "string"},
-        "title": {"type": "string"},
-    },
-}
+
+def obj(required, properties):
+    """An object schema: these keys required, these properties' schemas."""
+    return {"type": "object", "required": required, "properties": properties}
+
+
+LINK = obj(["href"], {
+    "href": {"type": "string", "minLength": 1},
+    "rel": {"type": "string"},
+    "type": {"type": "string"},
+    "hreflang": {"type": "string"},
+    "title": {"type": "string"},
+})
 LINKS = {"type": "array", "items": LINK}
 
 # RFC 3339 date-time (section 5.6), as statusInfo's times are.
 DATE_TIME = {"type": "string",
              "pattern": r"^\d{4}-\d{2}-\d{2}[Tt]\d{2}:\d{2}:\d{2}(\.\d+)?([Zz]|[+-]\d{2}:\d{2})$"}
 
-LANDING_PAGE = {
-    "type": "object",
-    "required": ["links"],
-    "properties": {"title": {"type": "string"}, "description": {"type": "string"}, "links": LINKS},
-}
+LANDING_PAGE = obj(["links"], {"title": {"type": "string"}, "description": {"type": "string"}, "links": LINKS})
 
-CONF_CLASSES = {
-    "type": "object",
-    "required": ["conformsTo"],
-    "properties": {"conformsTo": {"type": "array", "minItems": 1,
-                                  "items": {"type": "string", "pattern": "^https?://"}}},
-}
+CONF_CLASSES = obj(["conformsTo"], {"conformsTo": {"type": "array", "minItems": 1,
+                                                   "items": {"type": "string", "pattern": "^https?://"}}})
 
-EXCEPTION = {
-    "type": "object",
-    "required": ["type"],
-    "properties": {
-        "type": {"type": "string", "minLength": 1},
-        "title": {"type": "string"},
-        "status": {"type": "integer", "minimum": 100, "maximum": 599},
-        "detail": {"type": "string"},
-        "instance": {"type": "string"},
-    },
-}
+EXCEPTION = obj(["type"], {
+    "type": {"type": "string", "minLength": 1},
+    "title": {"type": "string"},
+    "status": {"type": "integer", "minimum": 100, "maximum": 599},
+    "detail": {"type": "string"},
+    "instance": {"type": "string"},
+})
 
 DESCRIPTION = {"title": {"type": "string"}, "description": {"type": "string"},
                "keywords": {"type": "array", "items": {"type": "string"}}}
 
-PROCESS_SUMMARY = {
-    "type": "object",
-    "required": ["id", "version"],
-    "properties": dict(DESCRIPTION, **{
-        "id": {"type": "string", "minLength": 1},
-        "version": {"type": "string", "minLength": 1},
-        "jobControlOptions": {"type": "array", "items": {"enum": ["sync-execute", "async-execute", "dismiss"]}},
-        "outputTransmission": {"type": "array", "items": {"enum": ["value", "reference"]}},
-        "links": LINKS,
-    }),
-}
+PROCESS_SUMMARY = obj(["id", "version"], dict(DESCRIPTION, **{
+    "id": {"type": "string", "minLength": 1},
+    "version": {"type": "string", "minLength": 1},
+    "jobControlOptions": {"type": "array", "items": {"enum": ["sync-execute", "async-execute", "dismiss"]}},
+    "outputTransmission": {"type": "array", "items": {"enum": ["value", "reference"]}},
+    "links": LINKS,
+}))
 
-PROCESS_LIST = {
-    "type": "object",
-    "required": ["processes", "links"],
-    "properties": {"processes": {"type": "array", "items": PROCESS_SUMMARY}, "links": LINKS},
-}
+PROCESS_LIST = obj(["processes", "links"], {"processes": {"type": "array", "items": PROCESS_SUMMARY}, "links": LINKS})
 
-INPUT_DESCRIPTION = {
-    "type": "object",
-    "required": ["schema"],
-    "properties": dict(DESCRIPTION, **{
-        "minOccurs": {"type": "integer", "minimum": 0},
-        "maxOccurs": {"anyOf": [{"type": "integer", "minimum": 0}, {"const": "unbounded"}]},
-        "schema": {"type": "object"},
-    }),
-}
+INPUT_DESCRIPTION = obj(["schema"], dict(DESCRIPTION, **{
+    "minOccurs": {"type": "integer", "minimum": 0},
+    "maxOccurs": {"anyOf": [{"type": "integer", "minimum": 0}, {"const": "unbounded"}]},
+    "schema": {"type": "object"},
+}))
 
-OUTPUT_DESCRIPTION = {
-    "type": "object",
-    "required": ["schema"],
-    "properties": dict(DESCRIPTION, schema={"type": "object"}),
-}
+OUTPUT_DESCRIPTION = obj(["schema"], dict(DESCRIPTION, schema={"type": "object"}))
 
 PROCESS = {
     "allOf": [PROCESS_SUMMARY, {
-        "type": "object",
-        "required": ["inputs", "outputs"],
-        "properties": {
+    "type": "object",
+    "required": ["inputs", "outputs"],
+    "properties": {
             "inputs": {"type": "object", "additionalProperties": INPUT_DESCRIPTION},
             "outputs": {"type": "object", "minProperties": 1, "additionalProperties": OUTPUT_DESCRIPTION},
         },
     }],
 }
 
-STATUS_INFO = {
-    "type": "object",
-    "required": ["jobID", "status", "type"],
-    "properties": {
-        "processID": {"type": "string"},
-        "type": {"const": "process"},
-        "jobID": {"type": "string", "minLength": 1},
-        "status": {"enum": ["accepted", "running", "successful", "failed", "dismissed"]},
-        "message": {"type": "string"},
-        "created": DATE_TIME,
-        "started": DATE_TIME,
-        "finished": DATE_TIME,
-        "updated": DATE_TIME,
-        "progress": {"type": "integer", "minimum": 0, "maximum": 100},
-        "links": LINKS,
-    },
-}
+STATUS_INFO = obj(["jobID", "status", "type"], {
+    "processID": {"type": "string"},
+    "type": {"const": "process"},
+    "jobID": {"type": "string", "minLength": 1},
+    "status": {"enum": ["accepted", "running", "successful", "failed", "dismissed"]},
+    "message": {"type": "string"},
+    "created": DATE_TIME,
+    "started": DATE_TIME,
+    "finished": DATE_TIME,
+    "updated": DATE_TIME,
+    "progress": {"type": "integer", "minimum": 0, "maximum": 100},
+    "links": LINKS,
+})
 
-JOB_LIST = {
-    "type": "object",
-    "required": ["jobs", "links"],
-    "properties": {"jobs": {"type": "array", "items": STATUS_INFO}, "links": LINKS},
-}
+JOB_LIST = obj(["jobs", "links"], {"jobs": {"type": "array", "items": STATUS_INFO}, "links": LINKS})
 
-QUALIFIED_VALUE = {
-    "type": "object",
-    "required": ["value"],
-    "properties": {"value": {}, "mediaType": {"type": "string"}, "encoding": {"type": "string"},
-                   "schema": {"type": "object"}},
-}
+QUALIFIED_VALUE = obj(["value"], {"value": {}, "mediaType": {"type": "string"}, "encoding": {"type": "string"},
+                                   "schema": {"type": "object"}})
 # By value: anything but an object (which would be ambiguous), a qualified value, or a link.
 INLINE_OR_REF = {"anyOf": [{"not": {"type": "object"}}, QUALIFIED_VALUE, LINK]}
 RESULTS = {"type": "object", "additionalProperties": INLINE_OR_REF}
