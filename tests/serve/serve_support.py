@@ -98,6 +98,20 @@ class Server:
         return self.proc.returncode
 
 
+def http_response(sock):
+    """Reads one response off a raw socket until the server closes it: (status, headers, body)."""
+    data = b""
+    while True:
+        chunk = sock.recv(65536)
+        if not chunk:
+            break
+        data += chunk
+    head, _, body = data.partition(b"\r\n\r\n")
+    lines = head.decode("latin-1").split("\r\n")
+    headers = {k.lower(): v.strip() for k, v in (line.split(":", 1) for line in lines[1:])}
+    return int(lines[0].split()[1]), headers, body
+
+
 def wait_until(condition, timeout=60, what="the condition"):
     """Polls `condition` until it returns something true (which is returned); a test waits on
     what it needs, never for a fixed time."""

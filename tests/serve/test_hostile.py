@@ -12,7 +12,7 @@ import subprocess
 
 import pytest
 
-from serve_support import UMBRA, Server
+from serve_support import UMBRA, Server, http_response
 
 # Every limit of one JSON document (core/model/include/umbra/model/limits.hpp, kMaxJsonDepth).
 MAX_JSON_DEPTH = 64
@@ -85,15 +85,8 @@ def raw_request(server, request_bytes):
     import socket
     with socket.create_connection(("127.0.0.1", server.port), timeout=30) as sock:
         sock.sendall(request_bytes)
-        data = b""
-        while True:
-            chunk = sock.recv(65536)
-            if not chunk:
-                break
-            data += chunk
-    head, _, body = data.partition(b"\r\n\r\n")
-    status = int(head.split(b" ", 2)[1])
-    assert b"content-type: application/problem+json" in head.lower(), head
+        status, headers, body = http_response(sock)
+    assert headers.get("content-type", "").lower() == "application/problem+json", headers
     return status, json.loads(body)
 
 

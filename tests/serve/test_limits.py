@@ -16,7 +16,7 @@ import time
 
 import pytest
 
-from serve_support import Server, default_scenario, example, wait_until
+from serve_support import Server, default_scenario, example, http_response, wait_until
 
 PREFER_ASYNC = {"Prefer": "respond-async"}
 
@@ -40,20 +40,6 @@ def year_run():
     s = example("paper_single_axis_day.json")
     s["duration_s"] = 365 * 86400
     return s
-
-
-def http_response(sock):
-    """Reads one response off a raw socket until the server closes it: (status, headers, body)."""
-    data = b""
-    while True:
-        chunk = sock.recv(65536)
-        if not chunk:
-            break
-        data += chunk
-    head, _, body = data.partition(b"\r\n\r\n")
-    lines = head.decode("latin-1").split("\r\n")
-    headers = {k.lower(): v.strip() for k, v in (line.split(":", 1) for line in lines[1:])}
-    return int(lines[0].split()[1]), headers, body
 
 
 # --- 3. memory and output bounded before solving ----------------------------------------------
