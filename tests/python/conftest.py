@@ -44,6 +44,13 @@ def run_cli(exe, *args, cwd=None, check=True) -> subprocess.CompletedProcess:
     return proc
 
 
+def assert_same_fields(obj, j: dict, names) -> None:
+    """obj's attribute of each name equals j's value of that key, to the bit (the CLI prints
+    round-trip precision and json reads it back exactly)."""
+    for name in names:
+        assert getattr(obj, name) == j[name], name
+
+
 def default_dict() -> dict:
     return json.loads(umbra.default_scenario_json())
 

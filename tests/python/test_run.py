@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 
 import umbra
-from conftest import EXAMPLES, default_dict, run_cli
+from conftest import EXAMPLES, assert_same_fields, default_dict, run_cli
 
 
 def summary_without_run_seconds(path):
@@ -195,13 +195,8 @@ def test_compare_matches_cli(umbra_exe):
     assert c.samples_per_cell == j["samples_per_cell"] and c.time_utc == j["time_utc"]
     assert c.raytrace_ms > 0 and c.projection_ms > 0
     for p, q in zip(c.panels, j["panels"]):
-        assert p.name == q["name"]
-        assert p.lit_fraction_raytrace == q["lit_fraction_raytrace"]
-        assert p.lit_fraction_projection == q["lit_fraction_projection"]
-        assert p.difference == q["difference"]
-        assert p.bound == q["bound"]
-        assert p.max_cell_difference == q["max_cell_difference"]
-        assert p.interior_cell_mismatches == q["interior_cell_mismatches"]
-        assert p.within_bound == q["within_bound"] and p.verdict == "ok"
+        assert_same_fields(p, q, ["name", "lit_fraction_raytrace", "lit_fraction_projection", "difference", "bound",
+                                  "max_cell_difference", "interior_cell_mismatches", "within_bound"])
+        assert p.verdict == "ok"
     c4 = umbra.Scenario.default().compare(at=at, samples=4)
     assert c4.samples_per_cell == 4 and c4.panels[0].bound < c.panels[0].bound

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import umbra
-from conftest import EXAMPLES, fixed_sun_dict, run_cli
+from conftest import EXAMPLES, assert_same_fields, fixed_sun_dict, run_cli
 
 
 def cli_snapshot(exe, scenario=None, method=None, at=None, spacecraft=None):
@@ -28,11 +28,8 @@ def cli_snapshot(exe, scenario=None, method=None, at=None, spacecraft=None):
 
 
 def assert_same_as_cli(snap, j):
-    assert snap.scenario == j["scenario"]
-    assert snap.spacecraft == j["spacecraft"]
-    assert snap.method == j["method"]
+    assert_same_fields(snap, j, ["scenario", "spacecraft", "method", "sunlit_fraction"])
     assert snap.sun_body.tolist() == j["sun_body"]
-    assert snap.sunlit_fraction == j["sunlit_fraction"]
     if "time_utc" in j:
         assert snap.time_utc == j["time_utc"]
         assert snap.sun_gcrf.tolist() == j["sun_gcrf"]
@@ -41,14 +38,8 @@ def assert_same_as_cli(snap, j):
         assert snap.time_utc is None and snap.sun_gcrf is None and snap.sc_gcrf_m is None
     assert len(snap.panels) == len(j["panels"])
     for p, q in zip(snap.panels, j["panels"]):
-        assert p.name == q["name"]
-        # The same doubles: the CLI prints round-trip precision, json reads it back exactly.
-        assert p.area_m2 == q["area_m2"]
-        assert p.shadow_area_m2 == q["shadow_area_m2"]
-        assert p.lit_area_m2 == q["lit_area_m2"]
-        assert p.lit_fraction == q["lit_fraction"]
-        assert p.incidence_deg == q["incidence_deg"]
-        assert p.hinge_deg == q["hinge_deg"]
+        assert_same_fields(p, q, ["name", "area_m2", "shadow_area_m2", "lit_area_m2", "lit_fraction", "incidence_deg",
+                                  "hinge_deg"])
         assert [p.cells_u, p.cells_v] == q["cells"]
         m, n = q["cells"]
         flat = q["cell_lit_fraction"]
