@@ -16,6 +16,21 @@ namespace {
 json method_names() { return kSolverMethodNames.names(); }
 json views() { return view_names(); }
 
+// The one place that maps a process to its entry of a per-process table (-Wswitch names a
+// process a new table entry is missing for).
+template <class T>
+const T& per_process(Process p, const T& snapshot, const T& compare, const T& render, const T& run,
+                     const T& srp_table) {
+  switch (p) {
+    case Process::snapshot: return snapshot;
+    case Process::compare: return compare;
+    case Process::render: return render;
+    case Process::run: return run;
+    case Process::srp_table: return srp_table;
+  }
+  return snapshot;
+}
+
 }  // namespace
 
 const std::vector<InputSpec>& input_specs(Process p) {
@@ -71,14 +86,7 @@ const std::vector<InputSpec>& input_specs(Process p) {
        {{"type", "number"}, {"exclusiveMinimum", 0}, {"maximum", 180}, {"default", 5}}},
       {"format", "csv (srp_table.csv) or spad (also srp_table.spad, whole-degree steps)",
        {{"type", "string"}, {"enum", json::array({"csv", "spad"})}, {"default", "csv"}}}};
-  switch (p) {
-    case Process::snapshot: return snapshot;
-    case Process::compare: return compare;
-    case Process::render: return render;
-    case Process::run: return run;
-    case Process::srp_table: return srp_table;
-  }
-  return snapshot;
+  return per_process(p, snapshot, compare, render, run, srp_table);
 }
 
 const std::vector<OutputSpec>& output_specs(Process p) {
@@ -100,14 +108,7 @@ const std::vector<OutputSpec>& output_specs(Process p) {
       {"table", "The SRP force and torque per unit flux over the Sun's direction, as umbra srp-table writes it",
        "text/csv", "srp_table.csv", ""},
       {"spad", "The same table for GMAT and STK (SPAD)", "text/plain", "srp_table.spad", "inputs.format is spad"}};
-  switch (p) {
-    case Process::snapshot: return snapshot;
-    case Process::compare: return compare;
-    case Process::render: return render;
-    case Process::run: return run;
-    case Process::srp_table: return srp_table;
-  }
-  return snapshot;
+  return per_process(p, snapshot, compare, render, run, srp_table);
 }
 
 const OutputSpec* find_output(Process p, std::string_view id) {
@@ -124,14 +125,9 @@ std::optional<Process> parse_process(std::string_view id) {
 }
 
 std::string_view to_string(Process p) {
-  switch (p) {
-    case Process::snapshot: return "snapshot";
-    case Process::compare: return "compare";
-    case Process::render: return "render";
-    case Process::run: return "run";
-    case Process::srp_table: return "srp-table";
-  }
-  return "snapshot";
+  static constexpr std::string_view snapshot = "snapshot", compare = "compare", render = "render", run = "run",
+                                    srp_table = "srp-table";
+  return per_process(p, snapshot, compare, render, run, srp_table);
 }
 
 const std::vector<Process>& all_processes() {
@@ -146,33 +142,29 @@ json process_description(Process p) {
   json d;
   d["id"] = to_string(p);
   d["version"] = "1.0.0";
-  switch (p) {
-    case Process::snapshot:
-      d["title"] = "Illumination at one instant";
-      d["description"] = "Shadow area, lit area, lit fraction and incidence of every panel at one instant "
-                         "(umbra snapshot).";
-      break;
-    case Process::compare:
-      d["title"] = "Both algorithms at one instant";
-      d["description"] = "Ray tracing and contour projection side by side, checked against the ray grid's bound "
-                         "(umbra compare --json).";
-      break;
-    case Process::render:
-      d["title"] = "Picture of the spacecraft in sunlight";
-      d["description"] = "The spacecraft rendered with its shadows, cells coloured by lit fraction (umbra render).";
-      break;
-    case Process::run:
-      d["title"] = "Time series over the scenario's span";
-      d["description"] = "The main job (umbra run): timeseries.csv, faces.csv, summary.json, masks, curves, and "
-                         "strings.csv, srp.csv and report.html when they are written. Its outputs go back as links.";
-      break;
-    case Process::srp_table:
-      d["title"] = "SRP force and torque over attitude";
-      d["description"] = "The SRP table over the Sun's direction in the body frame, per unit solar flux (umbra "
-                         "srp-table): srp_table.csv, and srp_table.spad for GMAT and STK when asked for. A job; its "
-                         "outputs go back as links.";
-      break;
-  }
+  struct Text {
+    const char* title;
+    const char* description;
+  };
+  static const Text snapshot{"Illumination at one instant",
+                             "Shadow area, lit area, lit fraction and incidence of every panel at one instant "
+                             "(umbra snapshot)."};
+  static const Text compare{"Both algorithms at one instant",
+                            "Ray tracing and contour projection side by side, checked against the ray grid's bound "
+                            "(umbra compare --json)."};
+  static const Text render{"Picture of the spacecraft in sunlight",
+                           "The spacecraft rendered with its shadows, cells coloured by lit fraction (umbra render)."};
+  static const Text run{"Time series over the scenario's span",
+                        "The main job (umbra run): timeseries.csv, faces.csv, summary.json, masks, curves, and "
+                        "strings.csv, srp.csv and report.html when they are written. Its outputs go back as links."};
+  static const Text srp_table{
+      "SRP force and torque over attitude",
+      "The SRP table over the Sun's direction in the body frame, per unit solar flux (umbra "
+      "srp-table): srp_table.csv, and srp_table.spad for GMAT and STK when asked for. A job; its "
+      "outputs go back as links."};
+  const Text& text = per_process(p, snapshot, compare, render, run, srp_table);
+  d["title"] = text.title;
+  d["description"] = text.description;
   d["jobControlOptions"] = asynchronous_only(p) ? json::array({"async-execute", "dismiss"})
                                                 : json::array({"sync-execute", "async-execute", "dismiss"});
   // A job's files (a run's can be gigabytes) are offered by reference only.
