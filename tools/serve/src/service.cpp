@@ -388,16 +388,7 @@ bool Service::submit(std::function<void()> task) {
     if (stopping_ || tasks_ >= config_.max_queue) return false;
     ++tasks_;
   }
-  arena_.enqueue([this, task = std::move(task)] {
-    try {
-      task();
-    } catch (const std::exception& e) {
-      log_ << "internal error in a task: " << e.what() << "\n";
-    }
-    std::lock_guard lock(tasks_mutex_);
-    --tasks_;
-    tasks_done_.notify_all();
-  });
+  enqueue_counted(tasks_, "a task", std::move(task));
   return true;
 }
 
@@ -406,14 +397,18 @@ void Service::submit_housekeeping(std::function<void()> task) {
     std::lock_guard lock(tasks_mutex_);
     ++chores_;
   }
-  arena_.enqueue([this, task = std::move(task)] {
+  enqueue_counted(chores_, "housekeeping", std::move(task));
+}
+
+void Service::enqueue_counted(int& counter, const char* what, std::function<void()> task) {
+  arena_.enqueue([this, &counter, what, task = std::move(task)] {
     try {
       task();
     } catch (const std::exception& e) {
-      log_ << "internal error in housekeeping: " << e.what() << "\n";
+      log_ << "internal error in " << what << ": " << e.what() << "\n";
     }
     std::lock_guard lock(tasks_mutex_);
-    --chores_;
+    --counter;
     tasks_done_.notify_all();
   });
 }

@@ -95,6 +95,9 @@ class Service {
   bool submit(std::function<void()> task);
   // Housekeeping (deleting files) on the arena, never refused: it only frees.
   void submit_housekeeping(std::function<void()> task);
+  // Runs a task already counted in `counter` (tasks_ or chores_) and uncounts it when done; an
+  // exception is logged as an internal error in `what`.
+  void enqueue_counted(int& counter, const char* what, std::function<void()> task);
   void run_job(const std::string& id, const Execution& e, bool resume);
   /// Free space on the data folder's disk (the largest value when it cannot be known).
   std::uintmax_t free_disk_bytes() const;
