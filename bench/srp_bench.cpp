@@ -19,6 +19,8 @@
 
 #include <tbb/global_control.h>
 
+#include "support/srp_scenes.hpp"
+
 #include <cmath>
 #include <memory>
 #include <string>
@@ -90,25 +92,9 @@ void bm_trace(benchmark::State& state, int bounces, bool pyrtx) {
   state.counters["absorbed_share"] = out.reflected_w > 0 ? out.absorbed_w / out.reflected_w : 0.0;
 }
 
-// The default spacecraft with optical properties on every surface (its wings track the Sun, so
-// every direction is a new pose).
-Scenario optical_default(int bounces) {
-  Scenario s = default_scenario();
-  Spacecraft& craft = s.spacecraft[0].spacecraft;
-  for (BodyPart& part : craft.parts) part.optical = OpticalProperties{0.1, 0.25};
-  for (Panel& p : craft.panels) {
-    p.optical = OpticalProperties{0.05, 0.1};
-    p.optical_back = OpticalProperties{0.1, 0.4};
-  }
-  SrpConfig srp;
-  srp.bounces = bounces;
-  craft.srp = srp;
-  return s;
-}
-
 void bm_table(benchmark::State& state, SolverMethod method, int bounces, int threads) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
-  const Scenario s = optical_default(bounces);
+  const Scenario s = test::optical_default_scenario(bounces);
   SrpTableRequest request;
   request.step_deg = 5.0;
   request.method = method;

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "support/input_error.hpp"
+#include "support/scenario_json.hpp"
+#include "support/srp_scenes.hpp"
 
 namespace umbra {
 namespace {
@@ -45,26 +47,10 @@ json dihedral(double side, int bounces) {
   return j;
 }
 
-Scenario parse(const json& j) { return parse_scenario(j.dump(), "srp.json", fs::path(".")); }
-
-StepSrp srp_at_start(const Scenario& s, SolverMethod method) {
-  InstantRequest request;
-  request.method = method;
-  request.cells = false;
-  request.faces = true;
-  const Instant instant = solve_instant(s, request);
-  return *step_srp(s, s.spacecraft[0], make_receivers(s.spacecraft[0].spacecraft), instant.state,
-                   instant.illumination);
-}
+Scenario parse(const json& j) { return test::parse_scenario_json(j, "srp.json"); }
 
 TEST(SrpBouncesScenario, RefusesBadKeysWithTheKeyPath) {
-  struct Case {
-    const char* what;
-    std::function<void(json&)> edit;
-    const char* location;
-    const char* words;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<test::BadKey> cases = {
       {"no bounce", [](json& j) { j["srp"]["bounces"] = 0; }, "srp.bounces", "1 ... 8"},
       {"too many", [](json& j) { j["srp"]["bounces"] = 9; }, "srp.bounces", "1 ... 8"},
       {"not a whole number", [](json& j) { j["srp"]["bounces"] = 2.5; }, "srp.bounces", "integer"},
@@ -80,11 +66,7 @@ TEST(SrpBouncesScenario, RefusesBadKeysWithTheKeyPath) {
        },
        "srp.reemission", "positive emissivity"},
   };
-  for (const Case& c : cases) {
-    json j = dihedral(1.0, 2);
-    c.edit(j);
-    EXPECT_TRUE(test::throws_input_error([&] { parse(j); }, {.location = c.location, .words = {c.words}})) << c.what;
-  }
+  test::expect_each_key_refused(cases, dihedral(1.0, 2), parse);
 }
 
 TEST(SrpBouncesScenario, DihedralRetroReflectorThroughBothSolvers) {
@@ -95,12 +77,12 @@ TEST(SrpBouncesScenario, DihedralRetroReflectorThroughBothSolvers) {
   const Vec3 s = Vec3(1.0, 1.0, 0.0).normalized();
   for (SolverMethod method : {SolverMethod::projection, SolverMethod::raytrace}) {
     const double tol = method == SolverMethod::projection ? 1e-9 : 5e-3;
-    const StepSrp one = srp_at_start(parse(dihedral(side, 1)), method);
+    const StepSrp one = test::snapshot_srp(parse(dihedral(side, 1)), method);
     const double p = one.pressure_pa;
     const Vec3 want_one = -std::sqrt(2.0) * p * side * side * s;
     EXPECT_LE((one.body.total.force_N - want_one).norm(), tol * want_one.norm()) << to_string(method);
     for (int bounces : {2, 4}) {
-      const StepSrp two = srp_at_start(parse(dihedral(side, bounces)), method);
+      const StepSrp two = test::snapshot_srp(parse(dihedral(side, bounces)), method);
       EXPECT_LE((two.body.total.force_N - 2.0 * want_one).norm(), 2.0 * tol * want_one.norm())
           << to_string(method) << " bounces " << bounces << ": " << two.body.total.force_N.transpose();
       // All of the light leaves again: incident = escaped.
@@ -139,12 +121,12 @@ json black_panel(double eps_front, double eps_back) {
 TEST(SrpBouncesScenario, FlatPlateInstantReemission) {
   // Front only: F = -P A (1 + 2/3) n; both sides equally: -P A n.
   for (SolverMethod method : {SolverMethod::projection, SolverMethod::raytrace}) {
-    const StepSrp front = srp_at_start(parse(black_panel(0.9, 0.0)), method);
+    const StepSrp front = test::snapshot_srp(parse(black_panel(0.9, 0.0)), method);
     const double pa = front.pressure_pa * 2.0;
     EXPECT_NEAR(front.body.total.force_N.z(), -pa * (1.0 + 2.0 / 3.0), 1e-12 * pa) << to_string(method);
     EXPECT_NEAR(front.body.reemission.force_N.z(), -pa * 2.0 / 3.0, 1e-12 * pa);
     EXPECT_LT(front.body.total.torque_Nm.norm(), 1e-12 * pa);
-    const StepSrp both = srp_at_start(parse(black_panel(0.7, 0.7)), method);
+    const StepSrp both = test::snapshot_srp(parse(black_panel(0.7, 0.7)), method);
     EXPECT_NEAR(both.body.total.force_N.z(), -pa, 1e-12 * pa);
     EXPECT_NEAR(both.body.reemission.force_N.norm(), 0.0, 1e-12 * pa);
   }

@@ -19,24 +19,16 @@
 #include <vector>
 
 #include "support/input_error.hpp"
+#include "support/srp_scenes.hpp"
 
 namespace umbra {
 namespace {
 
-// The default small satellite (its Sun-tracking wings steer for every Sun direction) with optical
-// properties on every surface and an SRP block.
+// The optical default spacecraft (tests/support/srp_scenes.hpp) with its centre of mass off the
+// origin, so that the torques are not zero.
 Scenario optical_default(int bounces = 1) {
-  Scenario s = default_scenario();
-  Spacecraft& craft = s.spacecraft[0].spacecraft;
-  for (BodyPart& part : craft.parts) part.optical = OpticalProperties{0.1, 0.25};
-  for (Panel& p : craft.panels) {
-    p.optical = OpticalProperties{0.05, 0.1};
-    p.optical_back = OpticalProperties{0.1, 0.4};
-  }
-  SrpConfig srp;
-  srp.center_of_mass_m = Vec3(0.02, -0.01, 0.05);
-  srp.bounces = bounces;
-  craft.srp = srp;
+  Scenario s = test::optical_default_scenario(bounces);
+  s.spacecraft[0].spacecraft.srp->center_of_mass_m = Vec3(0.02, -0.01, 0.05);
   return s;
 }
 
@@ -47,17 +39,11 @@ SrpTableRequest projection_every(double step_deg) {
   return r;
 }
 
-// What `umbra snapshot --faces` computes for a Sun fixed at s: solve_instant and step_srp.
+// What `umbra snapshot --faces` computes for a Sun fixed at s.
 StepSrp snapshot_srp(Scenario s, const Vec3& sun) {
   s.sun.model = SunModelKind::fixed;
   s.sun.direction_body = sun;
-  InstantRequest request;
-  request.method = SolverMethod::projection;
-  request.cells = false;
-  request.faces = true;
-  const Instant instant = solve_instant(s, request);
-  return *step_srp(s, s.spacecraft[0], make_receivers(s.spacecraft[0].spacecraft), instant.state,
-                   instant.illumination);
+  return test::snapshot_srp(s, SolverMethod::projection);
 }
 
 TEST(SrpTable, EveryGridPointIsTheSnapshotForThatSunDirection) {
