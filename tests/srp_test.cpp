@@ -9,6 +9,7 @@
 #include <numbers>
 #include <optional>
 #include <utility>
+#include <vector>
 
 namespace umbra {
 namespace {
@@ -20,6 +21,25 @@ const Vec3 kSun(std::sin(std::numbers::pi / 6), 0.0, std::cos(std::numbers::pi /
 
 void expect_vec(const Vec3& got, const Vec3& want, double tol) {
   EXPECT_NEAR((got - want).norm(), 0.0, tol) << "got " << got.transpose() << " want " << want.transpose();
+}
+
+// What the solver gives spacecraft_srp of one receiver's face.
+struct LitFace {
+  Vec3 normal_body;
+  double lit_area_m2;
+  Vec3 lit_centroid_m;
+};
+
+// An illumination with these faces, one per receiver in order.
+Illumination lit_faces(const std::vector<LitFace>& faces) {
+  Illumination ill;
+  for (const LitFace& f : faces) {
+    FaceIllumination& out = ill.faces.emplace_back();
+    out.normal_body = f.normal_body;
+    out.lit_area_m2 = f.lit_area_m2;
+    out.lit_centroid_m = f.lit_centroid_m;
+  }
+  return ill;
 }
 
 TEST(FlatPlateSrp, PureAbsorptionPushesAlongTheLight) {
@@ -64,13 +84,7 @@ TEST(SpacecraftSrp, SumsTheReceiversWithOpticsAndScalesWithTheirLitArea) {
   receivers[0].optical = OpticalProperties{0.0, 0.0};
   receivers[1].optical = OpticalProperties{0.5, 0.1};
   // receivers[2] has no optics: no force of its own, none in the total.
-  Illumination ill;
-  ill.faces.resize(3);
-  for (auto& f : ill.faces) {
-    f.normal_body = kNormal;
-    f.lit_area_m2 = 1.0;
-    f.lit_centroid_m = Vec3(1, 0, 0);
-  }
+  Illumination ill = lit_faces(std::vector<LitFace>(3, {kNormal, 1.0, Vec3(1, 0, 0)}));
   SpacecraftSrp full;
   spacecraft_srp(receivers, ill, kSun * 3.0, kP, Vec3::Zero(), full);
   EXPECT_FALSE(full.receivers[2].has_value());
@@ -124,12 +138,8 @@ BlackPlate black_plate(std::optional<double> eps_front, std::optional<double> ep
   BlackPlate b;
   b.receivers = make_receivers(craft);
   b.n = craft.panels[0].normal();
-  b.ill.faces.resize(2);
-  b.ill.faces[0].normal_body = b.n;
-  b.ill.faces[0].lit_area_m2 = 2.0;
-  b.ill.faces[0].lit_centroid_m = Vec3(1.0, 0.5, 0.0);
-  b.ill.faces[1].normal_body = -b.n;
-  b.ill.faces[1].lit_centroid_m = Vec3(1.0, 0.5, 0.0);
+  // The back is dark: the Sun is in front.
+  b.ill = lit_faces({{b.n, 2.0, Vec3(1.0, 0.5, 0.0)}, {-b.n, 0.0, Vec3(1.0, 0.5, 0.0)}});
   return b;
 }
 
@@ -186,14 +196,8 @@ TEST(SpacecraftSrp, WithoutAdditionsIsTheOneBounceSumToTheBit) {
   std::vector<Receiver> receivers(2);
   receivers[0].optical = OpticalProperties{0.2, 0.3};
   receivers[1].optical = OpticalProperties{0.6, 0.1};
-  Illumination ill;
-  ill.faces.resize(2);
-  ill.faces[0].normal_body = kNormal;
-  ill.faces[0].lit_area_m2 = 0.7;
-  ill.faces[0].lit_centroid_m = Vec3(0.3, 0.1, 0.2);
-  ill.faces[1].normal_body = Vec3(0.6, 0.0, 0.8);
-  ill.faces[1].lit_area_m2 = 1.3;
-  ill.faces[1].lit_centroid_m = Vec3(-0.2, 0.4, 0.0);
+  const Illumination ill =
+      lit_faces({{kNormal, 0.7, Vec3(0.3, 0.1, 0.2)}, {Vec3(0.6, 0.0, 0.8), 1.3, Vec3(-0.2, 0.4, 0.0)}});
   SpacecraftSrp a, b;
   spacecraft_srp(receivers, ill, kSun, kP, Vec3(0.05, 0, 0), a);
   spacecraft_srp(receivers, ill, kSun, kP, Vec3(0.05, 0, 0), SrpAdditions{}, b);
