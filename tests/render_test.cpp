@@ -180,6 +180,17 @@ struct HeadOnStrip {
     result.panels[0].cells_v = 1;
     result.panels[0].cell_lit_fraction = std::move(cell_lit_fraction);
   }
+  // The strip seen head-on from the Sun's side, 200 x 100 pixels.
+  Camera camera() const { return view_camera("+z", sc, state, 200, 100); }
+  RenderResult render(const RenderOptions& options = {}) const {
+    SceneRenderer renderer(sc);
+    return renderer.render(state, camera(), &result, options);
+  }
+  // The pixel of the panel's point s_m along u, halfway across.
+  const float* pixel(const RenderResult& r, double s_m) const {
+    const Vec3 px = *camera().project(sc.panels[0].point(s_m, 0.5));
+    return r.image.at(static_cast<int>(px.x()), static_cast<int>(px.y()));
+  }
   Spacecraft sc;
   BodyFrameState state;
   Illumination result;
@@ -189,17 +200,8 @@ TEST(SceneRenderer, PanelCellsShowTheSolversLitFraction) {
   // A panel seen head-on from the Sun's side with a hand-made result: left half of the cells lit,
   // right half dark. The picture must be bright on the left and ambient on the right.
   const HeadOnStrip strip({1.0, 1.0, 0.0, 0.5});
-  const Spacecraft& sc = strip.sc;
-  const Panel& panel = strip.sc.panels[0];
-  const BodyFrameState& state = strip.state;
-  const Illumination& result = strip.result;
-  SceneRenderer renderer(sc);
-  const Camera camera = view_camera("+z", sc, state, 200, 100);
-  const RenderResult r = renderer.render(state, camera, &result);
-  auto at = [&](double s_m) {
-    const Vec3 px = *camera.project(panel.point(s_m, 0.5));
-    return r.image.at(static_cast<int>(px.x()), static_cast<int>(px.y()))[2];
-  };
+  const RenderResult r = strip.render();
+  auto at = [&](double s_m) { return strip.pixel(r, s_m)[2]; };
   const float full = at(0.25), dark = at(1.25), half = at(1.75);
   RenderOptions o;
   EXPECT_NEAR(dark / full, o.ambient, 1e-6);
@@ -531,19 +533,12 @@ TEST(RenderCommand, ColourScaleIsTheRenderersCellColour) {
   // A panel seen head-on, lit head-on, its four cells at lit fractions 1, 0.25, 0.5, 0: each cell's
   // pixels must be the colour scale's colour at that fraction.
   const HeadOnStrip strip({1.0, 0.25, 0.5, 0.0});
-  const Spacecraft& sc = strip.sc;
-  const Panel& panel = strip.sc.panels[0];
-  const BodyFrameState& state = strip.state;
-  const Illumination& result = strip.result;
-  SceneRenderer renderer(sc);
-  const Camera camera = view_camera("+z", sc, state, 200, 100);
   RenderOptions options;
   options.sun_arrow = false;
-  const RenderResult r = renderer.render(state, camera, &result, options);
+  const RenderResult r = strip.render(options);
   for (int cell = 0; cell < 4; ++cell) {
-    const Vec3 px = *camera.project(panel.point(0.5 * cell + 0.25, 0.5));
-    const float* p = r.image.at(static_cast<int>(px.x()), static_cast<int>(px.y()));
-    const std::array<float, 3> expected = cell_colour(result.panels[0].cell_lit_fraction[cell]);
+    const float* p = strip.pixel(r, 0.5 * cell + 0.25);
+    const std::array<float, 3> expected = cell_colour(strip.result.panels[0].cell_lit_fraction[cell]);
     for (int d = 0; d < 3; ++d) EXPECT_NEAR(p[d], expected[d], 1e-6) << "cell " << cell;
   }
   EXPECT_LT(cell_colour(0.0)[2], cell_colour(1.0)[2]);
