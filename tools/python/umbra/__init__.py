@@ -103,6 +103,24 @@ def _instant(at, function):
     )
 
 
+def _progress_callback(progress, title, function):
+    """(callback, bar) for a progress argument: False or None, no callback; True, a bar titled
+    `title` (to be closed by the caller); a callable, itself."""
+    if progress is True:
+        bar = _ProgressBar(title)
+        return bar, bar
+    if callable(progress):
+        return progress, None
+    if progress not in (False, None):
+        raise TypeError(f"{function}(): progress must be True, False or a callable(fraction)")
+    return None, None
+
+
+def _core_property(attribute, doc):
+    """A read-only property that is the core object's `attribute`."""
+    return property(lambda self: getattr(self._core, attribute), doc=doc)
+
+
 class Scenario:
     """A parsed and validated scenario: spacecraft (body and panels), orbit, attitude, Sun, span.
 
@@ -170,65 +188,36 @@ class Scenario:
 
     # ------------------------------------------------------------------------------- properties
 
-    @property
-    def name(self) -> str:
-        """The scenario's name."""
-        return self._core.name
+    name = _core_property("name", "The scenario's name.")
 
-    @property
-    def source(self) -> str:
-        """Where it came from: the file path as given, '<default scenario>', '<json>' or '<dict>'."""
-        return self._core.source
+    source = _core_property(
+        "source", "Where it came from: the file path as given, '<default scenario>', '<json>' or '<dict>'."
+    )
 
-    @property
-    def epoch(self):
-        """The start of the run as ISO-8601 UTC text; None for a fixed-Sun scenario without one."""
-        return self._core.epoch_utc
+    epoch = _core_property(
+        "epoch_utc", "The start of the run as ISO-8601 UTC text; None for a fixed-Sun scenario without one."
+    )
 
-    @property
-    def duration_s(self) -> float:
-        """Span of the run [s] (0: a single step)."""
-        return self._core.duration_s
+    duration_s = _core_property("duration_s", "Span of the run [s] (0: a single step).")
 
-    @property
-    def step_s(self) -> float:
-        """Time step [s]."""
-        return self._core.step_s
+    step_s = _core_property("step_s", "Time step [s].")
 
-    @property
-    def step_count(self) -> int:
-        """Number of steps: floor(duration_s / step_s) + 1."""
-        return self._core.step_count
+    step_count = _core_property("step_count", "Number of steps: floor(duration_s / step_s) + 1.")
 
-    @property
-    def method(self) -> str:
-        """The scenario's shadow algorithm (solver.method): 'raytrace' or 'projection'."""
-        return self._core.method
+    method = _core_property("method", "The scenario's shadow algorithm (solver.method): 'raytrace' or 'projection'.")
 
-    @property
-    def sun_model(self) -> str:
-        """'fixed', 'paper' or 'precise'."""
-        return self._core.sun_model
+    sun_model = _core_property("sun_model", "'fixed', 'paper' or 'precise'.")
 
-    @property
-    def spacecraft(self) -> list:
-        """The spacecraft's names, in scenario order."""
-        return self._core.spacecraft
+    spacecraft = _core_property("spacecraft", "The spacecraft's names, in scenario order.")
 
     def panels(self, spacecraft=None) -> list:
         """The panels of one spacecraft (default the first) as dicts: name, area_m2, length_m,
         width_m, cells_u (M, along u), cells_v (N, along v)."""
         return self._core.panels(self._spacecraft(spacecraft, "panels"))
 
-    @property
-    def warnings(self) -> list:
-        """Non-fatal findings made while reading the scenario."""
-        return self._core.warnings
+    warnings = _core_property("warnings", "Non-fatal findings made while reading the scenario.")
 
-    @property
-    def text(self) -> str:
-        """The scenario's JSON text (for a dict: as serialised for the parser)."""
-        return self._core.text
+    text = _core_property("text", "The scenario's JSON text (for a dict: as serialised for the parser).")
 
     def to_dict(self) -> dict:
         """The scenario's JSON as Python objects (json.loads(self.text))."""
@@ -312,15 +301,7 @@ class Scenario:
         The GIL is released while the steps are solved; Ctrl-C (KeyboardInterrupt) stops the run
         after the batch of steps in hand (at most 256 steps) and is re-raised.
         """
-        callback = None
-        bar = None
-        if progress is True:
-            bar = _ProgressBar(f"umbra run {self.name}")
-            callback = bar
-        elif callable(progress):
-            callback = progress
-        elif progress not in (False, None):
-            raise TypeError("run(): progress must be True, False or a callable(fraction)")
+        callback, bar = _progress_callback(progress, f"umbra run {self.name}", "run")
         temporary = out_dir is None
         directory = _tempfile.mkdtemp(prefix="umbra-run-") if temporary else _os.fspath(out_dir)
         try:
@@ -352,15 +333,7 @@ class Scenario:
         import io
         import pandas as pd
 
-        callback = None
-        bar = None
-        if progress is True:
-            bar = _ProgressBar(f"umbra srp-table {self.name}")
-            callback = bar
-        elif callable(progress):
-            callback = progress
-        elif progress not in (False, None):
-            raise TypeError("srp_table(): progress must be True, False or a callable(fraction)")
+        callback, bar = _progress_callback(progress, f"umbra srp-table {self.name}", "srp_table")
         try:
             text = self._core.srp_table_csv(float(step_deg), method, self._spacecraft(spacecraft, "srp_table"),
                                             threads, callback)
