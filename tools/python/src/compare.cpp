@@ -41,6 +41,13 @@ ComparisonResult compare(const ScenarioCore& core, long long spacecraft, const s
   return out;
 }
 
+// A read-only Comparison property that is the library comparison's `field`.
+template <class T>
+void def_comparison_field(py::class_<ComparisonResult>& cmp, const char* name, T Comparison::*field, const char* doc) {
+  cmp.def_property_readonly(
+      name, [field](const ComparisonResult& c) { return c.result.comparison.*field; }, doc);
+}
+
 }  // namespace
 
 void bind_compare(py::module_& m, ScenarioClass& core) {
@@ -81,24 +88,17 @@ void bind_compare(py::module_& m, ScenarioClass& core) {
   cmp.def_property_readonly(
       "samples_per_cell", [](const ComparisonResult& c) { return c.result.samples_per_cell; },
       "k: the ray tracer's k x k rays per cell.");
-  cmp.def_property_readonly(
-      "panels", [](const ComparisonResult& c) { return c.result.comparison.panels; },
-      "Per panel (list of PanelComparison).");
+  def_comparison_field(cmp, "panels", &Comparison::panels, "Per panel (list of PanelComparison).");
   cmp.def_property_readonly(
       "within_bound", [](const ComparisonResult& c) { return c.result.comparison.within(); },
       "True when every panel is within its bound.");
-  cmp.def_property_readonly(
-      "raytrace_ms", [](const ComparisonResult& c) { return c.result.comparison.raytrace_ms; },
-      "One ray-tracing solve [ms], after its set-up.");
-  cmp.def_property_readonly(
-      "projection_ms", [](const ComparisonResult& c) { return c.result.comparison.projection_ms; },
-      "One projection solve [ms], after its set-up.");
-  cmp.def_property_readonly(
-      "raytrace_setup_ms", [](const ComparisonResult& c) { return c.result.comparison.raytrace_setup_ms; },
-      "Building the ray tracer (its BVH) [ms].");
-  cmp.def_property_readonly(
-      "projection_setup_ms", [](const ComparisonResult& c) { return c.result.comparison.projection_setup_ms; },
-      "Building the projection solver (its edge adjacency) [ms].");
+  def_comparison_field(cmp, "raytrace_ms", &Comparison::raytrace_ms, "One ray-tracing solve [ms], after its set-up.");
+  def_comparison_field(cmp, "projection_ms", &Comparison::projection_ms,
+                       "One projection solve [ms], after its set-up.");
+  def_comparison_field(cmp, "raytrace_setup_ms", &Comparison::raytrace_setup_ms,
+                       "Building the ray tracer (its BVH) [ms].");
+  def_comparison_field(cmp, "projection_setup_ms", &Comparison::projection_setup_ms,
+                       "Building the projection solver (its edge adjacency) [ms].");
   cmp.def("__repr__", [](const ComparisonResult& c) {
     return "<umbra.Comparison '" + c.scenario_name + "' / '" + c.spacecraft_name + "' " +
            (c.result.comparison.within() ? "within bound" : "EXCEEDS BOUND") + ">";

@@ -34,6 +34,12 @@ py::object cells_view(const PanelView& v) {
   return a;
 }
 
+// One of the panel's hinge angles at the snapshot [deg]; 0 for a panel without steering.
+double hinge_deg(const PanelView& v, double HingeAngles::*angle) {
+  const auto& h = v.owner->state.hinges;
+  return v.index < h.size() ? h[v.index].*angle * kRadToDeg : 0.0;
+}
+
 std::string panel_repr(const PanelView& v) {
   const PanelIllumination& p = v.p();
   return "<umbra.Panel '" + p.name + "' lit_fraction=" + py::repr(py::float_(p.lit_fraction)).cast<std::string>() +
@@ -47,6 +53,20 @@ const PanelPower* panel_power(const PanelView& v, bool ideal) {
   return &*all[v.index];
 }
 
+// The panel's power at the operating point (ideal: with the lit area spread evenly) [W]; None
+// where the step evaluated none.
+std::optional<double> power_w(const PanelView& v, bool ideal) {
+  const PanelPower* p = panel_power(v, ideal);
+  return p ? std::optional<double>(p->power_w) : std::nullopt;
+}
+
+// A read-only Panel property that is the solved panel's `field`.
+template <class T>
+void def_panel_field(py::class_<PanelView>& panel, const char* name, T PanelIllumination::*field, const char* doc) {
+  panel.def_property_readonly(
+      name, [field](const PanelView& v) { return v.p().*field; }, doc);
+}
+
 }  // namespace
 
 void bind_panel(py::module_& m) {
@@ -54,40 +74,25 @@ void bind_panel(py::module_& m) {
                               "One panel of a solved instant (Snapshot.panels): the paper's outputs, eq. (5)-(7).\n\n"
                               "Areas in m^2, angles in degrees. The cell grid is M = cells_u cells along the panel's\n"
                               "u edge (its length) by N = cells_v cells along v (its width).");
-  panel.def_property_readonly(
-      "name", [](const PanelView& v) { return v.p().name; }, "The panel's name in the scenario.");
+  def_panel_field(panel, "name", &PanelIllumination::name, "The panel's name in the scenario.");
   panel.def_property_readonly(
       "index", [](const PanelView& v) { return v.index; }, "Its index in the spacecraft's panels.");
-  panel.def_property_readonly(
-      "area_m2", [](const PanelView& v) { return v.p().area_m2; }, "P_a: the panel's area [m^2].");
-  panel.def_property_readonly(
-      "shadow_area_m2", [](const PanelView& v) { return v.p().shadow_area_m2; },
-      "S_a: the area sunlight does not reach [m^2] (the Earth's penumbra included).");
-  panel.def_property_readonly(
-      "lit_area_m2", [](const PanelView& v) { return v.p().lit_area_m2; }, "I_a = P_a - S_a: the lit area [m^2].");
-  panel.def_property_readonly(
-      "lit_fraction", [](const PanelView& v) { return v.p().lit_fraction; }, "I_r = I_a / P_a, in [0, 1].");
+  def_panel_field(panel, "area_m2", &PanelIllumination::area_m2, "P_a: the panel's area [m^2].");
+  def_panel_field(panel, "shadow_area_m2", &PanelIllumination::shadow_area_m2,
+                  "S_a: the area sunlight does not reach [m^2] (the Earth's penumbra included).");
+  def_panel_field(panel, "lit_area_m2", &PanelIllumination::lit_area_m2, "I_a = P_a - S_a: the lit area [m^2].");
+  def_panel_field(panel, "lit_fraction", &PanelIllumination::lit_fraction, "I_r = I_a / P_a, in [0, 1].");
   panel.def_property_readonly(
       "incidence_deg", [](const PanelView& v) { return v.p().incidence_rad * kRadToDeg; },
       "Angle between the Sun and the panel's lit-face normal [deg], in [0, 180].");
   panel.def_property_readonly(
-      "hinge_deg",
-      [](const PanelView& v) -> double {
-        const auto& h = v.owner->state.hinges;
-        return v.index < h.size() ? h[v.index].angle_rad * kRadToDeg : 0.0;
-      },
+      "hinge_deg", [](const PanelView& v) { return hinge_deg(v, &HingeAngles::angle_rad); },
       "The steering hinge angle [deg] (0 for a fixed panel).");
   panel.def_property_readonly(
-      "hinge2_deg",
-      [](const PanelView& v) -> double {
-        const auto& h = v.owner->state.hinges;
-        return v.index < h.size() ? h[v.index].angle2_rad * kRadToDeg : 0.0;
-      },
+      "hinge2_deg", [](const PanelView& v) { return hinge_deg(v, &HingeAngles::angle2_rad); },
       "The second hinge angle of two-axis steering [deg] (0 otherwise).");
-  panel.def_property_readonly(
-      "cells_u", [](const PanelView& v) { return v.p().cells_u; }, "M: cells along u.");
-  panel.def_property_readonly(
-      "cells_v", [](const PanelView& v) { return v.p().cells_v; }, "N: cells along v.");
+  def_panel_field(panel, "cells_u", &PanelIllumination::cells_u, "M: cells along u.");
+  def_panel_field(panel, "cells_v", &PanelIllumination::cells_v, "N: cells along v.");
   panel.def_property_readonly(
       "cells", &cells_view,
       "Per-cell lit fractions in [0, 1] as a read-only float64 numpy array of shape (N, M):\n"
@@ -95,19 +100,11 @@ void bind_panel(py::module_& m) {
       "A view on Umbra's own buffer (no copy), which it keeps alive. None when the instant was\n"
       "solved without per-cell detail (cells=False).");
   panel.def_property_readonly(
-      "power_w",
-      [](const PanelView& v) -> std::optional<double> {
-        const PanelPower* p = panel_power(v, false);
-        return p ? std::optional<double>(p->power_w) : std::nullopt;
-      },
+      "power_w", [](const PanelView& v) { return power_w(v, false); },
       "Electrical power at the operating point [W]: steps of a run (Scenario.steps) of panels with an\n"
       "electrical layout; None otherwise (snapshots do not evaluate power).");
   panel.def_property_readonly(
-      "power_ideal_w",
-      [](const PanelView& v) -> std::optional<double> {
-        const PanelPower* p = panel_power(v, true);
-        return p ? std::optional<double>(p->power_w) : std::nullopt;
-      },
+      "power_ideal_w", [](const PanelView& v) { return power_w(v, true); },
       "The same power with the lit area spread evenly over the cells (no mismatch) [W]; None as power_w.");
   panel.def("__repr__", &panel_repr);
 }
