@@ -119,7 +119,7 @@ umbra_add_test(NAME fuzz_regressions
   DEPS umbra::scenario umbra_projection_internal umbra::serve Boost::headers umbra_test_support)
 target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UMBRA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 # The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
-umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
+umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(run_api_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The cost model and the limits (issue 25): refusals by the functions that do the work, estimates
 # against the real documents and files.

@@ -5,6 +5,8 @@
 #include "umbra/scenario/srp_table.hpp"
 #include "umbra/tools/cli.hpp"
 #include "support/cli_runner.hpp"
+#include "support/compare.hpp"
+#include "support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -27,16 +29,10 @@ using test::cli;
 
 const std::string kDish = UMBRA_SOURCE_DIR "/examples/dish_srp.json";
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test::read_file;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("umbra_srp_table_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
+// The CLI makes the folder.
+fs::path fresh_dir(const std::string& name) { return test::fresh_temp_dir("srp_table_" + name); }
 
 TEST(CliSrpTable, WritesTheLibrarysTableAndItsSpadFile) {
   const fs::path dir = fresh_dir("dish");
@@ -46,8 +42,8 @@ TEST(CliSrpTable, WritesTheLibrarysTableAndItsSpadFile) {
   SrpTableRequest request;
   request.step_deg = 30.0;
   const SrpTable table = srp_table(load_scenario(kDish), request);
-  EXPECT_EQ(read(dir / "srp_table.csv"), srp_table_csv(table));
-  EXPECT_EQ(read(dir / "srp_table.spad"), srp_table_spad(table));
+  EXPECT_EQ(read_file(dir / "srp_table.csv"), srp_table_csv(table));
+  EXPECT_EQ(read_file(dir / "srp_table.spad"), srp_table_spad(table));
   EXPECT_FALSE(fs::exists(dir / "srp_table.csv.partial"));
   fs::remove_all(dir);
 }
@@ -95,16 +91,16 @@ int run_with_file_size_limit(const std::vector<std::string>& args, rlim_t limit,
 TEST(CliSrpTable, AFullDiskExitsOneNamingTheFileAndKeepsTheEarlierTable) {
   const fs::path dir = fresh_dir("full");
   ASSERT_EQ(cli({"srp-table", kDish, "--step-deg", "90", "--out", dir.string(), "--quiet"}).status, 0);
-  const std::string earlier = read(dir / "srp_table.csv");
+  const std::string earlier = read_file(dir / "srp_table.csv");
   ASSERT_LT(earlier.size(), 20'000u);
   const fs::path err = fs::temp_directory_path() / ("umbra_srp_table_full_" + std::to_string(::getpid()) + ".txt");
   EXPECT_EQ(run_with_file_size_limit(
                 {"umbra", "srp-table", kDish, "--step-deg", "10", "--out", dir.string(), "--quiet"}, 20'000, err),
             kExitStorage);
-  const std::string message = read(err);
+  const std::string message = read_file(err);
   EXPECT_NE(message.find("srp_table.csv"), std::string::npos) << message;
   EXPECT_NE(message.find("cannot write: File too large"), std::string::npos) << message;
-  EXPECT_EQ(read(dir / "srp_table.csv"), earlier);
+  EXPECT_EQ(read_file(dir / "srp_table.csv"), earlier);
   for (const auto& entry : fs::directory_iterator(dir)) {
     EXPECT_EQ(entry.path().filename(), "srp_table.csv") << "left beside the table: " << entry.path();
   }

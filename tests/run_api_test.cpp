@@ -16,19 +16,16 @@
 #include <optional>
 #include <sstream>
 
+#include "support/compare.hpp"
+#include "support/temp_dir.hpp"
+
 namespace umbra {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("umbra_run_api_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = test::fresh_temp_dir("run_api_" + name);
   fs::create_directories(dir);
   return dir;
 }
@@ -43,7 +40,7 @@ const std::string kMeshScenario = R"({
 TEST(FileResolver, BytesFromTheCallerGiveTheSameScenarioAsTheFile) {
   const fs::path meshes = fs::path(UMBRA_TEST_DATA_DIR) / "meshes";
   const Scenario from_disk = parse_scenario(kMeshScenario, "mesh.json", meshes);
-  const std::string bytes = slurp(meshes / "box.glb");
+  const std::string bytes = test::read_file(meshes / "box.glb");
   int calls = 0;
   const FileResolver in_memory = [&](const std::string& reference, std::string_view kind) {
     ++calls;
@@ -76,9 +73,9 @@ TEST(FileResolver, TleAndEphemerisTextFromTheCaller) {
   const fs::path data = fs::path(UMBRA_SOURCE_DIR) / "examples";
   const Scenario on_disk = load_scenario(data / "oem_orbit.json");
   const FileResolver bytes = [&](const std::string& reference, std::string_view) {
-    return ResolvedFile{{}, slurp(data / reference), "upload:" + reference, ""};
+    return ResolvedFile{{}, test::read_file(data / reference), "upload:" + reference, ""};
   };
-  const Scenario in_memory = parse_scenario(slurp(data / "oem_orbit.json"), "oem_orbit.json", bytes);
+  const Scenario in_memory = parse_scenario(test::read_file(data / "oem_orbit.json"), "oem_orbit.json", bytes);
   const Epoch t = *on_disk.epoch + 600.0;
   const StateVector a = on_disk.spacecraft[0].propagator->state_gcrf(t);
   const StateVector b = in_memory.spacecraft[0].propagator->state_gcrf(t);
@@ -172,7 +169,7 @@ TEST(StepRunner, PullsBatchesInOrderAndStopsWhenCancelled) {
 TEST(RunSummary, FromStepStatesEqualsTheFilesSummary) {
   // The paper's power example over its first two hours (an eclipse, shadowed steps, power).
   const fs::path examples = fs::path(UMBRA_SOURCE_DIR) / "examples";
-  std::string text = slurp(examples / "paper_single_axis_power.json");
+  std::string text = test::read_file(examples / "paper_single_axis_power.json");
   const size_t at = text.find("\"duration_s\": 86400");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 19, "\"duration_s\": 7200");
@@ -191,7 +188,7 @@ TEST(RunSummary, FromStepStatesEqualsTheFilesSummary) {
   run_simulation(s, solver_factory(s, SolverMethod::projection), sink, options);
   const RunInfo info{SolverMethod::projection, s.source, files.solve_seconds};
   EXPECT_EQ(summary.json(info), files.summary_json);
-  EXPECT_EQ(summary.json(info), slurp(dir / "summary.json"));
+  EXPECT_EQ(summary.json(info), test::read_file(dir / "summary.json"));
   EXPECT_EQ(summary.worst().step, files.worst.step);
   const std::vector<SpacecraftSummary> figures = summary.spacecraft();
   ASSERT_EQ(figures.size(), 1u);
@@ -252,7 +249,8 @@ TEST(InlineFiles, ABase64MeshEqualsTheFileInEveryFormat) {
     text.replace(text.find("box.glb"), 7, name);
     const Scenario from_disk = parse_scenario(text, "mesh.json", meshes);
     const std::string ext = fs::path(name).extension().string().substr(1);
-    const Scenario inline_mesh = parse_scenario(with_inline_mesh(base64(slurp(meshes / name)), ext), "mesh.json", none);
+    const Scenario inline_mesh =
+        parse_scenario(with_inline_mesh(base64(test::read_file(meshes / name)), ext), "mesh.json", none);
     const TriangleMesh& a = from_disk.spacecraft[0].spacecraft.parts[0].mesh;
     const TriangleMesh& b = inline_mesh.spacecraft[0].spacecraft.parts[0].mesh;
     EXPECT_EQ(a.vertices(), b.vertices()) << name;
@@ -283,12 +281,12 @@ TEST(InlineFiles, BadBase64AndAStrayFormatAreErrorsAtTheirKeys) {
 TEST(InlineFiles, TleAndEphemerisTextEqualTheFiles) {
   const fs::path data = fs::path(UMBRA_SOURCE_DIR) / "examples";
   const Scenario on_disk = load_scenario(data / "oem_orbit.json");
-  std::string text = slurp(data / "oem_orbit.json");
+  std::string text = test::read_file(data / "oem_orbit.json");
   const auto inline_text = [&](const std::string& file) {
     const std::string key = "\"file\": \"" + file + "\"";
     const size_t at = text.find(key);
     ASSERT_NE(at, std::string::npos) << key;
-    text.replace(at, key.size(), "\"text\": " + nlohmann::json(slurp(data / file)).dump());
+    text.replace(at, key.size(), "\"text\": " + nlohmann::json(test::read_file(data / file)).dump());
   };
   inline_text("data/leo_sso.oem");
   inline_text("data/leo_sso_nadir.aem");
@@ -312,10 +310,11 @@ TEST(InlineFiles, TleTextPicksTheSetAsTheFileDoes) {
                 "cells": [4, 4]}],
     "orbit": {"type": "tle", "name": "SENTINEL-2A", )";
   const Scenario from_file = parse_scenario(head + R"("file": "sentinel2.tle"}})", "t.json", tle.parent_path());
-  const Scenario from_text =
-      parse_scenario(head + "\"text\": " + nlohmann::json(slurp(tle)).dump() + "}}", "t.json", fs::temp_directory_path());
+  const Scenario from_text = parse_scenario(head + "\"text\": " + nlohmann::json(test::read_file(tle)).dump() + "}}",
+                                            "t.json", fs::temp_directory_path());
   const Epoch t = *from_file.epoch + 300.0;
-  EXPECT_EQ(from_file.spacecraft[0].propagator->state_gcrf(t).r_m, from_text.spacecraft[0].propagator->state_gcrf(t).r_m);
+  EXPECT_EQ(from_file.spacecraft[0].propagator->state_gcrf(t).r_m,
+            from_text.spacecraft[0].propagator->state_gcrf(t).r_m);
 }
 
 // --resume continues only the same run. Two spacecraft read every kind of file (a mesh, an OEM
@@ -403,7 +402,7 @@ TEST_F(ResumeFingerprint, AChangedFileIsRefusedByItsKeyAndTheUnchangedRunResumes
                                                                   {"spacecraft[0].attitude.file", "leo_sso_nadir.aem"},
                                                                   {"spacecraft[1].orbit.file", "sentinel2.tle"}};
   for (const auto& [key, name] : files) {
-    const std::string original = slurp(dir / name);
+    const std::string original = test::read_file(dir / name);
     std::ofstream(dir / name, std::ios::app) << "\n";  // one byte more: the rows may not change, the input has
     EXPECT_NE(refusal(dir / "cut").find(key + " " + name + " changed since the interrupted run"), std::string::npos)
         << refusal(dir / "cut");
@@ -413,10 +412,10 @@ TEST_F(ResumeFingerprint, AChangedFileIsRefusedByItsKeyAndTheUnchangedRunResumes
   ASSERT_TRUE(resumed.complete());
   EXPECT_EQ(resumed.first_step, cut.steps_done);
   for (const char* file : {"timeseries.csv", "faces.csv"}) {
-    EXPECT_EQ(slurp(dir / "cut" / file), slurp(dir / "full" / file)) << file;
+    EXPECT_EQ(test::read_file(dir / "cut" / file), test::read_file(dir / "full" / file)) << file;
   }
   auto summary = [](const fs::path& p) {
-    nlohmann::json j = nlohmann::json::parse(slurp(p / "summary.json"));
+    nlohmann::json j = nlohmann::json::parse(test::read_file(p / "summary.json"));
     j.erase("run_seconds");
     return j;
   };
@@ -435,7 +434,7 @@ TEST_F(ResumeFingerprint, ChangedOptionsTextOrVersionAreNamed) {
 
   // .umbra-run is JSON a person can read; another version's partial files are refused by version.
   const fs::path fingerprint = dir / "cut" / ".umbra-run";
-  nlohmann::json j = nlohmann::json::parse(slurp(fingerprint));
+  nlohmann::json j = nlohmann::json::parse(test::read_file(fingerprint));
   EXPECT_EQ(j.at("method"), "projection");
   EXPECT_EQ(j.at("inputs").size(), 4u);
   EXPECT_EQ(j.at("inputs")[0].at("key"), load_scenario(scenario).inputs[0].key);
@@ -452,7 +451,7 @@ TEST_F(ResumeFingerprint, ChangedOptionsTextOrVersionAreNamed) {
 // each interruption records its segment's in .umbra-run, and the last adds its own.
 TEST_F(ResumeFingerprint, RunSecondsIsTheSumOverTheSegments) {
   const auto recorded = [&] {
-    return nlohmann::json::parse(slurp(dir / "cut" / ".umbra-run")).at("run_seconds").get<double>();
+    return nlohmann::json::parse(test::read_file(dir / "cut" / ".umbra-run")).at("run_seconds").get<double>();
   };
   ASSERT_FALSE(run(dir / "cut", false, true).complete());
   const double first = recorded();
@@ -464,7 +463,8 @@ TEST_F(ResumeFingerprint, RunSecondsIsTheSumOverTheSegments) {
   EXPECT_GT(two, first);
   const RunResult last = run(dir / "cut", true);
   ASSERT_TRUE(last.complete());
-  const double total = nlohmann::json::parse(slurp(dir / "cut" / "summary.json")).at("run_seconds").get<double>();
+  const double total =
+      nlohmann::json::parse(test::read_file(dir / "cut" / "summary.json")).at("run_seconds").get<double>();
   EXPECT_EQ(total, two + last.solve_seconds);
   EXPECT_EQ(nlohmann::json::parse(last.summary_json).at("run_seconds").get<double>(), total);
 }
