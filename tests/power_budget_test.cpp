@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "support/input_error.hpp"
 #include "support/rng.hpp"
 
 // Closed forms the budget is held to (E the capacity in J, eta_r the regulator's efficiency):
@@ -230,12 +231,7 @@ TEST(PowerBudget, ChecksNameTheBadField) {
   const auto refuses = [](const std::function<void(PowerSystem&)>& spoil, const char* field) {
     PowerSystem s = system_with(10.0, 0.5, 0.9, 0.9);
     spoil(s);
-    try {
-      check(s);
-      ADD_FAILURE() << field << " accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(test::throws_invalid_argument_naming([&] { check(s); }, field));
   };
   refuses([](PowerSystem& s) { s.regulator.efficiency = 0.0; }, "efficiency");
   refuses([](PowerSystem& s) { s.battery.capacity_wh = 0.0; }, "capacity_wh");

@@ -6,6 +6,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "support/input_error.hpp"
 #include "support/rng.hpp"
 
 // The checks are against answers that do not use the code's exact solution:
@@ -175,12 +176,7 @@ TEST(ThinPlate, CheckNamesTheBadField) {
   const auto refuses = [](const std::function<void(ThinPlateThermal&)>& spoil, const char* field) {
     ThinPlateThermal p = panel();
     spoil(p);
-    try {
-      check(p);
-      ADD_FAILURE() << field << " accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
+    EXPECT_TRUE(test::throws_invalid_argument_naming([&] { check(p); }, field));
   };
   EXPECT_NO_THROW(check(panel()));
   refuses([](ThinPlateThermal& p) { p.absorptance_front = 1.2; }, "absorptance_front");

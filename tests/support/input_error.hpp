@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,19 @@ void expect_each_refused(const std::vector<BadText>& cases, const std::string& f
                                    {.file = file, .location = "line " + std::to_string(c.line), .words = {c.message}}))
         << c.what;
   }
+}
+
+/// Success if fn() throws std::invalid_argument whose what() names `field` (the library's own
+/// checks of a value type, e.g. check(PowerSystem)); otherwise what happened instead.
+inline ::testing::AssertionResult throws_invalid_argument_naming(const std::function<void()>& fn,
+                                                                 const std::string& field) {
+  try {
+    fn();
+  } catch (const std::invalid_argument& e) {
+    if (std::string(e.what()).find(field) != std::string::npos) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "the message does not name " << field << ": " << e.what();
+  }
+  return ::testing::AssertionFailure() << field << " accepted";
 }
 
 /// `text` with the first occurrence of `from` replaced by `to`: one defect in a good file. A test
