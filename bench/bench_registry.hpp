@@ -6,6 +6,7 @@
 
 #include "umbra/model/illumination.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,22 @@ struct SceneConfig {
   std::string body;
   int cells = 0;
 };
+
+/// The fixture of `config`'s scene, built by build(fixture) when the scene changes and kept for the
+/// benchmarks of the same scene that follow (main() registers them consecutively). The previous
+/// scene's fixture is freed first, so that two large scenes never sit in memory at once. Each call
+/// site (its `build`) has its own cache.
+template <class Fixture, class Build>
+Fixture& cached_fixture(const SceneConfig& config, Build build) {
+  static std::unique_ptr<Fixture> cached;
+  if (!cached || cached->config.body != config.body || cached->config.cells != config.cells) {
+    cached.reset();
+    cached = std::make_unique<Fixture>();
+    cached->config = config;
+    build(*cached);
+  }
+  return *cached;
+}
 
 /// Benchmark names read `<group>/<body>/<cells>/t<threads>`; bench/report.py parses them.
 std::string bench_name(const std::string& group, const SceneConfig& scene, int threads);

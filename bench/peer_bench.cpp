@@ -43,15 +43,10 @@ struct PeerFixture {
 };
 
 PeerFixture& fixture(const SceneConfig& config) {
-  static std::unique_ptr<PeerFixture> cached;
-  if (!cached || cached->config.body != config.body || cached->config.cells != config.cells) {
-    cached.reset();
-    cached = std::make_unique<PeerFixture>();
-    cached->config = config;
+  return cached_fixture<PeerFixture>(config, [&](PeerFixture& f) {
     const Spacecraft craft = make_scene(config.body, config.cells);
-    cached->rays = make_rays(craft, bench_sun());
-  }
-  return *cached;
+    f.rays = make_rays(craft, bench_sun());
+  });
 }
 
 void set_peer_counters(benchmark::State& state, const RaySet& rays, const std::vector<size_t>& sample,

@@ -21,15 +21,10 @@ struct ProjectionFixture {
 };
 
 ProjectionFixture& fixture(const SceneConfig& config) {
-  static std::unique_ptr<ProjectionFixture> cached;
-  if (!cached || cached->config.body != config.body || cached->config.cells != config.cells) {
-    cached.reset();
-    cached = std::make_unique<ProjectionFixture>();
-    cached->config = config;
-    cached->craft = make_scene(config.body, config.cells);
-    cached->solver = std::make_unique<ContourProjectionSolver>(cached->craft);
-  }
-  return *cached;
+  return cached_fixture<ProjectionFixture>(config, [&](ProjectionFixture& f) {
+    f.craft = make_scene(config.body, config.cells);
+    f.solver = std::make_unique<ContourProjectionSolver>(f.craft);
+  });
 }
 
 void bm_projection(benchmark::State& state, SceneConfig config, bool cells) {

@@ -186,16 +186,11 @@ struct RayFixture {
 };
 
 RayFixture& fixture(const SceneConfig& config) {
-  static std::unique_ptr<RayFixture> cached;
-  if (!cached || cached->config.body != config.body || cached->config.cells != config.cells) {
-    cached.reset();  // free the previous scene's rays first
-    cached = std::make_unique<RayFixture>();
-    cached->config = config;
-    cached->craft = make_scene(config.body, config.cells);
-    cached->sun = bench_sun();
-    cached->rays = make_rays(cached->craft, cached->sun);
-  }
-  return *cached;
+  return cached_fixture<RayFixture>(config, [&](RayFixture& f) {
+    f.craft = make_scene(config.body, config.cells);
+    f.sun = bench_sun();
+    f.rays = make_rays(f.craft, f.sun);
+  });
 }
 
 void set_common_counters(benchmark::State& state, const RayFixture& f, long long rays_per_step, long long blocked) {
