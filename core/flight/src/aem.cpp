@@ -49,6 +49,15 @@ bool is_other_frame(const std::string& f) {
 
 // Reads one metadata block (sec. 4.2.3, table 4-3) starting at lines[i] == META_START; leaves i on
 // the first line after META_STOP, whose line number goes to stop_line.
+// A keyword of two values: true for `yes`, false for `no`, refused otherwise.
+bool either(const internal::MetadataBlock& meta, const char* key, const std::string& yes, const std::string& no,
+            const KvnSource& src) {
+  const MetaValue& v = meta.at(key);
+  if (v.value == yes) return true;
+  if (v.value == no) return false;
+  src.fail(v.line.number, std::string(key) + " must be " + yes + " or " + no + ", not " + v.value);
+}
+
 AemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const KvnSource& src, int& stop_line) {
   AemSegment seg;
   const internal::MetadataBlock meta = internal::read_metadata_block(lines, i, src, kAemKind, kAemMetadata);
@@ -63,20 +72,8 @@ AemSegment parse_metadata(const std::vector<KvnLine>& lines, size_t& i, const Kv
   if (type.value != "QUATERNION") {
     src.fail(type.line.number, "ATTITUDE_TYPE " + type.value + " is not supported (only QUATERNION)");
   }
-  const MetaValue& qtype = meta.at("QUATERNION_TYPE");
-  if (qtype.value == "FIRST")
-    seg.scalar_first = true;
-  else if (qtype.value == "LAST")
-    seg.scalar_first = false;
-  else
-    src.fail(qtype.line.number, "QUATERNION_TYPE must be FIRST or LAST, not " + qtype.value);
-  const MetaValue& dir = meta.at("ATTITUDE_DIR");
-  if (dir.value == "A2B")
-    seg.a2b = true;
-  else if (dir.value == "B2A")
-    seg.a2b = false;
-  else
-    src.fail(dir.line.number, "ATTITUDE_DIR must be A2B or B2A, not " + dir.value);
+  seg.scalar_first = either(meta, "QUATERNION_TYPE", "FIRST", "LAST", src);
+  seg.a2b = either(meta, "ATTITUDE_DIR", "A2B", "B2A", src);
 
   const MetaValue& fa = meta.at("REF_FRAME_A");
   const MetaValue& fb = meta.at("REF_FRAME_B");
