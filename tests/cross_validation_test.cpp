@@ -39,6 +39,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <cstdint>
 #include <cstdlib>
 #include <iostream>
@@ -1096,15 +1097,29 @@ FaceScene random_face_scene(uint64_t seed) {
     }
     return false;
   };
+  // A rectangle of random sides a x b in [a_lo, a_hi] x [b_lo, b_hi] and random axes (its plane
+  // spanned by r's first two columns), centred at c; none when no place was found.
+  struct Rectangle {
+    double a;
+    double b;
+    Mat3 r;
+    Vec3 c;
+  };
+  const auto placed_rectangle = [&](double a_lo, double a_hi, double b_lo, double b_hi) -> std::optional<Rectangle> {
+    Rectangle rect;
+    rect.a = rng.uniform(a_lo, a_hi);
+    rect.b = rng.uniform(b_lo, b_hi);
+    rect.r = rng.rotation();
+    if (!place(0.5 * std::hypot(rect.a, rect.b), rect.c)) return std::nullopt;
+    return rect;
+  };
   const int plates = rng.integer(0, 3);
   for (int k = 0; k < plates; ++k) {
-    const double a = rng.uniform(0.2, 1.2);
-    const double b = rng.uniform(0.2, 1.2);
-    const Mat3 r = rng.rotation();
-    Vec3 c;
-    if (!place(0.5 * std::hypot(a, b), c)) continue;
-    const Vec3 u = r.col(0) * (0.5 * a);
-    const Vec3 v = r.col(1) * (0.5 * b);
+    const std::optional<Rectangle> rect = placed_rectangle(0.2, 1.2, 0.2, 1.2);
+    if (!rect) continue;
+    const Vec3& c = rect->c;
+    const Vec3 u = rect->r.col(0) * (0.5 * rect->a);
+    const Vec3 v = rect->r.col(1) * (0.5 * rect->b);
     BodyPart part{"plate" + std::to_string(k), test::quad(c - u - v, c + u - v, c + u + v, c - u + v), true,
                   random_optics(rng)};
     craft.parts.push_back(std::move(part));
@@ -1119,11 +1134,11 @@ FaceScene random_face_scene(uint64_t seed) {
   }
   const int panels = rng.integer(1, 3);
   for (int k = 0; k < panels; ++k) {
-    const double length = rng.uniform(0.5, 2.5);
-    const double width = rng.uniform(0.3, 1.2);
-    const Mat3 r = rng.rotation();
-    Vec3 c;
-    if (!place(0.5 * std::hypot(length, width), c)) continue;
+    const std::optional<Rectangle> rect = placed_rectangle(0.5, 2.5, 0.3, 1.2);
+    if (!rect) continue;
+    const double length = rect->a, width = rect->b;
+    const Mat3& r = rect->r;
+    const Vec3& c = rect->c;
     Panel panel = Panel::from_corner("wing" + std::to_string(k), c - 0.5 * length * r.col(0) - 0.5 * width * r.col(1),
                                      r.col(0), r.col(1), length, width, 8, 8);
     panel.optical = random_optics(rng);
