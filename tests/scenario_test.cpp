@@ -211,6 +211,11 @@ struct BadCase {
 
 std::ostream& operator<<(std::ostream& os, const BadCase& c) { return os << c.what; }
 
+// The edit that sets the value at a JSON pointer: the one-key defects of the table below.
+std::function<void(json&)> set_at(const std::string& pointer, json value) {
+  return [pointer, value = std::move(value)](json& j) { j[json::json_pointer(pointer)] = value; };
+}
+
 // The case's edit of a good scenario, refused with the file, the key path and the words, in a
 // message of one line.
 ::testing::AssertionResult refused(json good, const BadCase& c) {
@@ -231,89 +236,47 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"missing key", [](json& j) { j["panels"][0].erase("cells"); }, "panels[0].cells",
                 "missing required key"},
         BadCase{"missing top-level key", [](json& j) { j.erase("sun"); }, "sun", "missing required key"},
-        BadCase{"misspelled key", [](json& j) { j["panels"][0]["lenght_m"] = 1; }, "panels[0].lenght_m",
-                "did you mean 'length_m'"},
-        BadCase{"unknown top-level key", [](json& j) { j["sunn"] = 1; }, "sunn", "did you mean 'sun'"},
-        BadCase{"wrong type", [](json& j) { j["panels"][0]["length_m"] = "2"; }, "panels[0].length_m",
-                "must be a number"},
-        BadCase{"wrong container", [](json& j) { j["panels"] = json::object(); }, "panels", "must be an array"},
-        BadCase{"infinite number", [](json& j) { j["panels"][0]["width_m"] = kInf; }, "panels[0].width_m",
-                "must be a number"},
-        BadCase{"zero size", [](json& j) { j["body"][0]["size_m"][1] = 0; }, "body[0].size_m[1]",
-                "must be a positive number"},
-        BadCase{"negative size", [](json& j) { j["panels"][0]["width_m"] = -1; }, "panels[0].width_m",
-                "must be a positive number"},
-        BadCase{"zero cells", [](json& j) { j["panels"][0]["cells"][1] = 0; }, "panels[0].cells[1]",
+        BadCase{"misspelled key", set_at("/panels/0/lenght_m", 1), "panels[0].lenght_m", "did you mean 'length_m'"},
+        BadCase{"unknown top-level key", set_at("/sunn", 1), "sunn", "did you mean 'sun'"},
+        BadCase{"wrong type", set_at("/panels/0/length_m", "2"), "panels[0].length_m", "must be a number"},
+        BadCase{"wrong container", set_at("/panels", json::object()), "panels", "must be an array"},
+        BadCase{"infinite number", set_at("/panels/0/width_m", kInf), "panels[0].width_m", "must be a number"},
+        BadCase{"zero size", set_at("/body/0/size_m/1", 0), "body[0].size_m[1]", "must be a positive number"},
+        BadCase{"negative size", set_at("/panels/0/width_m", -1), "panels[0].width_m", "must be a positive number"},
+        BadCase{"zero cells", set_at("/panels/0/cells/1", 0), "panels[0].cells[1]", "must be a positive integer"},
+        BadCase{"fractional cells", set_at("/panels/0/cells/0", 2.5), "panels[0].cells[0]",
                 "must be a positive integer"},
-        BadCase{"fractional cells", [](json& j) { j["panels"][0]["cells"][0] = 2.5; }, "panels[0].cells[0]",
-                "must be a positive integer"},
-        BadCase{"cells not a pair", [](json& j) { j["panels"][0]["cells"] = {3}; }, "panels[0].cells", "[M, N]"},
-        BadCase{"too many cells",
-                [](json& j) {
-                  j["panels"][0]["cells"] = {5000, 5000};
-                },
-                "panels[0].cells", "exceed the limit"},
+        BadCase{"cells not a pair", set_at("/panels/0/cells", {3}), "panels[0].cells", "[M, N]"},
+        BadCase{"too many cells", set_at("/panels/0/cells", {5000, 5000}), "panels[0].cells", "exceed the limit"},
         BadCase{"too many rays",
                 [](json& j) {
                   j["panels"][0]["cells"] = {4096, 4096};
                   j["solver"]["samples_per_cell"] = 16;
                 },
                 "solver.samples_per_cell", "more than the limit"},
-        BadCase{"non-unit u",
-                [](json& j) {
-                  j["panels"][0]["u"] = {2, 0, 0};
-                },
-                "panels[0].u", "must be a unit vector"},
-        BadCase{"parallel u and v",
-                [](json& j) {
-                  j["panels"][0]["v"] = {1, 0, 0};
-                },
-                "panels[0].v", "must not be parallel"},
-        BadCase{"oblique u and v",
-                [](json& j) {
-                  j["panels"][0]["v"] = {0.6, 0, 0.8};
-                },
-                "panels[0].v", "must be orthogonal"},
-        BadCase{"zero sun",
-                [](json& j) {
-                  j["sun"]["direction_body"] = {0, 0, 0};
-                },
-                "sun.direction_body", "non-zero"},
-        BadCase{"unknown sun model", [](json& j) { j["sun"]["model"] = "moon"; }, "sun.model", "is not one of"},
-        BadCase{"unknown method", [](json& j) { j["solver"]["method"] = "magic"; }, "solver.method", "is not one of"},
-        BadCase{"unknown body type", [](json& j) { j["body"][0]["type"] = "sphere"; }, "body[0].type", "is not one of"},
-        BadCase{"face index out of range", [](json& j) { j["body"][1]["faces"][0][2] = 7; }, "body[1].faces[0][2]",
-                "out of range"},
-        BadCase{"negative face index", [](json& j) { j["body"][1]["faces"][0][0] = -1; }, "body[1].faces[0][0]",
-                "out of range"},
-        BadCase{"face with two indices",
-                [](json& j) {
-                  j["body"][1]["faces"][0] = {0, 1};
-                },
-                "body[1].faces[0]", "three vertex"},
-        BadCase{"vertex with two numbers",
-                [](json& j) {
-                  j["body"][1]["vertices_m"][1] = {1, 0};
-                },
-                "body[1].vertices_m[1]", "three numbers"},
-        BadCase{"only degenerate faces",
-                [](json& j) {
-                  j["body"][1]["vertices_m"][2] = {2, 0, 0};
-                },
-                "body[1]", "no triangle"},
-        BadCase{"no panels", [](json& j) { j["panels"] = json::array(); }, "panels", "at least one panel"},
+        BadCase{"non-unit u", set_at("/panels/0/u", {2, 0, 0}), "panels[0].u", "must be a unit vector"},
+        BadCase{"parallel u and v", set_at("/panels/0/v", {1, 0, 0}), "panels[0].v", "must not be parallel"},
+        BadCase{"oblique u and v", set_at("/panels/0/v", {0.6, 0, 0.8}), "panels[0].v", "must be orthogonal"},
+        BadCase{"zero sun", set_at("/sun/direction_body", {0, 0, 0}), "sun.direction_body", "non-zero"},
+        BadCase{"unknown sun model", set_at("/sun/model", "moon"), "sun.model", "is not one of"},
+        BadCase{"unknown method", set_at("/solver/method", "magic"), "solver.method", "is not one of"},
+        BadCase{"unknown body type", set_at("/body/0/type", "sphere"), "body[0].type", "is not one of"},
+        BadCase{"face index out of range", set_at("/body/1/faces/0/2", 7), "body[1].faces[0][2]", "out of range"},
+        BadCase{"negative face index", set_at("/body/1/faces/0/0", -1), "body[1].faces[0][0]", "out of range"},
+        BadCase{"face with two indices", set_at("/body/1/faces/0", {0, 1}), "body[1].faces[0]", "three vertex"},
+        BadCase{"vertex with two numbers", set_at("/body/1/vertices_m/1", {1, 0}), "body[1].vertices_m[1]",
+                "three numbers"},
+        BadCase{"only degenerate faces", set_at("/body/1/vertices_m/2", {2, 0, 0}), "body[1]", "no triangle"},
+        BadCase{"no panels", set_at("/panels", json::array()), "panels", "at least one panel"},
         BadCase{"duplicate panel name", [](json& j) { j["panels"].push_back(j["panels"][0]); }, "panels[1].name",
                 "duplicate"},
-        BadCase{"unsafe panel name", [](json& j) { j["panels"][0]["name"] = "../x"; }, "panels[0].name", "letters"},
-        BadCase{"too many samples", [](json& j) { j["solver"]["samples_per_cell"] = 17; }, "solver.samples_per_cell",
-                "at most 16"},
-        BadCase{"adaptive not a bool", [](json& j) { j["solver"]["adaptive"] = 1; }, "solver.adaptive",
-                "true or false"},
-        BadCase{"adaptive spacing", [](json& j) { j["solver"]["adaptive_spacing"] = 6; }, "solver.adaptive_spacing",
-                "multiple of 4"},
-        BadCase{"missing mesh file", [](json& j) { j["body"][0] = {{"type", "mesh"}, {"file", "nowhere/bus.obj"}}; },
-                "body[0].file", "not found"},
-        BadCase{"bad mesh scale", [](json& j) { j["body"][0] = {{"type", "mesh"}, {"file", "x.obj"}, {"scale", 0}}; },
+        BadCase{"unsafe panel name", set_at("/panels/0/name", "../x"), "panels[0].name", "letters"},
+        BadCase{"too many samples", set_at("/solver/samples_per_cell", 17), "solver.samples_per_cell", "at most 16"},
+        BadCase{"adaptive not a bool", set_at("/solver/adaptive", 1), "solver.adaptive", "true or false"},
+        BadCase{"adaptive spacing", set_at("/solver/adaptive_spacing", 6), "solver.adaptive_spacing", "multiple of 4"},
+        BadCase{"missing mesh file", set_at("/body/0", {{"type", "mesh"}, {"file", "nowhere/bus.obj"}}), "body[0].file",
+                "not found"},
+        BadCase{"bad mesh scale", set_at("/body/0", {{"type", "mesh"}, {"file", "x.obj"}, {"scale", 0}}),
                 "body[0].scale", "must be a positive number"}));
 
 class OrbitBadInput : public ::testing::TestWithParam<BadCase> {};
@@ -323,39 +286,35 @@ TEST_P(OrbitBadInput, NamesTheKeyPath) { EXPECT_TRUE(refused(orbiting(), GetPara
 INSTANTIATE_TEST_SUITE_P(
     EveryClass, OrbitBadInput,
     ::testing::Values(
-        BadCase{"malformed epoch", [](json& j) { j["epoch"] = "2026-13-01T00:00:00Z"; }, "epoch", "month"},
-        BadCase{"impossible date", [](json& j) { j["epoch"] = "2026-02-30T00:00:00Z"; }, "epoch", ""},
-        BadCase{"epoch not a string", [](json& j) { j["epoch"] = 2026; }, "epoch", "must be a string"},
+        BadCase{"malformed epoch", set_at("/epoch", "2026-13-01T00:00:00Z"), "epoch", "month"},
+        BadCase{"impossible date", set_at("/epoch", "2026-02-30T00:00:00Z"), "epoch", ""},
+        BadCase{"epoch not a string", set_at("/epoch", 2026), "epoch", "must be a string"},
         BadCase{"missing epoch", [](json& j) { j.erase("epoch"); }, "epoch", "missing required key"},
         BadCase{"missing orbit", [](json& j) { j.erase("orbit"); }, "orbit", "missing required key"},
-        BadCase{"zero step", [](json& j) { j["step_s"] = 0; }, "step_s", "must be a positive number"},
-        BadCase{"negative duration", [](json& j) { j["duration_s"] = -1; }, "duration_s", "must not be negative"},
-        BadCase{"too many steps", [](json& j) { j["duration_s"] = 1e12; }, "step_s", "more than"},
-        BadCase{"hyperbolic", [](json& j) { j["orbit"]["e"] = 1.0; }, "orbit.e", "[0, 1)"},
-        BadCase{"inclination", [](json& j) { j["orbit"]["i_deg"] = 200; }, "orbit.i_deg", "[0, 180]"},
-        BadCase{"inside the Earth", [](json& j) { j["orbit"]["a_m"] = 6000000; }, "orbit.a_m", "inside the Earth"},
-        BadCase{"orbit type", [](json& j) { j["orbit"]["type"] = "sgp8"; }, "orbit.type", "is not one of"},
-        BadCase{"j2 not a bool", [](json& j) { j["orbit"]["j2"] = "yes"; }, "orbit.j2", "true or false"},
+        BadCase{"zero step", set_at("/step_s", 0), "step_s", "must be a positive number"},
+        BadCase{"negative duration", set_at("/duration_s", -1), "duration_s", "must not be negative"},
+        BadCase{"too many steps", set_at("/duration_s", 1e12), "step_s", "more than"},
+        BadCase{"hyperbolic", set_at("/orbit/e", 1.0), "orbit.e", "[0, 1)"},
+        BadCase{"inclination", set_at("/orbit/i_deg", 200), "orbit.i_deg", "[0, 180]"},
+        BadCase{"inside the Earth", set_at("/orbit/a_m", 6000000), "orbit.a_m", "inside the Earth"},
+        BadCase{"orbit type", set_at("/orbit/type", "sgp8"), "orbit.type", "is not one of"},
+        BadCase{"j2 not a bool", set_at("/orbit/j2", "yes"), "orbit.j2", "true or false"},
         BadCase{"first mode after the epoch",
-                [](json& j) { j["attitude"] = {{"modes", {{{"from", 60}, {"type", "nadir"}}}}}; },
+                set_at("/attitude", {{"modes", {{{"from", 60}, {"type", "nadir"}}}}}),
                 "attitude.modes[0].from", "must begin at the epoch"},
         BadCase{"modes out of order",
-                [](json& j) {
-                  j["attitude"] = {{"modes", {{{"from", 0}, {"type", "nadir"}}, {{"from", 0}, {"type", "nadir"}}}}};
-                },
+                set_at("/attitude", {{"modes", {{{"from", 0}, {"type", "nadir"}}, {{"from", 0}, {"type", "nadir"}}}}}),
                 "attitude.modes[1].from", "later than the mode before"},
         BadCase{"mode start not a time",
-                [](json& j) {
-                  j["attitude"] = {{"modes", {{{"from", 0}, {"type", "nadir"}}, {{"from", "soon"}, {"type", "nadir"}}}}};
-                },
+                set_at("/attitude", {{"modes", {{{"from", 0}, {"type", "nadir"}}, {{"from", "soon"}, {"type", "nadir"}}}}}),
                 "attitude.modes[1].from", "ISO-8601"},
         BadCase{"mode without a start",
-                [](json& j) { j["attitude"] = {{"modes", {{{"type", "nadir"}}}}}; }, "attitude.modes[0].from",
+                set_at("/attitude", {{"modes", {{{"type", "nadir"}}}}}), "attitude.modes[0].from",
                 "missing required key"},
-        BadCase{"no modes", [](json& j) { j["attitude"] = {{"modes", json::array()}}; }, "attitude.modes",
+        BadCase{"no modes", set_at("/attitude", {{"modes", json::array()}}), "attitude.modes",
                 "at least one mode"},
         BadCase{"eclipse switch without its eclipse law",
-                [](json& j) { j["attitude"] = {{"type", "eclipse_switch"}, {"sunlit", {{"type", "nadir"}}}}; },
+                set_at("/attitude", {{"type", "eclipse_switch"}, {"sunlit", {{"type", "nadir"}}}}),
                 "attitude.eclipse", "missing required key"},
         BadCase{"eclipse switch in an eclipse switch",
                 [](json& j) {
@@ -370,80 +329,64 @@ INSTANTIATE_TEST_SUITE_P(
                       {"type", "eclipse_switch"}, {"sunlit", {{"type", "nadir"}}}, {"eclipse", {{"type", "nadir"}}}, {"below", 2}};
                 },
                 "attitude.below", "(0, 1]"},
-        BadCase{"slew rate on one law", [](json& j) { j["attitude"] = {{"type", "nadir"}, {"max_rate_deg_s", 1}}; },
+        BadCase{"slew rate on one law", set_at("/attitude", {{"type", "nadir"}, {"max_rate_deg_s", 1}}),
                 "attitude.max_rate_deg_s", "unknown key"},
         BadCase{"zero slew rate",
-                [](json& j) { j["attitude"] = {{"max_rate_deg_s", 0}, {"modes", {{{"from", 0}, {"type", "nadir"}}}}}; },
+                set_at("/attitude", {{"max_rate_deg_s", 0}, {"modes", {{{"from", 0}, {"type", "nadir"}}}}}),
                 "attitude.max_rate_deg_s", "positive"},
         BadCase{"sso without a local time",
-                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}}; }, "orbit",
+                set_at("/orbit", {{"type", "sun_synchronous"}, {"altitude_km", 550}}), "orbit",
                 "exactly one of \"ltan\""},
         BadCase{"sso with both local times",
-                [](json& j) {
-                  j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "10:30"}, {"ltdn", "22:30"}};
-                },
+                set_at("/orbit", {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "10:30"}, {"ltdn", "22:30"}}),
                 "orbit", "exactly one of"},
         BadCase{"sso local time malformed",
-                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "10h30"}}; },
+                set_at("/orbit", {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "10h30"}}),
                 "orbit.ltan", "HH:MM"},
         BadCase{"sso local time out of range",
-                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "24:10"}}; },
+                set_at("/orbit", {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "24:10"}}),
                 "orbit.ltan", "HH:MM"},
         BadCase{"sso hours out of range",
-                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", 24}}; },
+                set_at("/orbit", {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", 24}}),
                 "orbit.ltan", "[0, 24)"},
         BadCase{"sso too high",
-                [](json& j) { j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 7000}, {"ltan", "06:00"}}; },
+                set_at("/orbit", {{"type", "sun_synchronous"}, {"altitude_km", 7000}, {"ltan", "06:00"}}),
                 "orbit.altitude_km", "sun-synchronous"},
         BadCase{"sso elements",
-                [](json& j) {
-                  j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "06:00"}, {"i_deg", 98}};
-                },
+                set_at("/orbit", {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "06:00"}, {"i_deg", 98}}),
                 "orbit.i_deg", "unknown key"},
         BadCase{"sso perigee in the Earth",
-                [](json& j) {
-                  j["orbit"] = {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "06:00"}, {"e", 0.2}};
-                },
+                set_at("/orbit", {{"type", "sun_synchronous"}, {"altitude_km", 550}, {"ltan", "06:00"}, {"e", 0.2}}),
                 "orbit.e", "inside the Earth"},
-        BadCase{"eclipse model", [](json& j) { j["eclipse"]["model"] = "umbral"; }, "eclipse.model", "is not one of"},
-        BadCase{"negative atmosphere", [](json& j) { j["eclipse"]["atmosphere_m"] = -5; }, "eclipse.atmosphere_m",
+        BadCase{"eclipse model", set_at("/eclipse/model", "umbral"), "eclipse.model", "is not one of"},
+        BadCase{"negative atmosphere", set_at("/eclipse/atmosphere_m", -5), "eclipse.atmosphere_m",
                 "[0, 1e6]"},
         BadCase{"non-unit quaternion",
-                [](json& j) {
-                  j["attitude"] = {{"type", "inertial"}, {"q_body_gcrf", {1, 1, 0, 0}}};
-                },
+                set_at("/attitude", {{"type", "inertial"}, {"q_body_gcrf", {1, 1, 0, 0}}}),
                 "attitude.q_body_gcrf", "unit quaternion"},
         BadCase{"sun axes parallel",
-                [](json& j) {
-                  j["attitude"] = {{"type", "sun"}, {"axis", {1, 0, 0}}, {"secondary_axis", {2, 0, 0}}};
-                },
+                set_at("/attitude", {{"type", "sun"}, {"axis", {1, 0, 0}}, {"secondary_axis", {2, 0, 0}}}),
                 "attitude.secondary_axis", "parallel"},
-        BadCase{"steering type", [](json& j) { j["panels"][0]["steering"]["type"] = "three_axis"; },
+        BadCase{"steering type", set_at("/panels/0/steering/type", "three_axis"),
                 "panels[0].steering.type", "is not one of"},
         BadCase{"hinge along normal",
-                [](json& j) {
-                  j["panels"][0]["steering"]["axis"] = {0, -1, 0};
-                },
+                set_at("/panels/0/steering/axis", {0, -1, 0}),
                 "panels[0].steering.axis", "normal"},
-        BadCase{"limits reversed", [](json& j) { j["panels"][0]["steering"]["min_deg"] = 100; },
+        BadCase{"limits reversed", set_at("/panels/0/steering/min_deg", 100),
                 "panels[0].steering.max_deg", "min_deg"},
-        BadCase{"limit out of range", [](json& j) { j["panels"][0]["steering"]["max_deg"] = 270; },
+        BadCase{"limit out of range", set_at("/panels/0/steering/max_deg", 270),
                 "panels[0].steering.max_deg", "[-180, 180]"},
-        BadCase{"zero rate", [](json& j) { j["panels"][0]["steering"]["max_rate_deg_s"] = 0; },
+        BadCase{"zero rate", set_at("/panels/0/steering/max_rate_deg_s", 0),
                 "panels[0].steering.max_rate_deg_s", "positive"},
-        BadCase{"two-axis without axis2", [](json& j) { j["panels"][0]["steering"]["type"] = "two_axis"; },
+        BadCase{"two-axis without axis2", set_at("/panels/0/steering/type", "two_axis"),
                 "panels[0].steering.axis2", "missing"},
         BadCase{"orbit with a fixed sun",
-                [](json& j) {
-                  j["sun"] = {{"model", "fixed"}, {"direction_body", {1, 0, 0}}};
-                },
+                set_at("/sun", {{"model", "fixed"}, {"direction_body", {1, 0, 0}}}),
                 "orbit", "moving Sun"},
         BadCase{"direction with a model",
-                [](json& j) {
-                  j["sun"]["direction_body"] = {1, 0, 0};
-                },
+                set_at("/sun/direction_body", {1, 0, 0}),
                 "sun.direction_body", "unknown key"},
-        BadCase{"body beside spacecraft", [](json& j) { j["spacecraft"] = json::array(); }, "body",
+        BadCase{"body beside spacecraft", set_at("/spacecraft", json::array()), "body",
                 "inside each entry"}));
 
 TEST(ScenarioBadInput, InvalidJsonNamesLineAndColumn) {
@@ -465,15 +408,14 @@ TEST(ScenarioBadInput, AnEnumChoiceListsExactlyItsTablesNames) {
     std::string names;               // the table's names, as the message joins them
   };
   const std::vector<Choice> choices = {
-      {"sun.model", [](json& j) { j["sun"]["model"] = "bogus"; }, kSunModelNames.joined(" ")},
-      {"solver.method", [](json& j) { j["solver"]["method"] = "bogus"; }, kSolverMethodNames.joined(" ")},
-      {"eclipse.model", [](json& j) { j["eclipse"]["model"] = "bogus"; }, kEclipseModelNames.joined(" ")},
-      {"eclipse.earth", [](json& j) { j["eclipse"]["earth"] = "bogus"; }, kEarthShapeNames.joined(" ")},
-      {"attitude.type", [](json& j) { j["attitude"] = {{"type", "bogus"}}; }, kAttitudeTypeNames.joined(" ")},
-      {"attitude.secondary", [](json& j) { j["attitude"] = {{"type", "sun"}, {"secondary", "bogus"}}; },
+      {"sun.model", set_at("/sun/model", "bogus"), kSunModelNames.joined(" ")},
+      {"solver.method", set_at("/solver/method", "bogus"), kSolverMethodNames.joined(" ")},
+      {"eclipse.model", set_at("/eclipse/model", "bogus"), kEclipseModelNames.joined(" ")},
+      {"eclipse.earth", set_at("/eclipse/earth", "bogus"), kEarthShapeNames.joined(" ")},
+      {"attitude.type", set_at("/attitude", {{"type", "bogus"}}), kAttitudeTypeNames.joined(" ")},
+      {"attitude.secondary", set_at("/attitude", {{"type", "sun"}, {"secondary", "bogus"}}),
        kAttitudeSecondaryNames.joined(" ")},
-      {"panels[0].steering.type", [](json& j) { j["panels"][0]["steering"] = {{"type", "bogus"}}; },
-       kSteeringTypeNames.joined(" ")},
+      {"panels[0].steering.type", set_at("/panels/0/steering", {{"type", "bogus"}}), kSteeringTypeNames.joined(" ")},
       {"panels[0].electrical.mode",
        [](json& j) {
          j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 100}}},
