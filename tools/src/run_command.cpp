@@ -3,6 +3,7 @@
 #include "umbra/cluster/cluster.hpp"
 #include "umbra/output/run_outputs.hpp"
 #include "umbra/scenario/run.hpp"
+#include "umbra/scenario/run_files.hpp"
 #include "umbra/tools/cli.hpp"
 
 #include <algorithm>
@@ -36,8 +37,9 @@ void print_run_table(const RunResult& r, std::ostream& out) {
   }
   const int w1 = static_cast<int>(sc_width), w2 = static_cast<int>(panel_width);
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %11s %10s %10s %12s %15s", w1, "spacecraft", w2, "panel",
-                "mean_lit", "min_lit", "min_lit_sun", "mean_lit_sun", "lit_time_h", "incident_Wh", "energy_lit_frac");
+  std::snprintf(line, sizeof line, "%-*s  %-*s %10s %10s %11s %10s %10s %12s %12s %15s", w1, "spacecraft", w2,
+                "panel", "mean_lit", "min_lit", "min_lit_sun", "mean_lit_sun", "lit_time_h", "sun_behind_h",
+                "incident_Wh", "energy_lit_frac");
   out << line;
   if (power) {
     std::snprintf(line, sizeof line, " %13s %9s", "electrical_Wh", "mismatch");
@@ -55,10 +57,11 @@ void print_run_table(const RunResult& r, std::ostream& out) {
           std::snprintf(buf, sizeof buf, "%*s", width, "-");
         return std::string(buf);
       };
-      std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %s %s %10.3f %12.2f %s", w1, sc.name.c_str(), w2,
-                    p.name.c_str(), p.mean_lit_fraction, p.min_lit_fraction,
+      std::snprintf(line, sizeof line, "%-*s  %-*s %10.4f %10.4f %s %s %10.3f %12.3f %12.2f %s", w1, sc.name.c_str(),
+                    w2, p.name.c_str(), p.mean_lit_fraction, p.min_lit_fraction,
                     cell(p.min_lit_fraction_sunlit, 11, "%*.4f").c_str(),
-                    cell(p.mean_lit_fraction_sunlit, 12, "%*.4f").c_str(), p.lit_time_s / 3600.0, p.incident_energy_Wh,
+                    cell(p.mean_lit_fraction_sunlit, 12, "%*.4f").c_str(), p.lit_time_s / 3600.0,
+                    p.sun_behind_time_s / 3600.0, p.incident_energy_Wh,
                     cell(p.energy_weighted_lit_fraction, 15, "%*.4f").c_str());
       out << line;
       if (p.power) {
@@ -113,11 +116,9 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
     if (world.size > 1) out << " on " << world.size << " MPI ranks";
     out << "\n\n" << std::flush;
   }
-  RunResult result;
-  {
-    StopSignals signals;
-    result = cluster::run_to_files(s, request);
-  }
+  // Ctrl-C stops the solve between batches and the drawing after it (the plot script gets it too).
+  StopSignals signals;
+  const RunResult result = cluster::run_to_files(s, request);
   if (!world.root()) return kExitOk;
   if (reported) err << "\n";
   if (!result.complete()) {
@@ -128,15 +129,31 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
   }
   if (reported) err << "\n";
 
-  const RunOutputs extras = write_run_outputs(s, result, dir, a.report, err);
+  // summary.json is written: the results are complete whatever happens while drawing.
+  const RunOutputs extras =
+      write_run_outputs(s, result, dir, RunOutputOptions{!a.no_curves, a.report, stop_flag()}, err);
 
   print_run_table(result, out);
-  out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv, summary.json";
+  // Every file the run wrote (issue 28 item 19: srp.csv, strings.csv and the renders were left out).
+  out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv";
+  if (writes_srp(s)) out << ", srp.csv";
+  if (a.strings) out << ", strings.csv";
+  out << ", summary.json";
   if (writes_power_budget(s)) out << ", power_budget.csv";
   if (extras.mask_count) out << ", masks/ (worst-shadowed step)";
   if (extras.curves) out << ", curves/*.png";
-  if (a.report) out << ", report.html";
+  if (extras.report) out << ", report.html";
+  if (extras.report && result.worst.step >= 0) out << ", render_worst_iso.png, render_worst_sun.png";
   out << "\n";
+  if (extras.interrupted) {
+    const bool curves_missing = !a.no_curves && !extras.curves;
+    err << "umbra run: interrupted while drawing; the results are complete in " << dir.string()
+        << " (CSVs, summary.json), but " << (curves_missing ? "curves/*.png" : "")
+        << (curves_missing && a.report ? " and " : "") << (a.report ? "report.html" : "")
+        << (curves_missing && a.report ? " are" : " is") << " missing; draw them with: umbra plot " << dir.string()
+        << (a.report ? " --report" : "") << "\n";
+    return kExitInterrupted;
+  }
   return kExitOk;
 }
 
