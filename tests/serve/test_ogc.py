@@ -109,6 +109,8 @@ def test_by_reference_a_sync_answer_links_to_the_output(server):
 def test_a_run_returns_exactly_its_declared_outputs_by_reference(server):
     scenario = default_scenario()
     scenario["duration_s"] = 1200
+    # strings.csv needs strings of cells to write (a run without any refuses --strings).
+    scenario["panels"][0]["electrical"] = {"strings": {"layout": "rows", "cells_per_string": 8}}
     _, body = execute(server, "run", {"inputs": {"scenario": scenario, "strings": True, "method": "projection"},
                                       "response": "document"}, PREFER_ASYNC, expect=201)
     job = json.loads(body)["jobID"]

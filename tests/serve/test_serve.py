@@ -188,6 +188,8 @@ def assert_run_files_equal(server, job_id, cli_out, names):
 
 def test_run_job_with_events_equals_umbra_run(server, tmp_path):
     scenario = default_scenario()
+    # strings.csv needs strings of cells to write (a run without any refuses --strings).
+    scenario["panels"][0]["electrical"] = {"strings": {"layout": "rows", "cells_per_string": 8}}
     job = submit(server, "run", {"scenario": scenario, "strings": True, "method": "projection"})
     events = read_events(server, job)
     assert events[-1]["status"] == "successful" and events[-1]["progress"] == 100
