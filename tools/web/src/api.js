@@ -94,14 +94,20 @@ export async function submitRun(inputs) {
 
 export function cancelJob(id) { return request('DELETE', `/jobs/${encodeURIComponent(id)}`); }
 
-/// The files a finished job wrote, as [{name, href, type}], from its results document. Each
-/// output with an href is one; a listing output ("files") is expanded when present.
+/// The files a finished job wrote, as [{name, href, type}], from its results document: the
+/// "files" output links to the listing of every file (each with its title and link); without it,
+/// each output with an href is one file, named by its output id.
 export async function jobFiles(id) {
   const doc = await getJson(`/jobs/${encodeURIComponent(id)}/results`);
   const files = [];
   const add = (name, o) => {
     if (o && typeof o.href === 'string') files.push({ name, href: o.href, type: o.type || '' });
   };
+  const listing = doc.files && typeof doc.files.href === 'string' ? await getJson(doc.files.href) : null;
+  if (Array.isArray(listing)) {
+    listing.forEach((f, i) => add(f.title || f.name || `file ${i}`, f));
+    return files;
+  }
   for (const [name, o] of Object.entries(doc)) {
     if (Array.isArray(o)) o.forEach((f, i) => add(f.title || f.name || `${name}[${i}]`, f));
     else add(name, o);
