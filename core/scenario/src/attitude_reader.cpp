@@ -110,8 +110,11 @@ AttitudeProfile parse_attitude(const JsonNode& node, const FileResolver& files, 
     for (size_t i = 0; i < modes->size(); ++i) {
       const JsonNode entry = (*modes)[i];
       if (!entry.json().is_object()) entry.fail("must be an object with \"from\" and a \"type\"");
-      AttitudeMode mode = is_eclipse_switch(entry) ? parse_eclipse_switch(entry, files, warnings, {"from"})
-                                                   : AttitudeMode{0.0, parse_law(entry, files, warnings, {"from"})};
+      AttitudeMode mode;
+      if (is_eclipse_switch(entry))
+        mode = parse_eclipse_switch(entry, files, warnings, {"from"});
+      else
+        mode.law = parse_law(entry, files, warnings, {"from"});
       const JsonNode from = entry.at("from");
       mode.from_s = parse_mode_start(from, epoch);
       if (i == 0 && mode.from_s > 0.0)
