@@ -30,9 +30,13 @@ Regulator parse_regulator(const JsonNode& node, const SpacecraftConfig& sc) {
   for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) {
     const PanelElectrical* e = sc.electrical_of(i);
     if (!e || e->mode == wanted) continue;
-    type.fail("\"" + std::string(to_string(r.kind)) + "\" needs every panel's electrical.mode \"" +
-              std::string(to_string(wanted)) + "\"; panel '" + sc.spacecraft.panels[i].name + "' has \"" +
-              std::string(to_string(e->mode)) + "\"");
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "literal" + a
+    // temporary string, which CI's -Werror makes an error.
+    std::string message = "\"";
+    message.append(to_string(r.kind)).append("\" needs every panel's electrical.mode \"");
+    message.append(to_string(wanted)).append("\"; panel '").append(sc.spacecraft.panels[i].name);
+    message.append("' has \"").append(to_string(e->mode)).append("\"");
+    type.fail(message);
   }
   return r;
 }
