@@ -1,6 +1,7 @@
 // The run API in umbra::scenario, as a front end other than the CLI uses it: file references
 // through a resolver, instants, the step stream with cancellation, the summary from step states
 // against the one RunFiles writes, and the solver contract's penumbra applied exactly once.
+#include "umbra/flight/sun.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/scenario/run.hpp"
 #include "umbra/scenario/solver_factory.hpp"
@@ -9,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -233,6 +236,150 @@ TEST(RunSummary, SelfShadowIsOverTheStepsWithTheSunInFrontAndOutsideEclipse) {
   EXPECT_DOUBLE_EQ(p.sun_behind_time_s, 2.5 * s.step_s);
   EXPECT_NE(summary.json({}).find("\"sun_behind_time_s\": " + std::to_string(static_cast<int>(2.5 * s.step_s))),
             std::string::npos);
+}
+
+// A circular orbit with the Sun in its plane, cylindrical shadow: the eclipse is the arc of
+// half-angle asin(R/a) about the anti-Sun direction (the cylinder of radius R seen from the
+// centre), swept at the spacecraft's rate relative to the Sun's, n - w_sun (w_sun ~ 2e-7 rad/s,
+// 0.4 s of the eclipse's 2100). The orbit's plane is the one the library's Sun moves in (its
+// positions now and an hour later), so the Sun stays in it to second order.
+struct InPlaneEclipse {
+  static constexpr double a_m = 7000e3;
+  double n = 0, w_sun = 0, phase0 = 0;  // phase0: the spacecraft's angle from the anti-Sun direction at t = 0
+  std::string json;
+
+  InPlaneEclipse(const std::string& epoch_utc, double duration_s, double ta_deg) {
+    const Epoch epoch = Epoch::from_iso8601(epoch_utc);
+    const std::unique_ptr<SunModel> sun = make_sun_model(SunModelKind::precise);
+    const Vec3 s0 = sun->position_gcrf_m(epoch).normalized(), s1 = sun->position_gcrf_m(epoch + 3600.0).normalized();
+    const Vec3 h = s0.cross(s1).normalized();
+    w_sun = std::asin(s0.cross(s1).norm()) / 3600.0;
+    n = std::sqrt(kEarthMu_m3s2 / (a_m * a_m * a_m));
+    const double i_deg = std::acos(h.z()) * 180.0 / M_PI, raan_deg = std::atan2(h.x(), -h.y()) * 180.0 / M_PI;
+    char text[1024];
+    std::snprintf(text, sizeof text, R"({
+  "name": "in-plane", "epoch": "%s", "duration_s": %.3f, "step_s": 30,
+  "sun": {"model": "precise"}, "eclipse": {"model": "cylindrical"},
+  "spacecraft": [{"name": "sat",
+    "orbit": {"type": "keplerian", "a_m": %.1f, "e": 0, "i_deg": %.12f, "raan_deg": %.12f,
+              "argp_deg": 0, "ta_deg": %.6f, "j2": false},
+    "attitude": {"type": "nadir"},
+    "body": [{"type": "box", "name": "bus", "size_m": [0.5, 0.5, 0.5]}],
+    "panels": [{"name": "p", "origin_m": [0.3, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0],
+                "length_m": 1, "width_m": 1, "cells": [2, 2]}]}],
+  "solver": {"method": "projection"}})",
+                  epoch_utc.c_str(), duration_s, a_m, i_deg, raan_deg, ta_deg);
+    json = text;
+    const Scenario s = parse_scenario(json, "in_plane.json", fs::path("."));
+    const StepState st = SpacecraftTimeline(s, 0).state(0, {});
+    const Vec3 r = st.sc_gcrf.r_m.normalized(), anti_sun = -st.sun_gcrf;
+    phase0 = std::atan2(anti_sun.cross(r).dot(h), anti_sun.dot(r));  // in the orbit's direction of motion
+  }
+  double half_angle() const { return std::asin(kEarthEquatorialRadius_m / a_m); }
+  double rate() const { return n - w_sun; }
+  /// The k-th entry and exit after t = 0 (k = 0 the first), seconds since the epoch.
+  double entry_s(int k) const { return t_of_phase(-half_angle(), k); }
+  double exit_s(int k) const { return t_of_phase(half_angle(), k); }
+  double t_of_phase(double phase, int k) const {
+    double t = (phase - phase0) / rate();
+    const double period = 2 * M_PI / rate();
+    while (t < 0) t += period;
+    return t + k * period;
+  }
+};
+
+TEST(RunSummary, EclipseEntryAndExitAreRefinedToTheCylindersAnalyticTimes) {
+  // Three orbits from sunlight: the refined entries and exits within 0.01 s of the closed form
+  // (the steps alone put them up to 30 s late).
+  const InPlaneEclipse orbit("2026-03-20T00:00:00Z", 17000.0, 0.0);
+  const Scenario s = parse_scenario(orbit.json, "in_plane.json", fs::path("."));
+  RunSummary summary(s);
+  Collect sink;
+  sink.summary = &summary;
+  run_simulation(s, solver_factory(s, SolverMethod::projection), sink, run_options(s));
+  const SpacecraftSummary sc = summary.spacecraft()[0];
+  ASSERT_GE(sc.eclipse_intervals.size(), 2u);
+  const double duration_s = orbit.half_angle() * 2 / orbit.rate();  // T asin(R/a) / pi, T relative to the Sun
+  double total_s = 0;
+  for (size_t k = 0; k < sc.eclipse_intervals.size(); ++k) {
+    const EclipseInterval& e = sc.eclipse_intervals[k];
+    total_s += e.duration_s;
+    EXPECT_FALSE(e.starts_before_run);
+    EXPECT_NEAR(e.entry_t_s, orbit.entry_s(static_cast<int>(k)), 0.01) << k;
+    if (e.ends_after_run) continue;
+    ASSERT_TRUE(e.exit_t_s.has_value());
+    EXPECT_NEAR(*e.exit_t_s, orbit.exit_s(static_cast<int>(k)), 0.01) << k;
+    EXPECT_NEAR(e.duration_s, duration_s, 0.01) << k;
+    // The cylinder's shadow is all umbra.
+    ASSERT_TRUE(e.umbra_entry_t_s && e.umbra_exit_t_s);
+    EXPECT_EQ(*e.umbra_entry_t_s, e.entry_t_s);
+    EXPECT_EQ(*e.umbra_exit_t_s, *e.exit_t_s);
+    // The UTC is the refined instant, to the ms.
+    EXPECT_EQ(e.entry_utc, (Epoch::from_iso8601("2026-03-20T00:00:00Z") + e.entry_t_s).iso8601_utc(3));
+  }
+  EXPECT_DOUBLE_EQ(sc.eclipse_total_s, total_s);
+  EXPECT_NE(summary.json({}).find("\"eclipse_total_s\""), std::string::npos);
+}
+
+TEST(RunSummary, EclipsesCutByTheRunsStartAndEndAreFlagged) {
+  // One orbit from 100 s into an eclipse: the first interval starts before the run (its entry is
+  // the run's start), the next one is still under way when the run ends.
+  const InPlaneEclipse reference("2026-03-20T00:00:00Z", 6000.0, 0.0);
+  const double start_s = reference.entry_s(0) + 100.0;
+  const Epoch start = Epoch::from_iso8601("2026-03-20T00:00:00Z") + start_s;
+  // The same orbit from the later epoch: its true anomaly moved by n start_s.
+  const double ta_deg = std::fmod(reference.n * start_s * 180.0 / M_PI, 360.0);
+  const InPlaneEclipse orbit(start.iso8601_utc(3), 2 * M_PI / reference.rate(), ta_deg);
+  const Scenario s = parse_scenario(orbit.json, "in_plane.json", fs::path("."));
+  RunSummary summary(s);
+  Collect sink;
+  sink.summary = &summary;
+  run_simulation(s, solver_factory(s, SolverMethod::projection), sink, run_options(s));
+  const SpacecraftSummary sc = summary.spacecraft()[0];
+  ASSERT_EQ(sc.eclipse_intervals.size(), 2u);
+  const EclipseInterval &first = sc.eclipse_intervals[0], &last = sc.eclipse_intervals[1];
+  EXPECT_TRUE(first.starts_before_run);
+  EXPECT_FALSE(first.ends_after_run);
+  EXPECT_EQ(first.entry_t_s, 0.0);
+  EXPECT_FALSE(first.umbra_entry_t_s.has_value());  // cut: not seen
+  ASSERT_TRUE(first.exit_t_s.has_value());
+  EXPECT_NEAR(*first.exit_t_s, orbit.exit_s(0), 0.01);
+  EXPECT_FALSE(last.starts_before_run);
+  EXPECT_TRUE(last.ends_after_run);
+  EXPECT_FALSE(last.exit_t_s.has_value());
+  EXPECT_FALSE(last.exit_utc.has_value());
+  const std::string json = summary.json({});
+  EXPECT_NE(json.find("\"starts_before_run\": true"), std::string::npos);
+  EXPECT_NE(json.find("\"ends_after_run\": true"), std::string::npos);
+}
+
+TEST(RunSummary, AResumedRunsEclipseTimesEqualTheUninterruptedRuns) {
+  // Cut after the first batch (256 steps, inside the second orbit) and resumed: the refined
+  // times come from the orbit, not from where the run was cut.
+  const InPlaneEclipse orbit("2026-03-20T00:00:00Z", 17000.0, 0.0);
+  const Scenario s = parse_scenario(orbit.json, "in_plane.json", fs::path("."));
+  const fs::path whole = scratch("eclipse_whole"), cut = scratch("eclipse_cut");
+  RunRequest request;
+  request.method = SolverMethod::projection;
+  request.out_dir = whole;
+  ASSERT_TRUE(run_to_files(s, request).complete());
+  std::atomic<bool> cancel{false};
+  request.out_dir = cut;
+  request.cancel = &cancel;
+  request.progress = [&cancel](long long, long long) { cancel = true; };
+  ASSERT_FALSE(run_to_files(s, request).complete());
+  cancel = false;
+  request.progress = nullptr;
+  request.resume = true;
+  ASSERT_TRUE(run_to_files(s, request).complete());
+  nlohmann::json a = nlohmann::json::parse(test::read_file(whole / "summary.json"));
+  nlohmann::json b = nlohmann::json::parse(test::read_file(cut / "summary.json"));
+  a.erase("run_seconds");
+  b.erase("run_seconds");
+  EXPECT_GE(a["spacecraft"][0]["eclipse_intervals"].size(), 2u);
+  EXPECT_EQ(a, b);
+  fs::remove_all(whole);
+  fs::remove_all(cut);
 }
 
 TEST(SolveInstant, ReplaysSteeringAndRefusesStepsOutsideTheRun) {

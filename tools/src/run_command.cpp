@@ -73,7 +73,16 @@ void print_run_table(const RunResult& r, std::ostream& out) {
       }
       out << "\n";
     }
-    out << "  " << sc.name << ": " << sc.eclipse_intervals.size() << " eclipse interval(s)\n";
+    // The total, and which intervals the run cuts: '<' one under way at the run's start (its entry
+    // is the start), '>' one still under way at the end (no exit).
+    std::snprintf(line, sizeof line, "  %s: %zu eclipse interval(s), %.3f s in eclipse", sc.name.c_str(),
+                  sc.eclipse_intervals.size(), sc.eclipse_total_s);
+    out << line;
+    if (!sc.eclipse_intervals.empty() && sc.eclipse_intervals.front().starts_before_run)
+      out << " <first started before the run";
+    if (!sc.eclipse_intervals.empty() && sc.eclipse_intervals.back().ends_after_run)
+      out << " >last ends after the run";
+    out << "\n";
   }
   const long long solved = r.steps_total - r.first_step;
   std::snprintf(line, sizeof line, "\nsolved %lld steps in %.3f s (%.1f steps/s)\n", solved, r.solve_seconds,

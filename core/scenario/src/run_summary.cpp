@@ -60,15 +60,38 @@ struct SpacecraftTotals {
   long long steps = 0;
   std::vector<EclipseInterval> eclipses;
   bool in_eclipse = false;
-  std::string entry_utc;
-  double entry_t_s = 0;
-  double min_sunlit = 1;
+  EclipseInterval open;  // the interval under way (in_eclipse)
   double last_t_s = 0;
+  double last_sunlit = 1;
+  bool any_step = false;
+  std::unique_ptr<SpacecraftTimeline> timeline;  // made at the first eclipse change, to refine it
 };
 
-void close_eclipse(SpacecraftTotals& tot, const std::optional<std::string>& exit_utc, double exit_t_s) {
-  tot.in_eclipse = false;
-  tot.eclipses.push_back({tot.entry_utc, exit_utc, exit_t_s - tot.entry_t_s, tot.min_sunlit <= 0.0, tot.min_sunlit});
+// The interval under way, closed at its refined exit, or (exit none) at the run's last step.
+EclipseInterval closed_eclipse(const SpacecraftTotals& tot, const std::optional<std::string>& exit_utc,
+                               const std::optional<double>& exit_t_s) {
+  EclipseInterval e = tot.open;
+  e.exit_utc = exit_utc;
+  e.exit_t_s = exit_t_s;
+  e.ends_after_run = !exit_t_s.has_value();
+  e.duration_s = exit_t_s.value_or(tot.last_t_s) - e.entry_t_s;
+  e.umbra = e.min_sunlit_fraction <= 0.0;
+  return e;
+}
+
+// The instant in (lo, hi] where `after` becomes true, to 1 ms: `after` is false at lo and true at
+// hi (the two steps that bracket the change). Bisection needs no derivative of the shadow
+// function, which is flat (0 or 1) outside the penumbra; 30 s takes 15 evaluations. The midpoint
+// of the last bracket, rounded to the ms (as the UTC is printed), is within 1 ms of the change.
+template <class After>
+double refine_change(double lo, double hi, After after) {
+  constexpr double kTolerance_s = 1e-3;
+  while (hi - lo > kTolerance_s) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;  // no double between them
+    (after(mid) ? hi : lo) = mid;
+  }
+  return std::round(0.5 * (lo + hi) * 1e3) / 1e3;
 }
 
 nlohmann::json optional_number(const std::optional<double>& v) {
@@ -222,20 +245,49 @@ void RunSummary::add(const TimeseriesRow& r) {
   }
   if (r.panel != 0) return;
 
-  // Per spacecraft, once a step. Eclipse intervals, to the step: an interval runs from the first
-  // step with any of the solar disk hidden to the first step after it with the whole disk back.
+  // Per spacecraft, once a step. Eclipse intervals: the steps find the pair that brackets each
+  // change (any of the solar disk hidden, all of it hidden), refine_change the instant between.
   ++tot.steps;
   tot.sunlit_time_s += dt * r.sunlit_fraction;
-  const bool eclipsed = r.sunlit_fraction < 1.0;
+  const bool eclipsed = r.sunlit_fraction < 1.0, umbra = r.sunlit_fraction <= 0.0;
+  const bool first = !tot.any_step;
+  const bool was_eclipsed = !first && tot.last_sunlit < 1.0, was_umbra = !first && tot.last_sunlit <= 0.0;
+  // The change lies between the previous step and this one.
+  auto refine = [&](auto after) {
+    if (!tot.timeline) tot.timeline = std::make_unique<SpacecraftTimeline>(s, r.spacecraft);
+    const SpacecraftTimeline& tl = *tot.timeline;
+    return refine_change(tot.last_t_s, r.t_s, [&](double t) { return after(tl.sunlit_fraction_at(t)); });
+  };
+  auto utc = [&](double t_s) { return (tot.timeline->start() + t_s).iso8601_utc(3); };
   if (eclipsed && !tot.in_eclipse) {
     tot.in_eclipse = true;
-    tot.entry_utc = r.time_utc;
-    tot.entry_t_s = r.t_s;
-    tot.min_sunlit = 1;
+    tot.open = {};
+    tot.open.starts_before_run = first;
+    if (first) {
+      tot.open.entry_utc = r.time_utc;
+      tot.open.entry_t_s = r.t_s;
+    } else {
+      tot.open.entry_t_s = refine([](double f) { return f < 1.0; });
+      tot.open.entry_utc = utc(tot.open.entry_t_s);
+    }
   }
-  if (eclipsed) tot.min_sunlit = std::min(tot.min_sunlit, r.sunlit_fraction);
-  if (!eclipsed && tot.in_eclipse) close_eclipse(tot, r.time_utc, r.t_s);
+  if (umbra && !was_umbra && !first && !tot.open.umbra_entry_t_s) {
+    tot.open.umbra_entry_t_s = refine([](double f) { return f <= 0.0; });
+    tot.open.umbra_entry_utc = utc(*tot.open.umbra_entry_t_s);
+  }
+  if (!umbra && was_umbra) {
+    tot.open.umbra_exit_t_s = refine([](double f) { return f > 0.0; });
+    tot.open.umbra_exit_utc = utc(*tot.open.umbra_exit_t_s);
+  }
+  if (eclipsed) tot.open.min_sunlit_fraction = std::min(tot.open.min_sunlit_fraction, r.sunlit_fraction);
+  if (!eclipsed && was_eclipsed) {
+    const double exit_t_s = refine([](double f) { return f >= 1.0; });
+    tot.eclipses.push_back(closed_eclipse(tot, utc(exit_t_s), exit_t_s));
+    tot.in_eclipse = false;
+  }
   tot.last_t_s = r.t_s;
+  tot.last_sunlit = r.sunlit_fraction;
+  tot.any_step = true;
 }
 
 void RunSummary::add(const PowerBudgetRow& r) { state_->budget.add(r); }
@@ -246,11 +298,18 @@ std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
   const State& m = *state_;
   std::vector<SpacecraftSummary> out;
   for (size_t s = 0; s < m.totals.size(); ++s) {
-    SpacecraftTotals tot = m.totals[s];
+    const SpacecraftTotals& tot = m.totals[s];
     // Still in shadow when the run ends: the interval has an entry but no exit.
-    if (tot.in_eclipse) close_eclipse(tot, std::nullopt, tot.last_t_s);
+    std::vector<EclipseInterval> eclipses = tot.eclipses;
+    // Still in shadow when the run ends: the interval has an entry but no exit.
+    if (tot.in_eclipse) eclipses.push_back(closed_eclipse(tot, std::nullopt, std::nullopt));
     const SpacecraftConfig& cfg = m.scenario->spacecraft[s];
-    SpacecraftSummary sc{cfg.name, tot.steps, tot.sunlit_time_s, tot.eclipses, {}, {}, std::nullopt, std::nullopt};
+    SpacecraftSummary sc;
+    sc.name = cfg.name;
+    sc.steps = tot.steps;
+    sc.sunlit_time_s = tot.sunlit_time_s;
+    sc.eclipse_intervals = std::move(eclipses);
+    for (const EclipseInterval& e : sc.eclipse_intervals) sc.eclipse_total_s += e.duration_s;
     for (size_t i = 0; i < tot.panels.size(); ++i) {
       const PanelTotals& pt = tot.panels[i];
       PanelSummary p;
@@ -351,10 +410,21 @@ std::string RunSummary::json(const RunInfo& info) const {
   for (const SpacecraftSummary& sc : this->spacecraft()) {
     nlohmann::json eclipses = nlohmann::json::array();
     for (const EclipseInterval& e : sc.eclipse_intervals) {
+      const auto text = [](const std::optional<std::string>& v) {
+        return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+      };
       eclipses.push_back({{"entry_utc", e.entry_utc},
-                          {"exit_utc", e.exit_utc ? nlohmann::json(*e.exit_utc) : nlohmann::json(nullptr)},
+                          {"exit_utc", text(e.exit_utc)},
+                          {"entry_t_s", e.entry_t_s},
+                          {"exit_t_s", optional_number(e.exit_t_s)},
                           {"duration_s", e.duration_s},
+                          {"starts_before_run", e.starts_before_run},
+                          {"ends_after_run", e.ends_after_run},
                           {"umbra", e.umbra},
+                          {"umbra_entry_utc", text(e.umbra_entry_utc)},
+                          {"umbra_exit_utc", text(e.umbra_exit_utc)},
+                          {"umbra_entry_t_s", optional_number(e.umbra_entry_t_s)},
+                          {"umbra_exit_t_s", optional_number(e.umbra_exit_t_s)},
                           {"min_sunlit_fraction", e.min_sunlit_fraction}});
     }
     nlohmann::json panels = nlohmann::json::array();
@@ -401,6 +471,7 @@ std::string RunSummary::json(const RunInfo& info) const {
                           {"steps", sc.steps},
                           {"sunlit_time_s", sc.sunlit_time_s},
                           {"eclipse_intervals", std::move(eclipses)},
+                          {"eclipse_total_s", sc.eclipse_total_s},
                           {"panels", std::move(panels)},
                           {"faces", std::move(faces)}});
     if (sc.srp) {

@@ -130,6 +130,12 @@ StepState SpacecraftTimeline::evaluate(const Epoch& t, double t_s, const StepCar
   return st;
 }
 
+double SpacecraftTimeline::sunlit_fraction_at(double t_s) const {
+  if (!sun_) return 1.0;
+  const Epoch t = start() + t_s;
+  return sunlit_fraction(propagator_->state_gcrf(t).r_m, sun_->position_gcrf_m(t), scenario_->eclipse);
+}
+
 StepState SpacecraftTimeline::state_toward(const Vec3& sun_body) const {
   StepState st;
   st.index = -1;

@@ -75,13 +75,24 @@ struct SrpRow {
   std::optional<Vec3> torque_gcrf_Nm;  ///< none for a fixed Sun
 };
 
+/// One eclipse of the Earth's shadow. The steps say which pair of steps brackets each change; the
+/// instants themselves are refined between them by bisection on the continuous shadow function
+/// (SpacecraftTimeline::sunlit_fraction_at, the same Sun and orbit as the steps) to 1 ms, so they
+/// do not depend on the step, nor on where a resumed run was cut.
 struct EclipseInterval {
-  std::string entry_utc;  ///< first step with any of the solar disk hidden
-  std::optional<std::string>
-      exit_utc;  ///< first step after it with the whole disk back; none if the run ends in shadow
-  double duration_s = 0;
-  bool umbra = false;  ///< the disk was hidden entirely at some step
+  std::string entry_utc;  ///< the first instant with any of the solar disk hidden (ms); the run's start if cut by it
+  std::optional<std::string> exit_utc;  ///< the instant the whole disk is back; none if the run ends in shadow
+  double entry_t_s = 0;                 ///< entry, seconds since the epoch
+  std::optional<double> exit_t_s;
+  double duration_s = 0;  ///< exit - entry, or to the run's last step when it ends in shadow
+  bool umbra = false;     ///< the disk was hidden entirely at some step
   double min_sunlit_fraction = 1;
+  bool starts_before_run = false;  ///< the run starts in this eclipse: entry is the run's start, not the entry
+  bool ends_after_run = false;     ///< the run ends in it: no exit
+  /// The umbra inside the interval (the whole disk hidden; the same as entry and exit for the
+  /// cylindrical model): its refined start and end, none where no step saw it or the run cuts it.
+  std::optional<double> umbra_entry_t_s, umbra_exit_t_s;
+  std::optional<std::string> umbra_entry_utc, umbra_exit_utc;
 };
 
 struct PanelPowerSummary {
@@ -171,6 +182,7 @@ struct SpacecraftSummary {
   long long steps = 0;
   double sunlit_time_s = 0;
   std::vector<EclipseInterval> eclipse_intervals;
+  double eclipse_total_s = 0;  ///< the intervals' durations summed (inside the run)
   std::vector<PanelSummary> panels;
   std::vector<FaceSummary> faces;
   std::optional<SrpSummary> srp;

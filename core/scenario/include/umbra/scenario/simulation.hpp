@@ -102,6 +102,10 @@ class SpacecraftTimeline {
   /// first step has it: 1 au away, no eclipse, every panel turned straight to its steering law's
   /// best angle (rate limits do not apply: there is no step before). Index -1, at start().
   StepState state_toward(const Vec3& sun_body) const;
+  /// The Earth's shadow alone at t_s seconds since the epoch: the sunlit fraction a step there
+  /// would have, from the same Sun and orbit (1 for a fixed Sun). Cheap (no attitude, no panels):
+  /// what the eclipse times are refined on between steps (RunSummary).
+  double sunlit_fraction_at(double t_s) const;
 
  private:
   const Scenario* scenario_;
