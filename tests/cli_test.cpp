@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -178,6 +179,12 @@ TEST_F(Cli, RunOfTheDefaultScenarioWritesSeriesSummaryMasksAndCurves) {
   const json summary = json::parse(std::ifstream(dir / "out" / "summary.json"));
   EXPECT_EQ(summary["spacecraft"][0]["eclipse_intervals"].size(), 1u);  // one orbit, one night
   EXPECT_NE(r.out.find("wing_py"), std::string::npos);
+  // The run table's eclipse line gives summary.json's total.
+  const double total_s = summary["spacecraft"][0]["eclipse_total_s"].get<double>();
+  EXPECT_GT(total_s, 0.0);
+  char eclipse_line[96];
+  std::snprintf(eclipse_line, sizeof eclipse_line, "1 eclipse interval(s), %.3f s in eclipse", total_s);
+  EXPECT_NE(r.out.find(eclipse_line), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, SnapshotAtAnInstant) {
