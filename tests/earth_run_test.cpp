@@ -548,7 +548,9 @@ TEST(EarthRunFiles, FacesAbsorbTheEarthsInfraredWithTheirEmissivityAndSrpHasTheE
       ++nadir_rows;
       EXPECT_NEAR(ir, 0.8 * nadir_ir, 1e-6 * nadir_ir) << k;
     }
-    if (face.size() >= 2 && face.substr(face.size() - 2) == "-z") EXPECT_LT(ir, 1e-9 * nadir_ir) << k;
+    if (face.size() >= 2 && face.substr(face.size() - 2) == "-z") {
+      EXPECT_LT(ir, 1e-9 * nadir_ir) << k;
+    }
   }
   EXPECT_EQ(nadir_rows, 11u);
 

@@ -245,7 +245,9 @@ TEST(AttitudeModes, RateLimitedSlewTakesAngleOverRateAndNeverTurnsFaster) {
     } else {
       EXPECT_TRUE(st[k].q_body_gcrf.coeffs() == q2.coeffs()) << t;
     }
-    if (k > 0) EXPECT_LE(attitude_angle(st[k - 1].q_body_gcrf, st[k].q_body_gcrf), rate * 60.0 + 1e-12) << t;
+    if (k > 0) {
+      EXPECT_LE(attitude_angle(st[k - 1].q_body_gcrf, st[k].q_body_gcrf), rate * 60.0 + 1e-12) << t;
+    }
   }
   // Every instant of the run as a snapshot, or a run resumed at step 12, has the run's attitude
   // bit for bit (the slew is replayed); between steps the turn is rate x the time since the step.
