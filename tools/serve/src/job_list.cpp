@@ -143,10 +143,13 @@ JobQuery parse_job_query(std::string_view target) {
     } else if (key == "datetime") {
       q.datetime = true;
       const size_t slash = value.find('/');
-      const auto bound = [&](const std::string& text) -> std::optional<double> {
+      // The key by name, not the structured binding: Clang 14 (the fuzz build's) cannot capture
+      // a binding in a lambda.
+      const std::string& name = key;
+      const auto bound = [&name](const std::string& text) -> std::optional<double> {
         if (text.empty() || text == "..") return std::nullopt;
         const auto t = parse_rfc3339(text);
-        if (!t) fail(key, "'" + text + "' is not an RFC 3339 date-time (2026-01-02T03:04:05Z) or '..'");
+        if (!t) fail(name, "'" + text + "' is not an RFC 3339 date-time (2026-01-02T03:04:05Z) or '..'");
         return t;
       };
       if (slash == std::string::npos) {
