@@ -94,12 +94,70 @@ SingleDiodeCell fit_single_diode(const CellDatasheet& s) {
     }
     return 0.5 * (lo + hi);
   };
+  // Rs(a) is the root of the decreasing mpp_current_error(a, .) on [0, rs_max]; rs_bracket narrows
+  // [lo, hi] around it by regula falsi (Illinois) to 1e-9 of rs_max, a few evaluations where
+  // rs_of takes ~50 bisections. rs_of's root lies in that bracket, so where dP/dV has one sign
+  // well away from 0 at both ends (sure_dpdv), it has that sign at rs_of's root: the scan's and the
+  // bisection's signs, hence the bracket and the fit, are the ones rs_of alone gives, bit for bit.
+  // `hint`: a nearby a's root (the scan's last), which Rs(a) moves from continuously: a bracket of
+  // +-5 % around it is tried first.
+  auto rs_bracket = [&](double a, double hint, double& lo, double& hi) {
+    double f_lo = 0, f_hi = 0;
+    bool bracketed = false;
+    if (hint > 0) {
+      lo = 0.95 * hint;
+      hi = std::min(1.05 * hint, rs_max);
+      f_lo = mpp_current_error(a, lo);
+      bracketed = f_lo >= 0 && (f_hi = mpp_current_error(a, hi)) < 0;
+    }
+    if (!bracketed) {
+      lo = 0;
+      hi = rs_max;
+      f_lo = mpp_current_error(a, lo);
+      f_hi = mpp_current_error(a, hi);
+      if (!(f_lo >= 0 && f_hi < 0)) return false;
+    }
+    int side = 0;
+    for (int k = 0; k < 100 && hi - lo > 1e-9 * rs_max; ++k) {
+      double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+      if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+      const double fx = mpp_current_error(a, x);
+      if (fx >= 0) {
+        lo = x;
+        f_lo = fx;
+        if (side == 1) f_hi *= 0.5;
+        side = 1;
+      } else {
+        hi = x;
+        f_hi = fx;
+        if (side == -1) f_lo *= 0.5;
+        side = -1;
+      }
+    }
+    return hi - lo <= 1e-9 * rs_max;
+  };
   auto dpdv = [&](double a, double rs) {
     double i0, iph;
     params(a, rs, i0, iph);
     const double x = vmp + imp * rs;
     const double g = i0 / a * std::exp(x / a) + 1.0 / rsh;
     return imp - vmp * g / (1 + g * rs);
+  };
+  // Past this fraction of Imp, dP/dV at the two ends of rs_bracket's 1e-9 bracket has the sign
+  // it has everywhere inside it.
+  constexpr double kSureSign = 1e-6;
+  // dP/dV(Vmp; a, Rs(a)), or a value of its sign (see rs_bracket); `ok`: a fit with Rs >= 0 exists.
+  double hint = 0;
+  auto sure_dpdv = [&](double a, bool& ok) {
+    ok = mpp_current_error(a, 0.0) >= 0;
+    double lo = 0, hi = 0;
+    if (ok && rs_bracket(a, hint, lo, hi)) {
+      hint = 0.5 * (lo + hi);
+      const double r_lo = dpdv(a, lo), r_hi = dpdv(a, hi);
+      if (r_lo > kSureSign * imp && r_hi > kSureSign * imp) return std::min(r_lo, r_hi);
+      if (r_lo < -kSureSign * imp && r_hi < -kSureSign * imp) return std::max(r_lo, r_hi);
+    }
+    return dpdv(a, rs_of(a, ok));
   };
   // a from Voc/600 (exp(Voc/a) stays below 1e261) to Voc/3.
   const int scan = 600;
@@ -110,12 +168,11 @@ SingleDiodeCell fit_single_diode(const CellDatasheet& s) {
   for (int k = 0; k <= scan && !found; ++k) {
     const double a = a_lo * std::pow(a_hi / a_lo, static_cast<double>(k) / scan);
     bool ok = false;
-    const double rs = rs_of(a, ok);
+    const double r = sure_dpdv(a, ok);
     if (!ok) {
       have_prev = false;
       continue;
     }
-    const double r = dpdv(a, rs);
     if (have_prev && ((prev_r <= 0) != (r <= 0))) {
       lo = prev_a;
       hi = a;
@@ -131,7 +188,7 @@ SingleDiodeCell fit_single_diode(const CellDatasheet& s) {
   const double r_lo = dpdv(lo, rs_of(lo, ok));
   for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
     const double mid = 0.5 * (lo + hi);
-    const double r = dpdv(mid, rs_of(mid, ok));
+    const double r = sure_dpdv(mid, ok);
     ((r <= 0) == (r_lo <= 0) ? lo : hi) = mid;
   }
   SingleDiodeCell c;
