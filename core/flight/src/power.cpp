@@ -184,9 +184,14 @@ PanelPowerModel::PanelPowerModel(const PanelElectrical& electrical, const Panel&
   if (!(electrical_.active_fraction > 0 && electrical_.active_fraction <= 1)) {
     throw std::invalid_argument("active_fraction must be in (0, 1]");
   }
-  const SingleDiodeCell sheet_cell = fit_single_diode(electrical_.cell.at_temperature(electrical_.temperature_c));
-  const double cell_area = panel.cell_length_m() * panel.cell_width_m() * electrical_.active_fraction;
-  cell_ = sheet_cell.scaled(cell_area / electrical_.cell.area_m2);
+  cell_area_m2_ = panel.cell_length_m() * panel.cell_width_m() * electrical_.active_fraction;
+  set_temperature(electrical_.temperature_c);
+}
+
+void PanelPowerModel::set_temperature(double t_c) {
+  const SingleDiodeCell sheet_cell = fit_single_diode(electrical_.cell.at_temperature(t_c));
+  electrical_.temperature_c = t_c;
+  cell_ = sheet_cell.scaled(cell_area_m2_ / electrical_.cell.area_m2);
 }
 
 PanelPower PanelPowerModel::evaluate(const std::vector<double>& fractions, double irradiance, double uniform,

@@ -95,11 +95,15 @@ StateCarrier::StateCarrier(const Scenario& scenario, const SpacecraftConfig& sc,
   front_receiver_.assign(n, -1);
   back_receiver_.assign(n, -1);
   fit_range_c_.assign(n, {0.0, 0.0});
+  models_.resize(n);
   bool thermal = false;
   for (size_t i = 0; i < n; ++i) {
     if (!sc.thermal_of(i)) continue;
     thermal = true;
-    if (const PanelElectrical* el = sc.electrical_of(i); el && power_) fit_range_c_[i] = fit_temperature_range_c(el->cell);
+    if (const PanelElectrical* el = sc.electrical_of(i); el && power_) {
+      fit_range_c_[i] = fit_temperature_range_c(el->cell);
+      models_[i] = std::make_unique<PanelPowerModel>(*el, sc.spacecraft.panels[i]);
+    }
   }
   if (!thermal) return;
   const std::vector<Receiver> receivers = make_receivers(sc.spacecraft);
@@ -131,9 +135,9 @@ void StateCarrier::advance(StepState& state, const Illumination& result) {
       const CellLight light = cell_light(lit, flux * std::max(0.0, std::cos(lit.incidence_rad)), scratch);
       if (!light.dark()) {
         // The cell fitted at the plate's temperature: the datasheet's temperature slopes move it.
-        PanelElectrical at_t = *el;
-        at_t.temperature_c = std::clamp(t_start - kZeroCelsius_K, fit_range_c_[i].first, fit_range_c_[i].second);
-        const PanelPowerModel model(at_t, panels[i]);
+        PanelPowerModel& model = *models_[i];
+        const double t_c = std::clamp(t_start - kZeroCelsius_K, fit_range_c_[i].first, fit_range_c_[i].second);
+        if (t_c != model.electrical().temperature_c) model.set_temperature(t_c);
         state.power[i] = model.evaluate(*light.result, light.irradiance_w_m2, false);
         state.power_ideal[i] = model.evaluate_ideal(*light.result, light.irradiance_w_m2);
       } else {

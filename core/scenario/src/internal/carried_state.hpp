@@ -46,6 +46,9 @@ class StateCarrier {
   std::vector<int> back_receiver_;
   /// Per thermal panel with cells: the range of cell temperatures [C] that admit a fit.
   std::vector<std::pair<double, double>> fit_range_c_;
+  /// Per thermal panel with cells: its electrical model, refitted at each step's temperature
+  /// (PanelPowerModel::set_temperature), the strings built once.
+  std::vector<std::unique_ptr<PanelPowerModel>> models_;
 };
 
 /// The solar-band light on a panel's cells as PanelPowerModel takes it: the Sun's plane irradiance

@@ -158,6 +158,10 @@ class PanelPowerModel {
   /// The power if the panel's lit area were spread evenly over all cells (no mismatch).
   PanelPower evaluate_ideal(const PanelIllumination& result, double irradiance_w_m2) const;
 
+  /// Refits the cell at temperature `t_c` (PanelElectrical::temperature_c), the layout kept: what a
+  /// panel whose temperature moves from step to step needs, without copying its strings.
+  void set_temperature(double t_c);
+
   const SingleDiodeCell& cell() const { return cell_; }
   const PanelElectrical& electrical() const { return electrical_; }
   int cell_count() const { return cells_; }
@@ -166,6 +170,7 @@ class PanelPowerModel {
   PanelPower solve(const std::vector<double>& fractions, double irradiance_w_m2, double uniform, bool per_string,
                    std::optional<double> fixed_voltage) const;
   PanelElectrical electrical_;
+  double cell_area_m2_ = 0;  // active area of one grid cell
   SingleDiodeCell cell_;
   int cells_ = 0;
 };
