@@ -58,6 +58,9 @@ constexpr int kMaxAdaptiveSpacing = 1024;
 
 // Relative safety margin of the culling of rays that cannot reach an occluder (cull_range()).
 constexpr double kCullMarginRel = 1e-5;
+// The occluders that may shade some receiver points (target_shaders): the scenes their rays need.
+constexpr int kBodyShades = 1;
+constexpr int kPanelsShade = 2;
 
 // Below this many rays in a step, TBB's task overhead outweighs the work: trace on the caller.
 constexpr long long kSequentialRays = 4096;
@@ -147,6 +150,24 @@ struct EmbreeShadowSolver::Impl {
   // Per-step scratch, reused so that a step allocates nothing once sizes have settled.
   std::vector<PanelJob> jobs;
   AdaptiveScratch adaptive;
+  // The occluders of one receiver seen along one direction, for receiver_can_be_shaded's test.
+  struct OccluderImages {
+    Vec3 normal = Vec3::UnitZ();
+    Vec3 sun = Vec3::UnitZ();
+    double n_sun = 1;
+    Vec3 u = Vec3::UnitX(), v = Vec3::UnitY();
+    std::vector<Eigen::AlignedBox2d> box;  // per occluder: the box of its corners' images
+    std::vector<double> top;               // per occluder: its highest corner along normal
+    std::size_t parts = 0;                 // the first `parts` occluders are body parts, then panels
+    // image(x) = (x . wu, x . wv): the map is linear, so a box's images fill the box of centre
+    // image(c) and half-widths |wu| . h, |wv| . h (box_can_shade).
+    Vec3 wu = Vec3::UnitX(), wv = Vec3::UnitY();
+    // x moved along sun onto the plane through the origin with this normal, in (u, v).
+    Vec2 image(const Vec3& x) const {
+      const Vec3 p = x - (x.dot(normal) / n_sun) * sun;
+      return Vec2(p.dot(u), p.dot(v));
+    }
+  };
   // Receivers: the current batch's samples, triangles and chunks, and per receiver its running
   // totals (shadowed area, sampled lit area and its moment) over the step's batches.
   long long last_face_rays = 0;
@@ -158,6 +179,7 @@ struct EmbreeShadowSolver::Impl {
   std::vector<double> face_lit_m2;
   std::vector<Vec3> face_moment;
   std::vector<char> face_culled;  // per receiver: no occluder can reach it, no ray traced
+  OccluderImages face_images;     // the receiver being culled's occluders along the Sun
   // Per body part: its bounding box's corners and whether it is convex (a convex part cannot
   // shade its own faces), for receiver_can_be_shaded().
   std::vector<std::array<Vec3, 8>> part_corners;
@@ -167,10 +189,13 @@ struct EmbreeShadowSolver::Impl {
   void solve_faces(const SolveStep& step, const TraceSetup& setup, Illumination& out);
   void add_face_triangle(int receiver, const Triangle3& tri, const Vec3& lift, const TraceSetup& setup);
   bool receiver_can_be_shaded(const Receiver& receiver, const Vec3& normal, const std::vector<Triangle3>& triangles,
-                              const std::vector<Panel>& posed, const Vec3& sun) const;
+                              const std::vector<Panel>& posed, const Vec3& sun, OccluderImages& images) const;
+  void occluder_images(const Receiver& receiver, const Vec3& normal, const std::vector<Panel>& posed,
+                       const Vec3& sun, OccluderImages& out) const;
   template <class ForEachPoint>
-  bool points_can_be_shaded(const Receiver& receiver, const Vec3& normal, const std::vector<Panel>& posed,
-                            const Vec3& sun, const ForEachPoint& for_each_point) const;
+  bool images_can_shade(const OccluderImages& images, const ForEachPoint& for_each_point) const;
+  int box_shaders(const OccluderImages& images, const Eigen::AlignedBox3d& box) const;
+  int target_shaders(const OccluderImages& images, Eigen::AlignedBox2d target, double lowest) const;
   void trace_face_batch(const TraceSetup& setup);
 
   // The Earth's light: every receiver's geometry and normal at the step's pose, its triangles'
@@ -215,11 +240,12 @@ void EmbreeShadowSolver::Impl::trace_earth_direction(const SolveStep& step, cons
   batch.centre = centre;
   batch.through_body = has_body;
   batch.through_panels = !panels.current.empty();
+  OccluderImages images;
   for (std::size_t r = 0; r < receivers.size(); ++r) {
     if (!(earth_normal[r].dot(d) > 0.0)) continue;  // below the receiving side's plane: nothing
     const std::size_t t0 = earth_first_triangle[r];
     const std::size_t t1 = earth_first_triangle[r + 1];
-    if (options.cull && !receiver_can_be_shaded(receivers[r], earth_normal[r], earth_geometry[r], step.panels, d)) {
+    if (options.cull && !receiver_can_be_shaded(receivers[r], earth_normal[r], earth_geometry[r], step.panels, d, images)) {
       for (std::size_t t = t0; t < t1; ++t) lit[t] = static_cast<long long>(earth_triangles[t].n) * earth_triangles[t].n;
       continue;
     }
@@ -233,12 +259,15 @@ void EmbreeShadowSolver::Impl::trace_earth_direction(const SolveStep& step, cons
         const Eigen::AlignedBox3d& box = earth_chunk_box[c];
         // A packet of samples out of every occluder's reach is lit without Embree, as its rays
         // would find it (the receivers' cull, on the box of the packet's samples).
-        if (options.cull && !points_can_be_shaded(receivers[r], earth_normal[r], step.panels, d, [&](const auto& visit) {
-              for (int k = 0; k < 8; ++k) visit(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
-            })) {
+        // Its rays go only through the scenes that can block them: through no other they are
+        // unblocked, as they would be found there.
+        const int shaders = options.cull ? box_shaders(images, box) : kBodyShades | kPanelsShade;
+        if (shaders == 0) {
           unblocked += static_cast<long long>(chunk.end - chunk.begin);
           continue;
         }
+        batch.through_body = has_body && (shaders & kBodyShades) != 0;
+        batch.through_panels = !panels.current.empty() && (shaders & kPanelsShade) != 0;
         chunk.triangle = 0;
         raytrace_internal::trace_face_chunk(setup, batch, chunk, packet);
         unblocked += chunk.lit;
@@ -355,7 +384,7 @@ void EmbreeShadowSolver::Impl::solve_faces(const SolveStep& step, const TraceSet
     // climb off the surface as a cell's: the Sun is in front of it.
     // Nothing can reach its rays: lit over its whole area at its own centroid (already there), as
     // the rays would find it; none are traced.
-    if (options.cull && !receiver_can_be_shaded(step.receivers[r], normal, face_geometry, step.panels, step.sun)) {
+    if (options.cull && !receiver_can_be_shaded(step.receivers[r], normal, face_geometry, step.panels, step.sun, face_images)) {
       face_lit_m2[r] = step.receivers[r].area_m2;
       face_culled[r] = 1;
       continue;
@@ -380,60 +409,98 @@ void EmbreeShadowSolver::Impl::solve_faces(const SolveStep& step, const TraceSet
 // sends y and x to the same place, and y lies higher along n than x. So an occluder whose box has
 // no corner above the receiver's lowest point, or whose corners' images miss the box of the
 // receiver's images (grown by more than the rays' lift off the surface), shades none of it.
+// `images` is left holding the occluders' images, for tests of parts of the receiver (images_can_shade).
 bool EmbreeShadowSolver::Impl::receiver_can_be_shaded(const Receiver& receiver, const Vec3& normal,
                                                       const std::vector<Triangle3>& triangles,
-                                                      const std::vector<Panel>& posed, const Vec3& sun) const {
-  return points_can_be_shaded(receiver, normal, posed, sun, [&](const auto& visit) {
+                                                      const std::vector<Panel>& posed, const Vec3& sun,
+                                                      OccluderImages& images) const {
+  occluder_images(receiver, normal, posed, sun, images);
+  return images_can_shade(images, [&](const auto& visit) {
     for (const Triangle3& t : triangles) {
       for (const Vec3& x : t) visit(x);
     }
   });
 }
 
-// The test above for any set of receiver points (a receiver's vertices, or the corners of a box
-// holding some of its samples), which `for_each_point` visits.
-template <class ForEachPoint>
-bool EmbreeShadowSolver::Impl::points_can_be_shaded(const Receiver& receiver, const Vec3& normal,
-                                                    const std::vector<Panel>& posed, const Vec3& sun,
-                                                    const ForEachPoint& for_each_point) const {
-  const double n_sun = normal.dot(sun);
+// The receiver's side of that test: the occluders' images along `sun` on the plane through the
+// origin with normal `normal`, and how high each reaches along it. They depend on the receiver and
+// the direction only, so a receiver's packets (images_can_shade) share them.
+void EmbreeShadowSolver::Impl::occluder_images(const Receiver& receiver, const Vec3& normal,
+                                               const std::vector<Panel>& posed, const Vec3& sun,
+                                               OccluderImages& out) const {
+  out.normal = normal;
+  out.sun = sun;
+  out.n_sun = normal.dot(sun);
   const Vec3 a = std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  const Vec3 u = normal.cross(a).normalized();
-  const Vec3 v = normal.cross(u);
-  const auto image = [&](const Vec3& x) {
-    const Vec3 p = x - (x.dot(normal) / n_sun) * sun;
-    return Vec2(p.dot(u), p.dot(v));
-  };
-  Eigen::AlignedBox2d target;
-  double lowest = std::numeric_limits<double>::infinity();
-  for_each_point([&](const Vec3& x) {
-    target.extend(image(x));
-    lowest = std::min(lowest, x.dot(normal));
-  });
-  const double margin = kCullMarginRel * extent_m / n_sun + 100.0 * origin_offset_m / n_sun;
-  target.min().array() -= margin;
-  target.max().array() += margin;
-  const auto may_shade = [&](const Vec3* corners, int count) {
+  out.u = normal.cross(a).normalized();
+  out.v = normal.cross(out.u);
+  out.wu = out.u - (sun.dot(out.u) / out.n_sun) * normal;
+  out.wv = out.v - (sun.dot(out.v) / out.n_sun) * normal;
+  out.box.clear();
+  out.top.clear();
+  const auto add = [&](const Vec3* corners, int count) {
     Eigen::AlignedBox2d box;
-    bool above = false;
+    double top = -std::numeric_limits<double>::infinity();
     for (int c = 0; c < count; ++c) {
-      above = above || corners[c].dot(normal) > lowest - kCullMarginRel * extent_m;
-      box.extend(image(corners[c]));
+      top = std::max(top, corners[c].dot(normal));
+      box.extend(out.image(corners[c]));
     }
-    return above && box.intersects(target);
+    out.box.push_back(box);
+    out.top.push_back(top);
   };
   const int own_part = receiver.kind == ReceiverKind::body_face ? receiver.index : -1;
   const int own_panel = receiver.kind == ReceiverKind::body_face ? -1 : receiver.index;
   for (size_t p = 0; p < part_corners.size(); ++p) {
     if (static_cast<int>(p) == own_part && part_convex[p]) continue;
-    if (may_shade(part_corners[p].data(), 8)) return true;
+    add(part_corners[p].data(), 8);
   }
+  out.parts = out.box.size();
   for (size_t k = 0; k < posed.size(); ++k) {
     if (static_cast<int>(k) == own_panel) continue;
     const std::array<Vec3, 4> corners = posed[k].corners();
-    if (may_shade(corners.data(), 4)) return true;
+    add(corners.data(), 4);
   }
-  return false;
+}
+
+// Whether an occluder of `images` can shade the receiver points `for_each_point` visits: one with
+// a corner above their lowest point (its top) whose images' box meets theirs, grown by the margin.
+template <class ForEachPoint>
+bool EmbreeShadowSolver::Impl::images_can_shade(const OccluderImages& images,
+                                                const ForEachPoint& for_each_point) const {
+  Eigen::AlignedBox2d target;
+  double lowest = std::numeric_limits<double>::infinity();
+  for_each_point([&](const Vec3& x) {
+    target.extend(images.image(x));
+    lowest = std::min(lowest, x.dot(images.normal));
+  });
+  return target_shaders(images, target, lowest) != 0;
+}
+
+// The same for the points of `box` (a packet's samples), from its centre and half-widths: the
+// images' box in closed form, equal to the corners' up to rounding, which the margin covers.
+// Returns target_shaders' mask.
+int EmbreeShadowSolver::Impl::box_shaders(const OccluderImages& images, const Eigen::AlignedBox3d& box) const {
+  const Vec3 c = box.center();
+  const Vec3 h = 0.5 * box.sizes();
+  const double ru = images.wu.cwiseAbs().dot(h), rv = images.wv.cwiseAbs().dot(h);
+  const Vec2 mid(c.dot(images.wu), c.dot(images.wv));
+  const Eigen::AlignedBox2d target(mid - Vec2(ru, rv), mid + Vec2(ru, rv));
+  return target_shaders(images, target, c.dot(images.normal) - images.normal.cwiseAbs().dot(h));
+}
+
+// Which occluders reaching above `lowest` have images meeting `target` grown by the margin:
+// kBodyShades if a body part does, kPanelsShade if a panel does (0: none can shade the points).
+int EmbreeShadowSolver::Impl::target_shaders(const OccluderImages& images, Eigen::AlignedBox2d target,
+                                             double lowest) const {
+  const double margin = kCullMarginRel * extent_m / images.n_sun + 100.0 * origin_offset_m / images.n_sun;
+  target.min().array() -= margin;
+  target.max().array() += margin;
+  int shaders = 0;
+  for (size_t k = 0; k < images.box.size(); ++k) {
+    if (images.top[k] > lowest - kCullMarginRel * extent_m && images.box[k].intersects(target))
+      shaders |= k < images.parts ? kBodyShades : kPanelsShade;
+  }
+  return shaders;
 }
 
 void EmbreeShadowSolver::Impl::add_face_triangle(int receiver, const Triangle3& tri, const Vec3& lift,
