@@ -10,8 +10,10 @@ void trace_face_chunk(const TraceSetup& setup, const FaceBatch& batch, FaceChunk
   const FaceTriangle& tri = (*batch.triangles)[static_cast<std::size_t>(chunk.triangle)];
   // Origins in double relative to the scenes' centre, rounded once to float, like the cells'.
   const Vec3 shift = tri.lift - batch.centre;
-  chunk.lit = 0;
-  chunk.lit_sum = Vec3::Zero();
+  // Counted in locals and stored once: through the reference the compiler must store every
+  // increment (the hot loop of the Earth's rays). The same additions in the same order.
+  int lit = 0;
+  Vec3 lit_sum = Vec3::Zero();
   for (std::size_t first = chunk.begin; first < chunk.end; first += kPacketSize) {
     const int lanes = static_cast<int>(std::min<std::size_t>(kPacketSize, chunk.end - first));
     for (int l = 0; l < kPacketSize; ++l) {
@@ -28,12 +30,14 @@ void trace_face_chunk(const TraceSetup& setup, const FaceBatch& batch, FaceChunk
     }
     for (int l = 0; l < lanes; ++l) {
       if (p.rays.tfar[l] >= 0.0f) {
-        ++chunk.lit;
-        chunk.lit_sum += points[first + static_cast<std::size_t>(l)];
+        ++lit;
+        lit_sum += points[first + static_cast<std::size_t>(l)];
         if (batch.sample_lit) batch.sample_lit[first + static_cast<std::size_t>(l)] = 1;
       }
     }
   }
+  chunk.lit = lit;
+  chunk.lit_sum = lit_sum;
 }
 
 void add_face_chunks(int t, std::size_t first, std::size_t count, std::vector<FaceChunk>& chunks,
