@@ -240,6 +240,7 @@ void EmbreeShadowSolver::Impl::trace_earth_direction(const SolveStep& step, cons
   batch.centre = centre;
   batch.through_body = has_body;
   batch.through_panels = !panels.current.empty();
+  batch.sum_points = false;  // the lit counts alone make the Earth's light
   OccluderImages images;
   for (std::size_t r = 0; r < receivers.size(); ++r) {
     if (!(earth_normal[r].dot(d) > 0.0)) continue;  // below the receiving side's plane: nothing

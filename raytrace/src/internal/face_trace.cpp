@@ -28,6 +28,10 @@ void trace_face_chunk(const TraceSetup& setup, const FaceBatch& batch, FaceChunk
     if (batch.through_body || batch.through_panels) {
       trace_packet(setup, batch.through_body, batch.through_panels, p);
     }
+    if (!batch.sum_points && !batch.sample_lit) {
+      for (int l = 0; l < lanes; ++l) lit += static_cast<int>(p.rays.tfar[l] >= 0.0f);
+      continue;
+    }
     for (int l = 0; l < lanes; ++l) {
       if (p.rays.tfar[l] >= 0.0f) {
         ++lit;

@@ -46,9 +46,13 @@ struct FaceBatch {
   /// When set (one entry per sample of `points`), each unblocked sample's entry is set to 1; a
   /// chunk writes only its own samples' entries. The reflection tracer's sources use it.
   char* sample_lit = nullptr;
+  /// Whether chunks sum their lit points (lit_sum, for the lit centroid); the Earth's directions
+  /// need only the counts, which a branch-free loop takes.
+  bool sum_points = true;
 };
 
-/// Traces chunk's samples and sets its lit and lit_sum; depends only on its arguments.
+/// Traces chunk's samples and sets its lit and (if batch.sum_points) lit_sum; depends only on its
+/// arguments.
 void trace_face_chunk(const TraceSetup& setup, const FaceBatch& batch, FaceChunk& chunk, Packet& p);
 
 /// Appends the chunks of triangle `t` (its n^2 samples from `first`), of `chunk_samples` each (the
