@@ -246,7 +246,8 @@ void EmbreeShadowSolver::Impl::trace_earth_direction(const SolveStep& step, cons
     if (!(earth_normal[r].dot(d) > 0.0)) continue;  // below the receiving side's plane: nothing
     const std::size_t t0 = earth_first_triangle[r];
     const std::size_t t1 = earth_first_triangle[r + 1];
-    if (options.cull && !receiver_can_be_shaded(receivers[r], earth_normal[r], earth_geometry[r], step.panels, d, images)) {
+    if (options.cull &&
+        !receiver_can_be_shaded(receivers[r], earth_normal[r], earth_geometry[r], step.panels, d, images)) {
       for (std::size_t t = t0; t < t1; ++t) lit[t] = static_cast<long long>(earth_triangles[t].n) * earth_triangles[t].n;
       continue;
     }
@@ -385,7 +386,8 @@ void EmbreeShadowSolver::Impl::solve_faces(const SolveStep& step, const TraceSet
     // climb off the surface as a cell's: the Sun is in front of it.
     // Nothing can reach its rays: lit over its whole area at its own centroid (already there), as
     // the rays would find it; none are traced.
-    if (options.cull && !receiver_can_be_shaded(step.receivers[r], normal, face_geometry, step.panels, step.sun, face_images)) {
+    if (options.cull &&
+        !receiver_can_be_shaded(step.receivers[r], normal, face_geometry, step.panels, step.sun, face_images)) {
       face_lit_m2[r] = step.receivers[r].area_m2;
       face_culled[r] = 1;
       continue;
