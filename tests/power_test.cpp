@@ -152,6 +152,27 @@ TEST(PanelPower, EclipseGivesZero) {
   EXPECT_EQ(model.evaluate(dark, kG).power_w, 0.0);
 }
 
+// A model refitted in place at a temperature is the model built at it: the same cell to the bit
+// and the same power for a partly shaded panel (what the thermal panels' carried state relies on).
+TEST(PanelPower, SetTemperatureEqualsBuildingAtIt) {
+  const Panel panel = datasheet_panel(20, 4);
+  PanelElectrical hot = rows(panel, 10, 1);
+  hot.temperature_c = 71.5;
+  const PanelPowerModel built(hot, panel);
+  PanelPowerModel moved(rows(panel, 10, 1), panel);
+  ASSERT_NE(moved.cell().a_v, built.cell().a_v);
+  moved.set_temperature(71.5);
+  EXPECT_EQ(moved.electrical().temperature_c, 71.5);
+  EXPECT_EQ(moved.cell().iph_a, built.cell().iph_a);
+  EXPECT_EQ(moved.cell().i0_a, built.cell().i0_a);
+  EXPECT_EQ(moved.cell().a_v, built.cell().a_v);
+  EXPECT_EQ(moved.cell().rs_ohm, built.cell().rs_ohm);
+  EXPECT_EQ(moved.cell().rsh_ohm, built.cell().rsh_ohm);
+  std::vector<double> f(80, 1.0);
+  for (int c = 0; c < 20; c += 3) f[static_cast<size_t>(c)] = 0.25;
+  EXPECT_EQ(moved.evaluate(f, kG).power_w, built.evaluate(f, kG).power_w);
+}
+
 // One string of 10 cells, cell 0 fully shaded, no bypass diode. The dark cell is its shunt
 // resistance in series (its diode passes at most I0 in reverse), so the string delivers
 // P(I) = I (9 V_cell(I) - Rsh I); V_cell stays within 0.3 % of Voc at these currents, so the
