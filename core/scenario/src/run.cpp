@@ -3,6 +3,7 @@
 #include "internal/cost_figures.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/srp.hpp"
+#include "umbra/scenario/panel_power.hpp"
 #include "umbra/scenario/spacecraft_srp.hpp"
 #include "umbra/scenario/solver_factory.hpp"
 
@@ -20,6 +21,28 @@ namespace {
 
 SolverMethod method_of(const Scenario& scenario, const std::optional<SolverMethod>& method) {
   return method.value_or(scenario.solver.method);
+}
+
+// What is solved for a request: the cells too where a panel has an electrical layout, since its
+// power needs them for the cells' mismatch (as a run solves them: run_options); they are dropped
+// again when the request did not ask for them (finish_instant).
+InstantRequest solved_request(const Scenario& scenario, const InstantRequest& request) {
+  internal::check_spacecraft(scenario, request.spacecraft);
+  InstantRequest out = request;
+  const SpacecraftConfig& sc = scenario.spacecraft[request.spacecraft];
+  for (size_t i = 0; i < sc.spacecraft.panels.size() && !out.cells; ++i) out.cells = sc.electrical_of(i) != nullptr;
+  return out;
+}
+
+// After the solve: the reflections, the power (the snapshot's rule: evaluate_instant_power), and
+// the cells only when asked for.
+void finish_instant(const Scenario& scenario, const InstantRequest& request, Instant& out) {
+  const SpacecraftConfig& sc = scenario.spacecraft[request.spacecraft];
+  trace_step_reflections(scenario, sc, out.state, out.illumination);
+  evaluate_instant_power(sc, out.state, out.illumination);
+  if (!request.cells) {
+    for (PanelIllumination& p : out.illumination.panels) p.cell_lit_fraction.clear();
+  }
 }
 
 }  // namespace
@@ -88,12 +111,13 @@ Instant internal::place_instant(const Scenario& scenario, const InstantRequest& 
   return out;
 }
 
-Instant solve_instant(const Scenario& scenario, const InstantRequest& request) {
+Instant solve_instant(const Scenario& scenario, const InstantRequest& asked) {
+  const InstantRequest request = solved_request(scenario, asked);
   Instant out = internal::place_instant(scenario, request);
   check_limits(estimate_instant(scenario, request, out.state), "snapshot");
   auto solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
   solver->solve(out.state.body, SolveOptions{request.cells, request.faces}, out.illumination);
-  trace_step_reflections(scenario, scenario.spacecraft[request.spacecraft], out.state, out.illumination);
+  finish_instant(scenario, asked, out);
   return out;
 }
 
@@ -123,12 +147,14 @@ std::shared_ptr<const internal::CraftFigures> InstantSolver::figures(size_t spac
   return pool_->figures.emplace(spacecraft, std::move(f)).first->second;
 }
 
-WorkEstimate InstantSolver::estimate(const InstantRequest& request) const {
+WorkEstimate InstantSolver::estimate(const InstantRequest& asked) const {
+  const InstantRequest request = solved_request(*scenario_, asked);
   return internal::estimate_unplaced_instant(*scenario_, request, *figures(request.spacecraft));
 }
 
-Instant InstantSolver::solve(const InstantRequest& request) const {
+Instant InstantSolver::solve(const InstantRequest& asked) const {
   const Scenario& scenario = *scenario_;
+  const InstantRequest request = solved_request(scenario, asked);
   Instant out = internal::place_instant(scenario, request);
   check_limits(internal::estimate_instant(scenario, request, *figures(request.spacecraft), &out.state), "snapshot");
   const auto key = std::make_pair(request.spacecraft, out.method);
@@ -143,9 +169,11 @@ Instant InstantSolver::solve(const InstantRequest& request) const {
   }
   if (!solver) solver = make_solver(out.method, scenario, scenario.spacecraft[request.spacecraft].spacecraft);
   solver->solve(out.state.body, SolveOptions{request.cells, request.faces}, out.illumination);
-  trace_step_reflections(scenario, scenario.spacecraft[request.spacecraft], out.state, out.illumination);
-  std::lock_guard lock(pool_->mutex);
-  pool_->idle[key].push_back(std::move(solver));
+  {
+    std::lock_guard lock(pool_->mutex);
+    pool_->idle[key].push_back(std::move(solver));
+  }
+  finish_instant(scenario, asked, out);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include "umbra/model/error.hpp"
 #include "umbra/model/sun_disk.hpp"
 #include "umbra/scenario/cost.hpp"
+#include "umbra/scenario/panel_power.hpp"
 #include "umbra/scenario/spacecraft_srp.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -177,30 +178,6 @@ double solar_flux_w_m2(const StepState& state) {
   return kSolarFluxAt1Au_W_m2 * au * au;
 }
 
-namespace {
-
-// Panels with a "thermal" key are left to the carried state (carried_state.cpp), which evaluates
-// them in step order at their temperature.
-void evaluate_power(const std::vector<std::unique_ptr<const PanelPowerModel>>& models, const SpacecraftConfig& sc,
-                    bool per_string, StepState& state, const Illumination& result) {
-  state.power.assign(result.panels.size(), std::nullopt);
-  state.power_ideal.assign(result.panels.size(), std::nullopt);
-  const double flux = solar_flux_w_m2(state);
-  for (size_t i = 0; i < result.panels.size() && i < models.size(); ++i) {
-    const PanelPowerModel* model = models[i].get();
-    if (!model || sc.thermal_of(i)) continue;
-    // The cells' lit fractions already carry the Earth's sunlit fraction: the model gets the
-    // plane irradiance before any shadow, flux * cos(incidence).
-    const PanelIllumination& p = result.panels[i];
-    PanelIllumination scratch;
-    const internal::CellLight light = internal::cell_light(p, flux * std::max(0.0, std::cos(p.incidence_rad)), scratch);
-    state.power[i] = model->evaluate(*light.result, light.irradiance_w_m2, per_string);
-    state.power_ideal[i] = model->evaluate_ideal(*light.result, light.irradiance_w_m2);
-  }
-}
-
-}  // namespace
-
 long long run_batch_steps(const Scenario& scenario, const RunOptions& options) {
   long long batch = std::max(1, options.batch_steps);
   // A batch holds every one of its steps' results; with per-cell detail that is 8 bytes per cell
@@ -227,7 +204,7 @@ struct StepRunner::Impl {
   long long batch = 1;
   long long next = 0;
   std::vector<SpacecraftTimeline> timelines;
-  std::vector<std::vector<std::unique_ptr<const PanelPowerModel>>> power_models;
+  std::vector<SpacecraftPower> power_models;
   // One solver per spacecraft per worker thread: ShadowSolver::solve is not re-entrant. The same
   // for the reflection tracers of the spacecraft whose SRP follows reflected light.
   tbb::enumerable_thread_specific<std::vector<std::unique_ptr<ShadowSolver>>> solvers;
@@ -253,14 +230,10 @@ struct StepRunner::Impl {
     batch = run_batch_steps(scenario, options);
     // The electrical models, built once (the cell fit, the strings) and shared read-only by the
     // workers: evaluating them is as costly as a projection step, so it runs in the parallel batch.
+    // Panels with a "thermal" key are left to the carried state, which evaluates them in step order
+    // at their temperature.
     power_models.resize(n_sc);
-    for (size_t sc = 0; sc < n_sc && options.power; ++sc) {
-      const SpacecraftConfig& cfg = scenario.spacecraft[sc];
-      for (size_t i = 0; i < cfg.spacecraft.panels.size(); ++i) {
-        const PanelElectrical* e = cfg.electrical_of(i);
-        power_models[sc].push_back(e ? std::make_unique<const PanelPowerModel>(*e, cfg.spacecraft.panels[i]) : nullptr);
-      }
-    }
+    for (size_t sc = 0; sc < n_sc && options.power; ++sc) power_models[sc] = SpacecraftPower(scenario.spacecraft[sc]);
     carriers.resize(n_sc);
     for (size_t sc = 0; sc < n_sc; ++sc) {
       const SpacecraftConfig& cfg = scenario.spacecraft[sc];
@@ -311,7 +284,7 @@ struct StepRunner::Impl {
       // Isolation keeps this thread from picking up another outer step (and re-entering its own
       // solver) while it waits inside the solver's nested parallel loop.
       tbb::this_task_arena::isolate([&] { mine[sc]->solve(states[sc][k].body, options.solve, results[sc][k]); });
-      evaluate_power(power_models[sc], scenario.spacecraft[sc], options.power_strings, states[sc][k], results[sc][k]);
+      power_models[sc].evaluate(states[sc][k], results[sc][k], options.power_strings);
       if (options.solve.faces && traces_reflections(scenario.spacecraft[sc])) {
         auto& tracer = tracers.local()[sc];
         if (!tracer) tracer = std::make_unique<SrpTracer>(scenario, scenario.spacecraft[sc]);

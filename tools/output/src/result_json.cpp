@@ -1,6 +1,7 @@
 #include "umbra/output/result_json.hpp"
 
 #include "umbra/model/earth_absorption.hpp"
+#include "umbra/scenario/panel_power.hpp"
 #include "umbra/scenario/spacecraft_srp.hpp"
 
 #include <nlohmann/json.hpp>
@@ -140,6 +141,20 @@ nlohmann::json snapshot_to_json(const Scenario& scenario, size_t spacecraft, con
   }
   nlohmann::json& panels = j["panels"];
   for (size_t i = 0; i < panels.size() && i < st.hinges.size(); ++i) panels[i]["hinge_deg"] = st.hinges[i].angle_rad * kRadToDeg;
+  // The Sun's irradiance on each panel's plane and, with an electrical layout, its power (null
+  // without); a thermal panel's temperature, with the rule that chose it (panel_power.hpp).
+  const std::vector<PanelIllumination>& solved = instant.illumination.panels;
+  for (size_t i = 0; i < panels.size() && i < solved.size(); ++i) {
+    nlohmann::json& p = panels[i];
+    p["irradiance_w_m2"] = panel_irradiance_w_m2(st, solved[i]);
+    const bool powered = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
+    p["power_w"] = powered ? nlohmann::json(st.power[i]->power_w) : nlohmann::json(nullptr);
+    p["power_ideal_w"] = powered ? nlohmann::json(st.power_ideal[i]->power_w) : nlohmann::json(nullptr);
+    if (i < st.temperature_c.size() && st.temperature_c[i]) {
+      p["temperature_c"] = *st.temperature_c[i];
+      p["temperature_basis"] = kInstantTemperatureBasis;
+    }
+  }
   // The Earth's light on each side [W/m^2], only with earth_radiation (other snapshots unchanged).
   if (scenario.earth_radiation) {
     const std::vector<PanelIllumination>& lit = instant.illumination.panels;

@@ -39,7 +39,10 @@ SolverFactory solver_factory(const Scenario& scenario, SolverMethod method);
 
 /// One instant of one spacecraft, solved.
 struct Instant {
-  StepState state;            ///< where everything is (steering replayed as a run has it)
+  /// Where everything is (steering replayed as a run has it), and the power of the panels with an
+  /// electrical layout, the thermal ones at their equilibrium temperature (evaluate_instant_power,
+  /// panel_power.hpp).
+  StepState state;
   Illumination illumination;  ///< complete: the Earth's penumbra applied
   SolverMethod method = SolverMethod::raytrace;
 };
@@ -49,7 +52,7 @@ struct InstantRequest {
   std::optional<Epoch> at;             ///< none: the scenario's start
   std::optional<long long> step;       ///< instead of `at`: step k of the run
   std::optional<SolverMethod> method;  ///< none: the scenario's solver.method
-  bool cells = true;                   ///< per-cell lit fractions
+  bool cells = true;                   ///< per-cell lit fractions (solved anyway for the power, but kept only when asked)
   bool faces = false;                  ///< every receiver's lit area (Illumination::faces)
 };
 

@@ -22,8 +22,10 @@ nlohmann::json faces_to_json(const Scenario& scenario, size_t spacecraft, const 
 
 /// What `umbra snapshot` prints (and the service's snapshot process returns): illumination_to_json
 /// plus scenario, spacecraft, method, time_utc, sun_gcrf and sc_gcrf_m (not for a fixed Sun, which
-/// has no time), each panel's hinge_deg (and with earth_radiation earth_front and earth_back:
-/// {albedo_w_m2, ir_w_m2}), and with faces solved `faces` and `srp` (faces_to_json).
+/// has no time), each panel's hinge_deg, irradiance_w_m2 (panel_irradiance_w_m2), power_w and
+/// power_ideal_w (null without an electrical layout), with a "thermal" key temperature_c and
+/// temperature_basis ("equilibrium": evaluate_instant_power), with earth_radiation earth_front and
+/// earth_back ({albedo_w_m2, ir_w_m2}), and with faces solved `faces` and `srp` (faces_to_json).
 nlohmann::json snapshot_to_json(const Scenario& scenario, size_t spacecraft, const Instant& instant, bool with_cells);
 
 }  // namespace umbra
