@@ -14,6 +14,9 @@
 #include <filesystem>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <vector>
+#include <algorithm>
 #include <sstream>
 
 #include "support/compare.hpp"
@@ -256,6 +259,63 @@ TEST_F(Cli, SnapshotGivesTheEarthsLightPerPanelAndFaceOnlyWithEarthRadiation) {
   ASSERT_EQ(plain.status, kExitOk) << plain.err;
   EXPECT_EQ(plain.out.find("earth"), std::string::npos) << plain.out;
   EXPECT_EQ(plain.out.find("erp_"), std::string::npos);
+}
+
+// Issue 28 item 10: a snapshot gives each panel's irradiance and power, as the run's timeseries.csv
+// has them at that step, and says at which temperature a thermal panel's power was taken.
+TEST_F(Cli, SnapshotGivesTheRunsIrradianceAndPower) {
+  std::ifstream in(std::string(UMBRA_SOURCE_DIR) + "/examples/paper_single_axis_power.json");
+  json scenario = json::parse(in);
+  scenario["duration_s"] = 1200;
+  const std::string file = write("power.json", scenario.dump());
+  const std::string out = (dir / "out").string();
+  const CliResult run = cli({"run", file, "--out", out, "--quiet", "--no-curves"});
+  ASSERT_EQ(run.status, kExitOk) << run.err;
+  // timeseries.csv: the rows of step 10 (t = 600 s), one per panel.
+  std::ifstream rows(dir / "out" / "timeseries.csv");
+  std::string line;
+  std::getline(rows, line);
+  std::vector<std::string> header;
+  for (std::stringstream cols(line); std::getline(cols, line, ',');) header.push_back(line);
+  const auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  std::map<std::string, std::vector<std::string>> at_600;
+  while (std::getline(rows, line)) {
+    std::vector<std::string> f;
+    for (std::stringstream cols(line); std::getline(cols, line, ',');) f.push_back(line);
+    if (f.size() == header.size() && f[column("t_s")] == "600.000") at_600[f[column("panel")]] = f;
+  }
+  ASSERT_EQ(at_600.size(), 2u);
+  const CliResult snap = cli({"snapshot", file, "--at", "600"});
+  ASSERT_EQ(snap.status, kExitOk) << snap.err;
+  const json j = json::parse(snap.out);
+  for (const json& p : j["panels"]) {
+    const std::vector<std::string>& row = at_600.at(p["name"].get<std::string>());
+    for (const char* key : {"irradiance_w_m2", "power_w", "power_ideal_w"}) {
+      ASSERT_TRUE(p[key].is_number()) << key << " in " << p.dump();
+      const double csv = std::stod(row[column(key)]);  // printed to 9 significant digits
+      EXPECT_NEAR(p[key].get<double>(), csv, 1e-8 * std::abs(csv) + 1e-12) << key;
+    }
+    EXPECT_GT(p["power_w"].get<double>(), 1.0);
+    EXPECT_FALSE(p.contains("temperature_c"));
+  }
+  // Without an electrical layout the power is null; the irradiance is still there.
+  for (json& p : scenario["panels"]) p.erase("electrical");
+  const json plain = json::parse(cli({"snapshot", write("plain.json", scenario.dump()), "--at", "600"}).out);
+  EXPECT_TRUE(plain["panels"][0]["power_w"].is_null());
+  EXPECT_EQ(plain["panels"][0]["irradiance_w_m2"], j["panels"][0]["irradiance_w_m2"]);
+  // A thermal panel: its temperature and the rule that chose it.
+  const CliResult thermal =
+      cli({"snapshot", std::string(UMBRA_SOURCE_DIR) + "/examples/leo_power_budget.json", "--at", "1200", "--faces"});
+  ASSERT_EQ(thermal.status, kExitOk) << thermal.err;
+  const json t = json::parse(thermal.out);
+  for (const json& p : t["panels"]) {
+    EXPECT_EQ(p["temperature_basis"], "equilibrium") << p.dump();
+    EXPECT_TRUE(p["temperature_c"].is_number());
+    EXPECT_TRUE(p["power_w"].is_number());
+  }
+  EXPECT_FALSE(t["faces"].empty());
 }
 
 TEST_F(Cli, PrintDefaultGivesAScenarioThatLoads) {
