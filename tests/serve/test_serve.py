@@ -120,6 +120,26 @@ def test_snapshot_with_faces_gives_every_receiver_and_the_srp_as_the_cli(server)
     assert "faces" not in json.loads(execute(server, "snapshot", {"scenario": s, "at": "780"})[1])
 
 
+def test_snapshot_gives_the_panels_irradiance_and_power_as_the_cli(server):
+    # Issue 28 item 10: the power of the panels with an electrical layout, a thermal panel's
+    # temperature and the rule that chose it, and with faces the receivers and the SRP.
+    for name, at in (("paper_single_axis_power.json", "600"), ("leo_power_budget.json", "1200")):
+        _, body = execute(server, "snapshot", {"scenario": example(name), "at": at, "faces": True})
+        cli = umbra("snapshot", os.path.join(ROOT, "examples", name), "--at", at, "--faces")
+        assert body == cli
+        got = json.loads(body)
+        for p in got["panels"]:
+            assert p["irradiance_w_m2"] >= 0 and isinstance(p["power_w"], float), p
+            assert p["power_w"] <= p["power_ideal_w"] + 1e-9
+        assert got["faces"]
+    lit = json.loads(execute(server, "snapshot", {"scenario": example("paper_single_axis_power.json"),
+                                                  "at": "600"})[1])
+    assert all(p["power_w"] > 1 for p in lit["panels"]) and "temperature_c" not in lit["panels"][0]
+    thermal = json.loads(execute(server, "snapshot", {"scenario": example("leo_power_budget.json"),
+                                                      "at": "1200"})[1])
+    assert {p["temperature_basis"] for p in thermal["panels"]} == {"equilibrium"}
+
+
 def test_sync_requests_for_one_scenario_reuse_it_and_agree(server):
     scenario = default_scenario()
     bodies = [execute(server, "snapshot", {"scenario": scenario, "at": str(t)})[1] for t in (0, 60, 0)]
