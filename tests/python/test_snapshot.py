@@ -14,8 +14,8 @@ import umbra
 from conftest import EXAMPLES, assert_same_fields, fixed_sun_dict, run_cli
 
 
-def cli_snapshot(exe, scenario=None, method=None, at=None, spacecraft=None):
-    args = ["snapshot", "--cells"]
+def cli_snapshot(exe, scenario=None, method=None, at=None, spacecraft=None, faces=False):
+    args = ["snapshot", "--cells"] + (["--faces"] if faces else [])
     if scenario is not None:
         args.append(scenario)
     if method:
@@ -44,6 +44,10 @@ def assert_same_as_cli(snap, j):
         # The Earth's light: both only with earth_radiation, then the same doubles.
         assert p.earth_front == q.get("earth_front")
         assert p.earth_back == q.get("earth_back")
+        # The irradiance and the power (None without an electrical layout), a thermal panel's temperature.
+        assert p.irradiance_w_m2 == q["irradiance_w_m2"]
+        assert p.power_w == q["power_w"] and p.power_ideal_w == q["power_ideal_w"]
+        assert p.temperature_c == q.get("temperature_c")
         m, n = q["cells"]
         flat = q["cell_lit_fraction"]
         assert p.cells.shape == (n, m)
@@ -85,6 +89,27 @@ def test_scenario_files_match_cli(umbra_exe):
     assert_same_as_cli(umbra.Scenario.from_file(two).snapshot(at=at, spacecraft=1), j)
 
 
+def test_power_faces_and_srp_match_cli(umbra_exe):
+    # Issue 28 item 10: the power of the panels with an electrical layout (a thermal one at its
+    # plate's equilibrium), and with faces=True every receiver and the SRP, as `umbra snapshot --faces`.
+    for name, at in (("paper_single_axis_power.json", "600"), ("leo_power_budget.json", "1200"),
+                     ("dish_srp.json", "780")):
+        path = str(EXAMPLES / name)
+        j = cli_snapshot(umbra_exe, path, at=at, faces=True)
+        snap = umbra.Scenario.from_file(path).snapshot(at=float(at), cells=True, faces=True)
+        assert_same_as_cli(snap, j)
+        assert snap.faces == j["faces"] and snap.srp == j["srp"]
+        plain = umbra.Scenario.from_file(path).snapshot(at=float(at), cells=False)
+        assert plain.faces is None and plain.srp is None
+        assert [p.power_w for p in plain.panels] == [p["power_w"] for p in j["panels"]]
+    powered = umbra.Scenario.from_file(EXAMPLES / "paper_single_axis_power.json").snapshot(at=600)
+    assert all(p.power_w > 1 and p.power_w <= p.power_ideal_w + 1e-9 for p in powered.panels)
+    thermal = umbra.Scenario.from_file(EXAMPLES / "leo_power_budget.json").snapshot(at=1200)
+    assert all(p.temperature_c is not None and p.power_w is not None for p in thermal.panels)
+    dish = umbra.Scenario.from_file(EXAMPLES / "dish_srp.json").snapshot(at=780, faces=True)
+    assert len(dish.faces) == 66 and dish.srp["torque_body_Nm"] != [0, 0, 0]
+
+
 def test_snapshot_fields():
     scn = umbra.Scenario.default()
     snap = scn.snapshot()
@@ -99,7 +124,7 @@ def test_snapshot_fields():
         snap.panel("nope")
     for p in snap.panels:
         assert p.lit_area_m2 + p.shadow_area_m2 == pytest.approx(p.area_m2)
-        assert p.power_w is None  # snapshots do not evaluate power
+        assert p.power_w is None  # the default scenario has no electrical layout
     assert "wing_py" in repr(snap.panels[0]) and "default-smallsat" in repr(snap)
 
 

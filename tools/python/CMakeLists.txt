@@ -38,7 +38,7 @@ message(STATUS "umbra Python module: for ${Python3_EXECUTABLE} (Python ${Python3
 
 # The libraries are static; an extension module is a shared object, so everything linked into it
 # must be position-independent code.
-set_target_properties(umbra_model umbra_flight umbra_scenario umbra_raytrace umbra_projection
+set_target_properties(umbra_model umbra_flight umbra_scenario umbra_raytrace umbra_projection umbra_output
                       PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(UMBRA_PYTHON_PACKAGE_DIR "${PROJECT_BINARY_DIR}/python/umbra")
@@ -50,7 +50,8 @@ pybind11_add_module(umbra_python src/module.cpp src/errors.cpp src/arguments.cpp
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_link_options(umbra_python PRIVATE -flto=auto)
 endif()
-target_link_libraries(umbra_python PRIVATE umbra::scenario nlohmann_json::nlohmann_json TBB::tbb umbra_warnings)
+# umbra::output for the snapshot's faces and SRP in the very form the CLI prints them (faces_to_json).
+target_link_libraries(umbra_python PRIVATE umbra::scenario umbra::output nlohmann_json::nlohmann_json TBB::tbb umbra_warnings)
 target_include_directories(umbra_python PRIVATE src)
 set_target_properties(umbra_python PROPERTIES
   OUTPUT_NAME _umbra

@@ -6,6 +6,7 @@
 
 #include "umbra/model/error.hpp"
 #include "umbra/model/geometry.hpp"
+#include "umbra/scenario/panel_power.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -112,11 +113,26 @@ void bind_panel(py::module_& m) {
       "solved without per-cell detail (cells=False).");
   panel.def_property_readonly(
       "power_w", [](const PanelView& v) { return power_w(v, false); },
-      "Electrical power at the operating point [W]: steps of a run (Scenario.steps) of panels with an\n"
-      "electrical layout; None otherwise (snapshots do not evaluate power).");
+      "Electrical power at the operating point [W] of a panel with an electrical layout; None without one.\n"
+      "A thermal panel's is taken at its temperature: in a snapshot its plate's equilibrium temperature\n"
+      "(temperature_c), in Scenario.steps the temperature the run carried into the step.");
   panel.def_property_readonly(
       "power_ideal_w", [](const PanelView& v) { return power_w(v, true); },
       "The same power with the lit area spread evenly over the cells (no mismatch) [W]; None as power_w.");
+  panel.def_property_readonly(
+      "irradiance_w_m2", [](const PanelView& v) { return panel_irradiance_w_m2(v.owner->state, v.p()); },
+      "The Sun's irradiance on the panel's plane, the Earth's eclipse included, before the spacecraft's own\n"
+      "shadows: flux x max(0, cos incidence) x sunlit_fraction [W/m^2] (timeseries.csv's irradiance_w_m2).");
+  panel.def_property_readonly(
+      "temperature_c",
+      [](const PanelView& v) -> std::optional<double> {
+        const auto& t = v.owner->state.temperature_c;
+        return v.index < t.size() ? t[v.index] : std::nullopt;
+      },
+      "A panel with a \"thermal\" key: its plate's temperature [C]. In a snapshot (no history) the\n"
+      "equilibrium under the instant's light with the cells' power taken out, at which power_w is taken\n"
+      "(the JSON's temperature_basis \"equilibrium\"); in Scenario.steps the run's, at the end of the step.\n"
+      "None without a thermal key.");
   panel.def_property_readonly(
       "earth_front", [](const PanelView& v) { return earth_light(v, true); },
       "The Earth's light on the front (the cell side), mean over it, the spacecraft's shadows included:\n"

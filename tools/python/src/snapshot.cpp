@@ -5,7 +5,10 @@
 #include "convert.hpp"
 #include "solved.hpp"
 
+#include "umbra/output/result_json.hpp"
 #include "umbra/scenario/run.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -22,6 +25,7 @@ namespace umbra::python {
 std::shared_ptr<Solved> solved_from(const ScenarioCore& core, size_t spacecraft, SolverMethod method) {
   auto out = std::make_shared<Solved>();
   const SpacecraftConfig& sc = core.s().spacecraft[spacecraft];
+  out->scenario = core.scenario;
   out->method = method;
   out->spacecraft = spacecraft;
   out->spacecraft_name = sc.name;
@@ -38,13 +42,14 @@ py::object optional_vec3(bool present, const Vec3& v) {
 
 std::shared_ptr<Solved> snapshot(const ScenarioCore& core, long long spacecraft, const std::optional<std::string>& at,
                                  const std::optional<long long>& step, const std::optional<std::string>& method,
-                                 bool cells, const std::optional<int>& threads) {
+                                 bool cells, bool faces, const std::optional<int>& threads) {
   const char* fn = "snapshot";
   check_threads(fn, threads);
   InstantRequest request;
   request.spacecraft = core.spacecraft_argument(fn, spacecraft);
   request.method = method_argument(fn, method);
   request.cells = cells;
+  request.faces = faces;
   request.step = step;
   if (step && at) argument_error(fn, "step", "give either `at` or `step`, not both");
   auto out = solved_from(core, request.spacecraft, request.method.value_or(core.s().solver.method));
@@ -59,6 +64,16 @@ std::shared_ptr<Solved> snapshot(const ScenarioCore& core, long long spacecraft,
     out->method = instant.method;
   }
   return out;
+}
+
+// The CLI's JSON of the receivers and the SRP (faces_to_json) as Python lists and dicts; None when
+// the instant was solved without faces.
+py::object faces_json(const Solved& s, bool srp) {
+  if (s.illumination.faces.empty() || !s.scenario) return py::none();
+  const Instant instant{s.state, s.illumination, s.method};
+  nlohmann::json total;
+  const nlohmann::json faces = faces_to_json(*s.scenario, s.spacecraft, instant, total);
+  return py::module_::import("json").attr("loads")((srp ? total : faces).dump());
 }
 
 }  // namespace
@@ -129,6 +144,16 @@ void bind_snapshot(py::module_& m, ScenarioClass& core) {
         return out;
       },
       "The panels, in scenario order (list of Panel).");
+  snap.def_property_readonly(
+      "faces", [](const Solved& s) { return faces_json(s, false); },
+      "Every receiver (body faces and panel sides), as `umbra snapshot --faces` JSON's `faces`: a list of\n"
+      "dicts {name, kind, area_m2, lit_area_m2, lit_fraction, incidence_deg, normal_body,\n"
+      "lit_centroid_body_m, absorbed_w_m2, srp_force_body_N, srp_torque_body_Nm} (and `earth` with\n"
+      "earth_radiation). None when solved without faces (snapshot(faces=False)).");
+  snap.def_property_readonly(
+      "srp", [](const Solved& s) { return faces_json(s, true); },
+      "The spacecraft's solar radiation pressure, as the JSON's `srp`: {pressure_pa, force_body_N,\n"
+      "torque_body_Nm, center_of_mass_m, ...}; None without faces or without an `srp` block.");
   snap.def(
       "panel",
       [](const std::shared_ptr<Solved>& s, const std::string& name) {
@@ -147,7 +172,7 @@ void bind_snapshot(py::module_& m, ScenarioClass& core) {
   });
 
   core.def("snapshot", &snapshot, py::arg("spacecraft"), py::arg("at"), py::arg("step"), py::arg("method"),
-           py::arg("cells"), py::arg("threads"));
+           py::arg("cells"), py::arg("faces"), py::arg("threads"));
   m.def(
       "_bench_solve_instant",
       [](const ScenarioCore& c, long long spacecraft, const std::optional<std::string>& method, bool cells, int repeats,

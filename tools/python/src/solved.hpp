@@ -14,6 +14,7 @@
 namespace umbra::python {
 
 struct Solved {
+  std::shared_ptr<const Scenario> scenario;  ///< what solved it (the faces' receivers and SRP model)
   StepState state;
   Illumination illumination;
   SolverMethod method = SolverMethod::raytrace;

@@ -240,7 +240,8 @@ class Scenario:
 
     # ---------------------------------------------------------------------------------- solving
 
-    def snapshot(self, at=None, method=None, cells=True, threads=None, *, spacecraft=None, step=None) -> Snapshot:
+    def snapshot(self, at=None, method=None, cells=True, threads=None, *, spacecraft=None, step=None,
+                 faces=False) -> Snapshot:
         """Solves one instant of one spacecraft (the CLI's `umbra snapshot`).
 
         at:         the instant: None (the scenario's start), an ISO-8601 UTC string
@@ -255,6 +256,12 @@ class Scenario:
         spacecraft: name or index (default: the first).
         step:       instead of `at`, step k of the run (0-based), with the steering the run has
                     there (rate-limited hinges replayed from the start).
+        faces:      also solve every receiver (Snapshot.faces) and the SRP (Snapshot.srp), as
+                    `umbra snapshot --faces`.
+
+        Each panel's irradiance_w_m2 and, with an electrical layout, power_w are evaluated as a run
+        does at a step; a thermal panel's power at its plate's equilibrium temperature
+        (Panel.temperature_c), a snapshot having no history.
 
         Panel steering is replayed from the start as a run has it. Returns a Snapshot; its panels'
         numbers equal `umbra snapshot --cells` JSON's. The GIL is released while solving.
@@ -265,7 +272,7 @@ class Scenario:
                 raise TypeError(f"snapshot(): step must be an integer, not {type(step).__name__}")
             step = int(step)
         return self._core.snapshot(
-            self._spacecraft(spacecraft, "snapshot"), at, step, method, bool(cells), threads
+            self._spacecraft(spacecraft, "snapshot"), at, step, method, bool(cells), bool(faces), threads
         )
 
     def compare(self, at=None, *, samples=None, spacecraft=None, threads=None) -> Comparison:
