@@ -161,11 +161,8 @@ def scratch(tmp_path_factory):
     os.symlink(UMBRA, d / "build" / "tools" / "umbra")
     if HAVE_MODULE:
         os.symlink(os.path.join(BUILD, "python"), d / "build" / "python")
-    # The files the snippets name: a mesh part's bus.obj (a 1 m cube) and an upload's bus.glb.
-    cube = ["v %d %d %d" % (x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
-    faces = ["f 1 3 4 2", "f 5 6 8 7", "f 1 2 6 5", "f 3 7 8 4", "f 1 5 7 3", "f 2 4 8 6"]
-    (d / "bus.obj").write_text("\n".join(cube + faces) + "\n")
-    (d / "bus.glb").write_bytes(open(os.path.join(ROOT, "examples", "data", "gltf_spacecraft.gltf"), "rb").read())
+    # The files the snippets name are the repository's own (examples/data/bus.obj, ...): nothing
+    # is made up here that a reader could not find.
     return d
 
 
