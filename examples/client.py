@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
 """A client of `umbra serve` with nothing but Python's standard library: submits a run of a
-scenario, follows its progress (Server-Sent Events), and downloads timeseries.csv.
+scenario, follows its progress (Server-Sent Events), and downloads timeseries.csv and
+summary.json.
 
     umbra serve &                                   # listening on http://127.0.0.1:8080
-    python3 examples/client.py [SCENARIO.json] [--url http://127.0.0.1:8080] [--out timeseries.csv]
+    python3 examples/client.py [SCENARIO.json] [--url http://127.0.0.1:8080] [--out DIR]
         [--token-file FILE]
+
+The files go to the folder DIR (made if missing; default umbra-client-out/JOB, JOB being the job's
+id, so that runs never overwrite each other or litter the current folder); the last line printed
+names where they are.
 
 Without a scenario file the server's embedded default scenario runs. A scenario that names files
 (meshes, TLE, OEM, AEM) has them uploaded first (POST /files) and its "file" keys rewritten to the
@@ -76,7 +81,8 @@ def main():
     ap = argparse.ArgumentParser(description="Submit a run to umbra serve and download its time series.")
     ap.add_argument("scenario", nargs="?", help="scenario JSON file (default: the server's default scenario)")
     ap.add_argument("--url", default="http://127.0.0.1:8080")
-    ap.add_argument("--out", default="timeseries.csv")
+    ap.add_argument("--out", metavar="DIR",
+                    help="folder for timeseries.csv and summary.json (default: umbra-client-out/JOB)")
     ap.add_argument("--token-file")
     args = ap.parse_args()
 
@@ -101,9 +107,18 @@ def main():
     if status["status"] != "successful":
         sys.exit("job %s ended %s: %s" % (job_id, status["status"], status.get("message", "")))
     results = client.call("GET", "/jobs/%s/results" % job_id)
-    with open(args.out, "wb") as f:
-        f.write(client.call("GET", results["timeseries"]["href"], raw=True))
-    print("wrote", args.out, "; the other outputs:", ", ".join(sorted(results)))
+    out = os.path.abspath(args.out or os.path.join("umbra-client-out", job_id))
+    os.makedirs(out, exist_ok=True)
+    wrote = []
+    for output, name in (("timeseries", "timeseries.csv"), ("summary", "summary.json")):
+        if output not in results:
+            continue
+        with open(os.path.join(out, name), "wb") as f:
+            f.write(client.call("GET", results[output]["href"], raw=True))
+        wrote.append(name)
+    others = sorted(set(results) - {"timeseries", "summary"})
+    print("wrote %s into %s; the other outputs (GET /jobs/%s/results): %s" % (", ".join(wrote), out, job_id,
+                                                                          ", ".join(others)))
 
 
 if __name__ == "__main__":
