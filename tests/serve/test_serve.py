@@ -274,6 +274,35 @@ def test_results_before_the_end_and_dismissal(server):
     assert s["status"] == "dismissed"
     wait_until(lambda: "files deleted" in server.json("GET", "/jobs/" + job)["message"], what="the job's files deleted")
     assert server.json("GET", "/jobs/" + job)["status"] == "dismissed"
+    # Its results say it was dismissed, not that they are not ready yet (issue 28 item 19).
+    for path in ("/jobs/%s/results" % job, "/jobs/%s/results/timeseries.csv" % job):
+        status, _, p = problem(server, "GET", path)
+        assert status == 404 and p["type"].endswith("job-dismissed") and p["title"] == "Job Dismissed", p
+        assert "was dismissed" in p["detail"] and "Not Ready" not in p["title"], p
+
+
+def test_a_run_drawing_its_curves_says_so_in_its_status(tmp_path):
+    # Once the steps are solved the job sits at 99 % while its curves are drawn (seconds with
+    # matplotlib): the status message names that phase (issue 28 item 19). A stand-in plot script
+    # holds the drawing until the test has seen the status.
+    gate = tmp_path / "gate"
+    script = tmp_path / "held_curves.py"
+    script.write_text("import os, time\nt = time.monotonic()\n"
+                      "while not os.path.exists(%r) and time.monotonic() - t < 60:\n    time.sleep(0.02)\n" % str(gate))
+    s = Server(tmp_path / "data", env=dict(os.environ, UMBRA_PLOT_SCRIPT=str(script)))
+    try:
+        scenario = example("paper_single_axis_day.json")
+        scenario["duration_s"] = 600
+        job = submit(s, "run", {"scenario": scenario})
+        drawing = wait_until(lambda: (lambda j: j if "drawing the curves" in j["message"] else None)(
+            s.json("GET", "/jobs/" + job)), what="the curves' phase in the status")
+        assert drawing["status"] == "running" and drawing["progress"] == 99, drawing
+        assert drawing["message"] == "steps solved; drawing the curves", drawing
+        gate.write_text("")
+        assert s.wait_job(job)["status"] == "successful"
+    finally:
+        gate.write_text("")
+        assert s.stop() == 0
 
 
 # --- files ------------------------------------------------------------------------------------

@@ -46,7 +46,7 @@ int plot_command(const PlotArgs& a, std::ostream& out, std::ostream& err) {
   }
   const Scenario s = load(file, err);
   const RunOutputs drawn =
-      redraw_run_outputs(s, made.method, dir, RunOutputOptions{true, a.report, stop_flag()}, err);
+      redraw_run_outputs(s, made.method, dir, RunOutputOptions{.curves = true, .report = a.report, .cancel = stop_flag()}, err);
   if (drawn.interrupted) {
     err << "umbra plot: interrupted; run it again to draw the rest\n";
     return kExitInterrupted;

@@ -140,7 +140,7 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
 
   // summary.json is written: the results are complete whatever happens while drawing.
   const RunOutputs extras =
-      write_run_outputs(s, result, dir, RunOutputOptions{!a.no_curves, a.report, stop_flag()}, err);
+      write_run_outputs(s, result, dir, RunOutputOptions{.curves = !a.no_curves, .report = a.report, .cancel = stop_flag()}, err);
 
   print_run_table(result, out);
   // Every file the run wrote (issue 28 item 19: srp.csv, strings.csv and the renders were left out).

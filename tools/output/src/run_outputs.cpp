@@ -59,12 +59,20 @@ bool plot_curves(const std::filesystem::path& dir, std::ostream& err) {
 
 bool cancelled(const RunOutputOptions& options) { return options.cancel && options.cancel->load(); }
 
+void say(const RunOutputOptions& options, const std::string& phase) {
+  if (options.phase) options.phase(phase);
+}
+
 // The curves then the report (which embeds them), each only if not cancelled before it; a
 // cancel that arrives while the plot script runs (Ctrl-C reaches it too) counts as cancelled.
 void draw(const Scenario& s, SolverMethod method, const std::filesystem::path& dir, const WorstStep& worst,
           const RunOutputOptions& options, std::ostream& warnings, RunOutputs& outputs) {
-  if (options.curves && !cancelled(options)) outputs.curves = plot_curves(dir, warnings) && !cancelled(options);
+  if (options.curves && !cancelled(options)) {
+    say(options, "drawing the curves");
+    outputs.curves = plot_curves(dir, warnings) && !cancelled(options);
+  }
   if (options.report && !cancelled(options)) {
+    say(options, "writing the report");
     std::ifstream in(dir / "summary.json");
     if (!in) throw InputError((dir / "summary.json").string(), "", "no complete run there (umbra run writes it)");
     write_report(s, method, nlohmann::json::parse(in), worst, dir);
@@ -81,6 +89,7 @@ RunOutputs write_run_outputs(const Scenario& s, const RunResult& result, const s
   // The shadow masks at the worst-shadowed sunlit step, re-solved with per-cell detail.
   const WorstStep& worst = result.worst;
   if (worst.step >= 0) {
+    say(options, "drawing the masks of the worst-shadowed step");
     InstantRequest at_worst;
     at_worst.spacecraft = worst.spacecraft;
     at_worst.step = worst.step;

@@ -408,7 +408,7 @@ InstantOutput execute_instant(const Execution& e, std::uint64_t answer_bytes) {
 
 RunResult execute_run(const Execution& e, const std::filesystem::path& out_dir, bool resume,
                       const std::atomic<bool>* cancel, const std::function<void(long long, long long)>& progress,
-                      std::ostream& warnings) {
+                      std::ostream& warnings, const std::function<void(const std::string&)>& phase) {
   const Scenario& s = e.scenario();
   RunRequest request;
   request.method = e.instant.method.value_or(s.solver.method);
@@ -418,7 +418,9 @@ RunResult execute_run(const Execution& e, const std::filesystem::path& out_dir, 
   request.cancel = cancel;
   request.progress = progress;
   RunResult result = run_to_files(s, request);
-  if (result.complete()) write_run_outputs(s, result, out_dir, RunOutputOptions{.report = e.report}, warnings);
+  if (result.complete()) {
+    write_run_outputs(s, result, out_dir, RunOutputOptions{.report = e.report, .phase = phase}, warnings);
+  }
   return result;
 }
 

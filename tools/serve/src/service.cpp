@@ -103,7 +103,8 @@ void Service::build_routes() {
   using R = ResponseDoc;
   const R bad_path{400, "A path parameter that is not percent-encoded UTF-8", "exception", {}};
   const R no_job{404, "No such job (" + std::string(kOgcProblem) + "no-such-job)", "exception", {}};
-  const R not_ready{404, "No such job, or its results are not ready (result-not-ready)", "exception", {}};
+  const R not_ready{404, "No such job, its results are not ready (result-not-ready), or it was dismissed (job-dismissed)",
+                    "exception", {}};
   const R invalid{400, "Invalid input: the detail names the key", "exception", {}};
   const R busy_queue{503, "The queue is full (--max-queue) or the server is stopping", "exception", {"Retry-After"}};
   const R full{507, "The data folder is full (--max-data-gb), or its disk has no room for a job's estimated output", "exception", {}};
@@ -153,7 +154,7 @@ void Service::build_routes() {
   route("/jobs/{jobID}/results/{path}",
         {{"GET", "One output by its id, or a file of the job by its path (the files output lists them)",
           {"jobID", "path"}, "", {{200, "The output's bytes", "output", {}}, bad_path,
-                                  {404, "No such job, output or file, or not ready", "exception", {}}}}});
+                                  {404, "No such job, output or file, not ready, or dismissed", "exception", {}}}}});
   route("/files", {{"POST", "Upload a file (scenario, mesh, TLE, OEM, AEM) for scenarios to name as /files/ID",
                     {"name"}, "file",
                     {{201, "The upload", "upload", {"Location"}}, {400, "No body, or a name that is not a plain file name", "exception", {}},

@@ -142,7 +142,15 @@ void Service::run_job(const std::string& id, const Execution& e, bool resume) {
             },
             JobRegistry::Save::throttled);
       };
-      const RunResult r = execute_run(e, store_.out_dir(id), resume, cancel, progress, warnings);
+      // Once every step is solved the job stays at 99 % while the masks, curves and report are drawn
+      // (seconds): the message says which, and that the steps are done.
+      const auto phase = [&](const std::string& what) {
+        registry_.update(id, [&](JobStatus& s) {
+          s.progress = 99;
+          s.message = "steps solved; " + what;
+        });
+      };
+      const RunResult r = execute_run(e, store_.out_dir(id), resume, cancel, progress, warnings, phase);
       complete = r.complete();
       // A shutdown leaves the job running on disk: the next server resumes it.
       if (!complete && stopping_) {
@@ -331,6 +339,14 @@ std::optional<Reply> Service::results_not_ready(const std::string& id) const {
   const auto s = registry_.get(id);
   if (!s) return no_such_job(id);
   if (s->status == "successful") return std::nullopt;
+  // A dismissed job's results are gone for good, not "not ready": still 404 (OGC's status for a
+  // job without results; a client that only reads the status works as before), but its own type
+  // and a detail that say so.
+  if (s->status == "dismissed") {
+    return problem_reply(404, "/problems/job-dismissed", "Job Dismissed",
+                         "job " + id + " was dismissed (DELETE /jobs/" + id + ")" +
+                             (s->message.empty() ? "" : ": " + s->message) + "; it has no results");
+  }
   return problem_reply(404, std::string(kOgcProblem) + "result-not-ready", "Result Not Ready",
                        "job " + id + " is " + s->status + (s->message.empty() ? "" : ": " + s->message));
 }

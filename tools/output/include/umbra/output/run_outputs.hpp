@@ -9,7 +9,9 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
+#include <string>
 
 namespace umbra {
 
@@ -18,6 +20,10 @@ struct RunOutputOptions {
   bool curves = true;                         ///< false: no curves/*.png (`umbra run --no-curves`)
   bool report = false;                        ///< also report.html
   const std::atomic<bool>* cancel = nullptr;  ///< checked before each drawing; set: stop there
+  /// Called before each part is drawn, with what it draws ("drawing the masks of the worst-shadowed
+  /// step", "drawing the curves", "writing the report"): a service job's status says it while the
+  /// solve is done but the job is not. May be empty.
+  std::function<void(const std::string&)> phase = {};
 };
 
 struct RunOutputs {

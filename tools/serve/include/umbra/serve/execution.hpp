@@ -125,10 +125,11 @@ WorkEstimate estimate_execution(const Execution& e);
 InstantOutput execute_instant(const Execution& e, std::uint64_t answer_bytes = 0);
 
 /// run, into `out_dir` as `umbra run --out out_dir` writes it (masks, curves and, when asked,
-/// the report included); `resume` continues partial files left by an interrupted run.
+/// the report included); `resume` continues partial files left by an interrupted run. `phase`
+/// (may be empty) hears what is drawn once the steps are solved (RunOutputOptions::phase).
 RunResult execute_run(const Execution& e, const std::filesystem::path& out_dir, bool resume,
                       const std::atomic<bool>* cancel, const std::function<void(long long, long long)>& progress,
-                      std::ostream& warnings);
+                      std::ostream& warnings, const std::function<void(const std::string&)>& phase = {});
 
 /// srp-table, into `out_dir` as `umbra srp-table --out out_dir` writes it (srp_table_process.cpp);
 /// false when cancelled, with nothing written.
