@@ -5,6 +5,9 @@
 #include "support/cli_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
 
 #include <filesystem>
 #include <fstream>
@@ -289,6 +292,49 @@ TEST(CliPlot, RunWithNoCurvesThenPlotDrawsThem) {
   const CliResult none = cli({"plot", (dir / "curves").string()});
   EXPECT_EQ(none.status, kExitBadInput);
   EXPECT_NE(none.err.find("no complete run there"), std::string::npos) << none.err;
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 28 item 5's flags in the run report: an eclipse under way at the run's start and one still
+// under way at its end are marked cut, and the umbra's entry and exit give each penumbra's time.
+TEST(CliReport, TheEclipseTableShowsCutIntervalsAndThePenumbra) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_report_eclipses";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kExamples + "paper_single_axis_power.json");
+  nlohmann::json s = nlohmann::json::parse(in);
+  // 90 min from 158.6 deg past the epoch's position: the run starts in the Earth's shadow, leaves
+  // it after ~23 min and enters the next one ~5 min before its end.
+  s["duration_s"] = 5400;
+  s["orbit"]["ta_deg"] = 158.6;
+  std::ofstream(dir / "cut.json") << s.dump();
+  const CliResult run = cli({"run", (dir / "cut.json").string(), "--quiet", "--no-curves", "--report", "--out",
+                             (dir / "out").string()});
+  ASSERT_EQ(run.status, kExitOk) << run.err;
+  std::ifstream summary_in(dir / "out" / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_in);
+  const nlohmann::json& ecl = summary["spacecraft"][0]["eclipse_intervals"];
+  ASSERT_EQ(ecl.size(), 2u) << ecl.dump();
+  ASSERT_TRUE(ecl[0]["starts_before_run"].get<bool>() && ecl[1]["ends_after_run"].get<bool>()) << ecl.dump();
+  std::ifstream report_in(dir / "out" / "report.html");
+  const std::string report((std::istreambuf_iterator<char>(report_in)), std::istreambuf_iterator<char>());
+  const std::string table = report.substr(report.find("<h3>Eclipse intervals"));
+  EXPECT_NE(table.find(ecl[0]["entry_utc"].get<std::string>() + " (cut: under way at the run's start)"),
+            std::string::npos) << table.substr(0, 2000);
+  EXPECT_NE(table.find("<td>(cut: still under way at the run's end)</td>"), std::string::npos);
+  EXPECT_NE(table.find("<th>umbra entry (UTC)</th><th>umbra exit (UTC)</th><th>penumbra in / out [s]</th>"),
+            std::string::npos);
+  EXPECT_NE(table.find("<td>" + ecl[0]["umbra_exit_utc"].get<std::string>() + "</td>"), std::string::npos);
+  // The exit penumbra of the first interval and the entry penumbra of the second, to 0.1 s.
+  char out_s[32], in_s[32];
+  std::snprintf(out_s, sizeof out_s, "- / %.1f", ecl[0]["exit_t_s"].get<double>() - ecl[0]["umbra_exit_t_s"].get<double>());
+  std::snprintf(in_s, sizeof in_s, "%.1f / -", ecl[1]["umbra_entry_t_s"].get<double>() - ecl[1]["entry_t_s"].get<double>());
+  EXPECT_NE(table.find(out_s), std::string::npos) << out_s;
+  EXPECT_NE(table.find(in_s), std::string::npos) << in_s;
+  char total[96];
+  std::snprintf(total, sizeof total, "Total eclipse time over the run: %.1f min",
+                summary["spacecraft"][0]["eclipse_total_s"].get<double>() / 60.0);
+  EXPECT_NE(table.find(total), std::string::npos) << total;
   std::filesystem::remove_all(dir);
 }
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 
 namespace umbra {
@@ -258,16 +259,44 @@ std::filesystem::path write_report(const Scenario& s, SolverMethod method, const
     if (ecl.empty()) {
       h << "<p>None: the spacecraft is sunlit throughout the run.</p>\n";
     } else {
+      // Entry and exit are refined between the steps; an interval under way at the run's start or
+      // still at its end is cut there, and says so. The penumbra is the time between the eclipse's
+      // entry and the umbra's, and between the umbra's exit and the eclipse's ("-": cut, or no umbra).
       h << "<table><tr><th>entry (UTC)</th><th>exit (UTC)</th><th>duration [min]</th><th>umbra</th>"
+           "<th>umbra entry (UTC)</th><th>umbra exit (UTC)</th><th>penumbra in / out [s]</th>"
            "<th>min sunlit fraction</th></tr>\n";
+      const auto number_at = [](const nlohmann::json& e, const char* key) -> std::optional<double> {
+        if (!e.contains(key) || !e[key].is_number()) return std::nullopt;
+        return e[key].get<double>();
+      };
+      const auto span = [](const std::optional<double>& from, const std::optional<double>& to) {
+        return from && to ? num(*to - *from, "%.1f") : std::string("-");
+      };
       for (const auto& e : ecl) {
-        h << "<tr><td>" << json_text(e, "entry_utc") << "</td><td>"
-          << (e["exit_utc"].is_null() ? std::string("(after the run)") : json_text(e, "exit_utc"))
+        const bool cut_start = e.value("starts_before_run", false);
+        const bool cut_end = e.value("ends_after_run", false) || e["exit_utc"].is_null();
+        const bool umbra = e["umbra"].get<bool>();
+        const std::optional<double> entry = cut_start ? std::nullopt : number_at(e, "entry_t_s");
+        const std::optional<double> exit = cut_end ? std::nullopt : number_at(e, "exit_t_s");
+        h << "<tr><td>" << json_text(e, "entry_utc") << (cut_start ? " (cut: under way at the run's start)" : "")
+          << "</td><td>" << (cut_end ? std::string("(cut: still under way at the run's end)") : json_text(e, "exit_utc"))
           << "</td><td class=\"n\">" << num(e["duration_s"].get<double>() / 60.0, "%.1f") << "</td><td>"
-          << (e["umbra"].get<bool>() ? "yes" : "penumbra only") << "</td><td class=\"n\">"
-          << num(e["min_sunlit_fraction"].get<double>()) << "</td></tr>\n";
+          << (umbra ? "yes" : "penumbra only") << "</td><td>"
+          << (umbra && cut_start && !number_at(e, "umbra_entry_t_s") ? std::string("(before the run)")
+                                                                     : json_text(e, "umbra_entry_utc"))
+          << "</td><td>"
+          << (umbra && cut_end && !number_at(e, "umbra_exit_t_s") ? std::string("(after the run)")
+                                                                  : json_text(e, "umbra_exit_utc"))
+          << "</td><td class=\"n\">"
+          << (umbra ? span(entry, number_at(e, "umbra_entry_t_s")) + " / " + span(number_at(e, "umbra_exit_t_s"), exit)
+                    : std::string("-"))
+          << "</td><td class=\"n\">" << num(e["min_sunlit_fraction"].get<double>()) << "</td></tr>\n";
       }
       h << "</table>\n";
+      if (sc.contains("eclipse_total_s") && sc["eclipse_total_s"].is_number()) {
+        h << "<p>Total eclipse time over the run: " << num(sc["eclipse_total_s"].get<double>() / 60.0, "%.1f")
+          << " min (penumbra included; cut intervals count within the run only).</p>\n";
+      }
     }
   }
 
