@@ -318,6 +318,19 @@ TEST_F(Cli, SnapshotGivesTheRunsIrradianceAndPower) {
   EXPECT_FALSE(t["faces"].empty());
 }
 
+// Issue 28 item 19: a mesh panel's area is shown to the digits its float32 vertices hold (2, not
+// 1.9999998807907104).
+TEST_F(Cli, MeshPanelAreasAreShownToFloat32Digits) {
+  const CliResult r = cli({"snapshot", std::string(UMBRA_SOURCE_DIR) + "/examples/gltf_spacecraft.json", "--faces"});
+  ASSERT_EQ(r.status, kExitOk) << r.err;
+  const json j = json::parse(r.out);
+  for (const json& p : j["panels"]) EXPECT_EQ(p["area_m2"].get<double>(), 2.0) << p.dump();
+  for (const json& f : j["faces"]) {
+    const double a = f["area_m2"].get<double>();
+    EXPECT_EQ(a, std::stod(std::to_string(a).substr(0, 9))) << f.dump();  // a short decimal
+  }
+}
+
 TEST_F(Cli, PrintDefaultGivesAScenarioThatLoads) {
   const CliResult r = cli({"scenario", "--print-default"});
   ASSERT_EQ(r.status, kExitOk);

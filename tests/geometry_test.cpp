@@ -1,4 +1,5 @@
 #include "umbra/model/geometry.hpp"
+#include "umbra/model/shown_size.hpp"
 #include "umbra/model/spacecraft.hpp"
 
 #include <gtest/gtest.h>
@@ -71,4 +72,19 @@ TEST(Panel, FromCornerRefusesWhatIsNotAPanel) {
 }
 
 }  // namespace
+// Issue 28 item 19: sizes from float32 mesh vertices are shown to the digits a float32 holds.
+TEST(ShownSize, RoundsFloat32NoiseToSevenDigits) {
+  const double from_mesh = static_cast<double>(0.1f) * static_cast<double>(0.3f);
+  EXPECT_NE(from_mesh, 0.03);
+  EXPECT_EQ(shown_size(from_mesh), 0.03);
+  EXPECT_EQ(shown_size(static_cast<double>(2.0f - 2.0f * 1.0f / (1 << 24))), 2.0);
+  EXPECT_EQ(shown_size(0.3 * 0.34), 0.102);  // double's own noise: 0.10200000000000001
+  EXPECT_EQ(shown_size(1.234567891), 1.234568);
+  EXPECT_EQ(shown_size(2.0), 2.0);
+  EXPECT_EQ(shown_size(0.0), 0.0);
+  EXPECT_EQ(shown_size(1e-9 / 3), 3.333333e-10);
+  EXPECT_TRUE(std::isinf(shown_size(std::numeric_limits<double>::infinity())));
+  EXPECT_TRUE(std::isnan(shown_size(std::numeric_limits<double>::quiet_NaN())));
+}
+
 }  // namespace umbra

@@ -255,3 +255,12 @@ def test_methods_and_threads_agree():
     c = scn.snapshot(at=60, method="projection")
     assert c.method == "projection"
     assert c.panels[0].lit_fraction == pytest.approx(a.panels[0].lit_fraction, abs=0.01)
+
+
+def test_mesh_panel_sizes_are_shown_to_float32_digits():
+    # Issue 28 item 19: a 2 x 1 m panel from a glTF file's float32 vertices is 2.0, not
+    # 1.9999998807907104, in Scenario.panels() and in a snapshot's Panel.area_m2 (as the JSON).
+    scn = umbra.Scenario.from_file(EXAMPLES / "gltf_spacecraft.json")
+    for p in scn.panels():
+        assert (p["area_m2"], p["length_m"], p["width_m"]) == (2.0, 2.0, 1.0), p
+    assert [p.area_m2 for p in scn.snapshot().panels] == [2.0, 2.0]

@@ -1,6 +1,7 @@
 #include "umbra/output/result_json.hpp"
 
 #include "umbra/model/earth_absorption.hpp"
+#include "umbra/model/shown_size.hpp"
 #include "umbra/scenario/panel_power.hpp"
 #include "umbra/scenario/spacecraft_srp.hpp"
 
@@ -13,7 +14,7 @@ nlohmann::json illumination_to_json(const Illumination& result, bool with_cells)
   for (const PanelIllumination& p : result.panels) {
     nlohmann::json j = {
         {"name", p.name},
-        {"area_m2", p.area_m2},
+        {"area_m2", shown_size(p.area_m2)},
         {"shadow_area_m2", p.shadow_area_m2},
         {"lit_area_m2", p.lit_area_m2},
         {"lit_fraction", p.lit_fraction},
@@ -63,7 +64,7 @@ nlohmann::json faces_to_json(const Scenario& scenario, size_t spacecraft, const 
     nlohmann::json j = {
         {"name", f.name},
         {"kind", kind_name(receivers[r].kind)},
-        {"area_m2", f.area_m2},
+        {"area_m2", shown_size(f.area_m2)},
         {"lit_area_m2", f.lit_area_m2},
         {"lit_fraction", f.lit_fraction},
         {"incidence_deg", f.incidence_rad * kRadToDeg},

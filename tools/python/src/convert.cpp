@@ -1,6 +1,7 @@
 #include "convert.hpp"
 
 #include "umbra/model/error.hpp"
+#include "umbra/model/shown_size.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -162,9 +163,9 @@ py::object to_datetime(const Epoch& t) {
 py::dict panel_to_dict(const Panel& panel) {
   py::dict d;
   d["name"] = panel.name;
-  d["area_m2"] = panel.area_m2();
-  d["length_m"] = panel.length_m;
-  d["width_m"] = panel.width_m;
+  d["area_m2"] = shown_size(panel.area_m2());
+  d["length_m"] = shown_size(panel.length_m);
+  d["width_m"] = shown_size(panel.width_m);
   d["cells_u"] = panel.cells_u;
   d["cells_v"] = panel.cells_v;
   return d;

@@ -6,6 +6,7 @@
 
 #include "umbra/model/error.hpp"
 #include "umbra/model/geometry.hpp"
+#include "umbra/model/shown_size.hpp"
 #include "umbra/scenario/panel_power.hpp"
 
 #include <pybind11/numpy.h>
@@ -89,7 +90,9 @@ void bind_panel(py::module_& m) {
   def_panel_field(panel, "name", &PanelIllumination::name, "The panel's name in the scenario.");
   panel.def_property_readonly(
       "index", [](const PanelView& v) { return v.index; }, "Its index in the spacecraft's panels.");
-  def_panel_field(panel, "area_m2", &PanelIllumination::area_m2, "P_a: the panel's area [m^2].");
+  panel.def_property_readonly(
+      "area_m2", [](const PanelView& v) { return shown_size(v.p().area_m2); },
+      "P_a: the panel's area [m^2], to the 7 significant digits a mesh's float32 vertices hold (as the JSON).");
   def_panel_field(panel, "shadow_area_m2", &PanelIllumination::shadow_area_m2,
                   "S_a: the area sunlight does not reach [m^2] (the Earth's penumbra included).");
   def_panel_field(panel, "lit_area_m2", &PanelIllumination::lit_area_m2, "I_a = P_a - S_a: the lit area [m^2].");
