@@ -120,6 +120,26 @@ def test_snapshot_with_faces_gives_every_receiver_and_the_srp_as_the_cli(server)
     assert "faces" not in json.loads(execute(server, "snapshot", {"scenario": s, "at": "780"})[1])
 
 
+def test_snapshot_gives_the_panels_irradiance_and_power_as_the_cli(server):
+    # Issue 28 item 10: the power of the panels with an electrical layout, a thermal panel's
+    # temperature and the rule that chose it, and with faces the receivers and the SRP.
+    for name, at in (("paper_single_axis_power.json", "600"), ("leo_power_budget.json", "1200")):
+        _, body = execute(server, "snapshot", {"scenario": example(name), "at": at, "faces": True})
+        cli = umbra("snapshot", os.path.join(ROOT, "examples", name), "--at", at, "--faces")
+        assert body == cli
+        got = json.loads(body)
+        for p in got["panels"]:
+            assert p["irradiance_w_m2"] >= 0 and isinstance(p["power_w"], float), p
+            assert p["power_w"] <= p["power_ideal_w"] + 1e-9
+        assert got["faces"]
+    lit = json.loads(execute(server, "snapshot", {"scenario": example("paper_single_axis_power.json"),
+                                                  "at": "600"})[1])
+    assert all(p["power_w"] > 1 for p in lit["panels"]) and "temperature_c" not in lit["panels"][0]
+    thermal = json.loads(execute(server, "snapshot", {"scenario": example("leo_power_budget.json"),
+                                                      "at": "1200"})[1])
+    assert {p["temperature_basis"] for p in thermal["panels"]} == {"equilibrium"}
+
+
 def test_sync_requests_for_one_scenario_reuse_it_and_agree(server):
     scenario = default_scenario()
     bodies = [execute(server, "snapshot", {"scenario": scenario, "at": str(t)})[1] for t in (0, 60, 0)]
@@ -254,6 +274,35 @@ def test_results_before_the_end_and_dismissal(server):
     assert s["status"] == "dismissed"
     wait_until(lambda: "files deleted" in server.json("GET", "/jobs/" + job)["message"], what="the job's files deleted")
     assert server.json("GET", "/jobs/" + job)["status"] == "dismissed"
+    # Its results say it was dismissed, not that they are not ready yet (issue 28 item 19).
+    for path in ("/jobs/%s/results" % job, "/jobs/%s/results/timeseries.csv" % job):
+        status, _, p = problem(server, "GET", path)
+        assert status == 404 and p["type"].endswith("job-dismissed") and p["title"] == "Job Dismissed", p
+        assert "was dismissed" in p["detail"] and "Not Ready" not in p["title"], p
+
+
+def test_a_run_drawing_its_curves_says_so_in_its_status(tmp_path):
+    # Once the steps are solved the job sits at 99 % while its curves are drawn (seconds with
+    # matplotlib): the status message names that phase (issue 28 item 19). A stand-in plot script
+    # holds the drawing until the test has seen the status.
+    gate = tmp_path / "gate"
+    script = tmp_path / "held_curves.py"
+    script.write_text("import os, time\nt = time.monotonic()\n"
+                      "while not os.path.exists(%r) and time.monotonic() - t < 60:\n    time.sleep(0.02)\n" % str(gate))
+    s = Server(tmp_path / "data", env=dict(os.environ, UMBRA_PLOT_SCRIPT=str(script)))
+    try:
+        scenario = example("paper_single_axis_day.json")
+        scenario["duration_s"] = 600
+        job = submit(s, "run", {"scenario": scenario})
+        drawing = wait_until(lambda: (lambda j: j if "drawing the curves" in j["message"] else None)(
+            s.json("GET", "/jobs/" + job)), what="the curves' phase in the status")
+        assert drawing["status"] == "running" and drawing["progress"] == 99, drawing
+        assert drawing["message"] == "steps solved; drawing the curves", drawing
+        gate.write_text("")
+        assert s.wait_job(job)["status"] == "successful"
+    finally:
+        gate.write_text("")
+        assert s.stop() == 0
 
 
 # --- files ------------------------------------------------------------------------------------

@@ -1,6 +1,8 @@
 #include "umbra/output/result_json.hpp"
 
 #include "umbra/model/earth_absorption.hpp"
+#include "umbra/model/shown_size.hpp"
+#include "umbra/scenario/panel_power.hpp"
 #include "umbra/scenario/spacecraft_srp.hpp"
 
 #include <nlohmann/json.hpp>
@@ -12,7 +14,7 @@ nlohmann::json illumination_to_json(const Illumination& result, bool with_cells)
   for (const PanelIllumination& p : result.panels) {
     nlohmann::json j = {
         {"name", p.name},
-        {"area_m2", p.area_m2},
+        {"area_m2", shown_size(p.area_m2)},
         {"shadow_area_m2", p.shadow_area_m2},
         {"lit_area_m2", p.lit_area_m2},
         {"lit_fraction", p.lit_fraction},
@@ -62,7 +64,7 @@ nlohmann::json faces_to_json(const Scenario& scenario, size_t spacecraft, const 
     nlohmann::json j = {
         {"name", f.name},
         {"kind", kind_name(receivers[r].kind)},
-        {"area_m2", f.area_m2},
+        {"area_m2", shown_size(f.area_m2)},
         {"lit_area_m2", f.lit_area_m2},
         {"lit_fraction", f.lit_fraction},
         {"incidence_deg", f.incidence_rad * kRadToDeg},
@@ -140,6 +142,20 @@ nlohmann::json snapshot_to_json(const Scenario& scenario, size_t spacecraft, con
   }
   nlohmann::json& panels = j["panels"];
   for (size_t i = 0; i < panels.size() && i < st.hinges.size(); ++i) panels[i]["hinge_deg"] = st.hinges[i].angle_rad * kRadToDeg;
+  // The Sun's irradiance on each panel's plane and, with an electrical layout, its power (null
+  // without); a thermal panel's temperature, with the rule that chose it (panel_power.hpp).
+  const std::vector<PanelIllumination>& solved = instant.illumination.panels;
+  for (size_t i = 0; i < panels.size() && i < solved.size(); ++i) {
+    nlohmann::json& p = panels[i];
+    p["irradiance_w_m2"] = panel_irradiance_w_m2(st, solved[i]);
+    const bool powered = i < st.power.size() && st.power[i] && i < st.power_ideal.size() && st.power_ideal[i];
+    p["power_w"] = powered ? nlohmann::json(st.power[i]->power_w) : nlohmann::json(nullptr);
+    p["power_ideal_w"] = powered ? nlohmann::json(st.power_ideal[i]->power_w) : nlohmann::json(nullptr);
+    if (i < st.temperature_c.size() && st.temperature_c[i]) {
+      p["temperature_c"] = *st.temperature_c[i];
+      p["temperature_basis"] = kInstantTemperatureBasis;
+    }
+  }
   // The Earth's light on each side [W/m^2], only with earth_radiation (other snapshots unchanged).
   if (scenario.earth_radiation) {
     const std::vector<PanelIllumination>& lit = instant.illumination.panels;

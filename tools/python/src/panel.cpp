@@ -6,6 +6,8 @@
 
 #include "umbra/model/error.hpp"
 #include "umbra/model/geometry.hpp"
+#include "umbra/model/shown_size.hpp"
+#include "umbra/scenario/panel_power.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -88,7 +90,9 @@ void bind_panel(py::module_& m) {
   def_panel_field(panel, "name", &PanelIllumination::name, "The panel's name in the scenario.");
   panel.def_property_readonly(
       "index", [](const PanelView& v) { return v.index; }, "Its index in the spacecraft's panels.");
-  def_panel_field(panel, "area_m2", &PanelIllumination::area_m2, "P_a: the panel's area [m^2].");
+  panel.def_property_readonly(
+      "area_m2", [](const PanelView& v) { return shown_size(v.p().area_m2); },
+      "P_a: the panel's area [m^2], to the 7 significant digits a mesh's float32 vertices hold (as the JSON).");
   def_panel_field(panel, "shadow_area_m2", &PanelIllumination::shadow_area_m2,
                   "S_a: the area sunlight does not reach [m^2] (the Earth's penumbra included).");
   def_panel_field(panel, "lit_area_m2", &PanelIllumination::lit_area_m2, "I_a = P_a - S_a: the lit area [m^2].");
@@ -112,11 +116,26 @@ void bind_panel(py::module_& m) {
       "solved without per-cell detail (cells=False).");
   panel.def_property_readonly(
       "power_w", [](const PanelView& v) { return power_w(v, false); },
-      "Electrical power at the operating point [W]: steps of a run (Scenario.steps) of panels with an\n"
-      "electrical layout; None otherwise (snapshots do not evaluate power).");
+      "Electrical power at the operating point [W] of a panel with an electrical layout; None without one.\n"
+      "A thermal panel's is taken at its temperature: in a snapshot its plate's equilibrium temperature\n"
+      "(temperature_c), in Scenario.steps the temperature the run carried into the step.");
   panel.def_property_readonly(
       "power_ideal_w", [](const PanelView& v) { return power_w(v, true); },
       "The same power with the lit area spread evenly over the cells (no mismatch) [W]; None as power_w.");
+  panel.def_property_readonly(
+      "irradiance_w_m2", [](const PanelView& v) { return panel_irradiance_w_m2(v.owner->state, v.p()); },
+      "The Sun's irradiance on the panel's plane, the Earth's eclipse included, before the spacecraft's own\n"
+      "shadows: flux x max(0, cos incidence) x sunlit_fraction [W/m^2] (timeseries.csv's irradiance_w_m2).");
+  panel.def_property_readonly(
+      "temperature_c",
+      [](const PanelView& v) -> std::optional<double> {
+        const auto& t = v.owner->state.temperature_c;
+        return v.index < t.size() ? t[v.index] : std::nullopt;
+      },
+      "A panel with a \"thermal\" key: its plate's temperature [C]. In a snapshot (no history) the\n"
+      "equilibrium under the instant's light with the cells' power taken out, at which power_w is taken\n"
+      "(the JSON's temperature_basis \"equilibrium\"); in Scenario.steps the run's, at the end of the step.\n"
+      "None without a thermal key.");
   panel.def_property_readonly(
       "earth_front", [](const PanelView& v) { return earth_light(v, true); },
       "The Earth's light on the front (the cell side), mean over it, the spacecraft's shadows included:\n"
