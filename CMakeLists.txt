@@ -23,6 +23,8 @@ find_package(assimp REQUIRED)  # -> assimp::assimp (Debian 12: 5.2.5)
 # OpenImageIO's Debian CMake config names a non-existent OpenCV include path; its pkg-config file is right.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
+# NetCDF-4 tables (`umbra run --format netcdf`): Debian's libnetcdf-dev, C API <netcdf.h>.
+pkg_check_modules(NETCDF REQUIRED IMPORTED_TARGET GLOBAL netcdf)
 
 include(GNUInstallDirs)
 include(cmake/umbra_helpers.cmake)

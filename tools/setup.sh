@@ -20,6 +20,8 @@ packages=(
   fonts-dejavu-core
   libgtest-dev libgmock-dev libbenchmark-dev liberfa-dev libcli11-dev nlohmann-json3-dev
   libpolyclipping-dev libassimp-dev
+  # `umbra run --format netcdf`: NetCDF-4 tables; xarray and netCDF4 read them in the tests and docs.
+  libnetcdf-dev python3-netcdf4 python3-xarray
   # `umbra serve`: Boost.Beast and Asio (1.74; not libboost1.81-dev, which would remove scipy).
   libboost-dev
   # `umbra run` under mpirun / srun (tools/cluster): Open MPI.

@@ -194,7 +194,8 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
       throw InputError(scenario.source, "strings",
                        "no panel has an electrical model (panels[].electrical), so there are no strings to write");
   }
-  RunFiles files(scenario, request.out_dir, run_fingerprint(scenario, result.method, request.strings), request.resume);
+  RunFiles files(scenario, request.out_dir, run_fingerprint(scenario, result.method, request.strings, request.tables),
+                 request.resume);
 
   RunOptions options = run_options(scenario, request.strings);
   options.method = result.method;

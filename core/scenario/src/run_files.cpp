@@ -2,6 +2,7 @@
 
 #include "internal/scenario_inputs.hpp"
 #include "internal/series_row.hpp"
+#include "internal/table_output.hpp"
 #include "umbra/model/error.hpp"
 #include "umbra/model/output_file.hpp"
 #include "umbra/version.hpp"
@@ -23,6 +24,8 @@ using internal::RowFile;
 constexpr const char* kFingerprintFile = ".umbra-run";
 
 std::filesystem::path partial(const std::filesystem::path& file) { return file.string() + ".partial"; }
+// Where a table made from the partial files at the end (TableOptions) is written before its rename.
+std::filesystem::path unrenamed(const std::filesystem::path& file) { return file.string() + ".tmp"; }
 
 // .umbra-run, as JSON a person wondering what a folder holds can read: the fingerprint, and the
 // wall time the run's earlier segments spent (summary.json's run_seconds is their sum).
@@ -38,7 +41,9 @@ nlohmann::ordered_json fingerprint_json(const RunFingerprint& f) {
           {"scenario_text", f.scenario_text},
           {"inputs", std::move(inputs)},
           {"method", std::string(to_string(f.method))},
-          {"strings", f.strings}};
+          {"strings", f.strings},
+          {"columns", f.tables.columns},
+          {"format", std::string(to_string(f.tables.format))}};
 }
 
 std::string record_json(const RunFingerprint& f, double run_seconds) {
@@ -65,6 +70,10 @@ std::optional<RunRecord> read_record(const std::filesystem::path& file) {
     if (!method) return std::nullopt;
     f.method = *method;
     f.strings = j.at("strings").get<bool>();
+    f.tables.columns = j.at("columns").get<std::vector<std::string>>();
+    const std::optional<TableFormat> format = kTableFormatNames.parse(j.at("format").get<std::string>());
+    if (!format) return std::nullopt;
+    f.tables.format = *format;
     r.run_seconds = j.at("run_seconds").get<double>();
     return r;
   } catch (const nlohmann::json::exception&) {
@@ -174,6 +183,7 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
       fingerprint_(fingerprint),
       printer_(scenario, fingerprint.strings),
       summary_(scenario) {
+  check_table_options(scenario, fingerprint.tables, fingerprint.strings);
   streams_.push_back({RowFile::series, {}, {}});
   streams_.push_back({RowFile::faces, {}, {}});
   if (writes_srp(scenario)) streams_.push_back({RowFile::srp, {}, {}});
@@ -202,7 +212,7 @@ RunFiles::RunFiles(const Scenario& scenario, const std::filesystem::path& dir, c
 void RunFiles::resume_from_partial() {
   const std::string where = dir_.string();
   if (!std::filesystem::exists(partial(dir_ / "timeseries.csv"))) {
-    if (std::filesystem::exists(dir_ / "timeseries.csv")) {
+    if (std::filesystem::exists(dir_ / table_file_name("timeseries.csv", fingerprint_.tables.format))) {
       throw InputError(where, "--resume", "the run there is already complete");
     }
     if (!std::filesystem::exists(dir_ / kFingerprintFile)) {
@@ -288,6 +298,23 @@ void RunFiles::resume_from_partial() {
   resume_step_ = complete;
 }
 
+void RunFiles::write_tables() {
+  // Written beside their names (`<table>.tmp`, synced), renamed by finish() after summary.json.
+  const TableOptions& tables = fingerprint_.tables;
+  for (const Stream& s : streams_) {
+    const std::filesystem::path from = partial(dir_ / internal::file_name(s.file));
+    const std::filesystem::path to = unrenamed(dir_ / table_file_name(internal::file_name(s.file), tables.format));
+    const std::vector<size_t> kept = internal::kept_columns(internal::columns_of(s.file, scenario_), tables.columns);
+    if (tables.format == TableFormat::netcdf) {
+      internal::write_netcdf_table(scenario_, {s.file, s.rows}, from, to, kept);
+    } else {
+      OutputFile out(to);
+      internal::write_selected_csv(from, out, kept);
+      out.sync();
+    }
+  }
+}
+
 RunFiles::~RunFiles() {
   // A run that stops on an error (a full disk) keeps its time too, when the disk still takes it.
   if (finished_) return;
@@ -343,11 +370,32 @@ std::string RunFiles::finish(const RunInfo& info) {
   // happens while every CSV is still partial, so a full disk here leaves a run that --resume
   // completes; the renames, which need no room, come last, each synced (OutputFile::commit).
   for (Stream& s : streams_) s.out->sync();
+  if (!fingerprint_.tables.whole_csv()) write_tables();
   RunInfo all = info;
   all.run_seconds += earlier_seconds_;
   const std::string text = summary_.json(all);
   write_file_atomically(dir_ / "summary.json", text);
-  for (Stream& s : streams_) s.out->commit(dir_ / internal::file_name(s.file));
+  if (fingerprint_.tables.whole_csv()) {
+    for (Stream& s : streams_) s.out->commit(dir_ / internal::file_name(s.file));
+  } else {
+    // The tables written from the partial files take their place; the partial files go last, so
+    // a run stopped in between still has every row for --resume to finish again.
+    for (Stream& s : streams_) {
+      const std::filesystem::path target = dir_ / table_file_name(internal::file_name(s.file), fingerprint_.tables.format);
+      OutputFile(unrenamed(target), OutputFile::Mode::append).commit(target);
+    }
+    for (Stream& s : streams_) {
+      s.out.reset();
+      std::error_code ec;
+      std::filesystem::remove(partial(dir_ / internal::file_name(s.file)), ec);
+    }
+  }
+  // A table of the other format left by an earlier run in this folder would pass for this run's.
+  const TableFormat other = fingerprint_.tables.format == TableFormat::csv ? TableFormat::netcdf : TableFormat::csv;
+  for (Stream& s : streams_) {
+    std::error_code ec;
+    std::filesystem::remove(dir_ / table_file_name(internal::file_name(s.file), other), ec);
+  }
   finished_ = true;
   std::error_code ec;
   std::filesystem::remove(dir_ / kFingerprintFile, ec);
@@ -388,19 +436,56 @@ std::vector<std::string> RunFingerprint::changes_since(const RunFingerprint& ear
     out.push_back(strings ? "--strings is given now but was not to the interrupted run"
                           : "--strings was given to the interrupted run but not now");
   }
+  if (tables.columns != earlier.tables.columns) {
+    out.push_back("--columns changed from '" + join_names(earlier.tables.columns, ",") + "' to '" +
+                  join_names(tables.columns, ",") + "'");
+  }
+  if (tables.format != earlier.tables.format) {
+    out.push_back("--format changed from " + std::string(to_string(earlier.tables.format)) + " to " +
+                  std::string(to_string(tables.format)));
+  }
   return out;
 }
 
 std::string RunFingerprint::json() const { return fingerprint_json(*this).dump(); }
 
-RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings) {
+RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings, TableOptions tables) {
   RunFingerprint f;
   f.version = UMBRA_VERSION;  // umbra/version.hpp: the one version string
   f.scenario_text = internal::hash_text(scenario.text_hash);
   f.inputs = scenario.inputs;
   f.method = method;
   f.strings = strings;
+  f.tables = std::move(tables);
   return f;
+}
+
+std::string table_file_name(const std::string& csv_name, TableFormat format) {
+  if (format == TableFormat::csv) return csv_name;
+  return std::filesystem::path(csv_name).replace_extension(".nc").string();
+}
+
+void check_table_options(const Scenario& scenario, const TableOptions& tables, bool strings) {
+  if (tables.columns.empty()) return;
+  std::vector<RowFile> files{RowFile::series, RowFile::faces};
+  if (writes_srp(scenario)) files.push_back(RowFile::srp);
+  if (strings) files.push_back(RowFile::strings);
+  if (writes_power_budget(scenario)) files.push_back(RowFile::power_budget);
+  for (const std::string& name : tables.columns) {
+    bool found = false;
+    for (RowFile file : files) {
+      for (const internal::ColumnInfo& c : internal::columns_of(file, scenario)) found = found || c.name == name;
+    }
+    if (found) continue;
+    std::string valid;
+    for (RowFile file : files) {
+      std::vector<std::string> names;
+      for (const internal::ColumnInfo& c : internal::columns_of(file, scenario)) names.push_back(c.name);
+      valid += std::string(valid.empty() ? "" : "; ") + internal::file_name(file) + ": " + join_names(names);
+    }
+    throw InputError(scenario.source, "--columns",
+                     "no table of this run has a column '" + name + "' (the columns are " + valid + ")");
+  }
 }
 
 }  // namespace umbra

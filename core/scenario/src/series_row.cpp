@@ -339,6 +339,28 @@ const std::string& header(RowFile file, const Scenario& scenario) {
   UMBRA_CHECK(false);
 }
 
+namespace {
+
+template <class Source, class Row>
+std::vector<ColumnInfo> infos(const RowSchema<Source, Row>& schema) {
+  std::vector<ColumnInfo> out;
+  for (const auto& c : schema.columns()) out.push_back({c.name, c.format});
+  return out;
+}
+
+}  // namespace
+
+std::vector<ColumnInfo> columns_of(RowFile file, const Scenario& scenario) {
+  switch (file) {
+    case RowFile::series: return infos(series_schema(scenario));
+    case RowFile::faces: return infos(face_schema(scenario));
+    case RowFile::srp: return infos(srp_schema(scenario));
+    case RowFile::strings: return infos(string_schema());
+    case RowFile::power_budget: return infos(budget_schema());
+  }
+  UMBRA_CHECK(false);
+}
+
 size_t rows_per_step(RowFile file, const SpacecraftConfig& sc, const std::vector<Receiver>& receivers) {
   switch (file) {
     case RowFile::series: return sc.spacecraft.panels.size();

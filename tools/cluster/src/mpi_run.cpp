@@ -302,7 +302,7 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   }
   // Rank 0 opens the files (or the partial ones of --resume) and tells every rank where to start;
   // -1: it could not, or some rank loaded another scenario, and it reports why itself.
-  const RunFingerprint fingerprint = run_fingerprint(scenario, result.method, request.strings);
+  const RunFingerprint fingerprint = run_fingerprint(scenario, result.method, request.strings, request.tables);
   const std::vector<int> unlike = ranks_unlike_root(w, fingerprint);
   std::optional<RunFiles> files;
   long long first = 0;

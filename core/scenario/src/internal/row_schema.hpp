@@ -29,6 +29,9 @@ constexpr Format fixed(int precision) { return {std::chars_format::fixed, precis
 /// state a resumed run continues from (a temperature, a state of charge), which must round-trip.
 inline constexpr Format kRoundTrip{std::chars_format::general, -1};
 inline constexpr Format kText{};  ///< a text or integer column (no number format)
+/// A text column (the time, a spacecraft's, panel's or face's name, a string's index): what says
+/// which row a line is, never a figure, so a column selection always keeps it.
+constexpr bool is_text(Format f) { return f.style == kText.style && f.precision == kText.precision; }
 
 /// One field's value: nothing (an empty field: no power model, no inertial frame), a number
 /// (printed in the column's Format), a text or an index.
@@ -110,6 +113,7 @@ class RowSchema {
   /// The header line, with its newline.
   const std::string& header() const { return header_; }
   size_t size() const { return columns_.size(); }
+  const std::vector<Column>& columns() const { return columns_; }
 
   /// Prints `source`'s row into `line` (without the newline).
   void print(CsvLine& line, const Source& source) const {

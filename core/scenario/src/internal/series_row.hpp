@@ -76,6 +76,14 @@ enum class RowFile { series, faces, srp, strings, power_budget };
 const char* file_name(RowFile file);  ///< "timeseries.csv", ...
 const std::string& header(RowFile file, const Scenario& scenario);
 
+/// A column of a file: its name and how it prints (is_text: a column that says which row a line is).
+struct ColumnInfo {
+  std::string name;
+  Format format;
+};
+/// The columns of `file` for `scenario`, in the file's order: what its header lists.
+std::vector<ColumnInfo> columns_of(RowFile file, const Scenario& scenario);
+
 /// How many rows of `file` one step of a spacecraft has (its panels, its body face groups, one SRP
 /// row with an `srp` block, its strings of cells, one budget row with a `power_system`); `receivers` are its make_receivers().
 size_t rows_per_step(RowFile file, const SpacecraftConfig& spacecraft, const std::vector<Receiver>& receivers);

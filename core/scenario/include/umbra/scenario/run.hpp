@@ -106,6 +106,7 @@ struct RunRequest {
   std::filesystem::path out_dir;
   bool resume = false;                        ///< continue the partial files in out_dir (same run_fingerprint())
   bool strings = false;                       ///< also strings.csv
+  TableOptions tables;                        ///< which columns, CSV or NetCDF (check_table_options)
   const std::atomic<bool>* cancel = nullptr;  ///< checked between batches
   std::function<void(long long done, long long total)> progress;
 };

@@ -9,6 +9,7 @@
 // step, rebuilds the totals from the rows kept (read back through the same row reader the totals
 // use) and carries on, so its summary.json equals an uninterrupted run's.
 
+#include "umbra/model/enum_names.hpp"
 #include "umbra/model/output_file.hpp"
 #include "umbra/scenario/run_summary.hpp"
 #include "umbra/scenario/scenario.hpp"
@@ -63,6 +64,32 @@ bool writes_srp(const Scenario& scenario);
 /// Whether a run of the scenario writes power_budget.csv: some spacecraft has a power_system.
 bool writes_power_budget(const Scenario& scenario);
 
+/// The format of the run's tables: CSV (timeseries.csv, ...) or NetCDF-4 (timeseries.nc, ...: CF
+/// conventions, a time coordinate, one variable per column over time x spacecraft x panel).
+enum class TableFormat { csv, netcdf };
+inline constexpr auto kTableFormatNames =
+    enum_names<TableFormat>({{TableFormat::csv, "csv"}, {TableFormat::netcdf, "netcdf"}});
+inline std::string_view to_string(TableFormat f) { return kTableFormatNames.name(f); }
+
+/// What the run's tables hold and how they are written. `columns` empty: every column; else only
+/// the named ones in each table that has them, plus the time and the text columns that say which
+/// row a line is (spacecraft, panel, face, string), which are always kept. The rows are streamed
+/// whole into the partial files (the totals and --resume read them back) and the tables are cut to
+/// the columns, or written as NetCDF, when the run completes.
+struct TableOptions {
+  std::vector<std::string> columns;
+  TableFormat format = TableFormat::csv;
+  bool whole_csv() const { return columns.empty() && format == TableFormat::csv; }
+};
+
+/// Throws InputError (location "--columns") for a column no table of the run has (RunFiles
+/// writes timeseries.csv, faces.csv, srp.csv with writes_srp(), strings.csv with `strings`,
+/// power_budget.csv with writes_power_budget()), naming it and listing each table's columns.
+void check_table_options(const Scenario& scenario, const TableOptions& tables, bool strings);
+
+/// The file name of a table of a run in `format`: "timeseries.csv" -> "timeseries.nc".
+std::string table_file_name(const std::string& csv_name, TableFormat format);
+
 /// What a run's rows depend on, kept in `.umbra-run` (JSON) beside the partial files, so that a
 /// resumed run continues only the same run: the program that writes the rows, the scenario's text,
 /// the content of every file it read (Scenario::inputs) and the options that change rows.
@@ -72,6 +99,7 @@ struct RunFingerprint {
   std::vector<ScenarioInput> inputs;
   SolverMethod method = SolverMethod::raytrace;
   bool strings = false;  ///< strings.csv too
+  TableOptions tables;   ///< --columns, --format: a resumed run must write the same tables
 
   /// What differs in this run from `earlier`'s, one sentence each, naming the input or option
   /// ("body[0].file bus.obj changed since the interrupted run", "--method changed from raytrace to
@@ -82,8 +110,10 @@ struct RunFingerprint {
   std::string json() const;
 };
 
-/// The fingerprint of a run of `scenario` with `method` (and strings.csv with `strings`).
-RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings = false);
+/// The fingerprint of a run of `scenario` with `method` (and strings.csv with `strings`), its
+/// tables as `tables` says.
+RunFingerprint run_fingerprint(const Scenario& scenario, SolverMethod method, bool strings = false,
+                               TableOptions tables = {});
 
 class RunFiles final : public StepSink {
  public:
@@ -114,7 +144,8 @@ class RunFiles final : public StepSink {
   /// earlier segments' of a resumed run). A run stopped by an error records it when destroyed.
   void flush();
 
-  /// Completes the run: renames the CSVs to their final names and writes summary.json
+  /// Completes the run: renames the CSVs to their final names (or writes the tables the
+  /// fingerprint's TableOptions ask for from them, each atomically) and writes summary.json
   /// (atomically), returning its text. `info.run_seconds` is this segment's solve time: a resumed
   /// run's summary.json has it plus the earlier segments' (earlier_seconds()).
   std::string finish(const RunInfo& info);
@@ -127,6 +158,7 @@ class RunFiles final : public StepSink {
 
  private:
   void resume_from_partial();
+  void write_tables();
   void save_seconds();
 
   const Scenario& scenario_;
