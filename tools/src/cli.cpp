@@ -5,6 +5,7 @@
 #include "umbra/model/error.hpp"
 #include "umbra/model/limits.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
+#include "umbra/scenario/run_files.hpp"
 #include "umbra/version.hpp"
 
 #include <CLI/CLI.hpp>
@@ -59,6 +60,12 @@ CLI::App* add_run(CLI::App& app, cli::RunArgs& a) {
   run->add_flag("--resume", a.resume, "Continue an interrupted run in --out from its last complete step");
   run->add_flag("--report", a.report, "Also write report.html (self-contained: curves, tables, renders, masks)");
   run->add_flag("--no-curves", a.no_curves, "Do not draw curves/*.png (umbra plot OUT draws them later)");
+  run->add_option("--columns", a.columns,
+                  "Write only these columns of the tables (comma-separated; time and name columns are always kept)");
+  run->add_option("--format", a.format,
+                  "The tables' format: csv, or netcdf (NetCDF-4, CF conventions; no curves are drawn from it)")
+      ->check(CLI::IsMember(kTableFormatNames.names()))
+      ->capture_default_str();
   return run;
 }
 

@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include "umbra/cluster/cluster.hpp"
+#include "umbra/model/error.hpp"
 #include "umbra/output/run_outputs.hpp"
 #include "umbra/scenario/run.hpp"
 #include "umbra/scenario/run_files.hpp"
@@ -101,6 +102,17 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
   request.out_dir = dir;
   request.resume = a.resume;
   request.strings = a.strings;
+  request.tables.format = kTableFormatNames.parse(a.format).value_or(TableFormat::csv);
+  for (size_t begin = 0; !a.columns.empty();) {  // "a,b,c"; the library checks each name
+    const size_t end = std::min(a.columns.find(',', begin), a.columns.size());
+    request.tables.columns.push_back(a.columns.substr(begin, end - begin));
+    if (end == a.columns.size()) break;
+    begin = end + 1;
+  }
+  // The curves and the report read the CSV tables: a NetCDF run has none to read.
+  const bool netcdf = request.tables.format == TableFormat::netcdf;
+  if (netcdf && a.report)
+    throw InputError(s.source, "--report", "the report is drawn from the CSV tables, not from --format netcdf");
   request.cancel = stop_flag();
   auto last_report = std::chrono::steady_clock::now();
   bool reported = false;
@@ -140,15 +152,16 @@ int run_command(const RunArgs& a, std::ostream& out, std::ostream& err) {
 
   // summary.json is written: the results are complete whatever happens while drawing.
   const RunOutputs extras =
-      write_run_outputs(s, result, dir, RunOutputOptions{!a.no_curves, a.report, stop_flag()}, err);
+      write_run_outputs(s, result, dir, RunOutputOptions{!a.no_curves && !netcdf, a.report, stop_flag()}, err);
 
   print_run_table(result, out);
   // Every file the run wrote (issue 28 item 19: srp.csv, strings.csv and the renders were left out).
-  out << "wrote " << (dir / "timeseries.csv").string() << ", faces.csv";
-  if (writes_srp(s)) out << ", srp.csv";
-  if (a.strings) out << ", strings.csv";
+  const auto table = [&](const char* csv) { return table_file_name(csv, request.tables.format); };
+  out << "wrote " << (dir / table("timeseries.csv")).string() << ", " << table("faces.csv");
+  if (writes_srp(s)) out << ", " << table("srp.csv");
+  if (a.strings) out << ", " << table("strings.csv");
   out << ", summary.json";
-  if (writes_power_budget(s)) out << ", power_budget.csv";
+  if (writes_power_budget(s)) out << ", " << table("power_budget.csv");
   if (extras.mask_count) out << ", masks/ (worst-shadowed step)";
   if (extras.curves) out << ", curves/*.png";
   if (extras.report) out << ", report.html";
