@@ -121,6 +121,8 @@ target_compile_definitions(fuzz_regressions_test PRIVATE UMBRA_FUZZ_NO_MAIN=1 UM
 # The run API that every front end calls (issue 12): resolver, instants, step stream, summary.
 umbra_add_test(NAME run_api SRCS run_api_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(run_api_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The run's tables (issue 28 item 18): --columns, --format netcdf read back through the netCDF C API.
+umbra_add_test(NAME run_tables SRCS run_tables_test.cpp DEPS umbra::scenario PkgConfig::NETCDF nlohmann_json::nlohmann_json umbra_test_support)
 # The cost model and the limits (issue 25): refusals by the functions that do the work, estimates
 # against the real documents and files.
 umbra_add_test(NAME cost SRCS cost_test.cpp DEPS umbra::scenario umbra::output nlohmann_json::nlohmann_json umbra_test_support)

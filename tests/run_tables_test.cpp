@@ -1,0 +1,311 @@
+// The run's tables as TableOptions asks for them (issue 28 item 18): --columns cuts every table to
+// the named columns, the time and the names kept, each field the whole table's; an unknown name is
+// refused naming it and the valid ones; --format netcdf writes NetCDF-4 whose every value is the
+// CSV's, read back through the netCDF C API; --resume refuses a changed choice.
+#include "umbra/model/error.hpp"
+#include "umbra/scenario/run.hpp"
+
+#include <gtest/gtest.h>
+#include <netcdf.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/compare.hpp"
+#include "support/temp_dir.hpp"
+
+namespace umbra {
+namespace {
+
+namespace fs = std::filesystem;
+using Rows = std::vector<std::vector<std::string>>;
+
+// Two spacecraft with different numbers of panels (the NetCDF row dimension is padded), an
+// electrical layout on one panel only (empty power fields elsewhere: the fill value), strings
+// and an srp block on the first spacecraft only (the second has no srp rows).
+const char* kScenario = R"({
+  "name": "tables", "epoch": "2026-03-20T00:00:00Z", "duration_s": 5940, "step_s": 20,
+  "sun": {"model": "precise"}, "solver": {"method": "projection"},
+  "spacecraft": [
+    {"name": "a",
+     "orbit": {"type": "keplerian", "a_m": 6878137, "e": 0.001, "i_deg": 97.4, "raan_deg": 35, "argp_deg": 0,
+               "ta_deg": 0},
+     "attitude": {"type": "nadir"},
+     "body": [{"type": "box", "name": "bus", "size_m": [1, 1, 1.5], "optical": {"specular": 0.2, "diffuse": 0.3}}],
+     "panels": [
+       {"name": "wing", "origin_m": [0, 0.55, -0.5], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 2, "width_m": 1,
+        "cells": [8, 4], "optical": {"specular": 0.1, "diffuse": 0.1}, "optical_back": {"specular": 0, "diffuse": 0.5},
+        "electrical": {"strings": {"layout": "rows", "cells_per_string": 8}}},
+       {"name": "deck", "origin_m": [-0.5, -0.5, 0.76], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 1, "width_m": 1,
+        "cells": [4, 4], "optical": {"specular": 0.1, "diffuse": 0.1},
+        "optical_back": {"specular": 0, "diffuse": 0.5}}],
+     "srp": {"center_of_mass_m": [0, 0, 0], "mass_kg": 100}},
+    {"name": "b",
+     "orbit": {"type": "keplerian", "a_m": 7078137, "e": 0, "i_deg": 51.6, "raan_deg": 200, "argp_deg": 0,
+               "ta_deg": 90},
+     "attitude": {"type": "sun", "axis": [1, 0, 0], "secondary_axis": [0, 0, 1]},
+     "body": [{"type": "box", "name": "bus", "size_m": [0.6, 0.6, 0.6]}],
+     "panels": [{"name": "deck", "origin_m": [0.35, -1, -0.5], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 2,
+                 "width_m": 1, "cells": [4, 4]}]}]})";
+
+class RunTables : public ::testing::Test {
+ protected:
+  fs::path dir = test::fresh_temp_dir(std::string("run_tables_") +
+                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  Scenario scenario = parse_scenario(kScenario, "tables.json", fs::path("."));
+
+  void TearDown() override { fs::remove_all(dir); }
+
+  // `interrupt`: stopped after its first batch.
+  RunResult run(const fs::path& out, const TableOptions& tables, bool resume = false, bool interrupt = false) {
+    std::atomic<bool> cancel{false};
+    RunRequest request;
+    request.out_dir = out;
+    request.resume = resume;
+    request.strings = true;
+    request.tables = tables;
+    request.cancel = &cancel;
+    if (interrupt) request.progress = [&cancel](long long, long long) { cancel = true; };
+    return run_to_files(scenario, request);
+  }
+};
+
+Rows read_csv(const fs::path& file) {
+  Rows rows;
+  std::istringstream in(test::read_file(file));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string>& fields = rows.emplace_back();
+    for (size_t begin = 0;;) {
+      const size_t end = std::min(line.find(',', begin), line.size());
+      fields.push_back(line.substr(begin, end - begin));
+      if (end == line.size()) break;
+      begin = end + 1;
+    }
+  }
+  return rows;
+}
+
+nlohmann::json summary_without_time(const fs::path& out) {
+  nlohmann::json j = nlohmann::json::parse(test::read_file(out / "summary.json"));
+  j.erase("run_seconds");
+  return j;
+}
+
+bool leftovers(const fs::path& out) {
+  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    if (name.ends_with(".partial") || name.ends_with(".tmp") || name == ".umbra-run") return true;
+  }
+  return false;
+}
+
+TEST_F(RunTables, ColumnsKeepTheTimeTheNamesAndTheNamedColumnsAsTheWholeTableHasThem) {
+  ASSERT_TRUE(run(dir / "whole", {}).complete());
+  ASSERT_TRUE(run(dir / "cut", {{"lit_fraction", "power_w", "torque_body_x_Nm"}}).complete());
+  const std::map<std::string, std::vector<std::string>> expected = {
+      {"timeseries.csv", {"time_utc", "t_s", "spacecraft", "panel", "lit_fraction", "power_w"}},
+      {"faces.csv", {"time_utc", "t_s", "spacecraft", "face", "lit_fraction"}},
+      {"srp.csv", {"time_utc", "t_s", "spacecraft", "torque_body_x_Nm"}},
+      {"strings.csv", {"time_utc", "t_s", "spacecraft", "panel", "string", "power_w"}},  // its own power_w
+  };
+  for (const auto& [file, header] : expected) {
+    const Rows whole = read_csv(dir / "whole" / file), cut = read_csv(dir / "cut" / file);
+    ASSERT_EQ(cut.size(), whole.size()) << file;
+    EXPECT_EQ(cut[0], header) << file;
+    std::vector<size_t> index;
+    for (const std::string& name : header)
+      index.push_back(std::find(whole[0].begin(), whole[0].end(), name) - whole[0].begin());
+    for (size_t r = 1; r < whole.size(); ++r) {
+      std::vector<std::string> fields;
+      for (size_t i : index) fields.push_back(whole[r][i]);
+      ASSERT_EQ(cut[r], fields) << file << " line " << r + 1;
+    }
+  }
+  // The totals are the whole run's: they are read from the whole rows.
+  EXPECT_EQ(summary_without_time(dir / "cut"), summary_without_time(dir / "whole"));
+  EXPECT_FALSE(leftovers(dir / "cut"));
+}
+
+TEST_F(RunTables, AnUnknownColumnIsRefusedByNameWithTheValidOnesBeforeAnythingIsWritten) {
+  try {
+    run(dir / "bad", {{"lit_fraction", "lit_fractoin"}});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location(), "--columns");
+    const std::string m = e.message();
+    EXPECT_NE(m.find("'lit_fractoin'"), std::string::npos) << m;
+    EXPECT_NE(m.find("timeseries.csv: time_utc, t_s, spacecraft, panel, sunlit_fraction"), std::string::npos) << m;
+    for (const char* other : {"faces.csv: ", "srp.csv: ", "strings.csv: ", "power_w", "torque_body_x_Nm"})
+      EXPECT_NE(m.find(other), std::string::npos) << other << " in " << m;
+  }
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
+// The NetCDF file of one table, read through the C API.
+class NcReader {
+ public:
+  explicit NcReader(const fs::path& file) { EXPECT_EQ(nc_open(file.c_str(), NC_NOWRITE, &id_), NC_NOERR) << file; }
+  ~NcReader() { nc_close(id_); }
+  NcReader(const NcReader&) = delete;
+  NcReader& operator=(const NcReader&) = delete;
+
+  int var(const std::string& name) const {
+    int v = -1;
+    EXPECT_EQ(nc_inq_varid(id_, name.c_str(), &v), NC_NOERR) << name;
+    return v;
+  }
+  size_t dim(const char* name) const {
+    int d = -1;
+    size_t n = 0;
+    if (nc_inq_dimid(id_, name, &d) != NC_NOERR) return 0;
+    nc_inq_dimlen(id_, d, &n);
+    return n;
+  }
+  std::vector<double> doubles(const std::string& name, size_t count) const {
+    std::vector<double> v(count);
+    EXPECT_EQ(nc_get_var_double(id_, var(name), v.data()), NC_NOERR) << name;
+    return v;
+  }
+  std::vector<std::string> strings(const std::string& name, size_t count) const {
+    std::vector<char*> p(count, nullptr);
+    EXPECT_EQ(nc_get_var_string(id_, var(name), p.data()), NC_NOERR) << name;
+    std::vector<std::string> out(p.begin(), p.end());
+    nc_free_string(count, p.data());
+    return out;
+  }
+  std::string text(const std::string& name, const char* attribute) const {
+    const int v = name.empty() ? NC_GLOBAL : var(name);
+    size_t n = 0;
+    if (nc_inq_attlen(id_, v, attribute, &n) != NC_NOERR) return "";
+    std::string s(n, '\0');
+    nc_get_att_text(id_, v, attribute, s.data());
+    return s;
+  }
+  int id() const { return id_; }
+
+ private:
+  int id_ = -1;
+};
+
+double number(const std::string& field) {
+  if (field.empty()) return std::nan("");
+  double v = 0;
+  std::from_chars(field.data(), field.data() + field.size(), v);
+  return v;
+}
+
+TEST_F(RunTables, NetcdfHoldsEveryValueOfTheCsvOverTimeSpacecraftAndRow) {
+  ASSERT_TRUE(run(dir / "csv", {}).complete());
+  ASSERT_TRUE(run(dir / "nc", {{}, TableFormat::netcdf}).complete());
+  EXPECT_EQ(summary_without_time(dir / "nc"), summary_without_time(dir / "csv"));
+  EXPECT_FALSE(leftovers(dir / "nc"));
+  const size_t steps = static_cast<size_t>(scenario.step_count());
+  const std::vector<std::string> crafts = {"a", "b"};
+  struct Table {
+    const char* csv;
+    const char* nc;
+    const char* row;                 // the row dimension; none: one row per spacecraft
+    std::vector<std::string> texts;  // the text columns after spacecraft: <name>_name over (spacecraft, row)
+  };
+  for (const Table& t : {Table{"timeseries.csv", "timeseries.nc", "panel", {"panel"}},
+                         Table{"faces.csv", "faces.nc", "face", {"face"}}, Table{"srp.csv", "srp.nc", nullptr, {}},
+                         Table{"strings.csv", "strings.nc", "string", {"panel", "string"}}}) {
+    SCOPED_TRACE(t.nc);
+    EXPECT_FALSE(fs::exists(dir / "nc" / t.csv));
+    const Rows csv = read_csv(dir / "csv" / t.csv);
+    const NcReader nc(dir / "nc" / t.nc);
+    EXPECT_EQ(nc.text("", "Conventions"), "CF-1.8");
+    EXPECT_EQ(nc.dim("time"), steps);
+    EXPECT_EQ(nc.dim("spacecraft"), 2u);
+    const size_t items = t.row ? nc.dim(t.row) : 1;
+    ASSERT_GT(items, 0u);
+    EXPECT_EQ(nc.strings("spacecraft", 2), crafts);
+    EXPECT_EQ(nc.text("time", "units"), "seconds since 2026-03-20T00:00:00.000Z");
+    const std::vector<double> time = nc.doubles("time", steps);
+    const std::vector<std::string>& header = csv[0];
+    const size_t first_value = 3 + t.texts.size();
+    std::map<std::string, std::vector<double>> values;
+    for (size_t c = first_value; c < header.size(); ++c) {
+      values[header[c]] = nc.doubles(header[c], steps * 2 * items);
+      // Deflated, and chunked by time over whole (spacecraft, row) planes.
+      int shuffle = 0, deflate = 0, level = 0, storage = 0;
+      size_t chunks[3] = {0, 0, 0};
+      nc_inq_var_deflate(nc.id(), nc.var(header[c]), &shuffle, &deflate, &level);
+      nc_inq_var_chunking(nc.id(), nc.var(header[c]), &storage, chunks);
+      EXPECT_TRUE(deflate && storage == NC_CHUNKED && chunks[1] == 2) << header[c];
+    }
+    std::vector<std::vector<std::string>> names;
+    for (const std::string& text : t.texts) names.push_back(nc.strings(text + "_name", 2 * items));
+    // Every row of the CSV at its (time, spacecraft, row): the same double, or NaN for an empty field.
+    std::map<std::string, size_t> row_in_step;
+    size_t compared = 0;
+    for (size_t r = 1; r < csv.size(); ++r) {
+      const std::vector<std::string>& f = csv[r];
+      const size_t k = static_cast<size_t>(std::llround(number(f[1]) / scenario.step_s));
+      ASSERT_LT(k, steps);
+      EXPECT_EQ(time[k], number(f[1]));
+      const size_t sc = f[2] == "a" ? 0 : 1;
+      const size_t i = t.row ? row_in_step[f[2] + std::to_string(k)]++ : 0;
+      ASSERT_LT(i, items);
+      for (size_t n = 0; n < t.texts.size(); ++n) EXPECT_EQ(names[n][sc * items + i], f[3 + n]);
+      for (size_t c = first_value; c < header.size(); ++c) {
+        const double want = number(f[c]), got = values[header[c]][(k * 2 + sc) * items + i];
+        if (std::isnan(want)) {
+          EXPECT_TRUE(std::isnan(got)) << header[c] << " line " << r + 1;
+        } else {
+          EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << header[c] << " line " << r + 1 << ": " << got;
+        }
+        ++compared;
+      }
+    }
+    EXPECT_EQ(compared, (csv.size() - 1) * (header.size() - first_value));
+  }
+  // Units and names from the columns' names; the padded rows (b has one panel, a two) are fill.
+  const NcReader series(dir / "nc" / "timeseries.nc");
+  EXPECT_EQ(series.text("lit_area_m2", "units"), "m2");
+  EXPECT_EQ(series.text("power_w", "units"), "W");
+  EXPECT_EQ(series.text("sun_panel_incidence_deg", "units"), "degree");
+  EXPECT_EQ(series.text("sun_panel_incidence_deg", "long_name"), "sun panel incidence");
+  EXPECT_EQ(series.text("lit_fraction", "units"), "1");
+  EXPECT_EQ(series.dim("panel"), 2u);
+  EXPECT_TRUE(std::isnan(series.doubles("lit_fraction", steps * 4)[3]));  // step 0, b, its second panel
+}
+
+TEST_F(RunTables, ResumeRefusesChangedColumnsOrFormatAndOtherwiseFinishesTheSameTables) {
+  const TableOptions lit{{"lit_fraction"}};
+  ASSERT_TRUE(run(dir / "full", lit).complete());
+  const RunResult cut = run(dir / "cut", lit, false, true);
+  ASSERT_FALSE(cut.complete());
+  const auto refusal = [&](const TableOptions& tables) {
+    try {
+      run(dir / "cut", tables, true, true);
+    } catch (const InputError& e) {
+      return e.message();
+    }
+    return std::string();
+  };
+  EXPECT_NE(refusal({}).find("--columns changed from 'lit_fraction' to ''"), std::string::npos) << refusal({});
+  EXPECT_NE(refusal({{"lit_fraction"}, TableFormat::netcdf}).find("--format changed from csv to netcdf"),
+            std::string::npos);
+  ASSERT_TRUE(run(dir / "cut", lit, true).complete());
+  for (const char* file : {"timeseries.csv", "faces.csv", "srp.csv", "strings.csv"})
+    EXPECT_EQ(test::read_file(dir / "cut" / file), test::read_file(dir / "full" / file)) << file;
+  EXPECT_EQ(summary_without_time(dir / "cut"), summary_without_time(dir / "full"));
+  EXPECT_FALSE(leftovers(dir / "cut"));
+
+  // A NetCDF run into the folder replaces the CSV tables, which would pass for its own.
+  ASSERT_TRUE(run(dir / "cut", {{}, TableFormat::netcdf}).complete());
+  EXPECT_TRUE(fs::exists(dir / "cut" / "timeseries.nc"));
+  EXPECT_FALSE(fs::exists(dir / "cut" / "timeseries.csv"));
+}
+
+}  // namespace
+}  // namespace umbra
