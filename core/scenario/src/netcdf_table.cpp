@@ -143,8 +143,12 @@ void write_netcdf_table(const Scenario& scenario, const TableLayout& layout, con
       nc.check(nc_def_var(id, info.name.c_str(), NC_DOUBLE, rank, dims, &v.var), "cannot define a variable");
       const size_t chunks[3] = {chunk_steps, crafts, items};
       nc.check(nc_def_var_chunking(id, v.var, NC_CHUNKED, chunks), "cannot chunk a variable");
-      nc.check(nc_def_var_deflate(id, v.var, 1, 1, 4), "cannot compress a variable");
+      nc.check(nc_def_var_deflate(id, v.var, 1, 1, 1), "cannot compress a variable");
       nc.check(nc_def_var_fill(id, v.var, NC_FILL, &fill), "cannot set a fill value");
+      // Each chunk is written whole, once: a cache of one chunk, not HDF5's default per variable
+      // (16 MB each, which doubled a year run's memory).
+      nc.check(nc_set_var_chunk_cache(id, v.var, chunk_steps * crafts * items * sizeof(double), 1, 1.0f),
+               "cannot size the chunk cache");
       const ColumnUnit unit = column_unit(info.name);
       nc.text(v.var, "units", unit.units);
       nc.text(v.var, "long_name", unit.long_name);
