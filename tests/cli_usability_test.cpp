@@ -364,6 +364,47 @@ TEST(CliRoughEdges, TheWroteLineNamesEveryFile) {
   std::filesystem::remove_all(dir);
 }
 
+// Long runs' tables (issue 28 item 18) through the command line: --columns a,b before the
+// scenario (one comma-separated value, not a list eating the positional), an unknown name exits 2
+// listing the valid ones, --format netcdf names its files, and neither the report nor `umbra plot`
+// pretends to draw from tables they cannot read.
+TEST(CliRun, ColumnsAndNetcdfTables) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "umbra_cli_tables";
+  std::filesystem::remove_all(dir);
+  setenv("UMBRA_PLOT_SCRIPT", "/nonexistent", 1);
+  const std::string scenario = kExamples + "two_spacecraft.json";
+  const CliResult cut = cli({"run", "--columns", "lit_fraction,power_w", scenario, "--quiet", "--no-curves", "--out",
+                             (dir / "cut").string()});
+  ASSERT_EQ(cut.status, kExitOk) << cut.err;
+  std::ifstream series(dir / "cut" / "timeseries.csv");
+  std::string header;
+  std::getline(series, header);
+  EXPECT_EQ(header, "time_utc,t_s,spacecraft,panel,lit_fraction,power_w");
+  const CliResult report = cli({"plot", (dir / "cut").string(), "--report"});
+  EXPECT_EQ(report.status, kExitBadInput);
+  EXPECT_NE(report.err.find("kept only some columns (--columns)"), std::string::npos) << report.err;
+
+  const CliResult bad = cli({"run", scenario, "--columns", "lit_fraction,shadow_aera_m2", "--out", (dir / "bad").string()});
+  EXPECT_EQ(bad.status, kExitBadInput);
+  EXPECT_NE(bad.err.find("--columns: no table of this run has a column 'shadow_aera_m2' (the columns are "
+                         "timeseries.csv: time_utc, t_s,"),
+            std::string::npos)
+      << bad.err;
+
+  const CliResult nc = cli({"run", scenario, "--format", "netcdf", "--quiet", "--out", (dir / "nc").string()});
+  ASSERT_EQ(nc.status, kExitOk) << nc.err;
+  EXPECT_NE(nc.out.find("timeseries.nc, faces.nc, summary.json"), std::string::npos) << nc.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "nc" / "timeseries.csv"));
+  const CliResult plot = cli({"plot", (dir / "nc").string()});
+  EXPECT_EQ(plot.status, kExitBadInput);
+  EXPECT_NE(plot.err.find("drawn from CSV tables"), std::string::npos) << plot.err;
+  const CliResult nc_report =
+      cli({"run", scenario, "--format", "netcdf", "--report", "--out", (dir / "nc_report").string()});
+  EXPECT_EQ(nc_report.status, kExitBadInput);
+  EXPECT_FALSE(std::filesystem::exists(dir / "nc_report"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CliRoughEdges, HelpListsVersionAndJpeg) {
   const CliResult top = cli({"--help"});
   EXPECT_NE(top.out.find("--version"), std::string::npos) << top.out;

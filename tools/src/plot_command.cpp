@@ -2,6 +2,7 @@
 
 #include "umbra/model/error.hpp"
 #include "umbra/output/run_outputs.hpp"
+#include "umbra/scenario/run_files.hpp"
 #include "umbra/tools/cli.hpp"
 
 #include <nlohmann/json.hpp>
@@ -37,6 +38,11 @@ RunMade read_summary(const std::filesystem::path& dir) {
 int plot_command(const PlotArgs& a, std::ostream& out, std::ostream& err) {
   const std::filesystem::path dir(a.out_dir);
   const RunMade made = read_summary(dir);
+  const std::string netcdf = table_file_name("timeseries.csv", TableFormat::netcdf);
+  if (!std::filesystem::exists(dir / "timeseries.csv") && std::filesystem::exists(dir / netcdf))
+    throw InputError((dir / netcdf).string(), "",
+                     "the curves and the report are drawn from CSV tables, and this run wrote NetCDF "
+                     "(--format netcdf): run it again without --format netcdf to draw them");
   std::string file = a.scenario_file;
   if (file.empty() && made.source != "<default scenario>") {
     file = made.source;

@@ -157,8 +157,18 @@ WorstStep worst_step_of_run(const Scenario& scenario, const std::filesystem::pat
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), "", "no complete run there (umbra run writes it)");
   std::string line;
-  if (!std::getline(in, line) || line + "\n" != internal::header(internal::RowFile::series, scenario))
+  if (!std::getline(in, line) || line + "\n" != internal::header(internal::RowFile::series, scenario)) {
+    // A table cut by --columns has fewer of the columns, in their order: say so, not "another version".
+    std::string names;
+    for (const internal::ColumnInfo& c : internal::columns_of(internal::RowFile::series, scenario)) {
+      if (("," + line + ",").find("," + c.name + ",") != std::string::npos) names += (names.empty() ? "" : ",") + c.name;
+    }
+    if (!line.empty() && names == line)
+      throw InputError(file.string(), "line 1",
+                       "the run kept only some columns (--columns); the worst step needs them all: run it again "
+                       "without --columns");
     throw InputError(file.string(), "line 1", "not written by this version of umbra");
+  }
   RunSummary summary(scenario);
   size_t number = 1;
   for (long long k = 0; k < scenario.step_count(); ++k) {
