@@ -8,6 +8,7 @@
 #include "umbra/flight/power_budget.hpp"
 #include "umbra/flight/sun.hpp"
 #include "umbra/raytrace/scene_renderer.hpp"
+#include "umbra/scenario/run_files.hpp"
 #include "umbra/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -73,6 +74,7 @@ TEST(EnumNames, EveryTableRoundTrips) {
   expect_round_trip(kCcsdsTimeSystemNames, "CcsdsTimeSystem");
   expect_round_trip(kOemInterpolationNames, "OemInterpolation");
   expect_round_trip(kRegulatorKindNames, "RegulatorKind");
+  expect_round_trip(kTableFormatNames, "TableFormat");
   // EarthSurfaceModel has no to_string either: its names are the scenario's earth_radiation models.
   for (const EarthSurfaceModel v : kEarthSurfaceModelNames.values()) {
     EXPECT_EQ(kEarthSurfaceModelNames.parse(kEarthSurfaceModelNames.name(v)), v);
