@@ -384,7 +384,8 @@ TEST(CliRun, ColumnsAndNetcdfTables) {
   EXPECT_EQ(report.status, kExitBadInput);
   EXPECT_NE(report.err.find("kept only some columns (--columns)"), std::string::npos) << report.err;
 
-  const CliResult bad = cli({"run", scenario, "--columns", "lit_fraction,shadow_aera_m2", "--out", (dir / "bad").string()});
+  const CliResult bad =
+      cli({"run", scenario, "--columns", "lit_fraction,shadow_aera_m2", "--out", (dir / "bad").string()});
   EXPECT_EQ(bad.status, kExitBadInput);
   EXPECT_NE(bad.err.find("--columns: no table of this run has a column 'shadow_aera_m2' (the columns are "
                          "timeseries.csv: time_utc, t_s,"),

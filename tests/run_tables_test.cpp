@@ -215,9 +215,9 @@ TEST_F(RunTables, NetcdfHoldsEveryValueOfTheCsvOverTimeSpacecraftAndRow) {
     const char* row;                 // the row dimension; none: one row per spacecraft
     std::vector<std::string> texts;  // the text columns after spacecraft: <name>_name over (spacecraft, row)
   };
-  for (const Table& t : {Table{"timeseries.csv", "timeseries.nc", "panel", {"panel"}},
-                         Table{"faces.csv", "faces.nc", "face", {"face"}}, Table{"srp.csv", "srp.nc", nullptr, {}},
-                         Table{"strings.csv", "strings.nc", "string", {"panel", "string"}}}) {
+  for (const Table& t :
+       {Table{"timeseries.csv", "timeseries.nc", "panel", {"panel"}}, Table{"faces.csv", "faces.nc", "face", {"face"}},
+        Table{"srp.csv", "srp.nc", nullptr, {}}, Table{"strings.csv", "strings.nc", "string", {"panel", "string"}}}) {
     SCOPED_TRACE(t.nc);
     EXPECT_FALSE(fs::exists(dir / "nc" / t.csv));
     const Rows csv = read_csv(dir / "csv" / t.csv);

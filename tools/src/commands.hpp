@@ -66,7 +66,7 @@ struct RunArgs {
   bool report = false;
   bool strings = false;
   bool no_curves = false;
-  std::string columns;        ///< --columns a,b,c: only these (and the time and name) columns; empty: all
+  std::string columns;         ///< --columns a,b,c: only these (and the time and name) columns; empty: all
   std::string format = "csv";  ///< --format: csv or netcdf (kTableFormatNames)
 };
 int run_command(const RunArgs& args, std::ostream& out, std::ostream& err);

@@ -161,7 +161,8 @@ WorstStep worst_step_of_run(const Scenario& scenario, const std::filesystem::pat
     // A table cut by --columns has fewer of the columns, in their order: say so, not "another version".
     std::string names;
     for (const internal::ColumnInfo& c : internal::columns_of(internal::RowFile::series, scenario)) {
-      if (("," + line + ",").find("," + c.name + ",") != std::string::npos) names += (names.empty() ? "" : ",") + c.name;
+      if (("," + line + ",").find("," + c.name + ",") != std::string::npos)
+        names += (names.empty() ? "" : ",") + c.name;
     }
     if (!line.empty() && names == line)
       throw InputError(file.string(), "line 1",
@@ -391,7 +392,8 @@ std::string RunFiles::finish(const RunInfo& info) {
     // The tables written from the partial files take their place; the partial files go last, so
     // a run stopped in between still has every row for --resume to finish again.
     for (Stream& s : streams_) {
-      const std::filesystem::path target = dir_ / table_file_name(internal::file_name(s.file), fingerprint_.tables.format);
+      const std::filesystem::path target =
+          dir_ / table_file_name(internal::file_name(s.file), fingerprint_.tables.format);
       OutputFile(unrenamed(target), OutputFile::Mode::append).commit(target);
     }
     for (Stream& s : streams_) {
