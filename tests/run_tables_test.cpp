@@ -9,12 +9,15 @@
 #include <netcdf.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -61,6 +64,7 @@ class RunTables : public ::testing::Test {
   fs::path dir = test::fresh_temp_dir(std::string("run_tables_") +
                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
   Scenario scenario = parse_scenario(kScenario, "tables.json", fs::path("."));
+  bool strings = true;  // strings.csv too (a scenario with an electrical layout)
 
   void TearDown() override { fs::remove_all(dir); }
 
@@ -70,7 +74,7 @@ class RunTables : public ::testing::Test {
     RunRequest request;
     request.out_dir = out;
     request.resume = resume;
-    request.strings = true;
+    request.strings = strings;
     request.tables = tables;
     request.cancel = &cancel;
     if (interrupt) request.progress = [&cancel](long long, long long) { cancel = true; };
@@ -305,6 +309,95 @@ TEST_F(RunTables, ResumeRefusesChangedColumnsOrFormatAndOtherwiseFinishesTheSame
   ASSERT_TRUE(run(dir / "cut", {{}, TableFormat::netcdf}).complete());
   EXPECT_TRUE(fs::exists(dir / "cut" / "timeseries.nc"));
   EXPECT_FALSE(fs::exists(dir / "cut" / "timeseries.csv"));
+}
+
+// Two polar orbits at the March equinox, when the Sun is near +x: RAAN 90 deg puts the orbit normal
+// (sin i sin RAAN, -sin i cos RAAN, cos i) on +x (beta near 90 deg), RAAN 0 puts the Sun in the
+// orbit plane (beta near 0). Two-body (no J2), so the normal is fixed at that closed form.
+const char* kEquinox = R"({
+  "name": "equinox", "epoch": "2026-03-20T14:46:00Z", "duration_s": 3600, "step_s": 60,
+  "sun": {"model": "precise"}, "solver": {"method": "projection"},
+  "spacecraft": [
+    {"name": "facing", "orbit": {"type": "keplerian", "a_m": 7000000, "e": 0, "i_deg": 90, "raan_deg": 90,
+                                 "argp_deg": 0, "ta_deg": 0},
+     "attitude": {"type": "nadir"}, "body": [{"type": "box", "name": "bus", "size_m": [1, 1, 1]}],
+     "panels": [{"name": "wing", "origin_m": [0, 0.55, -0.5], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 1,
+                 "width_m": 1, "cells": [2, 2]}]},
+    {"name": "in_plane", "orbit": {"type": "keplerian", "a_m": 7000000, "e": 0, "i_deg": 90, "raan_deg": 0,
+                                   "argp_deg": 0, "ta_deg": 40},
+     "attitude": {"type": "nadir"}, "body": [{"type": "box", "name": "bus", "size_m": [1, 1, 1]}],
+     "panels": [{"name": "wing", "origin_m": [0, 0.55, -0.5], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 1,
+                 "width_m": 1, "cells": [2, 2]}]}]})";
+
+size_t column(const Rows& rows, const std::string& name) {
+  return static_cast<size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+}
+
+TEST_F(RunTables, BetaAngleIsAnOptionalColumnAgainstTheOrbitNormalAndItsRangeIsInTheSummary) {
+  scenario = parse_scenario(kEquinox, "equinox.json", fs::path("."));
+  strings = false;
+  ASSERT_TRUE(run(dir / "default", {}).complete());
+  ASSERT_TRUE(run(dir / "plus", {{"+beta_deg"}}).complete());
+  ASSERT_TRUE(run(dir / "named", {{"lit_fraction", "beta_deg"}}).complete());
+  ASSERT_TRUE(run(dir / "nc", {{}, TableFormat::netcdf}).complete());
+  // Not in the default table; `+beta_deg` is the default table with it appended, field for field.
+  const Rows plain = read_csv(dir / "default" / "timeseries.csv"), plus = read_csv(dir / "plus" / "timeseries.csv");
+  EXPECT_EQ(column(plain, "beta_deg"), plain[0].size());
+  ASSERT_EQ(plus.size(), plain.size());
+  ASSERT_EQ(plus[0].size(), plain[0].size() + 1);
+  EXPECT_EQ(plus[0].back(), "beta_deg");
+  for (size_t r = 0; r < plain.size(); ++r)
+    ASSERT_EQ(std::vector<std::string>(plus[r].begin(), plus[r].end() - 1), plain[r]) << "line " << r + 1;
+  EXPECT_EQ(read_csv(dir / "named" / "timeseries.csv")[0],
+            (std::vector<std::string>{"time_utc", "t_s", "spacecraft", "panel", "lit_fraction", "beta_deg"}));
+  // beta = asin(n . s) with n the closed-form orbit normal and s the row's own Sun direction.
+  const double d2r = std::numbers::pi / 180.0;
+  const std::map<std::string, std::array<double, 3>> normal = {
+      {"facing", {std::sin(90 * d2r), -std::cos(90 * d2r), 0}}, {"in_plane", {0, -1, 0}}};
+  const size_t sx = column(plus, "sun_gcrf_x"), beta = column(plus, "beta_deg");
+  std::map<std::string, std::pair<double, double>> range;
+  for (size_t r = 1; r < plus.size(); ++r) {
+    const std::vector<std::string>& f = plus[r];
+    const std::array<double, 3>& n = normal.at(f[2]);
+    double dot = 0;
+    for (size_t k = 0; k < 3; ++k) dot += n[k] * number(f[sx + k]);
+    const double want = std::asin(dot) / d2r, got = number(f[beta]);
+    EXPECT_LT(std::abs(got - want), 1e-6) << "line " << r + 1 << ": " << got << " against " << want;
+    EXPECT_LT(std::abs(got - (f[2] == "facing" ? 90.0 : 0.0)), 1.0) << "line " << r + 1;  // the Sun near +x
+    auto [it, fresh] = range.try_emplace(f[2], got, got);
+    it->second = {std::min(it->second.first, got), std::max(it->second.second, got)};
+  }
+  // The summary's range is the column's, in every run (the partial file always carries it).
+  for (const char* run : {"default", "plus", "nc"}) {
+    const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir / run / "summary.json"));
+    for (const nlohmann::json& sc : summary["spacecraft"]) {
+      const auto& [lo, hi] = range.at(sc["name"].get<std::string>());
+      EXPECT_EQ(sc["min_beta_deg"].get<double>(), lo) << run;
+      EXPECT_EQ(sc["max_beta_deg"].get<double>(), hi) << run;
+    }
+  }
+  // NetCDF has it without being asked, the same doubles as the CSV column.
+  const NcReader nc(dir / "nc" / "timeseries.nc");
+  EXPECT_EQ(nc.text("beta_deg", "units"), "degree");
+  const std::vector<double> values = nc.doubles("beta_deg", static_cast<size_t>(scenario.step_count()) * 2);
+  for (size_t r = 1; r < plus.size(); ++r) EXPECT_EQ(values[r - 1], number(plus[r][beta])) << "line " << r + 1;
+}
+
+TEST_F(RunTables, BetaAngleIsEmptyForAFixedSunAndItsRangeNull) {
+  scenario = parse_scenario(R"({"name": "fixed", "sun": {"model": "fixed", "direction_body": [0.6, -0.7, 0.2]},
+    "body": [{"type": "box", "name": "bus", "size_m": [1, 1, 1]}],
+    "panels": [{"name": "wing", "origin_m": [0, 0.55, -0.5], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 1,
+                "width_m": 1, "cells": [2, 2]}], "solver": {"method": "projection"}})",
+                            "fixed.json", fs::path("."));
+  strings = false;
+  ASSERT_TRUE(run(dir / "fixed", {{"+beta_deg"}}).complete());
+  const Rows rows = read_csv(dir / "fixed" / "timeseries.csv");
+  const size_t beta = column(rows, "beta_deg");
+  ASSERT_LT(beta, rows[0].size());
+  for (size_t r = 1; r < rows.size(); ++r) EXPECT_EQ(rows[r][beta], "") << "line " << r + 1;
+  const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir / "fixed" / "summary.json"));
+  EXPECT_TRUE(summary["spacecraft"][0]["min_beta_deg"].is_null());
+  EXPECT_TRUE(summary["spacecraft"][0]["max_beta_deg"].is_null());
 }
 
 }  // namespace

@@ -157,7 +157,12 @@ WorstStep worst_step_of_run(const Scenario& scenario, const std::filesystem::pat
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string(), "", "no complete run there (umbra run writes it)");
   std::string line;
-  if (!std::getline(in, line) || line + "\n" != internal::header(internal::RowFile::series, scenario)) {
+  // The default table, or one with the optional columns too (--columns +beta_deg).
+  const auto& whole = internal::series_schema(scenario);
+  const auto& plain = internal::default_series_schema(scenario);
+  const bool read = static_cast<bool>(std::getline(in, line));
+  const auto* schema = line + "\n" == whole.header() ? &whole : line + "\n" == plain.header() ? &plain : nullptr;
+  if (!read || !schema) {
     // A table cut by --columns has fewer of the columns, in their order: say so, not "another version".
     std::string names;
     for (const internal::ColumnInfo& c : internal::columns_of(internal::RowFile::series, scenario)) {
@@ -178,8 +183,7 @@ WorstStep worst_step_of_run(const Scenario& scenario, const std::filesystem::pat
         ++number;
         if (!std::getline(in, line) || in.eof())
           throw InputError(file.string(), "line " + std::to_string(number), "the run has fewer rows than its scenario");
-        const std::optional<long long> step =
-            internal::add_printed_row(scenario, summary, internal::RowFile::series, line, sc, i);
+        const std::optional<long long> step = internal::add_series_row(*schema, scenario, summary, line, sc, i);
         if (step != k) throw InputError(file.string(), "line " + std::to_string(number), "not a run of this scenario");
       }
     }
@@ -309,13 +313,22 @@ void RunFiles::resume_from_partial() {
   resume_step_ = complete;
 }
 
+bool RunFiles::cut(const Stream& s) const {
+  // A CSV table with every column of its partial file is the partial file renamed; any other is
+  // written from it (cut to the kept columns, or NetCDF).
+  const TableOptions& tables = fingerprint_.tables;
+  const std::vector<internal::ColumnInfo> columns = internal::columns_of(s.file, scenario_);
+  return tables.format == TableFormat::netcdf || internal::kept_columns(columns, tables).size() != columns.size();
+}
+
 void RunFiles::write_tables() {
   // Written beside their names (`<table>.tmp`, synced), renamed by finish() after summary.json.
   const TableOptions& tables = fingerprint_.tables;
   for (const Stream& s : streams_) {
+    if (!cut(s)) continue;
     const std::filesystem::path from = partial(dir_ / internal::file_name(s.file));
     const std::filesystem::path to = unrenamed(dir_ / table_file_name(internal::file_name(s.file), tables.format));
-    const std::vector<size_t> kept = internal::kept_columns(internal::columns_of(s.file, scenario_), tables.columns);
+    const std::vector<size_t> kept = internal::kept_columns(internal::columns_of(s.file, scenario_), tables);
     if (tables.format == TableFormat::netcdf) {
       internal::write_netcdf_table(scenario_, {s.file, s.rows}, from, to, kept);
     } else {
@@ -381,26 +394,27 @@ std::string RunFiles::finish(const RunInfo& info) {
   // happens while every CSV is still partial, so a full disk here leaves a run that --resume
   // completes; the renames, which need no room, come last, each synced (OutputFile::commit).
   for (Stream& s : streams_) s.out->sync();
-  if (!fingerprint_.tables.whole_csv()) write_tables();
+  write_tables();
   RunInfo all = info;
   all.run_seconds += earlier_seconds_;
   const std::string text = summary_.json(all);
   write_file_atomically(dir_ / "summary.json", text);
-  if (fingerprint_.tables.whole_csv()) {
-    for (Stream& s : streams_) s.out->commit(dir_ / internal::file_name(s.file));
-  } else {
-    // The tables written from the partial files take their place; the partial files go last, so
-    // a run stopped in between still has every row for --resume to finish again.
-    for (Stream& s : streams_) {
-      const std::filesystem::path target =
-          dir_ / table_file_name(internal::file_name(s.file), fingerprint_.tables.format);
-      OutputFile(unrenamed(target), OutputFile::Mode::append).commit(target);
-    }
-    for (Stream& s : streams_) {
-      s.out.reset();
-      std::error_code ec;
-      std::filesystem::remove(partial(dir_ / internal::file_name(s.file)), ec);
-    }
+  // The tables written from the partial files take their place, then the partial files kept whole
+  // are renamed; the cut ones' partial files go last, so a run stopped in between still has every
+  // row for --resume to finish again (timeseries.csv's partial file is always cut: beta_deg).
+  for (Stream& s : streams_) {
+    if (!cut(s)) continue;
+    const std::filesystem::path target = dir_ / table_file_name(internal::file_name(s.file), fingerprint_.tables.format);
+    OutputFile(unrenamed(target), OutputFile::Mode::append).commit(target);
+  }
+  for (Stream& s : streams_) {
+    if (!cut(s)) s.out->commit(dir_ / internal::file_name(s.file));
+  }
+  for (Stream& s : streams_) {
+    if (!cut(s)) continue;
+    s.out.reset();
+    std::error_code ec;
+    std::filesystem::remove(partial(dir_ / internal::file_name(s.file)), ec);
   }
   // A table of the other format left by an earlier run in this folder would pass for this run's.
   const TableFormat other = fingerprint_.tables.format == TableFormat::csv ? TableFormat::netcdf : TableFormat::csv;
@@ -483,7 +497,8 @@ void check_table_options(const Scenario& scenario, const TableOptions& tables, b
   if (writes_srp(scenario)) files.push_back(RowFile::srp);
   if (strings) files.push_back(RowFile::strings);
   if (writes_power_budget(scenario)) files.push_back(RowFile::power_budget);
-  for (const std::string& name : tables.columns) {
+  for (const std::string& entry : tables.columns) {
+    const std::string_view name = internal::column_name(entry);
     bool found = false;
     for (RowFile file : files) {
       for (const internal::ColumnInfo& c : internal::columns_of(file, scenario)) found = found || c.name == name;
@@ -496,7 +511,8 @@ void check_table_options(const Scenario& scenario, const TableOptions& tables, b
       valid += std::string(valid.empty() ? "" : "; ") + internal::file_name(file) + ": " + join_names(names);
     }
     throw InputError(scenario.source, "--columns",
-                     "no table of this run has a column '" + name + "' (the columns are " + valid + ")");
+                     "no table of this run has a column '" + std::string(name) + "' (the columns are " + valid +
+                         "; '+name' adds a column to the default ones)");
   }
 }
 

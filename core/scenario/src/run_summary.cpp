@@ -64,6 +64,7 @@ struct SpacecraftTotals {
   double last_t_s = 0;
   double last_sunlit = 1;
   bool any_step = false;
+  std::optional<double> min_beta_deg, max_beta_deg;
   std::unique_ptr<SpacecraftTimeline> timeline;  // made at the first eclipse change, to refine it
 };
 
@@ -249,6 +250,10 @@ void RunSummary::add(const TimeseriesRow& r) {
   // change (any of the solar disk hidden, all of it hidden), refine_change the instant between.
   ++tot.steps;
   tot.sunlit_time_s += dt * r.sunlit_fraction;
+  if (r.beta_deg) {
+    tot.min_beta_deg = std::min(tot.min_beta_deg.value_or(*r.beta_deg), *r.beta_deg);
+    tot.max_beta_deg = std::max(tot.max_beta_deg.value_or(*r.beta_deg), *r.beta_deg);
+  }
   const bool eclipsed = r.sunlit_fraction < 1.0, umbra = r.sunlit_fraction <= 0.0;
   const bool first = !tot.any_step;
   const bool was_eclipsed = !first && tot.last_sunlit < 1.0, was_umbra = !first && tot.last_sunlit <= 0.0;
@@ -310,6 +315,8 @@ std::vector<SpacecraftSummary> RunSummary::spacecraft() const {
     sc.sunlit_time_s = tot.sunlit_time_s;
     sc.eclipse_intervals = std::move(eclipses);
     for (const EclipseInterval& e : sc.eclipse_intervals) sc.eclipse_total_s += e.duration_s;
+    sc.min_beta_deg = tot.min_beta_deg;
+    sc.max_beta_deg = tot.max_beta_deg;
     for (size_t i = 0; i < tot.panels.size(); ++i) {
       const PanelTotals& pt = tot.panels[i];
       PanelSummary p;
@@ -473,7 +480,9 @@ std::string RunSummary::json(const RunInfo& info) const {
                           {"eclipse_intervals", std::move(eclipses)},
                           {"eclipse_total_s", sc.eclipse_total_s},
                           {"panels", std::move(panels)},
-                          {"faces", std::move(faces)}});
+                          {"faces", std::move(faces)},
+                          {"min_beta_deg", optional_number(sc.min_beta_deg)},
+                          {"max_beta_deg", optional_number(sc.max_beta_deg)}});
     if (sc.srp) {
       nlohmann::json momentum = nullptr;
       if (sc.srp->momentum_gcrf_Nms) {

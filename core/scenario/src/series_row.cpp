@@ -1,9 +1,11 @@
 #include "internal/series_row.hpp"
 
+#include "umbra/flight/orbit.hpp"
 #include "umbra/model/earth_absorption.hpp"
 #include "umbra/model/error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace umbra::internal {
@@ -93,7 +95,7 @@ void read_torque_body(std::string_view f, SrpRow& r) {
 // columns of the Earth's light and the temperature come only with their scenario keys.
 namespace {
 
-std::vector<RowSchema<SeriesSource, TimeseriesRow>::Column> series_columns(bool earth, bool thermal) {
+std::vector<RowSchema<SeriesSource, TimeseriesRow>::Column> series_columns(bool earth, bool thermal, bool optional) {
   using S = SeriesSource;
   using R = TimeseriesRow;
   std::vector<RowSchema<S, R>::Column> columns({
@@ -151,6 +153,19 @@ std::vector<RowSchema<SeriesSource, TimeseriesRow>::Column> series_columns(bool 
                        },
                        into<&R::temperature_c>});
   }
+  // The orbit's beta angle, the Sun's elevation above the orbit plane (beta_angle, orbit.hpp): the
+  // same for every panel of the spacecraft; empty for a fixed Sun. Optional, so the default table is
+  // what it was before it; the summary's range reads it from the partial file.
+  if (optional) {
+    RowSchema<S, R>::Column beta{
+        "beta_deg", general(9),
+        [](const S& s) {
+          return inertial(s, deg(beta_angle(s.state.sc_gcrf.r_m, s.state.sc_gcrf.v_mps, s.state.sun_gcrf)));
+        },
+        into<&R::beta_deg>};
+    beta.optional = true;
+    columns.push_back(beta);
+  }
   return columns;
 }
 
@@ -165,12 +180,27 @@ bool any_thermal(const Scenario& scenario) {
 
 }  // namespace
 
-const RowSchema<SeriesSource, TimeseriesRow>& series_schema(const Scenario& scenario) {
+namespace {
+
+const RowSchema<SeriesSource, TimeseriesRow>& series_schema(const Scenario& scenario, bool optional) {
   using Schema = RowSchema<SeriesSource, TimeseriesRow>;
-  static const Schema plain(series_columns(false, false)), earth(series_columns(true, false)),
-      thermal(series_columns(false, true)), both(series_columns(true, true));
+  static const std::array<Schema, 8> schemas{
+      Schema(series_columns(false, false, false)), Schema(series_columns(true, false, false)),
+      Schema(series_columns(false, true, false)),  Schema(series_columns(true, true, false)),
+      Schema(series_columns(false, false, true)),  Schema(series_columns(true, false, true)),
+      Schema(series_columns(false, true, true)),   Schema(series_columns(true, true, true))};
   const bool e = scenario.earth_radiation.has_value(), t = any_thermal(scenario);
-  return e ? (t ? both : earth) : (t ? thermal : plain);
+  return schemas[(e ? 1 : 0) + (t ? 2 : 0) + (optional ? 4 : 0)];
+}
+
+}  // namespace
+
+const RowSchema<SeriesSource, TimeseriesRow>& series_schema(const Scenario& scenario) {
+  return series_schema(scenario, true);
+}
+
+const RowSchema<SeriesSource, TimeseriesRow>& default_series_schema(const Scenario& scenario) {
+  return series_schema(scenario, false);
 }
 
 // power_budget.csv: one row per (step, spacecraft with a power_system): the step's means [W] and
@@ -344,7 +374,7 @@ namespace {
 template <class Source, class Row>
 std::vector<ColumnInfo> infos(const RowSchema<Source, Row>& schema) {
   std::vector<ColumnInfo> out;
-  for (const auto& c : schema.columns()) out.push_back({c.name, c.format});
+  for (const auto& c : schema.columns()) out.push_back({c.name, c.format, c.optional});
   return out;
 }
 
@@ -431,18 +461,21 @@ std::optional<Row> read_row(const RowSchema<Source, Row>& schema, std::string_vi
 
 }  // namespace
 
+std::optional<long long> add_series_row(const RowSchema<SeriesSource, TimeseriesRow>& schema, const Scenario& scenario,
+                                        RunSummary& summary, std::string_view line, size_t sc, size_t panel) {
+  std::optional<TimeseriesRow> r = read_row(schema, line, scenario.step_s);
+  if (!r) return std::nullopt;
+  r->spacecraft = sc;
+  r->panel = panel;
+  summary.add(*r);
+  return r->step;
+}
+
 std::optional<long long> add_printed_row(const Scenario& scenario, RunSummary& summary, RowFile file,
                                          std::string_view line, size_t sc, size_t index) {
   const double step_s = scenario.step_s;
   switch (file) {
-    case RowFile::series: {
-      std::optional<TimeseriesRow> r = read_row(series_schema(scenario), line, step_s);
-      if (!r) return std::nullopt;
-      r->spacecraft = sc;
-      r->panel = index;
-      summary.add(*r);
-      return r->step;
-    }
+    case RowFile::series: return add_series_row(series_schema(scenario), scenario, summary, line, sc, index);
     case RowFile::faces: {
       std::optional<FaceRow> r = read_row(face_schema(scenario), line, step_s);
       if (!r) return std::nullopt;

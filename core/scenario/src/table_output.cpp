@@ -10,12 +10,23 @@
 
 namespace umbra::internal {
 
-std::vector<size_t> kept_columns(const std::vector<ColumnInfo>& columns, const std::vector<std::string>& selection) {
+std::string_view column_name(std::string_view entry) {
+  return entry.starts_with('+') ? entry.substr(1) : entry;
+}
+
+std::vector<size_t> kept_columns(const std::vector<ColumnInfo>& columns, const TableOptions& tables) {
+  const std::vector<std::string>& selection = tables.columns;
+  const bool plain = std::any_of(selection.begin(), selection.end(), [](const std::string& e) {
+    return !e.starts_with('+');
+  });
   std::vector<size_t> kept;
   for (size_t i = 0; i < columns.size(); ++i) {
     const ColumnInfo& c = columns[i];
-    const bool selected = std::find(selection.begin(), selection.end(), c.name) != selection.end();
-    if (selection.empty() || selected || is_text(c.format) || c.name == "t_s") kept.push_back(i);
+    const bool named = std::any_of(selection.begin(), selection.end(),
+                                   [&c](const std::string& e) { return column_name(e) == c.name; });
+    const bool by_default = !c.optional || tables.format == TableFormat::netcdf;
+    const bool base = plain ? is_text(c.format) || c.name == "t_s" : by_default;
+    if (base || named) kept.push_back(i);
   }
   return kept;
 }

@@ -103,6 +103,9 @@ class RowSchema {
     Format format;
     Value (*value)(const Source&);
     void (*read)(std::string_view field, Row& row) = nullptr;  ///< none: the readers do not need it
+    /// An optional column: in the partial file (the totals and --resume read it) and in NetCDF,
+    /// but in a CSV table only when --columns names it, so the default CSV stays as it was.
+    bool optional = false;
   };
 
   explicit RowSchema(std::vector<Column> columns) : columns_(std::move(columns)) {

@@ -61,10 +61,13 @@ struct StringRow {
   double t_s = 0;
 };
 
-/// timeseries.csv's columns for `scenario`: albedo_w_m2 and earth_ir_w_m2 only with earth_radiation,
-/// temperature_c only when some panel has a "thermal" key, so a run without them prints what it
-/// printed before those keys existed.
+/// timeseries.csv's columns for `scenario` as the partial file has them: albedo_w_m2 and
+/// earth_ir_w_m2 only with earth_radiation, temperature_c only when some panel has a "thermal" key,
+/// so a run without them prints what it printed before those keys existed; last the optional
+/// beta_deg (the default CSV table leaves it out: table_output.hpp kept_columns).
 const RowSchema<SeriesSource, TimeseriesRow>& series_schema(const Scenario& scenario);
+/// The same columns without the optional ones: what the default timeseries.csv table has.
+const RowSchema<SeriesSource, TimeseriesRow>& default_series_schema(const Scenario& scenario);
 const RowSchema<FaceSource, FaceRow>& face_schema(const Scenario& scenario);
 const RowSchema<SrpSource, SrpRow>& srp_schema(const Scenario& scenario);
 const RowSchema<StringSource, StringRow>& string_schema();
@@ -80,6 +83,7 @@ const std::string& header(RowFile file, const Scenario& scenario);
 struct ColumnInfo {
   std::string name;
   Format format;
+  bool optional = false;  ///< RowSchema::Column::optional: not in the default CSV table
 };
 /// The columns of `file` for `scenario`, in the file's order: what its header lists.
 std::vector<ColumnInfo> columns_of(RowFile file, const Scenario& scenario);
@@ -103,5 +107,10 @@ void print_step_rows(const Scenario& scenario, size_t sc, const std::vector<Rece
 /// the line is not a row of that file (another number of fields).
 std::optional<long long> add_printed_row(const Scenario& scenario, RunSummary& summary, RowFile file,
                                          std::string_view line, size_t sc, size_t index);
+
+/// add_printed_row for a timeseries row printed with `schema` (series_schema, or the default
+/// table's default_series_schema), panel `panel` of spacecraft `sc`.
+std::optional<long long> add_series_row(const RowSchema<SeriesSource, TimeseriesRow>& schema, const Scenario& scenario,
+                                        RunSummary& summary, std::string_view line, size_t sc, size_t panel);
 
 }  // namespace umbra::internal

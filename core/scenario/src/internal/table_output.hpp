@@ -5,16 +5,23 @@
 
 #include "internal/series_row.hpp"
 #include "umbra/model/output_file.hpp"
+#include "umbra/scenario/run_files.hpp"
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace umbra::internal {
 
-/// The columns of `columns` a run with `selection` keeps, as indices in order: every column for an
-/// empty selection; else the text columns (is_text), t_s and the selected columns.
-std::vector<size_t> kept_columns(const std::vector<ColumnInfo>& columns, const std::vector<std::string>& selection);
+/// The columns of `columns` a run's `tables` keep, as indices in order. Without --columns: every
+/// column but the optional ones in CSV (the default table), every column in NetCDF. `+name` entries
+/// add to that default set; with any plain name the table is the text columns (is_text), t_s and
+/// the named columns (plain or `+`).
+std::vector<size_t> kept_columns(const std::vector<ColumnInfo>& columns, const TableOptions& tables);
+
+/// A --columns entry's column name: "+beta_deg" -> "beta_deg".
+std::string_view column_name(std::string_view entry);
 
 /// Copies the complete CSV `from` (header first) into `to`, each line cut to the `kept` fields.
 /// Throws OutputError when `from` cannot be read.

@@ -172,6 +172,7 @@ class RunFiles final : public StepSink {
   };
   // timeseries.csv, faces.csv, then srp.csv when writes_srp() and strings.csv with fingerprint.strings
   std::vector<Stream> streams_;
+  bool cut(const Stream& s) const;  ///< its table is written from the partial file, not the file renamed
   RowPrinter printer_;
   RunSummary summary_;
   long long resume_step_ = 0;

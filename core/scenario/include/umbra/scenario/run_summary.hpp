@@ -41,6 +41,8 @@ struct TimeseriesRow {
   std::optional<double> earth_ir_w_m2;
   /// A panel with a "thermal" key: its temperature at the end of the step (resume restores it).
   std::optional<double> temperature_c;
+  /// The orbit's beta angle [deg] (beta_deg, the partial file's optional column); none for a fixed Sun.
+  std::optional<double> beta_deg;
 };
 
 /// One row of power_budget.csv as printed (a spacecraft with a power_system).
@@ -187,6 +189,9 @@ struct SpacecraftSummary {
   std::vector<FaceSummary> faces;
   std::optional<SrpSummary> srp;
   std::optional<BatterySummary> battery;  ///< with a power_system
+  /// The range of the beta angle (the Sun's elevation above the orbit plane, beta_angle() in
+  /// orbit.hpp) over the run's steps; none for a fixed Sun.
+  std::optional<double> min_beta_deg, max_beta_deg;
 };
 
 /// The worst-shadowed sunlit step: largest shadow fraction with the whole Sun up and in front of
