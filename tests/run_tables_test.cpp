@@ -20,6 +20,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "support/compare.hpp"
@@ -398,6 +399,96 @@ TEST_F(RunTables, BetaAngleIsEmptyForAFixedSunAndItsRangeNull) {
   const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir / "fixed" / "summary.json"));
   EXPECT_TRUE(summary["spacecraft"][0]["min_beta_deg"].is_null());
   EXPECT_TRUE(summary["spacecraft"][0]["max_beta_deg"].is_null());
+}
+
+// The tables scenario over 2.5 days at 10-minute steps: days 0 and 1 whole, day 2 the run's last
+// half day (partial).
+Scenario days_scenario(double duration_s) {
+  std::string text = kScenario;
+  const std::string from = R"("duration_s": 5940, "step_s": 20)";
+  text.replace(text.find(from), from.size(), R"("duration_s": )" + std::to_string(duration_s) + R"(, "step_s": 600)");
+  return parse_scenario(text, "days.json", fs::path("."));
+}
+
+TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFlagged) {
+  scenario = days_scenario(216000);
+  ASSERT_TRUE(run(dir / "days", {}).complete());
+  const Rows series = read_csv(dir / "days" / "timeseries.csv"), daily = read_csv(dir / "days" / "daily.csv");
+  ASSERT_FALSE(daily.empty());
+  EXPECT_EQ(daily[0], (std::vector<std::string>{"day", "day_start_utc", "spacecraft", "panel", "steps", "partial_day",
+                                                "energy_wh", "mean_power_w", "min_power_w", "max_power_w",
+                                                "mean_lit_fraction", "eclipse_time_s"}));
+  // The same figures by hand from the printed rows: the trapezoid weights (half at the run's first
+  // and last step), the day floor(t_s / 86400).
+  struct Day {
+    long long steps = 0;
+    double energy_j = 0, power_sum = 0, power_min = 1e300, power_max = -1e300, lit_sum = 0, eclipse_s = 0;
+    bool power = false;
+  };
+  std::map<std::tuple<long long, std::string, std::string>, Day> want;
+  const long long last = scenario.step_count() - 1;
+  const size_t t = column(series, "t_s"), sunlit = column(series, "sunlit_fraction"),
+               lit = column(series, "lit_fraction"), power = column(series, "power_w");
+  for (size_t r = 1; r < series.size(); ++r) {
+    const std::vector<std::string>& f = series[r];
+    const double t_s = number(f[t]);
+    const long long step = std::llround(t_s / scenario.step_s);
+    const double w = (step == 0 || step == last ? 0.5 : 1.0) * scenario.step_s;
+    Day& d = want[{static_cast<long long>(std::floor(t_s / 86400.0)), f[2], f[3]}];
+    ++d.steps;
+    d.lit_sum += number(f[lit]);
+    d.eclipse_s += (1.0 - number(f[sunlit])) * w;
+    if (!f[power].empty()) {
+      const double p = number(f[power]);
+      d.power = true;
+      d.energy_j += p * w;
+      d.power_sum += p;
+      d.power_min = std::min(d.power_min, p);
+      d.power_max = std::max(d.power_max, p);
+    }
+  }
+  ASSERT_EQ(daily.size() - 1, want.size());
+  ASSERT_EQ(want.size(), 3u * 3u);  // 3 days x 3 panels
+  const auto near = [](const std::string& field, double v) {  // daily.csv prints 9 digits
+    return std::abs(number(field) - v) <= 1e-8 * std::max(1.0, std::abs(v));
+  };
+  double wing_wh = 0;
+  for (size_t r = 1; r < daily.size(); ++r) {
+    const std::vector<std::string>& f = daily[r];
+    SCOPED_TRACE("daily.csv line " + std::to_string(r + 1));
+    const long long day = std::stoll(f[0]);
+    const Day& d = want.at({day, f[2], f[3]});
+    EXPECT_EQ(std::stoll(f[4]), d.steps);
+    EXPECT_EQ(f[5], day == 2 ? "1" : "0");
+    EXPECT_EQ(d.steps, day == 2 ? 73 : 144);
+    if (d.power) {
+      EXPECT_TRUE(near(f[6], d.energy_j / 3600.0)) << f[6];
+      EXPECT_TRUE(near(f[7], d.power_sum / static_cast<double>(d.steps))) << f[7];
+      EXPECT_TRUE(near(f[8], d.power_min)) << f[8];
+      EXPECT_TRUE(near(f[9], d.power_max)) << f[9];
+      wing_wh += number(f[6]);
+    } else {
+      for (size_t c = 6; c < 10; ++c) EXPECT_EQ(f[c], "") << c;
+    }
+    EXPECT_TRUE(near(f[10], d.lit_sum / static_cast<double>(d.steps))) << f[10];
+    EXPECT_LT(std::abs(number(f[11]) - d.eclipse_s), 1e-3) << f[11];
+  }
+  EXPECT_EQ(daily[1][1], "2026-03-20T00:00:00.000Z");
+  // The days add up to the run's energy in summary.json.
+  const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir / "days" / "summary.json"));
+  const double energy = summary["spacecraft"][0]["panels"][0]["power"]["energy_Wh"].get<double>();
+  EXPECT_LT(std::abs(wing_wh - energy), 1e-7 * energy);
+
+  // A resumed run rebuilds them from its partial files: the same file.
+  const RunResult cut = run(dir / "resumed", {}, false, true);
+  ASSERT_FALSE(cut.complete());
+  ASSERT_TRUE(run(dir / "resumed", {}, true).complete());
+  EXPECT_EQ(test::read_file(dir / "resumed" / "daily.csv"), test::read_file(dir / "days" / "daily.csv"));
+
+  // A run of one day has none (and a daily.csv an earlier run left there is removed).
+  scenario = days_scenario(86400);
+  ASSERT_TRUE(run(dir / "days", {}).complete());
+  EXPECT_FALSE(fs::exists(dir / "days" / "daily.csv"));
 }
 
 }  // namespace

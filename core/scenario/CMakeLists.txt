@@ -8,7 +8,7 @@ umbra_add_library(NAME scenario
        src/mesh_import.cpp src/simulation.cpp src/solver_factory.cpp src/compare.cpp src/run_summary.cpp
        src/series_row.cpp src/scenario_inputs.cpp src/run_files.cpp src/run.cpp src/constellation.cpp src/spacecraft_srp.cpp
        src/cost.cpp src/srp_table.cpp src/srp_table_files.cpp src/orbit_summary.cpp src/earth_radiation_reader.cpp
-       src/thermal_reader.cpp src/power_system_reader.cpp src/carried_state.cpp src/budget_stats.cpp
+       src/thermal_reader.cpp src/power_system_reader.cpp src/carried_state.cpp src/budget_stats.cpp src/daily_stats.cpp
        src/table_output.cpp src/netcdf_table.cpp
   DEPS umbra::flight
   PRIVATE_DEPS umbra::raytrace umbra::projection nlohmann_json::nlohmann_json assimp::assimp TBB::tbb PkgConfig::NETCDF)

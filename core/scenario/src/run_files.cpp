@@ -1,5 +1,6 @@
 #include "umbra/scenario/run_files.hpp"
 
+#include "internal/daily_stats.hpp"
 #include "internal/scenario_inputs.hpp"
 #include "internal/series_row.hpp"
 #include "internal/table_output.hpp"
@@ -399,6 +400,14 @@ std::string RunFiles::finish(const RunInfo& info) {
   all.run_seconds += earlier_seconds_;
   const std::string text = summary_.json(all);
   write_file_atomically(dir_ / "summary.json", text);
+  // The curves' daily aggregates, from the same totals (rebuilt from the partial files on resume);
+  // a run of a day or less has none, and a daily.csv of an earlier run there is not its.
+  if (internal::writes_daily(scenario_)) {
+    write_file_atomically(dir_ / "daily.csv", summary_.daily_csv());
+  } else {
+    std::error_code ec;
+    std::filesystem::remove(dir_ / "daily.csv", ec);
+  }
   // The tables written from the partial files take their place, then the partial files kept whole
   // are renamed; the cut ones' partial files go last, so a run stopped in between still has every
   // row for --resume to finish again (timeseries.csv's partial file is always cut: beta_deg).

@@ -1,6 +1,7 @@
 #include "umbra/scenario/run_summary.hpp"
 
 #include "internal/budget_stats.hpp"
+#include "internal/daily_stats.hpp"
 #include "internal/series_row.hpp"
 #include "umbra/flight/orbit.hpp"
 #include "umbra/model/error.hpp"
@@ -102,9 +103,10 @@ nlohmann::json optional_number(const std::optional<double>& v) {
 }  // namespace
 
 struct RunSummary::State {
-  explicit State(const Scenario& s) : scenario(&s), budget(s) {}
+  explicit State(const Scenario& s) : scenario(&s), budget(s), daily(s) {}
   const Scenario* scenario = nullptr;
   internal::BudgetStats budget;  // the Earth's light, the temperatures, the battery
+  internal::DailyStats daily;    // daily.csv
   std::vector<SpacecraftTotals> totals;
   WorstStep worst;
   internal::CsvLine line;
@@ -218,6 +220,7 @@ void RunSummary::add(const TimeseriesRow& r) {
   const double flux_cos = r.sunlit_fraction > 0 ? r.irradiance_w_m2 / r.sunlit_fraction : 0.0;
 
   m.budget.add(r);
+  m.daily.add(r, dt);
   PanelTotals& pt = tot.panels[r.panel];
   pt.lit_fraction_sum += r.lit_fraction;
   pt.min_lit_fraction = std::min(pt.min_lit_fraction, r.lit_fraction);
@@ -296,6 +299,8 @@ void RunSummary::add(const TimeseriesRow& r) {
 }
 
 void RunSummary::add(const PowerBudgetRow& r) { state_->budget.add(r); }
+
+std::string RunSummary::daily_csv() const { return state_->daily.csv(); }
 
 CarriedState RunSummary::carried(size_t sc) const { return state_->budget.carried(sc); }
 

@@ -330,6 +330,29 @@ const RowSchema<SrpSource, SrpRow>& srp_schema(const Scenario& scenario) {
   return scenario.earth_radiation ? earth : plain;
 }
 
+// daily.csv: one row per (day, spacecraft, panel), from DailyStats when the run completes. The
+// power columns are empty for a panel without an electrical layout.
+const RowSchema<DailySource, DayFigures>& daily_schema() {
+  using S = DailySource;
+  using R = DayFigures;
+  static const RowSchema<S, R> schema({
+      {"day", kText, [](const S& s) -> Value { return static_cast<size_t>(s.day.day); }},
+      {"day_start_utc", kText, [](const S& s) -> Value { return s.day_start_utc; }},
+      {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
+      {"panel", kText, [](const S& s) -> Value { return s.panel; }},
+      {"steps", kText, [](const S& s) -> Value { return static_cast<size_t>(s.day.steps); }},
+      {"partial_day", kText, [](const S& s) -> Value { return size_t{s.day.partial_day ? 1u : 0u}; }},
+      {"energy_wh", general(9), [](const S& s) { return s.day.energy_wh ? Value(*s.day.energy_wh) : Value(); }},
+      {"mean_power_w", general(9),
+       [](const S& s) { return s.day.mean_power_w ? Value(*s.day.mean_power_w) : Value(); }},
+      {"min_power_w", general(9), [](const S& s) { return s.day.min_power_w ? Value(*s.day.min_power_w) : Value(); }},
+      {"max_power_w", general(9), [](const S& s) { return s.day.max_power_w ? Value(*s.day.max_power_w) : Value(); }},
+      {"mean_lit_fraction", general(9), [](const S& s) -> Value { return s.day.mean_lit_fraction; }},
+      {"eclipse_time_s", fixed(3), [](const S& s) -> Value { return s.day.eclipse_time_s; }},
+  });
+  return schema;
+}
+
 // strings.csv (--strings): one row per (step, spacecraft, panel with an electrical layout, string).
 const RowSchema<StringSource, StringRow>& string_schema() {
   using S = StringSource;

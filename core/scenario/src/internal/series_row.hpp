@@ -4,6 +4,7 @@
 // RowSchema (row_schema.hpp), the table in series_row.cpp. RunFiles prints and resumes through
 // them, RunSummary reads the printed rows back through them.
 
+#include "internal/daily_stats.hpp"
 #include "internal/row_schema.hpp"
 #include "umbra/scenario/run_summary.hpp"
 #include "umbra/scenario/simulation.hpp"
@@ -55,6 +56,14 @@ struct BudgetSource {
   const PowerBudgetStep& step;
 };
 
+/// A daily.csv row (daily_stats.hpp): one day of a panel, written when the run completes.
+struct DailySource {
+  const std::string& day_start_utc;
+  const std::string& spacecraft;
+  const std::string& panel;
+  const DayFigures& day;
+};
+
 /// A strings.csv row as read back: resume checks its step.
 struct StringRow {
   long long step = 0;
@@ -73,6 +82,9 @@ const RowSchema<SrpSource, SrpRow>& srp_schema(const Scenario& scenario);
 const RowSchema<StringSource, StringRow>& string_schema();
 /// power_budget.csv: one row per step of a spacecraft with a power_system.
 const RowSchema<BudgetSource, PowerBudgetRow>& budget_schema();
+
+/// daily.csv: one row per (day, spacecraft, panel) of a run longer than a day.
+const RowSchema<DailySource, DayFigures>& daily_schema();
 
 /// The files a run streams, one row schema each.
 enum class RowFile { series, faces, srp, strings, power_budget };

@@ -237,6 +237,10 @@ class RunSummary {
   std::vector<SpacecraftSummary> spacecraft() const;
   /// summary.json's text (two-space indent, keys sorted, newline at the end).
   std::string json(const RunInfo& info) const;
+  /// daily.csv's text: per (day of the run, spacecraft, panel) the energy, the mean, minimum and
+  /// maximum power, the mean lit fraction and the eclipse time (RunFiles writes it for runs longer
+  /// than a day; the columns are in docs/cli.md).
+  std::string daily_csv() const;
 
  private:
   struct State;

@@ -1,0 +1,85 @@
+#include "internal/daily_stats.hpp"
+
+#include "internal/series_row.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace umbra::internal {
+
+bool writes_daily(const Scenario& scenario) { return !scenario.sun.fixed() && scenario.duration_s > kDayS; }
+
+DailyStats::DailyStats(const Scenario& scenario) : scenario_(&scenario) {
+  for (const SpacecraftConfig& sc : scenario.spacecraft) sums_.emplace_back(sc.spacecraft.panels.size());
+}
+
+void DailyStats::add(const TimeseriesRow& r, double weight_s) {
+  const auto day = static_cast<size_t>(std::max(0.0, std::floor(r.t_s / kDayS)));
+  std::vector<Sums>& days = sums_[r.spacecraft][r.panel];
+  if (days.size() <= day) days.resize(day + 1);
+  Sums& d = days[day];
+  if (r.has_power) {
+    d.power_min = d.has_power ? std::min(d.power_min, r.power_w) : r.power_w;
+    d.power_max = d.has_power ? std::max(d.power_max, r.power_w) : r.power_w;
+    d.has_power = true;
+    d.power_sum += r.power_w;
+    d.energy_J += r.power_w * weight_s;
+  }
+  ++d.steps;
+  d.lit_sum += r.lit_fraction;
+  d.eclipse_s += (1.0 - r.sunlit_fraction) * weight_s;
+}
+
+std::vector<DayFigures> DailyStats::days() const {
+  const Scenario& s = *scenario_;
+  // The last step's time: a day ending after it is not whole.
+  const double last_t_s = static_cast<double>(s.step_count() - 1) * s.step_s;
+  size_t count = 0;
+  for (const auto& panels : sums_) {
+    for (const auto& days : panels) count = std::max(count, days.size());
+  }
+  std::vector<DayFigures> out;
+  for (size_t day = 0; day < count; ++day) {
+    for (size_t sc = 0; sc < sums_.size(); ++sc) {
+      for (size_t p = 0; p < sums_[sc].size(); ++p) {
+        if (day >= sums_[sc][p].size() || sums_[sc][p][day].steps == 0) continue;
+        const Sums& d = sums_[sc][p][day];
+        DayFigures f;
+        f.day = static_cast<long long>(day);
+        f.spacecraft = sc;
+        f.panel = p;
+        f.steps = d.steps;
+        // Whole when the day's last step is in the run (its steps are every step of the day).
+        f.partial_day = last_t_s < (static_cast<double>(day) + 1.0) * kDayS - s.step_s;
+        const double n = static_cast<double>(d.steps);
+        if (d.has_power) {
+          f.energy_wh = d.energy_J / 3600.0;
+          f.mean_power_w = d.power_sum / n;
+          f.min_power_w = d.power_min;
+          f.max_power_w = d.power_max;
+        }
+        f.mean_lit_fraction = d.lit_sum / n;
+        f.eclipse_time_s = d.eclipse_s;
+        out.push_back(f);
+      }
+    }
+  }
+  return out;
+}
+
+std::string DailyStats::csv() const {
+  const Scenario& s = *scenario_;
+  const auto& schema = daily_schema();
+  std::string text = schema.header();
+  CsvLine line;
+  for (const DayFigures& f : days()) {
+    const SpacecraftConfig& sc = s.spacecraft[f.spacecraft];
+    const std::string date = s.epoch ? (*s.epoch + static_cast<double>(f.day) * kDayS).iso8601_utc(3) : std::string();
+    schema.print(line, {date, sc.name, sc.spacecraft.panels[f.panel].name, f});
+    text.append(line.fields());
+    text.push_back('\n');
+  }
+  return text;
+}
+
+}  // namespace umbra::internal
