@@ -353,8 +353,8 @@ TEST_F(RunTables, BetaAngleIsAnOptionalColumnAgainstTheOrbitNormalAndItsRangeIsI
             (std::vector<std::string>{"time_utc", "t_s", "spacecraft", "panel", "lit_fraction", "beta_deg"}));
   // beta = asin(n . s) with n the closed-form orbit normal and s the row's own Sun direction.
   const double d2r = std::numbers::pi / 180.0;
-  const std::map<std::string, std::array<double, 3>> normal = {
-      {"facing", {std::sin(90 * d2r), -std::cos(90 * d2r), 0}}, {"in_plane", {0, -1, 0}}};
+  const std::map<std::string, std::array<double, 3>> normal = {{"facing", {std::sin(90 * d2r), -std::cos(90 * d2r), 0}},
+                                                               {"in_plane", {0, -1, 0}}};
   const size_t sx = column(plus, "sun_gcrf_x"), beta = column(plus, "beta_deg");
   std::map<std::string, std::pair<double, double>> range;
   for (size_t r = 1; r < plus.size(); ++r) {
@@ -448,7 +448,7 @@ TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFl
     }
   }
   ASSERT_EQ(daily.size() - 1, want.size());
-  ASSERT_EQ(want.size(), 3u * 3u);  // 3 days x 3 panels
+  ASSERT_EQ(want.size(), 3u * 3u);                            // 3 days x 3 panels
   const auto near = [](const std::string& field, double v) {  // daily.csv prints 9 digits
     return std::abs(number(field) - v) <= 1e-8 * std::max(1.0, std::abs(v));
   };

@@ -10,15 +10,12 @@
 
 namespace umbra::internal {
 
-std::string_view column_name(std::string_view entry) {
-  return entry.starts_with('+') ? entry.substr(1) : entry;
-}
+std::string_view column_name(std::string_view entry) { return entry.starts_with('+') ? entry.substr(1) : entry; }
 
 std::vector<size_t> kept_columns(const std::vector<ColumnInfo>& columns, const TableOptions& tables) {
   const std::vector<std::string>& selection = tables.columns;
-  const bool plain = std::any_of(selection.begin(), selection.end(), [](const std::string& e) {
-    return !e.starts_with('+');
-  });
+  const bool plain =
+      std::any_of(selection.begin(), selection.end(), [](const std::string& e) { return !e.starts_with('+'); });
   std::vector<size_t> kept;
   for (size_t i = 0; i < columns.size(); ++i) {
     const ColumnInfo& c = columns[i];

@@ -23,11 +23,11 @@ struct DayFigures {
   size_t spacecraft = 0;
   size_t panel = 0;
   long long steps = 0;
-  bool partial_day = false;  ///< the run does not cover the whole day (its first or last)
+  bool partial_day = false;         ///< the run does not cover the whole day (its first or last)
   std::optional<double> energy_wh;  ///< the trapezoid integral of power_w; none without an electrical layout
   std::optional<double> mean_power_w, min_power_w, max_power_w;  ///< over the day's steps
-  double mean_lit_fraction = 0;  ///< over the day's steps (eclipse steps count as 0)
-  double eclipse_time_s = 0;     ///< the spacecraft's: the trapezoid integral of 1 - sunlit_fraction
+  double mean_lit_fraction = 0;                                  ///< over the day's steps (eclipse steps count as 0)
+  double eclipse_time_s = 0;  ///< the spacecraft's: the trapezoid integral of 1 - sunlit_fraction
 };
 
 class DailyStats {
