@@ -33,6 +33,21 @@ void write_selected_csv(const std::filesystem::path& from, OutputFile& to, const
   if (!in) throw OutputError(from.string() + ": cannot read the run's rows back");
   std::string line, cut;
   std::vector<std::string_view> fields;
+  // The default table of a file with optional columns at its end keeps a prefix of the fields:
+  // each line up to its kept-th comma, without splitting it (a year's timeseries is 1M lines).
+  bool prefix = !kept.empty();
+  for (size_t k = 0; k < kept.size(); ++k) prefix = prefix && kept[k] == k;
+  if (prefix) {
+    while (std::getline(in, line)) {
+      size_t end = 0;
+      for (size_t k = 0; k < kept.size() && end != std::string::npos; ++k) end = line.find(',', k == 0 ? 0 : end + 1);
+      if (end != std::string::npos) line.resize(end);
+      line.push_back('\n');
+      to.write(line);
+    }
+    if (in.bad()) throw OutputError(from.string() + ": cannot read the run's rows back");
+    return;
+  }
   while (std::getline(in, line)) {
     fields.clear();
     for (size_t begin = 0;;) {
