@@ -6,8 +6,8 @@ EXRs past the header (OpenEXR stores the write time, capDate, in it).
 
     tools/compare_runs.py OLD NEW [--allow-new-keys k1,k2]
 
---allow-new-keys: summary keys that NEW may add per panel (a new figure); they must be present in
-NEW and are otherwise ignored. Prints each difference, or "same"; exits 1 on any difference.
+--allow-new-keys: summary keys that NEW may add per panel or per spacecraft (a new figure:
+min_beta_deg); they must be present in NEW and are otherwise ignored. Prints each difference, or "same"; exits 1 on any difference.
 """
 
 import argparse
@@ -22,6 +22,8 @@ EXR_HEADER_BYTES = 150  # the header's attributes, capDate among them, sit in th
 def strip(summary, new_keys):
     summary.pop("run_seconds", None)
     for sc in summary.get("spacecraft", []):
+        for key in new_keys:
+            sc.pop(key, None)
         for panel in sc.get("panels", []):
             for key in new_keys:
                 panel.pop(key, None)
@@ -38,7 +40,8 @@ def compare_run(old: Path, new: Path, new_keys, out):
     a, b = old / "summary.json", new / "summary.json"
     if a.exists() or b.exists():
         ja, jb = json.loads(a.read_text()), json.loads(b.read_text())
-        missing = [k for sc in jb.get("spacecraft", []) for p in sc.get("panels", []) for k in new_keys if k not in p]
+        missing = [k for sc in jb.get("spacecraft", []) for p in sc.get("panels", []) for k in new_keys
+                   if k not in p and k not in sc]
         if missing:
             out.append(f"{new.name}/summary.json: lacks {sorted(set(missing))}")
         if strip(ja, new_keys) != strip(jb, new_keys):
@@ -61,7 +64,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("old", type=Path)
     ap.add_argument("new", type=Path)
-    ap.add_argument("--allow-new-keys", default="", help="comma-separated per-panel summary keys NEW may add")
+    ap.add_argument("--allow-new-keys", default="", help="comma-separated per-panel or per-spacecraft summary keys NEW may add")
     args = ap.parse_args()
     new_keys = [k for k in args.allow_new_keys.split(",") if k]
     runs = [args.old] if (args.old / "timeseries.csv").exists() else sorted(p for p in args.old.iterdir() if p.is_dir())
