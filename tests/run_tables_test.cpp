@@ -9,14 +9,18 @@
 #include <netcdf.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "support/compare.hpp"
@@ -61,6 +65,7 @@ class RunTables : public ::testing::Test {
   fs::path dir = test::fresh_temp_dir(std::string("run_tables_") +
                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
   Scenario scenario = parse_scenario(kScenario, "tables.json", fs::path("."));
+  bool strings = true;  // strings.csv too (a scenario with an electrical layout)
 
   void TearDown() override { fs::remove_all(dir); }
 
@@ -70,7 +75,7 @@ class RunTables : public ::testing::Test {
     RunRequest request;
     request.out_dir = out;
     request.resume = resume;
-    request.strings = true;
+    request.strings = strings;
     request.tables = tables;
     request.cancel = &cancel;
     if (interrupt) request.progress = [&cancel](long long, long long) { cancel = true; };
@@ -305,6 +310,185 @@ TEST_F(RunTables, ResumeRefusesChangedColumnsOrFormatAndOtherwiseFinishesTheSame
   ASSERT_TRUE(run(dir / "cut", {{}, TableFormat::netcdf}).complete());
   EXPECT_TRUE(fs::exists(dir / "cut" / "timeseries.nc"));
   EXPECT_FALSE(fs::exists(dir / "cut" / "timeseries.csv"));
+}
+
+// Two polar orbits at the March equinox, when the Sun is near +x: RAAN 90 deg puts the orbit normal
+// (sin i sin RAAN, -sin i cos RAAN, cos i) on +x (beta near 90 deg), RAAN 0 puts the Sun in the
+// orbit plane (beta near 0). Two-body (no J2), so the normal is fixed at that closed form.
+const char* kEquinox = R"({
+  "name": "equinox", "epoch": "2026-03-20T14:46:00Z", "duration_s": 3600, "step_s": 60,
+  "sun": {"model": "precise"}, "solver": {"method": "projection"},
+  "spacecraft": [
+    {"name": "facing", "orbit": {"type": "keplerian", "a_m": 7000000, "e": 0, "i_deg": 90, "raan_deg": 90,
+                                 "argp_deg": 0, "ta_deg": 0},
+     "attitude": {"type": "nadir"}, "body": [{"type": "box", "name": "bus", "size_m": [1, 1, 1]}],
+     "panels": [{"name": "wing", "origin_m": [0, 0.55, -0.5], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 1,
+                 "width_m": 1, "cells": [2, 2]}]},
+    {"name": "in_plane", "orbit": {"type": "keplerian", "a_m": 7000000, "e": 0, "i_deg": 90, "raan_deg": 0,
+                                   "argp_deg": 0, "ta_deg": 40},
+     "attitude": {"type": "nadir"}, "body": [{"type": "box", "name": "bus", "size_m": [1, 1, 1]}],
+     "panels": [{"name": "wing", "origin_m": [0, 0.55, -0.5], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 1,
+                 "width_m": 1, "cells": [2, 2]}]}]})";
+
+size_t column(const Rows& rows, const std::string& name) {
+  return static_cast<size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+}
+
+TEST_F(RunTables, BetaAngleIsAnOptionalColumnAgainstTheOrbitNormalAndItsRangeIsInTheSummary) {
+  scenario = parse_scenario(kEquinox, "equinox.json", fs::path("."));
+  strings = false;
+  ASSERT_TRUE(run(dir / "default", {}).complete());
+  ASSERT_TRUE(run(dir / "plus", {{"+beta_deg"}}).complete());
+  ASSERT_TRUE(run(dir / "named", {{"lit_fraction", "beta_deg"}}).complete());
+  ASSERT_TRUE(run(dir / "nc", {{}, TableFormat::netcdf}).complete());
+  // Not in the default table; `+beta_deg` is the default table with it appended, field for field.
+  const Rows plain = read_csv(dir / "default" / "timeseries.csv"), plus = read_csv(dir / "plus" / "timeseries.csv");
+  EXPECT_EQ(column(plain, "beta_deg"), plain[0].size());
+  ASSERT_EQ(plus.size(), plain.size());
+  ASSERT_EQ(plus[0].size(), plain[0].size() + 1);
+  EXPECT_EQ(plus[0].back(), "beta_deg");
+  for (size_t r = 0; r < plain.size(); ++r)
+    ASSERT_EQ(std::vector<std::string>(plus[r].begin(), plus[r].end() - 1), plain[r]) << "line " << r + 1;
+  EXPECT_EQ(read_csv(dir / "named" / "timeseries.csv")[0],
+            (std::vector<std::string>{"time_utc", "t_s", "spacecraft", "panel", "lit_fraction", "beta_deg"}));
+  // beta = asin(n . s) with n the closed-form orbit normal and s the row's own Sun direction.
+  const double d2r = std::numbers::pi / 180.0;
+  const std::map<std::string, std::array<double, 3>> normal = {{"facing", {std::sin(90 * d2r), -std::cos(90 * d2r), 0}},
+                                                               {"in_plane", {0, -1, 0}}};
+  const size_t sx = column(plus, "sun_gcrf_x"), beta = column(plus, "beta_deg");
+  std::map<std::string, std::pair<double, double>> range;
+  for (size_t r = 1; r < plus.size(); ++r) {
+    const std::vector<std::string>& f = plus[r];
+    const std::array<double, 3>& n = normal.at(f[2]);
+    double dot = 0;
+    for (size_t k = 0; k < 3; ++k) dot += n[k] * number(f[sx + k]);
+    const double want = std::asin(dot) / d2r, got = number(f[beta]);
+    EXPECT_LT(std::abs(got - want), 1e-6) << "line " << r + 1 << ": " << got << " against " << want;
+    EXPECT_LT(std::abs(got - (f[2] == "facing" ? 90.0 : 0.0)), 1.0) << "line " << r + 1;  // the Sun near +x
+    auto [it, fresh] = range.try_emplace(f[2], got, got);
+    it->second = {std::min(it->second.first, got), std::max(it->second.second, got)};
+  }
+  // The summary's range is the column's, in every run (the partial file always carries it).
+  for (const char* run : {"default", "plus", "nc"}) {
+    const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir / run / "summary.json"));
+    for (const nlohmann::json& sc : summary["spacecraft"]) {
+      const auto& [lo, hi] = range.at(sc["name"].get<std::string>());
+      EXPECT_EQ(sc["min_beta_deg"].get<double>(), lo) << run;
+      EXPECT_EQ(sc["max_beta_deg"].get<double>(), hi) << run;
+    }
+  }
+  // NetCDF has it without being asked, the same doubles as the CSV column.
+  const NcReader nc(dir / "nc" / "timeseries.nc");
+  EXPECT_EQ(nc.text("beta_deg", "units"), "degree");
+  const std::vector<double> values = nc.doubles("beta_deg", static_cast<size_t>(scenario.step_count()) * 2);
+  for (size_t r = 1; r < plus.size(); ++r) EXPECT_EQ(values[r - 1], number(plus[r][beta])) << "line " << r + 1;
+}
+
+TEST_F(RunTables, BetaAngleIsEmptyForAFixedSunAndItsRangeNull) {
+  scenario = parse_scenario(R"({"name": "fixed", "sun": {"model": "fixed", "direction_body": [0.6, -0.7, 0.2]},
+    "body": [{"type": "box", "name": "bus", "size_m": [1, 1, 1]}],
+    "panels": [{"name": "wing", "origin_m": [0, 0.55, -0.5], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 1,
+                "width_m": 1, "cells": [2, 2]}], "solver": {"method": "projection"}})",
+                            "fixed.json", fs::path("."));
+  strings = false;
+  ASSERT_TRUE(run(dir / "fixed", {{"+beta_deg"}}).complete());
+  const Rows rows = read_csv(dir / "fixed" / "timeseries.csv");
+  const size_t beta = column(rows, "beta_deg");
+  ASSERT_LT(beta, rows[0].size());
+  for (size_t r = 1; r < rows.size(); ++r) EXPECT_EQ(rows[r][beta], "") << "line " << r + 1;
+  const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir / "fixed" / "summary.json"));
+  EXPECT_TRUE(summary["spacecraft"][0]["min_beta_deg"].is_null());
+  EXPECT_TRUE(summary["spacecraft"][0]["max_beta_deg"].is_null());
+}
+
+// The tables scenario over 2.5 days at 10-minute steps: days 0 and 1 whole, day 2 the run's last
+// half day (partial).
+Scenario days_scenario(double duration_s) {
+  std::string text = kScenario;
+  const std::string from = R"("duration_s": 5940, "step_s": 20)";
+  text.replace(text.find(from), from.size(), R"("duration_s": )" + std::to_string(duration_s) + R"(, "step_s": 600)");
+  return parse_scenario(text, "days.json", fs::path("."));
+}
+
+TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFlagged) {
+  scenario = days_scenario(216000);
+  ASSERT_TRUE(run(dir / "days", {}).complete());
+  const Rows series = read_csv(dir / "days" / "timeseries.csv"), daily = read_csv(dir / "days" / "daily.csv");
+  ASSERT_FALSE(daily.empty());
+  EXPECT_EQ(daily[0], (std::vector<std::string>{"day", "day_start_utc", "spacecraft", "panel", "steps", "partial_day",
+                                                "energy_wh", "mean_power_w", "min_power_w", "max_power_w",
+                                                "mean_lit_fraction", "eclipse_time_s"}));
+  // The same figures by hand from the printed rows: the trapezoid weights (half at the run's first
+  // and last step), the day floor(t_s / 86400).
+  struct Day {
+    long long steps = 0;
+    double energy_j = 0, power_sum = 0, power_min = 1e300, power_max = -1e300, lit_sum = 0, eclipse_s = 0;
+    bool power = false;
+  };
+  std::map<std::tuple<long long, std::string, std::string>, Day> want;
+  const long long last = scenario.step_count() - 1;
+  const size_t t = column(series, "t_s"), sunlit = column(series, "sunlit_fraction"),
+               lit = column(series, "lit_fraction"), power = column(series, "power_w");
+  for (size_t r = 1; r < series.size(); ++r) {
+    const std::vector<std::string>& f = series[r];
+    const double t_s = number(f[t]);
+    const long long step = std::llround(t_s / scenario.step_s);
+    const double w = (step == 0 || step == last ? 0.5 : 1.0) * scenario.step_s;
+    Day& d = want[{static_cast<long long>(std::floor(t_s / 86400.0)), f[2], f[3]}];
+    ++d.steps;
+    d.lit_sum += number(f[lit]);
+    d.eclipse_s += (1.0 - number(f[sunlit])) * w;
+    if (!f[power].empty()) {
+      const double p = number(f[power]);
+      d.power = true;
+      d.energy_j += p * w;
+      d.power_sum += p;
+      d.power_min = std::min(d.power_min, p);
+      d.power_max = std::max(d.power_max, p);
+    }
+  }
+  ASSERT_EQ(daily.size() - 1, want.size());
+  ASSERT_EQ(want.size(), 3u * 3u);                            // 3 days x 3 panels
+  const auto near = [](const std::string& field, double v) {  // daily.csv prints 9 digits
+    return std::abs(number(field) - v) <= 1e-8 * std::max(1.0, std::abs(v));
+  };
+  double wing_wh = 0;
+  for (size_t r = 1; r < daily.size(); ++r) {
+    const std::vector<std::string>& f = daily[r];
+    SCOPED_TRACE("daily.csv line " + std::to_string(r + 1));
+    const long long day = std::stoll(f[0]);
+    const Day& d = want.at({day, f[2], f[3]});
+    EXPECT_EQ(std::stoll(f[4]), d.steps);
+    EXPECT_EQ(f[5], day == 2 ? "1" : "0");
+    EXPECT_EQ(d.steps, day == 2 ? 73 : 144);
+    if (d.power) {
+      EXPECT_TRUE(near(f[6], d.energy_j / 3600.0)) << f[6];
+      EXPECT_TRUE(near(f[7], d.power_sum / static_cast<double>(d.steps))) << f[7];
+      EXPECT_TRUE(near(f[8], d.power_min)) << f[8];
+      EXPECT_TRUE(near(f[9], d.power_max)) << f[9];
+      wing_wh += number(f[6]);
+    } else {
+      for (size_t c = 6; c < 10; ++c) EXPECT_EQ(f[c], "") << c;
+    }
+    EXPECT_TRUE(near(f[10], d.lit_sum / static_cast<double>(d.steps))) << f[10];
+    EXPECT_LT(std::abs(number(f[11]) - d.eclipse_s), 1e-3) << f[11];
+  }
+  EXPECT_EQ(daily[1][1], "2026-03-20T00:00:00.000Z");
+  // The days add up to the run's energy in summary.json.
+  const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir / "days" / "summary.json"));
+  const double energy = summary["spacecraft"][0]["panels"][0]["power"]["energy_Wh"].get<double>();
+  EXPECT_LT(std::abs(wing_wh - energy), 1e-7 * energy);
+
+  // A resumed run rebuilds them from its partial files: the same file.
+  const RunResult cut = run(dir / "resumed", {}, false, true);
+  ASSERT_FALSE(cut.complete());
+  ASSERT_TRUE(run(dir / "resumed", {}, true).complete());
+  EXPECT_EQ(test::read_file(dir / "resumed" / "daily.csv"), test::read_file(dir / "days" / "daily.csv"));
+
+  // A run of one day has none (and a daily.csv an earlier run left there is removed).
+  scenario = days_scenario(86400);
+  ASSERT_TRUE(run(dir / "days", {}).complete());
+  EXPECT_FALSE(fs::exists(dir / "days" / "daily.csv"));
 }
 
 }  // namespace

@@ -10,12 +10,20 @@
 
 namespace umbra::internal {
 
-std::vector<size_t> kept_columns(const std::vector<ColumnInfo>& columns, const std::vector<std::string>& selection) {
+std::string_view column_name(std::string_view entry) { return entry.starts_with('+') ? entry.substr(1) : entry; }
+
+std::vector<size_t> kept_columns(const std::vector<ColumnInfo>& columns, const TableOptions& tables) {
+  const std::vector<std::string>& selection = tables.columns;
+  const bool plain =
+      std::any_of(selection.begin(), selection.end(), [](const std::string& e) { return !e.starts_with('+'); });
   std::vector<size_t> kept;
   for (size_t i = 0; i < columns.size(); ++i) {
     const ColumnInfo& c = columns[i];
-    const bool selected = std::find(selection.begin(), selection.end(), c.name) != selection.end();
-    if (selection.empty() || selected || is_text(c.format) || c.name == "t_s") kept.push_back(i);
+    const bool named = std::any_of(selection.begin(), selection.end(),
+                                   [&c](const std::string& e) { return column_name(e) == c.name; });
+    const bool by_default = !c.optional || tables.format == TableFormat::netcdf;
+    const bool base = plain ? is_text(c.format) || c.name == "t_s" : by_default;
+    if (base || named) kept.push_back(i);
   }
   return kept;
 }
@@ -25,6 +33,21 @@ void write_selected_csv(const std::filesystem::path& from, OutputFile& to, const
   if (!in) throw OutputError(from.string() + ": cannot read the run's rows back");
   std::string line, cut;
   std::vector<std::string_view> fields;
+  // The default table of a file with optional columns at its end keeps a prefix of the fields:
+  // each line up to its kept-th comma, without splitting it (a year's timeseries is 1M lines).
+  bool prefix = !kept.empty();
+  for (size_t k = 0; k < kept.size(); ++k) prefix = prefix && kept[k] == k;
+  if (prefix) {
+    while (std::getline(in, line)) {
+      size_t end = 0;
+      for (size_t k = 0; k < kept.size() && end != std::string::npos; ++k) end = line.find(',', k == 0 ? 0 : end + 1);
+      if (end != std::string::npos) line.resize(end);
+      line.push_back('\n');
+      to.write(line);
+    }
+    if (in.bad()) throw OutputError(from.string() + ": cannot read the run's rows back");
+    return;
+  }
   while (std::getline(in, line)) {
     fields.clear();
     for (size_t begin = 0;;) {
