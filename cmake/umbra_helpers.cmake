@@ -41,6 +41,29 @@ if(UMBRA_BUILD_FUZZ)
 endif()
 target_link_libraries(umbra_warnings INTERFACE umbra_sanitize)
 
+# Precompiled headers (build time only). Two thirds of a file's compile time in Release is parsing,
+# and most of that is the same third-party headers (Eigen, nlohmann/json, GoogleTest, Beast): each
+# library of several files, and the test programs together, parse them once per build instead of
+# once per file. A file still has to include what it uses: the fuzz build (tools/fuzz.sh) builds
+# the libraries without precompiled headers, and the installed-package test (tests/install)
+# builds examples/cpp against the installed headers alone.
+option(UMBRA_PCH "Precompile the third-party headers most files include (build time only)" ON)
+set(UMBRA_PCH_STD <algorithm> <array> <cmath> <cstddef> <cstdint> <functional> <limits> <map> <memory>
+                  <optional> <ostream> <sstream> <stdexcept> <string> <string_view> <utility> <vector>)
+# A library's own files: the standard headers, Eigen (every library's interface shows it through
+# umbra::model) and, for a library that links it, nlohmann/json.
+function(umbra_library_pch target)
+  if(NOT UMBRA_PCH)
+    return()
+  endif()
+  set(headers ${UMBRA_PCH_STD} <Eigen/Core> ${ARGN})
+  get_target_property(links ${target} LINK_LIBRARIES)
+  if("nlohmann_json::nlohmann_json" IN_LIST links)
+    list(APPEND headers <nlohmann/json.hpp>)
+  endif()
+  target_precompile_headers(${target} PRIVATE ${headers})
+endfunction()
+
 # umbra_add_library(NAME model SRCS a.cpp ... DEPS pub... PRIVATE_DEPS priv...)
 # Creates target umbra_<NAME> with alias umbra::<NAME>; public headers live in <folder>/include.
 function(umbra_add_library)
@@ -55,6 +78,11 @@ function(umbra_add_library)
   # umbra_warnings only in this build: a static library's private links reach whoever links it, and
   # an installed library's users (cmake/umbra_install.cmake) get neither our warnings nor a sanitizer.
   target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} $<BUILD_INTERFACE:umbra_warnings>)
+  # One file gains nothing from a header precompiled for it alone.
+  list(LENGTH ARG_SRCS count)
+  if(count GREATER 2)
+    umbra_library_pch(${target})
+  endif()
 endfunction()
 
 # umbra_add_test(NAME mesh SRCS mesh_test.cpp DEPS umbra::model)
@@ -64,5 +92,10 @@ function(umbra_add_test)
   add_executable(${target} ${ARG_SRCS})
   target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gtest_main umbra_warnings)
   target_compile_definitions(${target} PRIVATE UMBRA_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  # The test programs share one precompiled header, umbra_test_support's (tests/CMakeLists.txt):
+  # same compiler flags, and the per-program definitions appear in none of its headers.
+  if(UMBRA_PCH)
+    target_precompile_headers(${target} REUSE_FROM umbra_test_support)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()

@@ -3,6 +3,10 @@
 add_library(umbra_test_support STATIC support/compare.cpp support/input_error.cpp)
 target_include_directories(umbra_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(umbra_test_support PUBLIC umbra::model GTest::gtest PRIVATE umbra_warnings)
+if(UMBRA_PCH)
+  target_precompile_headers(umbra_test_support PRIVATE ${UMBRA_PCH_STD} <filesystem> <fstream> <numbers>
+                            <Eigen/Core> <nlohmann/json.hpp> <gtest/gtest.h>)
+endif()
 
 # One test program per module, plus cross-validation suites. Each helper call is one line.
 #
@@ -40,8 +44,11 @@ add_dependencies(cli_test umbra)
 if(UMBRA_MPI)
   add_test(NAME mpi_run COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_run_test.sh $<TARGET_FILE:umbra>
                                    ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_run_out)
-  # Under ASan the runs take ~150 s (30 s in Release); the cap leaves room for a loaded CI machine.
-  set_tests_properties(mpi_run PROPERTIES TIMEOUT 420 PROCESSORS 2 COST 25)
+  # Label `release-only`: the sanitizer stage leaves it out (CMakePresets.json). Under ASan its
+  # eleven mpirun and umbra runs take ~150 s on both cores (30 s in Release), a third of that
+  # stage's test time, for code that is the single-process run's plus the rank exchange; the
+  # Release suite runs it on every CI run. The cap leaves room for a loaded machine.
+  set_tests_properties(mpi_run PROPERTIES TIMEOUT 420 PROCESSORS 2 COST 25 LABELS release-only)
 endif()
 umbra_add_test(NAME cluster_partition SRCS cluster_partition_test.cpp DEPS umbra::cluster umbra::scenario)
 # Constellations (issue 17): Walker delta and TLE-file constellations in the scenario.

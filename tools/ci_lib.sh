@@ -32,5 +32,9 @@ use_ccache() {
   if [ "${UMBRA_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
     ccache_args=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
     export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$1}
+    # The precompiled headers (UMBRA_PCH): without these, ccache compiles every file that uses
+    # one uncached. pch_defines: the header's macros are hashed with it; time_macros: ours use
+    # no __DATE__ or __TIME__.
+    export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:-pch_defines,time_macros}
   fi
 }
