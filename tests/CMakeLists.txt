@@ -91,7 +91,7 @@ umbra_add_test(NAME aem SRCS aem_test.cpp DEPS umbra::flight umbra_test_support)
 umbra_add_test(NAME tle SRCS tle_test.cpp DEPS umbra::scenario umbra_test_support)
 umbra_add_test(NAME sgp4 SRCS sgp4_test.cpp DEPS umbra::flight PkgConfig::ERFA)
 umbra_add_test(NAME power SRCS power_test.cpp DEPS umbra::scenario TBB::tbb)
-umbra_add_test(NAME panel_power SRCS panel_power_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json)
+umbra_add_test(NAME panel_power SRCS panel_power_test.cpp DEPS umbra::scenario nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(panel_power_test PRIVATE UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 umbra_add_test(NAME mesh_import SRCS mesh_import_test.cpp DEPS umbra::scenario umbra::raytrace umbra::projection nlohmann_json::nlohmann_json umbra_test_support)
 # Pictures (issue 8): the renderer against known pictures and the exact solver; the report in a browser.

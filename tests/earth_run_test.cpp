@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "support/input_error.hpp"
+#include "support/scenario_json.hpp"
 
 namespace umbra {
 namespace {
@@ -81,13 +82,7 @@ TEST(EarthRunScenario, ReadsTheKeys) {
 }
 
 TEST(EarthRunScenario, RefusesBadKeysWithTheKeyPath) {
-  struct Case {
-    const char* what;
-    std::function<void(json&)> edit;
-    const char* location;
-    const char* words;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<test::BadKey> cases = {
       {"an unknown albedo model", [](json& j) { j["earth_radiation"]["albedo"]["model"] = "ceres"; },
        "earth_radiation.albedo.model", "knocke"},
       {"an albedo above 1", [](json& j) { j["earth_radiation"]["albedo"]["value"] = 1.5; },
@@ -168,13 +163,7 @@ TEST(EarthRunScenario, RefusesBadKeysWithTheKeyPath) {
        },
        "earth_radiation", "moving Sun"},
   };
-  for (const Case& c : cases) {
-    json j = orbiting();
-    c.edit(j);
-    EXPECT_TRUE(test::throws_input_error([&] { parse(j); },
-                                         {.file = "earth.json", .location = c.location, .words = {c.words}}))
-        << c.what;
-  }
+  test::expect_each_key_refused(cases, orbiting(), [](const json& j) { return parse(j); }, "earth.json");
 }
 
 // Every step of spacecraft 0, in the order the sink got them.
@@ -216,27 +205,13 @@ TEST(EarthRunTimeline, BuildsTheEarthSourceInTheBodyFrameOnlyWhenAsked) {
   EXPECT_TRUE(SpacecraftTimeline(p, 0).state(3, {}).body.earth.empty());
 }
 
-// A 1 m^2 plate facing a fixed Sun at 1 au; thermal only (no cells), so it reaches
-// (a S / (sigma (e_f + e_b)))^(1/4).
-json sun_facing_plate() {
-  return json::parse(R"({
-    "name": "plate", "duration_s": 7200, "step_s": 60,
-    "sun": {"model": "fixed", "direction_body": [0, 0, 1]},
-    "body": [{"type": "box", "name": "stub", "size_m": [0.1, 0.1, 0.1], "center_m": [0, 0, -5]}],
-    "panels": [{"name": "plate", "origin_m": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 1,
-                "width_m": 1, "cells": [4, 4],
-                "thermal": {"absorptance_front": 0.9, "absorptance_back": 0.2, "emissivity_front": 0.85,
-                            "emissivity_back": 0.75, "heat_capacity_j_m2_k": 1500, "initial_c": -40}}]
-  })");
-}
-
 double equilibrium_k(double a, double ef, double eb) {
   return std::pow(a * kSolarFluxAt1Au_W_m2 / (kStefanBoltzmann_W_m2_K4 * (ef + eb)), 0.25);
 }
 
 TEST(EarthRunThermal, APlateInAFixedSunReachesItsRadiativeEquilibrium) {
   for (const SolverMethod method : {SolverMethod::projection, SolverMethod::raytrace}) {
-    const Recorder r = run(parse(sun_facing_plate()), method);
+    const Recorder r = run(parse(test::sun_facing_thermal_plate()), method);
     ASSERT_EQ(r.states.size(), 121u);
     const double eq = equilibrium_k(0.9, 0.85, 0.75);
     ASSERT_TRUE(r.states.back().temperature_c[0]);
@@ -253,7 +228,7 @@ TEST(EarthRunThermal, APlateInAFixedSunReachesItsRadiativeEquilibrium) {
 }
 
 TEST(EarthRunThermal, NearEquilibriumTheOffsetDecaysWithTheLinearisedTimeConstant) {
-  json j = sun_facing_plate();
+  json j = test::sun_facing_thermal_plate();
   const double eq = equilibrium_k(0.9, 0.85, 0.75);
   const double tau = 1500 / (4 * kStefanBoltzmann_W_m2_K4 * (0.85 + 0.75) * eq * eq * eq);
   j["panels"][0]["thermal"]["initial_c"] = eq + 0.5 - kZeroCelsius_K;
@@ -268,7 +243,7 @@ TEST(EarthRunThermal, NearEquilibriumTheOffsetDecaysWithTheLinearisedTimeConstan
 }
 
 TEST(EarthRunThermal, AThermalPanelsPowerIsTakenAtItsCarriedTemperature) {
-  json j = sun_facing_plate();
+  json j = test::sun_facing_thermal_plate();
   j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 4}}}};
   j["duration_s"] = 600;
   const Scenario s = parse(j);
@@ -330,7 +305,7 @@ Recorder run_given_earth(const Scenario& s, BandIrradiance front) {
 
 TEST(EarthRunThermal, AlbedoHeatsTheFrontWithItsAbsorptanceAndTheInfraredWithItsEmissivity) {
   const BandIrradiance earth{200.0, 150.0};
-  const Recorder r = run_given_earth(parse(sun_facing_plate()), earth);
+  const Recorder r = run_given_earth(parse(test::sun_facing_thermal_plate()), earth);
   const double q = 0.9 * (kSolarFluxAt1Au_W_m2 + 200.0) + 0.85 * 150.0;
   const double eq = std::pow(q / (kStefanBoltzmann_W_m2_K4 * (0.85 + 0.75)), 0.25);
   EXPECT_NEAR((*r.states.back().temperature_c[0] + kZeroCelsius_K), eq, 0.5);
@@ -338,7 +313,7 @@ TEST(EarthRunThermal, AlbedoHeatsTheFrontWithItsAbsorptanceAndTheInfraredWithIts
 }
 
 TEST(EarthRunPower, AlbedoDrivesTheCellsLikeSunlightAndTheInfraredDoesNot) {
-  json j = sun_facing_plate();
+  json j = test::sun_facing_thermal_plate();
   j["panels"][0].erase("thermal");
   j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 4}}}};
   j["duration_s"] = 60;
@@ -357,7 +332,7 @@ TEST(EarthRunPower, AlbedoDrivesTheCellsLikeSunlightAndTheInfraredDoesNot) {
 // The battery in a fixed Sun: the array's power is the same at every step, so the state of charge
 // is linear in time until the battery is full.
 TEST(EarthRunBattery, WithConstantArrayPowerAndLoadTheStateOfChargeFollowsTheClosedForm) {
-  json j = sun_facing_plate();
+  json j = test::sun_facing_thermal_plate();
   j["panels"][0].erase("thermal");
   j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 4}}}};
   j["duration_s"] = 3600;

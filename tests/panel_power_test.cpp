@@ -19,6 +19,8 @@
 #include <sstream>
 #include <vector>
 
+#include "support/scenario_json.hpp"
+
 namespace umbra {
 namespace {
 
@@ -110,28 +112,13 @@ TEST(PanelPower, TheServicesSolverGivesTheSamePower) {
   EXPECT_TRUE(a.illumination.panels[0].cell_lit_fraction.empty());
 }
 
-// A 1 m^2 plate facing a fixed Sun at 1 au, nothing shadowing it.
-json sun_facing_plate(bool cells) {
-  json j = json::parse(R"({
-    "name": "plate", "duration_s": 7200, "step_s": 60,
-    "sun": {"model": "fixed", "direction_body": [0, 0, 1]},
-    "body": [{"type": "box", "name": "stub", "size_m": [0.1, 0.1, 0.1], "center_m": [0, 0, -5]}],
-    "panels": [{"name": "plate", "origin_m": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 1,
-                "width_m": 1, "cells": [4, 4],
-                "thermal": {"absorptance_front": 0.9, "absorptance_back": 0.2, "emissivity_front": 0.85,
-                            "emissivity_back": 0.75, "heat_capacity_j_m2_k": 1500, "initial_c": -40}}]
-  })");
-  if (cells) j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 4}}}};
-  return j;
-}
-
 // (Q / (sigma (e_f + e_b)))^(1/4) with Q = a_f S - P / A.
 double equilibrium_k(double electrical_w_m2) {
   return std::pow((0.9 * kSolarFluxAt1Au_W_m2 - electrical_w_m2) / (kStefanBoltzmann_W_m2_K4 * (0.85 + 0.75)), 0.25);
 }
 
 TEST(PanelPower, AThermalPlateWithoutCellsIsAtItsRadiativeEquilibrium) {
-  const Scenario s = parse(sun_facing_plate(false));
+  const Scenario s = parse(test::sun_facing_thermal_plate());
   const Instant snap = solve_instant(s, InstantRequest{});
   ASSERT_TRUE(snap.state.temperature_c.at(0));
   EXPECT_NEAR(*snap.state.temperature_c[0] + kZeroCelsius_K, equilibrium_k(0), 1e-9 * equilibrium_k(0));
@@ -139,7 +126,7 @@ TEST(PanelPower, AThermalPlateWithoutCellsIsAtItsRadiativeEquilibrium) {
 }
 
 TEST(PanelPower, AThermalPanelsSnapshotIsTheFixedPointOfItsBalanceAndWhereALongRunSettles) {
-  const Scenario s = parse(sun_facing_plate(true));
+  const Scenario s = parse(test::sun_facing_thermal_plate(true));
   const Instant snap = solve_instant(s, InstantRequest{});
   ASSERT_TRUE(snap.state.temperature_c.at(0));
   ASSERT_TRUE(snap.state.power.at(0));
@@ -161,7 +148,7 @@ TEST(PanelPower, AThermalPanelsSnapshotIsTheFixedPointOfItsBalanceAndWhereALongR
 }
 
 TEST(PanelPower, AThermalPanelWithTheSunBehindItDeliversNothing) {
-  json j = sun_facing_plate(true);
+  json j = test::sun_facing_thermal_plate(true);
   j["sun"]["direction_body"] = {0, 0, -1};
   const Scenario s = parse(j);
   const Instant snap = solve_instant(s, InstantRequest{});

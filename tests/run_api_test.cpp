@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "support/compare.hpp"
+#include "support/interrupted_run.hpp"
 #include "support/temp_dir.hpp"
 
 namespace umbra {
@@ -288,16 +289,25 @@ struct InPlaneEclipse {
   }
 };
 
-TEST(RunSummary, EclipseEntryAndExitAreRefinedToTheCylindersAnalyticTimes) {
-  // Three orbits from sunlight: the refined entries and exits within 0.01 s of the closed form
-  // (the steps alone put them up to 30 s late).
-  const InPlaneEclipse orbit("2026-03-20T00:00:00Z", 17000.0, 0.0);
+// A projection run of the orbit's scenario: its one spacecraft's summary, and summary.json's text.
+struct SummarisedRun {
+  SpacecraftSummary sc;
+  std::string json;
+};
+SummarisedRun summarised_run(const InPlaneEclipse& orbit) {
   const Scenario s = parse_scenario(orbit.json, "in_plane.json", fs::path("."));
   RunSummary summary(s);
   Collect sink;
   sink.summary = &summary;
   run_simulation(s, solver_factory(s, SolverMethod::projection), sink, run_options(s));
-  const SpacecraftSummary sc = summary.spacecraft()[0];
+  return {summary.spacecraft()[0], summary.json({})};
+}
+
+TEST(RunSummary, EclipseEntryAndExitAreRefinedToTheCylindersAnalyticTimes) {
+  // Three orbits from sunlight: the refined entries and exits within 0.01 s of the closed form
+  // (the steps alone put them up to 30 s late).
+  const InPlaneEclipse orbit("2026-03-20T00:00:00Z", 17000.0, 0.0);
+  const auto [sc, summary_json] = summarised_run(orbit);
   ASSERT_GE(sc.eclipse_intervals.size(), 2u);
   const double duration_s = orbit.half_angle() * 2 / orbit.rate();  // T asin(R/a) / pi, T relative to the Sun
   double total_s = 0;
@@ -318,7 +328,7 @@ TEST(RunSummary, EclipseEntryAndExitAreRefinedToTheCylindersAnalyticTimes) {
     EXPECT_EQ(e.entry_utc, (Epoch::from_iso8601("2026-03-20T00:00:00Z") + e.entry_t_s).iso8601_utc(3));
   }
   EXPECT_DOUBLE_EQ(sc.eclipse_total_s, total_s);
-  EXPECT_NE(summary.json({}).find("\"eclipse_total_s\""), std::string::npos);
+  EXPECT_NE(summary_json.find("\"eclipse_total_s\""), std::string::npos);
 }
 
 TEST(RunSummary, EclipsesCutByTheRunsStartAndEndAreFlagged) {
@@ -330,12 +340,7 @@ TEST(RunSummary, EclipsesCutByTheRunsStartAndEndAreFlagged) {
   // The same orbit from the later epoch: its true anomaly moved by n start_s.
   const double ta_deg = std::fmod(reference.n * start_s * 180.0 / M_PI, 360.0);
   const InPlaneEclipse orbit(start.iso8601_utc(3), 2 * M_PI / reference.rate(), ta_deg);
-  const Scenario s = parse_scenario(orbit.json, "in_plane.json", fs::path("."));
-  RunSummary summary(s);
-  Collect sink;
-  sink.summary = &summary;
-  run_simulation(s, solver_factory(s, SolverMethod::projection), sink, run_options(s));
-  const SpacecraftSummary sc = summary.spacecraft()[0];
+  const auto [sc, summary_json] = summarised_run(orbit);
   ASSERT_EQ(sc.eclipse_intervals.size(), 2u);
   const EclipseInterval &first = sc.eclipse_intervals[0], &last = sc.eclipse_intervals[1];
   EXPECT_TRUE(first.starts_before_run);
@@ -348,9 +353,8 @@ TEST(RunSummary, EclipsesCutByTheRunsStartAndEndAreFlagged) {
   EXPECT_TRUE(last.ends_after_run);
   EXPECT_FALSE(last.exit_t_s.has_value());
   EXPECT_FALSE(last.exit_utc.has_value());
-  const std::string json = summary.json({});
-  EXPECT_NE(json.find("\"starts_before_run\": true"), std::string::npos);
-  EXPECT_NE(json.find("\"ends_after_run\": true"), std::string::npos);
+  EXPECT_NE(summary_json.find("\"starts_before_run\": true"), std::string::npos);
+  EXPECT_NE(summary_json.find("\"ends_after_run\": true"), std::string::npos);
 }
 
 TEST(RunSummary, AResumedRunsEclipseTimesEqualTheUninterruptedRuns) {
@@ -535,16 +539,8 @@ class ResumeFingerprint : public ::testing::Test {
   // A run of the scenario as it is on disk now; `interrupt`: stopped after its first batch.
   RunResult run(const fs::path& out, bool resume, bool interrupt = false, std::optional<SolverMethod> method = {},
                 bool strings = false) {
-    const Scenario s = load_scenario(scenario);
-    std::atomic<bool> cancel{false};
-    RunRequest request;
-    request.method = method;
-    request.out_dir = out;
-    request.resume = resume;
-    request.strings = strings;
-    request.cancel = &cancel;
-    if (interrupt) request.progress = [&cancel](long long, long long) { cancel = true; };
-    return run_to_files(s, request);
+    return test::run_maybe_interrupted(
+        load_scenario(scenario), {.method = method, .out_dir = out, .resume = resume, .strings = strings}, interrupt);
   }
 
   // The message of the InputError a resume of `out` gives; "" when it resumes.

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "support/compare.hpp"
+#include "support/interrupted_run.hpp"
 #include "support/temp_dir.hpp"
 
 namespace umbra {
@@ -71,15 +72,8 @@ class RunTables : public ::testing::Test {
 
   // `interrupt`: stopped after its first batch.
   RunResult run(const fs::path& out, const TableOptions& tables, bool resume = false, bool interrupt = false) {
-    std::atomic<bool> cancel{false};
-    RunRequest request;
-    request.out_dir = out;
-    request.resume = resume;
-    request.strings = strings;
-    request.tables = tables;
-    request.cancel = &cancel;
-    if (interrupt) request.progress = [&cancel](long long, long long) { cancel = true; };
-    return run_to_files(scenario, request);
+    return test::run_maybe_interrupted(
+        scenario, {.out_dir = out, .resume = resume, .strings = strings, .tables = tables}, interrupt);
   }
 };
 

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "support/input_error.hpp"
+#include "support/scenario_json.hpp"
 
 namespace umbra {
 namespace {
@@ -48,13 +49,7 @@ json half_shaded_cube() {
 Scenario parse(const json& j) { return parse_scenario(j.dump(), "srp.json", fs::path(".")); }
 
 TEST(SrpScenario, RefusesBadOpticsAndSrpWithTheKeyPath) {
-  struct Case {
-    const char* what;
-    std::function<void(json&)> edit;
-    const char* location;
-    const char* words;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<test::BadKey> cases = {
       {"specular above 1", [](json& j) { j["body"][0]["optical"]["specular"] = 1.2; }, "body[0].optical.specular",
        "[0, 1]"},
       {"negative diffuse on a panel's back", [](json& j) { j["panels"][0]["optical_back"]["diffuse"] = -0.1; },
@@ -82,13 +77,7 @@ TEST(SrpScenario, RefusesBadOpticsAndSrpWithTheKeyPath) {
       {"a face density past 1 mm", [](json& j) { j["solver"] = {{"face_samples_per_m2", 1e7}}; },
        "solver.face_samples_per_m2", "must not exceed"},
   };
-  for (const Case& c : cases) {
-    json j = half_shaded_cube();
-    c.edit(j);
-    EXPECT_TRUE(test::throws_input_error([&] { parse(j); },
-                                         {.file = "srp.json", .location = c.location, .words = {c.words}}))
-        << c.what;
-  }
+  test::expect_each_key_refused(cases, half_shaded_cube(), [](const json& j) { return parse(j); }, "srp.json");
   EXPECT_NO_THROW(parse(half_shaded_cube()));
 }
 

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,14 +31,33 @@ struct BadKey {
   const char* words;
 };
 
-/// Each case's edit of `good`, read by parse, must be refused with an InputError at its key path.
+/// Each case's edit of `good`, read by parse, must be refused with an InputError at its key path
+/// (and, given `file`, naming that file).
 template <class Parse>
-void expect_each_key_refused(const std::vector<BadKey>& cases, const nlohmann::json& good, Parse parse) {
+void expect_each_key_refused(const std::vector<BadKey>& cases, const nlohmann::json& good, Parse parse,
+                             std::optional<std::string> file = std::nullopt) {
   for (const BadKey& c : cases) {
     nlohmann::json j = good;
     c.edit(j);
-    EXPECT_TRUE(throws_input_error([&] { (void)parse(j); }, {.location = c.location, .words = {c.words}})) << c.what;
+    EXPECT_TRUE(throws_input_error([&] { (void)parse(j); }, {.file = file, .location = c.location, .words = {c.words}}))
+        << c.what;
   }
+}
+
+/// A 1 m^2 plate facing a fixed Sun at 1 au, nothing shadowing it, with a thermal block (it reaches
+/// (a S / (sigma (e_f + e_b)))^(1/4)); with `cells`, also an electrical layout of rows of 4 cells.
+inline nlohmann::json sun_facing_thermal_plate(bool cells = false) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "name": "plate", "duration_s": 7200, "step_s": 60,
+    "sun": {"model": "fixed", "direction_body": [0, 0, 1]},
+    "body": [{"type": "box", "name": "stub", "size_m": [0.1, 0.1, 0.1], "center_m": [0, 0, -5]}],
+    "panels": [{"name": "plate", "origin_m": [0, 0, 0], "u": [1, 0, 0], "v": [0, 1, 0], "length_m": 1,
+                "width_m": 1, "cells": [4, 4],
+                "thermal": {"absorptance_front": 0.9, "absorptance_back": 0.2, "emissivity_front": 0.85,
+                            "emissivity_back": 0.75, "heat_capacity_j_m2_k": 1500, "initial_c": -40}}]
+  })");
+  if (cells) j["panels"][0]["electrical"] = {{"strings", {{"layout", "rows"}, {"cells_per_string", 4}}}};
+  return j;
 }
 
 }  // namespace umbra::test

@@ -1,0 +1,20 @@
+#pragma once
+// A run to files that the tests of resume stop after its first batch. Header-only: the tests that
+// include it link umbra::scenario.
+
+#include "umbra/scenario/run.hpp"
+
+#include <atomic>
+
+namespace umbra::test {
+
+/// run_to_files of `request`; with `interrupt`, cancelled after its first batch (the progress
+/// callback raises the flag the run checks between batches), as Ctrl-C would.
+inline RunResult run_maybe_interrupted(const Scenario& scenario, RunRequest request, bool interrupt) {
+  std::atomic<bool> cancel{false};
+  request.cancel = &cancel;
+  if (interrupt) request.progress = [&cancel](long long, long long) { cancel = true; };
+  return run_to_files(scenario, request);
+}
+
+}  // namespace umbra::test
