@@ -174,7 +174,7 @@ else()
   add_test(NAME serve COMMAND ${UMBRA_PYTHON} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/serve -q -p no:cacheprovider -s
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(serve PROPERTIES TIMEOUT 1500 COST 50
-    ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;PYTHONDONTWRITEBYTECODE=1")
+    ENVIRONMENT "UMBRA_BIN=$<TARGET_FILE:umbra>;UMBRA_SANITIZE=${UMBRA_SANITIZE};PYTHONDONTWRITEBYTECODE=1")
 endif()
 # The browser app (tools/web, issue 30) in Debian's headless Chromium, driven by playwright-core
 # (tools/web's npm packages), against the build's `umbra serve` on 127.0.0.1:0: skipped (77) without

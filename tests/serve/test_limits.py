@@ -170,6 +170,10 @@ def test_past_max_connections_a_connection_gets_503_and_the_server_recovers(tmp_
         assert s.stop() == 0
 
 
+@pytest.mark.skipif(os.environ.get("UMBRA_SANITIZE", "none") != "none",
+                    reason="UBSan's vptr check probes memory through a pipe, which a process out of "
+                           "descriptors cannot open: every virtual call is then reported as an invalid "
+                           "vptr and the server halts (the Release suite runs this test)")
 def test_out_of_descriptors_the_accept_loop_backs_off_and_recovers(tmp_path):
     # At 43b5760 accept failed with EMFILE and was retried at once, for ever: a core at 100%.
     def few_descriptors():
@@ -190,7 +194,20 @@ def test_out_of_descriptors_the_accept_loop_backs_off_and_recovers(tmp_path):
         for sock in clients:
             sock.close()
         clients = []
-        wait_until(lambda: s.request("GET", "/", timeout=10)[0] == 200, timeout=60, what="an answer")
+
+        def answered():
+            # A try may wait in the backlog behind the closed connections, or meet the server in a
+            # back-off: a timeout is another try, and the server has 60 s in all.
+            try:
+                return s.request("GET", "/", timeout=10)[0] == 200
+            except OSError:
+                return False
+
+        try:
+            wait_until(answered, timeout=60, what="an answer")
+        except AssertionError:
+            raise AssertionError("no answer 60 s after the clients closed; the server's log ends:\n" +
+                                 open(s.log_path, errors="replace").read()[-3000:])
     finally:
         for sock in clients:
             sock.close()

@@ -338,6 +338,7 @@ struct HttpServer::Impl : std::enable_shared_from_this<HttpServer::Impl> {
           ec.value() == ENFILE) {
         return self->back_off(ec);
       }
+      if (self->backoff.count() != 0) self->shared->log.note("accept: descriptors free again; accepting");
       self->backoff = std::chrono::milliseconds(0);
       if (!ec) self->start_session(std::move(socket));
       self->accept();
