@@ -539,8 +539,10 @@ class ResumeFingerprint : public ::testing::Test {
   // A run of the scenario as it is on disk now; `interrupt`: stopped after its first batch.
   RunResult run(const fs::path& out, bool resume, bool interrupt = false, std::optional<SolverMethod> method = {},
                 bool strings = false) {
-    return test::run_maybe_interrupted(
-        load_scenario(scenario), {.method = method, .out_dir = out, .resume = resume, .strings = strings}, interrupt);
+    RunRequest request;
+    request.method = method;
+    request.strings = strings;
+    return test::run_maybe_interrupted(load_scenario(scenario), out, resume, interrupt, request);
   }
 
   // The message of the InputError a resume of `out` gives; "" when it resumes.

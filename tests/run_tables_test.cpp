@@ -72,8 +72,10 @@ class RunTables : public ::testing::Test {
 
   // `interrupt`: stopped after its first batch.
   RunResult run(const fs::path& out, const TableOptions& tables, bool resume = false, bool interrupt = false) {
-    return test::run_maybe_interrupted(
-        scenario, {.out_dir = out, .resume = resume, .strings = strings, .tables = tables}, interrupt);
+    RunRequest request;
+    request.strings = strings;
+    request.tables = tables;
+    return test::run_maybe_interrupted(scenario, out, resume, interrupt, request);
   }
 };
 

@@ -197,6 +197,16 @@ struct EmbreeShadowSolver::Impl {
   int box_shaders(const OccluderImages& images, const Eigen::AlignedBox3d& box) const;
   int target_shaders(const OccluderImages& images, Eigen::AlignedBox2d target, double lowest) const;
   void trace_face_batch(const TraceSetup& setup);
+  // The samples and triangles traced through this spacecraft's scenes (body and panels as posed).
+  FaceBatch face_batch(const std::vector<Vec3>& points, const std::vector<FaceTriangle>& triangles) const {
+    FaceBatch batch;
+    batch.points = &points;
+    batch.triangles = &triangles;
+    batch.centre = centre;
+    batch.through_body = has_body;
+    batch.through_panels = !panels.current.empty();
+    return batch;
+  }
 
   // The Earth's light: every receiver's geometry and normal at the step's pose, its triangles'
   // samples on the Earth's grid (earth_samples_per_m2) with their chunks, and per direction and
@@ -234,12 +244,7 @@ void EmbreeShadowSolver::Impl::trace_earth_direction(const SolveStep& step, cons
   setup.dir = {static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z())};
   Packet packet(setup.dir);
   std::vector<FaceTriangle> one(1);  // the triangle being traced, with this direction's lift
-  FaceBatch batch;
-  batch.points = &earth_points;
-  batch.triangles = &one;
-  batch.centre = centre;
-  batch.through_body = has_body;
-  batch.through_panels = !panels.current.empty();
+  FaceBatch batch = face_batch(earth_points, one);
   batch.sum_points = false;  // the lit counts alone make the Earth's light
   OccluderImages images;
   for (std::size_t r = 0; r < receivers.size(); ++r) {
@@ -526,12 +531,7 @@ void EmbreeShadowSolver::Impl::add_face_triangle(int receiver, const Triangle3& 
 
 void EmbreeShadowSolver::Impl::trace_face_batch(const TraceSetup& setup) {
   if (face_chunks.empty()) return;
-  FaceBatch batch;
-  batch.points = &face_points;
-  batch.triangles = &face_triangles;
-  batch.centre = centre;
-  batch.through_body = has_body;
-  batch.through_panels = !panels.current.empty();
+  const FaceBatch batch = face_batch(face_points, face_triangles);
   auto trace = [&](size_t begin, size_t end) {
     Packet packet(setup.dir);
     for (size_t c = begin; c < end; ++c) raytrace_internal::trace_face_chunk(setup, batch, face_chunks[c], packet);
