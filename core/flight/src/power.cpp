@@ -22,6 +22,7 @@ using power_internal::Context;
 using power_internal::Curve;
 using power_internal::for_each_curve;
 using power_internal::golden_section_max;
+using power_internal::IllinoisBracket;
 using power_internal::group_strings;
 using power_internal::sample_curve;
 
@@ -130,25 +131,14 @@ double refine_maximum_power(PanelCurrents& currents, const std::vector<double>& 
     b = h * j1;
     double fa = dp(a), fb = dp(b);
     if (fa > 0 && fb < 0) {
-      int side = 0;
+      IllinoisBracket bracket{a, b, fa, fb};
       double v = 0.5 * (a + b);
-      for (int it = 0; it < 60 && b - a > 1e-6 * v_max; ++it) {
-        v = (a * fb - b * fa) / (fb - fa);
-        if (!(v > a && v < b)) v = 0.5 * (a + b);
+      for (int it = 0; it < 60 && bracket.hi - bracket.lo > 1e-6 * v_max; ++it) {
+        v = bracket.guess();
         const double fv = dp(v);
         if (fv == 0) break;
-        if (fv > 0) {
-          a = v;
-          fa = fv;
-          if (side == 1) fb *= 0.5;
-          side = 1;
-        } else {
-          b = v;
-          fb = fv;
-          if (side == -1) fa *= 0.5;
-          side = -1;
-        }
-        if (std::fabs(fv) * v_max < 1e-10 * (std::fabs(a * fa) + 1e-300)) break;
+        bracket.update(v, fv, fv > 0);
+        if (std::fabs(fv) * v_max < 1e-10 * (std::fabs(bracket.lo * bracket.f_lo) + 1e-300)) break;
       }
       v_op = v;
       done = true;

@@ -13,6 +13,7 @@
 namespace umbra {
 
 using power_internal::golden_section_max;
+using power_internal::IllinoisBracket;
 using power_internal::junction;
 using power_internal::solve_decreasing;
 
@@ -117,23 +118,14 @@ SingleDiodeCell fit_single_diode(const CellDatasheet& s) {
       f_hi = mpp_current_error(a, hi);
       if (!(f_lo >= 0 && f_hi < 0)) return false;
     }
-    int side = 0;
-    for (int k = 0; k < 100 && hi - lo > 1e-9 * rs_max; ++k) {
-      double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-      if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
+    IllinoisBracket bracket{lo, hi, f_lo, f_hi};
+    for (int k = 0; k < 100 && bracket.hi - bracket.lo > 1e-9 * rs_max; ++k) {
+      const double x = bracket.guess();
       const double fx = mpp_current_error(a, x);
-      if (fx >= 0) {
-        lo = x;
-        f_lo = fx;
-        if (side == 1) f_hi *= 0.5;
-        side = 1;
-      } else {
-        hi = x;
-        f_hi = fx;
-        if (side == -1) f_lo *= 0.5;
-        side = -1;
-      }
+      bracket.update(x, fx, fx >= 0);
     }
+    lo = bracket.lo;
+    hi = bracket.hi;
     return hi - lo <= 1e-9 * rs_max;
   };
   auto dpdv = [&](double a, double rs) {

@@ -58,4 +58,33 @@ double solve_decreasing(const Eval& eval, double lo, double hi, double start) {
   return x;
 }
 
+// A bracket [lo, hi] of a root of f, f(lo) on one side of 0 and f(hi) on the other, narrowed by
+// the Illinois variant of regula falsi: the next guess is the secant's root (the midpoint when that
+// leaves the bracket), and an end kept twice in a row has its value halved, so the bracket closes
+// from both sides. The loop around it (when to stop) is the caller's: a cell's series-resistance
+// fit (single_diode.cpp) and the panel's operating point (power.cpp).
+struct IllinoisBracket {
+  double lo, hi, f_lo, f_hi;
+  int side = 0;  // which end the last update moved: 1 lo, -1 hi
+
+  double guess() const {
+    const double x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    return x > lo && x < hi ? x : 0.5 * (lo + hi);
+  }
+  /// x with f(x) = fx replaces lo when `on_lo_side` (fx has f(lo)'s sign), else hi.
+  void update(double x, double fx, bool on_lo_side) {
+    if (on_lo_side) {
+      lo = x;
+      f_lo = fx;
+      if (side == 1) f_hi *= 0.5;
+      side = 1;
+    } else {
+      hi = x;
+      f_hi = fx;
+      if (side == -1) f_lo *= 0.5;
+      side = -1;
+    }
+  }
+};
+
 }  // namespace umbra::power_internal
