@@ -87,10 +87,11 @@ void evaluate_instant_power(const SpacecraftConfig& sc, StepState& state, const 
       // The cell fitted at the plate's temperature (clamped into the range where the fit exists, as
       // a run does), its power taken out of the plate's balance, until the temperature settles.
       const std::pair<double, double> range = internal::fit_temperature_range_c(el->cell);
+      // One model, refitted in place each round (PanelPowerModel::set_temperature), as a run's
+      // carried state does.
+      PanelPowerModel model(*el, panels[i]);
       for (int round = 0; round < kEquilibriumRounds; ++round) {
-        PanelElectrical at_t = *el;
-        at_t.temperature_c = std::clamp(t_k - kZeroCelsius_K, range.first, range.second);
-        const PanelPowerModel model(at_t, panels[i]);
+        model.set_temperature(std::clamp(t_k - kZeroCelsius_K, range.first, range.second));
         state.power[i] = model.evaluate(*light.result, light.irradiance_w_m2, false);
         state.power_ideal[i] = model.evaluate_ideal(*light.result, light.irradiance_w_m2);
         in.electrical_w_m2 = state.power[i]->power_w / panels[i].area_m2();
