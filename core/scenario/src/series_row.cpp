@@ -3,6 +3,7 @@
 #include "umbra/flight/orbit.hpp"
 #include "umbra/model/earth_absorption.hpp"
 #include "umbra/model/error.hpp"
+#include "umbra/scenario/panel_power.hpp"
 
 #include <algorithm>
 #include <array>
@@ -122,11 +123,7 @@ std::vector<RowSchema<SeriesSource, TimeseriesRow>::Column> series_columns(bool 
       {"lit_area_m2", general(9), [](const S& s) -> Value { return s.result.lit_area_m2; }, into<&R::lit_area_m2>},
       {"lit_fraction", general(9), [](const S& s) -> Value { return s.result.lit_fraction; }, into<&R::lit_fraction>},
       {"irradiance_w_m2", general(9),
-       [](const S& s) -> Value {
-         const double cos_incidence = std::max(0.0, std::cos(s.result.incidence_rad));
-         return solar_flux_w_m2(s.state) * cos_incidence * s.state.body.sunlit_fraction;
-       },
-       into<&R::irradiance_w_m2>},
+       [](const S& s) -> Value { return panel_irradiance_w_m2(s.state, s.result); }, into<&R::irradiance_w_m2>},
       {"power_w", general(9), [](const S& s) { return power_w(s, s.state.power); },
        [](std::string_view f, R& r) {
          r.has_power = !f.empty();
