@@ -294,5 +294,47 @@ TEST(Silhouette, TracedConvexLoopIsTheExtractedLoop) {
   EXPECT_TRUE(same_cycle(loops.loop(0), reference.loop(0)));
 }
 
+// A small mesh keeps its traced loops by lit set: a Sun with a lit set seen before gets the loop
+// from the cache, which must be the loop of this Sun (the extracted one, and the half-edges on its
+// edges), whichever Sun traced it first.
+TEST(Silhouette, TracedLoopOfASeenLitSetIsThisSunsLoop) {
+  const TriangleMesh box = TriangleMesh::box(Vec3(1, 2, 3));
+  std::vector<TriangleMesh::Face> inward = box.faces();
+  for (auto& f : inward) std::swap(f[1], f[2]);
+  const TriangleMesh inverted = TriangleMesh::from_triangles(box.vertices(), inward);
+  const TriangleMesh p = prism(12, 1.0);
+  ASSERT_LE(p.faces().size(), SilhouetteExtractor::kLoopCacheFaces);
+  test::Rng rng(11);
+  for (const auto& [mesh, sign] : {std::pair{&box, 1}, std::pair{&inverted, -1}, std::pair{&p, 1}}) {
+    SilhouetteExtractor traced(*mesh, sign);
+    SilhouetteExtractor full(*mesh, sign);
+    ContourLoops a, b;
+    int successes = 0;
+    for (int step = 0; step < 600; ++step) {
+      const Vec3 sun = rng.normal_vec3().normalized();
+      full.extract(sun, b);
+      ASSERT_EQ(b.loop_count(), 1);
+      if (!traced.trace_convex(sun, a)) continue;
+      ++successes;
+      ASSERT_EQ(a.loop_count(), 1) << step;
+      EXPECT_TRUE(same_cycle(a.loop(0), b.loop(0))) << "step " << step;
+      const std::span<const int> v = a.loop(0);
+      const std::span<const int> half_edges = traced.loop_half_edges();
+      ASSERT_EQ(half_edges.size(), v.size());
+      const auto& faces = mesh->faces();
+      const auto& welded = mesh->welded_index();
+      for (size_t i = 0; i < v.size(); ++i) {
+        const int h = half_edges[i];
+        const int from = welded[faces[h / 3][h % 3]];
+        const int to = welded[faces[h / 3][(h % 3 + 1) % 3]];
+        const int v0 = v[i];
+        const int v1 = v[(i + 1) % v.size()];
+        EXPECT_TRUE((from == v0 && to == v1) || (from == v1 && to == v0)) << "step " << step << " edge " << i;
+      }
+    }
+    EXPECT_GT(successes, 500);
+  }
+}
+
 }  // namespace
 }  // namespace umbra

@@ -49,8 +49,53 @@ SilhouetteExtractor::SilhouetteExtractor(const TriangleMesh& mesh, int outward_s
   }
 }
 
+// The lit set of a small mesh as a bit mask; false when the mesh is too large or a face is edge-on
+// (the walk then depends on more than the lit set).
+bool SilhouetteExtractor::lit_set(const Vec3& sun_body, unsigned long long& lit) const {
+  const std::vector<Vec3>& normals = mesh_->face_normals();
+  if (normals.size() > kLoopCacheFaces) return false;
+  lit = 0;
+  for (size_t f = 0; f < normals.size(); ++f) {
+    const double c = lit_cosine(static_cast<int>(f), sun_body);
+    if (!(std::abs(c) > kEdgeOnCos)) return false;
+    if (c > 0.0) lit |= 1ull << f;
+  }
+  return true;
+}
+
 bool SilhouetteExtractor::trace_convex(const Vec3& sun_body, ContourLoops& out) {
   if (mesh_->face_normals().empty()) return false;
+  unsigned long long lit = 0;
+  const bool keyed = lit_set(sun_body, lit);
+  if (keyed) {
+    for (const TracedLoop& known : loop_cache_) {
+      if (known.lit != lit) continue;
+      out.clear();
+      out.vertices.assign(known.vertices.begin(), known.vertices.end());
+      loop_half_edges_.assign(known.half_edges.begin(), known.half_edges.end());
+      if (!loop_certifies(sun_body, out)) return false;
+      out.loop_offsets = {0, static_cast<int>(out.vertices.size())};
+      out.closed = true;
+      return true;
+    }
+  }
+  if (!trace_convex_walk(sun_body, out)) return false;
+  if (keyed) {
+    constexpr size_t kLoopCacheEntries = 8;  // a box has at most 26 lit sets; a step's Earth meets a few
+    if (loop_cache_.size() < kLoopCacheEntries) {
+      loop_cache_.emplace_back();
+      loop_cache_next_ = loop_cache_.size() - 1;
+    }
+    TracedLoop& entry = loop_cache_[loop_cache_next_];
+    loop_cache_next_ = (loop_cache_next_ + 1) % kLoopCacheEntries;
+    entry.lit = lit;
+    entry.vertices.assign(out.vertices.begin(), out.vertices.end());
+    entry.half_edges.assign(loop_half_edges_.begin(), loop_half_edges_.end());
+  }
+  return true;
+}
+
+bool SilhouetteExtractor::trace_convex_walk(const Vec3& sun_body, ContourLoops& out) {
   const int u = climb_to_rim(sun_body);
   if (u < 0) return false;
   hint_vertex_ = u;

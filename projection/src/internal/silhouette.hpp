@@ -80,7 +80,13 @@ class SilhouetteExtractor {
   /// fails, the loop does not certify, or a face next to the loop is edge-on (a lit region touched
   /// by edge-on faces may have other components that no walk from here sees); the caller then uses
   /// extract(). face_sides() is not updated.
+  /// A small mesh (up to kLoopCacheFaces faces) keeps the loops it traced, keyed by which faces are
+  /// lit: with no face edge-on, the walk visits faces by that alone, so a Sun with the same lit set
+  /// gets the same loop (perhaps from another start vertex, which no use of it depends on) and only
+  /// the certificate is checked again. The Earth's 256 directions and a run's steps mostly share a
+  /// handful of lit sets.
   bool trace_convex(const Vec3& sun_body, ContourLoops& out);
+  static constexpr size_t kLoopCacheFaces = 64;
 
   /// After a successful trace_convex(): for loop edge i (from loop vertex i to vertex i + 1), a
   /// half-edge of the mesh on that edge (from either of its two faces).
@@ -120,6 +126,16 @@ class SilhouetteExtractor {
   std::vector<Vec2> flat_;  // trace_convex(): the loop projected across the Sun
   std::vector<int> out_half_edge_;
   int hint_vertex_ = -1;  // the rim vertex where the last trace_convex() started
+  // trace_convex()'s loops by lit set (bit f: face f lit), for meshes of kLoopCacheFaces faces or fewer.
+  struct TracedLoop {
+    unsigned long long lit = 0;
+    std::vector<int> vertices;
+    std::vector<int> half_edges;
+  };
+  bool lit_set(const Vec3& sun_body, unsigned long long& lit) const;
+  bool trace_convex_walk(const Vec3& sun_body, ContourLoops& out);  // trace_convex() without the cache
+  std::vector<TracedLoop> loop_cache_;
+  size_t loop_cache_next_ = 0;  // the entry the next new lit set replaces once the cache is full
 };
 
 }  // namespace umbra
