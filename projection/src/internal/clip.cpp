@@ -1,6 +1,7 @@
 #include "internal/clip.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <utility>
 
 namespace umbra {
@@ -49,10 +50,10 @@ unsigned outcode(const Vec2& p, const Box2& window) {
   return code;
 }
 
-bool clip_segment_to_box(Vec2& a, Vec2& b, const Box2& window) {
-  // The paper's Cohen-Sutherland outcodes decide the trivial cases (segments GH and CD of Fig. 4).
-  const unsigned ca = outcode(a, window);
-  const unsigned cb = outcode(b, window);
+namespace {
+
+// clip_segment_to_box() with the endpoints' outcodes given (a polygon's vertices each take theirs once).
+bool clip_segment_to_box_coded(Vec2& a, Vec2& b, unsigned ca, unsigned cb, const Box2& window) {
   if ((ca | cb) == 0) return true;
   if ((ca & cb) != 0) return false;
   // The crossings are taken in Liang-Barsky's parametric form on the original line, each endpoint
@@ -94,6 +95,13 @@ bool clip_segment_to_box(Vec2& a, Vec2& b, const Box2& window) {
   a = a_in;
   b = b_in;
   return true;
+}
+
+}  // namespace
+
+bool clip_segment_to_box(Vec2& a, Vec2& b, const Box2& window) {
+  // The paper's Cohen-Sutherland outcodes decide the trivial cases (segments GH and CD of Fig. 4).
+  return clip_segment_to_box_coded(a, b, outcode(a, window), outcode(b, window), window);
 }
 
 bool clip_segment_to_convex(Vec2& p, Vec2& q, std::span<const Vec2> convex) {
@@ -298,29 +306,65 @@ void convex_hull_of_parts(std::vector<Vec2>& points, size_t split, std::vector<V
   hull_of_sorted(points, hull);
 }
 
+namespace {
+
+bool same_bits(const Vec2& a, const Vec2& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 2) == 0; }
+
+// Whether the window's side k (intersect_convex_with_box's corners k -> k + 1) lies on a line that
+// misses the convex polygon, whose bounding box is [poly_lo, poly_hi], by the signs that
+// clip_segment_to_convex() would compute: its o_i is a (x_i - p.x) + b (y_i - p.y) with a == 0 on a
+// horizontal side and b == 0 on a vertical one, so o_i is the other product exactly, and rounding
+// keeps a difference's sign and a product's order. When the product at the polygon's nearest extent is
+// nonzero, every o_i is nonzero and of one sign: no crossing, clip_segment_to_convex() returns false.
+bool side_line_misses(int k, const Vec2& p, const Vec2& q, const Vec2& poly_lo, const Vec2& poly_hi) {
+  const int axis = k % 2 == 0 ? 1 : 0;  // sides 0 and 2 are horizontal (y fixed), 1 and 3 vertical
+  const double coefficient = axis == 1 ? p.x() - q.x() : q.y() - p.y();
+  const double at = p[axis];
+  if (poly_lo[axis] > at) return coefficient * (poly_lo[axis] - at) != 0.0;
+  if (poly_hi[axis] < at) return coefficient * (poly_hi[axis] - at) != 0.0;
+  return false;
+}
+
+}  // namespace
+
 void intersect_convex_with_box(std::span<const Vec2> convex, const Box2& window, std::vector<Vec2>& candidates,
                                std::vector<Vec2>& out) {
   candidates.clear();
   out.clear();
   const size_t n = convex.size();
   if (n < 3) return;
-  // Steps 6.3 / 6.4, polygon side: visible parts of the polygon's edges.
+  // Steps 6.3 / 6.4, polygon side: visible parts of the polygon's edges. A vertex inside the window
+  // ends one visible part and starts the next, unchanged (bit for bit) by both clips: it is kept
+  // once, as the hull would keep it once.
+  Vec2 poly_lo = convex[0];
+  Vec2 poly_hi = convex[0];
+  const unsigned first_code = outcode(convex[0], window);
+  unsigned code_a = first_code;
   for (size_t i = 0; i < n; ++i) {
     Vec2 a = convex[i];
-    Vec2 b = convex[(i + 1) % n];
-    if (clip_segment_to_box(a, b, window)) {
-      candidates.push_back(a);
+    Vec2 b = convex[i + 1 == n ? 0 : i + 1];
+    const unsigned code_b = i + 1 == n ? first_code : outcode(b, window);
+    poly_lo = poly_lo.cwiseMin(a);
+    poly_hi = poly_hi.cwiseMax(a);
+    const bool visible = clip_segment_to_box_coded(a, b, code_a, code_b, window);
+    code_a = code_b;
+    if (visible) {
+      if (candidates.empty() || !same_bits(candidates.back(), a)) candidates.push_back(a);
       candidates.push_back(b);
     }
   }
+  if (candidates.size() > 1 && same_bits(candidates.back(), candidates.front())) candidates.pop_back();
   const size_t polygon_side = candidates.size();
-  // Steps 6.3 / 6.4, window side: visible parts of the window's edges inside the polygon.
+  // Steps 6.3 / 6.4, window side: visible parts of the window's edges inside the polygon; a side
+  // whose line misses the polygon (side_line_misses) has none.
   const Vec2 lo = window.min();
   const Vec2 hi = window.max();
+  const bool has_area = hi.x() > lo.x() && hi.y() > lo.y();
   const Vec2 corners[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
   for (int k = 0; k < 4; ++k) {
     Vec2 p = corners[k];
     Vec2 q = corners[(k + 1) % 4];
+    if (has_area && side_line_misses(k, p, q, poly_lo, poly_hi)) continue;
     if (clip_segment_to_convex(p, q, convex)) {
       candidates.push_back(p);
       candidates.push_back(q);
