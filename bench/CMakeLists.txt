@@ -8,6 +8,8 @@ add_executable(solver_bench
 # contour benchmarks time the projection's ContourShadow through its private headers.
 target_link_libraries(solver_bench PRIVATE umbra::scenario umbra::flight umbra::raytrace umbra_projection_internal embree TBB::tbb
                                            benchmark::benchmark umbra_warnings)
+# Its ten files parse the same Eigen, Google Benchmark and oneTBB headers: once (cmake/umbra_helpers.cmake).
+umbra_library_pch(solver_bench <benchmark/benchmark.h> <tbb/global_control.h>)
 # The SRP scenes are the tests' (tests/support/srp_scenes.hpp), so both time and test one spacecraft.
 target_include_directories(solver_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 

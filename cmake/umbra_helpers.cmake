@@ -44,9 +44,10 @@ target_link_libraries(umbra_warnings INTERFACE umbra_sanitize)
 # Precompiled headers (build time only). Two thirds of a file's compile time in Release is parsing,
 # and most of that is the same third-party headers (Eigen, nlohmann/json, GoogleTest, Beast): each
 # library of several files, and the test programs together, parse them once per build instead of
-# once per file. A file still has to include what it uses: the fuzz build (tools/fuzz.sh) builds
-# the libraries without precompiled headers, and the installed-package test (tests/install)
-# builds examples/cpp against the installed headers alone.
+# once per file. A file still has to include what it uses: the installed-package test
+# (tests/install) builds examples/cpp against the installed headers alone, and -DUMBRA_PCH=OFF
+# builds every file on its own includes. Every tree of CI uses them (Release, ASan and the fuzz
+# tree): the fuzz tree's Clang build of the libraries took 726 s of CPU without them.
 option(UMBRA_PCH "Precompile the third-party headers most files include (build time only)" ON)
 set(UMBRA_PCH_STD <algorithm> <array> <cmath> <cstddef> <cstdint> <functional> <limits> <map> <memory>
                   <optional> <ostream> <sstream> <stdexcept> <string> <string_view> <utility> <vector>)
@@ -97,5 +98,16 @@ function(umbra_add_test)
   if(UMBRA_PCH)
     target_precompile_headers(${target} REUSE_FROM umbra_test_support)
   endif()
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(UMBRA_SANITIZE STREQUAL "address")
+    # Under ASan + UBSan a test program takes up to 1 s of CPU to start, against 0.03 s in Release:
+    # the dynamic linker binds the symbols of up to 268 libraries (OpenImageIO's) through the
+    # sanitizer's runtime, and ASan registers and poisons every global. One process per test case
+    # spent about 170 s of the stage's CPU on starting programs, and a minute more listing their
+    # cases at build time. So the sanitizer suite runs each program once, all its cases in that
+    # process (gtest names every case that fails); the Release suite keeps a ctest entry per case.
+    add_test(NAME ${target} COMMAND ${target})
+    set_tests_properties(${target} PROPERTIES TIMEOUT 1500)
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()

@@ -187,6 +187,16 @@ else()
   set_tests_properties(web_app PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 PROCESSORS 2 LABELS non-cpp COST 25)
 endif()
 umbra_add_test(NAME contour_shadow SRCS contour_shadow_test.cpp DEPS umbra_projection_internal umbra::scenario umbra_test_support)
+# The sanitizer suite has one ctest entry per program (cmake/umbra_helpers.cmake): the programs that
+# take longest there start first, after serve, so that none of them runs alone at the end of -j2.
+# Roughly their seconds under ASan on two idle cores; only their order matters.
+if(UMBRA_SANITIZE STREQUAL "address")
+  set_tests_properties(run_resume_test PROPERTIES COST 45)
+  set_tests_properties(cli_usability_test PROPERTIES COST 30)
+  set_tests_properties(power_test render_test cost_test PROPERTIES COST 20)
+  set_tests_properties(cross_validation_test cli_test earth_run_test earth_radiation_test projection_test
+                       contour_shadow_test run_api_test PROPERTIES COST 12)
+endif()
 
 # The documentation (tests/docs): every command and JSON snippet of README.md and docs/*.md is run
 # or checked against the build's umbra, so the pages cannot drift from the program. The curl lines

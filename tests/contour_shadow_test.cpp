@@ -18,6 +18,7 @@
 #include <numbers>
 
 #include "support/rng.hpp"
+#include "support/sanitizer.hpp"
 #include "support/scenes.hpp"
 
 namespace umbra {
@@ -271,7 +272,9 @@ TEST(ContourShadow, TheNormalConeWalkFindsExactlyTheContourOfTheFaceByFacePass) 
     }
     return sorted(shadow.contour());
   };
-  for (uint64_t seed = 1; seed <= 40; ++seed) {
+  // A sanitizer build walks the first 8 seeds' meshes (tests/support/sanitizer.hpp).
+  const int seeds = test::sanitized_count(40, 5);
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(seeds); ++seed) {
     Rng rng(seed);
     const std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes = classification_meshes(rng);
     for (const auto& [mesh, counted] : meshes) {
@@ -302,7 +305,9 @@ TEST(ContourShadow, TheIncrementalContourIsTheWalksOnEveryStepOfRandomSunPaths) 
   // from scratch; the loops of every step close.
   size_t incremental_steps = 0;
   size_t scratch_steps = 0;
-  for (uint64_t seed = 1; seed <= 30; ++seed) {
+  // A sanitizer build follows the first 6 seeds' paths (tests/support/sanitizer.hpp).
+  const int seeds = test::sanitized_count(30, 5);
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(seeds); ++seed) {
     Rng rng(seed);
     const std::vector<std::pair<TriangleMesh, ContourShadow::Counted>> meshes = classification_meshes(rng);
     for (const auto& [mesh, counted] : meshes) {
@@ -327,9 +332,9 @@ TEST(ContourShadow, TheIncrementalContourIsTheWalksOnEveryStepOfRandomSunPaths) 
       }
     }
   }
-  // Both paths ran.
-  EXPECT_GT(incremental_steps, 1000u);
-  EXPECT_GT(scratch_steps, 100u);
+  // Both paths ran, in proportion to the seeds followed.
+  EXPECT_GT(incremental_steps, 1000u * static_cast<size_t>(seeds) / 30);
+  EXPECT_GT(scratch_steps, 100u * static_cast<size_t>(seeds) / 30);
 }
 
 TEST(ContourShadow, CoherenceFallsBackToTheWalkWhenTheSunJumpsOrTooManyFacesChange) {

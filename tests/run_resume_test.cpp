@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "support/compare.hpp"
+#include "support/sanitizer.hpp"
 
 namespace umbra {
 namespace {
@@ -71,9 +72,11 @@ class RunResume : public ::testing::Test {
     fs::remove_all(dir);
     fs::create_directories(dir);
     // The paper's single-axis experiment over 25 days: long enough (~2 s) to be stopped mid-way.
+    // A sanitizer build, ten times slower, runs 5 days, which take as long there and still write
+    // ten times the rows interrupt() waits for (tests/support/sanitizer.hpp).
     nlohmann::json j =
         nlohmann::json::parse(std::ifstream(std::string(UMBRA_SOURCE_DIR) + "/examples/paper_single_axis_day.json"));
-    j["duration_s"] = 25 * 86400;
+    j["duration_s"] = test::sanitized_count(25, 5) * 86400;
     scenario = dir / "long.json";
     std::ofstream(scenario) << j.dump();
   }

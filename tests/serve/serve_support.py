@@ -12,6 +12,10 @@ import subprocess
 import time
 
 UMBRA = os.environ.get("UMBRA_BIN", "umbra")
+# The server is a sanitizer build (tests/CMakeLists.txt passes UMBRA_SANITIZE): it solves about ten
+# times slower, so the long runs that tests interrupt mid-way are shorter there, as in
+# tests/support/sanitizer.hpp; the Release suite runs them whole.
+SANITIZED = os.environ.get("UMBRA_SANITIZE", "none") != "none"
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # A run without its curves (see skip_curves.py): for servers and CLI runs whose curves no test reads.
 NO_CURVES = dict(os.environ, UMBRA_PLOT_SCRIPT=os.path.join(os.path.dirname(os.path.abspath(__file__)),

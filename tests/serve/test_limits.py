@@ -16,7 +16,7 @@ import time
 
 import pytest
 
-from serve_support import Server, default_scenario, example, http_response, wait_until
+from serve_support import SANITIZED, Server, default_scenario, example, http_response, wait_until
 
 PREFER_ASYNC = {"Prefer": "respond-async"}
 
@@ -170,7 +170,7 @@ def test_past_max_connections_a_connection_gets_503_and_the_server_recovers(tmp_
         assert s.stop() == 0
 
 
-@pytest.mark.skipif(os.environ.get("UMBRA_SANITIZE", "none") != "none",
+@pytest.mark.skipif(SANITIZED,
                     reason="UBSan's vptr check probes memory through a pipe, which a process out of "
                            "descriptors cannot open: every virtual call is then reported as an invalid "
                            "vptr and the server halts (the Release suite runs this test)")

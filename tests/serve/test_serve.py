@@ -19,7 +19,7 @@ import http.client
 
 import pytest
 
-from serve_support import ROOT, Server, default_scenario, example, umbra, wait_until
+from serve_support import ROOT, SANITIZED, Server, default_scenario, example, umbra, wait_until
 
 PREFER_ASYNC = {"Prefer": "respond-async"}
 
@@ -455,9 +455,10 @@ def test_bounded_load_all_answered_identical_and_rss_flat(server):
 # --- nothing lost -----------------------------------------------------------------------------
 
 def multi_day_run():
-    """Long enough (11 520 ray-traced steps, about 2 s in Release) that a kill lands mid-solve."""
+    """Long enough (11 520 ray-traced steps, about 2 s in Release; 2 days in a sanitizer build, as
+    long there) that a kill lands mid-solve."""
     s = example("paper_single_axis_day.json")
-    s["duration_s"] = 8 * 86400
+    s["duration_s"] = (2 if SANITIZED else 8) * 86400
     s["solver"]["method"] = "raytrace"
     return s
 
