@@ -303,6 +303,57 @@ Recorder run_given_earth(const Scenario& s, BandIrradiance front) {
   return r;
 }
 
+// What MPI's step blocks need (tools/cluster, UnitSolver): a runner stops at the step asked, and a
+// runner started there from its carried state continues the temperatures and the state of charge
+// bit for bit, as the uninterrupted run has them.
+TEST(EarthRunThermal, ARunnerStopsAtTheStepAskedAndHandsItsCarriedStateOnBitForBit) {
+  const Scenario s = parse(orbiting());
+  const Recorder whole = run(s);
+  ASSERT_EQ(static_cast<long long>(whole.states.size()), s.step_count());
+  RunOptions o;
+  o.solve.faces = true;
+  o.batch_steps = 7;
+  const SolverFactory factory = [&](const Spacecraft& sc) { return make_solver(SolverMethod::projection, s, sc); };
+  Recorder cut;
+  StepRunner first(s, factory, o);
+  const CarriedState start = first.carried(0);
+  ASSERT_EQ(start.temperature_c.size(), 1u);
+  ASSERT_TRUE(start.temperature_c[0]);
+  EXPECT_NEAR(*start.temperature_c[0], 20.0, 1e-12);  // initial_c before any step
+  EXPECT_EQ(start.soc, 0.9);
+  ASSERT_TRUE(first.next_batch(cut, 10));  // the batch of 7
+  ASSERT_TRUE(first.next_batch(cut, 3));   // 3 of the next 7
+  ASSERT_EQ(first.done(), 10);
+  const CarriedState after = first.carried(0);
+  ASSERT_TRUE(after.temperature_c[0] && after.soc);
+  EXPECT_EQ(*after.temperature_c[0], *whole.states[9].temperature_c[0]);
+  EXPECT_EQ(*after.soc, whole.states[9].power_budget->soc_end);
+
+  o.first_step = first.done();
+  o.carried = {after};
+  StepRunner rest(s, factory, o);
+  while (rest.next_batch(cut)) {
+  }
+  ASSERT_EQ(cut.states.size(), whole.states.size());
+  for (size_t k = 0; k < whole.states.size(); ++k) {
+    ASSERT_EQ(cut.states[k].index, static_cast<long long>(k));
+    EXPECT_EQ(*cut.states[k].temperature_c[0], *whole.states[k].temperature_c[0]) << "step " << k;
+    EXPECT_EQ(cut.states[k].power[0]->power_w, whole.states[k].power[0]->power_w) << "step " << k;
+    EXPECT_EQ(cut.states[k].power_budget->soc_end, whole.states[k].power_budget->soc_end) << "step " << k;
+  }
+  // The state of charge moved (eclipse and sunlight), so the hand-off was tested with a live state.
+  EXPECT_NE(whole.states.back().power_budget->soc_end, 0.9);
+
+  // A spacecraft that carries nothing hands on nothing.
+  json plain = orbiting();
+  plain.erase("power_system");
+  plain["panels"][0].erase("thermal");
+  const Scenario p = parse(plain);
+  const StepRunner none(p, [&](const Spacecraft& sc) { return make_solver(SolverMethod::projection, p, sc); }, o);
+  EXPECT_TRUE(none.carried(0).temperature_c.empty());
+  EXPECT_FALSE(none.carried(0).soc);
+}
+
 TEST(EarthRunThermal, AlbedoHeatsTheFrontWithItsAbsorptanceAndTheInfraredWithItsEmissivity) {
   const BandIrradiance earth{200.0, 150.0};
   const Recorder r = run_given_earth(parse(test::sun_facing_thermal_plate()), earth);

@@ -301,12 +301,17 @@ StepRunner::~StepRunner() = default;
 long long StepRunner::total_steps() const { return impl_->total; }
 long long StepRunner::done() const { return impl_->next; }
 
-bool StepRunner::next_batch(StepSink& sink) {
+CarriedState StepRunner::carried(size_t spacecraft) const {
+  const auto& carrier = impl_->carriers.at(spacecraft);
+  return carrier ? carrier->state() : CarriedState{};
+}
+
+bool StepRunner::next_batch(StepSink& sink, long long max_steps) {
   Impl& m = *impl_;
   if (m.next >= m.total) return false;
   if (m.options.cancel && m.options.cancel->load()) return false;
   const long long start = m.next;
-  const long long count = std::min(m.batch, m.total - start);
+  const long long count = std::min({m.batch, m.total - start, std::max(1LL, max_steps)});
   m.place_batch(start, count);
   // The batch in chunks, each written (in time order, by one task) while the next is solved: the
   // writing (a CSV row per panel and face per step) overlaps the solves instead of leaving the

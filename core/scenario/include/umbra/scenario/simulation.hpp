@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -187,9 +188,15 @@ class StepRunner {
   /// Steps written so far (including those before options.first_step).
   long long done() const;
   bool finished() const { return done() >= total_steps(); }
-  /// Solves and writes the next batch; false when the run was already complete or is cancelled
-  /// (options.cancel), in which case nothing is written.
-  bool next_batch(StepSink& sink);
+  /// Solves and writes the next batch, of at most `max_steps` steps (at least 1): a caller that
+  /// hands the run on at a given step (MPI's step blocks) stops there exactly. False when the run
+  /// was already complete or is cancelled (options.cancel), in which case nothing is written.
+  bool next_batch(StepSink& sink, long long max_steps = std::numeric_limits<long long>::max());
+  /// Spacecraft `spacecraft`'s carried state after the last step written (before any: the state it
+  /// started from), for one that carries_state(); empty otherwise. A StepRunner built with
+  /// first_step = done() and this in RunOptions::carried continues the run bit for bit, as a
+  /// resumed run does from the rows.
+  CarriedState carried(size_t spacecraft) const;
 
  private:
   struct Impl;
