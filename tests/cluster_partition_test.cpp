@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <set>
 
 namespace umbra {
 namespace {
@@ -124,6 +125,53 @@ TEST(ClusterPartition, TheRayTracersCostCountsTheReceiversSamples) {
     EXPECT_NEAR(rays.units[i + 1].cost / rays.units[i].cost, 244618.0 / 5350.0, 1e-9);
     // The projection's cost follows triangles and receivers, which the two buses have alike.
     EXPECT_NEAR(projection.units[i + 1].cost / projection.units[i].cost, 1.0, 1e-12);
+  }
+}
+
+// A spacecraft that carries state (a thermal panel, a power_system) is solved block after block
+// on one rank, which hands the state on; the stateless ones are still spread, and the loads still
+// balance when the pinned spacecraft leave room.
+TEST(ClusterPartition, EveryBlockOfASpacecraftThatCarriesStateIsOnOneRank) {
+  Scenario s = walker(86400);
+  s.spacecraft[1].thermal.assign(s.spacecraft[1].spacecraft.panels.size(), ThinPlateThermal{});
+  s.spacecraft[4].power_system = PowerSystem{};
+  s.spacecraft[5].power_system = PowerSystem{};
+  const std::vector<size_t> carrying = {1, 4, 5};
+  for (size_t sc : carrying) ASSERT_TRUE(s.spacecraft[sc].carries_state());
+  for (int ranks : {1, 2, 3, 4, 7}) {
+    for (long long first : {0LL, 500LL}) {
+      const cluster::Partition p = cluster::partition_run(s, SolverMethod::raytrace, first, ranks, 60);
+      std::map<size_t, std::set<int>> ranks_of;
+      std::map<size_t, long long> next;
+      for (size_t sc = 0; sc < s.spacecraft.size(); ++sc) next[sc] = first;
+      for (const cluster::WorkUnit& u : p.units) {
+        EXPECT_EQ(u.first_step, next[u.spacecraft]);
+        next[u.spacecraft] = u.end_step;
+        ranks_of[u.spacecraft].insert(u.rank);
+      }
+      for (const auto& [sc, step] : next) EXPECT_EQ(step, s.step_count()) << "spacecraft " << sc;
+      std::set<int> pinned;
+      for (size_t sc : carrying) {
+        ASSERT_EQ(ranks_of[sc].size(), 1u) << "spacecraft " << sc << " on " << ranks << " ranks";
+        pinned.insert(*ranks_of[sc].begin());
+      }
+      // Equal spacecraft: the pinned ones on as many ranks as there are (up to three).
+      EXPECT_EQ(pinned.size(), std::min<size_t>(carrying.size(), static_cast<size_t>(ranks))) << ranks << " ranks";
+      // The stateless ones are split over the ranks as before: on every rank left with room.
+      std::set<int> stateless;
+      for (size_t sc : {0, 2, 3}) stateless.insert(ranks_of[sc].begin(), ranks_of[sc].end());
+      EXPECT_EQ(stateless.size(), static_cast<size_t>(ranks > 4 ? ranks - 3 : ranks)) << ranks << " ranks";
+      // Three pinned sixths leave room to balance on 2 to 4 ranks (each pinned sixth is at most a
+      // quarter of the run), the units' costs counted into rank_cost either way.
+      const double total = std::accumulate(p.rank_cost.begin(), p.rank_cost.end(), 0.0);
+      double units = 0;
+      for (const cluster::WorkUnit& u : p.units) units += u.cost;
+      EXPECT_NEAR(total, units, 1e-9 * units);
+      if (ranks > 4) continue;
+      const double largest_unit =
+          std::max_element(p.units.begin(), p.units.end(), [](auto& a, auto& b) { return a.cost < b.cost; })->cost;
+      for (double c : p.rank_cost) EXPECT_LE(std::abs(c - total / ranks), largest_unit) << ranks << " ranks";
+    }
   }
 }
 

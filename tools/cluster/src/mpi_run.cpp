@@ -5,7 +5,9 @@
 // writer's order, solving its own and receiving the others', and appends a block at a time to
 // RunFiles, step by step and spacecraft by spacecraft, as one process writes them: the files are
 // the same bytes, and the totals are read back from the same lines. Memory on rank 0 is one block
-// of rows (Partition::block_steps) plus what MPI buffers; on a solver rank, the unit in hand.
+// of rows (Partition::block_steps) plus what MPI buffers; on a solver rank, the unit in hand. A
+// spacecraft that carries state from step to step (thermal panels, a power_system) is solved on
+// one rank, block after block, the state handed from each unit to the next (UnitSolver).
 #include "umbra/cluster/cluster.hpp"
 
 #include "umbra/model/error.hpp"
@@ -57,8 +59,8 @@ struct RowsMember {
   std::string StepRows::*text;
   std::vector<size_t> StepRows::*end;
 };
-// power_budget's rows are empty under MPI (a run that carries state is refused there), but they
-// travel like the others, so lifting that refusal needs no change here.
+// power_budget's rows are those of the spacecraft with a power_system, printed on the rank the
+// spacecraft is pinned to (partition.cpp).
 constexpr std::array<RowsMember, 5> kRowsMembers = {{{&StepRows::series, &StepRows::series_end},
                                                      {&StepRows::faces, &StepRows::faces_end},
                                                      {&StepRows::srp, &StepRows::srp_end},
@@ -104,42 +106,128 @@ StepRows receive(int source) {
   return rows;
 }
 
-// Keeps the steps of one unit: a batch capped by memory may run past the unit's end.
-class UnitSink final : public StepSink {
+// The carried state of every spacecraft after step `first` - 1, as rank 0's RunFiles read it back
+// from the partial rows of an interrupted run: what umbra::run_to_files resumes with, so a resumed
+// MPI run continues from the same values. Broadcast to every rank (the rank a spacecraft is pinned
+// to starts its first unit from it) as doubles: per spacecraft, its number of panel entries, then
+// for each entry and for the state of charge a flag (1: set) and the value.
+std::vector<CarriedState> broadcast_carried(const World& w, const Scenario& scenario, const RunFiles* files) {
+  std::vector<double> packed;
+  if (w.root()) {
+    auto put = [&](const std::optional<double>& v) {
+      packed.push_back(v ? 1.0 : 0.0);
+      packed.push_back(v.value_or(0.0));
+    };
+    for (size_t sc = 0; sc < scenario.spacecraft.size(); ++sc) {
+      const CarriedState c = scenario.spacecraft[sc].carries_state() ? files->summary().carried(sc) : CarriedState{};
+      packed.push_back(static_cast<double>(c.temperature_c.size()));
+      for (const std::optional<double>& t : c.temperature_c) put(t);
+      put(c.soc);
+    }
+  }
+  std::uint64_t size = packed.size();
+  MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+  packed.resize(size);
+  MPI_Bcast(packed.data(), message_count(size), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  std::vector<CarriedState> out(scenario.spacecraft.size());
+  size_t at = 0;
+  auto take = [&]() {
+    if (at >= packed.size()) throw InternalError("the carried state from rank 0 is shorter than its spacecraft");
+    return packed[at++];
+  };
+  auto get = [&]() -> std::optional<double> {
+    const double set = take(), value = take();
+    return set != 0.0 ? std::optional<double>(value) : std::nullopt;
+  };
+  for (CarriedState& c : out) {
+    c.temperature_c.resize(static_cast<size_t>(take()));
+    for (std::optional<double>& t : c.temperature_c) t = get();
+    c.soc = get();
+  }
+  return out;
+}
+
+// Prints the steps of a unit's single-spacecraft scenario as the rows of spacecraft `index` of the
+// whole scenario: the tables' columns follow the whole scenario (timeseries.csv has a temperature
+// column when any spacecraft has a thermal panel), which the copy of one spacecraft may not show.
+class WholeScenarioRows final : public StepSink {
  public:
-  UnitSink(RowPrinter& printer, long long end) : printer_(printer), end_(end) {}
-  void write(size_t sc, const StepState& state, const Illumination& result) override {
-    if (state.index < end_) printer_.write(sc, state, result);
+  WholeScenarioRows(RowPrinter& printer, size_t index) : printer_(printer), index_(index) {}
+  void write(size_t, const StepState& state, const Illumination& result) override {
+    printer_.write(index_, state, result);
   }
 
  private:
   RowPrinter& printer_;
-  long long end_;
+  size_t index_;
 };
 
 // The units of one rank: each spacecraft it solves as a scenario of its own (same span and
-// settings), so a StepRunner solves that spacecraft alone.
+// settings), so a StepRunner solves that spacecraft alone, from the unit's first step to its end
+// exactly (StepRunner::next_batch's limit), and the rows are printed as the whole scenario's.
+//
+// A spacecraft that carries state (a thermal panel's temperature, a battery's state of charge) has
+// every unit on this rank (partition.cpp), in step order: each unit starts from the state the
+// previous one ended with, the run's first unit from the initial state or, resumed, from the state
+// rank 0 read back from the rows (broadcast_carried). The state is handed on as a value
+// (StepRunner::carried into RunOptions::carried of the next unit's runner) rather than by keeping
+// the runner alive: a runner holds its timelines, its power models, a solver per worker thread and
+// a batch of results, and a rank may own many such spacecraft of a constellation, whereas the
+// carried state is a few numbers; and a runner started at a step with that state continues bit
+// for bit (the carried values are the doubles themselves, the electrical models are refitted from
+// the temperature alone), which is also what --resume relies on. Memory stays what it was: one
+// runner, the unit in hand, at a time.
 class UnitSolver {
  public:
-  UnitSolver(const Scenario& scenario, const RunRequest& request, SolverMethod method)
-      : scenario_(scenario), method_(method), strings_(request.strings) {
+  UnitSolver(const Scenario& scenario, const RunRequest& request, SolverMethod method, long long first_step,
+             std::vector<CarriedState> resumed)
+      : scenario_(scenario),
+        method_(method),
+        first_step_(first_step),
+        resumed_(std::move(resumed)),
+        printer_(scenario, request.strings) {
     options_ = run_options(scenario, request.strings);
   }
 
   StepRows solve(const WorkUnit& unit) {
     const Scenario& sub = single(unit.spacecraft);
+    const bool carries = scenario_.spacecraft[unit.spacecraft].carries_state();
     RunOptions options = options_;
     options.first_step = unit.first_step;
     options.batch_steps = static_cast<int>(unit.end_step - unit.first_step);
+    if (carries && unit.first_step > 0) options.carried = {state_before(unit)};
     StepRunner runner(sub, solver_factory(sub, method_), options);
-    RowPrinter printer(sub, strings_);
-    UnitSink sink(printer, unit.end_step);
-    while (runner.done() < unit.end_step && runner.next_batch(sink)) {
+    printer_.rows().clear();
+    WholeScenarioRows rows(printer_, unit.spacecraft);
+    while (runner.done() < unit.end_step && runner.next_batch(rows, unit.end_step - runner.done())) {
     }
-    return std::move(printer.rows());
+    if (carries) handed_on_[unit.spacecraft] = {runner.done(), runner.carried(0)};
+    StepRows out = std::move(printer_.rows());
+    printer_.rows().clear();  // moved from: empty again for the next unit
+    return out;
   }
 
  private:
+  struct HandedOn {
+    long long step = 0;  ///< the first step not yet solved
+    CarriedState state;  ///< the state after step - 1
+  };
+
+  // The state a carrying spacecraft's unit starts from: the run's start (resumed: rank 0's), or
+  // where this rank's previous unit of that spacecraft stopped, which must be this unit's first step.
+  CarriedState state_before(const WorkUnit& unit) const {
+    if (unit.first_step == first_step_) return resumed_.at(unit.spacecraft);
+    const auto it = handed_on_.find(unit.spacecraft);
+    if (it == handed_on_.end() || it->second.step != unit.first_step) {
+      throw InternalError(
+          "spacecraft " + std::to_string(unit.spacecraft) + " carries state, but its block from step " +
+          std::to_string(unit.first_step) + " does not follow a block solved on this rank (" +
+          (it == handed_on_.end() ? std::string("none") : "the last ended at step " + std::to_string(it->second.step)) +
+          ")");
+    }
+    return it->second.state;
+  }
+
   // Spacecraft `index` alone with every other setting of the scenario: a copy of the whole
   // struct (made once, without its spacecraft), so every field of Scenario, and any added to it
   // later, reaches the units as the rank loaded it.
@@ -158,7 +246,10 @@ class UnitSolver {
 
   const Scenario& scenario_;
   SolverMethod method_;
-  bool strings_;
+  long long first_step_;                  // where this run starts (--resume: the partial files' end)
+  std::vector<CarriedState> resumed_;     // per spacecraft, the state before first_step_ (if > 0)
+  std::map<size_t, HandedOn> handed_on_;  // per carrying spacecraft, where its last unit here ended
+  RowPrinter printer_;                    // the whole scenario's, for every unit
   RunOptions options_;
   std::optional<Scenario> settings_;    // the scenario without its spacecraft
   std::map<size_t, Scenario> singles_;  // node-based: the runners keep references
@@ -290,16 +381,6 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
   RunOptions whole = run_options(scenario, request.strings);
   whole.method = result.method;
   check_limits(estimate_run(scenario, whole), "the run");
-  // A thermal panel's temperature and a battery's state of charge are carried from step to step
-  // (simulation.hpp, CarriedState): step blocks solved side by side on the ranks cannot start from
-  // the state their predecessor ends with. Every rank refuses alike, before anything is opened.
-  for (const SpacecraftConfig& sc : scenario.spacecraft) {
-    if (!sc.carries_state()) continue;
-    throw InputError(scenario.source, sc.key_path.empty() ? "power_system" : sc.key_path,
-                     "spacecraft '" + sc.name +
-                         "' carries a panel temperature or a state of charge from step to step (\"thermal\", "
-                         "\"power_system\"), which MPI's step blocks cannot hand on: run it with umbra run alone");
-  }
   // Rank 0 opens the files (or the partial ones of --resume) and tells every rank where to start;
   // -1: it could not, or some rank loaded another scenario, and it reports why itself.
   const RunFingerprint fingerprint = run_fingerprint(scenario, result.method, request.strings, request.tables);
@@ -329,8 +410,12 @@ RunResult run_to_files(const Scenario& scenario, const RunRequest& request) {
 
   const auto t0 = std::chrono::steady_clock::now();
   try {
+    std::vector<CarriedState> resumed(scenario.spacecraft.size());
+    const bool carries = std::any_of(scenario.spacecraft.begin(), scenario.spacecraft.end(),
+                                     [](const SpacecraftConfig& sc) { return sc.carries_state(); });
+    if (first > 0 && carries) resumed = broadcast_carried(w, scenario, w.root() ? &*files : nullptr);
     const Partition part = partition_run(scenario, result.method, first, w.size);
-    UnitSolver solver(scenario, request, result.method);
+    UnitSolver solver(scenario, request, result.method, first, std::move(resumed));
     if (!w.root()) {
       solve_and_send(w, part, solver);
       result.steps_done = result.steps_total;

@@ -89,18 +89,56 @@ Partition partition_run(const Scenario& scenario, SolverMethod method, long long
   const long long n_units = static_cast<long long>(scenario.spacecraft.size()) *
                             ((total - std::clamp(first_step, 0LL, total) + block_steps - 1) / block_steps);
   const long long samples = std::clamp(kEclipseSamplesInAll / std::max(1LL, n_units), 1LL, kEclipseSamples);
-  std::vector<size_t> order(scenario.spacecraft.size());
+  const size_t n_sc = scenario.spacecraft.size();
   for (long long begin = std::clamp(first_step, 0LL, total); begin < total; begin += block_steps) {
     const long long end = std::min(total, begin + block_steps);
-    const size_t base = out.units.size();
-    for (size_t sc = 0; sc < scenario.spacecraft.size(); ++sc) {
+    for (size_t sc = 0; sc < n_sc; ++sc) {
       const double lit = timelines.empty() ? 1.0 : lit_share(timelines[sc], begin, end, samples);
       const double share = lit + (1.0 - lit) * kEclipsedStepCost;
       out.units.push_back({sc, begin, end, 0, per_step[sc] * static_cast<double>(end - begin) * share});
     }
-    // Largest first onto the least loaded rank (ties: the lower index), so the assignment is the
-    // same on every rank.
-    std::iota(order.begin(), order.end(), size_t{0});
+  }
+
+  // A spacecraft that carries state from step to step (a thermal panel's temperature, a battery's
+  // charge: simulation.hpp, CarriedState) is solved in step order: its block k + 1 starts from the
+  // state its block k ends with. All its blocks go to one rank, which hands that state on from one
+  // of its units to the next (mpi_run.cpp, UnitSolver); spread over ranks, its blocks would wait
+  // for each other one at a time and the state would have to cross between ranks. Within its units
+  // oneTBB still uses all of that rank's cores. These spacecraft are pinned first, by the cost of
+  // their whole run, largest first onto the rank with the least pinned cost (ties: the lower rank).
+  std::vector<int> pinned(n_sc, -1);
+  {
+    std::vector<double> whole(n_sc, 0.0);
+    for (const WorkUnit& u : out.units) whole[u.spacecraft] += u.cost;
+    std::vector<size_t> carrying;
+    for (size_t sc = 0; sc < n_sc; ++sc) {
+      if (scenario.spacecraft[sc].carries_state()) carrying.push_back(sc);
+    }
+    std::stable_sort(carrying.begin(), carrying.end(), [&](size_t a, size_t b) { return whole[a] > whole[b]; });
+    std::vector<double> load(static_cast<size_t>(ranks), 0.0);
+    for (size_t sc : carrying) {
+      const auto least = std::min_element(load.begin(), load.end());
+      pinned[sc] = static_cast<int>(least - load.begin());
+      *least += whole[sc];
+    }
+  }
+
+  // Block by block: the pinned units add to their rank's load, then the others go largest first
+  // onto the least loaded rank (ties: the lower index), carrying the loads from block to block, so
+  // the stateless spacecraft fill in around the pinned ones and the assignment is the same on
+  // every rank.
+  std::vector<size_t> order;
+  for (size_t base = 0; base < out.units.size(); base += n_sc) {
+    order.clear();
+    for (size_t i = 0; i < n_sc; ++i) {
+      WorkUnit& u = out.units[base + i];
+      if (pinned[u.spacecraft] < 0) {
+        order.push_back(i);
+        continue;
+      }
+      u.rank = pinned[u.spacecraft];
+      out.rank_cost[static_cast<size_t>(u.rank)] += u.cost;
+    }
     std::stable_sort(order.begin(), order.end(),
                      [&](size_t a, size_t b) { return out.units[base + a].cost > out.units[base + b].cost; });
     for (size_t i : order) {

@@ -35,7 +35,10 @@ struct WorkUnit {
 /// (rays x steps, the rays of the cells and of the receivers' samples; projection: triangles x
 /// (panels + receivers / 2) x steps; steps in the Earth's umbra,
 /// found from a few sampled steps of each unit, at 5 %), largest first onto the least loaded rank,
-/// carrying the loads from block to block.
+/// carrying the loads from block to block. Every block of a spacecraft that carries state from step
+/// to step (SpacecraftConfig::carries_state: a thermal panel, a power_system) is on one rank, chosen
+/// by its whole run's cost among those spacecraft; its units count in that rank's load block by
+/// block, and the other spacecraft's units fill in around them.
 struct Partition {
   long long block_steps = 0;
   std::vector<WorkUnit> units;
