@@ -40,14 +40,17 @@ umbra_add_test(NAME enum_names SRCS enum_names_test.cpp DEPS umbra::scenario umb
 umbra_add_test(NAME cli SRCS cli_test.cpp DEPS umbra::tools PkgConfig::OIIO nlohmann_json::nlohmann_json umbra_test_support)
 target_compile_definitions(cli_test PRIVATE UMBRA_EXE="$<TARGET_FILE:umbra>" UMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test umbra)
-# `umbra run` under mpirun (issue 17): 2 and 3 ranks against one process, and a killed rank.
+# `umbra run` under mpirun (issue 17): 2 and 3 ranks against one process, and a killed rank; and
+# spacecraft that carry state (issue 27: thermal panels, a power_system) on 1 to 3 ranks, mixed
+# with stateless ones in a constellation, and resumed after a run cut short.
 if(UMBRA_MPI)
   add_test(NAME mpi_run COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_run_test.sh $<TARGET_FILE:umbra>
                                    ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_run_out)
   # Label `release-only`: the sanitizer stage leaves it out (CMakePresets.json). Under ASan its
-  # eleven mpirun and umbra runs take ~150 s on both cores (30 s in Release), a third of that
-  # stage's test time, for code that is the single-process run's plus the rank exchange; the
-  # Release suite runs it on every CI run. The cap leaves room for a loaded machine.
+  # eleven mpirun and umbra runs of issue 17 took ~150 s on both cores (30 s in Release), a third
+  # of that stage's test time, for code that is the single-process run's plus the rank exchange;
+  # the nine runs that carry state add a quarter (11 s of its 43 s of CPU in Release). The Release
+  # suite runs it on every CI run. The cap leaves room for a loaded machine.
   set_tests_properties(mpi_run PROPERTIES TIMEOUT 420 PROCESSORS 2 COST 25 LABELS release-only)
 endif()
 umbra_add_test(NAME cluster_partition SRCS cluster_partition_test.cpp DEPS umbra::cluster umbra::scenario)

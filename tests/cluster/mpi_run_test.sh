@@ -4,6 +4,10 @@
 # and strings.csv split into step blocks; ranks that loaded different scenarios are refused; a rank killed mid-run fails the
 # run within a bounded time naming the rank, and --resume under another rank count ends with the
 # uninterrupted run's bytes; an output folder that cannot be made exits 2, a full disk 1.
+# Spacecraft that carry state from step to step (issue 27: thermal panels, a power_system): one on
+# 1, 2 and 3 ranks, and a constellation mixing them with stateless ones, give the single process's
+# bytes, power_budget.csv included, and so does --resume after a run cut short under another rank
+# count.
 #   mpi_run_test.sh UMBRA MPIEXEC SOURCE_DIR WORK_DIR
 set -u
 umbra=$1
@@ -29,8 +33,19 @@ fail() {
 
 # The same files, byte for byte; summary.json without its timing.
 same_files() {
+  if [ ! -e "$2/summary.json" ]; then
+    fail "$2 holds no complete run"
+    return
+  fi
   for f in timeseries.csv faces.csv; do
-    cmp -s "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"
+    [ -e "$1/$f" ] || fail "$1/$f is missing"
+  done
+  # Every table (timeseries, faces, srp, strings, power_budget), and no other.
+  for f in "$1"/*.csv; do
+    cmp -s "$f" "$2/$(basename "$f")" || fail "$2/$(basename "$f") differs from $f"
+  done
+  for f in "$2"/*.csv; do
+    [ -e "$1/$(basename "$f")" ] || fail "$2/$(basename "$f") is not in $1"
   done
   grep -v '"run_seconds"' "$1/summary.json" >"$work/a.json"
   grep -v '"run_seconds"' "$2/summary.json" >"$work/b.json"
@@ -120,6 +135,75 @@ mpirun 2 "$umbra" run "$work/power.json" --out "$work/p2" --threads 1 --strings 
   fail "mpirun -n 2 power run: $(tail -5 "$work/p2.log")"
 same_files "$work/p1" "$work/p2"
 cmp -s "$work/p1/strings.csv" "$work/p2/strings.csv" || fail "strings.csv differs under 2 ranks"
+
+# A spacecraft that carries state (the example's thermal panels and battery, its first 96 min):
+# its blocks are solved on one rank in step order, each from the state the last one ended with.
+sed 's/"duration_s": 17280/"duration_s": 5760/' "$src/examples/leo_power_budget.json" >"$work/leo.json"
+grep -q '"duration_s": 5760' "$work/leo.json" || fail "the power budget example's duration changed: update this test's sed"
+"$umbra" run "$work/leo.json" --out "$work/e1" --threads 1 >"$work/e1.log" 2>&1 || fail "single-process power budget run: $(cat "$work/e1.log")"
+[ -s "$work/e1/power_budget.csv" ] || fail "the power budget run wrote no power_budget.csv"
+for n in 1 2 3; do
+  mpirun "$n" "$umbra" run "$work/leo.json" --out "$work/e$n-mpi" --threads 1 >"$work/e$n-mpi.log" 2>&1 ||
+    fail "mpirun -n $n power budget run: $(tail -5 "$work/e$n-mpi.log")"
+  same_files "$work/e1" "$work/e$n-mpi"
+done
+
+# A constellation that mixes them: thermal panels and a battery, a battery alone, thermal panels
+# alone, and neither (split over the ranks as before). With 3 ranks the three that carry state are
+# pinned to three ranks, so their rows come from rank 1 and 2 too.
+craft() { # name a_m raan_deg thermal(yes/no) battery(yes/no)
+  thermal=""
+  [ "$4" = yes ] && thermal=', "thermal": {"absorptance_front": 0.91, "absorptance_back": 0.3, "emissivity_front": 0.85,
+      "emissivity_back": 0.8, "heat_capacity_j_m2_k": 2500, "initial_c": 5}'
+  battery=""
+  [ "$5" = yes ] && battery=', "power_system": {"regulator": {"type": "mppt", "efficiency": 0.92}, "load_w": [[0, 4], [1800, 9]],
+      "battery": {"capacity_wh": 10, "initial_soc": 0.7, "charge_efficiency": 0.95, "discharge_efficiency": 0.95, "min_soc": 0.5}}'
+  cat <<JSON
+  {"name": "$1", "orbit": {"type": "keplerian", "a_m": $2, "e": 0.0, "i_deg": 97.6, "raan_deg": $3, "argp_deg": 0, "ta_deg": 0},
+   "attitude": {"type": "nadir"},
+   "body": [{"type": "box", "name": "bus", "size_m": [0.1, 0.1, 0.3]}],
+   "panels": [{"name": "wing", "origin_m": [0, 0.06, -0.15], "u": [0, 1, 0], "v": [0, 0, 1], "length_m": 0.2, "width_m": 0.3,
+     "cells": [2, 6], "steering": {"type": "single_axis", "axis": [0, 1, 0], "hinge_m": [0, 0.06, 0]},
+     "electrical": {"strings": {"layout": "rows", "cells_per_string": 6}}$thermal}]$battery}
+JSON
+}
+{
+  echo '{"name": "mixed-state", "epoch": "2026-03-20T00:00:00Z", "duration_s": 11520, "step_s": 60,'
+  echo ' "sun": {"model": "precise"}, "eclipse": {"model": "conical"},'
+  echo ' "earth_radiation": {"albedo": {"model": "constant", "value": 0.3}, "ir": {"model": "constant", "olr_w_m2": 237}, "directions": 64},'
+  echo ' "solver": {"method": "projection"}, "spacecraft": ['
+  craft both 6928137 0 yes yes
+  echo ,
+  craft plain 6978137 40 no no
+  echo ,
+  craft battery 7028137 80 no yes
+  echo ,
+  craft thermal 6878137 120 yes no
+  echo ']}'
+} >"$work/mixed-state.json"
+"$umbra" run "$work/mixed-state.json" --out "$work/m1" --threads 1 >"$work/m1.log" 2>&1 || fail "single-process mixed-state run: $(cat "$work/m1.log")"
+# power_budget.csv: the two with a battery, 193 steps each (its third column is the spacecraft).
+[ "$(cut -d, -f3 "$work/m1/power_budget.csv" | sort | uniq -c | tr -s ' ' | tr '\n' ';')" = " 193 battery; 193 both; 1 spacecraft;" ] ||
+  fail "power_budget.csv does not hold 193 rows of 'both' and of 'battery'"
+for n in 2 3; do
+  mpirun "$n" "$umbra" run "$work/mixed-state.json" --out "$work/m$n" --threads 1 >"$work/m$n.log" 2>&1 ||
+    fail "mpirun -n $n mixed-state run: $(tail -5 "$work/m$n.log")"
+  same_files "$work/m1" "$work/m$n"
+done
+# Cut short (a file size limit under every rank, as for the full disk above) on 2 ranks, then
+# --resume on 3: the carried temperatures and states of charge are those rank 0 reads back from
+# the rows, as a resumed single process has them, and the pinned spacecraft move to other ranks.
+# shellcheck disable=SC2016
+mpirun 2 sh -c 'trap "" XFSZ; ulimit -f 100; exec "$0" "$@"' "$umbra" run "$work/mixed-state.json" --out "$work/mcut" \
+  --threads 1 >"$work/mcut.log" 2>&1
+code=$?
+[ "$code" -eq 1 ] || fail "the mixed-state run cut short exited $code, not 1: $(tail -3 "$work/mcut.log")"
+kept=$(($(wc -l <"$work/mcut/power_budget.csv.partial") - 1))
+echo "mixed-state run cut short with $kept power budget rows of $((2 * 193))"
+[ "$kept" -gt 0 ] && [ "$kept" -lt $((2 * 193)) ] || fail "the cut run kept $kept power budget rows: not cut mid-run"
+mpirun 3 "$umbra" run "$work/mixed-state.json" --out "$work/mcut" --threads 1 --resume >"$work/mcut-resume.log" 2>&1 ||
+  fail "--resume of the mixed-state run on 3 ranks: $(tail -5 "$work/mcut-resume.log")"
+same_files "$work/m1" "$work/mcut"
 
 # Kill rank 1 mid-run (ten days, killed as soon as rows arrive, so that the kill lands mid-run
 # even on a fast idle machine): the run must fail, within a bounded time, naming rank 1; then --resume
