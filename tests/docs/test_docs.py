@@ -45,8 +45,8 @@ SKIPPED = [
     (r"^tools/setup\.sh\b", "installs Debian packages and rebuilds: it is what runs this test (CI's .ci/run)"),
     (r"^\.ci/", "the whole CI pipeline, which runs this test"),
     (r"^(sudo|apt|apt-get)\b", "installs system packages (root)"),
-    (r"^(mpirun|mpiexec)\b", "a 24-spacecraft day under MPI: ctest's mpi_run runs this Walker scenario under "
-     "mpirun on 2 and 3 ranks and compares the bytes with one process"),
+    (r"^(mpirun|mpiexec)\b", "a run under MPI: ctest's mpi_run runs these scenarios (the Walker day, the power "
+     "budget example) under mpirun on 1 to 3 ranks and compares the bytes with one process"),
     (r"^(srun|sbatch)\b", "needs a Slurm cluster"),
     (r"^ctest\b", "runs the test suite this test is part of"),
     (r"^cmake\b", "configures or builds a tree (tools/setup.sh and CI do)"),
