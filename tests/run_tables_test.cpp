@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -406,6 +407,97 @@ Scenario days_scenario(double duration_s) {
   return parse_scenario(text, "days.json", fs::path("."));
 }
 
+// The self-shadow of a timeseries.csv row, as tools/plot/curves.py drew it before daily.csv had
+// it: where the Sun is up and in front of the panel, its shadow area (in the penumbra the part the
+// Earth's share f of the disk leaves dark taken out: area - lit / f); none elsewhere.
+std::optional<double> self_shadow(double sunlit, double incidence_deg, double shadow_m2, double lit_m2) {
+  if (!(sunlit > 0 && incidence_deg < 90)) return std::nullopt;
+  if (sunlit >= 1) return shadow_m2;
+  const double area = shadow_m2 + lit_m2;
+  return std::clamp(area - lit_m2 / sunlit, 0.0, area);
+}
+
+// daily.csv's mean_/min_/max_ columns of every figure the per-day curves draw, and each day's first
+// and last step, against the same aggregates of `series`'s rows computed here: the minimum and
+// maximum exactly (a printed value printed again), the mean to daily.csv's 9 digits (a sum in
+// another order is far inside that). `figures`: daily.csv's stems besides the self-shadow, each
+// also a timeseries.csv column. Returns how many (row, figure) pairs had a value.
+size_t expect_daily_ranges(const Rows& series, const Rows& daily, const std::vector<std::string>& figures) {
+  struct Range {
+    long long n = 0;
+    double sum = 0, lo = 1e300, hi = -1e300;
+    void add(double v) {
+      ++n;
+      sum += v;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  };
+  using Key = std::tuple<long long, std::string, std::string>;  // day, spacecraft, panel
+  std::map<Key, std::map<std::string, Range>> want;
+  std::map<Key, std::pair<double, double>> span;
+  const size_t t = column(series, "t_s"), sunlit = column(series, "sunlit_fraction"),
+               incidence = column(series, "sun_panel_incidence_deg"), shadow = column(series, "shadow_area_m2"),
+               lit = column(series, "lit_area_m2");
+  for (size_t r = 1; r < series.size(); ++r) {
+    const std::vector<std::string>& f = series[r];
+    const double t_s = number(f[t]);
+    const Key key{static_cast<long long>(std::floor(t_s / 86400.0)), f[2], f[3]};
+    auto& ranges = want[key];
+    for (const std::string& name : figures) {
+      const size_t c = column(series, name);
+      EXPECT_LT(c, f.size()) << name;
+      if (c < f.size() && !f[c].empty()) ranges[name].add(number(f[c]));
+    }
+    if (const auto v = self_shadow(number(f[sunlit]), number(f[incidence]), number(f[shadow]), number(f[lit]))) {
+      ranges["self_shadow_area_m2"].add(*v);
+    }
+    auto [it, fresh] = span.try_emplace(key, t_s, t_s);
+    it->second = {std::min(it->second.first, t_s), std::max(it->second.second, t_s)};
+  }
+  std::vector<std::string> stems = figures;
+  stems.push_back("self_shadow_area_m2");
+  const size_t first = column(daily, "first_step_t_s"), last = column(daily, "last_step_t_s");
+  size_t checked = 0;
+  for (size_t r = 1; r < daily.size(); ++r) {
+    const std::vector<std::string>& f = daily[r];
+    SCOPED_TRACE("daily.csv line " + std::to_string(r + 1));
+    const Key key{std::stoll(f[0]), f[2], f[3]};
+    if (!want.count(key)) {
+      ADD_FAILURE() << "a day, spacecraft and panel without timeseries.csv rows";
+      continue;
+    }
+    EXPECT_EQ(number(f[first]), span.at(key).first);
+    EXPECT_EQ(number(f[last]), span.at(key).second);
+    for (const std::string& stem : stems) {
+      SCOPED_TRACE(stem);
+      const size_t mean = column(daily, "mean_" + stem), lo = column(daily, "min_" + stem),
+                   hi = column(daily, "max_" + stem);
+      if (std::max({mean, lo, hi}) >= f.size()) {
+        ADD_FAILURE() << "no such columns";
+        continue;
+      }
+      const auto found = want.at(key).find(stem);
+      if (found == want.at(key).end()) {  // no step of the day has it
+        EXPECT_EQ(f[mean] + f[lo] + f[hi], "");
+        continue;
+      }
+      const Range& w = found->second;
+      const double m = w.sum / static_cast<double>(w.n);
+      EXPECT_LE(std::abs(number(f[mean]) - m), 1e-8 * std::max(1.0, std::abs(m))) << f[mean];
+      if (stem == "self_shadow_area_m2") {  // computed in the penumbra: to the 9 digits
+        EXPECT_LE(std::abs(number(f[lo]) - w.lo), 1e-8 * std::max(1.0, std::abs(w.lo))) << f[lo];
+        EXPECT_LE(std::abs(number(f[hi]) - w.hi), 1e-8 * std::max(1.0, std::abs(w.hi))) << f[hi];
+      } else {
+        EXPECT_EQ(number(f[lo]), w.lo) << f[lo];
+        EXPECT_EQ(number(f[hi]), w.hi) << f[hi];
+      }
+      ++checked;
+    }
+  }
+  return checked;
+}
+
 TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFlagged) {
   scenario = days_scenario(216000);
   ASSERT_TRUE(run(dir / "days", {}).complete());
@@ -413,7 +505,13 @@ TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFl
   ASSERT_FALSE(daily.empty());
   EXPECT_EQ(daily[0], (std::vector<std::string>{"day", "day_start_utc", "spacecraft", "panel", "steps", "partial_day",
                                                 "energy_wh", "mean_power_w", "min_power_w", "max_power_w",
-                                                "mean_lit_fraction", "eclipse_time_s"}));
+                                                "mean_lit_fraction", "eclipse_time_s", "first_step_t_s",
+                                                "last_step_t_s", "mean_power_ideal_w", "min_power_ideal_w",
+                                                "max_power_ideal_w", "mean_self_shadow_area_m2",
+                                                "min_self_shadow_area_m2", "max_self_shadow_area_m2",
+                                                "mean_lit_area_m2", "min_lit_area_m2", "max_lit_area_m2",
+                                                "mean_sun_panel_incidence_deg", "min_sun_panel_incidence_deg",
+                                                "max_sun_panel_incidence_deg"}));
   // The same figures by hand from the printed rows: the trapezoid weights (half at the run's first
   // and last step), the day floor(t_s / 86400).
   struct Day {
@@ -470,6 +568,11 @@ TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFl
     EXPECT_LT(std::abs(number(f[11]) - d.eclipse_s), 1e-3) << f[11];
   }
   EXPECT_EQ(daily[1][1], "2026-03-20T00:00:00.000Z");
+  // What the per-day curves draw: 9 rows, 4 figures each (power on the one wing, the self-shadow
+  // on the days the Sun is in front of a panel outside eclipse).
+  const size_t ranges = expect_daily_ranges(series, daily, {"power_w", "power_ideal_w", "lit_area_m2",
+                                                            "sun_panel_incidence_deg"});
+  EXPECT_GE(ranges, 9u * 3u + 3u * 2u);
   // The days add up to the run's energy in summary.json.
   const nlohmann::json summary = nlohmann::json::parse(test::read_file(dir / "days" / "summary.json"));
   const double energy = summary["spacecraft"][0]["panels"][0]["power"]["energy_Wh"].get<double>();
@@ -485,6 +588,45 @@ TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFl
   scenario = days_scenario(86400);
   ASSERT_TRUE(run(dir / "days", {}).complete());
   EXPECT_FALSE(fs::exists(dir / "days" / "daily.csv"));
+}
+
+
+// A cubesat with the Earth's light, a thermal wing and the conical eclipse (penumbra steps, where the
+// self-shadow is computed, not copied) over 1.5 days at 1-minute steps.
+const char* kEarthDays = R"({
+  "name": "earth-days", "epoch": "2026-03-20T00:00:00Z", "duration_s": 129600, "step_s": 60,
+  "sun": {"model": "precise"}, "eclipse": {"model": "conical"}, "solver": {"method": "projection"},
+  "orbit": {"type": "keplerian", "a_m": 6928137, "e": 0.0, "i_deg": 97.6, "raan_deg": 0, "argp_deg": 0, "ta_deg": 0},
+  "attitude": {"type": "nadir"},
+  "earth_radiation": {"albedo": {"model": "constant", "value": 0.3}, "ir": {"model": "constant", "olr_w_m2": 237},
+                      "directions": 64},
+  "body": [{"type": "box", "name": "bus", "size_m": [0.1, 0.1, 0.3]}],
+  "panels": [{"name": "wing", "origin_m": [0, 0.06, -0.15], "u": [0, 1, 0], "v": [0, 0, 1],
+              "length_m": 0.2, "width_m": 0.3, "cells": [2, 6],
+              "electrical": {"strings": {"layout": "rows", "cells_per_string": 6}},
+              "thermal": {"absorptance_front": 0.9, "absorptance_back": 0.3, "emissivity_front": 0.85,
+                          "emissivity_back": 0.8, "heat_capacity_j_m2_k": 2000, "initial_c": 20}}]})";
+
+TEST_F(RunTables, DailyRangesOfTheEarthsLightAndTemperatureComeWithTheirKeys) {
+  scenario = parse_scenario(kEarthDays, "earth_days.json", fs::path("."));
+  strings = false;
+  ASSERT_TRUE(run(dir / "days", {}).complete());
+  const Rows series = read_csv(dir / "days" / "timeseries.csv"), daily = read_csv(dir / "days" / "daily.csv");
+  ASSERT_EQ(daily.size(), 1u + 2u);  // day 0 whole, day 1 the last half
+  const std::vector<std::string> tail(daily[0].end() - 9, daily[0].end());
+  EXPECT_EQ(tail, (std::vector<std::string>{"mean_albedo_w_m2", "min_albedo_w_m2", "max_albedo_w_m2",
+                                            "mean_earth_ir_w_m2", "min_earth_ir_w_m2", "max_earth_ir_w_m2",
+                                            "mean_temperature_c", "min_temperature_c", "max_temperature_c"}));
+  const size_t ranges = expect_daily_ranges(series, daily, {"power_w", "power_ideal_w", "lit_area_m2",
+                                                            "sun_panel_incidence_deg", "albedo_w_m2",
+                                                            "earth_ir_w_m2", "temperature_c"});
+  EXPECT_EQ(ranges, 2u * 8u);
+  // Penumbra steps were among them (the computed self-shadow), else the conical case is untested.
+  const size_t sunlit = column(series, "sunlit_fraction");
+  EXPECT_TRUE(std::any_of(series.begin() + 1, series.end(), [&](const std::vector<std::string>& f) {
+    const double v = number(f[sunlit]);
+    return v > 0 && v < 1;
+  }));
 }
 
 }  // namespace

@@ -32,6 +32,8 @@ same_files() {
   for f in timeseries.csv faces.csv; do
     cmp -s "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"
   done
+  # daily.csv, for the runs over a day (the ten-day run killed and resumed): the curves' source.
+  if [ -e "$1/daily.csv" ]; then cmp -s "$1/daily.csv" "$2/daily.csv" || fail "$2/daily.csv differs from $1/daily.csv"; fi
   grep -v '"run_seconds"' "$1/summary.json" >"$work/a.json"
   grep -v '"run_seconds"' "$2/summary.json" >"$work/b.json"
   cmp -s "$work/a.json" "$work/b.json" || fail "$2/summary.json differs from $1/summary.json"

@@ -9,6 +9,26 @@ namespace umbra::internal {
 
 bool writes_daily(const Scenario& scenario) { return !scenario.sun.fixed() && scenario.duration_s > kDayS; }
 
+std::optional<double> self_shadow_area_m2(const TimeseriesRow& r) {
+  const double f = r.sunlit_fraction;
+  if (!(f > 0.0 && r.incidence_deg < 90.0)) return std::nullopt;
+  if (f >= 1.0) return r.shadow_area_m2;  // the row's own value, not recomputed: exact
+  const double area = r.shadow_area_m2 + r.lit_area_m2;
+  return std::clamp(area - r.lit_area_m2 / f, 0.0, area);
+}
+
+void DailyStats::Extent::add(double v) {
+  min = count > 0 ? std::min(min, v) : v;
+  max = count > 0 ? std::max(max, v) : v;
+  sum += v;
+  ++count;
+}
+
+DayRange DailyStats::Extent::range() const {
+  if (count == 0) return {};
+  return {sum / static_cast<double>(count), min, max};
+}
+
 DailyStats::DailyStats(const Scenario& scenario) : scenario_(&scenario) {
   for (const SpacecraftConfig& sc : scenario.spacecraft) sums_.emplace_back(sc.spacecraft.panels.size());
 }
@@ -19,15 +39,22 @@ void DailyStats::add(const TimeseriesRow& r, double weight_s) {
   if (days.size() <= day) days.resize(day + 1);
   Sums& d = days[day];
   if (r.has_power) {
-    d.power_min = d.has_power ? std::min(d.power_min, r.power_w) : r.power_w;
-    d.power_max = d.has_power ? std::max(d.power_max, r.power_w) : r.power_w;
     d.has_power = true;
-    d.power_sum += r.power_w;
+    d.power.add(r.power_w);
+    d.power_ideal.add(r.power_ideal_w);
     d.energy_J += r.power_w * weight_s;
   }
+  d.first_t_s = d.steps > 0 ? std::min(d.first_t_s, r.t_s) : r.t_s;
+  d.last_t_s = d.steps > 0 ? std::max(d.last_t_s, r.t_s) : r.t_s;
   ++d.steps;
   d.lit_sum += r.lit_fraction;
   d.eclipse_s += (1.0 - r.sunlit_fraction) * weight_s;
+  d.self_shadow.add(self_shadow_area_m2(r));
+  d.lit_area.add(r.lit_area_m2);
+  d.incidence.add(r.incidence_deg);
+  d.albedo.add(r.albedo_w_m2);
+  d.earth_ir.add(r.earth_ir_w_m2);
+  d.temperature.add(r.temperature_c);
 }
 
 std::vector<DayFigures> DailyStats::days() const {
@@ -52,14 +79,19 @@ std::vector<DayFigures> DailyStats::days() const {
         // Whole when the day's last step is in the run (its steps are every step of the day).
         f.partial_day = last_t_s < (static_cast<double>(day) + 1.0) * kDayS - s.step_s;
         const double n = static_cast<double>(d.steps);
-        if (d.has_power) {
-          f.energy_wh = d.energy_J / 3600.0;
-          f.mean_power_w = d.power_sum / n;
-          f.min_power_w = d.power_min;
-          f.max_power_w = d.power_max;
-        }
+        if (d.has_power) f.energy_wh = d.energy_J / 3600.0;
+        f.power_w = d.power.range();
         f.mean_lit_fraction = d.lit_sum / n;
         f.eclipse_time_s = d.eclipse_s;
+        f.first_t_s = d.first_t_s;
+        f.last_t_s = d.last_t_s;
+        f.power_ideal_w = d.power_ideal.range();
+        f.self_shadow_area_m2 = d.self_shadow.range();
+        f.lit_area_m2 = d.lit_area.range();
+        f.sun_panel_incidence_deg = d.incidence.range();
+        f.albedo_w_m2 = d.albedo.range();
+        f.earth_ir_w_m2 = d.earth_ir.range();
+        f.temperature_c = d.temperature.range();
         out.push_back(f);
       }
     }
@@ -69,7 +101,7 @@ std::vector<DayFigures> DailyStats::days() const {
 
 std::string DailyStats::csv() const {
   const Scenario& s = *scenario_;
-  const auto& schema = daily_schema();
+  const auto& schema = daily_schema(s);
   std::string text = schema.header();
   CsvLine line;
   for (const DayFigures& f : days()) {

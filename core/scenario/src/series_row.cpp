@@ -119,7 +119,8 @@ std::vector<RowSchema<SeriesSource, TimeseriesRow>::Column> series_columns(bool 
        into<&R::incidence_deg>},
       {"hinge_deg", general(9), [](const S& s) -> Value { return deg(s.state.hinges[s.panel].angle_rad); }},
       {"hinge2_deg", general(9), [](const S& s) -> Value { return deg(s.state.hinges[s.panel].angle2_rad); }},
-      {"shadow_area_m2", general(9), [](const S& s) -> Value { return s.result.shadow_area_m2; }},
+      {"shadow_area_m2", general(9), [](const S& s) -> Value { return s.result.shadow_area_m2; },
+       into<&R::shadow_area_m2>},
       {"lit_area_m2", general(9), [](const S& s) -> Value { return s.result.lit_area_m2; }, into<&R::lit_area_m2>},
       {"lit_fraction", general(9), [](const S& s) -> Value { return s.result.lit_fraction; }, into<&R::lit_fraction>},
       {"irradiance_w_m2", general(9),
@@ -328,11 +329,34 @@ const RowSchema<SrpSource, SrpRow>& srp_schema(const Scenario& scenario) {
 }
 
 // daily.csv: one row per (day, spacecraft, panel), from DailyStats when the run completes. The
-// power columns are empty for a panel without an electrical layout.
-const RowSchema<DailySource, DayFigures>& daily_schema() {
+// power columns are empty for a panel without an electrical layout, the self-shadow's on a day the
+// Sun is never in front of the panel outside eclipse; the Earth's light and the temperature come
+// only with their scenario keys, as in timeseries.csv.
+namespace {
+
+using DailyColumn = RowSchema<DailySource, DayFigures>::Column;
+
+template <DayRange DayFigures::*Figure, std::optional<double> DayRange::*Stat>
+Value day_stat(const DailySource& s) {
+  const std::optional<double>& v = s.day.*Figure.*Stat;
+  return v ? Value(*v) : Value();
+}
+
+// A figure's mean, min and max columns, named mean_<name>, min_<name>, max_<name>. The minimum and
+// maximum are values of the day's rows, printed in timeseries.csv's format (`rows`) so that they are
+// those rows' own values (a temperature round-trips); the mean in 9 digits.
+template <DayRange DayFigures::*Figure>
+void day_range(std::vector<DailyColumn>& columns, const std::array<const char*, 3>& names,
+               Format rows = general(9)) {
+  columns.push_back({names[0], general(9), day_stat<Figure, &DayRange::mean>});
+  columns.push_back({names[1], rows, day_stat<Figure, &DayRange::min>});
+  columns.push_back({names[2], rows, day_stat<Figure, &DayRange::max>});
+}
+
+std::vector<DailyColumn> daily_columns(bool earth, bool thermal) {
   using S = DailySource;
   using R = DayFigures;
-  static const RowSchema<S, R> schema({
+  std::vector<DailyColumn> columns({
       {"day", kText, [](const S& s) -> Value { return static_cast<size_t>(s.day.day); }},
       {"day_start_utc", kText, [](const S& s) -> Value { return s.day_start_utc; }},
       {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
@@ -340,14 +364,37 @@ const RowSchema<DailySource, DayFigures>& daily_schema() {
       {"steps", kText, [](const S& s) -> Value { return static_cast<size_t>(s.day.steps); }},
       {"partial_day", kText, [](const S& s) -> Value { return size_t{s.day.partial_day ? 1u : 0u}; }},
       {"energy_wh", general(9), [](const S& s) { return s.day.energy_wh ? Value(*s.day.energy_wh) : Value(); }},
-      {"mean_power_w", general(9),
-       [](const S& s) { return s.day.mean_power_w ? Value(*s.day.mean_power_w) : Value(); }},
-      {"min_power_w", general(9), [](const S& s) { return s.day.min_power_w ? Value(*s.day.min_power_w) : Value(); }},
-      {"max_power_w", general(9), [](const S& s) { return s.day.max_power_w ? Value(*s.day.max_power_w) : Value(); }},
-      {"mean_lit_fraction", general(9), [](const S& s) -> Value { return s.day.mean_lit_fraction; }},
-      {"eclipse_time_s", fixed(3), [](const S& s) -> Value { return s.day.eclipse_time_s; }},
   });
-  return schema;
+  day_range<&R::power_w>(columns, {"mean_power_w", "min_power_w", "max_power_w"});
+  columns.push_back({"mean_lit_fraction", general(9), [](const S& s) -> Value { return s.day.mean_lit_fraction; }});
+  columns.push_back({"eclipse_time_s", fixed(3), [](const S& s) -> Value { return s.day.eclipse_time_s; }});
+  // The day's span (a partial day's too) and what the per-day curves draw.
+  columns.push_back({"first_step_t_s", fixed(3), [](const S& s) -> Value { return s.day.first_t_s; }});
+  columns.push_back({"last_step_t_s", fixed(3), [](const S& s) -> Value { return s.day.last_t_s; }});
+  day_range<&R::power_ideal_w>(columns, {"mean_power_ideal_w", "min_power_ideal_w", "max_power_ideal_w"});
+  day_range<&R::self_shadow_area_m2>(
+      columns, {"mean_self_shadow_area_m2", "min_self_shadow_area_m2", "max_self_shadow_area_m2"});
+  day_range<&R::lit_area_m2>(columns, {"mean_lit_area_m2", "min_lit_area_m2", "max_lit_area_m2"});
+  day_range<&R::sun_panel_incidence_deg>(
+      columns, {"mean_sun_panel_incidence_deg", "min_sun_panel_incidence_deg", "max_sun_panel_incidence_deg"});
+  if (earth) {
+    day_range<&R::albedo_w_m2>(columns, {"mean_albedo_w_m2", "min_albedo_w_m2", "max_albedo_w_m2"});
+    day_range<&R::earth_ir_w_m2>(columns, {"mean_earth_ir_w_m2", "min_earth_ir_w_m2", "max_earth_ir_w_m2"});
+  }
+  if (thermal) {
+    day_range<&R::temperature_c>(columns, {"mean_temperature_c", "min_temperature_c", "max_temperature_c"},
+                                 kRoundTrip);
+  }
+  return columns;
+}
+
+}  // namespace
+
+const RowSchema<DailySource, DayFigures>& daily_schema(const Scenario& scenario) {
+  using Schema = RowSchema<DailySource, DayFigures>;
+  static const std::array<Schema, 4> schemas{Schema(daily_columns(false, false)), Schema(daily_columns(true, false)),
+                                             Schema(daily_columns(false, true)), Schema(daily_columns(true, true))};
+  return schemas[(scenario.earth_radiation ? 1 : 0) + (any_thermal(scenario) ? 2 : 0)];
 }
 
 // strings.csv (--strings): one row per (step, spacecraft, panel with an electrical layout, string).

@@ -1,8 +1,11 @@
 #pragma once
 // RunSummary's daily aggregates (daily.csv, issue 28 item 18): per day of the run, spacecraft and
 // panel the electrical energy, the mean, minimum and maximum power, the mean lit fraction and the
-// eclipse time, built like the other figures from the timeseries rows as printed, so a resumed run
-// rebuilds them from its partial file. Day d holds the steps with floor(t_s / 86400) = d.
+// eclipse time, and the daily statistics the per-day curves draw (tools/plot/curves.py: the mean,
+// minimum and maximum of the self-shadow area, lit area, Sun-panel incidence, ideal power, the
+// Earth's light and the temperature), built like the other figures from the timeseries rows as
+// printed, so a resumed run rebuilds them from its partial file and the curves need not read the
+// whole table. Day d holds the steps with floor(t_s / 86400) = d.
 
 #include "umbra/scenario/run_summary.hpp"
 
@@ -17,6 +20,17 @@ inline constexpr double kDayS = 86400.0;
 /// A run writes daily.csv when it is longer than one day (and has a time: not a fixed Sun).
 bool writes_daily(const Scenario& scenario);
 
+/// The self-shadow area [m^2] of a printed row: what the spacecraft's own parts shade of the panel
+/// where the Sun is in front of it (incidence below 90 deg) and not wholly eclipsed; in the penumbra
+/// the row's lit area carries the Earth's share f of the disk, so the geometrically lit area is
+/// lit / f. None elsewhere, where shadow_area_m2 is the whole panel because no sunlight reaches it.
+std::optional<double> self_shadow_area_m2(const TimeseriesRow& row);
+
+/// A figure's mean, minimum and maximum over the day's steps that have it (none when none has).
+struct DayRange {
+  std::optional<double> mean, min, max;
+};
+
 /// One day of one panel.
 struct DayFigures {
   long long day = 0;
@@ -25,9 +39,17 @@ struct DayFigures {
   long long steps = 0;
   bool partial_day = false;         ///< the run does not cover the whole day (its first or last)
   std::optional<double> energy_wh;  ///< the trapezoid integral of power_w; none without an electrical layout
-  std::optional<double> mean_power_w, min_power_w, max_power_w;  ///< over the day's steps
-  double mean_lit_fraction = 0;                                  ///< over the day's steps (eclipse steps count as 0)
+  DayRange power_w;                 ///< over the day's steps; none without an electrical layout
+  double mean_lit_fraction = 0;     ///< over the day's steps (eclipse steps count as 0)
   double eclipse_time_s = 0;  ///< the spacecraft's: the trapezoid integral of 1 - sunlit_fraction
+  double first_t_s = 0, last_t_s = 0;  ///< the day's first and last step in the run
+  // What the per-day curves draw, each over the day's steps that have it.
+  DayRange power_ideal_w;            ///< the lit area spread evenly; none without an electrical layout
+  DayRange self_shadow_area_m2;      ///< self_shadow_area_m2(): none on a day the Sun is never in front
+  DayRange lit_area_m2;
+  DayRange sun_panel_incidence_deg;
+  DayRange albedo_w_m2, earth_ir_w_m2;  ///< with earth_radiation
+  DayRange temperature_c;               ///< a panel with a "thermal" key
 };
 
 class DailyStats {
@@ -44,11 +66,23 @@ class DailyStats {
   std::string csv() const;
 
  private:
+  // A figure's count, sum, minimum and maximum over the steps that have it.
+  struct Extent {
+    long long count = 0;
+    double sum = 0, min = 0, max = 0;
+    void add(double v);
+    void add(const std::optional<double>& v) {
+      if (v) add(*v);
+    }
+    DayRange range() const;
+  };
   struct Sums {
     long long steps = 0;
+    double first_t_s = 0, last_t_s = 0;
     bool has_power = false;
-    double energy_J = 0, power_sum = 0, power_min = 0, power_max = 0;
+    double energy_J = 0;
     double lit_sum = 0, eclipse_s = 0;
+    Extent power, power_ideal, self_shadow, lit_area, incidence, albedo, earth_ir, temperature;
   };
   const Scenario* scenario_;
   std::vector<std::vector<std::vector<Sums>>> sums_;  // [spacecraft][panel][day]

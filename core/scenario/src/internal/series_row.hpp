@@ -83,8 +83,9 @@ const RowSchema<StringSource, StringRow>& string_schema();
 /// power_budget.csv: one row per step of a spacecraft with a power_system.
 const RowSchema<BudgetSource, PowerBudgetRow>& budget_schema();
 
-/// daily.csv: one row per (day, spacecraft, panel) of a run longer than a day.
-const RowSchema<DailySource, DayFigures>& daily_schema();
+/// daily.csv: one row per (day, spacecraft, panel) of a run longer than a day; the Earth's light's
+/// and the temperature's columns only with their scenario keys (as timeseries.csv's).
+const RowSchema<DailySource, DayFigures>& daily_schema(const Scenario& scenario);
 
 /// The files a run streams, one row schema each.
 enum class RowFile { series, faces, srp, strings, power_budget };

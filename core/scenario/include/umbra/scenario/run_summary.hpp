@@ -30,6 +30,7 @@ struct TimeseriesRow {
   double t_s = 0;
   double sunlit_fraction = 0;
   double incidence_deg = 0;
+  double shadow_area_m2 = 0;
   double lit_area_m2 = 0;
   double lit_fraction = 0;
   double irradiance_w_m2 = 0;
@@ -238,8 +239,8 @@ class RunSummary {
   /// summary.json's text (two-space indent, keys sorted, newline at the end).
   std::string json(const RunInfo& info) const;
   /// daily.csv's text: per (day of the run, spacecraft, panel) the energy, the mean, minimum and
-  /// maximum power, the mean lit fraction and the eclipse time (RunFiles writes it for runs longer
-  /// than a day; the columns are in docs/cli.md).
+  /// maximum power, the mean lit fraction, the eclipse time and the daily ranges the per-day curves
+  /// draw (RunFiles writes it for runs longer than a day; the columns are in docs/cli.md).
   std::string daily_csv() const;
 
  private:
