@@ -660,6 +660,115 @@ def test_partial_days_are_marked_not_drawn_as_whole_days(tmp_path, monkeypatch):
     assert curves.partial_days({0: 12343, 1: 12342, 2: 12343, 3: 5}) == {0: False, 1: False, 2: False, 3: True}
 
 
+DAILY_HEADER = ("day,day_start_utc,spacecraft,panel,steps,partial_day,energy_wh,mean_power_w,min_power_w,"
+                "max_power_w,mean_lit_fraction,eclipse_time_s,first_step_t_s,last_step_t_s,mean_power_ideal_w,"
+                "min_power_ideal_w,max_power_ideal_w,mean_self_shadow_area_m2,min_self_shadow_area_m2,"
+                "max_self_shadow_area_m2,mean_lit_area_m2,min_lit_area_m2,max_lit_area_m2,"
+                "mean_sun_panel_incidence_deg,min_sun_panel_incidence_deg,max_sun_panel_incidence_deg").split(",")
+
+
+def test_long_run_panel_curves_come_from_daily_csv_without_timeseries_csv(tmp_path, monkeypatch):
+    # A 4-day run at 60 s and one step more, its daily.csv with figures no timeseries row has (day d,
+    # panel i: the mean 10 d + i, the range +-1), the run's own partial_day flag on day 4, and no
+    # self-shadow on day 2 (the Sun never in front). timeseries.csv is gone: the per-day curves of
+    # the panels are drawn from daily.csv alone, the faces still from faces.csv.
+    out = write_run(str(tmp_path / "run"), steps=4 * 1440 + 1, step_s=60.0)
+    os.remove(os.path.join(out, "timeseries.csv"))
+    with open(os.path.join(out, "daily.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(DAILY_HEADER)
+        for day in range(5):
+            steps = 1 if day == 4 else 1440
+            first = day * 86400.0
+            for i, panel in enumerate(("wing_py", "wing_my")):
+                mean = 10.0 * day + i
+
+                def stat(offset=0.0):
+                    return [f"{mean + o + offset:.9g}" for o in (0.0, -1.0, 1.0)]
+                w.writerow([day, "", "sat", panel, steps, int(day == 4), "", "", "", "", 0.5, 0.0, f"{first:.3f}",
+                            f"{first + 60.0 * (steps - 1):.3f}", "", "", ""] +
+                           ([""] * 3 if day == 2 else stat(0.25)) + stat() + stat(100.0))
+    figures = draw(out, monkeypatch, render=False)
+    made = os.listdir(os.path.join(out, "curves"))
+    assert "face_lit_fraction.csv" in made and "power.csv" not in made  # no electrical layout
+    for name, offset, days in (("lit_area", 0.0, range(5)), ("sun_panel_incidence", 100.0, range(5)),
+                               ("shadow_area", 0.25, (0, 1, 3, 4))):
+        header, rows = read_csv(os.path.join(out, "curves", name + ".csv"))
+        assert header[:3] == ["t_d", "steps", "complete"]
+        assert [float(r[0]) for r in rows] == [d + 0.5 for d in days]
+        assert [(r[1], r[2]) for r in rows] == [("1" if d == 4 else "1440", "0" if d == 4 else "1") for d in days]
+        for i, panel in enumerate(("wing_py", "wing_my")):
+            key = "sat / " + panel
+            for r, d in zip(rows, days):
+                mean = 10.0 * d + i + offset
+                assert [float(r[header.index(key + s)]) for s in (" mean", " min", " max")] == \
+                    [mean, mean - 1.0, mean + 1.0]
+        ax = figures.by_name(name).axes[0]
+        line = [ln for ln in ax.get_lines() if ln.get_label() == "wing_py"][0]
+        assert list(line.get_xdata()) == [d + 0.5 for d in days]
+        assert np.isnan(line.get_ydata()[-1])  # the partial day: a hollow marker, not the line
+        assert [t.get_text() for t in ax.texts] == ["partial day: 1 of 1440 steps"]
+
+
+def test_daily_csv_of_an_older_run_or_a_short_run_leaves_the_curves_on_timeseries_csv(tmp_path, monkeypatch):
+    # A daily.csv without the curves' columns (written before them) is not used; nor is one of a
+    # run of three days or less, which is drawn step by step.
+    out = write_run(str(tmp_path / "run"), steps=4 * 1440 + 1, step_s=60.0)
+    with open(os.path.join(out, "daily.csv"), "w", newline="") as f:
+        csv.writer(f).writerows([DAILY_HEADER[:12], [0, "", "sat", "wing_py", 1440, 0] + [""] * 4 + [0.5, 0]])
+    assert curves.read_daily(os.path.join(out, "daily.csv")) is None
+    draw(out, monkeypatch, render=False)
+    _, rows = read_csv(os.path.join(out, "curves", "lit_area.csv"))
+    assert len(rows) == 5 and rows[0][1] == "1440"  # from timeseries.csv's rows
+    short = write_run(str(tmp_path / "short"), steps=2 * 1440 + 1, step_s=60.0)
+    with open(os.path.join(short, "daily.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(DAILY_HEADER)
+        w.writerow([0, "", "sat", "wing_py", 1440, 0] + [""] * 4 + [0.5, 0, "0.000", "172800.000"] + [1.0] * 12)
+    draw(short, monkeypatch, render=False)
+    header, rows = read_csv(os.path.join(short, "curves", "lit_area.csv"))
+    assert header[0] == "t_h" and len(rows) == 2 * 1440 + 1
+
+
+@pytest.mark.skipif(not os.environ.get("UMBRA_EXE"), reason="needs UMBRA_EXE (the umbra executable)")
+def test_umbra_plot_draws_a_long_runs_per_day_curves_from_daily_csv(tmp_path):
+    # examples/year_run.json for 4 days and an hour at 10-minute steps: `umbra plot` draws the
+    # panels' per-day curves with timeseries.csv cut to its header, and they are the curves drawn
+    # from every row of the whole timeseries.csv (the run's daily.csv removed): the same days, steps
+    # and partial day, the means to daily.csv's 9 digits, the minima and maxima to the last bits.
+    with open(os.path.join(ROOT, "examples", "year_run.json")) as f:
+        scenario = json.load(f)
+    scenario.update(duration_s=4 * 86400 + 3600, step_s=600)
+    for panel in scenario["panels"]:
+        panel["cells"] = [10, 5]
+    path = str(tmp_path / "days.json")
+    with open(path, "w") as f:
+        json.dump(scenario, f)
+    out, ref = str(tmp_path / "out"), str(tmp_path / "ref")
+    exe = os.environ["UMBRA_EXE"]
+    subprocess.run([exe, "run", path, "--out", out, "--no-curves", "--quiet"], check=True, timeout=600)
+    subprocess.run([exe, "run", path, "--out", ref, "--no-curves", "--quiet"], check=True, timeout=600)
+    os.remove(os.path.join(ref, "daily.csv"))
+    run_curves(ref)
+    with open(os.path.join(out, "timeseries.csv")) as f:
+        header = f.readline()
+    with open(os.path.join(out, "timeseries.csv"), "w") as f:
+        f.write(header)
+    subprocess.run([exe, "plot", out], check=True, capture_output=True, timeout=600)
+    for name in ("shadow_area", "lit_area", "sun_panel_incidence"):
+        assert os.path.getsize(os.path.join(out, "curves", name + ".png")) > 0
+        got_header, got = read_csv(os.path.join(out, "curves", name + ".csv"))
+        want_header, want = read_csv(os.path.join(ref, "curves", name + ".csv"))
+        assert got_header == want_header and got_header[:3] == ["t_d", "steps", "complete"]
+        assert len(got) == len(want) == 5
+        assert [r[:3] for r in got] == [r[:3] for r in want]
+        assert got[-1][2] == "0" and got[-1][1] == "7"  # the last hour: a partial day
+        for g, w in zip(got, want):
+            for col, (a, b) in enumerate(zip(g[3:], w[3:]), start=3):
+                rel = 1e-8 if got_header[col].endswith(" mean") else 1e-12
+                assert float(a) == pytest.approx(float(b), rel=rel, abs=1e-12), (name, got_header[col])
+
+
 def offsets_and_legends(figures):
     """[(figure, axis, offset text)] of every axis that shows an offset or multiplier, and
     {figure: legend entries} over every legend of each figure."""

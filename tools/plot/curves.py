@@ -22,7 +22,9 @@ that spacecraft's eclipses, and below them the fraction of the spacecraft in ecl
 MAX_LINES series in one axes (a dish's 62 face groups): a heat map with a row per series. Runs
 longer than three days are drawn per day instead (daily mean and range against days, from every
 step of the day; a partial day, such as the run's last lone step, as a hollow marker off the line),
-where the orbit-by-orbit detail would be a solid block. A run of one step is drawn as bars: there
+where the orbit-by-orbit detail would be a solid block; the panels' per-day figures then come from
+OUT_DIR/daily.csv, the daily statistics the run wrote itself (timeseries.csv is not read for them),
+or from timeseries.csv for an output folder without one. A run of one step is drawn as bars: there
 is no time axis. Next to every PNG the plotted series are written as CSV (curves/shadow_area.csv,
 ...): the time axis, the eclipse flag of each spacecraft and one column per plotted series, so
 they can be re-plotted elsewhere.
@@ -171,6 +173,10 @@ class Series:
         rows = pd.concat(self.day_rows).groupby(level=[0, 1]).sum()
         return {int(d): int(n) for d, n in rows.groupby(level=1).max().items()}
 
+    def partial_days(self):
+        """{day: True for a partial day}, from the days' step counts (partial_days())."""
+        return partial_days(self.day_steps())
+
     def per_day(self, field):
         """{key id: (day centres [d], min, mean, max, values)} over every step of each day."""
         if not self.daily or field not in self.fields:
@@ -265,6 +271,76 @@ def read_series(path, key_fields, value_fields, derived=()):
     series.labels = keys.labels()
     series.parts = keys.parts
     return series
+
+
+# daily.csv's figures (core/scenario daily_stats.hpp) for the fields the per-day curves draw: its
+# columns mean_<name>, min_<name> and max_<name>, each over the day's steps that have the field.
+DAILY_FIGURES = {"self_shadow_m2": "self_shadow_area_m2", "lit_area_m2": "lit_area_m2",
+                 "sun_panel_incidence_deg": "sun_panel_incidence_deg", "power_w": "power_w",
+                 "power_ideal_w": "power_ideal_w", "albedo_w_m2": "albedo_w_m2", "earth_ir_w_m2": "earth_ir_w_m2",
+                 "temperature_c": "temperature_c"}
+DAILY_KEYS = ("day", "spacecraft", "panel", "steps", "partial_day", "first_step_t_s", "last_step_t_s")
+
+
+class DailySeries:
+    """A long run's panels as its daily.csv gives them: per (spacecraft, panel) and day the mean,
+    minimum and maximum of each field over every step of the day, which the run computed from its
+    rows (a resumed or MPI run's the same), with the day's steps and the run's own partial_day flag.
+    What Series gives the per-day plots, without reading timeseries.csv."""
+
+    def __init__(self, frame):
+        keys = _Keys()
+        frame = frame.assign(key=[keys.add((sc, p)) for sc, p in zip(frame["spacecraft"], frame["panel"])])
+        self.frame = frame.sort_values(["key", "day"], kind="stable")
+        self.fields = tuple(f for f, name in DAILY_FIGURES.items() if "mean_" + name in frame.columns)
+        self.labels = keys.labels()
+        self.parts = keys.parts
+        self.stride = 1
+        self.t_first = float(frame["first_step_t_s"].min())
+        self.t_last = float(frame["last_step_t_s"].max())
+        self.steps = int(frame[frame["key"] == 0]["steps"].sum())
+
+    def span_h(self):
+        return (self.t_last - self.t_first) / 3600.0
+
+    def per_day(self, field):
+        """{key id: (day centres [d], min, mean, max, steps)} over the days that have the field."""
+        if field not in self.fields:
+            return {}
+        name = DAILY_FIGURES[field]
+        out = {}
+        for key, g in self.frame.groupby("key", sort=True):
+            g = g[g["mean_" + name].notna()]
+            if len(g):
+                out[int(key)] = (g["day"].to_numpy() + 0.5, g["min_" + name].to_numpy(), g["mean_" + name].to_numpy(),
+                                 g["max_" + name].to_numpy(), g["steps"].to_numpy())
+        return out
+
+    def lines(self, field):
+        """{key id: (day centres, daily means)}: which keys have the field (the plots draw per_day)."""
+        return {k: (v[0], v[2]) for k, v in self.per_day(field).items()}
+
+    def day_steps(self):
+        return {int(d): int(n) for d, n in self.frame.groupby("day")["steps"].max().items()}
+
+    def partial_days(self):
+        return {int(d): bool(p) for d, p in self.frame.groupby("day")["partial_day"].max().items()}
+
+    def eclipse(self):
+        return {}  # the per-day curves draw no eclipse bands
+
+
+def read_daily(path):
+    """daily.csv as a DailySeries, or None: no such file (a run of a day or less), or one written
+    before the per-day curves' columns were (the curves then read timeseries.csv)."""
+    if not os.path.exists(path):
+        return None
+    header = pd.read_csv(path, nrows=0).columns.tolist()
+    if not all(c in header for c in DAILY_KEYS + ("mean_lit_area_m2",)):
+        return None
+    frame = pd.read_csv(path, dtype={"spacecraft": str, "panel": str}, keep_default_na=False, na_values=[""],
+                        float_precision="round_trip")
+    return DailySeries(frame) if len(frame) else None
 
 
 def self_shadow_m2(chunk):
@@ -565,7 +641,7 @@ def plot(out_png, title, ylabel, data, field, eclipse, companion=None, companion
     if long_run:
         days, cdays = data.per_day(field), data.per_day(companion) if companion else {}
         day_steps = data.day_steps()
-        partial = partial_days(day_steps)
+        partial = data.partial_days()
 
     def track(k, label):
         sc = data.parts[k][0]
@@ -629,7 +705,7 @@ def plot(out_png, title, ylabel, data, field, eclipse, companion=None, companion
         legend(axes[0], panes, styles, companion_label, long_run, len(panes) > 1)
     if fraction is not None:
         draw_fraction(fraction_ax, *fraction)
-    mark_partial_days(axes[0], day_steps)
+    mark_partial_days(axes[0], day_steps, partial)
     (fraction_ax or axes[-1]).set_xlabel("time since start [d]" if long_run else "time since start [h]")
     notes = [note] if note else []
     if long_run:
@@ -781,11 +857,11 @@ def legend(ax, panes, styles, companion_label, long_run, several):
     ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
 
 
-def mark_partial_days(ax, day_steps):
-    """Above the top axes, at each partial day: how many steps it has, of a whole day's."""
+def mark_partial_days(ax, day_steps, partial):
+    """Above the top axes, at each partial day ({day: partial}): how many steps it has, of a whole day's."""
     full = max(day_steps.values(), default=0)
-    for day, partial in sorted(partial_days(day_steps).items()):
-        if partial:
+    for day, is_partial in sorted(partial.items()):
+        if is_partial:
             ax.annotate(f"partial day: {day_steps[day]} of {full} steps", xy=(day + 0.5, 1.0),
                         xycoords=("data", "axes fraction"), xytext=(0, 2), textcoords="offset points", ha="center",
                         va="bottom", fontsize=7, color="0.3")
@@ -879,8 +955,12 @@ def main():
                 os.remove(os.path.join(curves, name + ext))
     panel_fields = ("lit_area_m2", "sun_panel_incidence_deg", "power_w", "power_ideal_w", "albedo_w_m2",
                     "earth_ir_w_m2", "temperature_c")
-    panels = read_series(os.path.join(out, "timeseries.csv"), ("spacecraft", "panel"), panel_fields,
-                         derived=(SELF_SHADOW,))
+    # A long run's panels are drawn per day from the daily.csv the run wrote: its figures over every
+    # step, without streaming the whole timeseries.csv (a year's is ~0.5 GB).
+    panels = read_daily(os.path.join(out, "daily.csv"))
+    if panels is None or panels.span_h() <= LONG_RUN_H:
+        panels = read_series(os.path.join(out, "timeseries.csv"), ("spacecraft", "panel"), panel_fields,
+                             derived=(SELF_SHADOW,))
     faces = read_series(os.path.join(out, "faces.csv"), ("spacecraft", "face"),
                         ("sun_incidence_deg", "lit_fraction", "absorbed_flux_w_m2"))
     # The face rows carry no eclipse flag: every plot is shaded from the panels' rows, each
