@@ -31,7 +31,7 @@ fi
 if [ "${UMBRA_FUZZ_NO_BUILD:-0}" != 1 ]; then
   echo "== configuring fuzz targets (clang++, ASan + UBSan + libFuzzer) in $build"
   cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DUMBRA_PCH=OFF \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DUMBRA_SANITIZE=address -DUMBRA_BUILD_FUZZ=ON -DUMBRA_BUILD_TESTS=OFF -DUMBRA_BUILD_BENCH=OFF \
     -DUMBRA_WERROR="${UMBRA_WERROR:-OFF}" "${ccache_args[@]}" >/dev/null
 fi
