@@ -7,9 +7,13 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <set>
+#include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "support/rng.hpp"
@@ -323,6 +327,199 @@ TEST(PanelPower, IdenticalStringsShareACurveOnAnyThreadCount) {
   EXPECT_EQ(one.current_a, p.current_a);
 }
 
+// ---- solar cells of their own (PanelElectrical::solar_cells_u/v, solar_cell_grid.hpp): the issue's
+// 3U wing, seven datasheet cells (6 cm x 5.03 cm, 30.18 cm^2 each) in one string under a 70 x 10
+// shadow grid, so each solar cell is 10 x 10 shadow cells.
+
+Panel wing_3u(int m, int n) {
+  return Panel::from_corner("wing", Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY(), 0.06 * 7, 30.18e-4 / 0.06, m, n);
+}
+
+PanelElectrical seven_cell_string(int per_diode = 0) {
+  PanelElectrical e;
+  e.solar_cells_u = 7;
+  e.solar_cells_v = 1;
+  e.strings = make_strings("rows", 7, 7, 1);
+  e.cells_per_diode = per_diode;
+  return e;
+}
+
+// Shadow-grid lit fractions (index j*M + i): 0 where dark(i, j), else 1.
+template <class Dark>
+std::vector<double> shadow_grid(int m, int n, const Dark& dark) {
+  std::vector<double> f(static_cast<size_t>(m) * static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i) f[static_cast<size_t>(j * m + i)] = dark(i, j) ? 0.0 : 1.0;
+  return f;
+}
+
+// The left half of every solar cell dark (shadow columns i mod 10 < 5): each solar cell gets half
+// its photocurrent, so the string is seven identical cells at Iph / 2 in series and its maximum
+// power point is the cell's at Iph / 2 seven times over: V = 7 Vmp, I = Imp. The shadow grid's
+// own cells as solar cells would see dark cells in every row instead.
+TEST(SolarCells, FinerShadowGridHalvesEachCellsPhotocurrent) {
+  const Panel panel = wing_3u(70, 10);
+  const PanelPowerModel model(seven_cell_string(), panel);
+  EXPECT_EQ(model.cell_count(), 7);
+  const std::vector<double> f = shadow_grid(70, 10, [](int i, int) { return i % 10 < 5; });
+  std::vector<double> solar;
+  model.solar_grid()->lit_fractions(f, solar);
+  EXPECT_EQ(solar, std::vector<double>(7, 0.5));
+  const OperatingPoint cell = cell_max_power(model.cell(), 0.5 * model.cell().photocurrent(kG));
+  const PanelPower p = model.evaluate(f, kG, 1.0, true);
+  EXPECT_NEAR(p.power_w, 7 * cell.power_w, 1e-7 * p.power_w) << p;
+  EXPECT_NEAR(p.voltage_v, 7 * cell.voltage_v, 1e-3) << p;
+  EXPECT_NEAR(p.current_a, cell.current_a, 1e-3 * cell.current_a) << p;
+  ASSERT_EQ(p.strings.size(), 1u);
+  EXPECT_EQ(p.strings[0].current_a, p.current_a);
+  // Fully lit: the datasheet cell's maximum power, seven times.
+  const PanelPower lit = model.evaluate(std::vector<double>(700, 1.0), kG);
+  EXPECT_NEAR(lit.power_w, 7 * 2.411 * 0.5044, 1e-7 * lit.power_w) << lit;
+}
+
+// The left half of solar cell 3 dark, no bypass diode: the string current I runs through six
+// cells at Iph and one at Iph / 2, so P(I) = I (6 V(I, Iph) + V(I, Iph / 2)) with the cell's own
+// V(I) (past Iph / 2 the shaded cell is driven into reverse through its shunt). Its maximum, found
+// here by scanning I on a 1e-5 Iph grid, is the string's; and it is the 7 x 1 grid's answer (each
+// grid cell a solar cell) for the same lit fractions, to the bit.
+TEST(SolarCells, OneHalfShadedCellUnderAFinerShadowGrid) {
+  const Panel panel = wing_3u(70, 10);
+  const PanelPowerModel model(seven_cell_string(), panel);
+  const std::vector<double> f = shadow_grid(70, 10, [](int i, int) { return i >= 30 && i < 35; });
+  const PanelPower p = model.evaluate(f, kG);
+  const SingleDiodeCell& cell = model.cell();
+  const double iph = cell.photocurrent(kG);
+  double best_p = 0, best_i = 0;
+  for (int k = 0; k <= 100000; ++k) {
+    const double i = iph * k / 100000.0;
+    const double pw = i * (6 * cell.voltage(i, iph) + cell.voltage(i, 0.5 * iph));
+    if (pw > best_p) std::tie(best_p, best_i) = std::pair(pw, i);
+  }
+  EXPECT_GE(p.power_w, best_p * (1 - 1e-9)) << p;
+  EXPECT_LE(p.power_w, best_p * (1 + 1e-6)) << p;
+  EXPECT_NEAR(p.current_a, best_i, 1e-3 * best_i) << p;
+  EXPECT_LT(p.current_a, 0.5 * iph) << p;  // the shaded cell limits the string
+
+  const Panel coarse = wing_3u(7, 1);
+  PanelElectrical one_per_cell = seven_cell_string();
+  one_per_cell.solar_cells_u = one_per_cell.solar_cells_v = 0;
+  const PanelPower same = PanelPowerModel(one_per_cell, coarse).evaluate({1, 1, 1, 0.5, 1, 1, 1}, kG);
+  EXPECT_EQ(p.power_w, same.power_w);
+  EXPECT_EQ(p.voltage_v, same.voltage_v);
+  EXPECT_EQ(p.current_a, same.current_a);
+}
+
+// The overlap of [a0, a1] and [b0, b1] as a share of [b0, b1].
+double share(double a0, double a1, double b0, double b1) {
+  return std::max(0.0, std::min(a1, b1) - std::max(a0, b0)) / (b1 - b0);
+}
+
+// A shadow grid whose edges miss the solar cells' (10 shadow cells over 7 solar cells along u,
+// 3 over 2 along v, and the transposed case, which reduces in the other order): each solar cell's
+// lit fraction is the overlap-weighted mean of the shadow cells under it, e.g. solar cell 0 of
+// the 10 x 1 case is 0.7 f0 + 0.3 f1; and the mean over the panel is kept.
+TEST(SolarCells, MisalignedShadowGridWeighsEachOverlap) {
+  test::Rng rng(11);
+  const std::vector<std::array<int, 4>> cases = {{10, 1, 7, 1}, {10, 3, 7, 2}, {3, 10, 2, 7}, {70, 10, 7, 1}};
+  for (const auto& [m, n, nu, nv] : cases) {
+    SCOPED_TRACE(std::to_string(m) + " x " + std::to_string(n) + " over " + std::to_string(nu) + " x " +
+                 std::to_string(nv) + " (seed 11)");
+    std::vector<double> f(static_cast<size_t>(m * n));
+    for (double& x : f) x = rng.uniform(0.0, 1.0);
+    std::vector<double> solar;
+    SolarCellGrid(m, n, nu, nv).lit_fractions(f, solar);
+    ASSERT_EQ(solar.size(), static_cast<size_t>(nu * nv));
+    double mean_solar = 0, mean_shadow = 0;
+    for (int l = 0; l < nv; ++l) {
+      for (int k = 0; k < nu; ++k) {
+        double want = 0;
+        for (int j = 0; j < n; ++j) {
+          for (int i = 0; i < m; ++i) {
+            want += share(double(i) / m, double(i + 1) / m, double(k) / nu, double(k + 1) / nu) *
+                    share(double(j) / n, double(j + 1) / n, double(l) / nv, double(l + 1) / nv) *
+                    f[static_cast<size_t>(j * m + i)];
+          }
+        }
+        EXPECT_NEAR(solar[static_cast<size_t>(l * nu + k)], want, 1e-14) << "solar cell " << k << ", " << l;
+        mean_solar += solar[static_cast<size_t>(l * nu + k)] / (nu * nv);
+      }
+    }
+    for (double x : f) mean_shadow += x / (m * n);
+    EXPECT_NEAR(mean_solar, mean_shadow, 1e-14);
+    if (m == 10 && n == 1) {
+      EXPECT_NEAR(solar[0], 0.7 * f[0] + 0.3 * f[1], 1e-15);
+    }
+  }
+  // Out-of-range fractions are clamped before they are weighed; a fully lit cell is lit 1 exactly.
+  std::vector<double> solar;
+  SolarCellGrid(10, 1, 7, 1).lit_fractions({1.5, -0.5, 1, 1, 1, 1, 1, 1, 1, 1}, solar);
+  EXPECT_EQ(solar[0], 0.7);
+  EXPECT_EQ(solar[1], 0.4 * 0 + 0.6);  // shadow cells 1 (0.4 of it, clamped to 0) and 2
+  EXPECT_EQ(solar[6], 1.0);
+}
+
+// The model takes the shadow grid's fractions and powers the solar cells with their weighted means:
+// the 3U wing under a 10 x 1 shadow grid is the 7 x 1 grid's model at those means.
+TEST(SolarCells, MisalignedShadowGridPowersTheSolarCells) {
+  const Panel panel = wing_3u(10, 1);
+  const std::vector<double> f = {1, 1, 0.2, 0.9, 1, 0, 1, 1, 0.5, 1};
+  std::vector<double> solar(7);
+  for (int k = 0; k < 7; ++k) {
+    for (int i = 0; i < 10; ++i)
+      solar[static_cast<size_t>(k)] += share(i / 10.0, (i + 1) / 10.0, k / 7.0, (k + 1) / 7.0) * f[i];
+  }
+  PanelElectrical one_per_cell = seven_cell_string(1);
+  one_per_cell.solar_cells_u = one_per_cell.solar_cells_v = 0;
+  const PanelPower want = PanelPowerModel(one_per_cell, wing_3u(7, 1)).evaluate(solar, kG);
+  const PanelPower p = PanelPowerModel(seven_cell_string(1), panel).evaluate(f, kG);
+  EXPECT_NEAR(p.power_w, want.power_w, 1e-12 * want.power_w) << p << " vs " << want;
+  EXPECT_NEAR(p.voltage_v, want.voltage_v, 1e-9 * want.voltage_v) << p << " vs " << want;
+}
+
+// solar_cells equal to the shadow grid are the old model to the bit: the same cell area, and each
+// solar cell takes its one shadow cell's fraction as it is.
+TEST(SolarCells, EqualToTheShadowGridReproducesTheOldNumbers) {
+  const Panel panel = datasheet_panel(12, 3);
+  test::Rng rng(5);
+  for (int trial = 0; trial < 4; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial) + " (seed 5)");
+    PanelElectrical old = rows(panel, 12, 2);
+    old.blocking = trial % 2 == 1;
+    if (trial == 3) {
+      old.mode = PanelElectrical::Mode::fixed_voltage;
+      old.bus_voltage_v = 25.0;
+    }
+    PanelElectrical same = old;
+    same.solar_cells_u = 12;
+    same.solar_cells_v = 3;
+    std::vector<double> f(36);
+    for (double& x : f) x = rng.uniform(0.0, 1.0) < 0.6 ? 1.0 : rng.uniform(-0.1, 1.0);
+    const PanelPowerModel a(old, panel), b(same, panel);
+    EXPECT_EQ(a.cell().iph_a, b.cell().iph_a);
+    const PanelPower pa = a.evaluate(f, kG, 1.0, true), pb = b.evaluate(f, kG, 1.0, true);
+    EXPECT_EQ(pa.power_w, pb.power_w);
+    EXPECT_EQ(pa.voltage_v, pb.voltage_v);
+    EXPECT_EQ(pa.current_a, pb.current_a);
+    EXPECT_EQ(pa.distinct_strings, pb.distinct_strings);
+    ASSERT_EQ(pa.strings.size(), pb.strings.size());
+    for (size_t s = 0; s < pa.strings.size(); ++s) EXPECT_EQ(pa.strings[s].current_a, pb.strings[s].current_a);
+    EXPECT_EQ(a.evaluate({}, kG, 0.37).power_w, b.evaluate({}, kG, 0.37).power_w);  // the evenly lit panel
+  }
+}
+
+TEST(SolarCells, RejectsGridsOutsideTheLimits) {
+  EXPECT_THROW(SolarCellGrid(70, 10, 0, 1), std::invalid_argument);
+  EXPECT_THROW(SolarCellGrid(70, 10, 7, -1), std::invalid_argument);
+  EXPECT_THROW(SolarCellGrid(1, 1, 1 << 11, 1 << 10), std::invalid_argument);  // 2^21 > kMaxSolarCellsPerPanel
+  EXPECT_NO_THROW(SolarCellGrid(1, 1, 1 << 10, 1 << 10));
+  PanelElectrical e = seven_cell_string();
+  e.solar_cells_v = 0;
+  EXPECT_THROW(PanelPowerModel(e, wing_3u(70, 10)), std::invalid_argument);
+  e = seven_cell_string();
+  e.strings = {{0, 1, 2, 3, 4, 5, 6, 7}};  // cell 7 is a shadow cell, not one of the seven solar cells
+  EXPECT_THROW(PanelPowerModel(e, wing_3u(70, 10)), std::invalid_argument);
+}
+
 // ---- the scenario's "electrical" key
 
 std::string scenario_with(const std::string& electrical) {
@@ -380,6 +577,53 @@ TEST(ElectricalKey, ErrorsNameTheKeyPath) {
             std::string::npos);
   EXPECT_NE(error_of(R"({"strings": {"layout": "rows", "cells_per_strin": 4}})").find("panels[0].electrical.strings"),
             std::string::npos);
+}
+
+// electrical.solar_cells: the strings count the solar cells (index l*Nu + k), not the 12 x 4 grid.
+TEST(ElectricalKey, SolarCellsAreWhatTheStringsCount) {
+  const Scenario s =
+      parse_scenario(scenario_with(R"({"solar_cells": [6, 2], "strings": {"layout": "rows", "cells_per_string": 6},
+                        "bypass": {"cells_per_diode": 12}})"),
+                     "t.json", ".");
+  const PanelElectrical& e = *s.spacecraft[0].electrical_of(0);
+  EXPECT_EQ(e.solar_cells_u, 6);
+  EXPECT_EQ(e.solar_cells_v, 2);
+  EXPECT_EQ(e.strings, (std::vector<std::vector<int>>{{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9, 10, 11}}));
+  EXPECT_EQ(e.cells_per_diode, 12);
+  const PanelElectrical& plain =
+      *parse_scenario(scenario_with(R"({"strings": {"layout": "rows", "cells_per_string": 6}})"), "t.json", ".")
+           .spacecraft[0]
+           .electrical_of(0);
+  EXPECT_EQ(plain.solar_cells_u, 0);  // without the key: one solar cell per grid cell, as before
+  EXPECT_EQ(plain.strings.size(), 8u);
+}
+
+// Bad solar_cells, and strings that do not tile the solar cells, name the key path (an InputError:
+// the CLI's exit 2).
+TEST(ElectricalKey, SolarCellErrorsNameTheKeyPath) {
+  const std::string rows6 = R"("strings": {"layout": "rows", "cells_per_string": 6})";
+  EXPECT_EQ(error_of(R"({"solar_cells": [6], )" + rows6 + "}"),
+            "t.json: panels[0].electrical.solar_cells: must be [solar cells along u, solar cells along v], two "
+            "positive integers");
+  EXPECT_EQ(error_of(R"({"solar_cells": [0, 2], )" + rows6 + "}"),
+            "t.json: panels[0].electrical.solar_cells[0]: must be a positive integer");
+  EXPECT_EQ(error_of(R"({"solar_cells": [6, 2.5], )" + rows6 + "}"),
+            "t.json: panels[0].electrical.solar_cells[1]: must be a positive integer");
+  EXPECT_EQ(error_of(R"({"solar_cells": [6, 2000000], )" + rows6 + "}"),
+            "t.json: panels[0].electrical.solar_cells[1]: must be at most 1048576");
+  EXPECT_EQ(error_of(R"({"solar_cells": [2048, 1024], )" + rows6 + "}"),
+            "t.json: panels[0].electrical.solar_cells: 2048 x 1024 solar cells exceed the limit of 1048576 per panel");
+  EXPECT_EQ(error_of(R"({"solar_cells": [7, 1], )" + rows6 + "}"),
+            "t.json: panels[0].electrical.strings.cells_per_string: cells_per_string 6 must divide the panel's 7 "
+            "cells (solar_cells)");
+  EXPECT_EQ(error_of(R"({"solar_cells": [7, 1], "strings": {"layout": "blocks", "block": [2, 1]}})"),
+            "t.json: panels[0].electrical.strings.block: block 2 x 1 must divide the 7 x 1 cells (solar_cells)");
+  EXPECT_EQ(error_of(R"({"solar_cells": [7, 1], "strings": {"layout": "list", "cells": [[0, 1, 7]]}})"),
+            "t.json: panels[0].electrical.strings.cells[0][2]: cell index 7 is outside the panel's 7 cells "
+            "(solar_cells, index l*Nu + k)");
+  EXPECT_EQ(error_of(R"({"solar_cells": [7, 1], "strings": {"layout": "rows", "cells_per_string": 7},
+                         "bypass": {"cells_per_diode": 8}})"),
+            "t.json: panels[0].electrical.bypass.cells_per_diode: must be at most 7");
 }
 
 }  // namespace

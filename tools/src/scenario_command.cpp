@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <optional>
 #include <ostream>
+#include <string>
 
 namespace umbra::cli {
 
@@ -56,12 +57,16 @@ int scenario_command(const ScenarioArgs& a, std::ostream& out, std::ostream& err
     // What panels_from_mesh found, and how each panel is gridded and steered.
     for (size_t i = 0; i < sc.spacecraft.panels.size(); ++i) {
       const Panel& p = sc.spacecraft.panels[i];
+      const PanelElectrical* e = sc.electrical_of(i);
+      std::string power = e ? "electrical model" : "no electrical model";
+      if (e && e->solar_cells_u > 0) {
+        power += " on " + std::to_string(e->solar_cells_u) + " x " + std::to_string(e->solar_cells_v) + " solar cells";
+      }
       char line[256];
       std::snprintf(line, sizeof line,
-                    "    panel %s: %.4g x %.4g m, %d x %d cells of %.4g x %.4g mm, steering %s, %s\n",
-                    p.name.c_str(), p.length_m, p.width_m, p.cells_u, p.cells_v, 1e3 * p.cell_length_m(),
-                    1e3 * p.cell_width_m(), std::string(to_string(sc.steering[i].type)).c_str(),
-                    sc.electrical_of(i) ? "electrical model" : "no electrical model");
+                    "    panel %s: %.4g x %.4g m, %d x %d cells of %.4g x %.4g mm, steering %s, %s\n", p.name.c_str(),
+                    p.length_m, p.width_m, p.cells_u, p.cells_v, 1e3 * p.cell_length_m(), 1e3 * p.cell_width_m(),
+                    std::string(to_string(sc.steering[i].type)).c_str(), power.c_str());
       out << line;
     }
     print_orbit(s, static_cast<size_t>(&sc - s.spacecraft.data()), out);

@@ -163,7 +163,14 @@ double refine_maximum_power(PanelCurrents& currents, const std::vector<double>& 
 }  // namespace
 
 PanelPowerModel::PanelPowerModel(const PanelElectrical& electrical, const Panel& panel)
-    : electrical_(electrical), cells_(panel.cell_count()) {
+    : electrical_(electrical), cells_(panel.cell_count()), shadow_cells_(panel.cell_count()) {
+  double solar_length_m = panel.cell_length_m(), solar_width_m = panel.cell_width_m();
+  if (electrical_.solar_cells_u != 0 || electrical_.solar_cells_v != 0) {
+    solar_grid_.emplace(panel.cells_u, panel.cells_v, electrical_.solar_cells_u, electrical_.solar_cells_v);
+    cells_ = solar_grid_->solar_count();
+    solar_length_m = panel.length_m / electrical_.solar_cells_u;
+    solar_width_m = panel.width_m / electrical_.solar_cells_v;
+  }
   for (const auto& s : electrical_.strings) {
     if (s.empty()) throw std::invalid_argument("a string has no cells");
     for (int c : s) {
@@ -174,7 +181,7 @@ PanelPowerModel::PanelPowerModel(const PanelElectrical& electrical, const Panel&
   if (!(electrical_.active_fraction > 0 && electrical_.active_fraction <= 1)) {
     throw std::invalid_argument("active_fraction must be in (0, 1]");
   }
-  cell_area_m2_ = panel.cell_length_m() * panel.cell_width_m() * electrical_.active_fraction;
+  cell_area_m2_ = solar_length_m * solar_width_m * electrical_.active_fraction;
   set_temperature(electrical_.temperature_c);
 }
 
@@ -205,9 +212,11 @@ PanelPower PanelPowerModel::solve(const std::vector<double>& fractions, double i
   if (per_string) out.strings.assign(ns, {});
   if (!(irradiance > 0) || ns == 0) return out;
   const bool use_cells = !fractions.empty();
-  UMBRA_CHECK(!use_cells || static_cast<int>(fractions.size()) == cells_);
+  UMBRA_CHECK(!use_cells || static_cast<int>(fractions.size()) == shadow_cells_);
+  std::vector<double> solar_fractions;  // the solar cells' own, when they are not the shadow grid's
+  if (use_cells && solar_grid_) solar_grid_->lit_fractions(fractions, solar_fractions);
   const double iph_full = cell_.photocurrent(irradiance);
-  const CellFractions frac{fractions, use_cells, std::clamp(uniform, 0.0, 1.0)};
+  const CellFractions frac{solar_grid_ ? solar_fractions : fractions, use_cells, std::clamp(uniform, 0.0, 1.0)};
 
   std::vector<int> type_of;
   std::vector<Curve> curves = group_strings(el, frac, type_of);

@@ -1,8 +1,12 @@
 #include "internal/electrical_reader.hpp"
 
+#include "umbra/flight/solar_cell_grid.hpp"
+#include "umbra/model/limits.hpp"
+
 #include <array>
 #include <iterator>
 #include <stdexcept>
+#include <string>
 
 namespace umbra::internal {
 
@@ -46,6 +50,23 @@ CellDatasheet parse_cell(const JsonNode& node) {
   return c;
 }
 
+// The layout's solar cells: electrical.solar_cells [Nu, Nv] when given, else the shadow grid's
+// M x N cells. The strings then index these, l*Nu + k.
+void read_solar_cells(const JsonNode& node, const Panel& panel, PanelElectrical& e) {
+  const auto solar = node.find("solar_cells");
+  if (!solar) return;
+  if (!solar->json().is_array() || solar->size() != 2) {
+    solar->fail("must be [solar cells along u, solar cells along v], two positive integers");
+  }
+  e.solar_cells_u = (*solar)[0].as_positive_int(Limits::kMaxSolarCellsPerPanel);
+  e.solar_cells_v = (*solar)[1].as_positive_int(Limits::kMaxSolarCellsPerPanel);
+  try {
+    (void)SolarCellGrid(panel.cells_u, panel.cells_v, e.solar_cells_u, e.solar_cells_v);
+  } catch (const std::invalid_argument& err) {
+    solar->fail(err.what());
+  }
+}
+
 double forward_drop(const JsonNode& node) {
   const double v = node.as_number();
   if (v < 0 || v > 10) node.fail("must be in [0, 10] V");
@@ -55,10 +76,14 @@ double forward_drop(const JsonNode& node) {
 }  // namespace
 
 PanelElectrical parse_panel_electrical(const JsonNode& node, const Panel& panel) {
-  node.expect_object(
-      {"strings", "bypass", "blocking", "mode", "bus_voltage_v", "cell", "temperature_c", "active_fraction"});
+  node.expect_object({"strings", "solar_cells", "bypass", "blocking", "mode", "bus_voltage_v", "cell", "temperature_c",
+                      "active_fraction"});
   PanelElectrical e;
-  const int m = panel.cells_u, n = panel.cells_v;
+  read_solar_cells(node, panel, e);
+  const bool own_grid = e.solar_cells_u > 0;
+  const int m = own_grid ? e.solar_cells_u : panel.cells_u, n = own_grid ? e.solar_cells_v : panel.cells_v;
+  // The strings' messages say when the cells they count are the solar_cells.
+  const std::string of_cells = own_grid ? " (solar_cells)" : "";
 
   const JsonNode strings = node.at("strings");
   if (!strings.json().is_object()) strings.fail("must be an object with a \"layout\"");
@@ -80,7 +105,7 @@ PanelElectrical parse_panel_electrical(const JsonNode& node, const Panel& panel)
         const long long c = idx.as_integer();
         if (c < 0 || c >= static_cast<long long>(used.size())) {
           idx.fail("cell index " + std::to_string(c) + " is outside the panel's " + std::to_string(used.size()) +
-                   " cells (index j*M + i)");
+                   (own_grid ? " cells (solar_cells, index l*Nu + k)" : " cells (index j*M + i)"));
         }
         if (used[static_cast<size_t>(c)]) idx.fail("cell " + std::to_string(c) + " is in more than one string");
         used[static_cast<size_t>(c)] = true;
@@ -96,7 +121,7 @@ PanelElectrical parse_panel_electrical(const JsonNode& node, const Panel& panel)
     try {
       e.strings = make_strings("blocks", 0, m, n, bu, bv);
     } catch (const std::invalid_argument& err) {
-      block.fail(err.what());
+      block.fail(err.what() + of_cells);
     }
   } else {
     strings.expect_object({"layout", "cells_per_string"});
@@ -105,7 +130,7 @@ PanelElectrical parse_panel_electrical(const JsonNode& node, const Panel& panel)
     try {
       e.strings = make_strings(e.layout, k, m, n);
     } catch (const std::invalid_argument& err) {
-      per.fail(err.what());
+      per.fail(err.what() + of_cells);
     }
   }
 

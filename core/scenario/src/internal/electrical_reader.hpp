@@ -8,8 +8,9 @@
 
 namespace umbra::internal {
 
-/// Parses panels[i].electrical for `panel` (whose grid the string layout must fit) and checks that
-/// the cell figures admit a single-diode fit. Throws InputError with the key path.
+/// Parses panels[i].electrical for `panel` (whose grid, or the layout's own solar_cells grid over
+/// it, the string layout must fit) and checks that the cell figures admit a single-diode fit.
+/// Throws InputError with the key path.
 PanelElectrical parse_panel_electrical(const JsonNode& node, const Panel& panel);
 
 }  // namespace umbra::internal

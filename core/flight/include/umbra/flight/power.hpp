@@ -4,10 +4,14 @@
 // diodes) and the panel's operating point (maximum power or a fixed bus voltage) for one step's
 // per-cell lit fractions.
 //
-// Each cell of the panel's M x N shadow grid is one solar cell electrically. A partly shaded cell
-// is treated as receiving lit_fraction of the light spread evenly over it (its photocurrent scales
-// with its lit fraction); the cell's own internal current crowding is not modelled.
+// Each cell of the panel's M x N shadow grid is one solar cell electrically, unless the layout
+// gives the real solar cells a grid of their own (PanelElectrical::solar_cells_u/v): then each
+// solar cell's lit fraction is the area-weighted mean of the shadow cells under it
+// (solar_cell_grid.hpp). A partly shaded cell is treated as receiving lit_fraction of the light
+// spread evenly over it (its photocurrent scales with its lit fraction); the cell's own internal
+// current crowding is not modelled.
 
+#include "umbra/flight/solar_cell_grid.hpp"
 #include "umbra/model/enum_names.hpp"
 #include "umbra/model/illumination.hpp"
 #include "umbra/model/spacecraft.hpp"
@@ -91,8 +95,13 @@ OperatingPoint cell_max_power(const SingleDiodeCell& cell, double photocurrent_a
 struct PanelElectrical {
   /// How the strings were laid out (for messages): rows, columns, serpentine, blocks or list.
   std::string layout = "rows";
-  /// Each string's cells in series order, as cell indices j*M + i. Strings are in parallel.
+  /// Each string's cells in series order, as solar cell indices j*M + i (l*Nu + k with
+  /// solar_cells_u/v). Strings are in parallel.
   std::vector<std::vector<int>> strings;
+  /// The panel's real solar cells as an Nu x Nv grid over it, independent of its M x N shadow
+  /// grid (a scenario's electrical.solar_cells); both 0: one solar cell per shadow-grid cell.
+  int solar_cells_u = 0;
+  int solar_cells_v = 0;
   int cells_per_diode = 0;          ///< bypass diode across every run of this many cells; 0: none
   double bypass_v_forward = 0.7;    ///< bypass diode forward drop [V]
   bool blocking = false;            ///< blocking diode in series with every string
@@ -102,7 +111,7 @@ struct PanelElectrical {
   double bus_voltage_v = 28.0;   ///< fixed_voltage only [V]
   CellDatasheet cell;            ///< datasheet of one cell (currents scaled to the panel's cells)
   double temperature_c = 28.0;   ///< cell temperature [C]
-  double active_fraction = 1.0;  ///< share of a grid cell's area that is active solar cell
+  double active_fraction = 1.0;  ///< share of a solar cell's area that is active cell
 };
 
 /// Strings for the one-line layouts. `rows`: cells in row order (i fastest), `columns`: column
@@ -140,12 +149,15 @@ struct PanelPower {
 /// 100 of its 1000 strings (one loaded core).
 class PanelPowerModel {
  public:
-  /// Fits the cell at the layout's temperature and scales it to the panel's cell area. Throws
-  /// std::invalid_argument for a cell index outside the panel or a failed fit.
+  /// Fits the cell at the layout's temperature and scales it to the area of the panel's solar
+  /// cells (its grid cells, or its solar_cells_u x solar_cells_v cells). Throws
+  /// std::invalid_argument for a cell index outside the solar cells, a solar grid outside
+  /// Limits::kMaxSolarCellsPerPanel or a failed fit.
   PanelPowerModel(const PanelElectrical& electrical, const Panel& panel);
 
-  /// Power for per-cell lit fractions (index j*M + i; they already include the Earth's sunlit
-  /// fraction, as run_simulation delivers them) under `irradiance_w_m2`: the irradiance on the
+  /// Power for per-cell lit fractions of the shadow grid (index j*M + i; they already include the
+  /// Earth's sunlit fraction, as run_simulation delivers them; with a solar grid of its own each
+  /// solar cell takes the area-weighted mean of those under it) under `irradiance_w_m2`: the irradiance on the
   /// panel's plane before any shadow, i.e. flux(sun distance) * cos(incidence). An empty
   /// `cell_lit_fraction` means every cell at `uniform_lit_fraction`.
   PanelPower evaluate(const std::vector<double>& cell_lit_fraction, double irradiance_w_m2,
@@ -164,15 +176,20 @@ class PanelPowerModel {
 
   const SingleDiodeCell& cell() const { return cell_; }
   const PanelElectrical& electrical() const { return electrical_; }
+  /// The solar cells the strings count (the shadow grid's cells without a solar grid of its own).
   int cell_count() const { return cells_; }
+  /// The solar grid under the shadow grid, if the layout has one.
+  const std::optional<SolarCellGrid>& solar_grid() const { return solar_grid_; }
 
  private:
   PanelPower solve(const std::vector<double>& fractions, double irradiance_w_m2, double uniform, bool per_string,
                    std::optional<double> fixed_voltage) const;
   PanelElectrical electrical_;
-  double cell_area_m2_ = 0;  // active area of one grid cell
+  double cell_area_m2_ = 0;  // active area of one solar cell
   SingleDiodeCell cell_;
-  int cells_ = 0;
+  int cells_ = 0;         // solar cells
+  int shadow_cells_ = 0;  // the shadow grid's cells, the lit fractions evaluate() takes
+  std::optional<SolarCellGrid> solar_grid_;
 };
 
 /// Convenience: builds the model and evaluates it once.

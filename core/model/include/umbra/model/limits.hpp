@@ -16,6 +16,9 @@ struct Limits {
   static constexpr long long kMaxCellsPerPanel = 4096LL * 4096LL;  ///< 16.8 M cells (M x N)
   /// One side may be long (up to 65536) as long as M x N stays within kMaxCellsPerPanel.
   static constexpr int kMaxCellsPerSide = 65536;
+  /// A panel's solar cells when they are a grid of their own (electrical.solar_cells Nu x Nv):
+  /// 1 M, thirty times the 32 800 cells of one of the ISS's solar array wings.
+  static constexpr long long kMaxSolarCellsPerPanel = 1LL << 20;
   static constexpr int kMaxSamplesPerCell = 16;                ///< k: k x k samples
   static constexpr long long kMaxSamplesPerPanel = 1LL << 28;  ///< cells * k^2
   static constexpr long long kMaxTriangles = 20'000'000;
