@@ -19,6 +19,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -498,6 +499,83 @@ size_t expect_daily_ranges(const Rows& series, const Rows& daily, const std::vec
   return checked;
 }
 
+// faces_daily.csv against the same aggregates of faces.csv's rows computed here, as
+// tools/plot/curves.py computed them from faces.csv: per (day, spacecraft, face) the steps, the first
+// and last step, whether the day is partial (`partial_days`), and the mean, minimum and maximum of
+// each figure over the day's rows that have it (the minimum and maximum exactly: printed values
+// printed again; the mean to 9 digits), the columns empty where no row has it. Returns how many
+// (row, figure) pairs had a value.
+size_t expect_face_daily(const Rows& faces, const Rows& daily, const std::set<long long>& partial_days) {
+  const std::vector<std::string> stems{"sun_incidence_deg", "lit_fraction", "absorbed_flux_w_m2"};
+  EXPECT_EQ(daily.at(0), (std::vector<std::string>{"day", "day_start_utc", "spacecraft", "face", "steps",
+                                                   "partial_day", "first_step_t_s", "last_step_t_s",
+                                                   "mean_sun_incidence_deg", "min_sun_incidence_deg",
+                                                   "max_sun_incidence_deg", "mean_lit_fraction", "min_lit_fraction",
+                                                   "max_lit_fraction", "mean_absorbed_flux_w_m2",
+                                                   "min_absorbed_flux_w_m2", "max_absorbed_flux_w_m2"}));
+  struct Range {
+    long long n = 0;
+    double sum = 0, lo = 1e300, hi = -1e300;
+  };
+  struct Day {
+    long long steps = 0;
+    double first = 1e300, last = -1e300;
+    std::map<std::string, Range> ranges;
+  };
+  using Key = std::tuple<long long, std::string, std::string>;  // day, spacecraft, face
+  std::map<Key, Day> want;
+  const size_t t = column(faces, "t_s"), sc = column(faces, "spacecraft"), face = column(faces, "face");
+  for (size_t r = 1; r < faces.size(); ++r) {
+    const std::vector<std::string>& f = faces[r];
+    const double t_s = number(f[t]);
+    Day& d = want[{static_cast<long long>(std::floor(t_s / 86400.0)), f[sc], f[face]}];
+    ++d.steps;
+    d.first = std::min(d.first, t_s);
+    d.last = std::max(d.last, t_s);
+    for (const std::string& stem : stems) {
+      const std::string& v = f[column(faces, stem)];
+      if (v.empty()) continue;
+      Range& g = d.ranges[stem];
+      ++g.n;
+      g.sum += number(v);
+      g.lo = std::min(g.lo, number(v));
+      g.hi = std::max(g.hi, number(v));
+    }
+  }
+  EXPECT_EQ(daily.size() - 1, want.size());
+  size_t checked = 0;
+  for (size_t r = 1; r < daily.size(); ++r) {
+    const std::vector<std::string>& f = daily[r];
+    SCOPED_TRACE("faces_daily.csv line " + std::to_string(r + 1));
+    const long long day = std::stoll(f[0]);
+    const auto found = want.find({day, f[2], f[3]});
+    if (found == want.end()) {
+      ADD_FAILURE() << "a day, spacecraft and face without faces.csv rows";
+      continue;
+    }
+    const Day& d = found->second;
+    EXPECT_EQ(std::stoll(f[4]), d.steps);
+    EXPECT_EQ(f[5], partial_days.count(day) ? "1" : "0");
+    EXPECT_EQ(number(f[6]), d.first);
+    EXPECT_EQ(number(f[7]), d.last);
+    for (size_t i = 0; i < stems.size(); ++i) {
+      SCOPED_TRACE(stems[i]);
+      const size_t mean = 8 + 3 * i;
+      const auto g = d.ranges.find(stems[i]);
+      if (g == d.ranges.end()) {
+        EXPECT_EQ(f[mean] + f[mean + 1] + f[mean + 2], "");
+        continue;
+      }
+      const double m = g->second.sum / static_cast<double>(g->second.n);
+      EXPECT_LE(std::abs(number(f[mean]) - m), 1e-8 * std::max(1.0, std::abs(m))) << f[mean];
+      EXPECT_EQ(number(f[mean + 1]), g->second.lo) << f[mean + 1];
+      EXPECT_EQ(number(f[mean + 2]), g->second.hi) << f[mean + 2];
+      ++checked;
+    }
+  }
+  return checked;
+}
+
 TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFlagged) {
   scenario = days_scenario(216000);
   ASSERT_TRUE(run(dir / "days", {}).complete());
@@ -578,16 +656,26 @@ TEST_F(RunTables, DailyAggregatesAreTheDaysOfTheTimeseriesRowsAndAPartialDayIsFl
   const double energy = summary["spacecraft"][0]["panels"][0]["power"]["energy_Wh"].get<double>();
   EXPECT_LT(std::abs(wing_wh - energy), 1e-7 * energy);
 
-  // A resumed run rebuilds them from its partial files: the same file.
+  // The body face groups' days (faces_daily.csv) are faces.csv's: 3 days x 6 faces of a's bus and
+  // 6 of b's, every face with its Sun incidence and lit fraction, a's also the absorbed flux (b's
+  // bus has no optical properties: its flux columns are empty).
+  const Rows faces = read_csv(dir / "days" / "faces.csv"), faces_daily = read_csv(dir / "days" / "faces_daily.csv");
+  ASSERT_FALSE(faces_daily.empty());
+  EXPECT_EQ(faces_daily.size() - 1, 3u * 12u);
+  EXPECT_EQ(expect_face_daily(faces, faces_daily, {2}), 3u * 12u * 2u + 3u * 6u);
+
+  // A resumed run rebuilds them from its partial files: the same files.
   const RunResult cut = run(dir / "resumed", {}, false, true);
   ASSERT_FALSE(cut.complete());
   ASSERT_TRUE(run(dir / "resumed", {}, true).complete());
   EXPECT_EQ(test::read_file(dir / "resumed" / "daily.csv"), test::read_file(dir / "days" / "daily.csv"));
+  EXPECT_EQ(test::read_file(dir / "resumed" / "faces_daily.csv"), test::read_file(dir / "days" / "faces_daily.csv"));
 
-  // A run of one day has none (and a daily.csv an earlier run left there is removed).
+  // A run of one day has none (and the files an earlier run left there are removed).
   scenario = days_scenario(86400);
   ASSERT_TRUE(run(dir / "days", {}).complete());
   EXPECT_FALSE(fs::exists(dir / "days" / "daily.csv"));
+  EXPECT_FALSE(fs::exists(dir / "days" / "faces_daily.csv"));
 }
 
 

@@ -47,8 +47,14 @@ same_files() {
   for f in "$2"/*.csv; do
     [ -e "$1/$(basename "$f")" ] || fail "$2/$(basename "$f") is not in $1"
   done
-  # daily.csv, for the runs over a day (the ten-day run killed and resumed): the curves' source.
-  if [ -e "$1/daily.csv" ]; then cmp -s "$1/daily.csv" "$2/daily.csv" || fail "$2/daily.csv differs from $1/daily.csv"; fi
+  # daily.csv and faces_daily.csv, for the runs over a day (the ten-day run killed and resumed): the
+  # curves' source (the loops above compare them too; named here so a run over a day must have both).
+  if [ -e "$1/daily.csv" ]; then
+    for f in daily.csv faces_daily.csv; do
+      [ -e "$1/$f" ] || fail "$1/$f is missing"
+      cmp -s "$1/$f" "$2/$f" || fail "$2/$f differs from $1/$f"
+    done
+  fi
   grep -v '"run_seconds"' "$1/summary.json" >"$work/a.json"
   grep -v '"run_seconds"' "$2/summary.json" >"$work/b.json"
   cmp -s "$work/a.json" "$work/b.json" || fail "$2/summary.json differs from $1/summary.json"

@@ -17,24 +17,36 @@ std::optional<double> self_shadow_area_m2(const TimeseriesRow& r) {
   return std::clamp(area - r.lit_area_m2 / f, 0.0, area);
 }
 
-void DailyStats::Extent::add(double v) {
+void DayExtent::add(double v) {
   min = count > 0 ? std::min(min, v) : v;
   max = count > 0 ? std::max(max, v) : v;
   sum += v;
   ++count;
 }
 
-DayRange DailyStats::Extent::range() const {
+DayRange DayExtent::range() const {
   if (count == 0) return {};
   return {sum / static_cast<double>(count), min, max};
 }
+
+bool partial_day(const Scenario& s, long long day) {
+  // Whole when the day's last step is in the run (its steps are every step of the day).
+  const double last_t_s = static_cast<double>(s.step_count() - 1) * s.step_s;
+  return last_t_s < (static_cast<double>(day) + 1.0) * kDayS - s.step_s;
+}
+
+namespace {
+
+size_t day_of(double t_s) { return static_cast<size_t>(std::max(0.0, std::floor(t_s / kDayS))); }
+
+}  // namespace
 
 DailyStats::DailyStats(const Scenario& scenario) : scenario_(&scenario) {
   for (const SpacecraftConfig& sc : scenario.spacecraft) sums_.emplace_back(sc.spacecraft.panels.size());
 }
 
 void DailyStats::add(const TimeseriesRow& r, double weight_s) {
-  const auto day = static_cast<size_t>(std::max(0.0, std::floor(r.t_s / kDayS)));
+  const size_t day = day_of(r.t_s);
   std::vector<Sums>& days = sums_[r.spacecraft][r.panel];
   if (days.size() <= day) days.resize(day + 1);
   Sums& d = days[day];
@@ -58,9 +70,6 @@ void DailyStats::add(const TimeseriesRow& r, double weight_s) {
 }
 
 std::vector<DayFigures> DailyStats::days() const {
-  const Scenario& s = *scenario_;
-  // The last step's time: a day ending after it is not whole.
-  const double last_t_s = static_cast<double>(s.step_count() - 1) * s.step_s;
   size_t count = 0;
   for (const auto& panels : sums_) {
     for (const auto& days : panels) count = std::max(count, days.size());
@@ -76,8 +85,7 @@ std::vector<DayFigures> DailyStats::days() const {
         f.spacecraft = sc;
         f.panel = p;
         f.steps = d.steps;
-        // Whole when the day's last step is in the run (its steps are every step of the day).
-        f.partial_day = last_t_s < (static_cast<double>(day) + 1.0) * kDayS - s.step_s;
+        f.partial_day = partial_day(*scenario_, f.day);
         const double n = static_cast<double>(d.steps);
         if (d.has_power) f.energy_wh = d.energy_J / 3600.0;
         f.power_w = d.power.range();
@@ -108,6 +116,67 @@ std::string DailyStats::csv() const {
     const SpacecraftConfig& sc = s.spacecraft[f.spacecraft];
     const std::string date = s.epoch ? (*s.epoch + static_cast<double>(f.day) * kDayS).iso8601_utc(3) : std::string();
     schema.print(line, {date, sc.name, sc.spacecraft.panels[f.panel].name, f});
+    text.append(line.fields());
+    text.push_back('\n');
+  }
+  return text;
+}
+
+FaceDailyStats::FaceDailyStats(const Scenario& scenario, std::vector<std::vector<std::string>> face_names)
+    : scenario_(&scenario), face_names_(std::move(face_names)) {
+  for (const auto& names : face_names_) sums_.emplace_back(names.size());
+}
+
+void FaceDailyStats::add(const FaceRow& r) {
+  const size_t day = day_of(r.t_s);
+  std::vector<Sums>& days = sums_[r.spacecraft][r.face];
+  if (days.size() <= day) days.resize(day + 1);
+  Sums& d = days[day];
+  d.first_t_s = d.steps > 0 ? std::min(d.first_t_s, r.t_s) : r.t_s;
+  d.last_t_s = d.steps > 0 ? std::max(d.last_t_s, r.t_s) : r.t_s;
+  ++d.steps;
+  d.incidence.add(r.sun_incidence_deg);
+  d.lit_fraction.add(r.lit_fraction);
+  d.absorbed_flux.add(r.absorbed_flux_w_m2);
+}
+
+std::vector<FaceDayFigures> FaceDailyStats::days() const {
+  size_t count = 0;
+  for (const auto& faces : sums_) {
+    for (const auto& days : faces) count = std::max(count, days.size());
+  }
+  std::vector<FaceDayFigures> out;
+  for (size_t day = 0; day < count; ++day) {
+    for (size_t sc = 0; sc < sums_.size(); ++sc) {
+      for (size_t face = 0; face < sums_[sc].size(); ++face) {
+        if (day >= sums_[sc][face].size() || sums_[sc][face][day].steps == 0) continue;
+        const Sums& d = sums_[sc][face][day];
+        FaceDayFigures f;
+        f.day = static_cast<long long>(day);
+        f.spacecraft = sc;
+        f.face = face;
+        f.steps = d.steps;
+        f.partial_day = partial_day(*scenario_, f.day);
+        f.first_t_s = d.first_t_s;
+        f.last_t_s = d.last_t_s;
+        f.sun_incidence_deg = d.incidence.range();
+        f.lit_fraction = d.lit_fraction.range();
+        f.absorbed_flux_w_m2 = d.absorbed_flux.range();
+        out.push_back(f);
+      }
+    }
+  }
+  return out;
+}
+
+std::string FaceDailyStats::csv() const {
+  const Scenario& s = *scenario_;
+  const auto& schema = face_daily_schema();
+  std::string text = schema.header();
+  CsvLine line;
+  for (const FaceDayFigures& f : days()) {
+    const std::string date = s.epoch ? (*s.epoch + static_cast<double>(f.day) * kDayS).iso8601_utc(3) : std::string();
+    schema.print(line, {date, s.spacecraft[f.spacecraft].name, face_names_[f.spacecraft][f.face], f});
     text.append(line.fields());
     text.push_back('\n');
   }

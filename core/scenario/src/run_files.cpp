@@ -402,11 +402,14 @@ std::string RunFiles::finish(const RunInfo& info) {
   write_file_atomically(dir_ / "summary.json", text);
   // The curves' daily aggregates, from the same totals (rebuilt from the partial files on resume);
   // a run of a day or less has none, and a daily.csv of an earlier run there is not its.
+  // faces_daily.csv likewise for the body face groups.
   if (internal::writes_daily(scenario_)) {
     write_file_atomically(dir_ / "daily.csv", summary_.daily_csv());
+    write_file_atomically(dir_ / "faces_daily.csv", summary_.faces_daily_csv());
   } else {
     std::error_code ec;
     std::filesystem::remove(dir_ / "daily.csv", ec);
+    std::filesystem::remove(dir_ / "faces_daily.csv", ec);
   }
   // The tables written from the partial files take their place, then the partial files kept whole
   // are renamed; the cut ones' partial files go last, so a run stopped in between still has every

@@ -103,10 +103,12 @@ nlohmann::json optional_number(const std::optional<double>& v) {
 }  // namespace
 
 struct RunSummary::State {
-  explicit State(const Scenario& s) : scenario(&s), budget(s), daily(s) {}
+  State(const Scenario& s, std::vector<std::vector<std::string>> face_names)
+      : scenario(&s), budget(s), daily(s), face_daily(s, std::move(face_names)) {}
   const Scenario* scenario = nullptr;
   internal::BudgetStats budget;  // the Earth's light, the temperatures, the battery
   internal::DailyStats daily;    // daily.csv
+  internal::FaceDailyStats face_daily;  // faces_daily.csv
   std::vector<SpacecraftTotals> totals;
   WorstStep worst;
   internal::CsvLine line;
@@ -132,7 +134,9 @@ struct RunSummary::State {
   }
 };
 
-RunSummary::RunSummary(const Scenario& scenario) : state_(std::make_unique<State>(scenario)) {
+RunSummary::RunSummary(const Scenario& scenario) {
+  std::vector<SpacecraftTotals> totals;
+  std::vector<std::vector<std::string>> face_names;
   for (const SpacecraftConfig& sc : scenario.spacecraft) {
     SpacecraftTotals t;
     t.panels.resize(sc.spacecraft.panels.size());
@@ -143,8 +147,11 @@ RunSummary::RunSummary(const Scenario& scenario) : state_(std::make_unique<State
       t.face_areas.push_back(r.area_m2);
     }
     t.faces.resize(t.face_names.size());
-    state_->totals.push_back(std::move(t));
+    face_names.push_back(t.face_names);
+    totals.push_back(std::move(t));
   }
+  state_ = std::make_unique<State>(scenario, std::move(face_names));
+  state_->totals = std::move(totals);
 }
 
 RunSummary::~RunSummary() = default;
@@ -181,6 +188,7 @@ double step_weight_s(const Scenario& s, long long step) {
 void RunSummary::add(const FaceRow& r) {
   const Scenario& s = *state_->scenario;
   const double dt = step_weight_s(s, r.step);
+  state_->face_daily.add(r);
   FaceTotals& ft = state_->totals[r.spacecraft].faces[r.face];
   ft.lit_fraction_sum += r.lit_fraction;
   if (r.lit_area_m2 > 0) ft.lit_time_s += dt;
@@ -301,6 +309,7 @@ void RunSummary::add(const TimeseriesRow& r) {
 void RunSummary::add(const PowerBudgetRow& r) { state_->budget.add(r); }
 
 std::string RunSummary::daily_csv() const { return state_->daily.csv(); }
+std::string RunSummary::faces_daily_csv() const { return state_->face_daily.csv(); }
 
 CarriedState RunSummary::carried(size_t sc) const { return state_->budget.carried(sc); }
 

@@ -237,7 +237,8 @@ std::vector<RowSchema<FaceSource, FaceRow>::Column> face_columns(bool earth) {
       {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
       {"face", kText, [](const S& s) -> Value { return s.face.name; }},
       {"area_m2", general(9), [](const S& s) -> Value { return s.face.area_m2; }},
-      {"sun_incidence_deg", general(9), [](const S& s) -> Value { return deg(s.face.incidence_rad); }},
+      {"sun_incidence_deg", general(9), [](const S& s) -> Value { return deg(s.face.incidence_rad); },
+       into<&R::sun_incidence_deg>},
       {"lit_area_m2", general(9), [](const S& s) -> Value { return s.face.lit_area_m2; }, into<&R::lit_area_m2>},
       {"lit_fraction", general(9), [](const S& s) -> Value { return s.face.lit_fraction; }, into<&R::lit_fraction>},
       // No optical properties: no absorbed flux (an invented absorptance would be an invented heat load).
@@ -336,21 +337,30 @@ namespace {
 
 using DailyColumn = RowSchema<DailySource, DayFigures>::Column;
 
-template <DayRange DayFigures::*Figure, std::optional<double> DayRange::*Stat>
-Value day_stat(const DailySource& s) {
+// The row source a column prints from (its value function's argument).
+template <class F>
+struct SourceOf;
+template <class S>
+struct SourceOf<Value (*)(const S&)> {
+  using type = S;
+};
+
+template <class Source, auto Figure, std::optional<double> DayRange::*Stat>
+Value day_stat(const Source& s) {
   const std::optional<double>& v = s.day.*Figure.*Stat;
   return v ? Value(*v) : Value();
 }
 
 // A figure's mean, min and max columns, named mean_<name>, min_<name>, max_<name>. The minimum and
-// maximum are values of the day's rows, printed in timeseries.csv's format (`rows`) so that they are
+// maximum are values of the day's rows, printed in their file's format (`rows`) so that they are
 // those rows' own values (a temperature round-trips); the mean in 9 digits.
-template <DayRange DayFigures::*Figure>
-void day_range(std::vector<DailyColumn>& columns, const std::array<const char*, 3>& names,
+template <auto Figure, class Column>
+void day_range(std::vector<Column>& columns, const std::array<const char*, 3>& names,
                Format rows = general(9)) {
-  columns.push_back({names[0], general(9), day_stat<Figure, &DayRange::mean>});
-  columns.push_back({names[1], rows, day_stat<Figure, &DayRange::min>});
-  columns.push_back({names[2], rows, day_stat<Figure, &DayRange::max>});
+  using Source = typename SourceOf<decltype(Column::value)>::type;
+  columns.push_back({names[0], general(9), day_stat<Source, Figure, &DayRange::mean>});
+  columns.push_back({names[1], rows, day_stat<Source, Figure, &DayRange::min>});
+  columns.push_back({names[2], rows, day_stat<Source, Figure, &DayRange::max>});
 }
 
 std::vector<DailyColumn> daily_columns(bool earth, bool thermal) {
@@ -395,6 +405,33 @@ const RowSchema<DailySource, DayFigures>& daily_schema(const Scenario& scenario)
   static const std::array<Schema, 4> schemas{Schema(daily_columns(false, false)), Schema(daily_columns(true, false)),
                                              Schema(daily_columns(false, true)), Schema(daily_columns(true, true))};
   return schemas[(scenario.earth_radiation ? 1 : 0) + (any_thermal(scenario) ? 2 : 0)];
+}
+
+// faces_daily.csv: one row per (day, spacecraft, body face group), from FaceDailyStats when the run
+// completes: the day's span and what the per-day face curves draw (the absorbed flux's columns
+// empty for a face group without optical properties).
+const RowSchema<FaceDailySource, FaceDayFigures>& face_daily_schema() {
+  using S = FaceDailySource;
+  using R = FaceDayFigures;
+  static const RowSchema<S, R> schema([] {
+    std::vector<RowSchema<S, R>::Column> columns({
+        {"day", kText, [](const S& s) -> Value { return static_cast<size_t>(s.day.day); }},
+        {"day_start_utc", kText, [](const S& s) -> Value { return s.day_start_utc; }},
+        {"spacecraft", kText, [](const S& s) -> Value { return s.spacecraft; }},
+        {"face", kText, [](const S& s) -> Value { return s.face; }},
+        {"steps", kText, [](const S& s) -> Value { return static_cast<size_t>(s.day.steps); }},
+        {"partial_day", kText, [](const S& s) -> Value { return size_t{s.day.partial_day ? 1u : 0u}; }},
+        {"first_step_t_s", fixed(3), [](const S& s) -> Value { return s.day.first_t_s; }},
+        {"last_step_t_s", fixed(3), [](const S& s) -> Value { return s.day.last_t_s; }},
+    });
+    day_range<&R::sun_incidence_deg>(columns,
+                                     {"mean_sun_incidence_deg", "min_sun_incidence_deg", "max_sun_incidence_deg"});
+    day_range<&R::lit_fraction>(columns, {"mean_lit_fraction", "min_lit_fraction", "max_lit_fraction"});
+    day_range<&R::absorbed_flux_w_m2>(
+        columns, {"mean_absorbed_flux_w_m2", "min_absorbed_flux_w_m2", "max_absorbed_flux_w_m2"});
+    return columns;
+  }());
+  return schema;
 }
 
 // strings.csv (--strings): one row per (step, spacecraft, panel with an electrical layout, string).

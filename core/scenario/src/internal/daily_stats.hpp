@@ -5,7 +5,8 @@
 // minimum and maximum of the self-shadow area, lit area, Sun-panel incidence, ideal power, the
 // Earth's light and the temperature), built like the other figures from the timeseries rows as
 // printed, so a resumed run rebuilds them from its partial file and the curves need not read the
-// whole table. Day d holds the steps with floor(t_s / 86400) = d.
+// whole table. Day d holds the steps with floor(t_s / 86400) = d. FaceDailyStats does the same for
+// the body face groups (faces_daily.csv): what the per-day face curves draw, from faces.csv's rows.
 
 #include "umbra/scenario/run_summary.hpp"
 
@@ -29,6 +30,57 @@ std::optional<double> self_shadow_area_m2(const TimeseriesRow& row);
 /// A figure's mean, minimum and maximum over the day's steps that have it (none when none has).
 struct DayRange {
   std::optional<double> mean, min, max;
+};
+
+/// A figure's count, sum, minimum and maximum over the steps added (those that have it).
+struct DayExtent {
+  long long count = 0;
+  double sum = 0, min = 0, max = 0;
+  void add(double v);
+  void add(const std::optional<double>& v) {
+    if (v) add(*v);
+  }
+  DayRange range() const;
+};
+
+/// Whether day `day` of the run is partial: the run's last step comes before the day's last one.
+bool partial_day(const Scenario& scenario, long long day);
+
+/// One day of one body face group (faces_daily.csv), each figure over the day's steps that have it.
+struct FaceDayFigures {
+  long long day = 0;
+  size_t spacecraft = 0;
+  size_t face = 0;  ///< index among the spacecraft's body-face receivers (faces.csv's order)
+  long long steps = 0;
+  bool partial_day = false;
+  double first_t_s = 0, last_t_s = 0;  ///< the day's first and last step in the run
+  DayRange sun_incidence_deg, lit_fraction;
+  DayRange absorbed_flux_w_m2;  ///< none without optical properties
+};
+
+/// faces_daily.csv's aggregates, from faces.csv's rows as printed (RunSummary::add(FaceRow)).
+class FaceDailyStats {
+ public:
+  /// `face_names`: per spacecraft its body face groups' names, in faces.csv's order.
+  FaceDailyStats(const Scenario& scenario, std::vector<std::vector<std::string>> face_names);
+
+  void add(const FaceRow& row);
+
+  /// Every day so far, day by day, then spacecraft and face in faces.csv's order.
+  std::vector<FaceDayFigures> days() const;
+
+  /// faces_daily.csv's text, header first.
+  std::string csv() const;
+
+ private:
+  struct Sums {
+    long long steps = 0;
+    double first_t_s = 0, last_t_s = 0;
+    DayExtent incidence, lit_fraction, absorbed_flux;
+  };
+  const Scenario* scenario_;
+  std::vector<std::vector<std::string>> face_names_;
+  std::vector<std::vector<std::vector<Sums>>> sums_;  // [spacecraft][face][day]
 };
 
 /// One day of one panel.
@@ -66,16 +118,7 @@ class DailyStats {
   std::string csv() const;
 
  private:
-  // A figure's count, sum, minimum and maximum over the steps that have it.
-  struct Extent {
-    long long count = 0;
-    double sum = 0, min = 0, max = 0;
-    void add(double v);
-    void add(const std::optional<double>& v) {
-      if (v) add(*v);
-    }
-    DayRange range() const;
-  };
+  using Extent = DayExtent;
   struct Sums {
     long long steps = 0;
     double first_t_s = 0, last_t_s = 0;

@@ -64,6 +64,14 @@ struct DailySource {
   const DayFigures& day;
 };
 
+/// A faces_daily.csv row (daily_stats.hpp): one day of a body face group.
+struct FaceDailySource {
+  const std::string& day_start_utc;
+  const std::string& spacecraft;
+  const std::string& face;
+  const FaceDayFigures& day;
+};
+
 /// A strings.csv row as read back: resume checks its step.
 struct StringRow {
   long long step = 0;
@@ -86,6 +94,8 @@ const RowSchema<BudgetSource, PowerBudgetRow>& budget_schema();
 /// daily.csv: one row per (day, spacecraft, panel) of a run longer than a day; the Earth's light's
 /// and the temperature's columns only with their scenario keys (as timeseries.csv's).
 const RowSchema<DailySource, DayFigures>& daily_schema(const Scenario& scenario);
+/// faces_daily.csv: one row per (day, spacecraft, body face group) of a run longer than a day.
+const RowSchema<FaceDailySource, FaceDayFigures>& face_daily_schema();
 
 /// The files a run streams, one row schema each.
 enum class RowFile { series, faces, srp, strings, power_budget };

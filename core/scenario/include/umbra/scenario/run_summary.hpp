@@ -63,6 +63,7 @@ struct FaceRow {
   size_t face = 0;  ///< index among the spacecraft's body-face receivers (faces.csv's order)
   std::string time_utc;
   double t_s = 0;
+  double sun_incidence_deg = 0;
   double lit_area_m2 = 0;
   double lit_fraction = 0;
   std::optional<double> absorbed_flux_w_m2;  ///< none without optical properties
@@ -242,6 +243,10 @@ class RunSummary {
   /// maximum power, the mean lit fraction, the eclipse time and the daily ranges the per-day curves
   /// draw (RunFiles writes it for runs longer than a day; the columns are in docs/cli.md).
   std::string daily_csv() const;
+  /// faces_daily.csv's text: per (day of the run, spacecraft, body face group) the mean, minimum and
+  /// maximum of the Sun incidence, lit fraction and absorbed flux the per-day face curves draw
+  /// (written with daily.csv; the columns are in docs/cli.md).
+  std::string faces_daily_csv() const;
 
  private:
   struct State;
