@@ -730,17 +730,82 @@ def test_daily_csv_of_an_older_run_or_a_short_run_leaves_the_curves_on_timeserie
     assert header[0] == "t_h" and len(rows) == 2 * 1440 + 1
 
 
+FACE_DAILY_HEADER = ("day,day_start_utc,spacecraft,face,steps,partial_day,first_step_t_s,last_step_t_s,"
+                     "mean_sun_incidence_deg,min_sun_incidence_deg,max_sun_incidence_deg,mean_lit_fraction,"
+                     "min_lit_fraction,max_lit_fraction,mean_absorbed_flux_w_m2,min_absorbed_flux_w_m2,"
+                     "max_absorbed_flux_w_m2").split(",")
+
+
+def write_face_daily(out, days=5, last_steps=1, flux_faces=(FACES[0],)):
+    """faces_daily.csv with figures no faces.csv row has: day d, face i the mean 10 d + i (the Sun
+    incidence + 100, the absorbed flux + 1000, only for `flux_faces`), the range +-1; the last day
+    partial with `last_steps`."""
+    with open(os.path.join(out, "faces_daily.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(FACE_DAILY_HEADER)
+        for day in range(days):
+            steps = last_steps if day == days - 1 else 1440
+            first = day * 86400.0
+            for i, face in enumerate(FACES):
+                mean = 10.0 * day + i
+
+                def stat(offset):
+                    return [f"{mean + o + offset:.9g}" for o in (0.0, -1.0, 1.0)]
+                w.writerow([day, "", "sat", face, steps, int(day == days - 1), f"{first:.3f}",
+                            f"{first + 60.0 * (steps - 1):.3f}"] + stat(100.0) + stat(0.0) +
+                           (stat(1000.0) if face in flux_faces else [""] * 3))
+
+
+def test_long_run_face_curves_come_from_faces_daily_csv_without_faces_csv(tmp_path, monkeypatch):
+    # A 4-day run at 60 s and one step more, faces.csv gone: the body faces' per-day curves are drawn
+    # from faces_daily.csv alone (its figures, its partial_day flag), the absorbed flux only for the
+    # face that has it; the panels' still from timeseries.csv.
+    out = write_run(str(tmp_path / "run"), steps=4 * 1440 + 1, step_s=60.0)
+    os.remove(os.path.join(out, "faces.csv"))
+    write_face_daily(out)
+    figures = draw(out, monkeypatch, render=False)
+    for name, offset, faces in (("sun_body_incidence", 100.0, FACES), ("face_lit_fraction", 0.0, FACES),
+                                ("face_absorbed_flux", 1000.0, FACES[:1])):
+        header, rows = read_csv(os.path.join(out, "curves", name + ".csv"))
+        assert header[:3] == ["t_d", "steps", "complete"]
+        assert [float(r[0]) for r in rows] == [d + 0.5 for d in range(5)]
+        assert [(r[1], r[2]) for r in rows] == [("1" if d == 4 else "1440", "0" if d == 4 else "1") for d in range(5)]
+        assert [h for h in header if h.endswith(" mean")] == ["sat / " + f + " mean" for f in faces]
+        for i, face in enumerate(faces):
+            for r, d in zip(rows, range(5)):
+                mean = 10.0 * d + i + offset
+                assert [float(r[header.index(f"sat / {face}" + s)]) for s in (" mean", " min", " max")] == \
+                    [mean, mean - 1.0, mean + 1.0]
+        ax = figures.by_name(name).axes[0]
+        line = [ln for ln in ax.get_lines() if ln.get_label() == FACES[0]][0]
+        assert list(line.get_xdata()) == [d + 0.5 for d in range(5)]
+        assert np.isnan(line.get_ydata()[-1])  # the partial day: a hollow marker, not the line
+    _, rows = read_csv(os.path.join(out, "curves", "lit_area.csv"))
+    assert len(rows) == 5 and rows[0][1] == "1440"  # the panels from timeseries.csv
+
+
+def test_faces_daily_csv_of_a_short_run_leaves_the_face_curves_on_faces_csv(tmp_path, monkeypatch):
+    # A run of three days or less is drawn step by step from faces.csv, whatever faces_daily.csv says.
+    out = write_run(str(tmp_path / "short"), steps=2 * 1440 + 1, step_s=60.0)
+    write_face_daily(out, days=3)
+    draw(out, monkeypatch, render=False)
+    header, rows = read_csv(os.path.join(out, "curves", "face_lit_fraction.csv"))
+    assert header[0] == "t_h" and len(rows) == 2 * 1440 + 1
+
+
 @pytest.mark.skipif(not os.environ.get("UMBRA_EXE"), reason="needs UMBRA_EXE (the umbra executable)")
 def test_umbra_plot_draws_a_long_runs_per_day_curves_from_daily_csv(tmp_path):
-    # examples/year_run.json for 4 days and an hour at 10-minute steps: `umbra plot` draws the
-    # panels' per-day curves with timeseries.csv cut to its header, and they are the curves drawn
-    # from every row of the whole timeseries.csv (the run's daily.csv removed): the same days, steps
+    # examples/year_run.json for 4 days and an hour at 10-minute steps (its bus with optical
+    # properties): `umbra plot` draws the panels' and faces' per-day curves with timeseries.csv and
+    # faces.csv cut to their headers, and they are the curves drawn from every row of the whole
+    # tables (the run's daily.csv and faces_daily.csv removed): the same days, steps
     # and partial day, the means to daily.csv's 9 digits, the minima and maxima to the last bits.
     with open(os.path.join(ROOT, "examples", "year_run.json")) as f:
         scenario = json.load(f)
     scenario.update(duration_s=4 * 86400 + 3600, step_s=600)
     for panel in scenario["panels"]:
         panel["cells"] = [10, 5]
+    scenario["body"][0]["optical"] = {"specular": 0.2, "diffuse": 0.3}  # the faces' absorbed flux too
     path = str(tmp_path / "days.json")
     with open(path, "w") as f:
         json.dump(scenario, f)
@@ -749,13 +814,16 @@ def test_umbra_plot_draws_a_long_runs_per_day_curves_from_daily_csv(tmp_path):
     subprocess.run([exe, "run", path, "--out", out, "--no-curves", "--quiet"], check=True, timeout=600)
     subprocess.run([exe, "run", path, "--out", ref, "--no-curves", "--quiet"], check=True, timeout=600)
     os.remove(os.path.join(ref, "daily.csv"))
+    os.remove(os.path.join(ref, "faces_daily.csv"))
     run_curves(ref)
-    with open(os.path.join(out, "timeseries.csv")) as f:
-        header = f.readline()
-    with open(os.path.join(out, "timeseries.csv"), "w") as f:
-        f.write(header)
+    for table in ("timeseries.csv", "faces.csv"):
+        with open(os.path.join(out, table)) as f:
+            header = f.readline()
+        with open(os.path.join(out, table), "w") as f:
+            f.write(header)
     subprocess.run([exe, "plot", out], check=True, capture_output=True, timeout=600)
-    for name in ("shadow_area", "lit_area", "sun_panel_incidence"):
+    for name in ("shadow_area", "lit_area", "sun_panel_incidence", "sun_body_incidence", "face_lit_fraction",
+                 "face_absorbed_flux"):
         assert os.path.getsize(os.path.join(out, "curves", name + ".png")) > 0
         got_header, got = read_csv(os.path.join(out, "curves", name + ".csv"))
         want_header, want = read_csv(os.path.join(ref, "curves", name + ".csv"))

@@ -24,8 +24,9 @@ longer than three days are drawn per day instead (daily mean and range against d
 step of the day; a partial day, such as the run's last lone step, as a hollow marker off the line),
 where the orbit-by-orbit detail would be a solid block; the panels' per-day figures then come from
 OUT_DIR/daily.csv, the daily statistics the run wrote itself (timeseries.csv is not read for them),
-or from timeseries.csv for an output folder without one. A run of one step is drawn as bars: there
-is no time axis. Next to every PNG the plotted series are written as CSV (curves/shadow_area.csv,
+or from timeseries.csv for an output folder without one, and the body faces' from
+OUT_DIR/faces_daily.csv likewise (faces.csv is not read for them), or from faces.csv without one.
+A run of one step is drawn as bars: there is no time axis. Next to every PNG the plotted series are written as CSV (curves/shadow_area.csv,
 ...): the time axis, the eclipse flag of each spacecraft and one column per plotted series, so
 they can be re-plotted elsewhere.
 """
@@ -279,20 +280,25 @@ DAILY_FIGURES = {"self_shadow_m2": "self_shadow_area_m2", "lit_area_m2": "lit_ar
                  "sun_panel_incidence_deg": "sun_panel_incidence_deg", "power_w": "power_w",
                  "power_ideal_w": "power_ideal_w", "albedo_w_m2": "albedo_w_m2", "earth_ir_w_m2": "earth_ir_w_m2",
                  "temperature_c": "temperature_c"}
-DAILY_KEYS = ("day", "spacecraft", "panel", "steps", "partial_day", "first_step_t_s", "last_step_t_s")
+# faces_daily.csv's, for the body face groups' per-day curves (faces.csv's fields of the same names).
+FACE_DAILY_FIGURES = {"sun_incidence_deg": "sun_incidence_deg", "lit_fraction": "lit_fraction",
+                      "absorbed_flux_w_m2": "absorbed_flux_w_m2"}
+DAILY_KEYS = ("day", "spacecraft", "steps", "partial_day", "first_step_t_s", "last_step_t_s")
 
 
 class DailySeries:
-    """A long run's panels as its daily.csv gives them: per (spacecraft, panel) and day the mean,
-    minimum and maximum of each field over every step of the day, which the run computed from its
-    rows (a resumed or MPI run's the same), with the day's steps and the run's own partial_day flag.
-    What Series gives the per-day plots, without reading timeseries.csv."""
+    """A long run's panels as its daily.csv gives them (or its body face groups as faces_daily.csv
+    does): per (spacecraft, panel or face) and day the mean, minimum and maximum of each field over
+    every step of the day, which the run computed from its rows (a resumed or MPI run's the same),
+    with the day's steps and the run's own partial_day flag. What Series gives the per-day plots,
+    without reading timeseries.csv (faces.csv)."""
 
-    def __init__(self, frame):
+    def __init__(self, frame, key_field="panel", figures=DAILY_FIGURES):
         keys = _Keys()
-        frame = frame.assign(key=[keys.add((sc, p)) for sc, p in zip(frame["spacecraft"], frame["panel"])])
+        frame = frame.assign(key=[keys.add((sc, p)) for sc, p in zip(frame["spacecraft"], frame[key_field])])
         self.frame = frame.sort_values(["key", "day"], kind="stable")
-        self.fields = tuple(f for f, name in DAILY_FIGURES.items() if "mean_" + name in frame.columns)
+        self.figures = figures
+        self.fields = tuple(f for f, name in figures.items() if "mean_" + name in frame.columns)
         self.labels = keys.labels()
         self.parts = keys.parts
         self.stride = 1
@@ -307,7 +313,7 @@ class DailySeries:
         """{key id: (day centres [d], min, mean, max, steps)} over the days that have the field."""
         if field not in self.fields:
             return {}
-        name = DAILY_FIGURES[field]
+        name = self.figures[field]
         out = {}
         for key, g in self.frame.groupby("key", sort=True):
             g = g[g["mean_" + name].notna()]
@@ -330,17 +336,19 @@ class DailySeries:
         return {}  # the per-day curves draw no eclipse bands
 
 
-def read_daily(path):
-    """daily.csv as a DailySeries, or None: no such file (a run of a day or less), or one written
-    before the per-day curves' columns were (the curves then read timeseries.csv)."""
+def read_daily(path, key_field="panel", figures=DAILY_FIGURES, needs="mean_lit_area_m2"):
+    """daily.csv (or with key_field "face", FACE_DAILY_FIGURES and needs "mean_lit_fraction",
+    faces_daily.csv) as a DailySeries, or None: no such file (a run of a day or less, or one written
+    before the file existed), a daily.csv written before the per-day curves' columns were, or no
+    rows (the curves then read timeseries.csv or faces.csv)."""
     if not os.path.exists(path):
         return None
     header = pd.read_csv(path, nrows=0).columns.tolist()
-    if not all(c in header for c in DAILY_KEYS + ("mean_lit_area_m2",)):
+    if not all(c in header for c in DAILY_KEYS + (key_field, needs)):
         return None
-    frame = pd.read_csv(path, dtype={"spacecraft": str, "panel": str}, keep_default_na=False, na_values=[""],
+    frame = pd.read_csv(path, dtype={"spacecraft": str, key_field: str}, keep_default_na=False, na_values=[""],
                         float_precision="round_trip")
-    return DailySeries(frame) if len(frame) else None
+    return DailySeries(frame, key_field, figures) if len(frame) else None
 
 
 def self_shadow_m2(chunk):
@@ -961,8 +969,11 @@ def main():
     if panels is None or panels.span_h() <= LONG_RUN_H:
         panels = read_series(os.path.join(out, "timeseries.csv"), ("spacecraft", "panel"), panel_fields,
                              derived=(SELF_SHADOW,))
-    faces = read_series(os.path.join(out, "faces.csv"), ("spacecraft", "face"),
-                        ("sun_incidence_deg", "lit_fraction", "absorbed_flux_w_m2"))
+    # The body faces likewise from faces_daily.csv (a year's faces.csv is ~0.5 GB too).
+    faces = read_daily(os.path.join(out, "faces_daily.csv"), "face", FACE_DAILY_FIGURES, "mean_lit_fraction")
+    if faces is None or faces.span_h() <= LONG_RUN_H:
+        faces = read_series(os.path.join(out, "faces.csv"), ("spacecraft", "face"),
+                            ("sun_incidence_deg", "lit_fraction", "absorbed_flux_w_m2"))
     # The face rows carry no eclipse flag: every plot is shaded from the panels' rows, each
     # spacecraft by its own.
     eclipse = panels.eclipse()
