@@ -106,8 +106,8 @@ struct RunSummary::State {
   State(const Scenario& s, std::vector<std::vector<std::string>> face_names)
       : scenario(&s), budget(s), daily(s), face_daily(s, std::move(face_names)) {}
   const Scenario* scenario = nullptr;
-  internal::BudgetStats budget;  // the Earth's light, the temperatures, the battery
-  internal::DailyStats daily;    // daily.csv
+  internal::BudgetStats budget;         // the Earth's light, the temperatures, the battery
+  internal::DailyStats daily;           // daily.csv
   internal::FaceDailyStats face_daily;  // faces_daily.csv
   std::vector<SpacecraftTotals> totals;
   WorstStep worst;
