@@ -254,6 +254,18 @@ bool same_cycle(std::span<const int> a, std::span<const int> b) {
   return true;
 }
 
+// One Sun through both extractors of a convex body: `full` extracts its one loop into `b`; `ok`
+// says whether `traced` traced it, and then its loop in `a` must be the extracted one.
+void trace_and_extract(SilhouetteExtractor& traced, SilhouetteExtractor& full, const Vec3& sun, int step,
+                       ContourLoops& a, ContourLoops& b, bool& ok) {
+  full.extract(sun, b);
+  ASSERT_EQ(b.loop_count(), 1) << "step " << step;
+  ok = traced.trace_convex(sun, a);
+  if (!ok) return;
+  ASSERT_EQ(a.loop_count(), 1) << "step " << step;
+  EXPECT_TRUE(same_cycle(a.loop(0), b.loop(0))) << "step " << step;
+}
+
 TEST(Silhouette, TracedConvexLoopIsTheExtractedLoop) {
   // A Sun moving in small steps (as between time steps) and jumping (no useful hint), on a
   // stretched UV sphere, its inside-out copy and a prism; the trace must give extract()'s loop
@@ -274,12 +286,10 @@ TEST(Silhouette, TracedConvexLoopIsTheExtractedLoop) {
     for (int step = 0; step < 400; ++step) {
       sun = step % 50 == 0 ? rng.normal_vec3() : Vec3(sun + 0.02 * rng.normal_vec3());
       sun.normalize();
-      full.extract(sun, b);
-      ASSERT_EQ(b.loop_count(), 1);
-      if (!traced.trace_convex(sun, a)) continue;
+      bool ok = false;
+      ASSERT_NO_FATAL_FAILURE(trace_and_extract(traced, full, sun, step, a, b, ok));
+      if (!ok) continue;
       ++successes;
-      ASSERT_EQ(a.loop_count(), 1) << step;
-      EXPECT_TRUE(same_cycle(a.loop(0), b.loop(0))) << "step " << step;
     }
     EXPECT_EQ(successes, 400);
   }
@@ -312,12 +322,10 @@ TEST(Silhouette, TracedLoopOfASeenLitSetIsThisSunsLoop) {
     int successes = 0;
     for (int step = 0; step < 600; ++step) {
       const Vec3 sun = rng.normal_vec3().normalized();
-      full.extract(sun, b);
-      ASSERT_EQ(b.loop_count(), 1);
-      if (!traced.trace_convex(sun, a)) continue;
+      bool ok = false;
+      ASSERT_NO_FATAL_FAILURE(trace_and_extract(traced, full, sun, step, a, b, ok));
+      if (!ok) continue;
       ++successes;
-      ASSERT_EQ(a.loop_count(), 1) << step;
-      EXPECT_TRUE(same_cycle(a.loop(0), b.loop(0))) << "step " << step;
       const std::span<const int> v = a.loop(0);
       const std::span<const int> half_edges = traced.loop_half_edges();
       ASSERT_EQ(half_edges.size(), v.size());
