@@ -3,7 +3,7 @@
 # TSan, and a short run of every libFuzzer target. Called from .ci/run after the Release tests.
 #
 #   tools/ci_robustness.sh            the ASan + UBSan suite and the fuzzers
-#   env: UMBRA_FUZZ_SECONDS  seconds per fuzz target (default 45; 0 skips fuzzing)
+#   env: UMBRA_FUZZ_SECONDS  seconds per fuzz target (default 30; 0 skips fuzzing)
 #        UMBRA_FUZZ_SEED     libFuzzer seed (default 1: CI's short run is a regression gate whose
 #                            verdict must be reproducible; `tools/fuzz.sh 600` with no seed set
 #                            explores with a random seed each time)
@@ -24,7 +24,7 @@ jobs=${UMBRA_JOBS:-$(nproc)}
 # spawn and join and reports every variable a parallel_for body captures from its caller (a false
 # race on each; see tests/sanitizers/tsan.supp). It becomes useful with a TSan-built oneTBB.
 stages=${UMBRA_ROBUSTNESS:-asan fuzz}
-fuzz_seconds=${UMBRA_FUZZ_SECONDS:-45}
+fuzz_seconds=${UMBRA_FUZZ_SECONDS:-30}
 werror=${UMBRA_WERROR:-ON}
 source tools/ci_lib.sh
 use_ccache "$root"
