@@ -590,10 +590,9 @@ TEST(ElectricalKey, SolarCellsAreWhatTheStringsCount) {
   EXPECT_EQ(e.solar_cells_v, 2);
   EXPECT_EQ(e.strings, (std::vector<std::vector<int>>{{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9, 10, 11}}));
   EXPECT_EQ(e.cells_per_diode, 12);
-  const PanelElectrical& plain =
-      *parse_scenario(scenario_with(R"({"strings": {"layout": "rows", "cells_per_string": 6}})"), "t.json", ".")
-           .spacecraft[0]
-           .electrical_of(0);
+  const Scenario without =
+      parse_scenario(scenario_with(R"({"strings": {"layout": "rows", "cells_per_string": 6}})"), "t.json", ".");
+  const PanelElectrical& plain = *without.spacecraft[0].electrical_of(0);
   EXPECT_EQ(plain.solar_cells_u, 0);  // without the key: one solar cell per grid cell, as before
   EXPECT_EQ(plain.strings.size(), 8u);
 }
