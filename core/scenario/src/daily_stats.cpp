@@ -35,9 +35,44 @@ bool partial_day(const Scenario& s, long long day) {
   return last_t_s < (static_cast<double>(day) + 1.0) * kDayS - s.step_s;
 }
 
+void DaySteps::add_step(double t_s) {
+  first_t_s = steps > 0 ? std::min(first_t_s, t_s) : t_s;
+  last_t_s = steps > 0 ? std::max(last_t_s, t_s) : t_s;
+  ++steps;
+}
+
 namespace {
 
-size_t day_of(double t_s) { return static_cast<size_t>(std::max(0.0, std::floor(t_s / kDayS))); }
+// The sums of the day of a step at t_s among one panel's or face's days, made when the day is new.
+template <class Sums>
+Sums& day_sums(std::vector<Sums>& days, double t_s) {
+  const size_t day = static_cast<size_t>(std::max(0.0, std::floor(t_s / kDayS)));
+  if (days.size() <= day) days.resize(day + 1);
+  return days[day];
+}
+
+// Calls visit(day, spacecraft, item, sums) for every day of every panel or face that has steps, day
+// by day, then spacecraft and item in their order: the rows' order of daily.csv and faces_daily.csv.
+template <class Sums, class Visit>
+void for_each_day(const std::vector<std::vector<std::vector<Sums>>>& sums, const Visit& visit) {
+  size_t count = 0;
+  for (const auto& items : sums) {
+    for (const auto& days : items) count = std::max(count, days.size());
+  }
+  for (size_t day = 0; day < count; ++day) {
+    for (size_t sc = 0; sc < sums.size(); ++sc) {
+      for (size_t item = 0; item < sums[sc].size(); ++item) {
+        if (day < sums[sc][item].size() && sums[sc][item][day].steps > 0)
+          visit(static_cast<long long>(day), sc, item, sums[sc][item][day]);
+      }
+    }
+  }
+}
+
+// The first instant of day `day` in UTC, or empty for a run without an epoch.
+std::string day_start_utc(const Scenario& s, long long day) {
+  return s.epoch ? (*s.epoch + static_cast<double>(day) * kDayS).iso8601_utc(3) : std::string();
+}
 
 }  // namespace
 
@@ -46,19 +81,14 @@ DailyStats::DailyStats(const Scenario& scenario) : scenario_(&scenario) {
 }
 
 void DailyStats::add(const TimeseriesRow& r, double weight_s) {
-  const size_t day = day_of(r.t_s);
-  std::vector<Sums>& days = sums_[r.spacecraft][r.panel];
-  if (days.size() <= day) days.resize(day + 1);
-  Sums& d = days[day];
+  Sums& d = day_sums(sums_[r.spacecraft][r.panel], r.t_s);
   if (r.has_power) {
     d.has_power = true;
     d.power.add(r.power_w);
     d.power_ideal.add(r.power_ideal_w);
     d.energy_J += r.power_w * weight_s;
   }
-  d.first_t_s = d.steps > 0 ? std::min(d.first_t_s, r.t_s) : r.t_s;
-  d.last_t_s = d.steps > 0 ? std::max(d.last_t_s, r.t_s) : r.t_s;
-  ++d.steps;
+  d.add_step(r.t_s);
   d.lit_sum += r.lit_fraction;
   d.eclipse_s += (1.0 - r.sunlit_fraction) * weight_s;
   d.self_shadow.add(self_shadow_area_m2(r));
@@ -70,40 +100,29 @@ void DailyStats::add(const TimeseriesRow& r, double weight_s) {
 }
 
 std::vector<DayFigures> DailyStats::days() const {
-  size_t count = 0;
-  for (const auto& panels : sums_) {
-    for (const auto& days : panels) count = std::max(count, days.size());
-  }
   std::vector<DayFigures> out;
-  for (size_t day = 0; day < count; ++day) {
-    for (size_t sc = 0; sc < sums_.size(); ++sc) {
-      for (size_t p = 0; p < sums_[sc].size(); ++p) {
-        if (day >= sums_[sc][p].size() || sums_[sc][p][day].steps == 0) continue;
-        const Sums& d = sums_[sc][p][day];
-        DayFigures f;
-        f.day = static_cast<long long>(day);
-        f.spacecraft = sc;
-        f.panel = p;
-        f.steps = d.steps;
-        f.partial_day = partial_day(*scenario_, f.day);
-        const double n = static_cast<double>(d.steps);
-        if (d.has_power) f.energy_wh = d.energy_J / 3600.0;
-        f.power_w = d.power.range();
-        f.mean_lit_fraction = d.lit_sum / n;
-        f.eclipse_time_s = d.eclipse_s;
-        f.first_t_s = d.first_t_s;
-        f.last_t_s = d.last_t_s;
-        f.power_ideal_w = d.power_ideal.range();
-        f.self_shadow_area_m2 = d.self_shadow.range();
-        f.lit_area_m2 = d.lit_area.range();
-        f.sun_panel_incidence_deg = d.incidence.range();
-        f.albedo_w_m2 = d.albedo.range();
-        f.earth_ir_w_m2 = d.earth_ir.range();
-        f.temperature_c = d.temperature.range();
-        out.push_back(f);
-      }
-    }
-  }
+  for_each_day(sums_, [&](long long day, size_t sc, size_t p, const Sums& d) {
+    DayFigures f;
+    f.day = day;
+    f.spacecraft = sc;
+    f.panel = p;
+    f.steps = d.steps;
+    f.partial_day = partial_day(*scenario_, day);
+    if (d.has_power) f.energy_wh = d.energy_J / 3600.0;
+    f.power_w = d.power.range();
+    f.mean_lit_fraction = d.lit_sum / static_cast<double>(d.steps);
+    f.eclipse_time_s = d.eclipse_s;
+    f.first_t_s = d.first_t_s;
+    f.last_t_s = d.last_t_s;
+    f.power_ideal_w = d.power_ideal.range();
+    f.self_shadow_area_m2 = d.self_shadow.range();
+    f.lit_area_m2 = d.lit_area.range();
+    f.sun_panel_incidence_deg = d.incidence.range();
+    f.albedo_w_m2 = d.albedo.range();
+    f.earth_ir_w_m2 = d.earth_ir.range();
+    f.temperature_c = d.temperature.range();
+    out.push_back(f);
+  });
   return out;
 }
 
@@ -114,8 +133,7 @@ std::string DailyStats::csv() const {
   CsvLine line;
   for (const DayFigures& f : days()) {
     const SpacecraftConfig& sc = s.spacecraft[f.spacecraft];
-    const std::string date = s.epoch ? (*s.epoch + static_cast<double>(f.day) * kDayS).iso8601_utc(3) : std::string();
-    schema.print(line, {date, sc.name, sc.spacecraft.panels[f.panel].name, f});
+    schema.print(line, {day_start_utc(s, f.day), sc.name, sc.spacecraft.panels[f.panel].name, f});
     text.append(line.fields());
     text.push_back('\n');
   }
@@ -128,44 +146,29 @@ FaceDailyStats::FaceDailyStats(const Scenario& scenario, std::vector<std::vector
 }
 
 void FaceDailyStats::add(const FaceRow& r) {
-  const size_t day = day_of(r.t_s);
-  std::vector<Sums>& days = sums_[r.spacecraft][r.face];
-  if (days.size() <= day) days.resize(day + 1);
-  Sums& d = days[day];
-  d.first_t_s = d.steps > 0 ? std::min(d.first_t_s, r.t_s) : r.t_s;
-  d.last_t_s = d.steps > 0 ? std::max(d.last_t_s, r.t_s) : r.t_s;
-  ++d.steps;
+  Sums& d = day_sums(sums_[r.spacecraft][r.face], r.t_s);
+  d.add_step(r.t_s);
   d.incidence.add(r.sun_incidence_deg);
   d.lit_fraction.add(r.lit_fraction);
   d.absorbed_flux.add(r.absorbed_flux_w_m2);
 }
 
 std::vector<FaceDayFigures> FaceDailyStats::days() const {
-  size_t count = 0;
-  for (const auto& faces : sums_) {
-    for (const auto& days : faces) count = std::max(count, days.size());
-  }
   std::vector<FaceDayFigures> out;
-  for (size_t day = 0; day < count; ++day) {
-    for (size_t sc = 0; sc < sums_.size(); ++sc) {
-      for (size_t face = 0; face < sums_[sc].size(); ++face) {
-        if (day >= sums_[sc][face].size() || sums_[sc][face][day].steps == 0) continue;
-        const Sums& d = sums_[sc][face][day];
-        FaceDayFigures f;
-        f.day = static_cast<long long>(day);
-        f.spacecraft = sc;
-        f.face = face;
-        f.steps = d.steps;
-        f.partial_day = partial_day(*scenario_, f.day);
-        f.first_t_s = d.first_t_s;
-        f.last_t_s = d.last_t_s;
-        f.sun_incidence_deg = d.incidence.range();
-        f.lit_fraction = d.lit_fraction.range();
-        f.absorbed_flux_w_m2 = d.absorbed_flux.range();
-        out.push_back(f);
-      }
-    }
-  }
+  for_each_day(sums_, [&](long long day, size_t sc, size_t face, const Sums& d) {
+    FaceDayFigures f;
+    f.day = day;
+    f.spacecraft = sc;
+    f.face = face;
+    f.steps = d.steps;
+    f.partial_day = partial_day(*scenario_, day);
+    f.first_t_s = d.first_t_s;
+    f.last_t_s = d.last_t_s;
+    f.sun_incidence_deg = d.incidence.range();
+    f.lit_fraction = d.lit_fraction.range();
+    f.absorbed_flux_w_m2 = d.absorbed_flux.range();
+    out.push_back(f);
+  });
   return out;
 }
 
@@ -175,8 +178,7 @@ std::string FaceDailyStats::csv() const {
   std::string text = schema.header();
   CsvLine line;
   for (const FaceDayFigures& f : days()) {
-    const std::string date = s.epoch ? (*s.epoch + static_cast<double>(f.day) * kDayS).iso8601_utc(3) : std::string();
-    schema.print(line, {date, s.spacecraft[f.spacecraft].name, face_names_[f.spacecraft][f.face], f});
+    schema.print(line, {day_start_utc(s, f.day), s.spacecraft[f.spacecraft].name, face_names_[f.spacecraft][f.face], f});
     text.append(line.fields());
     text.push_back('\n');
   }

@@ -46,6 +46,13 @@ struct DayExtent {
 /// Whether day `day` of the run is partial: the run's last step comes before the day's last one.
 bool partial_day(const Scenario& scenario, long long day);
 
+/// How many of the run's steps a day holds, and the first and last of them.
+struct DaySteps {
+  long long steps = 0;
+  double first_t_s = 0, last_t_s = 0;
+  void add_step(double t_s);
+};
+
 /// One day of one body face group (faces_daily.csv), each figure over the day's steps that have it.
 struct FaceDayFigures {
   long long day = 0;
@@ -73,9 +80,7 @@ class FaceDailyStats {
   std::string csv() const;
 
  private:
-  struct Sums {
-    long long steps = 0;
-    double first_t_s = 0, last_t_s = 0;
+  struct Sums : DaySteps {
     DayExtent incidence, lit_fraction, absorbed_flux;
   };
   const Scenario* scenario_;
@@ -119,9 +124,7 @@ class DailyStats {
 
  private:
   using Extent = DayExtent;
-  struct Sums {
-    long long steps = 0;
-    double first_t_s = 0, last_t_s = 0;
+  struct Sums : DaySteps {
     bool has_power = false;
     double energy_J = 0;
     double lit_sum = 0, eclipse_s = 0;
